@@ -1,0 +1,42 @@
+//! Browser entry: starts eframe on the page's canvas and reports failures in
+//! the page itself, not only in the console.
+
+use wasm_bindgen::JsCast as _;
+
+const CANVAS_ID: &str = "dipc_canvas";
+
+/// Starts the app on `<canvas id="dipc_canvas">`.
+pub fn start() {
+    eframe::WebLogger::init(log::LevelFilter::Info).ok();
+    wasm_bindgen_futures::spawn_local(async {
+        let Some(document) = web_sys::window().and_then(|w| w.document()) else {
+            return;
+        };
+        let canvas = document
+            .get_element_by_id(CANVAS_ID)
+            .and_then(|e| e.dyn_into::<web_sys::HtmlCanvasElement>().ok());
+        let result = match canvas {
+            Some(canvas) => eframe::WebRunner::new()
+                .start(
+                    canvas,
+                    eframe::WebOptions::default(),
+                    Box::new(|cc| Ok(Box::new(super::DipcApp::new(cc)?))),
+                )
+                .await
+                .map_err(|e| format!("{e:?}")),
+            None => Err(format!("the page has no <canvas id=\"{CANVAS_ID}\">")),
+        };
+        if let Some(loading) = document.get_element_by_id("loading") {
+            loading.remove();
+        }
+        if let Err(message) = result {
+            log::error!("dipc failed to start: {message}");
+            if let Some(error) = document.get_element_by_id("error") {
+                error.set_text_content(Some(&format!(
+                    "dipc could not start: {message}\n\nIt needs WebAssembly and WebGPU or WebGL2."
+                )));
+                let _ = error.remove_attribute("hidden");
+            }
+        }
+    });
+}

@@ -1,0 +1,71 @@
+//! Controllers behind one small trait: state and time in, `[u1, u2]` and the
+//! law that produced them out. A controller with modes also reports a guard
+//! whose sign change the integrator locates as an event, and switches its
+//! mode only in [`Controller::update`], never inside a step.
+
+mod open_loop;
+
+pub use open_loop::{Constant, Passive};
+
+use crate::model::State;
+
+/// The control law behind one sample's inputs (the CSV's `law` column).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Law {
+    /// No input.
+    None,
+    /// Constant inputs.
+    Constant,
+    /// Case I of the paper: cart held, link 1 driven (eq. 29–30).
+    Case1,
+    /// Case II: cart and link 1 braked and held (eq. 32–33).
+    Case2,
+    /// Step 2: link 1 raised into the α window.
+    Raise,
+    /// Linear-quadratic regulator about the upright.
+    Lqr,
+}
+
+impl Law {
+    /// The name written in CSV files.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Law::None => "none",
+            Law::Constant => "constant",
+            Law::Case1 => "case1",
+            Law::Case2 => "case2",
+            Law::Raise => "raise",
+            Law::Lqr => "lqr",
+        }
+    }
+}
+
+/// Inputs for one evaluation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Output {
+    /// Cart force u1 (N) and joint-1 torque u2 (N·m).
+    pub u: [f64; 2],
+    pub law: Law,
+}
+
+/// A feedback law, evaluated at every integrator stage.
+pub trait Controller {
+    /// Inputs in the current mode. Pure: called many times per step.
+    fn output(&self, t: f64, s: &State) -> Output;
+
+    /// A scalar whose sign change ends the current mode; the simulation
+    /// locates its root and then calls [`Controller::update`]. Default: none.
+    fn guard(&self, _t: f64, _s: &State) -> f64 {
+        1.0
+    }
+
+    /// Called after each accepted step and at each located event: switches
+    /// the mode if due. Returns true if the mode changed, so the integrator
+    /// restarts on the new right-hand side.
+    fn update(&mut self, _t: f64, _s: &State) -> bool {
+        false
+    }
+
+    /// The current mode's name (the CSV's `mode` column).
+    fn mode(&self) -> &'static str;
+}

@@ -1,0 +1,20 @@
+//! dipc — a double inverted pendulum on a cart (DIPC) and the impulse-momentum
+//! swing-up controller of the seed paper, simulated in Rust for the CLI, the
+//! native app and the browser (WebAssembly).
+//!
+//! Layers, one direction: [`model`] (the plant) ← [`control`] (laws) ←
+//! [`sim`] (time) ← `app` (egui UI) → `render` (wgpu scene). The core
+//! (`model`, `control`, `sim`) imports no UI crate and builds with
+//! `--no-default-features`.
+
+pub mod control;
+pub mod model;
+pub mod sim;
+
+#[cfg(feature = "app")]
+pub mod app;
+#[cfg(feature = "app")]
+pub mod render;
+
+/// The crate version, shown in the app and written into exported files.
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");

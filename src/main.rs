@@ -1,0 +1,24 @@
+//! Native and web entry points of the dipc app (the eframe_template split).
+
+#[cfg(not(target_arch = "wasm32"))]
+fn main() -> eframe::Result {
+    env_logger::init();
+    let options = eframe::NativeOptions {
+        renderer: eframe::Renderer::Wgpu,
+        viewport: eframe::egui::ViewportBuilder::default()
+            .with_title("dipc — double inverted pendulum on a cart")
+            .with_inner_size([1200.0, 760.0])
+            .with_min_inner_size([360.0, 320.0]),
+        ..Default::default()
+    };
+    eframe::run_native(
+        "dipc",
+        options,
+        Box::new(|cc| Ok(Box::new(dipc::app::DipcApp::new(cc)?))),
+    )
+}
+
+#[cfg(target_arch = "wasm32")]
+fn main() {
+    dipc::app::web::start();
+}

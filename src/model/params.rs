@@ -1,0 +1,205 @@
+//! Physical parameters of the DIPC, with units, defaults and validation.
+
+/// Masses, lengths and inertias of cart and links, and gravity (SI units).
+///
+/// The default is the paper's Section VI set (from Rubi et al.). The paper
+/// does not print l2; only drawing uses it, and the default is l2 = 2·d2.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Params {
+    /// Cart mass m0 (kg). Default 1.1.
+    pub m0: f64,
+    /// Link 1 mass m1 (kg). Default 0.2.
+    pub m1: f64,
+    /// Link 2 mass m2 (kg). Default 0.1.
+    pub m2: f64,
+    /// Link 1 length l1, cart pivot to joint 2 (m). Default 0.395 (the
+    /// garbled "I2 = 0.395 m" of the paper).
+    pub l1: f64,
+    /// Link 2 length l2 (m), for drawing only. Default 2·d2 = 0.474.
+    pub l2: f64,
+    /// Distance from the cart pivot to link 1's centre of mass d1 (m). Default 0.312.
+    pub d1: f64,
+    /// Distance from joint 2 to link 2's centre of mass d2 (m). Default 0.237.
+    pub d2: f64,
+    /// Link 1 inertia about its centre of mass I1 (kg·m²). Default 0.0028392.
+    pub i1: f64,
+    /// Link 2 inertia about its centre of mass I2 (kg·m²). Default 0.00166427.
+    pub i2: f64,
+    /// Gravitational acceleration g (m/s²), acting along −Y. Default 9.81.
+    pub g: f64,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Self::paper()
+    }
+}
+
+/// Why a parameter set was rejected. Each variant names the field and the rule.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ParamError {
+    #[error("unknown parameter `{0}` (known: {names})", names = Params::NAMES.join(", "))]
+    Unknown(String),
+    #[error("{field} must be a finite number, got {value}")]
+    NotFinite { field: &'static str, value: f64 },
+    #[error("{field} must be positive, got {value}")]
+    NotPositive { field: &'static str, value: f64 },
+    #[error("g must not be negative, got {0}")]
+    NegativeGravity(f64),
+    #[error("{d} = {dv} must not exceed {l} = {lv} (the centre of mass lies on the link)")]
+    ComOutsideLink {
+        d: &'static str,
+        dv: f64,
+        l: &'static str,
+        lv: f64,
+    },
+    #[error("the mass matrix is not positive definite (determinant ratio {0:e}); masses and inertias are too disparate")]
+    NotPositiveDefinite(f64),
+}
+
+impl Params {
+    /// Names accepted by [`Params::set`] and the CLI's `--param NAME=VALUE`.
+    pub const NAMES: [&'static str; 10] =
+        ["m0", "m1", "m2", "l1", "l2", "d1", "d2", "I1", "I2", "g"];
+
+    /// The paper's Section VI parameters.
+    pub fn paper() -> Self {
+        Self {
+            m0: 1.1,
+            m1: 0.2,
+            m2: 0.1,
+            l1: 0.395,
+            l2: 2.0 * 0.237,
+            d1: 0.312,
+            d2: 0.237,
+            i1: 0.0028392,
+            i2: 0.00166427,
+            g: 9.81,
+        }
+    }
+
+    /// The field called `name` (as in [`Params::NAMES`]; `i1`/`i2` also accepted).
+    pub fn get(&self, name: &str) -> Result<f64, ParamError> {
+        Ok(match name {
+            "m0" => self.m0,
+            "m1" => self.m1,
+            "m2" => self.m2,
+            "l1" => self.l1,
+            "l2" => self.l2,
+            "d1" => self.d1,
+            "d2" => self.d2,
+            "I1" | "i1" => self.i1,
+            "I2" | "i2" => self.i2,
+            "g" => self.g,
+            _ => return Err(ParamError::Unknown(name.to_owned())),
+        })
+    }
+
+    /// Sets the field called `name`. Does not validate the whole set: call
+    /// [`Params::validate`] once all fields are set.
+    pub fn set(&mut self, name: &str, value: f64) -> Result<(), ParamError> {
+        let slot = match name {
+            "m0" => &mut self.m0,
+            "m1" => &mut self.m1,
+            "m2" => &mut self.m2,
+            "l1" => &mut self.l1,
+            "l2" => &mut self.l2,
+            "d1" => &mut self.d1,
+            "d2" => &mut self.d2,
+            "I1" | "i1" => &mut self.i1,
+            "I2" | "i2" => &mut self.i2,
+            "g" => &mut self.g,
+            _ => return Err(ParamError::Unknown(name.to_owned())),
+        };
+        *slot = value;
+        Ok(())
+    }
+
+    /// Checks every rule; the first one broken is returned.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        for name in Self::NAMES {
+            let value = self.get(name).expect("NAMES are all known");
+            if !value.is_finite() {
+                return Err(ParamError::NotFinite { field: name, value });
+            }
+            if name != "g" && value <= 0.0 {
+                return Err(ParamError::NotPositive { field: name, value });
+            }
+        }
+        if self.g < 0.0 {
+            return Err(ParamError::NegativeGravity(self.g));
+        }
+        for (d, dv, l, lv) in [
+            ("d1", self.d1, "l1", self.l1),
+            ("d2", self.d2, "l2", self.l2),
+        ] {
+            if dv > lv {
+                return Err(ParamError::ComOutsideLink { d, dv, l, lv });
+            }
+        }
+        // Positive masses and inertias make A(q) positive definite in exact
+        // arithmetic; guard the floating-point case of wildly disparate values
+        // by the worst determinant over θ2 relative to the product of diagonals.
+        let worst = [
+            0.0,
+            std::f64::consts::FRAC_PI_4,
+            std::f64::consts::FRAC_PI_2,
+        ]
+        .iter()
+        .flat_map(|&th1| [0.0, 1.0, 2.0, 3.0].map(move |th2| (th1, th2)))
+        .map(|(th1, th2)| {
+            let a = crate::model::dynamics::mass_matrix(self, &crate::model::Trig::new(th1, th2));
+            let det = super::dynamics::det3(&a);
+            det / (a[0][0] * a[1][1] * a[2][2])
+        })
+        .fold(f64::INFINITY, f64::min);
+        if !(worst > 1e-12) {
+            return Err(ParamError::NotPositiveDefinite(worst));
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn paper_set_is_valid() {
+        Params::paper().validate().unwrap();
+    }
+
+    #[test]
+    fn every_rule_is_enforced_and_names_its_field() {
+        let cases: [(&str, f64, &str); 6] = [
+            ("m1", 0.0, "m1 must be positive"),
+            ("I2", -1e-3, "I2 must be positive"),
+            ("l1", f64::NAN, "l1 must be a finite number"),
+            ("d1", 0.5, "d1 = 0.5 must not exceed l1"),
+            ("g", -9.81, "g must not be negative"),
+            ("d2", f64::INFINITY, "d2 must be a finite number"),
+        ];
+        for (name, value, message) in cases {
+            let mut p = Params::paper();
+            p.set(name, value).unwrap();
+            let err = p.validate().unwrap_err().to_string();
+            assert!(err.starts_with(message), "{name}={value}: {err}");
+        }
+    }
+
+    #[test]
+    fn unknown_names_are_rejected() {
+        let mut p = Params::paper();
+        assert_eq!(p.set("m3", 1.0), Err(ParamError::Unknown("m3".to_owned())));
+        assert!(p.get("k1").is_err());
+    }
+
+    #[test]
+    fn get_and_set_round_trip_every_name() {
+        let mut p = Params::paper();
+        for (i, name) in Params::NAMES.iter().enumerate() {
+            p.set(name, 1.0 + i as f64).unwrap();
+            assert_eq!(p.get(name).unwrap(), 1.0 + i as f64);
+        }
+    }
+}

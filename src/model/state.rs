@@ -1,0 +1,66 @@
+//! The 6-state vector s = [x, ẋ, θ1, θ̇1, θ2, θ̇2] in SI units.
+
+use std::f64::consts::{FRAC_PI_2, PI};
+
+/// Cart position and velocity, link angles and angular velocities.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct State {
+    /// Cart position (m).
+    pub x: f64,
+    /// Cart velocity (m/s).
+    pub xd: f64,
+    /// Link 1 absolute angle from +X, counter-clockwise (rad).
+    pub th1: f64,
+    /// Link 1 angular velocity (rad/s).
+    pub th1d: f64,
+    /// Link 2 angle relative to link 1 (rad).
+    pub th2: f64,
+    /// Link 2 relative angular velocity (rad/s).
+    pub th2d: f64,
+}
+
+impl State {
+    /// The initial state of the paper's Section VI, eq. (34).
+    pub fn paper_initial() -> Self {
+        Self::from_array([0.0, 0.0, 1.45, 0.0, -2.0 * PI / 3.0, 0.0])
+    }
+
+    /// Both links hanging at rest below the cart.
+    pub fn hanging() -> Self {
+        Self::from_array([0.0, 0.0, -FRAC_PI_2, 0.0, 0.0, 0.0])
+    }
+
+    /// The upright equilibrium.
+    pub fn upright() -> Self {
+        Self::from_array([0.0, 0.0, FRAC_PI_2, 0.0, 0.0, 0.0])
+    }
+
+    pub fn from_array(a: [f64; 6]) -> Self {
+        Self {
+            x: a[0],
+            xd: a[1],
+            th1: a[2],
+            th1d: a[3],
+            th2: a[4],
+            th2d: a[5],
+        }
+    }
+
+    pub fn to_array(self) -> [f64; 6] {
+        [self.x, self.xd, self.th1, self.th1d, self.th2, self.th2d]
+    }
+
+    /// Generalised coordinates q = (x, θ1, θ2).
+    pub fn q(&self) -> [f64; 3] {
+        [self.x, self.th1, self.th2]
+    }
+
+    /// Generalised velocities q̇.
+    pub fn qd(&self) -> [f64; 3] {
+        [self.xd, self.th1d, self.th2d]
+    }
+
+    pub fn is_finite(&self) -> bool {
+        self.to_array().iter().all(|v| v.is_finite())
+    }
+}

@@ -1,0 +1,417 @@
+//! Dormand–Prince 5(4) with FSAL, PI step-size control, 4th-order dense
+//! output and event location — after Hairer, Nørsett & Wanner's DOPRI5.
+//!
+//! Generic over the state size; no allocation per step. All powers go
+//! through `libm` so the step sequence is identical on every target.
+
+/// Solver settings. Every field has a documented default.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Options {
+    /// Relative tolerance of the local error. Default 1e-8.
+    pub rtol: f64,
+    /// Absolute tolerance of the local error. Default 1e-10.
+    pub atol: f64,
+    /// Largest step (s). Default 0.05: controllers are sampled at least this often.
+    pub h_max: f64,
+    /// Smallest step (s) before the solver gives up. Default 1e-12.
+    pub h_min: f64,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Self {
+            rtol: 1e-8,
+            atol: 1e-10,
+            h_max: 0.05,
+            h_min: 1e-12,
+        }
+    }
+}
+
+/// Why the solver stopped.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+pub enum SolveError {
+    #[error("tolerances must be positive and finite (rtol = {rtol}, atol = {atol})")]
+    BadTolerance { rtol: f64, atol: f64 },
+    #[error(
+        "step size fell below {h_min:e} s at t = {t} s: the problem is too stiff or singular here"
+    )]
+    StepTooSmall { t: f64, h_min: f64 },
+    #[error("the state became non-finite at t = {t} s")]
+    NonFinite { t: f64 },
+}
+
+impl Options {
+    pub fn validate(&self) -> Result<(), SolveError> {
+        let ok = |v: f64| v.is_finite() && v > 0.0;
+        if ok(self.rtol) && ok(self.atol) && ok(self.h_max) && ok(self.h_min) {
+            Ok(())
+        } else {
+            Err(SolveError::BadTolerance {
+                rtol: self.rtol,
+                atol: self.atol,
+            })
+        }
+    }
+}
+
+/// Counters since the solver was created.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Stats {
+    pub accepted: u64,
+    pub rejected: u64,
+    pub evaluations: u64,
+}
+
+/// The continuous extension of one accepted step, valid on [t0, t0 + h].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Dense<const N: usize> {
+    pub t0: f64,
+    pub h: f64,
+    rc: [[f64; N]; 5],
+}
+
+impl<const N: usize> Dense<N> {
+    /// The end of the interval.
+    pub fn t1(&self) -> f64 {
+        self.t0 + self.h
+    }
+
+    /// The interpolated state at `t` (4th order, exact at both ends).
+    pub fn eval(&self, t: f64) -> [f64; N] {
+        let th = if self.h == 0.0 {
+            0.0
+        } else {
+            (t - self.t0) / self.h
+        };
+        let th1 = 1.0 - th;
+        let rc = &self.rc;
+        std::array::from_fn(|i| {
+            rc[0][i] + th * (rc[1][i] + th1 * (rc[2][i] + th * (rc[3][i] + th1 * rc[4][i])))
+        })
+    }
+}
+
+/// An accepted step: the state moved from (t0, y0) to (t1, y1).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Step<const N: usize> {
+    pub t0: f64,
+    pub y0: [f64; N],
+    pub t1: f64,
+    pub y1: [f64; N],
+    pub dense: Dense<N>,
+}
+
+// Butcher tableau of Dormand & Prince (1980).
+const C2: f64 = 1.0 / 5.0;
+const C3: f64 = 3.0 / 10.0;
+const C4: f64 = 4.0 / 5.0;
+const C5: f64 = 8.0 / 9.0;
+const A21: f64 = 1.0 / 5.0;
+const A31: f64 = 3.0 / 40.0;
+const A32: f64 = 9.0 / 40.0;
+const A41: f64 = 44.0 / 45.0;
+const A42: f64 = -56.0 / 15.0;
+const A43: f64 = 32.0 / 9.0;
+const A51: f64 = 19372.0 / 6561.0;
+const A52: f64 = -25360.0 / 2187.0;
+const A53: f64 = 64448.0 / 6561.0;
+const A54: f64 = -212.0 / 729.0;
+const A61: f64 = 9017.0 / 3168.0;
+const A62: f64 = -355.0 / 33.0;
+const A63: f64 = 46732.0 / 5247.0;
+const A64: f64 = 49.0 / 176.0;
+const A65: f64 = -5103.0 / 18656.0;
+const A71: f64 = 35.0 / 384.0;
+const A73: f64 = 500.0 / 1113.0;
+const A74: f64 = 125.0 / 192.0;
+const A75: f64 = -2187.0 / 6784.0;
+const A76: f64 = 11.0 / 84.0;
+// 5th minus 4th order weights: the local error estimate.
+const E1: f64 = 71.0 / 57600.0;
+const E3: f64 = -71.0 / 16695.0;
+const E4: f64 = 71.0 / 1920.0;
+const E5: f64 = -17253.0 / 339200.0;
+const E6: f64 = 22.0 / 525.0;
+const E7: f64 = -1.0 / 40.0;
+// Dense output (Shampine's 4th-order continuous extension, as in DOPRI5).
+const D1: f64 = -12715105075.0 / 11282082432.0;
+const D3: f64 = 87487479700.0 / 32700410799.0;
+const D4: f64 = -10690763975.0 / 1880347072.0;
+const D5: f64 = 701980252875.0 / 199316789632.0;
+const D6: f64 = -1453857185.0 / 822651844.0;
+const D7: f64 = 69997945.0 / 29380423.0;
+
+// Step-size controller (Hairer's PI controller constants).
+const SAFETY: f64 = 0.9;
+const BETA: f64 = 0.04;
+const EXPO1: f64 = 0.2 - BETA * 0.75;
+const FAC_MIN: f64 = 0.2; // largest decrease per step: ×0.2
+const FAC_MAX: f64 = 10.0; // largest increase per step: ×10
+
+/// The solver's running state.
+#[derive(Clone, Debug)]
+pub struct Dopri5<const N: usize> {
+    opts: Options,
+    t: f64,
+    y: [f64; N],
+    /// f(t, y), reused as the first stage (FSAL) while `fsal` holds.
+    k1: [f64; N],
+    fsal: bool,
+    /// The next step to try; 0 means "choose one".
+    h: f64,
+    facold: f64,
+    pub stats: Stats,
+}
+
+#[inline]
+fn axpy<const N: usize>(y: &[f64; N], h: f64, terms: &[(f64, &[f64; N])]) -> [f64; N] {
+    std::array::from_fn(|i| {
+        let mut acc = 0.0;
+        for (c, k) in terms {
+            acc += c * k[i];
+        }
+        y[i] + h * acc
+    })
+}
+
+impl<const N: usize> Dopri5<N> {
+    pub fn new(t0: f64, y0: [f64; N], opts: Options) -> Result<Self, SolveError> {
+        opts.validate()?;
+        Ok(Self {
+            opts,
+            t: t0,
+            y: y0,
+            k1: [0.0; N],
+            fsal: false,
+            h: 0.0,
+            facold: 1e-4,
+            stats: Stats::default(),
+        })
+    }
+
+    pub fn t(&self) -> f64 {
+        self.t
+    }
+
+    pub fn y(&self) -> &[f64; N] {
+        &self.y
+    }
+
+    pub fn options(&self) -> &Options {
+        &self.opts
+    }
+
+    /// Continues from (t, y) after a discontinuity of the right-hand side (an
+    /// event, a mode switch): the FSAL stage is recomputed, the step size kept.
+    pub fn restart(&mut self, t: f64, y: [f64; N]) {
+        self.t = t;
+        self.y = y;
+        self.fsal = false;
+    }
+
+    fn weights(&self, a: &[f64; N], b: &[f64; N]) -> [f64; N] {
+        std::array::from_fn(|i| self.opts.atol + self.opts.rtol * a[i].abs().max(b[i].abs()))
+    }
+
+    fn norm(v: &[f64; N], w: &[f64; N]) -> f64 {
+        let mut s = 0.0;
+        for i in 0..N {
+            let r = v[i] / w[i];
+            s += r * r;
+        }
+        libm::sqrt(s / N as f64)
+    }
+
+    /// Hairer's starting step: from the size of y, f and a trial f'.
+    fn initial_step<F: FnMut(f64, &[f64; N]) -> [f64; N]>(&mut self, f: &mut F) -> f64 {
+        let w = self.weights(&self.y, &self.y);
+        let d0 = Self::norm(&self.y, &w);
+        let d1 = Self::norm(&self.k1, &w);
+        let mut h0 = if d0 < 1e-5 || d1 < 1e-5 {
+            1e-6
+        } else {
+            0.01 * d0 / d1
+        };
+        h0 = h0.min(self.opts.h_max);
+        let y1 = axpy(&self.y, h0, &[(1.0, &self.k1)]);
+        let f1 = f(self.t + h0, &y1);
+        self.stats.evaluations += 1;
+        let df: [f64; N] = std::array::from_fn(|i| f1[i] - self.k1[i]);
+        let d2 = Self::norm(&df, &w) / h0;
+        let big = d1.max(d2);
+        let h1 = if big <= 1e-15 {
+            (h0 * 1e-3).max(1e-6)
+        } else {
+            libm::pow(0.01 / big, 0.2)
+        };
+        (100.0 * h0).min(h1).min(self.opts.h_max)
+    }
+
+    /// Takes one accepted step, ending no later than `t_stop`.
+    pub fn step<F: FnMut(f64, &[f64; N]) -> [f64; N]>(
+        &mut self,
+        f: &mut F,
+        t_stop: f64,
+    ) -> Result<Step<N>, SolveError> {
+        if !self.fsal {
+            self.k1 = f(self.t, &self.y);
+            self.stats.evaluations += 1;
+            self.fsal = true;
+            if self.h == 0.0 {
+                self.h = self.initial_step(f);
+            }
+        }
+        let mut rejected = false;
+        loop {
+            let remaining = t_stop - self.t;
+            let mut h = self.h.min(self.opts.h_max);
+            let mut last = false;
+            if remaining <= h * (1.0 + 1e-9) {
+                h = remaining;
+                last = true;
+            }
+            if h < self.opts.h_min && !last {
+                return Err(SolveError::StepTooSmall {
+                    t: self.t,
+                    h_min: self.opts.h_min,
+                });
+            }
+            let (t, y, k1) = (self.t, &self.y, &self.k1);
+            let y2 = axpy(y, h, &[(A21, k1)]);
+            let k2 = f(t + C2 * h, &y2);
+            let y3 = axpy(y, h, &[(A31, k1), (A32, &k2)]);
+            let k3 = f(t + C3 * h, &y3);
+            let y4 = axpy(y, h, &[(A41, k1), (A42, &k2), (A43, &k3)]);
+            let k4 = f(t + C4 * h, &y4);
+            let y5 = axpy(y, h, &[(A51, k1), (A52, &k2), (A53, &k3), (A54, &k4)]);
+            let k5 = f(t + C5 * h, &y5);
+            let y6 = axpy(
+                y,
+                h,
+                &[(A61, k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)],
+            );
+            let t1 = if last { t_stop } else { t + h };
+            let k6 = f(t1, &y6);
+            let y7 = axpy(
+                y,
+                h,
+                &[(A71, k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)],
+            );
+            let k7 = f(t1, &y7);
+            self.stats.evaluations += 6;
+            let errv: [f64; N] = std::array::from_fn(|i| {
+                h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i])
+            });
+            let err = Self::norm(&errv, &self.weights(y, &y7));
+            if !err.is_finite() {
+                // A stage left the domain (overflow, NaN): shrink hard and retry.
+                self.stats.rejected += 1;
+                rejected = true;
+                self.h = h * FAC_MIN;
+                if self.h < self.opts.h_min {
+                    return Err(SolveError::NonFinite { t: self.t });
+                }
+                continue;
+            }
+            let fac11 = libm::pow(err, EXPO1);
+            if err <= 1.0 {
+                let fac = fac11 / libm::pow(self.facold, BETA);
+                let fac = (fac / SAFETY).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
+                let mut h_new = h / fac;
+                if rejected {
+                    h_new = h_new.min(h);
+                }
+                self.facold = err.max(1e-4);
+                let mut rc = [[0.0; N]; 5];
+                for i in 0..N {
+                    let dy = y7[i] - y[i];
+                    let bspl = h * k1[i] - dy;
+                    rc[0][i] = y[i];
+                    rc[1][i] = dy;
+                    rc[2][i] = bspl;
+                    rc[3][i] = dy - h * k7[i] - bspl;
+                    rc[4][i] = h
+                        * (D1 * k1[i]
+                            + D3 * k3[i]
+                            + D4 * k4[i]
+                            + D5 * k5[i]
+                            + D6 * k6[i]
+                            + D7 * k7[i]);
+                }
+                let step = Step {
+                    t0: t,
+                    y0: *y,
+                    t1,
+                    y1: y7,
+                    dense: Dense { t0: t, h, rc },
+                };
+                self.stats.accepted += 1;
+                self.t = t1;
+                self.y = y7;
+                self.k1 = k7;
+                // A step shortened to land on t_stop says nothing about the
+                // next one: keep the larger of the two proposals.
+                self.h = if last { h_new.max(self.h) } else { h_new };
+                return Ok(step);
+            }
+            self.stats.rejected += 1;
+            rejected = true;
+            self.h = h / (fac11 / SAFETY).min(1.0 / FAC_MIN);
+        }
+    }
+}
+
+/// Locates a sign change of `g` along a step's dense output by the Illinois
+/// variant of regula falsi, to within `tol` in time. `ga` and `gb` are g at
+/// the step's ends and must differ in sign (or `gb` be zero). Returns the
+/// time just *after* the crossing (g there already has its new sign, or is
+/// zero) and the interpolated state there.
+pub fn locate<const N: usize, G: FnMut(f64, &[f64; N]) -> f64>(
+    dense: &Dense<N>,
+    g: &mut G,
+    ga: f64,
+    gb: f64,
+    tol: f64,
+) -> (f64, [f64; N]) {
+    let (mut a, mut b) = (dense.t0, dense.t1());
+    let (mut fa, mut fb) = (ga, gb);
+    let mut side = 0i8;
+    for _ in 0..200 {
+        if (b - a).abs() <= tol || fb == 0.0 {
+            break;
+        }
+        let mut c = b - fb * (b - a) / (fb - fa);
+        // Guard against stagnation at an end: fall back to bisection.
+        if !(c > a.min(b) && c < a.max(b)) {
+            c = 0.5 * (a + b);
+        }
+        let fc = g(c, &dense.eval(c));
+        if fc == 0.0 {
+            b = c;
+            break;
+        }
+        if (fc > 0.0) == (fb > 0.0) {
+            b = c;
+            fb = fc;
+            if side == 1 {
+                fa *= 0.5;
+            }
+            side = 1;
+        } else {
+            a = c;
+            fa = fc;
+            if side == -1 {
+                fb *= 0.5;
+            }
+            side = -1;
+        }
+    }
+    (b, dense.eval(b))
+}
+
+/// True if g changed sign over a step (a zero at the start does not count,
+/// a zero at the end does).
+pub fn crosses(ga: f64, gb: f64) -> bool {
+    (ga > 0.0 && gb <= 0.0) || (ga < 0.0 && gb >= 0.0)
+}

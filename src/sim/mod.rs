@@ -1,0 +1,12 @@
+//! Time: the integrators, the [`Simulation`] that couples plant and
+//! controller, its bounded [`Trace`], and CSV output.
+
+pub mod csv;
+pub mod dopri5;
+pub mod rk4;
+mod simulation;
+mod trace;
+
+pub use dopri5::{Dense, Options, SolveError, Stats};
+pub use simulation::{SimError, Simulation, StepInfo};
+pub use trace::{Sample, Trace};

@@ -1,0 +1,92 @@
+//! A bounded history of samples: the newest `capacity` are kept, so memory
+//! stays flat however long a run goes.
+
+use std::collections::VecDeque;
+
+use crate::control::Law;
+use crate::model::State;
+
+/// One recorded instant.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample {
+    pub t: f64,
+    pub state: State,
+    /// Inputs (u1 N, u2 N·m) at this instant.
+    pub u: [f64; 2],
+    /// Link 2's energy E2 (J).
+    pub e2: f64,
+    pub mode: &'static str,
+    pub law: Law,
+}
+
+/// A ring buffer of [`Sample`]s.
+#[derive(Clone, Debug)]
+pub struct Trace {
+    samples: VecDeque<Sample>,
+    capacity: usize,
+}
+
+impl Trace {
+    /// A trace holding at most `capacity` samples (at least one).
+    pub fn with_capacity(capacity: usize) -> Self {
+        let capacity = capacity.max(1);
+        Self {
+            samples: VecDeque::with_capacity(capacity),
+            capacity,
+        }
+    }
+
+    pub fn push(&mut self, s: Sample) {
+        if self.samples.len() == self.capacity {
+            self.samples.pop_front();
+        }
+        self.samples.push_back(s);
+    }
+
+    pub fn len(&self) -> usize {
+        self.samples.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.samples.is_empty()
+    }
+
+    pub fn capacity(&self) -> usize {
+        self.capacity
+    }
+
+    pub fn clear(&mut self) {
+        self.samples.clear();
+    }
+
+    pub fn iter(&self) -> impl DoubleEndedIterator<Item = &Sample> + ExactSizeIterator {
+        self.samples.iter()
+    }
+
+    pub fn last(&self) -> Option<&Sample> {
+        self.samples.back()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn keeps_only_the_newest_samples() {
+        let mut tr = Trace::with_capacity(3);
+        for i in 0..10 {
+            tr.push(Sample {
+                t: i as f64,
+                state: State::default(),
+                u: [0.0; 2],
+                e2: 0.0,
+                mode: "none",
+                law: Law::None,
+            });
+        }
+        assert_eq!(tr.len(), 3);
+        let ts: Vec<f64> = tr.iter().map(|s| s.t).collect();
+        assert_eq!(ts, vec![7.0, 8.0, 9.0]);
+    }
+}
