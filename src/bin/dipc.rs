@@ -39,6 +39,7 @@ enum ControllerKind {
 }
 
 #[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
 struct SimulateArgs {
     /// Which inputs drive the plant.
     #[arg(long, value_enum, default_value = "none")]
@@ -67,10 +68,10 @@ struct SimulateArgs {
     #[arg(long = "param", value_parser = parse_param)]
     params: Vec<(String, f64)>,
     /// Cart force for --controller constant (N).
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = 0.0)]
     u1: f64,
     /// Joint-1 torque for --controller constant (N·m).
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = 0.0)]
     u2: f64,
 }
 

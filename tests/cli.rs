@@ -1,0 +1,157 @@
+//! The CLI's contract: verbs, flags, CSV columns, one-line errors with exit 2.
+#![cfg(not(target_arch = "wasm32"))]
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn dipc(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_dipc"))
+        .args(args)
+        .output()
+        .expect("run dipc")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("dipc-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+fn rows(path: &PathBuf) -> (Vec<String>, Vec<Vec<String>>) {
+    let mut r = csv::Reader::from_path(path).unwrap();
+    let header = r.headers().unwrap().iter().map(str::to_owned).collect();
+    let rows = r
+        .records()
+        .map(|rec| rec.unwrap().iter().map(str::to_owned).collect())
+        .collect();
+    (header, rows)
+}
+
+#[test]
+fn simulate_writes_the_documented_columns_one_row_per_step() {
+    let csv = tmp("steps.csv");
+    let out = dipc(&[
+        "simulate",
+        "--controller",
+        "none",
+        "--init",
+        "0,0,1.45,0,-2.0943951023931953,0",
+        "--t-end",
+        "1",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let (header, rows) = rows(&csv);
+    assert_eq!(
+        header.join(","),
+        "t,x,xdot,th1,th1dot,th2,th2dot,u1,u2,E2,mode,law"
+    );
+    assert!(rows.len() > 20, "{} rows", rows.len());
+    let t: Vec<f64> = rows.iter().map(|r| r[0].parse().unwrap()).collect();
+    assert_eq!(t[0], 0.0);
+    assert_eq!(*t.last().unwrap(), 1.0);
+    assert!(t.windows(2).all(|w| w[1] > w[0]), "time increases");
+    assert!(rows
+        .iter()
+        .all(|r| r[10] == "none" && r[11] == "none" && r[7] == "0" && r[8] == "0"));
+    assert_eq!(rows[0][3], "1.45");
+}
+
+#[test]
+fn csv_dt_resamples_on_a_uniform_grid() {
+    let csv = tmp("grid.csv");
+    let out = dipc(&[
+        "simulate",
+        "--t-end",
+        "2",
+        "--csv-dt",
+        "0.01",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let (_, rows) = rows(&csv);
+    assert_eq!(rows.len(), 201);
+    for (k, r) in rows.iter().enumerate() {
+        let t: f64 = r[0].parse().unwrap();
+        assert!((t - k as f64 * 0.01).abs() < 1e-12, "row {k}: t = {t}");
+    }
+    // The resampled end agrees with the solver's own end state.
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let fin: Vec<f64> = stdout
+        .split("final=")
+        .nth(1)
+        .unwrap()
+        .trim()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    let last: Vec<f64> = rows[200][1..7].iter().map(|v| v.parse().unwrap()).collect();
+    for (a, b) in fin.iter().zip(&last) {
+        assert!((a - b).abs() < 1e-12 * (1.0 + a.abs()), "{a} vs {b}");
+    }
+}
+
+#[test]
+fn constant_force_pushes_the_cart() {
+    let csv = tmp("push.csv");
+    let out = dipc(&[
+        "simulate",
+        "--controller",
+        "constant",
+        "--u1",
+        "2",
+        "--u2",
+        "0",
+        "--init",
+        "0,0,-1.5707963267948966,0,0,0",
+        "--t-end",
+        "0.5",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    assert!(out.status.success());
+    let (_, rows) = rows(&csv);
+    let last = rows.last().unwrap();
+    assert!(last[1].parse::<f64>().unwrap() > 0.0 && last[11] == "constant" && last[7] == "2");
+}
+
+fn assert_one_line_error(out: &Output, needle: &str) {
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
+    assert!(err.contains(needle), "{err}");
+}
+
+#[test]
+fn bad_input_prints_one_line_and_exits_2() {
+    assert_one_line_error(
+        &dipc(&["simulate", "--param", "m3=1"]),
+        "unknown parameter `m3`",
+    );
+    assert_one_line_error(
+        &dipc(&["simulate", "--param", "d1=0.5"]),
+        "d1 = 0.5 must not exceed l1",
+    );
+    assert_one_line_error(&dipc(&["simulate", "--param", "m1=abc"]), "not a number");
+    assert_one_line_error(&dipc(&["simulate", "--init", "1,2,3"]), "expected 6");
+    assert_one_line_error(
+        &dipc(&["simulate", "--t-end", "-1"]),
+        "--t-end must be positive",
+    );
+    assert_one_line_error(
+        &dipc(&["simulate", "--rtol", "0"]),
+        "tolerances must be positive",
+    );
+    assert_one_line_error(&dipc(&["simulate", "--controller", "magic"]), "magic");
+    assert_one_line_error(&dipc(&["frobnicate"]), "frobnicate");
+}
