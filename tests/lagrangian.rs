@@ -101,7 +101,8 @@ impl Mul<Hd> for f64 {
 /// L = T − V from the positions of the cart, the two centres of mass and
 /// the link rotations, written without reference to the model's matrices.
 fn lagrangian(p: &Params, q: [Hd; 3], qd: [Hd; 3]) -> Hd {
-    let [x, th1, th2] = q;
+    // x is cyclic: L depends on ẋ only.
+    let [_, th1, th2] = q;
     let [xd, w1, w2] = qd;
     let a12 = th1 + th2;
     let w12 = w1 + w2;

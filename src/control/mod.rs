@@ -3,9 +3,18 @@
 //! whose sign change the integrator locates as an event, and switches its
 //! mode only in [`Controller::update`], never inside a step.
 
+mod gains;
+pub mod laws;
+pub mod lqr;
 mod open_loop;
+mod raise;
+mod swing_up;
 
+pub use gains::{EnergyTarget, GainError, Gains};
+pub use lqr::{Lqr, LqrError, LqrWeights};
 pub use open_loop::{Constant, Passive};
+pub use raise::RaisePlan;
+pub use swing_up::{Maneuver, Mode, ModeEvent, SwingUp, SwingUpError};
 
 use crate::model::State;
 
@@ -48,15 +57,19 @@ pub struct Output {
     pub law: Law,
 }
 
+/// How many guard functions a controller may report.
+pub const MAX_GUARDS: usize = 3;
+
 /// A feedback law, evaluated at every integrator stage.
 pub trait Controller {
     /// Inputs in the current mode. Pure: called many times per step.
     fn output(&self, t: f64, s: &State) -> Output;
 
-    /// A scalar whose sign change ends the current mode; the simulation
-    /// locates its root and then calls [`Controller::update`]. Default: none.
-    fn guard(&self, _t: f64, _s: &State) -> f64 {
-        1.0
+    /// Scalars whose sign changes end the current mode; the simulation
+    /// locates the earliest root in a step and then calls
+    /// [`Controller::update`]. Unused slots stay at 1. Default: none.
+    fn guards(&self, _t: f64, _s: &State) -> [f64; MAX_GUARDS] {
+        [1.0; MAX_GUARDS]
     }
 
     /// Called after each accepted step and at each located event: switches

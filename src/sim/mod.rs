@@ -3,10 +3,12 @@
 
 pub mod csv;
 pub mod dopri5;
+pub mod metrics;
 pub mod rk4;
 mod simulation;
 mod trace;
 
 pub use dopri5::{Dense, Options, SolveError, Stats};
+pub use metrics::Metrics;
 pub use simulation::{SimError, Simulation, StepInfo};
 pub use trace::{Sample, Trace};

@@ -1,7 +1,7 @@
 //! A plant coupled to a controller, advanced by the adaptive solver with the
 //! controller's mode switches located as events.
 
-use crate::control::{Controller, Output};
+use crate::control::{Controller, Output, MAX_GUARDS};
 use crate::model::{dynamics, energy, ParamError, Params, State};
 
 use super::dopri5::{self, Dense, Dopri5, Options, SolveError};
@@ -27,7 +27,7 @@ pub struct StepInfo {
     pub t: f64,
     /// A controller guard crossed inside the step and the step was cut there.
     pub event: bool,
-    /// The controller switched mode at `t`.
+    /// The controller switched mode at `t` (false while `before_switch` runs).
     pub mode_changed: bool,
 }
 
@@ -108,8 +108,20 @@ impl<C: Controller> Simulation<C> {
     }
 
     /// One accepted step, ending no later than `t_stop`, cut short at a
-    /// controller event.
+    /// controller event; then the controller may switch mode.
     pub fn step(&mut self, t_stop: f64) -> Result<StepInfo, SimError> {
+        self.step_observed(t_stop, |_, _| {})
+    }
+
+    /// As [`Simulation::step`], calling `before_switch` once the state has
+    /// reached the step's end but before the controller switches mode: it
+    /// sees the step under the law that drove it (for resampling the dense
+    /// output, or for the row on the old side of a switch).
+    pub fn step_observed(
+        &mut self,
+        t_stop: f64,
+        before_switch: impl FnOnce(&Self, &StepInfo),
+    ) -> Result<StepInfo, SimError> {
         let params = self.params;
         let ctrl = &self.controller;
         let mut rhs = |t: f64, y: &[f64; 6]| {
@@ -117,30 +129,43 @@ impl<C: Controller> Simulation<C> {
             dynamics::state_derivative(&params, &s, ctrl.output(t, &s).u)
         };
         let step = self.solver.step(&mut rhs, t_stop)?;
-        let mut guard = |t: f64, y: &[f64; 6]| ctrl.guard(t, &State::from_array(*y));
-        let ga = guard(step.t0, &step.y0);
-        let gb = guard(step.t1, &step.y1);
-        let (t, y, event) = if dopri5::crosses(ga, gb) {
-            let (te, ye) = dopri5::locate(&step.dense, &mut guard, ga, gb, self.event_tol);
-            (te, ye, true)
-        } else {
-            (step.t1, step.y1, false)
+        let ga = ctrl.guards(step.t0, &State::from_array(step.y0));
+        let gb = ctrl.guards(step.t1, &State::from_array(step.y1));
+        // The earliest located crossing of any guard ends the step.
+        let mut first: Option<(f64, [f64; 6])> = None;
+        for i in 0..MAX_GUARDS {
+            if dopri5::crosses(ga[i], gb[i]) {
+                let mut g = |t: f64, y: &[f64; 6]| ctrl.guards(t, &State::from_array(*y))[i];
+                let (te, ye) = dopri5::locate(&step.dense, &mut g, ga[i], gb[i], self.event_tol);
+                if first.is_none_or(|(tf, _)| te < tf) {
+                    first = Some((te, ye));
+                }
+            }
+        }
+        let (t, y, event) = match first {
+            Some((te, ye)) => (te, ye, true),
+            None => (step.t1, step.y1, false),
         };
         let state = State::from_array(y);
         if !state.is_finite() {
             return Err(SolveError::NonFinite { t }.into());
         }
         self.state = state;
-        let mode_changed = self.controller.update(t, &state);
-        if event || mode_changed {
+        if event {
             self.solver.restart(t, y);
         }
-        Ok(StepInfo {
+        let mut info = StepInfo {
             dense: step.dense,
             t,
             event,
-            mode_changed,
-        })
+            mode_changed: false,
+        };
+        before_switch(self, &info);
+        info.mode_changed = self.controller.update(t, &state);
+        if info.mode_changed && !event {
+            self.solver.restart(t, y);
+        }
+        Ok(info)
     }
 
     /// Steps until `t_end` is reached exactly, calling `on_step` after each.

@@ -1,0 +1,165 @@
+//! Linear-quadratic regulator about the upright. The gain comes from the
+//! continuous algebraic Riccati equation AᵀP + PA − PBR⁻¹BᵀP + Q = 0,
+//! solved in pure Rust (LAPACK is not available in wasm): the matrix sign
+//! function of the Hamiltonian gives P, then Newton–Kleinman steps polish it
+//! to the rounding level.
+
+use nalgebra::{DMatrix, SMatrix, SVector};
+
+use super::{Law, Output};
+use crate::model::{linear, wrap_pi, Params, State};
+
+type M6 = SMatrix<f64, 6, 6>;
+type M12 = SMatrix<f64, 12, 12>;
+
+/// Diagonal LQR weights. Defaults: Q = diag(10, 1, 100, 1, 100, 1) on
+/// (x, ẋ, θ1, θ̇1, θ2, θ̇2), R = diag(1, 1) on (u1, u2).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LqrWeights {
+    pub q: [f64; 6],
+    pub r: [f64; 2],
+}
+
+impl Default for LqrWeights {
+    fn default() -> Self {
+        Self {
+            q: [10.0, 1.0, 100.0, 1.0, 100.0, 1.0],
+            r: [1.0, 1.0],
+        }
+    }
+}
+
+/// Why no gain could be computed.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+pub enum LqrError {
+    #[error("LQR weights must be finite, Q ≥ 0 and R > 0")]
+    BadWeights,
+    #[error("the linearisation about the upright is singular")]
+    NoLinearisation,
+    #[error("the Riccati solve did not converge (the pair (A, B) may not be stabilisable)")]
+    NoConvergence,
+}
+
+/// The Riccati solution and the resulting gain.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Lqr {
+    /// Feedback gain: u = −K e.
+    pub k: SMatrix<f64, 2, 6>,
+    /// The stabilising Riccati solution P.
+    pub p: M6,
+}
+
+/// Solves the CARE for (A, B, Q, R); `None` if the sign iteration or a
+/// linear solve fails.
+pub fn care(
+    a: &M6,
+    b: &SMatrix<f64, 6, 2>,
+    q: &M6,
+    r: &SMatrix<f64, 2, 2>,
+) -> Option<M6> {
+    let rinv = r.try_inverse()?;
+    let g = b * rinv * b.transpose();
+    let mut h = M12::zeros();
+    h.view_mut((0, 0), (6, 6)).copy_from(a);
+    h.view_mut((0, 6), (6, 6)).copy_from(&(-g));
+    h.view_mut((6, 0), (6, 6)).copy_from(&(-q));
+    h.view_mut((6, 6), (6, 6)).copy_from(&(-a.transpose()));
+    // Newton iteration for sign(H) with determinant scaling.
+    let mut z = h;
+    let mut converged = false;
+    for _ in 0..100 {
+        let det = z.determinant().abs();
+        if !(det.is_finite() && det > 0.0) {
+            return None;
+        }
+        let c = libm::pow(det, -1.0 / 12.0);
+        let zi = z.try_inverse()?;
+        let next = (z * c + zi / c) * 0.5;
+        let delta = (next - z).abs().sum();
+        z = next;
+        if delta <= 1e-13 * z.abs().sum() {
+            converged = true;
+            break;
+        }
+    }
+    if !converged {
+        return None;
+    }
+    // [W12; W22 + I] P = −[W11 + I; W21], in the least-squares sense.
+    let mut m = SMatrix::<f64, 12, 6>::zeros();
+    let mut n = SMatrix::<f64, 12, 6>::zeros();
+    m.view_mut((0, 0), (6, 6)).copy_from(&z.fixed_view::<6, 6>(0, 6));
+    m.view_mut((6, 0), (6, 6)).copy_from(&(z.fixed_view::<6, 6>(6, 6) + M6::identity()));
+    n.view_mut((0, 0), (6, 6)).copy_from(&(z.fixed_view::<6, 6>(0, 0) + M6::identity()));
+    n.view_mut((6, 0), (6, 6)).copy_from(&z.fixed_view::<6, 6>(6, 0));
+    let mtm = m.transpose() * m;
+    let mut p = -(mtm.try_inverse()? * m.transpose() * n);
+    p = (p + p.transpose()) * 0.5;
+    // Newton–Kleinman refinement: each step solves a Lyapunov equation.
+    for _ in 0..3 {
+        let k = rinv * b.transpose() * p;
+        let acl = a - b * k;
+        let rhs = -(q + k.transpose() * r * k);
+        p = lyapunov(&acl, &rhs)?;
+        p = (p + p.transpose()) * 0.5;
+    }
+    Some(p)
+}
+
+/// Solves Xᵀ P + P X = S for P by the Kronecker form (36×36 LU).
+fn lyapunov(x: &M6, s: &M6) -> Option<M6> {
+    let mut big = DMatrix::<f64>::zeros(36, 36);
+    // vec(XᵀP + PX) = (I ⊗ Xᵀ + Xᵀ ⊗ I) vec(P), column-major vec.
+    for i in 0..6 {
+        for j in 0..6 {
+            for k in 0..6 {
+                // (XᵀP)_{ij} = Σ_k X_{ki} P_{kj}
+                big[(i + 6 * j, k + 6 * j)] += x[(k, i)];
+                // (PX)_{ij} = Σ_k P_{ik} X_{kj}
+                big[(i + 6 * j, i + 6 * k)] += x[(k, j)];
+            }
+        }
+    }
+    let rhs = DMatrix::from_column_slice(36, 1, s.as_slice());
+    let sol = big.lu().solve(&rhs)?;
+    Some(M6::from_column_slice(sol.as_slice()))
+}
+
+impl Lqr {
+    /// The LQR about the upright for `params` with diagonal `weights`.
+    pub fn design(params: &Params, weights: &LqrWeights) -> Result<Self, LqrError> {
+        let finite = weights.q.iter().chain(&weights.r).all(|v| v.is_finite());
+        if !finite || weights.q.iter().any(|&v| v < 0.0) || weights.r.iter().any(|&v| v <= 0.0) {
+            return Err(LqrError::BadWeights);
+        }
+        let lin = linear::upright(params).ok_or(LqrError::NoLinearisation)?;
+        let q = M6::from_diagonal(&SVector::<f64, 6>::from(weights.q));
+        let r = SMatrix::<f64, 2, 2>::from_diagonal(&SVector::<f64, 2>::from(weights.r));
+        let p = care(&lin.a, &lin.b, &q, &r).ok_or(LqrError::NoConvergence)?;
+        if !p.iter().all(|v| v.is_finite()) {
+            return Err(LqrError::NoConvergence);
+        }
+        let k = r.try_inverse().ok_or(LqrError::BadWeights)? * lin.b.transpose() * p;
+        Ok(Self { k, p })
+    }
+
+    /// The deviation from the upright with angles wrapped into (−π, π].
+    pub fn error(s: &State) -> SVector<f64, 6> {
+        SVector::<f64, 6>::from([
+            s.x,
+            s.xd,
+            wrap_pi(s.th1 - std::f64::consts::FRAC_PI_2),
+            s.th1d,
+            wrap_pi(s.th2),
+            s.th2d,
+        ])
+    }
+
+    pub fn output(&self, s: &State) -> Output {
+        let u = -(self.k * Self::error(s));
+        Output {
+            u: [u[0], u[1]],
+            law: Law::Lqr,
+        }
+    }
+}

@@ -1,0 +1,386 @@
+//! The swing-up supervisor of Section V as an explicit state machine.
+//!
+//! Modes and the choices the paper leaves open (each tested in
+//! `tests/swing_up.rs`):
+//! - **raise** (step 2): if link 1 is not at rest in the α window, it is
+//!   raised to the upright by [`RaisePlan`]; then **hold**.
+//! - **hold** (Case II): cart and link 1 held. The direction of the next
+//!   manoeuvre is the paper's rule, sign(u2c − u2b): at rest this is exactly
+//!   the sign of θ̈1 that Case I would produce. A manoeuvre starts only with
+//!   room in that direction (link 1 more than 5 % of α inside the far edge);
+//!   otherwise hold waits for u2c − u2b to change sign (a located event).
+//! - **pump+ / pump−** (Case I): link 1 driven by eq. (21). Braking starts
+//!   predictively: under θ̈1 = −k3 θ̇1 link 1 travels θ̇1/k3 more, so the
+//!   brake starts when θ1 + θ̇1/k3 reaches the window edge, and link 1 stops
+//!   on it. Pumping ends when E2 + ΔE2(eq. 19) — the energy link 2 would
+//!   keep after an instant stop — reaches E2T; then the brake starts at once.
+//! - **brake** (Case II) until |θ̇1| < rest_speed; then hold, or final if
+//!   the energy test was met.
+//! - **final** (Case II): link 1 held, link 2 swinging up like a pendulum.
+//!   LQR takes over when link 2's absolute angle, wrapped, comes within
+//!   handover_angle of the vertical. If link 2 turns back first (its angular
+//!   velocity changes sign), it fell short: pumping resumes from hold.
+//! - **lqr**: the linear regulator. If the state leaves the catch region
+//!   (|θ1 − π/2| or link 2's wrapped angle beyond 1 rad), the swing-up
+//!   starts again with a raise.
+
+use std::f64::consts::FRAC_PI_2;
+
+use super::laws;
+use super::{Controller, Gains, Law, Lqr, Output, RaisePlan, MAX_GUARDS};
+use crate::model::{energy, impulse, wrap_pi, Params, State, Terms};
+
+/// The supervisor's modes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Mode {
+    Raise,
+    Hold,
+    PumpCcw,
+    PumpCw,
+    Brake,
+    Final,
+    Lqr,
+}
+
+impl Mode {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Mode::Raise => "raise",
+            Mode::Hold => "hold",
+            Mode::PumpCcw => "pump+",
+            Mode::PumpCw => "pump-",
+            Mode::Brake => "brake",
+            Mode::Final => "final",
+            Mode::Lqr => "lqr",
+        }
+    }
+}
+
+/// A mode switch, with the reason it happened.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ModeEvent {
+    pub t: f64,
+    pub from: Mode,
+    pub to: Mode,
+    pub reason: &'static str,
+}
+
+/// One rest-to-rest manoeuvre, as measured by the controller's model.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Maneuver {
+    /// Start time (s).
+    pub t_start: f64,
+    /// +1 counter-clockwise, −1 clockwise.
+    pub direction: i8,
+    /// E2 at the start (J).
+    pub e2_before: f64,
+    /// E2 once link 1 is at rest again (J); NaN until then.
+    pub e2_after: f64,
+    /// θ̇1 when the brake started (rad/s); NaN until then.
+    pub th1d_brake: f64,
+    /// Eq. (22)'s lower bound on the gain, ½ k1 m2 l1² (θ̇1⁻)² (J).
+    pub gain_bound_eq22: f64,
+    /// The impulse model's gain, ½ m2 l1² (θ̇1⁻)² (k1 + m2 d2² C2² / J2) (J).
+    pub gain_impulse_model: f64,
+}
+
+/// Why the supervisor could not be built.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum SwingUpError {
+    #[error(transparent)]
+    Gains(#[from] super::GainError),
+    #[error(transparent)]
+    Params(#[from] crate::model::ParamError),
+    #[error("LQR design failed: {0}")]
+    Lqr(#[from] super::LqrError),
+}
+
+/// Room a manoeuvre needs: link 1 must start this fraction of α inside the
+/// far edge, so a hold at an edge never restarts towards it.
+const ROOM: f64 = 0.05;
+/// Half-width of LQR's catch region (rad) before the swing-up restarts.
+const CATCH: f64 = 1.0;
+/// At most this many mode events are kept (the count goes on).
+const EVENT_LOG: usize = 4096;
+
+/// The impulse-momentum swing-up with hand-over to LQR.
+#[derive(Clone, Debug)]
+pub struct SwingUp {
+    /// The model the controller believes (may differ from the plant's).
+    params: Params,
+    gains: Gains,
+    e2t: f64,
+    lqr: Lqr,
+    mode: Mode,
+    raise: RaisePlan,
+    /// The energy test was met: the next rest leads to final, not hold.
+    pumped: bool,
+    /// Sign of link 2's absolute angular velocity on entering final.
+    final_dir: f64,
+    maneuvers: Vec<Maneuver>,
+    events: Vec<ModeEvent>,
+    event_count: u64,
+}
+
+fn th1_rel(s: &State) -> f64 {
+    wrap_pi(s.th1 - FRAC_PI_2)
+}
+
+/// Link 2's absolute angle from the vertical, wrapped.
+fn link2_from_top(s: &State) -> f64 {
+    wrap_pi(s.th1 + s.th2 - FRAC_PI_2)
+}
+
+impl SwingUp {
+    /// Validates everything, designs the LQR, and picks the first mode at
+    /// (0, `s0`): hold if link 1 rests in the window and the cart at the
+    /// origin, raise otherwise.
+    pub fn new(params: Params, gains: Gains, s0: &State) -> Result<Self, SwingUpError> {
+        params.validate()?;
+        gains.validate(&params)?;
+        let lqr = Lqr::design(&params, &gains.lqr)?;
+        let mut c = Self {
+            params,
+            gains,
+            e2t: gains.e2_target.value(&params),
+            lqr,
+            mode: Mode::Hold,
+            raise: RaisePlan::new(0.0, s0, gains.raise_time),
+            pumped: false,
+            final_dir: 1.0,
+            maneuvers: Vec::new(),
+            events: Vec::new(),
+            event_count: 0,
+        };
+        let settled = th1_rel(s0).abs() <= gains.alpha
+            && s0.th1d.abs() <= gains.rest_speed
+            && s0.x.abs() < 1e-6
+            && s0.xd.abs() < 1e-6;
+        if !settled {
+            c.mode = Mode::Raise;
+        }
+        Ok(c)
+    }
+
+    pub fn current(&self) -> Mode {
+        self.mode
+    }
+
+    pub fn gains(&self) -> &Gains {
+        &self.gains
+    }
+
+    /// The E2T in use (J).
+    pub fn e2_target(&self) -> f64 {
+        self.e2t
+    }
+
+    pub fn lqr(&self) -> &Lqr {
+        &self.lqr
+    }
+
+    /// The manoeuvres so far (entries into pump±; at most 4096 kept).
+    pub fn maneuvers(&self) -> &[Maneuver] {
+        &self.maneuvers
+    }
+
+    /// The most recent mode events (at most 4096 kept).
+    pub fn events(&self) -> &[ModeEvent] {
+        &self.events
+    }
+
+    pub fn event_count(&self) -> u64 {
+        self.event_count
+    }
+
+    /// u2c − u2b: the paper's direction rule, positive for counter-clockwise.
+    /// `None` where Case I is singular.
+    pub fn direction_indicator(&self, s: &State) -> Option<f64> {
+        let t = Terms::new(&self.params, s);
+        let c1 = laws::case1(&self.params, &t, s, self.gains.k1, self.gains.k2).ok()?;
+        let c2 = laws::case2(&t, s, self.gains.k2, self.gains.k3);
+        Some(c1[1] - c2[1])
+    }
+
+    /// What ends the current mode, in words (for a status line).
+    pub fn next_switch(&self) -> &'static str {
+        match self.mode {
+            Mode::Raise => "raise ends on schedule, then hold",
+            Mode::Hold => "a manoeuvre starts when u2c − u2b points into the window",
+            Mode::PumpCcw | Mode::PumpCw => {
+                "brake when link 1 would stop at the α edge, or when E2 − |ΔE2| reaches E2T"
+            }
+            Mode::Brake => "hold once link 1 is at rest",
+            Mode::Final => "LQR takes over as link 2 nears the top; if it turns back, pumping resumes",
+            Mode::Lqr => "restart the swing-up if the state leaves the catch region",
+        }
+    }
+
+    fn switch(&mut self, t: f64, to: Mode, reason: &'static str) -> bool {
+        let ev = ModeEvent {
+            t,
+            from: self.mode,
+            to,
+            reason,
+        };
+        if self.events.len() < EVENT_LOG {
+            self.events.push(ev);
+        }
+        self.event_count += 1;
+        self.mode = to;
+        true
+    }
+
+    /// Energy link 2 would keep if link 1 stopped now, minus E2T.
+    fn energy_margin(&self, s: &State) -> f64 {
+        impulse::e2_after_stop(&self.params, s) - self.e2t
+    }
+
+    fn start_maneuver(&mut self, t: f64, s: &State, direction: i8) {
+        if self.maneuvers.len() < EVENT_LOG {
+            self.maneuvers.push(Maneuver {
+                t_start: t,
+                direction,
+                e2_before: energy::e2(&self.params, s),
+                e2_after: f64::NAN,
+                th1d_brake: f64::NAN,
+                gain_bound_eq22: f64::NAN,
+                gain_impulse_model: f64::NAN,
+            });
+        }
+    }
+
+    fn brake_maneuver(&mut self, s: &State) {
+        let (p, k1) = (self.params, self.gains.k1);
+        if let Some(m) = self.maneuvers.last_mut().filter(|m| m.th1d_brake.is_nan()) {
+            m.th1d_brake = s.th1d;
+            m.gain_bound_eq22 = impulse::maneuver_gain_bound(&p, s, k1);
+            m.gain_impulse_model = impulse::maneuver_gain(&p, s, k1);
+        }
+    }
+
+    fn end_maneuver(&mut self, s: &State) {
+        let e2 = energy::e2(&self.params, s);
+        if let Some(m) = self.maneuvers.last_mut().filter(|m| m.e2_after.is_nan()) {
+            m.e2_after = e2;
+        }
+    }
+
+    fn hold_inputs(&self, s: &State) -> [f64; 2] {
+        let t = Terms::new(&self.params, s);
+        laws::case2(&t, s, self.gains.k2, self.gains.k3)
+    }
+}
+
+impl Controller for SwingUp {
+    fn output(&self, t: f64, s: &State) -> Output {
+        match self.mode {
+            Mode::Raise => Output {
+                u: self.raise.inputs(&self.params, t, s),
+                law: Law::Raise,
+            },
+            Mode::Hold | Mode::Brake | Mode::Final => Output {
+                u: self.hold_inputs(s),
+                law: Law::Case2,
+            },
+            Mode::PumpCcw | Mode::PumpCw => {
+                let terms = Terms::new(&self.params, s);
+                match laws::case1(&self.params, &terms, s, self.gains.k1, self.gains.k2) {
+                    Ok(u) => Output { u, law: Law::Case1 },
+                    // Singular Case I: hold safely rather than divide by ~0.
+                    Err(_) => Output {
+                        u: laws::case2(&terms, s, self.gains.k2, self.gains.k3),
+                        law: Law::Case2,
+                    },
+                }
+            }
+            Mode::Lqr => self.lqr.output(s),
+        }
+    }
+
+    fn guards(&self, t: f64, s: &State) -> [f64; MAX_GUARDS] {
+        let mut g = [1.0; MAX_GUARDS];
+        let a = self.gains.alpha;
+        match self.mode {
+            Mode::Raise => g[0] = self.raise.t_end() - t,
+            Mode::Hold => g[0] = self.direction_indicator(s).unwrap_or(0.0),
+            Mode::PumpCcw | Mode::PumpCw => {
+                g[0] = a - (th1_rel(s) + s.th1d / self.gains.k3).abs();
+                g[1] = -self.energy_margin(s);
+            }
+            Mode::Brake => g[0] = s.th1d.abs() - self.gains.rest_speed,
+            Mode::Final => {
+                g[0] = link2_from_top(s).abs() - self.gains.handover_angle;
+                g[1] = self.final_dir * (s.th1d + s.th2d);
+            }
+            Mode::Lqr => g[0] = CATCH - th1_rel(s).abs().max(link2_from_top(s).abs()),
+        }
+        g
+    }
+
+    fn update(&mut self, t: f64, s: &State) -> bool {
+        let a = self.gains.alpha;
+        match self.mode {
+            Mode::Raise if t >= self.raise.t_end() => self.switch(t, Mode::Hold, "link 1 raised"),
+            Mode::Hold => {
+                if s.th1d.abs() > self.gains.rest_speed * 10.0 {
+                    return false;
+                }
+                let Some(dir) = self.direction_indicator(s) else {
+                    return false;
+                };
+                let rel = th1_rel(s);
+                if dir > 0.0 && rel < a * (1.0 - ROOM) {
+                    self.start_maneuver(t, s, 1);
+                    self.switch(t, Mode::PumpCcw, "u2c > u2b with room above")
+                } else if dir < 0.0 && rel > -a * (1.0 - ROOM) {
+                    self.start_maneuver(t, s, -1);
+                    self.switch(t, Mode::PumpCw, "u2c < u2b with room below")
+                } else {
+                    false
+                }
+            }
+            Mode::PumpCcw | Mode::PumpCw => {
+                if self.energy_margin(s) >= 0.0 {
+                    self.pumped = true;
+                    self.brake_maneuver(s);
+                    self.switch(t, Mode::Brake, "E2 − |ΔE2| reached E2T")
+                } else if (th1_rel(s) + s.th1d / self.gains.k3).abs() >= a {
+                    self.brake_maneuver(s);
+                    self.switch(t, Mode::Brake, "link 1 would stop at the α edge")
+                } else {
+                    false
+                }
+            }
+            Mode::Brake if s.th1d.abs() <= self.gains.rest_speed => {
+                self.end_maneuver(s);
+                if self.pumped {
+                    self.final_dir = if s.th1d + s.th2d >= 0.0 { 1.0 } else { -1.0 };
+                    self.switch(t, Mode::Final, "link 1 at rest, E2 ≈ E2T")
+                } else {
+                    self.switch(t, Mode::Hold, "link 1 at rest")
+                }
+            }
+            Mode::Final => {
+                if link2_from_top(s).abs() <= self.gains.handover_angle {
+                    self.switch(t, Mode::Lqr, "link 2 near the top")
+                } else if self.final_dir * (s.th1d + s.th2d) <= 0.0 {
+                    self.pumped = false;
+                    self.switch(t, Mode::Hold, "link 2 turned back: pump more")
+                } else {
+                    false
+                }
+            }
+            Mode::Lqr if th1_rel(s).abs().max(link2_from_top(s).abs()) >= CATCH => {
+                self.pumped = false;
+                self.raise = RaisePlan::new(t, s, self.gains.raise_time);
+                self.switch(t, Mode::Raise, "left the LQR catch region")
+            }
+            _ => false,
+        }
+    }
+
+    fn mode(&self) -> &'static str {
+        self.mode.as_str()
+    }
+}

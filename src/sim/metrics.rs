@@ -1,0 +1,104 @@
+//! Headline metrics of a run, gathered as it goes.
+//!
+//! "True" peaks are taken over every accepted step end and both sides of
+//! every located switch — braking inputs peak right at brake onset, so the
+//! switch instants matter. "Sampled" peaks are the same inputs read on a
+//! uniform grid (default 10 ms) through the dense output, as a plot sampled
+//! at that rate would show them (DESIGN.md §3 item 7).
+
+use super::{Sample, StepInfo};
+use crate::control::Controller;
+use crate::model::{wrap_pi, State};
+
+use super::Simulation;
+
+/// Distance from the upright (rad, rad/s, m) inside which a run counts as
+/// stabilised.
+pub const STABLE_TOL: f64 = 1e-2;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Metrics {
+    pub max_abs_u1: f64,
+    pub max_abs_u2: f64,
+    pub max_abs_u1_sampled: f64,
+    pub max_abs_u2_sampled: f64,
+    /// Grid spacing of the sampled peaks (s).
+    pub sample_dt: f64,
+    pub max_abs_x: f64,
+    /// Largest |x| before LQR first took over.
+    pub max_abs_x_swingup: f64,
+    /// First time LQR took over.
+    pub t_lqr: Option<f64>,
+    /// Since when the state has stayed within [`STABLE_TOL`] of the upright.
+    pub stable_since: Option<f64>,
+    next_grid: u64,
+}
+
+impl Metrics {
+    pub fn new(sample_dt: f64) -> Self {
+        Self {
+            max_abs_u1: 0.0,
+            max_abs_u2: 0.0,
+            max_abs_u1_sampled: 0.0,
+            max_abs_u2_sampled: 0.0,
+            sample_dt,
+            max_abs_x: 0.0,
+            max_abs_x_swingup: 0.0,
+            t_lqr: None,
+            stable_since: None,
+            next_grid: 0,
+        }
+    }
+
+    /// Every distinct sample: step ends and both sides of a switch.
+    pub fn observe(&mut self, s: &Sample) {
+        self.max_abs_u1 = self.max_abs_u1.max(s.u[0].abs());
+        self.max_abs_u2 = self.max_abs_u2.max(s.u[1].abs());
+        self.max_abs_x = self.max_abs_x.max(s.state.x.abs());
+        if s.mode == "lqr" {
+            self.t_lqr.get_or_insert(s.t);
+        } else if self.t_lqr.is_none() {
+            self.max_abs_x_swingup = self.max_abs_x_swingup.max(s.state.x.abs());
+        }
+        if near_upright(&s.state) {
+            self.stable_since.get_or_insert(s.t);
+        } else {
+            self.stable_since = None;
+        }
+    }
+
+    /// The grid points inside a step, read before the mode switch so the
+    /// law that drove the step is the one evaluated.
+    pub fn observe_grid<C: Controller>(&mut self, sim: &Simulation<C>, info: &StepInfo) {
+        loop {
+            let t = self.next_grid as f64 * self.sample_dt;
+            if t > info.t {
+                break;
+            }
+            let s = State::from_array(info.dense.eval(t.max(info.dense.t0)));
+            let u = sim.controller().output(t, &s).u;
+            self.max_abs_u1_sampled = self.max_abs_u1_sampled.max(u[0].abs());
+            self.max_abs_u2_sampled = self.max_abs_u2_sampled.max(u[1].abs());
+            self.next_grid += 1;
+        }
+    }
+
+    /// Stabilised: within tolerance of the upright from some time on, and
+    /// still there at the end.
+    pub fn stabilised(&self) -> bool {
+        self.stable_since.is_some()
+    }
+}
+
+/// Within [`STABLE_TOL`] of the upright equilibrium in every component.
+pub fn near_upright(s: &State) -> bool {
+    let e = [
+        s.x,
+        s.xd,
+        wrap_pi(s.th1 - std::f64::consts::FRAC_PI_2),
+        s.th1d,
+        wrap_pi(s.th2),
+        s.th2d,
+    ];
+    e.iter().all(|v| v.abs() < STABLE_TOL)
+}
