@@ -7,7 +7,11 @@ use dipc::sim::{rk4, Options, Simulation, Stats};
 
 /// The passive plant for 5 s from the paper's initial state at rtol 1e-10.
 pub fn passive_paper(t_end: f64, rtol: f64) -> (State, Stats) {
-    let opts = Options { rtol, atol: rtol * 1e-2, ..Options::default() };
+    let opts = Options {
+        rtol,
+        atol: rtol * 1e-2,
+        ..Options::default()
+    };
     let mut sim = Simulation::new(Params::paper(), Passive, State::paper_initial(), opts).unwrap();
     sim.run_until(t_end, |_, _| {}).unwrap();
     (*sim.state(), sim.stats())
@@ -16,6 +20,13 @@ pub fn passive_paper(t_end: f64, rtol: f64) -> (State, Stats) {
 /// The same with fixed-step RK4.
 pub fn passive_paper_rk4(t_end: f64, h: f64) -> [f64; 6] {
     let p = Params::paper();
-    let mut f = |_t: f64, y: &[f64; 6]| dynamics::state_derivative(&p, &State::from_array(*y), [0.0, 0.0]);
-    rk4::integrate(&mut f, 0.0, State::paper_initial().to_array(), t_end, (t_end / h).round() as usize)
+    let mut f =
+        |_t: f64, y: &[f64; 6]| dynamics::state_derivative(&p, &State::from_array(*y), [0.0, 0.0]);
+    rk4::integrate(
+        &mut f,
+        0.0,
+        State::paper_initial().to_array(),
+        t_end,
+        (t_end / h).round() as usize,
+    )
 }

@@ -2,15 +2,20 @@
 //! and a metrics table; `dipc bench` times the paper's scenario. Errors
 //! print one line and exit with status 2.
 
+// The crate root sits in src/bin/, so its modules are named by path.
+#[path = "dipc/args.rs"]
 mod args;
+#[path = "dipc/bench.rs"]
 mod bench;
+#[path = "dipc/report.rs"]
 mod report;
+#[path = "dipc/simulate.rs"]
 mod simulate;
 
 use std::process::ExitCode;
 
-use clap::Parser;
 use args::{Cli, Command};
+use clap::Parser;
 
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
@@ -21,7 +26,10 @@ fn main() -> ExitCode {
         }
         Err(e) => {
             let rendered = e.render().to_string();
-            let line = rendered.lines().find(|l| !l.trim().is_empty()).unwrap_or("error");
+            let line = rendered
+                .lines()
+                .find(|l| !l.trim().is_empty())
+                .unwrap_or("error");
             eprintln!("{line} (see `dipc --help`)");
             return ExitCode::from(2);
         }

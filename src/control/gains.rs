@@ -87,8 +87,21 @@ pub enum GainError {
 impl Gains {
     /// Names accepted by [`Gains::set`] (and the CLI's `--gain NAME=VALUE`).
     pub const NAMES: [&'static str; 15] = [
-        "k1", "k2", "k3", "alpha", "rest_speed", "handover_angle", "raise_time", "q_x", "q_xd",
-        "q_th1", "q_th1d", "q_th2", "q_th2d", "r_u1", "r_u2",
+        "k1",
+        "k2",
+        "k3",
+        "alpha",
+        "rest_speed",
+        "handover_angle",
+        "raise_time",
+        "q_x",
+        "q_xd",
+        "q_th1",
+        "q_th1d",
+        "q_th2",
+        "q_th2d",
+        "r_u1",
+        "r_u2",
     ];
 
     fn slot(&mut self, name: &str) -> Option<&mut f64> {
@@ -114,11 +127,15 @@ impl Gains {
 
     pub fn get(&self, name: &str) -> Result<f64, GainError> {
         let mut g = *self;
-        g.slot(name).map(|v| *v).ok_or_else(|| GainError::Unknown(name.to_owned()))
+        g.slot(name)
+            .map(|v| *v)
+            .ok_or_else(|| GainError::Unknown(name.to_owned()))
     }
 
     pub fn set(&mut self, name: &str, value: f64) -> Result<(), GainError> {
-        *self.slot(name).ok_or_else(|| GainError::Unknown(name.to_owned()))? = value;
+        *self
+            .slot(name)
+            .ok_or_else(|| GainError::Unknown(name.to_owned()))? = value;
         Ok(())
     }
 

@@ -51,12 +51,7 @@ pub struct Lqr {
 
 /// Solves the CARE for (A, B, Q, R); `None` if the sign iteration or a
 /// linear solve fails.
-pub fn care(
-    a: &M6,
-    b: &SMatrix<f64, 6, 2>,
-    q: &M6,
-    r: &SMatrix<f64, 2, 2>,
-) -> Option<M6> {
+pub fn care(a: &M6, b: &SMatrix<f64, 6, 2>, q: &M6, r: &SMatrix<f64, 2, 2>) -> Option<M6> {
     let rinv = r.try_inverse()?;
     let g = b * rinv * b.transpose();
     let mut h = M12::zeros();
@@ -88,10 +83,14 @@ pub fn care(
     // [W12; W22 + I] P = −[W11 + I; W21], in the least-squares sense.
     let mut m = SMatrix::<f64, 12, 6>::zeros();
     let mut n = SMatrix::<f64, 12, 6>::zeros();
-    m.view_mut((0, 0), (6, 6)).copy_from(&z.fixed_view::<6, 6>(0, 6));
-    m.view_mut((6, 0), (6, 6)).copy_from(&(z.fixed_view::<6, 6>(6, 6) + M6::identity()));
-    n.view_mut((0, 0), (6, 6)).copy_from(&(z.fixed_view::<6, 6>(0, 0) + M6::identity()));
-    n.view_mut((6, 0), (6, 6)).copy_from(&z.fixed_view::<6, 6>(6, 0));
+    m.view_mut((0, 0), (6, 6))
+        .copy_from(&z.fixed_view::<6, 6>(0, 6));
+    m.view_mut((6, 0), (6, 6))
+        .copy_from(&(z.fixed_view::<6, 6>(6, 6) + M6::identity()));
+    n.view_mut((0, 0), (6, 6))
+        .copy_from(&(z.fixed_view::<6, 6>(0, 0) + M6::identity()));
+    n.view_mut((6, 0), (6, 6))
+        .copy_from(&z.fixed_view::<6, 6>(6, 0));
     let mtm = m.transpose() * m;
     let mut p = -(mtm.try_inverse()? * m.transpose() * n);
     p = (p + p.transpose()) * 0.5;

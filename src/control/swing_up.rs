@@ -5,10 +5,14 @@
 //! - **raise** (step 2): if link 1 is not at rest in the α window, it is
 //!   raised to the upright by [`RaisePlan`]; then **hold**.
 //! - **hold** (Case II): cart and link 1 held. The direction of the next
-//!   manoeuvre is the paper's rule, sign(u2c − u2b): at rest this is exactly
-//!   the sign of θ̈1 that Case I would produce. A manoeuvre starts only with
-//!   room in that direction (link 1 more than 5 % of α inside the far edge);
-//!   otherwise hold waits for u2c − u2b to change sign (a located event).
+//!   manoeuvre is the sign of θ̈1 that Case I would produce now. At rest
+//!   (θ̇1 = 0) this is exactly the paper's rule sign(u2c − u2b), since the
+//!   two laws share the cart row; with the small residual θ̇1 of a finished
+//!   brake, u2b also contains −k3·θ̇1 and the paper's comparison can point
+//!   the wrong way, so the acceleration itself is used. A manoeuvre starts
+//!   only at rest (|θ̇1| ≤ rest_speed) and with room in that direction (link
+//!   1 more than 5 % of α inside the far edge); otherwise hold waits for the
+//!   sign to change (a located event).
 //! - **pump+ / pump−** (Case I): link 1 driven by eq. (21). Braking starts
 //!   predictively: under θ̈1 = −k3 θ̇1 link 1 travels θ̇1/k3 more, so the
 //!   brake starts when θ1 + θ̇1/k3 reaches the window edge, and link 1 stops
@@ -118,6 +122,7 @@ pub struct SwingUp {
     /// Sign of link 2's absolute angular velocity on entering final.
     final_dir: f64,
     maneuvers: Vec<Maneuver>,
+    t_energy: Option<f64>,
     events: Vec<ModeEvent>,
     event_count: u64,
 }
@@ -149,6 +154,7 @@ impl SwingUp {
             pumped: false,
             final_dir: 1.0,
             maneuvers: Vec::new(),
+            t_energy: None,
             events: Vec::new(),
             event_count: 0,
         };
@@ -193,25 +199,40 @@ impl SwingUp {
         self.event_count
     }
 
-    /// u2c − u2b: the paper's direction rule, positive for counter-clockwise.
+    /// θ̈1 under Case I: positive means a counter-clockwise manoeuvre.
     /// `None` where Case I is singular.
     pub fn direction_indicator(&self, s: &State) -> Option<f64> {
+        let t = Terms::new(&self.params, s);
+        let u = laws::case1(&self.params, &t, s, self.gains.k1, self.gains.k2).ok()?;
+        Some(t.accel(u[0], u[1])[1])
+    }
+
+    /// The paper's indicator u2c − u2b (same sign as
+    /// [`SwingUp::direction_indicator`] when link 1 is at rest).
+    pub fn paper_direction_indicator(&self, s: &State) -> Option<f64> {
         let t = Terms::new(&self.params, s);
         let c1 = laws::case1(&self.params, &t, s, self.gains.k1, self.gains.k2).ok()?;
         let c2 = laws::case2(&t, s, self.gains.k2, self.gains.k3);
         Some(c1[1] - c2[1])
     }
 
+    /// When E2 − |ΔE2| first reached E2T (s).
+    pub fn t_energy_reached(&self) -> Option<f64> {
+        self.t_energy
+    }
+
     /// What ends the current mode, in words (for a status line).
     pub fn next_switch(&self) -> &'static str {
         match self.mode {
             Mode::Raise => "raise ends on schedule, then hold",
-            Mode::Hold => "a manoeuvre starts when u2c − u2b points into the window",
+            Mode::Hold => "a manoeuvre starts when Case I would accelerate link 1 into the window",
             Mode::PumpCcw | Mode::PumpCw => {
                 "brake when link 1 would stop at the α edge, or when E2 − |ΔE2| reaches E2T"
             }
             Mode::Brake => "hold once link 1 is at rest",
-            Mode::Final => "LQR takes over as link 2 nears the top; if it turns back, pumping resumes",
+            Mode::Final => {
+                "LQR takes over as link 2 nears the top; if it turns back, pumping resumes"
+            }
             Mode::Lqr => "restart the swing-up if the state leaves the catch region",
         }
     }
@@ -266,6 +287,27 @@ impl SwingUp {
         }
     }
 
+    /// Where link 1 (relative to the upright) would come to rest if the
+    /// brake started now: under θ̈1 = −k3 θ̇1 it travels θ̇1/k3 more.
+    fn predicted_stop(&self, s: &State) -> f64 {
+        th1_rel(s) + s.th1d / self.gains.k3
+    }
+
+    /// The predicted stop lies at or beyond the edge link 1 is moving
+    /// towards: the sign of θ̇1 once |θ̇1| exceeds rest_speed, the
+    /// manoeuvre's own direction before (a manoeuvre starting at an edge,
+    /// with the brake's residual θ̇1 still pointing out, moves away from it).
+    fn stop_beyond_edge(&self, s: &State) -> bool {
+        let dir = if s.th1d.abs() > self.gains.rest_speed {
+            s.th1d.signum()
+        } else if self.mode == Mode::PumpCcw {
+            1.0
+        } else {
+            -1.0
+        };
+        dir * self.predicted_stop(s) >= self.gains.alpha
+    }
+
     fn hold_inputs(&self, s: &State) -> [f64; 2] {
         let t = Terms::new(&self.params, s);
         laws::case2(&t, s, self.gains.k2, self.gains.k3)
@@ -305,8 +347,10 @@ impl Controller for SwingUp {
             Mode::Raise => g[0] = self.raise.t_end() - t,
             Mode::Hold => g[0] = self.direction_indicator(s).unwrap_or(0.0),
             Mode::PumpCcw | Mode::PumpCw => {
-                g[0] = a - (th1_rel(s) + s.th1d / self.gains.k3).abs();
-                g[1] = -self.energy_margin(s);
+                let stop = self.predicted_stop(s);
+                g[0] = a - stop;
+                g[1] = a + stop;
+                g[2] = -self.energy_margin(s);
             }
             Mode::Brake => g[0] = s.th1d.abs() - self.gains.rest_speed,
             Mode::Final => {
@@ -323,7 +367,7 @@ impl Controller for SwingUp {
         match self.mode {
             Mode::Raise if t >= self.raise.t_end() => self.switch(t, Mode::Hold, "link 1 raised"),
             Mode::Hold => {
-                if s.th1d.abs() > self.gains.rest_speed * 10.0 {
+                if s.th1d.abs() > self.gains.rest_speed {
                     return false;
                 }
                 let Some(dir) = self.direction_indicator(s) else {
@@ -343,9 +387,10 @@ impl Controller for SwingUp {
             Mode::PumpCcw | Mode::PumpCw => {
                 if self.energy_margin(s) >= 0.0 {
                     self.pumped = true;
+                    self.t_energy.get_or_insert(t);
                     self.brake_maneuver(s);
                     self.switch(t, Mode::Brake, "E2 − |ΔE2| reached E2T")
-                } else if (th1_rel(s) + s.th1d / self.gains.k3).abs() >= a {
+                } else if self.stop_beyond_edge(s) {
                     self.brake_maneuver(s);
                     self.switch(t, Mode::Brake, "link 1 would stop at the α edge")
                 } else {

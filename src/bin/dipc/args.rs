@@ -9,7 +9,11 @@ use dipc::model::{Params, State};
 use dipc::sim::Options;
 
 #[derive(Parser)]
-#[command(name = "dipc", version, about = "Double inverted pendulum on a cart, headless")]
+#[command(
+    name = "dipc",
+    version,
+    about = "Double inverted pendulum on a cart, headless"
+)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
@@ -143,7 +147,11 @@ pub struct BenchArgs {
 fn parse_state(s: &str) -> Result<State, String> {
     let v: Vec<f64> = s
         .split(',')
-        .map(|x| x.trim().parse::<f64>().map_err(|_| format!("`{x}` is not a number")))
+        .map(|x| {
+            x.trim()
+                .parse::<f64>()
+                .map_err(|_| format!("`{x}` is not a number"))
+        })
         .collect::<Result<_, _>>()?;
     let arr: [f64; 6] = v
         .try_into()

@@ -1,0 +1,139 @@
+//! Headline metrics of a run: JSON (keys are a contract) and a stdout table.
+
+use serde_json::{json, Map, Value};
+
+use dipc::control::{Controller, SwingUp};
+use dipc::model::Params;
+
+use super::args::SimulateArgs;
+use super::simulate::{e2_initial, write_file, Finished};
+
+/// NaN and infinities have no JSON form: they become null.
+fn num(v: f64) -> Value {
+    if v.is_finite() {
+        json!(v)
+    } else {
+        Value::Null
+    }
+}
+
+fn opt(v: Option<f64>) -> Value {
+    v.map(num).unwrap_or(Value::Null)
+}
+
+/// The metrics object (the `--json` contract, plus run details).
+pub fn metrics_json<C: Controller>(
+    args: &SimulateArgs,
+    params: &Params,
+    done: &Finished<C>,
+    su: Option<&SwingUp>,
+) -> Value {
+    let m = &done.metrics;
+    let s = done.sim.state();
+    let st = done.sim.stats();
+    let mut o = Map::new();
+    o.insert("version".into(), json!(dipc::VERSION));
+    o.insert("preset".into(), json!(args.preset.name()));
+    o.insert("controller".into(), json!(done.sim.controller().mode()));
+    o.insert("t_end".into(), num(done.sim.t()));
+    o.insert("E2T".into(), opt(su.map(|c| c.e2_target())));
+    o.insert("E2_initial".into(), num(e2_initial(params, &done.initial)));
+    o.insert("E2_final".into(), num(dipc::model::energy::e2(params, s)));
+    o.insert(
+        "t_E2_reaches_E2T".into(),
+        opt(su.and_then(|c| c.t_energy_reached())),
+    );
+    o.insert("t_lqr".into(), opt(m.t_lqr));
+    o.insert("max_abs_u1".into(), num(m.max_abs_u1));
+    o.insert("max_abs_u2".into(), num(m.max_abs_u2));
+    o.insert("max_abs_u1_sampled_10ms".into(), num(m.max_abs_u1_sampled));
+    o.insert("max_abs_u2_sampled_10ms".into(), num(m.max_abs_u2_sampled));
+    o.insert("peak_sample_dt".into(), num(m.sample_dt));
+    o.insert("max_abs_x".into(), num(m.max_abs_x));
+    o.insert("max_abs_x_swingup".into(), num(m.max_abs_x_swingup));
+    let maneuvers: Vec<Value> = su
+        .map(|c| c.maneuvers())
+        .unwrap_or(&[])
+        .iter()
+        .map(|mv| {
+            json!({
+                "t_start": num(mv.t_start),
+                "direction": if mv.direction > 0 { "ccw" } else { "cw" },
+                "E2_before": num(mv.e2_before),
+                "E2_after": num(mv.e2_after),
+                "th1dot_before_brake": num(mv.th1d_brake),
+                "gain_eq22": num(mv.gain_bound_eq22),
+                "gain_impulse_model": num(mv.gain_impulse_model),
+                "gain_measured": num(mv.e2_after - mv.e2_before),
+            })
+        })
+        .collect();
+    o.insert("n_maneuvers".into(), json!(maneuvers.len()));
+    o.insert("maneuvers".into(), Value::Array(maneuvers));
+    o.insert("stabilised".into(), json!(m.stabilised()));
+    o.insert("stable_since".into(), opt(m.stable_since));
+    o.insert(
+        "final_state".into(),
+        json!({
+            "x": num(s.x), "xdot": num(s.xd), "th1": num(s.th1),
+            "th1dot": num(s.th1d), "th2": num(s.th2), "th2dot": num(s.th2d),
+        }),
+    );
+    o.insert("final_mode".into(), json!(done.sim.controller().mode()));
+    o.insert("steps".into(), json!(st.accepted));
+    o.insert("rejected_steps".into(), json!(st.rejected));
+    o.insert("evaluations".into(), json!(st.evaluations));
+    o.insert("wall_ms".into(), num(done.wall_ms));
+    Value::Object(o)
+}
+
+/// Writes --json and prints the table (unless --quiet).
+pub fn emit<C: Controller>(
+    args: &SimulateArgs,
+    params: &Params,
+    done: &Finished<C>,
+    su: Option<&SwingUp>,
+) -> Result<(), String> {
+    let v = metrics_json(args, params, done, su);
+    if let Some(path) = &args.json {
+        let text = serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?;
+        write_file(path, format!("{text}\n").as_bytes())?;
+    }
+    if !args.quiet {
+        print_table(&v);
+    }
+    Ok(())
+}
+
+fn print_table(v: &Value) {
+    let Value::Object(o) = v else { return };
+    let width = o.keys().map(String::len).max().unwrap_or(0);
+    for (k, val) in o {
+        match val {
+            Value::Array(items) => {
+                println!("{k:width$}  ({} entries)", items.len());
+                for (i, item) in items.iter().enumerate() {
+                    println!("{:width$}  #{:<3} {}", "", i + 1, compact(item));
+                }
+            }
+            other => println!("{k:width$}  {}", compact(other)),
+        }
+    }
+}
+
+/// One-line rendering; floats to 6 significant digits.
+fn compact(v: &Value) -> String {
+    match v {
+        Value::Number(n) => match n.as_f64() {
+            Some(f) if n.is_f64() => format!("{f:.6}"),
+            _ => n.to_string(),
+        },
+        Value::Object(o) => o
+            .iter()
+            .map(|(k, v)| format!("{k}={}", compact(v)))
+            .collect::<Vec<_>>()
+            .join(" "),
+        Value::String(s) => s.clone(),
+        other => other.to_string(),
+    }
+}

@@ -1,0 +1,174 @@
+//! `dipc simulate`: one run, streamed to CSV, summarised as JSON and a table.
+
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::time::Instant;
+
+use dipc::control::{Constant, Controller, Gains, Passive, SwingUp};
+use dipc::model::{energy, Params, State};
+use dipc::sim::csv::CsvWriter;
+use dipc::sim::{Metrics, Options, Simulation};
+
+use super::args::{ControllerKind, SimulateArgs};
+use super::report;
+
+/// Everything a report needs from a finished run.
+pub struct Finished<C: Controller> {
+    pub sim: Simulation<C>,
+    pub metrics: Metrics,
+    pub initial: State,
+    pub wall_ms: f64,
+}
+
+pub fn params_from(args: &SimulateArgs) -> Result<Params, String> {
+    let mut params = Params::paper();
+    for (name, value) in &args.params {
+        params.set(name, *value).map_err(|e| e.to_string())?;
+    }
+    params.validate().map_err(|e| e.to_string())?;
+    Ok(params)
+}
+
+pub fn gains_from(args: &SimulateArgs) -> Result<Gains, String> {
+    let mut gains = args.preset.gains();
+    for (name, value) in args.gains.iter().flatten() {
+        gains.set(name, *value).map_err(|e| e.to_string())?;
+    }
+    if let Some(t) = args.e2t {
+        gains.e2_target = t;
+    }
+    Ok(gains)
+}
+
+pub fn run(args: &SimulateArgs) -> Result<(), String> {
+    let params = params_from(args)?;
+    let gains = gains_from(args)?;
+    if !(args.t_end.is_finite() && args.t_end > 0.0) {
+        return Err(format!("--t-end must be positive, got {}", args.t_end));
+    }
+    for (flag, v) in [("--csv-dt", args.csv_dt), ("--peak-dt", Some(args.peak_dt))] {
+        if let Some(dt) = v.filter(|dt| !(dt.is_finite() && *dt > 0.0)) {
+            return Err(format!("{flag} must be positive, got {dt}"));
+        }
+    }
+    let opts = Options {
+        rtol: args.rtol,
+        atol: args.atol,
+        ..Options::default()
+    };
+    opts.validate().map_err(|e| e.to_string())?;
+    let init = args.init.unwrap_or_else(|| args.preset.initial());
+    match args.controller {
+        ControllerKind::None => {
+            let done = integrate(args, params, Passive, init, opts)?;
+            report::emit(args, &params, &done, None)
+        }
+        ControllerKind::Constant => {
+            let c = Constant {
+                u1: args.u1,
+                u2: args.u2,
+            };
+            let done = integrate(args, params, c, init, opts)?;
+            report::emit(args, &params, &done, None)
+        }
+        ControllerKind::SwingUp => {
+            gains.validate(&params).map_err(|e| e.to_string())?;
+            let c = SwingUp::new(params, gains, &init).map_err(|e| e.to_string())?;
+            let done = integrate(args, params, c, init, opts)?;
+            let su = done.sim.controller().clone();
+            report::emit(args, &params, &done, Some(&su))
+        }
+    }
+}
+
+/// Runs to --t-end, streaming CSV rows: one per accepted step, two at a
+/// switch (the old law's inputs, then the new one's), or a uniform grid.
+fn integrate<C: Controller>(
+    args: &SimulateArgs,
+    params: Params,
+    controller: C,
+    init: State,
+    opts: Options,
+) -> Result<Finished<C>, String> {
+    let started = Instant::now();
+    let mut sim = Simulation::new(params, controller, init, opts).map_err(|e| e.to_string())?;
+    let mut csv = match &args.csv {
+        Some(path) => {
+            let file =
+                File::create(path).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+            Some(CsvWriter::new(BufWriter::new(file)).map_err(|e| e.to_string())?)
+        }
+        None => None,
+    };
+    let mut io_error: Option<String> = None;
+    let mut write = |csv: &mut Option<CsvWriter<BufWriter<File>>>, s: &dipc::sim::Sample| {
+        if let Some(w) = csv.as_mut() {
+            if let Err(e) = w.write(s) {
+                io_error.get_or_insert(e.to_string());
+            }
+        }
+    };
+    let mut metrics = Metrics::new(args.peak_dt);
+    let first = sim.sample();
+    metrics.observe(&first);
+    write(&mut csv, &first);
+    let mut next_k: u64 = 1;
+    while sim.t() < args.t_end {
+        let mut before: Option<dipc::sim::Sample> = None;
+        let mut grid = Vec::new();
+        let info = sim
+            .step_observed(args.t_end, |sim, info| {
+                metrics.observe_grid(sim, info);
+                match args.csv_dt {
+                    Some(dt) => loop {
+                        let t = next_k as f64 * dt;
+                        if t > info.t * (1.0 + 1e-12) || t > args.t_end * (1.0 + 1e-12) {
+                            break;
+                        }
+                        let s = State::from_array(info.dense.eval(t.min(info.t)));
+                        grid.push(sim.sample_at(t, &s));
+                        next_k += 1;
+                    },
+                    None => before = Some(sim.sample()),
+                }
+            })
+            .map_err(|e| e.to_string())?;
+        let after = sim.sample();
+        if let Some(b) = before.filter(|_| info.mode_changed) {
+            metrics.observe(&b);
+            write(&mut csv, &b);
+        }
+        metrics.observe(&after);
+        if args.csv_dt.is_some() {
+            for s in &grid {
+                write(&mut csv, s);
+            }
+        } else {
+            write(&mut csv, &after);
+        }
+    }
+    if let Some(e) = io_error {
+        return Err(format!("writing CSV: {e}"));
+    }
+    if let Some(mut w) = csv {
+        w.flush().map_err(|e| format!("writing CSV: {e}"))?;
+    }
+    Ok(Finished {
+        sim,
+        metrics,
+        initial: init,
+        wall_ms: started.elapsed().as_secs_f64() * 1e3,
+    })
+}
+
+/// E2 at the initial state, for reports.
+pub fn e2_initial(params: &Params, s: &State) -> f64 {
+    energy::e2(params, s)
+}
+
+/// Writes `bytes` to `path`, or says why not.
+pub fn write_file(path: &std::path::Path, bytes: &[u8]) -> Result<(), String> {
+    File::create(path)
+        .and_then(|mut f| f.write_all(bytes))
+        .map_err(|e| format!("cannot write {}: {e}", path.display()))
+}
