@@ -86,18 +86,28 @@ fn csv_dt_resamples_on_a_uniform_grid() {
         assert!((t - k as f64 * 0.01).abs() < 1e-12, "row {k}: t = {t}");
     }
     // The resampled end agrees with the solver's own end state.
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    let fin: Vec<f64> = stdout
-        .split("final=")
-        .nth(1)
-        .unwrap()
-        .trim()
-        .split(',')
-        .map(|v| v.parse().unwrap())
-        .collect();
+    let json = tmp("grid.json");
+    let out = dipc(&[
+        "simulate",
+        "--controller",
+        "none",
+        "--t-end",
+        "2",
+        "--quiet",
+        "--json",
+        json.to_str().unwrap(),
+    ]);
+    assert!(out.status.success());
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let fin = &v["final_state"];
     let last: Vec<f64> = rows[200][1..7].iter().map(|v| v.parse().unwrap()).collect();
-    for (a, b) in fin.iter().zip(&last) {
-        assert!((a - b).abs() < 1e-12 * (1.0 + a.abs()), "{a} vs {b}");
+    for (key, b) in ["x", "xdot", "th1", "th1dot", "th2", "th2dot"]
+        .iter()
+        .zip(&last)
+    {
+        let a = fin[key].as_f64().unwrap();
+        assert!((a - b).abs() < 1e-12 * (1.0 + a.abs()), "{key}: {a} vs {b}");
     }
 }
 
@@ -154,4 +164,117 @@ fn bad_input_prints_one_line_and_exits_2() {
     );
     assert_one_line_error(&dipc(&["simulate", "--controller", "magic"]), "magic");
     assert_one_line_error(&dipc(&["frobnicate"]), "frobnicate");
+}
+
+#[test]
+fn swing_up_json_has_the_contract_keys_and_rows_on_both_sides_of_switches() {
+    let (csv, json) = (tmp("paper.csv"), tmp("paper.json"));
+    let out = dipc(&[
+        "simulate",
+        "--preset",
+        "paper",
+        "--controller",
+        "swing-up",
+        "--t-end",
+        "3",
+        "--csv",
+        csv.to_str().unwrap(),
+        "--json",
+        json.to_str().unwrap(),
+        "--gain",
+        "k1=1,k3=1000",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    for key in [
+        "E2T",
+        "E2_initial",
+        "t_E2_reaches_E2T",
+        "t_lqr",
+        "max_abs_u1",
+        "max_abs_u2",
+        "max_abs_u1_sampled_10ms",
+        "max_abs_u2_sampled_10ms",
+        "max_abs_x",
+        "max_abs_x_swingup",
+        "n_maneuvers",
+        "maneuvers",
+        "stabilised",
+        "final_state",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    let n = v["n_maneuvers"].as_u64().unwrap() as usize;
+    assert_eq!(v["maneuvers"].as_array().unwrap().len(), n);
+    assert!(v["max_abs_u2"].as_f64().unwrap() > v["max_abs_u2_sampled_10ms"].as_f64().unwrap());
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.contains("t_lqr") && stdout.contains("n_maneuvers"),
+        "table on stdout"
+    );
+    // Each switch has two rows at the same instant: the old law, then the new.
+    let (_, rows) = rows(&csv);
+    let pairs = rows
+        .windows(2)
+        .filter(|w| w[0][0] == w[1][0] && w[0][10] != w[1][10])
+        .count();
+    assert!(pairs >= 2 * n, "{pairs} switch pairs for {n} manoeuvres");
+    let laws: std::collections::BTreeSet<&str> = rows.iter().map(|r| r[11].as_str()).collect();
+    assert!(
+        laws.contains("case1") && laws.contains("case2") && laws.contains("lqr"),
+        "{laws:?}"
+    );
+}
+
+#[test]
+fn hanging_preset_runs_the_raise_law() {
+    let csv = tmp("hanging.csv");
+    let out = dipc(&[
+        "simulate",
+        "--preset",
+        "hanging",
+        "--t-end",
+        "2.5",
+        "--quiet",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    assert!(out.status.success());
+    let (_, rows) = rows(&csv);
+    assert_eq!(rows[0][11], "raise");
+    assert!(rows.iter().any(|r| r[11] == "case2"));
+}
+
+#[test]
+fn bench_prints_its_last_line() {
+    let out = dipc(&["bench", "--preset", "paper", "--runs", "3"]);
+    assert!(out.status.success());
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let last = stdout.trim_end().lines().last().unwrap();
+    assert!(
+        last.starts_with("median_ms=") && last.contains(" min_ms=") && last.contains(" steps="),
+        "{last}"
+    );
+}
+
+#[test]
+fn bad_gains_are_one_line_errors() {
+    assert_one_line_error(&dipc(&["simulate", "--gain", "k9=1"]), "unknown gain `k9`");
+    assert_one_line_error(
+        &dipc(&["simulate", "--gain", "k3=-5"]),
+        "k3 must be positive",
+    );
+    assert_one_line_error(
+        &dipc(&["simulate", "--gain", "alpha=2"]),
+        "alpha must lie in",
+    );
+    assert_one_line_error(
+        &dipc(&["simulate", "--e2t", "lots"]),
+        "expected computed, printed",
+    );
 }
