@@ -67,6 +67,8 @@ fn csv_dt_resamples_on_a_uniform_grid() {
     let csv = tmp("grid.csv");
     let out = dipc(&[
         "simulate",
+        "--controller",
+        "none",
         "--t-end",
         "2",
         "--csv-dt",
