@@ -3,6 +3,9 @@
 //! hyper-dual numbers, so that the Euler–Lagrange residual
 //! d/dt ∂L/∂q̇ − ∂L/∂q − U must vanish for the model's q̈ to rounding error.
 
+// Matrix code reads best with explicit indices.
+#![allow(clippy::needless_range_loop)]
+
 mod common;
 
 #[cfg(target_arch = "wasm32")]
@@ -26,14 +29,6 @@ struct Hd {
 }
 
 impl Hd {
-    fn k(a: f64) -> Self {
-        Self {
-            a,
-            b: 0.0,
-            c: 0.0,
-            d: 0.0,
-        }
-    }
     fn sin(self) -> Self {
         let (s, c) = (self.a.sin(), self.a.cos());
         Self {

@@ -26,7 +26,7 @@ fn solve2(c: [[f64; 2]; 2], r: [f64; 2]) -> Result<[f64; 2], LawError> {
     let det = c[0][0] * c[1][1] - c[0][1] * c[1][0];
     let scale = (c[0][0].abs() + c[0][1].abs()) * (c[1][0].abs() + c[1][1].abs());
     let rel = if scale > 0.0 { det.abs() / scale } else { 0.0 };
-    if !(rel > SINGULAR) || !det.is_finite() {
+    if rel.is_nan() || rel <= SINGULAR || !det.is_finite() {
         return Err(LawError::Singular(rel));
     }
     Ok([

@@ -153,7 +153,7 @@ impl Params {
             det / (a[0][0] * a[1][1] * a[2][2])
         })
         .fold(f64::INFINITY, f64::min);
-        if !(worst > 1e-12) {
+        if worst.is_nan() || worst <= 1e-12 {
             return Err(ParamError::NotPositiveDefinite(worst));
         }
         Ok(())

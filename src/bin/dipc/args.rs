@@ -22,7 +22,7 @@ pub struct Cli {
 #[derive(Subcommand)]
 pub enum Command {
     /// Simulate one run; write its trajectory (CSV) and metrics (JSON, table).
-    Simulate(SimulateArgs),
+    Simulate(Box<SimulateArgs>),
     /// Time the 6 s scenario of a preset: median and minimum wall time per run.
     Bench(BenchArgs),
 }
