@@ -22,6 +22,9 @@ fn passive(c: &mut Criterion) {
     c.bench_function("rk4 passive 5 s h 1e-4", |b| {
         b.iter(|| workloads::passive_paper_rk4(black_box(5.0), 1e-4))
     });
+    c.bench_function("paper swing-up 6 s (with LQR design)", |b| {
+        b.iter(|| workloads::paper_swing_up(black_box(6.0)))
+    });
     c.bench_function("state derivative", |b| {
         let p = dipc::model::Params::paper();
         let s = dipc::model::State::paper_initial();

@@ -30,3 +30,14 @@ pub fn passive_paper_rk4(t_end: f64, h: f64) -> [f64; 6] {
         (t_end / h).round() as usize,
     )
 }
+
+/// The paper's Section VI scenario, 6 s, swing-up + LQR (the LQR design is
+/// part of the run, as in `dipc bench`).
+pub fn paper_swing_up(t_end: f64) -> (State, Stats) {
+    use dipc::control::{Gains, SwingUp};
+    let (p, s0) = (Params::paper(), State::paper_initial());
+    let c = SwingUp::new(p, Gains::default(), &s0).unwrap();
+    let mut sim = Simulation::new(p, c, s0, Options::default()).unwrap();
+    sim.run_until(t_end, |_, _| {}).unwrap();
+    (*sim.state(), sim.stats())
+}

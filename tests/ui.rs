@@ -3,6 +3,7 @@
 
 use dipc::app::DipcApp;
 use eframe::egui;
+use egui::accesskit::Role;
 use egui_kittest::kittest::{NodeT as _, Queryable as _};
 use egui_kittest::Harness;
 
@@ -18,19 +19,24 @@ fn side_panel_shows_version_backend_and_slider() {
     let mut h = harness();
     h.run();
     h.get_by_label_contains(&format!("dipc v{}", dipc::VERSION));
-    let about = h
-        .get_by_label_contains("Graphics:")
-        .accesskit_node()
-        .label()
-        .unwrap_or_default();
-    assert!(about.len() > "Graphics: ".len(), "backend named: {about}");
-    let slider = h.get_by_label("cart x");
-    let before = slider.value().unwrap();
+    let backends = ["Vulkan", "Gl", "Metal", "Dx12", "BrowserWebGpu"];
+    assert!(
+        backends.iter().any(|b| h
+            .query_by_label_contains(&format!("Graphics: {b}"))
+            .is_some()),
+        "the About line names the wgpu backend"
+    );
+    let slider = h.get_by_role_and_label(Role::Slider, "cart x");
+    let before = slider.accesskit_node().numeric_value().unwrap();
     slider.focus();
     h.run();
     h.key_press(egui::Key::ArrowRight);
     h.run();
-    let after = h.get_by_label("cart x").value().unwrap();
+    let after = h
+        .get_by_role_and_label(Role::Slider, "cart x")
+        .accesskit_node()
+        .numeric_value()
+        .unwrap();
     assert_ne!(before, after, "the slider moves the cart");
 }
 
