@@ -7,6 +7,8 @@
 mod args;
 #[path = "dipc/bench.rs"]
 mod bench;
+#[path = "dipc/plot.rs"]
+mod plot;
 #[path = "dipc/report.rs"]
 mod report;
 #[path = "dipc/simulate.rs"]
@@ -37,6 +39,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Simulate(args) => simulate::run(&args),
         Command::Bench(args) => bench::run(&args),
+        Command::Plot(args) => plot::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

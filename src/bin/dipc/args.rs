@@ -25,6 +25,8 @@ pub enum Command {
     Simulate(Box<SimulateArgs>),
     /// Time the 6 s scenario of a preset: median and minimum wall time per run.
     Bench(BenchArgs),
+    /// Run a scenario and draw states, inputs and E2 vs E2T into a PNG.
+    Plot(Box<PlotArgs>),
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -72,7 +74,7 @@ impl Preset {
     }
 }
 
-#[derive(clap::Args)]
+#[derive(Clone, clap::Args)]
 #[command(allow_negative_numbers = true)]
 pub struct SimulateArgs {
     /// Parameters, gains and initial state to start from.
@@ -129,6 +131,23 @@ pub struct SimulateArgs {
     /// Print no metrics table.
     #[arg(long)]
     pub quiet: bool,
+}
+
+#[derive(clap::Args)]
+pub struct PlotArgs {
+    /// The scenario, as for `simulate` (its --csv-dt sets the plot's
+    /// sampling, default 0.002 s).
+    #[command(flatten)]
+    pub simulate: SimulateArgs,
+    /// Where to write the figure.
+    #[arg(long)]
+    pub png: PathBuf,
+    /// Clip the u1 axis to ±this (N). Default: 1.2 × the sampled peak.
+    #[arg(long)]
+    pub clip_u1: Option<f64>,
+    /// Clip the u2 axis to ±this (N·m). Default: 1.2 × the sampled peak.
+    #[arg(long)]
+    pub clip_u2: Option<f64>,
 }
 
 #[derive(clap::Args)]

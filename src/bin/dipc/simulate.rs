@@ -7,7 +7,7 @@ use std::time::Instant;
 use dipc::control::{Constant, Controller, Gains, Passive, SwingUp};
 use dipc::model::{energy, Params, State};
 use dipc::sim::csv::CsvWriter;
-use dipc::sim::{Metrics, Options, Simulation};
+use dipc::sim::{Metrics, Options, Sample, Simulation};
 
 use super::args::{ControllerKind, SimulateArgs};
 use super::report;
@@ -15,6 +15,8 @@ use super::report;
 /// Everything a report needs from a finished run.
 pub struct Finished<C: Controller> {
     pub sim: Simulation<C>,
+    /// The rows written to CSV, kept only when asked for (plotting).
+    pub rows: Vec<Sample>,
     pub metrics: Metrics,
     pub initial: State,
     pub wall_ms: f64,
@@ -41,6 +43,24 @@ pub fn gains_from(args: &SimulateArgs) -> Result<Gains, String> {
 }
 
 pub fn run(args: &SimulateArgs) -> Result<(), String> {
+    let (params, done) = execute(args, false)?;
+    match &done {
+        Run::Open(d) => report::emit(args, &params, d, None),
+        Run::Constant(d) => report::emit(args, &params, d, None),
+        Run::SwingUp(d) => report::emit(args, &params, d, Some(d.sim.controller())),
+    }
+}
+
+/// A finished run of any controller.
+pub enum Run {
+    Open(Finished<Passive>),
+    Constant(Finished<Constant>),
+    SwingUp(Finished<SwingUp>),
+}
+
+/// Validates the arguments and runs the scenario; `keep_rows` keeps every
+/// CSV row in memory as well.
+pub fn execute(args: &SimulateArgs, keep_rows: bool) -> Result<(Params, Run), String> {
     let params = params_from(args)?;
     let gains = gains_from(args)?;
     if !(args.t_end.is_finite() && args.t_end > 0.0) {
@@ -58,27 +78,22 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
     };
     opts.validate().map_err(|e| e.to_string())?;
     let init = args.init.unwrap_or_else(|| args.preset.initial());
-    match args.controller {
-        ControllerKind::None => {
-            let done = integrate(args, params, Passive, init, opts)?;
-            report::emit(args, &params, &done, None)
-        }
+    let run = match args.controller {
+        ControllerKind::None => Run::Open(integrate(args, params, Passive, init, opts, keep_rows)?),
         ControllerKind::Constant => {
             let c = Constant {
                 u1: args.u1,
                 u2: args.u2,
             };
-            let done = integrate(args, params, c, init, opts)?;
-            report::emit(args, &params, &done, None)
+            Run::Constant(integrate(args, params, c, init, opts, keep_rows)?)
         }
         ControllerKind::SwingUp => {
             gains.validate(&params).map_err(|e| e.to_string())?;
             let c = SwingUp::new(params, gains, &init).map_err(|e| e.to_string())?;
-            let done = integrate(args, params, c, init, opts)?;
-            let su = done.sim.controller().clone();
-            report::emit(args, &params, &done, Some(&su))
+            Run::SwingUp(integrate(args, params, c, init, opts, keep_rows)?)
         }
-    }
+    };
+    Ok((params, run))
 }
 
 /// Runs to --t-end, streaming CSV rows: one per accepted step, two at a
@@ -89,8 +104,10 @@ fn integrate<C: Controller>(
     controller: C,
     init: State,
     opts: Options,
+    keep_rows: bool,
 ) -> Result<Finished<C>, String> {
     let started = Instant::now();
+    let mut rows = Vec::new();
     let mut sim = Simulation::new(params, controller, init, opts).map_err(|e| e.to_string())?;
     let mut csv = match &args.csv {
         Some(path) => {
@@ -101,7 +118,10 @@ fn integrate<C: Controller>(
         None => None,
     };
     let mut io_error: Option<String> = None;
-    let mut write = |csv: &mut Option<CsvWriter<BufWriter<File>>>, s: &dipc::sim::Sample| {
+    let mut write = |csv: &mut Option<CsvWriter<BufWriter<File>>>, s: &Sample| {
+        if keep_rows {
+            rows.push(*s);
+        }
         if let Some(w) = csv.as_mut() {
             if let Err(e) = w.write(s) {
                 io_error.get_or_insert(e.to_string());
@@ -114,7 +134,7 @@ fn integrate<C: Controller>(
     write(&mut csv, &first);
     let mut next_k: u64 = 1;
     while sim.t() < args.t_end {
-        let mut before: Option<dipc::sim::Sample> = None;
+        let mut before: Option<Sample> = None;
         let mut grid = Vec::new();
         let info = sim
             .step_observed(args.t_end, |sim, info| {
@@ -155,6 +175,7 @@ fn integrate<C: Controller>(
     }
     Ok(Finished {
         sim,
+        rows,
         metrics,
         initial: init,
         wall_ms: started.elapsed().as_secs_f64() * 1e3,
