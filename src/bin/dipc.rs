@@ -7,6 +7,7 @@
 mod args;
 #[path = "dipc/bench.rs"]
 mod bench;
+#[cfg(not(target_arch = "wasm32"))]
 #[path = "dipc/plot.rs"]
 mod plot;
 #[path = "dipc/report.rs"]
@@ -39,7 +40,10 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Simulate(args) => simulate::run(&args),
         Command::Bench(args) => bench::run(&args),
+        #[cfg(not(target_arch = "wasm32"))]
         Command::Plot(args) => plot::run(&args),
+        #[cfg(target_arch = "wasm32")]
+        Command::Plot(_) => Err("plot is not available in a wasm build".into()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

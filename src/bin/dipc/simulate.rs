@@ -55,7 +55,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
 pub enum Run {
     Open(Finished<Passive>),
     Constant(Finished<Constant>),
-    SwingUp(Finished<SwingUp>),
+    SwingUp(Box<Finished<SwingUp>>),
 }
 
 /// Validates the arguments and runs the scenario; `keep_rows` keeps every
@@ -90,7 +90,7 @@ pub fn execute(args: &SimulateArgs, keep_rows: bool) -> Result<(Params, Run), St
         ControllerKind::SwingUp => {
             gains.validate(&params).map_err(|e| e.to_string())?;
             let c = SwingUp::new(params, gains, &init).map_err(|e| e.to_string())?;
-            Run::SwingUp(integrate(args, params, c, init, opts, keep_rows)?)
+            Run::SwingUp(Box::new(integrate(args, params, c, init, opts, keep_rows)?))
         }
     };
     Ok((params, run))
