@@ -2,54 +2,59 @@
 //! and a metrics table; `dipc bench` times the paper's scenario. Errors
 //! print one line and exit with status 2.
 
-// The crate root sits in src/bin/, so its modules are named by path.
-#[path = "dipc/args.rs"]
-mod args;
-#[path = "dipc/bench.rs"]
-mod bench;
+// The CLI is native: on wasm32 (where the library runs in the browser) the
+// binary is an empty shell, so `cargo clippy --target wasm32` still builds.
+// Its modules live in src/bin/dipc/.
 #[cfg(not(target_arch = "wasm32"))]
-#[path = "dipc/plot.rs"]
-mod plot;
-#[path = "dipc/report.rs"]
-mod report;
-#[path = "dipc/simulate.rs"]
-mod simulate;
+#[path = "dipc"]
+mod cli {
+    mod args;
+    mod bench;
+    mod plot;
+    mod report;
+    mod simulate;
 
-use std::process::ExitCode;
+    use std::process::ExitCode;
 
-use args::{Cli, Command};
-use clap::Parser;
+    use args::{Cli, Command};
+    use clap::Parser;
 
-fn main() -> ExitCode {
-    let cli = match Cli::try_parse() {
-        Ok(cli) => cli,
-        Err(e) if !e.use_stderr() => {
-            let _ = e.print();
-            return ExitCode::SUCCESS;
-        }
-        Err(e) => {
-            let rendered = e.render().to_string();
-            let line = rendered
-                .lines()
-                .find(|l| !l.trim().is_empty())
-                .unwrap_or("error");
-            eprintln!("{line} (see `dipc --help`)");
-            return ExitCode::from(2);
-        }
-    };
-    let result = match cli.command {
-        Command::Simulate(args) => simulate::run(&args),
-        Command::Bench(args) => bench::run(&args),
-        #[cfg(not(target_arch = "wasm32"))]
-        Command::Plot(args) => plot::run(&args),
-        #[cfg(target_arch = "wasm32")]
-        Command::Plot(_) => Err("plot is not available in a wasm build".into()),
-    };
-    match result {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::from(2)
+    pub fn main() -> ExitCode {
+        let cli = match Cli::try_parse() {
+            Ok(cli) => cli,
+            Err(e) if !e.use_stderr() => {
+                let _ = e.print();
+                return ExitCode::SUCCESS;
+            }
+            Err(e) => {
+                let rendered = e.render().to_string();
+                let line = rendered
+                    .lines()
+                    .find(|l| !l.trim().is_empty())
+                    .unwrap_or("error");
+                eprintln!("{line} (see `dipc --help`)");
+                return ExitCode::from(2);
+            }
+        };
+        let result = match cli.command {
+            Command::Simulate(args) => simulate::run(&args),
+            Command::Bench(args) => bench::run(&args),
+            Command::Plot(args) => plot::run(&args),
+        };
+        match result {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::from(2)
+            }
         }
     }
 }
+
+#[cfg(not(target_arch = "wasm32"))]
+fn main() -> std::process::ExitCode {
+    cli::main()
+}
+
+#[cfg(target_arch = "wasm32")]
+fn main() {}
