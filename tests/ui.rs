@@ -9,15 +9,28 @@ use egui_kittest::Harness;
 
 fn harness() -> Harness<'static, DipcApp> {
     Harness::builder()
-        .with_size(egui::vec2(1000.0, 640.0))
+        .with_size(egui::vec2(1280.0, 800.0))
         .wgpu()
         .build_eframe(|cc| DipcApp::new(cc).expect("wgpu render state"))
 }
 
+/// Opens the collapsed sections so every slider is on screen.
+fn expand_all(h: &mut Harness<'static, DipcApp>) {
+    for section in ["LQR weights", "Initial state"] {
+        h.get_by_label(section).click();
+        h.run_steps(2);
+    }
+}
+
+const SLIDERS: [&str; 24] = [
+    "m0", "m1", "m2", "l1", "l2", "d1", "d2", "I1", "I2", "g", "k1", "k2", "k3", "α", "q_x",
+    "q_xd", "q_th1", "q_th1d", "q_th2", "q_th2d", "r_u1", "r_u2", "speed", "x0",
+];
+
 #[test]
-fn side_panel_shows_version_backend_and_slider() {
+fn about_names_version_and_backend() {
     let mut h = harness();
-    h.run();
+    h.run_steps(2);
     h.get_by_label_contains(&format!("dipc v{}", dipc::VERSION));
     let backends = ["Vulkan", "Gl", "Metal", "Dx12", "BrowserWebGpu"];
     assert!(
@@ -26,23 +39,91 @@ fn side_panel_shows_version_backend_and_slider() {
             .is_some()),
         "the About line names the wgpu backend"
     );
-    let slider = h.get_by_role_and_label(Role::Slider, "cart x");
-    let before = slider.accesskit_node().numeric_value().unwrap();
-    slider.focus();
-    h.run();
-    h.key_press(egui::Key::ArrowRight);
-    h.run();
-    let after = h
-        .get_by_role_and_label(Role::Slider, "cart x")
+}
+
+#[test]
+fn every_slider_is_found_by_its_label() {
+    let mut h = harness();
+    h.run_steps(2);
+    expand_all(&mut h);
+    for label in SLIDERS
+        .iter()
+        .chain(&["xdot0", "th1_0", "th1dot0", "th2_0", "th2dot0"])
+    {
+        h.get_by_role_and_label(Role::Slider, label);
+    }
+}
+
+fn slider_value(h: &Harness<'static, DipcApp>, label: &str) -> f64 {
+    h.get_by_role_and_label(Role::Slider, label)
         .accesskit_node()
         .numeric_value()
-        .unwrap();
-    assert_ne!(before, after, "the slider moves the cart");
+        .unwrap()
+}
+
+#[test]
+fn moving_a_slider_restarts_the_run_with_the_new_value() {
+    let mut h = harness();
+    h.run_steps(30);
+    let t_before = h.state().live().t();
+    assert!(t_before > 0.0, "the run plays from the start");
+    let before = slider_value(&h, "k1");
+    h.get_by_role_and_label(Role::Slider, "k1").focus();
+    h.run_steps(2);
+    h.key_press(egui::Key::ArrowRight);
+    h.run_steps(2);
+    let after = slider_value(&h, "k1");
+    assert!(after > before, "k1 moved: {before} → {after}");
+    assert!(h.state().live().t() < t_before, "the run restarted");
+    assert_eq!(h.state().live().controller().gains().k1, after);
+}
+
+#[test]
+fn pause_stops_simulated_time_and_reset_returns_to_the_start() {
+    let mut h = harness();
+    h.run_steps(20);
+    h.get_by_label("Pause").click();
+    h.run_steps(2);
+    assert!(!h.state().is_playing());
+    let t = h.state().live().t();
+    h.run_steps(20);
+    assert_eq!(h.state().live().t(), t, "paused time stands still");
+    h.get_by_label("Step").click();
+    h.run_steps(2);
+    assert!(h.state().live().t() > t, "a single step advances");
+    h.get_by_label("Reset").click();
+    h.run_steps(2);
+    assert_eq!(h.state().live().t(), 0.0);
+    assert_eq!(
+        *h.state().live().state(),
+        dipc::model::State::paper_initial()
+    );
+}
+
+#[test]
+fn an_invalid_combination_is_flagged_and_not_simulated() {
+    let mut h = harness();
+    h.run_steps(2);
+    // d1 beyond l1: type it into d1's field.
+    let d1 = h.get_by_role_and_label(Role::Slider, "d1");
+    d1.focus();
+    h.run_steps(2);
+    for _ in 0..60 {
+        h.key_press(egui::Key::ArrowRight);
+    }
+    h.run_steps(2);
+    let reason = h.state().invalid_reason().expect("flagged").to_owned();
+    assert!(reason.contains("d1"), "{reason}");
+    h.get_by_label_contains("Not simulated: ");
+    assert!(h.state().live().controller().gains().k1 > 0.0);
 }
 
 #[test]
 fn window_snapshot() {
     let mut h = harness();
-    h.run();
+    // Pause at once so the snapshot shows a fixed instant.
+    h.run_steps(2);
+    h.get_by_label("Pause").click();
+    h.run_steps(2);
     h.snapshot("main_window");
 }

@@ -1,28 +1,53 @@
-//! The eframe application: panels around the wgpu scene. It reads the
-//! simulation and never computes physics itself.
+//! The eframe application: controls, parameters, status, the wgpu scene
+//! and live plots. It reads the simulation and never computes physics.
 
+mod controls;
+mod live;
+mod params_panel;
+mod plots;
+mod scenario;
 mod scene_view;
+mod status;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
 
 use eframe::egui;
 
-use crate::model::{Params, State};
-use crate::render::SceneRenderer;
+pub use live::Live;
+pub use scenario::{Preset, Scenario};
+
+use crate::model::kinematics;
+use crate::render::{Overlay, SceneRenderer};
+use plots::{PlotOptions, Second};
 
 /// Why the app could not start.
 #[derive(Debug, thiserror::Error)]
 pub enum StartError {
     #[error("dipc needs the wgpu renderer, but eframe started without it")]
     NoWgpu,
+    #[error("the default scenario is invalid: {0}")]
+    Scenario(String),
 }
+
+/// Half-length of the drawn rail (m).
+const RAIL_HALF: f64 = 0.6;
+/// Frame times beyond this (s) are treated as a pause (tab in background).
+const MAX_FRAME_DT: f64 = 0.1;
 
 /// Top-level app state.
 pub struct DipcApp {
-    params: Params,
-    state: State,
-    /// Half-length of the drawn rail (m).
-    rail_half: f64,
+    /// What the sliders show (may be invalid).
+    edit: Scenario,
+    /// The scenario being simulated (always valid).
+    running: Scenario,
+    /// Why `edit` is not simulated, if it is invalid.
+    invalid: Option<String>,
+    live: Live,
+    playing: bool,
+    speed: f64,
+    plot: PlotOptions,
+    show_params: bool,
+    show_status: bool,
     /// The graphics backend wgpu chose (WebGPU, WebGL2/GL, Vulkan, …).
     backend: String,
 }
@@ -37,41 +62,167 @@ impl DipcApp {
         } else {
             format!("{:?} ({})", info.backend, info.name)
         };
+        let scn = Scenario::default();
+        let live = Live::new(&scn).map_err(StartError::Scenario)?;
         Ok(Self {
-            params: Params::default(),
-            state: State::paper_initial(),
-            rail_half: 0.6,
+            edit: scn,
+            running: scn,
+            invalid: None,
+            live,
+            playing: true,
+            speed: 0.5,
+            plot: PlotOptions::default(),
+            show_params: true,
+            show_status: true,
             backend,
         })
     }
 
-    fn controls(&mut self, ui: &mut egui::Ui) {
-        ui.heading("dipc");
-        ui.label("Double inverted pendulum on a cart");
-        ui.separator();
-        ui.add(
-            egui::Slider::new(&mut self.state.x, -self.rail_half..=self.rail_half)
-                .text("cart x")
-                .suffix(" m"),
-        );
-        ui.separator();
-        egui::CollapsingHeader::new("About")
-            .default_open(true)
-            .show(ui, |ui| {
-                ui.label(format!("dipc v{}", crate::VERSION));
-                ui.label(format!("Graphics: {}", self.backend));
-            });
+    /// The running simulation (for tests and exports).
+    pub fn live(&self) -> &Live {
+        &self.live
+    }
+
+    pub fn is_playing(&self) -> bool {
+        self.playing
+    }
+
+    /// Why the edited scenario is not simulated, if it is invalid.
+    pub fn invalid_reason(&self) -> Option<&str> {
+        self.invalid.as_deref()
+    }
+
+    fn restart(&mut self) {
+        match Live::new(&self.edit) {
+            Ok(live) => {
+                self.live = live;
+                self.running = self.edit;
+                self.invalid = None;
+            }
+            Err(e) => self.invalid = Some(e),
+        }
+    }
+
+    fn top_bar(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal_wrapped(|ui| {
+            ui.strong("dipc");
+            ui.toggle_value(&mut self.show_params, "Parameters");
+            ui.toggle_value(&mut self.show_status, "Status");
+            ui.separator();
+            let r = controls::show(ui, self.playing, &mut self.speed);
+            if r.toggle_play {
+                self.playing = !self.playing;
+            }
+            if r.step {
+                self.playing = false;
+                self.live.step();
+            }
+            if r.reset {
+                self.restart();
+            }
+            ui.separator();
+            egui::ComboBox::from_label("plot window")
+                .selected_text(match self.plot.window {
+                    Some(_) => "last 10 s",
+                    None => "whole run",
+                })
+                .show_ui(ui, |ui| {
+                    ui.selectable_value(&mut self.plot.window, Some(10.0), "last 10 s");
+                    ui.selectable_value(&mut self.plot.window, None, "whole run");
+                });
+            ui.selectable_value(&mut self.plot.second, Second::States, "states");
+            ui.selectable_value(&mut self.plot.second, Second::Inputs, "inputs");
+            if self.plot.second == Second::Inputs {
+                let mut clip = self.plot.clip_inputs.is_some();
+                ui.checkbox(&mut clip, "clip ±20");
+                self.plot.clip_inputs = clip.then_some(20.0);
+            }
+        });
+    }
+
+    fn params_panel(&mut self, ui: &mut egui::Ui) {
+        egui::ScrollArea::vertical().show(ui, |ui| {
+            if params_panel::show(ui, &mut self.edit) {
+                self.restart();
+            }
+            if let Some(why) = &self.invalid {
+                ui.colored_label(ui.visuals().error_fg_color, format!("Not simulated: {why}"));
+            }
+        });
+    }
+
+    fn status_panel(&mut self, ui: &mut egui::Ui) {
+        egui::ScrollArea::vertical().show(ui, |ui| {
+            status::show(ui, &self.live, &self.running.params);
+            ui.separator();
+            egui::CollapsingHeader::new("About")
+                .default_open(true)
+                .show(ui, |ui| {
+                    ui.label(format!("dipc v{}", crate::VERSION));
+                    ui.label(format!("Graphics: {}", self.backend));
+                    ui.label("Impulse-momentum swing-up of a double inverted pendulum on a cart.");
+                });
+        });
+    }
+
+    fn central(&mut self, ui: &mut egui::Ui) {
+        let full = ui.available_rect_before_wrap();
+        let scene_h = (full.height() * 0.5).max(120.0);
+        let scene_rect = egui::Rect::from_min_size(full.min, egui::vec2(full.width(), scene_h));
+        ui.allocate_rect(scene_rect, egui::Sense::hover());
+        let p = self.running.params;
+        let trail: Vec<[f64; 2]> = {
+            let t = self.live.t();
+            let recent: Vec<_> = self
+                .live
+                .trace()
+                .iter()
+                .rev()
+                .take_while(|s| s.t >= t - 1.5)
+                .collect();
+            let stride = recent.len().div_ceil(60).max(1);
+            recent
+                .iter()
+                .rev()
+                .step_by(stride)
+                .map(|s| kinematics::points(&p, &s.state).tip2)
+                .collect()
+        };
+        let m = self.live.metrics();
+        let overlay = Overlay {
+            u: self.live.inputs(),
+            u_scale: [m.max_abs_u1.clamp(5.0, 50.0), m.max_abs_u2.clamp(1.0, 10.0)],
+            alpha: self.running.gains.alpha,
+            trail,
+        };
+        scene_view::show(ui, scene_rect, &p, self.live.state(), RAIL_HALF, &overlay);
+        plots::show(ui, &self.live, &self.plot);
     }
 }
 
 impl eframe::App for DipcApp {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
-        egui::Panel::left("controls")
-            .resizable(true)
-            .default_size(240.0)
-            .show(ui, |ui| self.controls(ui));
-        egui::CentralPanel::default().show(ui, |ui| {
-            scene_view::show(ui, &self.params, &self.state, self.rail_half);
-        });
+        let dt = ui.input(|i| i.stable_dt as f64).min(MAX_FRAME_DT);
+        if self.playing {
+            self.live.advance(dt * self.speed);
+            if self.live.failure.is_some() {
+                self.playing = false;
+            }
+            ui.ctx().request_repaint();
+        }
+        egui::Panel::top("controls").show(ui, |ui| self.top_bar(ui));
+        if self.show_params {
+            egui::Panel::left("parameters")
+                .resizable(true)
+                .default_size(270.0)
+                .show(ui, |ui| self.params_panel(ui));
+        }
+        if self.show_status {
+            egui::Panel::right("status")
+                .resizable(true)
+                .default_size(250.0)
+                .show(ui, |ui| self.status_panel(ui));
+        }
+        egui::CentralPanel::default().show(ui, |ui| self.central(ui));
     }
 }

@@ -1,21 +1,58 @@
-//! The central panel: hands the current geometry to the wgpu paint callback.
+//! The scene: hands the current geometry to the wgpu paint callback and
+//! labels the input arrows and the rail with egui text on top.
 
 use eframe::egui;
+use glam::Vec2;
 
-use crate::model::{Params, State};
-use crate::render::{Palette, Scene, SceneCallback};
+use crate::model::{kinematics, Params, State};
+use crate::render::{Overlay, Palette, Scene, SceneCallback};
 
-/// Fills the available space with the scene.
-pub fn show(ui: &mut egui::Ui, params: &Params, state: &State, rail_half: f64) {
-    let rect = ui.available_rect_before_wrap();
-    ui.allocate_rect(rect, egui::Sense::hover());
+/// Draws the pendulum at `state` into `rect`.
+pub fn show(
+    ui: &mut egui::Ui,
+    rect: egui::Rect,
+    params: &Params,
+    state: &State,
+    rail_half: f64,
+    overlay: &Overlay,
+) {
     let palette = Palette::for_theme(ui.visuals().dark_mode);
-    let scene = Scene::pendulum(params, state, rail_half as f32, &palette);
+    let scene = Scene::with_overlay(params, state, rail_half as f32, &palette, overlay);
     let ppp = ui.ctx().pixels_per_point();
+    let (w, h) = (rect.width(), rect.height());
+    let at = |world: Vec2| {
+        let p = scene.to_rect(world, w, h);
+        rect.min + egui::vec2(p.x, p.y)
+    };
+    let cart = kinematics::points(params, state).cart;
+    let cart = Vec2::new(cart[0] as f32, cart[1] as f32);
+    let labels = [
+        (
+            at(cart + Vec2::new(0.0, -0.15)),
+            format!("u1 = {:+.2} N", overlay.u[0]),
+        ),
+        (
+            at(cart + Vec2::new(0.0, -0.21)),
+            format!("u2 = {:+.2} N·m", overlay.u[1]),
+        ),
+        (
+            at(Vec2::new(rail_half as f32, -0.08)),
+            format!("rail ±{rail_half:.1} m, ticks 0.1 m"),
+        ),
+    ];
     let callback = SceneCallback {
         scene,
-        size_px: [rect.width() * ppp, rect.height() * ppp],
+        size_px: [w * ppp, h * ppp],
     };
-    ui.painter()
-        .add(egui_wgpu::Callback::new_paint_callback(rect, callback));
+    let painter = ui.painter_at(rect);
+    painter.add(egui_wgpu::Callback::new_paint_callback(rect, callback));
+    let color = ui.visuals().text_color();
+    for (i, (pos, text)) in labels.into_iter().enumerate() {
+        let align = if i == 2 {
+            egui::Align2::RIGHT_TOP
+        } else {
+            egui::Align2::CENTER_TOP
+        };
+        painter.text(pos, align, text, egui::FontId::proportional(13.0), color);
+    }
 }

@@ -5,4 +5,4 @@ mod pipeline;
 pub mod scene;
 
 pub use pipeline::{SceneCallback, SceneRenderer};
-pub use scene::{Palette, Scene, Shape};
+pub use scene::{Overlay, Palette, Scene, Shape};

@@ -50,6 +50,11 @@ impl Shape {
 /// Scene colours, one set per egui theme.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Palette {
+    pub force: [f32; 4],
+    pub torque: [f32; 4],
+    pub window: [f32; 4],
+    pub trail: [f32; 4],
+    pub com: [f32; 4],
     pub rail: [f32; 4],
     pub tick: [f32; 4],
     pub cart: [f32; 4],
@@ -67,6 +72,11 @@ impl Palette {
         let cart = [r, g, b, 1.0];
         if dark {
             Self {
+                force: [0.30, 0.80, 0.45, 1.0],
+                torque: [0.75, 0.45, 0.95, 1.0],
+                window: [0.55, 0.56, 0.60, 0.35],
+                trail: [0.85, 0.33, 0.31, 0.5],
+                com: [0.10, 0.10, 0.12, 1.0],
                 rail: [0.55, 0.56, 0.60, 1.0],
                 tick: [0.40, 0.41, 0.45, 1.0],
                 cart,
@@ -76,6 +86,11 @@ impl Palette {
             }
         } else {
             Self {
+                force: [0.10, 0.55, 0.25, 1.0],
+                torque: [0.50, 0.20, 0.70, 1.0],
+                window: [0.35, 0.36, 0.40, 0.30],
+                trail: [0.75, 0.22, 0.20, 0.45],
+                com: [0.98, 0.98, 1.0, 1.0],
                 rail: [0.35, 0.36, 0.40, 1.0],
                 tick: [0.60, 0.61, 0.65, 1.0],
                 cart,
@@ -97,6 +112,23 @@ pub struct Scene {
 
 /// Cart body size (m): drawing only, the model has a point-mass cart.
 const CART_SIZE: Vec2 = Vec2::new(0.24, 0.10);
+
+/// What is drawn on top of the pendulum: inputs, the α window, the trail.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Overlay {
+    /// Cart force (N) and joint-1 torque (N·m).
+    pub u: [f64; 2],
+    /// Full-scale |u1| (N) and |u2| (N·m): arrows are clipped there.
+    pub u_scale: [f64; 2],
+    /// Half-width of link 1's window about the upright (rad).
+    pub alpha: f64,
+    /// Recent positions of link 2's tip, oldest first (m).
+    pub trail: Vec<[f64; 2]>,
+}
+
+/// Arrow lengths (m) at full scale.
+const FORCE_ARROW: f32 = 0.30;
+const TORQUE_ARC: f32 = 2.5;
 
 impl Scene {
     /// The pendulum at `state` on a rail of half-length `rail_half` (m).
@@ -131,12 +163,86 @@ impl Scene {
         for joint in [cart, v(p.joint2)] {
             shapes.push(Shape::disc(joint, 0.011, palette.joint));
         }
-        let margin = 0.08;
+        let margin = 0.12;
         let bounds = (
             Vec2::new(-rail_half - margin, -reach - margin),
             Vec2::new(rail_half + margin, reach + margin),
         );
         Self { shapes, bounds }
+    }
+
+    /// The pendulum with the overlay drawn under and over it.
+    pub fn with_overlay(
+        params: &Params,
+        state: &State,
+        rail_half: f32,
+        palette: &Palette,
+        overlay: &Overlay,
+    ) -> Self {
+        let mut scene = Self::pendulum(params, state, rail_half, palette);
+        let p = kinematics::points(params, state);
+        let v = |xy: [f64; 2]| Vec2::new(xy[0] as f32, xy[1] as f32);
+        let cart = v(p.cart);
+        let mut under = Vec::new();
+        // The α window: two rays from joint 1 at π/2 ± α.
+        let reach = (params.l1 * 1.15) as f32;
+        for a in [overlay.alpha, -overlay.alpha] {
+            let dir = Vec2::from_angle(std::f32::consts::FRAC_PI_2 + a as f32);
+            under.push(Shape::bar(cart, cart + dir * reach, 0.006, palette.window));
+        }
+        // Trail of link 2's tip, fading towards the past.
+        let n = overlay.trail.len().max(1) as f32;
+        for (i, xy) in overlay.trail.iter().enumerate() {
+            let mut c = palette.trail;
+            c[3] *= (i as f32 + 1.0) / n;
+            under.push(Shape::disc(v(*xy), 0.006, c));
+        }
+        scene.shapes.splice(0..0, under);
+        // Centres of mass.
+        for com in [p.com1, p.com2] {
+            scene.shapes.push(Shape::disc(v(com), 0.008, palette.com));
+        }
+        // u1: a horizontal arrow at the cart, clipped at full scale.
+        let f = (overlay.u[0] / overlay.u_scale[0].max(1e-9)).clamp(-1.0, 1.0) as f32;
+        if f.abs() > 1e-3 {
+            let y = -0.09;
+            let a = Vec2::new(cart.x, y);
+            let b = a + Vec2::X * f * FORCE_ARROW;
+            scene.shapes.push(Shape::bar(a, b, 0.012, palette.force));
+            let back = -Vec2::X * f.signum() * 0.035;
+            for s in [1.0f32, -1.0] {
+                scene.shapes.push(Shape::bar(
+                    b,
+                    b + back + Vec2::Y * s * 0.025,
+                    0.012,
+                    palette.force,
+                ));
+            }
+        }
+        // u2: an arc of dots around joint 1, counter-clockwise for u2 > 0.
+        let t = (overlay.u[1] / overlay.u_scale[1].max(1e-9)).clamp(-1.0, 1.0) as f32;
+        if t.abs() > 1e-3 {
+            let start = state.th1 as f32;
+            let dots = (t.abs() * 24.0).ceil() as usize;
+            for i in 0..=dots {
+                let ang = start + t * TORQUE_ARC * i as f32 / dots.max(1) as f32;
+                let r = if i == dots { 0.014 } else { 0.008 };
+                scene.shapes.push(Shape::disc(
+                    cart + Vec2::from_angle(ang) * 0.07,
+                    r,
+                    palette.torque,
+                ));
+            }
+        }
+        scene
+    }
+
+    /// Where world point `w` lands inside a `rect` of the given size
+    /// (any unit, y down), with the same fit as [`Scene::view`].
+    pub fn to_rect(&self, w: Vec2, width: f32, height: f32) -> Vec2 {
+        let (proj, _) = self.view(width, height);
+        let c = proj.project_point3(w.extend(0.0));
+        Vec2::new((c.x + 1.0) * 0.5 * width, (1.0 - c.y) * 0.5 * height)
     }
 
     /// Orthographic projection that fits `bounds` into a `width`×`height`

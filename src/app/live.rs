@@ -1,0 +1,140 @@
+//! The running simulation as the UI sees it. Simulated time advances by
+//! frame time × speed; the core's integrator takes its own steps (never cut
+//! at frame boundaries) and the displayed state is read from the dense
+//! output, so the frame rate never changes the result.
+
+use crate::control::{Controller, SwingUp};
+use crate::model::State;
+use crate::sim::{Dense, Metrics, Options, Sample, Simulation, Trace};
+
+use super::scenario::Scenario;
+
+/// At most this many samples are kept: 60 s at the recording interval, plus
+/// the switch instants.
+pub const TRACE_CAPACITY: usize = 40_000;
+/// Step-end samples closer than this (s) are not all recorded.
+const RECORD_DT: f64 = 0.002;
+/// Integrator steps allowed per frame before the view time is held back.
+const STEP_BUDGET: usize = 20_000;
+/// |state component| beyond which a run counts as diverged (m, rad, …/s).
+const DIVERGED: f64 = 1e4;
+
+pub struct Live {
+    sim: Simulation<SwingUp>,
+    trace: Trace,
+    metrics: Metrics,
+    /// The instant shown (≤ the simulation's own time).
+    t_view: f64,
+    view: State,
+    last: Option<Dense<6>>,
+    next_record: f64,
+    /// Why the run stopped, if it did.
+    pub failure: Option<String>,
+}
+
+impl Live {
+    pub fn new(scn: &Scenario) -> Result<Self, String> {
+        scn.validate()?;
+        let c = SwingUp::new(scn.params, scn.gains, &scn.initial).map_err(|e| e.to_string())?;
+        let sim = Simulation::new(scn.params, c, scn.initial, Options::default())
+            .map_err(|e| e.to_string())?;
+        let mut trace = Trace::with_capacity(TRACE_CAPACITY);
+        let first = sim.sample();
+        trace.push(first);
+        let mut metrics = Metrics::new(0.01);
+        metrics.observe(&first);
+        Ok(Self {
+            sim,
+            trace,
+            metrics,
+            t_view: 0.0,
+            view: scn.initial,
+            last: None,
+            next_record: RECORD_DT,
+            failure: None,
+        })
+    }
+
+    pub fn t(&self) -> f64 {
+        self.t_view
+    }
+
+    pub fn state(&self) -> &State {
+        &self.view
+    }
+
+    pub fn trace(&self) -> &Trace {
+        &self.trace
+    }
+
+    pub fn metrics(&self) -> &Metrics {
+        &self.metrics
+    }
+
+    pub fn controller(&self) -> &SwingUp {
+        self.sim.controller()
+    }
+
+    /// The inputs at the displayed instant.
+    pub fn inputs(&self) -> [f64; 2] {
+        self.sim.controller().output(self.t_view, &self.view).u
+    }
+
+    /// Advances the view by `dt` seconds of simulated time.
+    pub fn advance(&mut self, dt: f64) {
+        if self.failure.is_some() || dt.is_nan() || dt <= 0.0 {
+            return;
+        }
+        let target = self.t_view + dt;
+        let mut steps = 0;
+        while self.sim.t() < target && steps < STEP_BUDGET {
+            if let Err(e) = self.step_once() {
+                self.failure = Some(format!("stopped at t = {:.4} s: {e}", self.sim.t()));
+                break;
+            }
+            steps += 1;
+        }
+        self.t_view = target.min(self.sim.t());
+        self.view = match self.last {
+            Some(d) if self.t_view >= d.t0 && self.t_view < self.sim.t() => {
+                State::from_array(d.eval(self.t_view))
+            }
+            _ => *self.sim.state(),
+        };
+    }
+
+    /// One integrator step (the "single step" control).
+    pub fn step(&mut self) {
+        if self.failure.is_none() {
+            if let Err(e) = self.step_once() {
+                self.failure = Some(format!("stopped at t = {:.4} s: {e}", self.sim.t()));
+            }
+        }
+        self.t_view = self.sim.t();
+        self.view = *self.sim.state();
+    }
+
+    fn step_once(&mut self) -> Result<(), crate::sim::SimError> {
+        let mut before: Option<Sample> = None;
+        let info = self
+            .sim
+            .step_observed(f64::INFINITY, |sim, _| before = Some(sim.sample()))?;
+        self.last = Some(info.dense);
+        let after = self.sim.sample();
+        if info.mode_changed {
+            if let Some(b) = before {
+                self.metrics.observe(&b);
+                self.trace.push(b);
+            }
+        }
+        if after.state.to_array().iter().any(|v| v.abs() > DIVERGED) {
+            return Err(crate::sim::SolveError::NonFinite { t: after.t }.into());
+        }
+        self.metrics.observe(&after);
+        if info.mode_changed || after.t >= self.next_record {
+            self.trace.push(after);
+            self.next_record = after.t + RECORD_DT;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,134 @@
+//! Live plots (egui_plot): E2 against E2T with the mode switches marked,
+//! and the states or the inputs. Drawing is decimated to a bounded number
+//! of points, so a long run keeps its frame rate.
+
+use eframe::egui;
+use egui_plot::{HLine, Legend, Line, Plot, PlotPoints, VLine};
+
+use crate::control::Mode;
+use crate::model::wrap_pi;
+use crate::sim::Sample;
+
+use super::live::Live;
+
+/// Points drawn per series at most.
+const MAX_POINTS: usize = 1500;
+
+/// Which second plot is shown.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Second {
+    States,
+    Inputs,
+}
+
+/// User choices for the plots.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlotOptions {
+    /// Rolling window width (s); `None` shows the whole run.
+    pub window: Option<f64>,
+    pub second: Second,
+    /// Clip the input plot to ±this (N, N·m); `None` shows the true peaks.
+    pub clip_inputs: Option<f64>,
+}
+
+impl Default for PlotOptions {
+    fn default() -> Self {
+        Self {
+            window: Some(10.0),
+            second: Second::States,
+            clip_inputs: None,
+        }
+    }
+}
+
+fn series(samples: &[&Sample], f: impl Fn(&Sample) -> f64) -> PlotPoints<'static> {
+    let stride = samples.len().div_ceil(MAX_POINTS).max(1);
+    let mut pts: Vec<[f64; 2]> = samples
+        .iter()
+        .step_by(stride)
+        .map(|s| [s.t, f(s)])
+        .collect();
+    if let Some(last) = samples.last() {
+        pts.push([last.t, f(last)]);
+    }
+    PlotPoints::new(pts)
+}
+
+pub fn show(ui: &mut egui::Ui, live: &Live, opts: &PlotOptions) {
+    let t_now = live.t();
+    let t0 = opts.window.map_or(0.0, |w| (t_now - w).max(0.0));
+    let visible: Vec<&Sample> = live
+        .trace()
+        .iter()
+        .filter(|s| s.t >= t0 && s.t <= t_now)
+        .collect();
+    let link = egui::Id::unique("dipc-plots");
+    let x_max = opts.window.map_or(t_now.max(1.0), |w| t0 + w);
+    let h = (ui.available_height() * 0.5 - 6.0).max(80.0);
+    let e2t = live.controller().e2_target();
+    Plot::new("energy")
+        .height(h)
+        .legend(Legend::default())
+        .link_axis(link, [true, false])
+        .x_axis_label("t (s)")
+        .y_axis_label("J")
+        .include_y(0.0)
+        .include_y(e2t * 1.1)
+        .show(ui, |p| {
+            p.set_plot_bounds_x(t0..=x_max);
+            p.hline(HLine::new("E2T", e2t).color(egui::Color32::GRAY));
+            p.line(
+                Line::new("E2", series(&visible, |s| s.e2))
+                    .color(egui::Color32::from_rgb(0xd9, 0x53, 0x4f)),
+            );
+            for e in live
+                .controller()
+                .events()
+                .iter()
+                .filter(|e| e.t >= t0 && e.t <= t_now)
+            {
+                let (name, color) = match e.to {
+                    Mode::PumpCcw | Mode::PumpCw => {
+                        ("manoeuvre", egui::Color32::from_rgb(0x2e, 0x9e, 0x4f))
+                    }
+                    Mode::Brake => ("brake", egui::Color32::from_rgb(0xe0, 0x6c, 0x20)),
+                    Mode::Lqr => ("LQR", egui::Color32::from_rgb(0x3d, 0x7b, 0xe0)),
+                    _ => continue,
+                };
+                p.vline(VLine::new(name, e.t).color(color.gamma_multiply(0.6)));
+            }
+        });
+    let plot = Plot::new("second")
+        .height(h)
+        .legend(Legend::default())
+        .link_axis(link, [true, false])
+        .x_axis_label("t (s)");
+    match opts.second {
+        Second::States => {
+            plot.y_axis_label("m, rad").show(ui, |p| {
+                p.set_plot_bounds_x(t0..=x_max);
+                p.line(Line::new("x (m)", series(&visible, |s| s.state.x)));
+                p.line(Line::new(
+                    "θ1 − π/2",
+                    series(&visible, |s| {
+                        wrap_pi(s.state.th1 - std::f64::consts::FRAC_PI_2)
+                    }),
+                ));
+                p.line(Line::new(
+                    "θ2 (wrapped)",
+                    series(&visible, |s| wrap_pi(s.state.th2)),
+                ));
+            });
+        }
+        Second::Inputs => {
+            plot.y_axis_label("N, N·m").show(ui, |p| {
+                p.set_plot_bounds_x(t0..=x_max);
+                if let Some(c) = opts.clip_inputs {
+                    p.set_plot_bounds_y(-c..=c);
+                }
+                p.line(Line::new("u1 (N)", series(&visible, |s| s.u[0])));
+                p.line(Line::new("u2 (N·m)", series(&visible, |s| s.u[1])));
+            });
+        }
+    }
+}
