@@ -11,6 +11,9 @@ import path from 'node:path';
 const root = path.resolve(process.argv[2] ?? 'dist');
 const shot = path.resolve(process.argv[3] ?? 'target/smoke.png');
 const CART = [0x3d, 0x7b, 0xe0]; // render::Palette::CART_RGB
+// Link colours of render::Palette, light and dark themes.
+const LINK1 = [[204, 133, 26], [232, 163, 61]];
+const LINK2 = [[191, 56, 51], [217, 84, 79]];
 const TYPES = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm',
   '.css': 'text/css', '.svg': 'image/svg+xml', '.json': 'application/json' };
 
@@ -44,21 +47,31 @@ try {
   await page.goto(url);
   // The loading indicator is removed once eframe has started.
   await page.waitForSelector('#loading', { state: 'detached', timeout: 30000 });
-  // Let a few frames render.
-  await page.waitForTimeout(1500);
-  const started = Date.now() - t0;
+  await page.waitForFunction(() => window.__dipc && window.__dipc.frames >= 1, null, { timeout: 30000 });
+  const firstFrame = Date.now() - t0;
+  // Let the run play for a few seconds.
+  await page.waitForTimeout(4000);
+  const stats = await page.evaluate(() => window.__dipc);
   const errorBox = await page.$eval('#error', (e) => (e.hidden ? '' : e.textContent));
   check(errorBox === '', `no start-up error shown in the page ${errorBox ? `(${errorBox})` : ''}`);
   fs.mkdirSync(path.dirname(shot), { recursive: true });
   const png = PNG.sync.read(await page.screenshot({ path: shot }));
-  let cart = 0;
-  for (let i = 0; i < png.data.length; i += 4) {
-    const d = Math.abs(png.data[i] - CART[0]) + Math.abs(png.data[i + 1] - CART[1]) + Math.abs(png.data[i + 2] - CART[2]);
-    if (d < 12) cart++;
-  }
+  const count = (rgbs) => {
+    let n = 0;
+    for (let i = 0; i < png.data.length; i += 4) {
+      for (const c of rgbs) {
+        const d = Math.abs(png.data[i] - c[0]) + Math.abs(png.data[i + 1] - c[1]) + Math.abs(png.data[i + 2] - c[2]);
+        if (d < 12) { n++; break; }
+      }
+    }
+    return n;
+  };
+  const [cart, l1, l2] = [count([CART]), count(LINK1), count(LINK2)];
   check(cart > 400, `the scene shows the cart (${cart} pixels of its colour) — screenshot ${shot}`);
+  check(l1 > 100 && l2 > 100, `the scene shows both links (${l1} and ${l2} pixels)`);
+  check(stats.simT > 0.5 && stats.traceLen > 100, `the run plays and the plots have data (t = ${stats.simT.toFixed(2)} s, ${stats.traceLen} samples)`);
   check(errors.length === 0, `no console errors or panics${errors.length ? ':\n  ' + errors.join('\n  ') : ''}`);
-  console.log(`app started in ${started} ms (including 1500 ms of frames)`);
+  console.log(`first frame ${firstFrame} ms after navigation; ${stats.frames} frames; median frame CPU ${stats.frameCpuMs.toFixed(2)} ms`);
 } finally {
   await browser.close();
   server.close();

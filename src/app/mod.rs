@@ -33,6 +33,10 @@ pub enum StartError {
 const RAIL_HALF: f64 = 0.6;
 /// Frame times beyond this (s) are treated as a pause (tab in background).
 const MAX_FRAME_DT: f64 = 0.1;
+/// Frames in the CPU-time median.
+const FRAME_STATS: usize = 120;
+/// Below this width (points) the side panels start collapsed.
+const NARROW: f32 = 800.0;
 
 /// Top-level app state.
 pub struct DipcApp {
@@ -50,6 +54,9 @@ pub struct DipcApp {
     show_status: bool,
     /// The graphics backend wgpu chose (WebGPU, WebGL2/GL, Vulkan, …).
     backend: String,
+    /// CPU time of recent frames (s), newest last, for the About line.
+    frame_cpu: std::collections::VecDeque<f32>,
+    frames: u64,
 }
 
 impl DipcApp {
@@ -75,6 +82,8 @@ impl DipcApp {
             show_params: true,
             show_status: true,
             backend,
+            frame_cpu: std::collections::VecDeque::with_capacity(FRAME_STATS),
+            frames: 0,
         })
     }
 
@@ -85,6 +94,13 @@ impl DipcApp {
 
     pub fn is_playing(&self) -> bool {
         self.playing
+    }
+
+    /// Median CPU time of the recent frames (ms), as eframe measures it.
+    pub fn frame_cpu_ms(&self) -> Option<f64> {
+        let mut v: Vec<f32> = self.frame_cpu.iter().copied().collect();
+        v.sort_by(f32::total_cmp);
+        v.get(v.len() / 2).map(|s| *s as f64 * 1e3)
     }
 
     /// Why the edited scenario is not simulated, if it is invalid.
@@ -160,6 +176,12 @@ impl DipcApp {
                 .show(ui, |ui| {
                     ui.label(format!("dipc v{}", crate::VERSION));
                     ui.label(format!("Graphics: {}", self.backend));
+                    if let Some(ms) = self.frame_cpu_ms() {
+                        ui.label(format!(
+                            "Frame CPU: {ms:.2} ms (median of {})",
+                            self.frame_cpu.len()
+                        ));
+                    }
                     ui.label("Impulse-momentum swing-up of a double inverted pendulum on a cart.");
                 });
         });
@@ -201,7 +223,25 @@ impl DipcApp {
 }
 
 impl eframe::App for DipcApp {
-    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        if let Some(cpu) = frame.info().cpu_usage {
+            if self.frame_cpu.len() == FRAME_STATS {
+                self.frame_cpu.pop_front();
+            }
+            self.frame_cpu.push_back(cpu);
+        }
+        if self.frames == 0 && ui.ctx().content_rect().width() < NARROW {
+            self.show_params = false;
+            self.show_status = false;
+        }
+        self.frames += 1;
+        #[cfg(target_arch = "wasm32")]
+        web::publish_stats(
+            self.frames,
+            self.frame_cpu_ms(),
+            self.live.t(),
+            self.live.trace().len(),
+        );
         let dt = ui.input(|i| i.stable_dt as f64).min(MAX_FRAME_DT);
         if self.playing {
             self.live.advance(dt * self.speed);

@@ -40,3 +40,20 @@ pub fn start() {
         }
     });
 }
+
+/// Publishes frame statistics as `window.__dipc` for the browser tests:
+/// `{ frames, frameCpuMs, simT, traceLen }`.
+pub fn publish_stats(frames: u64, frame_cpu_ms: Option<f64>, sim_t: f64, trace_len: usize) {
+    let Some(window) = web_sys::window() else {
+        return;
+    };
+    let o = js_sys::Object::new();
+    let set = |k: &str, v: f64| {
+        let _ = js_sys::Reflect::set(&o, &k.into(), &v.into());
+    };
+    set("frames", frames as f64);
+    set("frameCpuMs", frame_cpu_ms.unwrap_or(f64::NAN));
+    set("simT", sim_t);
+    set("traceLen", trace_len as f64);
+    let _ = js_sys::Reflect::set(&window, &"__dipc".into(), &o);
+}
