@@ -29,6 +29,24 @@ pub enum StartError {
     Scenario(String),
 }
 
+/// Start-up choices.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StartOptions {
+    /// Playback speed (simulated seconds per second), 0.05 to 4. Default 0.5.
+    pub speed: f64,
+    /// Show the whole run in the plots instead of the last 10 s.
+    pub whole_run: bool,
+}
+
+impl Default for StartOptions {
+    fn default() -> Self {
+        Self {
+            speed: 0.5,
+            whole_run: false,
+        }
+    }
+}
+
 /// Half-length of the drawn rail (m).
 const RAIL_HALF: f64 = 0.6;
 /// Frame times beyond this (s) are treated as a pause (tab in background).
@@ -61,6 +79,15 @@ pub struct DipcApp {
 
 impl DipcApp {
     pub fn new(cc: &eframe::CreationContext<'_>) -> Result<Self, StartError> {
+        Self::with_options(cc, StartOptions::default())
+    }
+
+    /// As [`DipcApp::new`], with start-up choices (the web page reads them
+    /// from its query string, e.g. `?speed=4&window=all`).
+    pub fn with_options(
+        cc: &eframe::CreationContext<'_>,
+        start: StartOptions,
+    ) -> Result<Self, StartError> {
         let render_state = cc.wgpu_render_state.as_ref().ok_or(StartError::NoWgpu)?;
         SceneRenderer::install(render_state);
         let info = render_state.adapter.get_info();
@@ -77,8 +104,11 @@ impl DipcApp {
             invalid: None,
             live,
             playing: true,
-            speed: 0.5,
-            plot: PlotOptions::default(),
+            speed: start.speed.clamp(0.05, 4.0),
+            plot: PlotOptions {
+                window: if start.whole_run { None } else { Some(10.0) },
+                ..PlotOptions::default()
+            },
             show_params: true,
             show_status: true,
             backend,

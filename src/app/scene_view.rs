@@ -36,7 +36,7 @@ pub fn show(
             format!("u2 = {:+.2} N·m", overlay.u[1]),
         ),
         (
-            at(Vec2::new(rail_half as f32, -0.08)),
+            at(Vec2::new(-(rail_half as f32), -0.08)),
             format!("rail ±{rail_half:.1} m, ticks 0.1 m"),
         ),
     ];

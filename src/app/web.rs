@@ -8,7 +8,8 @@ const CANVAS_ID: &str = "dipc_canvas";
 /// Starts the app on `<canvas id="dipc_canvas">`.
 pub fn start() {
     eframe::WebLogger::init(log::LevelFilter::Info).ok();
-    wasm_bindgen_futures::spawn_local(async {
+    let start = start_options();
+    wasm_bindgen_futures::spawn_local(async move {
         let Some(document) = web_sys::window().and_then(|w| w.document()) else {
             return;
         };
@@ -20,7 +21,7 @@ pub fn start() {
                 .start(
                     canvas,
                     eframe::WebOptions::default(),
-                    Box::new(|cc| Ok(Box::new(super::DipcApp::new(cc)?))),
+                    Box::new(move |cc| Ok(Box::new(super::DipcApp::with_options(cc, start)?))),
                 )
                 .await
                 .map_err(|e| format!("{e:?}")),
@@ -39,6 +40,28 @@ pub fn start() {
             }
         }
     });
+}
+
+/// Reads `speed=` and `window=all` from the page's query string.
+fn start_options() -> super::StartOptions {
+    let mut o = super::StartOptions::default();
+    let search = web_sys::window()
+        .and_then(|w| w.location().search().ok())
+        .unwrap_or_default();
+    for pair in search.trim_start_matches('?').split('&') {
+        match pair.split_once('=') {
+            Some(("speed", v)) => {
+                if let Ok(s) = v.parse::<f64>() {
+                    if s.is_finite() {
+                        o.speed = s;
+                    }
+                }
+            }
+            Some(("window", "all")) => o.whole_run = true,
+            _ => {}
+        }
+    }
+    o
 }
 
 /// Publishes frame statistics as `window.__dipc` for the browser tests:

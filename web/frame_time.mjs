@@ -1,0 +1,40 @@
+// Frame CPU time in headless Chromium with 60 s of history on screen:
+// loads dist/ with ?speed=4&window=all, waits until 60 s are simulated,
+// then reads the app's own frame statistics (eframe's CPU time per frame,
+// median of 120 frames) and the frame rate over 3 s.
+import { chromium } from 'playwright-core';
+import http from 'node:http';
+import fs from 'node:fs';
+import path from 'node:path';
+
+const root = path.resolve(process.argv[2] ?? 'dist');
+const TYPES = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm', '.css': 'text/css', '.svg': 'image/svg+xml' };
+const server = http.createServer((req, res) => {
+  const rel = decodeURIComponent(new URL(req.url, 'http://x').pathname);
+  const file = path.join(root, rel === '/' ? 'index.html' : rel);
+  if (!file.startsWith(root) || !fs.existsSync(file)) { res.writeHead(404); res.end(); return; }
+  res.writeHead(200, { 'content-type': TYPES[path.extname(file)] ?? 'application/octet-stream' });
+  fs.createReadStream(file).pipe(res);
+});
+await new Promise((ok) => server.listen(0, '127.0.0.1', ok));
+const browser = await chromium.launch({
+  executablePath: '/usr/bin/chromium', headless: true,
+  args: ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+    '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+});
+try {
+  const page = await (await browser.newContext({ viewport: { width: 1280, height: 800 } })).newPage();
+  const t0 = Date.now();
+  await page.goto(`http://127.0.0.1:${server.address().port}/?speed=4&window=all`);
+  await page.waitForFunction(() => window.__dipc && window.__dipc.frames >= 1, null, { timeout: 30000 });
+  console.log(`first frame: ${Date.now() - t0} ms after navigation`);
+  await page.waitForFunction(() => window.__dipc.simT >= 60, null, { timeout: 120000, polling: 500 });
+  const a = await page.evaluate(() => ({ ...window.__dipc, now: performance.now() }));
+  await page.waitForTimeout(3000);
+  const b = await page.evaluate(() => ({ ...window.__dipc, now: performance.now() }));
+  const fps = (b.frames - a.frames) / ((b.now - a.now) / 1000);
+  console.log(`history ${b.simT.toFixed(1)} s (${b.traceLen} samples): median frame CPU ${b.frameCpuMs.toFixed(2)} ms, ${fps.toFixed(1)} fps`);
+} finally {
+  await browser.close();
+  server.close();
+}
