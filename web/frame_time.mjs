@@ -2,30 +2,14 @@
 // loads dist/ with ?speed=4&window=all, waits until 60 s are simulated,
 // then reads the app's own frame statistics (eframe's CPU time per frame,
 // median of 120 frames) and the frame rate over 3 s.
-import { chromium } from 'playwright-core';
-import http from 'node:http';
-import fs from 'node:fs';
-import path from 'node:path';
+import { serve, launch } from './harness.mjs';
 
-const root = path.resolve(process.argv[2] ?? 'dist');
-const TYPES = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm', '.css': 'text/css', '.svg': 'image/svg+xml' };
-const server = http.createServer((req, res) => {
-  const rel = decodeURIComponent(new URL(req.url, 'http://x').pathname);
-  const file = path.join(root, rel === '/' ? 'index.html' : rel);
-  if (!file.startsWith(root) || !fs.existsSync(file)) { res.writeHead(404); res.end(); return; }
-  res.writeHead(200, { 'content-type': TYPES[path.extname(file)] ?? 'application/octet-stream' });
-  fs.createReadStream(file).pipe(res);
-});
-await new Promise((ok) => server.listen(0, '127.0.0.1', ok));
-const browser = await chromium.launch({
-  executablePath: '/usr/bin/chromium', headless: true,
-  args: ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-    '--disable-background-networking', '--disable-component-update', '--disable-sync'],
-});
+const server = await serve(process.argv[2] ?? 'dist');
+const browser = await launch();
 try {
   const page = await (await browser.newContext({ viewport: { width: 1280, height: 800 } })).newPage();
   const t0 = Date.now();
-  await page.goto(`http://127.0.0.1:${server.address().port}/?speed=4&window=all`);
+  await page.goto(`${server.url}?speed=4&window=all`);
   await page.waitForFunction(() => window.__dipc && window.__dipc.frames >= 1, null, { timeout: 30000 });
   console.log(`first frame: ${Date.now() - t0} ms after navigation`);
   await page.waitForFunction(() => window.__dipc.simT >= 60, null, { timeout: 120000, polling: 500 });

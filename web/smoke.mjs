@@ -2,49 +2,30 @@
 // headless Chromium through playwright-core, waits for the app's first
 // frames, fails on any console error or panic, saves a screenshot under
 // target/, and checks that the wgpu scene drew the cart (its colour).
-import { chromium } from 'playwright-core';
 import { PNG } from 'pngjs';
-import http from 'node:http';
 import fs from 'node:fs';
 import path from 'node:path';
+import { serve, launch } from './harness.mjs';
 
-const root = path.resolve(process.argv[2] ?? 'dist');
 const shot = path.resolve(process.argv[3] ?? 'target/smoke.png');
 const CART = [0x3d, 0x7b, 0xe0]; // render::Palette::CART_RGB
 // Link colours of render::Palette, light and dark themes.
 const LINK1 = [[204, 133, 26], [232, 163, 61]];
 const LINK2 = [[191, 56, 51], [217, 84, 79]];
-const TYPES = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm',
-  '.css': 'text/css', '.svg': 'image/svg+xml', '.json': 'application/json' };
-
-const server = http.createServer((req, res) => {
-  const rel = decodeURIComponent(new URL(req.url, 'http://x').pathname);
-  let file = path.join(root, rel === '/' ? 'index.html' : rel);
-  if (!file.startsWith(root) || !fs.existsSync(file)) { res.writeHead(404); res.end(); return; }
-  res.writeHead(200, { 'content-type': TYPES[path.extname(file)] ?? 'application/octet-stream' });
-  fs.createReadStream(file).pipe(res);
-});
-await new Promise((ok) => server.listen(0, '127.0.0.1', ok));
-const url = `http://127.0.0.1:${server.address().port}/`;
+const server = await serve(process.argv[2] ?? 'dist');
 
 const failures = [];
 let passed = 0;
 const check = (ok, what) => { if (ok) { passed++; console.log(`ok   ${what}`); } else { failures.push(what); console.log(`FAIL ${what}`); } };
 
-// playwright gives Chromium a new empty profile directory of its own.
-const browser = await chromium.launch({
-  executablePath: '/usr/bin/chromium',
-  headless: true,
-  args: ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-    '--disable-background-networking', '--disable-component-update', '--disable-sync'],
-});
+const browser = await launch();
 try {
   const page = await (await browser.newContext({ viewport: { width: 1100, height: 700 } })).newPage();
   const errors = [];
   page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
   page.on('pageerror', (e) => errors.push(String(e)));
   const t0 = Date.now();
-  await page.goto(url);
+  await page.goto(server.url);
   // The loading indicator is removed once eframe has started.
   await page.waitForSelector('#loading', { state: 'detached', timeout: 30000 });
   await page.waitForFunction(() => window.__dipc && window.__dipc.frames >= 1, null, { timeout: 30000 });

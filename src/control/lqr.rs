@@ -7,7 +7,7 @@
 use nalgebra::{DMatrix, SMatrix, SVector};
 
 use super::{Law, Output};
-use crate::model::{linear, wrap_pi, Params, State};
+use crate::model::{linear, Params, State};
 
 type M6 = SMatrix<f64, 6, 6>;
 type M12 = SMatrix<f64, 12, 12>;
@@ -142,20 +142,8 @@ impl Lqr {
         Ok(Self { k, p })
     }
 
-    /// The deviation from the upright with angles wrapped into (−π, π].
-    pub fn error(s: &State) -> SVector<f64, 6> {
-        SVector::<f64, 6>::from([
-            s.x,
-            s.xd,
-            wrap_pi(s.th1 - std::f64::consts::FRAC_PI_2),
-            s.th1d,
-            wrap_pi(s.th2),
-            s.th2d,
-        ])
-    }
-
     pub fn output(&self, s: &State) -> Output {
-        let u = -(self.k * Self::error(s));
+        let u = -(self.k * SVector::<f64, 6>::from(s.upright_error()));
         Output {
             u: [u[0], u[1]],
             law: Law::Lqr,

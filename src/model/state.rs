@@ -60,6 +60,19 @@ impl State {
         [self.xd, self.th1d, self.th2d]
     }
 
+    /// The deviation from the upright, angles wrapped into (−π, π]: the
+    /// error LQR acts on and the stabilisation test reads.
+    pub fn upright_error(&self) -> [f64; 6] {
+        [
+            self.x,
+            self.xd,
+            super::wrap_pi(self.th1 - FRAC_PI_2),
+            self.th1d,
+            super::wrap_pi(self.th2),
+            self.th2d,
+        ]
+    }
+
     pub fn is_finite(&self) -> bool {
         self.to_array().iter().all(|v| v.is_finite())
     }

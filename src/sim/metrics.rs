@@ -8,7 +8,7 @@
 
 use super::{Sample, StepInfo};
 use crate::control::Controller;
-use crate::model::{wrap_pi, State};
+use crate::model::State;
 
 use super::Simulation;
 
@@ -92,13 +92,5 @@ impl Metrics {
 
 /// Within [`STABLE_TOL`] of the upright equilibrium in every component.
 pub fn near_upright(s: &State) -> bool {
-    let e = [
-        s.x,
-        s.xd,
-        wrap_pi(s.th1 - std::f64::consts::FRAC_PI_2),
-        s.th1d,
-        wrap_pi(s.th2),
-        s.th2d,
-    ];
-    e.iter().all(|v| v.abs() < STABLE_TOL)
+    s.upright_error().iter().all(|v| v.abs() < STABLE_TOL)
 }
