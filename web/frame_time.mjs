@@ -7,7 +7,7 @@ import { serve, launch } from './harness.mjs';
 const server = await serve(process.argv[2] ?? 'dist');
 const browser = await launch();
 try {
-  const page = await (await browser.newContext({ viewport: { width: 1280, height: 800 } })).newPage();
+  const page = await (await browser.newContext({ viewport: { width: Number(process.env.W ?? 1280), height: Number(process.env.H ?? 800) } })).newPage();
   const t0 = Date.now();
   await page.goto(`${server.url}?speed=4&window=all`);
   await page.waitForFunction(() => window.__dipc && window.__dipc.frames >= 1, null, { timeout: 30000 });
