@@ -49,7 +49,7 @@ pub fn show(
     let color = ui.visuals().text_color();
     for (i, (pos, text)) in labels.into_iter().enumerate() {
         let align = if i == 2 {
-            egui::Align2::RIGHT_TOP
+            egui::Align2::LEFT_TOP
         } else {
             egui::Align2::CENTER_TOP
         };

@@ -27,10 +27,12 @@ pub fn start() {
                 .map_err(|e| format!("{e:?}")),
             None => Err(format!("the page has no <canvas id=\"{CANVAS_ID}\">")),
         };
-        if let Some(loading) = document.get_element_by_id("loading") {
-            loading.remove();
-        }
+        // On success the loading text goes with the first painted frame
+        // (see `publish_stats`); on failure it gives way to the message.
         if let Err(message) = result {
+            if let Some(loading) = document.get_element_by_id("loading") {
+                loading.remove();
+            }
             log::error!("dipc failed to start: {message}");
             if let Some(error) = document.get_element_by_id("error") {
                 error.set_text_content(Some(&format!(
@@ -64,7 +66,8 @@ fn start_options() -> super::StartOptions {
     o
 }
 
-/// Publishes frame statistics as `window.__dipc` for the browser tests:
+/// Removes the loading text on the first frame, and publishes frame
+/// statistics as `window.__dipc` for the browser tests:
 /// `{ frames, frameCpuMs, simT, traceLen }`.
 pub fn publish_stats(frames: u64, frame_cpu_ms: Option<f64>, sim_t: f64, trace_len: usize) {
     let Some(window) = web_sys::window() else {

@@ -184,11 +184,21 @@ impl Scene {
         let v = |xy: [f64; 2]| Vec2::new(xy[0] as f32, xy[1] as f32);
         let cart = v(p.cart);
         let mut under = Vec::new();
-        // The α window: two rays from joint 1 at π/2 ± α.
+        // The α window: two rays from joint 1 at π/2 ± α, joined by an arc.
         let reach = (params.l1 * 1.15) as f32;
-        for a in [overlay.alpha, -overlay.alpha] {
-            let dir = Vec2::from_angle(std::f32::consts::FRAC_PI_2 + a as f32);
+        let alpha = overlay.alpha as f32;
+        for a in [alpha, -alpha] {
+            let dir = Vec2::from_angle(std::f32::consts::FRAC_PI_2 + a);
             under.push(Shape::bar(cart, cart + dir * reach, 0.006, palette.window));
+        }
+        let arc_dots = ((alpha * reach / 0.012).ceil() as usize).clamp(2, 200);
+        for i in 0..=arc_dots {
+            let a = std::f32::consts::FRAC_PI_2 - alpha + 2.0 * alpha * i as f32 / arc_dots as f32;
+            under.push(Shape::disc(
+                cart + Vec2::from_angle(a) * reach,
+                0.004,
+                palette.window,
+            ));
         }
         // Trail of link 2's tip, fading towards the past.
         let n = overlay.trail.len().max(1) as f32;
