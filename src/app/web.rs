@@ -73,6 +73,14 @@ pub fn publish_stats(frames: u64, frame_cpu_ms: Option<f64>, sim_t: f64, trace_l
     let Some(window) = web_sys::window() else {
         return;
     };
+    if frames == 1 {
+        if let Some(loading) = window
+            .document()
+            .and_then(|d| d.get_element_by_id("loading"))
+        {
+            loading.remove();
+        }
+    }
     let o = js_sys::Object::new();
     let set = |k: &str, v: f64| {
         let _ = js_sys::Reflect::set(&o, &k.into(), &v.into());
