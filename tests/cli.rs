@@ -280,3 +280,91 @@ fn bad_gains_are_one_line_errors() {
         "expected computed, printed",
     );
 }
+
+#[test]
+fn a_sweep_cell_equals_a_single_run_with_the_same_gains() {
+    let (csv, json) = (tmp("cell.csv"), tmp("cell.json"));
+    let out = dipc(&[
+        "sweep",
+        "--preset",
+        "paper",
+        "--x",
+        "k1=0.7:1.3:3",
+        "--y",
+        "alpha=0.15:0.15:1",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let last = stdout.trim_end().lines().last().unwrap();
+    assert!(
+        last.starts_with("cells=3 stabilised=") && last.contains(" wall_ms="),
+        "{last}"
+    );
+    let (header, rows) = rows(&csv);
+    assert_eq!(rows.len(), 3);
+    let row = rows
+        .iter()
+        .find(|r| r[0] == "1.3")
+        .expect("the k1 = 1.3 cell");
+    let out = dipc(&[
+        "simulate",
+        "--preset",
+        "paper",
+        "--gain",
+        "k1=1.3,alpha=0.15",
+        "--quiet",
+        "--json",
+        json.to_str().unwrap(),
+    ]);
+    assert!(out.status.success());
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    for key in [
+        "t_lqr",
+        "max_abs_u1",
+        "max_abs_u2",
+        "max_abs_u1_sampled_10ms",
+        "max_abs_x",
+        "n_maneuvers",
+    ] {
+        let col = header.iter().position(|h| h == key).unwrap();
+        let cell: f64 = row[col].parse().unwrap();
+        assert_eq!(
+            cell,
+            v[key].as_f64().unwrap(),
+            "{key}: the same code path gives the same bits"
+        );
+    }
+    assert_eq!(
+        row[header.iter().position(|h| h == "stabilised").unwrap()],
+        v["stabilised"].to_string()
+    );
+}
+
+#[test]
+fn bad_sweep_axes_are_one_line_errors() {
+    let csv = tmp("bad.csv");
+    let c = csv.to_str().unwrap();
+    assert_one_line_error(
+        &dipc(&["sweep", "--x", "k9=1:2:3", "--y", "k1=1:2:2", "--csv", c]),
+        "neither a gain nor a parameter",
+    );
+    assert_one_line_error(
+        &dipc(&["sweep", "--x", "k1=1:2", "--y", "k3=1:2:2", "--csv", c]),
+        "expected NAME=FROM:TO:N",
+    );
+    assert_one_line_error(
+        &dipc(&["sweep", "--x", "k1=1:2:0", "--y", "k3=1:2:2", "--csv", c]),
+        "N an integer",
+    );
+    assert_one_line_error(
+        &dipc(&["sweep", "--x", "k1=1:2:2", "--y", "k1=1:2:2", "--csv", c]),
+        "the same name",
+    );
+}

@@ -13,6 +13,7 @@ mod cli {
     mod plot;
     mod report;
     mod simulate;
+    mod sweep;
 
     use std::process::ExitCode;
 
@@ -40,6 +41,7 @@ mod cli {
             Command::Simulate(args) => simulate::run(&args),
             Command::Bench(args) => bench::run(&args),
             Command::Plot(args) => plot::run(&args),
+            Command::Sweep(args) => sweep::run(&args),
         };
         match result {
             Ok(()) => ExitCode::SUCCESS,

@@ -5,7 +5,9 @@ pub mod csv;
 pub mod dopri5;
 pub mod metrics;
 pub mod rk4;
+pub mod run;
 mod simulation;
+pub mod sweep;
 mod trace;
 
 pub use dopri5::{Dense, Options, SolveError, Stats};

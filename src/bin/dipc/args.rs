@@ -27,6 +27,8 @@ pub enum Command {
     Bench(BenchArgs),
     /// Run a scenario and draw states, inputs and E2 vs E2T into a PNG.
     Plot(Box<PlotArgs>),
+    /// Sweep two gains or parameters over a grid; one CSV row per cell.
+    Sweep(SweepArgs),
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -148,6 +150,38 @@ pub struct PlotArgs {
     /// Clip the u2 axis to ±this (N·m). Default: 1.2 × the sampled peak.
     #[arg(long)]
     pub clip_u2: Option<f64>,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum SweepController {
+    /// The paper's impulse-momentum swing-up with LQR hand-over.
+    SwingUp,
+}
+
+#[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
+pub struct SweepArgs {
+    /// Scenario every cell starts from.
+    #[arg(long, value_enum, default_value = "paper")]
+    pub preset: Preset,
+    /// First axis, NAME=FROM:TO:N (a gain such as k1, k3, alpha, or a parameter).
+    #[arg(long)]
+    pub x: String,
+    /// Second axis, NAME=FROM:TO:N.
+    #[arg(long)]
+    pub y: String,
+    /// The controller of every cell.
+    #[arg(long, value_enum, default_value = "swing-up")]
+    pub controller: SweepController,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Simulated time per cell (s).
+    #[arg(long, default_value_t = 6.0)]
+    pub t_end: f64,
+    /// Where to write one row per cell.
+    #[arg(long)]
+    pub csv: PathBuf,
 }
 
 #[derive(clap::Args)]

@@ -7,6 +7,7 @@ use std::time::Instant;
 use dipc::control::{Constant, Controller, Gains, Passive, SwingUp};
 use dipc::model::{energy, Params, State};
 use dipc::sim::csv::CsvWriter;
+use dipc::sim::run::{self, Rows};
 use dipc::sim::{Metrics, Options, Sample, Simulation};
 
 use super::args::{ControllerKind, SimulateArgs};
@@ -129,44 +130,11 @@ fn integrate<C: Controller>(
         }
     };
     let mut metrics = Metrics::new(args.peak_dt);
-    let first = sim.sample();
-    metrics.observe(&first);
-    write(&mut csv, &first);
-    let mut next_k: u64 = 1;
-    while sim.t() < args.t_end {
-        let mut before: Option<Sample> = None;
-        let mut grid = Vec::new();
-        let info = sim
-            .step_observed(args.t_end, |sim, info| {
-                metrics.observe_grid(sim, info);
-                match args.csv_dt {
-                    Some(dt) => loop {
-                        let t = next_k as f64 * dt;
-                        if t > info.t * (1.0 + 1e-12) || t > args.t_end * (1.0 + 1e-12) {
-                            break;
-                        }
-                        let s = State::from_array(info.dense.eval(t.min(info.t)));
-                        grid.push(sim.sample_at(t, &s));
-                        next_k += 1;
-                    },
-                    None => before = Some(sim.sample()),
-                }
-            })
-            .map_err(|e| e.to_string())?;
-        let after = sim.sample();
-        if let Some(b) = before.filter(|_| info.mode_changed) {
-            metrics.observe(&b);
-            write(&mut csv, &b);
-        }
-        metrics.observe(&after);
-        if args.csv_dt.is_some() {
-            for s in &grid {
-                write(&mut csv, s);
-            }
-        } else {
-            write(&mut csv, &after);
-        }
-    }
+    let rows_kind = args.csv_dt.map_or(Rows::Steps, Rows::Grid);
+    run::run(&mut sim, args.t_end, &mut metrics, rows_kind, |s| {
+        write(&mut csv, s)
+    })
+    .map_err(|e| e.to_string())?;
     if let Some(e) = io_error {
         return Err(format!("writing CSV: {e}"));
     }

@@ -1,0 +1,98 @@
+//! `dipc sweep`: every cell of a two-axis grid is a full swing-up, run by
+//! the library's sweep (the `simulate` code path), in parallel with rayon.
+
+use std::time::Instant;
+
+use rayon::prelude::*;
+
+use dipc::sim::sweep::{self, Axis, Base, Cell};
+
+use super::args::SweepArgs;
+use super::simulate::write_file;
+
+/// Columns after the two axis columns (keys as in `simulate --json`).
+const COLUMNS: [&str; 11] = [
+    "stabilised",
+    "t_lqr",
+    "t_E2_reaches_E2T",
+    "max_abs_u1",
+    "max_abs_u2",
+    "max_abs_u1_sampled_10ms",
+    "max_abs_u2_sampled_10ms",
+    "max_abs_x",
+    "max_abs_x_swingup",
+    "n_maneuvers",
+    "error",
+];
+
+pub fn run(args: &SweepArgs) -> Result<(), String> {
+    let x = Axis::parse(&args.x).map_err(|e| e.to_string())?;
+    let y = Axis::parse(&args.y).map_err(|e| e.to_string())?;
+    if x.name == y.name {
+        return Err(format!("--x and --y sweep the same name `{}`", x.name));
+    }
+    if !(args.t_end.is_finite() && args.t_end > 0.0) {
+        return Err(format!("--t-end must be positive, got {}", args.t_end));
+    }
+    let base = Base {
+        params: dipc::model::Params::paper(),
+        gains: args.preset.gains(),
+        initial: args.preset.initial(),
+        t_end: args.t_end,
+        peak_dt: 0.01,
+    };
+    let threads = args.threads.unwrap_or(0);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| e.to_string())?;
+    let started = Instant::now();
+    let idx: Vec<(usize, usize)> = (0..y.n)
+        .flat_map(|j| (0..x.n).map(move |i| (i, j)))
+        .collect();
+    let cells: Vec<Cell> = pool.install(|| {
+        idx.par_iter()
+            .map(|&(i, j)| sweep::cell(&base, &x, i, &y, j))
+            .collect()
+    });
+    let wall_ms = started.elapsed().as_secs_f64() * 1e3;
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let header: Vec<&str> = [x.name.as_str(), y.name.as_str()]
+        .into_iter()
+        .chain(COLUMNS)
+        .collect();
+    w.write_record(&header).map_err(|e| e.to_string())?;
+    let opt = |v: Option<f64>| v.map(|v| v.to_string()).unwrap_or_default();
+    for c in &cells {
+        let m = c.metrics.as_ref();
+        let rec = [
+            c.x.to_string(),
+            c.y.to_string(),
+            m.is_some_and(|m| m.stabilised() && c.error.is_none())
+                .to_string(),
+            opt(m.and_then(|m| m.t_lqr)),
+            opt(c.t_energy),
+            opt(m.map(|m| m.max_abs_u1)),
+            opt(m.map(|m| m.max_abs_u2)),
+            opt(m.map(|m| m.max_abs_u1_sampled)),
+            opt(m.map(|m| m.max_abs_u2_sampled)),
+            opt(m.map(|m| m.max_abs_x)),
+            opt(m.map(|m| m.max_abs_x_swingup)),
+            c.n_maneuvers.to_string(),
+            c.error.clone().unwrap_or_default(),
+        ];
+        w.write_record(&rec).map_err(|e| e.to_string())?;
+    }
+    let bytes = w.into_inner().map_err(|e| e.to_string())?;
+    write_file(&args.csv, &bytes)?;
+    let stabilised = cells
+        .iter()
+        .filter(|c| c.error.is_none() && c.metrics.as_ref().is_some_and(|m| m.stabilised()))
+        .count();
+    println!("threads={}", pool.current_num_threads());
+    println!(
+        "cells={} stabilised={stabilised} wall_ms={wall_ms:.1}",
+        cells.len()
+    );
+    Ok(())
+}

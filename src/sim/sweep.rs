@@ -1,0 +1,131 @@
+//! Gain sweeps: a grid over two gains or parameters, each cell a full
+//! swing-up run through [`super::run::run`] — the code path of `dipc
+//! simulate`, so a cell's metrics equal a single run's exactly.
+
+use crate::control::{Gains, SwingUp};
+use crate::model::{Params, State};
+
+use super::run::{run, Rows};
+use super::{Metrics, Options, Simulation};
+
+/// Why a sweep could not be set up.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum SweepError {
+    #[error("axis `{0}`: expected NAME=FROM:TO:N")]
+    Syntax(String),
+    #[error("axis `{0}`: FROM, TO must be finite numbers and N an integer from 1 to 1000")]
+    Range(String),
+    #[error("`{0}` is neither a gain nor a parameter")]
+    Unknown(String),
+}
+
+/// One axis of the grid: N values from FROM to TO inclusive.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Axis {
+    pub name: String,
+    pub from: f64,
+    pub to: f64,
+    pub n: usize,
+}
+
+impl Axis {
+    /// Parses `NAME=FROM:TO:N`; NAME is any gain (k1, k2, k3, alpha, …) or
+    /// parameter (m0 … I2, g).
+    pub fn parse(s: &str) -> Result<Self, SweepError> {
+        let syntax = || SweepError::Syntax(s.to_owned());
+        let (name, spec) = s.split_once('=').ok_or_else(syntax)?;
+        let parts: Vec<&str> = spec.split(':').collect();
+        let [from, to, n] = parts[..] else {
+            return Err(syntax());
+        };
+        let range = || SweepError::Range(s.to_owned());
+        let (from, to) = (
+            from.trim().parse::<f64>().map_err(|_| range())?,
+            to.trim().parse::<f64>().map_err(|_| range())?,
+        );
+        let n = n.trim().parse::<usize>().map_err(|_| range())?;
+        if !(from.is_finite() && to.is_finite()) || n == 0 || n > 1000 {
+            return Err(range());
+        }
+        let name = name.trim().to_owned();
+        if Gains::default().get(&name).is_err() && Params::paper().get(&name).is_err() {
+            return Err(SweepError::Unknown(name));
+        }
+        Ok(Self { name, from, to, n })
+    }
+
+    pub fn value(&self, i: usize) -> f64 {
+        if self.n == 1 {
+            self.from
+        } else {
+            self.from + (self.to - self.from) * i as f64 / (self.n - 1) as f64
+        }
+    }
+}
+
+/// The starting point every cell shares.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Base {
+    pub params: Params,
+    pub gains: Gains,
+    pub initial: State,
+    pub t_end: f64,
+    /// Grid spacing of the "sampled" peaks (s).
+    pub peak_dt: f64,
+}
+
+/// The result of one cell.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Cell {
+    pub x: f64,
+    pub y: f64,
+    pub metrics: Option<Metrics>,
+    pub n_maneuvers: usize,
+    pub t_energy: Option<f64>,
+    /// Why the cell did not run or stopped (invalid values, solver failure).
+    pub error: Option<String>,
+}
+
+fn apply(params: &mut Params, gains: &mut Gains, name: &str, v: f64) {
+    if gains.set(name, v).is_err() {
+        let _ = params.set(name, v);
+    }
+}
+
+/// Runs the cell at grid indices (i, j).
+pub fn cell(base: &Base, x: &Axis, i: usize, y: &Axis, j: usize) -> Cell {
+    let (xv, yv) = (x.value(i), y.value(j));
+    let (mut params, mut gains) = (base.params, base.gains);
+    apply(&mut params, &mut gains, &x.name, xv);
+    apply(&mut params, &mut gains, &y.name, yv);
+    let mut out = Cell {
+        x: xv,
+        y: yv,
+        metrics: None,
+        n_maneuvers: 0,
+        t_energy: None,
+        error: None,
+    };
+    let c = match SwingUp::new(params, gains, &base.initial) {
+        Ok(c) => c,
+        Err(e) => {
+            out.error = Some(e.to_string());
+            return out;
+        }
+    };
+    let mut sim = match Simulation::new(params, c, base.initial, Options::default()) {
+        Ok(s) => s,
+        Err(e) => {
+            out.error = Some(e.to_string());
+            return out;
+        }
+    };
+    let mut m = Metrics::new(base.peak_dt);
+    if let Err(e) = run(&mut sim, base.t_end, &mut m, Rows::Steps, |_| {}) {
+        out.error = Some(e.to_string());
+    }
+    out.n_maneuvers = sim.controller().maneuvers().len();
+    out.t_energy = sim.controller().t_energy_reached();
+    out.metrics = Some(m);
+    out
+}
