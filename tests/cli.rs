@@ -368,3 +368,51 @@ fn bad_sweep_axes_are_one_line_errors() {
         "the same name",
     );
 }
+
+#[test]
+fn realism_flags_saturate_stop_at_the_rail_and_mismatch() {
+    let json = tmp("sat.json");
+    let out = dipc(&[
+        "simulate",
+        "--u1-max",
+        "40",
+        "--u2-max",
+        "15",
+        "--t-end",
+        "3",
+        "--quiet",
+        "--json",
+        json.to_str().unwrap(),
+    ]);
+    assert!(out.status.success());
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert!(v["max_abs_u1"].as_f64().unwrap() <= 40.0 && v["max_abs_u2"].as_f64().unwrap() <= 15.0);
+    // A rail too short for the stabilisation stops the run: exit 3, one
+    // line, and the metrics up to that instant are still written.
+    let out = dipc(&[
+        "simulate",
+        "--rail",
+        "0.03",
+        "--quiet",
+        "--json",
+        json.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(3));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.trim_end().lines().count() == 1 && err.contains("end of the rail"),
+        "{err}"
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert!(v["failure"].as_str().unwrap().contains("rail") && v["t_end"].as_f64().unwrap() < 6.0);
+    assert_one_line_error(
+        &dipc(&["simulate", "--believe", "m2=-1"]),
+        "--believe: m2 must be positive",
+    );
+    assert_one_line_error(
+        &dipc(&["simulate", "--u1-max", "0"]),
+        "--u1-max must be positive",
+    );
+}

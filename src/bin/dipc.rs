@@ -38,7 +38,13 @@ mod cli {
             }
         };
         let result = match cli.command {
-            Command::Simulate(args) => simulate::run(&args),
+            Command::Simulate(args) => match simulate::run(&args) {
+                Ok(Some(why)) => {
+                    eprintln!("run stopped: {why}");
+                    return ExitCode::from(3);
+                }
+                other => other.map(|_| ()),
+            },
             Command::Bench(args) => bench::run(&args),
             Command::Plot(args) => plot::run(&args),
             Command::Sweep(args) => sweep::run(&args),

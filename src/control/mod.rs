@@ -8,12 +8,14 @@ pub mod laws;
 pub mod lqr;
 mod open_loop;
 mod raise;
+mod realism;
 mod swing_up;
 
 pub use gains::{EnergyTarget, GainError, Gains};
 pub use lqr::{Lqr, LqrError, LqrWeights};
 pub use open_loop::{Constant, Passive};
 pub use raise::RaisePlan;
+pub use realism::{Noise, Realism, Realistic};
 pub use swing_up::{Maneuver, Mode, ModeEvent, SwingUp, SwingUpError};
 
 use crate::model::State;
@@ -58,7 +60,7 @@ pub struct Output {
 }
 
 /// How many guard functions a controller may report.
-pub const MAX_GUARDS: usize = 3;
+pub const MAX_GUARDS: usize = 4;
 
 /// A feedback law, evaluated at every integrator stage.
 pub trait Controller {
@@ -81,4 +83,9 @@ pub trait Controller {
 
     /// The current mode's name (the CSV's `mode` column).
     fn mode(&self) -> &'static str;
+
+    /// Why the run must stop (e.g. the cart hit the end of the rail).
+    fn failure(&self) -> Option<&str> {
+        None
+    }
 }

@@ -60,6 +60,9 @@ pub fn run<C: Controller>(
             Rows::Steps => sink(&after),
             Rows::Grid(_) => grid.iter().for_each(&mut sink),
         }
+        if let Some(why) = sim.controller().failure() {
+            return Err(SimError::Stopped(why.to_owned()));
+        }
     }
     Ok(())
 }

@@ -16,6 +16,8 @@ pub enum SimError {
     InitialState,
     #[error(transparent)]
     Solver(#[from] SolveError),
+    #[error("{0}")]
+    Stopped(String),
 }
 
 /// What one call of [`Simulation::step`] did.

@@ -127,6 +127,25 @@ pub struct SimulateArgs {
     /// Joint-1 torque for --controller constant (N·m).
     #[arg(long, default_value_t = 0.0)]
     pub u2: f64,
+    /// Saturate the cart force at ±this (N) (swing-up only).
+    #[arg(long)]
+    pub u1_max: Option<f64>,
+    /// Saturate the joint torque at ±this (N·m) (swing-up only).
+    #[arg(long)]
+    pub u2_max: Option<f64>,
+    /// Rail half-length (m): the run stops when the cart reaches an end.
+    #[arg(long)]
+    pub rail: Option<f64>,
+    /// Measurement noise σ per state, SX,SXD,STH1,STH1D,STH2,STH2D (swing-up only).
+    #[arg(long, value_parser = parse_state_sigma)]
+    pub noise: Option<[f64; 6]>,
+    /// Seed of the measurement noise.
+    #[arg(long, default_value_t = 1)]
+    pub noise_seed: u64,
+    /// Model mismatch: the controller believes this parameter value, e.g.
+    /// --believe m2=0.12 (repeatable; the plant keeps --param's).
+    #[arg(long = "believe", value_parser = parse_param)]
+    pub believe: Vec<(String, f64)>,
     /// Grid spacing (s) of the "sampled" input peaks in the metrics.
     #[arg(long, default_value_t = 0.01)]
     pub peak_dt: f64,
@@ -215,6 +234,10 @@ fn parse_state(s: &str) -> Result<State, String> {
     } else {
         Err("every component must be finite".into())
     }
+}
+
+fn parse_state_sigma(s: &str) -> Result<[f64; 6], String> {
+    parse_state(s).map(|st| st.to_array())
 }
 
 fn parse_pair(s: &str) -> Result<(String, f64), String> {

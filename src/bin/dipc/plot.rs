@@ -36,8 +36,8 @@ pub fn run(args: &PlotArgs) -> Result<(), String> {
         Run::Constant(d) => (&d.rows, None, 0, None),
         Run::SwingUp(d) => (
             &d.rows,
-            Some(d.sim.controller().e2_target()),
-            d.sim.controller().maneuvers().len(),
+            Some(d.sim.controller().inner.e2_target()),
+            d.sim.controller().inner.maneuvers().len(),
             d.metrics.t_lqr,
         ),
     };

@@ -84,6 +84,10 @@ pub fn metrics_json<C: Controller>(
     o.insert("rejected_steps".into(), json!(st.rejected));
     o.insert("evaluations".into(), json!(st.evaluations));
     o.insert("wall_ms".into(), num(done.wall_ms));
+    o.insert(
+        "failure".into(),
+        done.failure.as_ref().map_or(Value::Null, |f| json!(f)),
+    );
     Value::Object(o)
 }
 

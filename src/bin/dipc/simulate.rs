@@ -4,7 +4,7 @@ use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::time::Instant;
 
-use dipc::control::{Constant, Controller, Gains, Passive, SwingUp};
+use dipc::control::{Constant, Controller, Gains, Noise, Passive, Realism, Realistic, SwingUp};
 use dipc::model::{energy, Params, State};
 use dipc::sim::csv::CsvWriter;
 use dipc::sim::run::{self, Rows};
@@ -21,6 +21,8 @@ pub struct Finished<C: Controller> {
     pub metrics: Metrics,
     pub initial: State,
     pub wall_ms: f64,
+    /// Why the run stopped before --t-end.
+    pub failure: Option<String>,
 }
 
 pub fn params_from(args: &SimulateArgs) -> Result<Params, String> {
@@ -43,20 +45,50 @@ pub fn gains_from(args: &SimulateArgs) -> Result<Gains, String> {
     Ok(gains)
 }
 
-pub fn run(args: &SimulateArgs) -> Result<(), String> {
+/// Runs, reports, and returns why the run stopped early, if it did (the
+/// outputs are still written up to that instant).
+pub fn run(args: &SimulateArgs) -> Result<Option<String>, String> {
     let (params, done) = execute(args, false)?;
     match &done {
-        Run::Open(d) => report::emit(args, &params, d, None),
-        Run::Constant(d) => report::emit(args, &params, d, None),
-        Run::SwingUp(d) => report::emit(args, &params, d, Some(d.sim.controller())),
+        Run::Open(d) => report::emit(args, &params, d, None)?,
+        Run::Constant(d) => report::emit(args, &params, d, None)?,
+        Run::SwingUp(d) => report::emit(args, &params, d, Some(&d.sim.controller().inner))?,
     }
+    Ok(match done {
+        Run::Open(d) => d.failure,
+        Run::Constant(d) => d.failure,
+        Run::SwingUp(d) => d.failure,
+    })
+}
+
+/// The realism options of the command line.
+fn realism_from(args: &SimulateArgs) -> Result<Realism, String> {
+    let positive = |flag: &str, v: Option<f64>| match v {
+        Some(x) if !(x.is_finite() && x > 0.0) => Err(format!("{flag} must be positive, got {x}")),
+        _ => Ok(v),
+    };
+    let noise = match &args.noise {
+        None => None,
+        Some(sig) => {
+            if sig.iter().any(|v| !(v.is_finite() && *v >= 0.0)) {
+                return Err("--noise: every σ must be a finite number ≥ 0".into());
+            }
+            Some(Noise::new(*sig, args.noise_seed))
+        }
+    };
+    Ok(Realism {
+        u1_max: positive("--u1-max", args.u1_max)?,
+        u2_max: positive("--u2-max", args.u2_max)?,
+        rail_half: positive("--rail", args.rail)?,
+        noise,
+    })
 }
 
 /// A finished run of any controller.
 pub enum Run {
     Open(Finished<Passive>),
     Constant(Finished<Constant>),
-    SwingUp(Box<Finished<SwingUp>>),
+    SwingUp(Box<Finished<Realistic<SwingUp>>>),
 }
 
 /// Validates the arguments and runs the scenario; `keep_rows` keeps every
@@ -90,7 +122,13 @@ pub fn execute(args: &SimulateArgs, keep_rows: bool) -> Result<(Params, Run), St
         }
         ControllerKind::SwingUp => {
             gains.validate(&params).map_err(|e| e.to_string())?;
-            let c = SwingUp::new(params, gains, &init).map_err(|e| e.to_string())?;
+            let mut believed = params;
+            for (name, value) in &args.believe {
+                believed.set(name, *value).map_err(|e| e.to_string())?;
+            }
+            believed.validate().map_err(|e| format!("--believe: {e}"))?;
+            let su = SwingUp::new(believed, gains, &init).map_err(|e| e.to_string())?;
+            let c = Realistic::new(su, realism_from(args)?);
             Run::SwingUp(Box::new(integrate(args, params, c, init, opts, keep_rows)?))
         }
     };
@@ -131,10 +169,12 @@ fn integrate<C: Controller>(
     };
     let mut metrics = Metrics::new(args.peak_dt);
     let rows_kind = args.csv_dt.map_or(Rows::Steps, Rows::Grid);
-    run::run(&mut sim, args.t_end, &mut metrics, rows_kind, |s| {
+    // A run that stops early (solver failure, the rail's end) still reports.
+    let failure = run::run(&mut sim, args.t_end, &mut metrics, rows_kind, |s| {
         write(&mut csv, s)
     })
-    .map_err(|e| e.to_string())?;
+    .err()
+    .map(|e| e.to_string());
     if let Some(e) = io_error {
         return Err(format!("writing CSV: {e}"));
     }
@@ -147,6 +187,7 @@ fn integrate<C: Controller>(
         metrics,
         initial: init,
         wall_ms: started.elapsed().as_secs_f64() * 1e3,
+        failure,
     })
 }
 

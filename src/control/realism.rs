@@ -1,0 +1,147 @@
+//! Actuator and sensor realism around any controller: input saturation, a
+//! finite rail, measurement noise on the states the controller sees, and —
+//! by building the inner controller with other parameters than the plant's
+//! — model mismatch.
+//!
+//! Noise is band-limited and smooth in time (a sum of sinusoids with seeded
+//! random frequencies and phases), so the right-hand side stays smooth for
+//! the adaptive solver, and the same seed gives the same run bit for bit.
+
+use rand_chacha::rand_core::{RngCore, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use super::{Controller, Output, MAX_GUARDS};
+use crate::model::State;
+
+/// Sinusoids per noisy state component.
+const TONES: usize = 12;
+/// Frequency band of the noise (Hz).
+const BAND: (f64, f64) = (2.0, 40.0);
+
+/// Seeded, smooth measurement noise.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Noise {
+    /// Standard deviation per state component [x, ẋ, θ1, θ̇1, θ2, θ̇2].
+    pub sigma: [f64; 6],
+    pub seed: u64,
+    /// (angular frequency rad/s, phase rad) per component and tone.
+    tones: [[(f64, f64); TONES]; 6],
+}
+
+impl Noise {
+    pub fn new(sigma: [f64; 6], seed: u64) -> Self {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let mut uniform = move || (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+        let tones = std::array::from_fn(|_| {
+            std::array::from_fn(|_| {
+                let f = BAND.0 + (BAND.1 - BAND.0) * uniform();
+                (std::f64::consts::TAU * f, std::f64::consts::TAU * uniform())
+            })
+        });
+        Self { sigma, seed, tones }
+    }
+
+    /// The measured state at time t.
+    pub fn apply(&self, t: f64, s: &State) -> State {
+        // Each tone has variance ½; the sum of TONES has TONES/2.
+        let norm = (2.0 / TONES as f64).sqrt();
+        let mut a = s.to_array();
+        for (i, v) in a.iter_mut().enumerate() {
+            if self.sigma[i] != 0.0 {
+                let n: f64 = self.tones[i]
+                    .iter()
+                    .map(|&(w, ph)| libm::sin(w * t + ph))
+                    .sum();
+                *v += self.sigma[i] * norm * n;
+            }
+        }
+        State::from_array(a)
+    }
+}
+
+/// What is made realistic. Every field off by default.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Realism {
+    /// |u1| limit (N).
+    pub u1_max: Option<f64>,
+    /// |u2| limit (N·m).
+    pub u2_max: Option<f64>,
+    /// Half-length of the rail (m): the run fails when |x| reaches it.
+    pub rail_half: Option<f64>,
+    pub noise: Option<Noise>,
+}
+
+/// A controller seen through [`Realism`].
+#[derive(Clone, Debug)]
+pub struct Realistic<C> {
+    pub inner: C,
+    pub realism: Realism,
+    failure: Option<String>,
+}
+
+impl<C: Controller> Realistic<C> {
+    pub fn new(inner: C, realism: Realism) -> Self {
+        Self {
+            inner,
+            realism,
+            failure: None,
+        }
+    }
+
+    fn measured(&self, t: f64, s: &State) -> State {
+        match &self.realism.noise {
+            Some(n) => n.apply(t, s),
+            None => *s,
+        }
+    }
+
+    /// True if an input is at its limit at (t, s).
+    pub fn saturated(&self, t: f64, s: &State) -> [bool; 2] {
+        let u = self.inner.output(t, &self.measured(t, s)).u;
+        let lim = [self.realism.u1_max, self.realism.u2_max];
+        std::array::from_fn(|i| lim[i].is_some_and(|m| u[i].abs() >= m))
+    }
+}
+
+impl<C: Controller> Controller for Realistic<C> {
+    fn output(&self, t: f64, s: &State) -> Output {
+        let mut out = self.inner.output(t, &self.measured(t, s));
+        for (u, lim) in out
+            .u
+            .iter_mut()
+            .zip([self.realism.u1_max, self.realism.u2_max])
+        {
+            if let Some(m) = lim {
+                *u = u.clamp(-m, m);
+            }
+        }
+        out
+    }
+
+    fn guards(&self, t: f64, s: &State) -> [f64; MAX_GUARDS] {
+        let mut g = self.inner.guards(t, &self.measured(t, s));
+        if let Some(r) = self.realism.rail_half {
+            g[MAX_GUARDS - 1] = r - s.x.abs();
+        }
+        g
+    }
+
+    fn update(&mut self, t: f64, s: &State) -> bool {
+        if let Some(r) = self.realism.rail_half.filter(|r| s.x.abs() >= *r) {
+            self.failure.get_or_insert_with(|| {
+                format!("the cart hit the end of the rail (|x| = {r} m) at t = {t:.4} s")
+            });
+            return false;
+        }
+        let m = self.measured(t, s);
+        self.inner.update(t, &m)
+    }
+
+    fn mode(&self) -> &'static str {
+        self.inner.mode()
+    }
+
+    fn failure(&self) -> Option<&str> {
+        self.failure.as_deref().or(self.inner.failure())
+    }
+}
