@@ -127,3 +127,23 @@ fn window_snapshot() {
     h.run_steps(2);
     h.snapshot("main_window");
 }
+
+#[test]
+fn the_sweep_runs_in_chunks_and_shows_a_heat_map() {
+    let mut h = harness();
+    h.run_steps(2);
+    h.get_by_label("Sweep").click();
+    h.run_steps(2);
+    h.get_by_label("Run sweep").click();
+    h.run_steps(3);
+    // Work is spread over frames: a progress bar and Cancel while it runs.
+    h.get_by_label("Cancel");
+    for _ in 0..2000 {
+        if h.query_by_label("Run sweep").is_some() {
+            break;
+        }
+        h.run_steps(1);
+    }
+    h.get_by_label("Run sweep");
+    h.get_by_label_contains("(blue)");
+}

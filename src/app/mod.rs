@@ -8,6 +8,7 @@ mod plots;
 mod scenario;
 mod scene_view;
 mod status;
+mod sweep_panel;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
 
@@ -75,6 +76,7 @@ pub struct DipcApp {
     /// CPU time of recent frames (s), newest last, for the About line.
     frame_cpu: std::collections::VecDeque<f32>,
     frames: u64,
+    sweep: sweep_panel::SweepPanel,
 }
 
 impl DipcApp {
@@ -114,6 +116,7 @@ impl DipcApp {
             backend,
             frame_cpu: std::collections::VecDeque::with_capacity(FRAME_STATS),
             frames: 0,
+            sweep: sweep_panel::SweepPanel::default(),
         })
     }
 
@@ -154,6 +157,7 @@ impl DipcApp {
             ui.strong("dipc");
             ui.toggle_value(&mut self.show_params, "Parameters");
             ui.toggle_value(&mut self.show_status, "Status");
+            ui.toggle_value(&mut self.sweep.open, "Sweep");
             ui.separator();
             let r = controls::show(ui, self.playing, &mut self.speed);
             if r.toggle_play {
@@ -294,5 +298,9 @@ impl eframe::App for DipcApp {
                 .show(ui, |ui| self.status_panel(ui));
         }
         egui::CentralPanel::default().show(ui, |ui| self.central(ui));
+        if let Some(gains) = self.sweep.show(ui.ctx(), &self.running) {
+            self.edit.gains = gains;
+            self.restart();
+        }
     }
 }

@@ -1,0 +1,280 @@
+//! The gain-sweep window: a grid over two gains, run a few cells per frame
+//! (the page stays responsive; cancel any time), shown as a heat map of one
+//! metric with a legend; hover shows a cell's numbers, a click loads its
+//! gains into the live view.
+
+use eframe::egui;
+
+use crate::control::Gains;
+use crate::sim::sweep::{self, Axis, Base, Cell};
+
+use super::scenario::Scenario;
+
+/// Wall time spent on cells per frame (s), so frames keep coming.
+const FRAME_BUDGET_S: f64 = 0.012;
+
+/// The metric the heat map shows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Metric {
+    SwingUpTime,
+    PeakU1,
+    PeakU2,
+    CartTravel,
+    Maneuvers,
+}
+
+impl Metric {
+    const ALL: [Metric; 5] = [
+        Metric::SwingUpTime,
+        Metric::PeakU1,
+        Metric::PeakU2,
+        Metric::CartTravel,
+        Metric::Maneuvers,
+    ];
+
+    fn label(self) -> &'static str {
+        match self {
+            Metric::SwingUpTime => "swing-up time (s)",
+            Metric::PeakU1 => "peak |u1| (N)",
+            Metric::PeakU2 => "peak |u2| (N·m)",
+            Metric::CartTravel => "max cart travel (m)",
+            Metric::Maneuvers => "manoeuvres",
+        }
+    }
+
+    /// The value of a cell; `None` if it failed or never handed over.
+    fn of(self, c: &Cell) -> Option<f64> {
+        let m = c.metrics.as_ref().filter(|_| c.error.is_none())?;
+        match self {
+            Metric::SwingUpTime => m.t_lqr,
+            Metric::PeakU1 => Some(m.max_abs_u1),
+            Metric::PeakU2 => Some(m.max_abs_u2),
+            Metric::CartTravel => Some(m.max_abs_x),
+            Metric::Maneuvers => Some(c.n_maneuvers as f64),
+        }
+    }
+}
+
+const NAMES: [&str; 4] = ["k1", "k2", "k3", "alpha"];
+
+/// Sweep settings and the running or finished grid.
+pub struct SweepPanel {
+    pub open: bool,
+    x: Axis,
+    y: Axis,
+    metric: Metric,
+    base: Option<Base>,
+    cells: Vec<Cell>,
+    next: usize,
+}
+
+impl Default for SweepPanel {
+    fn default() -> Self {
+        Self {
+            open: false,
+            x: Axis {
+                name: "k1".into(),
+                from: 0.5,
+                to: 2.0,
+                n: 12,
+            },
+            y: Axis {
+                name: "alpha".into(),
+                from: 0.08,
+                to: 0.3,
+                n: 12,
+            },
+            metric: Metric::SwingUpTime,
+            base: None,
+            cells: Vec::new(),
+            next: 0,
+        }
+    }
+}
+
+fn axis_ui(ui: &mut egui::Ui, id: &str, a: &mut Axis) {
+    ui.horizontal(|ui| {
+        egui::ComboBox::from_label(format!("{id} axis"))
+            .selected_text(a.name.clone())
+            .show_ui(ui, |ui| {
+                for n in NAMES {
+                    ui.selectable_value(&mut a.name, n.to_owned(), n);
+                }
+            });
+        ui.add(
+            egui::DragValue::new(&mut a.from)
+                .speed(0.01)
+                .prefix("from "),
+        );
+        ui.add(egui::DragValue::new(&mut a.to).speed(0.01).prefix("to "));
+        ui.add(egui::DragValue::new(&mut a.n).range(1..=50).prefix("n "));
+    });
+}
+
+impl SweepPanel {
+    fn total(&self) -> usize {
+        self.x.n * self.y.n
+    }
+
+    fn running(&self) -> bool {
+        self.base.is_some() && self.next < self.total()
+    }
+
+    /// Runs cells for at most the frame budget.
+    fn work(&mut self) {
+        let Some(base) = self.base else { return };
+        let t0 = web_time_now();
+        while self.next < self.total() && web_time_now() - t0 < FRAME_BUDGET_S {
+            let (i, j) = (self.next % self.x.n, self.next / self.x.n);
+            self.cells.push(sweep::cell(&base, &self.x, i, &self.y, j));
+            self.next += 1;
+        }
+    }
+
+    /// The window; returns gains to load into the live view, if a cell was
+    /// clicked.
+    pub fn show(&mut self, ctx: &egui::Context, scn: &Scenario) -> Option<Gains> {
+        let mut load = None;
+        let mut open = self.open;
+        egui::Window::new("Gain sweep")
+            .open(&mut open)
+            .default_width(460.0)
+            .show(ctx, |ui| {
+                axis_ui(ui, "x", &mut self.x);
+                axis_ui(ui, "y", &mut self.y);
+                ui.horizontal(|ui| {
+                    if self.running() {
+                        if ui.button("Cancel").clicked() {
+                            self.base = None;
+                        }
+                        let frac = self.next as f32 / self.total().max(1) as f32;
+                        ui.add(egui::ProgressBar::new(frac).text(format!(
+                            "{}/{} cells",
+                            self.next,
+                            self.total()
+                        )));
+                    } else if ui.button("Run sweep").clicked() {
+                        self.cells.clear();
+                        self.next = 0;
+                        self.base = (self.x.name != self.y.name).then_some(Base {
+                            params: scn.params,
+                            gains: scn.gains,
+                            initial: scn.initial,
+                            t_end: 6.0,
+                            peak_dt: 0.01,
+                        });
+                    }
+                    egui::ComboBox::from_label("metric")
+                        .selected_text(self.metric.label())
+                        .show_ui(ui, |ui| {
+                            for m in Metric::ALL {
+                                ui.selectable_value(&mut self.metric, m, m.label());
+                            }
+                        });
+                });
+                if self.x.name == self.y.name {
+                    ui.colored_label(ui.visuals().error_fg_color, "choose two different gains");
+                }
+                load = self.heat_map(ui, scn);
+            });
+        self.open = open;
+        if self.running() {
+            self.work();
+            ctx.request_repaint();
+        }
+        load
+    }
+
+    fn heat_map(&self, ui: &mut egui::Ui, scn: &Scenario) -> Option<Gains> {
+        if self.cells.is_empty() {
+            ui.label("Each cell is a full 6 s swing-up of the current scenario.");
+            return None;
+        }
+        let values: Vec<Option<f64>> = self.cells.iter().map(|c| self.metric.of(c)).collect();
+        let (lo, hi) = values
+            .iter()
+            .flatten()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                (a.min(v), b.max(v))
+            });
+        let size = egui::vec2(ui.available_width().min(440.0), 300.0);
+        let (rect, resp) = ui.allocate_exact_size(size, egui::Sense::click());
+        let painter = ui.painter_at(rect);
+        let (cw, ch) = (
+            rect.width() / self.x.n as f32,
+            rect.height() / self.y.n as f32,
+        );
+        let color = |v: Option<f64>| match v {
+            None => egui::Color32::from_gray(90),
+            Some(v) => {
+                let f = if hi > lo {
+                    ((v - lo) / (hi - lo)) as f32
+                } else {
+                    0.5
+                };
+                egui::Color32::from_rgb(
+                    (40.0 + 215.0 * f) as u8,
+                    (170.0 - 110.0 * f) as u8,
+                    (230.0 - 190.0 * f) as u8,
+                )
+            }
+        };
+        for (k, v) in values.iter().enumerate() {
+            let (i, j) = (k % self.x.n, k / self.x.n);
+            let min = egui::pos2(
+                rect.left() + i as f32 * cw,
+                rect.bottom() - (j + 1) as f32 * ch,
+            );
+            painter.rect_filled(
+                egui::Rect::from_min_size(min, egui::vec2(cw, ch)).shrink(0.5),
+                0.0,
+                color(*v),
+            );
+        }
+        ui.label(format!(
+            "{}: {:.3} (blue) … {:.3} (red); grey: failed or no hand-over. x: {}, y: {} (up).",
+            self.metric.label(),
+            lo,
+            hi,
+            self.x.name,
+            self.y.name
+        ));
+        let pos = resp.hover_pos()?;
+        let i = (((pos.x - rect.left()) / cw) as usize).min(self.x.n - 1);
+        let j = (((rect.bottom() - pos.y) / ch) as usize).min(self.y.n - 1);
+        let cell = self.cells.get(j * self.x.n + i)?;
+        let m = cell.metrics.as_ref();
+        resp.clone().on_hover_text(format!(
+            "{} = {:.4}, {} = {:.4}\nstabilised: {}\nswing-up time: {}\npeak |u1| {:.1} N, |u2| {:.1} N·m\ncart travel {:.3} m, manoeuvres {}{}\nclick to load",
+            self.x.name, cell.x, self.y.name, cell.y,
+            m.is_some_and(|m| m.stabilised()),
+            m.and_then(|m| m.t_lqr).map_or("—".into(), |t| format!("{t:.3} s")),
+            m.map_or(f64::NAN, |m| m.max_abs_u1), m.map_or(f64::NAN, |m| m.max_abs_u2),
+            m.map_or(f64::NAN, |m| m.max_abs_x), cell.n_maneuvers,
+            cell.error.as_ref().map_or(String::new(), |e| format!("\n{e}")),
+        ));
+        if resp.clicked() {
+            let mut g = scn.gains;
+            let _ = g.set(&self.x.name, cell.x);
+            let _ = g.set(&self.y.name, cell.y);
+            return Some(g);
+        }
+        None
+    }
+}
+
+/// Seconds from a monotonic clock that also works in the browser.
+fn web_time_now() -> f64 {
+    #[cfg(target_arch = "wasm32")]
+    {
+        js_sys::Date::now() / 1e3
+    }
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        use std::sync::OnceLock;
+        static T0: OnceLock<std::time::Instant> = OnceLock::new();
+        T0.get_or_init(std::time::Instant::now)
+            .elapsed()
+            .as_secs_f64()
+    }
+}
