@@ -147,3 +147,28 @@ fn the_sweep_runs_in_chunks_and_shows_a_heat_map() {
     h.get_by_label("Run sweep");
     h.get_by_label_contains("(blue)");
 }
+
+#[test]
+fn a_ghost_run_compares_two_gain_sets_from_the_same_start() {
+    let mut h = harness();
+    h.run_steps(2);
+    h.get_by_label("Ghost comparison").click();
+    h.run_steps(2);
+    h.get_by_label("ghost run").click();
+    h.run_steps(2);
+    assert!(h.state().ghost().is_some());
+    h.get_by_role_and_label(Role::Slider, "ghost k1").focus();
+    h.run_steps(1);
+    for _ in 0..5 {
+        h.key_press(egui::Key::ArrowRight);
+    }
+    h.run_steps(40);
+    let (live, ghost) = (h.state().live(), h.state().ghost().unwrap());
+    assert!(ghost.controller().gains().k1 > live.controller().gains().k1);
+    assert_eq!(ghost.t(), live.t(), "both runs on one clock");
+    assert_ne!(
+        ghost.state(),
+        live.state(),
+        "different gains, different motion"
+    );
+}

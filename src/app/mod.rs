@@ -77,6 +77,9 @@ pub struct DipcApp {
     frame_cpu: std::collections::VecDeque<f32>,
     frames: u64,
     sweep: sweep_panel::SweepPanel,
+    /// Gains of the ghost run (None: off) and the run itself.
+    ghost_gains: Option<crate::control::Gains>,
+    ghost: Option<Live>,
 }
 
 impl DipcApp {
@@ -117,6 +120,8 @@ impl DipcApp {
             frame_cpu: std::collections::VecDeque::with_capacity(FRAME_STATS),
             frames: 0,
             sweep: sweep_panel::SweepPanel::default(),
+            ghost_gains: None,
+            ghost: None,
         })
     }
 
@@ -141,6 +146,12 @@ impl DipcApp {
         self.invalid.as_deref()
     }
 
+    /// The ghost run, if one is on.
+    pub fn ghost(&self) -> Option<&Live> {
+        self.ghost.as_ref()
+    }
+
+    /// Restarts the live run (and the ghost, from the same start).
     fn restart(&mut self) {
         match Live::new(&self.edit) {
             Ok(live) => {
@@ -150,6 +161,19 @@ impl DipcApp {
             }
             Err(e) => self.invalid = Some(e),
         }
+        self.ghost = self.ghost_gains.and_then(|gains| {
+            let scn = Scenario {
+                gains,
+                ..self.running
+            };
+            match Live::new(&scn) {
+                Ok(l) => Some(l),
+                Err(e) => {
+                    self.invalid = Some(format!("ghost: {e}"));
+                    None
+                }
+            }
+        });
     }
 
     fn top_bar(&mut self, ui: &mut egui::Ui) {
@@ -166,6 +190,10 @@ impl DipcApp {
             if r.step {
                 self.playing = false;
                 self.live.step();
+                if let Some(g) = self.ghost.as_mut() {
+                    let dt = self.live.t() - g.t();
+                    g.advance(dt);
+                }
             }
             if r.reset {
                 self.restart();
@@ -193,6 +221,9 @@ impl DipcApp {
     fn params_panel(&mut self, ui: &mut egui::Ui) {
         egui::ScrollArea::vertical().show(ui, |ui| {
             if params_panel::show(ui, &mut self.edit) {
+                self.restart();
+            }
+            if params_panel::ghost(ui, &mut self.ghost_gains, &self.edit.gains) {
                 self.restart();
             }
             if let Some(why) = &self.invalid {
@@ -251,8 +282,17 @@ impl DipcApp {
             alpha: self.running.gains.alpha,
             trail,
         };
-        scene_view::show(ui, scene_rect, &p, self.live.state(), RAIL_HALF, &overlay);
-        plots::show(ui, &self.live, &self.plot);
+        let ghost = self.ghost.as_ref().map(|g| (&p, g.state()));
+        scene_view::show(
+            ui,
+            scene_rect,
+            &p,
+            self.live.state(),
+            RAIL_HALF,
+            &overlay,
+            ghost,
+        );
+        plots::show(ui, &self.live, self.ghost.as_ref(), &self.plot);
     }
 }
 
@@ -279,6 +319,11 @@ impl eframe::App for DipcApp {
         let dt = ui.input(|i| i.stable_dt as f64).min(MAX_FRAME_DT);
         if self.playing {
             self.live.advance(dt * self.speed);
+            if let Some(g) = self.ghost.as_mut() {
+                // Keep the ghost on the live run's clock.
+                let lag = self.live.t() - g.t();
+                g.advance(lag);
+            }
             if self.live.failure.is_some() {
                 self.playing = false;
             }

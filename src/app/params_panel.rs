@@ -28,6 +28,67 @@ fn row(
     ui.add(s).on_hover_text(help).changed()
 }
 
+/// The ghost run's gains (None: no ghost); returns true if they changed.
+pub fn ghost(
+    ui: &mut egui::Ui,
+    ghost: &mut Option<crate::control::Gains>,
+    live: &crate::control::Gains,
+) -> bool {
+    let mut changed = false;
+    egui::CollapsingHeader::new("Ghost comparison")
+        .default_open(false)
+        .show(ui, |ui| {
+            let mut on = ghost.is_some();
+            if ui
+                .checkbox(&mut on, "ghost run")
+                .on_hover_text("A second gain set from the same start, drawn translucent")
+                .changed()
+            {
+                *ghost = on.then_some(*live);
+                changed = true;
+            }
+            if let Some(g) = ghost.as_mut() {
+                changed |= row(
+                    ui,
+                    &mut g.k1,
+                    0.05..=10.0,
+                    "ghost k1",
+                    "",
+                    "k1 of the ghost run",
+                    true,
+                );
+                changed |= row(
+                    ui,
+                    &mut g.k2,
+                    0.1..=20.0,
+                    "ghost k2",
+                    "1/s",
+                    "k2 of the ghost run",
+                    true,
+                );
+                changed |= row(
+                    ui,
+                    &mut g.k3,
+                    10.0..=1e5,
+                    "ghost k3",
+                    "1/s",
+                    "k3 of the ghost run",
+                    true,
+                );
+                changed |= row(
+                    ui,
+                    &mut g.alpha,
+                    0.02..=1.2,
+                    "ghost α",
+                    "rad",
+                    "α of the ghost run",
+                    false,
+                );
+            }
+        });
+    changed
+}
+
 /// Shows the panel; returns true if anything in `scn` changed.
 pub fn show(ui: &mut egui::Ui, scn: &mut Scenario) -> bool {
     let mut changed = false;

@@ -54,7 +54,7 @@ fn series(samples: &[&Sample], f: impl Fn(&Sample) -> f64) -> PlotPoints<'static
     PlotPoints::new(pts)
 }
 
-pub fn show(ui: &mut egui::Ui, live: &Live, opts: &PlotOptions) {
+pub fn show(ui: &mut egui::Ui, live: &Live, ghost: Option<&Live>, opts: &PlotOptions) {
     let t_now = live.t();
     let t0 = opts.window.map_or(0.0, |w| (t_now - w).max(0.0));
     let visible: Vec<&Sample> = live
@@ -62,6 +62,15 @@ pub fn show(ui: &mut egui::Ui, live: &Live, opts: &PlotOptions) {
         .iter()
         .filter(|s| s.t >= t0 && s.t <= t_now)
         .collect();
+    let ghost_visible: Vec<&Sample> = ghost
+        .map(|g| {
+            g.trace()
+                .iter()
+                .filter(|s| s.t >= t0 && s.t <= t_now)
+                .collect()
+        })
+        .unwrap_or_default();
+    let faint = egui::Color32::GRAY.gamma_multiply(0.6);
     let link = egui::Id::unique("dipc-plots");
     let x_max = opts.window.map_or(t_now.max(1.0), |w| t0 + w);
     let h = (ui.available_height() * 0.5 - 6.0).max(80.0);
@@ -81,6 +90,9 @@ pub fn show(ui: &mut egui::Ui, live: &Live, opts: &PlotOptions) {
                 Line::new("E2", series(&visible, |s| s.e2))
                     .color(egui::Color32::from_rgb(0xd9, 0x53, 0x4f)),
             );
+            if ghost.is_some() {
+                p.line(Line::new("E2 (ghost)", series(&ghost_visible, |s| s.e2)).color(faint));
+            }
             for e in live
                 .controller()
                 .events()
@@ -118,6 +130,13 @@ pub fn show(ui: &mut egui::Ui, live: &Live, opts: &PlotOptions) {
                     "θ2 (wrapped)",
                     series(&visible, |s| wrap_pi(s.state.th2)),
                 ));
+                if ghost.is_some() {
+                    let rel = |s: &Sample| wrap_pi(s.state.th1 - std::f64::consts::FRAC_PI_2);
+                    p.line(Line::new("θ1 − π/2 (ghost)", series(&ghost_visible, rel)).color(faint));
+                    p.line(
+                        Line::new("x (ghost)", series(&ghost_visible, |s| s.state.x)).color(faint),
+                    );
+                }
             });
         }
         Second::Inputs => {
@@ -128,6 +147,14 @@ pub fn show(ui: &mut egui::Ui, live: &Live, opts: &PlotOptions) {
                 }
                 p.line(Line::new("u1 (N)", series(&visible, |s| s.u[0])));
                 p.line(Line::new("u2 (N·m)", series(&visible, |s| s.u[1])));
+                if ghost.is_some() {
+                    p.line(
+                        Line::new("u1 (ghost)", series(&ghost_visible, |s| s.u[0])).color(faint),
+                    );
+                    p.line(
+                        Line::new("u2 (ghost)", series(&ghost_visible, |s| s.u[1])).color(faint),
+                    );
+                }
             });
         }
     }

@@ -15,9 +15,16 @@ pub fn show(
     state: &State,
     rail_half: f64,
     overlay: &Overlay,
+    ghost: Option<(&Params, &State)>,
 ) {
     let palette = Palette::for_theme(ui.visuals().dark_mode);
-    let scene = Scene::with_overlay(params, state, rail_half as f32, &palette, overlay);
+    let mut scene = Scene::with_overlay(params, state, rail_half as f32, &palette, overlay);
+    if let Some((gp, gs)) = ghost {
+        let g = Scene::pendulum(gp, gs, rail_half as f32, &palette.ghost());
+        // Links and cart of the ghost only (its rail would double the live one).
+        let skip = g.shapes.len() - 5;
+        scene.shapes.splice(0..0, g.shapes[skip..].iter().copied());
+    }
     let ppp = ui.ctx().pixels_per_point();
     let (w, h) = (rect.width(), rect.height());
     let at = |world: Vec2| {

@@ -64,6 +64,26 @@ pub struct Palette {
 }
 
 impl Palette {
+    /// The same colours, translucent: for a ghost run drawn behind the live one.
+    pub fn ghost(mut self) -> Self {
+        for c in [
+            &mut self.force,
+            &mut self.torque,
+            &mut self.window,
+            &mut self.trail,
+            &mut self.com,
+            &mut self.rail,
+            &mut self.tick,
+            &mut self.cart,
+            &mut self.link1,
+            &mut self.link2,
+            &mut self.joint,
+        ] {
+            c[3] *= 0.3;
+        }
+        self
+    }
+
     /// The cart colour, also looked for by the browser smoke test.
     pub const CART_RGB: [u8; 3] = [0x3d, 0x7b, 0xe0];
 
