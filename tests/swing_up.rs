@@ -13,8 +13,8 @@ wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 use std::f64::consts::FRAC_PI_2;
 
 use common::Rng;
-use dipc::control::{Controller, EnergyTarget, Gains, Mode, SwingUp};
-use dipc::model::{energy, impulse, wrap_pi, Params, State};
+use dipc::control::{EnergyTarget, Gains, Mode, SwingUp};
+use dipc::model::{impulse, wrap_pi, Params, State};
 use dipc::sim::{Metrics, Options, Sample, Simulation};
 
 struct Run {
@@ -257,7 +257,6 @@ fn link2_falling_short_resumes_pumping() {
         .iter()
         .all(|s| s.state.is_finite() && s.u.iter().all(|u| u.is_finite())));
     assert!(r.metrics.t_lqr.is_none());
-    let _ = energy::e2(&p, r.sim.state());
 }
 
 #[test]
@@ -284,5 +283,4 @@ fn mode_switches_are_located_not_sampled() {
         }
     }
     assert!(located >= 1);
-    let _ = sim.controller().mode();
 }

@@ -128,7 +128,9 @@ impl Live {
             }
         }
         if after.state.to_array().iter().any(|v| v.abs() > DIVERGED) {
-            return Err(crate::sim::SolveError::NonFinite { t: after.t }.into());
+            return Err(crate::sim::SimError::Stopped(format!(
+                "the state left its physical bounds (a component beyond {DIVERGED:e})"
+            )));
         }
         self.metrics.observe(&after);
         if info.mode_changed || after.t >= self.next_record {
