@@ -5,7 +5,8 @@
 
 use crate::control::{Controller, SwingUp};
 use crate::model::State;
-use crate::sim::{Dense, Metrics, Options, Sample, Simulation, Trace};
+use crate::sim::run::{Recorder, Rows};
+use crate::sim::{Dense, Metrics, Options, Simulation, Trace};
 
 use super::scenario::Scenario;
 
@@ -23,6 +24,7 @@ pub struct Live {
     sim: Simulation<SwingUp>,
     trace: Trace,
     metrics: Metrics,
+    recorder: Recorder,
     /// The instant shown (≤ the simulation's own time).
     t_view: f64,
     view: State,
@@ -39,14 +41,14 @@ impl Live {
         let sim = Simulation::new(scn.params, c, scn.initial, Options::default())
             .map_err(|e| e.to_string())?;
         let mut trace = Trace::with_capacity(TRACE_CAPACITY);
-        let first = sim.sample();
-        trace.push(first);
         let mut metrics = Metrics::new(0.01);
-        metrics.observe(&first);
+        let mut recorder = Recorder::new(Rows::Steps);
+        recorder.start(&sim, &mut metrics, |s, _| trace.push(*s));
         Ok(Self {
             sim,
             trace,
             metrics,
+            recorder,
             t_view: 0.0,
             view: scn.initial,
             last: None,
@@ -115,27 +117,30 @@ impl Live {
     }
 
     fn step_once(&mut self) -> Result<(), crate::sim::SimError> {
-        let mut before: Option<Sample> = None;
-        let info = self
-            .sim
-            .step_observed(f64::INFINITY, |sim, _| before = Some(sim.sample()))?;
+        let (trace, next_record) = (&mut self.trace, &mut self.next_record);
+        let info = self.recorder.step(
+            &mut self.sim,
+            f64::INFINITY,
+            &mut self.metrics,
+            |s, switch| {
+                // Both sides of a switch are kept; otherwise one sample per RECORD_DT.
+                if switch || s.t >= *next_record {
+                    trace.push(*s);
+                    *next_record = s.t + RECORD_DT;
+                }
+            },
+        )?;
         self.last = Some(info.dense);
-        let after = self.sim.sample();
-        if info.mode_changed {
-            if let Some(b) = before {
-                self.metrics.observe(&b);
-                self.trace.push(b);
-            }
-        }
-        if after.state.to_array().iter().any(|v| v.abs() > DIVERGED) {
+        if self
+            .sim
+            .state()
+            .to_array()
+            .iter()
+            .any(|v| v.abs() > DIVERGED)
+        {
             return Err(crate::sim::SimError::Stopped(format!(
                 "the state left its physical bounds (a component beyond {DIVERGED:e})"
             )));
-        }
-        self.metrics.observe(&after);
-        if info.mode_changed || after.t >= self.next_record {
-            self.trace.push(after);
-            self.next_record = after.t + RECORD_DT;
         }
         Ok(())
     }
