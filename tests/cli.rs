@@ -281,20 +281,24 @@ fn bad_gains_are_one_line_errors() {
     );
 }
 
-#[test]
-fn a_sweep_cell_equals_a_single_run_with_the_same_gains() {
-    let (csv, json) = (tmp("cell.csv"), tmp("cell.json"));
-    let out = dipc(&[
-        "sweep",
+/// Sweeps `x` × `y` with `controller`, then checks the cell whose first
+/// axis reads `pick` against `dipc simulate --gain gain`.
+fn sweep_cell_matches_simulate(controller: &str, x: &str, y: &str, pick: &str, gain: &str) {
+    let (csv, json) = (
+        tmp(&format!("cell-{controller}.csv")),
+        tmp(&format!("cell-{controller}.json")),
+    );
+    let common = [
         "--preset",
         "paper",
-        "--x",
-        "k1=0.7:1.3:3",
-        "--y",
-        "alpha=0.15:0.15:1",
-        "--csv",
-        csv.to_str().unwrap(),
-    ]);
+        "--controller",
+        controller,
+        "--t-end",
+        "10",
+    ];
+    let mut args = vec!["sweep", "--x", x, "--y", y, "--csv", csv.to_str().unwrap()];
+    args.extend(common);
+    let out = dipc(&args);
     assert!(
         out.status.success(),
         "{}",
@@ -308,20 +312,17 @@ fn a_sweep_cell_equals_a_single_run_with_the_same_gains() {
     );
     let (header, rows) = rows(&csv);
     assert_eq!(rows.len(), 3);
-    let row = rows
-        .iter()
-        .find(|r| r[0] == "1.3")
-        .expect("the k1 = 1.3 cell");
-    let out = dipc(&[
+    let row = rows.iter().find(|r| r[0] == pick).expect("the picked cell");
+    let mut args = vec![
         "simulate",
-        "--preset",
-        "paper",
         "--gain",
-        "k1=1.3,alpha=0.15",
+        gain,
         "--quiet",
         "--json",
         json.to_str().unwrap(),
-    ]);
+    ];
+    args.extend(common);
+    let out = dipc(&args);
     assert!(out.status.success());
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
@@ -338,13 +339,51 @@ fn a_sweep_cell_equals_a_single_run_with_the_same_gains() {
         assert_eq!(
             cell,
             v[key].as_f64().unwrap(),
-            "{key}: the same code path gives the same bits"
+            "{controller} {key}: the same code path gives the same bits"
         );
     }
     assert_eq!(
         row[header.iter().position(|h| h == "stabilised").unwrap()],
         v["stabilised"].to_string()
     );
+}
+
+#[test]
+fn a_sweep_cell_equals_a_single_run_with_the_same_gains() {
+    sweep_cell_matches_simulate(
+        "swing-up",
+        "k1=0.7:1.3:3",
+        "alpha=0.15:0.15:1",
+        "1.3",
+        "k1=1.3,alpha=0.15",
+    );
+}
+
+#[test]
+fn a_baseline_sweep_cell_equals_a_single_baseline_run() {
+    sweep_cell_matches_simulate("cart-energy", "kd=20:40:3", "kx=1:1:1", "40", "kd=40,kx=1");
+}
+
+#[test]
+fn the_baseline_stops_with_a_message_on_a_short_rail() {
+    let json = tmp("ce-rail.json");
+    let out = dipc(&[
+        "simulate",
+        "--controller",
+        "cart-energy",
+        "--rail",
+        "0.002",
+        "--quiet",
+        "--json",
+        json.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(3));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("end of the rail"), "{err}");
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(v["controller"], "cart-energy");
+    assert!(v["max_abs_x"].as_f64().unwrap() <= 0.002 + 1e-9);
 }
 
 #[test]

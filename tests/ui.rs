@@ -172,3 +172,58 @@ fn a_ghost_run_compares_two_gain_sets_from_the_same_start() {
         "different gains, different motion"
     );
 }
+
+#[test]
+fn the_controller_choice_runs_the_cart_energy_baseline() {
+    let mut h = harness();
+    h.run_steps(2);
+    h.get_by_label("swing-up method").click();
+    h.run_steps(2);
+    h.get_by_label("cart-energy").click();
+    h.run_steps(10);
+    let live = h.state().live();
+    assert_eq!(
+        live.controller().strategy(),
+        dipc::control::Strategy::CartEnergy
+    );
+    assert!(live.t() > 0.0);
+    assert_eq!(live.inputs()[1], 0.0, "cart only while pumping");
+    h.get_by_label("E* (upright at rest)");
+}
+
+#[test]
+fn a_realism_toggle_reaches_the_run_and_the_status() {
+    let mut h = harness();
+    h.run_steps(2);
+    h.get_by_label("Realism").click();
+    h.run_steps(2);
+    h.get_by_label("u2 limit").click();
+    h.run_steps(4);
+    assert_eq!(h.state().scenario().realism.u2_max, Some(15.0));
+    h.get_by_label_contains("Realism on: saturation");
+}
+
+#[test]
+fn a_ghost_can_run_the_baseline_on_other_masses() {
+    let mut h = harness();
+    h.run_steps(2);
+    h.get_by_label("Ghost comparison").click();
+    h.run_steps(2);
+    h.get_by_label("ghost run").click();
+    h.run_steps(2);
+    h.get_by_label("ghost method").click();
+    h.run_steps(2);
+    h.get_by_label("cart-energy").click();
+    h.run_steps(2);
+    h.get_by_role_and_label(Role::Slider, "ghost m2").focus();
+    h.run_steps(1);
+    h.key_press(egui::Key::ArrowRight);
+    h.run_steps(20);
+    let (live, ghost) = (h.state().live(), h.state().ghost().unwrap());
+    assert_eq!(
+        ghost.controller().strategy(),
+        dipc::control::Strategy::CartEnergy
+    );
+    assert!(ghost.params().m2 > live.params().m2);
+    assert_eq!(ghost.t(), live.t());
+}

@@ -3,7 +3,7 @@
 //! at frame boundaries) and the displayed state is read from the dense
 //! output, so the frame rate never changes the result.
 
-use crate::control::{Controller, SwingUp};
+use crate::control::{Controller, Realistic, Supervisor};
 use crate::model::State;
 use crate::sim::run::{Recorder, Rows};
 use crate::sim::{Dense, Metrics, Options, Simulation, Trace};
@@ -21,7 +21,7 @@ const STEP_BUDGET: usize = 20_000;
 const DIVERGED: f64 = 1e4;
 
 pub struct Live {
-    sim: Simulation<SwingUp>,
+    sim: Simulation<Realistic<Supervisor>>,
     trace: Trace,
     metrics: Metrics,
     recorder: Recorder,
@@ -36,8 +36,7 @@ pub struct Live {
 
 impl Live {
     pub fn new(scn: &Scenario) -> Result<Self, String> {
-        scn.validate()?;
-        let c = SwingUp::new(scn.params, scn.gains, &scn.initial).map_err(|e| e.to_string())?;
+        let c = Realistic::new(scn.controller()?, scn.realism.realism());
         let sim = Simulation::new(scn.params, c, scn.initial, Options::default())
             .map_err(|e| e.to_string())?;
         let mut trace = Trace::with_capacity(TRACE_CAPACITY);
@@ -73,8 +72,26 @@ impl Live {
         &self.metrics
     }
 
-    pub fn controller(&self) -> &SwingUp {
-        self.sim.controller()
+    pub fn controller(&self) -> &Supervisor {
+        &self.sim.controller().inner
+    }
+
+    /// The plant's parameters.
+    pub fn params(&self) -> &crate::model::Params {
+        self.sim.params()
+    }
+
+    /// E2T: the swing-up's target, or m2·g·(l1 + d2) of the plant for the
+    /// baseline (a reference line for both).
+    pub fn e2_target(&self) -> f64 {
+        self.controller()
+            .e2_target()
+            .unwrap_or_else(|| crate::model::energy::e2_target(self.sim.params()))
+    }
+
+    /// Which inputs sit at their limits at the displayed instant.
+    pub fn saturated(&self) -> [bool; 2] {
+        self.sim.controller().saturated(self.t_view, &self.view)
     }
 
     /// The inputs at the displayed instant.

@@ -15,7 +15,7 @@ pub mod web;
 use eframe::egui;
 
 pub use live::Live;
-pub use scenario::{Preset, Scenario};
+pub use scenario::{Preset, RealismChoice, Scenario};
 
 use crate::model::kinematics;
 use crate::render::{Overlay, SceneRenderer};
@@ -48,7 +48,7 @@ impl Default for StartOptions {
     }
 }
 
-/// Half-length of the drawn rail (m).
+/// Half-length of the drawn rail (m) when the rail is not finite.
 const RAIL_HALF: f64 = 0.6;
 /// Frame times beyond this (s) are treated as a pause (tab in background).
 const MAX_FRAME_DT: f64 = 0.1;
@@ -77,8 +77,8 @@ pub struct DipcApp {
     frame_cpu: std::collections::VecDeque<f32>,
     frames: u64,
     sweep: sweep_panel::SweepPanel,
-    /// Gains of the ghost run (None: off) and the run itself.
-    ghost_gains: Option<crate::control::Gains>,
+    /// The ghost's scenario (None: off) and the run itself.
+    ghost_scn: Option<Scenario>,
     ghost: Option<Live>,
 }
 
@@ -120,9 +120,14 @@ impl DipcApp {
             frame_cpu: std::collections::VecDeque::with_capacity(FRAME_STATS),
             frames: 0,
             sweep: sweep_panel::SweepPanel::default(),
-            ghost_gains: None,
+            ghost_scn: None,
             ghost: None,
         })
+    }
+
+    /// The scenario being simulated.
+    pub fn scenario(&self) -> &Scenario {
+        &self.running
     }
 
     /// The running simulation (for tests and exports).
@@ -161,10 +166,11 @@ impl DipcApp {
             }
             Err(e) => self.invalid = Some(e),
         }
-        self.ghost = self.ghost_gains.and_then(|gains| {
+        self.ghost = self.ghost_scn.and_then(|g| {
             let scn = Scenario {
-                gains,
-                ..self.running
+                initial: self.running.initial,
+                realism: self.running.realism,
+                ..g
             };
             match Live::new(&scn) {
                 Ok(l) => Some(l),
@@ -223,7 +229,7 @@ impl DipcApp {
             if params_panel::show(ui, &mut self.edit) {
                 self.restart();
             }
-            if params_panel::ghost(ui, &mut self.ghost_gains, &self.edit.gains) {
+            if params_panel::ghost(ui, &mut self.ghost_scn, &self.edit) {
                 self.restart();
             }
             if let Some(why) = &self.invalid {
@@ -234,7 +240,7 @@ impl DipcApp {
 
     fn status_panel(&mut self, ui: &mut egui::Ui) {
         egui::ScrollArea::vertical().show(ui, |ui| {
-            status::show(ui, &self.live, &self.running.params);
+            status::show(ui, &self.live, &self.running.params, &self.running.realism);
             ui.separator();
             egui::CollapsingHeader::new("About")
                 .default_open(true)
@@ -279,19 +285,26 @@ impl DipcApp {
         let overlay = Overlay {
             u: self.live.inputs(),
             u_scale: [m.max_abs_u1.clamp(5.0, 50.0), m.max_abs_u2.clamp(1.0, 10.0)],
-            alpha: self.running.gains.alpha,
+            alpha: match self.running.strategy {
+                crate::control::Strategy::SwingUp => self.running.gains.alpha,
+                crate::control::Strategy::CartEnergy => 0.0,
+            },
             trail,
         };
-        let ghost = self.ghost.as_ref().map(|g| (&p, g.state()));
-        scene_view::show(
-            ui,
-            scene_rect,
-            &p,
-            self.live.state(),
-            RAIL_HALF,
-            &overlay,
-            ghost,
-        );
+        let ghost = self.ghost.as_ref().map(|g| (g.params(), g.state()));
+        let rail = self.running.realism.rail_half.unwrap_or(RAIL_HALF);
+        scene_view::show(ui, scene_rect, &p, self.live.state(), rail, &overlay, ghost);
+        let flags = status::flags(&self.live, &self.running.realism);
+        let painter = ui.painter_at(scene_rect);
+        for (i, f) in flags.iter().enumerate() {
+            painter.text(
+                scene_rect.right_top() + egui::vec2(-8.0, 8.0 + 16.0 * i as f32),
+                egui::Align2::RIGHT_TOP,
+                f,
+                egui::FontId::proportional(14.0),
+                ui.visuals().warn_fg_color,
+            );
+        }
         plots::show(ui, &self.live, self.ghost.as_ref(), &self.plot);
     }
 }
@@ -343,8 +356,8 @@ impl eframe::App for DipcApp {
                 .show(ui, |ui| self.status_panel(ui));
         }
         egui::CentralPanel::default().show(ui, |ui| self.central(ui));
-        if let Some(gains) = self.sweep.show(ui.ctx(), &self.running) {
-            self.edit.gains = gains;
+        if let Some(scn) = self.sweep.show(ui.ctx(), &self.running) {
+            self.edit = scn;
             self.restart();
         }
     }

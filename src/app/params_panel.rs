@@ -1,10 +1,10 @@
-//! The left panel: presets, every parameter and gain, the LQR weights and
-//! the initial state, each a slider with its unit and a typed field.
+//! The left panel: presets, the controller, every parameter and gain, the
+//! realism toggles, the LQR weights and the initial state, each a slider with its unit and a typed field.
 
 use eframe::egui;
 
-use super::scenario::{Preset, Scenario};
-use crate::control::EnergyTarget;
+use super::scenario::{Preset, RealismChoice, Scenario};
+use crate::control::{EnergyTarget, Strategy};
 
 /// One slider row; returns true if the value changed.
 fn row(
@@ -28,12 +28,22 @@ fn row(
     ui.add(s).on_hover_text(help).changed()
 }
 
-/// The ghost run's gains (None: no ghost); returns true if they changed.
-pub fn ghost(
-    ui: &mut egui::Ui,
-    ghost: &mut Option<crate::control::Gains>,
-    live: &crate::control::Gains,
-) -> bool {
+/// The controller choice; returns true if it changed.
+fn strategy(ui: &mut egui::Ui, id: &str, v: &mut Strategy) -> bool {
+    let before = *v;
+    egui::ComboBox::from_label(id)
+        .selected_text(v.as_str())
+        .show_ui(ui, |ui| {
+            for s in Strategy::ALL {
+                ui.selectable_value(v, s, s.as_str());
+            }
+        });
+    *v != before
+}
+
+/// The ghost run's scenario (None: no ghost); its initial state and realism
+/// always follow the live run's. Returns true if it changed.
+pub fn ghost(ui: &mut egui::Ui, ghost: &mut Option<Scenario>, live: &Scenario) -> bool {
     let mut changed = false;
     egui::CollapsingHeader::new("Ghost comparison")
         .default_open(false)
@@ -41,49 +51,134 @@ pub fn ghost(
             let mut on = ghost.is_some();
             if ui
                 .checkbox(&mut on, "ghost run")
-                .on_hover_text("A second gain set from the same start, drawn translucent")
+                .on_hover_text(
+                    "A second controller, gain or parameter set from the same start, drawn translucent",
+                )
                 .changed()
             {
                 *ghost = on.then_some(*live);
                 changed = true;
             }
-            if let Some(g) = ghost.as_mut() {
+            let Some(scn) = ghost.as_mut() else { return };
+            changed |= strategy(ui, "ghost method", &mut scn.strategy);
+            let g = &mut scn.gains;
+            let gains: [(&mut f64, std::ops::RangeInclusive<f64>, &str, &str, bool); 5] = [
+                (&mut g.k1, 0.05..=10.0, "ghost k1", "", true),
+                (&mut g.k2, 0.1..=20.0, "ghost k2", "1/s", true),
+                (&mut g.k3, 10.0..=1e5, "ghost k3", "1/s", true),
+                (&mut g.alpha, 0.02..=1.2, "ghost α", "rad", false),
+                (&mut g.kd, 0.1..=500.0, "ghost kd", "", true),
+            ];
+            for (v, range, label, unit, log) in gains {
+                changed |= row(ui, v, range, label, unit, "the ghost run's value", log);
+            }
+            let p = &mut scn.params;
+            for (v, label) in [(&mut p.m0, "ghost m0"), (&mut p.m1, "ghost m1"), (&mut p.m2, "ghost m2")] {
+                changed |= row(ui, v, 0.01..=5.0, label, "kg", "the ghost plant's mass", true);
+            }
+        });
+    changed
+}
+
+/// An optional value behind a checkbox; returns true if either changed.
+fn toggle(
+    ui: &mut egui::Ui,
+    v: &mut Option<f64>,
+    default: f64,
+    range: std::ops::RangeInclusive<f64>,
+    label: &str,
+    unit: &str,
+    help: &str,
+) -> bool {
+    let mut on = v.is_some();
+    let mut changed = ui.checkbox(&mut on, label).on_hover_text(help).changed();
+    if changed {
+        *v = on.then_some(default);
+    }
+    if let Some(x) = v.as_mut() {
+        changed |= row(ui, x, range, label, unit, help, true);
+    }
+    changed
+}
+
+/// Saturation, rail, noise and model mismatch; returns true if changed.
+fn realism(ui: &mut egui::Ui, r: &mut RealismChoice) -> bool {
+    let mut changed = false;
+    egui::CollapsingHeader::new("Realism")
+        .default_open(false)
+        .show(ui, |ui| {
+            changed |= toggle(
+                ui,
+                &mut r.u1_max,
+                40.0,
+                0.5..=500.0,
+                "u1 limit",
+                "N",
+                "saturate the cart force at ±this",
+            );
+            changed |= toggle(
+                ui,
+                &mut r.u2_max,
+                15.0,
+                0.1..=200.0,
+                "u2 limit",
+                "N·m",
+                "saturate the joint torque at ±this",
+            );
+            changed |= toggle(
+                ui,
+                &mut r.rail_half,
+                0.3,
+                0.001..=5.0,
+                "rail half-length",
+                "m",
+                "the run stops when the cart reaches an end",
+            );
+            let mut on = r.noise.is_some();
+            if ui
+                .checkbox(&mut on, "measurement noise")
+                .on_hover_text("seeded noise on the states the controller sees (velocities 10×)")
+                .changed()
+            {
+                r.noise = on.then_some((1e-3, 1));
+                changed = true;
+            }
+            if let Some((sigma, seed)) = r.noise.as_mut() {
                 changed |= row(
                     ui,
-                    &mut g.k1,
-                    0.05..=10.0,
-                    "ghost k1",
-                    "",
-                    "k1 of the ghost run",
+                    sigma,
+                    1e-6..=0.1,
+                    "noise σ",
+                    "m, rad",
+                    "σ on positions and angles",
                     true,
                 );
-                changed |= row(
-                    ui,
-                    &mut g.k2,
-                    0.1..=20.0,
-                    "ghost k2",
-                    "1/s",
-                    "k2 of the ghost run",
-                    true,
-                );
-                changed |= row(
-                    ui,
-                    &mut g.k3,
-                    10.0..=1e5,
-                    "ghost k3",
-                    "1/s",
-                    "k3 of the ghost run",
-                    true,
-                );
-                changed |= row(
-                    ui,
-                    &mut g.alpha,
-                    0.02..=1.2,
-                    "ghost α",
-                    "rad",
-                    "α of the ghost run",
-                    false,
-                );
+                changed |= ui.add(egui::DragValue::new(seed).prefix("seed ")).changed();
+            }
+            let mut on = r.believe.is_some();
+            if ui
+                .checkbox(&mut on, "model mismatch")
+                .on_hover_text("the controller believes other masses than the plant has")
+                .changed()
+            {
+                r.believe = on.then_some([1.0, 1.0, 1.2]);
+                changed = true;
+            }
+            if let Some(f) = r.believe.as_mut() {
+                for (v, label) in
+                    f.iter_mut()
+                        .zip(["believed m0 ×", "believed m1 ×", "believed m2 ×"])
+                {
+                    changed |= row(
+                        ui,
+                        v,
+                        0.2..=5.0,
+                        label,
+                        "",
+                        "believed mass / plant mass",
+                        true,
+                    );
+                }
             }
         });
     changed
@@ -100,6 +195,7 @@ pub fn show(ui: &mut egui::Ui, scn: &mut Scenario) -> bool {
             }
         }
     });
+    changed |= strategy(ui, "swing-up method", &mut scn.strategy);
     egui::CollapsingHeader::new("Plant")
         .default_open(true)
         .show(ui, |ui| {
@@ -216,6 +312,48 @@ pub fn show(ui: &mut egui::Ui, scn: &mut Scenario) -> bool {
                 changed = true;
             }
         });
+    egui::CollapsingHeader::new("Baseline gains (cart-energy)")
+        .default_open(scn.strategy == Strategy::CartEnergy)
+        .show(ui, |ui| {
+            let g = &mut scn.gains;
+            changed |= row(
+                ui,
+                &mut g.kx,
+                0.01..=500.0,
+                "kx",
+                "",
+                "weight of x² in V",
+                true,
+            );
+            changed |= row(
+                ui,
+                &mut g.kd,
+                0.1..=500.0,
+                "kd",
+                "",
+                "V decays as kd·ẋ²",
+                true,
+            );
+            changed |= row(
+                ui,
+                &mut g.kv_margin,
+                1.001..=10.0,
+                "kv margin",
+                "",
+                "kv over its no-singularity bound (> 1)",
+                true,
+            );
+            changed |= row(
+                ui,
+                &mut g.catch_angle,
+                0.01..=1.0,
+                "catch angle",
+                "rad",
+                "both links this close to vertical: LQR takes over",
+                false,
+            );
+        });
+    changed |= realism(ui, &mut scn.realism);
     egui::CollapsingHeader::new("LQR weights")
         .default_open(false)
         .show(ui, |ui| {

@@ -3,13 +3,29 @@
 //! of points, so a long run keeps its frame rate.
 
 use eframe::egui;
-use egui_plot::{HLine, Legend, Line, Plot, PlotPoints, VLine};
+use egui_plot::{uniform_grid_spacer, GridInput, HLine, Legend, Line, Plot, PlotPoints, VLine};
 
 use crate::control::Mode;
 use crate::model::wrap_pi;
 use crate::sim::Sample;
 
 use super::live::Live;
+
+/// Grid steps on a 1–2–10 ladder: egui_plot's default jumps by 10×, which
+/// on a short plot leaves a single tick label (the y axis of a 0…0.7 J plot
+/// 150 px high showed only "0"). No 5s: the default label formatter picks
+/// its decimals by rounding log10(step), which prints 0.5-steps as integers.
+fn nice_steps(input: GridInput) -> [f64; 3] {
+    let b = input.base_step_size.abs().max(1e-12);
+    let p = 10f64.powf(b.log10().floor());
+    if b <= p * (1.0 + 1e-9) {
+        [p, 2.0 * p, 10.0 * p]
+    } else if b <= 2.0 * p {
+        [2.0 * p, 10.0 * p, 20.0 * p]
+    } else {
+        [10.0 * p, 20.0 * p, 100.0 * p]
+    }
+}
 
 /// Points drawn per series at most.
 const MAX_POINTS: usize = 1500;
@@ -74,9 +90,11 @@ pub fn show(ui: &mut egui::Ui, live: &Live, ghost: Option<&Live>, opts: &PlotOpt
     let link = egui::Id::unique("dipc-plots");
     let x_max = opts.window.map_or(t_now.max(1.0), |w| t0 + w);
     let h = (ui.available_height() * 0.5 - 6.0).max(80.0);
-    let e2t = live.controller().e2_target();
+    let e2t = live.e2_target();
     Plot::new("energy")
         .height(h)
+        .x_grid_spacer(uniform_grid_spacer(nice_steps))
+        .y_grid_spacer(uniform_grid_spacer(nice_steps))
         .legend(Legend::default())
         .link_axis(link, [true, false])
         .x_axis_label("t (s)")
@@ -93,12 +111,11 @@ pub fn show(ui: &mut egui::Ui, live: &Live, ghost: Option<&Live>, opts: &PlotOpt
             if ghost.is_some() {
                 p.line(Line::new("E2 (ghost)", series(&ghost_visible, |s| s.e2)).color(faint));
             }
-            for e in live
-                .controller()
-                .events()
-                .iter()
-                .filter(|e| e.t >= t0 && e.t <= t_now)
-            {
+            let events = live.controller().swing_up().map_or(&[][..], |c| c.events());
+            if let Some(t) = live.metrics().t_lqr.filter(|_| events.is_empty()) {
+                p.vline(VLine::new("LQR", t).color(egui::Color32::from_rgb(0x3d, 0x7b, 0xe0)));
+            }
+            for e in events.iter().filter(|e| e.t >= t0 && e.t <= t_now) {
                 let (name, color) = match e.to {
                     Mode::PumpCcw | Mode::PumpCw => {
                         ("manoeuvre", egui::Color32::from_rgb(0x2e, 0x9e, 0x4f))
@@ -112,6 +129,8 @@ pub fn show(ui: &mut egui::Ui, live: &Live, ghost: Option<&Live>, opts: &PlotOpt
         });
     let plot = Plot::new("second")
         .height(h)
+        .x_grid_spacer(uniform_grid_spacer(nice_steps))
+        .y_grid_spacer(uniform_grid_spacer(nice_steps))
         .legend(Legend::default())
         .link_axis(link, [true, false])
         .x_axis_label("t (s)");

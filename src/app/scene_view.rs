@@ -43,8 +43,11 @@ pub fn show(
             format!("u2 = {:+.2} N·m", overlay.u[1]),
         ),
         (
-            at(Vec2::new(-(rail_half as f32), -0.08)),
-            format!("rail ±{rail_half:.1} m, ticks 0.1 m"),
+            at(Vec2::new(-(rail_half as f32), -0.27)),
+            format!(
+                "rail {:.2} m (±{rail_half:.2}), ticks 0.1 m",
+                2.0 * rail_half
+            ),
         ),
     ];
     let callback = SceneCallback {

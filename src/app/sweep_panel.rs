@@ -1,11 +1,10 @@
-//! The gain-sweep window: a grid over two gains, run a few cells per frame
-//! (the page stays responsive; cancel any time), shown as a heat map of one
-//! metric with a legend; hover shows a cell's numbers, a click loads its
-//! gains into the live view.
+//! The sweep window: a grid over two gains or physical parameters, run a
+//! few cells per frame (the page stays responsive; cancel any time), shown
+//! as a heat map of one metric with a legend; hover shows a cell's numbers,
+//! a click loads its values into the live view.
 
 use eframe::egui;
 
-use crate::control::Gains;
 use crate::sim::sweep::{self, Axis, Base, Cell};
 
 use super::scenario::Scenario;
@@ -55,7 +54,34 @@ impl Metric {
     }
 }
 
-const NAMES: [&str; 4] = ["k1", "k2", "k3", "alpha"];
+/// What an axis can sweep: the swing-up's gains, the baseline's, and the
+/// physical parameters.
+const NAMES: [&str; 16] = [
+    "k1",
+    "k2",
+    "k3",
+    "alpha",
+    "kx",
+    "kd",
+    "kv_margin",
+    "catch_angle",
+    "m0",
+    "m1",
+    "m2",
+    "l1",
+    "d1",
+    "d2",
+    "I1",
+    "I2",
+];
+
+/// The scenario's current value of a gain or parameter.
+fn current(scn: &Scenario, name: &str) -> f64 {
+    scn.gains
+        .get(name)
+        .or_else(|_| scn.params.get(name))
+        .unwrap_or(1.0)
+}
 
 /// Sweep settings and the running or finished grid.
 pub struct SweepPanel {
@@ -92,8 +118,11 @@ impl Default for SweepPanel {
     }
 }
 
-fn axis_ui(ui: &mut egui::Ui, id: &str, a: &mut Axis) {
+/// One axis row; picking a new name resets its range to ½× … 2× the
+/// scenario's value.
+fn axis_ui(ui: &mut egui::Ui, id: &str, a: &mut Axis, scn: &Scenario) {
     ui.horizontal(|ui| {
+        let before = a.name.clone();
         egui::ComboBox::from_label(format!("{id} axis"))
             .selected_text(a.name.clone())
             .show_ui(ui, |ui| {
@@ -101,12 +130,17 @@ fn axis_ui(ui: &mut egui::Ui, id: &str, a: &mut Axis) {
                     ui.selectable_value(&mut a.name, n.to_owned(), n);
                 }
             });
+        if a.name != before {
+            let v = current(scn, &a.name);
+            (a.from, a.to) = (0.5 * v, 2.0 * v);
+        }
+        let speed = 0.01 * a.from.abs().max(a.to.abs()).max(1e-3);
         ui.add(
             egui::DragValue::new(&mut a.from)
-                .speed(0.01)
+                .speed(speed)
                 .prefix("from "),
         );
-        ui.add(egui::DragValue::new(&mut a.to).speed(0.01).prefix("to "));
+        ui.add(egui::DragValue::new(&mut a.to).speed(speed).prefix("to "));
         ui.add(egui::DragValue::new(&mut a.n).range(1..=50).prefix("n "));
     });
 }
@@ -131,17 +165,21 @@ impl SweepPanel {
         }
     }
 
-    /// The window; returns gains to load into the live view, if a cell was
-    /// clicked.
-    pub fn show(&mut self, ctx: &egui::Context, scn: &Scenario) -> Option<Gains> {
+    /// The window; returns the scenario to load into the live view, if a
+    /// cell was clicked.
+    pub fn show(&mut self, ctx: &egui::Context, scn: &Scenario) -> Option<Scenario> {
         let mut load = None;
         let mut open = self.open;
-        egui::Window::new("Gain sweep")
+        egui::Window::new("Sweep")
             .open(&mut open)
             .default_width(460.0)
             .show(ctx, |ui| {
-                axis_ui(ui, "x", &mut self.x);
-                axis_ui(ui, "y", &mut self.y);
+                ui.label(format!(
+                    "Controller: {} (as in the live view; switch it there to compare)",
+                    scn.strategy.as_str()
+                ));
+                axis_ui(ui, "x", &mut self.x, scn);
+                axis_ui(ui, "y", &mut self.y, scn);
                 ui.horizontal(|ui| {
                     if self.running() {
                         if ui.button("Cancel").clicked() {
@@ -157,6 +195,7 @@ impl SweepPanel {
                         self.cells.clear();
                         self.next = 0;
                         self.base = (self.x.name != self.y.name).then_some(Base {
+                            strategy: scn.strategy,
                             params: scn.params,
                             gains: scn.gains,
                             initial: scn.initial,
@@ -173,7 +212,7 @@ impl SweepPanel {
                         });
                 });
                 if self.x.name == self.y.name {
-                    ui.colored_label(ui.visuals().error_fg_color, "choose two different gains");
+                    ui.colored_label(ui.visuals().error_fg_color, "choose two different names");
                 }
                 load = self.heat_map(ui, scn);
             });
@@ -185,7 +224,7 @@ impl SweepPanel {
         load
     }
 
-    fn heat_map(&self, ui: &mut egui::Ui, scn: &Scenario) -> Option<Gains> {
+    fn heat_map(&self, ui: &mut egui::Ui, scn: &Scenario) -> Option<Scenario> {
         if self.cells.is_empty() {
             ui.label("Each cell is a full 6 s swing-up of the current scenario.");
             return None;
@@ -254,10 +293,13 @@ impl SweepPanel {
             cell.error.as_ref().map_or(String::new(), |e| format!("\n{e}")),
         ));
         if resp.clicked() {
-            let mut g = scn.gains;
-            let _ = g.set(&self.x.name, cell.x);
-            let _ = g.set(&self.y.name, cell.y);
-            return Some(g);
+            let mut out = *scn;
+            for (name, v) in [(&self.x.name, cell.x), (&self.y.name, cell.y)] {
+                if out.gains.set(name, v).is_err() {
+                    let _ = out.params.set(name, v);
+                }
+            }
+            return Some(out);
         }
         None
     }

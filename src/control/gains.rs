@@ -25,7 +25,8 @@ impl EnergyTarget {
     }
 }
 
-/// Gains of the impulse-momentum swing-up and its hand-over to LQR.
+/// Gains of the impulse-momentum swing-up, of the cart-energy baseline, and
+/// of their hand-over to LQR.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Gains {
     /// k1 of eq. (21) (dimensionless, > 0): link 1's acceleration ratio in
@@ -51,6 +52,18 @@ pub struct Gains {
     pub handover_angle: f64,
     /// Duration of the raise (step 2) manoeuvre (s). Default 2.
     pub raise_time: f64,
+    /// Baseline: weight of the cart position in its Lyapunov function
+    /// V = ½(E − E*)² + ½ kv ẋ² + ½ kx x² (J²/m², > 0). Default 1.
+    pub kx: f64,
+    /// Baseline: damping of the cart velocity, V̇ = −kd ẋ² (J²·s/m², > 0).
+    /// Default 40.
+    pub kd: f64,
+    /// Baseline: kv as a multiple of its lower bound (E* − E_min)(m0 + m1 +
+    /// m2), above which the law has no singularity (> 1). Default 1.2.
+    pub kv_margin: f64,
+    /// Baseline: both links' angles from the vertical (rad) inside which LQR
+    /// takes over. Default 0.4.
+    pub catch_angle: f64,
 }
 
 impl Default for Gains {
@@ -65,6 +78,10 @@ impl Default for Gains {
             rest_speed: 1e-3,
             handover_angle: 0.1,
             raise_time: 2.0,
+            kx: 1.0,
+            kd: 40.0,
+            kv_margin: 1.2,
+            catch_angle: 0.4,
         }
     }
 }
@@ -82,11 +99,13 @@ pub enum GainError {
     AlphaRange(f64),
     #[error("E2T must be positive, got {0}")]
     Target(f64),
+    #[error("kv_margin must exceed 1 (below it the baseline's law can divide by zero), got {0}")]
+    KvMargin(f64),
 }
 
 impl Gains {
     /// Names accepted by [`Gains::set`] (and the CLI's `--gain NAME=VALUE`).
-    pub const NAMES: [&'static str; 15] = [
+    pub const NAMES: [&'static str; 19] = [
         "k1",
         "k2",
         "k3",
@@ -102,6 +121,10 @@ impl Gains {
         "q_th2d",
         "r_u1",
         "r_u2",
+        "kx",
+        "kd",
+        "kv_margin",
+        "catch_angle",
     ];
 
     fn slot(&mut self, name: &str) -> Option<&mut f64> {
@@ -121,6 +144,10 @@ impl Gains {
             "q_th2d" => &mut self.lqr.q[5],
             "r_u1" => &mut self.lqr.r[0],
             "r_u2" => &mut self.lqr.r[1],
+            "kx" => &mut self.kx,
+            "kd" => &mut self.kd,
+            "kv_margin" => &mut self.kv_margin,
+            "catch_angle" => &mut self.catch_angle,
             _ => return None,
         })
     }
@@ -152,6 +179,9 @@ impl Gains {
         }
         if self.alpha >= std::f64::consts::FRAC_PI_2 {
             return Err(GainError::AlphaRange(self.alpha));
+        }
+        if self.kv_margin <= 1.0 {
+            return Err(GainError::KvMargin(self.kv_margin));
         }
         let e2t = self.e2_target.value(p);
         if !(e2t.is_finite() && e2t > 0.0) {

@@ -3,19 +3,23 @@
 //! whose sign change the integrator locates as an event, and switches its
 //! mode only in [`Controller::update`], never inside a step.
 
+mod cart_energy;
 mod gains;
 pub mod laws;
 pub mod lqr;
 mod open_loop;
 mod raise;
 mod realism;
+mod supervisor;
 mod swing_up;
 
+pub use cart_energy::{CartEnergy, EnergyMode};
 pub use gains::{EnergyTarget, GainError, Gains};
 pub use lqr::{Lqr, LqrError, LqrWeights};
 pub use open_loop::{Constant, Passive};
 pub use raise::RaisePlan;
 pub use realism::{Noise, Realism, Realistic};
+pub use supervisor::{Strategy, Supervisor};
 pub use swing_up::{Maneuver, Mode, ModeEvent, SwingUp, SwingUpError};
 
 use crate::model::State;
@@ -35,6 +39,8 @@ pub enum Law {
     Raise,
     /// Linear-quadratic regulator about the upright.
     Lqr,
+    /// The baseline's cart-only energy pumping.
+    CartEnergy,
 }
 
 impl Law {
@@ -47,6 +53,7 @@ impl Law {
             Law::Case2 => "case2",
             Law::Raise => "raise",
             Law::Lqr => "lqr",
+            Law::CartEnergy => "cart_energy",
         }
     }
 }

@@ -140,10 +140,20 @@ pub struct Overlay {
     pub u: [f64; 2],
     /// Full-scale |u1| (N) and |u2| (N·m): arrows are clipped there.
     pub u_scale: [f64; 2],
-    /// Half-width of link 1's window about the upright (rad).
+    /// Half-width of link 1's window about the upright (rad); 0: not drawn.
     pub alpha: f64,
     /// Recent positions of link 2's tip, oldest first (m).
     pub trail: Vec<[f64; 2]>,
+}
+
+/// A continuous arc of radius `r` about `c` from angle `a0` to `a1` (rad),
+/// as overlapping round-ended bars.
+fn arc(c: Vec2, r: f32, a0: f32, a1: f32, thickness: f32, color: [f32; 4]) -> Vec<Shape> {
+    let n = (((a1 - a0) * r / 0.01).ceil() as usize).clamp(1, 120);
+    let at = |i: usize| c + Vec2::from_angle(a0 + (a1 - a0) * i as f32 / n as f32) * r;
+    (0..n)
+        .map(|i| Shape::bar(at(i), at(i + 1), thickness, color))
+        .collect()
 }
 
 /// Arrow lengths (m) at full scale.
@@ -173,6 +183,15 @@ impl Scene {
                 Vec2::new(0.004, h),
                 0.002,
                 palette.tick,
+            ));
+        }
+        // End stops, so the rail's length reads at a glance.
+        for end in [-rail_half, rail_half] {
+            shapes.push(Shape::rect(
+                Vec2::new(end, 0.02),
+                Vec2::new(0.012, 0.07),
+                0.004,
+                palette.rail,
             ));
         }
         let cart = v(p.cart);
@@ -207,16 +226,18 @@ impl Scene {
         // The α window: two rays from joint 1 at π/2 ± α, joined by an arc.
         let reach = (params.l1 * 1.15) as f32;
         let alpha = overlay.alpha as f32;
-        for a in [alpha, -alpha] {
-            let dir = Vec2::from_angle(std::f32::consts::FRAC_PI_2 + a);
-            under.push(Shape::bar(cart, cart + dir * reach, 0.006, palette.window));
-        }
-        let arc_dots = ((alpha * reach / 0.012).ceil() as usize).clamp(2, 200);
-        for i in 0..=arc_dots {
-            let a = std::f32::consts::FRAC_PI_2 - alpha + 2.0 * alpha * i as f32 / arc_dots as f32;
-            under.push(Shape::disc(
-                cart + Vec2::from_angle(a) * reach,
-                0.004,
+        if alpha > 0.0 {
+            for a in [alpha, -alpha] {
+                let dir = Vec2::from_angle(std::f32::consts::FRAC_PI_2 + a);
+                under.push(Shape::bar(cart, cart + dir * reach, 0.006, palette.window));
+            }
+            let up = std::f32::consts::FRAC_PI_2;
+            under.extend(arc(
+                cart,
+                reach,
+                up - alpha,
+                up + alpha,
+                0.006,
                 palette.window,
             ));
         }
@@ -249,19 +270,28 @@ impl Scene {
                 ));
             }
         }
-        // u2: an arc of dots around joint 1, counter-clockwise for u2 > 0.
+        // u2: an arc around joint 1 with an arrowhead, counter-clockwise for
+        // u2 > 0, its sweep proportional to |u2| (clipped at full scale).
         let t = (overlay.u[1] / overlay.u_scale[1].max(1e-9)).clamp(-1.0, 1.0) as f32;
         if t.abs() > 1e-3 {
-            let start = state.th1 as f32;
-            let dots = (t.abs() * 24.0).ceil() as usize;
-            for i in 0..=dots {
-                let ang = start + t * TORQUE_ARC * i as f32 / dots.max(1) as f32;
-                let r = if i == dots { 0.014 } else { 0.008 };
-                scene.shapes.push(Shape::disc(
-                    cart + Vec2::from_angle(ang) * 0.07,
-                    r,
-                    palette.torque,
-                ));
+            let (r, start) = (0.07, state.th1 as f32);
+            let end = start + t * TORQUE_ARC;
+            scene.shapes.extend(arc(
+                cart,
+                r,
+                start.min(end),
+                start.max(end),
+                0.01,
+                palette.torque,
+            ));
+            let tip = cart + Vec2::from_angle(end) * r;
+            let along = Vec2::from_angle(end + t.signum() * std::f32::consts::FRAC_PI_2);
+            let radial = Vec2::from_angle(end);
+            for s in [1.0f32, -1.0] {
+                let wing = tip - along * 0.028 + radial * s * 0.02;
+                scene
+                    .shapes
+                    .push(Shape::bar(tip, wing, 0.01, palette.torque));
             }
         }
         scene

@@ -1,8 +1,8 @@
 //! Gain sweeps: a grid over two gains or parameters, each cell a full
-//! swing-up run through [`super::run::run`] — the code path of `dipc
+//! swing-up run (either strategy) through [`super::run::run`] — the code path of `dipc
 //! simulate`, so a cell's metrics equal a single run's exactly.
 
-use crate::control::{Gains, SwingUp};
+use crate::control::{Gains, Strategy, Supervisor};
 use crate::model::{Params, State};
 
 use super::run::{run, Rows};
@@ -66,6 +66,7 @@ impl Axis {
 /// The starting point every cell shares.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Base {
+    pub strategy: Strategy,
     pub params: Params,
     pub gains: Gains,
     pub initial: State,
@@ -106,7 +107,7 @@ pub fn cell(base: &Base, x: &Axis, i: usize, y: &Axis, j: usize) -> Cell {
         t_energy: None,
         error: None,
     };
-    let c = match SwingUp::new(params, gains, &base.initial) {
+    let c = match Supervisor::new(base.strategy, params, gains, &base.initial) {
         Ok(c) => c,
         Err(e) => {
             out.error = Some(e.to_string());

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
-use dipc::control::{EnergyTarget, Gains};
+use dipc::control::{EnergyTarget, Gains, Strategy};
 use dipc::model::{Params, State};
 use dipc::sim::Options;
 
@@ -39,6 +39,9 @@ pub enum ControllerKind {
     Constant,
     /// The paper's impulse-momentum swing-up with LQR hand-over.
     SwingUp,
+    /// Baseline: cart-only energy pumping (Xin 2011, the paper's [12]),
+    /// u2 = 0, with hand-over to the same LQR.
+    CartEnergy,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -114,7 +117,8 @@ pub struct SimulateArgs {
     pub params: Vec<(String, f64)>,
     /// Override gains, e.g. --gain k1=2,alpha=0.15 (repeatable). Names:
     /// k1 k2 k3 alpha rest_speed handover_angle raise_time q_x q_xd q_th1
-    /// q_th1d q_th2 q_th2d r_u1 r_u2.
+    /// q_th1d q_th2 q_th2d r_u1 r_u2, and the baseline's kx kd kv_margin
+    /// catch_angle.
     #[arg(long = "gain", value_parser = parse_gains)]
     pub gains: Vec<Vec<(String, f64)>>,
     /// E2T: `computed` (m2·g·(l1 + d2), default), `printed` (0.615087 J) or
@@ -127,16 +131,17 @@ pub struct SimulateArgs {
     /// Joint-1 torque for --controller constant (N·m).
     #[arg(long, default_value_t = 0.0)]
     pub u2: f64,
-    /// Saturate the cart force at ±this (N) (swing-up only).
+    /// Saturate the cart force at ±this (N) (swing-up and cart-energy).
     #[arg(long)]
     pub u1_max: Option<f64>,
-    /// Saturate the joint torque at ±this (N·m) (swing-up only).
+    /// Saturate the joint torque at ±this (N·m) (swing-up and cart-energy).
     #[arg(long)]
     pub u2_max: Option<f64>,
     /// Rail half-length (m): the run stops when the cart reaches an end.
     #[arg(long)]
     pub rail: Option<f64>,
-    /// Measurement noise σ per state, SX,SXD,STH1,STH1D,STH2,STH2D (swing-up only).
+    /// Measurement noise σ per state, SX,SXD,STH1,STH1D,STH2,STH2D
+    /// (swing-up and cart-energy).
     #[arg(long, value_parser = parse_state_sigma)]
     pub noise: Option<[f64; 6]>,
     /// Seed of the measurement noise.
@@ -175,6 +180,17 @@ pub struct PlotArgs {
 pub enum SweepController {
     /// The paper's impulse-momentum swing-up with LQR hand-over.
     SwingUp,
+    /// Baseline: cart-only energy pumping with hand-over to the same LQR.
+    CartEnergy,
+}
+
+impl SweepController {
+    pub fn strategy(self) -> Strategy {
+        match self {
+            SweepController::SwingUp => Strategy::SwingUp,
+            SweepController::CartEnergy => Strategy::CartEnergy,
+        }
+    }
 }
 
 #[derive(clap::Args)]

@@ -34,9 +34,9 @@ pub fn run(args: &PlotArgs) -> Result<(), String> {
     let (rows, e2t, maneuvers, t_lqr): (&[Sample], Option<f64>, usize, Option<f64>) = match &done {
         Run::Open(d) => (&d.rows, None, 0, None),
         Run::Constant(d) => (&d.rows, None, 0, None),
-        Run::SwingUp(d) => (
+        Run::Supervised(d) => (
             &d.rows,
-            Some(d.sim.controller().inner.e2_target()),
+            d.sim.controller().inner.e2_target(),
             d.sim.controller().inner.maneuvers().len(),
             d.metrics.t_lqr,
         ),

@@ -2,7 +2,7 @@
 
 use serde_json::{json, Map, Value};
 
-use dipc::control::{Controller, SwingUp};
+use dipc::control::{Controller, Supervisor};
 use dipc::model::Params;
 
 use super::args::SimulateArgs;
@@ -26,7 +26,7 @@ pub fn metrics_json<C: Controller>(
     args: &SimulateArgs,
     params: &Params,
     done: &Finished<C>,
-    su: Option<&SwingUp>,
+    su: Option<&Supervisor>,
 ) -> Value {
     let m = &done.metrics;
     let s = done.sim.state();
@@ -34,9 +34,12 @@ pub fn metrics_json<C: Controller>(
     let mut o = Map::new();
     o.insert("version".into(), json!(dipc::VERSION));
     o.insert("preset".into(), json!(args.preset.name()));
-    o.insert("controller".into(), json!(done.sim.controller().mode()));
+    o.insert(
+        "controller".into(),
+        json!(su.map_or(done.sim.controller().mode(), |c| c.strategy().as_str())),
+    );
     o.insert("t_end".into(), num(done.sim.t()));
-    o.insert("E2T".into(), opt(su.map(|c| c.e2_target())));
+    o.insert("E2T".into(), opt(su.and_then(|c| c.e2_target())));
     o.insert("E2_initial".into(), num(e2_initial(params, &done.initial)));
     o.insert("E2_final".into(), num(dipc::model::energy::e2(params, s)));
     o.insert(
@@ -96,7 +99,7 @@ pub fn emit<C: Controller>(
     args: &SimulateArgs,
     params: &Params,
     done: &Finished<C>,
-    su: Option<&SwingUp>,
+    su: Option<&Supervisor>,
 ) -> Result<(), String> {
     let v = metrics_json(args, params, done, su);
     if let Some(path) = &args.json {

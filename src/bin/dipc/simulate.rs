@@ -4,7 +4,9 @@ use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::time::Instant;
 
-use dipc::control::{Constant, Controller, Gains, Noise, Passive, Realism, Realistic, SwingUp};
+use dipc::control::{
+    Constant, Controller, Gains, Noise, Passive, Realism, Realistic, Strategy, Supervisor,
+};
 use dipc::model::{energy, Params, State};
 use dipc::sim::csv::CsvWriter;
 use dipc::sim::run::{self, Rows};
@@ -52,12 +54,12 @@ pub fn run(args: &SimulateArgs) -> Result<Option<String>, String> {
     match &done {
         Run::Open(d) => report::emit(args, &params, d, None)?,
         Run::Constant(d) => report::emit(args, &params, d, None)?,
-        Run::SwingUp(d) => report::emit(args, &params, d, Some(&d.sim.controller().inner))?,
+        Run::Supervised(d) => report::emit(args, &params, d, Some(&d.sim.controller().inner))?,
     }
     Ok(match done {
         Run::Open(d) => d.failure,
         Run::Constant(d) => d.failure,
-        Run::SwingUp(d) => d.failure,
+        Run::Supervised(d) => d.failure,
     })
 }
 
@@ -88,7 +90,7 @@ fn realism_from(args: &SimulateArgs) -> Result<Realism, String> {
 pub enum Run {
     Open(Finished<Passive>),
     Constant(Finished<Constant>),
-    SwingUp(Box<Finished<Realistic<SwingUp>>>),
+    Supervised(Box<Finished<Realistic<Supervisor>>>),
 }
 
 /// Validates the arguments and runs the scenario; `keep_rows` keeps every
@@ -120,16 +122,22 @@ pub fn execute(args: &SimulateArgs, keep_rows: bool) -> Result<(Params, Run), St
             };
             Run::Constant(integrate(args, params, c, init, opts, keep_rows)?)
         }
-        ControllerKind::SwingUp => {
+        ControllerKind::SwingUp | ControllerKind::CartEnergy => {
+            let strategy = if args.controller == ControllerKind::SwingUp {
+                Strategy::SwingUp
+            } else {
+                Strategy::CartEnergy
+            };
             gains.validate(&params).map_err(|e| e.to_string())?;
             let mut believed = params;
             for (name, value) in &args.believe {
                 believed.set(name, *value).map_err(|e| e.to_string())?;
             }
             believed.validate().map_err(|e| format!("--believe: {e}"))?;
-            let su = SwingUp::new(believed, gains, &init).map_err(|e| e.to_string())?;
+            let su =
+                Supervisor::new(strategy, believed, gains, &init).map_err(|e| e.to_string())?;
             let c = Realistic::new(su, realism_from(args)?);
-            Run::SwingUp(Box::new(integrate(args, params, c, init, opts, keep_rows)?))
+            Run::Supervised(Box::new(integrate(args, params, c, init, opts, keep_rows)?))
         }
     };
     Ok((params, run))

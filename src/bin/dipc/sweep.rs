@@ -35,6 +35,7 @@ pub fn run(args: &SweepArgs) -> Result<(), String> {
         return Err(format!("--t-end must be positive, got {}", args.t_end));
     }
     let base = Base {
+        strategy: args.controller.strategy(),
         params: dipc::model::Params::paper(),
         gains: args.preset.gains(),
         initial: args.preset.initial(),

@@ -1,0 +1,224 @@
+//! The baseline: a cart-only (u2 = 0) energy-based swing-up with hand-over
+//! to the same LQR as the impulse-momentum method — the Lyapunov design of
+//! X. Xin, "Analysis of the energy-based swing-up control for the double
+//! pendulum on a cart", Int. J. Robust Nonlinear Control 21 (2011), the
+//! paper's reference [12]. The law is derived here, not copied:
+//!
+//! With u2 = 0 the only power into the system is the cart's, Ė = ẋ u1, where
+//! E is the total energy (cart included) and E* its value at rest upright.
+//! For V = ½(E − E*)² + ½ kv ẋ² + ½ kx x²,
+//! V̇ = ẋ [(E − E*) u1 + kv ẍ + kx x], and ẍ = h₀ + (A⁻¹)₀₀ u1, so
+//!
+//! u1 = −(kd ẋ + kx x + kv h₀) / (E − E* + kv (A⁻¹)₀₀)   gives V̇ = −kd ẋ².
+//!
+//! The denominator stays positive if kv (A⁻¹)₀₀ > E* − E_min. Since A is
+//! positive definite, (A⁻¹)₀₀ ≥ 1/A₀₀ = 1/(m0 + m1 + m2), so
+//! kv = kv_margin · (E* − E_min)(m0 + m1 + m2) with kv_margin > 1 is safe at
+//! every state. The trajectories tend to E = E* with the cart at rest at the
+//! origin; at that energy the double pendulum wanders until both links pass
+//! within `catch_angle` of the vertical, where LQR takes over. If the state
+//! leaves LQR's catch region (1 rad), energy pumping resumes.
+
+use std::f64::consts::FRAC_PI_2;
+
+use super::{Controller, Gains, Law, Lqr, Output, SwingUpError, MAX_GUARDS};
+use crate::model::{energy, wrap_pi, Params, State, Terms};
+
+/// Half-width of LQR's catch region (rad) before pumping resumes.
+const CATCH: f64 = 1.0;
+/// "Energy reached" when |E − E*| falls below this fraction of E* − E_min.
+const ENERGY_TOL: f64 = 0.01;
+
+/// The baseline's modes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EnergyMode {
+    /// Energy pumping by the cart (u2 = 0).
+    Pump,
+    Lqr,
+}
+
+#[derive(Clone, Debug)]
+pub struct CartEnergy {
+    /// The model the controller believes.
+    params: Params,
+    gains: Gains,
+    lqr: Lqr,
+    /// E*: total energy at rest upright (J).
+    e_star: f64,
+    /// E* − E_min: the energy between hanging and upright at rest (J).
+    e_span: f64,
+    kv: f64,
+    mode: EnergyMode,
+    t_energy: Option<f64>,
+    switches: u64,
+}
+
+/// Both links' angles from the vertical, wrapped: the larger one (rad).
+fn from_top(s: &State) -> f64 {
+    let e1 = wrap_pi(s.th1 - FRAC_PI_2);
+    let e2 = wrap_pi(s.th1 + s.th2 - FRAC_PI_2);
+    e1.abs().max(e2.abs())
+}
+
+impl CartEnergy {
+    /// Validates, designs the LQR, and starts in LQR if `s0` is already
+    /// inside the catch angle, pumping otherwise.
+    pub fn new(params: Params, gains: Gains, s0: &State) -> Result<Self, SwingUpError> {
+        params.validate()?;
+        gains.validate(&params)?;
+        let lqr = Lqr::design(&params, &gains.lqr)?;
+        let e_star = energy::potential(&params, &State::upright());
+        let e_span = e_star - energy::potential(&params, &State::hanging());
+        let kv = gains.kv_margin * e_span * (params.m0 + params.m1 + params.m2);
+        let mode = if from_top(s0) < gains.catch_angle {
+            EnergyMode::Lqr
+        } else {
+            EnergyMode::Pump
+        };
+        Ok(Self {
+            params,
+            gains,
+            lqr,
+            e_star,
+            e_span,
+            kv,
+            mode,
+            t_energy: None,
+            switches: 0,
+        })
+    }
+
+    pub fn gains(&self) -> &Gains {
+        &self.gains
+    }
+
+    pub fn current(&self) -> EnergyMode {
+        self.mode
+    }
+
+    /// E*, the total energy at rest upright (J).
+    pub fn energy_target(&self) -> f64 {
+        self.e_star
+    }
+
+    /// The kv in use (from kv_margin).
+    pub fn kv(&self) -> f64 {
+        self.kv
+    }
+
+    /// When |E − E*| first fell below 1 % of E* − E_min while pumping (s);
+    /// `None` if LQR caught the pendulum before that.
+    pub fn t_energy_reached(&self) -> Option<f64> {
+        self.t_energy
+    }
+
+    /// Mode switches so far.
+    pub fn switch_count(&self) -> u64 {
+        self.switches
+    }
+
+    pub fn next_switch(&self) -> &'static str {
+        match self.mode {
+            EnergyMode::Pump => "LQR takes over when both links are within the catch angle",
+            EnergyMode::Lqr => "pumping resumes if the state leaves the catch region",
+        }
+    }
+
+    /// The pumping law's cart force.
+    fn pump(&self, s: &State) -> f64 {
+        let t = Terms::new(&self.params, s);
+        let e = energy::total(&self.params, s) - self.e_star;
+        let g = &self.gains;
+        -(g.kd * s.xd + g.kx * s.x + self.kv * t.h[0]) / (e + self.kv * t.ainv[0][0])
+    }
+
+    fn switch(&mut self, to: EnergyMode) -> bool {
+        self.mode = to;
+        self.switches += 1;
+        true
+    }
+}
+
+impl Controller for CartEnergy {
+    fn output(&self, _t: f64, s: &State) -> Output {
+        match self.mode {
+            EnergyMode::Pump => Output {
+                u: [self.pump(s), 0.0],
+                law: Law::CartEnergy,
+            },
+            EnergyMode::Lqr => self.lqr.output(s),
+        }
+    }
+
+    fn guards(&self, _t: f64, s: &State) -> [f64; MAX_GUARDS] {
+        let mut g = [1.0; MAX_GUARDS];
+        match self.mode {
+            EnergyMode::Pump => {
+                g[0] = from_top(s) - self.gains.catch_angle;
+                if self.t_energy.is_none() {
+                    let e = energy::total(&self.params, s) - self.e_star;
+                    g[1] = e.abs() - ENERGY_TOL * self.e_span;
+                }
+            }
+            EnergyMode::Lqr => g[0] = CATCH - from_top(s),
+        }
+        g
+    }
+
+    fn update(&mut self, t: f64, s: &State) -> bool {
+        let e = energy::total(&self.params, s) - self.e_star;
+        if self.mode == EnergyMode::Pump && e.abs() <= ENERGY_TOL * self.e_span {
+            self.t_energy.get_or_insert(t);
+        }
+        match self.mode {
+            EnergyMode::Pump if from_top(s) <= self.gains.catch_angle => {
+                self.switch(EnergyMode::Lqr)
+            }
+            EnergyMode::Lqr if from_top(s) >= CATCH => self.switch(EnergyMode::Pump),
+            _ => false,
+        }
+    }
+
+    fn mode(&self) -> &'static str {
+        match self.mode {
+            EnergyMode::Pump => "energy",
+            EnergyMode::Lqr => "lqr",
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The law makes V̇ = −kd ẋ² at any state (checked through the plant's
+    /// own acceleration, not the law's algebra).
+    #[test]
+    fn lyapunov_derivative_is_minus_kd_xdot_squared() {
+        let p = Params::paper();
+        let g = Gains::default();
+        let s0 = State::hanging();
+        let c = CartEnergy::new(p, g, &s0).unwrap();
+        for s in [
+            State::from_array([0.1, -0.3, -1.2, 2.0, 0.7, -3.0]),
+            State::from_array([-0.4, 1.1, 2.9, -0.5, -2.2, 4.0]),
+        ] {
+            let u = c.output(0.0, &s).u;
+            assert_eq!(u[1], 0.0);
+            let qdd = Terms::new(&p, &s).accel(u[0], 0.0);
+            let e = energy::total(&p, &s) - c.e_star;
+            let vdot = s.xd * (e * u[0] + c.kv * qdd[0] + g.kx * s.x);
+            assert!((vdot + g.kd * s.xd * s.xd).abs() < 1e-9, "{vdot}");
+        }
+    }
+
+    #[test]
+    fn kv_margin_of_one_or_less_is_rejected() {
+        let g = Gains {
+            kv_margin: 1.0,
+            ..Gains::default()
+        };
+        let e = CartEnergy::new(Params::paper(), g, &State::hanging()).unwrap_err();
+        assert!(e.to_string().contains("kv_margin"), "{e}");
+    }
+}
