@@ -9,8 +9,14 @@ use crate::sim::sweep::{self, Axis, Base, Cell};
 
 use super::scenario::Scenario;
 
-/// Wall time spent on cells per frame (s), so frames keep coming.
+/// Wall time spent on cells per frame (s): at least this, so frames keep
+/// coming on a fast display …
 const FRAME_BUDGET_S: f64 = 0.012;
+/// … and up to this share of a slow frame (a software-rendered page at a few
+/// frames per second would otherwise take minutes), capped at 0.1 s so input
+/// stays responsive.
+const SLOW_FRAME_SHARE: f64 = 0.6;
+const MAX_BUDGET_S: f64 = 0.1;
 
 /// The metric the heat map shows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -154,11 +160,13 @@ impl SweepPanel {
         self.base.is_some() && self.next < self.total()
     }
 
-    /// Runs cells for at most the frame budget.
-    fn work(&mut self) {
+    /// Runs cells for at most the frame budget, given the last frame's
+    /// duration (s).
+    fn work(&mut self, frame_dt: f64) {
         let Some(base) = self.base else { return };
+        let budget = (SLOW_FRAME_SHARE * frame_dt).clamp(FRAME_BUDGET_S, MAX_BUDGET_S);
         let t0 = web_time_now();
-        while self.next < self.total() && web_time_now() - t0 < FRAME_BUDGET_S {
+        while self.next < self.total() && web_time_now() - t0 < budget {
             let (i, j) = (self.next % self.x.n, self.next / self.x.n);
             self.cells.push(sweep::cell(&base, &self.x, i, &self.y, j));
             self.next += 1;
@@ -218,7 +226,7 @@ impl SweepPanel {
             });
         self.open = open;
         if self.running() {
-            self.work();
+            self.work(ctx.input(|i| i.unstable_dt as f64));
             ctx.request_repaint();
         }
         load
