@@ -227,3 +227,108 @@ fn a_ghost_can_run_the_baseline_on_other_masses() {
     assert!(ghost.params().m2 > live.params().m2);
     assert_eq!(ghost.t(), live.t());
 }
+
+#[test]
+fn the_timeline_scrubs_and_continues_from_there() {
+    let mut h = harness();
+    h.run_steps(60);
+    h.get_by_label("Pause").click();
+    h.run_steps(2);
+    let t_live = h.state().live().t();
+    assert!(t_live > 0.2);
+    h.get_by_role_and_label(Role::Slider, "timeline").focus();
+    h.run_steps(1);
+    h.key_press(egui::Key::ArrowLeft);
+    h.run_steps(2);
+    assert!(h.state().scrubbed().is_some_and(|t| t < t_live));
+    // Back three mode switches: well before the live instant.
+    for _ in 0..3 {
+        h.get_by_label("|< switch").click();
+        h.run_steps(2);
+    }
+    let at = h.state().scrubbed().expect("scrubbed");
+    assert!(at < t_live - 0.2, "{at} vs {t_live}");
+    assert!(!h.state().is_playing(), "scrubbing pauses");
+    h.get_by_label("Continue from here").click();
+    h.run_steps(2);
+    let t = h.state().live().t();
+    assert!(t < t_live, "the run went back: {t} < {t_live}");
+    assert!(h.state().scrubbed().is_none());
+    assert!(h.state().is_playing());
+    assert!(h.query_by_label("Continue from here").is_none());
+}
+
+#[test]
+fn push_share_and_defaults_do_what_they_say() {
+    let mut h = harness();
+    h.run_steps(2);
+    h.get_by_label("Push").click();
+    h.run_steps(10);
+    assert!(h.state().live().t() > 0.0);
+    h.get_by_role_and_label(Role::Slider, "k1").focus();
+    h.run_steps(1);
+    h.key_press(egui::Key::ArrowRight);
+    h.run_steps(2);
+    let k1 = h.state().scenario().gains.k1;
+    assert!(k1 > 1.0);
+    let link = h.state().link();
+    assert!(
+        link.starts_with("#v1&") && link.contains(&format!("k1={k1}")),
+        "{link}"
+    );
+    h.get_by_label("Copy link").click();
+    h.run_steps(2);
+    h.get_by_label("Defaults").click();
+    h.run_steps(2);
+    assert_eq!(h.state().scenario().gains.k1, 1.0);
+}
+
+#[test]
+fn a_share_link_is_restored_at_start_and_a_bad_one_says_why() {
+    let mut shared = dipc::app::share::Shared::default();
+    shared.scenario.gains.k1 = 2.5;
+    let link = dipc::app::share::encode(&shared);
+    let start = |link: String| {
+        Harness::builder()
+            .with_size(egui::vec2(1280.0, 800.0))
+            .wgpu()
+            .build_eframe(move |cc| {
+                let opts = dipc::app::StartOptions {
+                    link: Some(link),
+                    ..Default::default()
+                };
+                DipcApp::with_options(cc, opts).expect("wgpu render state")
+            })
+    };
+    let mut h = start(link);
+    h.run_steps(2);
+    assert_eq!(h.state().scenario().gains.k1, 2.5);
+    assert!(h.state().notice().is_empty());
+    let mut h = start("#v7&k1=2".into());
+    h.run_steps(2);
+    assert_eq!(h.state().scenario().gains.k1, 1.0);
+    h.get_by_label_contains("defaults loaded");
+    h.get_by_label("Dismiss").click();
+    h.run_steps(2);
+    assert!(h.state().notice().is_empty());
+}
+
+#[test]
+fn lesson_mode_pauses_at_a_brake_and_explains_it() {
+    let mut h = harness();
+    h.run_steps(2);
+    h.get_by_label("The method, live").click();
+    h.run_steps(2);
+    h.get_by_label("lesson: pause at each brake").click();
+    h.run_steps(2);
+    h.get_by_label("Defaults").click();
+    for _ in 0..200 {
+        h.run_steps(1);
+        if !h.state().is_playing() {
+            break;
+        }
+    }
+    assert!(!h.state().is_playing(), "paused at a brake");
+    h.get_by_label_contains("Eq. (19) predicts link 2 loses");
+    h.get_by_label("(17) θ̇2(+) after an instant stop");
+}

@@ -2,8 +2,15 @@
 //! frame time × speed; the core's integrator takes its own steps (never cut
 //! at frame boundaries) and the displayed state is read from the dense
 //! output, so the frame rate never changes the result.
+//!
+//! Snapshots of the whole run (simulation, controller, metrics) are kept
+//! every [`SNAPSHOT_DT`], so "continue from here" restarts from the last
+//! snapshot before the chosen instant and re-simulates up to it: with the
+//! same gains the future is the original one to solver tolerance.
 
-use crate::control::{Controller, Realistic, Supervisor};
+use std::collections::VecDeque;
+
+use crate::control::{Controller, Gains, Realistic, Supervisor};
 use crate::model::State;
 use crate::sim::run::{Recorder, Rows};
 use crate::sim::{Dense, Metrics, Options, Simulation, Trace};
@@ -19,17 +26,30 @@ const RECORD_DT: f64 = 0.002;
 const STEP_BUDGET: usize = 20_000;
 /// |state component| beyond which a run counts as diverged (m, rad, …/s).
 const DIVERGED: f64 = 1e4;
+/// Simulated time between snapshots (s).
+pub const SNAPSHOT_DT: f64 = 0.25;
+/// Snapshots kept (the newest): 60 s of history.
+const SNAPSHOTS: usize = 240;
 
-pub struct Live {
+/// Everything that evolves in a run, cloned whole for a snapshot.
+#[derive(Clone)]
+struct Run {
     sim: Simulation<Realistic<Supervisor>>,
-    trace: Trace,
     metrics: Metrics,
     recorder: Recorder,
+    next_record: f64,
+}
+
+pub struct Live {
+    run: Run,
+    trace: Trace,
+    snapshots: VecDeque<Run>,
     /// The instant shown (≤ the simulation's own time).
     t_view: f64,
     view: State,
     last: Option<Dense<6>>,
-    next_record: f64,
+    /// When a push's force ends (s).
+    release_at: Option<f64>,
     /// Why the run stopped, if it did.
     pub failure: Option<String>,
 }
@@ -43,15 +63,20 @@ impl Live {
         let mut metrics = Metrics::new(0.01);
         let mut recorder = Recorder::new(Rows::Steps);
         recorder.start(&sim, &mut metrics, |s, _| trace.push(*s));
-        Ok(Self {
+        let run = Run {
             sim,
-            trace,
             metrics,
             recorder,
+            next_record: RECORD_DT,
+        };
+        Ok(Self {
+            snapshots: VecDeque::from([run.clone()]),
+            run,
+            trace,
             t_view: 0.0,
             view: scn.initial,
             last: None,
-            next_record: RECORD_DT,
+            release_at: None,
             failure: None,
         })
     }
@@ -69,16 +94,16 @@ impl Live {
     }
 
     pub fn metrics(&self) -> &Metrics {
-        &self.metrics
+        &self.run.metrics
     }
 
     pub fn controller(&self) -> &Supervisor {
-        &self.sim.controller().inner
+        &self.run.sim.controller().inner
     }
 
     /// The plant's parameters.
     pub fn params(&self) -> &crate::model::Params {
-        self.sim.params()
+        self.run.sim.params()
     }
 
     /// E2T: the swing-up's target, or m2·g·(l1 + d2) of the plant for the
@@ -86,17 +111,17 @@ impl Live {
     pub fn e2_target(&self) -> f64 {
         self.controller()
             .e2_target()
-            .unwrap_or_else(|| crate::model::energy::e2_target(self.sim.params()))
+            .unwrap_or_else(|| crate::model::energy::e2_target(self.run.sim.params()))
     }
 
     /// Which inputs sit at their limits at the displayed instant.
     pub fn saturated(&self) -> [bool; 2] {
-        self.sim.controller().saturated(self.t_view, &self.view)
+        self.run.sim.controller().saturated(self.t_view, &self.view)
     }
 
     /// The inputs at the displayed instant.
     pub fn inputs(&self) -> [f64; 2] {
-        self.sim.controller().output(self.t_view, &self.view).u
+        self.run.sim.controller().output(self.t_view, &self.view).u
     }
 
     /// Advances the view by `dt` seconds of simulated time.
@@ -106,49 +131,107 @@ impl Live {
         }
         let target = self.t_view + dt;
         let mut steps = 0;
-        while self.sim.t() < target && steps < STEP_BUDGET {
-            if let Err(e) = self.step_once() {
-                self.failure = Some(format!("stopped at t = {:.4} s: {e}", self.sim.t()));
+        while self.run.sim.t() < target && steps < STEP_BUDGET {
+            if self.release_at.is_some_and(|t| self.run.sim.t() >= t) {
+                self.run.sim.set_disturbance([0.0; 3]);
+                self.release_at = None;
+            }
+            if let Err(e) = self.step_once(self.release_at.unwrap_or(f64::INFINITY)) {
+                self.failure = Some(format!("stopped at t = {:.4} s: {e}", self.run.sim.t()));
                 break;
             }
             steps += 1;
         }
-        self.t_view = target.min(self.sim.t());
+        self.t_view = target.min(self.run.sim.t());
         self.view = match self.last {
-            Some(d) if self.t_view >= d.t0 && self.t_view < self.sim.t() => {
+            Some(d) if self.t_view >= d.t0 && self.t_view < self.run.sim.t() => {
                 State::from_array(d.eval(self.t_view))
             }
-            _ => *self.sim.state(),
+            _ => *self.run.sim.state(),
         };
     }
 
     /// One integrator step (the "single step" control).
     pub fn step(&mut self) {
         if self.failure.is_none() {
-            if let Err(e) = self.step_once() {
-                self.failure = Some(format!("stopped at t = {:.4} s: {e}", self.sim.t()));
+            if let Err(e) = self.step_once(f64::INFINITY) {
+                self.failure = Some(format!("stopped at t = {:.4} s: {e}", self.run.sim.t()));
             }
         }
-        self.t_view = self.sim.t();
-        self.view = *self.sim.state();
+        self.t_view = self.run.sim.t();
+        self.view = *self.run.sim.state();
     }
 
-    fn step_once(&mut self) -> Result<(), crate::sim::SimError> {
-        let (trace, next_record) = (&mut self.trace, &mut self.next_record);
-        let info = self.recorder.step(
-            &mut self.sim,
-            f64::INFINITY,
-            &mut self.metrics,
-            |s, switch| {
+    /// The earliest instant "continue from here" can restart from (s).
+    pub fn earliest_restart(&self) -> f64 {
+        self.snapshots.front().map_or(0.0, |r| r.sim.t())
+    }
+
+    /// Re-simulates from the last snapshot up to `t` and continues from
+    /// there, with `gains` from `t` on if given. The trace after `t` is
+    /// dropped.
+    pub fn continue_from(&mut self, t: f64, gains: Option<Gains>) -> Result<(), String> {
+        let earliest = self.earliest_restart();
+        if t < earliest {
+            return Err(format!("snapshots reach back to t = {earliest:.2} s only"));
+        }
+        while self.snapshots.back().is_some_and(|r| r.sim.t() > t) {
+            self.snapshots.pop_back();
+        }
+        let snap = self.snapshots.back().expect("one at or before t").clone();
+        self.trace.truncate_after(snap.sim.t());
+        self.run = snap;
+        self.failure = None;
+        self.release_at = None;
+        while self.run.sim.t() < t {
+            if let Err(e) = self.step_once(t) {
+                self.failure = Some(format!("stopped at t = {:.4} s: {e}", self.run.sim.t()));
+                break;
+            }
+        }
+        if let Some(g) = gains {
+            self.run
+                .sim
+                .modify_controller(|c| c.inner.set_gains(g))
+                .map_err(|e| e.to_string())?;
+        }
+        self.t_view = self.run.sim.t();
+        self.view = *self.run.sim.state();
+        self.last = None;
+        Ok(())
+    }
+
+    /// External generalized forces (x, θ1, θ2) from now on (a drag or push).
+    pub fn set_disturbance(&mut self, d: [f64; 3]) {
+        if self.t_view < self.run.sim.t() {
+            // The run is ahead of the view inside a step: bring it back so
+            // the force starts at the instant the user sees.
+            let _ = self.continue_from(self.t_view, None);
+        }
+        self.run.sim.set_disturbance(d);
+    }
+
+    /// A push: the generalized forces `d` for `duration` seconds from the
+    /// displayed instant.
+    pub fn push(&mut self, d: [f64; 3], duration: f64) {
+        self.set_disturbance(d);
+        self.release_at = Some(self.run.sim.t() + duration);
+    }
+
+    fn step_once(&mut self, t_stop: f64) -> Result<(), crate::sim::SimError> {
+        let run = &mut self.run;
+        let (trace, next_record) = (&mut self.trace, &mut run.next_record);
+        let info = run
+            .recorder
+            .step(&mut run.sim, t_stop, &mut run.metrics, |s, switch| {
                 // Both sides of a switch are kept; otherwise one sample per RECORD_DT.
                 if switch || s.t >= *next_record {
                     trace.push(*s);
                     *next_record = s.t + RECORD_DT;
                 }
-            },
-        )?;
+            })?;
         self.last = Some(info.dense);
-        if self
+        if run
             .sim
             .state()
             .to_array()
@@ -159,6 +242,79 @@ impl Live {
                 "the state left its physical bounds (a component beyond {DIVERGED:e})"
             )));
         }
+        let due = self
+            .snapshots
+            .back()
+            .is_none_or(|r| run.sim.t() >= r.sim.t() + SNAPSHOT_DT);
+        if due {
+            if self.snapshots.len() == SNAPSHOTS {
+                self.snapshots.pop_front();
+            }
+            self.snapshots.push_back(run.clone());
+        }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn at(live: &mut Live, t: f64) -> State {
+        live.advance(t - live.t());
+        assert!((live.t() - t).abs() < 1e-12);
+        *live.state()
+    }
+
+    fn dist(a: &State, b: &State) -> f64 {
+        let (a, b) = (a.to_array(), b.to_array());
+        (0..6).map(|i| (a[i] - b[i]).abs()).fold(0.0, f64::max)
+    }
+
+    #[test]
+    fn continuing_with_the_same_gains_reproduces_the_future() {
+        let scn = Scenario::default();
+        let mut live = Live::new(&scn).unwrap();
+        let want = [at(&mut live, 1.6), at(&mut live, 2.4)];
+        live.continue_from(0.93, Some(scn.gains)).unwrap();
+        assert!((live.t() - 0.93).abs() < 1e-12);
+        assert!(live.trace().last().unwrap().t <= 0.93 + 1e-12);
+        let got = [at(&mut live, 1.6), at(&mut live, 2.4)];
+        for (w, g) in want.iter().zip(&got) {
+            assert!(dist(w, g) < 1e-5, "{w:?} vs {g:?}");
+        }
+        // Other gains from the same instant: another future.
+        let mut other = Live::new(&scn).unwrap();
+        at(&mut other, 2.4);
+        let gains = Gains {
+            k1: 2.0,
+            ..scn.gains
+        };
+        other.continue_from(0.93, Some(gains)).unwrap();
+        assert!(dist(&at(&mut other, 2.4), &want[1]) > 1e-3);
+        assert_eq!(other.controller().gains().k1, 2.0);
+    }
+
+    #[test]
+    fn a_push_is_reproducible_and_moves_the_run() {
+        let scn = Scenario::default();
+        let run = |push: bool| {
+            let mut live = Live::new(&scn).unwrap();
+            at(&mut live, 0.4);
+            if push {
+                live.push([0.0, 0.0, 0.02], 0.05);
+            }
+            at(&mut live, 0.8)
+        };
+        let (a, b, none) = (run(true), run(true), run(false));
+        assert_eq!(a, b);
+        assert!(dist(&a, &none) > 1e-4);
+    }
+
+    #[test]
+    fn continuing_before_the_oldest_snapshot_is_refused() {
+        let mut live = Live::new(&Scenario::default()).unwrap();
+        at(&mut live, 0.5);
+        assert!(live.continue_from(-1.0, None).is_err());
     }
 }

@@ -3,12 +3,15 @@
 
 mod controls;
 mod live;
+mod method;
 mod params_panel;
 mod plots;
 mod scenario;
 mod scene_view;
+pub mod share;
 mod status;
 mod sweep_panel;
+mod timeline;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
 
@@ -17,7 +20,7 @@ use eframe::egui;
 pub use live::Live;
 pub use scenario::{Preset, RealismChoice, Scenario};
 
-use crate::model::kinematics;
+use crate::model::{kinematics, State};
 use crate::render::{Overlay, SceneRenderer};
 use plots::{PlotOptions, Second};
 
@@ -31,12 +34,14 @@ pub enum StartError {
 }
 
 /// Start-up choices.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct StartOptions {
     /// Playback speed (simulated seconds per second), 0.05 to 4. Default 0.5.
     pub speed: f64,
     /// Show the whole run in the plots instead of the last 10 s.
     pub whole_run: bool,
+    /// A share link's fragment (`#v1&…`) to restore; it overrides `speed`.
+    pub link: Option<String>,
 }
 
 impl Default for StartOptions {
@@ -44,12 +49,22 @@ impl Default for StartOptions {
         Self {
             speed: 0.5,
             whole_run: false,
+            link: None,
         }
     }
 }
 
 /// Half-length of the drawn rail (m) when the rail is not finite.
 const RAIL_HALF: f64 = 0.6;
+/// A drag grabs the nearest body point within this distance (m).
+const GRAB_RADIUS: f64 = 0.08;
+/// Drag spring (N/m) and its force limit (N).
+const DRAG_SPRING: f64 = 30.0;
+const DRAG_MAX: f64 = 20.0;
+/// The push: this horizontal force (N) at link 2's tip for this long (s),
+/// an impulse of 0.05 N·s.
+const PUSH_FORCE: f64 = 1.0;
+const PUSH_TIME: f64 = 0.05;
 /// Frame times beyond this (s) are treated as a pause (tab in background).
 const MAX_FRAME_DT: f64 = 0.1;
 /// Frames in the CPU-time median.
@@ -80,6 +95,15 @@ pub struct DipcApp {
     /// The ghost's scenario (None: off) and the run itself.
     ghost_scn: Option<Scenario>,
     ghost: Option<Live>,
+    /// What a share link could not restore (shown until dismissed).
+    notice: Vec<String>,
+    /// The scrubbed instant shown instead of the live one (paused).
+    scrub: Option<f64>,
+    /// The body being dragged and the pointer's world position (m).
+    drag: Option<(kinematics::Body, [f64; 2])>,
+    /// Lesson mode: pause at each brake and explain it.
+    lesson: bool,
+    lesson_note: Option<String>,
 }
 
 impl DipcApp {
@@ -101,7 +125,15 @@ impl DipcApp {
         } else {
             format!("{:?} ({})", info.backend, info.name)
         };
-        let scn = Scenario::default();
+        let defaults = share::Shared {
+            speed: start.speed.clamp(0.05, 4.0),
+            ..share::Shared::default()
+        };
+        let (shared, notice) = match &start.link {
+            Some(link) => share::decode(link, defaults),
+            None => (defaults, Vec::new()),
+        };
+        let scn = shared.scenario;
         let live = Live::new(&scn).map_err(StartError::Scenario)?;
         Ok(Self {
             edit: scn,
@@ -109,7 +141,7 @@ impl DipcApp {
             invalid: None,
             live,
             playing: true,
-            speed: start.speed.clamp(0.05, 4.0),
+            speed: shared.speed,
             plot: PlotOptions {
                 window: if start.whole_run { None } else { Some(10.0) },
                 ..PlotOptions::default()
@@ -122,6 +154,11 @@ impl DipcApp {
             sweep: sweep_panel::SweepPanel::default(),
             ghost_scn: None,
             ghost: None,
+            notice,
+            scrub: None,
+            drag: None,
+            lesson: false,
+            lesson_note: None,
         })
     }
 
@@ -158,11 +195,14 @@ impl DipcApp {
 
     /// Restarts the live run (and the ghost, from the same start).
     fn restart(&mut self) {
+        self.scrub = None;
         match Live::new(&self.edit) {
             Ok(live) => {
                 self.live = live;
                 self.running = self.edit;
                 self.invalid = None;
+                #[cfg(target_arch = "wasm32")]
+                web::publish_link(&self.link());
             }
             Err(e) => self.invalid = Some(e),
         }
@@ -182,6 +222,74 @@ impl DipcApp {
         });
     }
 
+    /// "Continue from here": the live run (and the ghost) re-simulate from
+    /// the scrubbed instant, the live one with the edited gains.
+    fn continue_here(&mut self) {
+        let Some(t) = self.scrub.take() else { return };
+        match self.live.continue_from(t, Some(self.edit.gains)) {
+            Ok(()) => {
+                self.running.gains = self.edit.gains;
+                if let Some(g) = self.ghost.as_mut() {
+                    let _ = g.continue_from(t, None);
+                }
+                self.playing = true;
+            }
+            Err(e) => self.invalid = Some(e),
+        }
+    }
+
+    /// The state at the first brake onset recorded after `t` (the trace
+    /// keeps the old mode's row at each switch), if a brake started.
+    fn brake_onset_after(&self, t: f64) -> Option<State> {
+        let new: Vec<_> = self.live.trace().iter().filter(|s| s.t >= t).collect();
+        new.windows(2)
+            .find(|w| w[1].mode == "brake" && w[0].mode != "brake")
+            .map(|w| w[0].state)
+    }
+
+    /// The share link's fragment for the running scenario and speed.
+    pub fn link(&self) -> String {
+        share::encode(&share::Shared {
+            scenario: self.running,
+            speed: self.speed,
+        })
+    }
+
+    /// The scrubbed instant, if the timeline is away from the live run.
+    pub fn scrubbed(&self) -> Option<f64> {
+        self.scrub
+    }
+
+    /// Messages from restoring a share link.
+    pub fn notice(&self) -> &[String] {
+        &self.notice
+    }
+
+    /// Copy link and reset-to-defaults; the link notice, if any.
+    fn share_bar(&mut self, ui: &mut egui::Ui) {
+        if ui
+            .button("Copy link")
+            .on_hover_text("The whole scenario and speed, encoded in the URL fragment")
+            .clicked()
+        {
+            #[cfg(target_arch = "wasm32")]
+            let url = format!("{}{}", web::page_url(), self.link());
+            #[cfg(not(target_arch = "wasm32"))]
+            let url = self.link();
+            ui.ctx().copy_text(url);
+        }
+        if ui
+            .button("Defaults")
+            .on_hover_text("Reset every value to the paper's scenario")
+            .clicked()
+        {
+            self.edit = Scenario::default();
+            self.ghost_scn = None;
+            self.speed = StartOptions::default().speed;
+            self.restart();
+        }
+    }
+
     fn top_bar(&mut self, ui: &mut egui::Ui) {
         ui.horizontal_wrapped(|ui| {
             ui.strong("dipc");
@@ -190,8 +298,13 @@ impl DipcApp {
             ui.toggle_value(&mut self.sweep.open, "Sweep");
             ui.separator();
             let r = controls::show(ui, self.playing, &mut self.speed);
+            if r.toggle_play || r.step {
+                self.lesson_note = None;
+            }
             if r.toggle_play {
-                self.playing = !self.playing;
+                // Play while scrubbing goes back to the live run.
+                self.playing = !self.playing || self.scrub.is_some();
+                self.scrub = None;
             }
             if r.step {
                 self.playing = false;
@@ -204,6 +317,18 @@ impl DipcApp {
             if r.reset {
                 self.restart();
             }
+            if ui
+                .button("Push")
+                .on_hover_text(
+                    "A 0.05 N·s horizontal impulse at link 2's tip (drag a body for your own)",
+                )
+                .clicked()
+            {
+                self.scrub = None;
+                self.push();
+            }
+            ui.separator();
+            self.share_bar(ui);
             ui.separator();
             egui::ComboBox::from_label("plot window")
                 .selected_text(match self.plot.window {
@@ -226,8 +351,14 @@ impl DipcApp {
 
     fn params_panel(&mut self, ui: &mut egui::Ui) {
         egui::ScrollArea::vertical().show(ui, |ui| {
-            if params_panel::show(ui, &mut self.edit) {
+            if params_panel::show(ui, &mut self.edit) && self.scrub.is_none() {
                 self.restart();
+            }
+            if self.scrub.is_some() && self.edit != self.running {
+                ui.colored_label(
+                    ui.visuals().warn_fg_color,
+                    "Scrubbing: new gains apply with Continue from here (other changes with Reset).",
+                );
             }
             if params_panel::ghost(ui, &mut self.ghost_scn, &self.edit) {
                 self.restart();
@@ -241,6 +372,18 @@ impl DipcApp {
     fn status_panel(&mut self, ui: &mut egui::Ui) {
         egui::ScrollArea::vertical().show(ui, |ui| {
             status::show(ui, &self.live, &self.running.params, &self.running.realism);
+            ui.separator();
+            egui::CollapsingHeader::new("The method, live")
+                .default_open(false)
+                .show(ui, |ui| {
+                    let (_, state, _) = self.shown();
+                    method::show(ui, &self.live, &self.running.params, &state);
+                    ui.checkbox(&mut self.lesson, "lesson: pause at each brake")
+                        .on_hover_text("Pauses when a brake starts, with a one-line explanation");
+                });
+            if let Some(msg) = &self.lesson_note {
+                ui.colored_label(ui.visuals().warn_fg_color, msg);
+            }
             ui.separator();
             egui::CollapsingHeader::new("About")
                 .default_open(true)
@@ -258,20 +401,29 @@ impl DipcApp {
         });
     }
 
+    /// The instant shown: the scrubbed sample, or the live state.
+    fn shown(&self) -> (f64, State, [f64; 2]) {
+        match self.scrub.and_then(|t| self.live.trace().at_or_before(t)) {
+            Some(s) => (s.t, s.state, s.u),
+            None => (self.live.t(), *self.live.state(), self.live.inputs()),
+        }
+    }
+
     fn central(&mut self, ui: &mut egui::Ui) {
         let full = ui.available_rect_before_wrap();
         let scene_h = (full.height() * 0.5).max(120.0);
         let scene_rect = egui::Rect::from_min_size(full.min, egui::vec2(full.width(), scene_h));
-        ui.allocate_rect(scene_rect, egui::Sense::hover());
+        let resp = ui.allocate_rect(scene_rect, egui::Sense::drag());
         let p = self.running.params;
+        let (t_show, state, u) = self.shown();
         let trail: Vec<[f64; 2]> = {
-            let t = self.live.t();
             let recent: Vec<_> = self
                 .live
                 .trace()
                 .iter()
                 .rev()
-                .take_while(|s| s.t >= t - 1.5)
+                .skip_while(|s| s.t > t_show)
+                .take_while(|s| s.t >= t_show - 1.5)
                 .collect();
             let stride = recent.len().div_ceil(60).max(1);
             recent
@@ -283,7 +435,7 @@ impl DipcApp {
         };
         let m = self.live.metrics();
         let overlay = Overlay {
-            u: self.live.inputs(),
+            u,
             u_scale: [m.max_abs_u1.clamp(5.0, 50.0), m.max_abs_u2.clamp(1.0, 10.0)],
             alpha: match self.running.strategy {
                 crate::control::Strategy::SwingUp => self.running.gains.alpha,
@@ -291,9 +443,14 @@ impl DipcApp {
             },
             trail,
         };
-        let ghost = self.ghost.as_ref().map(|g| (g.params(), g.state()));
+        let ghost_state = self.ghost.as_ref().map(|g| {
+            let s = self.scrub.and_then(|t| g.trace().at_or_before(t));
+            (g.params(), s.map_or(*g.state(), |s| s.state))
+        });
+        let ghost = ghost_state.as_ref().map(|(p, s)| (*p, s));
         let rail = self.running.realism.rail_half.unwrap_or(RAIL_HALF);
-        scene_view::show(ui, scene_rect, &p, self.live.state(), rail, &overlay, ghost);
+        let map = scene_view::show(ui, scene_rect, &p, &state, rail, &overlay, ghost);
+        self.drag_to_perturb(ui, &resp, &map, scene_rect, &state);
         let flags = status::flags(&self.live, &self.running.realism);
         let painter = ui.painter_at(scene_rect);
         for (i, f) in flags.iter().enumerate() {
@@ -305,7 +462,87 @@ impl DipcApp {
                 ui.visuals().warn_fg_color,
             );
         }
-        plots::show(ui, &self.live, self.ghost.as_ref(), &self.plot);
+        plots::show(ui, &self.live, self.ghost.as_ref(), &self.plot, t_show);
+    }
+
+    /// Dragging the cart, joint 2 or link 2's tip pulls it towards the
+    /// pointer with a spring while the button is held.
+    fn drag_to_perturb(
+        &mut self,
+        ui: &egui::Ui,
+        resp: &egui::Response,
+        map: &crate::render::Scene,
+        rect: egui::Rect,
+        state: &State,
+    ) {
+        let p = self.running.params;
+        let world = |pos: egui::Pos2| {
+            let w = map.from_rect(
+                glam::Vec2::new(pos.x - rect.left(), pos.y - rect.top()),
+                rect.width(),
+                rect.height(),
+            );
+            [w.x as f64, w.y as f64]
+        };
+        let pointer = resp.interact_pointer_pos().map(world);
+        if resp.drag_started() && self.scrub.is_none() {
+            if let Some(at) = pointer {
+                let pts = kinematics::points(&p, state);
+                let d = |q: [f64; 2]| (q[0] - at[0]).hypot(q[1] - at[1]);
+                let grab = [
+                    (kinematics::Body::Cart, d(pts.cart)),
+                    (kinematics::Body::Joint2, d(pts.joint2)),
+                    (kinematics::Body::Tip2, d(pts.tip2)),
+                ]
+                .into_iter()
+                .filter(|(_, dist)| *dist < GRAB_RADIUS)
+                .min_by(|a, b| a.1.total_cmp(&b.1));
+                self.drag = grab.map(|(b, _)| (b, at));
+            }
+        }
+        if let (Some((body, _)), Some(at)) = (self.drag, pointer) {
+            self.drag = Some((body, at));
+        }
+        if resp.drag_stopped() || self.scrub.is_some() {
+            if self.drag.take().is_some() {
+                self.live.set_disturbance([0.0; 3]);
+            }
+            return;
+        }
+        let Some((body, at)) = self.drag else { return };
+        let pts = kinematics::points(&p, state);
+        let q = match body {
+            kinematics::Body::Cart => pts.cart,
+            kinematics::Body::Joint2 => pts.joint2,
+            kinematics::Body::Tip2 => pts.tip2,
+        };
+        let mut f = [DRAG_SPRING * (at[0] - q[0]), DRAG_SPRING * (at[1] - q[1])];
+        let norm = f[0].hypot(f[1]);
+        if norm > DRAG_MAX {
+            f = [f[0] * DRAG_MAX / norm, f[1] * DRAG_MAX / norm];
+        }
+        self.live
+            .set_disturbance(kinematics::generalized_force(&p, state, body, f));
+        let to_screen = |w: [f64; 2]| {
+            let v = map.to_rect(
+                glam::Vec2::new(w[0] as f32, w[1] as f32),
+                rect.width(),
+                rect.height(),
+            );
+            rect.min + egui::vec2(v.x, v.y)
+        };
+        ui.painter_at(rect).line_segment(
+            [to_screen(q), to_screen(at)],
+            egui::Stroke::new(2.0, ui.visuals().warn_fg_color),
+        );
+    }
+
+    /// The reproducible demo push: a horizontal impulse at link 2's tip.
+    fn push(&mut self) {
+        let s = *self.live.state();
+        let f = [PUSH_FORCE, 0.0];
+        let d = kinematics::generalized_force(&self.running.params, &s, kinematics::Body::Tip2, f);
+        self.live.push(d, PUSH_TIME);
     }
 }
 
@@ -331,7 +568,14 @@ impl eframe::App for DipcApp {
         );
         let dt = ui.input(|i| i.stable_dt as f64).min(MAX_FRAME_DT);
         if self.playing {
+            let t_before = self.live.trace().last().map_or(0.0, |s| s.t);
             self.live.advance(dt * self.speed);
+            if self.lesson {
+                if let Some(onset) = self.brake_onset_after(t_before) {
+                    self.playing = false;
+                    self.lesson_note = Some(method::brake_lesson(&self.running.params, &onset));
+                }
+            }
             if let Some(g) = self.ghost.as_mut() {
                 // Keep the ghost on the live run's clock.
                 let lag = self.live.t() - g.t();
@@ -342,13 +586,43 @@ impl eframe::App for DipcApp {
             }
             ui.ctx().request_repaint();
         }
-        egui::Panel::top("controls").show(ui, |ui| self.top_bar(ui));
+        egui::Panel::top("controls").show(ui, |ui| {
+            self.top_bar(ui);
+            if !self.notice.is_empty() {
+                let mut dismiss = false;
+                ui.horizontal_wrapped(|ui| {
+                    ui.colored_label(ui.visuals().warn_fg_color, self.notice.join("; "));
+                    dismiss = ui.button("Dismiss").clicked();
+                });
+                if dismiss {
+                    self.notice.clear();
+                }
+            }
+        });
         if self.show_params {
             egui::Panel::left("parameters")
                 .resizable(true)
                 .default_size(270.0)
                 .show(ui, |ui| self.params_panel(ui));
         }
+        egui::Panel::bottom("timeline").show(ui, |ui| {
+            let act = timeline::show(
+                ui,
+                self.live.trace(),
+                self.scrub,
+                self.live.t(),
+                self.live.earliest_restart(),
+            );
+            if let Some(scrub) = act.scrub {
+                self.scrub = scrub;
+                if scrub.is_some() {
+                    self.playing = false;
+                }
+            }
+            if act.continue_here {
+                self.continue_here();
+            }
+        });
         if self.show_status {
             egui::Panel::right("status")
                 .resizable(true)

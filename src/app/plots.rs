@@ -70,8 +70,8 @@ fn series(samples: &[&Sample], f: impl Fn(&Sample) -> f64) -> PlotPoints<'static
     PlotPoints::new(pts)
 }
 
-pub fn show(ui: &mut egui::Ui, live: &Live, ghost: Option<&Live>, opts: &PlotOptions) {
-    let t_now = live.t();
+/// The plots up to `t_now` (the live instant, or the scrubbed one).
+pub fn show(ui: &mut egui::Ui, live: &Live, ghost: Option<&Live>, opts: &PlotOptions, t_now: f64) {
     let t0 = opts.window.map_or(0.0, |w| (t_now - w).max(0.0));
     let visible: Vec<&Sample> = live
         .trace()

@@ -7,7 +7,8 @@ use glam::Vec2;
 use crate::model::{kinematics, Params, State};
 use crate::render::{Overlay, Palette, Scene, SceneCallback};
 
-/// Draws the pendulum at `state` into `rect`.
+/// Draws the pendulum at `state` into `rect`; returns the scene's bounds
+/// (no shapes) for mapping the pointer back to world coordinates.
 pub fn show(
     ui: &mut egui::Ui,
     rect: egui::Rect,
@@ -16,7 +17,7 @@ pub fn show(
     rail_half: f64,
     overlay: &Overlay,
     ghost: Option<(&Params, &State)>,
-) {
+) -> Scene {
     let palette = Palette::for_theme(ui.visuals().dark_mode);
     let mut scene = Scene::with_overlay(params, state, rail_half as f32, &palette, overlay);
     if let Some((gp, gs)) = ghost {
@@ -50,6 +51,10 @@ pub fn show(
             ),
         ),
     ];
+    let map = Scene {
+        shapes: Vec::new(),
+        bounds: scene.bounds,
+    };
     let callback = SceneCallback {
         scene,
         size_px: [w * ppp, h * ppp],
@@ -65,4 +70,5 @@ pub fn show(
         };
         painter.text(pos, align, text, egui::FontId::proportional(13.0), color);
     }
+    map
 }

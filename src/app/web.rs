@@ -44,9 +44,51 @@ pub fn start() {
     });
 }
 
+/// The page's address without its fragment.
+pub fn page_url() -> String {
+    web_sys::window()
+        .and_then(|w| {
+            let l = w.location();
+            Some(format!(
+                "{}{}{}",
+                l.origin().ok()?,
+                l.pathname().ok()?,
+                l.search().ok()?
+            ))
+        })
+        .unwrap_or_default()
+}
+
+/// localStorage key of the last scenario (persists across reloads).
+const STORED_LINK: &str = "dipc.link";
+
+/// Shows `fragment` in the address bar (replacing, not adding, a history
+/// entry) and stores it for the next visit.
+pub fn publish_link(fragment: &str) {
+    let Some(window) = web_sys::window() else {
+        return;
+    };
+    if let Ok(history) = window.history() {
+        let _ = history.replace_state_with_url(&wasm_bindgen::JsValue::NULL, "", Some(fragment));
+    }
+    if let Ok(Some(storage)) = window.local_storage() {
+        let _ = storage.set_item(STORED_LINK, fragment);
+    }
+}
+
+/// The fragment to restore: the address bar's, else the stored one.
+fn start_link() -> Option<String> {
+    let window = web_sys::window()?;
+    let hash = window.location().hash().ok().filter(|h| h.len() > 1);
+    hash.or_else(|| window.local_storage().ok()??.get_item(STORED_LINK).ok()?)
+}
+
 /// Reads `speed=` and `window=all` from the page's query string.
 fn start_options() -> super::StartOptions {
-    let mut o = super::StartOptions::default();
+    let mut o = super::StartOptions {
+        link: start_link(),
+        ..super::StartOptions::default()
+    };
     let search = web_sys::window()
         .and_then(|w| w.location().search().ok())
         .unwrap_or_default();

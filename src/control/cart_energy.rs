@@ -60,6 +60,12 @@ fn from_top(s: &State) -> f64 {
     e1.abs().max(e2.abs())
 }
 
+/// kv = kv_margin · (E* − E_min)(m0 + m1 + m2): above the bound that keeps
+/// the law's denominator positive.
+fn kv_for(p: &Params, g: &Gains, e_span: f64) -> f64 {
+    g.kv_margin * e_span * (p.m0 + p.m1 + p.m2)
+}
+
 impl CartEnergy {
     /// Validates, designs the LQR, and starts in LQR if `s0` is already
     /// inside the catch angle, pumping otherwise.
@@ -69,7 +75,7 @@ impl CartEnergy {
         let lqr = Lqr::design(&params, &gains.lqr)?;
         let e_star = energy::potential(&params, &State::upright());
         let e_span = e_star - energy::potential(&params, &State::hanging());
-        let kv = gains.kv_margin * e_span * (params.m0 + params.m1 + params.m2);
+        let kv = kv_for(&params, &gains, e_span);
         let mode = if from_top(s0) < gains.catch_angle {
             EnergyMode::Lqr
         } else {
@@ -90,6 +96,16 @@ impl CartEnergy {
 
     pub fn gains(&self) -> &Gains {
         &self.gains
+    }
+
+    /// New gains from now on, keeping the mode; the LQR is redesigned.
+    pub fn set_gains(&mut self, gains: Gains) -> Result<(), SwingUpError> {
+        gains.validate(&self.params)?;
+        self.lqr = Lqr::design(&self.params, &gains.lqr)?;
+        self.kv =
+            gains.kv_margin * self.e_span * (self.params.m0 + self.params.m1 + self.params.m2);
+        self.gains = gains;
+        Ok(())
     }
 
     pub fn current(&self) -> EnergyMode {

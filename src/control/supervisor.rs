@@ -60,6 +60,14 @@ impl Supervisor {
         }
     }
 
+    /// New gains from now on, keeping the mode.
+    pub fn set_gains(&mut self, gains: Gains) -> Result<(), SwingUpError> {
+        match self {
+            Supervisor::SwingUp(c) => c.set_gains(gains),
+            Supervisor::CartEnergy(c) => c.set_gains(gains),
+        }
+    }
+
     /// The impulse-momentum supervisor, if that is what runs.
     pub fn swing_up(&self) -> Option<&SwingUp> {
         match self {

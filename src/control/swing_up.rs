@@ -176,6 +176,16 @@ impl SwingUp {
         &self.gains
     }
 
+    /// New gains from now on, keeping the mode and the record ("continue
+    /// from here" with changed gains); the LQR is redesigned.
+    pub fn set_gains(&mut self, gains: Gains) -> Result<(), SwingUpError> {
+        gains.validate(&self.params)?;
+        self.lqr = Lqr::design(&self.params, &gains.lqr)?;
+        self.e2t = gains.e2_target.value(&self.params);
+        self.gains = gains;
+        Ok(())
+    }
+
     /// The E2T in use (J).
     pub fn e2_target(&self) -> f64 {
         self.e2t

@@ -111,6 +111,21 @@ impl Terms {
     }
 }
 
+/// As [`state_derivative`], with external generalized forces `d` (N on x,
+/// N·m on θ1 and θ2) added to the inputs: a push or a drag by the user.
+#[inline]
+pub fn state_derivative_disturbed(p: &Params, s: &State, u: [f64; 2], d: [f64; 3]) -> [f64; 6] {
+    let t = Terms::new(p, s);
+    let qdd = t.accel(u[0] + d[0], u[1] + d[1]);
+    let m = &t.ainv;
+    let q = [
+        qdd[0] + m[0][2] * d[2],
+        qdd[1] + m[1][2] * d[2],
+        qdd[2] + m[2][2] * d[2],
+    ];
+    [s.xd, q[0], s.th1d, q[1], s.th2d, q[2]]
+}
+
 /// Forward dynamics: ṡ for state `s` and inputs (u1 cart force N, u2 joint-1
 /// torque N·m).
 #[inline]

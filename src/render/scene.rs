@@ -305,6 +305,14 @@ impl Scene {
         Vec2::new((c.x + 1.0) * 0.5 * width, (1.0 - c.y) * 0.5 * height)
     }
 
+    /// The world point shown at `p` inside a `rect` of the given size: the
+    /// inverse of [`Scene::to_rect`].
+    pub fn from_rect(&self, p: Vec2, width: f32, height: f32) -> Vec2 {
+        let (proj, _) = self.view(width, height);
+        let ndc = Vec2::new(p.x / width * 2.0 - 1.0, 1.0 - p.y / height * 2.0);
+        proj.inverse().project_point3(ndc.extend(0.0)).truncate()
+    }
+
     /// Orthographic projection that fits `bounds` into a `width`×`height`
     /// pixel viewport with square pixels, and the size of one pixel (m).
     pub fn view(&self, width: f32, height: f32) -> (Mat4, f32) {
@@ -347,6 +355,9 @@ mod tests {
             let ey = proj.project_point3(glam::Vec3::Y).y * h * 0.5;
             assert!((ex - ey).abs() < 1e-3 * ex, "{ex} vs {ey}");
             assert!((ex - 1.0 / m_per_px).abs() < 1e-3 * ex);
+            let w0 = Vec2::new(0.3, -0.2);
+            let back = scene.from_rect(scene.to_rect(w0, w, h), w, h);
+            assert!((back - w0).length() < 1e-5, "{back}");
         }
     }
 

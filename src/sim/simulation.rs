@@ -42,6 +42,8 @@ pub struct Simulation<C: Controller> {
     state: State,
     /// Time resolution of located events (s).
     event_tol: f64,
+    /// External generalized forces (x, θ1, θ2) acting now, e.g. a drag.
+    disturbance: [f64; 3],
 }
 
 impl<C: Controller> Simulation<C> {
@@ -63,6 +65,7 @@ impl<C: Controller> Simulation<C> {
             solver,
             state: initial,
             event_tol: 1e-10,
+            disturbance: [0.0; 3],
         })
     }
 
@@ -80,6 +83,23 @@ impl<C: Controller> Simulation<C> {
 
     pub fn controller(&self) -> &C {
         &self.controller
+    }
+
+    /// Changes the controller (e.g. its gains) at the current instant; the
+    /// integrator restarts on the new right-hand side.
+    pub fn modify_controller<R>(&mut self, f: impl FnOnce(&mut C) -> R) -> R {
+        let r = f(&mut self.controller);
+        self.solver.restart(self.t(), self.state.to_array());
+        r
+    }
+
+    /// Sets the external generalized forces (N, N·m, N·m) from now on;
+    /// zero means none. The integrator restarts if they change.
+    pub fn set_disturbance(&mut self, d: [f64; 3]) {
+        if d != self.disturbance {
+            self.disturbance = d;
+            self.solver.restart(self.t(), self.state.to_array());
+        }
     }
 
     pub fn stats(&self) -> dopri5::Stats {
@@ -124,11 +144,16 @@ impl<C: Controller> Simulation<C> {
         t_stop: f64,
         before_switch: impl FnOnce(&Self, &StepInfo),
     ) -> Result<StepInfo, SimError> {
-        let params = self.params;
+        let (params, d) = (self.params, self.disturbance);
         let ctrl = &self.controller;
         let mut rhs = |t: f64, y: &[f64; 6]| {
             let s = State::from_array(*y);
-            dynamics::state_derivative(&params, &s, ctrl.output(t, &s).u)
+            let u = ctrl.output(t, &s).u;
+            if d == [0.0; 3] {
+                dynamics::state_derivative(&params, &s, u)
+            } else {
+                dynamics::state_derivative_disturbed(&params, &s, u, d)
+            }
         };
         let step = self.solver.step(&mut rhs, t_stop)?;
         let ga = ctrl.guards(step.t0, &State::from_array(step.y0));

@@ -66,6 +66,24 @@ impl Trace {
     pub fn last(&self) -> Option<&Sample> {
         self.samples.back()
     }
+
+    /// The newest sample at or before `t` (samples are in time order).
+    pub fn at_or_before(&self, t: f64) -> Option<&Sample> {
+        let i = self.samples.partition_point(|s| s.t <= t);
+        i.checked_sub(1).map(|i| &self.samples[i])
+    }
+
+    /// The first sample after `t`.
+    pub fn after(&self, t: f64) -> Option<&Sample> {
+        let i = self.samples.partition_point(|s| s.t <= t);
+        self.samples.get(i)
+    }
+
+    /// Drops every sample later than `t` (for re-simulating from there).
+    pub fn truncate_after(&mut self, t: f64) {
+        let i = self.samples.partition_point(|s| s.t <= t);
+        self.samples.truncate(i);
+    }
 }
 
 #[cfg(test)]
@@ -88,5 +106,10 @@ mod tests {
         assert_eq!(tr.len(), 3);
         let ts: Vec<f64> = tr.iter().map(|s| s.t).collect();
         assert_eq!(ts, vec![7.0, 8.0, 9.0]);
+        assert_eq!(tr.at_or_before(8.5).map(|s| s.t), Some(8.0));
+        assert_eq!(tr.at_or_before(6.0), None);
+        assert_eq!(tr.after(8.0).map(|s| s.t), Some(9.0));
+        tr.truncate_after(7.5);
+        assert_eq!(tr.len(), 1);
     }
 }

@@ -1,0 +1,201 @@
+//! The whole scenario as a URL fragment, `#v1&strategy=swing-up&m0=1.1&…`,
+//! so a link restores it. Every value is written with Rust's shortest
+//! round-trip float format, so decode(encode(s)) == s exactly. Decoding
+//! never fails: a bad key or value keeps that field's default, a wrong
+//! version or an invalid combination falls back to the defaults, and each
+//! case is reported in the returned messages.
+
+use crate::control::{EnergyTarget, Gains, Strategy};
+use crate::model::{Params, State};
+
+use super::scenario::Scenario;
+
+/// The format's version, the fragment's first item.
+pub const VERSION: &str = "v1";
+
+const STATE: [&str; 6] = ["x0", "xd0", "th1_0", "th1d0", "th2_0", "th2d0"];
+
+/// A scenario plus the playback speed: what a link carries.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Shared {
+    pub scenario: Scenario,
+    pub speed: f64,
+}
+
+/// `#v1&…` for `s`.
+pub fn encode(s: &Shared) -> String {
+    let scn = &s.scenario;
+    let mut out = vec![VERSION.to_owned()];
+    let mut put = |k: &str, v: String| out.push(format!("{k}={v}"));
+    put("strategy", scn.strategy.as_str().to_owned());
+    for name in Params::NAMES {
+        put(
+            name,
+            scn.params.get(name).expect("NAMES are known").to_string(),
+        );
+    }
+    for name in Gains::NAMES {
+        put(
+            name,
+            scn.gains.get(name).expect("NAMES are known").to_string(),
+        );
+    }
+    put(
+        "e2t",
+        match scn.gains.e2_target {
+            EnergyTarget::Computed => "computed".into(),
+            EnergyTarget::Printed => "printed".into(),
+            EnergyTarget::Custom(v) => v.to_string(),
+        },
+    );
+    for (k, v) in STATE.iter().zip(scn.initial.to_array()) {
+        put(k, v.to_string());
+    }
+    let r = &scn.realism;
+    let opt = |v: Option<f64>| v.map_or("off".to_owned(), |v| v.to_string());
+    put("u1_max", opt(r.u1_max));
+    put("u2_max", opt(r.u2_max));
+    put("rail", opt(r.rail_half));
+    put(
+        "noise",
+        r.noise
+            .map_or("off".into(), |(s, seed)| format!("{s},{seed}")),
+    );
+    put(
+        "believe",
+        r.believe
+            .map_or("off".into(), |[a, b, c]| format!("{a},{b},{c}")),
+    );
+    put("speed", s.speed.to_string());
+    format!("#{}", out.join("&"))
+}
+
+fn number(v: &str) -> Result<f64, String> {
+    v.parse::<f64>()
+        .ok()
+        .filter(|x| x.is_finite())
+        .ok_or_else(|| format!("`{v}` is not a finite number"))
+}
+
+fn optional(v: &str) -> Result<Option<f64>, String> {
+    if v == "off" {
+        Ok(None)
+    } else {
+        number(v).map(Some)
+    }
+}
+
+/// Applies one `key=value` to `s`.
+fn apply(s: &mut Shared, key: &str, v: &str) -> Result<(), String> {
+    let scn = &mut s.scenario;
+    if let Some(i) = STATE.iter().position(|k| *k == key) {
+        let mut a = scn.initial.to_array();
+        a[i] = number(v)?;
+        scn.initial = State::from_array(a);
+        return Ok(());
+    }
+    if Params::NAMES.contains(&key) {
+        return scn.params.set(key, number(v)?).map_err(|e| e.to_string());
+    }
+    if Gains::NAMES.contains(&key) {
+        return scn.gains.set(key, number(v)?).map_err(|e| e.to_string());
+    }
+    let r = &mut scn.realism;
+    match key {
+        "strategy" => {
+            scn.strategy = Strategy::ALL
+                .into_iter()
+                .find(|st| st.as_str() == v)
+                .ok_or_else(|| format!("unknown method `{v}`"))?;
+        }
+        "e2t" => {
+            scn.gains.e2_target = match v {
+                "computed" => EnergyTarget::Computed,
+                "printed" => EnergyTarget::Printed,
+                _ => EnergyTarget::Custom(number(v)?),
+            }
+        }
+        "u1_max" => r.u1_max = optional(v)?,
+        "u2_max" => r.u2_max = optional(v)?,
+        "rail" => r.rail_half = optional(v)?,
+        "noise" => {
+            r.noise = match v.split_once(',') {
+                _ if v == "off" => None,
+                Some((sigma, seed)) => Some((
+                    number(sigma)?,
+                    seed.parse::<u64>()
+                        .map_err(|_| format!("`{seed}` is not a seed"))?,
+                )),
+                None => return Err("expected SIGMA,SEED or off".into()),
+            }
+        }
+        "believe" => {
+            r.believe = if v == "off" {
+                None
+            } else {
+                let f: Vec<f64> = v.split(',').map(number).collect::<Result<_, _>>()?;
+                Some(
+                    f.try_into()
+                        .map_err(|_| "expected three factors".to_owned())?,
+                )
+            }
+        }
+        "speed" => {
+            let x = number(v)?;
+            if !(0.05..=4.0).contains(&x) {
+                return Err(format!("speed must lie in 0.05…4, got {x}"));
+            }
+            s.speed = x;
+        }
+        _ => return Err("unknown key".into()),
+    }
+    Ok(())
+}
+
+/// The scenario in `fragment` (with or without the leading `#`), starting
+/// from `defaults`, and a message for everything that could not be used.
+pub fn decode(fragment: &str, defaults: Shared) -> (Shared, Vec<String>) {
+    let body = fragment.strip_prefix('#').unwrap_or(fragment);
+    if body.is_empty() {
+        return (defaults, Vec::new());
+    }
+    let mut items = body.split('&');
+    let version = items.next().unwrap_or_default();
+    if version != VERSION {
+        let shown: String = version.chars().take(20).collect();
+        return (
+            defaults,
+            vec![format!(
+                "link format `{shown}` is not {VERSION}: defaults loaded"
+            )],
+        );
+    }
+    let mut out = defaults;
+    let mut messages = Vec::new();
+    for item in items.filter(|i| !i.is_empty()) {
+        let shown: String = item.chars().take(40).collect();
+        let Some((key, value)) = item.split_once('=') else {
+            messages.push(format!("link item `{shown}`: expected KEY=VALUE, ignored"));
+            continue;
+        };
+        if let Err(e) = apply(&mut out, key, value) {
+            messages.push(format!("link item `{shown}`: {e}, ignored"));
+        }
+    }
+    if let Err(e) = out.scenario.controller() {
+        messages.push(format!(
+            "the linked scenario is invalid ({e}): defaults loaded"
+        ));
+        out = defaults;
+    }
+    (out, messages)
+}
+
+impl Default for Shared {
+    fn default() -> Self {
+        Self {
+            scenario: Scenario::default(),
+            speed: super::StartOptions::default().speed,
+        }
+    }
+}

@@ -1,0 +1,112 @@
+//! The timeline under the plots: a scrubber over the recorded run, steps
+//! backward and forward by one recorded sample or to the previous or next
+//! mode switch, and "continue from here" with the current gains.
+
+use eframe::egui;
+
+use crate::sim::Trace;
+
+/// What the user asked for this frame.
+#[derive(Default)]
+pub struct Action {
+    /// Show this instant instead of the live one (None: back to live).
+    pub scrub: Option<Option<f64>>,
+    /// Re-simulate from the scrubbed instant with the current gains.
+    pub continue_here: bool,
+}
+
+/// The previous (`dir` < 0) or next mode switch from `t` in `trace`.
+fn switch_from(trace: &Trace, t: f64, dir: f64) -> Option<f64> {
+    let samples: Vec<_> = trace.iter().collect();
+    let switch_at =
+        |i: usize| (i > 0 && samples[i].mode != samples[i - 1].mode).then(|| samples[i].t);
+    if dir > 0.0 {
+        (1..samples.len())
+            .filter(|&i| samples[i].t > t)
+            .find_map(switch_at)
+    } else {
+        (1..samples.len())
+            .rev()
+            .filter(|&i| samples[i].t < t)
+            .find_map(switch_at)
+    }
+}
+
+pub fn show(
+    ui: &mut egui::Ui,
+    trace: &Trace,
+    scrub: Option<f64>,
+    t_live: f64,
+    earliest: f64,
+) -> Action {
+    let mut act = Action::default();
+    let t0 = trace.iter().next().map_or(0.0, |s| s.t);
+    ui.horizontal(|ui| {
+        let at = scrub.unwrap_or(t_live);
+        let go = |to: Option<f64>| to.map(|to| Some(to.clamp(t0, t_live)));
+        let mut jump = None;
+        if ui
+            .button("|< switch")
+            .on_hover_text("previous mode switch")
+            .clicked()
+        {
+            jump = go(switch_from(trace, at, -1.0));
+        }
+        if ui
+            .button("< sample")
+            .on_hover_text("one recorded sample back")
+            .clicked()
+        {
+            jump = go(trace.iter().rev().find(|s| s.t < at).map(|s| s.t));
+        }
+        if ui
+            .button("sample >")
+            .on_hover_text("one recorded sample on")
+            .clicked()
+        {
+            jump = go(trace.after(at).map(|s| s.t));
+        }
+        if ui
+            .button("switch >|")
+            .on_hover_text("next mode switch")
+            .clicked()
+        {
+            jump = go(switch_from(trace, at, 1.0));
+        }
+        if let Some(t) = scrub {
+            let can = t >= earliest;
+            if ui
+                .add_enabled(can, egui::Button::new("Continue from here"))
+                .on_hover_text("re-simulate from this instant with the current gains")
+                .on_disabled_hover_text(format!("snapshots reach back to {earliest:.2} s"))
+                .clicked()
+            {
+                act.continue_here = true;
+            }
+            if ui.button("Live").clicked() {
+                act.scrub = Some(None);
+            }
+        }
+        let mut t = at;
+        ui.spacing_mut().slider_width = (ui.available_width() - 150.0).max(80.0);
+        let r = ui.add(
+            egui::Slider::new(&mut t, t0..=t_live.max(t0 + 1e-9))
+                .text("timeline")
+                .suffix(" s")
+                .max_decimals(4),
+        );
+        // Only the user's own moves scrub: the slider may also report a
+        // change when it rounds or clamps the live time it displays.
+        if r.changed() && (r.dragged() || r.clicked() || r.has_focus()) {
+            act.scrub = Some(Some(t));
+        }
+        if let Some(j) = jump {
+            act.scrub = Some(j);
+        }
+        if act.continue_here || act.scrub == Some(None) {
+            // A focused slider would scrub again on the next frame.
+            r.surrender_focus();
+        }
+    });
+    act
+}

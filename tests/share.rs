@@ -1,0 +1,164 @@
+//! Share links: encode → decode gives the same scenario for random valid
+//! scenarios; malformed fragments never panic and always yield a valid
+//! scenario plus a message.
+#![cfg(all(feature = "app", not(target_arch = "wasm32")))]
+
+use dipc::app::share::{decode, encode, Shared, VERSION};
+use dipc::app::{RealismChoice, Scenario};
+use dipc::control::{EnergyTarget, Strategy as Method};
+use dipc::model::State;
+use proptest::prelude::*;
+
+fn scenario() -> impl Strategy<Value = Shared> {
+    let masses = (0.05..5.0f64, 0.01..2.0f64, 0.01..2.0f64);
+    let gains = (
+        0.05..10.0f64,
+        0.1..20.0f64,
+        10.0..1e5f64,
+        0.02..1.2f64,
+        0.1..500.0f64,
+    );
+    let state = prop::array::uniform6(-3.0..3.0f64);
+    let realism = (
+        prop::option::of(0.5..500.0f64),
+        prop::option::of(0.1..200.0f64),
+        prop::option::of(0.01..5.0f64),
+        prop::option::of((1e-6..0.1f64, any::<u64>())),
+        prop::option::of(prop::array::uniform3(0.2..5.0f64)),
+    );
+    let e2t = prop_oneof![
+        Just(EnergyTarget::Computed),
+        Just(EnergyTarget::Printed),
+        (0.1..2.0f64).prop_map(EnergyTarget::Custom)
+    ];
+    (
+        masses,
+        gains,
+        state,
+        realism,
+        e2t,
+        any::<bool>(),
+        0.05..4.0f64,
+    )
+        .prop_map(
+            |(
+                (m0, m1, m2),
+                (k1, k2, k3, alpha, kd),
+                st,
+                (u1, u2, rail, noise, believe),
+                e2t,
+                ce,
+                speed,
+            )| {
+                let mut scn = Scenario {
+                    strategy: if ce {
+                        Method::CartEnergy
+                    } else {
+                        Method::SwingUp
+                    },
+                    ..Scenario::default()
+                };
+                (scn.params.m0, scn.params.m1, scn.params.m2) = (m0, m1, m2);
+                (
+                    scn.gains.k1,
+                    scn.gains.k2,
+                    scn.gains.k3,
+                    scn.gains.alpha,
+                    scn.gains.kd,
+                ) = (k1, k2, k3, alpha, kd);
+                scn.gains.e2_target = e2t;
+                scn.initial = State::from_array(st);
+                scn.realism = RealismChoice {
+                    u1_max: u1,
+                    u2_max: u2,
+                    rail_half: rail,
+                    noise,
+                    believe,
+                };
+                Shared {
+                    scenario: scn,
+                    speed,
+                }
+            },
+        )
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
+
+    #[test]
+    fn a_link_round_trips_exactly(s in scenario()) {
+        prop_assume!(s.scenario.controller().is_ok());
+        let (back, messages) = decode(&encode(&s), Shared::default());
+        prop_assert!(messages.is_empty(), "{:?}", messages);
+        prop_assert_eq!(back, s);
+    }
+
+    #[test]
+    fn random_bytes_never_panic_and_give_a_valid_scenario(bytes in prop::collection::vec(any::<u8>(), 0..200)) {
+        let text = String::from_utf8_lossy(&bytes);
+        for fragment in [format!("#{text}"), format!("#{VERSION}&{text}")] {
+            let (s, _) = decode(&fragment, Shared::default());
+            prop_assert!(s.scenario.controller().is_ok());
+        }
+    }
+}
+
+/// 1,000 malformed fragments built from a valid one: truncated, wrong
+/// version, values out of range, keys garbled.
+#[test]
+fn malformed_fragments_fall_back_with_a_message() {
+    let good = encode(&Shared::default());
+    let mut cases: Vec<String> = Vec::new();
+    for cut in 1..good.len() {
+        cases.push(good[..cut].to_owned());
+    }
+    for v in ["v0", "v2", "", "V1", "v1.0", "x"] {
+        cases.push(good.replacen(VERSION, v, 1));
+    }
+    let bad_values = [
+        "nan", "inf", "-inf", "-1", "0", "1e400", "1e300", "-1e300", "1e-300", "", "abc", "-0",
+        " 1",
+    ];
+    for item in good.trim_start_matches('#').split('&').skip(1) {
+        let key = item.split_once('=').unwrap().0;
+        for v in bad_values {
+            cases.push(good.replacen(item, &format!("{key}={v}"), 1));
+        }
+        cases.push(good.replacen(item, key, 1));
+        cases.push(good.replacen(item, &format!("{key}x={v}", v = "1"), 1));
+    }
+    assert!(cases.len() >= 1000, "{} cases", cases.len());
+    let mut with_message = 0;
+    for c in &cases {
+        let (s, messages) = decode(c, Shared::default());
+        assert!(s.scenario.controller().is_ok(), "{c}");
+        with_message += usize::from(!messages.is_empty());
+    }
+    // Most corruptions are reported; the rest are still valid values (a cut
+    // inside a number such as 1.1 → 1., or 0 where a weight may be 0).
+    assert!(
+        with_message * 4 > cases.len() * 3,
+        "{with_message} of {}",
+        cases.len()
+    );
+}
+
+#[test]
+fn a_wrong_version_loads_defaults_and_says_so() {
+    let mut s = Shared::default();
+    s.scenario.gains.k1 = 2.5;
+    let link = encode(&s).replacen(VERSION, "v9", 1);
+    let (back, messages) = decode(&link, Shared::default());
+    assert_eq!(back, Shared::default());
+    assert!(messages[0].contains("v9"), "{messages:?}");
+}
+
+#[test]
+fn an_invalid_combination_loads_defaults_and_names_the_field() {
+    let mut s = Shared::default();
+    s.scenario.params.d1 = 2.0 * s.scenario.params.l1;
+    let (back, messages) = decode(&encode(&s), Shared::default());
+    assert_eq!(back, Shared::default());
+    assert!(messages.iter().any(|m| m.contains("d1")), "{messages:?}");
+}
