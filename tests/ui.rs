@@ -332,3 +332,35 @@ fn lesson_mode_pauses_at_a_brake_and_explains_it() {
     h.get_by_label_contains("Eq. (19) predicts link 2 loses");
     h.get_by_label("(17) θ̇2(+) after an instant stop");
 }
+
+#[test]
+fn exports_write_files_and_imports_load_them() {
+    let dir = std::env::temp_dir().join(format!("dipc-ui-export-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    // Only this test exports; the variable is read when a file is saved.
+    std::env::set_var("DIPC_EXPORT_DIR", &dir);
+    let mut h = harness();
+    h.run_steps(30);
+    for item in [
+        "Export trajectory (CSV)",
+        "Export scenario + metrics (JSON)",
+    ] {
+        h.get_by_label("File").click();
+        h.run_steps(2);
+        h.get_by_label(item).click();
+        h.run_steps(2);
+    }
+    let csv = std::fs::read(dir.join("dipc-trajectory.csv")).expect("CSV written");
+    let json = std::fs::read(dir.join("dipc-run.json")).expect("JSON written");
+    assert!(String::from_utf8_lossy(&json).contains("\"version\""));
+    // A fresh app replays the CSV as the ghost and loads the JSON's scenario.
+    let mut h2 = harness();
+    h2.run_steps(2);
+    let note = h2.state_mut().import_file("dipc-trajectory.csv", &csv);
+    assert!(note.starts_with("replaying"), "{note}");
+    assert!(h2.state().recording().is_some_and(|r| r.len() > 10));
+    let note = h2.state_mut().import_file("dipc-run.json", &json);
+    assert_eq!(note, "loaded dipc-run.json");
+    let bad = h2.state_mut().import_file("x.csv", b"t,x\n1,2\n");
+    assert!(bad.contains("row 1, column xdot"), "{bad}");
+}

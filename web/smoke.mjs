@@ -1,7 +1,8 @@
 // Browser smoke test: serves dist/ on 127.0.0.1, opens it in Debian's
 // headless Chromium through playwright-core, waits for the app's first
 // frames, fails on any console error or panic, saves a screenshot under
-// target/, and checks that the wgpu scene drew the cart (its colour).
+// target/, checks that the wgpu scene drew the cart (its colour), and that
+// a reload works offline.
 import { PNG } from 'pngjs';
 import fs from 'node:fs';
 import path from 'node:path';
@@ -53,6 +54,17 @@ try {
   check(stats.simT > 0.5 && stats.traceLen > 100, `the run plays and the plots have data (t = ${stats.simT.toFixed(2)} s, ${stats.traceLen} samples)`);
   check(errors.length === 0, `no console errors or panics${errors.length ? ':\n  ' + errors.join('\n  ') : ''}`);
   console.log(`first frame ${firstFrame} ms after navigation; ${stats.frames} frames; median frame CPU ${stats.frameCpuMs.toFixed(2)} ms`);
+  // Offline once loaded: the service worker's cache serves a reload.
+  await page.evaluate(() => navigator.serviceWorker.ready);
+  await page.reload();
+  await page.waitForFunction(() => window.__dipc && window.__dipc.frames >= 1, null, { timeout: 30000 });
+  await page.context().setOffline(true);
+  await page.reload();
+  const offline = await page
+    .waitForFunction(() => window.__dipc && window.__dipc.frames >= 1, null, { timeout: 30000 })
+    .then(() => true, () => false);
+  check(offline, 'offline: a reload without network still starts the app (service worker)');
+  await page.context().setOffline(false);
 } finally {
   await browser.close();
   server.close();

@@ -2,6 +2,7 @@
 //! and live plots. It reads the simulation and never computes physics.
 
 mod controls;
+mod files;
 mod live;
 mod method;
 mod params_panel;
@@ -104,6 +105,13 @@ pub struct DipcApp {
     /// Lesson mode: pause at each brake and explain it.
     lesson: bool,
     lesson_note: Option<String>,
+    /// An imported trajectory, replayed as the ghost from t = 0.
+    recorded: Option<crate::sim::Trace>,
+    /// What the last export or import did.
+    file_note: Option<String>,
+    /// Screenshots and dropped files' contents arrive here (the browser
+    /// delivers both asynchronously).
+    inbox: files::Inbox,
 }
 
 impl DipcApp {
@@ -159,6 +167,9 @@ impl DipcApp {
             drag: None,
             lesson: false,
             lesson_note: None,
+            recorded: None,
+            file_note: None,
+            inbox: files::Inbox::default(),
         })
     }
 
@@ -247,12 +258,105 @@ impl DipcApp {
             .map(|w| w[0].state)
     }
 
-    /// The share link's fragment for the running scenario and speed.
-    pub fn link(&self) -> String {
-        share::encode(&share::Shared {
+    fn shared(&self) -> share::Shared {
+        share::Shared {
             scenario: self.running,
             speed: self.speed,
-        })
+        }
+    }
+
+    /// Export buttons, and the hint for importing by drag and drop.
+    fn file_menu(&mut self, ui: &mut egui::Ui) {
+        ui.menu_button("File", |ui| {
+            if ui.button("Export trajectory (CSV)").clicked() {
+                let bytes = files::trajectory_csv(self.live.trace());
+                self.file_note = Some(
+                    files::save("dipc-trajectory.csv", "text/csv", &bytes).unwrap_or_else(|e| e),
+                );
+            }
+            if ui.button("Export scenario + metrics (JSON)").clicked() {
+                let text = files::scenario_json(&self.shared(), self.live.metrics(), self.live.t());
+                self.file_note = Some(
+                    files::save("dipc-run.json", "application/json", text.as_bytes())
+                        .unwrap_or_else(|e| e),
+                );
+            }
+            if ui.button("Export window (PNG)").clicked() {
+                let callback = self.inbox.screenshot_callback();
+                ui.ctx()
+                    .send_viewport_cmd(egui::ViewportCommand::Screenshot(callback));
+            }
+            ui.label("Import: drop a .json scenario or a .csv trajectory on the window.");
+        });
+        if let Some(note) = &self.file_note {
+            ui.label(note);
+        }
+    }
+
+    /// Screenshots to save, and dropped files to load.
+    fn files_in(&mut self, ctx: &egui::Context) {
+        for f in ctx.input(|i| i.raw.dropped_files.clone()) {
+            self.inbox.read_dropped(f);
+        }
+        if let Some(image) = self.inbox.take_screenshot() {
+            self.file_note = Some(
+                files::png(&image)
+                    .and_then(|bytes| files::save("dipc-window.png", "image/png", &bytes))
+                    .unwrap_or_else(|e| e),
+            );
+        }
+        for (name, bytes) in self.inbox.take_files() {
+            self.file_note = Some(match bytes {
+                Ok(b) => self.import_file(&name, &b),
+                Err(e) => format!("{name}: {e}"),
+            });
+        }
+    }
+
+    /// Loads a `.json` scenario or replays a `.csv` trajectory; returns
+    /// what happened, or why not (naming the key, or the row and column).
+    pub fn import_file(&mut self, name: &str, bytes: &[u8]) -> String {
+        match files::import(name, bytes, share::Shared::default()) {
+            Ok(files::Import::Scenario(shared, messages)) => {
+                self.edit = shared.scenario;
+                self.speed = shared.speed;
+                self.recorded = None;
+                self.restart();
+                self.notice = messages;
+                format!("loaded {name}")
+            }
+            Ok(files::Import::Trajectory(rows)) => {
+                let n = rows.len();
+                self.load_recording(rows);
+                format!("replaying {name} ({n} rows) as the ghost, from its first state")
+            }
+            Err(e) => e,
+        }
+    }
+
+    /// The imported trajectory being replayed, if any.
+    pub fn recording(&self) -> Option<&crate::sim::Trace> {
+        self.recorded.as_ref()
+    }
+
+    /// Replays `rows` as the ghost: the live run restarts from the
+    /// recording's first state, both clocks from zero.
+    fn load_recording(&mut self, rows: Vec<crate::sim::Sample>) {
+        let t0 = rows[0].t;
+        let mut trace = crate::sim::Trace::with_capacity(rows.len());
+        for mut s in rows {
+            s.t -= t0;
+            trace.push(s);
+        }
+        self.edit.initial = trace.iter().next().map_or(self.edit.initial, |s| s.state);
+        self.ghost_scn = None;
+        self.restart();
+        self.recorded = Some(trace);
+    }
+
+    /// The share link's fragment for the running scenario and speed.
+    pub fn link(&self) -> String {
+        share::encode(&self.shared())
     }
 
     /// The scrubbed instant, if the timeline is away from the live run.
@@ -329,6 +433,8 @@ impl DipcApp {
             }
             ui.separator();
             self.share_bar(ui);
+            ui.separator();
+            self.file_menu(ui);
             ui.separator();
             egui::ComboBox::from_label("plot window")
                 .selected_text(match self.plot.window {
@@ -443,10 +549,16 @@ impl DipcApp {
             },
             trail,
         };
-        let ghost_state = self.ghost.as_ref().map(|g| {
-            let s = self.scrub.and_then(|t| g.trace().at_or_before(t));
-            (g.params(), s.map_or(*g.state(), |s| s.state))
-        });
+        let ghost_state = match (&self.ghost, &self.recorded) {
+            (Some(g), _) => {
+                let s = self.scrub.and_then(|t| g.trace().at_or_before(t));
+                Some((g.params(), s.map_or(*g.state(), |s| s.state)))
+            }
+            (None, Some(rec)) => rec
+                .at_or_before(t_show)
+                .map(|s| (&self.running.params, s.state)),
+            (None, None) => None,
+        };
         let ghost = ghost_state.as_ref().map(|(p, s)| (*p, s));
         let rail = self.running.realism.rail_half.unwrap_or(RAIL_HALF);
         let map = scene_view::show(ui, scene_rect, &p, &state, rail, &overlay, ghost);
@@ -462,7 +574,12 @@ impl DipcApp {
                 ui.visuals().warn_fg_color,
             );
         }
-        plots::show(ui, &self.live, self.ghost.as_ref(), &self.plot, t_show);
+        let ghost_trace = self
+            .ghost
+            .as_ref()
+            .map(Live::trace)
+            .or(self.recorded.as_ref());
+        plots::show(ui, &self.live, ghost_trace, &self.plot, t_show);
     }
 
     /// Dragging the cart, joint 2 or link 2's tip pulls it towards the
@@ -559,6 +676,7 @@ impl eframe::App for DipcApp {
             self.show_status = false;
         }
         self.frames += 1;
+        self.files_in(ui.ctx());
         #[cfg(target_arch = "wasm32")]
         web::publish_stats(
             self.frames,

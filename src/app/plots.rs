@@ -7,7 +7,7 @@ use egui_plot::{uniform_grid_spacer, GridInput, HLine, Legend, Line, Plot, PlotP
 
 use crate::control::Mode;
 use crate::model::wrap_pi;
-use crate::sim::Sample;
+use crate::sim::{Sample, Trace};
 
 use super::live::Live;
 
@@ -70,8 +70,8 @@ fn series(samples: &[&Sample], f: impl Fn(&Sample) -> f64) -> PlotPoints<'static
     PlotPoints::new(pts)
 }
 
-/// The plots up to `t_now` (the live instant, or the scrubbed one).
-pub fn show(ui: &mut egui::Ui, live: &Live, ghost: Option<&Live>, opts: &PlotOptions, t_now: f64) {
+/// The plots up to `t_now`; `ghost` is the ghost run's or a recording's trace.
+pub fn show(ui: &mut egui::Ui, live: &Live, ghost: Option<&Trace>, opts: &PlotOptions, t_now: f64) {
     let t0 = opts.window.map_or(0.0, |w| (t_now - w).max(0.0));
     let visible: Vec<&Sample> = live
         .trace()
@@ -79,12 +79,7 @@ pub fn show(ui: &mut egui::Ui, live: &Live, ghost: Option<&Live>, opts: &PlotOpt
         .filter(|s| s.t >= t0 && s.t <= t_now)
         .collect();
     let ghost_visible: Vec<&Sample> = ghost
-        .map(|g| {
-            g.trace()
-                .iter()
-                .filter(|s| s.t >= t0 && s.t <= t_now)
-                .collect()
-        })
+        .map(|g| g.iter().filter(|s| s.t >= t0 && s.t <= t_now).collect())
         .unwrap_or_default();
     let faint = egui::Color32::GRAY.gamma_multiply(0.6);
     let link = egui::Id::unique("dipc-plots");

@@ -34,17 +34,19 @@ pub fn show(
     };
     let cart = kinematics::points(params, state).cart;
     let cart = Vec2::new(cart[0] as f32, cart[1] as f32);
+    // Below the arrows (world offset), then one text line (16 pt) apart.
+    let below = |world: Vec2, line: f32| at(world) + egui::vec2(0.0, 16.0 * line);
     let labels = [
         (
-            at(cart + Vec2::new(0.0, -0.15)),
+            below(cart + Vec2::new(0.0, -0.12), 0.0),
             format!("u1 = {:+.2} N", overlay.u[0]),
         ),
         (
-            at(cart + Vec2::new(0.0, -0.21)),
+            below(cart + Vec2::new(0.0, -0.12), 1.0),
             format!("u2 = {:+.2} N·m", overlay.u[1]),
         ),
         (
-            at(Vec2::new(-(rail_half as f32), -0.27)),
+            below(Vec2::new(-(rail_half as f32), -0.12), 2.0),
             format!(
                 "rail {:.2} m (±{rail_half:.2}), ticks 0.1 m",
                 2.0 * rail_half

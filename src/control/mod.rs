@@ -44,6 +44,16 @@ pub enum Law {
 }
 
 impl Law {
+    pub const ALL: [Law; 7] = [
+        Law::None,
+        Law::Constant,
+        Law::Case1,
+        Law::Case2,
+        Law::Raise,
+        Law::Lqr,
+        Law::CartEnergy,
+    ];
+
     /// The name written in CSV files.
     pub fn as_str(self) -> &'static str {
         match self {

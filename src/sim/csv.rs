@@ -1,4 +1,4 @@
-//! CSV output with the columns of DESIGN.md §2:
+//! CSV output and input with the columns of DESIGN.md §2:
 //! `t,x,xdot,th1,th1dot,th2,th2dot,u1,u2,E2,mode,law`.
 //! Numbers are written in Rust's shortest round-trip form, so reading a file
 //! back gives the same f64 values.
@@ -7,6 +7,8 @@ use std::fmt::Write as _;
 use std::io::Write;
 
 use super::Sample;
+use crate::control::Law;
+use crate::model::State;
 
 /// The header, in order.
 pub const COLUMNS: [&str; 12] = [
@@ -47,5 +49,138 @@ impl<W: Write> CsvWriter<W> {
 
     pub fn flush(&mut self) -> Result<(), std::io::Error> {
         self.inner.flush()
+    }
+
+    /// Flushes and returns the output.
+    pub fn into_inner(self) -> Result<W, std::io::Error> {
+        self.inner.into_inner().map_err(|e| e.into_error())
+    }
+}
+
+/// Every mode name a controller writes (the `mode` column).
+pub const MODES: [&str; 10] = [
+    "none", "constant", "raise", "hold", "pump+", "pump-", "brake", "final", "lqr", "energy",
+];
+
+/// A bad CSV file, naming the row (1 is the header) and the column.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("row {row}, column {column}: {message}")]
+pub struct ReadError {
+    pub row: usize,
+    pub column: String,
+    pub message: String,
+}
+
+/// Reads rows written by [`CsvWriter`] (extra columns are ignored). Times
+/// must be finite and non-decreasing.
+pub fn read(bytes: &[u8]) -> Result<Vec<Sample>, ReadError> {
+    let err = |row: usize, column: &str, message: String| ReadError {
+        row,
+        column: column.to_owned(),
+        message,
+    };
+    let mut r = ::csv::ReaderBuilder::new()
+        .flexible(true)
+        .from_reader(bytes);
+    let header = r.headers().map_err(|e| err(1, "-", e.to_string()))?.clone();
+    let mut idx = [0usize; 12];
+    for (k, name) in COLUMNS.iter().enumerate() {
+        idx[k] = header
+            .iter()
+            .position(|h| h.trim() == *name)
+            .ok_or_else(|| err(1, name, "missing column".into()))?;
+    }
+    let mut out: Vec<Sample> = Vec::new();
+    for (i, rec) in r.records().enumerate() {
+        let row = i + 2;
+        let rec = rec.map_err(|e| err(row, "-", e.to_string()))?;
+        let field = |k: usize| rec.get(idx[k]).unwrap_or("").trim();
+        let mut nums = [0.0; 10];
+        for (k, v) in nums.iter_mut().enumerate() {
+            *v = field(k)
+                .parse::<f64>()
+                .ok()
+                .filter(|x| x.is_finite())
+                .ok_or_else(|| {
+                    err(
+                        row,
+                        COLUMNS[k],
+                        format!("`{}` is not a finite number", field(k)),
+                    )
+                })?;
+        }
+        if out.last().is_some_and(|p| nums[0] < p.t) {
+            return Err(err(row, "t", "time goes backwards".into()));
+        }
+        let mode = MODES
+            .into_iter()
+            .find(|m| *m == field(10))
+            .ok_or_else(|| err(row, "mode", format!("unknown mode `{}`", field(10))))?;
+        let law = Law::ALL
+            .into_iter()
+            .find(|l| l.as_str() == field(11))
+            .ok_or_else(|| err(row, "law", format!("unknown law `{}`", field(11))))?;
+        out.push(Sample {
+            t: nums[0],
+            state: State::from_array([nums[1], nums[2], nums[3], nums[4], nums[5], nums[6]]),
+            u: [nums[7], nums[8]],
+            e2: nums[9],
+            mode,
+            law,
+        });
+    }
+    if out.is_empty() {
+        return Err(err(2, "-", "no data rows".into()));
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample(t: f64) -> Sample {
+        Sample {
+            t,
+            state: State::from_array([0.1, -0.2, 1.45, 1e-300, -2.0943951023931953, 3.0]),
+            u: [1.0 / 3.0, -7e9],
+            e2: 0.123456789,
+            mode: "pump+",
+            law: Law::Case1,
+        }
+    }
+
+    #[test]
+    fn written_rows_read_back_exactly() {
+        let mut w = CsvWriter::new(Vec::new()).unwrap();
+        let rows = [sample(0.0), sample(0.5), sample(0.5)];
+        for s in &rows {
+            w.write(s).unwrap();
+        }
+        let bytes = w.into_inner().unwrap();
+        assert_eq!(read(&bytes).unwrap(), rows);
+    }
+
+    #[test]
+    fn bad_files_name_the_row_and_column() {
+        let good =
+            "t,x,xdot,th1,th1dot,th2,th2dot,u1,u2,E2,mode,law\n0,0,0,1,0,0,0,0,0,0,hold,case2\n";
+        assert!(read(good.as_bytes()).is_ok());
+        let e = read(
+            good.replace(",1,0,0,0,0,0,0,hold", ",x,0,0,0,0,0,0,hold")
+                .as_bytes(),
+        )
+        .unwrap_err();
+        assert_eq!((e.row, e.column.as_str()), (2, "th1"));
+        let e = read(good.replace("hold", "jump").as_bytes()).unwrap_err();
+        assert_eq!((e.row, e.column.as_str()), (2, "mode"));
+        let e = read(good.replace("th2dot,", "").as_bytes()).unwrap_err();
+        assert_eq!((e.row, e.column.as_str()), (1, "th2dot"));
+        let back = format!("{good}-1,0,0,1,0,0,0,0,0,0,hold,case2\n");
+        let e = read(back.as_bytes()).unwrap_err();
+        assert_eq!((e.row, e.column.as_str()), (3, "t"));
+        assert!(e.to_string().starts_with("row 3, column t:"));
+        let e = read(b"t,x,xdot,th1,th1dot,th2,th2dot,u1,u2,E2,mode,law\n").unwrap_err();
+        assert_eq!(e.row, 2);
     }
 }

@@ -1,0 +1,234 @@
+//! Export and import: the trajectory as CSV (the CLI's columns), the
+//! scenario plus metrics as JSON (with the app version and every
+//! parameter), and the window as PNG; downloaded in the browser, written to
+//! the working directory natively. Dropping a `.json` scenario or a `.csv`
+//! trajectory on the window loads it.
+
+use std::sync::{Arc, Mutex};
+
+use eframe::egui;
+use serde_json::{json, Value};
+
+use crate::model::Params;
+use crate::sim::csv::{self, CsvWriter};
+use crate::sim::{Metrics, Sample, Trace};
+
+use super::share::{self, Shared};
+
+/// The trajectory as CSV.
+pub fn trajectory_csv(trace: &Trace) -> Vec<u8> {
+    let mut w = CsvWriter::new(Vec::new()).expect("writing to memory");
+    for s in trace.iter() {
+        w.write(s).expect("writing to memory");
+    }
+    w.into_inner().expect("writing to memory")
+}
+
+fn num(v: f64) -> Value {
+    if v.is_finite() {
+        json!(v)
+    } else {
+        Value::Null
+    }
+}
+
+/// The scenario and the run's metrics as JSON. `link` is the share
+/// fragment, which import reads back exactly; the rest is for people.
+pub fn scenario_json(s: &Shared, m: &Metrics, t: f64) -> String {
+    let scn = &s.scenario;
+    let params: serde_json::Map<String, Value> = Params::NAMES
+        .iter()
+        .map(|n| (n.to_string(), num(scn.params.get(n).unwrap_or(f64::NAN))))
+        .collect();
+    let gains: serde_json::Map<String, Value> = crate::control::Gains::NAMES
+        .iter()
+        .map(|n| (n.to_string(), num(scn.gains.get(n).unwrap_or(f64::NAN))))
+        .collect();
+    let v = json!({
+        "app": "dipc",
+        "version": crate::VERSION,
+        "link": share::encode(s),
+        "method": scn.strategy.as_str(),
+        "params": params,
+        "gains": gains,
+        "initial": scn.initial.to_array().map(num),
+        "metrics": {
+            "t": num(t),
+            "t_lqr": m.t_lqr.map_or(Value::Null, num),
+            "max_abs_u1": num(m.max_abs_u1),
+            "max_abs_u2": num(m.max_abs_u2),
+            "max_abs_u1_sampled_10ms": num(m.max_abs_u1_sampled),
+            "max_abs_u2_sampled_10ms": num(m.max_abs_u2_sampled),
+            "max_abs_x": num(m.max_abs_x),
+            "stabilised": m.stabilised(),
+        },
+    });
+    serde_json::to_string_pretty(&v).expect("JSON of plain values")
+}
+
+/// What a dropped file holds.
+#[derive(Debug)]
+pub enum Import {
+    Scenario(Shared, Vec<String>),
+    Trajectory(Vec<Sample>),
+}
+
+/// Reads a `.json` scenario or a `.csv` trajectory; errors name the key,
+/// or the row and column.
+pub fn import(name: &str, bytes: &[u8], defaults: Shared) -> Result<Import, String> {
+    let lower = name.to_ascii_lowercase();
+    if lower.ends_with(".csv") {
+        return csv::read(bytes)
+            .map(Import::Trajectory)
+            .map_err(|e| format!("{name}: {e}"));
+    }
+    if !lower.ends_with(".json") {
+        return Err(format!(
+            "{name}: expected a .json scenario or a .csv trajectory"
+        ));
+    }
+    let v: Value = serde_json::from_slice(bytes).map_err(|e| format!("{name}: {e}"))?;
+    let link = v
+        .get("link")
+        .and_then(Value::as_str)
+        .ok_or_else(|| format!("{name}: missing the string key `link`"))?;
+    let (shared, messages) = share::decode(link, defaults);
+    Ok(Import::Scenario(shared, messages))
+}
+
+/// Hands `bytes` to the user as a file called `name`: a download in the
+/// browser, a file in the working directory (or `$DIPC_EXPORT_DIR`)
+/// natively. Returns where it went.
+pub fn save(name: &str, mime: &str, bytes: &[u8]) -> Result<String, String> {
+    #[cfg(target_arch = "wasm32")]
+    {
+        super::web::download(name, mime, bytes).map(|()| format!("downloaded {name}"))
+    }
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        let _ = mime;
+        let dir = match std::env::var_os("DIPC_EXPORT_DIR") {
+            Some(d) => std::path::PathBuf::from(d),
+            None => std::env::current_dir().map_err(|e| e.to_string())?,
+        };
+        let path = dir.join(name);
+        std::fs::write(&path, bytes)
+            .map(|()| format!("wrote {}", path.display()))
+            .map_err(|e| format!("cannot write {}: {e}", path.display()))
+    }
+}
+
+/// A file's name and contents (or why it could not be read).
+pub type Received = (String, Result<Vec<u8>, String>);
+
+/// Where asynchronous results land until the next frame picks them up:
+/// screenshots, and the contents of dropped files.
+#[derive(Default)]
+pub struct Inbox {
+    shot: Arc<Mutex<Option<Arc<egui::ColorImage>>>>,
+    files: Arc<Mutex<Vec<Received>>>,
+}
+
+impl Inbox {
+    /// A callback for `ViewportCommand::Screenshot` that fills this inbox.
+    pub fn screenshot_callback(&self) -> egui::ScreenshotCallback {
+        let slot = Arc::clone(&self.shot);
+        egui::ScreenshotCallback::new(move |image| {
+            if let Ok(mut s) = slot.lock() {
+                *s = Some(image);
+            }
+        })
+    }
+
+    pub fn take_screenshot(&self) -> Option<Arc<egui::ColorImage>> {
+        self.shot.lock().ok()?.take()
+    }
+
+    /// Starts reading a dropped file (at once natively, asynchronously in
+    /// the browser).
+    pub fn read_dropped(&self, f: Arc<dyn egui::DroppedFile + Send + Sync>) {
+        let name = f.path().file_name().map_or_else(
+            || f.path().display().to_string(),
+            |n| n.to_string_lossy().into_owned(),
+        );
+        #[cfg(not(target_arch = "wasm32"))]
+        if let Ok(mut v) = self.files.lock() {
+            v.push((name, f.bytes()));
+        }
+        #[cfg(target_arch = "wasm32")]
+        let files = Arc::clone(&self.files);
+        #[cfg(target_arch = "wasm32")]
+        wasm_bindgen_futures::spawn_local(async move {
+            let bytes = f.bytes_async().await;
+            if let Ok(mut v) = files.lock() {
+                v.push((name, bytes));
+            }
+        });
+    }
+
+    pub fn take_files(&self) -> Vec<Received> {
+        self.files
+            .lock()
+            .map(|mut v| std::mem::take(&mut *v))
+            .unwrap_or_default()
+    }
+}
+
+/// An RGBA screenshot as PNG.
+pub fn png(image: &egui::ColorImage) -> Result<Vec<u8>, String> {
+    let mut out = Vec::new();
+    let [w, h] = image.size;
+    let mut enc = png::Encoder::new(&mut out, w as u32, h as u32);
+    enc.set_color(png::ColorType::Rgba);
+    enc.set_depth(png::BitDepth::Eight);
+    let mut writer = enc.write_header().map_err(|e| e.to_string())?;
+    writer
+        .write_image_data(image.as_raw())
+        .map_err(|e| e.to_string())?;
+    writer.finish().map_err(|e| e.to_string())?;
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::app::Live;
+
+    #[test]
+    fn exports_import_back_exactly() {
+        let mut s = Shared::default();
+        s.scenario.gains.k1 = 1.7;
+        s.scenario.realism.rail_half = Some(0.4);
+        let mut live = Live::new(&s.scenario).unwrap();
+        live.advance(0.8);
+        let text = scenario_json(&s, live.metrics(), live.t());
+        match import("run.json", text.as_bytes(), Shared::default()).unwrap() {
+            Import::Scenario(back, messages) => {
+                assert_eq!(back, s);
+                assert!(messages.is_empty());
+            }
+            other => panic!("{other:?}"),
+        }
+        let bytes = trajectory_csv(live.trace());
+        match import("run.CSV", &bytes, Shared::default()).unwrap() {
+            Import::Trajectory(rows) => {
+                assert_eq!(rows.len(), live.trace().len());
+                assert!(rows.iter().zip(live.trace().iter()).all(|(a, b)| a == b));
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn bad_files_say_what_is_wrong() {
+        let d = Shared::default();
+        let e = import("a.json", b"{\"version\": 1}", d).unwrap_err();
+        assert!(e.contains("`link`"), "{e}");
+        let e = import("a.json", b"{nope", d).unwrap_err();
+        assert!(e.starts_with("a.json:"), "{e}");
+        let e = import("a.txt", b"", d).unwrap_err();
+        assert!(e.contains(".csv"), "{e}");
+        let e = import("a.csv", b"t,x\n0,0\n", d).unwrap_err();
+        assert!(e.contains("row 1, column xdot"), "{e}");
+    }
+}
