@@ -69,7 +69,7 @@ pub fn scenario_json(s: &Shared, m: &Metrics, t: f64) -> String {
 /// What a dropped file holds.
 #[derive(Debug)]
 pub enum Import {
-    Scenario(Shared, Vec<String>),
+    Scenario(Box<Shared>, Vec<String>),
     Trajectory(Vec<Sample>),
 }
 
@@ -93,7 +93,7 @@ pub fn import(name: &str, bytes: &[u8], defaults: Shared) -> Result<Import, Stri
         .and_then(Value::as_str)
         .ok_or_else(|| format!("{name}: missing the string key `link`"))?;
     let (shared, messages) = share::decode(link, defaults);
-    Ok(Import::Scenario(shared, messages))
+    Ok(Import::Scenario(Box::new(shared), messages))
 }
 
 /// Hands `bytes` to the user as a file called `name`: a download in the
@@ -204,7 +204,7 @@ mod tests {
         let text = scenario_json(&s, live.metrics(), live.t());
         match import("run.json", text.as_bytes(), Shared::default()).unwrap() {
             Import::Scenario(back, messages) => {
-                assert_eq!(back, s);
+                assert_eq!(*back, s);
                 assert!(messages.is_empty());
             }
             other => panic!("{other:?}"),
