@@ -15,7 +15,13 @@ use dipc::sim::{Metrics, Options, Sample, SimError, Simulation};
 fn baseline(realism: Realism, t_end: f64) -> (Result<(), SimError>, Vec<Sample>, Metrics) {
     let (p, s0) = (Params::paper(), State::paper_initial());
     let c = Supervisor::new(Strategy::CartEnergy, p, Gains::default(), &s0).unwrap();
-    let mut sim = Simulation::new(p, Realistic::new(c, realism), s0, Options::default()).unwrap();
+    let mut sim = Simulation::new(
+        p,
+        Realistic::new(c, realism).unwrap(),
+        s0,
+        Options::default(),
+    )
+    .unwrap();
     let mut m = Metrics::new(0.01);
     let mut rows = Vec::new();
     let r = run(&mut sim, t_end, &mut m, Rows::Steps, |s| rows.push(*s));

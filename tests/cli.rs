@@ -455,3 +455,49 @@ fn realism_flags_saturate_stop_at_the_rail_and_mismatch() {
         "--u1-max must be positive",
     );
 }
+
+#[test]
+fn a_diverging_run_rolls_back_and_exits_3() {
+    let json = tmp("diverge.json");
+    let out = dipc(&[
+        "simulate",
+        "--controller",
+        "constant",
+        "--u1",
+        "1e9",
+        "--t-end",
+        "10",
+        "--quiet",
+        "--json",
+        json.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(3));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("diverged") && err.contains("exceeds") && err.contains("rolled back"),
+        "{err}"
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    // The last good state is reported, within the bound.
+    let fs = &v["final_state"];
+    for k in ["x", "xdot", "th1dot", "th2dot"] {
+        let x = fs[k].as_f64().unwrap();
+        assert!(x.is_finite() && x.abs() <= 1e4, "{k} = {x}");
+    }
+}
+
+#[test]
+fn a_step_budget_stops_a_stiff_run_with_exit_3() {
+    let out = dipc(&[
+        "simulate",
+        "--gain",
+        "k3=1e9",
+        "--max-steps",
+        "2000",
+        "--quiet",
+    ]);
+    assert_eq!(out.status.code(), Some(3));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("gave up after 2000 steps"), "{err}");
+}

@@ -137,7 +137,7 @@ fn dopri5_converges_at_fifth_order_with_fixed_steps() {
                 rtol: 1e3,
                 atol: 1e3,
                 h_max: h,
-                h_min: 1e-12,
+                ..Options::default()
             };
             let mut s = Dopri5::new(0.0, order_start(), opts).unwrap();
             let mut f = passive_rhs(p);

@@ -20,7 +20,8 @@ fn paper_run(
     let c = Realistic::new(
         SwingUp::new(believed, Gains::default(), &s0).unwrap(),
         realism,
-    );
+    )
+    .unwrap();
     let mut sim = Simulation::new(Params::paper(), c, s0, Options::default()).unwrap();
     let mut m = Metrics::new(0.01);
     let mut rows = Vec::new();
@@ -120,4 +121,42 @@ fn a_short_rail_stops_the_run_with_a_message() {
         "stopped at the end: x = {}",
         last.state.x
     );
+}
+
+#[test]
+fn realism_values_are_checked_and_named() {
+    let c = || SwingUp::new(Params::paper(), Gains::default(), &State::paper_initial()).unwrap();
+    for (r, field) in [
+        (
+            Realism {
+                u1_max: Some(f64::NAN),
+                ..Realism::default()
+            },
+            "u1_max",
+        ),
+        (
+            Realism {
+                u2_max: Some(0.0),
+                ..Realism::default()
+            },
+            "u2_max",
+        ),
+        (
+            Realism {
+                rail_half: Some(-1.0),
+                ..Realism::default()
+            },
+            "rail_half",
+        ),
+        (
+            Realism {
+                noise: Some(Noise::new([0.0, f64::INFINITY, 0.0, 0.0, 0.0, 0.0], 1)),
+                ..Realism::default()
+            },
+            "σ",
+        ),
+    ] {
+        let e = Realistic::new(c(), r).unwrap_err();
+        assert!(e.to_string().contains(field), "{e}");
+    }
 }

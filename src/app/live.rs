@@ -24,8 +24,6 @@ pub const TRACE_CAPACITY: usize = 40_000;
 const RECORD_DT: f64 = 0.002;
 /// Integrator steps allowed per frame before the view time is held back.
 const STEP_BUDGET: usize = 20_000;
-/// |state component| beyond which a run counts as diverged (m, rad, …/s).
-const DIVERGED: f64 = 1e4;
 /// Simulated time between snapshots (s).
 pub const SNAPSHOT_DT: f64 = 0.25;
 /// Snapshots kept (the newest): 60 s of history.
@@ -56,7 +54,8 @@ pub struct Live {
 
 impl Live {
     pub fn new(scn: &Scenario) -> Result<Self, String> {
-        let c = Realistic::new(scn.controller()?, scn.realism.realism());
+        let c =
+            Realistic::new(scn.controller()?, scn.realism.realism()).map_err(|e| e.to_string())?;
         let sim = Simulation::new(scn.params, c, scn.initial, Options::default())
             .map_err(|e| e.to_string())?;
         let mut trace = Trace::with_capacity(TRACE_CAPACITY);
@@ -231,17 +230,6 @@ impl Live {
                 }
             })?;
         self.last = Some(info.dense);
-        if run
-            .sim
-            .state()
-            .to_array()
-            .iter()
-            .any(|v| v.abs() > DIVERGED)
-        {
-            return Err(crate::sim::SimError::Stopped(format!(
-                "the state left its physical bounds (a component beyond {DIVERGED:e})"
-            )));
-        }
         let due = self
             .snapshots
             .back()

@@ -1,6 +1,8 @@
 //! The headless CLI. `dipc simulate` runs one scenario and writes CSV, JSON
 //! and a metrics table; `dipc bench` times the paper's scenario. Errors
-//! print one line and exit with status 2.
+//! print one line and exit with status 2; a run that stops early (the
+//! rail's end, a divergence, the step budget) writes what it has and exits
+//! with status 3.
 
 // The CLI is native: on wasm32 (where the library runs in the browser) the
 // binary is an empty shell, so `cargo clippy --target wasm32` still builds.

@@ -18,7 +18,7 @@ pub use gains::{EnergyTarget, GainError, Gains};
 pub use lqr::{Lqr, LqrError, LqrWeights};
 pub use open_loop::{Constant, Passive};
 pub use raise::RaisePlan;
-pub use realism::{Noise, Realism, Realistic};
+pub use realism::{Noise, Realism, RealismError, Realistic};
 pub use supervisor::{Strategy, Supervisor};
 pub use swing_up::{Maneuver, Mode, ModeEvent, SwingUp, SwingUpError};
 

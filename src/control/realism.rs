@@ -71,6 +71,34 @@ pub struct Realism {
     pub noise: Option<Noise>,
 }
 
+/// A rejected realism setting, naming the field.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum RealismError {
+    #[error("{field} must be a positive finite number, got {value}")]
+    NotPositive { field: &'static str, value: f64 },
+    #[error("noise σ must be finite and ≥ 0, got {0}")]
+    Noise(f64),
+}
+
+impl Realism {
+    pub fn validate(&self) -> Result<(), RealismError> {
+        for (field, v) in [
+            ("u1_max", self.u1_max),
+            ("u2_max", self.u2_max),
+            ("rail_half", self.rail_half),
+        ] {
+            if let Some(value) = v.filter(|v| !(v.is_finite() && *v > 0.0)) {
+                return Err(RealismError::NotPositive { field, value });
+            }
+        }
+        let sigma = self.noise.as_ref().map_or(&[0.0; 6], |n| &n.sigma);
+        if let Some(&s) = sigma.iter().find(|s| !(s.is_finite() && **s >= 0.0)) {
+            return Err(RealismError::Noise(s));
+        }
+        Ok(())
+    }
+}
+
 /// A controller seen through [`Realism`].
 #[derive(Clone, Debug)]
 pub struct Realistic<C> {
@@ -80,12 +108,14 @@ pub struct Realistic<C> {
 }
 
 impl<C: Controller> Realistic<C> {
-    pub fn new(inner: C, realism: Realism) -> Self {
-        Self {
+    /// Fails on a limit that is not positive or a σ that is not ≥ 0.
+    pub fn new(inner: C, realism: Realism) -> Result<Self, RealismError> {
+        realism.validate()?;
+        Ok(Self {
             inner,
             realism,
             failure: None,
-        }
+        })
     }
 
     fn measured(&self, t: f64, s: &State) -> State {

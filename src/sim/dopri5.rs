@@ -15,6 +15,10 @@ pub struct Options {
     pub h_max: f64,
     /// Smallest step (s) before the solver gives up. Default 1e-12.
     pub h_min: f64,
+    /// Attempted steps (accepted + rejected) before the solver gives up, so
+    /// an extremely stiff set (say k3 = 1e12) stops with a message instead
+    /// of running for hours. Default: no limit.
+    pub max_steps: Option<u64>,
 }
 
 impl Default for Options {
@@ -24,6 +28,7 @@ impl Default for Options {
             atol: 1e-10,
             h_max: 0.05,
             h_min: 1e-12,
+            max_steps: None,
         }
     }
 }
@@ -39,6 +44,8 @@ pub enum SolveError {
     StepTooSmall { t: f64, h_min: f64 },
     #[error("the state became non-finite at t = {t} s")]
     NonFinite { t: f64 },
+    #[error("gave up after {max} steps at t = {t} s: the problem is too stiff for this budget")]
+    TooManySteps { t: f64, max: u64 },
 }
 
 impl Options {
@@ -264,6 +271,11 @@ impl<const N: usize> Dopri5<N> {
         }
         let mut rejected = false;
         loop {
+            if let Some(max) = self.opts.max_steps {
+                if self.stats.accepted + self.stats.rejected >= max {
+                    return Err(SolveError::TooManySteps { t: self.t, max });
+                }
+            }
             let remaining = t_stop - self.t;
             let mut h = self.h.min(self.opts.h_max);
             let mut last = false;

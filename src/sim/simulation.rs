@@ -18,6 +18,36 @@ pub enum SimError {
     Solver(#[from] SolveError),
     #[error("{0}")]
     Stopped(String),
+    /// The state left its physical bounds; the simulation keeps the last
+    /// good state (the step was not taken).
+    #[error("diverged at t = {t:.6} s: {why}; rolled back to the last good state")]
+    Diverged { t: f64, why: String },
+}
+
+/// Beyond these the run is not physics any more (m, m/s, rad, rad/s).
+pub const MAX_X: f64 = 1e3;
+pub const MAX_SPEED: f64 = 1e4;
+pub const MAX_ANGLE: f64 = 1e6;
+
+/// Why `s` is not a physical state, if it is not.
+pub fn unphysical(s: &State) -> Option<String> {
+    let names = ["x", "ẋ", "θ1", "θ̇1", "θ2", "θ̇2"];
+    let limits = [MAX_X, MAX_SPEED, MAX_ANGLE, MAX_SPEED, MAX_ANGLE, MAX_SPEED];
+    let a = s.to_array();
+    (0..6).find_map(|i| {
+        if !a[i].is_finite() {
+            Some(format!("{} became {}", names[i], a[i]))
+        } else if a[i].abs() > limits[i] {
+            Some(format!(
+                "|{}| = {:e} exceeds {:e}",
+                names[i],
+                a[i].abs(),
+                limits[i]
+            ))
+        } else {
+            None
+        }
+    })
 }
 
 /// What one call of [`Simulation::step`] did.
@@ -44,6 +74,8 @@ pub struct Simulation<C: Controller> {
     event_tol: f64,
     /// External generalized forces (x, θ1, θ2) acting now, e.g. a drag.
     disturbance: [f64; 3],
+    /// The time of `state` (the solver may be past it after a failure).
+    t_state: f64,
 }
 
 impl<C: Controller> Simulation<C> {
@@ -66,11 +98,12 @@ impl<C: Controller> Simulation<C> {
             state: initial,
             event_tol: 1e-10,
             disturbance: [0.0; 3],
+            t_state: 0.0,
         })
     }
 
     pub fn t(&self) -> f64 {
-        self.solver.t()
+        self.t_state
     }
 
     pub fn state(&self) -> &State {
@@ -174,10 +207,13 @@ impl<C: Controller> Simulation<C> {
             None => (step.t1, step.y1, false),
         };
         let state = State::from_array(y);
-        if !state.is_finite() {
-            return Err(SolveError::NonFinite { t }.into());
+        if let Some(why) = unphysical(&state) {
+            // Roll back: the solver restarts from the last good state.
+            self.solver.restart(self.t_state, self.state.to_array());
+            return Err(SimError::Diverged { t, why });
         }
         self.state = state;
+        self.t_state = t;
         if event {
             self.solver.restart(t, y);
         }

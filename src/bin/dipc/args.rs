@@ -112,6 +112,9 @@ pub struct SimulateArgs {
     /// Absolute tolerance of the adaptive solver.
     #[arg(long, default_value_t = Options::default().atol)]
     pub atol: f64,
+    /// Give up after this many solver steps (exit 3), e.g. for very stiff gains.
+    #[arg(long)]
+    pub max_steps: Option<u64>,
     /// Override a physical parameter, e.g. --param m2=0.12 (repeatable).
     #[arg(long = "param", value_parser = parse_param)]
     pub params: Vec<(String, f64)>,

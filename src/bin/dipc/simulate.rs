@@ -109,6 +109,7 @@ pub fn execute(args: &SimulateArgs, keep_rows: bool) -> Result<(Params, Run), St
     let opts = Options {
         rtol: args.rtol,
         atol: args.atol,
+        max_steps: args.max_steps,
         ..Options::default()
     };
     opts.validate().map_err(|e| e.to_string())?;
@@ -136,7 +137,7 @@ pub fn execute(args: &SimulateArgs, keep_rows: bool) -> Result<(Params, Run), St
             believed.validate().map_err(|e| format!("--believe: {e}"))?;
             let su =
                 Supervisor::new(strategy, believed, gains, &init).map_err(|e| e.to_string())?;
-            let c = Realistic::new(su, realism_from(args)?);
+            let c = Realistic::new(su, realism_from(args)?).map_err(|e| e.to_string())?;
             Run::Supervised(Box::new(integrate(args, params, c, init, opts, keep_rows)?))
         }
     };
