@@ -1,8 +1,8 @@
 // Browser smoke test: serves dist/ on 127.0.0.1, opens it in Debian's
 // headless Chromium through playwright-core, waits for the app's first
 // frames, fails on any console error or panic, saves a screenshot under
-// target/, checks that the wgpu scene drew the cart (its colour), and that
-// a reload works offline.
+// target/, checks that the wgpu scene drew the cart (its colour), that a
+// reload works offline, and that a panic is shown in the page.
 import { PNG } from 'pngjs';
 import fs from 'node:fs';
 import path from 'node:path';
@@ -65,6 +65,14 @@ try {
     .then(() => true, () => false);
   check(offline, 'offline: a reload without network still starts the app (service worker)');
   await page.context().setOffline(false);
+  // A panic is shown in the page with a reload button (test hook ?panic-test=1).
+  const crash = await page.context().newPage();
+  await crash.goto(`${server.url}?panic-test=1`);
+  const shown = await crash
+    .waitForSelector('#error:not([hidden]) #reload', { timeout: 30000 })
+    .then(() => true, () => false);
+  const text = shown ? await crash.$eval('#error', (e) => e.textContent) : '';
+  check(shown && text.includes('panicked'), `a panic is shown in the page with a reload button${text ? ` ("${text.slice(0, 80)}…")` : ''}`);
 } finally {
   await browser.close();
   server.close();

@@ -43,6 +43,9 @@ pub struct StartOptions {
     pub whole_run: bool,
     /// A share link's fragment (`#v1&…`) to restore; it overrides `speed`.
     pub link: Option<String>,
+    /// Panic on the tenth frame (`?panic-test=1`): lets the browser test
+    /// check that a panic is shown in the page.
+    pub panic_test: bool,
 }
 
 impl Default for StartOptions {
@@ -51,6 +54,7 @@ impl Default for StartOptions {
             speed: 0.5,
             whole_run: false,
             link: None,
+            panic_test: false,
         }
     }
 }
@@ -105,6 +109,7 @@ pub struct DipcApp {
     /// Lesson mode: pause at each brake and explain it.
     lesson: bool,
     lesson_note: Option<String>,
+    panic_test: bool,
     /// An imported trajectory, replayed as the ghost from t = 0.
     recorded: Option<crate::sim::Trace>,
     /// What the last export or import did.
@@ -167,6 +172,7 @@ impl DipcApp {
             drag: None,
             lesson: false,
             lesson_note: None,
+            panic_test: start.panic_test,
             recorded: None,
             file_note: None,
             inbox: files::Inbox::default(),
@@ -676,6 +682,10 @@ impl eframe::App for DipcApp {
             self.show_status = false;
         }
         self.frames += 1;
+        assert!(
+            !(self.panic_test && self.frames == 10),
+            "deliberate panic requested by ?panic-test=1"
+        );
         self.files_in(ui.ctx());
         #[cfg(target_arch = "wasm32")]
         web::publish_stats(

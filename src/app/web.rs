@@ -16,8 +16,11 @@ pub fn start() {
         let canvas = document
             .get_element_by_id(CANVAS_ID)
             .and_then(|e| e.dyn_into::<web_sys::HtmlCanvasElement>().ok());
+        let runner = eframe::WebRunner::new();
+        // eframe's own panic handler is installed now; ours runs after it.
+        show_panics_in_page();
         let result = match canvas {
-            Some(canvas) => eframe::WebRunner::new()
+            Some(canvas) => runner
                 .start(
                     canvas,
                     eframe::WebOptions::default(),
@@ -42,6 +45,30 @@ pub fn start() {
             }
         }
     });
+}
+
+/// After a panic, the page shows the message and a reload button over the
+/// (now frozen) canvas; the console still gets eframe's report.
+fn show_panics_in_page() {
+    let previous = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        previous(info);
+        let Some(document) = web_sys::window().and_then(|w| w.document()) else {
+            return;
+        };
+        if let Some(error) = document.get_element_by_id("error") {
+            error.set_text_content(Some(&format!(
+                "dipc stopped: it panicked ({info}).\n\nThe scenario is in the address bar; reloading restores it."
+            )));
+            if let Ok(button) = document.create_element("button") {
+                button.set_id("reload");
+                button.set_text_content(Some("Reload"));
+                let _ = button.set_attribute("onclick", "location.reload()");
+                let _ = error.append_child(&button);
+            }
+            let _ = error.remove_attribute("hidden");
+        }
+    }));
 }
 
 /// The page's address without its fragment.
@@ -102,6 +129,8 @@ fn start_options() -> super::StartOptions {
                 }
             }
             Some(("window", "all")) => o.whole_run = true,
+            // For the browser test of the panic display only.
+            Some(("panic-test", "1")) => o.panic_test = true,
             _ => {}
         }
     }
