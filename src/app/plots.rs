@@ -27,8 +27,8 @@ fn nice_steps(input: GridInput) -> [f64; 3] {
     }
 }
 
-/// Points drawn per series at most.
-const MAX_POINTS: usize = 1500;
+/// Points drawn per series at most (two per bucket: see [`series`]).
+const MAX_POINTS: usize = 1200;
 
 /// Which second plot is shown.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -57,14 +57,34 @@ impl Default for PlotOptions {
     }
 }
 
+/// The points of one series, at most two per bucket of samples: each
+/// bucket's minimum and maximum in time order, so a brake's spike survives
+/// the decimation however long the run.
 fn series(samples: &[&Sample], f: impl Fn(&Sample) -> f64) -> PlotPoints<'static> {
-    let stride = samples.len().div_ceil(MAX_POINTS).max(1);
-    let mut pts: Vec<[f64; 2]> = samples
-        .iter()
-        .step_by(stride)
-        .map(|s| [s.t, f(s)])
-        .collect();
-    if let Some(last) = samples.last() {
+    let bucket = samples.len().div_ceil(MAX_POINTS / 2).max(1);
+    let mut pts: Vec<[f64; 2]> = Vec::with_capacity(MAX_POINTS + 1);
+    for chunk in samples.chunks(bucket) {
+        let first = (0, f(chunk[0]));
+        let (mut lo, mut hi) = (first, first);
+        for (i, s) in chunk.iter().enumerate().skip(1) {
+            let v = f(s);
+            if v < lo.1 {
+                lo = (i, v);
+            }
+            if v > hi.1 {
+                hi = (i, v);
+            }
+        }
+        let (a, b) = if lo.0 <= hi.0 { (lo, hi) } else { (hi, lo) };
+        pts.push([chunk[a.0].t, a.1]);
+        if b.0 != a.0 {
+            pts.push([chunk[b.0].t, b.1]);
+        }
+    }
+    if let Some(last) = samples
+        .last()
+        .filter(|l| pts.last().is_some_and(|p| p[0] < l.t))
+    {
         pts.push([last.t, f(last)]);
     }
     PlotPoints::new(pts)
@@ -73,13 +93,9 @@ fn series(samples: &[&Sample], f: impl Fn(&Sample) -> f64) -> PlotPoints<'static
 /// The plots up to `t_now`; `ghost` is the ghost run's or a recording's trace.
 pub fn show(ui: &mut egui::Ui, live: &Live, ghost: Option<&Trace>, opts: &PlotOptions, t_now: f64) {
     let t0 = opts.window.map_or(0.0, |w| (t_now - w).max(0.0));
-    let visible: Vec<&Sample> = live
-        .trace()
-        .iter()
-        .filter(|s| s.t >= t0 && s.t <= t_now)
-        .collect();
+    let visible: Vec<&Sample> = live.trace().between(t0, t_now).collect();
     let ghost_visible: Vec<&Sample> = ghost
-        .map(|g| g.iter().filter(|s| s.t >= t0 && s.t <= t_now).collect())
+        .map(|g| g.between(t0, t_now).collect())
         .unwrap_or_default();
     let faint = egui::Color32::GRAY.gamma_multiply(0.6);
     let link = egui::Id::unique("dipc-plots");
@@ -171,5 +187,39 @@ pub fn show(ui: &mut egui::Ui, live: &Live, ghost: Option<&Trace>, opts: &PlotOp
                 }
             });
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::control::Law;
+    use crate::model::State;
+
+    #[test]
+    fn decimation_keeps_spikes_and_bounds_the_points() {
+        let samples: Vec<Sample> = (0..100_000)
+            .map(|i| Sample {
+                t: i as f64 * 1e-3,
+                state: State::default(),
+                u: [
+                    if i == 43_210 {
+                        500.0
+                    } else {
+                        (i as f64 * 0.01).sin()
+                    },
+                    0.0,
+                ],
+                e2: 0.0,
+                mode: "hold",
+                law: Law::Case2,
+            })
+            .collect();
+        let refs: Vec<&Sample> = samples.iter().collect();
+        let pts = series(&refs, |s| s.u[0]).points().to_vec();
+        assert!(pts.len() <= MAX_POINTS + 1, "{}", pts.len());
+        assert!(pts.iter().any(|p| p.y == 500.0), "the spike survives");
+        assert!(pts.windows(2).all(|w| w[0].x <= w[1].x), "time order");
+        assert_eq!(pts.last().unwrap().x, samples.last().unwrap().t);
     }
 }

@@ -73,6 +73,13 @@ impl Trace {
         i.checked_sub(1).map(|i| &self.samples[i])
     }
 
+    /// The samples with t0 ≤ t ≤ t1, found by bisection.
+    pub fn between(&self, t0: f64, t1: f64) -> impl DoubleEndedIterator<Item = &Sample> {
+        let a = self.samples.partition_point(|s| s.t < t0);
+        let b = self.samples.partition_point(|s| s.t <= t1).max(a);
+        self.samples.range(a..b)
+    }
+
     /// The first sample after `t`.
     pub fn after(&self, t: f64) -> Option<&Sample> {
         let i = self.samples.partition_point(|s| s.t <= t);
@@ -109,6 +116,9 @@ mod tests {
         assert_eq!(tr.at_or_before(8.5).map(|s| s.t), Some(8.0));
         assert_eq!(tr.at_or_before(6.0), None);
         assert_eq!(tr.after(8.0).map(|s| s.t), Some(9.0));
+        let b: Vec<f64> = tr.between(7.5, 9.0).map(|s| s.t).collect();
+        assert_eq!(b, vec![8.0, 9.0]);
+        assert_eq!(tr.between(9.5, 1.0).count(), 0);
         tr.truncate_after(7.5);
         assert_eq!(tr.len(), 1);
     }
