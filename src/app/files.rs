@@ -189,6 +189,96 @@ pub fn png(image: &egui::ColorImage) -> Result<Vec<u8>, String> {
     Ok(out)
 }
 
+impl super::DipcApp {
+    /// Export buttons, and the hint for importing by drag and drop.
+    pub(super) fn file_menu(&mut self, ui: &mut egui::Ui) {
+        ui.menu_button("File", |ui| {
+            if ui.button("Export trajectory (CSV)").clicked() {
+                let bytes = trajectory_csv(self.live.trace());
+                self.file_note =
+                    Some(save("dipc-trajectory.csv", "text/csv", &bytes).unwrap_or_else(|e| e));
+            }
+            if ui.button("Export scenario + metrics (JSON)").clicked() {
+                let text = scenario_json(&self.shared(), self.live.metrics(), self.live.t());
+                self.file_note = Some(
+                    save("dipc-run.json", "application/json", text.as_bytes())
+                        .unwrap_or_else(|e| e),
+                );
+            }
+            if ui.button("Export window (PNG)").clicked() {
+                let callback = self.inbox.screenshot_callback();
+                ui.ctx()
+                    .send_viewport_cmd(egui::ViewportCommand::Screenshot(callback));
+            }
+            ui.label("Import: drop a .json scenario or a .csv trajectory on the window.");
+        });
+        if let Some(note) = &self.file_note {
+            ui.label(note);
+        }
+    }
+
+    /// Screenshots to save, and dropped files to load.
+    pub(super) fn files_in(&mut self, ctx: &egui::Context) {
+        for f in ctx.input(|i| i.raw.dropped_files.clone()) {
+            self.inbox.read_dropped(f);
+        }
+        if let Some(image) = self.inbox.take_screenshot() {
+            self.file_note = Some(
+                png(&image)
+                    .and_then(|bytes| save("dipc-window.png", "image/png", &bytes))
+                    .unwrap_or_else(|e| e),
+            );
+        }
+        for (name, bytes) in self.inbox.take_files() {
+            self.file_note = Some(match bytes {
+                Ok(b) => self.import_file(&name, &b),
+                Err(e) => format!("{name}: {e}"),
+            });
+        }
+    }
+
+    /// Loads a `.json` scenario or replays a `.csv` trajectory; returns
+    /// what happened, or why not (naming the key, or the row and column).
+    pub fn import_file(&mut self, name: &str, bytes: &[u8]) -> String {
+        match import(name, bytes, share::Shared::default()) {
+            Ok(Import::Scenario(shared, messages)) => {
+                self.edit = shared.scenario;
+                self.speed = shared.speed;
+                self.recorded = None;
+                self.restart();
+                self.notice = messages;
+                format!("loaded {name}")
+            }
+            Ok(Import::Trajectory(rows)) => {
+                let n = rows.len();
+                self.load_recording(rows);
+                format!("replaying {name} ({n} rows) as the ghost, from its first state")
+            }
+            Err(e) => e,
+        }
+    }
+
+    /// The imported trajectory being replayed, if any.
+    pub fn recording(&self) -> Option<&crate::sim::Trace> {
+        self.recorded.as_ref()
+    }
+
+    /// Replays `rows` as the ghost: the live run restarts from the
+    /// recording's first state, both clocks from zero.
+    fn load_recording(&mut self, rows: Vec<crate::sim::Sample>) {
+        let t0 = rows[0].t;
+        let mut trace = crate::sim::Trace::with_capacity(rows.len());
+        for mut s in rows {
+            s.t -= t0;
+            trace.push(s);
+        }
+        self.edit.initial = trace.iter().next().map_or(self.edit.initial, |s| s.state);
+        self.ghost_scn = None;
+        self.restart();
+        self.recorded = Some(trace);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -6,6 +6,7 @@ mod files;
 mod live;
 mod method;
 mod params_panel;
+mod perturb;
 mod plots;
 mod scenario;
 mod scene_view;
@@ -61,15 +62,6 @@ impl Default for StartOptions {
 
 /// Half-length of the drawn rail (m) when the rail is not finite.
 const RAIL_HALF: f64 = 0.6;
-/// A drag grabs the nearest body point within this distance (m).
-const GRAB_RADIUS: f64 = 0.08;
-/// Drag spring (N/m) and its force limit (N).
-const DRAG_SPRING: f64 = 30.0;
-const DRAG_MAX: f64 = 20.0;
-/// The push: this horizontal force (N) at link 2's tip for this long (s),
-/// an impulse of 0.05 N·s.
-const PUSH_FORCE: f64 = 1.0;
-const PUSH_TIME: f64 = 0.05;
 /// Frame times beyond this (s) are treated as a pause (tab in background).
 const MAX_FRAME_DT: f64 = 0.1;
 /// Frames in the CPU-time median.
@@ -269,95 +261,6 @@ impl DipcApp {
             scenario: self.running,
             speed: self.speed,
         }
-    }
-
-    /// Export buttons, and the hint for importing by drag and drop.
-    fn file_menu(&mut self, ui: &mut egui::Ui) {
-        ui.menu_button("File", |ui| {
-            if ui.button("Export trajectory (CSV)").clicked() {
-                let bytes = files::trajectory_csv(self.live.trace());
-                self.file_note = Some(
-                    files::save("dipc-trajectory.csv", "text/csv", &bytes).unwrap_or_else(|e| e),
-                );
-            }
-            if ui.button("Export scenario + metrics (JSON)").clicked() {
-                let text = files::scenario_json(&self.shared(), self.live.metrics(), self.live.t());
-                self.file_note = Some(
-                    files::save("dipc-run.json", "application/json", text.as_bytes())
-                        .unwrap_or_else(|e| e),
-                );
-            }
-            if ui.button("Export window (PNG)").clicked() {
-                let callback = self.inbox.screenshot_callback();
-                ui.ctx()
-                    .send_viewport_cmd(egui::ViewportCommand::Screenshot(callback));
-            }
-            ui.label("Import: drop a .json scenario or a .csv trajectory on the window.");
-        });
-        if let Some(note) = &self.file_note {
-            ui.label(note);
-        }
-    }
-
-    /// Screenshots to save, and dropped files to load.
-    fn files_in(&mut self, ctx: &egui::Context) {
-        for f in ctx.input(|i| i.raw.dropped_files.clone()) {
-            self.inbox.read_dropped(f);
-        }
-        if let Some(image) = self.inbox.take_screenshot() {
-            self.file_note = Some(
-                files::png(&image)
-                    .and_then(|bytes| files::save("dipc-window.png", "image/png", &bytes))
-                    .unwrap_or_else(|e| e),
-            );
-        }
-        for (name, bytes) in self.inbox.take_files() {
-            self.file_note = Some(match bytes {
-                Ok(b) => self.import_file(&name, &b),
-                Err(e) => format!("{name}: {e}"),
-            });
-        }
-    }
-
-    /// Loads a `.json` scenario or replays a `.csv` trajectory; returns
-    /// what happened, or why not (naming the key, or the row and column).
-    pub fn import_file(&mut self, name: &str, bytes: &[u8]) -> String {
-        match files::import(name, bytes, share::Shared::default()) {
-            Ok(files::Import::Scenario(shared, messages)) => {
-                self.edit = shared.scenario;
-                self.speed = shared.speed;
-                self.recorded = None;
-                self.restart();
-                self.notice = messages;
-                format!("loaded {name}")
-            }
-            Ok(files::Import::Trajectory(rows)) => {
-                let n = rows.len();
-                self.load_recording(rows);
-                format!("replaying {name} ({n} rows) as the ghost, from its first state")
-            }
-            Err(e) => e,
-        }
-    }
-
-    /// The imported trajectory being replayed, if any.
-    pub fn recording(&self) -> Option<&crate::sim::Trace> {
-        self.recorded.as_ref()
-    }
-
-    /// Replays `rows` as the ghost: the live run restarts from the
-    /// recording's first state, both clocks from zero.
-    fn load_recording(&mut self, rows: Vec<crate::sim::Sample>) {
-        let t0 = rows[0].t;
-        let mut trace = crate::sim::Trace::with_capacity(rows.len());
-        for mut s in rows {
-            s.t -= t0;
-            trace.push(s);
-        }
-        self.edit.initial = trace.iter().next().map_or(self.edit.initial, |s| s.state);
-        self.ghost_scn = None;
-        self.restart();
-        self.recorded = Some(trace);
     }
 
     /// The share link's fragment for the running scenario and speed.
@@ -586,86 +489,6 @@ impl DipcApp {
             .map(Live::trace)
             .or(self.recorded.as_ref());
         plots::show(ui, &self.live, ghost_trace, &self.plot, t_show);
-    }
-
-    /// Dragging the cart, joint 2 or link 2's tip pulls it towards the
-    /// pointer with a spring while the button is held.
-    fn drag_to_perturb(
-        &mut self,
-        ui: &egui::Ui,
-        resp: &egui::Response,
-        map: &crate::render::Scene,
-        rect: egui::Rect,
-        state: &State,
-    ) {
-        let p = self.running.params;
-        let world = |pos: egui::Pos2| {
-            let w = map.from_rect(
-                glam::Vec2::new(pos.x - rect.left(), pos.y - rect.top()),
-                rect.width(),
-                rect.height(),
-            );
-            [w.x as f64, w.y as f64]
-        };
-        let pointer = resp.interact_pointer_pos().map(world);
-        if resp.drag_started() && self.scrub.is_none() {
-            if let Some(at) = pointer {
-                let pts = kinematics::points(&p, state);
-                let d = |q: [f64; 2]| (q[0] - at[0]).hypot(q[1] - at[1]);
-                let grab = [
-                    (kinematics::Body::Cart, d(pts.cart)),
-                    (kinematics::Body::Joint2, d(pts.joint2)),
-                    (kinematics::Body::Tip2, d(pts.tip2)),
-                ]
-                .into_iter()
-                .filter(|(_, dist)| *dist < GRAB_RADIUS)
-                .min_by(|a, b| a.1.total_cmp(&b.1));
-                self.drag = grab.map(|(b, _)| (b, at));
-            }
-        }
-        if let (Some((body, _)), Some(at)) = (self.drag, pointer) {
-            self.drag = Some((body, at));
-        }
-        if resp.drag_stopped() || self.scrub.is_some() {
-            if self.drag.take().is_some() {
-                self.live.set_disturbance([0.0; 3]);
-            }
-            return;
-        }
-        let Some((body, at)) = self.drag else { return };
-        let pts = kinematics::points(&p, state);
-        let q = match body {
-            kinematics::Body::Cart => pts.cart,
-            kinematics::Body::Joint2 => pts.joint2,
-            kinematics::Body::Tip2 => pts.tip2,
-        };
-        let mut f = [DRAG_SPRING * (at[0] - q[0]), DRAG_SPRING * (at[1] - q[1])];
-        let norm = f[0].hypot(f[1]);
-        if norm > DRAG_MAX {
-            f = [f[0] * DRAG_MAX / norm, f[1] * DRAG_MAX / norm];
-        }
-        self.live
-            .set_disturbance(kinematics::generalized_force(&p, state, body, f));
-        let to_screen = |w: [f64; 2]| {
-            let v = map.to_rect(
-                glam::Vec2::new(w[0] as f32, w[1] as f32),
-                rect.width(),
-                rect.height(),
-            );
-            rect.min + egui::vec2(v.x, v.y)
-        };
-        ui.painter_at(rect).line_segment(
-            [to_screen(q), to_screen(at)],
-            egui::Stroke::new(2.0, ui.visuals().warn_fg_color),
-        );
-    }
-
-    /// The reproducible demo push: a horizontal impulse at link 2's tip.
-    fn push(&mut self) {
-        let s = *self.live.state();
-        let f = [PUSH_FORCE, 0.0];
-        let d = kinematics::generalized_force(&self.running.params, &s, kinematics::Body::Tip2, f);
-        self.live.push(d, PUSH_TIME);
     }
 }
 
