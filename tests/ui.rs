@@ -344,12 +344,16 @@ fn exports_write_files_and_imports_load_them() {
     for item in [
         "Export trajectory (CSV)",
         "Export scenario + metrics (JSON)",
+        "Export window (PNG)",
     ] {
         h.get_by_label("File").click();
         h.run_steps(2);
         h.get_by_label(item).click();
         h.run_steps(2);
     }
+    h.run_steps(4);
+    let png = std::fs::read(dir.join("dipc-window.png")).expect("PNG written");
+    assert_eq!(&png[1..4], b"PNG", "a PNG file");
     let csv = std::fs::read(dir.join("dipc-trajectory.csv")).expect("CSV written");
     let json = std::fs::read(dir.join("dipc-run.json")).expect("JSON written");
     assert!(String::from_utf8_lossy(&json).contains("\"version\""));
