@@ -140,9 +140,8 @@ impl CartEnergy {
         }
     }
 
-    /// The pumping law's cart force.
-    fn pump(&self, s: &State) -> f64 {
-        let t = Terms::new(&self.params, s);
+    /// The pumping law's cart force, from the model's terms `t` at `s`.
+    fn pump(&self, s: &State, t: &Terms) -> f64 {
         let e = energy::total(&self.params, s) - self.e_star;
         let g = &self.gains;
         -(g.kd * s.xd + g.kx * s.x + self.kv * t.h[0]) / (e + self.kv * t.ainv[0][0])
@@ -156,12 +155,23 @@ impl CartEnergy {
 }
 
 impl Controller for CartEnergy {
-    fn output(&self, _t: f64, s: &State) -> Output {
+    fn output(&self, t: f64, s: &State) -> Output {
+        self.output_given(t, s, &Terms::new(&self.params, s))
+    }
+
+    fn output_given(&self, _t: f64, s: &State, plant: &Terms) -> Output {
         match self.mode {
-            EnergyMode::Pump => Output {
-                u: [self.pump(s), 0.0],
-                law: Law::CartEnergy,
-            },
+            EnergyMode::Pump => {
+                let u1 = if plant.is_for(&self.params, s) {
+                    self.pump(s, plant)
+                } else {
+                    self.pump(s, &Terms::new(&self.params, s))
+                };
+                Output {
+                    u: [u1, 0.0],
+                    law: Law::CartEnergy,
+                }
+            }
             EnergyMode::Lqr => self.lqr.output(s),
         }
     }

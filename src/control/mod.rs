@@ -22,7 +22,7 @@ pub use realism::{Noise, Realism, RealismError, Realistic};
 pub use supervisor::{Strategy, Supervisor};
 pub use swing_up::{Maneuver, Mode, ModeEvent, SwingUp, SwingUpError};
 
-use crate::model::State;
+use crate::model::{State, Terms};
 
 /// The control law behind one sample's inputs (the CSV's `law` column).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -83,6 +83,13 @@ pub const MAX_GUARDS: usize = 4;
 pub trait Controller {
     /// Inputs in the current mode. Pure: called many times per step.
     fn output(&self, t: f64, s: &State) -> Output;
+
+    /// As [`Controller::output`], given the plant's [`Terms`] at `s`: a
+    /// controller whose model is the plant's may use them instead of
+    /// computing its own (the simulation calls this at every stage).
+    fn output_given(&self, t: f64, s: &State, _plant: &Terms) -> Output {
+        self.output(t, s)
+    }
 
     /// Scalars whose sign changes end the current mode; the simulation
     /// locates the earliest root in a step and then calls

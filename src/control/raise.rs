@@ -5,8 +5,7 @@
 //! link 2 stays passive.
 
 use super::laws;
-use crate::model::{wrap_pi, Terms};
-use crate::model::{Params, State};
+use crate::model::{wrap_pi, State, Terms};
 
 /// Tracking bandwidth of link 1 about its reference (rad/s).
 const OMEGA_LINK: f64 = 12.0;
@@ -50,12 +49,12 @@ impl RaisePlan {
         [self.th1_start + d * pos, d * vel, d * acc]
     }
 
-    /// Inputs that make link 1 follow the reference and the cart return home.
-    pub fn inputs(&self, p: &Params, t: f64, s: &State) -> [f64; 2] {
-        let terms = Terms::new(p, s);
+    /// Inputs that make link 1 follow the reference and the cart return
+    /// home, from the model's terms at `s`.
+    pub fn inputs(&self, terms: &Terms, t: f64, s: &State) -> [f64; 2] {
         let [r, rd, rdd] = self.reference(t);
         let a1 = rdd + 2.0 * OMEGA_LINK * (rd - s.th1d) + OMEGA_LINK * OMEGA_LINK * (r - s.th1);
         let ax = -2.0 * OMEGA_CART * s.xd - OMEGA_CART * OMEGA_CART * s.x;
-        laws::computed_torque(&terms, ax, a1)
+        laws::computed_torque(terms, ax, a1)
     }
 }

@@ -11,7 +11,7 @@ use rand_chacha::rand_core::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::{Controller, Output, MAX_GUARDS};
-use crate::model::State;
+use crate::model::{State, Terms};
 
 /// Sinusoids per noisy state component.
 const TONES: usize = 12;
@@ -133,9 +133,8 @@ impl<C: Controller> Realistic<C> {
     }
 }
 
-impl<C: Controller> Controller for Realistic<C> {
-    fn output(&self, t: f64, s: &State) -> Output {
-        let mut out = self.inner.output(t, &self.measured(t, s));
+impl<C: Controller> Realistic<C> {
+    fn limited(&self, mut out: Output) -> Output {
         for (u, lim) in out
             .u
             .iter_mut()
@@ -146,6 +145,21 @@ impl<C: Controller> Controller for Realistic<C> {
             }
         }
         out
+    }
+}
+
+impl<C: Controller> Controller for Realistic<C> {
+    fn output(&self, t: f64, s: &State) -> Output {
+        self.limited(self.inner.output(t, &self.measured(t, s)))
+    }
+
+    /// Without noise the controller sees the plant's state, so the plant's
+    /// terms are passed on.
+    fn output_given(&self, t: f64, s: &State, plant: &Terms) -> Output {
+        match self.realism.noise {
+            None => self.limited(self.inner.output_given(t, s, plant)),
+            Some(_) => self.output(t, s),
+        }
     }
 
     fn guards(&self, t: f64, s: &State) -> [f64; MAX_GUARDS] {

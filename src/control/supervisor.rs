@@ -2,7 +2,7 @@
 //! app run and report both through the same code.
 
 use super::{CartEnergy, Controller, Gains, Maneuver, Output, SwingUp, SwingUpError, MAX_GUARDS};
-use crate::model::{Params, State};
+use crate::model::{Params, State, Terms};
 
 /// Which swing-up runs.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -123,6 +123,10 @@ impl Supervisor {
 impl Controller for Supervisor {
     fn output(&self, t: f64, s: &State) -> Output {
         self.inner().output(t, s)
+    }
+
+    fn output_given(&self, t: f64, s: &State, plant: &Terms) -> Output {
+        self.inner().output_given(t, s, plant)
     }
 
     fn guards(&self, t: f64, s: &State) -> [f64; MAX_GUARDS] {

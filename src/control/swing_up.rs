@@ -318,36 +318,47 @@ impl SwingUp {
         dir * self.predicted_stop(s) >= self.gains.alpha
     }
 
-    fn hold_inputs(&self, s: &State) -> [f64; 2] {
-        let t = Terms::new(&self.params, s);
-        laws::case2(&t, s, self.gains.k2, self.gains.k3)
+    /// The inputs of the current mode, from the model's terms at `s`
+    /// (`plant`'s if they are the model's, else computed here).
+    fn law(&self, t: f64, s: &State, plant: Option<&Terms>) -> Output {
+        let own;
+        let terms = match plant.filter(|p| p.is_for(&self.params, s)) {
+            Some(p) => p,
+            // LQR needs no terms: do not compute them for it.
+            None if self.mode == Mode::Lqr => return self.lqr.output(s),
+            None => {
+                own = Terms::new(&self.params, s);
+                &own
+            }
+        };
+        let (k1, k2, k3) = (self.gains.k1, self.gains.k2, self.gains.k3);
+        let hold = || Output {
+            u: laws::case2(terms, s, k2, k3),
+            law: Law::Case2,
+        };
+        match self.mode {
+            Mode::Raise => Output {
+                u: self.raise.inputs(terms, t, s),
+                law: Law::Raise,
+            },
+            Mode::PumpCcw | Mode::PumpCw => match laws::case1(&self.params, terms, s, k1, k2) {
+                Ok(u) => Output { u, law: Law::Case1 },
+                // Singular Case I: hold safely rather than divide by ~0.
+                Err(_) => hold(),
+            },
+            Mode::Hold | Mode::Brake | Mode::Final => hold(),
+            Mode::Lqr => self.lqr.output(s),
+        }
     }
 }
 
 impl Controller for SwingUp {
     fn output(&self, t: f64, s: &State) -> Output {
-        match self.mode {
-            Mode::Raise => Output {
-                u: self.raise.inputs(&self.params, t, s),
-                law: Law::Raise,
-            },
-            Mode::Hold | Mode::Brake | Mode::Final => Output {
-                u: self.hold_inputs(s),
-                law: Law::Case2,
-            },
-            Mode::PumpCcw | Mode::PumpCw => {
-                let terms = Terms::new(&self.params, s);
-                match laws::case1(&self.params, &terms, s, self.gains.k1, self.gains.k2) {
-                    Ok(u) => Output { u, law: Law::Case1 },
-                    // Singular Case I: hold safely rather than divide by ~0.
-                    Err(_) => Output {
-                        u: laws::case2(&terms, s, self.gains.k2, self.gains.k3),
-                        law: Law::Case2,
-                    },
-                }
-            }
-            Mode::Lqr => self.lqr.output(s),
-        }
+        self.law(t, s, None)
+    }
+
+    fn output_given(&self, t: f64, s: &State, plant: &Terms) -> Output {
+        self.law(t, s, Some(plant))
     }
 
     fn guards(&self, t: f64, s: &State) -> [f64; MAX_GUARDS] {

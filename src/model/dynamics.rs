@@ -48,9 +48,13 @@ pub fn det3(a: &[[f64; 3]; 3]) -> f64 {
 }
 
 /// Everything the plant and the controllers need at one state: A, A⁻¹, B, G
-/// and h = −A⁻¹(B + G) of eq. (27)–(28), so that q̈ = A⁻¹ U + h.
+/// and h = −A⁻¹(B + G) of eq. (27)–(28), so that q̈ = A⁻¹ U + h. It keeps
+/// the parameters and state it was computed for, so a controller with the
+/// plant's model can reuse the plant's instead of recomputing it.
 #[derive(Clone, Copy, Debug)]
 pub struct Terms {
+    pub params: Params,
+    pub state: State,
     pub trig: Trig,
     pub a: [[f64; 3]; 3],
     /// A⁻¹ (symmetric): the paper's a_ij⁻¹ of eq. (25).
@@ -89,6 +93,8 @@ impl Terms {
             -(ainv[2][0] * bg[0] + ainv[2][1] * bg[1] + ainv[2][2] * bg[2]),
         ];
         Self {
+            params: *p,
+            state: *s,
             trig,
             a,
             ainv,
@@ -97,6 +103,12 @@ impl Terms {
             g,
             h,
         }
+    }
+
+    /// True if these are the terms of `p` at `s` (bit for bit).
+    #[inline]
+    pub fn is_for(&self, p: &Params, s: &State) -> bool {
+        self.state == *s && self.params == *p
     }
 
     /// q̈ for inputs U = (u1, u2, 0), eq. (27).
@@ -111,18 +123,24 @@ impl Terms {
     }
 }
 
-/// As [`state_derivative`], with external generalized forces `d` (N on x,
-/// N·m on θ1 and θ2) added to the inputs: a push or a drag by the user.
+/// ṡ from the terms at `t.state`, inputs `u` and external generalized
+/// forces `d` (N on x, N·m on θ1 and θ2: a push or a drag by the user).
 #[inline]
-pub fn state_derivative_disturbed(p: &Params, s: &State, u: [f64; 2], d: [f64; 3]) -> [f64; 6] {
-    let t = Terms::new(p, s);
-    let qdd = t.accel(u[0] + d[0], u[1] + d[1]);
-    let m = &t.ainv;
-    let q = [
-        qdd[0] + m[0][2] * d[2],
-        qdd[1] + m[1][2] * d[2],
-        qdd[2] + m[2][2] * d[2],
-    ];
+pub fn derivative(t: &Terms, u: [f64; 2], d: [f64; 3]) -> [f64; 6] {
+    let s = &t.state;
+    if d == [0.0; 3] {
+        let q = t.accel(u[0], u[1]);
+        return [s.xd, q[0], s.th1d, q[1], s.th2d, q[2]];
+    }
+    let mut q = t.accel(u[0] + d[0], u[1] + d[1]);
+    if d[2] != 0.0 {
+        let m = &t.ainv;
+        q = [
+            q[0] + m[0][2] * d[2],
+            q[1] + m[1][2] * d[2],
+            q[2] + m[2][2] * d[2],
+        ];
+    }
     [s.xd, q[0], s.th1d, q[1], s.th2d, q[2]]
 }
 
@@ -130,8 +148,7 @@ pub fn state_derivative_disturbed(p: &Params, s: &State, u: [f64; 2], d: [f64; 3
 /// torque N·m).
 #[inline]
 pub fn state_derivative(p: &Params, s: &State, u: [f64; 2]) -> [f64; 6] {
-    let qdd = Terms::new(p, s).accel(u[0], u[1]);
-    [s.xd, qdd[0], s.th1d, qdd[1], s.th2d, qdd[2]]
+    derivative(&Terms::new(p, s), u, [0.0; 3])
 }
 
 #[cfg(test)]

@@ -2,7 +2,7 @@
 //! controller's mode switches located as events.
 
 use crate::control::{Controller, Output, MAX_GUARDS};
-use crate::model::{dynamics, energy, ParamError, Params, State};
+use crate::model::{dynamics, energy, ParamError, Params, State, Terms};
 
 use super::dopri5::{self, Dense, Dopri5, Options, SolveError};
 use super::Sample;
@@ -180,13 +180,9 @@ impl<C: Controller> Simulation<C> {
         let (params, d) = (self.params, self.disturbance);
         let ctrl = &self.controller;
         let mut rhs = |t: f64, y: &[f64; 6]| {
-            let s = State::from_array(*y);
-            let u = ctrl.output(t, &s).u;
-            if d == [0.0; 3] {
-                dynamics::state_derivative(&params, &s, u)
-            } else {
-                dynamics::state_derivative_disturbed(&params, &s, u, d)
-            }
+            let terms = Terms::new(&params, &State::from_array(*y));
+            let u = ctrl.output_given(t, &terms.state, &terms).u;
+            dynamics::derivative(&terms, u, d)
         };
         let step = self.solver.step(&mut rhs, t_stop)?;
         let ga = ctrl.guards(step.t0, &State::from_array(step.y0));
