@@ -38,37 +38,32 @@ pub fn show(ui: &mut egui::Ui, live: &Live, p: &Params, s: &State) {
         return;
     };
     let k1 = su.gains().k1;
-    egui::Grid::new("method")
-        .num_columns(2)
-        .striped(true)
-        .show(ui, |ui| {
-            let mut line = |k: &str, v: String| {
-                ui.label(k);
-                ui.label(v);
-                ui.end_row();
-            };
-            line(
-                "θ̇1 now (θ̇1(-) if it stopped)",
-                format!("{:+.4} rad/s", s.th1d),
-            );
-            line(
-                "(17) θ̇2(+) after an instant stop",
-                format!("{:+.4} rad/s", impulse::theta2d_after_stop(p, s)),
-            );
-            line(
-                "(19) ΔE2 of that stop",
-                format!("{:+.5} J", impulse::stop_energy_change(p, s)),
-            );
-            line("(21) Case I: θ̈1 = k1·(…), k1", format!("{k1}"));
-            line(
-                "(22) bound on the gain so far",
-                format!("{:.5} J", impulse::maneuver_gain_bound(p, s, k1)),
-            );
-            line(
-                "impulse model's gain so far",
-                format!("{:.5} J", impulse::maneuver_gain(p, s, k1)),
-            );
-        });
+    super::status::table(ui, "method", |line| {
+        line(
+            "θ̇1 now (θ̇1(-) if it stopped)",
+            format!("{:+.4} rad/s", s.th1d),
+        );
+        line(
+            "(17) θ̇2(+) after an instant stop",
+            format!("{:+.4} rad/s", impulse::theta2d_after_stop(p, s)),
+        );
+        line(
+            "(19) ΔE2 of that stop",
+            format!("{:+.5} J", impulse::stop_energy_change(p, s)),
+        );
+        line(
+            "(21) Case I makes F = m2 (1 + k1) l1 θ̈1, with k1",
+            format!("{k1}"),
+        );
+        line(
+            "(22) bound on the gain so far",
+            format!("{:.5} J", impulse::maneuver_gain_bound(p, s, k1)),
+        );
+        line(
+            "impulse model's gain so far",
+            format!("{:.5} J", impulse::maneuver_gain(p, s, k1)),
+        );
+    });
     if let Some(m) = su.maneuvers().iter().rev().find(|m| !m.e2_after.is_nan()) {
         ui.label(format!(
             "Last finished manoeuvre (t = {:.3} s): measured gain {:.5} J; eq. (22) bound {:.5} J; impulse model {:.5} J.",

@@ -30,31 +30,37 @@ pub fn flags(live: &Live, realism: &RealismChoice) -> Vec<String> {
     out
 }
 
+/// A striped two-column table; `rows` gets a function adding one row.
+pub fn table(ui: &mut egui::Ui, id: &str, rows: impl FnOnce(&mut dyn FnMut(&str, String))) {
+    egui::Grid::new(id)
+        .num_columns(2)
+        .striped(true)
+        .show(ui, |ui| {
+            rows(&mut |k: &str, v: String| {
+                ui.label(k);
+                ui.label(v);
+                ui.end_row();
+            })
+        });
+}
+
 pub fn show(ui: &mut egui::Ui, live: &Live, params: &Params, realism: &RealismChoice) {
     let c = live.controller();
     let s = live.state();
     let m = live.metrics();
-    egui::Grid::new("status")
-        .num_columns(2)
-        .striped(true)
-        .show(ui, |ui| {
-            let mut line = |k: &str, v: String| {
-                ui.label(k);
-                ui.label(v);
-                ui.end_row();
-            };
-            line("t", format!("{:.3} s", live.t()));
-            line("controller", c.strategy().as_str().to_owned());
-            line("mode", c.mode().to_owned());
-            energy_lines(&mut line, c, params, s);
-            line("peak |u1| so far", format!("{:.1} N", m.max_abs_u1));
-            line("peak |u2| so far", format!("{:.1} N·m", m.max_abs_u2));
-            line("max cart travel", format!("{:.3} m", m.max_abs_x));
-            line(
-                "LQR since",
-                m.t_lqr.map_or("—".to_owned(), |t| format!("{t:.3} s")),
-            );
-        });
+    table(ui, "status", |line| {
+        line("t", format!("{:.3} s", live.t()));
+        line("controller", c.strategy().as_str().to_owned());
+        line("mode", c.mode().to_owned());
+        energy_lines(line, c, params, s);
+        line("peak |u1| so far", format!("{:.1} N", m.max_abs_u1));
+        line("peak |u2| so far", format!("{:.1} N·m", m.max_abs_u2));
+        line("max cart travel", format!("{:.3} m", m.max_abs_x));
+        line(
+            "LQR since",
+            m.t_lqr.map_or("—".to_owned(), |t| format!("{t:.3} s")),
+        );
+    });
     ui.label(egui::RichText::new(format!("Next: {}", c.next_switch())).italics());
     let active = realism_summary(realism);
     if !active.is_empty() {
@@ -68,7 +74,7 @@ pub fn show(ui: &mut egui::Ui, live: &Live, params: &Params, realism: &RealismCh
     }
 }
 
-fn energy_lines(line: &mut impl FnMut(&str, String), c: &Supervisor, p: &Params, s: &State) {
+fn energy_lines(line: &mut dyn FnMut(&str, String), c: &Supervisor, p: &Params, s: &State) {
     match c.e2_target() {
         Some(e2t) => {
             line("manoeuvres", c.maneuvers().len().to_string());
