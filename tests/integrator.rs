@@ -217,32 +217,72 @@ fn dense_output_matches_the_steps_it_interpolates() {
 
 #[test]
 fn event_location_finds_a_known_crossing() {
-    // y'' = −y from y = 1 at rest crosses zero at t = π/2 exactly.
+    // y'' = −y from y = 1 at rest crosses zero at t = π/2 exactly. Two
+    // errors add up in the located time: the solver's (its dense output's
+    // root is not exactly π/2) and the locator's (its bracket around the
+    // dense output's root). Each is checked on its own, so that tol = 1e-12
+    // asks for more than tol = 1e-8.
     let opts = Options {
-        rtol: 1e-10,
-        atol: 1e-12,
+        rtol: 1e-12,
+        atol: 1e-14,
         ..Options::default()
     };
-    let mut s = Dopri5::new(0.0, [1.0, 0.0], opts).unwrap();
+    let start = Dopri5::new(0.0, [1.0, 0.0], opts).unwrap();
     let mut f = |_t: f64, y: &[f64; 2]| [y[1], -y[0]];
     let mut g = |_t: f64, y: &[f64; 2]| y[0];
+    let mut checked = 0;
     for tol in [1e-4, 1e-8, 1e-12] {
-        let mut s = s.clone();
-        let found = loop {
+        let mut s = start.clone();
+        let (step, found) = loop {
             let step = s.step(&mut f, 3.0).unwrap();
             let (ga, gb) = (g(step.t0, &step.y0), g(step.t1, &step.y1));
             if dopri5::crosses(ga, gb) {
-                break dopri5::locate(&step.dense, &mut g, ga, gb, tol);
+                break (step, dopri5::locate(&step.dense, &mut g, ga, gb, tol));
             }
         };
         let (t, y) = found;
-        let err = (t - std::f64::consts::FRAC_PI_2).abs();
-        assert!(err < tol + 1e-8, "tol {tol:e}: t = {t}, error {err:e}");
-        // The returned point is on the far side of the crossing (or on it).
-        assert!(y[0] <= 0.0, "y = {}", y[0]);
+        // The dense output's own root, by bisection to the last bits.
+        let (mut a, mut b) = (step.t0, step.t1);
+        for _ in 0..200 {
+            let m = 0.5 * (a + b);
+            if m <= a || m >= b {
+                break;
+            }
+            if step.dense.eval(m)[0] > 0.0 {
+                a = m;
+            } else {
+                b = m;
+            }
+        }
+        let root = b;
+        // Locator: just after the root (y already ≤ 0), within tol of it.
+        assert!(y[0] <= 0.0, "tol {tol:e}: y = {}", y[0]);
+        assert!(
+            t >= a && t - root <= tol + 4.0 * f64::EPSILON * root,
+            "tol {tol:e}: located {t}, dense root {root}, off by {:e}",
+            t - root
+        );
+        // Solver: the dense output's root is π/2 to the solver's accuracy.
+        let solver_err = (root - std::f64::consts::FRAC_PI_2).abs();
+        assert!(solver_err < 1e-10, "dense root off π/2 by {solver_err:e}");
+        checked += 1;
     }
-    // The solver itself is untouched by locating.
-    s.step(&mut f, 3.0).unwrap();
+    assert_eq!(checked, 3);
+    // Locating reads the step's dense output only: a solver that located
+    // an event goes on exactly as one that did not.
+    let (mut with, mut without) = (start.clone(), start.clone());
+    let mut located = 0;
+    while with.t() < 3.0 {
+        let step = with.step(&mut f, 3.0).unwrap();
+        let (ga, gb) = (g(step.t0, &step.y0), g(step.t1, &step.y1));
+        if dopri5::crosses(ga, gb) {
+            dopri5::locate(&step.dense, &mut g, ga, gb, 1e-12);
+            located += 1;
+        }
+        without.step(&mut f, 3.0).unwrap();
+        assert_eq!((with.t(), with.y()), (without.t(), without.y()));
+    }
+    assert_eq!(located, 1, "one crossing in [0, 3]");
 }
 
 #[test]
