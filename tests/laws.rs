@@ -32,6 +32,7 @@ fn close(a: f64, b: f64, rel: f64) -> bool {
 fn case1_imposes_cart_decay_and_eq21() {
     let p = Params::paper();
     let mut rng = Rng::new(11);
+    let mut checked = 0;
     for _ in 0..500 {
         let s = random_state(&mut rng);
         let (k1, k2) = (rng.range(0.2, 5.0), rng.range(0.2, 5.0));
@@ -39,6 +40,7 @@ fn case1_imposes_cart_decay_and_eq21() {
         let Ok(u) = laws::case1(&p, &t, &s, k1, k2) else {
             continue;
         };
+        checked += 1;
         let qdd = t.accel(u[0], u[1]);
         assert!(
             close(qdd[0], -k2 * s.xd, 1e-9),
@@ -55,6 +57,8 @@ fn case1_imposes_cart_decay_and_eq21() {
             k1 * p.l1 * qdd[1]
         );
     }
+    // Singular states are refused (and skipped here); they are rare.
+    assert!(checked > 450, "only {checked} of 500 states checked");
 }
 
 #[test]
