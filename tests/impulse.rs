@@ -3,55 +3,20 @@
 //! eq. (17) for θ̇2⁺ and eq. (19) for ΔE2, with an error that falls as 1/k3
 //! (the brake lasts ~1/k3 s, during which gravity and the cart act).
 
+mod common;
+
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 #[cfg(target_arch = "wasm32")]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
-use dipc::control::{Controller, Law, Output};
-use dipc::model::{energy, impulse, Params, State, Terms};
-use dipc::sim::{Options, Simulation};
-
-/// Imposes ẍ = 0 and θ̈1 = −k3 θ̇1 by solving the two rows of eq. (27) for
-/// (u1, u2) with Cramer's rule — written here independently of the
-/// controllers in `dipc::control`.
-struct HardBrake {
-    params: Params,
-    k3: f64,
-}
-
-impl Controller for HardBrake {
-    fn output(&self, _t: f64, s: &State) -> Output {
-        let t = Terms::new(&self.params, s);
-        let m = t.ainv;
-        let r0 = -t.h[0];
-        let r1 = -self.k3 * s.th1d - t.h[1];
-        let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
-        Output {
-            u: [
-                (r0 * m[1][1] - m[0][1] * r1) / det,
-                (m[0][0] * r1 - m[1][0] * r0) / det,
-            ],
-            law: Law::Case2,
-        }
-    }
-
-    fn mode(&self) -> &'static str {
-        "brake"
-    }
-}
+use common::hard_stop;
+use dipc::model::{energy, impulse, Params, State};
 
 /// (|θ̇2 − eq. 17|, |ΔE2 − eq. 19|) after braking from `s0`.
 fn brake_errors(s0: State, k3: f64) -> (f64, f64) {
     let p = Params::paper();
-    let opts = Options {
-        rtol: 1e-11,
-        atol: 1e-12,
-        ..Options::default()
-    };
-    let mut sim = Simulation::new(p, HardBrake { params: p, k3 }, s0, opts).unwrap();
-    sim.run_until(40.0 / k3, |_, _| {}).unwrap();
-    let s1 = *sim.state();
+    let s1 = hard_stop(&p, &s0, k3);
     assert!(
         s1.th1d.abs() < 1e-12 * (1.0 + s0.th1d.abs()),
         "link 1 stopped: {}",

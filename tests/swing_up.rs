@@ -12,10 +12,11 @@ wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 use std::f64::consts::FRAC_PI_2;
 
-use common::Rng;
+use common::{hard_stop, Rng};
 use dipc::control::{EnergyTarget, Gains, Mode, SwingUp};
-use dipc::model::{impulse, wrap_pi, Params, State};
+use dipc::model::{energy, wrap_pi, Params, State};
 use dipc::sim::{Metrics, Options, Sample, Simulation};
+use nalgebra::SVector;
 
 struct Run {
     samples: Vec<Sample>,
@@ -76,8 +77,9 @@ fn every_maneuver_gains_at_least_eq22_and_about_the_impulse_model() {
     let r = run(Gains::default(), State::paper_initial(), 3.0);
     let p = Params::paper();
     let ms = r.sim.controller().maneuvers();
-    assert!(!ms.is_empty());
+    let mut checked = 0;
     for m in ms.iter().filter(|m| m.e2_after.is_finite()) {
+        checked += 1;
         let gain = m.e2_after - m.e2_before;
         assert!(gain > 0.0, "{m:?}");
         assert!(
@@ -98,6 +100,9 @@ fn every_maneuver_gains_at_least_eq22_and_about_the_impulse_model() {
             "{m:?}: error {err} vs loss {loss}"
         );
     }
+    // Link 2 must gain 0.375 J from the paper's start; with |θ̇1| limited
+    // by a swing of at most 2α, no single manoeuvre gives that much.
+    assert!(checked >= 2, "only {checked} finished manoeuvres checked");
 }
 
 #[test]
@@ -106,8 +111,14 @@ fn e2_is_constant_while_link1_is_held_and_rises_in_each_maneuver() {
     // In hold and final the cart and link 1 are (nearly) at rest, so the
     // force on link 2 does no work: E2 stays put (eq. 11 with θ̇1 ≈ 0).
     let mut prev: Option<&Sample> = None;
+    let (mut hold, mut fin) = (0, 0);
     for s in &r.samples {
         if let Some(a) = prev.filter(|a| a.mode == s.mode && matches!(s.mode, "hold" | "final")) {
+            *if s.mode == "hold" {
+                &mut hold
+            } else {
+                &mut fin
+            } += 1;
             assert!(
                 (s.e2 - a.e2).abs() < 1e-6,
                 "E2 drift in {}: {} → {}",
@@ -118,6 +129,26 @@ fn e2_is_constant_while_link1_is_held_and_rises_in_each_maneuver() {
         }
         prev = Some(s);
     }
+    // Holds between manoeuvres and the final swing of link 2 (~0.5 s)
+    // both span many steps.
+    assert!(
+        hold >= 10 && fin >= 10,
+        "compared {hold} hold and {fin} final steps"
+    );
+    // Each manoeuvre raises E2: the held levels climb, hold after hold.
+    let mut levels: Vec<f64> = Vec::new();
+    let mut prev_mode = "";
+    for s in &r.samples {
+        if matches!(s.mode, "hold" | "final") && s.mode != prev_mode {
+            levels.push(s.e2);
+        }
+        prev_mode = s.mode;
+    }
+    assert!(levels.len() >= 3, "held levels {levels:?}");
+    assert!(
+        levels.windows(2).all(|w| w[1] > w[0]),
+        "E2 did not rise in every manoeuvre: {levels:?}"
+    );
 }
 
 #[test]
@@ -145,18 +176,23 @@ fn braking_stops_link1_on_the_window_edge() {
         .iter()
         .filter(|e| e.reason == "link 1 would stop at the α edge")
         .collect();
-    assert!(!edge_brakes.is_empty());
-    // The first sample at rest after each edge brake sits on ±α.
-    for e in edge_brakes {
-        let rest = r
+    assert!(edge_brakes.len() >= 2, "{} edge brakes", edge_brakes.len());
+    // Where the controller's own brake and hold left link 1 when the next
+    // manoeuvre (or the final swing) starts: on ±α. Link 1 is then at rest
+    // to |θ̇1| ≤ rest_speed; what it may still travel under the hold's
+    // θ̈1 = −k3 θ̇1 is |θ̇1|/k3 at most.
+    for e in &edge_brakes {
+        let next = r
             .samples
             .iter()
-            .find(|s| s.t > e.t && s.mode != "brake")
-            .expect("the brake ended");
-        let rel = wrap_pi(rest.state.th1 - FRAC_PI_2);
+            .find(|s| s.t > e.t && matches!(s.mode, "pump+" | "pump-" | "final"))
+            .expect("the next manoeuvre started");
+        let rel = wrap_pi(next.state.th1 - FRAC_PI_2);
+        let tol = 1e-8 + next.state.th1d.abs() / g.k3;
         assert!(
-            (rel.abs() - g.alpha).abs() < 1e-5,
-            "stopped at {rel} after t = {}",
+            (rel.abs() - g.alpha).abs() < tol,
+            "at rest at {rel}, {:e} off the edge, after the brake at t = {}",
+            rel.abs() - g.alpha,
             e.t
         );
     }
@@ -173,10 +209,17 @@ fn pumping_ends_when_e2_minus_the_stop_loss_reaches_the_target() {
         let c = r.sim.controller();
         let t = c.t_energy_reached().expect("target reached");
         let at = r.samples.iter().find(|s| s.t >= t).unwrap();
-        let kept = impulse::e2_after_stop(&Params::paper(), &at.state);
+        // What link 2 keeps if link 1 is stopped there, measured without
+        // the impulse model: the oracle brake simulated at k3 = 1e4 and
+        // 1e5, whose error falls as 1/k3 (tests/impulse.rs), extrapolated
+        // to the instant stop.
+        let p = Params::paper();
+        let kept = |k3: f64| energy::e2(&p, &hard_stop(&p, &at.state, k3));
+        let (e4, e5) = (kept(1e4), kept(1e5));
+        let instant = e5 + (e5 - e4) / 9.0;
         assert!(
-            (kept - c.e2_target()).abs() < 1e-6,
-            "{target:?}: {kept} vs {}",
+            (instant - c.e2_target()).abs() < 1e-6 * c.e2_target(),
+            "{target:?}: an instant stop keeps {instant} J (k3 = 1e4: {e4}, 1e5: {e5}), E2T = {}",
             c.e2_target()
         );
         // After the brake, E2 is E2T up to the brake's finite-k3 error.
@@ -275,12 +318,115 @@ fn mode_switches_are_located_not_sampled() {
             && matches!(before, Mode::PumpCcw | Mode::PumpCw)
             && sim.controller().t_energy_reached().is_none()
         {
-            let s = sim.state();
-            let stop = wrap_pi(s.th1 - FRAC_PI_2) + s.th1d / g.k3;
             assert!(info.event, "switch found by a located event");
-            assert!((stop.abs() - g.alpha).abs() < 1e-9, "predicted stop {stop}");
+            // Where link 1 comes to rest from the switch under the brake's
+            // θ̈1 = −k3 θ̇1, simulated by the oracle brake (no formula).
+            let rest = hard_stop(&p, sim.state(), g.k3);
+            let stop = wrap_pi(rest.th1 - FRAC_PI_2);
+            assert!(
+                (stop.abs() - g.alpha).abs() < 1e-9,
+                "link 1 rests at {stop}, {:e} off the edge",
+                stop.abs() - g.alpha
+            );
             located += 1;
         }
     }
-    assert!(located >= 1);
+    // Four manoeuvres in the paper's run, three ending at an edge.
+    assert!(located >= 2, "{located} edge brakes located");
+}
+
+/// Largest |x| the linearised closed loop can reach from the catch state
+/// `s`: V = eᵀPe never rises under LQR, and the largest x on the ellipsoid
+/// eᵀPe ≤ V is √(V·(P⁻¹)₀₀).
+fn lyapunov_travel_bound(c: &SwingUp, s: &State) -> f64 {
+    let e = SVector::<f64, 6>::from(s.upright_error());
+    let p = c.lqr().p;
+    let v = (e.transpose() * p * e)[0];
+    (v * p.try_inverse().unwrap()[(0, 0)]).sqrt()
+}
+
+#[test]
+fn cart_travel_is_bounded_during_the_raise_and_after_the_hand_over() {
+    let g = Gains::default();
+    let offset = 0.3;
+    for (name, s0) in [
+        ("paper", State::paper_initial()),
+        ("hanging", State::hanging()),
+        ("hanging, cart off centre", {
+            let mut s = State::hanging();
+            s.x = offset;
+            s
+        }),
+    ] {
+        let r = run(g, s0, 12.0);
+        let c = r.sim.controller();
+        let t_lqr = r
+            .metrics
+            .t_lqr
+            .unwrap_or_else(|| panic!("{name}: no hand-over"));
+        let before: Vec<&Sample> = r.samples.iter().filter(|s| s.t < t_lqr).collect();
+        if s0.x == 0.0 {
+            // From rest at the origin every law before LQR imposes a cart
+            // acceleration that vanishes at rest at the origin (ẍ = −k2 ẋ,
+            // or the raise's return home): the cart never moves.
+            let moved = before.iter().map(|s| s.state.x.abs()).fold(0.0, f64::max);
+            assert!(
+                moved < 1e-6,
+                "{name}: cart moved {moved} m before the hand-over"
+            );
+        } else {
+            // From rest off centre, the raise returns the cart home without
+            // overshoot: never farther out than the start, never across
+            // the origin by more than the home tolerance, and home at the
+            // end of the raise.
+            let raise: Vec<&&Sample> = before.iter().filter(|s| s.mode == "raise").collect();
+            assert!(raise.len() > 10, "{name}: {} raise samples", raise.len());
+            for s in &raise {
+                assert!(
+                    s.state.x <= offset + 1e-9 && s.state.x >= -0.01,
+                    "{name}: t = {}: x = {} during the raise",
+                    s.t,
+                    s.state.x
+                );
+            }
+            let end = before
+                .iter()
+                .find(|s| s.t > raise.last().unwrap().t)
+                .unwrap();
+            assert!(
+                end.state.x.abs() < 0.01,
+                "{name}: cart at {} after the raise",
+                end.state.x
+            );
+        }
+        // After each catch, LQR keeps the cart inside the ellipsoid bound
+        // of its Lyapunov function (with room for the nonlinearity), and
+        // for the paper's pendulum inside a ±0.5 m rail.
+        let mut segment_bound: Option<f64> = None;
+        let mut worst: f64 = 0.0;
+        let mut catches = 0;
+        for s in r.samples.iter().filter(|s| s.t >= t_lqr) {
+            if s.mode == "lqr" {
+                let b = *segment_bound.get_or_insert_with(|| {
+                    catches += 1;
+                    lyapunov_travel_bound(c, &s.state)
+                });
+                assert!(
+                    s.state.x.abs() <= 1.2 * b,
+                    "{name}: t = {}: |x| = {} beyond the LQR bound {b}",
+                    s.t,
+                    s.state.x.abs()
+                );
+            } else {
+                segment_bound = None;
+            }
+            worst = worst.max(s.state.x.abs());
+        }
+        assert!(catches >= 1);
+        assert!(
+            worst < 0.5,
+            "{name}: the cart travelled {worst} m after the hand-over"
+        );
+        assert!(r.metrics.stabilised(), "{name}: final {:?}", r.sim.state());
+    }
 }

@@ -1,6 +1,9 @@
 //! Helpers shared by the integration tests (native and wasm).
 #![allow(dead_code)]
 
+use dipc::control::{Controller, Law, Output};
+use dipc::model::{Params, State, Terms};
+
 /// SplitMix64: a tiny deterministic generator, so every run and every target
 /// tests the same "random" states.
 pub struct Rng(u64);
@@ -23,4 +26,50 @@ impl Rng {
         let u = (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
         lo + (hi - lo) * u
     }
+}
+
+/// An oracle brake, written here independently of the controllers in
+/// `dipc::control`: imposes ẍ = 0 and θ̈1 = −k3 θ̇1 by solving the first
+/// two rows of q̈ = A⁻¹U + h (eq. 27) for (u1, u2) with Cramer's rule.
+/// Simulated, it measures what stopping link 1 does, with no formula of
+/// the impulse model in between.
+pub struct HardBrake {
+    pub params: Params,
+    pub k3: f64,
+}
+
+impl Controller for HardBrake {
+    fn output(&self, _t: f64, s: &State) -> Output {
+        let t = Terms::new(&self.params, s);
+        let m = t.ainv;
+        let r0 = -t.h[0];
+        let r1 = -self.k3 * s.th1d - t.h[1];
+        let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
+        Output {
+            u: [
+                (r0 * m[1][1] - m[0][1] * r1) / det,
+                (m[0][0] * r1 - m[1][0] * r0) / det,
+            ],
+            law: Law::Case2,
+        }
+    }
+
+    fn mode(&self) -> &'static str {
+        "brake"
+    }
+}
+
+/// The state after braking link 1 from `s0` on plant `p` with the oracle
+/// [`HardBrake`] for 40/k3 s (link 1 then rests to e⁻⁴⁰), at a tight
+/// tolerance.
+pub fn hard_stop(p: &Params, s0: &State, k3: f64) -> State {
+    use dipc::sim::{Options, Simulation};
+    let opts = Options {
+        rtol: 1e-11,
+        atol: 1e-12,
+        ..Options::default()
+    };
+    let mut sim = Simulation::new(*p, HardBrake { params: *p, k3 }, *s0, opts).unwrap();
+    sim.run_until(40.0 / k3, |_, _| {}).unwrap();
+    *sim.state()
 }
