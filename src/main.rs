@@ -3,6 +3,8 @@
 #[cfg(not(target_arch = "wasm32"))]
 fn main() -> eframe::Result {
     env_logger::init();
+    // Read once here, before any thread starts: exports go to
+    // $DIPC_EXPORT_DIR (default: the working directory).
     // A panic is logged (with the default report on stderr as well).
     let default = std::panic::take_hook();
     std::panic::set_hook(Box::new(move |info| {
@@ -20,7 +22,13 @@ fn main() -> eframe::Result {
     eframe::run_native(
         "dipc",
         options,
-        Box::new(|cc| Ok(Box::new(dipc::app::DipcApp::new(cc)?))),
+        Box::new(|cc| {
+            let start = dipc::app::StartOptions {
+                export_dir: std::env::var_os("DIPC_EXPORT_DIR").map(Into::into),
+                ..Default::default()
+            };
+            Ok(Box::new(dipc::app::DipcApp::with_options(cc, start)?))
+        }),
     )
 }
 

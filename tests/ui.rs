@@ -1,7 +1,7 @@
 //! The app, natively, rendered through wgpu on lavapipe (software Vulkan).
 #![cfg(all(feature = "app", not(target_arch = "wasm32")))]
 
-use dipc::app::DipcApp;
+use dipc::app::{DipcApp, StartOptions};
 use eframe::egui;
 use egui::accesskit::Role;
 use egui_kittest::kittest::{NodeT as _, Queryable as _};
@@ -12,6 +12,36 @@ fn harness() -> Harness<'static, DipcApp> {
         .with_size(egui::vec2(1280.0, 800.0))
         .wgpu()
         .build_eframe(|cc| DipcApp::new(cc).expect("wgpu render state"))
+}
+
+/// A harness of the given size, frame time (s) and start-up options.
+fn harness_with(size: [f32; 2], step_dt: f32, opts: StartOptions) -> Harness<'static, DipcApp> {
+    Harness::builder()
+        .with_size(egui::vec2(size[0], size[1]))
+        .with_step_dt(step_dt)
+        .wgpu()
+        .build_eframe(move |cc| DipcApp::with_options(cc, opts).expect("wgpu render state"))
+}
+
+/// The value beside `key` in the Status panel's table (the label on the
+/// same row, right of the key; the panel is right of the scene).
+fn row_value(h: &Harness<'static, DipcApp>, key: &str) -> String {
+    let right_of_scene = h.state().layout().scene.right();
+    let keys: Vec<_> = h
+        .query_all_by_label(key)
+        .filter(|n| n.rect().left() > right_of_scene)
+        .map(|n| n.rect())
+        .collect();
+    assert_eq!(keys.len(), 1, "one `{key}` in the Status panel");
+    let k = keys[0];
+    h.query_all_by_role(Role::Label)
+        .filter(|n| {
+            let r = n.rect();
+            r.left() > k.right() && (r.center().y - k.center().y).abs() < 4.0
+        })
+        .min_by(|a, b| a.rect().left().total_cmp(&b.rect().left()))
+        .and_then(|n| n.value().or_else(|| n.accesskit_node().label()))
+        .unwrap_or_else(|| panic!("no value beside {key}"))
 }
 
 /// Opens the collapsed sections so every slider is on screen.
@@ -30,6 +60,8 @@ const SLIDERS: [&str; 24] = [
 #[test]
 fn about_names_version_and_backend() {
     let mut h = harness();
+    h.run_steps(2);
+    h.get_by_label("About").click();
     h.run_steps(2);
     h.get_by_label_contains(&format!("dipc v{}", dipc::VERSION));
     let backends = ["Vulkan", "Gl", "Metal", "Dx12", "BrowserWebGpu"];
@@ -101,9 +133,11 @@ fn pause_stops_simulated_time_and_reset_returns_to_the_start() {
 }
 
 #[test]
-fn an_invalid_combination_is_flagged_and_not_simulated() {
+fn an_invalid_combination_is_flagged_at_its_field_and_the_run_pauses() {
     let mut h = harness();
-    h.run_steps(2);
+    h.run_steps(4);
+    let d1_before = h.state().scenario().params.d1;
+    assert!(h.state().is_playing());
     // d1 beyond l1: type it into d1's field.
     let d1 = h.get_by_role_and_label(Role::Slider, "d1");
     d1.focus();
@@ -113,9 +147,38 @@ fn an_invalid_combination_is_flagged_and_not_simulated() {
     }
     h.run_steps(2);
     let reason = h.state().invalid_reason().expect("flagged").to_owned();
-    assert!(reason.contains("d1"), "{reason}");
-    h.get_by_label_contains("Not simulated: ");
-    assert!(h.state().live().controller().gains().k1 > 0.0);
+    assert!(reason.starts_with("d1 = "), "{reason}");
+    // At the field: the message sits right under d1's slider.
+    let slider = h.get_by_role_and_label(Role::Slider, "d1").rect();
+    let note = h.get_by_label(&format!("not simulated: {reason}")).rect();
+    assert!(
+        note.top() >= slider.bottom() - 1.0 && note.top() - slider.bottom() < 12.0,
+        "note {note:?} under slider {slider:?}"
+    );
+    // Not simulated: the run keeps the last valid scenario, paused.
+    // (The keys passed valid values on the way, each simulated at once.)
+    let (edited, running) = (h.state().edited().params, h.state().scenario().params);
+    assert!(edited.d1 > edited.l1, "{edited:?}");
+    assert!(d1_before < running.d1 && running.d1 <= running.l1 && running.d1 < edited.d1);
+    assert_eq!(h.state().live().params().d1, running.d1);
+    assert!(!h.state().is_playing(), "the stale run pauses");
+    let t = h.state().live().t();
+    h.run_steps(10);
+    assert_eq!(h.state().live().t(), t, "and stays paused");
+    // Play does not start the stale run either.
+    h.get_by_label("Play").click();
+    h.run_steps(2);
+    assert!(!h.state().is_playing());
+    // A valid value again: simulated and playing.
+    h.get_by_role_and_label(Role::Slider, "d1").focus();
+    h.run_steps(2);
+    for _ in 0..60 {
+        h.key_press(egui::Key::ArrowLeft);
+    }
+    h.run_steps(2);
+    assert!(h.state().invalid_reason().is_none());
+    assert!(h.state().is_playing());
+    assert_eq!(h.state().scenario().params.d1, h.state().edited().params.d1);
 }
 
 #[test]
@@ -125,6 +188,15 @@ fn window_snapshot() {
     h.run_steps(2);
     h.get_by_label("Pause").click();
     h.run_steps(2);
+    // Nothing machine-specific on screen: the graphics adapter and frame
+    // timings are in the About section, closed by default.
+    for text in ["Graphics:", "Frame CPU", "llvmpipe", "Vulkan"] {
+        assert!(
+            h.query_by_label_contains(text).is_none(),
+            "machine-specific text `{text}` would be in the snapshot"
+        );
+    }
+    // kittest.toml allows a few differing pixels (another Mesa's rasteriser).
     h.snapshot("main_window");
 }
 
@@ -259,12 +331,33 @@ fn the_timeline_scrubs_and_continues_from_there() {
 }
 
 #[test]
-fn push_share_and_defaults_do_what_they_say() {
+fn push_moves_the_run_and_is_marked() {
+    // Two identical runs in lockstep; only one is pushed.
+    let mut a = harness();
+    let mut b = harness();
+    a.run_steps(3);
+    b.run_steps(3);
+    // The same clicks (each pointer event is a frame), one on Push.
+    a.get_by_label("Push").click();
+    b.get_by_label("Double inverted pendulum on a cart").click();
+    a.run_steps(6);
+    b.run_steps(6);
+    let (sa, sb) = (a.state().live(), b.state().live());
+    assert_eq!(sa.t(), sb.t(), "same clock");
+    let d = sa.state().to_array();
+    let e = sb.state().to_array();
+    let diff = (0..6).map(|i| (d[i] - e[i]).abs()).fold(0.0, f64::max);
+    assert!(diff > 1e-4, "the push changed the state: {diff}");
+    let marks: Vec<_> = a.state().perturbations().copied().collect();
+    assert_eq!(marks.len(), 1, "{marks:?}");
+    assert_eq!(marks[0].kind, "push");
+    assert!(b.state().perturbations().next().is_none());
+}
+
+#[test]
+fn copy_link_puts_the_share_link_on_the_clipboard_and_defaults_reset() {
     let mut h = harness();
     h.run_steps(2);
-    h.get_by_label("Push").click();
-    h.run_steps(10);
-    assert!(h.state().live().t() > 0.0);
     h.get_by_role_and_label(Role::Slider, "k1").focus();
     h.run_steps(1);
     h.key_press(egui::Key::ArrowRight);
@@ -277,7 +370,18 @@ fn push_share_and_defaults_do_what_they_say() {
         "{link}"
     );
     h.get_by_label("Copy link").click();
-    h.run_steps(2);
+    h.step();
+    let copied: Vec<_> = h
+        .output()
+        .platform_output
+        .commands
+        .iter()
+        .filter_map(|c| match c {
+            egui::OutputCommand::CopyText(t) => Some(t.clone()),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(copied, vec![link], "the clipboard gets the share link");
     h.get_by_label("Defaults").click();
     h.run_steps(2);
     assert_eq!(h.state().scenario().gains.k1, 1.0);
@@ -314,12 +418,12 @@ fn a_share_link_is_restored_at_start_and_a_bad_one_says_why() {
 }
 
 #[test]
-fn lesson_mode_pauses_at_a_brake_and_explains_it() {
+fn lesson_mode_pauses_just_before_a_brake_and_explains_it() {
     let mut h = harness();
     h.run_steps(2);
     h.get_by_label("The method, live").click();
     h.run_steps(2);
-    h.get_by_label("lesson: pause at each brake").click();
+    h.get_by_label("lesson: pause before each brake").click();
     h.run_steps(2);
     h.get_by_label("Defaults").click();
     for _ in 0..200 {
@@ -329,6 +433,15 @@ fn lesson_mode_pauses_at_a_brake_and_explains_it() {
         }
     }
     assert!(!h.state().is_playing(), "paused at a brake");
+    // On screen: the instant before the stop, link 1 still turning.
+    let shown = h.state().shown();
+    assert_ne!(shown.mode, "brake", "paused before the brake, not after");
+    assert!(shown.state.th1d.abs() > 0.5, "θ̇1 = {}", shown.state.th1d);
+    let trace = h.state().live().trace();
+    assert!(
+        trace.between(shown.t, shown.t).any(|s| s.mode == "brake"),
+        "a brake starts at the instant shown"
+    );
     h.get_by_label_contains("Eq. (19) predicts link 2 loses");
     h.get_by_label("(17) θ̇2(+) after an instant stop");
 }
@@ -337,9 +450,13 @@ fn lesson_mode_pauses_at_a_brake_and_explains_it() {
 fn exports_write_files_and_imports_load_them() {
     let dir = std::env::temp_dir().join(format!("dipc-ui-export-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    // Only this test exports; the variable is read when a file is saved.
-    std::env::set_var("DIPC_EXPORT_DIR", &dir);
-    let mut h = harness();
+    // The directory is an option of the app: no process-wide environment
+    // change while other tests (and wgpu) run in parallel.
+    let opts = StartOptions {
+        export_dir: Some(dir.clone()),
+        ..Default::default()
+    };
+    let mut h = harness_with([1280.0, 800.0], 0.25, opts);
     h.run_steps(30);
     for item in [
         "Export trajectory (CSV)",
@@ -367,4 +484,163 @@ fn exports_write_files_and_imports_load_them() {
     assert_eq!(note, "loaded dipc-run.json");
     let bad = h2.state_mut().import_file("x.csv", b"t,x\n1,2\n");
     assert!(bad.contains("row 1, column xdot"), "{bad}");
+}
+
+#[test]
+fn the_status_panel_and_the_caption_follow_the_scrubber() {
+    let opts = StartOptions {
+        speed: 4.0,
+        ..Default::default()
+    };
+    let mut h = harness_with([1280.0, 800.0], 0.25, opts);
+    h.run_steps(6);
+    h.get_by_label("Pause").click();
+    h.run_steps(2);
+    assert!(h.state().live().t() > 4.0, "{}", h.state().live().t());
+    assert_eq!(row_value(&h, "mode"), "lqr");
+    // Back to earlier mode switches: every line describes that instant.
+    for _ in 0..6 {
+        h.get_by_label("|< switch").click();
+        h.run_steps(2);
+        let t = h.state().scrubbed().expect("scrubbed");
+        let s = *h.state().live().trace().at_or_before(t).unwrap();
+        assert_eq!(row_value(&h, "t (timeline)"), format!("{:.3} s", s.t));
+        assert_eq!(row_value(&h, "mode"), s.mode);
+        assert_eq!(row_value(&h, "E2"), format!("{:.4} J", s.e2));
+        let peak = h
+            .state()
+            .live()
+            .trace()
+            .between(0.0, s.t)
+            .map(|r| r.u[0].abs())
+            .fold(0.0, f64::max);
+        assert_eq!(row_value(&h, "peak |u1| so far"), format!("{peak:.1} N"));
+        h.get_by_label(&dipc::app::caption(s.mode));
+    }
+    assert_ne!(row_value(&h, "mode"), "lqr");
+    // Back to live: the live instant again.
+    h.get_by_label("Live").click();
+    h.run_steps(2);
+    assert_eq!(row_value(&h, "t"), format!("{:.3} s", h.state().live().t()));
+}
+
+#[test]
+fn simulated_time_per_wall_second_equals_the_speed_at_6_and_60_fps() {
+    for fps in [6.0f32, 60.0] {
+        for speed in [0.5, 4.0] {
+            let opts = StartOptions {
+                speed,
+                ..Default::default()
+            };
+            let mut h = harness_with([1280.0, 800.0], 1.0 / fps, opts);
+            h.run_steps(2);
+            let t0 = h.state().live().t();
+            let frames = 3 * fps as usize;
+            h.run_steps(frames);
+            let rate = (h.state().live().t() - t0) / (frames as f64 / fps as f64);
+            assert!(
+                (rate / speed - 1.0).abs() < 1e-6,
+                "{fps} fps at {speed}×: {rate} simulated s per s"
+            );
+            assert!(h.query_by_label_contains("achieved").is_none());
+        }
+    }
+}
+
+/// Where the top bar's widgets are.
+fn top_bar_rects(h: &Harness<'static, DipcApp>, play: &str) -> Vec<egui::Rect> {
+    let mut v: Vec<_> = [
+        play,
+        "Step",
+        "Reset",
+        "Push",
+        "Copy link",
+        "Defaults",
+        "File",
+    ]
+    .iter()
+    .map(|l| h.get_by_label(l).rect())
+    .collect();
+    v.push(h.get_by_role_and_label(Role::Slider, "speed").rect());
+    v
+}
+
+#[test]
+fn the_top_bar_and_the_panels_keep_their_places() {
+    let mut h = harness();
+    h.run_steps(2);
+    let before = top_bar_rects(&h, "Pause");
+    let scene = h.state().layout().scene;
+    let key = h.get_by_label("controller").rect();
+    h.get_by_label("Pause").click();
+    h.run_steps(2);
+    assert_eq!(top_bar_rects(&h, "Play"), before, "Pause → Play");
+    h.get_by_label("inputs").click();
+    h.run_steps(2);
+    h.get_by_label("The method, live").click();
+    h.run_steps(2);
+    h.get_by_label("About").click();
+    h.run_steps(2);
+    assert_eq!(top_bar_rects(&h, "Play"), before, "after the toggles");
+    assert_eq!(h.state().layout().scene, scene, "the scene stays put");
+    assert_eq!(
+        h.get_by_label("controller").rect(),
+        key,
+        "the Status panel does not widen"
+    );
+    h.get_by_label("The method, live").click();
+    h.run_steps(2);
+    assert_eq!(h.get_by_label("controller").rect(), key);
+}
+
+#[test]
+fn on_a_phone_the_top_bar_is_one_row_and_panels_are_drawers() {
+    let mut h = harness_with([390.0, 844.0], 0.25, StartOptions::default());
+    h.run_steps(3);
+    let rects = ["Menu", "Pause", "Step", "Reset"]
+        .map(|l| h.get_by_label(l).rect())
+        .to_vec();
+    let speed = h.get_by_role_and_label(Role::Slider, "speed").rect();
+    for r in rects.iter().chain([&speed]) {
+        assert!(
+            (r.center().y - rects[0].center().y).abs() < 2.0,
+            "one row: {r:?}"
+        );
+        assert!(r.right() <= 390.0, "inside the screen: {r:?}");
+    }
+    let scene = h.state().layout().scene;
+    assert!(scene.height() > 250.0, "{scene:?}");
+    h.get_by_label("Menu").click();
+    h.run_steps(2);
+    h.get_by_label("Parameters").click();
+    h.run_steps(3);
+    h.get_by_role_and_label(Role::Slider, "m0");
+    assert_eq!(
+        h.state().layout().scene,
+        scene,
+        "a drawer does not squeeze the scene"
+    );
+    h.get_by_label("Close").click();
+    h.run_steps(2);
+    assert!(h.query_by_role_and_label(Role::Slider, "m0").is_none());
+}
+
+#[test]
+fn the_cart_energy_method_shows_its_own_gains_only() {
+    let mut h = harness();
+    h.run_steps(2);
+    assert!(h.query_by_role_and_label(Role::Slider, "kd").is_none());
+    h.get_by_label("swing-up method").click();
+    h.run_steps(2);
+    h.get_by_label("cart-energy").click();
+    h.run_steps(3);
+    for gain in ["kx", "kd", "kv margin", "catch angle"] {
+        h.get_by_role_and_label(Role::Slider, gain);
+    }
+    for gain in ["k1", "k2", "k3", "α"] {
+        assert!(
+            h.query_by_role_and_label(Role::Slider, gain).is_none(),
+            "{gain}"
+        );
+    }
 }

@@ -1,5 +1,6 @@
 //! Transport controls: play/pause, single step, reset, speed; and their
-//! keyboard shortcuts (space, R, →).
+//! keyboard shortcuts (space, R, →). Every widget keeps its size whatever
+//! it shows, so nothing after it moves (Pause and Play share one width).
 
 use eframe::egui;
 
@@ -9,28 +10,61 @@ pub struct Requests {
     pub toggle_play: bool,
     pub step: bool,
     pub reset: bool,
+    pub speed_changed: bool,
 }
 
-pub fn show(ui: &mut egui::Ui, playing: bool, speed: &mut f64) -> Requests {
+/// Width of the Play/Pause button (points): fits either word.
+const PLAY_WIDTH: f32 = 56.0;
+/// Width kept for the achieved-speed note, shown or not.
+const ACHIEVED_WIDTH: f32 = 96.0;
+
+/// `achieved`: the measured speed when it differs from the chosen one.
+pub fn show(
+    ui: &mut egui::Ui,
+    playing: bool,
+    speed: &mut f64,
+    achieved: Option<f64>,
+    narrow: bool,
+) -> Requests {
     let mut r = Requests::default();
-    ui.horizontal_wrapped(|ui| {
-        let label = if playing { "Pause" } else { "Play" };
-        r.toggle_play |= ui.button(label).on_hover_text("space").clicked();
-        r.step |= ui
-            .button("Step")
-            .on_hover_text("→: one integrator step")
-            .clicked();
-        r.reset |= ui
-            .button("Reset")
-            .on_hover_text("R: back to the initial state")
-            .clicked();
-        ui.add(
-            egui::Slider::new(speed, 0.05..=4.0)
-                .logarithmic(true)
-                .text("speed")
-                .suffix("×"),
-        );
-    });
+    let label = if playing { "Pause" } else { "Play" };
+    let size = egui::vec2(PLAY_WIDTH, ui.spacing().interact_size.y);
+    r.toggle_play |= ui
+        .add_sized(size, egui::Button::new(label))
+        .on_hover_text("space")
+        .clicked();
+    r.step |= ui
+        .button("Step")
+        .on_hover_text("right arrow key: one integrator step")
+        .clicked();
+    r.reset |= ui
+        .button("Reset")
+        .on_hover_text("R: back to the initial state")
+        .clicked();
+    ui.spacing_mut().slider_width = if narrow { 40.0 } else { 100.0 };
+    let s = egui::Slider::new(speed, 0.05..=4.0)
+        .logarithmic(true)
+        .suffix("×")
+        .max_decimals(2)
+        .text("speed");
+    r.speed_changed = ui
+        .add(s)
+        .on_hover_text("simulated seconds per wall-clock second")
+        .changed();
+    if !narrow {
+        let (rect, _) =
+            ui.allocate_exact_size(egui::vec2(ACHIEVED_WIDTH, size.y), egui::Sense::hover());
+        if let Some(a) = achieved {
+            ui.put(
+                rect,
+                egui::Label::new(
+                    egui::RichText::new(format!("achieved {a:.2}×"))
+                        .color(ui.visuals().warn_fg_color),
+                ),
+            )
+            .on_hover_text("the simulation cannot keep up with the chosen speed here");
+        }
+    }
     if !ui.ctx().egui_wants_keyboard_input() {
         ui.input(|i| {
             r.toggle_play |= i.key_pressed(egui::Key::Space);

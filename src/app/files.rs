@@ -97,18 +97,25 @@ pub fn import(name: &str, bytes: &[u8], defaults: Shared) -> Result<Import, Stri
 }
 
 /// Hands `bytes` to the user as a file called `name`: a download in the
-/// browser, a file in the working directory (or `$DIPC_EXPORT_DIR`)
-/// natively. Returns where it went.
-pub fn save(name: &str, mime: &str, bytes: &[u8]) -> Result<String, String> {
+/// browser, a file in `dir` natively (None: the working directory; the
+/// native entry passes `$DIPC_EXPORT_DIR`, read once at start-up). Returns
+/// where it went.
+pub fn save(
+    dir: Option<&std::path::Path>,
+    name: &str,
+    mime: &str,
+    bytes: &[u8],
+) -> Result<String, String> {
     #[cfg(target_arch = "wasm32")]
     {
+        let _ = dir;
         super::web::download(name, mime, bytes).map(|()| format!("downloaded {name}"))
     }
     #[cfg(not(target_arch = "wasm32"))]
     {
         let _ = mime;
-        let dir = match std::env::var_os("DIPC_EXPORT_DIR") {
-            Some(d) => std::path::PathBuf::from(d),
+        let dir = match dir {
+            Some(d) => d.to_path_buf(),
             None => std::env::current_dir().map_err(|e| e.to_string())?,
         };
         let path = dir.join(name);
@@ -195,13 +202,21 @@ impl super::DipcApp {
         ui.menu_button("File", |ui| {
             if ui.button("Export trajectory (CSV)").clicked() {
                 let bytes = trajectory_csv(self.live.trace());
-                self.file_note =
-                    Some(save("dipc-trajectory.csv", "text/csv", &bytes).unwrap_or_else(|e| e));
+                self.file_note = Some(
+                    save(
+                        self.export_dir.as_deref(),
+                        "dipc-trajectory.csv",
+                        "text/csv",
+                        &bytes,
+                    )
+                    .unwrap_or_else(|e| e),
+                );
             }
             if ui.button("Export scenario + metrics (JSON)").clicked() {
                 let text = scenario_json(&self.shared(), self.live.metrics(), self.live.t());
+                let dir = self.export_dir.as_deref();
                 self.file_note = Some(
-                    save("dipc-run.json", "application/json", text.as_bytes())
+                    save(dir, "dipc-run.json", "application/json", text.as_bytes())
                         .unwrap_or_else(|e| e),
                 );
             }
@@ -225,7 +240,14 @@ impl super::DipcApp {
         if let Some(image) = self.inbox.take_screenshot() {
             self.file_note = Some(
                 png(&image)
-                    .and_then(|bytes| save("dipc-window.png", "image/png", &bytes))
+                    .and_then(|bytes| {
+                        save(
+                            self.export_dir.as_deref(),
+                            "dipc-window.png",
+                            "image/png",
+                            &bytes,
+                        )
+                    })
                     .unwrap_or_else(|e| e),
             );
         }

@@ -19,17 +19,6 @@ const ERRATA: [&str; 7] = [
     "The printed peaks (22.3 N, 6.35 N·m) cannot come from k3 = 1000 braking: true peaks are hundreds; a 10 ms sampled plot shows single digits.",
 ];
 
-/// One line for the lesson mode when a brake starts.
-pub fn brake_lesson(p: &Params, s: &State) -> String {
-    format!(
-        "Brake: link 1 is stopped from θ̇1 = {:+.3} rad/s. Eq. (19) predicts link 2 loses {:.4} J \
-         and eq. (17) that its relative speed jumps to θ̇2(+) = {:+.3} rad/s; watch E2 drop by that much.",
-        s.th1d,
-        -impulse::stop_energy_change(p, s),
-        impulse::theta2d_after_stop(p, s),
-    )
-}
-
 pub fn show(ui: &mut egui::Ui, live: &Live, p: &Params, s: &State) {
     let Some(su) = live.controller().swing_up() else {
         ui.label(

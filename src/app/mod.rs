@@ -1,10 +1,16 @@
 //! The eframe application: controls, parameters, status, the wgpu scene
 //! and live plots. It reads the simulation and never computes physics.
 
+mod camera;
+mod caption;
+mod central;
 mod controls;
 mod files;
+mod instant;
 mod live;
 mod method;
+mod pace;
+mod panels;
 mod params_panel;
 mod perturb;
 mod plots;
@@ -14,17 +20,19 @@ pub mod share;
 mod status;
 mod sweep_panel;
 mod timeline;
+mod top_bar;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
 
 use eframe::egui;
 
+pub use caption::caption;
+pub use instant::{Scrub, Shown};
 pub use live::Live;
 pub use scenario::{Preset, RealismChoice, Scenario};
 
-use crate::model::{kinematics, State};
-use crate::render::{Overlay, SceneRenderer};
-use plots::{PlotOptions, Second};
+use crate::model::kinematics;
+use plots::PlotOptions;
 
 /// Why the app could not start.
 #[derive(Debug, thiserror::Error)]
@@ -47,6 +55,9 @@ pub struct StartOptions {
     /// Panic on the tenth frame (`?panic-test=1`): lets the browser test
     /// check that a panic is shown in the page.
     pub panic_test: bool,
+    /// Where native exports are written (None: the working directory).
+    /// The native entry reads `DIPC_EXPORT_DIR` once, before the app starts.
+    pub export_dir: Option<std::path::PathBuf>,
 }
 
 impl Default for StartOptions {
@@ -56,18 +67,56 @@ impl Default for StartOptions {
             whole_run: false,
             link: None,
             panic_test: false,
+            export_dir: None,
         }
     }
 }
 
 /// Half-length of the drawn rail (m) when the rail is not finite.
 const RAIL_HALF: f64 = 0.6;
-/// Frame times beyond this (s) are treated as a pause (tab in background).
-const MAX_FRAME_DT: f64 = 0.1;
 /// Frames in the CPU-time median.
 const FRAME_STATS: usize = 120;
-/// Below this width (points) the side panels start collapsed.
-const NARROW: f32 = 800.0;
+/// Below this width (points) the layout is the narrow one: panels become
+/// drawers over the scene, the top bar is compact.
+pub const NARROW: f32 = 800.0;
+/// Perturbations remembered for the plots' markers.
+const PERTURB_LOG: usize = 256;
+
+/// The panel beside the scene on the right (one at a time).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Side {
+    Status,
+    Sweep,
+}
+
+/// Where the user disturbed the run (plot markers): start and end (s).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Perturbation {
+    pub kind: &'static str,
+    pub t0: f64,
+    pub t1: f64,
+}
+
+/// Screen rectangles of what the browser test checks (points).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Layout {
+    pub title: egui::Rect,
+    pub caption: egui::Rect,
+    pub scene: egui::Rect,
+    /// The plots' data areas.
+    pub plots: Vec<egui::Rect>,
+}
+
+impl Default for Layout {
+    fn default() -> Self {
+        Self {
+            title: egui::Rect::NOTHING,
+            caption: egui::Rect::NOTHING,
+            scene: egui::Rect::NOTHING,
+            plots: Vec::new(),
+        }
+    }
+}
 
 /// Top-level app state.
 pub struct DipcApp {
@@ -80,9 +129,10 @@ pub struct DipcApp {
     live: Live,
     playing: bool,
     speed: f64,
+    pace: pace::Pace,
     plot: PlotOptions,
     show_params: bool,
-    show_status: bool,
+    side: Option<Side>,
     /// The graphics backend wgpu chose (WebGPU, WebGL2/GL, Vulkan, …).
     backend: String,
     /// CPU time of recent frames (s), newest last, for the About line.
@@ -95,10 +145,12 @@ pub struct DipcApp {
     /// What a share link could not restore (shown until dismissed).
     notice: Vec<String>,
     /// The scrubbed instant shown instead of the live one (paused).
-    scrub: Option<f64>,
+    scrub: Option<Scrub>,
     /// The body being dragged and the pointer's world position (m).
     drag: Option<(kinematics::Body, [f64; 2])>,
-    /// Lesson mode: pause at each brake and explain it.
+    perturbations: std::collections::VecDeque<Perturbation>,
+    camera: camera::Camera,
+    /// Lesson mode: pause before each brake and explain it.
     lesson: bool,
     lesson_note: Option<String>,
     panic_test: bool,
@@ -106,9 +158,11 @@ pub struct DipcApp {
     recorded: Option<crate::sim::Trace>,
     /// What the last export or import did.
     file_note: Option<String>,
+    export_dir: Option<std::path::PathBuf>,
     /// Screenshots and dropped files' contents arrive here (the browser
     /// delivers both asynchronously).
     inbox: files::Inbox,
+    layout: Layout,
 }
 
 impl DipcApp {
@@ -123,7 +177,7 @@ impl DipcApp {
         start: StartOptions,
     ) -> Result<Self, StartError> {
         let render_state = cc.wgpu_render_state.as_ref().ok_or(StartError::NoWgpu)?;
-        SceneRenderer::install(render_state);
+        crate::render::SceneRenderer::install(render_state);
         let info = render_state.adapter.get_info();
         let backend = if info.name.is_empty() {
             format!("{:?}", info.backend)
@@ -147,12 +201,13 @@ impl DipcApp {
             live,
             playing: true,
             speed: shared.speed,
+            pace: pace::Pace::default(),
             plot: PlotOptions {
                 window: if start.whole_run { None } else { Some(10.0) },
                 ..PlotOptions::default()
             },
             show_params: true,
-            show_status: true,
+            side: Some(Side::Status),
             backend,
             frame_cpu: std::collections::VecDeque::with_capacity(FRAME_STATS),
             frames: 0,
@@ -162,18 +217,28 @@ impl DipcApp {
             notice,
             scrub: None,
             drag: None,
+            perturbations: std::collections::VecDeque::new(),
+            camera: camera::Camera::default(),
             lesson: false,
             lesson_note: None,
             panic_test: start.panic_test,
             recorded: None,
             file_note: None,
+            export_dir: start.export_dir,
             inbox: files::Inbox::default(),
+            layout: Layout::default(),
         })
     }
 
     /// The scenario being simulated.
     pub fn scenario(&self) -> &Scenario {
         &self.running
+    }
+
+    /// The scenario the controls show (it may be invalid, and then differs
+    /// from [`DipcApp::scenario`]).
+    pub fn edited(&self) -> &Scenario {
+        &self.edit
     }
 
     /// The running simulation (for tests and exports).
@@ -183,6 +248,26 @@ impl DipcApp {
 
     pub fn is_playing(&self) -> bool {
         self.playing
+    }
+
+    /// The chosen playback speed.
+    pub fn speed(&self) -> f64 {
+        self.speed
+    }
+
+    /// The instant on screen (the scrubbed sample or the live state).
+    pub fn shown(&self) -> Shown {
+        Shown::of(&self.live, self.scrub)
+    }
+
+    /// Where the title, caption, scene and plots were drawn last frame.
+    pub fn layout(&self) -> &Layout {
+        &self.layout
+    }
+
+    /// Pushes and drags so far (plot markers).
+    pub fn perturbations(&self) -> impl Iterator<Item = &Perturbation> {
+        self.perturbations.iter()
     }
 
     /// Median CPU time of the recent frames (ms), as eframe measures it.
@@ -202,18 +287,28 @@ impl DipcApp {
         self.ghost.as_ref()
     }
 
-    /// Restarts the live run (and the ghost, from the same start).
+    /// Restarts the live run (and the ghost, from the same start). An
+    /// invalid scenario is not simulated: the old run pauses, greyed out.
     fn restart(&mut self) {
         self.scrub = None;
+        self.pace.reset();
+        self.perturbations.clear();
+        let was_invalid = self.invalid.is_some();
         match Live::new(&self.edit) {
             Ok(live) => {
                 self.live = live;
                 self.running = self.edit;
                 self.invalid = None;
+                if was_invalid {
+                    self.playing = true;
+                }
                 #[cfg(target_arch = "wasm32")]
                 web::publish_link(&self.link());
             }
-            Err(e) => self.invalid = Some(e),
+            Err(e) => {
+                self.invalid = Some(e);
+                self.playing = false;
+            }
         }
         self.ghost = self.ghost_scn.and_then(|g| {
             let scn = Scenario {
@@ -225,6 +320,7 @@ impl DipcApp {
                 Ok(l) => Some(l),
                 Err(e) => {
                     self.invalid = Some(format!("ghost: {e}"));
+                    self.playing = false;
                     None
                 }
             }
@@ -234,26 +330,28 @@ impl DipcApp {
     /// "Continue from here": the live run (and the ghost) re-simulate from
     /// the scrubbed instant, the live one with the edited gains.
     fn continue_here(&mut self) {
-        let Some(t) = self.scrub.take() else { return };
-        match self.live.continue_from(t, Some(self.edit.gains)) {
+        let Some(s) = self.scrub.take() else { return };
+        self.pace.reset();
+        match self.live.continue_from(s.t, Some(self.edit.gains)) {
             Ok(()) => {
                 self.running.gains = self.edit.gains;
                 if let Some(g) = self.ghost.as_mut() {
-                    let _ = g.continue_from(t, None);
+                    let _ = g.continue_from(s.t, None);
                 }
+                self.perturbations.retain(|p| p.t0 <= s.t);
                 self.playing = true;
             }
             Err(e) => self.invalid = Some(e),
         }
     }
 
-    /// The state at the first brake onset recorded after `t` (the trace
-    /// keeps the old mode's row at each switch), if a brake started.
-    fn brake_onset_after(&self, t: f64) -> Option<State> {
-        let new: Vec<_> = self.live.trace().iter().filter(|s| s.t >= t).collect();
+    /// The last recorded sample before the first brake onset after `t`
+    /// (the trace keeps the old mode's row at each switch), if one started.
+    fn brake_onset_after(&self, t: f64) -> Option<crate::sim::Sample> {
+        let new: Vec<_> = self.live.trace().between(t, f64::INFINITY).collect();
         new.windows(2)
             .find(|w| w[1].mode == "brake" && w[0].mode != "brake")
-            .map(|w| w[0].state)
+            .map(|w| *w[0])
     }
 
     fn shared(&self) -> share::Shared {
@@ -270,7 +368,7 @@ impl DipcApp {
 
     /// The scrubbed instant, if the timeline is away from the live run.
     pub fn scrubbed(&self) -> Option<f64> {
-        self.scrub
+        self.scrub.map(|s| s.t)
     }
 
     /// Messages from restoring a share link.
@@ -278,222 +376,33 @@ impl DipcApp {
         &self.notice
     }
 
-    /// Copy link and reset-to-defaults; the link notice, if any.
-    fn share_bar(&mut self, ui: &mut egui::Ui) {
-        if ui
-            .button("Copy link")
-            .on_hover_text("The whole scenario and speed, encoded in the URL fragment")
-            .clicked()
-        {
-            #[cfg(target_arch = "wasm32")]
-            let url = format!("{}{}", web::page_url(), self.link());
-            #[cfg(not(target_arch = "wasm32"))]
-            let url = self.link();
-            ui.ctx().copy_text(url);
-        }
-        if ui
-            .button("Defaults")
-            .on_hover_text("Reset every value to the paper's scenario")
-            .clicked()
-        {
-            self.edit = Scenario::default();
-            self.ghost_scn = None;
-            self.speed = StartOptions::default().speed;
-            self.restart();
-        }
-    }
-
-    fn top_bar(&mut self, ui: &mut egui::Ui) {
-        ui.horizontal_wrapped(|ui| {
-            ui.strong("dipc");
-            ui.toggle_value(&mut self.show_params, "Parameters");
-            ui.toggle_value(&mut self.show_status, "Status");
-            ui.toggle_value(&mut self.sweep.open, "Sweep");
-            ui.separator();
-            let r = controls::show(ui, self.playing, &mut self.speed);
-            if r.toggle_play || r.step {
-                self.lesson_note = None;
-            }
-            if r.toggle_play {
-                // Play while scrubbing goes back to the live run.
-                self.playing = !self.playing || self.scrub.is_some();
-                self.scrub = None;
-            }
-            if r.step {
+    /// Advances the live run (and the ghost) by one frame of `wall_dt`.
+    fn play(&mut self, wall_dt: f64, wall_now: f64) {
+        let t_before = self.live.trace().last().map_or(0.0, |s| s.t);
+        self.live.advance(pace::sim_dt(wall_dt, self.speed));
+        self.pace.record(wall_now, self.live.t());
+        if self.lesson {
+            if let Some(onset) = self.brake_onset_after(t_before) {
+                // Show the instant just before the brake: link 1 still moves.
                 self.playing = false;
-                self.live.step();
-                if let Some(g) = self.ghost.as_mut() {
-                    let dt = self.live.t() - g.t();
-                    g.advance(dt);
-                }
-            }
-            if r.reset {
-                self.restart();
-            }
-            if ui
-                .button("Push")
-                .on_hover_text(
-                    "A 0.05 N·s horizontal impulse at link 2's tip (drag a body for your own)",
-                )
-                .clicked()
-            {
-                self.scrub = None;
-                self.push();
-            }
-            ui.separator();
-            self.share_bar(ui);
-            ui.separator();
-            self.file_menu(ui);
-            ui.separator();
-            egui::ComboBox::from_label("plot window")
-                .selected_text(match self.plot.window {
-                    Some(_) => "last 10 s",
-                    None => "whole run",
-                })
-                .show_ui(ui, |ui| {
-                    ui.selectable_value(&mut self.plot.window, Some(10.0), "last 10 s");
-                    ui.selectable_value(&mut self.plot.window, None, "whole run");
+                self.scrub = Some(Scrub {
+                    t: onset.t,
+                    old_side: true,
                 });
-            ui.selectable_value(&mut self.plot.second, Second::States, "states");
-            ui.selectable_value(&mut self.plot.second, Second::Inputs, "inputs");
-            if self.plot.second == Second::Inputs {
-                let mut clip = self.plot.clip_inputs.is_some();
-                ui.checkbox(&mut clip, "clip ±20");
-                self.plot.clip_inputs = clip.then_some(20.0);
+                self.lesson_note = Some(caption::brake_lesson(&self.running.params, &onset.state));
             }
-        });
-    }
-
-    fn params_panel(&mut self, ui: &mut egui::Ui) {
-        egui::ScrollArea::vertical().show(ui, |ui| {
-            if params_panel::show(ui, &mut self.edit) && self.scrub.is_none() {
-                self.restart();
-            }
-            if self.scrub.is_some() && self.edit != self.running {
-                ui.colored_label(
-                    ui.visuals().warn_fg_color,
-                    "Scrubbing: new gains apply with Continue from here (other changes with Reset).",
-                );
-            }
-            if params_panel::ghost(ui, &mut self.ghost_scn, &self.edit) {
-                self.restart();
-            }
-            if let Some(why) = &self.invalid {
-                ui.colored_label(ui.visuals().error_fg_color, format!("Not simulated: {why}"));
-            }
-        });
-    }
-
-    fn status_panel(&mut self, ui: &mut egui::Ui) {
-        egui::ScrollArea::vertical().show(ui, |ui| {
-            status::show(ui, &self.live, &self.running.params, &self.running.realism);
-            ui.separator();
-            egui::CollapsingHeader::new("The method, live")
-                .default_open(false)
-                .show(ui, |ui| {
-                    let (_, state, _) = self.shown();
-                    method::show(ui, &self.live, &self.running.params, &state);
-                    ui.checkbox(&mut self.lesson, "lesson: pause at each brake")
-                        .on_hover_text("Pauses when a brake starts, with a one-line explanation");
-                });
-            if let Some(msg) = &self.lesson_note {
-                ui.colored_label(ui.visuals().warn_fg_color, msg);
-            }
-            ui.separator();
-            egui::CollapsingHeader::new("About")
-                .default_open(true)
-                .show(ui, |ui| {
-                    ui.label(format!("dipc v{}", crate::VERSION));
-                    ui.label(format!("Graphics: {}", self.backend));
-                    if let Some(ms) = self.frame_cpu_ms() {
-                        ui.label(format!(
-                            "Frame CPU: {ms:.2} ms (median of {})",
-                            self.frame_cpu.len()
-                        ));
-                    }
-                    ui.label("Impulse-momentum swing-up of a double inverted pendulum on a cart.");
-                });
-        });
-    }
-
-    /// The instant shown: the scrubbed sample, or the live state.
-    fn shown(&self) -> (f64, State, [f64; 2]) {
-        match self.scrub.and_then(|t| self.live.trace().at_or_before(t)) {
-            Some(s) => (s.t, s.state, s.u),
-            None => (self.live.t(), *self.live.state(), self.live.inputs()),
+        }
+        if let Some(g) = self.ghost.as_mut() {
+            // Keep the ghost on the live run's clock.
+            let lag = self.live.t() - g.t();
+            g.advance(lag);
+        }
+        if self.live.failure.is_some() {
+            self.playing = false;
         }
     }
 
-    fn central(&mut self, ui: &mut egui::Ui) {
-        let full = ui.available_rect_before_wrap();
-        let scene_h = (full.height() * 0.5).max(120.0);
-        let scene_rect = egui::Rect::from_min_size(full.min, egui::vec2(full.width(), scene_h));
-        let resp = ui.allocate_rect(scene_rect, egui::Sense::drag());
-        let p = self.running.params;
-        let (t_show, state, u) = self.shown();
-        let trail: Vec<[f64; 2]> = {
-            let recent: Vec<_> = self
-                .live
-                .trace()
-                .iter()
-                .rev()
-                .skip_while(|s| s.t > t_show)
-                .take_while(|s| s.t >= t_show - 1.5)
-                .collect();
-            let stride = recent.len().div_ceil(60).max(1);
-            recent
-                .iter()
-                .rev()
-                .step_by(stride)
-                .map(|s| kinematics::points(&p, &s.state).tip2)
-                .collect()
-        };
-        let m = self.live.metrics();
-        let overlay = Overlay {
-            u,
-            u_scale: [m.max_abs_u1.clamp(5.0, 50.0), m.max_abs_u2.clamp(1.0, 10.0)],
-            alpha: match self.running.strategy {
-                crate::control::Strategy::SwingUp => self.running.gains.alpha,
-                crate::control::Strategy::CartEnergy => 0.0,
-            },
-            trail,
-        };
-        let ghost_state = match (&self.ghost, &self.recorded) {
-            (Some(g), _) => {
-                let s = self.scrub.and_then(|t| g.trace().at_or_before(t));
-                Some((g.params(), s.map_or(*g.state(), |s| s.state)))
-            }
-            (None, Some(rec)) => rec
-                .at_or_before(t_show)
-                .map(|s| (&self.running.params, s.state)),
-            (None, None) => None,
-        };
-        let ghost = ghost_state.as_ref().map(|(p, s)| (*p, s));
-        let rail = self.running.realism.rail_half.unwrap_or(RAIL_HALF);
-        let map = scene_view::show(ui, scene_rect, &p, &state, rail, &overlay, ghost);
-        self.drag_to_perturb(ui, &resp, &map, scene_rect, &state);
-        let flags = status::flags(&self.live, &self.running.realism);
-        let painter = ui.painter_at(scene_rect);
-        for (i, f) in flags.iter().enumerate() {
-            painter.text(
-                scene_rect.right_top() + egui::vec2(-8.0, 8.0 + 16.0 * i as f32),
-                egui::Align2::RIGHT_TOP,
-                f,
-                egui::FontId::proportional(14.0),
-                ui.visuals().warn_fg_color,
-            );
-        }
-        let ghost_trace = self
-            .ghost
-            .as_ref()
-            .map(Live::trace)
-            .or(self.recorded.as_ref());
-        plots::show(ui, &self.live, ghost_trace, &self.plot, t_show);
-    }
-}
-
-impl eframe::App for DipcApp {
-    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+    fn frame_stats(&mut self, ui: &egui::Ui, frame: &eframe::Frame) {
         if let Some(cpu) = frame.info().cpu_usage {
             if self.frame_cpu.len() == FRAME_STATS {
                 self.frame_cpu.pop_front();
@@ -502,88 +411,50 @@ impl eframe::App for DipcApp {
         }
         if self.frames == 0 && ui.ctx().content_rect().width() < NARROW {
             self.show_params = false;
-            self.show_status = false;
+            self.side = None;
         }
         self.frames += 1;
         assert!(
             !(self.panic_test && self.frames == 10),
             "deliberate panic requested by ?panic-test=1"
         );
+    }
+}
+
+impl eframe::App for DipcApp {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        self.frame_stats(ui, frame);
         self.files_in(ui.ctx());
-        #[cfg(target_arch = "wasm32")]
-        web::publish_stats(
-            self.frames,
-            self.frame_cpu_ms(),
-            self.live.t(),
-            self.live.trace().len(),
-        );
-        let dt = ui.input(|i| i.stable_dt as f64).min(MAX_FRAME_DT);
+        let (dt, now) = ui.input(|i| (i.stable_dt as f64, i.time));
         if self.playing {
-            let t_before = self.live.trace().last().map_or(0.0, |s| s.t);
-            self.live.advance(dt * self.speed);
-            if self.lesson {
-                if let Some(onset) = self.brake_onset_after(t_before) {
-                    self.playing = false;
-                    self.lesson_note = Some(method::brake_lesson(&self.running.params, &onset));
-                }
-            }
-            if let Some(g) = self.ghost.as_mut() {
-                // Keep the ghost on the live run's clock.
-                let lag = self.live.t() - g.t();
-                g.advance(lag);
-            }
-            if self.live.failure.is_some() {
-                self.playing = false;
-            }
+            self.play(dt, now);
             ui.ctx().request_repaint();
+        } else {
+            self.pace.reset();
         }
-        egui::Panel::top("controls").show(ui, |ui| {
-            self.top_bar(ui);
-            if !self.notice.is_empty() {
-                let mut dismiss = false;
-                ui.horizontal_wrapped(|ui| {
-                    ui.colored_label(ui.visuals().warn_fg_color, self.notice.join("; "));
-                    dismiss = ui.button("Dismiss").clicked();
-                });
-                if dismiss {
-                    self.notice.clear();
-                }
-            }
+        let narrow = ui.ctx().content_rect().width() < NARROW;
+        egui::Panel::top("controls").show(ui, |ui| self.top_bar(ui, narrow));
+        egui::Panel::bottom("timeline").show(ui, |ui| self.timeline(ui, narrow));
+        if narrow {
+            let area = ui.available_rect_before_wrap();
+            egui::CentralPanel::default().show(ui, |ui| self.central(ui, narrow));
+            self.drawers(ui.ctx(), area);
+        } else {
+            self.side_panels(ui);
+            egui::CentralPanel::default().show(ui, |ui| self.central(ui, narrow));
+        }
+        self.sweep.work_frame(ui.ctx());
+        #[cfg(target_arch = "wasm32")]
+        web::publish_stats(&web::Stats {
+            frames: self.frames,
+            frame_cpu_ms: self.frame_cpu_ms(),
+            sim_t: self.live.t(),
+            trace_len: self.live.trace().len(),
+            mode: self.shown().mode,
+            caption: caption(self.shown().mode),
+            layout: &self.layout,
+            overlays: web::overlay_rects(ui.ctx()),
+            ppp: ui.ctx().pixels_per_point(),
         });
-        if self.show_params {
-            egui::Panel::left("parameters")
-                .resizable(true)
-                .default_size(270.0)
-                .show(ui, |ui| self.params_panel(ui));
-        }
-        egui::Panel::bottom("timeline").show(ui, |ui| {
-            let act = timeline::show(
-                ui,
-                self.live.trace(),
-                self.scrub,
-                self.live.t(),
-                self.live.earliest_restart(),
-            );
-            if let Some(scrub) = act.scrub {
-                self.scrub = scrub;
-                if scrub.is_some() {
-                    self.playing = false;
-                }
-            }
-            if act.continue_here {
-                self.continue_here();
-            }
-        });
-        if self.show_status {
-            egui::Panel::right("status")
-                .resizable(true)
-                .default_size(250.0)
-                .show(ui, |ui| self.status_panel(ui));
-        }
-        egui::CentralPanel::default().show(ui, |ui| self.central(ui));
-        if let Some(scn) = self.sweep.show(ui.ctx(), &self.running) {
-            self.edit = scn;
-            self.restart();
-        }
     }
 }

@@ -6,9 +6,42 @@ use eframe::egui;
 use super::scenario::{Preset, RealismChoice, Scenario};
 use crate::control::{EnergyTarget, Strategy};
 
-/// One slider row; returns true if the value changed.
+/// Whether the reason `why` a scenario is not simulated is about the
+/// field shown as `label` (the messages start with the field's name).
+fn about(why: &str, label: &str) -> bool {
+    let why = why.strip_prefix("ghost: ").map_or(why, |w| w);
+    let label = label.strip_prefix("ghost ").unwrap_or(label);
+    let code = match label {
+        "α" => "alpha",
+        "kv margin" => "kv_margin",
+        "catch angle" => "catch_angle",
+        other => other,
+    };
+    [label, code].iter().any(|name| {
+        why.strip_prefix(name)
+            .is_some_and(|rest| rest.starts_with([' ', '`', ',', ':']))
+    })
+}
+
+/// The reason under the field it is about.
+fn flag(ui: &mut egui::Ui, why: Option<&str>, label: &str) {
+    if let Some(why) = why.filter(|w| about(w, label)) {
+        ui.add(
+            egui::Label::new(
+                egui::RichText::new(format!("not simulated: {why}"))
+                    .color(ui.visuals().error_fg_color),
+            )
+            .wrap(),
+        );
+    }
+}
+
+/// One slider row, with the reason under it if the scenario is not
+/// simulated because of this field; returns true if the value changed.
+#[allow(clippy::too_many_arguments)]
 fn row(
     ui: &mut egui::Ui,
+    why: Option<&str>,
     v: &mut f64,
     range: std::ops::RangeInclusive<f64>,
     label: &str,
@@ -25,7 +58,9 @@ fn row(
     if log {
         s = s.logarithmic(true).smallest_positive(1e-6);
     }
-    ui.add(s).on_hover_text(help).changed()
+    let changed = ui.add(s).on_hover_text(help).changed();
+    flag(ui, why, label);
+    changed
 }
 
 /// The controller choice; returns true if it changed.
@@ -43,7 +78,13 @@ fn strategy(ui: &mut egui::Ui, id: &str, v: &mut Strategy) -> bool {
 
 /// The ghost run's scenario (None: no ghost); its initial state and realism
 /// always follow the live run's. Returns true if it changed.
-pub fn ghost(ui: &mut egui::Ui, ghost: &mut Option<Scenario>, live: &Scenario) -> bool {
+pub fn ghost(
+    ui: &mut egui::Ui,
+    ghost: &mut Option<Scenario>,
+    live: &Scenario,
+    why: Option<&str>,
+) -> bool {
+    let why = why.filter(|w| w.starts_with("ghost: "));
     let mut changed = false;
     egui::CollapsingHeader::new("Ghost comparison")
         .default_open(false)
@@ -70,19 +111,21 @@ pub fn ghost(ui: &mut egui::Ui, ghost: &mut Option<Scenario>, live: &Scenario) -
                 (&mut g.kd, 0.1..=500.0, "ghost kd", "", true),
             ];
             for (v, range, label, unit, log) in gains {
-                changed |= row(ui, v, range, label, unit, "the ghost run's value", log);
+                changed |= row(ui, why, v, range, label, unit, "the ghost run's value", log);
             }
             let p = &mut scn.params;
             for (v, label) in [(&mut p.m0, "ghost m0"), (&mut p.m1, "ghost m1"), (&mut p.m2, "ghost m2")] {
-                changed |= row(ui, v, 0.01..=5.0, label, "kg", "the ghost plant's mass", true);
+                changed |= row(ui, why, v, 0.01..=5.0, label, "kg", "the ghost plant's mass", true);
             }
         });
     changed
 }
 
 /// An optional value behind a checkbox; returns true if either changed.
+#[allow(clippy::too_many_arguments)]
 fn toggle(
     ui: &mut egui::Ui,
+    why: Option<&str>,
     v: &mut Option<f64>,
     default: f64,
     range: std::ops::RangeInclusive<f64>,
@@ -96,19 +139,20 @@ fn toggle(
         *v = on.then_some(default);
     }
     if let Some(x) = v.as_mut() {
-        changed |= row(ui, x, range, label, unit, help, true);
+        changed |= row(ui, why, x, range, label, unit, help, true);
     }
     changed
 }
 
 /// Saturation, rail, noise and model mismatch; returns true if changed.
-fn realism(ui: &mut egui::Ui, r: &mut RealismChoice) -> bool {
+fn realism(ui: &mut egui::Ui, r: &mut RealismChoice, why: Option<&str>) -> bool {
     let mut changed = false;
     egui::CollapsingHeader::new("Realism")
         .default_open(false)
         .show(ui, |ui| {
             changed |= toggle(
                 ui,
+                why,
                 &mut r.u1_max,
                 40.0,
                 0.5..=500.0,
@@ -118,6 +162,7 @@ fn realism(ui: &mut egui::Ui, r: &mut RealismChoice) -> bool {
             );
             changed |= toggle(
                 ui,
+                why,
                 &mut r.u2_max,
                 15.0,
                 0.1..=200.0,
@@ -127,6 +172,7 @@ fn realism(ui: &mut egui::Ui, r: &mut RealismChoice) -> bool {
             );
             changed |= toggle(
                 ui,
+                why,
                 &mut r.rail_half,
                 0.3,
                 0.001..=5.0,
@@ -146,6 +192,7 @@ fn realism(ui: &mut egui::Ui, r: &mut RealismChoice) -> bool {
             if let Some((sigma, seed)) = r.noise.as_mut() {
                 changed |= row(
                     ui,
+                    why,
                     sigma,
                     1e-6..=0.1,
                     "noise σ",
@@ -171,6 +218,7 @@ fn realism(ui: &mut egui::Ui, r: &mut RealismChoice) -> bool {
                 {
                     changed |= row(
                         ui,
+                        why,
                         v,
                         0.2..=5.0,
                         label,
@@ -184,87 +232,16 @@ fn realism(ui: &mut egui::Ui, r: &mut RealismChoice) -> bool {
     changed
 }
 
-/// Shows the panel; returns true if anything in `scn` changed.
-pub fn show(ui: &mut egui::Ui, scn: &mut Scenario) -> bool {
+/// The impulse-momentum swing-up's gains; returns true if changed.
+fn swing_up_gains(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&str>) -> bool {
     let mut changed = false;
-    ui.horizontal_wrapped(|ui| {
-        for p in Preset::ALL {
-            if ui.button(p.label()).clicked() {
-                *scn = Scenario::preset(p);
-                changed = true;
-            }
-        }
-    });
-    changed |= strategy(ui, "swing-up method", &mut scn.strategy);
-    egui::CollapsingHeader::new("Plant")
-        .default_open(true)
-        .show(ui, |ui| {
-            let p = &mut scn.params;
-            changed |= row(ui, &mut p.m0, 0.05..=5.0, "m0", "kg", "cart mass", true);
-            changed |= row(ui, &mut p.m1, 0.01..=2.0, "m1", "kg", "link 1 mass", true);
-            changed |= row(ui, &mut p.m2, 0.01..=2.0, "m2", "kg", "link 2 mass", true);
-            changed |= row(
-                ui,
-                &mut p.l1,
-                0.05..=1.5,
-                "l1",
-                "m",
-                "link 1 length (pivot to joint 2)",
-                false,
-            );
-            changed |= row(
-                ui,
-                &mut p.l2,
-                0.05..=1.5,
-                "l2",
-                "m",
-                "link 2 length (drawing only)",
-                false,
-            );
-            changed |= row(
-                ui,
-                &mut p.d1,
-                0.01..=1.5,
-                "d1",
-                "m",
-                "pivot to link 1's centre of mass (≤ l1)",
-                false,
-            );
-            changed |= row(
-                ui,
-                &mut p.d2,
-                0.01..=1.5,
-                "d2",
-                "m",
-                "joint 2 to link 2's centre of mass (≤ l2)",
-                false,
-            );
-            changed |= row(
-                ui,
-                &mut p.i1,
-                1e-5..=0.1,
-                "I1",
-                "kg·m²",
-                "link 1 inertia about its centre of mass",
-                true,
-            );
-            changed |= row(
-                ui,
-                &mut p.i2,
-                1e-5..=0.1,
-                "I2",
-                "kg·m²",
-                "link 2 inertia about its centre of mass",
-                true,
-            );
-            changed |= row(ui, &mut p.g, 0.0..=20.0, "g", "m/s²", "gravity", false);
-        });
     egui::CollapsingHeader::new("Swing-up gains")
         .default_open(true)
         .show(ui, |ui| {
             let g = &mut scn.gains;
             changed |= row(
                 ui,
+                why,
                 &mut g.k1,
                 0.05..=10.0,
                 "k1",
@@ -274,6 +251,7 @@ pub fn show(ui: &mut egui::Ui, scn: &mut Scenario) -> bool {
             );
             changed |= row(
                 ui,
+                why,
                 &mut g.k2,
                 0.1..=20.0,
                 "k2",
@@ -283,6 +261,7 @@ pub fn show(ui: &mut egui::Ui, scn: &mut Scenario) -> bool {
             );
             changed |= row(
                 ui,
+                why,
                 &mut g.k3,
                 10.0..=1e5,
                 "k3",
@@ -292,6 +271,7 @@ pub fn show(ui: &mut egui::Ui, scn: &mut Scenario) -> bool {
             );
             changed |= row(
                 ui,
+                why,
                 &mut g.alpha,
                 0.02..=1.2,
                 "α",
@@ -312,12 +292,19 @@ pub fn show(ui: &mut egui::Ui, scn: &mut Scenario) -> bool {
                 changed = true;
             }
         });
+    changed
+}
+
+/// The cart-energy baseline's gains; returns true if changed.
+fn baseline_gains(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&str>) -> bool {
+    let mut changed = false;
     egui::CollapsingHeader::new("Baseline gains (cart-energy)")
-        .default_open(scn.strategy == Strategy::CartEnergy)
+        .default_open(true)
         .show(ui, |ui| {
             let g = &mut scn.gains;
             changed |= row(
                 ui,
+                why,
                 &mut g.kx,
                 0.01..=500.0,
                 "kx",
@@ -327,6 +314,7 @@ pub fn show(ui: &mut egui::Ui, scn: &mut Scenario) -> bool {
             );
             changed |= row(
                 ui,
+                why,
                 &mut g.kd,
                 0.1..=500.0,
                 "kd",
@@ -336,6 +324,7 @@ pub fn show(ui: &mut egui::Ui, scn: &mut Scenario) -> bool {
             );
             changed |= row(
                 ui,
+                why,
                 &mut g.kv_margin,
                 1.001..=10.0,
                 "kv margin",
@@ -345,6 +334,7 @@ pub fn show(ui: &mut egui::Ui, scn: &mut Scenario) -> bool {
             );
             changed |= row(
                 ui,
+                why,
                 &mut g.catch_angle,
                 0.01..=1.0,
                 "catch angle",
@@ -353,15 +343,129 @@ pub fn show(ui: &mut egui::Ui, scn: &mut Scenario) -> bool {
                 false,
             );
         });
-    changed |= realism(ui, &mut scn.realism);
+    changed
+}
+
+/// The plant's parameters; returns true if changed.
+fn plant(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&str>) -> bool {
+    let mut changed = false;
+    if let Some(w) = why.filter(|w| w.starts_with("the mass matrix")) {
+        ui.colored_label(ui.visuals().error_fg_color, format!("not simulated: {w}"));
+    }
+    egui::CollapsingHeader::new("Plant")
+        .default_open(true)
+        .show(ui, |ui| {
+            let p = &mut scn.params;
+            changed |= row(
+                ui,
+                why,
+                &mut p.m0,
+                0.05..=5.0,
+                "m0",
+                "kg",
+                "cart mass",
+                true,
+            );
+            changed |= row(
+                ui,
+                why,
+                &mut p.m1,
+                0.01..=2.0,
+                "m1",
+                "kg",
+                "link 1 mass",
+                true,
+            );
+            changed |= row(
+                ui,
+                why,
+                &mut p.m2,
+                0.01..=2.0,
+                "m2",
+                "kg",
+                "link 2 mass",
+                true,
+            );
+            changed |= row(
+                ui,
+                why,
+                &mut p.l1,
+                0.05..=1.5,
+                "l1",
+                "m",
+                "link 1 length (pivot to joint 2)",
+                false,
+            );
+            changed |= row(
+                ui,
+                why,
+                &mut p.l2,
+                0.05..=1.5,
+                "l2",
+                "m",
+                "link 2 length (drawing only)",
+                false,
+            );
+            changed |= row(
+                ui,
+                why,
+                &mut p.d1,
+                0.01..=1.5,
+                "d1",
+                "m",
+                "pivot to link 1's centre of mass (≤ l1)",
+                false,
+            );
+            changed |= row(
+                ui,
+                why,
+                &mut p.d2,
+                0.01..=1.5,
+                "d2",
+                "m",
+                "joint 2 to link 2's centre of mass (≤ l2)",
+                false,
+            );
+            changed |= row(
+                ui,
+                why,
+                &mut p.i1,
+                1e-5..=0.1,
+                "I1",
+                "kg·m²",
+                "link 1 inertia about its centre of mass",
+                true,
+            );
+            changed |= row(
+                ui,
+                why,
+                &mut p.i2,
+                1e-5..=0.1,
+                "I2",
+                "kg·m²",
+                "link 2 inertia about its centre of mass",
+                true,
+            );
+            changed |= row(ui, why, &mut p.g, 0.0..=20.0, "g", "m/s²", "gravity", false);
+        });
+    changed
+}
+
+/// The LQR weights and the initial state; returns true if changed.
+fn lqr_and_start(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&str>) -> bool {
+    let mut changed = false;
     egui::CollapsingHeader::new("LQR weights")
         .default_open(false)
         .show(ui, |ui| {
+            if let Some(w) = why.filter(|w| w.starts_with("LQR")) {
+                ui.colored_label(ui.visuals().error_fg_color, format!("not simulated: {w}"));
+            }
             let w = &mut scn.gains.lqr;
             let names = ["q_x", "q_xd", "q_th1", "q_th1d", "q_th2", "q_th2d"];
             for (v, name) in w.q.iter_mut().zip(names) {
                 changed |= row(
                     ui,
+                    why,
                     v,
                     0.0..=1e4,
                     name,
@@ -373,6 +477,7 @@ pub fn show(ui: &mut egui::Ui, scn: &mut Scenario) -> bool {
             for (v, name) in w.r.iter_mut().zip(["r_u1", "r_u2"]) {
                 changed |= row(
                     ui,
+                    why,
                     v,
                     1e-3..=100.0,
                     name,
@@ -387,9 +492,19 @@ pub fn show(ui: &mut egui::Ui, scn: &mut Scenario) -> bool {
         .show(ui, |ui| {
             let s = &mut scn.initial;
             let tau = std::f64::consts::TAU;
-            changed |= row(ui, &mut s.x, -1.0..=1.0, "x0", "m", "cart position", false);
             changed |= row(
                 ui,
+                why,
+                &mut s.x,
+                -1.0..=1.0,
+                "x0",
+                "m",
+                "cart position",
+                false,
+            );
+            changed |= row(
+                ui,
+                why,
                 &mut s.xd,
                 -3.0..=3.0,
                 "xdot0",
@@ -399,6 +514,7 @@ pub fn show(ui: &mut egui::Ui, scn: &mut Scenario) -> bool {
             );
             changed |= row(
                 ui,
+                why,
                 &mut s.th1,
                 -tau..=tau,
                 "th1_0",
@@ -408,6 +524,7 @@ pub fn show(ui: &mut egui::Ui, scn: &mut Scenario) -> bool {
             );
             changed |= row(
                 ui,
+                why,
                 &mut s.th1d,
                 -10.0..=10.0,
                 "th1dot0",
@@ -417,6 +534,7 @@ pub fn show(ui: &mut egui::Ui, scn: &mut Scenario) -> bool {
             );
             changed |= row(
                 ui,
+                why,
                 &mut s.th2,
                 -tau..=tau,
                 "th2_0",
@@ -426,6 +544,7 @@ pub fn show(ui: &mut egui::Ui, scn: &mut Scenario) -> bool {
             );
             changed |= row(
                 ui,
+                why,
                 &mut s.th2d,
                 -20.0..=20.0,
                 "th2dot0",
@@ -434,5 +553,33 @@ pub fn show(ui: &mut egui::Ui, scn: &mut Scenario) -> bool {
                 false,
             );
         });
+    changed
+}
+
+/// Shows the panel, with `why` (the reason the edited scenario is not
+/// simulated) at the field it is about; returns true if `scn` changed.
+pub fn show(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&str>) -> bool {
+    let mut changed = false;
+    let why = why.filter(|w| !w.starts_with("ghost: "));
+    if let Some(w) = why {
+        ui.colored_label(ui.visuals().error_fg_color, format!("Not simulated: {w}"));
+    }
+    ui.horizontal_wrapped(|ui| {
+        for p in Preset::ALL {
+            if ui.button(p.label()).clicked() {
+                *scn = Scenario::preset(p);
+                changed = true;
+            }
+        }
+    });
+    changed |= strategy(ui, "swing-up method", &mut scn.strategy);
+    changed |= plant(ui, scn, why);
+    // Each method shows its own gains only.
+    match scn.strategy {
+        Strategy::SwingUp => changed |= swing_up_gains(ui, scn, why),
+        Strategy::CartEnergy => changed |= baseline_gains(ui, scn, why),
+    }
+    changed |= realism(ui, &mut scn.realism, why);
+    changed |= lqr_and_start(ui, scn, why);
     changed
 }

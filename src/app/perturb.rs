@@ -49,6 +49,10 @@ impl super::DipcApp {
                 .filter(|(_, dist)| *dist < GRAB_RADIUS)
                 .min_by(|a, b| a.1.total_cmp(&b.1));
                 self.drag = grab.map(|(b, _)| (b, at));
+                if self.drag.is_some() {
+                    let t = self.live.t();
+                    self.log_perturbation("drag", t, t);
+                }
             }
         }
         if let (Some((body, _)), Some(at)) = (self.drag, pointer) {
@@ -61,6 +65,9 @@ impl super::DipcApp {
             return;
         }
         let Some((body, at)) = self.drag else { return };
+        if let Some(last) = self.perturbations.back_mut() {
+            last.t1 = self.live.t();
+        }
         let pts = kinematics::points(&p, state);
         let q = match body {
             kinematics::Body::Cart => pts.cart,
@@ -94,5 +101,16 @@ impl super::DipcApp {
         let f = [PUSH_FORCE, 0.0];
         let d = kinematics::generalized_force(&self.running.params, &s, kinematics::Body::Tip2, f);
         self.live.push(d, PUSH_TIME);
+        let t = self.live.t();
+        self.log_perturbation("push", t, t + PUSH_TIME);
+    }
+
+    /// Remembers a push or drag for the plots' markers (bounded).
+    fn log_perturbation(&mut self, kind: &'static str, t0: f64, t1: f64) {
+        if self.perturbations.len() == super::PERTURB_LOG {
+            self.perturbations.pop_front();
+        }
+        self.perturbations
+            .push_back(super::Perturbation { kind, t0, t1 });
     }
 }

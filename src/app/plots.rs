@@ -1,20 +1,26 @@
 //! Live plots (egui_plot): E2 against E2T with the mode switches marked,
-//! and the states or the inputs. Drawing is decimated to a bounded number
-//! of points, so a long run keeps its frame rate.
+//! and the states or the inputs, with pushes and drags marked. Legends sit
+//! above the plots (a click hides a series), never over the data. Drawing
+//! is decimated to a bounded number of points, so a long run keeps its
+//! frame rate.
 
 use eframe::egui;
-use egui_plot::{uniform_grid_spacer, GridInput, HLine, Legend, Line, Plot, PlotPoints, VLine};
+use egui::Color32;
+use egui_plot::{
+    uniform_grid_spacer, GridInput, GridMark, HLine, Line, Plot, PlotPoints, Span, VLine,
+};
 
 use crate::control::Mode;
 use crate::model::wrap_pi;
 use crate::sim::{Sample, Trace};
 
 use super::live::Live;
+use super::Perturbation;
 
-/// Grid steps on a 1–2–10 ladder: egui_plot's default jumps by 10×, which
-/// on a short plot leaves a single tick label (the y axis of a 0…0.7 J plot
-/// 150 px high showed only "0"). No 5s: the default label formatter picks
-/// its decimals by rounding log10(step), which prints 0.5-steps as integers.
+/// Grid steps on a nested 1–2–10 ladder: egui_plot's default jumps by
+/// 10×, which on a short plot leaves a single tick label (the y axis of a
+/// 0…0.7 J plot 150 px high showed only "0"). Nested, so the labels of two
+/// levels never collide (a 5 between 2 and 10 would put 0.5 beside 0.6).
 fn nice_steps(input: GridInput) -> [f64; 3] {
     let b = input.base_step_size.abs().max(1e-12);
     let p = 10f64.powf(b.log10().floor());
@@ -27,6 +33,23 @@ fn nice_steps(input: GridInput) -> [f64; 3] {
     }
 }
 
+/// A tick label with the decimals its step needs (0.5-steps print "0.5").
+fn tick_label(mark: GridMark, _range: &std::ops::RangeInclusive<f64>) -> String {
+    let decimals = (-(mark.step_size.abs().max(1e-12).log10() + 1e-9).floor()).max(0.0) as usize;
+    let v = if mark.value.abs() < mark.step_size * 1e-6 {
+        0.0
+    } else {
+        mark.value
+    };
+    format!("{v:.decimals$}")
+}
+
+/// The smallest half-span of each plot's y axis: at rest the data are
+/// rounding noise (1e-9), which must not fill the axis.
+const STATE_FLOOR: f64 = 0.1;
+const INPUT_FLOOR: f64 = 1.0;
+const ENERGY_FLOOR: f64 = 0.1;
+
 /// Points drawn per series at most (two per bucket: see [`series`]).
 const MAX_POINTS: usize = 1200;
 
@@ -38,13 +61,15 @@ pub enum Second {
 }
 
 /// User choices for the plots.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct PlotOptions {
     /// Rolling window width (s); `None` shows the whole run.
     pub window: Option<f64>,
     pub second: Second,
     /// Clip the input plot to ±this (N, N·m); `None` shows the true peaks.
     pub clip_inputs: Option<f64>,
+    /// Series hidden by a click on their legend entry.
+    pub hidden: Vec<&'static str>,
 }
 
 impl Default for PlotOptions {
@@ -53,6 +78,7 @@ impl Default for PlotOptions {
             window: Some(10.0),
             second: Second::States,
             clip_inputs: None,
+            hidden: Vec::new(),
         }
     }
 }
@@ -90,104 +116,229 @@ fn series(samples: &[&Sample], f: impl Fn(&Sample) -> f64) -> PlotPoints<'static
     PlotPoints::new(pts)
 }
 
-/// The plots up to `t_now`; `ghost` is the ghost run's or a recording's trace.
-pub fn show(ui: &mut egui::Ui, live: &Live, ghost: Option<&Trace>, opts: &PlotOptions, t_now: f64) {
+type Value = fn(&Sample) -> f64;
+
+const E2_COLOR: Color32 = Color32::from_rgb(0xd9, 0x53, 0x4f);
+const MANOEUVRE: Color32 = Color32::from_rgb(0x2e, 0x9e, 0x4f);
+const BRAKE: Color32 = Color32::from_rgb(0xe0, 0x6c, 0x20);
+const LQR: Color32 = Color32::from_rgb(0x3d, 0x7b, 0xe0);
+const PUSH: Color32 = Color32::from_rgb(0xc8, 0x3c, 0xc8);
+
+fn th1_rel(s: &Sample) -> f64 {
+    wrap_pi(s.state.th1 - std::f64::consts::FRAC_PI_2)
+}
+
+/// The second plot's series: name, colour, value.
+fn second_series(which: Second) -> [(&'static str, Color32, Value); 3] {
+    match which {
+        Second::States => [
+            ("x (m)", Color32::from_rgb(0x3d, 0x9b, 0xd0), |s| s.state.x),
+            ("θ1 − π/2", Color32::from_rgb(0xe0, 0xa0, 0x30), th1_rel),
+            ("θ2 (wrapped)", Color32::from_rgb(0x9a, 0x6c, 0xd8), |s| {
+                wrap_pi(s.state.th2)
+            }),
+        ],
+        Second::Inputs => [
+            ("u1 (N)", Color32::from_rgb(0x2e, 0x9e, 0x4f), |s| s.u[0]),
+            ("u2 (N·m)", Color32::from_rgb(0x9a, 0x6c, 0xd8), |s| s.u[1]),
+            ("", Color32::TRANSPARENT, |_| f64::NAN),
+        ],
+    }
+}
+
+/// A legend row above a plot: a colour chip and name per entry; a click
+/// hides or shows that series.
+fn legend(ui: &mut egui::Ui, entries: &[(&'static str, Color32)], hidden: &mut Vec<&'static str>) {
+    ui.horizontal_wrapped(|ui| {
+        ui.spacing_mut().item_spacing.x = 4.0;
+        for &(name, color) in entries.iter().filter(|e| !e.0.is_empty()) {
+            let off = hidden.contains(&name);
+            let (chip, _) = ui.allocate_exact_size(egui::vec2(10.0, 10.0), egui::Sense::hover());
+            let c = if off {
+                color.gamma_multiply(0.25)
+            } else {
+                color
+            };
+            ui.painter().rect_filled(chip, 2.0, c);
+            let mut text = egui::RichText::new(name).small();
+            if off {
+                text = text.weak().strikethrough();
+            }
+            let r = ui
+                .add(egui::Label::new(text).sense(egui::Sense::click()))
+                .on_hover_text("click to hide or show");
+            if r.clicked() {
+                if off {
+                    hidden.retain(|h| *h != name);
+                } else {
+                    hidden.push(name);
+                }
+            }
+            ui.add_space(6.0);
+        }
+    });
+}
+
+/// The plots' options: the window, the second plot, the input clip (shown
+/// for both plots, enabled for the inputs, so the row never changes).
+pub fn bar(ui: &mut egui::Ui, opts: &mut PlotOptions) {
+    ui.horizontal(|ui| {
+        egui::ComboBox::from_id_salt("plot window")
+            .selected_text(match opts.window {
+                Some(_) => "last 10 s",
+                None => "whole run",
+            })
+            .show_ui(ui, |ui| {
+                ui.selectable_value(&mut opts.window, Some(10.0), "last 10 s");
+                ui.selectable_value(&mut opts.window, None, "whole run");
+            })
+            .response
+            .on_hover_text("plot window");
+        ui.selectable_value(&mut opts.second, Second::States, "states");
+        ui.selectable_value(&mut opts.second, Second::Inputs, "inputs");
+        let mut clip = opts.clip_inputs.is_some();
+        ui.add_enabled(
+            opts.second == Second::Inputs,
+            egui::Checkbox::new(&mut clip, "clip ±20"),
+        );
+        opts.clip_inputs = clip.then_some(20.0);
+    });
+}
+
+/// What the plots mark besides the data: the ghost and the perturbations.
+pub struct Extras<'a> {
+    pub ghost: Option<&'a Trace>,
+    pub perturbations: &'a [Perturbation],
+}
+
+/// Pushes (a line) and drags (a band) inside `t0..=t1`.
+fn perturbation_marks(p: &mut egui_plot::PlotUi, marks: &[Perturbation], t0: f64, t1: f64) {
+    for m in marks.iter().filter(|m| m.t1 >= t0 && m.t0 <= t1) {
+        if m.kind == "push" {
+            p.vline(VLine::new("push", m.t0).color(PUSH.gamma_multiply(0.8)));
+        } else {
+            p.span(Span::new("drag", m.t0..=m.t1.max(m.t0 + 1e-3)).fill(PUSH.gamma_multiply(0.2)));
+        }
+    }
+}
+
+/// The plots up to `t_now`; returns their data areas.
+pub fn show(
+    ui: &mut egui::Ui,
+    live: &Live,
+    extras: &Extras<'_>,
+    opts: &mut PlotOptions,
+    t_now: f64,
+) -> Vec<egui::Rect> {
     let t0 = opts.window.map_or(0.0, |w| (t_now - w).max(0.0));
     let visible: Vec<&Sample> = live.trace().between(t0, t_now).collect();
-    let ghost_visible: Vec<&Sample> = ghost
+    let ghost_visible: Vec<&Sample> = extras
+        .ghost
         .map(|g| g.between(t0, t_now).collect())
         .unwrap_or_default();
-    let faint = egui::Color32::GRAY.gamma_multiply(0.6);
+    let faint = Color32::GRAY.gamma_multiply(0.6);
     let link = egui::Id::unique("dipc-plots");
     let x_max = opts.window.map_or(t_now.max(1.0), |w| t0 + w);
-    let h = (ui.available_height() * 0.5 - 6.0).max(80.0);
     let e2t = live.e2_target();
-    Plot::new("energy")
-        .height(h)
-        .x_grid_spacer(uniform_grid_spacer(nice_steps))
-        .y_grid_spacer(uniform_grid_spacer(nice_steps))
-        .legend(Legend::default())
-        .link_axis(link, [true, false])
-        .x_axis_label("t (s)")
+    let mut entries = vec![
+        ("E2", E2_COLOR),
+        ("E2T", Color32::GRAY),
+        ("manoeuvre", MANOEUVRE),
+        ("brake", BRAKE),
+        ("LQR", LQR),
+        ("push, drag", PUSH),
+    ];
+    if extras.ghost.is_some() {
+        entries.push(("ghost", faint));
+    }
+    let legend_h = 2.0 * ui.spacing().interact_size.y;
+    let h = ((ui.available_height() - 2.0 * legend_h) * 0.5 - 6.0).max(60.0);
+    let hidden = opts.hidden.clone();
+    let on = |name: &str| !hidden.contains(&name);
+    legend(ui, &entries, &mut opts.hidden);
+    let plot = |id: &str| {
+        Plot::new(id.to_owned())
+            .height(h)
+            .x_grid_spacer(uniform_grid_spacer(nice_steps))
+            .y_grid_spacer(uniform_grid_spacer(nice_steps))
+            .x_axis_formatter(tick_label)
+            .y_axis_formatter(tick_label)
+            .link_axis(link, [true, false])
+            .x_axis_label("t (s)")
+    };
+    let energy = plot("energy")
         .y_axis_label("J")
         .include_y(0.0)
-        .include_y(e2t * 1.1)
+        .include_y((e2t * 1.1).max(ENERGY_FLOOR))
         .show(ui, |p| {
             p.set_plot_bounds_x(t0..=x_max);
-            p.hline(HLine::new("E2T", e2t).color(egui::Color32::GRAY));
-            p.line(
-                Line::new("E2", series(&visible, |s| s.e2))
-                    .color(egui::Color32::from_rgb(0xd9, 0x53, 0x4f)),
-            );
-            if ghost.is_some() {
+            if on("E2T") {
+                p.hline(HLine::new("E2T", e2t).color(Color32::GRAY));
+            }
+            if on("E2") {
+                p.line(Line::new("E2", series(&visible, |s| s.e2)).color(E2_COLOR));
+            }
+            if extras.ghost.is_some() && on("ghost") {
                 p.line(Line::new("E2 (ghost)", series(&ghost_visible, |s| s.e2)).color(faint));
             }
             let events = live.controller().swing_up().map_or(&[][..], |c| c.events());
-            if let Some(t) = live.metrics().t_lqr.filter(|_| events.is_empty()) {
-                p.vline(VLine::new("LQR", t).color(egui::Color32::from_rgb(0x3d, 0x7b, 0xe0)));
+            if let Some(t) = live
+                .metrics()
+                .t_lqr
+                .filter(|_| events.is_empty() && on("LQR"))
+            {
+                p.vline(VLine::new("LQR", t).color(LQR));
             }
             for e in events.iter().filter(|e| e.t >= t0 && e.t <= t_now) {
                 let (name, color) = match e.to {
-                    Mode::PumpCcw | Mode::PumpCw => {
-                        ("manoeuvre", egui::Color32::from_rgb(0x2e, 0x9e, 0x4f))
-                    }
-                    Mode::Brake => ("brake", egui::Color32::from_rgb(0xe0, 0x6c, 0x20)),
-                    Mode::Lqr => ("LQR", egui::Color32::from_rgb(0x3d, 0x7b, 0xe0)),
+                    Mode::PumpCcw | Mode::PumpCw => ("manoeuvre", MANOEUVRE),
+                    Mode::Brake => ("brake", BRAKE),
+                    Mode::Lqr => ("LQR", LQR),
                     _ => continue,
                 };
-                p.vline(VLine::new(name, e.t).color(color.gamma_multiply(0.6)));
+                if on(name) {
+                    p.vline(VLine::new(name, e.t).color(color.gamma_multiply(0.6)));
+                }
+            }
+            if on("push, drag") {
+                perturbation_marks(p, extras.perturbations, t0, t_now);
             }
         });
-    let plot = Plot::new("second")
-        .height(h)
-        .x_grid_spacer(uniform_grid_spacer(nice_steps))
-        .y_grid_spacer(uniform_grid_spacer(nice_steps))
-        .legend(Legend::default())
-        .link_axis(link, [true, false])
-        .x_axis_label("t (s)");
-    match opts.second {
-        Second::States => {
-            plot.y_axis_label("m, rad").show(ui, |p| {
-                p.set_plot_bounds_x(t0..=x_max);
-                p.line(Line::new("x (m)", series(&visible, |s| s.state.x)));
-                p.line(Line::new(
-                    "θ1 − π/2",
-                    series(&visible, |s| {
-                        wrap_pi(s.state.th1 - std::f64::consts::FRAC_PI_2)
-                    }),
-                ));
-                p.line(Line::new(
-                    "θ2 (wrapped)",
-                    series(&visible, |s| wrap_pi(s.state.th2)),
-                ));
-                if ghost.is_some() {
-                    let rel = |s: &Sample| wrap_pi(s.state.th1 - std::f64::consts::FRAC_PI_2);
-                    p.line(Line::new("θ1 − π/2 (ghost)", series(&ghost_visible, rel)).color(faint));
-                    p.line(
-                        Line::new("x (ghost)", series(&ghost_visible, |s| s.state.x)).color(faint),
-                    );
-                }
-            });
-        }
-        Second::Inputs => {
-            plot.y_axis_label("N, N·m").show(ui, |p| {
-                p.set_plot_bounds_x(t0..=x_max);
-                if let Some(c) = opts.clip_inputs {
-                    p.set_plot_bounds_y(-c..=c);
-                }
-                p.line(Line::new("u1 (N)", series(&visible, |s| s.u[0])));
-                p.line(Line::new("u2 (N·m)", series(&visible, |s| s.u[1])));
-                if ghost.is_some() {
-                    p.line(
-                        Line::new("u1 (ghost)", series(&ghost_visible, |s| s.u[0])).color(faint),
-                    );
-                    p.line(
-                        Line::new("u2 (ghost)", series(&ghost_visible, |s| s.u[1])).color(faint),
-                    );
-                }
-            });
-        }
+    let mut rects = vec![*energy.transform.frame()];
+    let series_spec = second_series(opts.second);
+    let mut entries: Vec<_> = series_spec.iter().map(|(n, c, _)| (*n, *c)).collect();
+    if extras.ghost.is_some() {
+        entries.push(("ghost", faint));
     }
+    legend(ui, &entries, &mut opts.hidden);
+    let (unit, floor) = match opts.second {
+        Second::States => ("m, rad", STATE_FLOOR),
+        Second::Inputs => ("N, N·m", INPUT_FLOOR),
+    };
+    let second = plot("second")
+        .y_axis_label(unit)
+        .include_y(-floor)
+        .include_y(floor)
+        .show(ui, |p| {
+            p.set_plot_bounds_x(t0..=x_max);
+            if let (Some(c), Second::Inputs) = (opts.clip_inputs, opts.second) {
+                p.set_plot_bounds_y(-c..=c);
+            }
+            for (name, color, f) in series_spec.iter().filter(|s| !s.0.is_empty()) {
+                if on(name) {
+                    p.line(Line::new(*name, series(&visible, f)).color(*color));
+                }
+                if extras.ghost.is_some() && on("ghost") {
+                    let g = format!("{name} (ghost)");
+                    p.line(Line::new(g, series(&ghost_visible, f)).color(faint));
+                }
+            }
+            if on("push, drag") {
+                perturbation_marks(p, extras.perturbations, t0, t_now);
+            }
+        });
+    rects.push(*second.transform.frame());
+    rects
 }
 
 #[cfg(test)]

@@ -7,17 +7,26 @@ use glam::Vec2;
 use crate::model::{kinematics, Params, State};
 use crate::render::{Overlay, Palette, Scene, SceneCallback};
 
-/// Draws the pendulum at `state` into `rect`; returns the scene's bounds
-/// (no shapes) for mapping the pointer back to world coordinates.
+/// Where the scene goes and what part of the world it shows.
+pub struct View {
+    pub rect: egui::Rect,
+    /// The world box (m) that must be in view (see [`Scene::view`]).
+    pub bounds: (Vec2, Vec2),
+    /// Half-length of the drawn rail (m).
+    pub rail_half: f64,
+}
+
+/// Draws the pendulum at `state`; returns the scene's bounds (no shapes)
+/// for mapping the pointer back to world coordinates.
 pub fn show(
     ui: &mut egui::Ui,
-    rect: egui::Rect,
+    view: &View,
     params: &Params,
     state: &State,
-    rail_half: f64,
     overlay: &Overlay,
     ghost: Option<(&Params, &State)>,
 ) -> Scene {
+    let (rect, rail_half) = (view.rect, view.rail_half);
     let palette = Palette::for_theme(ui.visuals().dark_mode);
     let mut scene = Scene::with_overlay(params, state, rail_half as f32, &palette, overlay);
     if let Some((gp, gs)) = ghost {
@@ -26,6 +35,7 @@ pub fn show(
         let skip = g.shapes.len() - 5;
         scene.shapes.splice(0..0, g.shapes[skip..].iter().copied());
     }
+    scene.bounds = view.bounds;
     let ppp = ui.ctx().pixels_per_point();
     let (w, h) = (rect.width(), rect.height());
     let at = |world: Vec2| {
@@ -36,17 +46,24 @@ pub fn show(
     let cart = Vec2::new(cart[0] as f32, cart[1] as f32);
     // Below the arrows (world offset), then one text line (16 pt) apart.
     let below = |world: Vec2, line: f32| at(world) + egui::vec2(0.0, 16.0 * line);
+    // Labels stay inside the scene whatever the zoom.
+    let inside = |p: egui::Pos2| {
+        egui::pos2(
+            p.x.clamp(rect.left() + 60.0, rect.right() - 60.0),
+            p.y.clamp(rect.top() + 4.0, rect.bottom() - 50.0),
+        )
+    };
     let labels = [
         (
-            below(cart + Vec2::new(0.0, -0.12), 0.0),
+            inside(below(cart + Vec2::new(0.0, -0.12), 0.0)),
             format!("u1 = {:+.2} N", overlay.u[0]),
         ),
         (
-            below(cart + Vec2::new(0.0, -0.12), 1.0),
+            inside(below(cart + Vec2::new(0.0, -0.12), 0.0)) + egui::vec2(0.0, 16.0),
             format!("u2 = {:+.2} N·m", overlay.u[1]),
         ),
         (
-            below(Vec2::new(-(rail_half as f32), -0.12), 2.0),
+            rect.left_bottom() + egui::vec2(8.0, -20.0),
             format!(
                 "rail {:.2} m (±{rail_half:.2}), ticks 0.1 m",
                 2.0 * rail_half

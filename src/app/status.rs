@@ -4,30 +4,17 @@
 
 use eframe::egui;
 
-use crate::control::{Controller, Supervisor};
-use crate::model::{energy, impulse, Params, State};
+use crate::model::{energy, impulse, State};
 
 use super::live::Live;
-use super::scenario::RealismChoice;
+use super::scenario::{RealismChoice, Scenario};
+use super::Shown;
 
-/// Warnings for the limits active at this instant (shown in the panel and
-/// over the scene).
-pub fn flags(live: &Live, realism: &RealismChoice) -> Vec<String> {
-    let mut out = Vec::new();
-    let sat = live.saturated();
-    if let (true, Some(m)) = (sat[0], realism.u1_max) {
-        out.push(format!("u1 saturated at ±{m} N"));
-    }
-    if let (true, Some(m)) = (sat[1], realism.u2_max) {
-        out.push(format!("u2 saturated at ±{m} N·m"));
-    }
-    if let Some(r) = realism.rail_half {
-        let room = r - live.state().x.abs();
-        if room < 0.1 * r {
-            out.push(format!("cart {room:.3} m from the rail's end"));
-        }
-    }
-    out
+/// Widest a column of `n` may get: an equal share of the room, so the
+/// table never overflows its panel (longer text wraps).
+fn col_width(ui: &egui::Ui, n: usize) -> f32 {
+    let gaps = ui.spacing().item_spacing.x * (n as f32 - 1.0) + 2.0;
+    ((ui.available_width() - gaps) / n as f32).max(40.0)
 }
 
 /// A striped two-column table; `rows` gets a function adding one row.
@@ -35,61 +22,111 @@ pub fn table(ui: &mut egui::Ui, id: &str, rows: impl FnOnce(&mut dyn FnMut(&str,
     egui::Grid::new(id)
         .num_columns(2)
         .striped(true)
+        .max_col_width(col_width(ui, 2))
         .show(ui, |ui| {
             rows(&mut |k: &str, v: String| {
-                ui.label(k);
-                ui.label(v);
+                ui.add(egui::Label::new(k).wrap());
+                ui.add(egui::Label::new(v).wrap());
                 ui.end_row();
             })
         });
 }
 
-pub fn show(ui: &mut egui::Ui, live: &Live, params: &Params, realism: &RealismChoice) {
+/// The instant on screen (and the ghost's at the same instant, in a third
+/// column): mode, energies, the eq. 19 prediction, peaks up to now.
+pub fn show(
+    ui: &mut egui::Ui,
+    live: &Live,
+    shown: &Shown,
+    ghost: Option<&Shown>,
+    running: &Scenario,
+) {
     let c = live.controller();
-    let s = live.state();
-    let m = live.metrics();
-    table(ui, "status", |line| {
-        line("t", format!("{:.3} s", live.t()));
-        line("controller", c.strategy().as_str().to_owned());
-        line("mode", c.mode().to_owned());
-        energy_lines(line, c, params, s);
-        line("peak |u1| so far", format!("{:.1} N", m.max_abs_u1));
-        line("peak |u2| so far", format!("{:.1} N·m", m.max_abs_u2));
-        line("max cart travel", format!("{:.3} m", m.max_abs_x));
-        line(
-            "LQR since",
-            m.t_lqr.map_or("—".to_owned(), |t| format!("{t:.3} s")),
-        );
-    });
-    ui.label(egui::RichText::new(format!("Next: {}", c.next_switch())).italics());
-    let active = realism_summary(realism);
+    let p = &running.params;
+    let columns = if ghost.is_some() { 3 } else { 2 };
+    egui::Grid::new("status")
+        .num_columns(columns)
+        .striped(true)
+        .max_col_width(col_width(ui, columns))
+        .show(ui, |ui| {
+            let mut line = |k: &str, v: String, g: Option<String>| {
+                ui.add(egui::Label::new(k).wrap());
+                ui.add(egui::Label::new(v).wrap());
+                if let Some(g) = g {
+                    ui.add(egui::Label::new(egui::RichText::new(g).weak()).wrap());
+                }
+                ui.end_row();
+            };
+            let gv = |f: &dyn Fn(&Shown) -> String| ghost.map(f);
+            if ghost.is_some() {
+                line("", "live".into(), Some("ghost".into()));
+            }
+            let at = if shown.live { "t" } else { "t (timeline)" };
+            line(at, format!("{:.3} s", shown.t), None);
+            line("controller", c.strategy().as_str().to_owned(), None);
+            line("mode", shown.mode.to_owned(), gv(&|g| g.mode.to_owned()));
+            match c.e2_target() {
+                Some(e2t) => {
+                    line(
+                        "manoeuvres",
+                        shown.maneuvers.to_string(),
+                        gv(&|g| g.maneuvers.to_string()),
+                    );
+                    line(
+                        "E2",
+                        format!("{:.4} J", shown.e2),
+                        gv(&|g| format!("{:.4} J", g.e2)),
+                    );
+                    line("E2T", format!("{e2t:.4} J"), None);
+                    line(
+                        "lost if link 1 stopped now (eq. 19)",
+                        format!("{:.4} J", -impulse::stop_energy_change(p, &shown.state)),
+                        None,
+                    );
+                }
+                None => {
+                    let e_star = energy::potential(p, &State::upright());
+                    line(
+                        "E (total)",
+                        format!("{:.4} J", energy::total(p, &shown.state)),
+                        None,
+                    );
+                    line("E* (upright at rest)", format!("{e_star:.4} J"), None);
+                    line(
+                        "E2",
+                        format!("{:.4} J", shown.e2),
+                        gv(&|g| format!("{:.4} J", g.e2)),
+                    );
+                }
+            }
+            line(
+                "peak |u1| so far",
+                format!("{:.1} N", shown.peak_u[0]),
+                gv(&|g| format!("{:.1} N", g.peak_u[0])),
+            );
+            line(
+                "peak |u2| so far",
+                format!("{:.1} N·m", shown.peak_u[1]),
+                gv(&|g| format!("{:.1} N·m", g.peak_u[1])),
+            );
+            line(
+                "max cart travel",
+                format!("{:.3} m", shown.max_x),
+                gv(&|g| format!("{:.3} m", g.max_x)),
+            );
+            let lqr = |s: &Shown| s.t_lqr.map_or("—".to_owned(), |t| format!("{t:.3} s"));
+            line("LQR since", lqr(shown), gv(&lqr));
+        });
+    ui.add(egui::Label::new(egui::RichText::new(format!("Next: {}", shown.next)).italics()).wrap());
+    let active = realism_summary(&running.realism);
     if !active.is_empty() {
         ui.label(format!("Realism on: {active}"));
     }
-    for f in flags(live, realism) {
+    for f in shown.flags(&running.realism) {
         ui.colored_label(ui.visuals().warn_fg_color, f);
     }
     if let Some(f) = &live.failure {
         ui.colored_label(ui.visuals().error_fg_color, format!("Run paused — {f}"));
-    }
-}
-
-fn energy_lines(line: &mut dyn FnMut(&str, String), c: &Supervisor, p: &Params, s: &State) {
-    match c.e2_target() {
-        Some(e2t) => {
-            line("manoeuvres", c.maneuvers().len().to_string());
-            line("E2", format!("{:.4} J", energy::e2(p, s)));
-            line("E2T", format!("{e2t:.4} J"));
-            line(
-                "lost if link 1 stopped now (eq. 19)",
-                format!("{:.4} J", -impulse::stop_energy_change(p, s)),
-            );
-        }
-        None => {
-            let e_star = energy::potential(p, &State::upright());
-            line("E (total)", format!("{:.4} J", energy::total(p, s)));
-            line("E* (upright at rest)", format!("{e_star:.4} J"));
-        }
     }
 }
 
@@ -124,7 +161,7 @@ mod tests {
         let mut seen = Vec::new();
         while live.t() < t && live.failure.is_none() {
             live.advance(0.005);
-            seen.extend(flags(&live, &realism));
+            seen.extend(Shown::of(&live, None).flags(&realism));
         }
         seen
     }

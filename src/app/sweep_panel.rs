@@ -91,7 +91,6 @@ fn current(scn: &Scenario, name: &str) -> f64 {
 
 /// Sweep settings and the running or finished grid.
 pub struct SweepPanel {
-    pub open: bool,
     x: Axis,
     y: Axis,
     metric: Metric,
@@ -103,7 +102,6 @@ pub struct SweepPanel {
 impl Default for SweepPanel {
     fn default() -> Self {
         Self {
-            open: false,
             x: Axis {
                 name: "k1".into(),
                 from: 0.5,
@@ -127,7 +125,7 @@ impl Default for SweepPanel {
 /// One axis row; picking a new name resets its range to ½× … 2× the
 /// scenario's value.
 fn axis_ui(ui: &mut egui::Ui, id: &str, a: &mut Axis, scn: &Scenario) {
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
         let before = a.name.clone();
         egui::ComboBox::from_label(format!("{id} axis"))
             .selected_text(a.name.clone())
@@ -173,63 +171,59 @@ impl SweepPanel {
         }
     }
 
-    /// The window; returns the scenario to load into the live view, if a
-    /// cell was clicked.
-    pub fn show(&mut self, ctx: &egui::Context, scn: &Scenario) -> Option<Scenario> {
-        let mut load = None;
-        let mut open = self.open;
-        egui::Window::new("Sweep")
-            .open(&mut open)
-            .default_width(460.0)
-            .show(ctx, |ui| {
-                ui.label(format!(
-                    "Controller: {} (as in the live view; switch it there to compare)",
-                    scn.strategy.as_str()
-                ));
-                axis_ui(ui, "x", &mut self.x, scn);
-                axis_ui(ui, "y", &mut self.y, scn);
-                ui.horizontal(|ui| {
-                    if self.running() {
-                        if ui.button("Cancel").clicked() {
-                            self.base = None;
-                        }
-                        let frac = self.next as f32 / self.total().max(1) as f32;
-                        ui.add(egui::ProgressBar::new(frac).text(format!(
-                            "{}/{} cells",
-                            self.next,
-                            self.total()
-                        )));
-                    } else if ui.button("Run sweep").clicked() {
-                        self.cells.clear();
-                        self.next = 0;
-                        self.base = (self.x.name != self.y.name).then_some(Base {
-                            strategy: scn.strategy,
-                            params: scn.params,
-                            gains: scn.gains,
-                            initial: scn.initial,
-                            t_end: 6.0,
-                            peak_dt: 0.01,
-                        });
-                    }
-                    egui::ComboBox::from_label("metric")
-                        .selected_text(self.metric.label())
-                        .show_ui(ui, |ui| {
-                            for m in Metric::ALL {
-                                ui.selectable_value(&mut self.metric, m, m.label());
-                            }
-                        });
-                });
-                if self.x.name == self.y.name {
-                    ui.colored_label(ui.visuals().error_fg_color, "choose two different names");
-                }
-                load = self.heat_map(ui, scn);
-            });
-        self.open = open;
+    /// Runs this frame's share of the cells (whether the panel is open or
+    /// not) and asks for the next frame while cells remain.
+    pub fn work_frame(&mut self, ctx: &egui::Context) {
         if self.running() {
             self.work(ctx.input(|i| i.unstable_dt as f64));
             ctx.request_repaint();
         }
-        load
+    }
+
+    /// The panel's contents; returns the scenario to load into the live
+    /// view, if a cell was clicked.
+    pub fn ui(&mut self, ui: &mut egui::Ui, scn: &Scenario) -> Option<Scenario> {
+        ui.label(format!(
+            "Controller: {} (as in the live view; switch it there to compare)",
+            scn.strategy.as_str()
+        ));
+        axis_ui(ui, "x", &mut self.x, scn);
+        axis_ui(ui, "y", &mut self.y, scn);
+        ui.horizontal_wrapped(|ui| {
+            if self.running() {
+                if ui.button("Cancel").clicked() {
+                    self.base = None;
+                }
+                let frac = self.next as f32 / self.total().max(1) as f32;
+                ui.add(egui::ProgressBar::new(frac).text(format!(
+                    "{}/{} cells",
+                    self.next,
+                    self.total()
+                )));
+            } else if ui.button("Run sweep").clicked() {
+                self.cells.clear();
+                self.next = 0;
+                self.base = (self.x.name != self.y.name).then_some(Base {
+                    strategy: scn.strategy,
+                    params: scn.params,
+                    gains: scn.gains,
+                    initial: scn.initial,
+                    t_end: 6.0,
+                    peak_dt: 0.01,
+                });
+            }
+            egui::ComboBox::from_label("metric")
+                .selected_text(self.metric.label())
+                .show_ui(ui, |ui| {
+                    for m in Metric::ALL {
+                        ui.selectable_value(&mut self.metric, m, m.label());
+                    }
+                });
+        });
+        if self.x.name == self.y.name {
+            ui.colored_label(ui.visuals().error_fg_color, "choose two different names");
+        }
+        self.heat_map(ui, scn)
     }
 
     fn heat_map(&self, ui: &mut egui::Ui, scn: &Scenario) -> Option<Scenario> {

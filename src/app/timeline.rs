@@ -38,36 +38,37 @@ pub fn show(
     scrub: Option<f64>,
     t_live: f64,
     earliest: f64,
+    narrow: bool,
 ) -> Action {
     let mut act = Action::default();
     let t0 = trace.iter().next().map_or(0.0, |s| s.t);
+    let at = scrub.unwrap_or(t_live);
+    let go = |to: Option<f64>| to.map(|to| Some(to.clamp(t0, t_live)));
+    let mut jump = None;
     ui.horizontal(|ui| {
-        let at = scrub.unwrap_or(t_live);
-        let go = |to: Option<f64>| to.map(|to| Some(to.clamp(t0, t_live)));
-        let mut jump = None;
         if ui
-            .button("|< switch")
+            .button(if narrow { "|<" } else { "|< switch" })
             .on_hover_text("previous mode switch")
             .clicked()
         {
             jump = go(switch_from(trace, at, -1.0));
         }
         if ui
-            .button("< sample")
+            .button(if narrow { "<" } else { "< sample" })
             .on_hover_text("one recorded sample back")
             .clicked()
         {
             jump = go(trace.iter().rev().find(|s| s.t < at).map(|s| s.t));
         }
         if ui
-            .button("sample >")
+            .button(if narrow { ">" } else { "sample >" })
             .on_hover_text("one recorded sample on")
             .clicked()
         {
             jump = go(trace.after(at).map(|s| s.t));
         }
         if ui
-            .button("switch >|")
+            .button(if narrow { ">|" } else { "switch >|" })
             .on_hover_text("next mode switch")
             .clicked()
         {
@@ -76,7 +77,14 @@ pub fn show(
         if let Some(t) = scrub {
             let can = t >= earliest;
             if ui
-                .add_enabled(can, egui::Button::new("Continue from here"))
+                .add_enabled(
+                    can,
+                    egui::Button::new(if narrow {
+                        "Continue"
+                    } else {
+                        "Continue from here"
+                    }),
+                )
                 .on_hover_text("re-simulate from this instant with the current gains")
                 .on_disabled_hover_text(format!("snapshots reach back to {earliest:.2} s"))
                 .clicked()
@@ -87,26 +95,36 @@ pub fn show(
                 act.scrub = Some(None);
             }
         }
-        let mut t = at;
-        ui.spacing_mut().slider_width = (ui.available_width() - 150.0).max(80.0);
-        let r = ui.add(
-            egui::Slider::new(&mut t, t0..=t_live.max(t0 + 1e-9))
-                .text("timeline")
-                .suffix(" s")
-                .max_decimals(4),
-        );
-        // Only the user's own moves scrub: the slider may also report a
-        // change when it rounds or clamps the live time it displays.
-        if r.changed() && (r.dragged() || r.clicked() || r.has_focus()) {
-            act.scrub = Some(Some(t));
-        }
-        if let Some(j) = jump {
-            act.scrub = Some(j);
-        }
-        if act.continue_here || act.scrub == Some(None) {
-            // A focused slider would scrub again on the next frame.
-            r.surrender_focus();
+        if !narrow {
+            slider(ui, &mut act, at, t0, t_live);
         }
     });
+    if narrow {
+        ui.horizontal(|ui| slider(ui, &mut act, at, t0, t_live));
+    }
+    if let Some(j) = jump {
+        act.scrub = Some(j);
+    }
     act
+}
+
+/// The scrubber itself, as wide as the room left in the row.
+fn slider(ui: &mut egui::Ui, act: &mut Action, at: f64, t0: f64, t_live: f64) {
+    let mut t = at;
+    ui.spacing_mut().slider_width = (ui.available_width() - 130.0).max(80.0);
+    let r = ui.add(
+        egui::Slider::new(&mut t, t0..=t_live.max(t0 + 1e-9))
+            .text("timeline")
+            .suffix(" s")
+            .max_decimals(4),
+    );
+    // Only the user's own moves scrub: the slider may also report a
+    // change when it rounds or clamps the live time it displays.
+    if r.changed() && (r.dragged() || r.clicked() || r.has_focus()) {
+        act.scrub = Some(Some(t));
+    }
+    if act.continue_here || act.scrub == Some(None) {
+        // A focused slider would scrub again on the next frame.
+        r.surrender_focus();
+    }
 }

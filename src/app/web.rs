@@ -137,14 +137,53 @@ fn start_options() -> super::StartOptions {
     o
 }
 
-/// Removes the loading text on the first frame, and publishes frame
-/// statistics as `window.__dipc` for the browser tests:
-/// `{ frames, frameCpuMs, simT, traceLen }`.
-pub fn publish_stats(frames: u64, frame_cpu_ms: Option<f64>, sim_t: f64, trace_len: usize) {
+/// What the browser tests read each frame as `window.__dipc`.
+pub struct Stats<'a> {
+    pub frames: u64,
+    pub frame_cpu_ms: Option<f64>,
+    pub sim_t: f64,
+    pub trace_len: usize,
+    /// The mode on screen and its caption.
+    pub mode: &'a str,
+    pub caption: String,
+    pub layout: &'a super::Layout,
+    /// Rectangles of everything floating over the panels (windows,
+    /// drawers, menus, tooltips).
+    pub overlays: Vec<eframe::egui::Rect>,
+    pub ppp: f32,
+}
+
+/// The rectangles of the visible floating layers (not the panels).
+pub fn overlay_rects(ctx: &eframe::egui::Context) -> Vec<eframe::egui::Rect> {
+    use eframe::egui::Order;
+    ctx.memory(|m| {
+        m.areas()
+            .visible_layer_ids()
+            .into_iter()
+            .filter(|l| !matches!(l.order, Order::Background))
+            .filter_map(|l| m.area_rect(l.id))
+            .collect()
+    })
+}
+
+/// `[x, y, w, h]` in CSS pixels.
+fn rect_js(r: eframe::egui::Rect, ppp: f32) -> js_sys::Array {
+    let a = js_sys::Array::new();
+    for v in [r.left(), r.top(), r.width(), r.height()] {
+        a.push(&((v * ppp) as f64).into());
+    }
+    a
+}
+
+/// Removes the loading text on the first frame, and publishes the frame
+/// statistics and the layout as `window.__dipc` for the browser tests:
+/// `{ frames, frameCpuMs, simT, traceLen, mode, caption, title, captionRect,
+/// scene, plots, overlays }` (rectangles `[x, y, w, h]` in CSS pixels).
+pub fn publish_stats(s: &Stats<'_>) {
     let Some(window) = web_sys::window() else {
         return;
     };
-    if frames == 1 {
+    if s.frames == 1 {
         if let Some(loading) = window
             .document()
             .and_then(|d| d.get_element_by_id("loading"))
@@ -153,13 +192,27 @@ pub fn publish_stats(frames: u64, frame_cpu_ms: Option<f64>, sim_t: f64, trace_l
         }
     }
     let o = js_sys::Object::new();
-    let set = |k: &str, v: f64| {
-        let _ = js_sys::Reflect::set(&o, &k.into(), &v.into());
+    let set = |k: &str, v: &wasm_bindgen::JsValue| {
+        let _ = js_sys::Reflect::set(&o, &k.into(), v);
     };
-    set("frames", frames as f64);
-    set("frameCpuMs", frame_cpu_ms.unwrap_or(f64::NAN));
-    set("simT", sim_t);
-    set("traceLen", trace_len as f64);
+    set("frames", &(s.frames as f64).into());
+    set("frameCpuMs", &s.frame_cpu_ms.unwrap_or(f64::NAN).into());
+    set("simT", &s.sim_t.into());
+    set("traceLen", &(s.trace_len as f64).into());
+    set("mode", &s.mode.into());
+    set("caption", &s.caption.as_str().into());
+    set("title", &rect_js(s.layout.title, s.ppp));
+    set("captionRect", &rect_js(s.layout.caption, s.ppp));
+    set("scene", &rect_js(s.layout.scene, s.ppp));
+    let list = |rects: &[eframe::egui::Rect]| {
+        let a = js_sys::Array::new();
+        for r in rects {
+            a.push(&rect_js(*r, s.ppp));
+        }
+        a
+    };
+    set("plots", &list(&s.layout.plots));
+    set("overlays", &list(&s.overlays));
     let _ = js_sys::Reflect::set(&window, &"__dipc".into(), &o);
 }
 

@@ -1,0 +1,204 @@
+//! Where the panels go. Wide: Parameters on the left, Status or Sweep on
+//! the right, each of a fixed width (content wraps; opening a section never
+//! widens a panel). Narrow: each is a drawer over the scene, one at a time,
+//! with a Close button, so the scene keeps its size. The timeline is at the
+//! bottom (two rows when narrow).
+
+use eframe::egui;
+
+use super::{method, params_panel, status, timeline, DipcApp, Side};
+
+/// Panel widths (points) on a wide screen.
+const PARAMS_WIDTH: f32 = 270.0;
+const STATUS_WIDTH: f32 = 270.0;
+const SWEEP_WIDTH: f32 = 470.0;
+
+/// The width of a panel's scroll area: the panel's (a fixed scroll bar
+/// would appear beside the content once it scrolls and widen the panel).
+fn content_width(ui: &mut egui::Ui) -> f32 {
+    // Floating bars are drawn over the content's edge and take no room.
+    ui.spacing_mut().scroll = egui::style::ScrollStyle::floating();
+    ui.available_width()
+}
+
+/// A child filling the panel whose size the panel never sees: egui lets
+/// a collapsing section's body reach a few points past its parent, which
+/// would otherwise widen (and shift) a fixed-width panel.
+fn fixed(ui: &mut egui::Ui) -> egui::Ui {
+    ui.new_child(egui::UiBuilder::new().max_rect(ui.available_rect_before_wrap()))
+}
+
+impl DipcApp {
+    pub(super) fn side_panels(&mut self, ui: &mut egui::Ui) {
+        if self.show_params {
+            egui::Panel::left("parameters")
+                .resizable(false)
+                .exact_size(PARAMS_WIDTH)
+                .show(ui, |ui| self.params_panel(&mut fixed(ui)));
+        }
+        match self.side {
+            Some(Side::Status) => {
+                egui::Panel::right("status")
+                    .resizable(false)
+                    .exact_size(STATUS_WIDTH)
+                    .show(ui, |ui| self.status_panel(&mut fixed(ui)));
+            }
+            Some(Side::Sweep) => {
+                egui::Panel::right("sweep")
+                    .resizable(false)
+                    .exact_size(SWEEP_WIDTH)
+                    .show(ui, |ui| self.sweep_panel(&mut fixed(ui)));
+            }
+            None => {}
+        }
+    }
+
+    /// The open drawer (narrow screens), over `area` (the space between
+    /// the top bar and the timeline).
+    pub(super) fn drawers(&mut self, ctx: &egui::Context, area: egui::Rect) {
+        let which = if self.show_params {
+            "Parameters"
+        } else {
+            match self.side {
+                Some(Side::Status) => "Status",
+                Some(Side::Sweep) => "Sweep",
+                None => return,
+            }
+        };
+        let width = area.width().min(420.0);
+        let mut close = false;
+        egui::Area::new(egui::Id::unique("drawer"))
+            .order(egui::Order::Foreground)
+            .fixed_pos(area.min)
+            .show(ctx, |ui| {
+                egui::Frame::popup(ui.style()).show(ui, |ui| {
+                    let inner = area.height() - 2.0 * ui.spacing().window_margin.topf() - 4.0;
+                    ui.set_width(width - 16.0);
+                    ui.set_height(inner);
+                    ui.horizontal(|ui| {
+                        ui.strong(which);
+                        close = ui.button("Close").clicked();
+                    });
+                    ui.separator();
+                    match which {
+                        "Parameters" => self.params_panel(ui),
+                        "Status" => self.status_panel(ui),
+                        _ => self.sweep_panel(ui),
+                    }
+                });
+            });
+        if close {
+            self.show_params = false;
+            self.side = None;
+        }
+    }
+
+    fn sweep_panel(&mut self, ui: &mut egui::Ui) {
+        let w = content_width(ui);
+        let load = egui::ScrollArea::vertical()
+            .auto_shrink([false, false])
+            .max_width(w)
+            .show(ui, |ui| self.sweep.ui(ui, &self.running))
+            .inner;
+        if let Some(scn) = load {
+            self.edit = scn;
+            self.restart();
+        }
+    }
+
+    fn params_panel(&mut self, ui: &mut egui::Ui) {
+        let w = content_width(ui);
+        egui::ScrollArea::vertical()
+            .auto_shrink([false, false])
+            .max_width(w)
+            .show(ui, |ui| {
+                let invalid = self.invalid.clone();
+                if params_panel::show(ui, &mut self.edit, invalid.as_deref())
+                    && self.scrub.is_none()
+                {
+                    self.restart();
+                }
+                if self.scrub.is_some() && self.edit != self.running {
+                    ui.colored_label(
+                        ui.visuals().warn_fg_color,
+                        "Scrubbing: new gains apply with Continue from here (other changes with Reset).",
+                    );
+                }
+                if params_panel::ghost(ui, &mut self.ghost_scn, &self.edit, invalid.as_deref()) {
+                    self.restart();
+                }
+            });
+    }
+
+    fn status_panel(&mut self, ui: &mut egui::Ui) {
+        let w = content_width(ui);
+        egui::ScrollArea::vertical()
+            .auto_shrink([false, false])
+            .max_width(w)
+            .show(ui, |ui| {
+                let shown = self.shown();
+                let ghost = self.ghost.as_ref().map(|g| {
+                    let scrub = self.scrub.map(|s| super::Scrub::at(s.t));
+                    super::Shown::of(g, scrub)
+                });
+                status::show(ui, &self.live, &shown, ghost.as_ref(), &self.running);
+                if let Some(a) = self.pace.off_by(self.speed).filter(|_| self.playing) {
+                    ui.colored_label(
+                        ui.visuals().warn_fg_color,
+                        format!("playing at {a:.2}× (chosen {:.2}×)", self.speed),
+                    );
+                }
+                ui.separator();
+                egui::CollapsingHeader::new("The method, live")
+                    .default_open(false)
+                    .show(ui, |ui| {
+                        method::show(ui, &self.live, &self.running.params, &shown.state);
+                        ui.checkbox(&mut self.lesson, "lesson: pause before each brake")
+                            .on_hover_text(
+                                "Pauses just before a brake starts, with a one-line explanation",
+                            );
+                    });
+                if let Some(msg) = &self.lesson_note {
+                    ui.colored_label(ui.visuals().warn_fg_color, msg);
+                }
+                ui.separator();
+                // Closed by default: the backend and timings differ from
+                // machine to machine (and stay out of UI snapshots).
+                egui::CollapsingHeader::new("About")
+                    .default_open(false)
+                    .show(ui, |ui| {
+                        ui.label(format!("dipc v{}", crate::VERSION));
+                        ui.label(format!("Graphics: {}", self.backend));
+                        if let Some(ms) = self.frame_cpu_ms() {
+                            ui.label(format!(
+                                "Frame CPU: {ms:.2} ms (median of {})",
+                                self.frame_cpu.len()
+                            ));
+                        }
+                        ui.label(
+                            "Impulse-momentum swing-up of a double inverted pendulum on a cart.",
+                        );
+                    });
+            });
+    }
+
+    pub(super) fn timeline(&mut self, ui: &mut egui::Ui, narrow: bool) {
+        let act = timeline::show(
+            ui,
+            self.live.trace(),
+            self.scrub.map(|s| s.t),
+            self.live.t(),
+            self.live.earliest_restart(),
+            narrow,
+        );
+        if let Some(scrub) = act.scrub {
+            self.scrub = scrub.map(super::Scrub::at);
+            if scrub.is_some() {
+                self.playing = false;
+            }
+        }
+        if act.continue_here {
+            self.continue_here();
+        }
+    }
+}
