@@ -1,6 +1,7 @@
 //! Share links: encode → decode gives the same scenario for random valid
 //! scenarios; malformed fragments never panic and always yield a valid
-//! scenario plus a message.
+//! scenario plus a message. The property tests run from a fixed, recorded
+//! seed (as tests/fuzz.rs does), so a failure reproduces run after run.
 #![cfg(all(feature = "app", not(target_arch = "wasm32")))]
 
 use dipc::app::share::{decode, encode, Shared, VERSION};
@@ -8,6 +9,7 @@ use dipc::app::{RealismChoice, Scenario};
 use dipc::control::{EnergyTarget, Strategy as Method};
 use dipc::model::State;
 use proptest::prelude::*;
+use proptest::test_runner::{RngAlgorithm, RngSeed};
 
 fn scenario() -> impl Strategy<Value = Shared> {
     let masses = (0.05..5.0f64, 0.01..2.0f64, 0.01..2.0f64);
@@ -84,7 +86,13 @@ fn scenario() -> impl Strategy<Value = Shared> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig {
+        cases: 300,
+        rng_algorithm: RngAlgorithm::ChaCha,
+        rng_seed: RngSeed::Fixed(0x5EED_0017),
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn a_link_round_trips_exactly(s in scenario()) {
