@@ -238,8 +238,14 @@ impl SweepPanel {
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
                 (a.min(v), b.max(v))
             });
-        let size = egui::vec2(ui.available_width().min(440.0), 300.0);
-        let (rect, resp) = ui.allocate_exact_size(size, egui::Sense::click());
+        let size = egui::vec2(ui.available_width().min(440.0), 300.0 + AXIS_BOTTOM);
+        let (outer, _) = ui.allocate_exact_size(size, egui::Sense::hover());
+        let rect = egui::Rect::from_min_max(
+            outer.min + egui::vec2(AXIS_LEFT, 0.0),
+            outer.max - egui::vec2(0.0, AXIS_BOTTOM),
+        );
+        let resp = ui.interact(rect, ui.scope_id().with("heat map"), egui::Sense::click());
+        self.axes(ui, outer, rect);
         let painter = ui.painter_at(rect);
         let (cw, ch) = (
             rect.width() / self.x.n as f32,
@@ -272,6 +278,7 @@ impl SweepPanel {
                 color(*v),
             );
         }
+        colour_bar(ui, lo, hi, &color);
         ui.label(format!(
             "{}: {:.3} (blue) … {:.3} (red); grey: failed or no hand-over. x: {}, y: {} (up).",
             self.metric.label(),
@@ -304,6 +311,106 @@ impl SweepPanel {
             return Some(out);
         }
         None
+    }
+}
+
+/// Room for the heat map's tick labels (points): left of it and below.
+const AXIS_LEFT: f32 = 46.0;
+const AXIS_BOTTOM: f32 = 30.0;
+
+/// A tick value with four significant digits.
+fn tick(v: f64) -> String {
+    let s = format!("{v:.4}");
+    if v != 0.0 && (v.abs() >= 1e4 || v.abs() < 1e-3) {
+        format!("{v:.2e}")
+    } else if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_owned()
+    } else {
+        s
+    }
+}
+
+/// The cells a few ticks label: first, middle and last.
+fn tick_cells(n: usize) -> Vec<usize> {
+    let mut v = vec![0, n / 2, n.saturating_sub(1)];
+    v.dedup();
+    v
+}
+
+/// The metric's colours from `lo` to `hi`, labelled at both ends.
+fn colour_bar(ui: &mut egui::Ui, lo: f64, hi: f64, color: &dyn Fn(Option<f64>) -> egui::Color32) {
+    ui.horizontal(|ui| {
+        ui.label(tick(lo));
+        let (bar, _) = ui.allocate_exact_size(egui::vec2(160.0, 12.0), egui::Sense::hover());
+        let steps = 32;
+        for k in 0..steps {
+            let f = k as f64 / (steps - 1) as f64;
+            let w = bar.width() / steps as f32;
+            let r = egui::Rect::from_min_size(
+                bar.min + egui::vec2(k as f32 * w, 0.0),
+                egui::vec2(w + 0.5, bar.height()),
+            );
+            ui.painter()
+                .rect_filled(r, 0.0, color(Some(lo + f * (hi - lo))));
+        }
+        ui.label(tick(hi));
+    });
+}
+
+impl SweepPanel {
+    /// Tick values under and left of the heat map, and the axes' names.
+    fn axes(&self, ui: &egui::Ui, outer: egui::Rect, map: egui::Rect) {
+        let painter = ui.painter_at(outer);
+        let (font, color) = (egui::FontId::proportional(11.0), ui.visuals().text_color());
+        let (cw, ch) = (
+            map.width() / self.x.n as f32,
+            map.height() / self.y.n as f32,
+        );
+        for i in tick_cells(self.x.n) {
+            let x = map.left() + (i as f32 + 0.5) * cw;
+            painter.line_segment(
+                [
+                    egui::pos2(x, map.bottom()),
+                    egui::pos2(x, map.bottom() + 4.0),
+                ],
+                (1.0, color),
+            );
+            painter.text(
+                egui::pos2(x, map.bottom() + 5.0),
+                egui::Align2::CENTER_TOP,
+                tick(self.x.value(i)),
+                font.clone(),
+                color,
+            );
+        }
+        for j in tick_cells(self.y.n) {
+            let y = map.bottom() - (j as f32 + 0.5) * ch;
+            painter.line_segment(
+                [egui::pos2(map.left() - 4.0, y), egui::pos2(map.left(), y)],
+                (1.0, color),
+            );
+            painter.text(
+                egui::pos2(map.left() - 6.0, y),
+                egui::Align2::RIGHT_CENTER,
+                tick(self.y.value(j)),
+                font.clone(),
+                color,
+            );
+        }
+        painter.text(
+            egui::pos2(map.center().x, outer.bottom()),
+            egui::Align2::CENTER_BOTTOM,
+            format!("x: {}", self.x.name),
+            font.clone(),
+            color,
+        );
+        painter.text(
+            outer.left_top(),
+            egui::Align2::LEFT_TOP,
+            format!("y: {}", self.y.name),
+            font,
+            color,
+        );
     }
 }
 
