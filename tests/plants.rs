@@ -5,6 +5,8 @@
 //! geometrically similar pendulum at other scales, heavier links, weaker
 //! gravity, a lighter cart, and the gains moved each way — not from runs.
 
+mod common;
+
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 #[cfg(target_arch = "wasm32")]
@@ -12,6 +14,7 @@ wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 use std::f64::consts::FRAC_PI_2;
 
+use common::assert_lqr_travel_bounded;
 use dipc::control::{Gains, SwingUp};
 use dipc::model::{wrap_pi, Params, State};
 use dipc::sim::run::{run, Rows};
@@ -87,13 +90,9 @@ fn swings_up(name: &str, p: Params, g: Gains, s0: State, t_end: f64) {
     for mv in finished {
         assert!(mv.e2_after > mv.e2_before, "{name}: {mv:?}");
     }
-    // LQR keeps the cart on a rail of the pendulum's own scale.
-    let rail = 0.5 * (p.l1 + p.l2) / (Params::paper().l1 + Params::paper().l2);
-    assert!(
-        m.max_abs_x < rail.max(0.5),
-        "{name}: cart travelled {} m",
-        m.max_abs_x
-    );
+    // After each catch LQR keeps the cart within the bound its Lyapunov
+    // function gives from the catch state.
+    assert!(assert_lqr_travel_bounded(name, sim.controller(), &rows) >= 1);
 }
 
 fn paper_rest() -> State {

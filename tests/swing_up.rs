@@ -12,11 +12,10 @@ wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 use std::f64::consts::FRAC_PI_2;
 
-use common::{hard_stop, Rng};
+use common::{assert_lqr_travel_bounded, hard_stop, Rng};
 use dipc::control::{EnergyTarget, Gains, Mode, SwingUp};
 use dipc::model::{energy, wrap_pi, Params, State};
 use dipc::sim::{Metrics, Options, Sample, Simulation};
-use nalgebra::SVector;
 
 struct Run {
     samples: Vec<Sample>,
@@ -335,16 +334,6 @@ fn mode_switches_are_located_not_sampled() {
     assert!(located >= 2, "{located} edge brakes located");
 }
 
-/// Largest |x| the linearised closed loop can reach from the catch state
-/// `s`: V = eᵀPe never rises under LQR, and the largest x on the ellipsoid
-/// eᵀPe ≤ V is √(V·(P⁻¹)₀₀).
-fn lyapunov_travel_bound(c: &SwingUp, s: &State) -> f64 {
-    let e = SVector::<f64, 6>::from(s.upright_error());
-    let p = c.lqr().p;
-    let v = (e.transpose() * p * e)[0];
-    (v * p.try_inverse().unwrap()[(0, 0)]).sqrt()
-}
-
 #[test]
 fn cart_travel_is_bounded_during_the_raise_and_after_the_hand_over() {
     let g = Gains::default();
@@ -402,27 +391,13 @@ fn cart_travel_is_bounded_during_the_raise_and_after_the_hand_over() {
         // After each catch, LQR keeps the cart inside the ellipsoid bound
         // of its Lyapunov function (with room for the nonlinearity), and
         // for the paper's pendulum inside a ±0.5 m rail.
-        let mut segment_bound: Option<f64> = None;
-        let mut worst: f64 = 0.0;
-        let mut catches = 0;
-        for s in r.samples.iter().filter(|s| s.t >= t_lqr) {
-            if s.mode == "lqr" {
-                let b = *segment_bound.get_or_insert_with(|| {
-                    catches += 1;
-                    lyapunov_travel_bound(c, &s.state)
-                });
-                assert!(
-                    s.state.x.abs() <= 1.2 * b,
-                    "{name}: t = {}: |x| = {} beyond the LQR bound {b}",
-                    s.t,
-                    s.state.x.abs()
-                );
-            } else {
-                segment_bound = None;
-            }
-            worst = worst.max(s.state.x.abs());
-        }
-        assert!(catches >= 1);
+        assert!(assert_lqr_travel_bounded(name, c, &r.samples) >= 1);
+        let worst = r
+            .samples
+            .iter()
+            .filter(|s| s.t >= t_lqr)
+            .map(|s| s.state.x.abs())
+            .fold(0.0, f64::max);
         assert!(
             worst < 0.5,
             "{name}: the cart travelled {worst} m after the hand-over"

@@ -1,8 +1,9 @@
 //! Helpers shared by the integration tests (native and wasm).
 #![allow(dead_code)]
 
-use dipc::control::{Controller, Law, Output};
+use dipc::control::{Controller, Law, Output, SwingUp};
 use dipc::model::{Params, State, Terms};
+use dipc::sim::Sample;
 
 /// SplitMix64: a tiny deterministic generator, so every run and every target
 /// tests the same "random" states.
@@ -72,4 +73,39 @@ pub fn hard_stop(p: &Params, s0: &State, k3: f64) -> State {
     let mut sim = Simulation::new(*p, HardBrake { params: *p, k3 }, *s0, opts).unwrap();
     sim.run_until(40.0 / k3, |_, _| {}).unwrap();
     *sim.state()
+}
+
+/// Largest |x| the linearised closed loop can reach from the catch state
+/// `s`: V = eᵀPe never rises under LQR, and the largest x on the ellipsoid
+/// eᵀPe ≤ V is √(V·(P⁻¹)₀₀).
+pub fn lyapunov_travel_bound(c: &SwingUp, s: &State) -> f64 {
+    let e = nalgebra::SVector::<f64, 6>::from(s.upright_error());
+    let p = c.lqr().p;
+    let v = (e.transpose() * p * e)[0];
+    (v * p.try_inverse().unwrap()[(0, 0)]).sqrt()
+}
+
+/// Checks every LQR stretch of `rows` (after each catch) against
+/// [`lyapunov_travel_bound`] at its catch, with 20 % for the nonlinearity;
+/// returns the number of catches.
+pub fn assert_lqr_travel_bounded(name: &str, c: &SwingUp, rows: &[Sample]) -> usize {
+    let mut bound: Option<f64> = None;
+    let mut catches = 0;
+    for s in rows {
+        if s.mode == "lqr" {
+            let b = *bound.get_or_insert_with(|| {
+                catches += 1;
+                lyapunov_travel_bound(c, &s.state)
+            });
+            assert!(
+                s.state.x.abs() <= 1.2 * b,
+                "{name}: t = {}: |x| = {} beyond the LQR bound {b}",
+                s.t,
+                s.state.x.abs()
+            );
+        } else {
+            bound = None;
+        }
+    }
+    catches
 }
