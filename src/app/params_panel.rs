@@ -561,9 +561,6 @@ fn lqr_and_start(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&str>) -> bo
 pub fn show(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&str>) -> bool {
     let mut changed = false;
     let why = why.filter(|w| !w.starts_with("ghost: "));
-    if let Some(w) = why {
-        ui.colored_label(ui.visuals().error_fg_color, format!("Not simulated: {w}"));
-    }
     ui.horizontal_wrapped(|ui| {
         for p in Preset::ALL {
             if ui.button(p.label()).clicked() {
@@ -581,5 +578,9 @@ pub fn show(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&str>) -> bool {
     }
     changed |= realism(ui, &mut scn.realism, why);
     changed |= lqr_and_start(ui, scn, why);
+    // Also at the end (nothing above moves), for reasons without a field.
+    if let Some(w) = why {
+        ui.colored_label(ui.visuals().error_fg_color, format!("Not simulated: {w}"));
+    }
     changed
 }

@@ -44,8 +44,6 @@ pub fn show(
     };
     let cart = kinematics::points(params, state).cart;
     let cart = Vec2::new(cart[0] as f32, cart[1] as f32);
-    // Below the arrows (world offset), then one text line (16 pt) apart.
-    let below = |world: Vec2, line: f32| at(world) + egui::vec2(0.0, 16.0 * line);
     // Labels stay inside the scene whatever the zoom.
     let inside = |p: egui::Pos2| {
         egui::pos2(
@@ -53,13 +51,12 @@ pub fn show(
             p.y.clamp(rect.top() + 4.0, rect.bottom() - 50.0),
         )
     };
+    // Under the u1 arrow (at 0.09 m below the rail), whatever the zoom.
+    let under_arrow = inside(at(cart + Vec2::new(0.0, -0.09)) + egui::vec2(0.0, 12.0));
     let labels = [
+        (under_arrow, format!("u1 = {:+.2} N", overlay.u[0])),
         (
-            inside(below(cart + Vec2::new(0.0, -0.12), 0.0)),
-            format!("u1 = {:+.2} N", overlay.u[0]),
-        ),
-        (
-            inside(below(cart + Vec2::new(0.0, -0.12), 0.0)) + egui::vec2(0.0, 16.0),
+            under_arrow + egui::vec2(0.0, 16.0),
             format!("u2 = {:+.2} N·m", overlay.u[1]),
         ),
         (
