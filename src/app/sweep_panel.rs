@@ -238,10 +238,13 @@ impl SweepPanel {
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
                 (a.min(v), b.max(v))
             });
-        let size = egui::vec2(ui.available_width().min(440.0), 300.0 + AXIS_BOTTOM);
+        let size = egui::vec2(
+            ui.available_width().min(440.0),
+            300.0 + AXIS_BOTTOM + AXIS_TOP,
+        );
         let (outer, _) = ui.allocate_exact_size(size, egui::Sense::hover());
         let rect = egui::Rect::from_min_max(
-            outer.min + egui::vec2(AXIS_LEFT, 0.0),
+            outer.min + egui::vec2(AXIS_LEFT, AXIS_TOP),
             outer.max - egui::vec2(0.0, AXIS_BOTTOM),
         );
         let resp = ui.interact(rect, ui.scope_id().with("heat map"), egui::Sense::click());
@@ -314,9 +317,11 @@ impl SweepPanel {
     }
 }
 
-/// Room for the heat map's tick labels (points): left of it and below.
+/// Room for the heat map's tick labels (points): left of it and below;
 const AXIS_LEFT: f32 = 46.0;
 const AXIS_BOTTOM: f32 = 30.0;
+/// Room above it for the y axis's name.
+const AXIS_TOP: f32 = 16.0;
 
 /// A tick value with four significant digits.
 fn tick(v: f64) -> String {
