@@ -8,7 +8,7 @@ use crate::model::{impulse, Params, State};
 
 use super::live::Live;
 
-/// The misprints of the paper (DESIGN.md §3) and what the app uses instead.
+/// The misprints of the paper (docs/design.md §3) and what the app uses instead.
 const ERRATA: [&str; 7] = [
     "eq. (4), b1: the link-2 term is −m2 d2 C12 (θ̇1 + θ̇2)², not θ̇2² (checked against the Lagrangian).",
     "eq. (6): the term l1 θ̇1² S2 has the wrong sign; it is +.",

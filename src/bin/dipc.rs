@@ -1,5 +1,6 @@
 //! The headless CLI. `dipc simulate` runs one scenario and writes CSV, JSON
-//! and a metrics table; `dipc bench` times the paper's scenario. Errors
+//! and a metrics table; `dipc bench` times the paper's scenario; `dipc
+//! sweep` runs a grid and `dipc basin` seeded random starts. Errors
 //! print one line and exit with status 2; a run that stops early (the
 //! rail's end, a divergence, the step budget) writes what it has and exits
 //! with status 3.
@@ -11,6 +12,7 @@
 #[path = "dipc"]
 mod cli {
     mod args;
+    mod basin;
     mod bench;
     mod plot;
     mod report;
@@ -50,6 +52,7 @@ mod cli {
             Command::Bench(args) => bench::run(&args),
             Command::Plot(args) => plot::run(&args),
             Command::Sweep(args) => sweep::run(&args),
+            Command::Basin(args) => basin::run(&args),
         };
         match result {
             Ok(()) => ExitCode::SUCCESS,

@@ -9,7 +9,7 @@ pub enum EnergyTarget {
     /// m2·g·(l1 + d2), from the parameters (default).
     #[default]
     Computed,
-    /// The paper's printed 0.615087 J (DESIGN.md §3 item 6).
+    /// The paper's printed 0.615087 J (docs/design.md §3 item 6).
     Printed,
     /// Any value (J).
     Custom(f64),
@@ -52,6 +52,17 @@ pub struct Gains {
     pub handover_angle: f64,
     /// Duration of the raise (step 2) manoeuvre (s). Default 2.
     pub raise_time: f64,
+    /// Removal (recovery): manoeuvres that take energy out of link 2 run
+    /// Case I with k1 = −(1 + remove_gain) (dimensionless, > 0): link 2 then
+    /// loses ½ m2 l1² remove_gain θ̇1² while link 1 speeds up, and the brake
+    /// loses eq. (19) on top. Default 1.
+    pub remove_gain: f64,
+    /// Removal starts when E2 exceeds its target by this fraction of E2T
+    /// (> 0). Default 0.05.
+    pub remove_margin: f64,
+    /// Half-length of the rail the catch respects (m, > 0): LQR takes over
+    /// only if its linear prediction keeps |x| within 80 % of it. Default 0.5.
+    pub catch_rail: f64,
     /// Baseline: weight of the cart position in its Lyapunov function
     /// V = ½(E − E*)² + ½ kv ẋ² + ½ kx x² (J²/m², > 0). Default 1.
     pub kx: f64,
@@ -78,6 +89,9 @@ impl Default for Gains {
             rest_speed: 1e-3,
             handover_angle: 0.1,
             raise_time: 2.0,
+            remove_gain: 1.0,
+            remove_margin: 0.05,
+            catch_rail: 0.5,
             kx: 1.0,
             kd: 40.0,
             kv_margin: 1.2,
@@ -105,7 +119,7 @@ pub enum GainError {
 
 impl Gains {
     /// Names accepted by [`Gains::set`] (and the CLI's `--gain NAME=VALUE`).
-    pub const NAMES: [&'static str; 19] = [
+    pub const NAMES: [&'static str; 22] = [
         "k1",
         "k2",
         "k3",
@@ -125,6 +139,9 @@ impl Gains {
         "kd",
         "kv_margin",
         "catch_angle",
+        "remove_gain",
+        "remove_margin",
+        "catch_rail",
     ];
 
     fn slot(&mut self, name: &str) -> Option<&mut f64> {
@@ -148,6 +165,9 @@ impl Gains {
             "kd" => &mut self.kd,
             "kv_margin" => &mut self.kv_margin,
             "catch_angle" => &mut self.catch_angle,
+            "remove_gain" => &mut self.remove_gain,
+            "remove_margin" => &mut self.remove_margin,
+            "catch_rail" => &mut self.catch_rail,
             _ => return None,
         })
     }

@@ -7,7 +7,7 @@
 //! - Case II (eq. 32–33): ẍ = −k2 ẋ and θ̈1 = −k3 θ̇1 (eq. 31).
 //!
 //! The printed closed forms are kept for the tests that check them against
-//! the solve; eq. (29)'s N4 divides by a12⁻¹, not a22⁻¹ (DESIGN.md §3 item 4).
+//! the solve; eq. (29)'s N4 divides by a12⁻¹, not a22⁻¹ (docs/design.md §3 item 4).
 
 use crate::model::{Params, State, Terms};
 

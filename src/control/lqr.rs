@@ -47,6 +47,30 @@ pub struct Lqr {
     pub k: SMatrix<f64, 2, 6>,
     /// The stabilising Riccati solution P.
     pub p: M6,
+    /// The linear closed loop's transition over [`PREDICT_DT`],
+    /// exp((A − BK)·PREDICT_DT): predicts where a catch takes the cart.
+    phi: M6,
+}
+
+/// Time step (s) and horizon (s) of the catch prediction.
+pub const PREDICT_DT: f64 = 0.02;
+pub const PREDICT_HORIZON: f64 = 6.0;
+
+/// exp(M) by a Taylor series after scaling by 2⁻⁸, then squaring: plain
+/// arithmetic only, so the result is the same on every target.
+fn expm(m: &M6) -> M6 {
+    const SQUARINGS: i32 = 8;
+    let a = m / f64::from(1 << SQUARINGS);
+    let mut term = M6::identity();
+    let mut sum = M6::identity();
+    for k in 1..=12 {
+        term = term * a / f64::from(k);
+        sum += term;
+    }
+    for _ in 0..SQUARINGS {
+        sum = sum * sum;
+    }
+    sum
 }
 
 /// Solves the CARE for (A, B, Q, R); `None` if the sign iteration or a
@@ -139,7 +163,20 @@ impl Lqr {
             return Err(LqrError::NoConvergence);
         }
         let k = r.try_inverse().ok_or(LqrError::BadWeights)? * lin.b.transpose() * p;
-        Ok(Self { k, p })
+        let phi = expm(&((lin.a - lin.b * k) * PREDICT_DT));
+        Ok(Self { k, p, phi })
+    }
+
+    /// The largest |x| (m) the linearised closed loop reaches from `s` over
+    /// [`PREDICT_HORIZON`]: how far the cart travels if LQR catches now.
+    pub fn predicted_travel(&self, s: &State) -> f64 {
+        let mut e = SVector::<f64, 6>::from(s.upright_error());
+        let mut peak = e[0].abs();
+        for _ in 0..(PREDICT_HORIZON / PREDICT_DT) as usize {
+            e = self.phi * e;
+            peak = peak.max(e[0].abs());
+        }
+        peak
     }
 
     pub fn output(&self, s: &State) -> Output {

@@ -20,7 +20,7 @@ pub use open_loop::{Constant, Passive};
 pub use raise::RaisePlan;
 pub use realism::{Noise, Realism, RealismError, Realistic};
 pub use supervisor::{Strategy, Supervisor};
-pub use swing_up::{Maneuver, Mode, ModeEvent, SwingUp, SwingUpError};
+pub use swing_up::{Maneuver, Mode, ModeEvent, SwingUp, SwingUpError, ENERGY_CAP};
 
 use crate::model::{State, Terms};
 
@@ -76,8 +76,9 @@ pub struct Output {
     pub law: Law,
 }
 
-/// How many guard functions a controller may report.
-pub const MAX_GUARDS: usize = 4;
+/// How many guard functions a controller may report; [`Realistic`] uses
+/// the last slot for the rail's end.
+pub const MAX_GUARDS: usize = 5;
 
 /// A feedback law, evaluated at every integrator stage.
 pub trait Controller {

@@ -1,32 +1,60 @@
-//! The swing-up supervisor of Section V as an explicit state machine.
+//! The swing-up supervisor of Section V as an explicit state machine, with
+//! recovery from any state (docs/design.md §5).
 //!
 //! Modes and the choices the paper leaves open (each tested in
-//! `tests/swing_up.rs`):
-//! - **raise** (step 2): if link 1 is not at rest in the α window, it is
-//!   raised to the upright by [`RaisePlan`]; then **hold**.
-//! - **hold** (Case II): cart and link 1 held. The direction of the next
-//!   manoeuvre is the sign of θ̈1 that Case I would produce now. At rest
-//!   (θ̇1 = 0) this is exactly the paper's rule sign(u2c − u2b), since the
-//!   two laws share the cart row; with the small residual θ̇1 of a finished
-//!   brake, u2b also contains −k3·θ̇1 and the paper's comparison can point
-//!   the wrong way, so the acceleration itself is used. A manoeuvre starts
-//!   only at rest (|θ̇1| ≤ rest_speed) and with room in that direction (link
-//!   1 more than 5 % of α inside the far edge); otherwise hold waits for the
+//! `tests/swing_up.rs` and `tests/recovery.rs`):
+//! - **stop**: the start (or a restart) with link 1 moving. Link 1 is braked
+//!   where it is (θ̈1 = −k3 θ̇1, near-impulsive: an instant stop never adds
+//!   energy to link 2, eq. 19) and the cart by ẍ = −10 ẋ. At rest the
+//!   supervisor decides: hold if link 1 rests in the window with the cart
+//!   home; else, if link 2 has more energy than the raise can carry to the
+//!   top without overshooting E2T, **hold** in a window about link 1's
+//!   current angle and remove it first; otherwise **raise**. Where gravity
+//!   has a lever on the pivot's path (C1 ≠ 0) it may set Case I's
+//!   direction at every instant; if that points out of the window
+//!   downwards, the window slides one α down and the manoeuvre goes on:
+//!   link 1 walks towards hanging, each step removing energy.
+//! - **raise** (step 2): link 1 raised to the upright by [`RaisePlan`]; then
+//!   **hold**.
+//! - **hold** (Case II): cart and link 1 held. Link 2 is then a pendulum on
+//!   a fixed pivot and E2 is constant. If E2 exceeds the target at link 1's
+//!   angle, E2T − m2 g l1 (1 − S1), by more than remove_margin·E2T, the next
+//!   manoeuvre removes energy; otherwise it pumps (the paper), or, away from
+//!   the upright, the raise follows. The direction is the sign of θ̈1 that
+//!   Case I (with the manoeuvre's k1) would produce now. At rest (θ̇1 = 0)
+//!   this is exactly the paper's rule sign(u2c − u2b), since the two laws
+//!   share the cart row; with the small residual θ̇1 of a finished brake,
+//!   u2b also contains −k3·θ̇1 and the paper's comparison can point the
+//!   wrong way, so the acceleration itself is used. A manoeuvre starts only
+//!   at rest (|θ̇1| ≤ rest_speed) and with room in that direction (link 1
+//!   more than 5 % of α inside the far edge); otherwise hold waits for the
 //!   sign to change (a located event).
-//! - **pump+ / pump−** (Case I): link 1 driven by eq. (21). Braking starts
-//!   predictively: under θ̈1 = −k3 θ̇1 link 1 travels θ̇1/k3 more, so the
-//!   brake starts when θ1 + θ̇1/k3 reaches the window edge, and link 1 stops
-//!   on it. Pumping ends when E2 + ΔE2(eq. 19) — the energy link 2 would
-//!   keep after an instant stop — reaches E2T; then the brake starts at once.
+//! - **pump+ / pump−** (Case I, k1 > 0): link 1 driven by eq. (21). Braking
+//!   starts predictively: under θ̈1 = −k3 θ̇1 link 1 travels θ̇1/k3 more, so
+//!   the brake starts when θ1 + θ̇1/k3 reaches the window edge, and link 1
+//!   stops on it. Pumping ends when E2 + ΔE2(eq. 19) — the energy link 2
+//!   would keep after an instant stop — reaches E2T; then the brake starts
+//!   at once.
+//! - **remove** (Case I with k1 = −(1 + remove_gain)): the manoeuvre in
+//!   reverse. With the cart held, eq. (21) makes F = m2 (1 + k1) l1 θ̈1, so
+//!   Ė2 = F l1 θ̇1 = d/dt[½ m2 (1 + k1) l1² θ̇1²]: from rest, E2 only falls
+//!   while link 1 speeds up, and the brake loses eq. (19) on top. Braked at
+//!   the window edge as pumping is, or once E2 + ΔE2 is within half the
+//!   margin of the target.
 //! - **brake** (Case II) until |θ̇1| < rest_speed; then hold, or final if
-//!   the energy test was met.
+//!   the energy test was met at the upright.
 //! - **final** (Case II): link 1 held, link 2 swinging up like a pendulum.
 //!   LQR takes over when link 2's absolute angle, wrapped, comes within
-//!   handover_angle of the vertical. If link 2 turns back first (its angular
-//!   velocity changes sign), it fell short: pumping resumes from hold.
+//!   handover_angle of the vertical and LQR's linear prediction keeps the
+//!   cart within 80 % of catch_rail; if it does not, an LQR with 100× the
+//!   weight on x is tried; if neither does, link 1 rests too far off the
+//!   upright for this catch, and a stop and a raise centre it. If link 2
+//!   turns back first (its angular velocity changes sign), it fell short:
+//!   pumping resumes from hold.
 //! - **lqr**: the linear regulator. If the state leaves the catch region
-//!   (|θ1 − π/2| or link 2's wrapped angle beyond 1 rad), the swing-up
-//!   starts again with a raise.
+//!   (|θ1 − π/2| or link 2's wrapped angle beyond 1 rad, or E2 more than
+//!   half of E2T from E2T), the swing-up starts again from the current
+//!   state with a stop.
 
 use std::f64::consts::FRAC_PI_2;
 
@@ -34,13 +62,39 @@ use super::laws;
 use super::{Controller, Gains, Law, Lqr, Output, RaisePlan, MAX_GUARDS};
 use crate::model::{energy, impulse, wrap_pi, Params, State, Terms};
 
+/// Decay rate (1/s) of the cart's velocity while link 1 is stopped.
+const CART_STOP: f64 = 100.0;
+/// No mode may take E2 above max(E2 at the (re)start, E2T)·(1 + this):
+/// a raise that would is stopped, a pump that would brakes.
+pub const ENERGY_CAP: f64 = 0.1;
+/// Cart speed (m/s) under which a stop counts as done.
+const CART_REST: f64 = 1e-4;
+/// Fraction of catch_rail the predicted cart travel of a catch may use.
+const RAIL_USE: f64 = 0.8;
+/// The rail-shaped LQR weighs the cart position this much more: a slower
+/// return of the angles for a cart kept near the middle.
+const RAIL_Q_X: f64 = 100.0;
+/// LQR gives up when |E2 − E2T| exceeds this fraction of E2T.
+const LQR_ENERGY_BAND: f64 = 0.2;
+/// The raise goes on past its schedule until the cart is this close to
+/// home (m, m/s): the paper's hold keeps the cart where it is.
+const HOME_X: f64 = 0.01;
+const HOME_XD: f64 = 0.05;
+
+/// Below zero once the cart is within [`HOME_X`] and [`HOME_XD`] of home.
+fn cart_home_guard(s: &State) -> f64 {
+    (s.x.abs() / HOME_X).max(s.xd.abs() / HOME_XD) - 1.0
+}
+
 /// The supervisor's modes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Mode {
+    Stop,
     Raise,
     Hold,
     PumpCcw,
     PumpCw,
+    Remove,
     Brake,
     Final,
     Lqr,
@@ -49,10 +103,12 @@ pub enum Mode {
 impl Mode {
     pub fn as_str(self) -> &'static str {
         match self {
+            Mode::Stop => "stop",
             Mode::Raise => "raise",
             Mode::Hold => "hold",
             Mode::PumpCcw => "pump+",
             Mode::PumpCw => "pump-",
+            Mode::Remove => "remove",
             Mode::Brake => "brake",
             Mode::Final => "final",
             Mode::Lqr => "lqr",
@@ -76,6 +132,8 @@ pub struct Maneuver {
     pub t_start: f64,
     /// +1 counter-clockwise, −1 clockwise.
     pub direction: i8,
+    /// A removal (energy out of link 2), not a pump.
+    pub removes: bool,
     /// E2 at the start (J).
     pub e2_before: f64,
     /// E2 once link 1 is at rest again (J); NaN until then.
@@ -115,10 +173,24 @@ pub struct SwingUp {
     gains: Gains,
     e2t: f64,
     lqr: Lqr,
+    /// The rail-shaped LQR, designed at the first catch that needs it.
+    rail_lqr: Option<Lqr>,
+    /// The running catch uses `rail_lqr`.
+    on_rail_lqr: bool,
     mode: Mode,
     raise: RaisePlan,
     /// The energy test was met: the next rest leads to final, not hold.
     pumped: bool,
+    /// Link 1's rest angle the window is centred on: the upright, or where
+    /// link 1 was stopped while energy is removed before a raise.
+    centre: f64,
+    /// Direction of the running removal (+1 ccw, −1 cw).
+    remove_dir: f64,
+    /// max(E2 at the (re)start, E2T)·(1 + [`ENERGY_CAP`]) (J).
+    e2_ceiling: f64,
+    /// A catch was refused for the rail: the next stop raises link 1 to
+    /// the upright even if it rests inside the window.
+    recentre: bool,
     /// Sign of link 2's absolute angular velocity on entering final.
     final_dir: f64,
     maneuvers: Vec<Maneuver>,
@@ -149,22 +221,27 @@ impl SwingUp {
             gains,
             e2t: gains.e2_target.value(&params),
             lqr,
+            rail_lqr: None,
+            on_rail_lqr: false,
             mode: Mode::Hold,
             raise: RaisePlan::new(0.0, s0, gains.raise_time),
             pumped: false,
+            centre: FRAC_PI_2,
+            remove_dir: 1.0,
+            e2_ceiling: f64::INFINITY,
+            recentre: false,
             final_dir: 1.0,
             maneuvers: Vec::new(),
             t_energy: None,
             events: Vec::new(),
             event_count: 0,
         };
-        let settled = th1_rel(s0).abs() <= gains.alpha
-            && s0.th1d.abs() <= gains.rest_speed
-            && s0.x.abs() < 1e-6
-            && s0.xd.abs() < 1e-6;
-        if !settled {
-            c.mode = Mode::Raise;
-        }
+        c.restart_ceiling(s0);
+        c.mode = if s0.th1d.abs() <= gains.rest_speed && s0.xd.abs() <= CART_REST {
+            c.after_stop(0.0, s0)
+        } else {
+            Mode::Stop
+        };
         Ok(c)
     }
 
@@ -181,6 +258,8 @@ impl SwingUp {
     pub fn set_gains(&mut self, gains: Gains) -> Result<(), SwingUpError> {
         gains.validate(&self.params)?;
         self.lqr = Lqr::design(&self.params, &gains.lqr)?;
+        self.rail_lqr = None;
+        self.on_rail_lqr = false;
         self.e2t = gains.e2_target.value(&self.params);
         self.gains = gains;
         Ok(())
@@ -212,9 +291,81 @@ impl SwingUp {
     /// θ̈1 under Case I: positive means a counter-clockwise manoeuvre.
     /// `None` where Case I is singular.
     pub fn direction_indicator(&self, s: &State) -> Option<f64> {
+        self.case1_accel(s, self.gains.k1)
+    }
+
+    /// θ̈1 under Case I with gain `k1`.
+    fn case1_accel(&self, s: &State, k1: f64) -> Option<f64> {
         let t = Terms::new(&self.params, s);
-        let u = laws::case1(&self.params, &t, s, self.gains.k1, self.gains.k2).ok()?;
+        let u = laws::case1(&self.params, &t, s, k1, self.gains.k2).ok()?;
         Some(t.accel(u[0], u[1])[1])
+    }
+
+    /// Case I's k1 for a removal.
+    fn remove_k1(&self) -> f64 {
+        -(1.0 + self.gains.remove_gain)
+    }
+
+    /// E2 that link 2 needs with link 1 resting at `th1`: E2T less the
+    /// height link 2's pivot still has to rise, m2 g l1 (1 − sin θ1). At
+    /// the upright it is E2T.
+    pub fn energy_target_at(&self, th1: f64) -> f64 {
+        let p = &self.params;
+        self.e2t - p.m2 * p.g * p.l1 * (1.0 - libm::sin(th1))
+    }
+
+    /// The window is centred on the upright.
+    fn at_top(&self) -> bool {
+        self.centre == FRAC_PI_2
+    }
+
+    /// Link 1 relative to the window's centre.
+    fn rel(&self, s: &State) -> f64 {
+        if self.at_top() {
+            th1_rel(s)
+        } else {
+            wrap_pi(s.th1 - self.centre)
+        }
+    }
+
+    /// `e2` above the target: E2T at the top (the catch wants E2T
+    /// whatever link 1's small offset), the target at link 1's angle
+    /// elsewhere (what the raise from there will carry up).
+    fn excess(&self, e2: f64, s: &State) -> f64 {
+        let at = if self.at_top() { FRAC_PI_2 } else { s.th1 };
+        e2 - self.energy_target_at(at)
+    }
+
+    /// Removal's band, as fractions of remove_margin·E2T: it starts above
+    /// the first and ends (E2 after an instant stop) below the second. At
+    /// the top the band lies above E2T, so the catch follows; elsewhere
+    /// below the target, so the raise's own coupling has room.
+    fn removal_band(&self) -> (f64, f64) {
+        let m = self.gains.remove_margin * self.e2t;
+        if self.at_top() {
+            (m, 0.5 * m)
+        } else {
+            (0.0, -0.5 * m)
+        }
+    }
+
+    /// Hold's next manoeuvre removes energy.
+    fn must_remove(&self, s: &State) -> bool {
+        self.excess(energy::e2(&self.params, s), s) > self.removal_band().0
+    }
+
+    /// Below zero once a removal has taken enough out.
+    fn removal_left(&self, s: &State) -> f64 {
+        self.excess(impulse::e2_after_stop(&self.params, s), s) - self.removal_band().1
+    }
+
+    /// Case I's θ̈1 for the manoeuvre hold would start now.
+    fn hold_indicator(&self, s: &State) -> Option<f64> {
+        if self.must_remove(s) {
+            self.case1_accel(s, self.remove_k1())
+        } else {
+            self.direction_indicator(s)
+        }
     }
 
     /// The paper's indicator u2c − u2b (same sign as
@@ -234,8 +385,12 @@ impl SwingUp {
     /// What ends the current mode, in words (for a status line).
     pub fn next_switch(&self) -> &'static str {
         match self.mode {
-            Mode::Raise => "raise ends on schedule, then hold",
+            Mode::Stop => "link 1 and the cart brake where they are; then remove energy, raise or hold",
+            Mode::Raise => "raise ends on schedule with the cart home, then hold",
             Mode::Hold => "a manoeuvre starts when Case I would accelerate link 1 into the window",
+            Mode::Remove => {
+                "brake at the α edge, or once E2 − |ΔE2| is down to the target; the brake loses eq. (19)"
+            }
             Mode::PumpCcw | Mode::PumpCw => {
                 "brake when link 1 would stop at the α edge, or when E2 − |ΔE2| reaches E2T"
             }
@@ -243,7 +398,7 @@ impl SwingUp {
             Mode::Final => {
                 "LQR takes over as link 2 nears the top; if it turns back, pumping resumes"
             }
-            Mode::Lqr => "restart the swing-up if the state leaves the catch region",
+            Mode::Lqr => "re-catch from the current state if it leaves the catch region",
         }
     }
 
@@ -267,11 +422,12 @@ impl SwingUp {
         impulse::e2_after_stop(&self.params, s) - self.e2t
     }
 
-    fn start_maneuver(&mut self, t: f64, s: &State, direction: i8) {
+    fn start_maneuver(&mut self, t: f64, s: &State, direction: i8, removes: bool) {
         if self.maneuvers.len() < EVENT_LOG {
             self.maneuvers.push(Maneuver {
                 t_start: t,
                 direction,
+                removes,
                 e2_before: energy::e2(&self.params, s),
                 e2_after: f64::NAN,
                 th1d_brake: f64::NAN,
@@ -282,7 +438,12 @@ impl SwingUp {
     }
 
     fn brake_maneuver(&mut self, s: &State) {
-        let (p, k1) = (self.params, self.gains.k1);
+        let p = self.params;
+        let k1 = if self.mode == Mode::Remove {
+            self.remove_k1()
+        } else {
+            self.gains.k1
+        };
         if let Some(m) = self.maneuvers.last_mut().filter(|m| m.th1d_brake.is_nan()) {
             m.th1d_brake = s.th1d;
             m.gain_bound_eq22 = impulse::maneuver_gain_bound(&p, s, k1);
@@ -300,7 +461,7 @@ impl SwingUp {
     /// Where link 1 (relative to the upright) would come to rest if the
     /// brake started now: under θ̈1 = −k3 θ̇1 it travels θ̇1/k3 more.
     fn predicted_stop(&self, s: &State) -> f64 {
-        th1_rel(s) + s.th1d / self.gains.k3
+        self.rel(s) + s.th1d / self.gains.k3
     }
 
     /// The predicted stop lies at or beyond the edge link 1 is moving
@@ -310,10 +471,12 @@ impl SwingUp {
     fn stop_beyond_edge(&self, s: &State) -> bool {
         let dir = if s.th1d.abs() > self.gains.rest_speed {
             s.th1d.signum()
-        } else if self.mode == Mode::PumpCcw {
-            1.0
         } else {
-            -1.0
+            match self.mode {
+                Mode::PumpCcw => 1.0,
+                Mode::Remove => self.remove_dir,
+                _ => -1.0,
+            }
         };
         dir * self.predicted_stop(s) >= self.gains.alpha
     }
@@ -325,7 +488,7 @@ impl SwingUp {
         let terms = match plant.filter(|p| p.is_for(&self.params, s)) {
             Some(p) => p,
             // LQR needs no terms: do not compute them for it.
-            None if self.mode == Mode::Lqr => return self.lqr.output(s),
+            None if self.mode == Mode::Lqr => return self.active_lqr().output(s),
             None => {
                 own = Terms::new(&self.params, s);
                 &own
@@ -336,18 +499,160 @@ impl SwingUp {
             u: laws::case2(terms, s, k2, k3),
             law: Law::Case2,
         };
+        let case1 = |k1, k2| match laws::case1(&self.params, terms, s, k1, k2) {
+            Ok(u) => Output { u, law: Law::Case1 },
+            // Singular Case I: hold safely rather than divide by ~0.
+            Err(_) => hold(),
+        };
         match self.mode {
+            Mode::Stop => Output {
+                u: laws::computed_torque(terms, -CART_STOP * s.xd, -k3 * s.th1d),
+                law: Law::Case2,
+            },
             Mode::Raise => Output {
                 u: self.raise.inputs(terms, t, s),
                 law: Law::Raise,
             },
-            Mode::PumpCcw | Mode::PumpCw => match laws::case1(&self.params, terms, s, k1, k2) {
-                Ok(u) => Output { u, law: Law::Case1 },
-                // Singular Case I: hold safely rather than divide by ~0.
-                Err(_) => hold(),
-            },
+            Mode::PumpCcw | Mode::PumpCw => case1(k1, k2),
+            // The cart's residual speed would exchange energy with link 2:
+            // removal stops it as fast as a stop does.
+            Mode::Remove => case1(self.remove_k1(), CART_STOP),
             Mode::Hold | Mode::Brake | Mode::Final => hold(),
-            Mode::Lqr => self.lqr.output(s),
+            Mode::Lqr => self.active_lqr().output(s),
+        }
+    }
+}
+
+impl SwingUp {
+    /// The energy ceiling of a (re)start from `s`.
+    fn restart_ceiling(&mut self, s: &State) {
+        let e2 = energy::e2(&self.params, s);
+        self.e2_ceiling = e2.max(self.e2t) * (1.0 + ENERGY_CAP);
+    }
+
+    /// The ceiling a mode must keep E2 under (pumps aim at E2T, so theirs
+    /// is E2T's).
+    fn ceiling_guard(&self, s: &State) -> f64 {
+        let ceiling = match self.mode {
+            Mode::PumpCcw | Mode::PumpCw => self.e2t * (1.0 + ENERGY_CAP),
+            _ => self.e2_ceiling,
+        };
+        ceiling - energy::e2(&self.params, s)
+    }
+
+    /// Link 1 and the cart are at rest after a stop (or at the start):
+    /// remove energy where link 1 is, raise it, or hold at the top.
+    fn after_stop(&mut self, t: f64, s: &State) -> Mode {
+        let home = s.x.abs() < 1e-6 && s.xd.abs() < 1e-6;
+        let recentre = std::mem::take(&mut self.recentre);
+        if th1_rel(s).abs() <= self.gains.alpha && home && !recentre {
+            self.centre = FRAC_PI_2;
+            return Mode::Hold;
+        }
+        self.centre = s.th1;
+        if self.must_remove(s) {
+            return Mode::Hold;
+        }
+        self.start_raise(t, s);
+        Mode::Raise
+    }
+
+    fn start_raise(&mut self, t: f64, s: &State) {
+        self.centre = FRAC_PI_2;
+        self.raise = RaisePlan::new(t, s, self.gains.raise_time);
+    }
+
+    /// How far LQR is from its catch region: negative once outside.
+    fn lqr_margin(&self, s: &State) -> f64 {
+        let angle = CATCH - th1_rel(s).abs().max(link2_from_top(s).abs());
+        let e2 = energy::e2(&self.params, s);
+        let energy = LQR_ENERGY_BAND - (e2 - self.e2t).abs() / self.e2t;
+        angle.min(energy)
+    }
+
+    /// The regulator of the running catch.
+    fn active_lqr(&self) -> &Lqr {
+        match (&self.rail_lqr, self.on_rail_lqr) {
+            (Some(l), true) => l,
+            _ => &self.lqr,
+        }
+    }
+
+    /// Chooses the regulator for a catch now: the designed LQR if its
+    /// linear prediction keeps the cart within RAIL_USE·catch_rail, else
+    /// the rail-shaped one if it does; `false` if neither does.
+    fn choose_catch(&mut self, s: &State) -> bool {
+        let limit = RAIL_USE * self.gains.catch_rail;
+        self.on_rail_lqr = false;
+        if self.lqr.predicted_travel(s) <= limit {
+            return true;
+        }
+        if self.rail_lqr.is_none() {
+            let mut w = self.gains.lqr;
+            w.q[0] *= RAIL_Q_X;
+            self.rail_lqr = Lqr::design(&self.params, &w).ok();
+        }
+        self.on_rail_lqr = self
+            .rail_lqr
+            .as_ref()
+            .is_some_and(|l| l.predicted_travel(s) <= limit);
+        self.on_rail_lqr
+    }
+
+    /// Removal is done: E2 after an instant stop is within half the margin
+    /// of the target.
+    fn removed_enough(&self, s: &State) -> bool {
+        self.removal_left(s) <= 0.0
+    }
+
+    /// Away from the top, removal can stall with link 1 at a window edge
+    /// and Case I pulling it further out (gravity's pull on the pivot
+    /// outweighs link 2's swing). If "further out" is downwards, the window
+    /// moves one α that way; going down lowers the pivot, so E2 only falls.
+    fn slide_down(&mut self, s: &State, dir: f64) {
+        let (rel, a) = (self.rel(s), self.gains.alpha);
+        let outward =
+            (dir > 0.0 && rel >= a * (1.0 - ROOM)) || (dir < 0.0 && rel <= -a * (1.0 - ROOM));
+        let next = self.centre + dir.signum() * a;
+        if outward && libm::sin(next) < libm::sin(self.centre) {
+            self.centre = next;
+        }
+    }
+
+    /// Hold: start a manoeuvre if at rest with room in Case I's direction,
+    /// or the raise once energy is low enough away from the top.
+    fn update_hold(&mut self, t: f64, s: &State) -> bool {
+        if s.th1d.abs() > self.gains.rest_speed {
+            return false;
+        }
+        let removes = self.must_remove(s);
+        if !removes && !self.at_top() {
+            self.start_raise(t, s);
+            return self.switch(t, Mode::Raise, "energy low enough to raise link 1");
+        }
+        let Some(dir) = self.hold_indicator(s) else {
+            return false;
+        };
+        if removes && !self.at_top() {
+            self.slide_down(s, dir);
+        }
+        let (rel, a) = (self.rel(s), self.gains.alpha);
+        let sign: i8 = if dir > 0.0 && rel < a * (1.0 - ROOM) {
+            1
+        } else if dir < 0.0 && rel > -a * (1.0 - ROOM) {
+            -1
+        } else {
+            return false;
+        };
+        self.start_maneuver(t, s, sign, removes);
+        if removes {
+            self.remove_dir = f64::from(sign);
+            return self.switch(t, Mode::Remove, "E2 above its target: remove energy");
+        }
+        if sign > 0 {
+            self.switch(t, Mode::PumpCcw, "u2c > u2b with room above")
+        } else {
+            self.switch(t, Mode::PumpCw, "u2c < u2b with room below")
         }
     }
 }
@@ -365,52 +670,75 @@ impl Controller for SwingUp {
         let mut g = [1.0; MAX_GUARDS];
         let a = self.gains.alpha;
         match self.mode {
-            Mode::Raise => g[0] = self.raise.t_end() - t,
-            Mode::Hold => g[0] = self.direction_indicator(s).unwrap_or(0.0),
-            Mode::PumpCcw | Mode::PumpCw => {
+            Mode::Stop => {
+                g[0] = s.th1d.abs() - self.gains.rest_speed;
+                g[1] = s.xd.abs() - CART_REST;
+            }
+            Mode::Raise => {
+                g[0] = self.raise.t_end() - t;
+                // Only once the schedule is done: earlier crossings of the
+                // home box would cut steps for nothing.
+                if t >= self.raise.t_end() {
+                    g[1] = cart_home_guard(s);
+                }
+                g[2] = self.ceiling_guard(s);
+            }
+            Mode::Hold => g[0] = self.hold_indicator(s).unwrap_or(0.0),
+            Mode::PumpCcw | Mode::PumpCw | Mode::Remove => {
                 let stop = self.predicted_stop(s);
                 g[0] = a - stop;
                 g[1] = a + stop;
-                g[2] = -self.energy_margin(s);
+                g[2] = if self.mode == Mode::Remove {
+                    self.removal_left(s)
+                } else {
+                    -self.energy_margin(s)
+                };
+                g[3] = self.ceiling_guard(s);
             }
             Mode::Brake => g[0] = s.th1d.abs() - self.gains.rest_speed,
             Mode::Final => {
                 g[0] = link2_from_top(s).abs() - self.gains.handover_angle;
                 g[1] = self.final_dir * (s.th1d + s.th2d);
             }
-            Mode::Lqr => g[0] = CATCH - th1_rel(s).abs().max(link2_from_top(s).abs()),
+            Mode::Lqr => g[0] = self.lqr_margin(s),
         }
         g
     }
 
     fn update(&mut self, t: f64, s: &State) -> bool {
-        let a = self.gains.alpha;
         match self.mode {
-            Mode::Raise if t >= self.raise.t_end() => self.switch(t, Mode::Hold, "link 1 raised"),
-            Mode::Hold => {
-                if s.th1d.abs() > self.gains.rest_speed {
-                    return false;
-                }
-                let Some(dir) = self.direction_indicator(s) else {
-                    return false;
-                };
-                let rel = th1_rel(s);
-                if dir > 0.0 && rel < a * (1.0 - ROOM) {
-                    self.start_maneuver(t, s, 1);
-                    self.switch(t, Mode::PumpCcw, "u2c > u2b with room above")
-                } else if dir < 0.0 && rel > -a * (1.0 - ROOM) {
-                    self.start_maneuver(t, s, -1);
-                    self.switch(t, Mode::PumpCw, "u2c < u2b with room below")
-                } else {
-                    false
-                }
+            Mode::Stop if s.th1d.abs() <= self.gains.rest_speed && s.xd.abs() <= CART_REST => {
+                let to = self.after_stop(t, s);
+                self.switch(t, to, "link 1 and the cart stopped")
             }
+            Mode::Raise if self.ceiling_guard(s) <= 0.0 => {
+                self.switch(t, Mode::Stop, "the raise would lift E2 above its ceiling")
+            }
+            Mode::Raise if t >= self.raise.t_end() && cart_home_guard(s) <= 0.0 => {
+                self.switch(t, Mode::Hold, "link 1 raised, the cart home")
+            }
+            Mode::Hold => self.update_hold(t, s),
             Mode::PumpCcw | Mode::PumpCw => {
                 if self.energy_margin(s) >= 0.0 {
                     self.pumped = true;
                     self.t_energy.get_or_insert(t);
                     self.brake_maneuver(s);
                     self.switch(t, Mode::Brake, "E2 − |ΔE2| reached E2T")
+                } else if self.stop_beyond_edge(s) {
+                    self.brake_maneuver(s);
+                    self.switch(t, Mode::Brake, "link 1 would stop at the α edge")
+                } else if self.ceiling_guard(s) <= 0.0 {
+                    self.brake_maneuver(s);
+                    self.switch(t, Mode::Brake, "E2 at its ceiling")
+                } else {
+                    false
+                }
+            }
+            Mode::Remove => {
+                if self.removed_enough(s) {
+                    self.pumped = self.at_top();
+                    self.brake_maneuver(s);
+                    self.switch(t, Mode::Brake, "E2 − |ΔE2| down to the target")
                 } else if self.stop_beyond_edge(s) {
                     self.brake_maneuver(s);
                     self.switch(t, Mode::Brake, "link 1 would stop at the α edge")
@@ -429,7 +757,19 @@ impl Controller for SwingUp {
             }
             Mode::Final => {
                 if link2_from_top(s).abs() <= self.gains.handover_angle {
-                    self.switch(t, Mode::Lqr, "link 2 near the top")
+                    if self.choose_catch(s) {
+                        self.switch(t, Mode::Lqr, "link 2 near the top")
+                    } else {
+                        // Link 1 rests too far off the upright for this
+                        // catch: centre it (stop, then raise), swing again.
+                        self.pumped = false;
+                        self.recentre = true;
+                        self.switch(
+                            t,
+                            Mode::Stop,
+                            "a catch now would overrun the rail: re-centre",
+                        )
+                    }
                 } else if self.final_dir * (s.th1d + s.th2d) <= 0.0 {
                     self.pumped = false;
                     self.switch(t, Mode::Hold, "link 2 turned back: pump more")
@@ -437,10 +777,10 @@ impl Controller for SwingUp {
                     false
                 }
             }
-            Mode::Lqr if th1_rel(s).abs().max(link2_from_top(s).abs()) >= CATCH => {
+            Mode::Lqr if self.lqr_margin(s) <= 0.0 => {
                 self.pumped = false;
-                self.raise = RaisePlan::new(t, s, self.gains.raise_time);
-                self.switch(t, Mode::Raise, "left the LQR catch region")
+                self.restart_ceiling(s);
+                self.switch(t, Mode::Stop, "left the LQR catch region: re-catch")
             }
             _ => false,
         }

@@ -2,7 +2,7 @@
 //!
 //! Departures from the printed equations (verified against the Lagrangian in
 //! `tests/lagrangian.rs`): b1 uses (θ̇1 + θ̇2)² in its link-2 term, not θ̇2²
-//! (DESIGN.md §3 item 1). Everything is fixed-size 3×3 algebra with no
+//! (docs/design.md §3 item 1). Everything is fixed-size 3×3 algebra with no
 //! allocation, because this runs at every integrator stage.
 
 use super::{Params, State, Trig};

@@ -5,7 +5,7 @@
 use super::{kinematics, Params, State, Trig};
 
 /// The paper's printed E2T (J). It equals 0.1·9.81·0.627, not m2·g·(l1 + d2)
-/// = 0.619992 J for the printed parameters (DESIGN.md §3 item 6); offered as
+/// = 0.619992 J for the printed parameters (docs/design.md §3 item 6); offered as
 /// an option, not used by default.
 pub const E2T_PRINTED: f64 = 0.615087;
 

@@ -1,7 +1,7 @@
 //! The link force F and the impulse-momentum predictions of Section III.
 //!
 //! Departure from the print: eq. (7) has d2·(θ̇1 + θ̇2)·C2 where the
-//! derivation gives d2·(θ̈1 + θ̈2)·C2 (DESIGN.md §3 item 3); eq. (8) is right.
+//! derivation gives d2·(θ̈1 + θ̈2)·C2 (docs/design.md §3 item 3); eq. (8) is right.
 //! Eq. (22) is only a lower bound; [`maneuver_gain`] is the impulse model's
 //! value (item 5).
 

@@ -1,5 +1,5 @@
 //! The plant alone: parameters, state, the equations of motion (eq. 1–4 of
-//! the paper, with the corrections listed in DESIGN.md §3), energies, the
+//! the paper, with the corrections listed in docs/design.md §3), energies, the
 //! link force, the impulse predictions and the linearisation about the top.
 //!
 //! Conventions: θ1 is link 1's absolute angle from +X, counter-clockwise;

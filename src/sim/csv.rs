@@ -1,7 +1,8 @@
-//! CSV output and input with the columns of DESIGN.md §2:
+//! CSV output and input with the columns of docs/design.md §2:
 //! `t,x,xdot,th1,th1dot,th2,th2dot,u1,u2,E2,mode,law`.
 //! Numbers are written in Rust's shortest round-trip form, so reading a file
-//! back gives the same f64 values.
+//! back gives the same f64 values; very small or large magnitudes in
+//! exponent form (1.534e-24, not 24 zeros), which every CSV reader parses.
 
 use std::fmt::Write as _;
 use std::io::Write;
@@ -39,7 +40,7 @@ impl<W: Write> CsvWriter<W> {
         ];
         for v in nums {
             self.buf.clear();
-            let _ = write!(self.buf, "{v}");
+            shortest(&mut self.buf, v);
             self.inner.write_field(&self.buf)?;
         }
         self.inner.write_field(s.mode)?;
@@ -57,9 +58,21 @@ impl<W: Write> CsvWriter<W> {
     }
 }
 
+/// Writes `v` in the shortest form that reads back exactly: plain
+/// decimals for 1e-4 ≤ |v| < 1e16 (and 0), exponent form otherwise.
+pub fn shortest(buf: &mut String, v: f64) {
+    let a = v.abs();
+    if a == 0.0 || !a.is_finite() || (1e-4..1e16).contains(&a) {
+        let _ = write!(buf, "{v}");
+    } else {
+        let _ = write!(buf, "{v:e}");
+    }
+}
+
 /// Every mode name a controller writes (the `mode` column).
-pub const MODES: [&str; 10] = [
-    "none", "constant", "raise", "hold", "pump+", "pump-", "brake", "final", "lqr", "energy",
+pub const MODES: [&str; 12] = [
+    "none", "constant", "stop", "raise", "hold", "pump+", "pump-", "remove", "brake", "final",
+    "lqr", "energy",
 ];
 
 /// A bad CSV file, naming the row (1 is the header) and the column.
@@ -159,6 +172,23 @@ mod tests {
         }
         let bytes = w.into_inner().unwrap();
         assert_eq!(read(&bytes).unwrap(), rows);
+    }
+
+    #[test]
+    fn numbers_are_short_and_read_back_exactly() {
+        let mut buf = String::new();
+        shortest(&mut buf, 1.534e-24);
+        assert_eq!(buf, "1.534e-24");
+        let mut x: f64 = 0.7;
+        for _ in 0..2000 {
+            x = (x * 3.9 * (1.0 - x)).clamp(1e-300, 1.0); // chaotic digits
+            for v in [x, -x * 1e-30, x * 1e20, x * 1e-4, x * 1e15] {
+                buf.clear();
+                shortest(&mut buf, v);
+                assert!(buf.len() <= 24, "{buf}");
+                assert_eq!(buf.parse::<f64>().unwrap(), v);
+            }
+        }
     }
 
     #[test]

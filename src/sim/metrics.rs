@@ -4,7 +4,7 @@
 //! every located switch — braking inputs peak right at brake onset, so the
 //! switch instants matter. "Sampled" peaks are the same inputs read on a
 //! uniform grid (default 10 ms) through the dense output, as a plot sampled
-//! at that rate would show them (DESIGN.md §3 item 7).
+//! at that rate would show them (docs/design.md §3 item 7).
 
 use super::{Sample, StepInfo};
 use crate::control::Controller;
@@ -15,6 +15,9 @@ use super::Simulation;
 /// Distance from the upright (rad, rad/s, m) inside which a run counts as
 /// stabilised.
 pub const STABLE_TOL: f64 = 1e-2;
+
+/// At most this many catch times are kept (an hour of pushes fits).
+pub const MAX_CATCHES: usize = 4096;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Metrics {
@@ -29,9 +32,16 @@ pub struct Metrics {
     pub max_abs_x_swingup: f64,
     /// First time LQR took over.
     pub t_lqr: Option<f64>,
+    /// Every time LQR took over (the first is `t_lqr`); a re-catch after a
+    /// push adds one. At most [`MAX_CATCHES`] are kept.
+    pub catches: Vec<f64>,
+    /// The largest E2 seen (J): a run-away shows here.
+    pub max_e2: f64,
     /// Since when the state has stayed within [`STABLE_TOL`] of the upright.
     pub stable_since: Option<f64>,
     next_grid: u64,
+    /// The last observed sample was in LQR.
+    in_lqr: bool,
 }
 
 impl Metrics {
@@ -45,8 +55,11 @@ impl Metrics {
             max_abs_x: 0.0,
             max_abs_x_swingup: 0.0,
             t_lqr: None,
+            catches: Vec::new(),
+            max_e2: f64::NEG_INFINITY,
             stable_since: None,
             next_grid: 0,
+            in_lqr: false,
         }
     }
 
@@ -55,7 +68,13 @@ impl Metrics {
         self.max_abs_u1 = self.max_abs_u1.max(s.u[0].abs());
         self.max_abs_u2 = self.max_abs_u2.max(s.u[1].abs());
         self.max_abs_x = self.max_abs_x.max(s.state.x.abs());
-        if s.mode == "lqr" {
+        self.max_e2 = self.max_e2.max(s.e2);
+        let in_lqr = s.mode == "lqr";
+        if in_lqr && !self.in_lqr && self.catches.len() < MAX_CATCHES {
+            self.catches.push(s.t);
+        }
+        self.in_lqr = in_lqr;
+        if in_lqr {
             self.t_lqr.get_or_insert(s.t);
         } else if self.t_lqr.is_none() {
             self.max_abs_x_swingup = self.max_abs_x_swingup.max(s.state.x.abs());

@@ -1,6 +1,7 @@
 //! Time: the integrators, the [`Simulation`] that couples plant and
 //! controller, its bounded [`Trace`], and CSV output.
 
+pub mod basin;
 pub mod csv;
 pub mod dopri5;
 pub mod metrics;

@@ -15,9 +15,12 @@ pub enum SweepError {
     Syntax(String),
     #[error("axis `{0}`: FROM, TO must be finite numbers and N an integer from 1 to 1000")]
     Range(String),
-    #[error("`{0}` is neither a gain nor a parameter")]
+    #[error("`{0}` is neither a gain nor a parameter, nor an initial-state component ({states})", states = INITIAL_NAMES.join(", "))]
     Unknown(String),
 }
+
+/// Sweep names of the initial state's components, in state order.
+pub const INITIAL_NAMES: [&str; 6] = ["x0", "xdot0", "th1_0", "th1dot0", "th2_0", "th2dot0"];
 
 /// One axis of the grid: N values from FROM to TO inclusive.
 #[derive(Clone, Debug, PartialEq)]
@@ -29,8 +32,8 @@ pub struct Axis {
 }
 
 impl Axis {
-    /// Parses `NAME=FROM:TO:N`; NAME is any gain (k1, k2, k3, alpha, …) or
-    /// parameter (m0 … I2, g).
+    /// Parses `NAME=FROM:TO:N`; NAME is any gain (k1, k2, k3, alpha, …),
+    /// parameter (m0 … I2, g) or initial-state component (x0 … th2dot0).
     pub fn parse(s: &str) -> Result<Self, SweepError> {
         let syntax = || SweepError::Syntax(s.to_owned());
         let (name, spec) = s.split_once('=').ok_or_else(syntax)?;
@@ -48,7 +51,10 @@ impl Axis {
             return Err(range());
         }
         let name = name.trim().to_owned();
-        if Gains::default().get(&name).is_err() && Params::paper().get(&name).is_err() {
+        if Gains::default().get(&name).is_err()
+            && Params::paper().get(&name).is_err()
+            && !INITIAL_NAMES.contains(&name.as_str())
+        {
             return Err(SweepError::Unknown(name));
         }
         Ok(Self { name, from, to, n })
@@ -87,34 +93,47 @@ pub struct Cell {
     pub error: Option<String>,
 }
 
-fn apply(params: &mut Params, gains: &mut Gains, name: &str, v: f64) {
-    if gains.set(name, v).is_err() {
-        let _ = params.set(name, v);
+/// Sets the gain, parameter or initial-state component `name` of `base`.
+pub fn apply(base: &mut Base, name: &str, v: f64) {
+    if let Some(i) = INITIAL_NAMES.iter().position(|n| *n == name) {
+        let mut a = base.initial.to_array();
+        a[i] = v;
+        base.initial = State::from_array(a);
+    } else if base.gains.set(name, v).is_err() {
+        let _ = base.params.set(name, v);
     }
 }
 
-/// Runs the cell at grid indices (i, j).
-pub fn cell(base: &Base, x: &Axis, i: usize, y: &Axis, j: usize) -> Cell {
-    let (xv, yv) = (x.value(i), y.value(j));
-    let (mut params, mut gains) = (base.params, base.gains);
-    apply(&mut params, &mut gains, &x.name, xv);
-    apply(&mut params, &mut gains, &y.name, yv);
-    let mut out = Cell {
-        x: xv,
-        y: yv,
+/// What one run of a [`Base`] gave.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Outcome {
+    /// `None` if the run could not start.
+    pub metrics: Option<Metrics>,
+    pub n_maneuvers: usize,
+    pub t_energy: Option<f64>,
+    /// E2T of the run (NaN for the baseline).
+    pub e2_target: f64,
+    /// Why the run did not start or stopped early.
+    pub error: Option<String>,
+}
+
+/// Runs `base` to its horizon through [`run`], as `dipc simulate` does.
+pub fn outcome(base: &Base) -> Outcome {
+    let mut out = Outcome {
         metrics: None,
         n_maneuvers: 0,
         t_energy: None,
+        e2_target: f64::NAN,
         error: None,
     };
-    let c = match Supervisor::new(base.strategy, params, gains, &base.initial) {
+    let c = match Supervisor::new(base.strategy, base.params, base.gains, &base.initial) {
         Ok(c) => c,
         Err(e) => {
             out.error = Some(e.to_string());
             return out;
         }
     };
-    let mut sim = match Simulation::new(params, c, base.initial, Options::default()) {
+    let mut sim = match Simulation::new(base.params, c, base.initial, Options::default()) {
         Ok(s) => s,
         Err(e) => {
             out.error = Some(e.to_string());
@@ -127,6 +146,24 @@ pub fn cell(base: &Base, x: &Axis, i: usize, y: &Axis, j: usize) -> Cell {
     }
     out.n_maneuvers = sim.controller().maneuvers().len();
     out.t_energy = sim.controller().t_energy_reached();
+    out.e2_target = sim.controller().e2_target().unwrap_or(f64::NAN);
     out.metrics = Some(m);
     out
+}
+
+/// Runs the cell at grid indices (i, j).
+pub fn cell(base: &Base, x: &Axis, i: usize, y: &Axis, j: usize) -> Cell {
+    let (xv, yv) = (x.value(i), y.value(j));
+    let mut b = *base;
+    apply(&mut b, &x.name, xv);
+    apply(&mut b, &y.name, yv);
+    let o = outcome(&b);
+    Cell {
+        x: xv,
+        y: yv,
+        metrics: o.metrics,
+        n_maneuvers: o.n_maneuvers,
+        t_energy: o.t_energy,
+        error: o.error,
+    }
 }

@@ -27,8 +27,11 @@ pub enum Command {
     Bench(BenchArgs),
     /// Run a scenario and draw states, inputs and E2 vs E2T into a PNG.
     Plot(Box<PlotArgs>),
-    /// Sweep two gains or parameters over a grid; one CSV row per cell.
+    /// Sweep two gains, parameters or initial-state components over a grid;
+    /// one CSV row per cell.
     Sweep(SweepArgs),
+    /// Run seeded random starts (the basin of attraction); one CSV row per start.
+    Basin(BasinArgs),
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -220,6 +223,37 @@ pub struct SweepArgs {
     /// Where to write one row per cell.
     #[arg(long)]
     pub csv: PathBuf,
+}
+
+#[derive(clap::Args)]
+pub struct BasinArgs {
+    /// Plant and gains every start uses (its initial state is replaced).
+    #[arg(long, value_enum, default_value = "paper")]
+    pub preset: Preset,
+    /// The controller of every run.
+    #[arg(long, value_enum, default_value = "swing-up")]
+    pub controller: SweepController,
+    /// Number of random starts.
+    #[arg(long, default_value_t = 1000)]
+    pub starts: usize,
+    /// Seed of the starts (the same seed gives the same starts).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Simulated time per start (s).
+    #[arg(long, default_value_t = 30.0)]
+    pub t_end: f64,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Gains, NAME=VALUE[,NAME=VALUE...] (as `simulate --gain`).
+    #[arg(long = "gain", value_parser = parse_gains)]
+    pub gains: Vec<Vec<(String, f64)>>,
+    /// A plant parameter, NAME=VALUE (as `simulate --param`); repeatable.
+    #[arg(long = "param", value_parser = parse_param)]
+    pub params: Vec<(String, f64)>,
+    /// Where to write one row per start.
+    #[arg(long)]
+    pub csv: Option<PathBuf>,
 }
 
 #[derive(clap::Args)]

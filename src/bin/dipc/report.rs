@@ -47,6 +47,11 @@ pub fn metrics_json<C: Controller>(
         opt(su.and_then(|c| c.t_energy_reached())),
     );
     o.insert("t_lqr".into(), opt(m.t_lqr));
+    o.insert(
+        "catches".into(),
+        Value::Array(m.catches.iter().map(|&t| num(t)).collect()),
+    );
+    o.insert("max_E2".into(), num(m.max_e2));
     o.insert("max_abs_u1".into(), num(m.max_abs_u1));
     o.insert("max_abs_u2".into(), num(m.max_abs_u2));
     o.insert("max_abs_u1_sampled_10ms".into(), num(m.max_abs_u1_sampled));
@@ -62,6 +67,7 @@ pub fn metrics_json<C: Controller>(
             json!({
                 "t_start": num(mv.t_start),
                 "direction": if mv.direction > 0 { "ccw" } else { "cw" },
+                "kind": if mv.removes { "remove" } else { "pump" },
                 "E2_before": num(mv.e2_before),
                 "E2_after": num(mv.e2_after),
                 "th1dot_before_brake": num(mv.th1d_brake),

@@ -1,0 +1,101 @@
+//! The basin of attraction: seeded random starts from a box of states, each
+//! run to its horizon through the same loop as `dipc simulate`
+//! ([`super::sweep::outcome`]), summarised as stabilised or not, and as a
+//! run-away if link 2's energy grew far beyond where it started.
+
+use rand_chacha::rand_core::{RngCore, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use super::sweep::{outcome, Base, Outcome};
+use crate::model::{energy, State};
+
+/// The box starts are drawn from: angles anywhere, |x| ≤ x, |ẋ| ≤ xd,
+/// |θ̇1| ≤ th1d, |θ̇2| ≤ th2d (m, m/s, rad/s).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StartBox {
+    pub x: f64,
+    pub xd: f64,
+    pub th1d: f64,
+    pub th2d: f64,
+}
+
+impl Default for StartBox {
+    /// The recovery box of the issue that asked for it: a hard push from
+    /// anywhere, cart near the middle of a ±0.5 m rail.
+    fn default() -> Self {
+        Self {
+            x: 0.3,
+            xd: 1.0,
+            th1d: 10.0,
+            th2d: 40.0,
+        }
+    }
+}
+
+impl StartBox {
+    /// `n` starts from `seed`, uniform in the box (angles in [−π, π)); the
+    /// same seed gives the same starts on every target.
+    pub fn starts(&self, seed: u64, n: usize) -> Vec<State> {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let mut u = move || (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+        let pi = std::f64::consts::PI;
+        (0..n)
+            .map(|_| {
+                let mut sym = |h: f64| h * (2.0 * u() - 1.0);
+                State::from_array([
+                    sym(self.x),
+                    sym(self.xd),
+                    sym(pi),
+                    sym(self.th1d),
+                    sym(pi),
+                    sym(self.th2d),
+                ])
+            })
+            .collect()
+    }
+}
+
+/// One start and how its run went.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BasinRun {
+    pub start: State,
+    /// E2 at the start (J).
+    pub e2_start: f64,
+    pub outcome: Outcome,
+}
+
+impl BasinRun {
+    /// Stabilised at the horizon, without an error.
+    pub fn stabilised(&self) -> bool {
+        self.outcome.error.is_none()
+            && self
+                .outcome
+                .metrics
+                .as_ref()
+                .is_some_and(|m| m.stabilised())
+    }
+
+    /// E2 rose above 2·max(E2 at the start, E2T) + 0.1 J.
+    pub fn runaway(&self) -> bool {
+        let m = self.outcome.metrics.as_ref();
+        m.is_some_and(|m| m.max_e2 > runaway_level(self.e2_start, self.outcome.e2_target))
+    }
+}
+
+/// The E2 (J) above which a run counts as a run-away.
+pub fn runaway_level(e2_start: f64, e2_target: f64) -> f64 {
+    2.0 * e2_start.max(e2_target) + 0.1
+}
+
+/// Runs `base` from `start` (the base's own initial state is replaced).
+pub fn run_from(base: &Base, start: State) -> BasinRun {
+    let b = Base {
+        initial: start,
+        ..*base
+    };
+    BasinRun {
+        start,
+        e2_start: energy::e2(&base.params, &start),
+        outcome: outcome(&b),
+    }
+}
