@@ -173,8 +173,9 @@ pub struct SwingUp {
     gains: Gains,
     e2t: f64,
     lqr: Lqr,
-    /// The rail-shaped LQR, designed at the first catch that needs it.
-    rail_lqr: Option<Lqr>,
+    /// The rail-shaped LQR, designed at the first catch that needs it
+    /// (boxed: most runs never need it).
+    rail_lqr: Option<Box<Lqr>>,
     /// The running catch uses `rail_lqr`.
     on_rail_lqr: bool,
     mode: Mode,
@@ -590,7 +591,7 @@ impl SwingUp {
         if self.rail_lqr.is_none() {
             let mut w = self.gains.lqr;
             w.q[0] *= RAIL_Q_X;
-            self.rail_lqr = Lqr::design(&self.params, &w).ok();
+            self.rail_lqr = Lqr::design(&self.params, &w).ok().map(Box::new);
         }
         self.on_rail_lqr = self
             .rail_lqr
