@@ -4,20 +4,30 @@
 //! a push during LQR is re-caught and every catch is reported, and the
 //! cart stays on a ±0.5 m rail in most runs.
 
-use std::f64::consts::FRAC_PI_2;
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
+#[cfg(target_arch = "wasm32")]
+wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
-use dipc::control::{Controller, Gains, Law, Strategy, Supervisor, SwingUp, ENERGY_CAP};
+use dipc::control::{Gains, SwingUp, ENERGY_CAP};
 use dipc::model::{energy, Params, State};
 use dipc::sim::basin::StartBox;
 use dipc::sim::run::{run, Rows};
 use dipc::sim::{Metrics, Options, Sample, Simulation};
 
-/// Starts of the property test; `DIPC_RECOVERY_STARTS` runs more.
+/// Starts of the property test; `DIPC_RECOVERY_STARTS` runs more. In the
+/// browser a test may not block the page for 20 s (the test runner's
+/// webdriver gives up), so the wasm run takes a tenth of the starts.
 fn starts() -> usize {
+    let default = if cfg!(target_arch = "wasm32") {
+        100
+    } else {
+        1000
+    };
     std::env::var("DIPC_RECOVERY_STARTS")
         .ok()
         .and_then(|v| v.parse().ok())
-        .unwrap_or(1000)
+        .unwrap_or(default)
 }
 
 struct Run {
@@ -88,7 +98,8 @@ fn a_removal_manoeuvre_never_adds_energy() {
     // is constant with the cart held: E2 never exceeds its value at the
     // manoeuvre's start (up to the cart's residual motion).
     let mut checked = 0;
-    for s0 in StartBox::default().starts(11, 60) {
+    let n = if cfg!(target_arch = "wasm32") { 20 } else { 60 };
+    for s0 in StartBox::default().starts(11, n) {
         let r = simulate(s0, 4.0);
         let mut start_e2 = None;
         for s in &r.samples {
@@ -104,39 +115,7 @@ fn a_removal_manoeuvre_never_adds_energy() {
             }
         }
     }
-    assert!(checked > 500, "only {checked} removal samples checked");
-}
-
-#[test]
-fn a_spinning_link2_is_slowed_then_caught_from_any_link1_angle() {
-    let p = Params::paper();
-    for w in [15.0, 25.0, 40.0, -40.0] {
-        for th1 in [-FRAC_PI_2, 0.0, 1.0, FRAC_PI_2, 2.5] {
-            let s0 = State::from_array([0.0, 0.0, th1, 0.0, 0.0, w]);
-            let r = simulate(s0, 30.0);
-            assert!(
-                r.metrics.stabilised(),
-                "ω2 = {w}, θ1 = {th1}: not stabilised, final {:?}",
-                r.sim.state()
-            );
-            // No raise while link 2 still spins fast: its speed about the
-            // pivot is bounded by the energy the raise may carry up.
-            let raise_peak = r
-                .samples
-                .iter()
-                .filter(|s| s.law == Law::Raise)
-                .map(|s| s.u[0].abs().max(s.u[1].abs()))
-                .fold(0.0, f64::max);
-            assert!(
-                raise_peak < 100.0,
-                "ω2 = {w}, θ1 = {th1}: raise peak {raise_peak}"
-            );
-            let e2_0 = energy::e2(&p, &s0);
-            assert!(
-                r.metrics.max_e2 <= e2_0.max(energy::e2_target(&p)) * (1.0 + ENERGY_CAP) + 1e-3
-            );
-        }
-    }
+    assert!(checked > 8 * n, "only {checked} removal samples checked");
 }
 
 // The starts as the issue typed them (1.5708 for π/2).
@@ -162,49 +141,90 @@ fn the_issues_cli_starts_now_stabilise_without_kilonewtons_in_the_raise() {
     }
 }
 
-#[test]
-fn a_push_during_lqr_is_recaught_and_every_catch_is_reported() {
-    let p = Params::paper();
-    let s0 = State::paper_initial();
-    let c = SwingUp::new(p, Gains::default(), &s0).unwrap();
-    let mut sim = Simulation::new(p, c, s0, Options::default()).unwrap();
-    let mut metrics = Metrics::new(0.01);
-    let mut modes_after_push = Vec::new();
-    run(&mut sim, 6.0, &mut metrics, Rows::Steps, |_| {}).unwrap();
-    assert_eq!(metrics.catches.len(), 1, "one catch before the push");
-    // A hard shove of link 2 at its tip (3 N·m on θ2 for 0.2 s) throws it
-    // out of the catch region.
-    sim.set_disturbance([0.0, 0.0, 3.0]);
-    run(&mut sim, 6.2, &mut metrics, Rows::Steps, |_| {}).unwrap();
-    sim.set_disturbance([0.0; 3]);
-    run(&mut sim, 40.0, &mut metrics, Rows::Steps, |s| {
-        modes_after_push.push(s.mode)
-    })
-    .unwrap();
-    assert!(
-        modes_after_push.contains(&"stop"),
-        "left LQR after the push"
-    );
-    assert!(metrics.catches.len() >= 2, "catches {:?}", metrics.catches);
-    assert_eq!(metrics.t_lqr, Some(metrics.catches[0]));
-    assert!(metrics.catches.windows(2).all(|w| w[0] < w[1]));
-    assert!(metrics.stabilised(), "final {:?}", sim.state());
-    assert_eq!(sim.controller().current().as_str(), "lqr");
-}
+/// Long runs: native only (a browser test may not block the page for 20 s).
+#[cfg(not(target_arch = "wasm32"))]
+mod long_runs {
+    use std::f64::consts::FRAC_PI_2;
 
-#[test]
-fn most_random_starts_keep_the_cart_on_a_half_metre_rail() {
-    let p = Params::paper();
-    let (mut inside, n) = (0, 100);
-    for s0 in StartBox::default().starts(3, n) {
-        let su = Supervisor::new(Strategy::SwingUp, p, Gains::default(), &s0).unwrap();
-        let mut sim = Simulation::new(p, su, s0, Options::default()).unwrap();
-        let mut m = Metrics::new(0.01);
-        run(&mut sim, 12.0, &mut m, Rows::Steps, |_| {}).unwrap();
-        if m.max_abs_x <= 0.5 {
-            inside += 1;
+    use super::*;
+    use dipc::control::{Controller, Law, Strategy, Supervisor};
+
+    #[test]
+    fn a_spinning_link2_is_slowed_then_caught_from_any_link1_angle() {
+        let p = Params::paper();
+        for w in [15.0, 25.0, 40.0, -40.0] {
+            for th1 in [-FRAC_PI_2, 0.0, 1.0, FRAC_PI_2, 2.5] {
+                let s0 = State::from_array([0.0, 0.0, th1, 0.0, 0.0, w]);
+                let r = simulate(s0, 30.0);
+                assert!(
+                    r.metrics.stabilised(),
+                    "ω2 = {w}, θ1 = {th1}: not stabilised, final {:?}",
+                    r.sim.state()
+                );
+                // No raise while link 2 still spins fast: its speed about the
+                // pivot is bounded by the energy the raise may carry up.
+                let raise_peak = r
+                    .samples
+                    .iter()
+                    .filter(|s| s.law == Law::Raise)
+                    .map(|s| s.u[0].abs().max(s.u[1].abs()))
+                    .fold(0.0, f64::max);
+                assert!(
+                    raise_peak < 100.0,
+                    "ω2 = {w}, θ1 = {th1}: raise peak {raise_peak}"
+                );
+                let e2_0 = energy::e2(&p, &s0);
+                assert!(
+                    r.metrics.max_e2 <= e2_0.max(energy::e2_target(&p)) * (1.0 + ENERGY_CAP) + 1e-3
+                );
+            }
         }
-        assert!(sim.controller().failure().is_none());
     }
-    assert!(inside >= 90, "{inside} of {n} within ±0.5 m");
+
+    #[test]
+    fn a_push_during_lqr_is_recaught_and_every_catch_is_reported() {
+        let p = Params::paper();
+        let s0 = State::paper_initial();
+        let c = SwingUp::new(p, Gains::default(), &s0).unwrap();
+        let mut sim = Simulation::new(p, c, s0, Options::default()).unwrap();
+        let mut metrics = Metrics::new(0.01);
+        let mut modes_after_push = Vec::new();
+        run(&mut sim, 6.0, &mut metrics, Rows::Steps, |_| {}).unwrap();
+        assert_eq!(metrics.catches.len(), 1, "one catch before the push");
+        // A hard shove of link 2 at its tip (3 N·m on θ2 for 0.2 s) throws it
+        // out of the catch region.
+        sim.set_disturbance([0.0, 0.0, 3.0]);
+        run(&mut sim, 6.2, &mut metrics, Rows::Steps, |_| {}).unwrap();
+        sim.set_disturbance([0.0; 3]);
+        run(&mut sim, 40.0, &mut metrics, Rows::Steps, |s| {
+            modes_after_push.push(s.mode)
+        })
+        .unwrap();
+        assert!(
+            modes_after_push.contains(&"stop"),
+            "left LQR after the push"
+        );
+        assert!(metrics.catches.len() >= 2, "catches {:?}", metrics.catches);
+        assert_eq!(metrics.t_lqr, Some(metrics.catches[0]));
+        assert!(metrics.catches.windows(2).all(|w| w[0] < w[1]));
+        assert!(metrics.stabilised(), "final {:?}", sim.state());
+        assert_eq!(sim.controller().current().as_str(), "lqr");
+    }
+
+    #[test]
+    fn most_random_starts_keep_the_cart_on_a_half_metre_rail() {
+        let p = Params::paper();
+        let (mut inside, n) = (0, 100);
+        for s0 in StartBox::default().starts(3, n) {
+            let su = Supervisor::new(Strategy::SwingUp, p, Gains::default(), &s0).unwrap();
+            let mut sim = Simulation::new(p, su, s0, Options::default()).unwrap();
+            let mut m = Metrics::new(0.01);
+            run(&mut sim, 12.0, &mut m, Rows::Steps, |_| {}).unwrap();
+            if m.max_abs_x <= 0.5 {
+                inside += 1;
+            }
+            assert!(sim.controller().failure().is_none());
+        }
+        assert!(inside >= 90, "{inside} of {n} within ±0.5 m");
+    }
 }
