@@ -644,3 +644,29 @@ fn the_cart_energy_method_shows_its_own_gains_only() {
         );
     }
 }
+
+#[test]
+fn a_spinning_link2_is_shown_as_energy_being_removed() {
+    // Link 1 upright at rest, link 2 spinning at 25 rad/s: far above E2T.
+    let mut shared = dipc::app::share::Shared::default();
+    shared.scenario.initial =
+        dipc::model::State::from_array([0.0, 0.0, std::f64::consts::FRAC_PI_2, 0.0, 0.0, 25.0]);
+    let opts = StartOptions {
+        link: Some(dipc::app::share::encode(&shared)),
+        ..Default::default()
+    };
+    let mut h = harness_with([1280.0, 800.0], 1.0 / 60.0, opts);
+    let mut seen = false;
+    for _ in 0..240 {
+        h.run_steps(1);
+        if h.query_by_label_contains("removing energy").is_some() {
+            seen = true;
+            break;
+        }
+    }
+    assert!(seen, "the caption never said that energy is being removed");
+    assert!(
+        h.state().scenario().initial.th2d == 25.0,
+        "the spinning start was loaded"
+    );
+}

@@ -28,11 +28,13 @@ pub fn caption(mode: &str) -> String {
         "hold" => "hold: link 1 waits at rest until a manoeuvre can pump link 2",
         "pump+" | "pump-" => "link 1 pumps energy into link 2: watch E2 climb to the E2T line",
         "brake" => "brake: link 1 stops, E2 jumps (eq. 19)",
-        "remove" => "removing energy: link 2 was pushed above E2T, link 1 brakes it down",
+        "remove" => {
+            "removing energy: link 2 has more than E2T, each stop of link 1 takes some out (eq. 19)"
+        }
         "final" => "final: E2 is at E2T, link 2 swings up to the top",
         "lqr" => "LQR: balancing upright (drag a body or Push to disturb it)",
-        "recatch" | "re-catch" | "catch" => {
-            "re-catch: the state left the LQR region, the swing-up brings it back"
+        "stop" => {
+            "re-catching: link 1 and the cart brake where they are, then the swing-up resumes"
         }
         "energy" => "cart-energy baseline: the cart alone pumps the total energy towards E*",
         _ => return format!("mode {mode}: see the Status panel for what ends it"),
@@ -52,6 +54,7 @@ mod tests {
             assert!(!caption(m).starts_with("mode "), "{m}");
         }
         assert!(caption("remove").starts_with("removing energy"));
+        assert!(caption("stop").starts_with("re-catching"));
         assert!(caption("brake").contains("eq. 19"));
         assert!(caption("something new").starts_with("mode something new"));
     }

@@ -55,6 +55,7 @@ pub fn scenario_json(s: &Shared, m: &Metrics, t: f64) -> String {
         "metrics": {
             "t": num(t),
             "t_lqr": m.t_lqr.map_or(Value::Null, num),
+            "catches": m.catches.iter().map(|&t| num(t)).collect::<Vec<_>>(),
             "max_abs_u1": num(m.max_abs_u1),
             "max_abs_u2": num(m.max_abs_u2),
             "max_abs_u1_sampled_10ms": num(m.max_abs_u1_sampled),

@@ -49,7 +49,8 @@ pub struct Shown {
     /// Peaks up to this instant: |u1|, |u2|, |x|.
     pub peak_u: [f64; 2],
     pub max_x: f64,
-    /// First LQR hand-over, if it happened by this instant.
+    /// The latest LQR catch by this instant (a re-catch after a push
+    /// replaces the first).
     pub t_lqr: Option<f64>,
     /// Manoeuvres started by this instant.
     pub maneuvers: usize,
@@ -75,7 +76,7 @@ impl Shown {
                 live: true,
                 peak_u: [m.max_abs_u1, m.max_abs_u2],
                 max_x: m.max_abs_x,
-                t_lqr: m.t_lqr,
+                t_lqr: m.catches.last().copied(),
                 maneuvers: c.maneuvers().len(),
                 next: c.next_switch().to_owned(),
             };
@@ -103,7 +104,13 @@ impl Shown {
             live: false,
             peak_u,
             max_x,
-            t_lqr: live.metrics().t_lqr.filter(|t| *t <= s.t),
+            t_lqr: live
+                .metrics()
+                .catches
+                .iter()
+                .rev()
+                .find(|t| **t <= s.t)
+                .copied(),
             maneuvers: c.maneuvers().iter().filter(|m| m.t_start <= s.t).count(),
             next,
         }

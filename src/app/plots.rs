@@ -122,6 +122,9 @@ const E2_COLOR: Color32 = Color32::from_rgb(0xd9, 0x53, 0x4f);
 const MANOEUVRE: Color32 = Color32::from_rgb(0x2e, 0x9e, 0x4f);
 const BRAKE: Color32 = Color32::from_rgb(0xe0, 0x6c, 0x20);
 const LQR: Color32 = Color32::from_rgb(0x3d, 0x7b, 0xe0);
+/// Recovery: a removal manoeuvre starts, or a stop after LQR lost the state.
+const REMOVAL: Color32 = Color32::from_rgb(0x9b, 0x59, 0xb6);
+const RECATCH: Color32 = Color32::from_rgb(0x7f, 0x8c, 0x8d);
 const PUSH: Color32 = Color32::from_rgb(0xc8, 0x3c, 0xc8);
 
 fn th1_rel(s: &Sample) -> f64 {
@@ -248,6 +251,14 @@ pub fn show(
         ("LQR", LQR),
         ("push, drag", PUSH),
     ];
+    // Recovery markers only when the run has them: the paper's legend stays.
+    let events = live.controller().swing_up().map_or(&[][..], |c| c.events());
+    if events.iter().any(|e| e.to == Mode::Remove) {
+        entries.push(("removal", REMOVAL));
+    }
+    if events.iter().any(|e| e.to == Mode::Stop) {
+        entries.push(("re-catch", RECATCH));
+    }
     if extras.ghost.is_some() {
         entries.push(("ghost", faint));
     }
@@ -294,6 +305,8 @@ pub fn show(
                     Mode::PumpCcw | Mode::PumpCw => ("manoeuvre", MANOEUVRE),
                     Mode::Brake => ("brake", BRAKE),
                     Mode::Lqr => ("LQR", LQR),
+                    Mode::Remove => ("removal", REMOVAL),
+                    Mode::Stop => ("re-catch", RECATCH),
                     _ => continue,
                 };
                 if on(name) {

@@ -62,7 +62,7 @@ impl Metric {
 
 /// What an axis can sweep: the swing-up's gains, the baseline's, and the
 /// physical parameters.
-const NAMES: [&str; 16] = [
+const NAMES: [&str; 22] = [
     "k1",
     "k2",
     "k3",
@@ -79,10 +79,21 @@ const NAMES: [&str; 16] = [
     "d2",
     "I1",
     "I2",
+    // The initial state: the basin of attraction as a map.
+    "x0",
+    "xdot0",
+    "th1_0",
+    "th1dot0",
+    "th2_0",
+    "th2dot0",
 ];
 
-/// The scenario's current value of a gain or parameter.
+/// The scenario's current value of a gain, parameter or initial-state
+/// component.
 fn current(scn: &Scenario, name: &str) -> f64 {
+    if let Some(i) = sweep::INITIAL_NAMES.iter().position(|n| *n == name) {
+        return scn.initial.to_array()[i];
+    }
     scn.gains
         .get(name)
         .or_else(|_| scn.params.get(name))
@@ -122,8 +133,27 @@ impl Default for SweepPanel {
     }
 }
 
-/// One axis row; picking a new name resets its range to ½× … 2× the
-/// scenario's value.
+/// A new axis's range: the recovery box for an initial-state component
+/// (angles all round, |θ̇1| ≤ 10, |θ̇2| ≤ 40, |x| ≤ 0.3, |ẋ| ≤ 1), ½× … 2×
+/// the scenario's value otherwise.
+fn default_range(scn: &Scenario, name: &str) -> (f64, f64) {
+    let pi = std::f64::consts::PI;
+    let half = match name {
+        "x0" => 0.3,
+        "xdot0" => 1.0,
+        "th1_0" | "th2_0" => pi,
+        "th1dot0" => 10.0,
+        "th2dot0" => 40.0,
+        _ => {
+            let v = current(scn, name);
+            return (0.5 * v, 2.0 * v);
+        }
+    };
+    (-half, half)
+}
+
+/// One axis row; picking a new name resets its range (see
+/// [`default_range`]).
 fn axis_ui(ui: &mut egui::Ui, id: &str, a: &mut Axis, scn: &Scenario) {
     ui.horizontal_wrapped(|ui| {
         let before = a.name.clone();
@@ -135,8 +165,7 @@ fn axis_ui(ui: &mut egui::Ui, id: &str, a: &mut Axis, scn: &Scenario) {
                 }
             });
         if a.name != before {
-            let v = current(scn, &a.name);
-            (a.from, a.to) = (0.5 * v, 2.0 * v);
+            (a.from, a.to) = default_range(scn, &a.name);
         }
         let speed = 0.01 * a.from.abs().max(a.to.abs()).max(1e-3);
         ui.add(
