@@ -227,4 +227,47 @@ mod long_runs {
         }
         assert!(inside >= 90, "{inside} of {n} within ±0.5 m");
     }
+
+    #[test]
+    fn a_drag_during_lqr_is_absorbed_without_kilonewtons() {
+        // What a teacher does: pull link 2's tip (or joint 2) sideways for
+        // a moment while LQR balances. The old controller answered with
+        // 19–23 kN and a link 2 still spinning 12 s later.
+        use dipc::model::kinematics::{generalized_force, Body};
+        let p = Params::paper();
+        let s0 = State::paper_initial();
+        let mut checked = 0;
+        for f in [[-20.0, 0.0], [20.0, -10.0], [10.0, 10.0], [-5.0, 0.0]] {
+            for dur in [0.2, 0.5, 1.0] {
+                for body in [Body::Tip2, Body::Joint2] {
+                    let c = SwingUp::new(p, Gains::default(), &s0).unwrap();
+                    let mut sim = Simulation::new(p, c, s0, Options::default()).unwrap();
+                    sim.run_until(6.0, |_, _| {}).unwrap();
+                    let mut peak = 0.0f64;
+                    while sim.t() < 36.0 {
+                        let on = sim.t() < 6.0 + dur;
+                        let d = if on {
+                            generalized_force(&p, sim.state(), body, f)
+                        } else {
+                            [0.0; 3]
+                        };
+                        sim.set_disturbance(d);
+                        sim.step(if on { 6.0 + dur } else { 36.0 }).unwrap();
+                        peak = peak.max(sim.output().u[0].abs());
+                    }
+                    let e = sim.state().upright_error();
+                    assert!(
+                        e.iter().all(|v| v.abs() < 1e-2),
+                        "{f:?} for {dur} s on {body:?}: final {e:?}"
+                    );
+                    assert!(
+                        peak < 1000.0,
+                        "{f:?} for {dur} s on {body:?}: |u1| {peak} N"
+                    );
+                    checked += 1;
+                }
+            }
+        }
+        assert_eq!(checked, 24);
+    }
 }

@@ -39,7 +39,8 @@
 //!   reverse. With the cart held, eq. (21) makes F = m2 (1 + k1) l1 θ̈1, so
 //!   Ė2 = F l1 θ̇1 = d/dt[½ m2 (1 + k1) l1² θ̇1²]: from rest, E2 only falls
 //!   while link 1 speeds up, and the brake loses eq. (19) on top. Braked at
-//!   the window edge as pumping is, or once E2 + ΔE2 is within half the
+//!   the window edge as pumping is, at 4 rad/s (the brake's peak inputs grow
+//!   with θ̇1), or once E2 + ΔE2 is within half the
 //!   margin of the target.
 //! - **brake** (Case II) until |θ̇1| < rest_speed; then hold, or final if
 //!   the energy test was met at the upright.
@@ -69,6 +70,11 @@ const CART_STOP: f64 = 100.0;
 pub const ENERGY_CAP: f64 = 0.1;
 /// Cart speed (m/s) under which a stop counts as done.
 const CART_REST: f64 = 1e-4;
+/// A removal brakes once link 1 turns this fast (rad/s): the brake's peak
+/// inputs grow with θ̇1 (k3·θ̇1 against link 1's inertia), while a slower
+/// manoeuvre only removes less per swing. About the paper's own pumping
+/// speeds.
+const REMOVE_SPEED: f64 = 4.0;
 /// Fraction of catch_rail the predicted cart travel of a catch may use.
 const RAIL_USE: f64 = 0.8;
 /// The rail-shaped LQR weighs the cart position this much more: a slower
@@ -390,7 +396,7 @@ impl SwingUp {
             Mode::Raise => "raise ends on schedule with the cart home, then hold",
             Mode::Hold => "a manoeuvre starts when Case I would accelerate link 1 into the window",
             Mode::Remove => {
-                "brake at the α edge, or once E2 − |ΔE2| is down to the target; the brake loses eq. (19)"
+                "brake at the α edge, at 4 rad/s, or once E2 − |ΔE2| is down to the target; the brake loses eq. (19)"
             }
             Mode::PumpCcw | Mode::PumpCw => {
                 "brake when link 1 would stop at the α edge, or when E2 − |ΔE2| reaches E2T"
@@ -694,7 +700,12 @@ impl Controller for SwingUp {
                 } else {
                     -self.energy_margin(s)
                 };
-                g[3] = self.ceiling_guard(s);
+                // E2 only falls in a removal: its fourth guard is the speed cap.
+                g[3] = if self.mode == Mode::Remove {
+                    REMOVE_SPEED - s.th1d.abs()
+                } else {
+                    self.ceiling_guard(s)
+                };
             }
             Mode::Brake => g[0] = s.th1d.abs() - self.gains.rest_speed,
             Mode::Final => {
@@ -736,7 +747,10 @@ impl Controller for SwingUp {
                 }
             }
             Mode::Remove => {
-                if self.removed_enough(s) {
+                if s.th1d.abs() >= REMOVE_SPEED {
+                    self.brake_maneuver(s);
+                    self.switch(t, Mode::Brake, "link 1 at the removal's speed cap")
+                } else if self.removed_enough(s) {
                     self.pumped = self.at_top();
                     self.brake_maneuver(s);
                     self.switch(t, Mode::Brake, "E2 − |ΔE2| down to the target")
