@@ -1,21 +1,12 @@
 //! The CLI's contract: verbs, flags, CSV columns, one-line errors with exit 2.
 #![cfg(not(target_arch = "wasm32"))]
 
+mod common;
+
 use std::path::PathBuf;
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn dipc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_dipc"))
-        .args(args)
-        .output()
-        .expect("run dipc")
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("dipc-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
-}
+use common::cli::{dipc, tmp};
 
 fn rows(path: &PathBuf) -> (Vec<String>, Vec<Vec<String>>) {
     let mut r = csv::Reader::from_path(path).unwrap();

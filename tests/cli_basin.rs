@@ -3,22 +3,12 @@
 //! `catches`, and sweep axes over initial-state components.
 #![cfg(not(target_arch = "wasm32"))]
 
+mod common;
+
 use std::collections::HashMap;
-use std::path::PathBuf;
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn dipc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_dipc"))
-        .args(args)
-        .output()
-        .expect("run dipc")
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("dipc-basin-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
-}
+use common::cli::{dipc, tmp};
 
 /// The `key=value` pairs of the last stdout line.
 fn summary(out: &Output) -> HashMap<String, String> {

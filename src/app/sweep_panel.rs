@@ -62,7 +62,7 @@ impl Metric {
 
 /// What an axis can sweep: the swing-up's gains, the baseline's, and the
 /// physical parameters.
-const NAMES: [&str; 22] = [
+const NAMES: [&str; 16] = [
     "k1",
     "k2",
     "k3",
@@ -79,13 +79,6 @@ const NAMES: [&str; 22] = [
     "d2",
     "I1",
     "I2",
-    // The initial state: the basin of attraction as a map.
-    "x0",
-    "xdot0",
-    "th1_0",
-    "th1dot0",
-    "th2_0",
-    "th2dot0",
 ];
 
 /// The scenario's current value of a gain, parameter or initial-state
@@ -160,7 +153,8 @@ fn axis_ui(ui: &mut egui::Ui, id: &str, a: &mut Axis, scn: &Scenario) {
         egui::ComboBox::from_label(format!("{id} axis"))
             .selected_text(a.name.clone())
             .show_ui(ui, |ui| {
-                for n in NAMES {
+                // The initial state's components too: the basin as a map.
+                for n in NAMES.into_iter().chain(sweep::INITIAL_NAMES) {
                     ui.selectable_value(&mut a.name, n.to_owned(), n);
                 }
             });

@@ -1,6 +1,9 @@
 //! Helpers shared by the integration tests (native and wasm).
 #![allow(dead_code)]
 
+#[cfg(not(target_arch = "wasm32"))]
+pub mod cli;
+
 use dipc::control::{Controller, Law, Output, SwingUp};
 use dipc::model::{Params, State, Terms};
 use dipc::sim::Sample;

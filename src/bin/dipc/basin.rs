@@ -7,20 +7,14 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 use dipc::sim::basin::{run_from, BasinRun, StartBox};
-use dipc::sim::sweep::Base;
+use dipc::sim::sweep::{Base, INITIAL_NAMES};
 
 use super::args::BasinArgs;
 use super::simulate::write_file;
 
-/// CSV columns, one row per start.
-const COLUMNS: [&str; 15] = [
-    "start",
-    "x0",
-    "xdot0",
-    "th1_0",
-    "th1dot0",
-    "th2_0",
-    "th2dot0",
+/// CSV columns after `start` and the initial state's components (named
+/// as the sweep's axes), one row per start.
+const COLUMNS: [&str; 8] = [
     "E2_start",
     "stabilised",
     "runaway",
@@ -84,7 +78,8 @@ pub fn run(args: &BasinArgs) -> Result<(), String> {
 
 fn csv_bytes(runs: &[BasinRun]) -> Result<Vec<u8>, String> {
     let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record(COLUMNS).map_err(|e| e.to_string())?;
+    let header = ["start"].into_iter().chain(INITIAL_NAMES).chain(COLUMNS);
+    w.write_record(header).map_err(|e| e.to_string())?;
     let opt = |v: Option<f64>| v.map(|v| v.to_string()).unwrap_or_default();
     for (i, r) in runs.iter().enumerate() {
         let m = r.outcome.metrics.as_ref();
