@@ -670,3 +670,22 @@ fn a_spinning_link2_is_shown_as_energy_being_removed() {
         "the spinning start was loaded"
     );
 }
+
+#[test]
+fn the_recovery_gains_have_sliders_that_reach_the_scenario() {
+    let mut h = harness();
+    h.run_steps(2);
+    h.get_by_label("Recovery (after a push)").click();
+    h.run_steps(2);
+    for label in ["remove gain", "remove margin", "catch rail"] {
+        h.get_by_role_and_label(Role::Slider, label);
+    }
+    assert_eq!(slider_value(&h, "catch rail"), 0.5);
+    h.get_by_role_and_label(Role::Slider, "catch rail").focus();
+    h.run_steps(2);
+    h.key_press(egui::Key::ArrowRight);
+    h.run_steps(2);
+    let after = slider_value(&h, "catch rail");
+    assert!(after > 0.5, "catch rail 0.5 -> {after}");
+    assert_eq!(h.state().live().controller().gains().catch_rail, after);
+}

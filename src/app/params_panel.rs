@@ -15,6 +15,9 @@ fn about(why: &str, label: &str) -> bool {
         "α" => "alpha",
         "kv margin" => "kv_margin",
         "catch angle" => "catch_angle",
+        "remove gain" => "remove_gain",
+        "remove margin" => "remove_margin",
+        "catch rail" => "catch_rail",
         other => other,
     };
     [label, code].iter().any(|name| {
@@ -291,6 +294,48 @@ fn swing_up_gains(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&str>) -> b
                 };
                 changed = true;
             }
+            changed |= recovery_gains(ui, g, why);
+        });
+    changed
+}
+
+/// The recovery's gains (docs/design.md §5), folded away: the paper's
+/// scenario never uses them.
+fn recovery_gains(ui: &mut egui::Ui, g: &mut crate::control::Gains, why: Option<&str>) -> bool {
+    let mut changed = false;
+    egui::CollapsingHeader::new("Recovery (after a push)")
+        .default_open(false)
+        .show(ui, |ui| {
+            changed |= row(
+                ui,
+                why,
+                &mut g.remove_gain,
+                0.1..=10.0,
+                "remove gain",
+                "",
+                "removal runs Case I with k1 = −(1 + this): E2 only falls",
+                true,
+            );
+            changed |= row(
+                ui,
+                why,
+                &mut g.remove_margin,
+                0.01..=0.5,
+                "remove margin",
+                "",
+                "removal starts this fraction of E2T above the target",
+                false,
+            );
+            changed |= row(
+                ui,
+                why,
+                &mut g.catch_rail,
+                0.05..=2.0,
+                "catch rail",
+                "m",
+                "LQR catches only if it keeps |x| within 80 % of this",
+                false,
+            );
         });
     changed
 }
