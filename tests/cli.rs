@@ -3,20 +3,9 @@
 
 mod common;
 
-use std::path::PathBuf;
 use std::process::Output;
 
-use common::cli::{dipc, tmp};
-
-fn rows(path: &PathBuf) -> (Vec<String>, Vec<Vec<String>>) {
-    let mut r = csv::Reader::from_path(path).unwrap();
-    let header = r.headers().unwrap().iter().map(str::to_owned).collect();
-    let rows = r
-        .records()
-        .map(|rec| rec.unwrap().iter().map(str::to_owned).collect())
-        .collect();
-    (header, rows)
-}
+use common::cli::{dipc, read_json, rows, tmp};
 
 #[test]
 fn simulate_writes_the_documented_columns_one_row_per_step() {
@@ -91,8 +80,7 @@ fn csv_dt_resamples_on_a_uniform_grid() {
         json.to_str().unwrap(),
     ]);
     assert!(out.status.success());
-    let v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let v = read_json(&json);
     let fin = &v["final_state"];
     let last: Vec<f64> = rows[200][1..7].iter().map(|v| v.parse().unwrap()).collect();
     for (key, b) in ["x", "xdot", "th1", "th1dot", "th2", "th2dot"]
@@ -182,8 +170,7 @@ fn swing_up_json_has_the_contract_keys_and_rows_on_both_sides_of_switches() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let v = read_json(&json);
     for key in [
         "E2T",
         "E2_initial",
@@ -315,8 +302,7 @@ fn sweep_cell_matches_simulate(controller: &str, x: &str, y: &str, pick: &str, g
     args.extend(common);
     let out = dipc(&args);
     assert!(out.status.success());
-    let v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let v = read_json(&json);
     for key in [
         "t_lqr",
         "max_abs_u1",
@@ -371,8 +357,7 @@ fn the_baseline_stops_with_a_message_on_a_short_rail() {
     assert_eq!(out.status.code(), Some(3));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("end of the rail"), "{err}");
-    let v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let v = read_json(&json);
     assert_eq!(v["controller"], "cart-energy");
     assert!(v["max_abs_x"].as_f64().unwrap() <= 0.002 + 1e-9);
 }
@@ -415,8 +400,7 @@ fn realism_flags_saturate_stop_at_the_rail_and_mismatch() {
         json.to_str().unwrap(),
     ]);
     assert!(out.status.success());
-    let v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let v = read_json(&json);
     assert!(v["max_abs_u1"].as_f64().unwrap() <= 40.0 && v["max_abs_u2"].as_f64().unwrap() <= 15.0);
     // A rail too short for the stabilisation stops the run: exit 3, one
     // line, and the metrics up to that instant are still written.
@@ -434,8 +418,7 @@ fn realism_flags_saturate_stop_at_the_rail_and_mismatch() {
         err.trim_end().lines().count() == 1 && err.contains("end of the rail"),
         "{err}"
     );
-    let v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let v = read_json(&json);
     assert!(v["failure"].as_str().unwrap().contains("rail") && v["t_end"].as_f64().unwrap() < 6.0);
     assert_one_line_error(
         &dipc(&["simulate", "--believe", "m2=-1"]),
@@ -468,8 +451,7 @@ fn a_diverging_run_rolls_back_and_exits_3() {
         err.contains("diverged") && err.contains("exceeds") && err.contains("rolled back"),
         "{err}"
     );
-    let v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let v = read_json(&json);
     // The last good state is reported, within the bound.
     let fs = &v["final_state"];
     for k in ["x", "xdot", "th1dot", "th2dot"] {

@@ -8,7 +8,7 @@ mod common;
 use std::collections::HashMap;
 use std::process::Output;
 
-use common::cli::{dipc, tmp};
+use common::cli::{dipc, read_json, rows, tmp};
 
 /// The `key=value` pairs of the last stdout line.
 fn summary(out: &Output) -> HashMap<String, String> {
@@ -62,14 +62,12 @@ fn basin_ends_with_the_summary_line_and_writes_a_row_per_start() {
     assert_eq!(s["starts"], "12");
     let stabilised: usize = s["stabilised"].parse().unwrap();
     assert!(stabilised <= 12);
-    let mut r = csv::Reader::from_path(&csv).unwrap();
-    let header: Vec<String> = r.headers().unwrap().iter().map(str::to_owned).collect();
-    let rows: Vec<csv::StringRecord> = r.records().map(Result::unwrap).collect();
+    let (header, rows) = rows(&csv);
     assert_eq!(rows.len(), 12);
     let col = |name: &str| header.iter().position(|h| h == name).unwrap();
     let in_csv = rows
         .iter()
-        .filter(|row| &row[col("stabilised")] == "true")
+        .filter(|row| row[col("stabilised")] == "true")
         .count();
     assert_eq!(in_csv, stabilised, "the CSV and the summary agree");
     // Starts lie in the documented box.
@@ -115,8 +113,7 @@ fn simulate_json_lists_every_catch_and_t_lqr_is_the_first() {
         json.to_str().unwrap(),
     ]);
     assert!(out.status.success());
-    let v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let v = read_json(&json);
     let catches = v["catches"].as_array().expect("catches is a list");
     assert_eq!(catches.len(), 1, "the paper run catches once");
     assert_eq!(catches[0], v["t_lqr"]);
@@ -141,12 +138,10 @@ fn sweep_axes_take_initial_state_components() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let mut r = csv::Reader::from_path(&csv).unwrap();
-    let header: Vec<String> = r.headers().unwrap().iter().map(str::to_owned).collect();
+    let (header, rows) = rows(&csv);
     assert_eq!(&header[..2], ["th1_0", "th2dot0"]);
-    let rows: Vec<csv::StringRecord> = r.records().map(Result::unwrap).collect();
     assert_eq!(rows.len(), 4);
     // Different starts give different runs.
-    let t_lqr: Vec<&str> = rows.iter().map(|row| &row[3]).collect();
+    let t_lqr: Vec<&str> = rows.iter().map(|row| row[3].as_str()).collect();
     assert!(t_lqr.windows(2).any(|w| w[0] != w[1]), "{t_lqr:?}");
 }
