@@ -1,0 +1,80 @@
+//! Share links saved from the app before the single-source redesign
+//! (`tests/data/share_links_v1.txt`, one `NAME #v1&…` per line) must load
+//! unchanged: without a message, into the scenario they describe, and
+//! encode back to the very same text.
+#![cfg(all(feature = "app", not(target_arch = "wasm32")))]
+
+use dipc::app::share::{decode, encode, Shared};
+use dipc::control::{EnergyTarget, Strategy};
+
+const SAVED: &str = include_str!("data/share_links_v1.txt");
+
+fn load(name: &str) -> (Shared, String) {
+    let line = SAVED
+        .lines()
+        .find(|l| l.split_once(' ').is_some_and(|(n, _)| n == name))
+        .unwrap_or_else(|| panic!("no saved link `{name}`"));
+    let link = line.split_once(' ').unwrap().1.to_owned();
+    let (shared, messages) = decode(&link, Shared::default());
+    assert!(messages.is_empty(), "{name}: {messages:?}");
+    (shared, link)
+}
+
+#[test]
+fn every_saved_link_loads_without_a_message_and_encodes_back_to_itself() {
+    let names: Vec<&str> = SAVED
+        .lines()
+        .filter_map(|l| l.split_once(' '))
+        .map(|(n, _)| n)
+        .collect();
+    assert!(names.len() >= 7, "{names:?}");
+    for name in names {
+        let (shared, link) = load(name);
+        assert_eq!(encode(&shared), link, "{name}");
+    }
+}
+
+#[test]
+fn saved_links_restore_what_they_say() {
+    let (d, _) = load("default");
+    assert_eq!(d, Shared::default());
+
+    let (g, _) = load("gains");
+    let scn = &g.scenario;
+    assert_eq!(
+        (scn.gains.k1, scn.gains.alpha, scn.gains.lqr.q[0]),
+        (1.7, 0.15, 30.0)
+    );
+    assert_eq!(
+        (scn.gains.remove_gain, scn.params.m2, scn.params.l1),
+        (2.5, 0.12, 0.41)
+    );
+    assert_eq!(g.speed, 2.0);
+
+    let (c, _) = load("cart-energy");
+    assert_eq!(c.scenario.strategy, Strategy::CartEnergy);
+    assert_eq!(c.scenario.gains.kd, 25.0);
+    assert_eq!(c.scenario.gains.e2_target, EnergyTarget::Custom(0.6));
+
+    let (p, _) = load("preset-PaperPrintedE2t");
+    assert_eq!(p.scenario.gains.e2_target, EnergyTarget::Printed);
+    let (h, _) = load("preset-Hanging");
+    assert_eq!(
+        h.scenario.initial.to_array(),
+        [0.0, 0.0, -std::f64::consts::FRAC_PI_2, 0.0, 0.0, 0.0]
+    );
+
+    let (r, _) = load("realism");
+    let re = &r.scenario.realism;
+    assert_eq!(
+        (re.u1_max, re.u2_max, re.rail_half),
+        (Some(300.0), Some(40.0), Some(0.6))
+    );
+    assert_eq!(re.noise, Some((0.001, 7)));
+    assert_eq!(re.believe, Some([1.1, 0.9, 1.2]));
+    assert_eq!(
+        r.scenario.initial.to_array(),
+        [0.1, -0.2, 1.3, 0.7, -0.4, 2.1]
+    );
+    assert_eq!(r.speed, 0.25);
+}
