@@ -21,11 +21,10 @@ mod cli {
 
     use std::process::ExitCode;
 
-    use args::{Cli, Command};
-    use clap::Parser;
+    use args::Command;
 
     pub fn main() -> ExitCode {
-        let cli = match Cli::try_parse() {
+        let cli = match args::parse() {
             Ok(cli) => cli,
             Err(e) if !e.use_stderr() => {
                 let _ = e.print();

@@ -21,7 +21,10 @@
 
 use std::f64::consts::FRAC_PI_2;
 
-use super::{Controller, Gains, Law, Lqr, Output, SwingUpError, MAX_GUARDS};
+use super::{
+    Controller, GainGroup, Gains, Law, Lqr, Method, MethodSpec, ModeEvent, ModeId, Output,
+    SwingUpError, MAX_GUARDS,
+};
 use crate::model::{energy, wrap_pi, Params, State, Terms};
 
 /// Half-width of LQR's catch region (rad) before pumping resumes.
@@ -30,11 +33,22 @@ const CATCH: f64 = 1.0;
 const ENERGY_TOL: f64 = 0.01;
 
 /// The baseline's modes.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum EnergyMode {
     /// Energy pumping by the cart (u2 = 0).
     Pump,
+    /// LQR about the upright.
     Lqr,
+}
+
+impl EnergyMode {
+    /// The CSV name.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            EnergyMode::Pump => "energy",
+            EnergyMode::Lqr => "lqr",
+        }
+    }
 }
 
 #[derive(Clone, Debug)]
@@ -51,7 +65,12 @@ pub struct CartEnergy {
     mode: EnergyMode,
     t_energy: Option<f64>,
     switches: u64,
+    /// The first [`EVENT_LOG`] switches.
+    events: Vec<ModeEvent>,
 }
+
+/// Switches kept in the event log.
+const EVENT_LOG: usize = 4096;
 
 /// Both links' angles from the vertical, wrapped: the larger one (rad).
 fn from_top(s: &State) -> f64 {
@@ -91,6 +110,7 @@ impl CartEnergy {
             mode,
             t_energy: None,
             switches: 0,
+            events: Vec::new(),
         })
     }
 
@@ -147,7 +167,15 @@ impl CartEnergy {
         -(g.kd * s.xd + g.kx * s.x + self.kv * t.h[0]) / (e + self.kv * t.ainv[0][0])
     }
 
-    fn switch(&mut self, to: EnergyMode) -> bool {
+    fn switch(&mut self, t: f64, to: EnergyMode, reason: &'static str) -> bool {
+        if self.events.len() < EVENT_LOG {
+            self.events.push(ModeEvent {
+                t,
+                from: ModeId::CartEnergy(self.mode),
+                to: ModeId::CartEnergy(to),
+                reason,
+            });
+        }
         self.mode = to;
         self.switches += 1;
         true
@@ -198,18 +226,53 @@ impl Controller for CartEnergy {
         }
         match self.mode {
             EnergyMode::Pump if from_top(s) <= self.gains.catch_angle => {
-                self.switch(EnergyMode::Lqr)
+                self.switch(t, EnergyMode::Lqr, "both links within the catch angle")
             }
-            EnergyMode::Lqr if from_top(s) >= CATCH => self.switch(EnergyMode::Pump),
+            EnergyMode::Lqr if from_top(s) >= CATCH => {
+                self.switch(t, EnergyMode::Pump, "left the catch region")
+            }
             _ => false,
         }
     }
 
-    fn mode(&self) -> &'static str {
-        match self.mode {
-            EnergyMode::Pump => "energy",
-            EnergyMode::Lqr => "lqr",
-        }
+    fn mode(&self) -> ModeId {
+        ModeId::CartEnergy(self.mode)
+    }
+}
+
+/// The cart-energy baseline in the method list.
+pub const METHOD: MethodSpec = MethodSpec {
+    id: "cart-energy",
+    help: "baseline: cart-only energy pumping (Xin 2011, the paper's [12]), u2 = 0, with hand-over to the same LQR",
+    gains: &[GainGroup {
+        heading: "Baseline gains (cart-energy)",
+        open: true,
+        names: &["kx", "kd", "kv_margin", "catch_angle"],
+    }],
+    build: |i| Ok(Box::new(CartEnergy::new(i.params, i.gains, &i.initial)?)),
+};
+
+impl Method for CartEnergy {
+    fn gains(&self) -> &Gains {
+        CartEnergy::gains(self)
+    }
+    fn set_gains(&mut self, gains: Gains) -> Result<(), SwingUpError> {
+        CartEnergy::set_gains(self, gains)
+    }
+    fn t_energy_reached(&self) -> Option<f64> {
+        CartEnergy::t_energy_reached(self)
+    }
+    fn switch_count(&self) -> u64 {
+        CartEnergy::switch_count(self)
+    }
+    fn next_switch(&self) -> &'static str {
+        CartEnergy::next_switch(self)
+    }
+    fn events(&self) -> &[ModeEvent] {
+        &self.events
+    }
+    fn clone_box(&self) -> Box<dyn Method> {
+        Box::new(self.clone())
     }
 }
 

@@ -1,6 +1,8 @@
 //! Gains and choices of the swing-up supervisor, each with unit and default.
 
 use super::lqr::LqrWeights;
+use crate::field;
+use crate::model::field::{self, Field};
 use crate::model::{energy, Params};
 
 /// Which E2T the pumping aims at.
@@ -26,79 +28,108 @@ impl EnergyTarget {
 }
 
 /// Gains of the impulse-momentum swing-up, of the cart-energy baseline, and
-/// of their hand-over to LQR.
+/// of their hand-over to LQR. Defaults, ranges and units: [`FIELDS`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Gains {
     /// k1 of eq. (21) (dimensionless, > 0): link 1's acceleration ratio in
-    /// Case I; larger pumps more per maneuver. Default 1.
+    /// Case I; larger pumps more per maneuver.
     pub k1: f64,
-    /// k2 of eq. (23) (1/s, > 0): decay rate of the cart velocity. Default 1.
+    /// k2 of eq. (23) (1/s, > 0): decay rate of the cart velocity.
     pub k2: f64,
     /// k3 of eq. (31) (1/s, > 0): decay rate of link 1's velocity when
-    /// braking; large means impulsive. Default 1000.
+    /// braking; large means impulsive.
     pub k3: f64,
     /// α (rad, 0 < α < π/2): half-width of link 1's window about the upright.
-    /// Default 0.2.
     pub alpha: f64,
     /// The energy the pumping aims at.
     pub e2_target: EnergyTarget,
     /// LQR weights for the stabilisation about the upright.
     pub lqr: LqrWeights,
     /// |θ̇1| (rad/s) under which link 1 counts as at rest after a brake.
-    /// Default 1e-3.
     pub rest_speed: f64,
     /// Link 2's absolute angle from the vertical (rad) inside which LQR takes
-    /// over. Default 0.1.
+    /// over.
     pub handover_angle: f64,
-    /// Duration of the raise (step 2) manoeuvre (s). Default 2.
+    /// Duration of the raise (step 2) manoeuvre (s).
     pub raise_time: f64,
     /// Removal (recovery): manoeuvres that take energy out of link 2 run
     /// Case I with k1 = −(1 + remove_gain) (dimensionless, > 0): link 2 then
     /// loses ½ m2 l1² remove_gain θ̇1² while link 1 speeds up, and the brake
-    /// loses eq. (19) on top. Default 1.
+    /// loses eq. (19) on top.
     pub remove_gain: f64,
     /// Removal starts when E2 exceeds its target by this fraction of E2T
-    /// (> 0). Default 0.05.
+    /// (> 0).
     pub remove_margin: f64,
     /// Half-length of the rail the catch respects (m, > 0): LQR takes over
-    /// only if its linear prediction keeps |x| within 80 % of it. Default 0.5.
+    /// only if its linear prediction keeps |x| within 80 % of it.
     pub catch_rail: f64,
     /// Baseline: weight of the cart position in its Lyapunov function
-    /// V = ½(E − E*)² + ½ kv ẋ² + ½ kx x² (J²/m², > 0). Default 1.
+    /// V = ½(E − E*)² + ½ kv ẋ² + ½ kx x² (J²/m², > 0).
     pub kx: f64,
     /// Baseline: damping of the cart velocity, V̇ = −kd ẋ² (J²·s/m², > 0).
-    /// Default 40.
     pub kd: f64,
     /// Baseline: kv as a multiple of its lower bound (E* − E_min)(m0 + m1 +
-    /// m2), above which the law has no singularity (> 1). Default 1.2.
+    /// m2), above which the law has no singularity (> 1).
     pub kv_margin: f64,
     /// Baseline: both links' angles from the vertical (rad) inside which LQR
-    /// takes over. Default 0.4.
+    /// takes over.
     pub catch_angle: f64,
 }
 
 impl Default for Gains {
+    /// Every [`FIELDS`] default, aiming at the computed E2T.
     fn default() -> Self {
-        Self {
-            k1: 1.0,
-            k2: 1.0,
-            k3: 1000.0,
-            alpha: 0.2,
+        let zero = Self {
+            k1: 0.0,
+            k2: 0.0,
+            k3: 0.0,
+            alpha: 0.0,
             e2_target: EnergyTarget::Computed,
-            lqr: LqrWeights::default(),
-            rest_speed: 1e-3,
-            handover_angle: 0.1,
-            raise_time: 2.0,
-            remove_gain: 1.0,
-            remove_margin: 0.05,
-            catch_rail: 0.5,
-            kx: 1.0,
-            kd: 40.0,
-            kv_margin: 1.2,
-            catch_angle: 0.4,
-        }
+            lqr: LqrWeights {
+                q: [0.0; 6],
+                r: [0.0; 2],
+            },
+            rest_speed: 0.0,
+            handover_angle: 0.0,
+            raise_time: 0.0,
+            remove_gain: 0.0,
+            remove_margin: 0.0,
+            catch_rail: 0.0,
+            kx: 0.0,
+            kd: 0.0,
+            kv_margin: 0.0,
+            catch_angle: 0.0,
+        };
+        field::defaults(zero, &FIELDS)
     }
 }
+
+/// Every gain: key, label, unit, slider range, scale, default, help.
+#[rustfmt::skip]
+pub const FIELDS: [Field<Gains>; 22] = [
+    field!(Gains, "k1", "k1", "", (0.05, 10.0), Log, 1.0, "eq. (21): link 1's acceleration ratio in Case I", |g| g.k1),
+    field!(Gains, "k2", "k2", "1/s", (0.1, 20.0), Log, 1.0, "eq. (23): cart velocity decay", |g| g.k2),
+    field!(Gains, "k3", "k3", "1/s", (10.0, 1e5), Log, 1000.0, "eq. (31): braking decay of link 1", |g| g.k3),
+    field!(Gains, "alpha", "α", "rad", (0.02, 1.2), Linear, 0.2, "half-width of link 1's window about the upright", |g| g.alpha),
+    field!(Gains, "rest_speed", "rest speed", "rad/s", (1e-5, 0.1), Log, 1e-3, "|θ̇1| under which link 1 counts as at rest after a brake", |g| g.rest_speed),
+    field!(Gains, "handover_angle", "handover angle", "rad", (0.01, 1.0), Linear, 0.1, "link 2 this close to vertical: LQR takes over", |g| g.handover_angle),
+    field!(Gains, "raise_time", "raise time", "s", (0.2, 10.0), Log, 2.0, "duration of the raise (step 2)", |g| g.raise_time),
+    field!(Gains, "q_x", "q_x", "", (0.0, 1e4), Log, 10.0, "state weight (diagonal of Q)", |g| g.lqr.q[0]),
+    field!(Gains, "q_xd", "q_xd", "", (0.0, 1e4), Log, 1.0, "state weight (diagonal of Q)", |g| g.lqr.q[1]),
+    field!(Gains, "q_th1", "q_th1", "", (0.0, 1e4), Log, 100.0, "state weight (diagonal of Q)", |g| g.lqr.q[2]),
+    field!(Gains, "q_th1d", "q_th1d", "", (0.0, 1e4), Log, 1.0, "state weight (diagonal of Q)", |g| g.lqr.q[3]),
+    field!(Gains, "q_th2", "q_th2", "", (0.0, 1e4), Log, 100.0, "state weight (diagonal of Q)", |g| g.lqr.q[4]),
+    field!(Gains, "q_th2d", "q_th2d", "", (0.0, 1e4), Log, 1.0, "state weight (diagonal of Q)", |g| g.lqr.q[5]),
+    field!(Gains, "r_u1", "r_u1", "", (1e-3, 100.0), Log, 1.0, "input weight (diagonal of R)", |g| g.lqr.r[0]),
+    field!(Gains, "r_u2", "r_u2", "", (1e-3, 100.0), Log, 1.0, "input weight (diagonal of R)", |g| g.lqr.r[1]),
+    field!(Gains, "kx", "kx", "J²/m²", (0.01, 500.0), Log, 1.0, "weight of x² in V", |g| g.kx),
+    field!(Gains, "kd", "kd", "J²·s/m²", (0.1, 500.0), Log, 40.0, "V decays as kd·ẋ²", |g| g.kd),
+    field!(Gains, "kv_margin", "kv margin", "", (1.001, 10.0), Log, 1.2, "kv over its no-singularity bound (> 1)", |g| g.kv_margin),
+    field!(Gains, "catch_angle", "catch angle", "rad", (0.01, 1.0), Linear, 0.4, "both links this close to vertical: LQR takes over", |g| g.catch_angle),
+    field!(Gains, "remove_gain", "remove gain", "", (0.1, 10.0), Log, 1.0, "removal runs Case I with k1 = −(1 + this): E2 only falls", |g| g.remove_gain),
+    field!(Gains, "remove_margin", "remove margin", "", (0.01, 0.5), Linear, 0.05, "removal starts this fraction of E2T above the target", |g| g.remove_margin),
+    field!(Gains, "catch_rail", "catch rail", "m", (0.05, 2.0), Linear, 0.5, "LQR catches only if it keeps |x| within 80 % of this", |g| g.catch_rail),
+];
 
 /// A rejected gain, naming the field and the rule.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -119,73 +150,25 @@ pub enum GainError {
 
 impl Gains {
     /// Names accepted by [`Gains::set`] (and the CLI's `--gain NAME=VALUE`).
-    pub const NAMES: [&'static str; 22] = [
-        "k1",
-        "k2",
-        "k3",
-        "alpha",
-        "rest_speed",
-        "handover_angle",
-        "raise_time",
-        "q_x",
-        "q_xd",
-        "q_th1",
-        "q_th1d",
-        "q_th2",
-        "q_th2d",
-        "r_u1",
-        "r_u2",
-        "kx",
-        "kd",
-        "kv_margin",
-        "catch_angle",
-        "remove_gain",
-        "remove_margin",
-        "catch_rail",
-    ];
+    pub const NAMES: [&'static str; FIELDS.len()] = field::names(&FIELDS);
 
-    fn slot(&mut self, name: &str) -> Option<&mut f64> {
-        Some(match name {
-            "k1" => &mut self.k1,
-            "k2" => &mut self.k2,
-            "k3" => &mut self.k3,
-            "alpha" => &mut self.alpha,
-            "rest_speed" => &mut self.rest_speed,
-            "handover_angle" => &mut self.handover_angle,
-            "raise_time" => &mut self.raise_time,
-            "q_x" => &mut self.lqr.q[0],
-            "q_xd" => &mut self.lqr.q[1],
-            "q_th1" => &mut self.lqr.q[2],
-            "q_th1d" => &mut self.lqr.q[3],
-            "q_th2" => &mut self.lqr.q[4],
-            "q_th2d" => &mut self.lqr.q[5],
-            "r_u1" => &mut self.lqr.r[0],
-            "r_u2" => &mut self.lqr.r[1],
-            "kx" => &mut self.kx,
-            "kd" => &mut self.kd,
-            "kv_margin" => &mut self.kv_margin,
-            "catch_angle" => &mut self.catch_angle,
-            "remove_gain" => &mut self.remove_gain,
-            "remove_margin" => &mut self.remove_margin,
-            "catch_rail" => &mut self.catch_rail,
-            _ => return None,
-        })
+    /// The table row of `name`.
+    pub fn field(name: &str) -> Result<&'static Field<Gains>, GainError> {
+        field::find(&FIELDS, name).ok_or_else(|| GainError::Unknown(name.to_owned()))
     }
 
+    /// The gain called `name`.
     pub fn get(&self, name: &str) -> Result<f64, GainError> {
-        let mut g = *self;
-        g.slot(name)
-            .map(|v| *v)
-            .ok_or_else(|| GainError::Unknown(name.to_owned()))
+        Ok((Self::field(name)?.get)(self))
     }
 
+    /// Sets the gain called `name` (validate the set with [`Gains::validate`]).
     pub fn set(&mut self, name: &str, value: f64) -> Result<(), GainError> {
-        *self
-            .slot(name)
-            .ok_or_else(|| GainError::Unknown(name.to_owned()))? = value;
+        (Self::field(name)?.set)(self, value);
         Ok(())
     }
 
+    /// Checks every rule against the plant `p` (for E2T); the first broken is returned.
     pub fn validate(&self, p: &Params) -> Result<(), GainError> {
         for name in Self::NAMES {
             let value = self.get(name).expect("NAMES are all known");

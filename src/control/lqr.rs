@@ -12,8 +12,8 @@ use crate::model::{linear, Params, State};
 type M6 = SMatrix<f64, 6, 6>;
 type M12 = SMatrix<f64, 12, 12>;
 
-/// Diagonal LQR weights. Defaults: Q = diag(10, 1, 100, 1, 100, 1) on
-/// (x, ẋ, θ1, θ̇1, θ2, θ̇2), R = diag(1, 1) on (u1, u2).
+/// Diagonal LQR weights: Q on (x, ẋ, θ1, θ̇1, θ2, θ̇2), R on (u1, u2).
+/// Defaults are the gain table's `q_*` and `r_*` rows.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LqrWeights {
     pub q: [f64; 6],
@@ -22,10 +22,7 @@ pub struct LqrWeights {
 
 impl Default for LqrWeights {
     fn default() -> Self {
-        Self {
-            q: [10.0, 1.0, 100.0, 1.0, 100.0, 1.0],
-            r: [1.0, 1.0],
-        }
+        super::Gains::default().lqr
     }
 }
 

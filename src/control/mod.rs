@@ -7,6 +7,8 @@ mod cart_energy;
 mod gains;
 pub mod laws;
 pub mod lqr;
+mod method;
+mod mode;
 mod open_loop;
 mod raise;
 mod realism;
@@ -14,12 +16,14 @@ mod supervisor;
 mod swing_up;
 
 pub use cart_energy::{CartEnergy, EnergyMode};
-pub use gains::{EnergyTarget, GainError, Gains};
+pub use gains::{EnergyTarget, GainError, Gains, FIELDS as GAIN_FIELDS};
 pub use lqr::{Lqr, LqrError, LqrWeights};
+pub use method::{GainGroup, Method, MethodInput, MethodSpec, Strategy};
+pub use mode::ModeId;
 pub use open_loop::{Constant, Passive};
 pub use raise::RaisePlan;
-pub use realism::{Noise, Realism, RealismError, Realistic};
-pub use supervisor::{Strategy, Supervisor};
+pub use realism::{Belief, Noise, NoiseSpec, Realism, RealismError, Realistic};
+pub use supervisor::Supervisor;
 pub use swing_up::{Maneuver, Mode, ModeEvent, SwingUp, SwingUpError, ENERGY_CAP};
 
 use crate::model::{State, Terms};
@@ -106,8 +110,8 @@ pub trait Controller {
         false
     }
 
-    /// The current mode's name (the CSV's `mode` column).
-    fn mode(&self) -> &'static str;
+    /// The current mode (its name is the CSV's `mode` column).
+    fn mode(&self) -> ModeId;
 
     /// Why the run must stop (e.g. the cart hit the end of the rail).
     fn failure(&self) -> Option<&str> {

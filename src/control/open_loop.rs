@@ -1,6 +1,7 @@
-//! Open-loop inputs: none at all, or constant.
+//! Open-loop inputs: none at all, or constant; also as methods, so that
+//! `dipc simulate --controller none|constant` runs through the same seam.
 
-use super::{Controller, Law, Output};
+use super::{Controller, Gains, Law, Method, MethodSpec, ModeId, Output, SwingUpError};
 use crate::model::State;
 
 /// The unforced plant.
@@ -15,8 +16,8 @@ impl Controller for Passive {
         }
     }
 
-    fn mode(&self) -> &'static str {
-        "none"
+    fn mode(&self) -> ModeId {
+        ModeId::Passive
     }
 }
 
@@ -37,7 +38,70 @@ impl Controller for Constant {
         }
     }
 
-    fn mode(&self) -> &'static str {
-        "constant"
+    fn mode(&self) -> ModeId {
+        ModeId::Constant
     }
 }
+
+/// An open loop with the gains it was given (it reads none of them).
+#[derive(Clone, Debug)]
+pub struct OpenLoop<C> {
+    inner: C,
+    gains: Gains,
+}
+
+impl<C: Controller> Controller for OpenLoop<C> {
+    fn output(&self, t: f64, s: &State) -> Output {
+        self.inner.output(t, s)
+    }
+
+    fn mode(&self) -> ModeId {
+        self.inner.mode()
+    }
+}
+
+impl<C: Controller + Clone + Send + Sync + std::fmt::Debug + 'static> Method for OpenLoop<C> {
+    fn gains(&self) -> &Gains {
+        &self.gains
+    }
+    fn set_gains(&mut self, gains: Gains) -> Result<(), SwingUpError> {
+        self.gains = gains;
+        Ok(())
+    }
+    fn switch_count(&self) -> u64 {
+        0
+    }
+    fn next_switch(&self) -> &'static str {
+        "nothing: the inputs never change"
+    }
+    fn clone_box(&self) -> Box<dyn Method> {
+        Box::new(self.clone())
+    }
+}
+
+/// No input, as a method (`none`).
+pub const PASSIVE: MethodSpec = MethodSpec {
+    id: "none",
+    help: "no input: the passive plant",
+    gains: &[],
+    build: |i| {
+        Ok(Box::new(OpenLoop {
+            inner: Passive,
+            gains: i.gains,
+        }))
+    },
+};
+
+/// Constant inputs, as a method (`constant`).
+pub const CONSTANT: MethodSpec = MethodSpec {
+    id: "constant",
+    help: "constant inputs --u1 and --u2",
+    gains: &[],
+    build: |i| {
+        let [u1, u2] = i.inputs;
+        Ok(Box::new(OpenLoop {
+            inner: Constant { u1, u2 },
+            gains: i.gains,
+        }))
+    },
+};

@@ -10,25 +10,36 @@
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::{Controller, Output, MAX_GUARDS};
-use crate::model::{State, Terms};
+use super::{Controller, ModeId, Output, MAX_GUARDS};
+use crate::model::{Params, State, Terms, PARAM_FIELDS};
 
 /// Sinusoids per noisy state component.
 const TONES: usize = 12;
 /// Frequency band of the noise (Hz).
 const BAND: (f64, f64) = (2.0, 40.0);
 
+/// What noise to add: its size and seed (the tones follow from the seed).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NoiseSpec {
+    /// Standard deviation per state component [x, ẋ, θ1, θ̇1, θ2, θ̇2].
+    pub sigma: [f64; 6],
+    /// The same seed gives the same noise on every target.
+    pub seed: u64,
+}
+
 /// Seeded, smooth measurement noise.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Noise {
     /// Standard deviation per state component [x, ẋ, θ1, θ̇1, θ2, θ̇2].
     pub sigma: [f64; 6],
+    /// The seed the tones were drawn from.
     pub seed: u64,
     /// (angular frequency rad/s, phase rad) per component and tone.
     tones: [[(f64, f64); TONES]; 6],
 }
 
 impl Noise {
+    /// Draws the tones of `seed`.
     pub fn new(sigma: [f64; 6], seed: u64) -> Self {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let mut uniform = move || (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
@@ -59,8 +70,20 @@ impl Noise {
     }
 }
 
+/// What the controller believes one plant parameter to be.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum Belief {
+    /// The plant's value.
+    #[default]
+    Same,
+    /// The plant's value times this factor (the app's mass sliders).
+    Scale(f64),
+    /// This value, whatever the plant's (the CLI's `--believe`).
+    Value(f64),
+}
+
 /// What is made realistic. Every field off by default.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Realism {
     /// |u1| limit (N).
     pub u1_max: Option<f64>,
@@ -68,7 +91,11 @@ pub struct Realism {
     pub u2_max: Option<f64>,
     /// Half-length of the rail (m): the run fails when |x| reaches it.
     pub rail_half: Option<f64>,
-    pub noise: Option<Noise>,
+    /// Measurement noise on the states the controller sees.
+    pub noise: Option<NoiseSpec>,
+    /// Model mismatch: per row of the parameter table, what the controller
+    /// believes.
+    pub believe: [Belief; PARAM_FIELDS.len()],
 }
 
 /// A rejected realism setting, naming the field.
@@ -81,6 +108,26 @@ pub enum RealismError {
 }
 
 impl Realism {
+    /// The model the controller believes, given the plant's.
+    pub fn believed(&self, plant: &Params) -> Params {
+        let mut p = *plant;
+        for (f, b) in PARAM_FIELDS.iter().zip(self.believe) {
+            match b {
+                Belief::Same => {}
+                Belief::Scale(k) => (f.set)(&mut p, (f.get)(plant) * k),
+                Belief::Value(v) => (f.set)(&mut p, v),
+            }
+        }
+        p
+    }
+
+    /// Whether the controller's model differs from the plant by choice.
+    pub fn mismatched(&self) -> bool {
+        self.believe.iter().any(|b| *b != Belief::Same)
+    }
+
+    /// Checks limits and noise (the believed model is checked where it is
+    /// built, as a parameter set).
     pub fn validate(&self) -> Result<(), RealismError> {
         for (field, v) in [
             ("u1_max", self.u1_max),
@@ -102,8 +149,12 @@ impl Realism {
 /// A controller seen through [`Realism`].
 #[derive(Clone, Debug)]
 pub struct Realistic<C> {
+    /// The controller, which sees measured states.
     pub inner: C,
+    /// What is made realistic.
     pub realism: Realism,
+    /// The noise of `realism.noise`, its tones drawn once.
+    noise: Option<Noise>,
     failure: Option<String>,
 }
 
@@ -114,12 +165,13 @@ impl<C: Controller> Realistic<C> {
         Ok(Self {
             inner,
             realism,
+            noise: realism.noise.map(|n| Noise::new(n.sigma, n.seed)),
             failure: None,
         })
     }
 
     fn measured(&self, t: f64, s: &State) -> State {
-        match &self.realism.noise {
+        match &self.noise {
             Some(n) => n.apply(t, s),
             None => *s,
         }
@@ -181,7 +233,7 @@ impl<C: Controller> Controller for Realistic<C> {
         self.inner.update(t, &m)
     }
 
-    fn mode(&self) -> &'static str {
+    fn mode(&self) -> ModeId {
         self.inner.mode()
     }
 

@@ -1,150 +1,72 @@
-//! Either swing-up strategy behind one type, so the CLI, the sweep and the
-//! app run and report both through the same code.
+//! Any method behind one type, so the CLI, the sweep and the app run and
+//! report every method through the same code.
 
-use super::{CartEnergy, Controller, Gains, Maneuver, Output, SwingUp, SwingUpError, MAX_GUARDS};
-use crate::model::{Params, State, Terms};
+use super::{Controller, Method, MethodInput, ModeId, Output, Strategy, SwingUpError, MAX_GUARDS};
+use crate::model::{State, Terms};
 
-/// Which swing-up runs.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
-pub enum Strategy {
-    /// The paper's impulse-momentum method (both inputs).
-    #[default]
-    SwingUp,
-    /// The cart-only energy-pumping baseline (u2 = 0 until LQR).
-    CartEnergy,
+/// A running method and which one it is.
+#[derive(Debug)]
+pub struct Supervisor {
+    strategy: Strategy,
+    method: Box<dyn Method>,
 }
 
-impl Strategy {
-    pub const ALL: [Strategy; 2] = [Strategy::SwingUp, Strategy::CartEnergy];
-
-    /// The CLI's `--controller` value.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Strategy::SwingUp => "swing-up",
-            Strategy::CartEnergy => "cart-energy",
+impl Clone for Supervisor {
+    fn clone(&self) -> Self {
+        Self {
+            strategy: self.strategy,
+            method: self.method.clone_box(),
         }
     }
-}
-
-/// A running swing-up of either strategy.
-#[derive(Clone, Debug)]
-pub enum Supervisor {
-    SwingUp(SwingUp),
-    CartEnergy(CartEnergy),
 }
 
 impl Supervisor {
-    pub fn new(
-        strategy: Strategy,
-        params: Params,
-        gains: Gains,
-        s0: &State,
-    ) -> Result<Self, SwingUpError> {
-        Ok(match strategy {
-            Strategy::SwingUp => Supervisor::SwingUp(SwingUp::new(params, gains, s0)?),
-            Strategy::CartEnergy => Supervisor::CartEnergy(CartEnergy::new(params, gains, s0)?),
+    /// Builds `strategy` for `input` (validating its gains and model).
+    pub fn new(strategy: Strategy, input: &MethodInput) -> Result<Self, SwingUpError> {
+        Ok(Self {
+            strategy,
+            method: strategy.build(input)?,
         })
     }
 
+    /// Which method runs.
     pub fn strategy(&self) -> Strategy {
-        match self {
-            Supervisor::SwingUp(_) => Strategy::SwingUp,
-            Supervisor::CartEnergy(_) => Strategy::CartEnergy,
-        }
+        self.strategy
     }
 
-    pub fn gains(&self) -> &Gains {
-        match self {
-            Supervisor::SwingUp(c) => c.gains(),
-            Supervisor::CartEnergy(c) => c.gains(),
-        }
+    /// The method itself: gains, energy target, events, next switch.
+    pub fn method(&self) -> &dyn Method {
+        self.method.as_ref()
     }
 
     /// New gains from now on, keeping the mode.
-    pub fn set_gains(&mut self, gains: Gains) -> Result<(), SwingUpError> {
-        match self {
-            Supervisor::SwingUp(c) => c.set_gains(gains),
-            Supervisor::CartEnergy(c) => c.set_gains(gains),
-        }
-    }
-
-    /// The impulse-momentum supervisor, if that is what runs.
-    pub fn swing_up(&self) -> Option<&SwingUp> {
-        match self {
-            Supervisor::SwingUp(c) => Some(c),
-            Supervisor::CartEnergy(_) => None,
-        }
-    }
-
-    /// Rest-to-rest manoeuvres (none for the baseline).
-    pub fn maneuvers(&self) -> &[Maneuver] {
-        self.swing_up().map_or(&[], |c| c.maneuvers())
-    }
-
-    /// When the energy test was first met: E2 − |ΔE2| ≥ E2T for the
-    /// swing-up, the total energy within 1 % of E* for the baseline.
-    pub fn t_energy_reached(&self) -> Option<f64> {
-        match self {
-            Supervisor::SwingUp(c) => c.t_energy_reached(),
-            Supervisor::CartEnergy(c) => c.t_energy_reached(),
-        }
-    }
-
-    /// E2T of the swing-up (the E2 plot's target line); `None` for the
-    /// baseline, which aims at the total energy E* instead.
-    pub fn e2_target(&self) -> Option<f64> {
-        self.swing_up().map(|c| c.e2_target())
-    }
-
-    /// Mode switches so far.
-    pub fn switch_count(&self) -> u64 {
-        match self {
-            Supervisor::SwingUp(c) => c.event_count(),
-            Supervisor::CartEnergy(c) => c.switch_count(),
-        }
-    }
-
-    /// What ends the current mode, in words.
-    pub fn next_switch(&self) -> &'static str {
-        match self {
-            Supervisor::SwingUp(c) => c.next_switch(),
-            Supervisor::CartEnergy(c) => c.next_switch(),
-        }
-    }
-
-    fn inner(&self) -> &dyn Controller {
-        match self {
-            Supervisor::SwingUp(c) => c,
-            Supervisor::CartEnergy(c) => c,
-        }
+    pub fn set_gains(&mut self, gains: super::Gains) -> Result<(), SwingUpError> {
+        self.method.set_gains(gains)
     }
 }
 
 impl Controller for Supervisor {
     fn output(&self, t: f64, s: &State) -> Output {
-        self.inner().output(t, s)
+        self.method.output(t, s)
     }
 
     fn output_given(&self, t: f64, s: &State, plant: &Terms) -> Output {
-        self.inner().output_given(t, s, plant)
+        self.method.output_given(t, s, plant)
     }
 
     fn guards(&self, t: f64, s: &State) -> [f64; MAX_GUARDS] {
-        self.inner().guards(t, s)
+        self.method.guards(t, s)
     }
 
     fn update(&mut self, t: f64, s: &State) -> bool {
-        match self {
-            Supervisor::SwingUp(c) => c.update(t, s),
-            Supervisor::CartEnergy(c) => c.update(t, s),
-        }
+        self.method.update(t, s)
     }
 
-    fn mode(&self) -> &'static str {
-        self.inner().mode()
+    fn mode(&self) -> ModeId {
+        self.method.mode()
     }
 
     fn failure(&self) -> Option<&str> {
-        self.inner().failure()
+        self.method.failure()
     }
 }

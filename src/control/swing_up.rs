@@ -60,7 +60,10 @@
 use std::f64::consts::FRAC_PI_2;
 
 use super::laws;
-use super::{Controller, Gains, Law, Lqr, Output, RaisePlan, MAX_GUARDS};
+use super::{
+    Controller, GainGroup, Gains, Law, Lqr, Method, MethodSpec, ModeId, Output, RaisePlan,
+    MAX_GUARDS,
+};
 use crate::model::{energy, impulse, wrap_pi, Params, State, Terms};
 
 /// Decay rate (1/s) of the cart's velocity while link 1 is stopped.
@@ -125,9 +128,13 @@ impl Mode {
 /// A mode switch, with the reason it happened.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ModeEvent {
+    /// When (s).
     pub t: f64,
-    pub from: Mode,
-    pub to: Mode,
+    /// The mode left.
+    pub from: ModeId,
+    /// The mode entered.
+    pub to: ModeId,
+    /// Why, in words.
     pub reason: &'static str,
 }
 
@@ -412,8 +419,8 @@ impl SwingUp {
     fn switch(&mut self, t: f64, to: Mode, reason: &'static str) -> bool {
         let ev = ModeEvent {
             t,
-            from: self.mode,
-            to,
+            from: ModeId::SwingUp(self.mode),
+            to: ModeId::SwingUp(to),
             reason,
         };
         if self.events.len() < EVENT_LOG {
@@ -801,7 +808,64 @@ impl Controller for SwingUp {
         }
     }
 
-    fn mode(&self) -> &'static str {
-        self.mode.as_str()
+    fn mode(&self) -> ModeId {
+        ModeId::SwingUp(self.mode)
+    }
+}
+
+/// The impulse-momentum swing-up in the method list.
+pub const METHOD: MethodSpec = MethodSpec {
+    id: "swing-up",
+    help: "the paper's impulse-momentum swing-up with LQR hand-over",
+    gains: &[
+        GainGroup {
+            heading: "Swing-up gains",
+            open: true,
+            names: &["k1", "k2", "k3", "alpha"],
+        },
+        GainGroup {
+            heading: "Recovery (after a push)",
+            open: false,
+            names: &["remove_gain", "remove_margin", "catch_rail"],
+        },
+        GainGroup {
+            heading: "Switching",
+            open: false,
+            names: &["rest_speed", "handover_angle", "raise_time"],
+        },
+    ],
+    build: |i| Ok(Box::new(SwingUp::new(i.params, i.gains, &i.initial)?)),
+};
+
+impl Method for SwingUp {
+    fn gains(&self) -> &Gains {
+        SwingUp::gains(self)
+    }
+    fn set_gains(&mut self, gains: Gains) -> Result<(), SwingUpError> {
+        SwingUp::set_gains(self, gains)
+    }
+    fn e2_target(&self) -> Option<f64> {
+        Some(SwingUp::e2_target(self))
+    }
+    fn t_energy_reached(&self) -> Option<f64> {
+        SwingUp::t_energy_reached(self)
+    }
+    fn switch_count(&self) -> u64 {
+        self.event_count()
+    }
+    fn next_switch(&self) -> &'static str {
+        SwingUp::next_switch(self)
+    }
+    fn events(&self) -> &[ModeEvent] {
+        SwingUp::events(self)
+    }
+    fn maneuvers(&self) -> &[Maneuver] {
+        SwingUp::maneuvers(self)
+    }
+    fn as_swing_up(&self) -> Option<&SwingUp> {
+        Some(self)
+    }
+    fn clone_box(&self) -> Box<dyn Method> {
+        Box::new(self.clone())
     }
 }

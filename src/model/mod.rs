@@ -7,6 +7,7 @@
 
 pub mod dynamics;
 pub mod energy;
+pub mod field;
 pub mod impulse;
 pub mod kinematics;
 pub mod linear;
@@ -15,6 +16,7 @@ mod state;
 mod trig;
 
 pub use dynamics::Terms;
-pub use params::{ParamError, Params};
-pub use state::State;
+pub use field::{Field, Scale};
+pub use params::{ParamError, Params, FIELDS as PARAM_FIELDS};
+pub use state::{State, FIELDS as STATE_FIELDS};
 pub use trig::{wrap_pi, Trig};

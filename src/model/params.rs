@@ -1,31 +1,35 @@
 //! Physical parameters of the DIPC, with units, defaults and validation.
 
+use super::field::{self, Field};
+use crate::field;
+
 /// Masses, lengths and inertias of cart and links, and gravity (SI units).
 ///
-/// The default is the paper's Section VI set (from Rubi et al.). The paper
-/// does not print l2; only drawing uses it, and the default is l2 = 2·d2.
+/// The default is the paper's Section VI set (from Rubi et al., see
+/// [`FIELDS`] for every value). The paper does not print l2; only drawing
+/// uses it, and the default is l2 = 2·d2.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Params {
-    /// Cart mass m0 (kg). Default 1.1.
+    /// Cart mass m0 (kg).
     pub m0: f64,
-    /// Link 1 mass m1 (kg). Default 0.2.
+    /// Link 1 mass m1 (kg).
     pub m1: f64,
-    /// Link 2 mass m2 (kg). Default 0.1.
+    /// Link 2 mass m2 (kg).
     pub m2: f64,
-    /// Link 1 length l1, cart pivot to joint 2 (m). Default 0.395 (the
-    /// garbled "I2 = 0.395 m" of the paper).
+    /// Link 1 length l1, cart pivot to joint 2 (m); the paper's garbled
+    /// "I2 = 0.395 m".
     pub l1: f64,
-    /// Link 2 length l2 (m), for drawing only. Default 2·d2 = 0.474.
+    /// Link 2 length l2 (m), for drawing only.
     pub l2: f64,
-    /// Distance from the cart pivot to link 1's centre of mass d1 (m). Default 0.312.
+    /// Distance from the cart pivot to link 1's centre of mass d1 (m).
     pub d1: f64,
-    /// Distance from joint 2 to link 2's centre of mass d2 (m). Default 0.237.
+    /// Distance from joint 2 to link 2's centre of mass d2 (m).
     pub d2: f64,
-    /// Link 1 inertia about its centre of mass I1 (kg·m²). Default 0.0028392.
+    /// Link 1 inertia about its centre of mass I1 (kg·m²).
     pub i1: f64,
-    /// Link 2 inertia about its centre of mass I2 (kg·m²). Default 0.00166427.
+    /// Link 2 inertia about its centre of mass I2 (kg·m²).
     pub i2: f64,
-    /// Gravitational acceleration g (m/s²), acting along −Y. Default 9.81.
+    /// Gravitational acceleration g (m/s²), acting along −Y.
     pub g: f64,
 }
 
@@ -57,61 +61,62 @@ pub enum ParamError {
     NotPositiveDefinite(f64),
 }
 
+/// Every parameter: key, label, unit, slider range, scale, default, help.
+/// The defaults are the paper's Section VI set (from Rubi et al.).
+#[rustfmt::skip]
+pub const FIELDS: [Field<Params>; 10] = [
+    field!(Params, "m0", "m0", "kg", (0.05, 5.0), Log, 1.1, "cart mass", |p| p.m0),
+    field!(Params, "m1", "m1", "kg", (0.01, 2.0), Log, 0.2, "link 1 mass", |p| p.m1),
+    field!(Params, "m2", "m2", "kg", (0.01, 2.0), Log, 0.1, "link 2 mass", |p| p.m2),
+    field!(Params, "l1", "l1", "m", (0.05, 1.5), Linear, 0.395, "link 1 length (pivot to joint 2)", |p| p.l1),
+    field!(Params, "l2", "l2", "m", (0.05, 1.5), Linear, 2.0 * 0.237, "link 2 length (drawing only)", |p| p.l2),
+    field!(Params, "d1", "d1", "m", (0.01, 1.5), Linear, 0.312, "pivot to link 1's centre of mass (≤ l1)", |p| p.d1),
+    field!(Params, "d2", "d2", "m", (0.01, 1.5), Linear, 0.237, "joint 2 to link 2's centre of mass (≤ l2)", |p| p.d2),
+    field!(Params, "I1", "I1", "kg·m²", (1e-5, 0.1), Log, 0.0028392, "link 1 inertia about its centre of mass", |p| p.i1),
+    field!(Params, "I2", "I2", "kg·m²", (1e-5, 0.1), Log, 0.00166427, "link 2 inertia about its centre of mass", |p| p.i2),
+    field!(Params, "g", "g", "m/s²", (0.0, 20.0), Linear, 9.81, "gravity", |p| p.g),
+];
+
 impl Params {
     /// Names accepted by [`Params::set`] and the CLI's `--param NAME=VALUE`.
-    pub const NAMES: [&'static str; 10] =
-        ["m0", "m1", "m2", "l1", "l2", "d1", "d2", "I1", "I2", "g"];
+    pub const NAMES: [&'static str; FIELDS.len()] = field::names(&FIELDS);
 
-    /// The paper's Section VI parameters.
+    /// The paper's Section VI parameters: every [`FIELDS`] default.
     pub fn paper() -> Self {
-        Self {
-            m0: 1.1,
-            m1: 0.2,
-            m2: 0.1,
-            l1: 0.395,
-            l2: 2.0 * 0.237,
-            d1: 0.312,
-            d2: 0.237,
-            i1: 0.0028392,
-            i2: 0.00166427,
-            g: 9.81,
-        }
+        let zero = Self {
+            m0: 0.0,
+            m1: 0.0,
+            m2: 0.0,
+            l1: 0.0,
+            l2: 0.0,
+            d1: 0.0,
+            d2: 0.0,
+            i1: 0.0,
+            i2: 0.0,
+            g: 0.0,
+        };
+        field::defaults(zero, &FIELDS)
+    }
+
+    /// The table row of `name` (`i1`/`i2` also accepted for I1/I2).
+    pub fn field(name: &str) -> Result<&'static Field<Params>, ParamError> {
+        let canonical = match name {
+            "i1" => "I1",
+            "i2" => "I2",
+            n => n,
+        };
+        field::find(&FIELDS, canonical).ok_or_else(|| ParamError::Unknown(name.to_owned()))
     }
 
     /// The field called `name` (as in [`Params::NAMES`]; `i1`/`i2` also accepted).
     pub fn get(&self, name: &str) -> Result<f64, ParamError> {
-        Ok(match name {
-            "m0" => self.m0,
-            "m1" => self.m1,
-            "m2" => self.m2,
-            "l1" => self.l1,
-            "l2" => self.l2,
-            "d1" => self.d1,
-            "d2" => self.d2,
-            "I1" | "i1" => self.i1,
-            "I2" | "i2" => self.i2,
-            "g" => self.g,
-            _ => return Err(ParamError::Unknown(name.to_owned())),
-        })
+        Ok((Self::field(name)?.get)(self))
     }
 
     /// Sets the field called `name`. Does not validate the whole set: call
     /// [`Params::validate`] once all fields are set.
     pub fn set(&mut self, name: &str, value: f64) -> Result<(), ParamError> {
-        let slot = match name {
-            "m0" => &mut self.m0,
-            "m1" => &mut self.m1,
-            "m2" => &mut self.m2,
-            "l1" => &mut self.l1,
-            "l2" => &mut self.l2,
-            "d1" => &mut self.d1,
-            "d2" => &mut self.d2,
-            "I1" | "i1" => &mut self.i1,
-            "I2" | "i2" => &mut self.i2,
-            "g" => &mut self.g,
-            _ => return Err(ParamError::Unknown(name.to_owned())),
-        };
-        *slot = value;
+        (Self::field(name)?.set)(self, value);
         Ok(())
     }
 

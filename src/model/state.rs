@@ -1,6 +1,21 @@
 //! The 6-state vector s = [x, ẋ, θ1, θ̇1, θ2, θ̇2] in SI units.
 
-use std::f64::consts::{FRAC_PI_2, PI};
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
+
+use super::field::{self, Field};
+use crate::field;
+
+/// The initial state's components as sweep axes and sliders. Defaults are
+/// the paper's eq. (34) start ([`State::paper_initial`]).
+#[rustfmt::skip]
+pub const FIELDS: [Field<State>; 6] = [
+    field!(State, "x0", "x0", "m", (-1.0, 1.0), Linear, 0.0, "cart position", |s| s.x),
+    field!(State, "xdot0", "xdot0", "m/s", (-3.0, 3.0), Linear, 0.0, "cart velocity", |s| s.xd),
+    field!(State, "th1_0", "th1_0", "rad", (-TAU, TAU), Linear, 1.45, "link 1 angle from +X (π/2 is up)", |s| s.th1),
+    field!(State, "th1dot0", "th1dot0", "rad/s", (-10.0, 10.0), Linear, 0.0, "link 1 angular velocity", |s| s.th1d),
+    field!(State, "th2_0", "th2_0", "rad", (-TAU, TAU), Linear, -2.0 * PI / 3.0, "link 2 angle relative to link 1", |s| s.th2),
+    field!(State, "th2dot0", "th2dot0", "rad/s", (-20.0, 20.0), Linear, 0.0, "link 2 relative angular velocity", |s| s.th2d),
+];
 
 /// Cart position and velocity, link angles and angular velocities.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -20,9 +35,12 @@ pub struct State {
 }
 
 impl State {
-    /// The initial state of the paper's Section VI, eq. (34).
+    /// Names of the initial state's components (sweep axes), in state order.
+    pub const NAMES: [&'static str; 6] = field::names(&FIELDS);
+
+    /// The initial state of the paper's Section VI, eq. (34): every [`FIELDS`] default.
     pub fn paper_initial() -> Self {
-        Self::from_array([0.0, 0.0, 1.45, 0.0, -2.0 * PI / 3.0, 0.0])
+        field::defaults(Self::default(), &FIELDS)
     }
 
     /// Both links hanging at rest below the cart.

@@ -6,7 +6,8 @@
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::sweep::{outcome, Base, Outcome};
+use super::sweep::{outcome, Outcome};
+use super::Scenario;
 use crate::model::{energy, State};
 
 /// The box starts are drawn from: angles anywhere, |x| ≤ x, |ẋ| ≤ xd,
@@ -88,8 +89,8 @@ pub fn runaway_level(e2_start: f64, e2_target: f64) -> f64 {
 }
 
 /// Runs `base` from `start` (the base's own initial state is replaced).
-pub fn run_from(base: &Base, start: State) -> BasinRun {
-    let b = Base {
+pub fn run_from(base: &Scenario, start: State) -> BasinRun {
+    let b = Scenario {
         initial: start,
         ..*base
     };

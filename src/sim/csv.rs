@@ -8,7 +8,7 @@ use std::fmt::Write as _;
 use std::io::Write;
 
 use super::Sample;
-use crate::control::Law;
+use crate::control::{EnergyMode, Law, Mode, ModeId};
 use crate::model::State;
 
 /// The header, in order.
@@ -43,7 +43,7 @@ impl<W: Write> CsvWriter<W> {
             shortest(&mut self.buf, v);
             self.inner.write_field(&self.buf)?;
         }
-        self.inner.write_field(s.mode)?;
+        self.inner.write_field(s.mode.as_str())?;
         self.inner.write_field(s.law.as_str())?;
         self.inner.write_record(None::<&[u8]>)
     }
@@ -68,12 +68,6 @@ pub fn shortest(buf: &mut String, v: f64) {
         let _ = write!(buf, "{v:e}");
     }
 }
-
-/// Every mode name a controller writes (the `mode` column).
-pub const MODES: [&str; 12] = [
-    "none", "constant", "stop", "raise", "hold", "pump+", "pump-", "remove", "brake", "final",
-    "lqr", "energy",
-];
 
 /// A bad CSV file, naming the row (1 is the header) and the column.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -125,9 +119,7 @@ pub fn read(bytes: &[u8]) -> Result<Vec<Sample>, ReadError> {
         if out.last().is_some_and(|p| nums[0] < p.t) {
             return Err(err(row, "t", "time goes backwards".into()));
         }
-        let mode = MODES
-            .into_iter()
-            .find(|m| *m == field(10))
+        let mode = ModeId::parse(field(10))
             .ok_or_else(|| err(row, "mode", format!("unknown mode `{}`", field(10))))?;
         let law = Law::ALL
             .into_iter()
@@ -145,6 +137,13 @@ pub fn read(bytes: &[u8]) -> Result<Vec<Sample>, ReadError> {
     if out.is_empty() {
         return Err(err(2, "-", "no data rows".into()));
     }
+    // `lqr` is shared: in the baseline's trajectory it is the baseline's.
+    if out.iter().any(|s| matches!(s.mode, ModeId::CartEnergy(_))) {
+        let swing_up_lqr = ModeId::SwingUp(Mode::Lqr);
+        for s in out.iter_mut().filter(|s| s.mode == swing_up_lqr) {
+            s.mode = ModeId::CartEnergy(EnergyMode::Lqr);
+        }
+    }
     Ok(out)
 }
 
@@ -158,7 +157,7 @@ mod tests {
             state: State::from_array([0.1, -0.2, 1.45, 1e-300, -2.0943951023931953, 3.0]),
             u: [1.0 / 3.0, -7e9],
             e2: 0.123456789,
-            mode: "pump+",
+            mode: ModeId::SwingUp(Mode::PumpCcw),
             law: Law::Case1,
         }
     }

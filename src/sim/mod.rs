@@ -7,11 +7,13 @@ pub mod dopri5;
 pub mod metrics;
 pub mod rk4;
 pub mod run;
+mod scenario;
 mod simulation;
 pub mod sweep;
 mod trace;
 
 pub use dopri5::{Dense, Options, SolveError, Stats};
 pub use metrics::Metrics;
+pub use scenario::{Preset, Run, Scenario, ScenarioError};
 pub use simulation::{SimError, Simulation, StepInfo};
 pub use trace::{Sample, Trace};

@@ -1,26 +1,24 @@
-//! Gain sweeps: a grid over two gains or parameters, each cell a full
-//! swing-up run (either strategy) through [`super::run::run`] — the code path of `dipc
-//! simulate`, so a cell's metrics equal a single run's exactly.
-
-use crate::control::{Gains, Strategy, Supervisor};
-use crate::model::{Params, State};
+//! Gain sweeps: a grid over two gains, parameters or initial-state
+//! components of a [`Scenario`], each cell a full run through
+//! [`super::run::run`] — the code path of `dipc simulate`, so a cell's
+//! metrics equal a single run's exactly.
 
 use super::run::{run, Rows};
-use super::{Metrics, Options, Simulation};
+use super::{Metrics, Scenario};
 
 /// Why a sweep could not be set up.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum SweepError {
+    /// Not `NAME=FROM:TO:N`.
     #[error("axis `{0}`: expected NAME=FROM:TO:N")]
     Syntax(String),
+    /// FROM, TO or N out of range.
     #[error("axis `{0}`: FROM, TO must be finite numbers and N an integer from 1 to 1000")]
     Range(String),
-    #[error("`{0}` is neither a gain nor a parameter, nor an initial-state component ({states})", states = INITIAL_NAMES.join(", "))]
-    Unknown(String),
+    /// NAME is nothing a scenario has.
+    #[error(transparent)]
+    Unknown(#[from] super::ScenarioError),
 }
-
-/// Sweep names of the initial state's components, in state order.
-pub const INITIAL_NAMES: [&str; 6] = ["x0", "xdot0", "th1_0", "th1dot0", "th2_0", "th2dot0"];
 
 /// One axis of the grid: N values from FROM to TO inclusive.
 #[derive(Clone, Debug, PartialEq)]
@@ -51,12 +49,7 @@ impl Axis {
             return Err(range());
         }
         let name = name.trim().to_owned();
-        if Gains::default().get(&name).is_err()
-            && Params::paper().get(&name).is_err()
-            && !INITIAL_NAMES.contains(&name.as_str())
-        {
-            return Err(SweepError::Unknown(name));
-        }
+        Scenario::default().get(&name)?;
         Ok(Self { name, from, to, n })
     }
 
@@ -67,18 +60,6 @@ impl Axis {
             self.from + (self.to - self.from) * i as f64 / (self.n - 1) as f64
         }
     }
-}
-
-/// The starting point every cell shares.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Base {
-    pub strategy: Strategy,
-    pub params: Params,
-    pub gains: Gains,
-    pub initial: State,
-    pub t_end: f64,
-    /// Grid spacing of the "sampled" peaks (s).
-    pub peak_dt: f64,
 }
 
 /// The result of one cell.
@@ -93,18 +74,7 @@ pub struct Cell {
     pub error: Option<String>,
 }
 
-/// Sets the gain, parameter or initial-state component `name` of `base`.
-pub fn apply(base: &mut Base, name: &str, v: f64) {
-    if let Some(i) = INITIAL_NAMES.iter().position(|n| *n == name) {
-        let mut a = base.initial.to_array();
-        a[i] = v;
-        base.initial = State::from_array(a);
-    } else if base.gains.set(name, v).is_err() {
-        let _ = base.params.set(name, v);
-    }
-}
-
-/// What one run of a [`Base`] gave.
+/// What one run of a [`Scenario`] gave.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Outcome {
     /// `None` if the run could not start.
@@ -117,8 +87,8 @@ pub struct Outcome {
     pub error: Option<String>,
 }
 
-/// Runs `base` to its horizon through [`run`], as `dipc simulate` does.
-pub fn outcome(base: &Base) -> Outcome {
+/// Runs `scn` to its horizon through [`run`], as `dipc simulate` does.
+pub fn outcome(scn: &Scenario) -> Outcome {
     let mut out = Outcome {
         metrics: None,
         n_maneuvers: 0,
@@ -126,37 +96,32 @@ pub fn outcome(base: &Base) -> Outcome {
         e2_target: f64::NAN,
         error: None,
     };
-    let c = match Supervisor::new(base.strategy, base.params, base.gains, &base.initial) {
-        Ok(c) => c,
-        Err(e) => {
-            out.error = Some(e.to_string());
-            return out;
-        }
-    };
-    let mut sim = match Simulation::new(base.params, c, base.initial, Options::default()) {
+    let mut sim = match scn.build() {
         Ok(s) => s,
         Err(e) => {
             out.error = Some(e.to_string());
             return out;
         }
     };
-    let mut m = Metrics::new(base.peak_dt);
-    if let Err(e) = run(&mut sim, base.t_end, &mut m, Rows::Steps, |_| {}) {
+    let mut m = Metrics::new(scn.peak_dt);
+    if let Err(e) = run(&mut sim, scn.t_end, &mut m, Rows::Steps, |_| {}) {
         out.error = Some(e.to_string());
     }
-    out.n_maneuvers = sim.controller().maneuvers().len();
-    out.t_energy = sim.controller().t_energy_reached();
-    out.e2_target = sim.controller().e2_target().unwrap_or(f64::NAN);
+    let method = sim.controller().inner.method();
+    out.n_maneuvers = method.maneuvers().len();
+    out.t_energy = method.t_energy_reached();
+    out.e2_target = method.e2_target().unwrap_or(f64::NAN);
     out.metrics = Some(m);
     out
 }
 
-/// Runs the cell at grid indices (i, j).
-pub fn cell(base: &Base, x: &Axis, i: usize, y: &Axis, j: usize) -> Cell {
+/// Runs the cell at grid indices (i, j): `base` with both axes set.
+pub fn cell(base: &Scenario, x: &Axis, i: usize, y: &Axis, j: usize) -> Cell {
     let (xv, yv) = (x.value(i), y.value(j));
     let mut b = *base;
-    apply(&mut b, &x.name, xv);
-    apply(&mut b, &y.name, yv);
+    // Axis::parse checked both names.
+    let _ = b.set(&x.name, xv);
+    let _ = b.set(&y.name, yv);
     let o = outcome(&b);
     Cell {
         x: xv,

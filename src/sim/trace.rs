@@ -3,7 +3,7 @@
 
 use std::collections::VecDeque;
 
-use crate::control::Law;
+use crate::control::{Law, ModeId};
 use crate::model::State;
 
 /// One recorded instant.
@@ -15,7 +15,8 @@ pub struct Sample {
     pub u: [f64; 2],
     /// Link 2's energy E2 (J).
     pub e2: f64,
-    pub mode: &'static str,
+    /// The controller's mode when the sample was taken.
+    pub mode: ModeId,
     pub law: Law,
 }
 
@@ -106,7 +107,7 @@ mod tests {
                 state: State::default(),
                 u: [0.0; 2],
                 e2: 0.0,
-                mode: "none",
+                mode: ModeId::Passive,
                 law: Law::None,
             });
         }

@@ -2,11 +2,43 @@
 
 use std::path::PathBuf;
 
-use clap::{Parser, Subcommand, ValueEnum};
+use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
-use dipc::control::{EnergyTarget, Gains, Strategy};
-use dipc::model::{Params, State};
-use dipc::sim::Options;
+use dipc::control::{EnergyTarget, Gains, Strategy, GAIN_FIELDS};
+use dipc::model::{Field, Params, State, PARAM_FIELDS};
+use dipc::sim::{Options, Preset};
+
+/// `name — help (unit)` for every row of a table, one per line.
+fn table_help<T>(title: &str, fields: &[Field<T>]) -> String {
+    let rows: Vec<String> = fields
+        .iter()
+        .map(|f| {
+            let unit = if f.unit.is_empty() {
+                String::new()
+            } else {
+                format!(" ({})", f.unit)
+            };
+            format!("  {:<15} {}{unit}, default {}", f.name, f.help, f.default)
+        })
+        .collect();
+    format!("{title}:\n{}", rows.join("\n"))
+}
+
+/// Parses the command line; `--help` lists every parameter and gain from
+/// their tables, so the help cannot fall behind them.
+pub fn parse() -> Result<Cli, clap::Error> {
+    let names = format!(
+        "{}\n\n{}",
+        table_help("Parameters (--param NAME=VALUE)", &PARAM_FIELDS),
+        table_help("Gains (--gain NAME=VALUE)", &GAIN_FIELDS)
+    );
+    let mut cmd = Cli::command();
+    for sub in ["simulate", "plot", "basin"] {
+        cmd = cmd.mut_subcommand(sub, |c| c.after_long_help(names.clone()));
+    }
+    Cli::from_arg_matches_mut(&mut cmd.try_get_matches()?)
+}
 
 #[derive(Parser)]
 #[command(
@@ -34,63 +66,37 @@ pub enum Command {
     Basin(BasinArgs),
 }
 
-#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum ControllerKind {
-    /// No input: the passive plant.
-    None,
-    /// Constant inputs --u1 and --u2.
-    Constant,
-    /// The paper's impulse-momentum swing-up with LQR hand-over.
-    SwingUp,
-    /// Baseline: cart-only energy pumping (Xin 2011, the paper's [12]),
-    /// u2 = 0, with hand-over to the same LQR.
-    CartEnergy,
+/// `--preset`: the core's presets, by name.
+fn preset() -> impl TypedValueParser<Value = Preset> {
+    PossibleValuesParser::new(Preset::ALL.map(|p| PossibleValue::new(p.name()).help(p.help())))
+        .map(|s| Preset::parse(&s).expect("a listed preset"))
 }
 
-#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum Preset {
-    /// Section VI: the paper's parameters, gains and eq. (34) start.
-    Paper,
-    /// As `paper`, aiming at the printed E2T = 0.615087 J.
-    PaperPrintedE2t,
-    /// The paper's pendulum with both links hanging at rest: runs step 2.
-    Hanging,
+/// `--controller`: the methods of `list`, by id.
+fn method(list: &'static [Strategy]) -> impl TypedValueParser<Value = Strategy> {
+    let values = list
+        .iter()
+        .map(|m| PossibleValue::new(m.as_str()).help(m.spec().help));
+    PossibleValuesParser::new(values).map(|s| Strategy::parse(&s).expect("a listed method"))
 }
 
-impl Preset {
-    pub fn initial(self) -> State {
-        match self {
-            Preset::Paper | Preset::PaperPrintedE2t => State::paper_initial(),
-            Preset::Hanging => State::hanging(),
-        }
-    }
-
-    pub fn gains(self) -> Gains {
-        let mut g = Gains::default();
-        if self == Preset::PaperPrintedE2t {
-            g.e2_target = EnergyTarget::Printed;
-        }
-        g
-    }
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Preset::Paper => "paper",
-            Preset::PaperPrintedE2t => "paper-printed-e2t",
-            Preset::Hanging => "hanging",
-        }
-    }
-}
+/// Every method `simulate` runs: the open loops, then the swing-ups.
+const ANY_METHOD: [Strategy; 4] = [
+    Strategy::OPEN_LOOP[0],
+    Strategy::OPEN_LOOP[1],
+    Strategy::ALL[0],
+    Strategy::ALL[1],
+];
 
 #[derive(Clone, clap::Args)]
 #[command(allow_negative_numbers = true)]
 pub struct SimulateArgs {
     /// Parameters, gains and initial state to start from.
-    #[arg(long, value_enum, default_value = "paper")]
+    #[arg(long, default_value = "paper", value_parser = preset())]
     pub preset: Preset,
     /// Which inputs drive the plant.
-    #[arg(long, value_enum, default_value = "swing-up")]
-    pub controller: ControllerKind,
+    #[arg(long, default_value = "swing-up", value_parser = method(&ANY_METHOD))]
+    pub controller: Strategy,
     /// Initial state X,XD,TH1,TH1D,TH2,TH2D (m, m/s, rad, rad/s, rad, rad/s);
     /// overrides the preset's.
     #[arg(long, value_parser = parse_state, allow_hyphen_values = true)]
@@ -121,10 +127,8 @@ pub struct SimulateArgs {
     /// Override a physical parameter, e.g. --param m2=0.12 (repeatable).
     #[arg(long = "param", value_parser = parse_param)]
     pub params: Vec<(String, f64)>,
-    /// Override gains, e.g. --gain k1=2,alpha=0.15 (repeatable). Names:
-    /// k1 k2 k3 alpha rest_speed handover_angle raise_time q_x q_xd q_th1
-    /// q_th1d q_th2 q_th2d r_u1 r_u2, and the baseline's kx kd kv_margin
-    /// catch_angle.
+    /// Override gains, e.g. --gain k1=2,alpha=0.15 (repeatable; every name
+    /// is listed at the end of --help).
     #[arg(long = "gain", value_parser = parse_gains)]
     pub gains: Vec<Vec<(String, f64)>>,
     /// E2T: `computed` (m2·g·(l1 + d2), default), `printed` (0.615087 J) or
@@ -182,28 +186,11 @@ pub struct PlotArgs {
     pub clip_u2: Option<f64>,
 }
 
-#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum SweepController {
-    /// The paper's impulse-momentum swing-up with LQR hand-over.
-    SwingUp,
-    /// Baseline: cart-only energy pumping with hand-over to the same LQR.
-    CartEnergy,
-}
-
-impl SweepController {
-    pub fn strategy(self) -> Strategy {
-        match self {
-            SweepController::SwingUp => Strategy::SwingUp,
-            SweepController::CartEnergy => Strategy::CartEnergy,
-        }
-    }
-}
-
 #[derive(clap::Args)]
 #[command(allow_negative_numbers = true)]
 pub struct SweepArgs {
     /// Scenario every cell starts from.
-    #[arg(long, value_enum, default_value = "paper")]
+    #[arg(long, default_value = "paper", value_parser = preset())]
     pub preset: Preset,
     /// First axis, NAME=FROM:TO:N (a gain such as k1, k3, alpha, or a parameter).
     #[arg(long)]
@@ -212,8 +199,8 @@ pub struct SweepArgs {
     #[arg(long)]
     pub y: String,
     /// The controller of every cell.
-    #[arg(long, value_enum, default_value = "swing-up")]
-    pub controller: SweepController,
+    #[arg(long, default_value = "swing-up", value_parser = method(&Strategy::ALL))]
+    pub controller: Strategy,
     /// Worker threads (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
@@ -228,11 +215,11 @@ pub struct SweepArgs {
 #[derive(clap::Args)]
 pub struct BasinArgs {
     /// Plant and gains every start uses (its initial state is replaced).
-    #[arg(long, value_enum, default_value = "paper")]
+    #[arg(long, default_value = "paper", value_parser = preset())]
     pub preset: Preset,
     /// The controller of every run.
-    #[arg(long, value_enum, default_value = "swing-up")]
-    pub controller: SweepController,
+    #[arg(long, default_value = "swing-up", value_parser = method(&Strategy::ALL))]
+    pub controller: Strategy,
     /// Number of random starts.
     #[arg(long, default_value_t = 1000)]
     pub starts: usize,
@@ -259,7 +246,7 @@ pub struct BasinArgs {
 #[derive(clap::Args)]
 pub struct BenchArgs {
     /// Scenario to time.
-    #[arg(long, value_enum, default_value = "paper")]
+    #[arg(long, default_value = "paper", value_parser = preset())]
     pub preset: Preset,
     /// Timed runs (after one warm-up run).
     #[arg(long, default_value_t = 200)]

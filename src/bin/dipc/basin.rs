@@ -6,8 +6,9 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
+use dipc::model::State;
 use dipc::sim::basin::{run_from, BasinRun, StartBox};
-use dipc::sim::sweep::{Base, INITIAL_NAMES};
+use dipc::sim::Scenario;
 
 use super::args::BasinArgs;
 use super::simulate::write_file;
@@ -42,24 +43,18 @@ pub fn run(args: &BasinArgs) -> Result<(), String> {
     if args.starts == 0 {
         return Err("--starts must be at least 1".into());
     }
-    let mut gains = args.preset.gains();
-    for (name, value) in args.gains.iter().flatten() {
-        gains.set(name, *value).map_err(|e| e.to_string())?;
-    }
-    let mut params = dipc::model::Params::paper();
-    for (name, value) in &args.params {
-        params.set(name, *value).map_err(|e| e.to_string())?;
-    }
-    params.validate().map_err(|e| e.to_string())?;
-    gains.validate(&params).map_err(|e| e.to_string())?;
-    let base = Base {
-        strategy: args.controller.strategy(),
-        params,
-        gains,
-        initial: args.preset.initial(),
+    let mut base = Scenario {
+        method: args.controller,
         t_end: args.t_end,
-        peak_dt: 0.01,
+        ..args.preset.scenario()
     };
+    for (name, value) in args.gains.iter().flatten() {
+        base.gains.set(name, *value).map_err(|e| e.to_string())?;
+    }
+    for (name, value) in &args.params {
+        base.params.set(name, *value).map_err(|e| e.to_string())?;
+    }
+    base.validate().map_err(|e| e.to_string())?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.threads.unwrap_or(0))
         .build()
@@ -78,7 +73,7 @@ pub fn run(args: &BasinArgs) -> Result<(), String> {
 
 fn csv_bytes(runs: &[BasinRun]) -> Result<Vec<u8>, String> {
     let mut w = csv::Writer::from_writer(Vec::new());
-    let header = ["start"].into_iter().chain(INITIAL_NAMES).chain(COLUMNS);
+    let header = ["start"].into_iter().chain(State::NAMES).chain(COLUMNS);
     w.write_record(header).map_err(|e| e.to_string())?;
     let opt = |v: Option<f64>| v.map(|v| v.to_string()).unwrap_or_default();
     for (i, r) in runs.iter().enumerate() {

@@ -3,7 +3,6 @@
 use std::time::Instant;
 
 use dipc::control::SwingUp;
-use dipc::model::Params;
 use dipc::sim::{Options, Simulation};
 
 use super::args::BenchArgs;
@@ -12,9 +11,8 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
     if args.runs == 0 {
         return Err("--runs must be at least 1".into());
     }
-    let params = Params::paper();
-    let gains = args.preset.gains();
-    let init = args.preset.initial();
+    let scn = args.preset.scenario();
+    let (params, gains, init) = (scn.params, scn.gains, scn.initial);
     let once = || -> Result<(u64, f64), String> {
         let t0 = Instant::now();
         let c = SwingUp::new(params, gains, &init).map_err(|e| e.to_string())?;

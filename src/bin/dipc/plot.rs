@@ -6,7 +6,7 @@ use plotters::prelude::*;
 use dipc::sim::Sample;
 
 use super::args::PlotArgs;
-use super::simulate::{self, Run};
+use super::simulate;
 
 type DrawResult<T> = Result<T, Box<dyn std::error::Error>>;
 
@@ -31,16 +31,9 @@ pub fn run(args: &PlotArgs) -> Result<(), String> {
     }
     sim_args.quiet = true;
     let (_, done) = simulate::execute(&sim_args, true)?;
-    let (rows, e2t, maneuvers, t_lqr): (&[Sample], Option<f64>, usize, Option<f64>) = match &done {
-        Run::Open(d) => (&d.rows, None, 0, None),
-        Run::Constant(d) => (&d.rows, None, 0, None),
-        Run::Supervised(d) => (
-            &d.rows,
-            d.sim.controller().inner.e2_target(),
-            d.sim.controller().inner.maneuvers().len(),
-            d.metrics.t_lqr,
-        ),
-    };
+    let method = done.sim.controller().inner.method();
+    let (rows, e2t): (&[Sample], Option<f64>) = (&done.rows, method.e2_target());
+    let (maneuvers, t_lqr) = (method.maneuvers().len(), done.metrics.t_lqr);
     let peak = |i: usize| rows.iter().map(|s| s.u[i].abs()).fold(0.0, f64::max);
     let panels = panels(
         rows,

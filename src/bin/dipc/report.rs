@@ -2,8 +2,8 @@
 
 use serde_json::{json, Map, Value};
 
-use dipc::control::{Controller, Supervisor};
-use dipc::model::Params;
+use dipc::control::Controller;
+use dipc::sim::Scenario;
 
 use super::args::SimulateArgs;
 use super::simulate::{e2_initial, write_file, Finished};
@@ -22,30 +22,22 @@ fn opt(v: Option<f64>) -> Value {
 }
 
 /// The metrics object (the `--json` contract, plus run details).
-pub fn metrics_json<C: Controller>(
-    args: &SimulateArgs,
-    params: &Params,
-    done: &Finished<C>,
-    su: Option<&Supervisor>,
-) -> Value {
+pub fn metrics_json(args: &SimulateArgs, scn: &Scenario, done: &Finished) -> Value {
+    let params = &scn.params;
+    let supervisor = &done.sim.controller().inner;
+    let method = supervisor.method();
     let m = &done.metrics;
     let s = done.sim.state();
     let st = done.sim.stats();
     let mut o = Map::new();
     o.insert("version".into(), json!(dipc::VERSION));
     o.insert("preset".into(), json!(args.preset.name()));
-    o.insert(
-        "controller".into(),
-        json!(su.map_or(done.sim.controller().mode(), |c| c.strategy().as_str())),
-    );
+    o.insert("controller".into(), json!(supervisor.strategy().as_str()));
     o.insert("t_end".into(), num(done.sim.t()));
-    o.insert("E2T".into(), opt(su.and_then(|c| c.e2_target())));
+    o.insert("E2T".into(), opt(method.e2_target()));
     o.insert("E2_initial".into(), num(e2_initial(params, &done.initial)));
     o.insert("E2_final".into(), num(dipc::model::energy::e2(params, s)));
-    o.insert(
-        "t_E2_reaches_E2T".into(),
-        opt(su.and_then(|c| c.t_energy_reached())),
-    );
+    o.insert("t_E2_reaches_E2T".into(), opt(method.t_energy_reached()));
     o.insert("t_lqr".into(), opt(m.t_lqr));
     o.insert(
         "catches".into(),
@@ -59,9 +51,8 @@ pub fn metrics_json<C: Controller>(
     o.insert("peak_sample_dt".into(), num(m.sample_dt));
     o.insert("max_abs_x".into(), num(m.max_abs_x));
     o.insert("max_abs_x_swingup".into(), num(m.max_abs_x_swingup));
-    let maneuvers: Vec<Value> = su
-        .map(|c| c.maneuvers())
-        .unwrap_or(&[])
+    let maneuvers: Vec<Value> = method
+        .maneuvers()
         .iter()
         .map(|mv| {
             json!({
@@ -88,7 +79,10 @@ pub fn metrics_json<C: Controller>(
             "th1dot": num(s.th1d), "th2": num(s.th2), "th2dot": num(s.th2d),
         }),
     );
-    o.insert("final_mode".into(), json!(done.sim.controller().mode()));
+    o.insert(
+        "final_mode".into(),
+        json!(done.sim.controller().mode().as_str()),
+    );
     o.insert("steps".into(), json!(st.accepted));
     o.insert("rejected_steps".into(), json!(st.rejected));
     o.insert("evaluations".into(), json!(st.evaluations));
@@ -101,13 +95,8 @@ pub fn metrics_json<C: Controller>(
 }
 
 /// Writes --json and prints the table (unless --quiet).
-pub fn emit<C: Controller>(
-    args: &SimulateArgs,
-    params: &Params,
-    done: &Finished<C>,
-    su: Option<&Supervisor>,
-) -> Result<(), String> {
-    let v = metrics_json(args, params, done, su);
+pub fn emit(args: &SimulateArgs, scn: &Scenario, done: &Finished) -> Result<(), String> {
+    let v = metrics_json(args, scn, done);
     if let Some(path) = &args.json {
         let text = serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?;
         write_file(path, format!("{text}\n").as_bytes())?;

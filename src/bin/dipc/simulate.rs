@@ -4,20 +4,18 @@ use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::time::Instant;
 
-use dipc::control::{
-    Constant, Controller, Gains, Noise, Passive, Realism, Realistic, Strategy, Supervisor,
-};
-use dipc::model::{energy, Params, State};
+use dipc::control::{Belief, NoiseSpec, RealismError};
+use dipc::model::{energy, Params, State, PARAM_FIELDS};
 use dipc::sim::csv::CsvWriter;
 use dipc::sim::run::{self, Rows};
-use dipc::sim::{Metrics, Options, Sample, Simulation};
+use dipc::sim::{Metrics, Options, Run, Sample, Scenario, ScenarioError};
 
-use super::args::{ControllerKind, SimulateArgs};
+use super::args::SimulateArgs;
 use super::report;
 
 /// Everything a report needs from a finished run.
-pub struct Finished<C: Controller> {
-    pub sim: Simulation<C>,
+pub struct Finished {
+    pub sim: Run,
     /// The rows written to CSV, kept only when asked for (plotting).
     pub rows: Vec<Sample>,
     pub metrics: Metrics,
@@ -27,136 +25,105 @@ pub struct Finished<C: Controller> {
     pub failure: Option<String>,
 }
 
-pub fn params_from(args: &SimulateArgs) -> Result<Params, String> {
-    let mut params = Params::paper();
+/// The scenario the flags describe: the preset, then every override.
+pub fn scenario_from(args: &SimulateArgs) -> Result<Scenario, String> {
+    let mut scn = args.preset.scenario();
+    scn.method = args.controller;
     for (name, value) in &args.params {
-        params.set(name, *value).map_err(|e| e.to_string())?;
+        scn.params.set(name, *value).map_err(|e| e.to_string())?;
     }
-    params.validate().map_err(|e| e.to_string())?;
-    Ok(params)
-}
-
-pub fn gains_from(args: &SimulateArgs) -> Result<Gains, String> {
-    let mut gains = args.preset.gains();
     for (name, value) in args.gains.iter().flatten() {
-        gains.set(name, *value).map_err(|e| e.to_string())?;
+        scn.gains.set(name, *value).map_err(|e| e.to_string())?;
     }
     if let Some(t) = args.e2t {
-        gains.e2_target = t;
+        scn.gains.e2_target = t;
     }
-    Ok(gains)
-}
-
-/// Runs, reports, and returns why the run stopped early, if it did (the
-/// outputs are still written up to that instant).
-pub fn run(args: &SimulateArgs) -> Result<Option<String>, String> {
-    let (params, done) = execute(args, false)?;
-    match &done {
-        Run::Open(d) => report::emit(args, &params, d, None)?,
-        Run::Constant(d) => report::emit(args, &params, d, None)?,
-        Run::Supervised(d) => report::emit(args, &params, d, Some(&d.sim.controller().inner))?,
+    if let Some(init) = args.init {
+        scn.initial = init;
     }
-    Ok(match done {
-        Run::Open(d) => d.failure,
-        Run::Constant(d) => d.failure,
-        Run::Supervised(d) => d.failure,
-    })
-}
-
-/// The realism options of the command line.
-fn realism_from(args: &SimulateArgs) -> Result<Realism, String> {
-    let positive = |flag: &str, v: Option<f64>| match v {
-        Some(x) if !(x.is_finite() && x > 0.0) => Err(format!("{flag} must be positive, got {x}")),
-        _ => Ok(v),
-    };
-    let noise = match &args.noise {
-        None => None,
-        Some(sig) => {
-            if sig.iter().any(|v| !(v.is_finite() && *v >= 0.0)) {
-                return Err("--noise: every σ must be a finite number ≥ 0".into());
-            }
-            Some(Noise::new(*sig, args.noise_seed))
-        }
-    };
-    Ok(Realism {
-        u1_max: positive("--u1-max", args.u1_max)?,
-        u2_max: positive("--u2-max", args.u2_max)?,
-        rail_half: positive("--rail", args.rail)?,
-        noise,
-    })
-}
-
-/// A finished run of any controller.
-pub enum Run {
-    Open(Finished<Passive>),
-    Constant(Finished<Constant>),
-    Supervised(Box<Finished<Realistic<Supervisor>>>),
-}
-
-/// Validates the arguments and runs the scenario; `keep_rows` keeps every
-/// CSV row in memory as well.
-pub fn execute(args: &SimulateArgs, keep_rows: bool) -> Result<(Params, Run), String> {
-    let params = params_from(args)?;
-    let gains = gains_from(args)?;
-    if !(args.t_end.is_finite() && args.t_end > 0.0) {
-        return Err(format!("--t-end must be positive, got {}", args.t_end));
-    }
-    for (flag, v) in [("--csv-dt", args.csv_dt), ("--peak-dt", Some(args.peak_dt))] {
-        if let Some(dt) = v.filter(|dt| !(dt.is_finite() && *dt > 0.0)) {
-            return Err(format!("{flag} must be positive, got {dt}"));
-        }
-    }
-    let opts = Options {
+    scn.inputs = [args.u1, args.u2];
+    scn.t_end = args.t_end;
+    scn.peak_dt = args.peak_dt;
+    scn.solver = Options {
         rtol: args.rtol,
         atol: args.atol,
         max_steps: args.max_steps,
         ..Options::default()
     };
-    opts.validate().map_err(|e| e.to_string())?;
-    let init = args.init.unwrap_or_else(|| args.preset.initial());
-    let run = match args.controller {
-        ControllerKind::None => Run::Open(integrate(args, params, Passive, init, opts, keep_rows)?),
-        ControllerKind::Constant => {
-            let c = Constant {
-                u1: args.u1,
-                u2: args.u2,
-            };
-            Run::Constant(integrate(args, params, c, init, opts, keep_rows)?)
+    // Realism wraps the swing-up methods only (as documented per flag).
+    if !scn.method.is_open_loop() {
+        let r = &mut scn.realism;
+        (r.u1_max, r.u2_max, r.rail_half) = (args.u1_max, args.u2_max, args.rail);
+        r.noise = args.noise.map(|sigma| NoiseSpec {
+            sigma,
+            seed: args.noise_seed,
+        });
+        for (name, value) in &args.believe {
+            let i = PARAM_FIELDS
+                .iter()
+                .position(|f| Params::field(name).is_ok_and(|g| g.name == f.name))
+                .ok_or_else(|| format!("--believe: unknown parameter `{name}`"))?;
+            r.believe[i] = Belief::Value(*value);
         }
-        ControllerKind::SwingUp | ControllerKind::CartEnergy => {
-            let strategy = if args.controller == ControllerKind::SwingUp {
-                Strategy::SwingUp
-            } else {
-                Strategy::CartEnergy
-            };
-            gains.validate(&params).map_err(|e| e.to_string())?;
-            let mut believed = params;
-            for (name, value) in &args.believe {
-                believed.set(name, *value).map_err(|e| e.to_string())?;
-            }
-            believed.validate().map_err(|e| format!("--believe: {e}"))?;
-            let su =
-                Supervisor::new(strategy, believed, gains, &init).map_err(|e| e.to_string())?;
-            let c = Realistic::new(su, realism_from(args)?).map_err(|e| e.to_string())?;
-            Run::Supervised(Box::new(integrate(args, params, c, init, opts, keep_rows)?))
-        }
+    }
+    if let Some(dt) = args.csv_dt.filter(|dt| !(dt.is_finite() && *dt > 0.0)) {
+        return Err(format!("--csv-dt must be positive, got {dt}"));
+    }
+    scn.validate().map_err(|e| flag_message(&e))?;
+    Ok(scn)
+}
+
+/// The error in the words of the flag that set the field.
+fn flag_message(e: &ScenarioError) -> String {
+    let flag = |field: &'static str| match field {
+        "t_end" => "--t-end",
+        "peak_dt" => "--peak-dt",
+        "u1_max" => "--u1-max",
+        "u2_max" => "--u2-max",
+        "rail_half" => "--rail",
+        "u1" => "--u1",
+        "u2" => "--u2",
+        other => other,
     };
-    Ok((params, run))
+    match e {
+        ScenarioError::NotPositive { field, value }
+        | ScenarioError::Realism(RealismError::NotPositive { field, value }) => {
+            format!("{} must be positive, got {value}", flag(field))
+        }
+        ScenarioError::Realism(RealismError::Noise(_)) => {
+            "--noise: every σ must be a finite number ≥ 0".into()
+        }
+        ScenarioError::Believed(p) => format!("--believe: {p}"),
+        other => other.to_string(),
+    }
+}
+
+/// Runs, reports, and returns why the run stopped early, if it did (the
+/// outputs are still written up to that instant).
+pub fn run(args: &SimulateArgs) -> Result<Option<String>, String> {
+    let (scn, done) = execute(args, false)?;
+    report::emit(args, &scn, &done)?;
+    Ok(done.failure)
+}
+
+/// Validates the arguments and runs the scenario; `keep_rows` keeps every
+/// CSV row in memory as well.
+pub fn execute(args: &SimulateArgs, keep_rows: bool) -> Result<(Scenario, Finished), String> {
+    let scn = scenario_from(args)?;
+    let sim = scn.build().map_err(|e| flag_message(&e))?;
+    Ok((scn, integrate(args, sim, &scn, keep_rows)?))
 }
 
 /// Runs to --t-end, streaming CSV rows: one per accepted step, two at a
 /// switch (the old law's inputs, then the new one's), or a uniform grid.
-fn integrate<C: Controller>(
+fn integrate(
     args: &SimulateArgs,
-    params: Params,
-    controller: C,
-    init: State,
-    opts: Options,
+    mut sim: Run,
+    scn: &Scenario,
     keep_rows: bool,
-) -> Result<Finished<C>, String> {
+) -> Result<Finished, String> {
     let started = Instant::now();
     let mut rows = Vec::new();
-    let mut sim = Simulation::new(params, controller, init, opts).map_err(|e| e.to_string())?;
     let mut csv = match &args.csv {
         Some(path) => {
             let file =
@@ -176,10 +143,10 @@ fn integrate<C: Controller>(
             }
         }
     };
-    let mut metrics = Metrics::new(args.peak_dt);
+    let mut metrics = Metrics::new(scn.peak_dt);
     let rows_kind = args.csv_dt.map_or(Rows::Steps, Rows::Grid);
     // A run that stops early (solver failure, the rail's end) still reports.
-    let failure = run::run(&mut sim, args.t_end, &mut metrics, rows_kind, |s| {
+    let failure = run::run(&mut sim, scn.t_end, &mut metrics, rows_kind, |s| {
         write(&mut csv, s)
     })
     .err()
@@ -194,7 +161,7 @@ fn integrate<C: Controller>(
         sim,
         rows,
         metrics,
-        initial: init,
+        initial: scn.initial,
         wall_ms: started.elapsed().as_secs_f64() * 1e3,
         failure,
     })

@@ -5,7 +5,7 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
-use dipc::sim::sweep::{self, Axis, Base, Cell};
+use dipc::sim::sweep::{self, Axis, Cell};
 
 use super::args::SweepArgs;
 use super::simulate::write_file;
@@ -34,13 +34,10 @@ pub fn run(args: &SweepArgs) -> Result<(), String> {
     if !(args.t_end.is_finite() && args.t_end > 0.0) {
         return Err(format!("--t-end must be positive, got {}", args.t_end));
     }
-    let base = Base {
-        strategy: args.controller.strategy(),
-        params: dipc::model::Params::paper(),
-        gains: args.preset.gains(),
-        initial: args.preset.initial(),
+    let base = dipc::sim::Scenario {
+        method: args.controller,
         t_end: args.t_end,
-        peak_dt: 0.01,
+        ..args.preset.scenario()
     };
     let threads = args.threads.unwrap_or(0);
     let pool = rayon::ThreadPoolBuilder::new()

@@ -1,0 +1,177 @@
+//! The seam between a swing-up method and everything that runs or shows it.
+//! A method is one file that implements [`Method`] and states a
+//! [`MethodSpec`], plus one entry in [`Strategy::ALL`]: the CLI's
+//! `--controller`, share links, sweeps, the app's method menu and its gain
+//! sliders all read the list.
+
+use super::{Controller, Gains, Maneuver, ModeEvent, SwingUp, SwingUpError};
+use crate::model::{Params, State};
+
+/// What a method is built from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MethodInput {
+    /// The model the controller believes (the plant's, unless mismatched).
+    pub params: Params,
+    /// Every gain; a method reads those it lists in [`MethodSpec::gains`].
+    pub gains: Gains,
+    /// Where the run starts: a method may start in another mode.
+    pub initial: State,
+    /// Cart force and joint torque of the `constant` open loop (N, N·m).
+    pub inputs: [f64; 2],
+}
+
+/// What the app, the CLI and the metrics ask of a method while it runs.
+pub trait Method: Controller + Send + Sync + std::fmt::Debug {
+    /// The gains in use.
+    fn gains(&self) -> &Gains;
+    /// New gains from now on, keeping the mode.
+    fn set_gains(&mut self, gains: Gains) -> Result<(), SwingUpError>;
+    /// The E2 the method pumps link 2 to (the E2 plot's target line), if it
+    /// aims at one.
+    fn e2_target(&self) -> Option<f64> {
+        None
+    }
+    /// When the method's energy test was first met.
+    fn t_energy_reached(&self) -> Option<f64> {
+        None
+    }
+    /// Mode switches so far (the log may keep fewer).
+    fn switch_count(&self) -> u64;
+    /// What ends the current mode, in words.
+    fn next_switch(&self) -> &'static str;
+    /// The mode switches, oldest first (bounded).
+    fn events(&self) -> &[ModeEvent] {
+        &[]
+    }
+    /// Rest-to-rest manoeuvres (impulse-momentum methods only).
+    fn maneuvers(&self) -> &[Maneuver] {
+        &[]
+    }
+    /// The impulse-momentum supervisor, for views that explain eq. (17)–(22).
+    fn as_swing_up(&self) -> Option<&SwingUp> {
+        None
+    }
+    /// A copy behind a new box (a trait object cannot derive `Clone`).
+    fn clone_box(&self) -> Box<dyn Method>;
+}
+
+/// A folded group of gain sliders.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GainGroup {
+    /// The group's heading.
+    pub heading: &'static str,
+    /// Open when the panel first shows.
+    pub open: bool,
+    /// Gain names (rows of the gain table), in slider order.
+    pub names: &'static [&'static str],
+}
+
+/// A method's identity and how to build it.
+#[derive(Debug)]
+pub struct MethodSpec {
+    /// The CLI's `--controller` value, the link's `strategy`, the JSON's `controller`.
+    pub id: &'static str,
+    /// One line for `--help` and tooltips.
+    pub help: &'static str,
+    /// The gains it reads, grouped as the app shows them (LQR weights,
+    /// shared by every method, are shown apart).
+    pub gains: &'static [GainGroup],
+    /// Builds the method, or says which gain or parameter is invalid.
+    pub build: fn(&MethodInput) -> Result<Box<dyn Method>, SwingUpError>,
+}
+
+/// A method, by its spec. Compares by id.
+#[derive(Clone, Copy)]
+pub struct Strategy(&'static MethodSpec);
+
+impl Strategy {
+    /// The paper's impulse-momentum swing-up.
+    pub const SWING_UP: Strategy = Strategy(&super::swing_up::METHOD);
+    /// The cart-only energy-pumping baseline.
+    pub const CART_ENERGY: Strategy = Strategy(&super::cart_energy::METHOD);
+    /// No input (`none`).
+    pub const PASSIVE: Strategy = Strategy(&super::open_loop::PASSIVE);
+    /// Constant inputs (`constant`).
+    pub const CONSTANT: Strategy = Strategy(&super::open_loop::CONSTANT);
+
+    /// Every swing-up method: the app's menu, links, sweeps and basins.
+    pub const ALL: [Strategy; 2] = [Self::SWING_UP, Self::CART_ENERGY];
+    /// The open loops `dipc simulate` also runs.
+    pub const OPEN_LOOP: [Strategy; 2] = [Self::PASSIVE, Self::CONSTANT];
+
+    /// The method's spec.
+    pub fn spec(self) -> &'static MethodSpec {
+        self.0
+    }
+
+    /// The method's id (`swing-up`, `cart-energy`, `none`, `constant`).
+    pub fn as_str(self) -> &'static str {
+        self.0.id
+    }
+
+    /// The swing-up method or open loop called `id`.
+    pub fn parse(id: &str) -> Option<Strategy> {
+        Self::ALL
+            .into_iter()
+            .chain(Self::OPEN_LOOP)
+            .find(|s| s.as_str() == id)
+    }
+
+    /// Whether this is an open loop (no gains, no energy target).
+    pub fn is_open_loop(self) -> bool {
+        Self::OPEN_LOOP.contains(&self)
+    }
+
+    /// Builds the method for `input`.
+    pub fn build(self, input: &MethodInput) -> Result<Box<dyn Method>, SwingUpError> {
+        (self.0.build)(input)
+    }
+}
+
+impl Default for Strategy {
+    fn default() -> Self {
+        Self::SWING_UP
+    }
+}
+
+impl PartialEq for Strategy {
+    fn eq(&self, other: &Self) -> bool {
+        self.0.id == other.0.id
+    }
+}
+
+impl Eq for Strategy {}
+
+impl std::hash::Hash for Strategy {
+    fn hash<H: std::hash::Hasher>(&self, h: &mut H) {
+        self.0.id.hash(h);
+    }
+}
+
+impl std::fmt::Debug for Strategy {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Strategy({})", self.0.id)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_listed_gain_is_a_gain_and_ids_are_unique() {
+        let all: Vec<Strategy> = Strategy::ALL
+            .into_iter()
+            .chain(Strategy::OPEN_LOOP)
+            .collect();
+        for (i, s) in all.iter().enumerate() {
+            assert_eq!(Strategy::parse(s.as_str()), Some(*s));
+            assert!(all[..i].iter().all(|o| o.as_str() != s.as_str()));
+            for g in s.spec().gains {
+                for n in g.names {
+                    assert!(Gains::field(n).is_ok(), "{}: {n}", s.as_str());
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,304 @@
+//! A whole run in one value: plant, method and gains, realism, initial
+//! state, horizon and solver options. The CLI parses its flags into one,
+//! the sweep and the basin vary one, the app edits a copy, and links and
+//! exports serialize one. It is validated once, with errors that name the
+//! field, and builds the [`Simulation`].
+
+use crate::control::{
+    EnergyTarget, GainError, Gains, MethodInput, Realism, RealismError, Realistic, Strategy,
+    Supervisor, SwingUpError,
+};
+use crate::model::{ParamError, Params, State, STATE_FIELDS};
+
+use super::{Options, SimError, Simulation, SolveError};
+
+/// A scenario's simulation: any method, seen through its realism.
+pub type Run = Simulation<Realistic<Supervisor>>;
+
+/// Everything one run needs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Scenario {
+    /// Which method drives the plant.
+    pub method: Strategy,
+    /// The plant.
+    pub params: Params,
+    /// Every method's gains (each reads its own).
+    pub gains: Gains,
+    /// Saturation, rail, noise and model mismatch.
+    pub realism: Realism,
+    /// The state at t = 0.
+    pub initial: State,
+    /// Cart force and joint torque of the `constant` open loop (N, N·m).
+    pub inputs: [f64; 2],
+    /// The horizon (s).
+    pub t_end: f64,
+    /// The adaptive solver's tolerances and limits.
+    pub solver: Options,
+    /// Grid spacing (s) of the "sampled" input peaks in the metrics.
+    pub peak_dt: f64,
+}
+
+/// The starting points offered by name.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Preset {
+    /// Section VI: the paper's parameters, gains and eq. (34) start.
+    Paper,
+    /// As `Paper`, pumping to the printed E2T = 0.615087 J.
+    PaperPrintedE2t,
+    /// Both links hanging at rest: the full algorithm from the bottom.
+    Hanging,
+}
+
+impl Preset {
+    /// Every preset, in menu order.
+    pub const ALL: [Preset; 3] = [Preset::Paper, Preset::PaperPrintedE2t, Preset::Hanging];
+
+    /// The CLI's `--preset` value.
+    pub fn name(self) -> &'static str {
+        match self {
+            Preset::Paper => "paper",
+            Preset::PaperPrintedE2t => "paper-printed-e2t",
+            Preset::Hanging => "hanging",
+        }
+    }
+
+    /// The app's button.
+    pub fn label(self) -> &'static str {
+        match self {
+            Preset::Paper => "Paper (Section VI)",
+            Preset::PaperPrintedE2t => "Paper, printed E2T",
+            Preset::Hanging => "Hanging at rest",
+        }
+    }
+
+    /// One line for `--help`.
+    pub fn help(self) -> &'static str {
+        match self {
+            Preset::Paper => "Section VI: the paper's parameters, gains and eq. (34) start",
+            Preset::PaperPrintedE2t => "as `paper`, aiming at the printed E2T = 0.615087 J",
+            Preset::Hanging => "the paper's pendulum with both links hanging at rest: runs step 2",
+        }
+    }
+
+    /// The preset called `name`.
+    pub fn parse(name: &str) -> Option<Preset> {
+        Self::ALL.into_iter().find(|p| p.name() == name)
+    }
+
+    /// Its scenario: the swing-up, no realism, 6 s, default solver.
+    pub fn scenario(self) -> Scenario {
+        let mut gains = Gains::default();
+        if self == Preset::PaperPrintedE2t {
+            gains.e2_target = EnergyTarget::Printed;
+        }
+        let initial = match self {
+            Preset::Paper | Preset::PaperPrintedE2t => State::paper_initial(),
+            Preset::Hanging => State::hanging(),
+        };
+        Scenario {
+            method: Strategy::SWING_UP,
+            params: Params::paper(),
+            gains,
+            realism: Realism::default(),
+            initial,
+            inputs: [0.0; 2],
+            t_end: 6.0,
+            solver: Options::default(),
+            peak_dt: 0.01,
+        }
+    }
+}
+
+/// Why a scenario cannot run, naming the field.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ScenarioError {
+    /// A name that is no parameter, gain or initial-state component.
+    #[error("`{0}` is neither a gain nor a parameter, nor an initial-state component ({states})", states = State::NAMES.join(", "))]
+    Unknown(String),
+    /// A plant parameter.
+    #[error(transparent)]
+    Params(#[from] ParamError),
+    /// A gain.
+    #[error(transparent)]
+    Gains(#[from] GainError),
+    /// A limit, the rail or the noise.
+    #[error(transparent)]
+    Realism(#[from] RealismError),
+    /// The model the controller believes.
+    #[error("believed model: {0}")]
+    Believed(ParamError),
+    /// An initial-state component.
+    #[error("{field} must be a finite number, got {value}")]
+    Initial {
+        /// The component's sweep name (`x0`, …).
+        field: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// A constant input.
+    #[error("{field} must be a finite number, got {value}")]
+    Input {
+        /// `u1` or `u2`.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// The horizon or the peak grid.
+    #[error("{field} must be positive, got {value}")]
+    NotPositive {
+        /// `t_end` or `peak_dt`.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// The solver options.
+    #[error(transparent)]
+    Solver(#[from] SolveError),
+    /// The method could not be designed (e.g. the LQR).
+    #[error(transparent)]
+    Method(SwingUpError),
+}
+
+impl Default for Scenario {
+    fn default() -> Self {
+        Preset::Paper.scenario()
+    }
+}
+
+impl Scenario {
+    /// Whether `name` is a parameter, gain or initial-state component.
+    pub fn knows(name: &str) -> bool {
+        Self::default().get(name).is_ok()
+    }
+
+    /// The parameter, gain or initial-state component called `name`.
+    pub fn get(&self, name: &str) -> Result<f64, ScenarioError> {
+        if let Some(f) = STATE_FIELDS.iter().find(|f| f.name == name) {
+            return Ok((f.get)(&self.initial));
+        }
+        self.gains
+            .get(name)
+            .or_else(|_| self.params.get(name).map_err(|_| ()))
+            .map_err(|()| ScenarioError::Unknown(name.to_owned()))
+    }
+
+    /// Sets the parameter, gain or initial-state component `name` (a sweep
+    /// axis); validate afterwards.
+    pub fn set(&mut self, name: &str, v: f64) -> Result<(), ScenarioError> {
+        if let Some(f) = STATE_FIELDS.iter().find(|f| f.name == name) {
+            (f.set)(&mut self.initial, v);
+            return Ok(());
+        }
+        if self.gains.set(name, v).is_ok() || self.params.set(name, v).is_ok() {
+            return Ok(());
+        }
+        Err(ScenarioError::Unknown(name.to_owned()))
+    }
+
+    /// Checks every field except the method's own design (see
+    /// [`Scenario::build`]); the first rule broken is returned.
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        self.params.validate()?;
+        for (f, value) in STATE_FIELDS.iter().zip(self.initial.to_array()) {
+            if !value.is_finite() {
+                return Err(ScenarioError::Initial {
+                    field: f.name,
+                    value,
+                });
+            }
+        }
+        for (field, value) in [("u1", self.inputs[0]), ("u2", self.inputs[1])] {
+            if !value.is_finite() {
+                return Err(ScenarioError::Input { field, value });
+            }
+        }
+        for (field, value) in [("t_end", self.t_end), ("peak_dt", self.peak_dt)] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(ScenarioError::NotPositive { field, value });
+            }
+        }
+        self.solver.validate()?;
+        self.realism.validate()?;
+        if !self.method.is_open_loop() {
+            self.gains.validate(&self.params)?;
+        }
+        self.realism
+            .believed(&self.params)
+            .validate()
+            .map_err(ScenarioError::Believed)
+    }
+
+    /// The method, built on the believed model.
+    pub fn supervisor(&self) -> Result<Supervisor, ScenarioError> {
+        self.validate()?;
+        let input = MethodInput {
+            params: self.realism.believed(&self.params),
+            gains: self.gains,
+            initial: self.initial,
+            inputs: self.inputs,
+        };
+        Supervisor::new(self.method, &input).map_err(|e| match e {
+            SwingUpError::Params(p) => ScenarioError::Believed(p),
+            SwingUpError::Gains(g) => ScenarioError::Gains(g),
+            other => ScenarioError::Method(other),
+        })
+    }
+
+    /// The simulation at t = 0, ready to run to [`Scenario::t_end`].
+    pub fn build(&self) -> Result<Run, ScenarioError> {
+        let c = Realistic::new(self.supervisor()?, self.realism)?;
+        Simulation::new(self.params, c, self.initial, self.solver).map_err(|e| match e {
+            SimError::Params(p) => ScenarioError::Params(p),
+            SimError::Solver(s) => ScenarioError::Solver(s),
+            // validate() has checked the state: nothing else can fail here.
+            other => unreachable!("a validated scenario failed to start: {other}"),
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn errors_name_the_field() {
+        let cases: [(&str, f64, &str); 5] = [
+            ("m1", -1.0, "m1 must be positive"),
+            ("k3", 0.0, "k3 must be positive"),
+            ("th2_0", f64::NAN, "th2_0 must be a finite number"),
+            ("alpha", 2.0, "alpha must lie in"),
+            ("q_x", -1.0, "q_x must be positive"),
+        ];
+        for (name, v, msg) in cases {
+            let mut s = Scenario::default();
+            s.set(name, v).unwrap();
+            let e = s.build().err().unwrap().to_string();
+            assert!(e.starts_with(msg), "{name}={v}: {e}");
+        }
+        let mut s = Scenario::default();
+        s.t_end = 0.0;
+        assert!(s.validate().unwrap_err().to_string().starts_with("t_end"));
+        assert!(matches!(
+            s.set("k9", 1.0),
+            Err(ScenarioError::Unknown(n)) if n == "k9"
+        ));
+    }
+
+    #[test]
+    fn a_believed_model_is_checked_as_a_model() {
+        let mut s = Scenario::default();
+        s.realism.believe[2] = crate::control::Belief::Scale(-1.0);
+        let e = s.build().err().unwrap().to_string();
+        assert!(e.starts_with("believed model: m2 must be positive"), "{e}");
+    }
+
+    #[test]
+    fn get_reads_what_set_wrote_for_every_kind_of_name() {
+        let mut s = Scenario::default();
+        for (name, v) in [("m2", 0.12), ("k1", 1.5), ("th1dot0", 2.0), ("q_th2", 7.0)] {
+            s.set(name, v).unwrap();
+            assert_eq!(s.get(name).unwrap(), v);
+        }
+        assert!(Scenario::knows("xdot0") && !Scenario::knows("speed"));
+    }
+}
