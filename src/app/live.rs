@@ -10,10 +10,10 @@
 
 use std::collections::VecDeque;
 
-use crate::control::{Controller, Gains, Realistic, Supervisor};
+use crate::control::{Controller, Gains, Supervisor};
 use crate::model::State;
 use crate::sim::run::{Recorder, Rows};
-use crate::sim::{Dense, Metrics, Options, Simulation, Trace};
+use crate::sim::{Dense, Metrics, Trace};
 
 use super::scenario::Scenario;
 
@@ -32,7 +32,7 @@ const SNAPSHOTS: usize = 240;
 /// Everything that evolves in a run, cloned whole for a snapshot.
 #[derive(Clone)]
 struct Run {
-    sim: Simulation<Realistic<Supervisor>>,
+    sim: crate::sim::Run,
     metrics: Metrics,
     recorder: Recorder,
     next_record: f64,
@@ -54,12 +54,9 @@ pub struct Live {
 
 impl Live {
     pub fn new(scn: &Scenario) -> Result<Self, String> {
-        let c =
-            Realistic::new(scn.controller()?, scn.realism.realism()).map_err(|e| e.to_string())?;
-        let sim = Simulation::new(scn.params, c, scn.initial, Options::default())
-            .map_err(|e| e.to_string())?;
+        let sim = scn.build().map_err(|e| e.to_string())?;
         let mut trace = Trace::with_capacity(TRACE_CAPACITY);
-        let mut metrics = Metrics::new(0.01);
+        let mut metrics = Metrics::new(scn.peak_dt);
         let mut recorder = Recorder::new(Rows::Steps);
         recorder.start(&sim, &mut metrics, |s, _| trace.push(*s));
         let run = Run {
@@ -109,6 +106,7 @@ impl Live {
     /// baseline (a reference line for both).
     pub fn e2_target(&self) -> f64 {
         self.controller()
+            .method()
             .e2_target()
             .unwrap_or_else(|| crate::model::energy::e2_target(self.run.sim.params()))
     }
@@ -280,7 +278,7 @@ mod tests {
         };
         other.continue_from(0.93, Some(gains)).unwrap();
         assert!(dist(&at(&mut other, 2.4), &want[1]) > 1e-3);
-        assert_eq!(other.controller().gains().k1, 2.0);
+        assert_eq!(other.controller().method().gains().k1, 2.0);
     }
 
     #[test]

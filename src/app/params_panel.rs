@@ -1,34 +1,25 @@
-//! The left panel: presets, the controller, every parameter and gain, the
-//! realism toggles, the LQR weights and the initial state, each a slider with its unit and a typed field.
+//! The left panel: presets, the method, every parameter and gain, the
+//! realism toggles, the LQR weights and the initial state. Every slider is
+//! a row of a core field table (name, label, unit, range, scale, help), so
+//! a new parameter appears here without an edit.
 
 use eframe::egui;
 
-use super::scenario::{Preset, RealismChoice, Scenario};
-use crate::control::{EnergyTarget, Strategy};
+use super::scenario::{self, Preset, Scenario};
+use crate::control::{EnergyTarget, GainGroup, Gains, Realism, Strategy, GAIN_FIELDS};
+use crate::model::{Field, Scale, PARAM_FIELDS, STATE_FIELDS};
 
 /// Whether the reason `why` a scenario is not simulated is about the
-/// field shown as `label` (the messages start with the field's name).
-fn about(why: &str, label: &str) -> bool {
-    let why = why.strip_prefix("ghost: ").map_or(why, |w| w);
-    let label = label.strip_prefix("ghost ").unwrap_or(label);
-    let code = match label {
-        "α" => "alpha",
-        "kv margin" => "kv_margin",
-        "catch angle" => "catch_angle",
-        "remove gain" => "remove_gain",
-        "remove margin" => "remove_margin",
-        "catch rail" => "catch_rail",
-        other => other,
-    };
-    [label, code].iter().any(|name| {
-        why.strip_prefix(name)
-            .is_some_and(|rest| rest.starts_with([' ', '`', ',', ':']))
-    })
+/// field called `name` (core errors start with the field's name).
+fn about(why: &str, name: &str) -> bool {
+    let why = why.strip_prefix("ghost: ").unwrap_or(why);
+    why.strip_prefix(name)
+        .is_some_and(|rest| rest.starts_with([' ', '`', ',', ':']))
 }
 
 /// The reason under the field it is about.
-fn flag(ui: &mut egui::Ui, why: Option<&str>, label: &str) {
-    if let Some(why) = why.filter(|w| about(w, label)) {
+fn flag(ui: &mut egui::Ui, why: Option<&str>, name: &str) {
+    if let Some(why) = why.filter(|w| about(w, name)) {
         ui.add(
             egui::Label::new(
                 egui::RichText::new(format!("not simulated: {why}"))
@@ -39,45 +30,81 @@ fn flag(ui: &mut egui::Ui, why: Option<&str>, label: &str) {
     }
 }
 
-/// One slider row, with the reason under it if the scenario is not
-/// simulated because of this field; returns true if the value changed.
-#[allow(clippy::too_many_arguments)]
-fn row(
-    ui: &mut egui::Ui,
-    why: Option<&str>,
-    v: &mut f64,
-    range: std::ops::RangeInclusive<f64>,
-    label: &str,
-    unit: &str,
-    help: &str,
-    log: bool,
-) -> bool {
-    let mut s = egui::Slider::new(v, range)
-        .text(label)
+/// How a slider shows: its label and hover text (a ghost's differ).
+#[derive(Clone, Copy)]
+struct Look<'a> {
+    label: &'a str,
+    help: &'a str,
+}
+
+/// One slider for `v` over the range of `f`; the reason under it if the
+/// scenario is not simulated because of this field. True if it changed.
+fn slider<T>(ui: &mut egui::Ui, why: Option<&str>, v: &mut f64, f: &Field<T>, look: Look) -> bool {
+    let mut s = egui::Slider::new(v, f.range.0..=f.range.1)
+        .text(look.label)
         .clamping(egui::SliderClamping::Never);
-    if !unit.is_empty() {
-        s = s.suffix(format!(" {unit}"));
+    if !f.unit.is_empty() {
+        s = s.suffix(format!(" {}", f.unit));
     }
-    if log {
+    if f.scale == Scale::Log {
         s = s.logarithmic(true).smallest_positive(1e-6);
     }
-    let changed = ui.add(s).on_hover_text(help).changed();
-    flag(ui, why, label);
+    let changed = ui.add(s).on_hover_text(look.help).changed();
+    flag(ui, why, f.name);
     changed
 }
 
-/// The controller choice; returns true if it changed.
-fn strategy(ui: &mut egui::Ui, id: &str, v: &mut Strategy) -> bool {
+/// The slider of table row `f` inside `obj`; true if it changed.
+fn row<T>(ui: &mut egui::Ui, why: Option<&str>, obj: &mut T, f: &Field<T>) -> bool {
+    let mut v = (f.get)(obj);
+    let look = Look {
+        label: f.label,
+        help: f.help,
+    };
+    let changed = slider(ui, why, &mut v, f, look);
+    if changed {
+        (f.set)(obj, v);
+    }
+    changed
+}
+
+/// The sliders of every row of `fields` that `keep` selects.
+fn rows<T>(
+    ui: &mut egui::Ui,
+    why: Option<&str>,
+    obj: &mut T,
+    fields: &[Field<T>],
+    keep: impl Fn(&Field<T>) -> bool,
+) -> bool {
+    let mut changed = false;
+    for f in fields.iter().filter(|f| keep(f)) {
+        changed |= row(ui, why, obj, f);
+    }
+    changed
+}
+
+/// The gain row called `name` (method specs list names of the gain table).
+fn gain(name: &str) -> &'static Field<Gains> {
+    Gains::field(name).expect("method specs list gain-table names")
+}
+
+/// The method choice; returns true if it changed.
+fn method(ui: &mut egui::Ui, id: &str, v: &mut Strategy) -> bool {
     let before = *v;
     egui::ComboBox::from_label(id)
         .selected_text(v.as_str())
         .show_ui(ui, |ui| {
             for s in Strategy::ALL {
-                ui.selectable_value(v, s, s.as_str());
+                ui.selectable_value(v, s, s.as_str())
+                    .on_hover_text(s.spec().help);
             }
         });
     *v != before
 }
+
+/// The ghost's gains and masses: a few rows of the tables, labelled as the ghost's.
+const GHOST_GAINS: [&str; 5] = ["k1", "k2", "k3", "alpha", "kd"];
+const GHOST_PARAMS: [&str; 3] = ["m0", "m1", "m2"];
 
 /// The ghost run's scenario (None: no ghost); its initial state and realism
 /// always follow the live run's. Returns true if it changed.
@@ -104,289 +131,207 @@ pub fn ghost(
                 changed = true;
             }
             let Some(scn) = ghost.as_mut() else { return };
-            changed |= strategy(ui, "ghost method", &mut scn.strategy);
-            let g = &mut scn.gains;
-            let gains: [(&mut f64, std::ops::RangeInclusive<f64>, &str, &str, bool); 5] = [
-                (&mut g.k1, 0.05..=10.0, "ghost k1", "", true),
-                (&mut g.k2, 0.1..=20.0, "ghost k2", "1/s", true),
-                (&mut g.k3, 10.0..=1e5, "ghost k3", "1/s", true),
-                (&mut g.alpha, 0.02..=1.2, "ghost α", "rad", false),
-                (&mut g.kd, 0.1..=500.0, "ghost kd", "", true),
-            ];
-            for (v, range, label, unit, log) in gains {
-                changed |= row(ui, why, v, range, label, unit, "the ghost run's value", log);
+            changed |= method(ui, "ghost method", &mut scn.method);
+            for f in GAIN_FIELDS.iter().filter(|f| GHOST_GAINS.contains(&f.name)) {
+                changed |= ghost_row(ui, why, &mut scn.gains, f, "the ghost run's value");
             }
-            let p = &mut scn.params;
-            for (v, label) in [(&mut p.m0, "ghost m0"), (&mut p.m1, "ghost m1"), (&mut p.m2, "ghost m2")] {
-                changed |= row(ui, why, v, 0.01..=5.0, label, "kg", "the ghost plant's mass", true);
+            for f in PARAM_FIELDS.iter().filter(|f| GHOST_PARAMS.contains(&f.name)) {
+                changed |= ghost_row(ui, why, &mut scn.params, f, "the ghost plant's mass");
             }
         });
     changed
 }
 
-/// An optional value behind a checkbox; returns true if either changed.
-#[allow(clippy::too_many_arguments)]
-fn toggle(
+/// A row labelled `ghost …`.
+fn ghost_row<T>(
     ui: &mut egui::Ui,
     why: Option<&str>,
-    v: &mut Option<f64>,
-    default: f64,
-    range: std::ops::RangeInclusive<f64>,
-    label: &str,
-    unit: &str,
+    obj: &mut T,
+    f: &Field<T>,
     help: &str,
 ) -> bool {
-    let mut on = v.is_some();
-    let mut changed = ui.checkbox(&mut on, label).on_hover_text(help).changed();
+    let mut v = (f.get)(obj);
+    let label = format!("ghost {}", f.label);
+    let changed = slider(
+        ui,
+        why,
+        &mut v,
+        f,
+        Look {
+            label: &label,
+            help,
+        },
+    );
     if changed {
-        *v = on.then_some(default);
+        (f.set)(obj, v);
+    }
+    changed
+}
+
+/// A realism limit behind a checkbox: the slider's row (its default is
+/// the value it starts at when switched on) and where the limit lives.
+struct Limit {
+    field: Field<f64>,
+    slot: fn(&mut Realism) -> &mut Option<f64>,
+}
+
+/// The realism limits; keys as the core's realism errors name them.
+#[rustfmt::skip]
+const LIMITS: [Limit; 3] = [
+    Limit {
+        field: crate::field!(f64, "u1_max", "u1 limit", "N", (0.5, 500.0), Log, 40.0, "saturate the cart force at ±this", |v| *v),
+        slot: |r| &mut r.u1_max,
+    },
+    Limit {
+        field: crate::field!(f64, "u2_max", "u2 limit", "N·m", (0.1, 200.0), Log, 15.0, "saturate the joint torque at ±this", |v| *v),
+        slot: |r| &mut r.u2_max,
+    },
+    Limit {
+        field: crate::field!(f64, "rail_half", "rail half-length", "m", (0.001, 5.0), Log, 0.3, "the run stops when the cart reaches an end", |v| *v),
+        slot: |r| &mut r.rail_half,
+    },
+];
+
+/// An optional value behind a checkbox; returns true if either changed.
+fn toggle(ui: &mut egui::Ui, why: Option<&str>, r: &mut Realism, l: &Limit) -> bool {
+    let f = &l.field;
+    let v = (l.slot)(r);
+    let mut on = v.is_some();
+    let mut changed = ui
+        .checkbox(&mut on, f.label)
+        .on_hover_text(f.help)
+        .changed();
+    if changed {
+        *v = on.then_some(f.default);
     }
     if let Some(x) = v.as_mut() {
-        changed |= row(ui, why, x, range, label, unit, help, true);
+        changed |= row(ui, why, x, f);
+    }
+    changed
+}
+
+/// The noise σ and the mismatch factors, as slider rows.
+#[rustfmt::skip]
+const NOISE_SIGMA: Field<f64> = crate::field!(f64, "noise", "noise σ", "m, rad", (1e-6, 0.1), Log, 1e-3, "σ on positions and angles", |v| *v);
+#[rustfmt::skip]
+const MASS_FACTOR: Field<f64> = crate::field!(f64, "believe", "believed m ×", "", (0.2, 5.0), Log, 1.0, "believed mass / plant mass", |v| *v);
+
+/// Noise and model mismatch; returns true if changed.
+fn noise_and_mismatch(ui: &mut egui::Ui, r: &mut Realism, why: Option<&str>) -> bool {
+    let mut changed = false;
+    let mut on = r.noise.is_some();
+    if ui
+        .checkbox(&mut on, "measurement noise")
+        .on_hover_text("seeded noise on the states the controller sees (velocities 10×)")
+        .changed()
+    {
+        r.noise = on.then(|| scenario::noise(NOISE_SIGMA.default, 1));
+        changed = true;
+    }
+    if let Some(n) = r.noise.as_mut() {
+        let mut sigma = scenario::noise_sigma(n);
+        let look = Look {
+            label: NOISE_SIGMA.label,
+            help: NOISE_SIGMA.help,
+        };
+        let mut seed = n.seed;
+        let moved = slider(ui, why, &mut sigma, &NOISE_SIGMA, look);
+        let reseeded = ui
+            .add(egui::DragValue::new(&mut seed).prefix("seed "))
+            .changed();
+        if moved || reseeded {
+            *n = scenario::noise(sigma, seed);
+            changed = true;
+        }
+    }
+    let mut factors = scenario::mass_factors(r);
+    let mut on = factors.is_some();
+    if ui
+        .checkbox(&mut on, "model mismatch")
+        .on_hover_text("the controller believes other masses than the plant has")
+        .changed()
+    {
+        factors = on.then_some([1.0, 1.0, 1.2]);
+        changed = true;
+    }
+    if let Some(f) = factors.as_mut() {
+        for (v, label) in f
+            .iter_mut()
+            .zip(["believed m0 ×", "believed m1 ×", "believed m2 ×"])
+        {
+            let look = Look {
+                label,
+                help: MASS_FACTOR.help,
+            };
+            changed |= slider(ui, why, v, &MASS_FACTOR, look);
+        }
+    }
+    if changed {
+        scenario::set_mass_factors(r, factors);
     }
     changed
 }
 
 /// Saturation, rail, noise and model mismatch; returns true if changed.
-fn realism(ui: &mut egui::Ui, r: &mut RealismChoice, why: Option<&str>) -> bool {
+fn realism(ui: &mut egui::Ui, r: &mut Realism, why: Option<&str>) -> bool {
     let mut changed = false;
     egui::CollapsingHeader::new("Realism")
         .default_open(false)
         .show(ui, |ui| {
-            changed |= toggle(
-                ui,
-                why,
-                &mut r.u1_max,
-                40.0,
-                0.5..=500.0,
-                "u1 limit",
-                "N",
-                "saturate the cart force at ±this",
-            );
-            changed |= toggle(
-                ui,
-                why,
-                &mut r.u2_max,
-                15.0,
-                0.1..=200.0,
-                "u2 limit",
-                "N·m",
-                "saturate the joint torque at ±this",
-            );
-            changed |= toggle(
-                ui,
-                why,
-                &mut r.rail_half,
-                0.3,
-                0.001..=5.0,
-                "rail half-length",
-                "m",
-                "the run stops when the cart reaches an end",
-            );
-            let mut on = r.noise.is_some();
-            if ui
-                .checkbox(&mut on, "measurement noise")
-                .on_hover_text("seeded noise on the states the controller sees (velocities 10×)")
-                .changed()
-            {
-                r.noise = on.then_some((1e-3, 1));
-                changed = true;
+            for l in &LIMITS {
+                changed |= toggle(ui, why, r, l);
             }
-            if let Some((sigma, seed)) = r.noise.as_mut() {
-                changed |= row(
-                    ui,
-                    why,
-                    sigma,
-                    1e-6..=0.1,
-                    "noise σ",
-                    "m, rad",
-                    "σ on positions and angles",
-                    true,
-                );
-                changed |= ui.add(egui::DragValue::new(seed).prefix("seed ")).changed();
-            }
-            let mut on = r.believe.is_some();
-            if ui
-                .checkbox(&mut on, "model mismatch")
-                .on_hover_text("the controller believes other masses than the plant has")
-                .changed()
-            {
-                r.believe = on.then_some([1.0, 1.0, 1.2]);
-                changed = true;
-            }
-            if let Some(f) = r.believe.as_mut() {
-                for (v, label) in
-                    f.iter_mut()
-                        .zip(["believed m0 ×", "believed m1 ×", "believed m2 ×"])
-                {
-                    changed |= row(
-                        ui,
-                        why,
-                        v,
-                        0.2..=5.0,
-                        label,
-                        "",
-                        "believed mass / plant mass",
-                        true,
-                    );
-                }
-            }
+            changed |= noise_and_mismatch(ui, r, why);
         });
     changed
 }
 
-/// The impulse-momentum swing-up's gains; returns true if changed.
-fn swing_up_gains(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&str>) -> bool {
+/// The printed-E2T checkbox; true if it changed.
+fn printed_target(ui: &mut egui::Ui, g: &mut Gains) -> bool {
+    let printed = matches!(g.e2_target, EnergyTarget::Printed);
+    let mut want = printed;
+    ui.checkbox(&mut want, "use the printed E2T = 0.615087 J")
+        .on_hover_text("Default: E2T = m2·g·(l1 + d2) from the parameters");
+    if want != printed {
+        g.e2_target = if want {
+            EnergyTarget::Printed
+        } else {
+            EnergyTarget::Computed
+        };
+    }
+    want != printed
+}
+
+/// A group's sliders.
+fn group_rows(ui: &mut egui::Ui, why: Option<&str>, g: &mut Gains, group: &GainGroup) -> bool {
     let mut changed = false;
-    egui::CollapsingHeader::new("Swing-up gains")
-        .default_open(true)
+    for name in group.names {
+        changed |= row(ui, why, g, gain(name));
+    }
+    changed
+}
+
+/// The method's own gains, as its spec groups them: the first group open,
+/// the others folded inside it. Returns true if changed.
+fn method_gains(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&str>) -> bool {
+    let spec = scn.method.spec();
+    let Some((first, rest)) = spec.gains.split_first() else {
+        return false;
+    };
+    let mut changed = false;
+    egui::CollapsingHeader::new(first.heading)
+        .default_open(first.open)
         .show(ui, |ui| {
             let g = &mut scn.gains;
-            changed |= row(
-                ui,
-                why,
-                &mut g.k1,
-                0.05..=10.0,
-                "k1",
-                "",
-                "eq. (21): link 1's acceleration ratio in Case I",
-                true,
-            );
-            changed |= row(
-                ui,
-                why,
-                &mut g.k2,
-                0.1..=20.0,
-                "k2",
-                "1/s",
-                "eq. (23): cart velocity decay",
-                true,
-            );
-            changed |= row(
-                ui,
-                why,
-                &mut g.k3,
-                10.0..=1e5,
-                "k3",
-                "1/s",
-                "eq. (31): braking decay of link 1",
-                true,
-            );
-            changed |= row(
-                ui,
-                why,
-                &mut g.alpha,
-                0.02..=1.2,
-                "α",
-                "rad",
-                "half-width of link 1's window about the upright",
-                false,
-            );
-            let printed = matches!(g.e2_target, EnergyTarget::Printed);
-            let mut want = printed;
-            ui.checkbox(&mut want, "use the printed E2T = 0.615087 J")
-                .on_hover_text("Default: E2T = m2·g·(l1 + d2) from the parameters");
-            if want != printed {
-                g.e2_target = if want {
-                    EnergyTarget::Printed
-                } else {
-                    EnergyTarget::Computed
-                };
-                changed = true;
+            changed |= group_rows(ui, why, g, first);
+            if spec.aims_at_e2 {
+                changed |= printed_target(ui, g);
             }
-            changed |= recovery_gains(ui, g, why);
-        });
-    changed
-}
-
-/// The recovery's gains (docs/design.md §5), folded away: the paper's
-/// scenario never uses them.
-fn recovery_gains(ui: &mut egui::Ui, g: &mut crate::control::Gains, why: Option<&str>) -> bool {
-    let mut changed = false;
-    egui::CollapsingHeader::new("Recovery (after a push)")
-        .default_open(false)
-        .show(ui, |ui| {
-            changed |= row(
-                ui,
-                why,
-                &mut g.remove_gain,
-                0.1..=10.0,
-                "remove gain",
-                "",
-                "removal runs Case I with k1 = −(1 + this): E2 only falls",
-                true,
-            );
-            changed |= row(
-                ui,
-                why,
-                &mut g.remove_margin,
-                0.01..=0.5,
-                "remove margin",
-                "",
-                "removal starts this fraction of E2T above the target",
-                false,
-            );
-            changed |= row(
-                ui,
-                why,
-                &mut g.catch_rail,
-                0.05..=2.0,
-                "catch rail",
-                "m",
-                "LQR catches only if it keeps |x| within 80 % of this",
-                false,
-            );
-        });
-    changed
-}
-
-/// The cart-energy baseline's gains; returns true if changed.
-fn baseline_gains(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&str>) -> bool {
-    let mut changed = false;
-    egui::CollapsingHeader::new("Baseline gains (cart-energy)")
-        .default_open(true)
-        .show(ui, |ui| {
-            let g = &mut scn.gains;
-            changed |= row(
-                ui,
-                why,
-                &mut g.kx,
-                0.01..=500.0,
-                "kx",
-                "",
-                "weight of x² in V",
-                true,
-            );
-            changed |= row(
-                ui,
-                why,
-                &mut g.kd,
-                0.1..=500.0,
-                "kd",
-                "",
-                "V decays as kd·ẋ²",
-                true,
-            );
-            changed |= row(
-                ui,
-                why,
-                &mut g.kv_margin,
-                1.001..=10.0,
-                "kv margin",
-                "",
-                "kv over its no-singularity bound (> 1)",
-                true,
-            );
-            changed |= row(
-                ui,
-                why,
-                &mut g.catch_angle,
-                0.01..=1.0,
-                "catch angle",
-                "rad",
-                "both links this close to vertical: LQR takes over",
-                false,
-            );
+            for group in rest {
+                egui::CollapsingHeader::new(group.heading)
+                    .default_open(group.open)
+                    .show(ui, |ui| changed |= group_rows(ui, why, g, group));
+            }
         });
     changed
 }
@@ -400,100 +345,14 @@ fn plant(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&str>) -> bool {
     egui::CollapsingHeader::new("Plant")
         .default_open(true)
         .show(ui, |ui| {
-            let p = &mut scn.params;
-            changed |= row(
-                ui,
-                why,
-                &mut p.m0,
-                0.05..=5.0,
-                "m0",
-                "kg",
-                "cart mass",
-                true,
-            );
-            changed |= row(
-                ui,
-                why,
-                &mut p.m1,
-                0.01..=2.0,
-                "m1",
-                "kg",
-                "link 1 mass",
-                true,
-            );
-            changed |= row(
-                ui,
-                why,
-                &mut p.m2,
-                0.01..=2.0,
-                "m2",
-                "kg",
-                "link 2 mass",
-                true,
-            );
-            changed |= row(
-                ui,
-                why,
-                &mut p.l1,
-                0.05..=1.5,
-                "l1",
-                "m",
-                "link 1 length (pivot to joint 2)",
-                false,
-            );
-            changed |= row(
-                ui,
-                why,
-                &mut p.l2,
-                0.05..=1.5,
-                "l2",
-                "m",
-                "link 2 length (drawing only)",
-                false,
-            );
-            changed |= row(
-                ui,
-                why,
-                &mut p.d1,
-                0.01..=1.5,
-                "d1",
-                "m",
-                "pivot to link 1's centre of mass (≤ l1)",
-                false,
-            );
-            changed |= row(
-                ui,
-                why,
-                &mut p.d2,
-                0.01..=1.5,
-                "d2",
-                "m",
-                "joint 2 to link 2's centre of mass (≤ l2)",
-                false,
-            );
-            changed |= row(
-                ui,
-                why,
-                &mut p.i1,
-                1e-5..=0.1,
-                "I1",
-                "kg·m²",
-                "link 1 inertia about its centre of mass",
-                true,
-            );
-            changed |= row(
-                ui,
-                why,
-                &mut p.i2,
-                1e-5..=0.1,
-                "I2",
-                "kg·m²",
-                "link 2 inertia about its centre of mass",
-                true,
-            );
-            changed |= row(ui, why, &mut p.g, 0.0..=20.0, "g", "m/s²", "gravity", false);
+            changed |= rows(ui, why, &mut scn.params, &PARAM_FIELDS, |_| true);
         });
     changed
+}
+
+/// Whether a gain is an LQR weight (every method shares them).
+fn is_lqr_weight(f: &Field<Gains>) -> bool {
+    f.name.starts_with("q_") || f.name.starts_with("r_")
 }
 
 /// The LQR weights and the initial state; returns true if changed.
@@ -505,98 +364,12 @@ fn lqr_and_start(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&str>) -> bo
             if let Some(w) = why.filter(|w| w.starts_with("LQR")) {
                 ui.colored_label(ui.visuals().error_fg_color, format!("not simulated: {w}"));
             }
-            let w = &mut scn.gains.lqr;
-            let names = ["q_x", "q_xd", "q_th1", "q_th1d", "q_th2", "q_th2d"];
-            for (v, name) in w.q.iter_mut().zip(names) {
-                changed |= row(
-                    ui,
-                    why,
-                    v,
-                    0.0..=1e4,
-                    name,
-                    "",
-                    "state weight (diagonal of Q)",
-                    true,
-                );
-            }
-            for (v, name) in w.r.iter_mut().zip(["r_u1", "r_u2"]) {
-                changed |= row(
-                    ui,
-                    why,
-                    v,
-                    1e-3..=100.0,
-                    name,
-                    "",
-                    "input weight (diagonal of R)",
-                    true,
-                );
-            }
+            changed |= rows(ui, why, &mut scn.gains, &GAIN_FIELDS, is_lqr_weight);
         });
     egui::CollapsingHeader::new("Initial state")
         .default_open(false)
         .show(ui, |ui| {
-            let s = &mut scn.initial;
-            let tau = std::f64::consts::TAU;
-            changed |= row(
-                ui,
-                why,
-                &mut s.x,
-                -1.0..=1.0,
-                "x0",
-                "m",
-                "cart position",
-                false,
-            );
-            changed |= row(
-                ui,
-                why,
-                &mut s.xd,
-                -3.0..=3.0,
-                "xdot0",
-                "m/s",
-                "cart velocity",
-                false,
-            );
-            changed |= row(
-                ui,
-                why,
-                &mut s.th1,
-                -tau..=tau,
-                "th1_0",
-                "rad",
-                "link 1 angle from +X (π/2 is up)",
-                false,
-            );
-            changed |= row(
-                ui,
-                why,
-                &mut s.th1d,
-                -10.0..=10.0,
-                "th1dot0",
-                "rad/s",
-                "link 1 angular velocity",
-                false,
-            );
-            changed |= row(
-                ui,
-                why,
-                &mut s.th2,
-                -tau..=tau,
-                "th2_0",
-                "rad",
-                "link 2 angle relative to link 1",
-                false,
-            );
-            changed |= row(
-                ui,
-                why,
-                &mut s.th2d,
-                -20.0..=20.0,
-                "th2dot0",
-                "rad/s",
-                "link 2 relative angular velocity",
-                false,
-            );
+            changed |= rows(ui, why, &mut scn.initial, &STATE_FIELDS, |_| true);
         });
     changed
 }
@@ -609,18 +382,15 @@ pub fn show(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&str>) -> bool {
     ui.horizontal_wrapped(|ui| {
         for p in Preset::ALL {
             if ui.button(p.label()).clicked() {
-                *scn = Scenario::preset(p);
+                *scn = p.scenario();
                 changed = true;
             }
         }
     });
-    changed |= strategy(ui, "swing-up method", &mut scn.strategy);
+    changed |= method(ui, "swing-up method", &mut scn.method);
     changed |= plant(ui, scn, why);
     // Each method shows its own gains only.
-    match scn.strategy {
-        Strategy::SwingUp => changed |= swing_up_gains(ui, scn, why),
-        Strategy::CartEnergy => changed |= baseline_gains(ui, scn, why),
-    }
+    changed |= method_gains(ui, scn, why);
     changed |= realism(ui, &mut scn.realism, why);
     changed |= lqr_and_start(ui, scn, why);
     // Also at the end (nothing above moves), for reasons without a field.
@@ -628,4 +398,21 @@ pub fn show(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&str>) -> bool {
         ui.colored_label(ui.visuals().error_fg_color, format!("Not simulated: {w}"));
     }
     changed
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reasons_are_matched_to_their_field_by_name() {
+        assert!(about("k3 must be positive, got 0", "k3"));
+        assert!(about("ghost: m2 must be positive, got 0", "m2"));
+        assert!(about(
+            "u1_max must be a positive finite number, got 0",
+            "u1_max"
+        ));
+        assert!(!about("k3 must be positive, got 0", "k"));
+        assert!(!about("believed model: m2 must be positive", "m2"));
+    }
 }

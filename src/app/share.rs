@@ -6,13 +6,15 @@
 //! case is reported in the returned messages.
 
 use crate::control::{EnergyTarget, Gains, Strategy};
-use crate::model::{Params, State};
+use crate::model::{Params, STATE_FIELDS};
 
-use super::scenario::Scenario;
+use super::scenario::{self, Scenario};
 
 /// The format's version, the fragment's first item.
 pub const VERSION: &str = "v1";
 
+/// The initial state's keys as v1 spells them (the sweep's names, in
+/// [`STATE_FIELDS`], are also read).
 const STATE: [&str; 6] = ["x0", "xd0", "th1_0", "th1d0", "th2_0", "th2d0"];
 
 /// A scenario plus the playback speed: what a link carries.
@@ -27,7 +29,7 @@ pub fn encode(s: &Shared) -> String {
     let scn = &s.scenario;
     let mut out = vec![VERSION.to_owned()];
     let mut put = |k: &str, v: String| out.push(format!("{k}={v}"));
-    put("strategy", scn.strategy.as_str().to_owned());
+    put("strategy", scn.method.as_str().to_owned());
     for name in Params::NAMES {
         put(
             name,
@@ -58,13 +60,13 @@ pub fn encode(s: &Shared) -> String {
     put("rail", opt(r.rail_half));
     put(
         "noise",
-        r.noise
-            .map_or("off".into(), |(s, seed)| format!("{s},{seed}")),
+        r.noise.map_or("off".into(), |n| {
+            format!("{},{}", scenario::noise_sigma(&n), n.seed)
+        }),
     );
     put(
         "believe",
-        r.believe
-            .map_or("off".into(), |[a, b, c]| format!("{a},{b},{c}")),
+        scenario::mass_factors(r).map_or("off".into(), |[a, b, c]| format!("{a},{b},{c}")),
     );
     put("speed", s.speed.to_string());
     format!("#{}", out.join("&"))
@@ -88,10 +90,12 @@ fn optional(v: &str) -> Result<Option<f64>, String> {
 /// Applies one `key=value` to `s`.
 fn apply(s: &mut Shared, key: &str, v: &str) -> Result<(), String> {
     let scn = &mut s.scenario;
-    if let Some(i) = STATE.iter().position(|k| *k == key) {
-        let mut a = scn.initial.to_array();
-        a[i] = number(v)?;
-        scn.initial = State::from_array(a);
+    let legacy = STATE.iter().position(|k| *k == key);
+    let state = legacy
+        .map(|i| &STATE_FIELDS[i])
+        .or_else(|| STATE_FIELDS.iter().find(|f| f.name == key));
+    if let Some(f) = state {
+        (f.set)(&mut scn.initial, number(v)?);
         return Ok(());
     }
     if Params::NAMES.contains(&key) {
@@ -103,7 +107,7 @@ fn apply(s: &mut Shared, key: &str, v: &str) -> Result<(), String> {
     let r = &mut scn.realism;
     match key {
         "strategy" => {
-            scn.strategy = Strategy::ALL
+            scn.method = Strategy::ALL
                 .into_iter()
                 .find(|st| st.as_str() == v)
                 .ok_or_else(|| format!("unknown method `{v}`"))?;
@@ -121,7 +125,7 @@ fn apply(s: &mut Shared, key: &str, v: &str) -> Result<(), String> {
         "noise" => {
             r.noise = match v.split_once(',') {
                 _ if v == "off" => None,
-                Some((sigma, seed)) => Some((
+                Some((sigma, seed)) => Some(scenario::noise(
                     number(sigma)?,
                     seed.parse::<u64>()
                         .map_err(|_| format!("`{seed}` is not a seed"))?,
@@ -130,7 +134,7 @@ fn apply(s: &mut Shared, key: &str, v: &str) -> Result<(), String> {
             }
         }
         "believe" => {
-            r.believe = if v == "off" {
+            let factors = if v == "off" {
                 None
             } else {
                 let f: Vec<f64> = v.split(',').map(number).collect::<Result<_, _>>()?;
@@ -138,7 +142,8 @@ fn apply(s: &mut Shared, key: &str, v: &str) -> Result<(), String> {
                     f.try_into()
                         .map_err(|_| "expected three factors".to_owned())?,
                 )
-            }
+            };
+            scenario::set_mass_factors(r, factors);
         }
         "speed" => {
             let x = number(v)?;
@@ -182,7 +187,7 @@ pub fn decode(fragment: &str, defaults: Shared) -> (Shared, Vec<String>) {
             messages.push(format!("link item `{shown}`: {e}, ignored"));
         }
     }
-    if let Err(e) = out.scenario.controller() {
+    if let Err(e) = out.scenario.supervisor() {
         messages.push(format!(
             "the linked scenario is invalid ({e}): defaults loaded"
         ));

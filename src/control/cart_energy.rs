@@ -249,6 +249,7 @@ pub const METHOD: MethodSpec = MethodSpec {
         open: true,
         names: &["kx", "kd", "kv_margin", "catch_angle"],
     }],
+    aims_at_e2: false,
     build: |i| Ok(Box::new(CartEnergy::new(i.params, i.gains, &i.initial)?)),
 };
 

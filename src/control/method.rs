@@ -73,9 +73,12 @@ pub struct MethodSpec {
     pub id: &'static str,
     /// One line for `--help` and tooltips.
     pub help: &'static str,
-    /// The gains it reads, grouped as the app shows them (LQR weights,
-    /// shared by every method, are shown apart).
+    /// The gains it reads, grouped as the app shows them: the first group
+    /// is the method's own, later ones fold inside it (LQR weights, shared
+    /// by every method, are shown apart).
     pub gains: &'static [GainGroup],
+    /// It pumps link 2 to E2T and reads [`Gains::e2_target`].
+    pub aims_at_e2: bool,
     /// Builds the method, or says which gain or parameter is invalid.
     pub build: fn(&MethodInput) -> Result<Box<dyn Method>, SwingUpError>,
 }

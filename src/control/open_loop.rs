@@ -84,6 +84,7 @@ pub const PASSIVE: MethodSpec = MethodSpec {
     id: "none",
     help: "no input: the passive plant",
     gains: &[],
+    aims_at_e2: false,
     build: |i| {
         Ok(Box::new(OpenLoop {
             inner: Passive,
@@ -97,6 +98,7 @@ pub const CONSTANT: MethodSpec = MethodSpec {
     id: "constant",
     help: "constant inputs --u1 and --u2",
     gains: &[],
+    aims_at_e2: false,
     build: |i| {
         let [u1, u2] = i.inputs;
         Ok(Box::new(OpenLoop {

@@ -834,6 +834,7 @@ pub const METHOD: MethodSpec = MethodSpec {
             names: &["rest_speed", "handover_angle", "raise_time"],
         },
     ],
+    aims_at_e2: true,
     build: |i| Ok(Box::new(SwingUp::new(i.params, i.gains, &i.initial)?)),
 };
 

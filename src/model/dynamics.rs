@@ -48,7 +48,8 @@ pub fn det3(a: &[[f64; 3]; 3]) -> f64 {
 }
 
 /// Everything the plant and the controllers need at one state: A, A⁻¹, B, G
-/// and h = −A⁻¹(B + G) of eq. (27)–(28), so that q̈ = A⁻¹ U + h. It keeps
+/// and h = −A⁻¹(B + G) of eq. (27)–(28), so that q̈ = A⁻¹ U + h. B also
+/// holds the cart's viscous friction b0·ẋ (not in the paper). It keeps
 /// the parameters and state it was computed for, so a controller with the
 /// plant's model can reuse the plant's instead of recomputing it.
 #[derive(Clone, Copy, Debug)]
@@ -70,7 +71,13 @@ impl Terms {
     pub fn new(p: &Params, s: &State) -> Self {
         let trig = Trig::new(s.th1, s.th2);
         let a = mass_matrix(p, &trig);
-        let b = coriolis(p, &trig, &s.qd());
+        let mut b = coriolis(p, &trig, &s.qd());
+        // Friction of the cart is a velocity term too. Zero friction adds
+        // nothing at all (not even the sign of a zero), so frictionless runs
+        // keep their bits.
+        if p.b0 != 0.0 {
+            b[0] += p.b0 * s.xd;
+        }
         let g = gravity(p, &trig);
         // Symmetric adjugate, eq. (25).
         let c00 = a[1][1] * a[2][2] - a[1][2] * a[1][2];

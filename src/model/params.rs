@@ -31,6 +31,8 @@ pub struct Params {
     pub i2: f64,
     /// Gravitational acceleration g (m/s²), acting along −Y.
     pub g: f64,
+    /// Viscous friction of the cart on its rail b0 (N·s/m): a force −b0·ẋ.
+    pub b0: f64,
 }
 
 impl Default for Params {
@@ -48,8 +50,8 @@ pub enum ParamError {
     NotFinite { field: &'static str, value: f64 },
     #[error("{field} must be positive, got {value}")]
     NotPositive { field: &'static str, value: f64 },
-    #[error("g must not be negative, got {0}")]
-    NegativeGravity(f64),
+    #[error("{field} must not be negative, got {value}")]
+    Negative { field: &'static str, value: f64 },
     #[error("{d} = {dv} must not exceed {l} = {lv} (the centre of mass lies on the link)")]
     ComOutsideLink {
         d: &'static str,
@@ -64,7 +66,7 @@ pub enum ParamError {
 /// Every parameter: key, label, unit, slider range, scale, default, help.
 /// The defaults are the paper's Section VI set (from Rubi et al.).
 #[rustfmt::skip]
-pub const FIELDS: [Field<Params>; 10] = [
+pub const FIELDS: [Field<Params>; 11] = [
     field!(Params, "m0", "m0", "kg", (0.05, 5.0), Log, 1.1, "cart mass", |p| p.m0),
     field!(Params, "m1", "m1", "kg", (0.01, 2.0), Log, 0.2, "link 1 mass", |p| p.m1),
     field!(Params, "m2", "m2", "kg", (0.01, 2.0), Log, 0.1, "link 2 mass", |p| p.m2),
@@ -75,6 +77,7 @@ pub const FIELDS: [Field<Params>; 10] = [
     field!(Params, "I1", "I1", "kg·m²", (1e-5, 0.1), Log, 0.0028392, "link 1 inertia about its centre of mass", |p| p.i1),
     field!(Params, "I2", "I2", "kg·m²", (1e-5, 0.1), Log, 0.00166427, "link 2 inertia about its centre of mass", |p| p.i2),
     field!(Params, "g", "g", "m/s²", (0.0, 20.0), Linear, 9.81, "gravity", |p| p.g),
+    field!(Params, "b0", "b0", "N·s/m", (0.0, 20.0), Linear, 0.0, "cart viscous friction: a force −b0·ẋ on the cart", |p| p.b0),
 ];
 
 impl Params {
@@ -94,6 +97,7 @@ impl Params {
             i1: 0.0,
             i2: 0.0,
             g: 0.0,
+            b0: 0.0,
         };
         field::defaults(zero, &FIELDS)
     }
@@ -127,12 +131,14 @@ impl Params {
             if !value.is_finite() {
                 return Err(ParamError::NotFinite { field: name, value });
             }
-            if name != "g" && value <= 0.0 {
+            // Gravity and friction may be switched off; nothing may be negative.
+            let may_be_zero = name == "g" || name == "b0";
+            if may_be_zero && value < 0.0 {
+                return Err(ParamError::Negative { field: name, value });
+            }
+            if !may_be_zero && value <= 0.0 {
                 return Err(ParamError::NotPositive { field: name, value });
             }
-        }
-        if self.g < 0.0 {
-            return Err(ParamError::NegativeGravity(self.g));
         }
         for (d, dv, l, lv) in [
             ("d1", self.d1, "l1", self.l1),
