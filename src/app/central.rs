@@ -7,7 +7,8 @@ use eframe::egui;
 use glam::Vec2;
 
 use super::camera::{self, Bounds};
-use super::{caption, plots, scene_view, DipcApp, Shown, NARROW, RAIL_HALF};
+use super::consts::{NARROW, RAIL_HALF};
+use super::{caption, plots, scene_view, DipcApp, Shown};
 use crate::render::Overlay;
 
 /// Share of the height below the caption that the scene takes.

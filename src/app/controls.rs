@@ -4,6 +4,8 @@
 
 use eframe::egui;
 
+use super::consts::SPEED_RANGE;
+
 /// What the user asked for this frame.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Requests {
@@ -42,7 +44,7 @@ pub fn show(
         .on_hover_text("R: back to the initial state")
         .clicked();
     ui.spacing_mut().slider_width = if narrow { 40.0 } else { 100.0 };
-    let s = egui::Slider::new(speed, 0.05..=4.0)
+    let s = egui::Slider::new(speed, SPEED_RANGE)
         .logarithmic(true)
         .suffix("×")
         .max_decimals(2)

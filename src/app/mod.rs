@@ -4,6 +4,7 @@
 mod camera;
 mod caption;
 mod central;
+mod consts;
 mod controls;
 mod files;
 mod instant;
@@ -32,6 +33,7 @@ pub use live::Live;
 pub use scenario::{Preset, RealismChoice, Scenario};
 
 use crate::model::kinematics;
+use consts::{DEFAULT_SPEED, FRAME_STATS, NARROW, PLOT_WINDOW, SPEED_RANGE};
 use plots::PlotOptions;
 
 /// Why the app could not start.
@@ -46,9 +48,11 @@ pub enum StartError {
 /// Start-up choices.
 #[derive(Clone, Debug, PartialEq)]
 pub struct StartOptions {
-    /// Playback speed (simulated seconds per second), 0.05 to 4. Default 0.5.
+    /// Playback speed (simulated seconds per second), clamped to
+    /// `consts::SPEED_RANGE`; default `consts::DEFAULT_SPEED`.
     pub speed: f64,
-    /// Show the whole run in the plots instead of the last 10 s.
+    /// Show the whole run in the plots instead of the last
+    /// `consts::PLOT_WINDOW` seconds.
     pub whole_run: bool,
     /// A share link's fragment (`#v1&…`) to restore; it overrides `speed`.
     pub link: Option<String>,
@@ -63,7 +67,7 @@ pub struct StartOptions {
 impl Default for StartOptions {
     fn default() -> Self {
         Self {
-            speed: 0.5,
+            speed: DEFAULT_SPEED,
             whole_run: false,
             link: None,
             panic_test: false,
@@ -71,16 +75,6 @@ impl Default for StartOptions {
         }
     }
 }
-
-/// Half-length of the drawn rail (m) when the rail is not finite.
-const RAIL_HALF: f64 = 0.6;
-/// Frames in the CPU-time median.
-const FRAME_STATS: usize = 120;
-/// Below this width (points) the layout is the narrow one: panels become
-/// drawers over the scene, the top bar is compact.
-pub const NARROW: f32 = 800.0;
-/// Perturbations remembered for the plots' markers.
-const PERTURB_LOG: usize = 256;
 
 /// The panel beside the scene on the right (one at a time).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -185,7 +179,7 @@ impl DipcApp {
             format!("{:?} ({})", info.backend, info.name)
         };
         let defaults = share::Shared {
-            speed: start.speed.clamp(0.05, 4.0),
+            speed: start.speed.clamp(*SPEED_RANGE.start(), *SPEED_RANGE.end()),
             ..share::Shared::default()
         };
         let (shared, notice) = match &start.link {
@@ -203,7 +197,7 @@ impl DipcApp {
             speed: shared.speed,
             pace: pace::Pace::default(),
             plot: PlotOptions {
-                window: if start.whole_run { None } else { Some(10.0) },
+                window: (!start.whole_run).then_some(PLOT_WINDOW),
                 ..PlotOptions::default()
             },
             show_params: true,

@@ -107,7 +107,7 @@ impl super::DipcApp {
 
     /// Remembers a push or drag for the plots' markers (bounded).
     fn log_perturbation(&mut self, kind: &'static str, t0: f64, t1: f64) {
-        if self.perturbations.len() == super::PERTURB_LOG {
+        if self.perturbations.len() == super::consts::PERTURB_LOG {
             self.perturbations.pop_front();
         }
         self.perturbations

@@ -14,6 +14,7 @@ use crate::control::Mode;
 use crate::model::wrap_pi;
 use crate::sim::{Sample, Trace};
 
+use super::consts::PLOT_WINDOW;
 use super::live::Live;
 use super::Perturbation;
 
@@ -75,7 +76,7 @@ pub struct PlotOptions {
 impl Default for PlotOptions {
     fn default() -> Self {
         Self {
-            window: Some(10.0),
+            window: Some(PLOT_WINDOW),
             second: Second::States,
             clip_inputs: None,
             hidden: Vec::new(),
@@ -185,14 +186,15 @@ fn legend(ui: &mut egui::Ui, entries: &[(&'static str, Color32)], hidden: &mut V
 /// The plots' options: the window, the second plot, the input clip (shown
 /// for both plots, enabled for the inputs, so the row never changes).
 pub fn bar(ui: &mut egui::Ui, opts: &mut PlotOptions) {
+    let last = format!("last {PLOT_WINDOW} s");
     ui.horizontal(|ui| {
         egui::ComboBox::from_id_salt("plot window")
             .selected_text(match opts.window {
-                Some(_) => "last 10 s",
+                Some(_) => last.as_str(),
                 None => "whole run",
             })
             .show_ui(ui, |ui| {
-                ui.selectable_value(&mut opts.window, Some(10.0), "last 10 s");
+                ui.selectable_value(&mut opts.window, Some(PLOT_WINDOW), last.as_str());
                 ui.selectable_value(&mut opts.window, None, "whole run");
             })
             .response

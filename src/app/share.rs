@@ -142,7 +142,7 @@ fn apply(s: &mut Shared, key: &str, v: &str) -> Result<(), String> {
         }
         "speed" => {
             let x = number(v)?;
-            if !(0.05..=4.0).contains(&x) {
+            if !super::consts::SPEED_RANGE.contains(&x) {
                 return Err(format!("speed must lie in 0.05…4, got {x}"));
             }
             s.speed = x;
