@@ -45,18 +45,14 @@ impl DipcApp {
         self.layout.scene = scene_rect;
         self.scene(ui, scene_rect, &shown, narrow);
         plots::bar(ui, &mut self.plot);
-        let ghost_trace = self
-            .ghost
-            .as_ref()
-            .map(super::Live::trace)
-            .or(self.recorded.as_ref());
-        let marks: Vec<_> = self.perturbations.iter().copied().collect();
+        let marks: Vec<_> = self.session.perturbations().copied().collect();
         let extras = plots::Extras {
-            ghost: ghost_trace,
+            ghost: self.session.ghost_trace(),
             perturbations: &marks,
         };
-        self.layout.plots = plots::show(ui, &self.live, &extras, &mut self.plot, shown.t);
-        if let Some(why) = &self.invalid {
+        let live = self.session.live();
+        self.layout.plots = plots::show(ui, live, &extras, &mut self.plot, shown.t);
+        if let Some(why) = self.session.invalid_reason() {
             let area = egui::Rect::from_min_max(top, ui.max_rect().max);
             stale(ui, area, scene_rect, why);
         }
@@ -65,9 +61,10 @@ impl DipcApp {
     /// The bounds the automatic view fits now: the bodies over the last
     /// [`camera::FIT_WINDOW`] seconds up to the instant shown, and the ghost.
     fn fit_target(&self, shown: &Shown, ghost: Option<&crate::model::State>) -> Bounds {
-        let p = &self.running.params;
+        let p = &self.session.scenario().params;
         let recent: Vec<_> = self
-            .live
+            .session
+            .live()
             .trace()
             .between(shown.t - camera::FIT_WINDOW, shown.t)
             .collect();
@@ -83,9 +80,15 @@ impl DipcApp {
 
     fn scene(&mut self, ui: &mut egui::Ui, rect: egui::Rect, shown: &Shown, narrow: bool) {
         let resp = ui.allocate_rect(rect, egui::Sense::click_and_drag());
-        let p = self.running.params;
+        let running = *self.session.scenario();
+        let p = running.params;
         let trail: Vec<[f64; 2]> = {
-            let recent: Vec<_> = self.live.trace().between(shown.t - 1.5, shown.t).collect();
+            let recent: Vec<_> = self
+                .session
+                .live()
+                .trace()
+                .between(shown.t - 1.5, shown.t)
+                .collect();
             let stride = recent.len().div_ceil(60).max(1);
             recent
                 .iter()
@@ -93,43 +96,38 @@ impl DipcApp {
                 .map(|s| crate::model::kinematics::points(&p, &s.state).tip2)
                 .collect()
         };
-        let m = self.live.metrics();
+        let m = self.session.live().metrics();
         let overlay = Overlay {
             u: shown.u,
             u_scale: [m.max_abs_u1.clamp(5.0, 50.0), m.max_abs_u2.clamp(1.0, 10.0)],
-            alpha: match self.running.strategy {
-                crate::control::Strategy::SwingUp => self.running.gains.alpha,
+            alpha: match running.strategy {
+                crate::control::Strategy::SwingUp => running.gains.alpha,
                 crate::control::Strategy::CartEnergy => 0.0,
             },
             trail,
         };
-        let ghost_state = match (&self.ghost, &self.recorded) {
-            (Some(g), _) => {
-                let s = self.scrub.and_then(|s| g.trace().at_or_before(s.t));
-                Some((*g.params(), s.map_or(*g.state(), |s| s.state)))
-            }
-            (None, Some(rec)) => rec
-                .at_or_before(shown.t)
-                .map(|s| (self.running.params, s.state)),
-            (None, None) => None,
-        };
+        let ghost_state = self.session.ghost_pose(shown);
         let target = self.fit_target(shown, ghost_state.as_ref().map(|g| &g.1));
         let dt = ui.input(|i| i.stable_dt);
         let bounds = self.camera.bounds(target, dt);
         let ghost = ghost_state.as_ref().map(|(p, s)| (p, s));
-        let rail = self.running.realism.rail_half.unwrap_or(RAIL_HALF);
+        let rail = running.realism.rail_half.unwrap_or(RAIL_HALF);
         let view = scene_view::View {
             rect,
             bounds,
             rail_half: rail,
         };
         let map = scene_view::show(ui, &view, &p, &shown.state, &overlay, ghost);
-        self.drag_to_perturb(ui, &resp, &map, rect, &shown.state);
+        self.drag
+            .ui(ui, &resp, &map, rect, &shown.state, &mut self.session);
         self.zoom_and_pan(ui, &resp, &map, rect);
-        let mut flags = shown.flags(&self.running.realism);
+        let mut flags = shown.flags(&running.realism);
         if narrow || ui.ctx().content_rect().width() < NARROW {
-            if let Some(a) = self.pace.off_by(self.speed).filter(|_| self.playing) {
-                flags.push(format!("achieved {a:.2}× (chosen {:.2}×)", self.speed));
+            if let Some(a) = self.session.off_pace() {
+                flags.push(format!(
+                    "achieved {a:.2}× (chosen {:.2}×)",
+                    self.session.speed()
+                ));
             }
         }
         if !shown.live {
@@ -171,7 +169,7 @@ impl DipcApp {
                 self.camera.zoom(visible, factor, world(pos));
             }
         }
-        if resp.dragged() && self.drag.is_none() {
+        if resp.dragged() && !self.drag.is_held() {
             let d = resp.drag_delta();
             let m_per_px = (visible.1.x - visible.0.x) / w.max(1.0);
             self.camera.pan(visible, Vec2::new(d.x, -d.y) * m_per_px);

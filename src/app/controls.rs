@@ -12,7 +12,8 @@ pub struct Requests {
     pub toggle_play: bool,
     pub step: bool,
     pub reset: bool,
-    pub speed_changed: bool,
+    /// The speed the slider was moved to.
+    pub speed: Option<f64>,
 }
 
 /// Width of the Play/Pause button (points): fits either word.
@@ -20,11 +21,12 @@ const PLAY_WIDTH: f32 = 56.0;
 /// Width kept for the achieved-speed note, shown or not.
 const ACHIEVED_WIDTH: f32 = 96.0;
 
-/// `achieved`: the measured speed when it differs from the chosen one.
+/// `speed`: the chosen one; `achieved`: the measured speed when it
+/// differs from the chosen one.
 pub fn show(
     ui: &mut egui::Ui,
     playing: bool,
-    speed: &mut f64,
+    mut speed: f64,
     achieved: Option<f64>,
     narrow: bool,
 ) -> Requests {
@@ -44,15 +46,16 @@ pub fn show(
         .on_hover_text("R: back to the initial state")
         .clicked();
     ui.spacing_mut().slider_width = if narrow { 40.0 } else { 100.0 };
-    let s = egui::Slider::new(speed, SPEED_RANGE)
+    let s = egui::Slider::new(&mut speed, SPEED_RANGE)
         .logarithmic(true)
         .suffix("×")
         .max_decimals(2)
         .text("speed");
-    r.speed_changed = ui
+    let moved = ui
         .add(s)
         .on_hover_text("simulated seconds per wall-clock second")
         .changed();
+    r.speed = moved.then_some(speed);
     if !narrow {
         let (rect, _) =
             ui.allocate_exact_size(egui::vec2(ACHIEVED_WIDTH, size.y), egui::Sense::hover());

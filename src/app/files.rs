@@ -202,7 +202,7 @@ impl super::DipcApp {
     pub(super) fn file_menu(&mut self, ui: &mut egui::Ui) {
         ui.menu_button("File", |ui| {
             if ui.button("Export trajectory (CSV)").clicked() {
-                let bytes = trajectory_csv(self.live.trace());
+                let bytes = trajectory_csv(self.session.live().trace());
                 self.file_note = Some(
                     save(
                         self.export_dir.as_deref(),
@@ -214,7 +214,8 @@ impl super::DipcApp {
                 );
             }
             if ui.button("Export scenario + metrics (JSON)").clicked() {
-                let text = scenario_json(&self.shared(), self.live.metrics(), self.live.t());
+                let live = self.session.live();
+                let text = scenario_json(&self.session.shared(), live.metrics(), live.t());
                 let dir = self.export_dir.as_deref();
                 self.file_note = Some(
                     save(dir, "dipc-run.json", "application/json", text.as_bytes())
@@ -258,47 +259,6 @@ impl super::DipcApp {
                 Err(e) => format!("{name}: {e}"),
             });
         }
-    }
-
-    /// Loads a `.json` scenario or replays a `.csv` trajectory; returns
-    /// what happened, or why not (naming the key, or the row and column).
-    pub fn import_file(&mut self, name: &str, bytes: &[u8]) -> String {
-        match import(name, bytes, share::Shared::default()) {
-            Ok(Import::Scenario(shared, messages)) => {
-                self.edit = shared.scenario;
-                self.speed = shared.speed;
-                self.recorded = None;
-                self.restart();
-                self.notice = messages;
-                format!("loaded {name}")
-            }
-            Ok(Import::Trajectory(rows)) => {
-                let n = rows.len();
-                self.load_recording(rows);
-                format!("replaying {name} ({n} rows) as the ghost, from its first state")
-            }
-            Err(e) => e,
-        }
-    }
-
-    /// The imported trajectory being replayed, if any.
-    pub fn recording(&self) -> Option<&crate::sim::Trace> {
-        self.recorded.as_ref()
-    }
-
-    /// Replays `rows` as the ghost: the live run restarts from the
-    /// recording's first state, both clocks from zero.
-    fn load_recording(&mut self, rows: Vec<crate::sim::Sample>) {
-        let t0 = rows[0].t;
-        let mut trace = crate::sim::Trace::with_capacity(rows.len());
-        for mut s in rows {
-            s.t -= t0;
-            trace.push(s);
-        }
-        self.edit.initial = trace.iter().next().map_or(self.edit.initial, |s| s.state);
-        self.ghost_scn = None;
-        self.restart();
-        self.recorded = Some(trace);
     }
 }
 

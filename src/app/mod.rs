@@ -17,6 +17,7 @@ mod perturb;
 mod plots;
 mod scenario;
 mod scene_view;
+mod session;
 pub mod share;
 mod status;
 mod sweep_panel;
@@ -30,9 +31,9 @@ use eframe::egui;
 pub use caption::caption;
 pub use instant::{Scrub, Shown};
 pub use live::Live;
+pub use perturb::Perturbation;
 pub use scenario::{Preset, RealismChoice, Scenario};
 
-use crate::model::kinematics;
 use consts::{DEFAULT_SPEED, FRAME_STATS, NARROW, PLOT_WINDOW, SPEED_RANGE};
 use plots::PlotOptions;
 
@@ -83,14 +84,6 @@ pub enum Side {
     Sweep,
 }
 
-/// Where the user disturbed the run (plot markers): start and end (s).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Perturbation {
-    pub kind: &'static str,
-    pub t0: f64,
-    pub t1: f64,
-}
-
 /// Screen rectangles of what the browser test checks (points).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Layout {
@@ -112,18 +105,10 @@ impl Default for Layout {
     }
 }
 
-/// Top-level app state.
+/// Top-level app state: the layout and the panels' own state; the run
+/// itself is the [`session::Session`].
 pub struct DipcApp {
-    /// What the sliders show (may be invalid).
-    edit: Scenario,
-    /// The scenario being simulated (always valid).
-    running: Scenario,
-    /// Why `edit` is not simulated, if it is invalid.
-    invalid: Option<String>,
-    live: Live,
-    playing: bool,
-    speed: f64,
-    pace: pace::Pace,
+    session: session::Session,
     plot: PlotOptions,
     show_params: bool,
     side: Option<Side>,
@@ -133,23 +118,10 @@ pub struct DipcApp {
     frame_cpu: std::collections::VecDeque<f32>,
     frames: u64,
     sweep: sweep_panel::SweepPanel,
-    /// The ghost's scenario (None: off) and the run itself.
-    ghost_scn: Option<Scenario>,
-    ghost: Option<Live>,
-    /// What a share link could not restore (shown until dismissed).
-    notice: Vec<String>,
-    /// The scrubbed instant shown instead of the live one (paused).
-    scrub: Option<Scrub>,
-    /// The body being dragged and the pointer's world position (m).
-    drag: Option<(kinematics::Body, [f64; 2])>,
-    perturbations: std::collections::VecDeque<Perturbation>,
+    /// The body being dragged, if any.
+    drag: perturb::Drag,
     camera: camera::Camera,
-    /// Lesson mode: pause before each brake and explain it.
-    lesson: bool,
-    lesson_note: Option<String>,
     panic_test: bool,
-    /// An imported trajectory, replayed as the ghost from t = 0.
-    recorded: Option<crate::sim::Trace>,
     /// What the last export or import did.
     file_note: Option<String>,
     export_dir: Option<std::path::PathBuf>,
@@ -178,24 +150,11 @@ impl DipcApp {
         } else {
             format!("{:?} ({})", info.backend, info.name)
         };
-        let defaults = share::Shared {
-            speed: start.speed.clamp(*SPEED_RANGE.start(), *SPEED_RANGE.end()),
-            ..share::Shared::default()
-        };
-        let (shared, notice) = match &start.link {
-            Some(link) => share::decode(link, defaults),
-            None => (defaults, Vec::new()),
-        };
-        let scn = shared.scenario;
-        let live = Live::new(&scn).map_err(StartError::Scenario)?;
+        let speed = start.speed.clamp(*SPEED_RANGE.start(), *SPEED_RANGE.end());
+        let session =
+            session::Session::new(start.link.as_deref(), speed).map_err(StartError::Scenario)?;
         Ok(Self {
-            edit: scn,
-            running: scn,
-            invalid: None,
-            live,
-            playing: true,
-            speed: shared.speed,
-            pace: pace::Pace::default(),
+            session,
             plot: PlotOptions {
                 window: (!start.whole_run).then_some(PLOT_WINDOW),
                 ..PlotOptions::default()
@@ -206,17 +165,9 @@ impl DipcApp {
             frame_cpu: std::collections::VecDeque::with_capacity(FRAME_STATS),
             frames: 0,
             sweep: sweep_panel::SweepPanel::default(),
-            ghost_scn: None,
-            ghost: None,
-            notice,
-            scrub: None,
-            drag: None,
-            perturbations: std::collections::VecDeque::new(),
+            drag: perturb::Drag::default(),
             camera: camera::Camera::default(),
-            lesson: false,
-            lesson_note: None,
             panic_test: start.panic_test,
-            recorded: None,
             file_note: None,
             export_dir: start.export_dir,
             inbox: files::Inbox::default(),
@@ -226,32 +177,32 @@ impl DipcApp {
 
     /// The scenario being simulated.
     pub fn scenario(&self) -> &Scenario {
-        &self.running
+        self.session.scenario()
     }
 
     /// The scenario the controls show (it may be invalid, and then differs
     /// from [`DipcApp::scenario`]).
     pub fn edited(&self) -> &Scenario {
-        &self.edit
+        self.session.edited()
     }
 
     /// The running simulation (for tests and exports).
     pub fn live(&self) -> &Live {
-        &self.live
+        self.session.live()
     }
 
     pub fn is_playing(&self) -> bool {
-        self.playing
+        self.session.is_playing()
     }
 
     /// The chosen playback speed.
     pub fn speed(&self) -> f64 {
-        self.speed
+        self.session.speed()
     }
 
     /// The instant on screen (the scrubbed sample or the live state).
     pub fn shown(&self) -> Shown {
-        Shown::of(&self.live, self.scrub)
+        self.session.shown()
     }
 
     /// Where the title, caption, scene and plots were drawn last frame.
@@ -261,7 +212,7 @@ impl DipcApp {
 
     /// Pushes and drags so far (plot markers).
     pub fn perturbations(&self) -> impl Iterator<Item = &Perturbation> {
-        self.perturbations.iter()
+        self.session.perturbations()
     }
 
     /// Median CPU time of the recent frames (ms), as eframe measures it.
@@ -273,127 +224,38 @@ impl DipcApp {
 
     /// Why the edited scenario is not simulated, if it is invalid.
     pub fn invalid_reason(&self) -> Option<&str> {
-        self.invalid.as_deref()
+        self.session.invalid_reason()
     }
 
     /// The ghost run, if one is on.
     pub fn ghost(&self) -> Option<&Live> {
-        self.ghost.as_ref()
-    }
-
-    /// Restarts the live run (and the ghost, from the same start). An
-    /// invalid scenario is not simulated: the old run pauses, greyed out.
-    fn restart(&mut self) {
-        self.scrub = None;
-        self.pace.reset();
-        self.perturbations.clear();
-        let was_invalid = self.invalid.is_some();
-        match Live::new(&self.edit) {
-            Ok(live) => {
-                self.live = live;
-                self.running = self.edit;
-                self.invalid = None;
-                if was_invalid {
-                    self.playing = true;
-                }
-                #[cfg(target_arch = "wasm32")]
-                web::publish_link(&self.link());
-            }
-            Err(e) => {
-                self.invalid = Some(e);
-                self.playing = false;
-            }
-        }
-        self.ghost = self.ghost_scn.and_then(|g| {
-            let scn = Scenario {
-                initial: self.running.initial,
-                realism: self.running.realism,
-                ..g
-            };
-            match Live::new(&scn) {
-                Ok(l) => Some(l),
-                Err(e) => {
-                    self.invalid = Some(format!("ghost: {e}"));
-                    self.playing = false;
-                    None
-                }
-            }
-        });
-    }
-
-    /// "Continue from here": the live run (and the ghost) re-simulate from
-    /// the scrubbed instant, the live one with the edited gains.
-    fn continue_here(&mut self) {
-        let Some(s) = self.scrub.take() else { return };
-        self.pace.reset();
-        match self.live.continue_from(s.t, Some(self.edit.gains)) {
-            Ok(()) => {
-                self.running.gains = self.edit.gains;
-                if let Some(g) = self.ghost.as_mut() {
-                    let _ = g.continue_from(s.t, None);
-                }
-                self.perturbations.retain(|p| p.t0 <= s.t);
-                self.playing = true;
-            }
-            Err(e) => self.invalid = Some(e),
-        }
-    }
-
-    /// The last recorded sample before the first brake onset after `t`
-    /// (the trace keeps the old mode's row at each switch), if one started.
-    fn brake_onset_after(&self, t: f64) -> Option<crate::sim::Sample> {
-        let new: Vec<_> = self.live.trace().between(t, f64::INFINITY).collect();
-        new.windows(2)
-            .find(|w| w[1].mode == "brake" && w[0].mode != "brake")
-            .map(|w| *w[0])
-    }
-
-    fn shared(&self) -> share::Shared {
-        share::Shared {
-            scenario: self.running,
-            speed: self.speed,
-        }
+        self.session.ghost()
     }
 
     /// The share link's fragment for the running scenario and speed.
     pub fn link(&self) -> String {
-        share::encode(&self.shared())
+        self.session.link()
     }
 
     /// The scrubbed instant, if the timeline is away from the live run.
     pub fn scrubbed(&self) -> Option<f64> {
-        self.scrub.map(|s| s.t)
+        self.session.scrubbed()
     }
 
     /// Messages from restoring a share link.
     pub fn notice(&self) -> &[String] {
-        &self.notice
+        self.session.notice()
     }
 
-    /// Advances the live run (and the ghost) by one frame of `wall_dt`.
-    fn play(&mut self, wall_dt: f64, wall_now: f64) {
-        let t_before = self.live.trace().last().map_or(0.0, |s| s.t);
-        self.live.advance(pace::sim_dt(wall_dt, self.speed));
-        self.pace.record(wall_now, self.live.t());
-        if self.lesson {
-            if let Some(onset) = self.brake_onset_after(t_before) {
-                // Show the instant just before the brake: link 1 still moves.
-                self.playing = false;
-                self.scrub = Some(Scrub {
-                    t: onset.t,
-                    old_side: true,
-                });
-                self.lesson_note = Some(caption::brake_lesson(&self.running.params, &onset.state));
-            }
-        }
-        if let Some(g) = self.ghost.as_mut() {
-            // Keep the ghost on the live run's clock.
-            let lag = self.live.t() - g.t();
-            g.advance(lag);
-        }
-        if self.live.failure.is_some() {
-            self.playing = false;
-        }
+    /// Loads a `.json` scenario or replays a `.csv` trajectory; returns
+    /// what happened, or why not (naming the key, or the row and column).
+    pub fn import_file(&mut self, name: &str, bytes: &[u8]) -> String {
+        self.session.import_file(name, bytes)
+    }
+
+    /// The imported trajectory being replayed, if any.
+    pub fn recording(&self) -> Option<&crate::sim::Trace> {
+        self.session.recording()
     }
 
     fn frame_stats(&mut self, ui: &egui::Ui, frame: &eframe::Frame) {
@@ -420,11 +282,8 @@ impl eframe::App for DipcApp {
         self.frame_stats(ui, frame);
         self.files_in(ui.ctx());
         let (dt, now) = ui.input(|i| (i.stable_dt as f64, i.time));
-        if self.playing {
-            self.play(dt, now);
+        if self.session.advance_frame(dt, now) {
             ui.ctx().request_repaint();
-        } else {
-            self.pace.reset();
         }
         let narrow = ui.ctx().content_rect().width() < NARROW;
         egui::Panel::top("controls").show(ui, |ui| self.top_bar(ui, narrow));
@@ -442,8 +301,8 @@ impl eframe::App for DipcApp {
         web::publish_stats(&web::Stats {
             frames: self.frames,
             frame_cpu_ms: self.frame_cpu_ms(),
-            sim_t: self.live.t(),
-            trace_len: self.live.trace().len(),
+            sim_t: self.session.live().t(),
+            trace_len: self.session.live().trace().len(),
             mode: self.shown().mode,
             caption: caption(self.shown().mode),
             layout: &self.layout,

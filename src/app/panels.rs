@@ -98,11 +98,10 @@ impl DipcApp {
         let load = egui::ScrollArea::vertical()
             .auto_shrink([false, false])
             .max_width(w)
-            .show(ui, |ui| self.sweep.ui(ui, &self.running))
+            .show(ui, |ui| self.sweep.ui(ui, self.session.scenario()))
             .inner;
         if let Some(scn) = load {
-            self.edit = scn;
-            self.restart();
+            self.session.load(scn);
         }
     }
 
@@ -112,21 +111,18 @@ impl DipcApp {
             .auto_shrink([false, false])
             .max_width(w)
             .show(ui, |ui| {
-                let invalid = self.invalid.clone();
-                if params_panel::show(ui, &mut self.edit, invalid.as_deref())
-                    && self.scrub.is_none()
-                {
-                    self.restart();
-                }
-                if self.scrub.is_some() && self.edit != self.running {
+                let s = &mut self.session;
+                let invalid = s.invalid_reason().map(str::to_owned);
+                s.edit_scenario(|scn| params_panel::show(ui, scn, invalid.as_deref()));
+                if s.scrubbed().is_some() && s.edited() != s.scenario() {
                     ui.colored_label(
                         ui.visuals().warn_fg_color,
                         "Scrubbing: new gains apply with Continue from here (other changes with Reset).",
                     );
                 }
-                if params_panel::ghost(ui, &mut self.ghost_scn, &self.edit, invalid.as_deref()) {
-                    self.restart();
-                }
+                s.edit_ghost(|ghost, edit| {
+                    params_panel::ghost(ui, ghost, edit, invalid.as_deref())
+                });
             });
     }
 
@@ -136,29 +132,29 @@ impl DipcApp {
             .auto_shrink([false, false])
             .max_width(w)
             .show(ui, |ui| {
-                let shown = self.shown();
-                let ghost = self.ghost.as_ref().map(|g| {
-                    let scrub = self.scrub.map(|s| super::Scrub::at(s.t));
-                    super::Shown::of(g, scrub)
-                });
-                status::show(ui, &self.live, &shown, ghost.as_ref(), &self.running);
-                if let Some(a) = self.pace.off_by(self.speed).filter(|_| self.playing) {
+                let s = &mut self.session;
+                let shown = s.shown();
+                let ghost = s.ghost_shown();
+                status::show(ui, s.live(), &shown, ghost.as_ref(), s.scenario());
+                if let Some(a) = s.off_pace() {
                     ui.colored_label(
                         ui.visuals().warn_fg_color,
-                        format!("playing at {a:.2}× (chosen {:.2}×)", self.speed),
+                        format!("playing at {a:.2}× (chosen {:.2}×)", s.speed()),
                     );
                 }
                 ui.separator();
                 egui::CollapsingHeader::new("The method, live")
                     .default_open(false)
                     .show(ui, |ui| {
-                        method::show(ui, &self.live, &self.running.params, &shown.state);
-                        ui.checkbox(&mut self.lesson, "lesson: pause before each brake")
+                        method::show(ui, s.live(), &s.scenario().params, &shown.state);
+                        let mut lesson = s.lesson();
+                        ui.checkbox(&mut lesson, "lesson: pause before each brake")
                             .on_hover_text(
                                 "Pauses just before a brake starts, with a one-line explanation",
                             );
+                        s.set_lesson(lesson);
                     });
-                if let Some(msg) = &self.lesson_note {
+                if let Some(msg) = s.lesson_note() {
                     ui.colored_label(ui.visuals().warn_fg_color, msg);
                 }
                 ui.separator();
@@ -183,22 +179,21 @@ impl DipcApp {
     }
 
     pub(super) fn timeline(&mut self, ui: &mut egui::Ui, narrow: bool) {
+        let s = &mut self.session;
+        let live = s.live();
         let act = timeline::show(
             ui,
-            self.live.trace(),
-            self.scrub.map(|s| s.t),
-            self.live.t(),
-            self.live.earliest_restart(),
+            live.trace(),
+            s.scrubbed(),
+            live.t(),
+            live.earliest_restart(),
             narrow,
         );
         if let Some(scrub) = act.scrub {
-            self.scrub = scrub.map(super::Scrub::at);
-            if scrub.is_some() {
-                self.playing = false;
-            }
+            s.scrub_to(scrub);
         }
         if act.continue_here {
-            self.continue_here();
+            s.continue_here();
         }
     }
 }

@@ -1,9 +1,15 @@
 //! Perturbations by the user: dragging a body with a spring while the
-//! button is held, and a reproducible push for demos.
+//! button is held, and a reproducible push for demos; and the log of both
+//! that the plots mark.
+
+use std::collections::VecDeque;
 
 use eframe::egui;
 
-use crate::model::{kinematics, State};
+use crate::model::{kinematics, Params, State};
+
+use super::consts::PERTURB_LOG;
+use super::session::Session;
 
 /// A drag grabs the nearest body point within this distance (m).
 const GRAB_RADIUS: f64 = 0.08;
@@ -13,20 +19,81 @@ const DRAG_MAX: f64 = 20.0;
 /// The push: this horizontal force (N) at link 2's tip for this long (s),
 /// an impulse of 0.05 N·s.
 const PUSH_FORCE: f64 = 1.0;
-const PUSH_TIME: f64 = 0.05;
+pub const PUSH_TIME: f64 = 0.05;
 
-impl super::DipcApp {
+/// Where the user disturbed the run (plot markers): start and end (s).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Perturbation {
+    pub kind: &'static str,
+    pub t0: f64,
+    pub t1: f64,
+}
+
+/// The pushes and drags of the run, the latest [`PERTURB_LOG`] of them:
+/// bounded, so a long session of pushes cannot grow without end.
+#[derive(Clone, Debug, Default)]
+pub struct Log(VecDeque<Perturbation>);
+
+impl Log {
+    /// Remembers a push or drag, forgetting the oldest when full.
+    pub fn add(&mut self, kind: &'static str, t0: f64, t1: f64) {
+        if self.0.len() == PERTURB_LOG {
+            self.0.pop_front();
+        }
+        self.0.push_back(Perturbation { kind, t0, t1 });
+    }
+
+    /// A drag still held lasts until `t`.
+    pub fn extend_last(&mut self, t: f64) {
+        if let Some(last) = self.0.back_mut() {
+            last.t1 = t;
+        }
+    }
+
+    /// Forgets what started after `t` (the run re-simulates from there).
+    pub fn keep_until(&mut self, t: f64) {
+        self.0.retain(|p| p.t0 <= t);
+    }
+
+    pub fn clear(&mut self) {
+        self.0.clear();
+    }
+
+    pub fn iter(&self) -> impl Iterator<Item = &Perturbation> {
+        self.0.iter()
+    }
+}
+
+/// The demo push's generalized forces: a horizontal force at link 2's tip.
+pub fn push_force(p: &Params, s: &State) -> [f64; 3] {
+    kinematics::generalized_force(p, s, kinematics::Body::Tip2, [PUSH_FORCE, 0.0])
+}
+
+/// The body being dragged and the pointer's world position (m): the
+/// gesture's own state, kept by the scene from one frame to the next.
+#[derive(Default)]
+pub struct Drag {
+    held: Option<(kinematics::Body, [f64; 2])>,
+}
+
+impl Drag {
+    /// Whether a body is held (then dragging does not pan the view).
+    pub fn is_held(&self) -> bool {
+        self.held.is_some()
+    }
+
     /// Dragging the cart, joint 2 or link 2's tip pulls it towards the
     /// pointer with a spring while the button is held.
-    pub(super) fn drag_to_perturb(
+    pub fn ui(
         &mut self,
         ui: &egui::Ui,
         resp: &egui::Response,
         map: &crate::render::Scene,
         rect: egui::Rect,
         state: &State,
+        session: &mut Session,
     ) {
-        let p = self.running.params;
+        let p = session.scenario().params;
         let world = |pos: egui::Pos2| {
             let w = map.from_rect(
                 glam::Vec2::new(pos.x - rect.left(), pos.y - rect.top()),
@@ -36,51 +103,32 @@ impl super::DipcApp {
             [w.x as f64, w.y as f64]
         };
         let pointer = resp.interact_pointer_pos().map(world);
-        if resp.drag_started() && self.scrub.is_none() {
+        let scrubbing = session.scrubbed().is_some();
+        if resp.drag_started() && !scrubbing {
             if let Some(at) = pointer {
-                let pts = kinematics::points(&p, state);
-                let d = |q: [f64; 2]| (q[0] - at[0]).hypot(q[1] - at[1]);
-                let grab = [
-                    (kinematics::Body::Cart, d(pts.cart)),
-                    (kinematics::Body::Joint2, d(pts.joint2)),
-                    (kinematics::Body::Tip2, d(pts.tip2)),
-                ]
-                .into_iter()
-                .filter(|(_, dist)| *dist < GRAB_RADIUS)
-                .min_by(|a, b| a.1.total_cmp(&b.1));
-                self.drag = grab.map(|(b, _)| (b, at));
-                if self.drag.is_some() {
-                    let t = self.live.t();
-                    self.log_perturbation("drag", t, t);
+                self.held = grab(&p, state, at).map(|b| (b, at));
+                if self.held.is_some() {
+                    session.grab();
                 }
             }
         }
-        if let (Some((body, _)), Some(at)) = (self.drag, pointer) {
-            self.drag = Some((body, at));
+        if let (Some((body, _)), Some(at)) = (self.held, pointer) {
+            self.held = Some((body, at));
         }
-        if resp.drag_stopped() || self.scrub.is_some() {
-            if self.drag.take().is_some() {
-                self.live.set_disturbance([0.0; 3]);
+        if resp.drag_stopped() || scrubbing {
+            if self.held.take().is_some() {
+                session.release();
             }
             return;
         }
-        let Some((body, at)) = self.drag else { return };
-        if let Some(last) = self.perturbations.back_mut() {
-            last.t1 = self.live.t();
-        }
-        let pts = kinematics::points(&p, state);
-        let q = match body {
-            kinematics::Body::Cart => pts.cart,
-            kinematics::Body::Joint2 => pts.joint2,
-            kinematics::Body::Tip2 => pts.tip2,
-        };
-        let mut f = [DRAG_SPRING * (at[0] - q[0]), DRAG_SPRING * (at[1] - q[1])];
-        let norm = f[0].hypot(f[1]);
-        if norm > DRAG_MAX {
-            f = [f[0] * DRAG_MAX / norm, f[1] * DRAG_MAX / norm];
-        }
-        self.live
-            .set_disturbance(kinematics::generalized_force(&p, state, body, f));
+        let Some((body, at)) = self.held else { return };
+        let q = point(&kinematics::points(&p, state), body);
+        session.pull(kinematics::generalized_force(
+            &p,
+            state,
+            body,
+            spring(q, at),
+        ));
         let to_screen = |w: [f64; 2]| {
             let v = map.to_rect(
                 glam::Vec2::new(w[0] as f32, w[1] as f32),
@@ -94,23 +142,40 @@ impl super::DipcApp {
             egui::Stroke::new(2.0, ui.visuals().warn_fg_color),
         );
     }
+}
 
-    /// The reproducible demo push: a horizontal impulse at link 2's tip.
-    pub(super) fn push(&mut self) {
-        let s = *self.live.state();
-        let f = [PUSH_FORCE, 0.0];
-        let d = kinematics::generalized_force(&self.running.params, &s, kinematics::Body::Tip2, f);
-        self.live.push(d, PUSH_TIME);
-        let t = self.live.t();
-        self.log_perturbation("push", t, t + PUSH_TIME);
+/// The body point nearest `at` within [`GRAB_RADIUS`], if any.
+fn grab(p: &Params, state: &State, at: [f64; 2]) -> Option<kinematics::Body> {
+    let pts = kinematics::points(p, state);
+    let d = |q: [f64; 2]| (q[0] - at[0]).hypot(q[1] - at[1]);
+    [
+        kinematics::Body::Cart,
+        kinematics::Body::Joint2,
+        kinematics::Body::Tip2,
+    ]
+    .into_iter()
+    .map(|b| (b, d(point(&pts, b))))
+    .filter(|(_, dist)| *dist < GRAB_RADIUS)
+    .min_by(|a, b| a.1.total_cmp(&b.1))
+    .map(|(b, _)| b)
+}
+
+fn point(pts: &kinematics::Points, body: kinematics::Body) -> [f64; 2] {
+    match body {
+        kinematics::Body::Cart => pts.cart,
+        kinematics::Body::Joint2 => pts.joint2,
+        kinematics::Body::Tip2 => pts.tip2,
     }
+}
 
-    /// Remembers a push or drag for the plots' markers (bounded).
-    fn log_perturbation(&mut self, kind: &'static str, t0: f64, t1: f64) {
-        if self.perturbations.len() == super::consts::PERTURB_LOG {
-            self.perturbations.pop_front();
-        }
-        self.perturbations
-            .push_back(super::Perturbation { kind, t0, t1 });
+/// The drag spring's force on the body at `q` towards `at`, limited to
+/// [`DRAG_MAX`].
+fn spring(q: [f64; 2], at: [f64; 2]) -> [f64; 2] {
+    let f = [DRAG_SPRING * (at[0] - q[0]), DRAG_SPRING * (at[1] - q[1])];
+    let norm = f[0].hypot(f[1]);
+    if norm > DRAG_MAX {
+        [f[0] * DRAG_MAX / norm, f[1] * DRAG_MAX / norm]
+    } else {
+        f
     }
 }

@@ -4,7 +4,7 @@
 
 use eframe::egui;
 
-use super::{DipcApp, Scenario, Side, StartOptions};
+use super::{DipcApp, Side};
 
 impl DipcApp {
     /// Copy link and reset-to-defaults.
@@ -15,9 +15,9 @@ impl DipcApp {
             .clicked()
         {
             #[cfg(target_arch = "wasm32")]
-            let url = format!("{}{}", super::web::page_url(), self.link());
+            let url = format!("{}{}", super::web::page_url(), self.session.link());
             #[cfg(not(target_arch = "wasm32"))]
-            let url = self.link();
+            let url = self.session.link();
             ui.ctx().copy_text(url);
         }
         if ui
@@ -25,10 +25,7 @@ impl DipcApp {
             .on_hover_text("Reset every value to the paper's scenario")
             .clicked()
         {
-            self.edit = Scenario::default();
-            self.ghost_scn = None;
-            self.speed = StartOptions::default().speed;
-            self.restart();
+            self.session.reset_to_defaults();
         }
     }
 
@@ -40,8 +37,7 @@ impl DipcApp {
             )
             .clicked()
         {
-            self.scrub = None;
-            self.push();
+            self.session.push();
         }
     }
 
@@ -91,43 +87,32 @@ impl DipcApp {
                 self.file_menu(ui);
             }
         });
-        if !self.notice.is_empty() {
+        if !self.session.notice().is_empty() {
             let mut dismiss = false;
             ui.horizontal_wrapped(|ui| {
-                ui.colored_label(ui.visuals().warn_fg_color, self.notice.join("; "));
+                ui.colored_label(ui.visuals().warn_fg_color, self.session.notice().join("; "));
                 dismiss = ui.button("Dismiss").clicked();
             });
             if dismiss {
-                self.notice.clear();
+                self.session.dismiss_notice();
             }
         }
     }
 
     fn transport(&mut self, ui: &mut egui::Ui, narrow: bool) {
-        let achieved = self.pace.off_by(self.speed).filter(|_| self.playing);
-        let r = super::controls::show(ui, self.playing, &mut self.speed, achieved, narrow);
-        if r.speed_changed {
-            self.pace.reset();
-        }
-        if r.toggle_play || r.step {
-            self.lesson_note = None;
+        let s = &mut self.session;
+        let r = super::controls::show(ui, s.is_playing(), s.speed(), s.off_pace(), narrow);
+        if let Some(speed) = r.speed {
+            s.set_speed(speed);
         }
         if r.toggle_play {
-            // Play while scrubbing goes back to the live run.
-            self.playing = (!self.playing || self.scrub.is_some()) && self.invalid.is_none();
-            self.scrub = None;
+            s.toggle_play();
         }
-        if r.step && self.invalid.is_none() {
-            self.playing = false;
-            self.scrub = None;
-            self.live.step();
-            if let Some(g) = self.ghost.as_mut() {
-                let dt = self.live.t() - g.t();
-                g.advance(dt);
-            }
+        if r.step {
+            s.step();
         }
         if r.reset {
-            self.restart();
+            s.restart();
         }
     }
 }

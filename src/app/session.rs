@@ -1,0 +1,432 @@
+//! What the user is running, apart from how it is laid out: the edited and
+//! the simulated scenario, the live run and its ghost (or an imported
+//! recording), playback, the timeline's scrub, lesson mode and the log of
+//! pushes and drags. Every panel reads and changes the run through this
+//! type, so none needs another panel's state.
+
+use crate::sim::{Sample, Trace};
+
+use super::consts::DEFAULT_SPEED;
+use super::files::{self, Import};
+use super::instant::{Scrub, Shown};
+use super::live::Live;
+use super::perturb::{self, Perturbation};
+use super::scenario::Scenario;
+use super::{caption, pace, share};
+
+/// The run being watched and everything that steers it.
+pub struct Session {
+    /// What the sliders show (may be invalid).
+    edit: Scenario,
+    /// The scenario being simulated (always valid).
+    running: Scenario,
+    /// Why `edit` is not simulated, if it is invalid.
+    invalid: Option<String>,
+    live: Live,
+    playing: bool,
+    speed: f64,
+    pace: pace::Pace,
+    /// The ghost's scenario (None: off) and the run itself.
+    ghost_scn: Option<Scenario>,
+    ghost: Option<Live>,
+    /// An imported trajectory, replayed as the ghost from t = 0.
+    recorded: Option<Trace>,
+    /// The scrubbed instant shown instead of the live one (paused).
+    scrub: Option<Scrub>,
+    perturbations: perturb::Log,
+    /// Lesson mode: pause before each brake and explain it.
+    lesson: bool,
+    lesson_note: Option<String>,
+    /// What a share link or an import could not restore (shown until
+    /// dismissed).
+    notice: Vec<String>,
+}
+
+impl Session {
+    /// The scenario and speed a share link restores (None: the defaults
+    /// at `speed`), playing; what the link could not restore is the
+    /// notice. Fails only if that scenario cannot be simulated.
+    pub fn new(link: Option<&str>, speed: f64) -> Result<Self, String> {
+        let defaults = share::Shared {
+            speed,
+            ..share::Shared::default()
+        };
+        let (shared, notice) = match link {
+            Some(link) => share::decode(link, defaults),
+            None => (defaults, Vec::new()),
+        };
+        let scn = shared.scenario;
+        Ok(Self {
+            edit: scn,
+            running: scn,
+            invalid: None,
+            live: Live::new(&scn)?,
+            playing: true,
+            speed: shared.speed,
+            pace: pace::Pace::default(),
+            ghost_scn: None,
+            ghost: None,
+            recorded: None,
+            scrub: None,
+            perturbations: perturb::Log::default(),
+            lesson: false,
+            lesson_note: None,
+            notice,
+        })
+    }
+
+    /// The scenario being simulated.
+    pub fn scenario(&self) -> &Scenario {
+        &self.running
+    }
+
+    /// The scenario the controls show (it may be invalid).
+    pub fn edited(&self) -> &Scenario {
+        &self.edit
+    }
+
+    pub fn live(&self) -> &Live {
+        &self.live
+    }
+
+    pub fn is_playing(&self) -> bool {
+        self.playing
+    }
+
+    pub fn speed(&self) -> f64 {
+        self.speed
+    }
+
+    /// The instant on screen (the scrubbed sample or the live state).
+    pub fn shown(&self) -> Shown {
+        Shown::of(&self.live, self.scrub)
+    }
+
+    /// The ghost's instant beside [`Session::shown`], if a ghost runs.
+    pub fn ghost_shown(&self) -> Option<Shown> {
+        let scrub = self.scrub.map(|s| Scrub::at(s.t));
+        self.ghost.as_ref().map(|g| Shown::of(g, scrub))
+    }
+
+    /// The ghost's (or the recording's) plant and state at the instant
+    /// `shown`, for the scene.
+    pub fn ghost_pose(&self, shown: &Shown) -> Option<(crate::model::Params, crate::model::State)> {
+        match (&self.ghost, &self.recorded) {
+            (Some(g), _) => {
+                let s = self.scrub.and_then(|s| g.trace().at_or_before(s.t));
+                Some((*g.params(), s.map_or(*g.state(), |s| s.state)))
+            }
+            (None, Some(rec)) => rec
+                .at_or_before(shown.t)
+                .map(|s| (self.running.params, s.state)),
+            (None, None) => None,
+        }
+    }
+
+    /// What the plots draw faintly: the ghost's trace, else the recording.
+    pub fn ghost_trace(&self) -> Option<&Trace> {
+        self.ghost
+            .as_ref()
+            .map(Live::trace)
+            .or(self.recorded.as_ref())
+    }
+
+    pub fn perturbations(&self) -> impl Iterator<Item = &Perturbation> {
+        self.perturbations.iter()
+    }
+
+    /// Why the edited scenario is not simulated, if it is invalid.
+    pub fn invalid_reason(&self) -> Option<&str> {
+        self.invalid.as_deref()
+    }
+
+    pub fn ghost(&self) -> Option<&Live> {
+        self.ghost.as_ref()
+    }
+
+    /// The running scenario and speed, as a link or an export carries them.
+    pub fn shared(&self) -> share::Shared {
+        share::Shared {
+            scenario: self.running,
+            speed: self.speed,
+        }
+    }
+
+    /// The share link's fragment for the running scenario and speed.
+    pub fn link(&self) -> String {
+        share::encode(&self.shared())
+    }
+
+    /// The scrubbed instant, if the timeline is away from the live run.
+    pub fn scrubbed(&self) -> Option<f64> {
+        self.scrub.map(|s| s.t)
+    }
+
+    pub fn notice(&self) -> &[String] {
+        &self.notice
+    }
+
+    pub fn dismiss_notice(&mut self) {
+        self.notice.clear();
+    }
+
+    /// The imported trajectory being replayed, if any.
+    pub fn recording(&self) -> Option<&Trace> {
+        self.recorded.as_ref()
+    }
+
+    pub fn lesson(&self) -> bool {
+        self.lesson
+    }
+
+    pub fn set_lesson(&mut self, on: bool) {
+        self.lesson = on;
+    }
+
+    /// The lesson's explanation of the brake it paused before.
+    pub fn lesson_note(&self) -> Option<&str> {
+        self.lesson_note.as_deref()
+    }
+
+    /// The speed actually achieved while playing, when it is noticeably
+    /// off the chosen one.
+    pub fn off_pace(&self) -> Option<f64> {
+        self.pace.off_by(self.speed).filter(|_| self.playing)
+    }
+
+    /// Advances the run by one frame of `wall_dt` if it plays; returns
+    /// whether it played (then the next frame is wanted).
+    pub fn advance_frame(&mut self, wall_dt: f64, wall_now: f64) -> bool {
+        let playing = self.playing;
+        if playing {
+            self.play(wall_dt, wall_now);
+        } else {
+            self.pace.reset();
+        }
+        playing
+    }
+
+    /// Restarts the live run (and the ghost, from the same start). An
+    /// invalid scenario is not simulated: the old run pauses, greyed out.
+    pub fn restart(&mut self) {
+        self.scrub = None;
+        self.pace.reset();
+        self.perturbations.clear();
+        let was_invalid = self.invalid.is_some();
+        match Live::new(&self.edit) {
+            Ok(live) => {
+                self.live = live;
+                self.running = self.edit;
+                self.invalid = None;
+                if was_invalid {
+                    self.playing = true;
+                }
+                #[cfg(target_arch = "wasm32")]
+                super::web::publish_link(&self.link());
+            }
+            Err(e) => {
+                self.invalid = Some(e);
+                self.playing = false;
+            }
+        }
+        self.ghost = self.ghost_scn.and_then(|g| {
+            let scn = Scenario {
+                initial: self.running.initial,
+                realism: self.running.realism,
+                ..g
+            };
+            match Live::new(&scn) {
+                Ok(l) => Some(l),
+                Err(e) => {
+                    self.invalid = Some(format!("ghost: {e}"));
+                    self.playing = false;
+                    None
+                }
+            }
+        });
+    }
+
+    /// "Continue from here": the live run (and the ghost) re-simulate from
+    /// the scrubbed instant, the live one with the edited gains.
+    pub fn continue_here(&mut self) {
+        let Some(s) = self.scrub.take() else { return };
+        self.pace.reset();
+        match self.live.continue_from(s.t, Some(self.edit.gains)) {
+            Ok(()) => {
+                self.running.gains = self.edit.gains;
+                if let Some(g) = self.ghost.as_mut() {
+                    let _ = g.continue_from(s.t, None);
+                }
+                self.perturbations.keep_until(s.t);
+                self.playing = true;
+            }
+            Err(e) => self.invalid = Some(e),
+        }
+    }
+
+    /// Shows the recorded instant `t` (pausing), or the live run again.
+    pub fn scrub_to(&mut self, t: Option<f64>) {
+        self.scrub = t.map(Scrub::at);
+        if t.is_some() {
+            self.playing = false;
+        }
+    }
+
+    /// Play or pause; Play while scrubbing goes back to the live run. A
+    /// stale (invalid) run never plays.
+    pub fn toggle_play(&mut self) {
+        self.lesson_note = None;
+        self.playing = (!self.playing || self.scrub.is_some()) && self.invalid.is_none();
+        self.scrub = None;
+    }
+
+    /// One integrator step of the live run (the ghost follows), paused.
+    pub fn step(&mut self) {
+        self.lesson_note = None;
+        if self.invalid.is_some() {
+            return;
+        }
+        self.playing = false;
+        self.scrub = None;
+        self.live.step();
+        if let Some(g) = self.ghost.as_mut() {
+            let dt = self.live.t() - g.t();
+            g.advance(dt);
+        }
+    }
+
+    /// A new playback speed; the achieved one is measured afresh.
+    pub fn set_speed(&mut self, speed: f64) {
+        self.speed = speed;
+        self.pace.reset();
+    }
+
+    /// Back to the live run, and the reproducible demo push there.
+    pub fn push(&mut self) {
+        self.scrub = None;
+        let d = perturb::push_force(&self.running.params, self.live.state());
+        self.live.push(d, perturb::PUSH_TIME);
+        let t = self.live.t();
+        self.perturbations.add("push", t, t + perturb::PUSH_TIME);
+    }
+
+    /// A drag starts now (marked in the plots).
+    pub fn grab(&mut self) {
+        let t = self.live.t();
+        self.perturbations.add("drag", t, t);
+    }
+
+    /// The held drag pulls with the generalized forces `d`.
+    pub fn pull(&mut self, d: [f64; 3]) {
+        self.perturbations.extend_last(self.live.t());
+        self.live.set_disturbance(d);
+    }
+
+    /// The drag ends: no more force.
+    pub fn release(&mut self) {
+        self.live.set_disturbance([0.0; 3]);
+    }
+
+    /// Lets `edit` change the edited scenario; a change restarts the run,
+    /// unless the timeline is scrubbed (then new gains wait for Continue
+    /// from here, other changes for Reset).
+    pub fn edit_scenario(&mut self, edit: impl FnOnce(&mut Scenario) -> bool) {
+        if edit(&mut self.edit) && self.scrub.is_none() {
+            self.restart();
+        }
+    }
+
+    /// Lets `edit` change the ghost's scenario (None: no ghost), given the
+    /// edited one; a change restarts both runs.
+    pub fn edit_ghost(&mut self, edit: impl FnOnce(&mut Option<Scenario>, &Scenario) -> bool) {
+        if edit(&mut self.ghost_scn, &self.edit) {
+            self.restart();
+        }
+    }
+
+    /// Runs `scn` (a sweep cell's values) from its start.
+    pub fn load(&mut self, scn: Scenario) {
+        self.edit = scn;
+        self.restart();
+    }
+
+    /// Every value back to the paper's scenario, no ghost, the default
+    /// speed.
+    pub fn reset_to_defaults(&mut self) {
+        self.edit = Scenario::default();
+        self.ghost_scn = None;
+        self.speed = DEFAULT_SPEED;
+        self.restart();
+    }
+
+    /// Loads a `.json` scenario or replays a `.csv` trajectory; returns
+    /// what happened, or why not (naming the key, or the row and column).
+    pub fn import_file(&mut self, name: &str, bytes: &[u8]) -> String {
+        match files::import(name, bytes, share::Shared::default()) {
+            Ok(Import::Scenario(shared, messages)) => {
+                self.edit = shared.scenario;
+                self.speed = shared.speed;
+                self.recorded = None;
+                self.restart();
+                self.notice = messages;
+                format!("loaded {name}")
+            }
+            Ok(Import::Trajectory(rows)) => {
+                let n = rows.len();
+                self.load_recording(rows);
+                format!("replaying {name} ({n} rows) as the ghost, from its first state")
+            }
+            Err(e) => e,
+        }
+    }
+
+    /// Replays `rows` as the ghost: the live run restarts from the
+    /// recording's first state, both clocks from zero.
+    fn load_recording(&mut self, rows: Vec<Sample>) {
+        let t0 = rows[0].t;
+        let mut trace = Trace::with_capacity(rows.len());
+        for mut s in rows {
+            s.t -= t0;
+            trace.push(s);
+        }
+        self.edit.initial = trace.iter().next().map_or(self.edit.initial, |s| s.state);
+        self.ghost_scn = None;
+        self.restart();
+        self.recorded = Some(trace);
+    }
+
+    /// Advances the live run (and the ghost) by one frame of `wall_dt`.
+    fn play(&mut self, wall_dt: f64, wall_now: f64) {
+        let t_before = self.live.trace().last().map_or(0.0, |s| s.t);
+        self.live.advance(pace::sim_dt(wall_dt, self.speed));
+        self.pace.record(wall_now, self.live.t());
+        if self.lesson {
+            if let Some(onset) = self.brake_onset_after(t_before) {
+                // Show the instant just before the brake: link 1 still moves.
+                self.playing = false;
+                self.scrub = Some(Scrub {
+                    t: onset.t,
+                    old_side: true,
+                });
+                self.lesson_note = Some(caption::brake_lesson(&self.running.params, &onset.state));
+            }
+        }
+        if let Some(g) = self.ghost.as_mut() {
+            // Keep the ghost on the live run's clock.
+            let lag = self.live.t() - g.t();
+            g.advance(lag);
+        }
+        if self.live.failure.is_some() {
+            self.playing = false;
+        }
+    }
+
+    /// The last recorded sample before the first brake onset after `t`
+    /// (the trace keeps the old mode's row at each switch), if one started.
+    fn brake_onset_after(&self, t: f64) -> Option<Sample> {
+        let new: Vec<_> = self.live.trace().between(t, f64::INFINITY).collect();
+        new.windows(2)
+            .find(|w| w[1].mode == "brake" && w[0].mode != "brake")
+            .map(|w| *w[0])
+    }
+}
