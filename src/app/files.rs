@@ -4,8 +4,6 @@
 //! the working directory natively. Dropping a `.json` scenario or a `.csv`
 //! trajectory on the window loads it.
 
-use std::sync::{Arc, Mutex};
-
 use eframe::egui;
 use serde_json::{json, Value};
 
@@ -126,62 +124,6 @@ pub fn save(
     }
 }
 
-/// A file's name and contents (or why it could not be read).
-pub type Received = (String, Result<Vec<u8>, String>);
-
-/// Where asynchronous results land until the next frame picks them up:
-/// screenshots, and the contents of dropped files.
-#[derive(Default)]
-pub struct Inbox {
-    shot: Arc<Mutex<Option<Arc<egui::ColorImage>>>>,
-    files: Arc<Mutex<Vec<Received>>>,
-}
-
-impl Inbox {
-    /// A callback for `ViewportCommand::Screenshot` that fills this inbox.
-    pub fn screenshot_callback(&self) -> egui::ScreenshotCallback {
-        let slot = Arc::clone(&self.shot);
-        egui::ScreenshotCallback::new(move |image| {
-            if let Ok(mut s) = slot.lock() {
-                *s = Some(image);
-            }
-        })
-    }
-
-    pub fn take_screenshot(&self) -> Option<Arc<egui::ColorImage>> {
-        self.shot.lock().ok()?.take()
-    }
-
-    /// Starts reading a dropped file (at once natively, asynchronously in
-    /// the browser).
-    pub fn read_dropped(&self, f: Arc<dyn egui::DroppedFile + Send + Sync>) {
-        let name = f.path().file_name().map_or_else(
-            || f.path().display().to_string(),
-            |n| n.to_string_lossy().into_owned(),
-        );
-        #[cfg(not(target_arch = "wasm32"))]
-        if let Ok(mut v) = self.files.lock() {
-            v.push((name, f.bytes()));
-        }
-        #[cfg(target_arch = "wasm32")]
-        let files = Arc::clone(&self.files);
-        #[cfg(target_arch = "wasm32")]
-        wasm_bindgen_futures::spawn_local(async move {
-            let bytes = f.bytes_async().await;
-            if let Ok(mut v) = files.lock() {
-                v.push((name, bytes));
-            }
-        });
-    }
-
-    pub fn take_files(&self) -> Vec<Received> {
-        self.files
-            .lock()
-            .map(|mut v| std::mem::take(&mut *v))
-            .unwrap_or_default()
-    }
-}
-
 /// An RGBA screenshot as PNG.
 pub fn png(image: &egui::ColorImage) -> Result<Vec<u8>, String> {
     let mut out = Vec::new();
@@ -195,71 +137,6 @@ pub fn png(image: &egui::ColorImage) -> Result<Vec<u8>, String> {
         .map_err(|e| e.to_string())?;
     writer.finish().map_err(|e| e.to_string())?;
     Ok(out)
-}
-
-impl super::DipcApp {
-    /// Export buttons, and the hint for importing by drag and drop.
-    pub(super) fn file_menu(&mut self, ui: &mut egui::Ui) {
-        ui.menu_button("File", |ui| {
-            if ui.button("Export trajectory (CSV)").clicked() {
-                let bytes = trajectory_csv(self.session.live().trace());
-                self.file_note = Some(
-                    save(
-                        self.export_dir.as_deref(),
-                        "dipc-trajectory.csv",
-                        "text/csv",
-                        &bytes,
-                    )
-                    .unwrap_or_else(|e| e),
-                );
-            }
-            if ui.button("Export scenario + metrics (JSON)").clicked() {
-                let live = self.session.live();
-                let text = scenario_json(&self.session.shared(), live.metrics(), live.t());
-                let dir = self.export_dir.as_deref();
-                self.file_note = Some(
-                    save(dir, "dipc-run.json", "application/json", text.as_bytes())
-                        .unwrap_or_else(|e| e),
-                );
-            }
-            if ui.button("Export window (PNG)").clicked() {
-                let callback = self.inbox.screenshot_callback();
-                ui.ctx()
-                    .send_viewport_cmd(egui::ViewportCommand::Screenshot(callback));
-            }
-            ui.label("Import: drop a .json scenario or a .csv trajectory on the window.");
-        });
-        if let Some(note) = &self.file_note {
-            ui.label(note);
-        }
-    }
-
-    /// Screenshots to save, and dropped files to load.
-    pub(super) fn files_in(&mut self, ctx: &egui::Context) {
-        for f in ctx.input(|i| i.raw.dropped_files.clone()) {
-            self.inbox.read_dropped(f);
-        }
-        if let Some(image) = self.inbox.take_screenshot() {
-            self.file_note = Some(
-                png(&image)
-                    .and_then(|bytes| {
-                        save(
-                            self.export_dir.as_deref(),
-                            "dipc-window.png",
-                            "image/png",
-                            &bytes,
-                        )
-                    })
-                    .unwrap_or_else(|e| e),
-            );
-        }
-        for (name, bytes) in self.inbox.take_files() {
-            self.file_note = Some(match bytes {
-                Ok(b) => self.import_file(&name, &b),
-                Err(e) => format!("{name}: {e}"),
-            });
-        }
-    }
 }
 
 #[cfg(test)]

@@ -7,6 +7,7 @@ mod central;
 mod consts;
 mod controls;
 mod files;
+mod files_menu;
 mod instant;
 mod live;
 mod method;
@@ -122,12 +123,7 @@ pub struct DipcApp {
     drag: perturb::Drag,
     camera: camera::Camera,
     panic_test: bool,
-    /// What the last export or import did.
-    file_note: Option<String>,
-    export_dir: Option<std::path::PathBuf>,
-    /// Screenshots and dropped files' contents arrive here (the browser
-    /// delivers both asynchronously).
-    inbox: files::Inbox,
+    files: files_menu::FilesMenu,
     layout: Layout,
 }
 
@@ -168,9 +164,7 @@ impl DipcApp {
             drag: perturb::Drag::default(),
             camera: camera::Camera::default(),
             panic_test: start.panic_test,
-            file_note: None,
-            export_dir: start.export_dir,
-            inbox: files::Inbox::default(),
+            files: files_menu::FilesMenu::new(start.export_dir),
             layout: Layout::default(),
         })
     }
@@ -280,7 +274,7 @@ impl DipcApp {
 impl eframe::App for DipcApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         self.frame_stats(ui, frame);
-        self.files_in(ui.ctx());
+        self.files.receive(ui.ctx(), &mut self.session);
         let (dt, now) = ui.input(|i| (i.stable_dt as f64, i.time));
         if self.session.advance_frame(dt, now) {
             ui.ctx().request_repaint();

@@ -70,7 +70,7 @@ impl DipcApp {
                     ui.separator();
                     self.push_button(ui);
                     self.share_bar(ui);
-                    self.file_menu(ui);
+                    self.files.ui(ui, &self.session);
                 });
             } else {
                 ui.strong("dipc");
@@ -84,7 +84,7 @@ impl DipcApp {
                 ui.separator();
                 self.share_bar(ui);
                 ui.separator();
-                self.file_menu(ui);
+                self.files.ui(ui, &self.session);
             }
         });
         if !self.session.notice().is_empty() {
