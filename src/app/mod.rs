@@ -8,6 +8,7 @@ mod consts;
 mod controls;
 mod files;
 mod files_menu;
+mod frame_stats;
 mod instant;
 mod live;
 mod method;
@@ -21,6 +22,7 @@ mod scene_view;
 mod session;
 pub mod share;
 mod status;
+mod status_panel;
 mod sweep_panel;
 mod timeline;
 mod top_bar;
@@ -35,7 +37,7 @@ pub use live::Live;
 pub use perturb::Perturbation;
 pub use scenario::{Preset, RealismChoice, Scenario};
 
-use consts::{DEFAULT_SPEED, FRAME_STATS, NARROW, PLOT_WINDOW, SPEED_RANGE};
+use consts::{DEFAULT_SPEED, NARROW, PLOT_WINDOW, SPEED_RANGE};
 use plots::PlotOptions;
 
 /// Why the app could not start.
@@ -113,11 +115,8 @@ pub struct DipcApp {
     plot: PlotOptions,
     show_params: bool,
     side: Option<Side>,
-    /// The graphics backend wgpu chose (WebGPU, WebGL2/GL, Vulkan, …).
-    backend: String,
-    /// CPU time of recent frames (s), newest last, for the About line.
-    frame_cpu: std::collections::VecDeque<f32>,
-    frames: u64,
+    status: status_panel::StatusPanel,
+    stats: frame_stats::FrameStats,
     sweep: sweep_panel::SweepPanel,
     /// The body being dragged, if any.
     drag: perturb::Drag,
@@ -157,9 +156,8 @@ impl DipcApp {
             },
             show_params: true,
             side: Some(Side::Status),
-            backend,
-            frame_cpu: std::collections::VecDeque::with_capacity(FRAME_STATS),
-            frames: 0,
+            status: status_panel::StatusPanel::new(backend),
+            stats: frame_stats::FrameStats::default(),
             sweep: sweep_panel::SweepPanel::default(),
             drag: perturb::Drag::default(),
             camera: camera::Camera::default(),
@@ -211,9 +209,7 @@ impl DipcApp {
 
     /// Median CPU time of the recent frames (ms), as eframe measures it.
     pub fn frame_cpu_ms(&self) -> Option<f64> {
-        let mut v: Vec<f32> = self.frame_cpu.iter().copied().collect();
-        v.sort_by(f32::total_cmp);
-        v.get(v.len() / 2).map(|s| *s as f64 * 1e3)
+        self.stats.median_ms()
     }
 
     /// Why the edited scenario is not simulated, if it is invalid.
@@ -253,19 +249,13 @@ impl DipcApp {
     }
 
     fn frame_stats(&mut self, ui: &egui::Ui, frame: &eframe::Frame) {
-        if let Some(cpu) = frame.info().cpu_usage {
-            if self.frame_cpu.len() == FRAME_STATS {
-                self.frame_cpu.pop_front();
-            }
-            self.frame_cpu.push_back(cpu);
-        }
-        if self.frames == 0 && ui.ctx().content_rect().width() < NARROW {
+        if self.stats.frames() == 0 && ui.ctx().content_rect().width() < NARROW {
             self.show_params = false;
             self.side = None;
         }
-        self.frames += 1;
+        self.stats.record(frame);
         assert!(
-            !(self.panic_test && self.frames == 10),
+            !(self.panic_test && self.stats.frames() == 10),
             "deliberate panic requested by ?panic-test=1"
         );
     }
@@ -293,7 +283,7 @@ impl eframe::App for DipcApp {
         self.sweep.work_frame(ui.ctx());
         #[cfg(target_arch = "wasm32")]
         web::publish_stats(&web::Stats {
-            frames: self.frames,
+            frames: self.stats.frames(),
             frame_cpu_ms: self.frame_cpu_ms(),
             sim_t: self.session.live().t(),
             trace_len: self.session.live().trace().len(),

@@ -6,7 +6,7 @@
 
 use eframe::egui;
 
-use super::{method, params_panel, status, timeline, DipcApp, Side};
+use super::{params_panel, timeline, DipcApp, Side};
 
 /// Panel widths (points) on a wide screen.
 const PARAMS_WIDTH: f32 = 270.0;
@@ -131,51 +131,7 @@ impl DipcApp {
         egui::ScrollArea::vertical()
             .auto_shrink([false, false])
             .max_width(w)
-            .show(ui, |ui| {
-                let s = &mut self.session;
-                let shown = s.shown();
-                let ghost = s.ghost_shown();
-                status::show(ui, s.live(), &shown, ghost.as_ref(), s.scenario());
-                if let Some(a) = s.off_pace() {
-                    ui.colored_label(
-                        ui.visuals().warn_fg_color,
-                        format!("playing at {a:.2}× (chosen {:.2}×)", s.speed()),
-                    );
-                }
-                ui.separator();
-                egui::CollapsingHeader::new("The method, live")
-                    .default_open(false)
-                    .show(ui, |ui| {
-                        method::show(ui, s.live(), &s.scenario().params, &shown.state);
-                        let mut lesson = s.lesson();
-                        ui.checkbox(&mut lesson, "lesson: pause before each brake")
-                            .on_hover_text(
-                                "Pauses just before a brake starts, with a one-line explanation",
-                            );
-                        s.set_lesson(lesson);
-                    });
-                if let Some(msg) = s.lesson_note() {
-                    ui.colored_label(ui.visuals().warn_fg_color, msg);
-                }
-                ui.separator();
-                // Closed by default: the backend and timings differ from
-                // machine to machine (and stay out of UI snapshots).
-                egui::CollapsingHeader::new("About")
-                    .default_open(false)
-                    .show(ui, |ui| {
-                        ui.label(format!("dipc v{}", crate::VERSION));
-                        ui.label(format!("Graphics: {}", self.backend));
-                        if let Some(ms) = self.frame_cpu_ms() {
-                            ui.label(format!(
-                                "Frame CPU: {ms:.2} ms (median of {})",
-                                self.frame_cpu.len()
-                            ));
-                        }
-                        ui.label(
-                            "Impulse-momentum swing-up of a double inverted pendulum on a cart.",
-                        );
-                    });
-            });
+            .show(ui, |ui| self.status.ui(ui, &mut self.session, &self.stats));
     }
 
     pub(super) fn timeline(&mut self, ui: &mut egui::Ui, narrow: bool) {

@@ -1,0 +1,76 @@
+//! The Status panel: the instant on screen (and the ghost's) with the
+//! achieved speed, "the method, live" with lesson mode, and About (the
+//! version, the graphics backend and the frame time).
+
+use eframe::egui;
+
+use super::frame_stats::FrameStats;
+use super::session::Session;
+use super::{method, status};
+
+/// The Status panel's own state: what it reports about the machine.
+pub struct StatusPanel {
+    /// The graphics backend wgpu chose (WebGPU, WebGL2/GL, Vulkan, …).
+    backend: String,
+}
+
+impl StatusPanel {
+    /// A panel naming `backend` in its About section.
+    pub fn new(backend: String) -> Self {
+        Self { backend }
+    }
+
+    pub fn ui(&mut self, ui: &mut egui::Ui, session: &mut Session, stats: &FrameStats) {
+        let shown = session.shown();
+        let ghost = session.ghost_shown();
+        status::show(
+            ui,
+            session.live(),
+            &shown,
+            ghost.as_ref(),
+            session.scenario(),
+        );
+        if let Some(a) = session.off_pace() {
+            ui.colored_label(
+                ui.visuals().warn_fg_color,
+                format!("playing at {a:.2}× (chosen {:.2}×)", session.speed()),
+            );
+        }
+        ui.separator();
+        egui::CollapsingHeader::new("The method, live")
+            .default_open(false)
+            .show(ui, |ui| {
+                let p = &session.scenario().params;
+                method::show(ui, session.live(), p, &shown.state);
+                let mut lesson = session.lesson();
+                ui.checkbox(&mut lesson, "lesson: pause before each brake")
+                    .on_hover_text(
+                        "Pauses just before a brake starts, with a one-line explanation",
+                    );
+                session.set_lesson(lesson);
+            });
+        if let Some(msg) = session.lesson_note() {
+            ui.colored_label(ui.visuals().warn_fg_color, msg);
+        }
+        ui.separator();
+        self.about(ui, stats);
+    }
+
+    /// Closed by default: the backend and timings differ from machine to
+    /// machine (and stay out of UI snapshots).
+    fn about(&self, ui: &mut egui::Ui, stats: &FrameStats) {
+        egui::CollapsingHeader::new("About")
+            .default_open(false)
+            .show(ui, |ui| {
+                ui.label(format!("dipc v{}", crate::VERSION));
+                ui.label(format!("Graphics: {}", self.backend));
+                if let Some(ms) = stats.median_ms() {
+                    ui.label(format!(
+                        "Frame CPU: {ms:.2} ms (median of {})",
+                        stats.measured()
+                    ));
+                }
+                ui.label("Impulse-momentum swing-up of a double inverted pendulum on a cart.");
+            });
+    }
+}
