@@ -6,18 +6,86 @@
 use eframe::egui;
 use glam::Vec2;
 
-use super::camera::{self, Bounds};
-use super::consts::{NARROW, RAIL_HALF};
-use super::{caption, plots, scene_view, DipcApp, Shown};
+use super::camera::{self, Bounds, Camera};
+use super::consts::{NARROW, PLOT_WINDOW, RAIL_HALF};
+use super::perturb::Drag;
+use super::plots::{self, PlotOptions};
+use super::session::Session;
+use super::{caption, scene_view, Shown};
 use crate::render::Overlay;
 
 /// Share of the height below the caption that the scene takes.
 const SCENE_SHARE: f32 = 0.5;
 
-impl DipcApp {
-    pub(super) fn central(&mut self, ui: &mut egui::Ui, narrow: bool) {
-        let shown = self.shown();
+/// Screen rectangles of what the browser test checks (points).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Layout {
+    pub title: egui::Rect,
+    pub caption: egui::Rect,
+    pub scene: egui::Rect,
+    /// The plots' data areas.
+    pub plots: Vec<egui::Rect>,
+}
+
+impl Default for Layout {
+    fn default() -> Self {
+        Self {
+            title: egui::Rect::NOTHING,
+            caption: egui::Rect::NOTHING,
+            scene: egui::Rect::NOTHING,
+            plots: Vec::new(),
+        }
+    }
+}
+
+/// The central area's own state, kept from frame to frame: the part of
+/// the world in view, a drag in progress, the plots' options, and where
+/// everything was drawn.
+pub struct CentralView {
+    camera: Camera,
+    drag: Drag,
+    plot: PlotOptions,
+    layout: Layout,
+}
+
+impl CentralView {
+    /// Plots over the last [`PLOT_WINDOW`] seconds, or the whole run.
+    pub fn new(whole_run: bool) -> Self {
+        Self {
+            camera: Camera::default(),
+            drag: Drag::default(),
+            plot: PlotOptions {
+                window: (!whole_run).then_some(PLOT_WINDOW),
+                ..PlotOptions::default()
+            },
+            layout: Layout::default(),
+        }
+    }
+
+    /// Where the title, caption, scene and plots were drawn last frame.
+    pub fn layout(&self) -> &Layout {
+        &self.layout
+    }
+
+    pub fn ui(&mut self, ui: &mut egui::Ui, session: &mut Session, narrow: bool) {
+        let shown = session.shown();
         let top = ui.cursor().min;
+        self.headline(ui, &shown, narrow);
+        let full = ui.available_rect_before_wrap();
+        let scene_h = (full.height() * SCENE_SHARE).max(140.0);
+        let scene_rect = egui::Rect::from_min_size(full.min, egui::vec2(full.width(), scene_h));
+        self.layout.scene = scene_rect;
+        self.scene(ui, scene_rect, &shown, session, narrow);
+        self.plots(ui, session, shown.t);
+        if let Some(why) = session.invalid_reason() {
+            let area = egui::Rect::from_min_max(top, ui.max_rect().max);
+            stale(ui, area, scene_rect, why);
+        }
+    }
+
+    /// The title, and the caption of the mode on screen in a box of fixed
+    /// height (two lines when narrow), so the scene never moves.
+    fn headline(&mut self, ui: &mut egui::Ui, shown: &Shown, narrow: bool) {
         ui.horizontal(|ui| {
             let r = ui.heading(caption::TITLE);
             self.layout.title = r.rect;
@@ -39,110 +107,47 @@ impl DipcApp {
             |ui| ui.add(egui::Label::new(egui::RichText::new(&text).strong()).wrap()),
         );
         self.layout.caption = r.inner.rect;
-        let full = ui.available_rect_before_wrap();
-        let scene_h = (full.height() * SCENE_SHARE).max(140.0);
-        let scene_rect = egui::Rect::from_min_size(full.min, egui::vec2(full.width(), scene_h));
-        self.layout.scene = scene_rect;
-        self.scene(ui, scene_rect, &shown, narrow);
+    }
+
+    /// The plots' options and the plots up to `t`, with the ghost (or the
+    /// recording) and the perturbations marked.
+    fn plots(&mut self, ui: &mut egui::Ui, session: &Session, t: f64) {
         plots::bar(ui, &mut self.plot);
-        let marks: Vec<_> = self.session.perturbations().copied().collect();
+        let marks: Vec<_> = session.perturbations().copied().collect();
         let extras = plots::Extras {
-            ghost: self.session.ghost_trace(),
+            ghost: session.ghost_trace(),
             perturbations: &marks,
         };
-        let live = self.session.live();
-        self.layout.plots = plots::show(ui, live, &extras, &mut self.plot, shown.t);
-        if let Some(why) = self.session.invalid_reason() {
-            let area = egui::Rect::from_min_max(top, ui.max_rect().max);
-            stale(ui, area, scene_rect, why);
-        }
+        self.layout.plots = plots::show(ui, session.live(), &extras, &mut self.plot, t);
     }
 
-    /// The bounds the automatic view fits now: the bodies over the last
-    /// [`camera::FIT_WINDOW`] seconds up to the instant shown, and the ghost.
-    fn fit_target(&self, shown: &Shown, ghost: Option<&crate::model::State>) -> Bounds {
-        let p = &self.session.scenario().params;
-        let recent: Vec<_> = self
-            .session
-            .live()
-            .trace()
-            .between(shown.t - camera::FIT_WINDOW, shown.t)
-            .collect();
-        let stride = recent.len().div_ceil(400).max(1);
-        let states = recent
-            .iter()
-            .step_by(stride)
-            .map(|s| &s.state)
-            .chain([&shown.state])
-            .chain(ghost);
-        camera::reach(p, states)
-    }
-
-    fn scene(&mut self, ui: &mut egui::Ui, rect: egui::Rect, shown: &Shown, narrow: bool) {
+    /// The pendulum (and the ghost) at the instant shown, with the drag,
+    /// zoom and pan on it and the active limits flagged.
+    fn scene(
+        &mut self,
+        ui: &mut egui::Ui,
+        rect: egui::Rect,
+        shown: &Shown,
+        session: &mut Session,
+        narrow: bool,
+    ) {
         let resp = ui.allocate_rect(rect, egui::Sense::click_and_drag());
-        let running = *self.session.scenario();
-        let p = running.params;
-        let trail: Vec<[f64; 2]> = {
-            let recent: Vec<_> = self
-                .session
-                .live()
-                .trace()
-                .between(shown.t - 1.5, shown.t)
-                .collect();
-            let stride = recent.len().div_ceil(60).max(1);
-            recent
-                .iter()
-                .step_by(stride)
-                .map(|s| crate::model::kinematics::points(&p, &s.state).tip2)
-                .collect()
-        };
-        let m = self.session.live().metrics();
-        let overlay = Overlay {
-            u: shown.u,
-            u_scale: [m.max_abs_u1.clamp(5.0, 50.0), m.max_abs_u2.clamp(1.0, 10.0)],
-            alpha: match running.strategy {
-                crate::control::Strategy::SwingUp => running.gains.alpha,
-                crate::control::Strategy::CartEnergy => 0.0,
-            },
-            trail,
-        };
-        let ghost_state = self.session.ghost_pose(shown);
-        let target = self.fit_target(shown, ghost_state.as_ref().map(|g| &g.1));
+        let running = *session.scenario();
+        let overlay = overlay(session, shown);
+        let ghost_state = session.ghost_pose(shown);
+        let target = fit_target(session, shown, ghost_state.as_ref().map(|g| &g.1));
         let dt = ui.input(|i| i.stable_dt);
         let bounds = self.camera.bounds(target, dt);
         let ghost = ghost_state.as_ref().map(|(p, s)| (p, s));
-        let rail = running.realism.rail_half.unwrap_or(RAIL_HALF);
         let view = scene_view::View {
             rect,
             bounds,
-            rail_half: rail,
+            rail_half: running.realism.rail_half.unwrap_or(RAIL_HALF),
         };
-        let map = scene_view::show(ui, &view, &p, &shown.state, &overlay, ghost);
-        self.drag
-            .ui(ui, &resp, &map, rect, &shown.state, &mut self.session);
+        let map = scene_view::show(ui, &view, &running.params, &shown.state, &overlay, ghost);
+        self.drag.ui(ui, &resp, &map, rect, &shown.state, session);
         self.zoom_and_pan(ui, &resp, &map, rect);
-        let mut flags = shown.flags(&running.realism);
-        if narrow || ui.ctx().content_rect().width() < NARROW {
-            if let Some(a) = self.session.off_pace() {
-                flags.push(format!(
-                    "achieved {a:.2}× (chosen {:.2}×)",
-                    self.session.speed()
-                ));
-            }
-        }
-        if !shown.live {
-            flags.push(format!("t = {:.3} s (timeline)", shown.t));
-        }
-        let painter = ui.painter_at(rect);
-        for (i, f) in flags.iter().enumerate() {
-            painter.text(
-                rect.right_top() + egui::vec2(-8.0, 8.0 + 16.0 * i as f32),
-                egui::Align2::RIGHT_TOP,
-                f,
-                egui::FontId::proportional(14.0),
-                ui.visuals().warn_fg_color,
-            );
-        }
+        flags(ui, rect, shown, session, narrow);
     }
 
     /// Scroll or pinch zooms about the pointer, dragging empty space pans,
@@ -188,6 +193,80 @@ impl DipcApp {
         {
             self.camera.fit();
         }
+    }
+}
+
+/// The bounds the automatic view fits now: the bodies over the last
+/// [`camera::FIT_WINDOW`] seconds up to the instant shown, and the ghost.
+fn fit_target(session: &Session, shown: &Shown, ghost: Option<&crate::model::State>) -> Bounds {
+    let p = &session.scenario().params;
+    let recent: Vec<_> = session
+        .live()
+        .trace()
+        .between(shown.t - camera::FIT_WINDOW, shown.t)
+        .collect();
+    let stride = recent.len().div_ceil(400).max(1);
+    let states = recent
+        .iter()
+        .step_by(stride)
+        .map(|s| &s.state)
+        .chain([&shown.state])
+        .chain(ghost);
+    camera::reach(p, states)
+}
+
+/// What the scene draws over the pendulum: the inputs' arrows (scaled to
+/// the run's peaks), the swing-up's window and link 2's recent trail.
+fn overlay(session: &Session, shown: &Shown) -> Overlay {
+    let running = session.scenario();
+    let p = running.params;
+    let trail: Vec<[f64; 2]> = {
+        let recent: Vec<_> = session
+            .live()
+            .trace()
+            .between(shown.t - 1.5, shown.t)
+            .collect();
+        let stride = recent.len().div_ceil(60).max(1);
+        recent
+            .iter()
+            .step_by(stride)
+            .map(|s| crate::model::kinematics::points(&p, &s.state).tip2)
+            .collect()
+    };
+    let m = session.live().metrics();
+    Overlay {
+        u: shown.u,
+        u_scale: [m.max_abs_u1.clamp(5.0, 50.0), m.max_abs_u2.clamp(1.0, 10.0)],
+        alpha: match running.strategy {
+            crate::control::Strategy::SwingUp => running.gains.alpha,
+            crate::control::Strategy::CartEnergy => 0.0,
+        },
+        trail,
+    }
+}
+
+/// The warnings over the scene's top right corner: active limits, the
+/// achieved speed (narrow screens, which have no room for it in the top
+/// bar) and the scrubbed instant.
+fn flags(ui: &egui::Ui, rect: egui::Rect, shown: &Shown, session: &Session, narrow: bool) {
+    let mut flags = shown.flags(&session.scenario().realism);
+    if narrow || ui.ctx().content_rect().width() < NARROW {
+        if let Some(a) = session.off_pace() {
+            flags.push(format!("achieved {a:.2}× (chosen {:.2}×)", session.speed()));
+        }
+    }
+    if !shown.live {
+        flags.push(format!("t = {:.3} s (timeline)", shown.t));
+    }
+    let painter = ui.painter_at(rect);
+    for (i, f) in flags.iter().enumerate() {
+        painter.text(
+            rect.right_top() + egui::vec2(-8.0, 8.0 + 16.0 * i as f32),
+            egui::Align2::RIGHT_TOP,
+            f,
+            egui::FontId::proportional(14.0),
+            ui.visuals().warn_fg_color,
+        );
     }
 }
 

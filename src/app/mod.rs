@@ -32,13 +32,13 @@ pub mod web;
 use eframe::egui;
 
 pub use caption::caption;
+pub use central::Layout;
 pub use instant::{Scrub, Shown};
 pub use live::Live;
 pub use perturb::Perturbation;
 pub use scenario::{Preset, RealismChoice, Scenario};
 
-use consts::{DEFAULT_SPEED, NARROW, PLOT_WINDOW, SPEED_RANGE};
-use plots::PlotOptions;
+use consts::{DEFAULT_SPEED, NARROW, SPEED_RANGE};
 
 /// Why the app could not start.
 #[derive(Debug, thiserror::Error)]
@@ -87,43 +87,18 @@ pub enum Side {
     Sweep,
 }
 
-/// Screen rectangles of what the browser test checks (points).
-#[derive(Clone, Debug, PartialEq)]
-pub struct Layout {
-    pub title: egui::Rect,
-    pub caption: egui::Rect,
-    pub scene: egui::Rect,
-    /// The plots' data areas.
-    pub plots: Vec<egui::Rect>,
-}
-
-impl Default for Layout {
-    fn default() -> Self {
-        Self {
-            title: egui::Rect::NOTHING,
-            caption: egui::Rect::NOTHING,
-            scene: egui::Rect::NOTHING,
-            plots: Vec::new(),
-        }
-    }
-}
-
 /// Top-level app state: the layout and the panels' own state; the run
 /// itself is the [`session::Session`].
 pub struct DipcApp {
     session: session::Session,
-    plot: PlotOptions,
     show_params: bool,
     side: Option<Side>,
     status: status_panel::StatusPanel,
     stats: frame_stats::FrameStats,
     sweep: sweep_panel::SweepPanel,
-    /// The body being dragged, if any.
-    drag: perturb::Drag,
-    camera: camera::Camera,
+    central: central::CentralView,
     panic_test: bool,
     files: files_menu::FilesMenu,
-    layout: Layout,
 }
 
 impl DipcApp {
@@ -150,20 +125,14 @@ impl DipcApp {
             session::Session::new(start.link.as_deref(), speed).map_err(StartError::Scenario)?;
         Ok(Self {
             session,
-            plot: PlotOptions {
-                window: (!start.whole_run).then_some(PLOT_WINDOW),
-                ..PlotOptions::default()
-            },
             show_params: true,
             side: Some(Side::Status),
             status: status_panel::StatusPanel::new(backend),
             stats: frame_stats::FrameStats::default(),
             sweep: sweep_panel::SweepPanel::default(),
-            drag: perturb::Drag::default(),
-            camera: camera::Camera::default(),
+            central: central::CentralView::new(start.whole_run),
             panic_test: start.panic_test,
             files: files_menu::FilesMenu::new(start.export_dir),
-            layout: Layout::default(),
         })
     }
 
@@ -199,7 +168,7 @@ impl DipcApp {
 
     /// Where the title, caption, scene and plots were drawn last frame.
     pub fn layout(&self) -> &Layout {
-        &self.layout
+        self.central.layout()
     }
 
     /// Pushes and drags so far (plot markers).
@@ -274,11 +243,13 @@ impl eframe::App for DipcApp {
         egui::Panel::bottom("timeline").show(ui, |ui| self.timeline(ui, narrow));
         if narrow {
             let area = ui.available_rect_before_wrap();
-            egui::CentralPanel::default().show(ui, |ui| self.central(ui, narrow));
+            egui::CentralPanel::default()
+                .show(ui, |ui| self.central.ui(ui, &mut self.session, narrow));
             self.drawers(ui.ctx(), area);
         } else {
             self.side_panels(ui);
-            egui::CentralPanel::default().show(ui, |ui| self.central(ui, narrow));
+            egui::CentralPanel::default()
+                .show(ui, |ui| self.central.ui(ui, &mut self.session, narrow));
         }
         self.sweep.work_frame(ui.ctx());
         #[cfg(target_arch = "wasm32")]
@@ -289,7 +260,7 @@ impl eframe::App for DipcApp {
             trace_len: self.session.live().trace().len(),
             mode: self.shown().mode,
             caption: caption(self.shown().mode),
-            layout: &self.layout,
+            layout: self.central.layout(),
             overlays: web::overlay_rects(ui.ctx()),
             ppp: ui.ctx().pixels_per_point(),
         });
