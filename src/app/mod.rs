@@ -80,28 +80,22 @@ impl Default for StartOptions {
     }
 }
 
-/// The panel beside the scene on the right (one at a time).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Side {
-    Status,
-    Sweep,
-}
-
-/// Top-level app state: the layout and the panels' own state; the run
-/// itself is the [`session::Session`].
+/// Top-level app state, laid out as egui's demos are: the run is one
+/// `Session` that every part reads and steers, and each panel is a struct
+/// owning only its own state.
 pub struct DipcApp {
     session: session::Session,
-    show_params: bool,
-    side: Option<Side>,
-    status: status_panel::StatusPanel,
-    stats: frame_stats::FrameStats,
-    sweep: sweep_panel::SweepPanel,
+    /// The panels beside the scene (or drawers over it) and their toggles.
+    panels: panels::Panels,
     central: central::CentralView,
-    panic_test: bool,
     files: files_menu::FilesMenu,
+    stats: frame_stats::FrameStats,
+    /// Panic on the tenth frame (see [`StartOptions::panic_test`]).
+    panic_test: bool,
 }
 
 impl DipcApp {
+    /// The app with the default start-up choices.
     pub fn new(cc: &eframe::CreationContext<'_>) -> Result<Self, StartError> {
         Self::with_options(cc, StartOptions::default())
     }
@@ -125,11 +119,8 @@ impl DipcApp {
             session::Session::new(start.link.as_deref(), speed).map_err(StartError::Scenario)?;
         Ok(Self {
             session,
-            show_params: true,
-            side: Some(Side::Status),
-            status: status_panel::StatusPanel::new(backend),
+            panels: panels::Panels::new(status_panel::StatusPanel::new(backend)),
             stats: frame_stats::FrameStats::default(),
-            sweep: sweep_panel::SweepPanel::default(),
             central: central::CentralView::new(start.whole_run),
             panic_test: start.panic_test,
             files: files_menu::FilesMenu::new(start.export_dir),
@@ -152,6 +143,7 @@ impl DipcApp {
         self.session.live()
     }
 
+    /// Whether the run plays (it pauses at a failure, a scrub or a lesson).
     pub fn is_playing(&self) -> bool {
         self.session.is_playing()
     }
@@ -217,10 +209,10 @@ impl DipcApp {
         self.session.recording()
     }
 
+    /// Counts the frame (a narrow screen starts with every panel closed).
     fn frame_stats(&mut self, ui: &egui::Ui, frame: &eframe::Frame) {
         if self.stats.frames() == 0 && ui.ctx().content_rect().width() < NARROW {
-            self.show_params = false;
-            self.side = None;
+            self.panels.close();
         }
         self.stats.record(frame);
         assert!(
@@ -239,19 +231,20 @@ impl eframe::App for DipcApp {
             ui.ctx().request_repaint();
         }
         let narrow = ui.ctx().content_rect().width() < NARROW;
-        egui::Panel::top("controls").show(ui, |ui| self.top_bar(ui, narrow));
-        egui::Panel::bottom("timeline").show(ui, |ui| self.timeline(ui, narrow));
+        let s = &mut self.session;
+        egui::Panel::top("controls").show(ui, |ui| {
+            top_bar::show(ui, narrow, s, &mut self.panels, &mut self.files)
+        });
+        egui::Panel::bottom("timeline").show(ui, |ui| timeline::show(ui, s, narrow));
         if narrow {
             let area = ui.available_rect_before_wrap();
-            egui::CentralPanel::default()
-                .show(ui, |ui| self.central.ui(ui, &mut self.session, narrow));
-            self.drawers(ui.ctx(), area);
+            egui::CentralPanel::default().show(ui, |ui| self.central.ui(ui, s, narrow));
+            self.panels.drawer(ui.ctx(), area, s, &self.stats);
         } else {
-            self.side_panels(ui);
-            egui::CentralPanel::default()
-                .show(ui, |ui| self.central.ui(ui, &mut self.session, narrow));
+            self.panels.beside(ui, s, &self.stats);
+            egui::CentralPanel::default().show(ui, |ui| self.central.ui(ui, s, narrow));
         }
-        self.sweep.work_frame(ui.ctx());
+        self.panels.work_frame(ui.ctx());
         #[cfg(target_arch = "wasm32")]
         web::publish_stats(&web::Stats {
             frames: self.stats.frames(),

@@ -1,17 +1,199 @@
 //! Where the panels go. Wide: Parameters on the left, Status or Sweep on
 //! the right, each of a fixed width (content wraps; opening a section never
 //! widens a panel). Narrow: each is a drawer over the scene, one at a time,
-//! with a Close button, so the scene keeps its size. The timeline is at the
-//! bottom (two rows when narrow).
+//! with a Close button, so the scene keeps its size.
 
 use eframe::egui;
 
-use super::{params_panel, timeline, DipcApp, Side};
+use super::frame_stats::FrameStats;
+use super::params_panel;
+use super::session::Session;
+use super::status_panel::StatusPanel;
+use super::sweep_panel::SweepPanel;
 
 /// Panel widths (points) on a wide screen.
 const PARAMS_WIDTH: f32 = 270.0;
 const STATUS_WIDTH: f32 = 270.0;
 const SWEEP_WIDTH: f32 = 470.0;
+
+/// The panel beside the scene on the right (one at a time).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Side {
+    Status,
+    Sweep,
+}
+
+impl Side {
+    /// Its toggle's and drawer's title.
+    fn label(self) -> &'static str {
+        match self {
+            Side::Status => "Status",
+            Side::Sweep => "Sweep",
+        }
+    }
+
+    /// Its egui id and width on a wide screen.
+    fn panel(self) -> (&'static str, f32) {
+        match self {
+            Side::Status => ("status", STATUS_WIDTH),
+            Side::Sweep => ("sweep", SWEEP_WIDTH),
+        }
+    }
+}
+
+/// One of the panels, wherever it goes.
+#[derive(Clone, Copy)]
+enum Panel {
+    Parameters,
+    Right(Side),
+}
+
+/// The panels around the scene: which are open, and those with state of
+/// their own (the Parameters panel edits the session only).
+pub struct Panels {
+    params: bool,
+    side: Option<Side>,
+    status: StatusPanel,
+    sweep: SweepPanel,
+}
+
+impl Panels {
+    /// Parameters and Status open, as a wide screen starts.
+    pub fn new(status: StatusPanel) -> Self {
+        Self {
+            params: true,
+            side: Some(Side::Status),
+            status,
+            sweep: SweepPanel::default(),
+        }
+    }
+
+    /// Every panel closed (a narrow screen starts so, and Close does it).
+    pub fn close(&mut self) {
+        self.params = false;
+        self.side = None;
+    }
+
+    /// The panel toggles; on a narrow screen opening one closes the others
+    /// (they are drawers over the scene).
+    pub fn toggles(&mut self, ui: &mut egui::Ui, narrow: bool) {
+        let mut params = self.params;
+        if ui.toggle_value(&mut params, "Parameters").changed() {
+            self.params = params;
+            if narrow && params {
+                self.side = None;
+            }
+        }
+        for side in [Side::Status, Side::Sweep] {
+            let mut on = self.side == Some(side);
+            if ui.toggle_value(&mut on, side.label()).changed() {
+                self.side = on.then_some(side);
+                if narrow && on {
+                    self.params = false;
+                }
+            }
+        }
+    }
+
+    /// The open panels beside the scene (wide screens).
+    pub fn beside(&mut self, ui: &mut egui::Ui, session: &mut Session, stats: &FrameStats) {
+        if self.params {
+            egui::Panel::left("parameters")
+                .resizable(false)
+                .exact_size(PARAMS_WIDTH)
+                .show(ui, |ui| {
+                    self.contents(Panel::Parameters, &mut fixed(ui), session, stats)
+                });
+        }
+        if let Some(side) = self.side {
+            let (id, width) = side.panel();
+            egui::Panel::right(id)
+                .resizable(false)
+                .exact_size(width)
+                .show(ui, |ui| {
+                    self.contents(Panel::Right(side), &mut fixed(ui), session, stats)
+                });
+        }
+    }
+
+    /// The open drawer (narrow screens), over `area` (the space between
+    /// the top bar and the timeline).
+    pub fn drawer(
+        &mut self,
+        ctx: &egui::Context,
+        area: egui::Rect,
+        session: &mut Session,
+        stats: &FrameStats,
+    ) {
+        let (panel, title) = match (self.params, self.side) {
+            (true, _) => (Panel::Parameters, "Parameters"),
+            (false, Some(side)) => (Panel::Right(side), side.label()),
+            (false, None) => return,
+        };
+        let width = area.width().min(420.0);
+        let mut close = false;
+        egui::Area::new(egui::Id::unique("drawer"))
+            .order(egui::Order::Foreground)
+            .fixed_pos(area.min)
+            .show(ctx, |ui| {
+                egui::Frame::popup(ui.style()).show(ui, |ui| {
+                    let inner = area.height() - 2.0 * ui.spacing().window_margin.topf() - 4.0;
+                    ui.set_width(width - 16.0);
+                    ui.set_height(inner);
+                    ui.horizontal(|ui| {
+                        ui.strong(title);
+                        close = ui.button("Close").clicked();
+                    });
+                    ui.separator();
+                    self.contents(panel, ui, session, stats);
+                });
+            });
+        if close {
+            self.close();
+        }
+    }
+
+    /// Runs this frame's share of a sweep, open or not.
+    pub fn work_frame(&mut self, ctx: &egui::Context) {
+        self.sweep.work_frame(ctx);
+    }
+
+    /// A panel's contents in a scroll area as wide as the panel.
+    fn contents(
+        &mut self,
+        panel: Panel,
+        ui: &mut egui::Ui,
+        session: &mut Session,
+        stats: &FrameStats,
+    ) {
+        let w = content_width(ui);
+        egui::ScrollArea::vertical()
+            .auto_shrink([false, false])
+            .max_width(w)
+            .show(ui, |ui| match panel {
+                Panel::Parameters => parameters(ui, session),
+                Panel::Right(Side::Status) => self.status.ui(ui, session, stats),
+                Panel::Right(Side::Sweep) => {
+                    if let Some(scn) = self.sweep.ui(ui, session.scenario()) {
+                        session.load(scn);
+                    }
+                }
+            });
+    }
+}
+
+/// The Parameters panel: the edited scenario, then the ghost's.
+fn parameters(ui: &mut egui::Ui, session: &mut Session) {
+    let invalid = session.invalid_reason().map(str::to_owned);
+    session.edit_scenario(|scn| params_panel::show(ui, scn, invalid.as_deref()));
+    if session.scrubbed().is_some() && session.edited() != session.scenario() {
+        ui.colored_label(
+            ui.visuals().warn_fg_color,
+            "Scrubbing: new gains apply with Continue from here (other changes with Reset).",
+        );
+    }
+    session.edit_ghost(|ghost, edit| params_panel::ghost(ui, ghost, edit, invalid.as_deref()));
+}
 
 /// The width of a panel's scroll area: the panel's (a fixed scroll bar
 /// would appear beside the content once it scrolls and widen the panel).
@@ -26,130 +208,4 @@ fn content_width(ui: &mut egui::Ui) -> f32 {
 /// would otherwise widen (and shift) a fixed-width panel.
 fn fixed(ui: &mut egui::Ui) -> egui::Ui {
     ui.new_child(egui::UiBuilder::new().max_rect(ui.available_rect_before_wrap()))
-}
-
-impl DipcApp {
-    pub(super) fn side_panels(&mut self, ui: &mut egui::Ui) {
-        if self.show_params {
-            egui::Panel::left("parameters")
-                .resizable(false)
-                .exact_size(PARAMS_WIDTH)
-                .show(ui, |ui| self.params_panel(&mut fixed(ui)));
-        }
-        match self.side {
-            Some(Side::Status) => {
-                egui::Panel::right("status")
-                    .resizable(false)
-                    .exact_size(STATUS_WIDTH)
-                    .show(ui, |ui| self.status_panel(&mut fixed(ui)));
-            }
-            Some(Side::Sweep) => {
-                egui::Panel::right("sweep")
-                    .resizable(false)
-                    .exact_size(SWEEP_WIDTH)
-                    .show(ui, |ui| self.sweep_panel(&mut fixed(ui)));
-            }
-            None => {}
-        }
-    }
-
-    /// The open drawer (narrow screens), over `area` (the space between
-    /// the top bar and the timeline).
-    pub(super) fn drawers(&mut self, ctx: &egui::Context, area: egui::Rect) {
-        let which = if self.show_params {
-            "Parameters"
-        } else {
-            match self.side {
-                Some(Side::Status) => "Status",
-                Some(Side::Sweep) => "Sweep",
-                None => return,
-            }
-        };
-        let width = area.width().min(420.0);
-        let mut close = false;
-        egui::Area::new(egui::Id::unique("drawer"))
-            .order(egui::Order::Foreground)
-            .fixed_pos(area.min)
-            .show(ctx, |ui| {
-                egui::Frame::popup(ui.style()).show(ui, |ui| {
-                    let inner = area.height() - 2.0 * ui.spacing().window_margin.topf() - 4.0;
-                    ui.set_width(width - 16.0);
-                    ui.set_height(inner);
-                    ui.horizontal(|ui| {
-                        ui.strong(which);
-                        close = ui.button("Close").clicked();
-                    });
-                    ui.separator();
-                    match which {
-                        "Parameters" => self.params_panel(ui),
-                        "Status" => self.status_panel(ui),
-                        _ => self.sweep_panel(ui),
-                    }
-                });
-            });
-        if close {
-            self.show_params = false;
-            self.side = None;
-        }
-    }
-
-    fn sweep_panel(&mut self, ui: &mut egui::Ui) {
-        let w = content_width(ui);
-        let load = egui::ScrollArea::vertical()
-            .auto_shrink([false, false])
-            .max_width(w)
-            .show(ui, |ui| self.sweep.ui(ui, self.session.scenario()))
-            .inner;
-        if let Some(scn) = load {
-            self.session.load(scn);
-        }
-    }
-
-    fn params_panel(&mut self, ui: &mut egui::Ui) {
-        let w = content_width(ui);
-        egui::ScrollArea::vertical()
-            .auto_shrink([false, false])
-            .max_width(w)
-            .show(ui, |ui| {
-                let s = &mut self.session;
-                let invalid = s.invalid_reason().map(str::to_owned);
-                s.edit_scenario(|scn| params_panel::show(ui, scn, invalid.as_deref()));
-                if s.scrubbed().is_some() && s.edited() != s.scenario() {
-                    ui.colored_label(
-                        ui.visuals().warn_fg_color,
-                        "Scrubbing: new gains apply with Continue from here (other changes with Reset).",
-                    );
-                }
-                s.edit_ghost(|ghost, edit| {
-                    params_panel::ghost(ui, ghost, edit, invalid.as_deref())
-                });
-            });
-    }
-
-    fn status_panel(&mut self, ui: &mut egui::Ui) {
-        let w = content_width(ui);
-        egui::ScrollArea::vertical()
-            .auto_shrink([false, false])
-            .max_width(w)
-            .show(ui, |ui| self.status.ui(ui, &mut self.session, &self.stats));
-    }
-
-    pub(super) fn timeline(&mut self, ui: &mut egui::Ui, narrow: bool) {
-        let s = &mut self.session;
-        let live = s.live();
-        let act = timeline::show(
-            ui,
-            live.trace(),
-            s.scrubbed(),
-            live.t(),
-            live.earliest_restart(),
-            narrow,
-        );
-        if let Some(scrub) = act.scrub {
-            s.scrub_to(scrub);
-        }
-        if act.continue_here {
-            s.continue_here();
-        }
-    }
 }

@@ -6,13 +6,16 @@ use eframe::egui;
 
 use crate::sim::Trace;
 
+use super::live::Live;
+use super::session::Session;
+
 /// What the user asked for this frame.
 #[derive(Default)]
-pub struct Action {
+struct Action {
     /// Show this instant instead of the live one (None: back to live).
-    pub scrub: Option<Option<f64>>,
+    scrub: Option<Option<f64>>,
     /// Re-simulate from the scrubbed instant with the current gains.
-    pub continue_here: bool,
+    continue_here: bool,
 }
 
 /// The previous (`dir` < 0) or next mode switch from `t` in `trace`.
@@ -32,14 +35,21 @@ fn switch_from(trace: &Trace, t: f64, dir: f64) -> Option<f64> {
     }
 }
 
-pub fn show(
-    ui: &mut egui::Ui,
-    trace: &Trace,
-    scrub: Option<f64>,
-    t_live: f64,
-    earliest: f64,
-    narrow: bool,
-) -> Action {
+/// The timeline's row (two when narrow), applied to the session.
+pub fn show(ui: &mut egui::Ui, session: &mut Session, narrow: bool) {
+    let act = requests(ui, session.live(), session.scrubbed(), narrow);
+    if let Some(scrub) = act.scrub {
+        session.scrub_to(scrub);
+    }
+    if act.continue_here {
+        session.continue_here();
+    }
+}
+
+/// The buttons and the scrubber over `live`'s recording, `scrub` the
+/// instant shown if it is not the live one.
+fn requests(ui: &mut egui::Ui, live: &Live, scrub: Option<f64>, narrow: bool) -> Action {
+    let (trace, t_live, earliest) = (live.trace(), live.t(), live.earliest_restart());
     let mut act = Action::default();
     let t0 = trace.iter().next().map_or(0.0, |s| s.t);
     let at = scrub.unwrap_or(t_live);
