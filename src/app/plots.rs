@@ -227,6 +227,45 @@ fn perturbation_marks(p: &mut egui_plot::PlotUi, marks: &[Perturbation], t0: f64
     }
 }
 
+/// The ghost's colour in both plots.
+fn faint() -> Color32 {
+    Color32::GRAY.gamma_multiply(0.6)
+}
+
+/// What both plots share this frame: the time axis, the samples on it,
+/// their height and the series hidden (as at the frame's start, so a
+/// click on a legend shows next frame in both plots alike).
+struct Frame<'a> {
+    t0: f64,
+    t_now: f64,
+    /// The time axis's right end (a rolling window's is ahead of `t_now`).
+    x_max: f64,
+    visible: Vec<&'a Sample>,
+    /// The ghost's samples in view (None: no ghost).
+    ghost: Option<Vec<&'a Sample>>,
+    perturbations: &'a [Perturbation],
+    height: f32,
+    hidden: Vec<&'static str>,
+}
+
+impl Frame<'_> {
+    fn on(&self, name: &str) -> bool {
+        !self.hidden.contains(&name)
+    }
+
+    /// A plot of this frame's height on the shared time axis.
+    fn plot(&self, id: &str) -> Plot<'static> {
+        Plot::new(id.to_owned())
+            .height(self.height)
+            .x_grid_spacer(uniform_grid_spacer(nice_steps))
+            .y_grid_spacer(uniform_grid_spacer(nice_steps))
+            .x_axis_formatter(tick_label)
+            .y_axis_formatter(tick_label)
+            .link_axis(egui::Id::unique("dipc-plots"), [true, false])
+            .x_axis_label("t (s)")
+    }
+}
+
 /// The plots up to `t_now`; returns their data areas.
 pub fn show(
     ui: &mut egui::Ui,
@@ -236,15 +275,32 @@ pub fn show(
     t_now: f64,
 ) -> Vec<egui::Rect> {
     let t0 = opts.window.map_or(0.0, |w| (t_now - w).max(0.0));
-    let visible: Vec<&Sample> = live.trace().between(t0, t_now).collect();
-    let ghost_visible: Vec<&Sample> = extras
-        .ghost
-        .map(|g| g.between(t0, t_now).collect())
-        .unwrap_or_default();
-    let faint = Color32::GRAY.gamma_multiply(0.6);
-    let link = egui::Id::unique("dipc-plots");
-    let x_max = opts.window.map_or(t_now.max(1.0), |w| t0 + w);
-    let e2t = live.e2_target();
+    let legend_h = 2.0 * ui.spacing().interact_size.y;
+    let frame = Frame {
+        t0,
+        t_now,
+        x_max: opts.window.map_or(t_now.max(1.0), |w| t0 + w),
+        visible: live.trace().between(t0, t_now).collect(),
+        ghost: extras.ghost.map(|g| g.between(t0, t_now).collect()),
+        perturbations: extras.perturbations,
+        height: ((ui.available_height() - 2.0 * legend_h) * 0.5 - 6.0).max(60.0),
+        hidden: opts.hidden.clone(),
+    };
+    legend(ui, &energy_legend(live, &frame), &mut opts.hidden);
+    let energy = energy_plot(ui, live, &frame);
+    let series = second_series(opts.second);
+    let mut entries: Vec<_> = series.iter().map(|(n, c, _)| (*n, *c)).collect();
+    if frame.ghost.is_some() {
+        entries.push(("ghost", faint()));
+    }
+    legend(ui, &entries, &mut opts.hidden);
+    let second = second_plot(ui, &frame, opts, &series);
+    vec![energy, second]
+}
+
+/// The energy plot's legend: the paper's entries, recovery's when the
+/// run has them, and the ghost's.
+fn energy_legend(live: &Live, frame: &Frame<'_>) -> Vec<(&'static str, Color32)> {
     let mut entries = vec![
         ("E2", E2_COLOR),
         ("E2T", Color32::GRAY),
@@ -261,48 +317,41 @@ pub fn show(
     if events.iter().any(|e| e.to == Mode::Stop) {
         entries.push(("re-catch", RECATCH));
     }
-    if extras.ghost.is_some() {
-        entries.push(("ghost", faint));
+    if frame.ghost.is_some() {
+        entries.push(("ghost", faint()));
     }
-    let legend_h = 2.0 * ui.spacing().interact_size.y;
-    let h = ((ui.available_height() - 2.0 * legend_h) * 0.5 - 6.0).max(60.0);
-    let hidden = opts.hidden.clone();
-    let on = |name: &str| !hidden.contains(&name);
-    legend(ui, &entries, &mut opts.hidden);
-    let plot = |id: &str| {
-        Plot::new(id.to_owned())
-            .height(h)
-            .x_grid_spacer(uniform_grid_spacer(nice_steps))
-            .y_grid_spacer(uniform_grid_spacer(nice_steps))
-            .x_axis_formatter(tick_label)
-            .y_axis_formatter(tick_label)
-            .link_axis(link, [true, false])
-            .x_axis_label("t (s)")
-    };
-    let energy = plot("energy")
+    entries
+}
+
+/// E2 against E2T, with the mode switches and the perturbations marked;
+/// returns the data area.
+fn energy_plot(ui: &mut egui::Ui, live: &Live, f: &Frame<'_>) -> egui::Rect {
+    let e2t = live.e2_target();
+    let r = f
+        .plot("energy")
         .y_axis_label("J")
         .include_y(0.0)
         .include_y((e2t * 1.1).max(ENERGY_FLOOR))
         .show(ui, |p| {
-            p.set_plot_bounds_x(t0..=x_max);
-            if on("E2T") {
+            p.set_plot_bounds_x(f.t0..=f.x_max);
+            if f.on("E2T") {
                 p.hline(HLine::new("E2T", e2t).color(Color32::GRAY));
             }
-            if on("E2") {
-                p.line(Line::new("E2", series(&visible, |s| s.e2)).color(E2_COLOR));
+            if f.on("E2") {
+                p.line(Line::new("E2", series(&f.visible, |s| s.e2)).color(E2_COLOR));
             }
-            if extras.ghost.is_some() && on("ghost") {
-                p.line(Line::new("E2 (ghost)", series(&ghost_visible, |s| s.e2)).color(faint));
+            if let Some(ghost) = f.ghost.as_ref().filter(|_| f.on("ghost")) {
+                p.line(Line::new("E2 (ghost)", series(ghost, |s| s.e2)).color(faint()));
             }
             let events = live.controller().swing_up().map_or(&[][..], |c| c.events());
             if let Some(t) = live
                 .metrics()
                 .t_lqr
-                .filter(|_| events.is_empty() && on("LQR"))
+                .filter(|_| events.is_empty() && f.on("LQR"))
             {
                 p.vline(VLine::new("LQR", t).color(LQR));
             }
-            for e in events.iter().filter(|e| e.t >= t0 && e.t <= t_now) {
+            for e in events.iter().filter(|e| e.t >= f.t0 && e.t <= f.t_now) {
                 let (name, color) = match e.to {
                     Mode::PumpCcw | Mode::PumpCw => ("manoeuvre", MANOEUVRE),
                     Mode::Brake => ("brake", BRAKE),
@@ -311,49 +360,53 @@ pub fn show(
                     Mode::Stop => ("re-catch", RECATCH),
                     _ => continue,
                 };
-                if on(name) {
+                if f.on(name) {
                     p.vline(VLine::new(name, e.t).color(color.gamma_multiply(0.6)));
                 }
             }
-            if on("push, drag") {
-                perturbation_marks(p, extras.perturbations, t0, t_now);
+            if f.on("push, drag") {
+                perturbation_marks(p, f.perturbations, f.t0, f.t_now);
             }
         });
-    let mut rects = vec![*energy.transform.frame()];
-    let series_spec = second_series(opts.second);
-    let mut entries: Vec<_> = series_spec.iter().map(|(n, c, _)| (*n, *c)).collect();
-    if extras.ghost.is_some() {
-        entries.push(("ghost", faint));
-    }
-    legend(ui, &entries, &mut opts.hidden);
+    *r.transform.frame()
+}
+
+/// The states or the inputs (`series`), clipped if asked, with the
+/// perturbations marked; returns the data area.
+fn second_plot(
+    ui: &mut egui::Ui,
+    f: &Frame<'_>,
+    opts: &PlotOptions,
+    series_spec: &[(&'static str, Color32, Value)],
+) -> egui::Rect {
     let (unit, floor) = match opts.second {
         Second::States => ("m, rad", STATE_FLOOR),
         Second::Inputs => ("N, N·m", INPUT_FLOOR),
     };
-    let second = plot("second")
+    let r = f
+        .plot("second")
         .y_axis_label(unit)
         .include_y(-floor)
         .include_y(floor)
         .show(ui, |p| {
-            p.set_plot_bounds_x(t0..=x_max);
+            p.set_plot_bounds_x(f.t0..=f.x_max);
             if let (Some(c), Second::Inputs) = (opts.clip_inputs, opts.second) {
                 p.set_plot_bounds_y(-c..=c);
             }
-            for (name, color, f) in series_spec.iter().filter(|s| !s.0.is_empty()) {
-                if on(name) {
-                    p.line(Line::new(*name, series(&visible, f)).color(*color));
+            for (name, color, value) in series_spec.iter().filter(|s| !s.0.is_empty()) {
+                if f.on(name) {
+                    p.line(Line::new(*name, series(&f.visible, value)).color(*color));
                 }
-                if extras.ghost.is_some() && on("ghost") {
+                if let Some(ghost) = f.ghost.as_ref().filter(|_| f.on("ghost")) {
                     let g = format!("{name} (ghost)");
-                    p.line(Line::new(g, series(&ghost_visible, f)).color(faint));
+                    p.line(Line::new(g, series(ghost, value)).color(faint()));
                 }
             }
-            if on("push, drag") {
-                perturbation_marks(p, extras.perturbations, t0, t_now);
+            if f.on("push, drag") {
+                perturbation_marks(p, f.perturbations, f.t0, f.t_now);
             }
         });
-    rects.push(*second.transform.frame());
-    rects
+    *r.transform.frame()
 }
 
 #[cfg(test)]
