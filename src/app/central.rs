@@ -67,6 +67,8 @@ impl CentralView {
         &self.layout
     }
 
+    /// The title, caption, scene and plots of the instant `session` shows;
+    /// `narrow` gives the caption two lines.
     pub fn ui(&mut self, ui: &mut egui::Ui, session: &mut Session, narrow: bool) {
         let shown = session.shown();
         let top = ui.cursor().min;

@@ -31,6 +31,7 @@ impl Inbox {
         })
     }
 
+    /// The screenshot taken since the last call, if any.
     pub fn take_screenshot(&self) -> Option<Arc<egui::ColorImage>> {
         self.shot.lock().ok()?.take()
     }
@@ -57,6 +58,7 @@ impl Inbox {
         });
     }
 
+    /// The dropped files read since the last call.
     pub fn take_files(&self) -> Vec<Received> {
         self.files
             .lock()

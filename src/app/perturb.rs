@@ -55,10 +55,12 @@ impl Log {
         self.0.retain(|p| p.t0 <= t);
     }
 
+    /// Forgets every mark (the run restarts).
     pub fn clear(&mut self) {
         self.0.clear();
     }
 
+    /// The marks, oldest first.
     pub fn iter(&self) -> impl Iterator<Item = &Perturbation> {
         self.0.iter()
     }

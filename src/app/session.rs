@@ -85,14 +85,17 @@ impl Session {
         &self.edit
     }
 
+    /// The live run.
     pub fn live(&self) -> &Live {
         &self.live
     }
 
+    /// Whether the run plays (it pauses at a failure, a scrub or a lesson).
     pub fn is_playing(&self) -> bool {
         self.playing
     }
 
+    /// The chosen playback speed.
     pub fn speed(&self) -> f64 {
         self.speed
     }
@@ -131,6 +134,7 @@ impl Session {
             .or(self.recorded.as_ref())
     }
 
+    /// Pushes and drags so far (plot markers).
     pub fn perturbations(&self) -> impl Iterator<Item = &Perturbation> {
         self.perturbations.iter()
     }
@@ -140,6 +144,7 @@ impl Session {
         self.invalid.as_deref()
     }
 
+    /// The ghost run, if one is on.
     pub fn ghost(&self) -> Option<&Live> {
         self.ghost.as_ref()
     }
@@ -162,10 +167,12 @@ impl Session {
         self.scrub.map(|s| s.t)
     }
 
+    /// What a share link or an import could not restore.
     pub fn notice(&self) -> &[String] {
         &self.notice
     }
 
+    /// The user has read the notice.
     pub fn dismiss_notice(&mut self) {
         self.notice.clear();
     }
@@ -175,10 +182,12 @@ impl Session {
         self.recorded.as_ref()
     }
 
+    /// Whether lesson mode pauses before each brake.
     pub fn lesson(&self) -> bool {
         self.lesson
     }
 
+    /// Lesson mode on or off.
     pub fn set_lesson(&mut self, on: bool) {
         self.lesson = on;
     }

@@ -20,6 +20,7 @@ impl StatusPanel {
         Self { backend }
     }
 
+    /// The panel's contents (lesson mode is the one thing it changes).
     pub fn ui(&mut self, ui: &mut egui::Ui, session: &mut Session, stats: &FrameStats) {
         let shown = session.shown();
         let ghost = session.ghost_shown();
