@@ -5,8 +5,9 @@
 #![cfg(all(feature = "app", not(target_arch = "wasm32")))]
 
 use dipc::app::share::{decode, encode, Shared, VERSION};
-use dipc::app::{RealismChoice, Scenario};
-use dipc::control::{EnergyTarget, Strategy as Method};
+use dipc::app::scenario::{self as app_scenario, set_mass_factors};
+use dipc::app::Scenario;
+use dipc::control::{EnergyTarget, Realism, Strategy as Method};
 use dipc::model::State;
 use proptest::prelude::*;
 use proptest::test_runner::{RngAlgorithm, RngSeed};
@@ -53,10 +54,10 @@ fn scenario() -> impl Strategy<Value = Shared> {
                 speed,
             )| {
                 let mut scn = Scenario {
-                    strategy: if ce {
-                        Method::CartEnergy
+                    method: if ce {
+                        Method::CART_ENERGY
                     } else {
-                        Method::SwingUp
+                        Method::SWING_UP
                     },
                     ..Scenario::default()
                 };
@@ -70,13 +71,14 @@ fn scenario() -> impl Strategy<Value = Shared> {
                 ) = (k1, k2, k3, alpha, kd);
                 scn.gains.e2_target = e2t;
                 scn.initial = State::from_array(st);
-                scn.realism = RealismChoice {
+                scn.realism = Realism {
                     u1_max: u1,
                     u2_max: u2,
                     rail_half: rail,
-                    noise,
-                    believe,
+                    noise: noise.map(|(s, seed)| app_scenario::noise(s, seed)),
+                    ..Realism::default()
                 };
+                set_mass_factors(&mut scn.realism, believe);
                 Shared {
                     scenario: scn,
                     speed,
@@ -96,7 +98,7 @@ proptest! {
 
     #[test]
     fn a_link_round_trips_exactly(s in scenario()) {
-        prop_assume!(s.scenario.controller().is_ok());
+        prop_assume!(s.scenario.supervisor().is_ok());
         let (back, messages) = decode(&encode(&s), Shared::default());
         prop_assert!(messages.is_empty(), "{:?}", messages);
         prop_assert_eq!(back, s);
@@ -107,7 +109,7 @@ proptest! {
         let text = String::from_utf8_lossy(&bytes);
         for fragment in [format!("#{text}"), format!("#{VERSION}&{text}")] {
             let (s, _) = decode(&fragment, Shared::default());
-            prop_assert!(s.scenario.controller().is_ok());
+            prop_assert!(s.scenario.supervisor().is_ok());
         }
     }
 }
@@ -140,7 +142,7 @@ fn malformed_fragments_fall_back_with_a_message() {
     let mut with_message = 0;
     for c in &cases {
         let (s, messages) = decode(c, Shared::default());
-        assert!(s.scenario.controller().is_ok(), "{c}");
+        assert!(s.scenario.supervisor().is_ok(), "{c}");
         with_message += usize::from(!messages.is_empty());
     }
     // Most corruptions are reported; the rest are still valid values (a cut

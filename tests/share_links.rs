@@ -1,11 +1,17 @@
 //! Share links saved from the app before the single-source redesign
 //! (`tests/data/share_links_v1.txt`, one `NAME #v1&…` per line) must load
 //! unchanged: without a message, into the scenario they describe, and
-//! encode back to the very same text.
+//! encode back to the very same text plus the keys added since, at their
+//! defaults.
 #![cfg(all(feature = "app", not(target_arch = "wasm32")))]
 
+use dipc::app::scenario::{mass_factors, noise};
 use dipc::app::share::{decode, encode, Shared};
 use dipc::control::{EnergyTarget, Strategy};
+
+/// Keys written since the links were saved, and the value that keeps the
+/// old meaning (cart friction b0: none).
+const ADDED: [(&str, &str); 1] = [("b0", "0")];
 
 const SAVED: &str = include_str!("data/share_links_v1.txt");
 
@@ -30,7 +36,11 @@ fn every_saved_link_loads_without_a_message_and_encodes_back_to_itself() {
     assert!(names.len() >= 7, "{names:?}");
     for name in names {
         let (shared, link) = load(name);
-        assert_eq!(encode(&shared), link, "{name}");
+        let again = encode(&shared);
+        let added = |item: &&str| ADDED.iter().any(|(k, v)| *item == format!("{k}={v}"));
+        let kept: Vec<&str> = again.split('&').filter(|i| !added(i)).collect();
+        assert_eq!(kept.join("&"), link, "{name}");
+        assert_eq!(again.split('&').count(), link.split('&').count() + ADDED.len());
     }
 }
 
@@ -52,7 +62,7 @@ fn saved_links_restore_what_they_say() {
     assert_eq!(g.speed, 2.0);
 
     let (c, _) = load("cart-energy");
-    assert_eq!(c.scenario.strategy, Strategy::CartEnergy);
+    assert_eq!(c.scenario.method, Strategy::CART_ENERGY);
     assert_eq!(c.scenario.gains.kd, 25.0);
     assert_eq!(c.scenario.gains.e2_target, EnergyTarget::Custom(0.6));
 
@@ -70,8 +80,11 @@ fn saved_links_restore_what_they_say() {
         (re.u1_max, re.u2_max, re.rail_half),
         (Some(300.0), Some(40.0), Some(0.6))
     );
-    assert_eq!(re.noise, Some((0.001, 7)));
-    assert_eq!(re.believe, Some([1.1, 0.9, 1.2]));
+    assert_eq!(re.noise, Some(noise(0.001, 7)));
+    assert_eq!(re.noise.unwrap().sigma[1], 0.01);
+    assert_eq!(mass_factors(re), Some([1.1, 0.9, 1.2]));
+    let believed = re.believed(&r.scenario.params);
+    assert_eq!(believed.m2, 0.1 * 1.2);
     assert_eq!(
         r.scenario.initial.to_array(),
         [0.1, -0.2, 1.3, 0.7, -0.4, 2.1]

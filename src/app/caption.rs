@@ -1,6 +1,7 @@
 //! The page's title and the one-line caption over the scene: what to
 //! watch in the mode on screen.
 
+use crate::control::{EnergyMode, Mode, ModeId};
 use crate::model::{impulse, Params, State};
 
 /// The title over the scene.
@@ -20,42 +21,52 @@ pub fn brake_lesson(p: &Params, s: &State) -> String {
     )
 }
 
-/// What to watch while the controller is in `mode` (a mode string of the
-/// swing-up supervisor or of the cart-energy baseline).
-pub fn caption(mode: &str) -> String {
-    let known = match mode {
-        "raise" => "raise: link 1 is lifted into the window about the upright",
-        "hold" => "hold: link 1 waits at rest until a manoeuvre can pump link 2",
-        "pump+" | "pump-" => "link 1 pumps energy into link 2: watch E2 climb to the E2T line",
-        "brake" => "brake: link 1 stops, E2 jumps (eq. 19)",
-        "remove" => {
-            "removing energy: link 2 has more than E2T, each stop of link 1 takes some out (eq. 19)"
+/// What to watch while the controller is in `mode`. The match is
+/// exhaustive: a new mode does not compile until it has a caption.
+pub fn caption(mode: ModeId) -> String {
+    let text = match mode {
+        ModeId::Passive => "no input: the pendulum swings freely",
+        ModeId::Constant => "constant inputs: the cart force and joint torque never change",
+        ModeId::SwingUp(m) => match m {
+            Mode::Raise => "raise: link 1 is lifted into the window about the upright",
+            Mode::Hold => "hold: link 1 waits at rest until a manoeuvre can pump link 2",
+            Mode::PumpCcw | Mode::PumpCw => {
+                "link 1 pumps energy into link 2: watch E2 climb to the E2T line"
+            }
+            Mode::Brake => "brake: link 1 stops, E2 jumps (eq. 19)",
+            Mode::Remove => {
+                "removing energy: link 2 has more than E2T, each stop of link 1 takes some out (eq. 19)"
+            }
+            Mode::Final => "final: E2 is at E2T, link 2 swings up to the top",
+            Mode::Lqr => LQR,
+            Mode::Stop => {
+                "re-catching: link 1 and the cart brake where they are, then the swing-up resumes"
+            }
+        },
+        ModeId::CartEnergy(EnergyMode::Pump) => {
+            "cart-energy baseline: the cart alone pumps the total energy towards E*"
         }
-        "final" => "final: E2 is at E2T, link 2 swings up to the top",
-        "lqr" => "LQR: balancing upright (drag a body or Push to disturb it)",
-        "stop" => {
-            "re-catching: link 1 and the cart brake where they are, then the swing-up resumes"
-        }
-        "energy" => "cart-energy baseline: the cart alone pumps the total energy towards E*",
-        _ => return format!("mode {mode}: see the Status panel for what ends it"),
+        ModeId::CartEnergy(EnergyMode::Lqr) => LQR,
     };
-    known.to_owned()
+    text.to_owned()
 }
+
+/// Both methods balance with the same LQR.
+const LQR: &str = "LQR: balancing upright (drag a body or Push to disturb it)";
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
-    fn every_mode_has_a_caption_and_unknown_modes_fall_back() {
-        for m in [
-            "raise", "hold", "pump+", "pump-", "brake", "final", "lqr", "energy",
-        ] {
-            assert!(!caption(m).starts_with("mode "), "{m}");
+    fn every_mode_has_its_own_caption_except_the_shared_lqr() {
+        let mut seen = std::collections::HashSet::new();
+        for m in ModeId::ALL {
+            let c = caption(m);
+            assert!(seen.insert(c.clone()) || c == LQR || m == ModeId::SwingUp(Mode::PumpCw), "{m}: {c}");
         }
-        assert!(caption("remove").starts_with("removing energy"));
-        assert!(caption("stop").starts_with("re-catching"));
-        assert!(caption("brake").contains("eq. 19"));
-        assert!(caption("something new").starts_with("mode something new"));
+        assert!(caption(ModeId::SwingUp(Mode::Remove)).starts_with("removing energy"));
+        assert!(caption(ModeId::SwingUp(Mode::Stop)).starts_with("re-catching"));
+        assert!(caption(ModeId::SwingUp(Mode::Brake)).contains("eq. 19"));
     }
 }

@@ -46,7 +46,7 @@ pub fn scenario_json(s: &Shared, m: &Metrics, t: f64) -> String {
         "app": "dipc",
         "version": crate::VERSION,
         "link": share::encode(s),
-        "method": scn.strategy.as_str(),
+        "method": scn.method.as_str(),
         "params": params,
         "gains": gains,
         "initial": scn.initial.to_array().map(num),

@@ -3,12 +3,12 @@
 //! and the scene flags say about it. Everything shown describes this
 //! instant, never the simulation's own (possibly later) time.
 
-use crate::control::Controller as _;
+use crate::control::{Controller as _, ModeId};
 use crate::model::{energy, State};
 use crate::sim::{Sample, Trace};
 
 use super::live::Live;
-use super::scenario::RealismChoice;
+use crate::control::Realism;
 
 /// Where the timeline stands.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -42,7 +42,7 @@ pub struct Shown {
     pub t: f64,
     pub state: State,
     pub u: [f64; 2],
-    pub mode: &'static str,
+    pub mode: ModeId,
     pub e2: f64,
     /// True for the live run's own instant, false for a scrubbed sample.
     pub live: bool,
@@ -77,8 +77,8 @@ impl Shown {
                 peak_u: [m.max_abs_u1, m.max_abs_u2],
                 max_x: m.max_abs_x,
                 t_lqr: m.catches.last().copied(),
-                maneuvers: c.maneuvers().len(),
-                next: c.next_switch().to_owned(),
+                maneuvers: c.method().maneuvers().len(),
+                next: c.method().next_switch().to_owned(),
             };
         };
         let (mut peak_u, mut max_x) = ([0.0f64; 2], 0.0f64);
@@ -111,14 +111,14 @@ impl Shown {
                 .rev()
                 .find(|t| **t <= s.t)
                 .copied(),
-            maneuvers: c.maneuvers().iter().filter(|m| m.t_start <= s.t).count(),
+            maneuvers: c.method().maneuvers().iter().filter(|m| m.t_start <= s.t).count(),
             next,
         }
     }
 
     /// Warnings for the limits active at this instant (shown in the panel
     /// and over the scene).
-    pub fn flags(&self, realism: &RealismChoice) -> Vec<String> {
+    pub fn flags(&self, realism: &Realism) -> Vec<String> {
         let mut out = Vec::new();
         let at_limit = |u: f64, max: f64| u.abs() >= max * (1.0 - 1e-9);
         if let Some(m) = realism.u1_max.filter(|m| at_limit(self.u[0], *m)) {
@@ -165,7 +165,7 @@ mod tests {
         let v: Vec<_> = live.trace().iter().collect();
         let w = v
             .windows(2)
-            .find(|w| w[1].mode == "brake" && w[0].mode != "brake")
+            .find(|w| w[1].mode.is_brake() && !w[0].mode.is_brake())
             .expect("a brake by 2 s");
         let old = sample_at(
             live.trace(),
@@ -178,7 +178,7 @@ mod tests {
         assert_eq!(old.mode, w[0].mode);
         assert_eq!(
             sample_at(live.trace(), Scrub::at(w[0].t)).unwrap().mode,
-            "brake"
+            ModeId::SwingUp(crate::control::Mode::Brake)
         );
     }
 }

@@ -20,7 +20,7 @@ const ERRATA: [&str; 7] = [
 ];
 
 pub fn show(ui: &mut egui::Ui, live: &Live, p: &Params, s: &State) {
-    let Some(su) = live.controller().swing_up() else {
+    let Some(su) = live.controller().method().as_swing_up() else {
         ui.label(
             "The baseline does not brake: switch the method to swing-up to follow eq. (17)–(22).",
         );

@@ -17,7 +17,7 @@ mod panels;
 mod params_panel;
 mod perturb;
 mod plots;
-mod scenario;
+pub mod scenario;
 mod scene_view;
 mod session;
 pub mod share;
@@ -36,7 +36,7 @@ pub use central::Layout;
 pub use instant::{Scrub, Shown};
 pub use live::Live;
 pub use perturb::Perturbation;
-pub use scenario::{Preset, RealismChoice, Scenario};
+pub use scenario::{Preset, Scenario};
 
 use consts::{DEFAULT_SPEED, NARROW, SPEED_RANGE};
 
@@ -251,7 +251,7 @@ impl eframe::App for DipcApp {
             frame_cpu_ms: self.frame_cpu_ms(),
             sim_t: self.session.live().t(),
             trace_len: self.session.live().trace().len(),
-            mode: self.shown().mode,
+            mode: self.shown().mode.as_str(),
             caption: caption(self.shown().mode),
             layout: self.central.layout(),
             overlays: web::overlay_rects(ui.ctx()),

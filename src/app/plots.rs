@@ -10,7 +10,7 @@ use egui_plot::{
     uniform_grid_spacer, GridInput, GridMark, HLine, Line, Plot, PlotPoints, Span, VLine,
 };
 
-use crate::control::Mode;
+use crate::control::{EnergyMode, Mode, ModeId};
 use crate::model::wrap_pi;
 use crate::sim::{Sample, Trace};
 
@@ -310,11 +310,11 @@ fn energy_legend(live: &Live, frame: &Frame<'_>) -> Vec<(&'static str, Color32)>
         ("push, drag", PUSH),
     ];
     // Recovery markers only when the run has them: the paper's legend stays.
-    let events = live.controller().swing_up().map_or(&[][..], |c| c.events());
-    if events.iter().any(|e| e.to == Mode::Remove) {
+    let events = live.controller().method().events();
+    if events.iter().any(|e| e.to == ModeId::SwingUp(Mode::Remove)) {
         entries.push(("removal", REMOVAL));
     }
-    if events.iter().any(|e| e.to == Mode::Stop) {
+    if events.iter().any(|e| e.to == ModeId::SwingUp(Mode::Stop)) {
         entries.push(("re-catch", RECATCH));
     }
     if frame.ghost.is_some() {
@@ -343,7 +343,7 @@ fn energy_plot(ui: &mut egui::Ui, live: &Live, f: &Frame<'_>) -> egui::Rect {
             if let Some(ghost) = f.ghost.as_ref().filter(|_| f.on("ghost")) {
                 p.line(Line::new("E2 (ghost)", series(ghost, |s| s.e2)).color(faint()));
             }
-            let events = live.controller().swing_up().map_or(&[][..], |c| c.events());
+            let events = live.controller().method().events();
             if let Some(t) = live
                 .metrics()
                 .t_lqr
@@ -353,11 +353,13 @@ fn energy_plot(ui: &mut egui::Ui, live: &Live, f: &Frame<'_>) -> egui::Rect {
             }
             for e in events.iter().filter(|e| e.t >= f.t0 && e.t <= f.t_now) {
                 let (name, color) = match e.to {
-                    Mode::PumpCcw | Mode::PumpCw => ("manoeuvre", MANOEUVRE),
-                    Mode::Brake => ("brake", BRAKE),
-                    Mode::Lqr => ("LQR", LQR),
-                    Mode::Remove => ("removal", REMOVAL),
-                    Mode::Stop => ("re-catch", RECATCH),
+                    ModeId::SwingUp(Mode::PumpCcw | Mode::PumpCw) => ("manoeuvre", MANOEUVRE),
+                    ModeId::SwingUp(Mode::Brake) => ("brake", BRAKE),
+                    ModeId::SwingUp(Mode::Lqr) | ModeId::CartEnergy(EnergyMode::Lqr) => {
+                        ("LQR", LQR)
+                    }
+                    ModeId::SwingUp(Mode::Remove) => ("removal", REMOVAL),
+                    ModeId::SwingUp(Mode::Stop) => ("re-catch", RECATCH),
                     _ => continue,
                 };
                 if f.on(name) {
@@ -430,7 +432,7 @@ mod tests {
                     0.0,
                 ],
                 e2: 0.0,
-                mode: "hold",
+                mode: ModeId::SwingUp(Mode::Hold),
                 law: Law::Case2,
             })
             .collect();

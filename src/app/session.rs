@@ -435,7 +435,7 @@ impl Session {
     fn brake_onset_after(&self, t: f64) -> Option<Sample> {
         let new: Vec<_> = self.live.trace().between(t, f64::INFINITY).collect();
         new.windows(2)
-            .find(|w| w[1].mode == "brake" && w[0].mode != "brake")
+            .find(|w| w[1].mode.is_brake() && !w[0].mode.is_brake())
             .map(|w| *w[0])
     }
 }

@@ -7,7 +7,8 @@ use eframe::egui;
 use crate::model::{energy, impulse, State};
 
 use super::live::Live;
-use super::scenario::{RealismChoice, Scenario};
+use super::scenario::Scenario;
+use crate::control::Realism;
 use super::Shown;
 
 /// Widest a column of `n` may get: an equal share of the room, so the
@@ -64,8 +65,8 @@ pub fn show(
             let at = if shown.live { "t" } else { "t (timeline)" };
             line(at, format!("{:.3} s", shown.t), None);
             line("controller", c.strategy().as_str().to_owned(), None);
-            line("mode", shown.mode.to_owned(), gv(&|g| g.mode.to_owned()));
-            match c.e2_target() {
+            line("mode", shown.mode.to_string(), gv(&|g| g.mode.to_string()));
+            match c.method().e2_target() {
                 Some(e2t) => {
                     line(
                         "manoeuvres",
@@ -130,7 +131,7 @@ pub fn show(
     }
 }
 
-fn realism_summary(r: &RealismChoice) -> String {
+fn realism_summary(r: &Realism) -> String {
     let mut on = Vec::new();
     if r.u1_max.is_some() || r.u2_max.is_some() {
         on.push("saturation");
@@ -141,7 +142,7 @@ fn realism_summary(r: &RealismChoice) -> String {
     if r.noise.is_some() {
         on.push("noise");
     }
-    if r.believe.is_some() {
+    if r.mismatched() {
         on.push("model mismatch");
     }
     on.join(", ")
@@ -152,7 +153,7 @@ mod tests {
     use super::*;
     use crate::app::Scenario;
 
-    fn flags_after(realism: RealismChoice, t: f64) -> Vec<String> {
+    fn flags_after(realism: Realism, t: f64) -> Vec<String> {
         let scn = Scenario {
             realism,
             ..Scenario::default()
@@ -168,18 +169,18 @@ mod tests {
 
     #[test]
     fn saturation_and_the_rail_end_are_flagged() {
-        let none = flags_after(RealismChoice::default(), 1.0);
+        let none = flags_after(Realism::default(), 1.0);
         assert!(none.is_empty(), "{none:?}");
-        let sat = RealismChoice {
+        let sat = Realism {
             u2_max: Some(0.05),
-            ..RealismChoice::default()
+            ..Realism::default()
         };
         assert!(flags_after(sat, 0.5)
             .iter()
             .any(|f| f.starts_with("u2 saturated")));
-        let rail = RealismChoice {
+        let rail = Realism {
             rail_half: Some(0.01),
-            ..RealismChoice::default()
+            ..Realism::default()
         };
         assert!(flags_after(rail, 6.0)
             .iter()

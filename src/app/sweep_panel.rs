@@ -5,7 +5,10 @@
 
 use eframe::egui;
 
-use crate::sim::sweep::{self, Axis, Base, Cell};
+use crate::control::GAIN_FIELDS;
+use crate::model::{State, PARAM_FIELDS};
+use crate::sim::basin::StartBox;
+use crate::sim::sweep::{self, Axis, Cell};
 
 use super::scenario::Scenario;
 
@@ -60,45 +63,28 @@ impl Metric {
     }
 }
 
-/// What an axis can sweep: the swing-up's gains, the baseline's, and the
-/// physical parameters.
-const NAMES: [&str; 16] = [
-    "k1",
-    "k2",
-    "k3",
-    "alpha",
-    "kx",
-    "kd",
-    "kv_margin",
-    "catch_angle",
-    "m0",
-    "m1",
-    "m2",
-    "l1",
-    "d1",
-    "d2",
-    "I1",
-    "I2",
-];
-
-/// The scenario's current value of a gain, parameter or initial-state
-/// component.
-fn current(scn: &Scenario, name: &str) -> f64 {
-    if let Some(i) = sweep::INITIAL_NAMES.iter().position(|n| *n == name) {
-        return scn.initial.to_array()[i];
-    }
-    scn.gains
-        .get(name)
-        .or_else(|_| scn.params.get(name))
-        .unwrap_or(1.0)
+/// What an axis can sweep: the method's own gains, the LQR weights, the
+/// physical parameters (not l2, which only draws) and the initial state,
+/// all read from the core's tables.
+fn axis_names(scn: &Scenario) -> Vec<&'static str> {
+    let own = scn.method.spec().gains.iter().flat_map(|g| g.names.iter().copied());
+    let lqr = GAIN_FIELDS
+        .iter()
+        .map(|f| f.name)
+        .filter(|n| n.starts_with("q_") || n.starts_with("r_"));
+    let plant = PARAM_FIELDS.iter().map(|f| f.name).filter(|n| *n != "l2");
+    own.chain(lqr).chain(plant).chain(State::NAMES).collect()
 }
+
+/// Simulated time per cell (s), as `dipc sweep`'s default.
+const SWEEP_T_END: f64 = 6.0;
 
 /// Sweep settings and the running or finished grid.
 pub struct SweepPanel {
     x: Axis,
     y: Axis,
     metric: Metric,
-    base: Option<Base>,
+    base: Option<Scenario>,
     cells: Vec<Cell>,
     next: usize,
 }
@@ -126,19 +112,18 @@ impl Default for SweepPanel {
     }
 }
 
-/// A new axis's range: the recovery box for an initial-state component
-/// (angles all round, |θ̇1| ≤ 10, |θ̇2| ≤ 40, |x| ≤ 0.3, |ẋ| ≤ 1), ½× … 2×
-/// the scenario's value otherwise.
+/// A new axis's range: the basin's recovery box for an initial-state
+/// component (angles all round), ½× … 2× the scenario's value otherwise.
 fn default_range(scn: &Scenario, name: &str) -> (f64, f64) {
-    let pi = std::f64::consts::PI;
+    let b = StartBox::default();
     let half = match name {
-        "x0" => 0.3,
-        "xdot0" => 1.0,
-        "th1_0" | "th2_0" => pi,
-        "th1dot0" => 10.0,
-        "th2dot0" => 40.0,
+        "x0" => b.x,
+        "xdot0" => b.xd,
+        "th1_0" | "th2_0" => std::f64::consts::PI,
+        "th1dot0" => b.th1d,
+        "th2dot0" => b.th2d,
         _ => {
-            let v = current(scn, name);
+            let v = scn.get(name).unwrap_or(1.0);
             return (0.5 * v, 2.0 * v);
         }
     };
@@ -154,7 +139,7 @@ fn axis_ui(ui: &mut egui::Ui, id: &str, a: &mut Axis, scn: &Scenario) {
             .selected_text(a.name.clone())
             .show_ui(ui, |ui| {
                 // The initial state's components too: the basin as a map.
-                for n in NAMES.into_iter().chain(sweep::INITIAL_NAMES) {
+                for n in axis_names(scn) {
                     ui.selectable_value(&mut a.name, n.to_owned(), n);
                 }
             });
@@ -208,7 +193,7 @@ impl SweepPanel {
     pub fn ui(&mut self, ui: &mut egui::Ui, scn: &Scenario) -> Option<Scenario> {
         ui.label(format!(
             "Controller: {} (as in the live view; switch it there to compare)",
-            scn.strategy.as_str()
+            scn.method.as_str()
         ));
         axis_ui(ui, "x", &mut self.x, scn);
         axis_ui(ui, "y", &mut self.y, scn);
@@ -226,13 +211,10 @@ impl SweepPanel {
             } else if ui.button("Run sweep").clicked() {
                 self.cells.clear();
                 self.next = 0;
-                self.base = (self.x.name != self.y.name).then_some(Base {
-                    strategy: scn.strategy,
-                    params: scn.params,
-                    gains: scn.gains,
-                    initial: scn.initial,
-                    t_end: 6.0,
-                    peak_dt: 0.01,
+                // Every cell is the live scenario (realism included) over 6 s.
+                self.base = (self.x.name != self.y.name).then_some(Scenario {
+                    t_end: SWEEP_T_END,
+                    ..*scn
                 });
             }
             egui::ComboBox::from_label("metric")
