@@ -44,18 +44,29 @@ fn row_value(h: &Harness<'static, DipcApp>, key: &str) -> String {
         .unwrap_or_else(|| panic!("no value beside {key}"))
 }
 
-/// Opens the collapsed sections so every slider is on screen.
-fn expand_all(h: &mut Harness<'static, DipcApp>) {
-    for section in ["LQR weights", "Initial state"] {
+/// Toggles the sections called `names` (only what is on screen is found).
+fn toggle(h: &mut Harness<'static, DipcApp>, names: &[&str]) {
+    for section in names {
         h.get_by_label(section).click();
         h.run_steps(2);
     }
 }
 
-const SLIDERS: [&str; 24] = [
-    "m0", "m1", "m2", "l1", "l2", "d1", "d2", "I1", "I2", "g", "k1", "k2", "k3", "α", "q_x",
-    "q_xd", "q_th1", "q_th1d", "q_th2", "q_th2d", "r_u1", "r_u2", "speed", "x0",
-];
+/// Every row of the parameter table, the swing-up's own gains and the
+/// LQR weights, by label (the speed is the top bar's).
+fn sliders() -> Vec<&'static str> {
+    let own = dipc::control::Strategy::SWING_UP.spec().gains[0].names;
+    let lqr = dipc::control::GAIN_FIELDS
+        .iter()
+        .filter(|f| f.name.starts_with("q_") || f.name.starts_with("r_"));
+    dipc::model::PARAM_FIELDS
+        .iter()
+        .map(|f| f.label)
+        .chain(own.iter().map(|n| dipc::control::Gains::field(n).unwrap().label))
+        .chain(lqr.map(|f| f.label))
+        .chain(["speed"])
+        .collect()
+}
 
 #[test]
 fn about_names_version_and_backend() {
@@ -77,12 +88,16 @@ fn about_names_version_and_backend() {
 fn every_slider_is_found_by_its_label() {
     let mut h = harness();
     h.run_steps(2);
-    expand_all(&mut h);
-    for label in SLIDERS
-        .iter()
-        .chain(&["xdot0", "th1_0", "th1dot0", "th2_0", "th2dot0"])
-    {
+    toggle(&mut h, &["LQR weights"]);
+    let labels = sliders();
+    assert!(labels.contains(&"b0") && labels.contains(&"α") && labels.contains(&"r_u2"));
+    for label in labels {
         h.get_by_role_and_label(Role::Slider, label);
+    }
+    // The initial state is below the fold: fold the plant and the weights.
+    toggle(&mut h, &["Plant", "LQR weights", "Initial state"]);
+    for f in dipc::model::STATE_FIELDS {
+        h.get_by_role_and_label(Role::Slider, f.label);
     }
 }
 
@@ -107,7 +122,7 @@ fn moving_a_slider_restarts_the_run_with_the_new_value() {
     let after = slider_value(&h, "k1");
     assert!(after > before, "k1 moved: {before} → {after}");
     assert!(h.state().live().t() < t_before, "the run restarted");
-    assert_eq!(h.state().live().controller().gains().k1, after);
+    assert_eq!(h.state().live().controller().method().gains().k1, after);
 }
 
 #[test]
@@ -236,7 +251,7 @@ fn a_ghost_run_compares_two_gain_sets_from_the_same_start() {
     }
     h.run_steps(40);
     let (live, ghost) = (h.state().live(), h.state().ghost().unwrap());
-    assert!(ghost.controller().gains().k1 > live.controller().gains().k1);
+    assert!(ghost.controller().method().gains().k1 > live.controller().method().gains().k1);
     assert_eq!(ghost.t(), live.t(), "both runs on one clock");
     assert_ne!(
         ghost.state(),
@@ -256,7 +271,7 @@ fn the_controller_choice_runs_the_cart_energy_baseline() {
     let live = h.state().live();
     assert_eq!(
         live.controller().strategy(),
-        dipc::control::Strategy::CartEnergy
+        dipc::control::Strategy::CART_ENERGY
     );
     assert!(live.t() > 0.0);
     assert_eq!(live.inputs()[1], 0.0, "cart only while pumping");
@@ -294,7 +309,7 @@ fn a_ghost_can_run_the_baseline_on_other_masses() {
     let (live, ghost) = (h.state().live(), h.state().ghost().unwrap());
     assert_eq!(
         ghost.controller().strategy(),
-        dipc::control::Strategy::CartEnergy
+        dipc::control::Strategy::CART_ENERGY
     );
     assert!(ghost.params().m2 > live.params().m2);
     assert_eq!(ghost.t(), live.t());
@@ -435,11 +450,11 @@ fn lesson_mode_pauses_just_before_a_brake_and_explains_it() {
     assert!(!h.state().is_playing(), "paused at a brake");
     // On screen: the instant before the stop, link 1 still turning.
     let shown = h.state().shown();
-    assert_ne!(shown.mode, "brake", "paused before the brake, not after");
+    assert!(!shown.mode.is_brake(), "paused before the brake, not after");
     assert!(shown.state.th1d.abs() > 0.5, "θ̇1 = {}", shown.state.th1d);
     let trace = h.state().live().trace();
     assert!(
-        trace.between(shown.t, shown.t).any(|s| s.mode == "brake"),
+        trace.between(shown.t, shown.t).any(|s| s.mode.is_brake()),
         "a brake starts at the instant shown"
     );
     h.get_by_label_contains("Eq. (19) predicts link 2 loses");
@@ -505,7 +520,7 @@ fn the_status_panel_and_the_caption_follow_the_scrubber() {
         let t = h.state().scrubbed().expect("scrubbed");
         let s = *h.state().live().trace().at_or_before(t).unwrap();
         assert_eq!(row_value(&h, "t (timeline)"), format!("{:.3} s", s.t));
-        assert_eq!(row_value(&h, "mode"), s.mode);
+        assert_eq!(row_value(&h, "mode"), s.mode.as_str());
         assert_eq!(row_value(&h, "E2"), format!("{:.4} J", s.e2));
         let peak = h
             .state()
@@ -687,5 +702,5 @@ fn the_recovery_gains_have_sliders_that_reach_the_scenario() {
     h.run_steps(2);
     let after = slider_value(&h, "catch rail");
     assert!(after > 0.5, "catch rail 0.5 -> {after}");
-    assert_eq!(h.state().live().controller().gains().catch_rail, after);
+    assert_eq!(h.state().live().controller().method().gains().catch_rail, after);
 }
