@@ -7,7 +7,6 @@
 use eframe::egui;
 use serde_json::{json, Value};
 
-use crate::model::Params;
 use crate::sim::csv::{self, CsvWriter};
 use crate::sim::{Metrics, Sample, Trace};
 
@@ -22,47 +21,18 @@ pub fn trajectory_csv(trace: &Trace) -> Vec<u8> {
     w.into_inner().expect("writing to memory")
 }
 
-fn num(v: f64) -> Value {
-    if v.is_finite() {
-        json!(v)
-    } else {
-        Value::Null
-    }
-}
-
 /// The scenario and the run's metrics as JSON. `link` is the share
 /// fragment, which import reads back exactly; the rest is for people.
 pub fn scenario_json(s: &Shared, m: &Metrics, t: f64) -> String {
-    let scn = &s.scenario;
-    let params: serde_json::Map<String, Value> = Params::NAMES
-        .iter()
-        .map(|n| (n.to_string(), num(scn.params.get(n).unwrap_or(f64::NAN))))
-        .collect();
-    let gains: serde_json::Map<String, Value> = crate::control::Gains::NAMES
-        .iter()
-        .map(|n| (n.to_string(), num(scn.gains.get(n).unwrap_or(f64::NAN))))
-        .collect();
-    let v = json!({
-        "app": "dipc",
-        "version": crate::VERSION,
-        "link": share::encode(s),
-        "method": scn.method.as_str(),
-        "params": params,
-        "gains": gains,
-        "initial": scn.initial.to_array().map(num),
-        "metrics": {
-            "t": num(t),
-            "t_lqr": m.t_lqr.map_or(Value::Null, num),
-            "catches": m.catches.iter().map(|&t| num(t)).collect::<Vec<_>>(),
-            "max_abs_u1": num(m.max_abs_u1),
-            "max_abs_u2": num(m.max_abs_u2),
-            "max_abs_u1_sampled_10ms": num(m.max_abs_u1_sampled),
-            "max_abs_u2_sampled_10ms": num(m.max_abs_u2_sampled),
-            "max_abs_x": num(m.max_abs_x),
-            "stabilised": m.stabilised(),
-        },
-    });
-    serde_json::to_string_pretty(&v).expect("JSON of plain values")
+    let mut o = serde_json::Map::new();
+    o.insert("app".into(), json!("dipc"));
+    o.insert("version".into(), json!(crate::VERSION));
+    o.insert("link".into(), json!(share::encode(s)));
+    o.extend(crate::sim::json::scenario(&s.scenario));
+    let mut metrics = crate::sim::json::metrics(m);
+    metrics.insert("t".into(), crate::sim::json::num(t));
+    o.insert("metrics".into(), Value::Object(metrics));
+    serde_json::to_string_pretty(&Value::Object(o)).expect("JSON of plain values")
 }
 
 /// What a dropped file holds.

@@ -4,6 +4,7 @@
 pub mod basin;
 pub mod csv;
 pub mod dopri5;
+pub mod json;
 pub mod metrics;
 pub mod rk4;
 pub mod run;

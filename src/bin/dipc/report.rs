@@ -2,24 +2,13 @@
 
 use serde_json::{json, Map, Value};
 
+use dipc::sim::json::{num, opt};
+
 use dipc::control::Controller;
 use dipc::sim::Scenario;
 
 use super::args::SimulateArgs;
 use super::simulate::{e2_initial, write_file, Finished};
-
-/// NaN and infinities have no JSON form: they become null.
-fn num(v: f64) -> Value {
-    if v.is_finite() {
-        json!(v)
-    } else {
-        Value::Null
-    }
-}
-
-fn opt(v: Option<f64>) -> Value {
-    v.map(num).unwrap_or(Value::Null)
-}
 
 /// The metrics object (the `--json` contract, plus run details).
 pub fn metrics_json(args: &SimulateArgs, scn: &Scenario, done: &Finished) -> Value {
@@ -33,24 +22,17 @@ pub fn metrics_json(args: &SimulateArgs, scn: &Scenario, done: &Finished) -> Val
     o.insert("version".into(), json!(dipc::VERSION));
     o.insert("preset".into(), json!(args.preset.name()));
     o.insert("controller".into(), json!(supervisor.strategy().as_str()));
+    // Everything the run was made of, so the file alone reproduces it.
+    o.insert(
+        "scenario".into(),
+        Value::Object(dipc::sim::json::scenario(scn)),
+    );
     o.insert("t_end".into(), num(done.sim.t()));
     o.insert("E2T".into(), opt(method.e2_target()));
     o.insert("E2_initial".into(), num(e2_initial(params, &done.initial)));
     o.insert("E2_final".into(), num(dipc::model::energy::e2(params, s)));
     o.insert("t_E2_reaches_E2T".into(), opt(method.t_energy_reached()));
-    o.insert("t_lqr".into(), opt(m.t_lqr));
-    o.insert(
-        "catches".into(),
-        Value::Array(m.catches.iter().map(|&t| num(t)).collect()),
-    );
-    o.insert("max_E2".into(), num(m.max_e2));
-    o.insert("max_abs_u1".into(), num(m.max_abs_u1));
-    o.insert("max_abs_u2".into(), num(m.max_abs_u2));
-    o.insert("max_abs_u1_sampled_10ms".into(), num(m.max_abs_u1_sampled));
-    o.insert("max_abs_u2_sampled_10ms".into(), num(m.max_abs_u2_sampled));
-    o.insert("peak_sample_dt".into(), num(m.sample_dt));
-    o.insert("max_abs_x".into(), num(m.max_abs_x));
-    o.insert("max_abs_x_swingup".into(), num(m.max_abs_x_swingup));
+    o.extend(dipc::sim::json::metrics(m));
     let maneuvers: Vec<Value> = method
         .maneuvers()
         .iter()
@@ -70,8 +52,6 @@ pub fn metrics_json(args: &SimulateArgs, scn: &Scenario, done: &Finished) -> Val
         .collect();
     o.insert("n_maneuvers".into(), json!(maneuvers.len()));
     o.insert("maneuvers".into(), Value::Array(maneuvers));
-    o.insert("stabilised".into(), json!(m.stabilised()));
-    o.insert("stable_since".into(), opt(m.stable_since));
     o.insert(
         "final_state".into(),
         json!({
