@@ -63,7 +63,10 @@ mod tests {
         let mut seen = std::collections::HashSet::new();
         for m in ModeId::ALL {
             let c = caption(m);
-            assert!(seen.insert(c.clone()) || c == LQR || m == ModeId::SwingUp(Mode::PumpCw), "{m}: {c}");
+            assert!(
+                seen.insert(c.clone()) || c == LQR || m == ModeId::SwingUp(Mode::PumpCw),
+                "{m}: {c}"
+            );
         }
         assert!(caption(ModeId::SwingUp(Mode::Remove)).starts_with("removing energy"));
         assert!(caption(ModeId::SwingUp(Mode::Stop)).starts_with("re-catching"));

@@ -111,7 +111,12 @@ impl Shown {
                 .rev()
                 .find(|t| **t <= s.t)
                 .copied(),
-            maneuvers: c.method().maneuvers().iter().filter(|m| m.t_start <= s.t).count(),
+            maneuvers: c
+                .method()
+                .maneuvers()
+                .iter()
+                .filter(|m| m.t_start <= s.t)
+                .count(),
             next,
         }
     }

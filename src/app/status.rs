@@ -8,8 +8,8 @@ use crate::model::{energy, impulse, State};
 
 use super::live::Live;
 use super::scenario::Scenario;
-use crate::control::Realism;
 use super::Shown;
+use crate::control::Realism;
 
 /// Widest a column of `n` may get: an equal share of the room, so the
 /// table never overflows its panel (longer text wraps).

@@ -67,7 +67,12 @@ impl Metric {
 /// physical parameters (not l2, which only draws) and the initial state,
 /// all read from the core's tables.
 fn axis_names(scn: &Scenario) -> Vec<&'static str> {
-    let own = scn.method.spec().gains.iter().flat_map(|g| g.names.iter().copied());
+    let own = scn
+        .method
+        .spec()
+        .gains
+        .iter()
+        .flat_map(|g| g.names.iter().copied());
     let lqr = GAIN_FIELDS
         .iter()
         .map(|f| f.name)

@@ -205,10 +205,6 @@ impl<const N: usize> Dopri5<N> {
         &self.y
     }
 
-    pub fn options(&self) -> &Options {
-        &self.opts
-    }
-
     /// Continues from (t, y) after a discontinuity of the right-hand side (an
     /// event, a mode switch): the FSAL stage is recomputed, the step size kept.
     pub fn restart(&mut self, t: f64, y: [f64; N]) {

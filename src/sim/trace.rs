@@ -52,14 +52,6 @@ impl Trace {
         self.samples.is_empty()
     }
 
-    pub fn capacity(&self) -> usize {
-        self.capacity
-    }
-
-    pub fn clear(&mut self) {
-        self.samples.clear();
-    }
-
     pub fn iter(&self) -> impl DoubleEndedIterator<Item = &Sample> + ExactSizeIterator {
         self.samples.iter()
     }
