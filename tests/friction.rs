@@ -4,6 +4,8 @@
 
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
+#[cfg(target_arch = "wasm32")]
+wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 use dipc::control::Passive;
 use dipc::model::{dynamics, energy, linear, Params, State, Terms};
@@ -39,7 +41,12 @@ fn friction_is_the_force_minus_b0_xdot_on_the_cart() {
 fn a_passive_run_loses_energy_at_the_rate_b0_xdot_squared() {
     let p = with_friction(2.0);
     let s0 = State::from_array([0.0, 1.0, -1.2, 0.0, 0.3, 0.0]);
-    let mut sim = Simulation::new(p, Passive, s0, Options::default()).unwrap();
+    // Short steps, so the trapezoidal rule measures each step's loss.
+    let opts = Options {
+        h_max: 2e-3,
+        ..Options::default()
+    };
+    let mut sim = Simulation::new(p, Passive, s0, opts).unwrap();
     let (mut t, mut e) = (0.0, energy::total(&p, &s0));
     let mut xd2 = s0.xd * s0.xd;
     let mut checked = 0;
@@ -51,7 +58,7 @@ fn a_passive_run_loses_energy_at_the_rate_b0_xdot_squared() {
         // Trapezoidal loss over the step against the measured drop.
         let xd2_1 = s.xd * s.xd;
         let loss = 0.5 * p.b0 * (xd2 + xd2_1) * (t1 - t);
-        if t1 - t < 5e-3 && loss > 1e-6 {
+        if loss > 1e-6 {
             assert!(
                 ((e - e1) - loss).abs() < 0.02 * loss,
                 "t = {t1}: drop {} vs loss {loss}",
