@@ -7,14 +7,22 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 #[cfg(target_arch = "wasm32")]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
-use dipc::control::{Gains, Realism, Realistic, Strategy, Supervisor};
+use dipc::control::{
+    CartEnergy, EnergyMode, Gains, MethodInput, ModeId, Realism, Realistic, Strategy, Supervisor,
+};
 use dipc::model::{energy, Params, State};
 use dipc::sim::run::{run, Rows};
 use dipc::sim::{Metrics, Options, Sample, SimError, Simulation};
 
 fn baseline(realism: Realism, t_end: f64) -> (Result<(), SimError>, Vec<Sample>, Metrics) {
     let (p, s0) = (Params::paper(), State::paper_initial());
-    let c = Supervisor::new(Strategy::CartEnergy, p, Gains::default(), &s0).unwrap();
+    let input = MethodInput {
+        params: p,
+        gains: Gains::default(),
+        initial: s0,
+        inputs: [0.0; 2],
+    };
+    let c = Supervisor::new(Strategy::CART_ENERGY, &input).unwrap();
     let mut sim = Simulation::new(
         p,
         Realistic::new(c, realism).unwrap(),
@@ -42,7 +50,7 @@ fn the_baseline_swings_up_and_stabilises_with_a_long_rail() {
     assert!(rows
         .iter()
         .filter(|s| s.t < t_lqr)
-        .all(|s| s.u[1] == 0.0 && s.mode == "energy"));
+        .all(|s| s.u[1] == 0.0 && s.mode == ModeId::CartEnergy(EnergyMode::Pump)));
     // At the hand-over the total energy is close to E*.
     let p = Params::paper();
     let at = rows.iter().find(|s| s.t >= t_lqr).unwrap();
@@ -58,11 +66,8 @@ fn the_baseline_swings_up_and_stabilises_with_a_long_rail() {
 fn the_lyapunov_function_never_rises_while_pumping() {
     let p = Params::paper();
     let g = Gains::default();
-    let Supervisor::CartEnergy(c) =
-        Supervisor::new(Strategy::CartEnergy, p, g, &State::paper_initial()).unwrap()
-    else {
-        unreachable!()
-    };
+    // The method behind Strategy::CART_ENERGY, built as its spec builds it.
+    let c = CartEnergy::new(p, g, &State::paper_initial()).unwrap();
     let (kv, e_star) = (c.kv(), c.energy_target());
     let v = |s: &State| {
         let e = energy::total(&p, s) - e_star;
@@ -70,7 +75,10 @@ fn the_lyapunov_function_never_rises_while_pumping() {
     };
     let (r, rows, _) = baseline(Realism::default(), 8.0);
     r.unwrap();
-    let pumping: Vec<&Sample> = rows.iter().take_while(|s| s.mode == "energy").collect();
+    let pumping: Vec<&Sample> = rows
+        .iter()
+        .take_while(|s| s.mode == ModeId::CartEnergy(EnergyMode::Pump))
+        .collect();
     assert!(pumping.len() > 100);
     let v0 = v(&pumping[0].state);
     let mut prev = v0;

@@ -25,7 +25,8 @@ use std::collections::BTreeMap;
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use dipc::control::{
-    EnergyTarget, Gains, Noise, Realism, Realistic, Strategy as Method, Supervisor,
+    EnergyTarget, Gains, MethodInput, ModeId, NoiseSpec, Realism, Realistic, Strategy as Method,
+    Supervisor,
 };
 use dipc::model::{Params, State};
 use dipc::sim::run::{run, Rows};
@@ -72,8 +73,10 @@ impl Slot {
         match self {
             Slot::Param(n) => {
                 let typical = Params::paper().get(n).unwrap();
-                v.push(-typical);
-                if n != "g" {
+                // Below zero also for a parameter whose default is 0 (b0).
+                v.push(-typical.abs().max(1e-3));
+                // Gravity and the cart's friction may be switched off.
+                if n != "g" && n != "b0" {
                     v.push(0.0);
                 }
                 // A centre of mass beyond the end of its link.
@@ -117,7 +120,7 @@ impl Slot {
             Slot::Realism(_) => {
                 let mut sigma = [1e-4; 6];
                 sigma[2] = value;
-                c.realism.noise = Some(Noise::new(sigma, 1));
+                c.realism.noise = Some(NoiseSpec { sigma, seed: 1 });
             }
             Slot::E2t => c.gains.e2_target = EnergyTarget::Custom(value),
             Slot::State(i) => {
@@ -322,7 +325,11 @@ fn build(d: &Draw) -> Case {
         u1_max: on(0).then(|| lerp(u[18], 20.0, 500.0)),
         u2_max: on(1).then(|| lerp(u[19], 5.0, 200.0)),
         rail_half: on(2).then(|| lerp(u[20], 0.3, 3.0)),
-        noise: on(3).then(|| Noise::new([lerp(u[21], 1e-6, 1e-3); 6], d.seed)),
+        noise: on(3).then(|| NoiseSpec {
+            sigma: [lerp(u[21], 1e-6, 1e-3); 6],
+            seed: d.seed,
+        }),
+        ..Realism::default()
     };
     let mut c = Case {
         params: p,
@@ -330,9 +337,9 @@ fn build(d: &Draw) -> Case {
         state: State::from_array(state),
         start,
         method: if d.cart_energy {
-            Method::CartEnergy
+            Method::CART_ENERGY
         } else {
-            Method::SwingUp
+            Method::SWING_UP
         },
         realism,
         fault: None,
@@ -471,11 +478,17 @@ fn check(c: &Case, tally: &mut Tally) -> Result<(), TestCaseError> {
     if let Err(e) = c.params.validate() {
         return reject(tally, e.to_string());
     }
-    let ctrl = match Supervisor::new(c.method, c.params, c.gains, &c.state) {
+    let input = MethodInput {
+        params: c.params,
+        gains: c.gains,
+        initial: c.state,
+        inputs: [0.0; 2],
+    };
+    let ctrl = match Supervisor::new(c.method, &input) {
         Ok(s) => s,
         Err(e) => return reject(tally, e.to_string()),
     };
-    let ctrl = match Realistic::new(ctrl, c.realism.clone()) {
+    let ctrl = match Realistic::new(ctrl, c.realism) {
         Ok(r) => r,
         Err(e) => return reject(tally, e.to_string()),
     };
@@ -490,7 +503,7 @@ fn check(c: &Case, tally: &mut Tally) -> Result<(), TestCaseError> {
     // Every invalid value above is rejected before a run starts.
     prop_assert!(c.fault.is_none(), "accepted an invalid {:?}", c.fault);
     let mut m = Metrics::new(0.01);
-    let mut visited: Vec<&'static str> = Vec::new();
+    let mut visited: Vec<ModeId> = Vec::new();
     let result = run(&mut sim, c.t_end, &mut m, Rows::Steps, |s| {
         if !visited.contains(&s.mode) {
             visited.push(s.mode);
@@ -526,7 +539,7 @@ fn check(c: &Case, tally: &mut Tally) -> Result<(), TestCaseError> {
         *tally.runs.entry(key).or_default() += 1;
         let modes = tally.modes.entry(key).or_default();
         for mode in visited {
-            *modes.entry(mode).or_default() += 1;
+            *modes.entry(mode.as_str()).or_default() += 1;
         }
     }
     Ok(())

@@ -148,18 +148,20 @@ fn el_residual(p: &Params, s: &State, qdd: [f64; 3], u: [f64; 3]) -> [f64; 3] {
 fn random_params(rng: &mut Rng) -> Params {
     let l1 = rng.range(0.1, 1.0);
     let l2 = rng.range(0.1, 1.0);
-    Params {
-        m0: rng.range(0.2, 5.0),
-        m1: rng.range(0.05, 1.0),
-        m2: rng.range(0.05, 1.0),
-        l1,
-        l2,
-        d1: rng.range(0.05, 1.0) * l1,
-        d2: rng.range(0.05, 1.0) * l2,
-        i1: rng.range(1e-4, 1e-2),
-        i2: rng.range(1e-4, 1e-2),
-        g: 9.81,
-    }
+    // Every field drawn, in the order it always was; any other field (a
+    // parameter the paper's model does not have) keeps the paper's value.
+    let mut p = Params::paper();
+    p.m0 = rng.range(0.2, 5.0);
+    p.m1 = rng.range(0.05, 1.0);
+    p.m2 = rng.range(0.05, 1.0);
+    p.l1 = l1;
+    p.l2 = l2;
+    p.d1 = rng.range(0.05, 1.0) * l1;
+    p.d2 = rng.range(0.05, 1.0) * l2;
+    p.i1 = rng.range(1e-4, 1e-2);
+    p.i2 = rng.range(1e-4, 1e-2);
+    p.g = 9.81;
+    p
 }
 
 fn random_state(rng: &mut Rng) -> State {

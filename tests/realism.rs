@@ -11,7 +11,8 @@ wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 use std::cell::Cell;
 
 use dipc::control::{
-    Controller, Gains, Law, Mode, Noise, Output, Realism, Realistic, SwingUp, MAX_GUARDS,
+    Controller, Gains, Law, Mode, ModeId, Noise, NoiseSpec, Output, Realism, Realistic, SwingUp,
+    MAX_GUARDS,
 };
 use dipc::model::{energy, Params, State, Terms};
 use dipc::sim::run::{run, Rows};
@@ -86,7 +87,7 @@ impl<C: Controller> Controller for Spy<C> {
         self.inner.update(t, s)
     }
 
-    fn mode(&self) -> &'static str {
+    fn mode(&self) -> ModeId {
         self.inner.mode()
     }
 
@@ -143,11 +144,11 @@ fn paper_run(believed: Params, realism: Realism, t_end: f64) -> PaperRun {
 fn saturation_bounds_the_inputs_the_plant_integrates() {
     let (u1_max, u2_max) = (40.0, 15.0);
     let sigma = [1e-5, 1e-4, 1e-4, 1e-3, 1e-4, 1e-3];
-    for noise in [None, Some(Noise::new(sigma, 5))] {
+    for noise in [None, Some(NoiseSpec { sigma, seed: 5 })] {
         let realism = Realism {
             u1_max: Some(u1_max),
             u2_max: Some(u2_max),
-            noise: noise.clone(),
+            noise,
             ..Realism::default()
         };
         let r = paper_run(Params::paper(), realism, 4.0);
@@ -187,7 +188,7 @@ fn noise_with_the_same_seed_reproduces_the_run() {
     let sigma = [1e-4, 1e-3, 1e-3, 1e-2, 1e-3, 1e-2];
     let go = |seed| {
         let realism = Realism {
-            noise: Some(Noise::new(sigma, seed)),
+            noise: Some(NoiseSpec { sigma, seed }),
             ..Realism::default()
         };
         paper_run(Params::paper(), realism, 2.0).rows
@@ -245,7 +246,11 @@ fn model_mismatch_is_the_controllers_belief_and_not_the_plants() {
         );
         compared += 1;
     }
-    for e in c.events().iter().filter(|e| e.from == Mode::Brake) {
+    for e in c
+        .events()
+        .iter()
+        .filter(|e| e.from == ModeId::SwingUp(Mode::Brake))
+    {
         let m = c
             .maneuvers()
             .iter()
@@ -345,7 +350,10 @@ fn realism_values_are_checked_and_named() {
         ),
         (
             Realism {
-                noise: Some(Noise::new([0.0, f64::INFINITY, 0.0, 0.0, 0.0, 0.0], 1)),
+                noise: Some(NoiseSpec {
+                    sigma: [0.0, f64::INFINITY, 0.0, 0.0, 0.0, 0.0],
+                    seed: 1,
+                }),
                 ..Realism::default()
             },
             "σ",

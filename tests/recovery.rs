@@ -9,7 +9,7 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 #[cfg(target_arch = "wasm32")]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
-use dipc::control::{Gains, SwingUp, ENERGY_CAP};
+use dipc::control::{Gains, Mode, ModeId, SwingUp, ENERGY_CAP};
 use dipc::model::{energy, Params, State};
 use dipc::sim::basin::StartBox;
 use dipc::sim::run::{run, Rows};
@@ -61,12 +61,12 @@ fn first_above_ceiling(samples: &[Sample], e2t: f64) -> Option<(f64, f64, f64)> 
     let mut reference = samples[0].e2.max(e2t);
     let mut prev_mode = samples[0].mode;
     for s in samples {
-        if s.mode == "stop" && prev_mode == "lqr" {
+        if s.mode == ModeId::SwingUp(Mode::Stop) && prev_mode == ModeId::SwingUp(Mode::Lqr) {
             reference = reference.max(s.e2);
         }
         prev_mode = s.mode;
         let ceiling = reference * (1.0 + ENERGY_CAP + 0.01);
-        if s.mode != "lqr" && s.e2 > ceiling {
+        if s.mode != ModeId::SwingUp(Mode::Lqr) && s.e2 > ceiling {
             return Some((s.t, s.e2, ceiling));
         }
     }
@@ -84,7 +84,10 @@ fn no_start_in_the_box_drives_e2_above_its_ceiling() {
         if let Some((t, e2, ceiling)) = first_above_ceiling(&r.samples, e2t) {
             panic!("start {i} {s0:?}: E2 = {e2} J > {ceiling} J at t = {t}");
         }
-        if r.samples.iter().any(|s| s.mode == "remove") {
+        if r.samples
+            .iter()
+            .any(|s| s.mode == ModeId::SwingUp(Mode::Remove))
+        {
             visited_remove += 1;
         }
     }
@@ -104,8 +107,8 @@ fn a_removal_manoeuvre_never_adds_energy() {
         let mut start_e2 = None;
         for s in &r.samples {
             match (s.mode, start_e2) {
-                ("remove", None) => start_e2 = Some(s.e2),
-                ("remove", Some(e0)) => {
+                (ModeId::SwingUp(Mode::Remove), None) => start_e2 = Some(s.e2),
+                (ModeId::SwingUp(Mode::Remove), Some(e0)) => {
                     // 1e-4 J: the cart's residual speed (< 0.1 mm/s, braked
                     // at 100/s) against link 2's joint force.
                     assert!(s.e2 <= e0 + 1e-4, "t = {}: E2 {} after {}", s.t, s.e2, e0);
@@ -147,7 +150,7 @@ mod long_runs {
     use std::f64::consts::FRAC_PI_2;
 
     use super::*;
-    use dipc::control::{Controller, Law, Strategy, Supervisor};
+    use dipc::control::{Controller, Law, MethodInput, Strategy, Supervisor};
 
     #[test]
     fn a_spinning_link2_is_slowed_then_caught_from_any_link1_angle() {
@@ -201,7 +204,7 @@ mod long_runs {
         })
         .unwrap();
         assert!(
-            modes_after_push.contains(&"stop"),
+            modes_after_push.contains(&ModeId::SwingUp(Mode::Stop)),
             "left LQR after the push"
         );
         assert!(metrics.catches.len() >= 2, "catches {:?}", metrics.catches);
@@ -216,7 +219,13 @@ mod long_runs {
         let p = Params::paper();
         let (mut inside, n) = (0, 100);
         for s0 in StartBox::default().starts(3, n) {
-            let su = Supervisor::new(Strategy::SwingUp, p, Gains::default(), &s0).unwrap();
+            let input = MethodInput {
+                params: p,
+                gains: Gains::default(),
+                initial: s0,
+                inputs: [0.0; 2],
+            };
+            let su = Supervisor::new(Strategy::SWING_UP, &input).unwrap();
             let mut sim = Simulation::new(p, su, s0, Options::default()).unwrap();
             let mut m = Metrics::new(0.01);
             run(&mut sim, 12.0, &mut m, Rows::Steps, |_| {}).unwrap();

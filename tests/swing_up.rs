@@ -13,7 +13,7 @@ wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 use std::f64::consts::FRAC_PI_2;
 
 use common::{assert_lqr_travel_bounded, hard_stop, Rng};
-use dipc::control::{EnergyTarget, Gains, Mode, SwingUp};
+use dipc::control::{EnergyTarget, Gains, Mode, ModeId, SwingUp};
 use dipc::model::{energy, wrap_pi, Params, State};
 use dipc::sim::{Metrics, Options, Sample, Simulation};
 
@@ -43,8 +43,11 @@ fn run(gains: Gains, s0: State, t_end: f64) -> Run {
     }
 }
 
-fn swing_modes(mode: &str) -> bool {
-    matches!(mode, "hold" | "pump+" | "pump-" | "brake" | "final")
+fn swing_modes(mode: ModeId) -> bool {
+    matches!(
+        mode,
+        ModeId::SwingUp(Mode::Hold | Mode::PumpCcw | Mode::PumpCw | Mode::Brake | Mode::Final)
+    )
 }
 
 #[test]
@@ -112,8 +115,10 @@ fn e2_is_constant_while_link1_is_held_and_rises_in_each_maneuver() {
     let mut prev: Option<&Sample> = None;
     let (mut hold, mut fin) = (0, 0);
     for s in &r.samples {
-        if let Some(a) = prev.filter(|a| a.mode == s.mode && matches!(s.mode, "hold" | "final")) {
-            *if s.mode == "hold" {
+        if let Some(a) = prev.filter(|a| {
+            a.mode == s.mode && matches!(s.mode, ModeId::SwingUp(Mode::Hold | Mode::Final))
+        }) {
+            *if s.mode == ModeId::SwingUp(Mode::Hold) {
                 &mut hold
             } else {
                 &mut fin
@@ -136,12 +141,13 @@ fn e2_is_constant_while_link1_is_held_and_rises_in_each_maneuver() {
     );
     // Each manoeuvre raises E2: the held levels climb, hold after hold.
     let mut levels: Vec<f64> = Vec::new();
-    let mut prev_mode = "";
+    let mut prev_mode = None;
     for s in &r.samples {
-        if matches!(s.mode, "hold" | "final") && s.mode != prev_mode {
+        if matches!(s.mode, ModeId::SwingUp(Mode::Hold | Mode::Final)) && Some(s.mode) != prev_mode
+        {
             levels.push(s.e2);
         }
-        prev_mode = s.mode;
+        prev_mode = Some(s.mode);
     }
     assert!(levels.len() >= 3, "held levels {levels:?}");
     assert!(
@@ -157,7 +163,11 @@ fn brake_decays_link1_exponentially() {
     let mut checked = 0;
     for w in r.samples.windows(2) {
         let (a, b) = (&w[0], &w[1]);
-        if a.mode == "brake" && b.mode == "brake" && a.state.th1d.abs() > 1e-2 && b.t > a.t {
+        if a.mode == ModeId::SwingUp(Mode::Brake)
+            && b.mode == ModeId::SwingUp(Mode::Brake)
+            && a.state.th1d.abs() > 1e-2
+            && b.t > a.t
+        {
             let want = a.state.th1d * (-g.k3 * (b.t - a.t)).exp();
             assert!((b.state.th1d - want).abs() < 1e-5 * a.state.th1d.abs() + 1e-9);
             checked += 1;
@@ -184,7 +194,13 @@ fn braking_stops_link1_on_the_window_edge() {
         let next = r
             .samples
             .iter()
-            .find(|s| s.t > e.t && matches!(s.mode, "pump+" | "pump-" | "final"))
+            .find(|s| {
+                s.t > e.t
+                    && matches!(
+                        s.mode,
+                        ModeId::SwingUp(Mode::PumpCcw | Mode::PumpCw | Mode::Final)
+                    )
+            })
             .expect("the next manoeuvre started");
         let rel = wrap_pi(next.state.th1 - FRAC_PI_2);
         let tol = 1e-8 + next.state.th1d.abs() / g.k3;
@@ -225,7 +241,7 @@ fn pumping_ends_when_e2_minus_the_stop_loss_reaches_the_target() {
         let fin = r
             .samples
             .iter()
-            .find(|s| s.t > t && s.mode == "final")
+            .find(|s| s.t > t && s.mode == ModeId::SwingUp(Mode::Final))
             .unwrap();
         assert!(
             (fin.e2 - c.e2_target()).abs() < 0.02 * c.e2_target(),
@@ -266,7 +282,7 @@ fn hanging_start_raises_link1_then_swings_up() {
     let raised = c
         .events()
         .iter()
-        .find(|e| e.from == Mode::Raise)
+        .find(|e| e.from == ModeId::SwingUp(Mode::Raise))
         .expect("raise ended");
     let at = r.samples.iter().find(|s| s.t >= raised.t).unwrap();
     assert!(wrap_pi(at.state.th1 - FRAC_PI_2).abs() < Gains::default().alpha);
@@ -368,7 +384,10 @@ fn cart_travel_is_bounded_during_the_raise_and_after_the_hand_over() {
             // overshoot: never farther out than the start, never across
             // the origin by more than the home tolerance, and home at the
             // end of the raise.
-            let raise: Vec<&&Sample> = before.iter().filter(|s| s.mode == "raise").collect();
+            let raise: Vec<&&Sample> = before
+                .iter()
+                .filter(|s| s.mode == ModeId::SwingUp(Mode::Raise))
+                .collect();
             assert!(raise.len() > 10, "{name}: {} raise samples", raise.len());
             for s in &raise {
                 assert!(

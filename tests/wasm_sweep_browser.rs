@@ -3,23 +3,16 @@
 //! speed: `.ci/bench` runs it in release mode and prints the line.
 #![cfg(target_arch = "wasm32")]
 
-use dipc::control::{Gains, Strategy};
-use dipc::model::{Params, State};
-use dipc::sim::sweep::{cell, Axis, Base};
+use dipc::sim::sweep::{cell, Axis};
+use dipc::sim::Preset;
 use wasm_bindgen_test::{console_log, wasm_bindgen_test, wasm_bindgen_test_configure};
 
 wasm_bindgen_test_configure!(run_in_browser);
 
 #[wasm_bindgen_test]
 fn time_a_50_by_50_sweep() {
-    let base = Base {
-        strategy: Strategy::SwingUp,
-        params: Params::paper(),
-        gains: Gains::default(),
-        initial: State::paper_initial(),
-        t_end: 6.0,
-        peak_dt: 0.01,
-    };
+    // The swing-up on the paper's plant, gains and start, 6 s, 0.01 s peaks.
+    let base = Preset::Paper.scenario();
     let x = Axis::parse("k1=0.5:2:50").unwrap();
     let y = Axis::parse("alpha=0.08:0.3:50").unwrap();
     let t0 = js_sys::Date::now();

@@ -4,7 +4,7 @@
 #[cfg(not(target_arch = "wasm32"))]
 pub mod cli;
 
-use dipc::control::{Controller, Law, Output, SwingUp};
+use dipc::control::{Controller, Law, Mode, ModeId, Output, SwingUp};
 use dipc::model::{Params, State, Terms};
 use dipc::sim::Sample;
 
@@ -58,8 +58,8 @@ impl Controller for HardBrake {
         }
     }
 
-    fn mode(&self) -> &'static str {
-        "brake"
+    fn mode(&self) -> ModeId {
+        ModeId::SwingUp(Mode::Brake)
     }
 }
 
@@ -95,7 +95,7 @@ pub fn assert_lqr_travel_bounded(name: &str, c: &SwingUp, rows: &[Sample]) -> us
     let mut bound: Option<f64> = None;
     let mut catches = 0;
     for s in rows {
-        if s.mode == "lqr" {
+        if s.mode == ModeId::SwingUp(Mode::Lqr) {
             let b = *bound.get_or_insert_with(|| {
                 catches += 1;
                 lyapunov_travel_bound(c, &s.state)
