@@ -4,8 +4,8 @@
 //! seed (as tests/fuzz.rs does), so a failure reproduces run after run.
 #![cfg(all(feature = "app", not(target_arch = "wasm32")))]
 
-use dipc::app::share::{decode, encode, Shared, VERSION};
 use dipc::app::scenario::{self as app_scenario, set_mass_factors};
+use dipc::app::share::{decode, encode, Shared, VERSION};
 use dipc::app::Scenario;
 use dipc::control::{EnergyTarget, Realism, Strategy as Method};
 use dipc::model::State;

@@ -40,7 +40,10 @@ fn every_saved_link_loads_without_a_message_and_encodes_back_to_itself() {
         let added = |item: &&str| ADDED.iter().any(|(k, v)| *item == format!("{k}={v}"));
         let kept: Vec<&str> = again.split('&').filter(|i| !added(i)).collect();
         assert_eq!(kept.join("&"), link, "{name}");
-        assert_eq!(again.split('&').count(), link.split('&').count() + ADDED.len());
+        assert_eq!(
+            again.split('&').count(),
+            link.split('&').count() + ADDED.len()
+        );
     }
 }
 

@@ -62,7 +62,10 @@ fn sliders() -> Vec<&'static str> {
     dipc::model::PARAM_FIELDS
         .iter()
         .map(|f| f.label)
-        .chain(own.iter().map(|n| dipc::control::Gains::field(n).unwrap().label))
+        .chain(
+            own.iter()
+                .map(|n| dipc::control::Gains::field(n).unwrap().label),
+        )
         .chain(lqr.map(|f| f.label))
         .chain(["speed"])
         .collect()
@@ -702,5 +705,8 @@ fn the_recovery_gains_have_sliders_that_reach_the_scenario() {
     h.run_steps(2);
     let after = slider_value(&h, "catch rail");
     assert!(after > 0.5, "catch rail 0.5 -> {after}");
-    assert_eq!(h.state().live().controller().method().gains().catch_rail, after);
+    assert_eq!(
+        h.state().live().controller().method().gains().catch_rail,
+        after
+    );
 }
