@@ -7,8 +7,11 @@
 //! (`model`, `control`, `sim`) imports no UI crate and builds with
 //! `--no-default-features`.
 
+#[warn(missing_docs)]
 pub mod control;
+#[warn(missing_docs)]
 pub mod model;
+#[warn(missing_docs)]
 pub mod sim;
 
 #[cfg(feature = "app")]

@@ -51,6 +51,8 @@ impl EnergyMode {
     }
 }
 
+/// The cart-only (u2 = 0) energy-pumping baseline with LQR hand-over: what
+/// the impulse-momentum method is compared against.
 #[derive(Clone, Debug)]
 pub struct CartEnergy {
     /// The model the controller believes.
@@ -114,6 +116,8 @@ impl CartEnergy {
         })
     }
 
+    /// The gains in use, as validated by [`CartEnergy::new`] or
+    /// [`CartEnergy::set_gains`].
     pub fn gains(&self) -> &Gains {
         &self.gains
     }
@@ -128,6 +132,8 @@ impl CartEnergy {
         Ok(())
     }
 
+    /// The current mode as the baseline's own enum ([`Controller::mode`] wraps
+    /// it in a [`ModeId`]).
     pub fn current(&self) -> EnergyMode {
         self.mode
     }
@@ -153,6 +159,7 @@ impl CartEnergy {
         self.switches
     }
 
+    /// What ends the current mode, in words (for a status line).
     pub fn next_switch(&self) -> &'static str {
         match self.mode {
             EnergyMode::Pump => "LQR takes over when both links are within the catch angle",

@@ -18,6 +18,7 @@ pub enum EnergyTarget {
 }
 
 impl EnergyTarget {
+    /// E2T (J) for the plant `p`: what the pumping aims at.
     pub fn value(&self, p: &Params) -> f64 {
         match *self {
             EnergyTarget::Computed => energy::e2_target(p),
@@ -134,16 +135,34 @@ pub const FIELDS: [Field<Gains>; 22] = [
 /// A rejected gain, naming the field and the rule.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum GainError {
+    /// A name not in [`FIELDS`] (a typo in `--gain` or a link).
     #[error("unknown gain `{0}` (known: {names})", names = Gains::NAMES.join(", "))]
     Unknown(String),
+    /// A NaN or infinite gain.
     #[error("{field} must be a finite number, got {value}")]
-    NotFinite { field: &'static str, value: f64 },
+    NotFinite {
+        /// The gain's name in [`FIELDS`].
+        field: &'static str,
+        /// The rejected value.
+        value: f64,
+    },
+    /// A gain ≤ 0 (< 0 for the `q_*` weights, which may be zero).
     #[error("{field} must be positive, got {value}")]
-    NotPositive { field: &'static str, value: f64 },
+    NotPositive {
+        /// The gain's name in [`FIELDS`].
+        field: &'static str,
+        /// The rejected value.
+        value: f64,
+    },
+    /// α ≥ π/2: link 1's window about the upright would reach the horizontal.
     #[error("alpha must lie in (0, π/2), got {0}")]
     AlphaRange(f64),
+    /// E2T (computed, printed or custom) is not a positive finite number:
+    /// nothing to pump to.
     #[error("E2T must be positive, got {0}")]
     Target(f64),
+    /// kv_margin ≤ 1: the baseline's denominator E − E* + kv·(A⁻¹)₀₀ could
+    /// reach zero.
     #[error("kv_margin must exceed 1 (below it the baseline's law can divide by zero), got {0}")]
     KvMargin(f64),
 }

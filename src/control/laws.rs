@@ -14,6 +14,8 @@ use crate::model::{Params, State, Terms};
 /// Why a law could not be evaluated.
 #[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
 pub enum LawError {
+    /// Case I's two rows are nearly dependent (the value is the relative
+    /// determinant); the swing-up holds with Case II instead.
     #[error("the Case I constraints are (nearly) dependent here (relative determinant {0:e}); holding instead")]
     Singular(f64),
 }
@@ -79,7 +81,7 @@ pub fn computed_torque(t: &Terms, ax: f64, a1: f64) -> [f64; 2] {
 }
 
 /// The printed closed forms, eq. (29)–(30) with N4 corrected, in the paper's
-/// 1-based notation (a_ij⁻¹ = ainv[i−1][j−1], h_i = h[i−1]).
+/// 1-based notation (a_ij⁻¹ = `ainv[i−1][j−1]`, h_i = `h[i−1]`).
 pub fn case1_closed_form(p: &Params, t: &Terms, s: &State, k1: f64, k2: f64) -> [f64; 2] {
     let a = |i: usize, j: usize| t.ainv[i - 1][j - 1];
     let h = |i: usize| t.h[i - 1];

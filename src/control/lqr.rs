@@ -16,7 +16,9 @@ type M12 = SMatrix<f64, 12, 12>;
 /// Defaults are the gain table's `q_*` and `r_*` rows.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LqrWeights {
+    /// Diagonal of Q on the upright error (x, ẋ, θ1, θ̇1, θ2, θ̇2), each ≥ 0.
     pub q: [f64; 6],
+    /// Diagonal of R on (u1, u2), each > 0: the gain needs R⁻¹.
     pub r: [f64; 2],
 }
 
@@ -29,10 +31,14 @@ impl Default for LqrWeights {
 /// Why no gain could be computed.
 #[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
 pub enum LqrError {
+    /// A weight is NaN or infinite, a Q entry negative or an R entry ≤ 0.
     #[error("LQR weights must be finite, Q ≥ 0 and R > 0")]
     BadWeights,
+    /// A* is singular at the upright: no linear model to design on
+    /// (validated parameters rule this out).
     #[error("the linearisation about the upright is singular")]
     NoLinearisation,
+    /// The sign iteration or a linear solve failed, or P is not finite.
     #[error("the Riccati solve did not converge (the pair (A, B) may not be stabilisable)")]
     NoConvergence,
 }
@@ -49,8 +55,11 @@ pub struct Lqr {
     phi: M6,
 }
 
-/// Time step (s) and horizon (s) of the catch prediction.
+/// Time step (s) of the catch prediction: [`Lqr`] keeps the closed loop's
+/// transition over one such step.
 pub const PREDICT_DT: f64 = 0.02;
+/// Horizon (s) of the catch prediction: how far ahead
+/// [`Lqr::predicted_travel`] looks for the cart's largest excursion.
 pub const PREDICT_HORIZON: f64 = 6.0;
 
 /// exp(M) by a Taylor series after scaling by 2⁻⁸, then squaring: plain
@@ -176,6 +185,8 @@ impl Lqr {
         peak
     }
 
+    /// u = −K e, e the upright error of `s` with angles wrapped (a full turn
+    /// off counts as upright).
     pub fn output(&self, s: &State) -> Output {
         let u = -(self.k * SVector::<f64, 6>::from(s.upright_error()));
         Output {

@@ -48,6 +48,7 @@ pub enum Law {
 }
 
 impl Law {
+    /// Every law, so the CSV's `law` column can be read back by name.
     pub const ALL: [Law; 7] = [
         Law::None,
         Law::Constant,
@@ -77,6 +78,8 @@ impl Law {
 pub struct Output {
     /// Cart force u1 (N) and joint-1 torque u2 (N·m).
     pub u: [f64; 2],
+    /// Which law produced `u`: the CSV's `law` column, and how the metrics
+    /// see LQR take over.
     pub law: Law,
 }
 

@@ -16,13 +16,19 @@ const OMEGA_CART: f64 = 3.0;
 /// short way) in `duration` seconds.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RaisePlan {
+    /// When the raise starts (s).
     pub t0: f64,
+    /// How long the reference takes (s): the gain `raise_time`.
     pub duration: f64,
+    /// θ1 at `t0` (rad).
     pub th1_start: f64,
+    /// The upright nearest `th1_start`, π/2 + 2πk (rad), so link 1 turns at
+    /// most half a turn.
     pub th1_goal: f64,
 }
 
 impl RaisePlan {
+    /// The plan from `s` at `t0`, to the nearest upright the short way.
     pub fn new(t0: f64, s: &State, duration: f64) -> Self {
         let goal = s.th1 + wrap_pi(std::f64::consts::FRAC_PI_2 - s.th1);
         Self {
@@ -33,6 +39,8 @@ impl RaisePlan {
         }
     }
 
+    /// When the reference reaches the goal (s); the swing-up's raise then
+    /// waits for the cart to be home.
     pub fn t_end(&self) -> f64 {
         self.t0 + self.duration
     }

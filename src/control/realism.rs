@@ -101,8 +101,15 @@ pub struct Realism {
 /// A rejected realism setting, naming the field.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum RealismError {
+    /// A limit or the rail is not a positive finite number.
     #[error("{field} must be a positive finite number, got {value}")]
-    NotPositive { field: &'static str, value: f64 },
+    NotPositive {
+        /// `u1_max`, `u2_max` or `rail_half`.
+        field: &'static str,
+        /// The rejected value.
+        value: f64,
+    },
+    /// A noise σ that is negative or not finite.
     #[error("noise σ must be finite and ≥ 0, got {0}")]
     Noise(f64),
 }

@@ -5,7 +5,7 @@
 //! `tests/swing_up.rs` and `tests/recovery.rs`):
 //! - **stop**: the start (or a restart) with link 1 moving. Link 1 is braked
 //!   where it is (θ̈1 = −k3 θ̇1, near-impulsive: an instant stop never adds
-//!   energy to link 2, eq. 19) and the cart by ẍ = −10 ẋ. At rest the
+//!   energy to link 2, eq. 19) and the cart by ẍ = −100 ẋ. At rest the
 //!   supervisor decides: hold if link 1 rests in the window with the cart
 //!   home; else, if link 2 has more energy than the raise can carry to the
 //!   top without overshooting E2T, **hold** in a window about link 1's
@@ -54,7 +54,7 @@
 //!   pumping resumes from hold.
 //! - **lqr**: the linear regulator. If the state leaves the catch region
 //!   (|θ1 − π/2| or link 2's wrapped angle beyond 1 rad, or E2 more than
-//!   half of E2T from E2T), the swing-up starts again from the current
+//!   0.2·E2T from E2T), the swing-up starts again from the current
 //!   state with a stop.
 
 use std::f64::consts::FRAC_PI_2;
@@ -68,8 +68,9 @@ use crate::model::{energy, impulse, wrap_pi, Params, State, Terms};
 
 /// Decay rate (1/s) of the cart's velocity while link 1 is stopped.
 const CART_STOP: f64 = 100.0;
-/// No mode may take E2 above max(E2 at the (re)start, E2T)·(1 + this):
-/// a raise that would is stopped, a pump that would brakes.
+/// No mode may take E2 above max(E2 at the (re)start, E2T)·(1 + this),
+/// nor a pump above E2T·(1 + this): a raise that would is stopped, a pump
+/// that would brakes.
 pub const ENERGY_CAP: f64 = 0.1;
 /// Cart speed (m/s) under which a stop counts as done.
 const CART_REST: f64 = 1e-4;
@@ -98,18 +99,30 @@ fn cart_home_guard(s: &State) -> f64 {
 /// The supervisor's modes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Mode {
+    /// Link 1 and the cart braked where they are, before choosing to
+    /// remove energy, raise or hold.
     Stop,
+    /// Step 2: link 1 raised to the upright by a [`RaisePlan`].
     Raise,
+    /// Case II: cart and link 1 held (E2 constant) until a manoeuvre, or
+    /// away from the top the raise, starts.
     Hold,
+    /// Case I with θ̈1 > 0: link 1 driven counter-clockwise to pump E2 (`pump+`).
     PumpCcw,
+    /// Case I with θ̈1 < 0: link 1 driven clockwise to pump E2 (`pump-`).
     PumpCw,
+    /// Case I with k1 = −(1 + remove_gain): energy out of link 2.
     Remove,
+    /// Case II until link 1 is at rest: ends a manoeuvre, losing eq. (19).
     Brake,
+    /// Case II, link 1 held while link 2 swings up to the hand-over.
     Final,
+    /// The linear regulator about the upright.
     Lqr,
 }
 
 impl Mode {
+    /// The name in the CSV's `mode` column (`pump+`, `pump-`, …).
     pub fn as_str(self) -> &'static str {
         match self {
             Mode::Stop => "stop",
@@ -162,10 +175,13 @@ pub struct Maneuver {
 /// Why the supervisor could not be built.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum SwingUpError {
+    /// A gain broke its rule.
     #[error(transparent)]
     Gains(#[from] super::GainError),
+    /// The controller's model is not a valid parameter set.
     #[error(transparent)]
     Params(#[from] crate::model::ParamError),
+    /// No LQR gain for this model and these weights.
     #[error("LQR design failed: {0}")]
     Lqr(#[from] super::LqrError),
 }
@@ -224,8 +240,9 @@ fn link2_from_top(s: &State) -> f64 {
 
 impl SwingUp {
     /// Validates everything, designs the LQR, and picks the first mode at
-    /// (0, `s0`): hold if link 1 rests in the window and the cart at the
-    /// origin, raise otherwise.
+    /// (0, `s0`): stop if link 1 or the cart moves; at rest, hold if link 1
+    /// rests in the window with the cart at the origin, hold to remove
+    /// energy first if link 2 has too much for a raise, raise otherwise.
     pub fn new(params: Params, gains: Gains, s0: &State) -> Result<Self, SwingUpError> {
         params.validate()?;
         gains.validate(&params)?;
@@ -259,10 +276,14 @@ impl SwingUp {
         Ok(c)
     }
 
+    /// The current mode as the swing-up's own enum ([`Controller::mode`]
+    /// wraps it in a [`ModeId`]).
     pub fn current(&self) -> Mode {
         self.mode
     }
 
+    /// The gains in use, as validated by [`SwingUp::new`] or
+    /// [`SwingUp::set_gains`].
     pub fn gains(&self) -> &Gains {
         &self.gains
     }
@@ -284,20 +305,24 @@ impl SwingUp {
         self.e2t
     }
 
+    /// The designed regulator (not the rail-shaped one a catch may switch to).
     pub fn lqr(&self) -> &Lqr {
         &self.lqr
     }
 
-    /// The manoeuvres so far (entries into pump±; at most 4096 kept).
+    /// The manoeuvres so far (entries into pump± and remove; the first 4096
+    /// are kept).
     pub fn maneuvers(&self) -> &[Maneuver] {
         &self.maneuvers
     }
 
-    /// The most recent mode events (at most 4096 kept).
+    /// The mode events so far, oldest first (the first 4096 are kept;
+    /// [`SwingUp::event_count`] counts them all).
     pub fn events(&self) -> &[ModeEvent] {
         &self.events
     }
 
+    /// Every mode switch so far, including those past the event log's 4096.
     pub fn event_count(&self) -> u64 {
         self.event_count
     }

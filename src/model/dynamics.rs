@@ -54,19 +54,31 @@ pub fn det3(a: &[[f64; 3]; 3]) -> f64 {
 /// plant's model can reuse the plant's instead of recomputing it.
 #[derive(Clone, Copy, Debug)]
 pub struct Terms {
+    /// The parameters these terms are for ([`Terms::is_for`] compares them).
     pub params: Params,
+    /// The state they were computed at.
     pub state: State,
+    /// Sines and cosines of `state`, reused by the laws.
     pub trig: Trig,
+    /// Mass matrix A(q), eq. (3)–(4).
     pub a: [[f64; 3]; 3],
     /// A⁻¹ (symmetric): the paper's a_ij⁻¹ of eq. (25).
     pub ainv: [[f64; 3]; 3],
+    /// det A, eq. (26): the divisor of the adjugate (positive for validated
+    /// parameters).
     pub det: f64,
+    /// B(q, q̇), eq. (4) with b1 corrected, plus the cart friction b0·ẋ in `b[0]`.
     pub b: [f64; 3],
+    /// Gravity terms G(q), eq. (4).
     pub g: [f64; 3],
+    /// h = −A⁻¹(B + G): q̈ with no input, the offset every law's constraint
+    /// row subtracts.
     pub h: [f64; 3],
 }
 
 impl Terms {
+    /// The terms of `p` at `s`: computed once per integrator stage and handed
+    /// to the controller, which would otherwise repeat the 3×3 algebra.
     #[inline]
     pub fn new(p: &Params, s: &State) -> Self {
         let trig = Trig::new(s.th1, s.th2);

@@ -18,6 +18,8 @@ pub struct Points {
     pub tip2: [f64; 2],
 }
 
+/// Where each point of the mechanism is at `s`: what the app draws and where
+/// a drag grabs.
 pub fn points(p: &Params, s: &State) -> Points {
     let t = Trig::new(s.th1, s.th2);
     let joint2 = [s.x + p.l1 * t.c1, p.l1 * t.s1];
@@ -49,6 +51,8 @@ pub fn joint2_velocity(p: &Params, s: &State, t: &Trig) -> [f64; 2] {
 /// A point of the mechanism a force can act on.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Body {
+    /// The cart itself: only a force's horizontal part acts (the rail takes
+    /// the rest).
     Cart,
     /// The end of link 1 (joint 2).
     Joint2,

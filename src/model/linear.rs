@@ -12,7 +12,9 @@ use super::{dynamics, Params, Trig};
 /// [x, ẋ, θ1, θ̇1, θ2, θ̇2] and inputs [u1, u2].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Linear {
+    /// State matrix: ∂ṡ/∂s at the upright, at rest.
     pub a: SMatrix<f64, 6, 6>,
+    /// Input matrix: ∂ṡ/∂u for u = [u1 (N), u2 (N·m)].
     pub b: SMatrix<f64, 6, 2>,
 }
 

@@ -44,21 +44,47 @@ impl Default for Params {
 /// Why a parameter set was rejected. Each variant names the field and the rule.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum ParamError {
+    /// A name not in [`FIELDS`] (a typo in `--param` or a link).
     #[error("unknown parameter `{0}` (known: {names})", names = Params::NAMES.join(", "))]
     Unknown(String),
+    /// A NaN or infinite value.
     #[error("{field} must be a finite number, got {value}")]
-    NotFinite { field: &'static str, value: f64 },
+    NotFinite {
+        /// The parameter's name in [`FIELDS`].
+        field: &'static str,
+        /// The rejected value.
+        value: f64,
+    },
+    /// A mass, length or inertia ≤ 0.
     #[error("{field} must be positive, got {value}")]
-    NotPositive { field: &'static str, value: f64 },
+    NotPositive {
+        /// The parameter's name in [`FIELDS`].
+        field: &'static str,
+        /// The rejected value.
+        value: f64,
+    },
+    /// g or b0 below zero (both may be zero: no gravity, no friction).
     #[error("{field} must not be negative, got {value}")]
-    Negative { field: &'static str, value: f64 },
+    Negative {
+        /// `g` or `b0`.
+        field: &'static str,
+        /// The rejected value.
+        value: f64,
+    },
+    /// d1 > l1 or d2 > l2: a centre of mass beyond its link's end.
     #[error("{d} = {dv} must not exceed {l} = {lv} (the centre of mass lies on the link)")]
     ComOutsideLink {
+        /// `d1` or `d2`.
         d: &'static str,
+        /// Its value (m).
         dv: f64,
+        /// `l1` or `l2`.
         l: &'static str,
+        /// Its value (m).
         lv: f64,
     },
+    /// det A / (a11·a22·a33) ≤ 1e-12 at some sampled θ: A⁻¹, and so every
+    /// acceleration, would be rounding noise.
     #[error("the mass matrix is not positive definite (determinant ratio {0:e}); masses and inertias are too disparate")]
     NotPositiveDefinite(f64),
 }

@@ -53,6 +53,7 @@ impl State {
         Self::from_array([0.0, 0.0, FRAC_PI_2, 0.0, 0.0, 0.0])
     }
 
+    /// From [x, ẋ, θ1, θ̇1, θ2, θ̇2], the integrator's and the CSV's order.
     pub fn from_array(a: [f64; 6]) -> Self {
         Self {
             x: a[0],
@@ -64,6 +65,7 @@ impl State {
         }
     }
 
+    /// As [x, ẋ, θ1, θ̇1, θ2, θ̇2], the integrator's state vector.
     pub fn to_array(self) -> [f64; 6] {
         [self.x, self.xd, self.th1, self.th1d, self.th2, self.th2d]
     }
@@ -91,6 +93,7 @@ impl State {
         ]
     }
 
+    /// No NaN or infinity: a simulation refuses to start from anything else.
     pub fn is_finite(&self) -> bool {
         self.to_array().iter().all(|v| v.is_finite())
     }

@@ -6,11 +6,17 @@
 /// S1, C1, S2, C2, S12, C12 of the paper's nomenclature.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Trig {
+    /// S1 = sin θ1.
     pub s1: f64,
+    /// C1 = cos θ1.
     pub c1: f64,
+    /// S2 = sin θ2.
     pub s2: f64,
+    /// C2 = cos θ2.
     pub c2: f64,
+    /// S12 = sin(θ1 + θ2): link 2's absolute direction.
     pub s12: f64,
+    /// C12 = cos(θ1 + θ2).
     pub c12: f64,
 }
 

@@ -14,9 +14,13 @@ use crate::model::{energy, State};
 /// |θ̇1| ≤ th1d, |θ̇2| ≤ th2d (m, m/s, rad/s).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StartBox {
+    /// Largest |x| of a start (m).
     pub x: f64,
+    /// Largest |ẋ| (m/s).
     pub xd: f64,
+    /// Largest |θ̇1| (rad/s).
     pub th1d: f64,
+    /// Largest |θ̇2| (rad/s), link 2 relative to link 1.
     pub th2d: f64,
 }
 
@@ -59,9 +63,11 @@ impl StartBox {
 /// One start and how its run went.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BasinRun {
+    /// The initial state of this run.
     pub start: State,
     /// E2 at the start (J).
     pub e2_start: f64,
+    /// How the run went: metrics, manoeuvres, error.
     pub outcome: Outcome,
 }
 

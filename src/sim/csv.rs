@@ -24,6 +24,7 @@ pub struct CsvWriter<W: Write> {
 }
 
 impl<W: Write> CsvWriter<W> {
+    /// Wraps `out` and writes the [`COLUMNS`] header.
     pub fn new(out: W) -> Result<Self, ::csv::Error> {
         let mut inner = ::csv::Writer::from_writer(out);
         inner.write_record(COLUMNS)?;
@@ -33,6 +34,7 @@ impl<W: Write> CsvWriter<W> {
         })
     }
 
+    /// One row, numbers by [`shortest`] so they read back bit for bit.
     pub fn write(&mut self, s: &Sample) -> Result<(), ::csv::Error> {
         let st = s.state;
         let nums = [
@@ -48,6 +50,7 @@ impl<W: Write> CsvWriter<W> {
         self.inner.write_record(None::<&[u8]>)
     }
 
+    /// Pushes buffered rows on to the output.
     pub fn flush(&mut self) -> Result<(), std::io::Error> {
         self.inner.flush()
     }
@@ -73,8 +76,11 @@ pub fn shortest(buf: &mut String, v: f64) {
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[error("row {row}, column {column}: {message}")]
 pub struct ReadError {
+    /// 1-based row; the header is row 1.
     pub row: usize,
+    /// The column's name, or `-` when the row (or header) as a whole is bad.
     pub column: String,
+    /// What is wrong.
     pub message: String,
 }
 

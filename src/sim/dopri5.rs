@@ -36,19 +36,43 @@ impl Default for Options {
 /// Why the solver stopped.
 #[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
 pub enum SolveError {
+    /// rtol, atol, h_max or h_min is not positive and finite.
     #[error("tolerances must be positive and finite (rtol = {rtol}, atol = {atol})")]
-    BadTolerance { rtol: f64, atol: f64 },
+    BadTolerance {
+        /// The relative tolerance given.
+        rtol: f64,
+        /// The absolute tolerance given.
+        atol: f64,
+    },
+    /// The step the error control wants fell below h_min: the right-hand
+    /// side is too stiff or singular there.
     #[error(
         "step size fell below {h_min:e} s at t = {t} s: the problem is too stiff or singular here"
     )]
-    StepTooSmall { t: f64, h_min: f64 },
+    StepTooSmall {
+        /// Where (s).
+        t: f64,
+        /// The limit (s).
+        h_min: f64,
+    },
+    /// A stage stayed non-finite down to the smallest step.
     #[error("the state became non-finite at t = {t} s")]
-    NonFinite { t: f64 },
+    NonFinite {
+        /// Where (s).
+        t: f64,
+    },
+    /// The `max_steps` budget ran out.
     #[error("gave up after {max} steps at t = {t} s: the problem is too stiff for this budget")]
-    TooManySteps { t: f64, max: u64 },
+    TooManySteps {
+        /// Where (s).
+        t: f64,
+        /// The budget (attempted steps).
+        max: u64,
+    },
 }
 
 impl Options {
+    /// Checks the tolerances and step bounds before any step is tried.
     pub fn validate(&self) -> Result<(), SolveError> {
         let ok = |v: f64| v.is_finite() && v > 0.0;
         if ok(self.rtol) && ok(self.atol) && ok(self.h_max) && ok(self.h_min) {
@@ -65,15 +89,21 @@ impl Options {
 /// Counters since the solver was created.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Stats {
+    /// Steps taken.
     pub accepted: u64,
+    /// Steps retried smaller: error estimate too large or a stage non-finite.
     pub rejected: u64,
+    /// Right-hand-side calls: the cost of a run, as each one evaluates the
+    /// controller.
     pub evaluations: u64,
 }
 
 /// The continuous extension of one accepted step, valid on [t0, t0 + h].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Dense<const N: usize> {
+    /// The step's start (s).
     pub t0: f64,
+    /// The step's length (s).
     pub h: f64,
     rc: [[f64; N]; 5],
 }
@@ -102,10 +132,15 @@ impl<const N: usize> Dense<N> {
 /// An accepted step: the state moved from (t0, y0) to (t1, y1).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Step<const N: usize> {
+    /// Start (s).
     pub t0: f64,
+    /// State at `t0`.
     pub y0: [f64; N],
+    /// End (s): exactly `t_stop` for a step shortened to land on it.
     pub t1: f64,
+    /// State at `t1` (the 5th-order solution).
     pub y1: [f64; N],
+    /// The interpolant in between, for events and grid rows.
     pub dense: Dense<N>,
 }
 
@@ -168,6 +203,8 @@ pub struct Dopri5<const N: usize> {
     /// The next step to try; 0 means "choose one".
     h: f64,
     facold: f64,
+    /// Step and evaluation counters since creation (the CLI's report and the
+    /// benchmark read them).
     pub stats: Stats,
 }
 
@@ -183,6 +220,8 @@ fn axpy<const N: usize>(y: &[f64; N], h: f64, terms: &[(f64, &[f64; N])]) -> [f6
 }
 
 impl<const N: usize> Dopri5<N> {
+    /// A solver at (t0, y0); fails on bad options. The first step size is
+    /// chosen when the first step is taken.
     pub fn new(t0: f64, y0: [f64; N], opts: Options) -> Result<Self, SolveError> {
         opts.validate()?;
         Ok(Self {
@@ -197,10 +236,12 @@ impl<const N: usize> Dopri5<N> {
         })
     }
 
+    /// The time of the current state (s).
     pub fn t(&self) -> f64 {
         self.t
     }
 
+    /// The current state.
     pub fn y(&self) -> &[f64; N] {
         &self.y
     }

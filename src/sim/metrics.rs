@@ -19,14 +19,21 @@ pub const STABLE_TOL: f64 = 1e-2;
 /// At most this many catch times are kept (an hour of pushes fits).
 pub const MAX_CATCHES: usize = 4096;
 
+/// The headline numbers of one run, updated sample by sample so no trace
+/// needs keeping.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Metrics {
+    /// True peak |u1| (N): step ends and both sides of every switch.
     pub max_abs_u1: f64,
+    /// True peak |u2| (N·m).
     pub max_abs_u2: f64,
+    /// Peak |u1| (N) on the `sample_dt` grid: what a plot at that rate shows.
     pub max_abs_u1_sampled: f64,
+    /// Peak |u2| (N·m) on the `sample_dt` grid.
     pub max_abs_u2_sampled: f64,
     /// Grid spacing of the sampled peaks (s).
     pub sample_dt: f64,
+    /// Largest |x| (m) over the whole run: the half-rail it needed.
     pub max_abs_x: f64,
     /// Largest |x| before LQR first took over.
     pub max_abs_x_swingup: f64,
@@ -45,6 +52,8 @@ pub struct Metrics {
 }
 
 impl Metrics {
+    /// Nothing observed yet. `sample_dt` (s) must be positive and finite, or
+    /// [`Metrics::observe_grid`] never returns.
     pub fn new(sample_dt: f64) -> Self {
         Self {
             max_abs_u1: 0.0,

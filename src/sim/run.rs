@@ -26,6 +26,8 @@ pub struct Recorder {
 }
 
 impl Recorder {
+    /// A recorder of `rows`; a grid's first row after t = 0 is at t = dt (the
+    /// row at t = 0 is [`Recorder::start`]'s).
     pub fn new(rows: Rows) -> Self {
         Self {
             rows,

@@ -10,23 +10,36 @@ use super::Sample;
 /// Why a simulation could not start or go on.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum SimError {
+    /// The plant's parameters are invalid.
     #[error("invalid parameters: {0}")]
     Params(#[from] ParamError),
+    /// A component of the initial state is NaN or infinite.
     #[error("invalid initial state: every component must be finite")]
     InitialState,
+    /// Bad solver options, or the solver failed (too stiff, non-finite).
     #[error(transparent)]
     Solver(#[from] SolveError),
+    /// The controller asked the run to stop (e.g. the cart hit the end of
+    /// the rail); the message says why.
     #[error("{0}")]
     Stopped(String),
     /// The state left its physical bounds; the simulation keeps the last
     /// good state (the step was not taken).
     #[error("diverged at t = {t:.6} s: {why}; rolled back to the last good state")]
-    Diverged { t: f64, why: String },
+    Diverged {
+        /// When the state left its bounds (s).
+        t: f64,
+        /// Which component, and how far.
+        why: String,
+    },
 }
 
-/// Beyond these the run is not physics any more (m, m/s, rad, rad/s).
+/// Bound on |x| (m). Beyond this or the two below the run is not physics
+/// any more: the step is rolled back ([`SimError::Diverged`]).
 pub const MAX_X: f64 = 1e3;
+/// Bound on |ẋ| (m/s), |θ̇1| and |θ̇2| (rad/s).
 pub const MAX_SPEED: f64 = 1e4;
+/// Bound on |θ1| and |θ2| (rad), which are unwrapped: about 160 000 turns.
 pub const MAX_ANGLE: f64 = 1e6;
 
 /// Why `s` is not a physical state, if it is not.
@@ -102,18 +115,22 @@ impl<C: Controller> Simulation<C> {
         })
     }
 
+    /// The time of [`Simulation::state`] (s).
     pub fn t(&self) -> f64 {
         self.t_state
     }
 
+    /// The current state (the last good one after a failed step).
     pub fn state(&self) -> &State {
         &self.state
     }
 
+    /// The plant's parameters (the controller may believe others).
     pub fn params(&self) -> &Params {
         &self.params
     }
 
+    /// The controller, for its mode, events and method.
     pub fn controller(&self) -> &C {
         &self.controller
     }
@@ -135,6 +152,7 @@ impl<C: Controller> Simulation<C> {
         }
     }
 
+    /// The solver's step and evaluation counters.
     pub fn stats(&self) -> dopri5::Stats {
         self.solver.stats
     }

@@ -23,15 +23,19 @@ pub enum SweepError {
 /// One axis of the grid: N values from FROM to TO inclusive.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Axis {
+    /// A gain, parameter or initial-state name, as [`Scenario::set`] takes it.
     pub name: String,
+    /// The first value.
     pub from: f64,
+    /// The last value (reached when n > 1).
     pub to: f64,
+    /// How many values, 1 to 1000.
     pub n: usize,
 }
 
 impl Axis {
     /// Parses `NAME=FROM:TO:N`; NAME is any gain (k1, k2, k3, alpha, …),
-    /// parameter (m0 … I2, g) or initial-state component (x0 … th2dot0).
+    /// parameter (m0 … I2, g, b0) or initial-state component (x0 … th2dot0).
     pub fn parse(s: &str) -> Result<Self, SweepError> {
         let syntax = || SweepError::Syntax(s.to_owned());
         let (name, spec) = s.split_once('=').ok_or_else(syntax)?;
@@ -53,6 +57,7 @@ impl Axis {
         Ok(Self { name, from, to, n })
     }
 
+    /// The i-th of the n evenly spaced values; `from` when n = 1.
     pub fn value(&self, i: usize) -> f64 {
         if self.n == 1 {
             self.from
@@ -65,10 +70,15 @@ impl Axis {
 /// The result of one cell.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Cell {
+    /// The x axis's value here.
     pub x: f64,
+    /// The y axis's value here.
     pub y: f64,
+    /// `None` if the run could not start.
     pub metrics: Option<Metrics>,
+    /// Manoeuvres the method logged (0 for methods without them).
     pub n_maneuvers: usize,
+    /// When the method's energy test was first met (s).
     pub t_energy: Option<f64>,
     /// Why the cell did not run or stopped (invalid values, solver failure).
     pub error: Option<String>,
@@ -79,7 +89,9 @@ pub struct Cell {
 pub struct Outcome {
     /// `None` if the run could not start.
     pub metrics: Option<Metrics>,
+    /// Manoeuvres the method logged (0 for methods without them).
     pub n_maneuvers: usize,
+    /// When the method's energy test was first met (s).
     pub t_energy: Option<f64>,
     /// E2T of the run (NaN for the baseline).
     pub e2_target: f64,

@@ -9,7 +9,9 @@ use crate::model::State;
 /// One recorded instant.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sample {
+    /// Time (s).
     pub t: f64,
+    /// The plant's state (not what a noisy controller measured).
     pub state: State,
     /// Inputs (u1 N, u2 N·m) at this instant.
     pub u: [f64; 2],
@@ -17,6 +19,7 @@ pub struct Sample {
     pub e2: f64,
     /// The controller's mode when the sample was taken.
     pub mode: ModeId,
+    /// The law that produced `u` (the CSV's `law` column).
     pub law: Law,
 }
 
@@ -37,6 +40,7 @@ impl Trace {
         }
     }
 
+    /// Appends `s`, dropping the oldest sample once full.
     pub fn push(&mut self, s: Sample) {
         if self.samples.len() == self.capacity {
             self.samples.pop_front();
@@ -44,18 +48,22 @@ impl Trace {
         self.samples.push_back(s);
     }
 
+    /// Samples held (at most the capacity).
     pub fn len(&self) -> usize {
         self.samples.len()
     }
 
+    /// No sample yet.
     pub fn is_empty(&self) -> bool {
         self.samples.is_empty()
     }
 
+    /// Oldest to newest.
     pub fn iter(&self) -> impl DoubleEndedIterator<Item = &Sample> + ExactSizeIterator {
         self.samples.iter()
     }
 
+    /// The newest sample.
     pub fn last(&self) -> Option<&Sample> {
         self.samples.back()
     }
