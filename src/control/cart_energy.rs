@@ -66,7 +66,6 @@ pub struct CartEnergy {
     kv: f64,
     mode: EnergyMode,
     t_energy: Option<f64>,
-    switches: u64,
     /// The first [`EVENT_LOG`] switches.
     events: Vec<ModeEvent>,
 }
@@ -111,7 +110,6 @@ impl CartEnergy {
             kv,
             mode,
             t_energy: None,
-            switches: 0,
             events: Vec::new(),
         })
     }
@@ -126,8 +124,7 @@ impl CartEnergy {
     pub fn set_gains(&mut self, gains: Gains) -> Result<(), SwingUpError> {
         gains.validate(&self.params)?;
         self.lqr = Lqr::design(&self.params, &gains.lqr)?;
-        self.kv =
-            gains.kv_margin * self.e_span * (self.params.m0 + self.params.m1 + self.params.m2);
+        self.kv = kv_for(&self.params, &gains, self.e_span);
         self.gains = gains;
         Ok(())
     }
@@ -152,11 +149,6 @@ impl CartEnergy {
     /// `None` if LQR caught the pendulum before that.
     pub fn t_energy_reached(&self) -> Option<f64> {
         self.t_energy
-    }
-
-    /// Mode switches so far.
-    pub fn switch_count(&self) -> u64 {
-        self.switches
     }
 
     /// What ends the current mode, in words (for a status line).
@@ -184,7 +176,6 @@ impl CartEnergy {
             });
         }
         self.mode = to;
-        self.switches += 1;
         true
     }
 }
@@ -269,9 +260,6 @@ impl Method for CartEnergy {
     }
     fn t_energy_reached(&self) -> Option<f64> {
         CartEnergy::t_energy_reached(self)
-    }
-    fn switch_count(&self) -> u64 {
-        CartEnergy::switch_count(self)
     }
     fn next_switch(&self) -> &'static str {
         CartEnergy::next_switch(self)

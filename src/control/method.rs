@@ -35,8 +35,6 @@ pub trait Method: Controller + Send + Sync + std::fmt::Debug {
     fn t_energy_reached(&self) -> Option<f64> {
         None
     }
-    /// Mode switches so far (the log may keep fewer).
-    fn switch_count(&self) -> u64;
     /// What ends the current mode, in words.
     fn next_switch(&self) -> &'static str;
     /// The mode switches, oldest first (bounded).

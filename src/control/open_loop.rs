@@ -68,9 +68,6 @@ impl<C: Controller + Clone + Send + Sync + std::fmt::Debug + 'static> Method for
         self.gains = gains;
         Ok(())
     }
-    fn switch_count(&self) -> u64 {
-        0
-    }
     fn next_switch(&self) -> &'static str {
         "nothing: the inputs never change"
     }

@@ -876,9 +876,6 @@ impl Method for SwingUp {
     fn t_energy_reached(&self) -> Option<f64> {
         SwingUp::t_energy_reached(self)
     }
-    fn switch_count(&self) -> u64 {
-        self.event_count()
-    }
     fn next_switch(&self) -> &'static str {
         SwingUp::next_switch(self)
     }

@@ -42,13 +42,6 @@ impl<T> std::fmt::Debug for Field<T> {
     }
 }
 
-impl<T> Field<T> {
-    /// Whether the slider is logarithmic.
-    pub fn is_log(&self) -> bool {
-        self.scale == Scale::Log
-    }
-}
-
 /// The row called `name` in `fields`.
 pub fn find<'a, T>(fields: &'a [Field<T>], name: &str) -> Option<&'a Field<T>> {
     fields.iter().find(|f| f.name == name)

@@ -55,6 +55,11 @@ impl Metrics {
     /// Nothing observed yet. `sample_dt` (s) must be positive and finite, or
     /// [`Metrics::observe_grid`] never returns.
     pub fn new(sample_dt: f64) -> Self {
+        // A grid of no spacing would never advance (observe_grid would spin).
+        assert!(
+            sample_dt.is_finite() && sample_dt > 0.0,
+            "the peak grid's spacing must be positive, got {sample_dt}"
+        );
         Self {
             max_abs_u1: 0.0,
             max_abs_u2: 0.0,

@@ -166,11 +166,6 @@ impl Default for Scenario {
 }
 
 impl Scenario {
-    /// Whether `name` is a parameter, gain or initial-state component.
-    pub fn knows(name: &str) -> bool {
-        Self::default().get(name).is_ok()
-    }
-
     /// The parameter, gain or initial-state component called `name`.
     pub fn get(&self, name: &str) -> Result<f64, ScenarioError> {
         if let Some(f) = STATE_FIELDS.iter().find(|f| f.name == name) {
@@ -275,8 +270,10 @@ mod tests {
             let e = s.build().err().unwrap().to_string();
             assert!(e.starts_with(msg), "{name}={v}: {e}");
         }
-        let mut s = Scenario::default();
-        s.t_end = 0.0;
+        let mut s = Scenario {
+            t_end: 0.0,
+            ..Scenario::default()
+        };
         assert!(s.validate().unwrap_err().to_string().starts_with("t_end"));
         assert!(matches!(
             s.set("k9", 1.0),
@@ -299,6 +296,6 @@ mod tests {
             s.set(name, v).unwrap();
             assert_eq!(s.get(name).unwrap(), v);
         }
-        assert!(Scenario::knows("xdot0") && !Scenario::knows("speed"));
+        assert!(s.get("xdot0").is_ok() && s.get("speed").is_err());
     }
 }

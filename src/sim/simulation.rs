@@ -36,14 +36,14 @@ pub enum SimError {
 
 /// Bound on |x| (m). Beyond this or the two below the run is not physics
 /// any more: the step is rolled back ([`SimError::Diverged`]).
-pub const MAX_X: f64 = 1e3;
+pub(crate) const MAX_X: f64 = 1e3;
 /// Bound on |ẋ| (m/s), |θ̇1| and |θ̇2| (rad/s).
-pub const MAX_SPEED: f64 = 1e4;
+pub(crate) const MAX_SPEED: f64 = 1e4;
 /// Bound on |θ1| and |θ2| (rad), which are unwrapped: about 160 000 turns.
-pub const MAX_ANGLE: f64 = 1e6;
+pub(crate) const MAX_ANGLE: f64 = 1e6;
 
 /// Why `s` is not a physical state, if it is not.
-pub fn unphysical(s: &State) -> Option<String> {
+pub(crate) fn unphysical(s: &State) -> Option<String> {
     let names = ["x", "ẋ", "θ1", "θ̇1", "θ2", "θ̇2"];
     let limits = [MAX_X, MAX_SPEED, MAX_ANGLE, MAX_SPEED, MAX_ANGLE, MAX_SPEED];
     let a = s.to_array();
