@@ -73,10 +73,10 @@ impl Slot {
         match self {
             Slot::Param(n) => {
                 let typical = Params::paper().get(n).unwrap();
-                // Below zero also for a parameter whose default is 0 (b0).
+                // Below zero also for a parameter whose default is 0 (friction).
                 v.push(-typical.abs().max(1e-3));
-                // Gravity and the cart's friction may be switched off.
-                if n != "g" && n != "b0" {
+                // Gravity and friction may be switched off.
+                if n != "g" && !dipc::model::FRICTION.contains(&n) {
                     v.push(0.0);
                 }
                 // A centre of mass beyond the end of its link.

@@ -40,7 +40,7 @@ pub fn mass_factors(r: &Realism) -> Option<[f64; 3]> {
 
 /// Sets (or, with `None`, clears) the believed masses as factors.
 pub fn set_mass_factors(r: &mut Realism, factors: Option<[f64; 3]>) {
-    r.believe = Default::default();
+    r.believe = [Belief::Nominal; crate::model::PARAM_FIELDS.len()];
     if let Some(f) = factors {
         for (b, f) in r.believe[MASSES].iter_mut().zip(f) {
             *b = Belief::Scale(f);

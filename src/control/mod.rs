@@ -12,6 +12,7 @@ mod mode;
 mod open_loop;
 mod raise;
 mod realism;
+pub mod sampling;
 mod supervisor;
 mod swing_up;
 
@@ -22,7 +23,9 @@ pub use method::{GainGroup, Method, MethodInput, MethodSpec, Strategy};
 pub use mode::ModeId;
 pub use open_loop::{Constant, Passive};
 pub use raise::RaisePlan;
-pub use realism::{Belief, Noise, NoiseSpec, Realism, RealismError, Realistic};
+pub use realism::{
+    noise_of, Belief, Noise, NoiseSpec, Realism, RealismError, Realistic, FIELDS as REALISM_FIELDS,
+};
 pub use supervisor::Supervisor;
 pub use swing_up::{Maneuver, Mode, ModeEvent, SwingUp, SwingUpError, ENERGY_CAP};
 
@@ -106,9 +109,20 @@ pub trait Controller {
         [1.0; MAX_GUARDS]
     }
 
+    /// Called once by the simulation before the first step, at the
+    /// initial instant: a sampled controller takes its first sample here.
+    fn start(&mut self, _t: f64, _s: &State) {}
+
+    /// The next instant at which the inputs change discontinuously (a
+    /// sample, a delayed command taking effect): the simulation ends its
+    /// steps there and restarts the solver. Default: never.
+    fn breakpoint(&self) -> f64 {
+        f64::INFINITY
+    }
+
     /// Called after each accepted step and at each located event: switches
-    /// the mode if due. Returns true if the mode changed, so the integrator
-    /// restarts on the new right-hand side.
+    /// the mode if due. Returns true if the mode changed (or, sampled, the
+    /// inputs did), so the integrator restarts on the new right-hand side.
     fn update(&mut self, _t: f64, _s: &State) -> bool {
         false
     }

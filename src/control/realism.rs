@@ -1,7 +1,9 @@
 //! Actuator and sensor realism around any controller: input saturation, a
-//! finite rail, measurement noise on the states the controller sees, and —
-//! by building the inner controller with other parameters than the plant's
-//! — model mismatch.
+//! finite rail, measurement noise on the states the controller sees, input
+//! noise, a sampled controller with delay, actuator lag and encoders
+//! ([`super::sampling`]), and — by building the inner controller with other
+//! parameters than the plant's — model mismatch. Every knob is a row of
+//! [`FIELDS`]: the CLI, links, sweeps and sliders read it.
 //!
 //! Noise is band-limited and smooth in time (a sum of sinusoids with seeded
 //! random frequencies and phases), so the right-hand side stays smooth for
@@ -10,8 +12,9 @@
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+use super::sampling::{Encoders, Rig, Sampler};
 use super::{Controller, ModeId, Output, MAX_GUARDS};
-use crate::model::{Params, State, Terms, PARAM_FIELDS};
+use crate::model::{Field, Params, State, Terms, FRICTION, PARAM_FIELDS};
 
 /// Sinusoids per noisy state component.
 const TONES: usize = 12;
@@ -27,20 +30,20 @@ pub struct NoiseSpec {
     pub seed: u64,
 }
 
-/// Seeded, smooth measurement noise.
+/// Seeded, smooth noise on N components (the state's six, or the two inputs).
 #[derive(Clone, Debug, PartialEq)]
-pub struct Noise {
-    /// Standard deviation per state component [x, ẋ, θ1, θ̇1, θ2, θ̇2].
-    pub sigma: [f64; 6],
+pub struct Noise<const N: usize = 6> {
+    /// Standard deviation per component ([x, ẋ, θ1, θ̇1, θ2, θ̇2] for the state).
+    pub sigma: [f64; N],
     /// The seed the tones were drawn from.
     pub seed: u64,
     /// (angular frequency rad/s, phase rad) per component and tone.
-    tones: [[(f64, f64); TONES]; 6],
+    tones: [[(f64, f64); TONES]; N],
 }
 
-impl Noise {
+impl<const N: usize> Noise<N> {
     /// Draws the tones of `seed`.
-    pub fn new(sigma: [f64; 6], seed: u64) -> Self {
+    pub fn new(sigma: [f64; N], seed: u64) -> Self {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let mut uniform = move || (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
         let tones = std::array::from_fn(|_| {
@@ -52,11 +55,10 @@ impl Noise {
         Self { sigma, seed, tones }
     }
 
-    /// The measured state at time t.
-    pub fn apply(&self, t: f64, s: &State) -> State {
+    /// Adds the noise at time t to `a` (components of zero σ untouched).
+    pub fn add(&self, t: f64, a: &mut [f64; N]) {
         // Each tone has variance ½; the sum of TONES has TONES/2.
         let norm = (2.0 / TONES as f64).sqrt();
-        let mut a = s.to_array();
         for (i, v) in a.iter_mut().enumerate() {
             if self.sigma[i] != 0.0 {
                 let n: f64 = self.tones[i]
@@ -66,6 +68,14 @@ impl Noise {
                 *v += self.sigma[i] * norm * n;
             }
         }
+    }
+}
+
+impl Noise {
+    /// The measured state at time t.
+    pub fn apply(&self, t: f64, s: &State) -> State {
+        let mut a = s.to_array();
+        self.add(t, &mut a);
         State::from_array(a)
     }
 }
@@ -73,17 +83,18 @@ impl Noise {
 /// What the controller believes one plant parameter to be.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub enum Belief {
-    /// The plant's value.
+    /// The controller's nominal model: the plant's value, except friction,
+    /// which a nominal model leaves out ([`FRICTION`] rows believe 0).
     #[default]
-    Same,
+    Nominal,
     /// The plant's value times this factor (the app's mass sliders).
     Scale(f64),
     /// This value, whatever the plant's (the CLI's `--believe`).
     Value(f64),
 }
 
-/// What is made realistic. Every field off by default.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+/// What is made realistic. Every knob is off (`None`) by default.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Realism {
     /// |u1| limit (N).
     pub u1_max: Option<f64>,
@@ -96,15 +107,108 @@ pub struct Realism {
     /// Model mismatch: per row of the parameter table, what the controller
     /// believes.
     pub believe: [Belief; PARAM_FIELDS.len()],
+    /// Sample rate of the controller (Hz), its command held between
+    /// samples; `None`: continuous, as in the paper.
+    pub control_rate: Option<f64>,
+    /// Pure delay from a sample to its command acting (s).
+    pub delay: Option<f64>,
+    /// Time constant of the actuators' first-order lag (s).
+    pub actuator_lag: Option<f64>,
+    /// σ of the cart force's noise (N).
+    pub u1_noise: Option<f64>,
+    /// σ of the joint torque's noise (N·m).
+    pub u2_noise: Option<f64>,
+    /// Joint encoders' counts per revolution.
+    pub enc_counts: Option<f64>,
+    /// Cart encoder's resolution (m per count).
+    pub enc_cart: Option<f64>,
+    /// Cut-off of the velocity estimate's low-pass (Hz); `None`: the row's default.
+    pub enc_filter: Option<f64>,
+    /// Seed of the input noise (the measurement noise has its own).
+    pub seed: u64,
 }
+
+impl Default for Realism {
+    fn default() -> Self {
+        Self {
+            u1_max: None,
+            u2_max: None,
+            rail_half: None,
+            noise: None,
+            believe: [Belief::Nominal; PARAM_FIELDS.len()],
+            control_rate: None,
+            delay: None,
+            actuator_lag: None,
+            u1_noise: None,
+            u2_noise: None,
+            enc_counts: None,
+            enc_cart: None,
+            enc_filter: None,
+            seed: 1,
+        }
+    }
+}
+
+/// Velocities are 10× noisier than positions and angles in the one-knob
+/// noise (a difference of noisy positions is noisier than they are).
+pub const VELOCITY_NOISE: f64 = 10.0;
+
+/// Noise of σ on positions and angles and [`VELOCITY_NOISE`]·σ on velocities.
+pub fn noise_of(sigma: f64, seed: u64) -> NoiseSpec {
+    let v = VELOCITY_NOISE * sigma;
+    NoiseSpec {
+        sigma: [sigma, v, sigma, v, sigma, v],
+        seed,
+    }
+}
+
+/// A row over an optional knob: NaN when off, setting switches it on.
+macro_rules! optional {
+    ($name:literal, $label:literal, $unit:literal, ($lo:expr, $hi:expr), $scale:ident, $on:expr, $help:literal, $f:ident) => {
+        Field::<Realism> {
+            name: $name,
+            label: $label,
+            unit: $unit,
+            range: ($lo, $hi),
+            scale: crate::model::Scale::$scale,
+            default: $on,
+            help: $help,
+            get: |r| r.$f.unwrap_or(f64::NAN),
+            set: |r, v| r.$f = Some(v),
+        }
+    };
+}
+
+/// Every realism knob. `default` is the value a knob takes when switched
+/// on; `get` is NaN while it is off.
+#[rustfmt::skip]
+pub const FIELDS: [Field<Realism>; 12] = [
+    optional!("u1_max", "u1 limit", "N", (0.5, 500.0), Log, 40.0, "saturate the cart force at ±this", u1_max),
+    optional!("u2_max", "u2 limit", "N·m", (0.1, 200.0), Log, 15.0, "saturate the joint torque at ±this", u2_max),
+    optional!("rail_half", "rail half-length", "m", (0.001, 5.0), Log, 0.3, "the run stops when the cart reaches an end", rail_half),
+    Field {
+        name: "noise", label: "noise σ", unit: "m, rad", range: (1e-6, 0.1), scale: crate::model::Scale::Log,
+        default: 1e-3, help: "σ on positions and angles the controller sees (velocities 10×)",
+        get: |r| r.noise.map_or(f64::NAN, |n| n.sigma[0]),
+        set: |r, v| r.noise = Some(noise_of(v, r.noise.map_or(r.seed, |n| n.seed))),
+    },
+    optional!("control_rate", "control rate", "Hz", (50.0, 1e5), Log, 1000.0, "sample the state and hold the inputs between samples (zero-order hold)", control_rate),
+    optional!("delay", "input delay", "s", (1e-5, 0.05), Log, 1e-3, "a sampled command acts this much later", delay),
+    optional!("actuator_lag", "actuator lag", "s", (1e-5, 0.05), Log, 1e-3, "first-order lag of both actuators (time constant)", actuator_lag),
+    optional!("u1_noise", "u1 noise σ", "N", (1e-3, 50.0), Log, 1.0, "smooth noise added to the cart force", u1_noise),
+    optional!("u2_noise", "u2 noise σ", "N·m", (1e-4, 10.0), Log, 0.1, "smooth noise added to the joint torque", u2_noise),
+    optional!("enc_counts", "encoder counts", "/rev", (64.0, 1e6), Log, 4096.0, "joint encoders: angles on a grid of 2π/counts", enc_counts),
+    optional!("enc_cart", "cart encoder", "m/count", (1e-7, 1e-2), Log, 1e-5, "cart encoder: position on a grid of this", enc_cart),
+    optional!("enc_filter", "velocity filter", "Hz", (1.0, 1e4), Log, 200.0, "cut-off of the low-pass on the encoders' backward difference", enc_filter),
+];
 
 /// A rejected realism setting, naming the field.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum RealismError {
-    /// A limit or the rail is not a positive finite number.
+    /// A knob is not a positive finite number.
     #[error("{field} must be a positive finite number, got {value}")]
     NotPositive {
-        /// `u1_max`, `u2_max` or `rail_half`.
+        /// The row's name in [`FIELDS`].
         field: &'static str,
         /// The rejected value.
         value: f64,
@@ -112,7 +216,19 @@ pub enum RealismError {
     /// A noise σ that is negative or not finite.
     #[error("noise σ must be finite and ≥ 0, got {0}")]
     Noise(f64),
+    /// A delay, lag or encoder without a sampled controller.
+    #[error("{0} needs a sampled controller: set control_rate (a continuous law with it would be a delay-differential equation or have no sample to difference over)")]
+    NeedsRate(&'static str),
 }
+
+/// Rows that only act on a sampled controller.
+const SAMPLED_ONLY: [&str; 5] = [
+    "delay",
+    "actuator_lag",
+    "enc_counts",
+    "enc_cart",
+    "enc_filter",
+];
 
 impl Realism {
     /// The model the controller believes, given the plant's.
@@ -120,7 +236,8 @@ impl Realism {
         let mut p = *plant;
         for (f, b) in PARAM_FIELDS.iter().zip(self.believe) {
             match b {
-                Belief::Same => {}
+                Belief::Nominal if FRICTION.contains(&f.name) => (f.set)(&mut p, 0.0),
+                Belief::Nominal => {}
                 Belief::Scale(k) => (f.set)(&mut p, (f.get)(plant) * k),
                 Belief::Value(v) => (f.set)(&mut p, v),
             }
@@ -128,21 +245,80 @@ impl Realism {
         p
     }
 
-    /// Whether the controller's model differs from the plant by choice.
+    /// Whether the controller's model differs from its nominal one by choice.
     pub fn mismatched(&self) -> bool {
-        self.believe.iter().any(|b| *b != Belief::Same)
+        self.believe.iter().any(|b| *b != Belief::Nominal)
     }
 
-    /// Checks limits and noise (the believed model is checked where it is
-    /// built, as a parameter set).
-    pub fn validate(&self) -> Result<(), RealismError> {
-        for (field, v) in [
+    /// Every optional knob but the noise, by its row's name.
+    fn knobs(&self) -> [(&'static str, Option<f64>); 11] {
+        [
             ("u1_max", self.u1_max),
             ("u2_max", self.u2_max),
             ("rail_half", self.rail_half),
-        ] {
-            if let Some(value) = v.filter(|v| !(v.is_finite() && *v > 0.0)) {
+            ("control_rate", self.control_rate),
+            ("delay", self.delay),
+            ("actuator_lag", self.actuator_lag),
+            ("u1_noise", self.u1_noise),
+            ("u2_noise", self.u2_noise),
+            ("enc_counts", self.enc_counts),
+            ("enc_cart", self.enc_cart),
+            ("enc_filter", self.enc_filter),
+        ]
+    }
+
+    /// Switches the optional knob `name` off; false if there is no such row.
+    pub fn clear(&mut self, name: &str) -> bool {
+        let slot = match name {
+            "u1_max" => &mut self.u1_max,
+            "u2_max" => &mut self.u2_max,
+            "rail_half" => &mut self.rail_half,
+            "control_rate" => &mut self.control_rate,
+            "delay" => &mut self.delay,
+            "actuator_lag" => &mut self.actuator_lag,
+            "u1_noise" => &mut self.u1_noise,
+            "u2_noise" => &mut self.u2_noise,
+            "enc_counts" => &mut self.enc_counts,
+            "enc_cart" => &mut self.enc_cart,
+            "enc_filter" => &mut self.enc_filter,
+            "noise" => {
+                self.noise = None;
+                return true;
+            }
+            _ => return false,
+        };
+        *slot = None;
+        true
+    }
+
+    /// The sampled rig, if the controller is sampled.
+    pub fn rig(&self) -> Option<Rig> {
+        let rate = self.control_rate?;
+        let encoders = (self.enc_counts.is_some() || self.enc_cart.is_some()).then(|| Encoders {
+            counts: self.enc_counts.unwrap_or(0.0),
+            cart: self.enc_cart.unwrap_or(0.0),
+            cutoff: self.enc_filter.unwrap_or(
+                crate::model::field::find(&FIELDS, "enc_filter").map_or(200.0, |f| f.default),
+            ),
+        });
+        Some(Rig {
+            period: 1.0 / rate,
+            delay: self.delay.unwrap_or(0.0),
+            lag: self.actuator_lag.unwrap_or(0.0),
+            encoders,
+        })
+    }
+
+    /// Checks every knob (the believed model is checked where it is built,
+    /// as a parameter set).
+    pub fn validate(&self) -> Result<(), RealismError> {
+        for (field, v) in self.knobs() {
+            let Some(value) = v else { continue };
+            if !(value.is_finite() && value > 0.0) {
                 return Err(RealismError::NotPositive { field, value });
+            }
+            if self.control_rate.is_none() && SAMPLED_ONLY.contains(&field) {
+                return Err(RealismError::NeedsRate(field));
             }
         }
         let sigma = self.noise.as_ref().map_or(&[0.0; 6], |n| &n.sigma);
@@ -158,23 +334,38 @@ impl Realism {
 pub struct Realistic<C> {
     /// The controller, which sees measured states.
     pub inner: C,
-    /// What is made realistic.
-    pub realism: Realism,
+    /// What is made realistic (fixed once built: the noise and the rig are
+    /// drawn from it in [`Realistic::new`]).
+    realism: Realism,
     /// The noise of `realism.noise`, its tones drawn once.
     noise: Option<Noise>,
+    /// Noise on the two inputs.
+    input_noise: Option<Noise<2>>,
+    /// The sampled rig's state, if the controller is sampled.
+    sampler: Option<Sampler>,
     failure: Option<String>,
 }
 
 impl<C: Controller> Realistic<C> {
-    /// Fails on a limit that is not positive or a σ that is not ≥ 0.
+    /// Fails on a knob that is not positive, a σ that is not ≥ 0, or a
+    /// delay, lag or encoder without a control rate.
     pub fn new(inner: C, realism: Realism) -> Result<Self, RealismError> {
         realism.validate()?;
+        let input = [realism.u1_noise, realism.u2_noise];
         Ok(Self {
             inner,
             realism,
             noise: realism.noise.map(|n| Noise::new(n.sigma, n.seed)),
+            input_noise: (input != [None; 2])
+                .then(|| Noise::new(input.map(|s| s.unwrap_or(0.0)), realism.seed ^ INPUT_SEED)),
+            sampler: realism.rig().map(Sampler::new),
             failure: None,
         })
+    }
+
+    /// What is made realistic.
+    pub fn realism(&self) -> &Realism {
+        &self.realism
     }
 
     fn measured(&self, t: f64, s: &State) -> State {
@@ -186,14 +377,17 @@ impl<C: Controller> Realistic<C> {
 
     /// True if an input is at its limit at (t, s).
     pub fn saturated(&self, t: f64, s: &State) -> [bool; 2] {
-        let u = self.inner.output(t, &self.measured(t, s)).u;
+        let u = self.output(t, s).u;
         let lim = [self.realism.u1_max, self.realism.u2_max];
-        std::array::from_fn(|i| lim[i].is_some_and(|m| u[i].abs() >= m))
+        std::array::from_fn(|i| lim[i].is_some_and(|m| u[i].abs() >= m * (1.0 - 1e-12)))
     }
-}
 
-impl<C: Controller> Realistic<C> {
-    fn limited(&self, mut out: Output) -> Output {
+    /// The controller's command at `t` from the measured state `m`: input
+    /// noise added, then the actuators' limits.
+    fn command(&self, t: f64, mut out: Output) -> Output {
+        if let Some(n) = &self.input_noise {
+            n.add(t, &mut out.u);
+        }
         for (u, lim) in out
             .u
             .iter_mut()
@@ -205,28 +399,68 @@ impl<C: Controller> Realistic<C> {
         }
         out
     }
+
+    /// Samples at `t`: the controller reads the rig's measurement, may
+    /// switch mode, and its command enters the delay line.
+    fn sample(&mut self, t: f64, s: &State) {
+        let seen = self.measured(t, s);
+        let sampler = self.sampler.as_mut().expect("sampled");
+        let m = sampler.measure(&seen);
+        self.inner.update(t, &m);
+        let out = self.command(t, self.inner.output(t, &m));
+        let sampler = self.sampler.as_mut().expect("sampled");
+        sampler.command(t, out.u, out.law);
+        sampler.apply_due(t);
+    }
 }
+
+/// Mixed into the seed of the input noise, so that it differs from the
+/// measurement noise of the same seed.
+const INPUT_SEED: u64 = 0x9e37_79b9_7f4a_7c15;
 
 impl<C: Controller> Controller for Realistic<C> {
     fn output(&self, t: f64, s: &State) -> Output {
-        self.limited(self.inner.output(t, &self.measured(t, s)))
+        if let Some(sampler) = &self.sampler {
+            let (u, law) = sampler.applied(t);
+            return Output { u, law };
+        }
+        self.command(t, self.inner.output(t, &self.measured(t, s)))
     }
 
     /// Without noise the controller sees the plant's state, so the plant's
     /// terms are passed on.
     fn output_given(&self, t: f64, s: &State, plant: &Terms) -> Output {
-        match self.realism.noise {
-            None => self.limited(self.inner.output_given(t, s, plant)),
-            Some(_) => self.output(t, s),
+        match (self.realism.noise, &self.sampler) {
+            (None, None) => self.command(t, self.inner.output_given(t, s, plant)),
+            _ => self.output(t, s),
         }
     }
 
+    /// A sampled controller switches only at samples: only the rail's
+    /// guard is located between them.
     fn guards(&self, t: f64, s: &State) -> [f64; MAX_GUARDS] {
-        let mut g = self.inner.guards(t, &self.measured(t, s));
+        let mut g = if self.sampler.is_some() {
+            [1.0; MAX_GUARDS]
+        } else {
+            self.inner.guards(t, &self.measured(t, s))
+        };
         if let Some(r) = self.realism.rail_half {
             g[MAX_GUARDS - 1] = r - s.x.abs();
         }
         g
+    }
+
+    fn start(&mut self, t: f64, s: &State) {
+        self.inner.start(t, s);
+        if self.sampler.is_some() {
+            self.sample(t, s);
+        }
+    }
+
+    fn breakpoint(&self) -> f64 {
+        self.sampler
+            .as_ref()
+            .map_or(f64::INFINITY, Sampler::breakpoint)
     }
 
     fn update(&mut self, t: f64, s: &State) -> bool {
@@ -236,8 +470,17 @@ impl<C: Controller> Controller for Realistic<C> {
             });
             return false;
         }
-        let m = self.measured(t, s);
-        self.inner.update(t, &m)
+        let Some(sampler) = self.sampler.as_mut() else {
+            let m = self.measured(t, s);
+            return self.inner.update(t, &m);
+        };
+        // A delayed command may take effect between samples.
+        let mut changed = sampler.apply_due(t);
+        if sampler.sample_due(t) {
+            self.sample(t, s);
+            changed = true;
+        }
+        changed
     }
 
     fn mode(&self) -> ModeId {

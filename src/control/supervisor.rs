@@ -58,6 +58,14 @@ impl Controller for Supervisor {
         self.method.guards(t, s)
     }
 
+    fn start(&mut self, t: f64, s: &State) {
+        self.method.start(t, s);
+    }
+
+    fn breakpoint(&self) -> f64 {
+        self.method.breakpoint()
+    }
+
     fn update(&mut self, t: f64, s: &State) -> bool {
         self.method.update(t, s)
     }

@@ -39,6 +39,25 @@ pub fn gravity(p: &Params, t: &Trig) -> [f64; 3] {
     [0.0, (p.m1 * p.d1 + p.m2 * p.l1) * p.g * t.c1 + g3, g3]
 }
 
+/// Friction joins the velocity terms B: b0·ẋ + c0·tanh(ẋ/V_C) on the cart,
+/// b1·θ̇1 and b2·θ̇2 on the joints. A friction that is zero adds nothing at
+/// all (not even the sign of a zero), so frictionless runs keep their bits.
+#[inline]
+fn add_friction(p: &Params, s: &State, b: &mut [f64; 3]) {
+    if p.b0 != 0.0 {
+        b[0] += p.b0 * s.xd;
+    }
+    if p.c0 != 0.0 {
+        b[0] += p.c0 * libm::tanh(s.xd / super::params::COULOMB_SPEED);
+    }
+    if p.b1 != 0.0 {
+        b[1] += p.b1 * s.th1d;
+    }
+    if p.b2 != 0.0 {
+        b[2] += p.b2 * s.th2d;
+    }
+}
+
 /// Determinant of a 3×3 matrix, eq. (26).
 #[inline]
 pub fn det3(a: &[[f64; 3]; 3]) -> f64 {
@@ -84,12 +103,7 @@ impl Terms {
         let trig = Trig::new(s.th1, s.th2);
         let a = mass_matrix(p, &trig);
         let mut b = coriolis(p, &trig, &s.qd());
-        // Friction of the cart is a velocity term too. Zero friction adds
-        // nothing at all (not even the sign of a zero), so frictionless runs
-        // keep their bits.
-        if p.b0 != 0.0 {
-            b[0] += p.b0 * s.xd;
-        }
+        add_friction(p, s, &mut b);
         let g = gravity(p, &trig);
         // Symmetric adjugate, eq. (25).
         let c00 = a[1][1] * a[2][2] - a[1][2] * a[1][2];

@@ -1,8 +1,8 @@
 //! Linearisation about the upright equilibrium (θ1 = π/2, θ2 = 0, at rest).
 //!
-//! At rest the velocity terms B are quadratic and drop out, except the
-//! cart's friction b0·ẋ, so δq̈ = −A*⁻¹ (∂G/∂q) δq − A*⁻¹ F δq̇ + A*⁻¹ E u
-//! with E = [I₂; 0] and F = diag(b0, 0, 0).
+//! At rest the velocity terms B are quadratic and drop out, except
+//! friction, so δq̈ = −A*⁻¹ (∂G/∂q) δq − A*⁻¹ F δq̇ + A*⁻¹ E u with
+//! E = [I₂; 0] and F = diag(b0 + c0/V_C, b1, b2).
 
 use nalgebra::{Matrix3, SMatrix};
 
@@ -45,9 +45,11 @@ pub fn upright(p: &Params) -> Option<Linear> {
         for j in 0..3 {
             a[(2 * i + 1, 2 * j)] = stiff[(i, j)];
         }
-        // The cart's friction b0·ẋ is the one velocity term linear at rest.
-        if p.b0 != 0.0 {
-            a[(2 * i + 1, 1)] = -minv[(i, 0)] * p.b0;
+        // Friction is the one velocity term linear at rest: F = diag(b0 +
+        // c0/V_C, b1, b2) (the tanh's slope at ẋ = 0 for Coulomb).
+        let damping = [p.b0 + p.c0 / super::params::COULOMB_SPEED, p.b1, p.b2];
+        for (j, f) in damping.iter().enumerate().filter(|(_, f)| **f != 0.0) {
+            a[(2 * i + 1, 2 * j + 1)] = -minv[(i, j)] * f;
         }
         for j in 0..2 {
             b[(2 * i + 1, j)] = minv[(i, j)];

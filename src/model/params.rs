@@ -33,7 +33,22 @@ pub struct Params {
     pub g: f64,
     /// Viscous friction of the cart on its rail b0 (N·s/m): a force −b0·ẋ.
     pub b0: f64,
+    /// Coulomb friction of the cart c0 (N), smoothed: −c0·tanh(ẋ / V_C).
+    pub c0: f64,
+    /// Viscous friction of joint 1 (cart–link 1) b1 (N·m·s): −b1·θ̇1.
+    pub b1: f64,
+    /// Viscous friction of joint 2 (link 1–link 2) b2 (N·m·s): −b2·θ̇2.
+    pub b2: f64,
 }
+
+/// Speed (m/s) over which the cart's Coulomb friction turns from −c0 to
+/// +c0 (a tanh): smooth for the adaptive solver, and within 1 % of ±c0
+/// above 2.6 cm/s.
+pub const COULOMB_SPEED: f64 = 0.01;
+
+/// Friction rows: the controllers' model leaves them out unless told
+/// (`--believe b0=…`), as a rig's model usually does.
+pub const FRICTION: [&str; 4] = ["b0", "c0", "b1", "b2"];
 
 impl Default for Params {
     fn default() -> Self {
@@ -63,10 +78,10 @@ pub enum ParamError {
         /// The rejected value.
         value: f64,
     },
-    /// g or b0 below zero (both may be zero: no gravity, no friction).
+    /// g or a friction below zero (they may be zero: no gravity, no friction).
     #[error("{field} must not be negative, got {value}")]
     Negative {
-        /// `g` or `b0`.
+        /// `g` or a [`FRICTION`] row.
         field: &'static str,
         /// The rejected value.
         value: f64,
@@ -92,7 +107,7 @@ pub enum ParamError {
 /// Every parameter: key, label, unit, slider range, scale, default, help.
 /// The defaults are the paper's Section VI set (from Rubi et al.).
 #[rustfmt::skip]
-pub const FIELDS: [Field<Params>; 11] = [
+pub const FIELDS: [Field<Params>; 14] = [
     field!(Params, "m0", "m0", "kg", (0.05, 5.0), Log, 1.1, "cart mass", |p| p.m0),
     field!(Params, "m1", "m1", "kg", (0.01, 2.0), Log, 0.2, "link 1 mass", |p| p.m1),
     field!(Params, "m2", "m2", "kg", (0.01, 2.0), Log, 0.1, "link 2 mass", |p| p.m2),
@@ -104,6 +119,9 @@ pub const FIELDS: [Field<Params>; 11] = [
     field!(Params, "I2", "I2", "kg·m²", (1e-5, 0.1), Log, 0.00166427, "link 2 inertia about its centre of mass", |p| p.i2),
     field!(Params, "g", "g", "m/s²", (0.0, 20.0), Linear, 9.81, "gravity", |p| p.g),
     field!(Params, "b0", "b0", "N·s/m", (0.0, 20.0), Linear, 0.0, "cart viscous friction: a force −b0·ẋ on the cart", |p| p.b0),
+    field!(Params, "c0", "c0", "N", (0.0, 5.0), Linear, 0.0, "cart Coulomb friction: −c0·tanh(ẋ / 1 cm/s) on the cart", |p| p.c0),
+    field!(Params, "b1", "b1", "N·m·s", (0.0, 0.05), Linear, 0.0, "joint 1 viscous friction: a torque −b1·θ̇1 on link 1", |p| p.b1),
+    field!(Params, "b2", "b2", "N·m·s", (0.0, 0.05), Linear, 0.0, "joint 2 viscous friction: a torque −b2·θ̇2 between the links", |p| p.b2),
 ];
 
 impl Params {
@@ -124,6 +142,9 @@ impl Params {
             i2: 0.0,
             g: 0.0,
             b0: 0.0,
+            c0: 0.0,
+            b1: 0.0,
+            b2: 0.0,
         };
         field::defaults(zero, &FIELDS)
     }
@@ -158,7 +179,7 @@ impl Params {
                 return Err(ParamError::NotFinite { field: name, value });
             }
             // Gravity and friction may be switched off; nothing may be negative.
-            let may_be_zero = name == "g" || name == "b0";
+            let may_be_zero = name == "g" || FRICTION.contains(&name);
             if may_be_zero && value < 0.0 {
                 return Err(ParamError::Negative { field: name, value });
             }

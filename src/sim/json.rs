@@ -90,7 +90,7 @@ fn realism(r: &Realism) -> Value {
         .iter()
         .zip(r.believe)
         .filter_map(|(f, b)| match b {
-            Belief::Same => None,
+            Belief::Nominal => None,
             Belief::Scale(k) => Some((f.name.to_owned(), json!({"scale": num(k)}))),
             Belief::Value(v) => Some((f.name.to_owned(), json!({"value": num(v)}))),
         })

@@ -6,7 +6,7 @@
 
 use crate::control::{
     EnergyTarget, GainError, Gains, MethodInput, Realism, RealismError, Realistic, Strategy,
-    Supervisor, SwingUpError,
+    Supervisor, SwingUpError, REALISM_FIELDS,
 };
 use crate::model::{ParamError, Params, State, STATE_FIELDS};
 
@@ -113,7 +113,7 @@ impl Preset {
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum ScenarioError {
     /// A name that is no parameter, gain or initial-state component.
-    #[error("`{0}` is neither a gain nor a parameter, nor an initial-state component ({states})", states = State::NAMES.join(", "))]
+    #[error("`{0}` is neither a gain nor a parameter, nor a realism knob, nor an initial-state component ({states})", states = State::NAMES.join(", "))]
     Unknown(String),
     /// A plant parameter.
     #[error(transparent)]
@@ -166,10 +166,14 @@ impl Default for Scenario {
 }
 
 impl Scenario {
-    /// The parameter, gain or initial-state component called `name`.
+    /// The parameter, gain, realism knob (NaN while off) or initial-state
+    /// component called `name`.
     pub fn get(&self, name: &str) -> Result<f64, ScenarioError> {
         if let Some(f) = STATE_FIELDS.iter().find(|f| f.name == name) {
             return Ok((f.get)(&self.initial));
+        }
+        if let Some(f) = REALISM_FIELDS.iter().find(|f| f.name == name) {
+            return Ok((f.get)(&self.realism));
         }
         self.gains
             .get(name)
@@ -177,11 +181,15 @@ impl Scenario {
             .map_err(|()| ScenarioError::Unknown(name.to_owned()))
     }
 
-    /// Sets the parameter, gain or initial-state component `name` (a sweep
-    /// axis); validate afterwards.
+    /// Sets the parameter, gain, realism knob (switching it on) or
+    /// initial-state component `name` (a sweep axis); validate afterwards.
     pub fn set(&mut self, name: &str, v: f64) -> Result<(), ScenarioError> {
         if let Some(f) = STATE_FIELDS.iter().find(|f| f.name == name) {
             (f.set)(&mut self.initial, v);
+            return Ok(());
+        }
+        if let Some(f) = REALISM_FIELDS.iter().find(|f| f.name == name) {
+            (f.set)(&mut self.realism, v);
             return Ok(());
         }
         if self.gains.set(name, v).is_ok() || self.params.set(name, v).is_ok() {

@@ -95,7 +95,7 @@ impl<C: Controller> Simulation<C> {
     /// Validates parameters and state, then starts at t = 0.
     pub fn new(
         params: Params,
-        controller: C,
+        mut controller: C,
         initial: State,
         opts: Options,
     ) -> Result<Self, SimError> {
@@ -104,6 +104,7 @@ impl<C: Controller> Simulation<C> {
             return Err(SimError::InitialState);
         }
         let solver = Dopri5::new(0.0, initial.to_array(), opts)?;
+        controller.start(0.0, &initial);
         Ok(Self {
             params,
             controller,
@@ -196,6 +197,8 @@ impl<C: Controller> Simulation<C> {
         before_switch: impl FnOnce(&Self, &StepInfo),
     ) -> Result<StepInfo, SimError> {
         let (params, d) = (self.params, self.disturbance);
+        // A step never crosses a breakpoint of the inputs (a sample).
+        let t_stop = t_stop.min(self.controller.breakpoint());
         let ctrl = &self.controller;
         let mut rhs = |t: f64, y: &[f64; 6]| {
             let terms = Terms::new(&params, &State::from_array(*y));

@@ -157,8 +157,37 @@ pub struct SimulateArgs {
     /// Seed of the measurement noise.
     #[arg(long, default_value_t = 1)]
     pub noise_seed: u64,
+    /// Sample the controller at this rate (Hz), its inputs held between
+    /// samples (zero-order hold). Default: continuous, as in the paper.
+    #[arg(long)]
+    pub control_rate: Option<f64>,
+    /// Pure input delay (s) from a sample to its command acting (needs
+    /// --control-rate).
+    #[arg(long)]
+    pub delay: Option<f64>,
+    /// First-order actuator lag of u1 and u2 (time constant, s; needs
+    /// --control-rate).
+    #[arg(long)]
+    pub actuator_lag: Option<f64>,
+    /// σ of smooth noise on the cart force (N).
+    #[arg(long)]
+    pub u1_noise: Option<f64>,
+    /// σ of smooth noise on the joint torque (N·m).
+    #[arg(long)]
+    pub u2_noise: Option<f64>,
+    /// Joint encoders' counts per revolution; velocities then come from a
+    /// filtered difference (needs --control-rate).
+    #[arg(long)]
+    pub enc_counts: Option<f64>,
+    /// Cart encoder resolution (m per count; needs --control-rate).
+    #[arg(long)]
+    pub enc_cart: Option<f64>,
+    /// Cut-off of the encoders' velocity low-pass (Hz, default 200).
+    #[arg(long)]
+    pub enc_filter: Option<f64>,
     /// Model mismatch: the controller believes this parameter value, e.g.
-    /// --believe m2=0.12 (repeatable; the plant keeps --param's).
+    /// --believe m2=0.12 (repeatable; the plant keeps --param's). Friction
+    /// (b0, c0, b1, b2) is unknown to the controller unless believed.
     #[arg(long = "believe", value_parser = parse_param)]
     pub believe: Vec<(String, f64)>,
     /// Grid spacing (s) of the "sampled" input peaks in the metrics.

@@ -58,6 +58,12 @@ pub fn scenario_from(args: &SimulateArgs) -> Result<Scenario, String> {
             sigma,
             seed: args.noise_seed,
         });
+        r.seed = args.noise_seed;
+        (r.control_rate, r.delay, r.actuator_lag) =
+            (args.control_rate, args.delay, args.actuator_lag);
+        (r.u1_noise, r.u2_noise) = (args.u1_noise, args.u2_noise);
+        (r.enc_counts, r.enc_cart, r.enc_filter) =
+            (args.enc_counts, args.enc_cart, args.enc_filter);
         for (name, value) in &args.believe {
             let i = PARAM_FIELDS
                 .iter()
@@ -75,15 +81,10 @@ pub fn scenario_from(args: &SimulateArgs) -> Result<Scenario, String> {
 
 /// The error in the words of the flag that set the field.
 fn flag_message(e: &ScenarioError) -> String {
+    // Flags are the fields' names, dashed; the rail's is short.
     let flag = |field: &'static str| match field {
-        "t_end" => "--t-end",
-        "peak_dt" => "--peak-dt",
-        "u1_max" => "--u1-max",
-        "u2_max" => "--u2-max",
-        "rail_half" => "--rail",
-        "u1" => "--u1",
-        "u2" => "--u2",
-        other => other,
+        "rail_half" => "--rail".to_owned(),
+        f => format!("--{}", f.replace('_', "-")),
     };
     match e {
         ScenarioError::NotPositive { field, value }
@@ -93,7 +94,16 @@ fn flag_message(e: &ScenarioError) -> String {
         ScenarioError::Realism(RealismError::Noise(_)) => {
             "--noise: every σ must be a finite number ≥ 0".into()
         }
+        ScenarioError::Realism(RealismError::NeedsRate(field)) => {
+            format!(
+                "{} needs --control-rate (a sampled controller)",
+                flag(field)
+            )
+        }
         ScenarioError::Believed(p) => format!("--believe: {p}"),
+        ScenarioError::Input { field, value } => {
+            format!("{} must be a finite number, got {value}", flag(field))
+        }
         other => other.to_string(),
     }
 }

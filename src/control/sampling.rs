@@ -1,0 +1,249 @@
+//! A controller as a rig runs it: read at a fixed rate, its command held
+//! until the next sample (zero-order hold), delayed, and passed through a
+//! first-order actuator lag; positions read by encoders, velocities from a
+//! filtered difference of them.
+//!
+//! Between two breakpoints (a sample, or a delayed command taking effect)
+//! the applied input is an explicit function of time: constant, or
+//! `c + (u0 − c)·exp(−(t − t0)/τ)` through the lag. The simulation ends its
+//! steps at every breakpoint ([`super::Controller::breakpoint`]) and
+//! restarts the solver there, so each held segment is integrated exactly
+//! and nothing smears the hold.
+
+use std::collections::VecDeque;
+
+use super::Law;
+use crate::model::State;
+
+/// What the rig does between the controller and the plant.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rig {
+    /// Sample period T (s).
+    pub period: f64,
+    /// Pure delay between a sample and its command reaching the actuator (s).
+    pub delay: f64,
+    /// Time constant of the actuators' first-order lag (s); 0: none.
+    pub lag: f64,
+    /// Encoders, if positions are quantised and velocities estimated.
+    pub encoders: Option<Encoders>,
+}
+
+/// Encoder resolution and the velocity estimate's filter.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Encoders {
+    /// Counts per revolution of both joint encoders (0: angles exact).
+    pub counts: f64,
+    /// Cart position per count (m; 0: position exact).
+    pub cart: f64,
+    /// Cut-off of the first-order low-pass on the backward difference (Hz).
+    pub cutoff: f64,
+}
+
+impl Encoders {
+    /// `v` on the grid of resolution `res` (unchanged if `res` is 0).
+    fn quantise(v: f64, res: f64) -> f64 {
+        if res > 0.0 {
+            libm::round(v / res) * res
+        } else {
+            v
+        }
+    }
+
+    /// The positions the encoders read: x on the cart's grid, θ1 and θ2 on
+    /// the angle grid (2π / counts).
+    pub fn read(&self, s: &State) -> [f64; 3] {
+        let angle = if self.counts > 0.0 {
+            std::f64::consts::TAU / self.counts
+        } else {
+            0.0
+        };
+        [
+            Self::quantise(s.x, self.cart),
+            Self::quantise(s.th1, angle),
+            Self::quantise(s.th2, angle),
+        ]
+    }
+}
+
+/// A command on its way to the actuator.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Command {
+    /// When it takes effect (s).
+    at: f64,
+    u: [f64; 2],
+    law: Law,
+}
+
+/// The rig's running state.
+#[derive(Clone, Debug)]
+pub struct Sampler {
+    rig: Rig,
+    /// Index of the next sample; its time is `next · period` (multiplied,
+    /// never accumulated, so sample times do not drift).
+    next: u64,
+    /// Commands sampled but not yet applied (the delay line), oldest first.
+    queue: VecDeque<Command>,
+    /// The command being applied since `since`: the lag's target.
+    target: Command,
+    /// The actuators' output at `since`.
+    from: [f64; 2],
+    since: f64,
+    /// The last encoder reading and velocity estimate, after the first sample.
+    estimate: Option<([f64; 3], [f64; 3])>,
+}
+
+/// Breakpoints closer than this to `t` (s) are due at `t`.
+const DUE: f64 = 1e-12;
+
+impl Sampler {
+    /// Nothing applied yet: the actuators start at rest.
+    pub fn new(rig: Rig) -> Self {
+        Self {
+            rig,
+            next: 0,
+            queue: VecDeque::new(),
+            target: Command {
+                at: 0.0,
+                u: [0.0; 2],
+                law: Law::None,
+            },
+            from: [0.0; 2],
+            since: 0.0,
+            estimate: None,
+        }
+    }
+
+    /// The time of the next sample.
+    pub fn next_sample(&self) -> f64 {
+        self.next as f64 * self.rig.period
+    }
+
+    /// The next instant the applied input changes its law.
+    pub fn breakpoint(&self) -> f64 {
+        let sample = self.next_sample();
+        self.queue.front().map_or(sample, |c| c.at.min(sample))
+    }
+
+    /// Whether a sample is due at `t`.
+    pub fn sample_due(&self, t: f64) -> bool {
+        t >= self.next_sample() - DUE
+    }
+
+    /// The applied input and its law at `t` (between breakpoints).
+    pub fn applied(&self, t: f64) -> ([f64; 2], Law) {
+        let c = &self.target;
+        if self.rig.lag <= 0.0 {
+            return (c.u, c.law);
+        }
+        let decay = libm::exp(-(t - self.since) / self.rig.lag);
+        let u = std::array::from_fn(|i| c.u[i] + (self.from[i] - c.u[i]) * decay);
+        (u, c.law)
+    }
+
+    /// What the controller measures at sample time `t` from the state
+    /// `seen` (the true state, noise added if any): encoder positions and
+    /// filtered-difference velocities, or `seen` itself without encoders.
+    pub fn measure(&mut self, seen: &State) -> State {
+        let Some(enc) = self.rig.encoders else {
+            return *seen;
+        };
+        let q = enc.read(seen);
+        let v = match self.estimate {
+            None => [0.0; 3],
+            Some((q0, v0)) => {
+                let t = self.rig.period;
+                let beta = 1.0 - libm::exp(-std::f64::consts::TAU * enc.cutoff * t);
+                std::array::from_fn(|i| v0[i] + beta * ((q[i] - q0[i]) / t - v0[i]))
+            }
+        };
+        self.estimate = Some((q, v));
+        State::from_array([q[0], v[0], q[1], v[1], q[2], v[2]])
+    }
+
+    /// Records the command sampled at `t`; it takes effect after the delay.
+    /// Advances to the next sample.
+    pub fn command(&mut self, t: f64, u: [f64; 2], law: Law) {
+        self.queue.push_back(Command {
+            at: t + self.rig.delay,
+            u,
+            law,
+        });
+        self.next += 1;
+    }
+
+    /// Applies every command due at `t`; true if the applied law changed.
+    pub fn apply_due(&mut self, t: f64) -> bool {
+        let mut changed = false;
+        while let Some(c) = self.queue.front().copied().filter(|c| c.at <= t + DUE) {
+            self.from = self.applied(t).0;
+            self.since = t;
+            self.target = c;
+            self.queue.pop_front();
+            changed = true;
+        }
+        changed
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rig(delay: f64, lag: f64) -> Rig {
+        Rig {
+            period: 0.01,
+            delay,
+            lag,
+            encoders: None,
+        }
+    }
+
+    #[test]
+    fn a_command_waits_for_its_delay_then_holds() {
+        let mut s = Sampler::new(rig(0.025, 0.0));
+        s.command(0.0, [1.0, 2.0], Law::Case1);
+        assert_eq!(s.breakpoint(), 0.01);
+        assert!(!s.apply_due(0.01));
+        assert_eq!(s.applied(0.02).0, [0.0, 0.0]);
+        assert!(s.apply_due(0.025));
+        assert_eq!(s.applied(0.03), ([1.0, 2.0], Law::Case1));
+    }
+
+    #[test]
+    fn the_lag_approaches_the_command_exponentially() {
+        let mut s = Sampler::new(rig(0.0, 0.02));
+        s.command(0.0, [1.0, -1.0], Law::Lqr);
+        s.apply_due(0.0);
+        let u = s.applied(0.02).0;
+        let want = 1.0 - (-1.0f64).exp();
+        assert!((u[0] - want).abs() < 1e-15 && (u[1] + want).abs() < 1e-15);
+        // A new command starts from where the actuator is.
+        s.command(0.02, [0.0, 0.0], Law::Lqr);
+        s.apply_due(0.02);
+        assert_eq!(s.applied(0.02).0, u);
+    }
+
+    #[test]
+    fn encoders_read_on_their_grid_and_estimate_velocity() {
+        let enc = Encoders {
+            counts: 4096.0,
+            cart: 1e-4,
+            cutoff: 1e6,
+        };
+        let mut s = Sampler::new(Rig {
+            encoders: Some(enc),
+            ..rig(0.0, 0.0)
+        });
+        let a = State::from_array([0.123456, 9.0, 1.0, 9.0, -2.0, 9.0]);
+        let m = s.measure(&a);
+        let res = std::f64::consts::TAU / 4096.0;
+        assert!(((m.th1 / res) - (m.th1 / res).round()).abs() < 1e-9);
+        assert!(((m.x / 1e-4) - (m.x / 1e-4).round()).abs() < 1e-9);
+        assert_eq!([m.xd, m.th1d, m.th2d], [0.0; 3], "no difference yet");
+        let b = State::from_array([0.123456 + 0.001, 0.0, 1.0 + 0.01, 0.0, -2.0, 0.0]);
+        let m2 = s.measure(&b);
+        // A fast filter passes the difference: 0.1 m/s and 1 rad/s, to a count.
+        assert!((m2.xd - 0.1).abs() <= 1e-4 / 0.01 + 1e-9, "{}", m2.xd);
+        assert!((m2.th1d - 1.0).abs() <= res / 0.01 + 1e-9, "{}", m2.th1d);
+    }
+}
