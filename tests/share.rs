@@ -28,6 +28,14 @@ fn scenario() -> impl Strategy<Value = Shared> {
         prop::option::of(0.01..5.0f64),
         prop::option::of((1e-6..0.1f64, any::<u64>())),
         prop::option::of(prop::array::uniform3(0.2..5.0f64)),
+        // The rig: a control rate, and with it a delay, a lag and encoders.
+        prop::option::of((
+            50.0..1e5f64,
+            prop::option::of(1e-5..0.05f64),
+            prop::option::of(1e-5..0.05f64),
+            prop::option::of(64.0..1e6f64),
+        )),
+        (prop::option::of(1e-3..50.0f64), any::<u64>()),
     );
     let e2t = prop_oneof![
         Just(EnergyTarget::Computed),
@@ -48,7 +56,7 @@ fn scenario() -> impl Strategy<Value = Shared> {
                 (m0, m1, m2),
                 (k1, k2, k3, alpha, kd),
                 st,
-                (u1, u2, rail, noise, believe),
+                (u1, u2, rail, noise, believe, rig, (u1_noise, seed)),
                 e2t,
                 ce,
                 speed,
@@ -76,6 +84,12 @@ fn scenario() -> impl Strategy<Value = Shared> {
                     u2_max: u2,
                     rail_half: rail,
                     noise: noise.map(|(s, seed)| app_scenario::noise(s, seed)),
+                    control_rate: rig.map(|r| r.0),
+                    delay: rig.and_then(|r| r.1),
+                    actuator_lag: rig.and_then(|r| r.2),
+                    enc_counts: rig.and_then(|r| r.3),
+                    u1_noise,
+                    seed,
                     ..Realism::default()
                 };
                 set_mass_factors(&mut scn.realism, believe);

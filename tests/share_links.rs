@@ -9,9 +9,24 @@ use dipc::app::scenario::{mass_factors, noise};
 use dipc::app::share::{decode, encode, Shared};
 use dipc::control::{EnergyTarget, Strategy};
 
-/// Keys written since the links were saved, and the value that keeps the
-/// old meaning (cart friction b0: none).
-const ADDED: [(&str, &str); 1] = [("b0", "0")];
+/// Keys written since the links were saved, each at the value that keeps
+/// the old meaning: friction none, the rig's knobs off, the input noise's
+/// seed at its default.
+const ADDED: [&str; 13] = [
+    "b0=0",
+    "c0=0",
+    "b1=0",
+    "b2=0",
+    "control_rate=off",
+    "delay=off",
+    "actuator_lag=off",
+    "u1_noise=off",
+    "u2_noise=off",
+    "enc_counts=off",
+    "enc_cart=off",
+    "enc_filter=off",
+    "seed=1",
+];
 
 const SAVED: &str = include_str!("data/share_links_v1.txt");
 
@@ -37,8 +52,7 @@ fn every_saved_link_loads_without_a_message_and_encodes_back_to_itself() {
     for name in names {
         let (shared, link) = load(name);
         let again = encode(&shared);
-        let added = |item: &&str| ADDED.iter().any(|(k, v)| *item == format!("{k}={v}"));
-        let kept: Vec<&str> = again.split('&').filter(|i| !added(i)).collect();
+        let kept: Vec<&str> = again.split('&').filter(|i| !ADDED.contains(i)).collect();
         assert_eq!(kept.join("&"), link, "{name}");
         assert_eq!(
             again.split('&').count(),

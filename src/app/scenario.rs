@@ -5,22 +5,12 @@
 
 use crate::control::{Belief, NoiseSpec, Realism};
 
+/// Noise of σ on positions and angles, ten times it on velocities.
+pub use crate::control::noise_of as noise;
 pub use crate::sim::{Preset, Scenario};
-
-/// How much noisier the velocities are than positions and angles.
-const VELOCITY_NOISE: f64 = 10.0;
 
 /// Rows of the parameter table the mismatch factors scale: m0, m1, m2.
 const MASSES: std::ops::Range<usize> = 0..3;
-
-/// Noise of σ on positions and angles and 10 σ on velocities.
-pub fn noise(sigma: f64, seed: u64) -> NoiseSpec {
-    let v = VELOCITY_NOISE * sigma;
-    NoiseSpec {
-        sigma: [sigma, v, sigma, v, sigma, v],
-        seed,
-    }
-}
 
 /// The one-knob σ of `n` (its position σ).
 pub fn noise_sigma(n: &NoiseSpec) -> f64 {

@@ -5,13 +5,16 @@
 //! version or an invalid combination falls back to the defaults, and each
 //! case is reported in the returned messages.
 
-use crate::control::{EnergyTarget, Gains, Strategy};
+use crate::control::{EnergyTarget, Gains, Strategy, REALISM_FIELDS};
 use crate::model::{Params, STATE_FIELDS};
 
 use super::scenario::{self, Scenario};
 
 /// The format's version, the fragment's first item.
 pub const VERSION: &str = "v1";
+
+/// Realism rows v1 wrote in its own way (`rail`, `noise=SIGMA,SEED`).
+const V1_REALISM: [&str; 4] = ["u1_max", "u2_max", "rail_half", "noise"];
 
 /// The initial state's keys as v1 spells them (the sweep's names, in
 /// [`STATE_FIELDS`], are also read).
@@ -58,6 +61,7 @@ pub fn encode(s: &Shared) -> String {
     put("u1_max", opt(r.u1_max));
     put("u2_max", opt(r.u2_max));
     put("rail", opt(r.rail_half));
+    let num = |v: f64| (!v.is_nan()).then_some(v);
     put(
         "noise",
         r.noise.map_or("off".into(), |n| {
@@ -68,6 +72,14 @@ pub fn encode(s: &Shared) -> String {
         "believe",
         scenario::mass_factors(r).map_or("off".into(), |[a, b, c]| format!("{a},{b},{c}")),
     );
+    // Knobs added since v1 began, by their table names (NaN: off).
+    for f in REALISM_FIELDS
+        .iter()
+        .filter(|f| !V1_REALISM.contains(&f.name))
+    {
+        put(f.name, opt(num((f.get)(r))));
+    }
+    put("seed", r.seed.to_string());
     put("speed", s.speed.to_string());
     format!("#{}", out.join("&"))
 }
@@ -105,7 +117,23 @@ fn apply(s: &mut Shared, key: &str, v: &str) -> Result<(), String> {
         return scn.gains.set(key, number(v)?).map_err(|e| e.to_string());
     }
     let r = &mut scn.realism;
+    if let Some(f) = REALISM_FIELDS.iter().find(|f| f.name == key) {
+        if !V1_REALISM.contains(&key) {
+            match optional(v)? {
+                Some(x) => (f.set)(r, x),
+                None => {
+                    r.clear(key);
+                }
+            }
+            return Ok(());
+        }
+    }
     match key {
+        "seed" => {
+            r.seed = v
+                .parse::<u64>()
+                .map_err(|_| format!("`{v}` is not a seed"))?
+        }
         "strategy" => {
             scn.method = Strategy::ALL
                 .into_iter()
