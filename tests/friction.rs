@@ -1,6 +1,7 @@
-//! Cart viscous friction b0 (the parameter added as one table row plus its
-//! physics): checked against the external-force path of the dynamics, by
-//! the energy it dissipates, and in the linearisation the LQR uses.
+//! Friction in the plant — the cart's viscous b0 and Coulomb c0 (a tanh
+//! over COULOMB_SPEED) and the joints' viscous b1, b2 — checked against the
+//! external-force path of the dynamics, by the energy it dissipates along a
+//! passive run, and in the linearisation the LQR uses.
 
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
@@ -8,7 +9,7 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 use dipc::control::Passive;
-use dipc::model::{dynamics, energy, linear, Params, State, Terms};
+use dipc::model::{dynamics, energy, linear, Params, State, Terms, COULOMB_SPEED};
 use dipc::sim::{Options, Simulation};
 
 fn with_friction(b0: f64) -> Params {
@@ -18,15 +19,42 @@ fn with_friction(b0: f64) -> Params {
     }
 }
 
+/// Every friction at once.
+fn all_friction() -> Params {
+    Params {
+        b0: 1.5,
+        c0: 0.4,
+        b1: 0.004,
+        b2: 0.002,
+        ..Params::paper()
+    }
+}
+
+/// The friction's generalized force at `s`: what the plant's B holds.
+fn friction_force(p: &Params, s: &State) -> [f64; 3] {
+    [
+        -p.b0 * s.xd - p.c0 * (s.xd / COULOMB_SPEED).tanh(),
+        -p.b1 * s.th1d,
+        -p.b2 * s.th2d,
+    ]
+}
+
+/// The power friction dissipates at `s` (W): −Q·q̇.
+fn dissipated(p: &Params, s: &State) -> f64 {
+    let f = friction_force(p, s);
+    -(f[0] * s.xd + f[1] * s.th1d + f[2] * s.th2d)
+}
+
 #[test]
-fn friction_is_the_force_minus_b0_xdot_on_the_cart() {
-    let (b0, u) = (3.5, [1.2, -0.4]);
+fn friction_is_its_generalized_force() {
+    let (p, u) = (all_friction(), [1.2, -0.4]);
     for s in [
         State::from_array([0.1, 0.8, 1.2, -2.0, 0.4, 3.0]),
         State::from_array([-0.3, -1.5, -0.7, 0.5, -2.5, -1.0]),
+        State::from_array([0.0, 0.004, 0.2, 0.1, 0.0, -0.3]),
     ] {
-        let got = dynamics::derivative(&Terms::new(&with_friction(b0), &s), u, [0.0; 3]);
-        let push = [-b0 * s.xd, 0.0, 0.0];
+        let got = dynamics::derivative(&Terms::new(&p, &s), u, [0.0; 3]);
+        let push = friction_force(&p, &s);
         let want = dynamics::derivative(&Terms::new(&Params::paper(), &s), u, push);
         for (g, w) in got.iter().zip(want) {
             assert!(
@@ -38,8 +66,8 @@ fn friction_is_the_force_minus_b0_xdot_on_the_cart() {
 }
 
 #[test]
-fn a_passive_run_loses_energy_at_the_rate_b0_xdot_squared() {
-    let p = with_friction(2.0);
+fn a_passive_run_loses_energy_at_the_rate_the_friction_law_predicts() {
+    let p = all_friction();
     let s0 = State::from_array([0.0, 1.0, -1.2, 0.0, 0.3, 0.0]);
     // Short steps, so the trapezoidal rule measures each step's loss.
     let opts = Options {
@@ -48,7 +76,7 @@ fn a_passive_run_loses_energy_at_the_rate_b0_xdot_squared() {
     };
     let mut sim = Simulation::new(p, Passive, s0, opts).unwrap();
     let (mut t, mut e) = (0.0, energy::total(&p, &s0));
-    let mut xd2 = s0.xd * s0.xd;
+    let mut rate = dissipated(&p, &s0);
     let mut checked = 0;
     while sim.t() < 3.0 {
         sim.step(3.0).unwrap();
@@ -56,8 +84,8 @@ fn a_passive_run_loses_energy_at_the_rate_b0_xdot_squared() {
         let (t1, e1) = (sim.t(), energy::total(&p, &s));
         assert!(e1 <= e + 1e-9, "energy rose at t = {t1}: {e} → {e1}");
         // Trapezoidal loss over the step against the measured drop.
-        let xd2_1 = s.xd * s.xd;
-        let loss = 0.5 * p.b0 * (xd2 + xd2_1) * (t1 - t);
+        let rate1 = dissipated(&p, &s);
+        let loss = 0.5 * (rate + rate1) * (t1 - t);
         if loss > 1e-6 {
             assert!(
                 ((e - e1) - loss).abs() < 0.02 * loss,
@@ -66,15 +94,15 @@ fn a_passive_run_loses_energy_at_the_rate_b0_xdot_squared() {
             );
             checked += 1;
         }
-        (t, e, xd2) = (t1, e1, xd2_1);
+        (t, e, rate) = (t1, e1, rate1);
     }
     assert!(checked > 50, "only {checked} steps checked");
     assert!(e < 0.9 * energy::total(&p, &s0));
 }
 
 #[test]
-fn the_linearisation_has_the_friction_column_of_the_numerical_jacobian() {
-    let p = with_friction(1.7);
+fn the_linearisation_has_the_friction_columns_of_the_numerical_jacobian() {
+    let p = all_friction();
     let lin = linear::upright(&p).unwrap();
     let up = State::upright().to_array();
     let h = 1e-6;
@@ -94,10 +122,36 @@ fn the_linearisation_has_the_friction_column_of_the_numerical_jacobian() {
         }
     }
     assert!(lin.a[(1, 1)] < 0.0, "the cart's own velocity damps it");
+    assert!(
+        lin.a[(5, 5)] != 0.0,
+        "joint 2's friction is in the linear model"
+    );
 }
 
 #[test]
 fn negative_friction_is_rejected_by_name() {
     let e = with_friction(-0.1).validate().unwrap_err().to_string();
     assert!(e.starts_with("b0 must not be negative"), "{e}");
+    let mut p = Params::paper();
+    p.set("c0", -1.0).unwrap();
+    assert!(p
+        .validate()
+        .unwrap_err()
+        .to_string()
+        .starts_with("c0 must not be negative"));
+}
+
+#[test]
+fn the_controller_knows_no_friction_unless_it_believes_some() {
+    let mut s = dipc::sim::Preset::Paper.scenario();
+    s.params = all_friction();
+    let nominal = s.realism.believed(&s.params);
+    assert_eq!([nominal.b0, nominal.c0, nominal.b1, nominal.b2], [0.0; 4]);
+    assert_eq!(nominal.m2, s.params.m2);
+    let b0 = dipc::model::PARAM_FIELDS
+        .iter()
+        .position(|f| f.name == "b0")
+        .unwrap();
+    s.realism.believe[b0] = dipc::control::Belief::Value(1.5);
+    assert_eq!(s.realism.believed(&s.params).b0, 1.5);
 }
