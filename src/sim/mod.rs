@@ -12,6 +12,7 @@ mod scenario;
 mod simulation;
 pub mod sweep;
 mod trace;
+pub mod tune;
 
 pub use dopri5::{Dense, Options, SolveError, Stats};
 pub use metrics::Metrics;

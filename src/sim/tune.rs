@@ -1,0 +1,308 @@
+//! Gains found for you: a search over the free gains of a [`Scenario`] for
+//! the best objective (by default the time LQR takes over) whose run
+//! stabilises within the rig's limits on the true peaks |u1|, |u2| and the
+//! cart's travel.
+//!
+//! The search is argmin's Nelder–Mead simplex: it needs no gradient (a run's
+//! metrics are piecewise smooth at best: one more manoeuvre is a jump), it
+//! is deterministic, and a few hundred evaluations suffice for four gains.
+//! Each gain is searched on its table row's scale (log for the log rows),
+//! clamped to its row's range; a limit is a penalty on its overshoot, and a
+//! run that does not stabilise costs more than any run that does.
+
+use argmin::core::{CostFunction, Error, Executor};
+use argmin::solver::neldermead::NelderMead;
+
+use super::run::{run, Rows};
+use super::{Metrics, Scenario};
+use crate::control::Gains;
+use crate::model::{Field, Scale};
+
+/// What the search minimises.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Objective {
+    /// When LQR first takes over (s).
+    #[default]
+    TLqr,
+    /// Since when the state stays near the upright (s).
+    TStab,
+    /// The work the actuators do over the run (J): ∫ |u1 ẋ| + |u2 θ̇1| dt.
+    Energy,
+    /// The true peak |u1| (N).
+    PeakU1,
+}
+
+impl Objective {
+    /// Every objective, by its CLI name.
+    pub const ALL: [Objective; 4] = [
+        Objective::TLqr,
+        Objective::TStab,
+        Objective::Energy,
+        Objective::PeakU1,
+    ];
+
+    /// The CLI's `--objective` value.
+    pub fn name(self) -> &'static str {
+        match self {
+            Objective::TLqr => "t_lqr",
+            Objective::TStab => "t_stab",
+            Objective::Energy => "energy",
+            Objective::PeakU1 => "max_abs_u1",
+        }
+    }
+}
+
+/// The rig's limits on the true peaks; `None`: unlimited.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Limits {
+    /// Largest |u1| allowed (N).
+    pub u1: Option<f64>,
+    /// Largest |u2| allowed (N·m).
+    pub u2: Option<f64>,
+    /// Largest |x| allowed (m).
+    pub x: Option<f64>,
+}
+
+/// A search to run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Tune {
+    /// The scenario every evaluation starts from (its gains are the start).
+    pub base: Scenario,
+    /// The gains searched, by name.
+    pub free: Vec<&'static str>,
+    /// The limits a result must meet.
+    pub limits: Limits,
+    /// What is minimised.
+    pub objective: Objective,
+    /// Runs allowed (the search stops at the first iteration past it).
+    pub budget: usize,
+}
+
+/// Why a search could not start.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum TuneError {
+    /// A free name that is no gain.
+    #[error("`{0}` is not a gain (see `dipc simulate --help`)")]
+    Unknown(String),
+    /// Nothing to search.
+    #[error("no free gains")]
+    NoFree,
+    /// A limit that is not positive.
+    #[error("the limit {0} must be a positive number")]
+    Limit(&'static str),
+    /// The starting scenario is invalid.
+    #[error("the starting scenario: {0}")]
+    Base(String),
+    /// The optimiser failed.
+    #[error("the search failed: {0}")]
+    Search(String),
+}
+
+/// One evaluated gain set.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Trial {
+    /// The full gains run.
+    pub gains: Gains,
+    /// Its cost (lower is better; feasible runs cost their objective).
+    pub cost: f64,
+    /// Stabilised within the limits.
+    pub feasible: bool,
+    /// The run's metrics (`None` if it could not start).
+    pub metrics: Option<Metrics>,
+    /// The actuators' work (J).
+    pub energy: f64,
+}
+
+/// A finished search: the best trial, and how many runs it took.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Tuned {
+    /// The best trial found (feasible if any was).
+    pub best: Trial,
+    /// The starting gains' trial.
+    pub start: Trial,
+    /// Runs made.
+    pub evaluations: usize,
+}
+
+/// Penalty per unit of relative overshoot of a limit.
+const OVERSHOOT: f64 = 100.0;
+/// Added to a run that does not stabilise (more than any horizon's time).
+const UNSTABLE: f64 = 1e4;
+
+impl Tune {
+    /// The table rows of the free gains.
+    fn rows(&self) -> Result<Vec<&'static Field<Gains>>, TuneError> {
+        if self.free.is_empty() {
+            return Err(TuneError::NoFree);
+        }
+        self.free
+            .iter()
+            .map(|n| Gains::field(n).map_err(|_| TuneError::Unknown((*n).to_owned())))
+            .collect()
+    }
+
+    /// Checks the limits, the names and the starting scenario.
+    pub fn validate(&self) -> Result<(), TuneError> {
+        self.rows()?;
+        for (name, v) in [
+            ("max_u1", self.limits.u1),
+            ("max_u2", self.limits.u2),
+            ("max_x", self.limits.x),
+        ] {
+            if v.is_some_and(|v| !(v.is_finite() && v > 0.0)) {
+                return Err(TuneError::Limit(name));
+            }
+        }
+        self.base
+            .validate()
+            .map_err(|e| TuneError::Base(e.to_string()))
+    }
+
+    /// The gains at search point `p` (one coordinate per free gain).
+    pub fn gains_at(&self, p: &[f64]) -> Gains {
+        let mut g = self.base.gains;
+        for (f, &v) in self.rows().unwrap_or_default().iter().zip(p) {
+            (f.set)(&mut g, from_coordinate(f, v));
+        }
+        g
+    }
+
+    /// Runs the base scenario with `gains` and scores it.
+    pub fn trial(&self, gains: Gains) -> Trial {
+        let scn = Scenario { gains, ..self.base };
+        let mut trial = Trial {
+            gains,
+            cost: f64::INFINITY,
+            feasible: false,
+            metrics: None,
+            energy: f64::NAN,
+        };
+        let Ok(mut sim) = scn.build() else {
+            return trial;
+        };
+        let mut m = Metrics::new(scn.peak_dt);
+        let (mut energy, mut last) = (0.0, None::<(f64, f64)>);
+        let ok = run(&mut sim, scn.t_end, &mut m, Rows::Steps, |s| {
+            let power = (s.u[0] * s.state.xd).abs() + (s.u[1] * s.state.th1d).abs();
+            if let Some((t0, p0)) = last {
+                energy += 0.5 * (p0 + power) * (s.t - t0);
+            }
+            last = Some((s.t, power));
+        })
+        .is_ok();
+        let over = |peak: f64, lim: Option<f64>| lim.map_or(0.0, |l| (peak / l - 1.0).max(0.0));
+        let overshoot = over(m.max_abs_u1, self.limits.u1)
+            + over(m.max_abs_u2, self.limits.u2)
+            + over(m.max_abs_x, self.limits.x);
+        let stable = ok && m.stabilised();
+        let value = match self.objective {
+            Objective::TLqr => m.t_lqr.unwrap_or(scn.t_end),
+            Objective::TStab => m.stable_since.unwrap_or(scn.t_end),
+            Objective::Energy => energy,
+            Objective::PeakU1 => m.max_abs_u1,
+        };
+        trial.feasible = stable && overshoot == 0.0;
+        trial.cost = value + OVERSHOOT * overshoot + if stable { 0.0 } else { UNSTABLE };
+        trial.energy = energy;
+        trial.metrics = Some(m);
+        trial
+    }
+
+    /// Searches, calling `progress` after every run with the runs made and
+    /// the best trial so far.
+    pub fn run(&self, mut progress: impl FnMut(usize, &Trial)) -> Result<Tuned, TuneError> {
+        self.validate()?;
+        let rows = self.rows()?;
+        let start_point: Vec<f64> = rows
+            .iter()
+            .map(|f| to_coordinate(f, (f.get)(&self.base.gains)))
+            .collect();
+        let start = self.trial(self.base.gains);
+        let mut best = start.clone();
+        let mut evaluations = 1;
+        progress(evaluations, &best);
+        // The first simplex: the start and one step along each coordinate
+        // (a factor 2 on log rows, a tenth of the range on linear ones).
+        let mut simplex = vec![start_point.clone()];
+        for (i, f) in rows.iter().enumerate() {
+            let mut p = start_point.clone();
+            p[i] += match f.scale {
+                Scale::Log => std::f64::consts::LN_2,
+                Scale::Linear => 0.1 * (f.range.1 - f.range.0),
+            };
+            simplex.push(p);
+        }
+        let cost = Cost {
+            tune: self,
+            seen: std::cell::RefCell::new((&mut evaluations, &mut best, &mut progress)),
+        };
+        let solver = NelderMead::new(simplex)
+            .with_sd_tolerance(1e-6)
+            .map_err(|e| TuneError::Search(e.to_string()))?;
+        // Each iteration costs one to n + 2 runs: stop by the runs made.
+        let iterations = self.budget.saturating_sub(rows.len() + 1) as u64;
+        Executor::new(cost, solver)
+            .configure(|s| s.max_iters(iterations.max(1)))
+            .run()
+            .map_err(|e| TuneError::Search(e.to_string()))?;
+        Ok(Tuned {
+            best,
+            start,
+            evaluations,
+        })
+    }
+}
+
+/// The objective as argmin sees it; it also keeps the best trial.
+struct Cost<'a, P> {
+    tune: &'a Tune,
+    /// (runs made, best trial, progress callback).
+    seen: std::cell::RefCell<(&'a mut usize, &'a mut Trial, &'a mut P)>,
+}
+
+impl<P: FnMut(usize, &Trial)> CostFunction for Cost<'_, P> {
+    type Param = Vec<f64>;
+    type Output = f64;
+
+    fn cost(&self, p: &Vec<f64>) -> Result<f64, Error> {
+        let mut seen = self.seen.borrow_mut();
+        let (n, best, progress) = &mut *seen;
+        if **n >= self.tune.budget {
+            // Out of budget: a flat landscape lets the simplex converge.
+            return Ok(best.cost);
+        }
+        let trial = self.tune.trial(self.tune.gains_at(p));
+        **n += 1;
+        if trial.cost < best.cost {
+            **best = trial.clone();
+        }
+        progress(**n, best);
+        Ok(trial.cost)
+    }
+}
+
+/// A gain's search coordinate: its log on a log row.
+fn to_coordinate(f: &Field<Gains>, v: f64) -> f64 {
+    match f.scale {
+        Scale::Log => libm::log(v.max(f64::MIN_POSITIVE)),
+        Scale::Linear => v,
+    }
+}
+
+/// The gain at search coordinate `c`, clamped to its row's range (a log
+/// row's lower bound kept above zero).
+fn from_coordinate(f: &Field<Gains>, c: f64) -> f64 {
+    let (lo, hi) = f.range;
+    match f.scale {
+        Scale::Log => libm::exp(c).clamp(lo.max(1e-9), hi),
+        Scale::Linear => c.clamp(lo, hi),
+    }
+}
+
+/// `k1=…,k2=…` of the free gains, as `--gain` reads it.
+pub fn gains_arg(free: &[&str], g: &Gains) -> String {
+    free.iter()
+        .map(|n| format!("{n}={}", g.get(n).unwrap_or(f64::NAN)))
+        .collect::<Vec<_>>()
+        .join(",")
+}
