@@ -710,3 +710,91 @@ fn the_recovery_gains_have_sliders_that_reach_the_scenario() {
         after
     );
 }
+
+#[test]
+fn realism_knobs_come_from_the_table_and_a_sampled_one_says_it_needs_a_rate() {
+    let mut h = harness();
+    h.run_steps(2);
+    // Fold the plant so the realism knobs are on screen.
+    toggle(&mut h, &["Plant", "Realism"]);
+    for f in dipc::control::REALISM_FIELDS {
+        h.get_by_role_and_label(Role::CheckBox, f.label);
+    }
+    // A delay without a control rate: flagged under its slider, not run.
+    h.get_by_role_and_label(Role::CheckBox, "input delay")
+        .click();
+    h.run_steps(3);
+    assert_eq!(h.state().edited().realism.delay, Some(1e-3));
+    let reason = h.state().invalid_reason().expect("flagged").to_owned();
+    assert!(
+        reason.starts_with("delay needs a sampled controller"),
+        "{reason}"
+    );
+    let slider = h.get_by_role_and_label(Role::Slider, "input delay").rect();
+    let note = h.get_by_label(&format!("not simulated: {reason}")).rect();
+    assert!(note.top() >= slider.bottom() - 1.0 && note.top() - slider.bottom() < 12.0);
+    // The control rate on: the run takes both, and k3·T is shown beside it.
+    h.get_by_role_and_label(Role::CheckBox, "control rate")
+        .click();
+    h.run_steps(3);
+    assert!(h.state().invalid_reason().is_none());
+    let r = h.state().scenario().realism;
+    assert_eq!((r.control_rate, r.delay), (Some(1000.0), Some(1e-3)));
+    h.get_by_label("k3·T = 1.00 (brake oscillates above 1, unstable above 2)");
+    // Off again: the table's clear.
+    h.get_by_role_and_label(Role::CheckBox, "input delay")
+        .click();
+    h.run_steps(3);
+    assert_eq!(h.state().scenario().realism.delay, None);
+}
+
+/// Picks `name` in the sweep's combo box `combo` ("x axis" or "y axis").
+fn pick_axis(h: &mut Harness<'static, DipcApp>, combo: &str, name: &str) {
+    h.get_by_label(combo).click();
+    h.run_steps(2);
+    // The option (not a slider of the same name), maybe below the fold.
+    h.query_all_by_label(name)
+        .find(|n| n.accesskit_node().role() == Role::Button)
+        .unwrap_or_else(|| panic!("{name} offered"))
+        .click_accesskit();
+    h.run_steps(2);
+    // An accessibility click leaves the popup open.
+    h.key_press(egui::Key::Escape);
+    h.run_steps(2);
+}
+
+#[test]
+fn a_realism_knob_is_a_sweep_axis_and_the_k3_period_line_is_drawn() {
+    let mut h = harness();
+    h.run_steps(2);
+    h.get_by_label("Sweep").click();
+    h.run_steps(2);
+    h.get_by_label_contains("cells use the live view's realism");
+    pick_axis(&mut h, "x axis", "control_rate");
+    pick_axis(&mut h, "y axis", "k3");
+    // A 3 × 3 grid: the n fields are the axes' third drag values.
+    let axes: Vec<_> = h
+        .query_all_by_role(Role::SpinButton)
+        .filter(|n| {
+            n.value()
+                .is_some_and(|v| v.starts_with("from ") || v.starts_with("n "))
+        })
+        .collect();
+    let values: Vec<_> = axes.iter().map(|n| n.value().unwrap()).collect();
+    assert_eq!(values, ["from 500", "n 12", "from 500", "n 12"]);
+    for n in [&axes[1], &axes[3]] {
+        n.set_value_accesskit(3.0);
+    }
+    drop(axes);
+    h.run_steps(2);
+    h.get_by_label("Run sweep").click();
+    h.run_steps(2);
+    h.get_by_label("Cancel");
+    for _ in 0..2000 {
+        h.run_steps(1);
+        if h.query_by_label("Run sweep").is_some() {
+            break;
+        }
+    }
+    h.get_by_label_contains("White: k3·T = 2");
+}

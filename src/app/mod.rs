@@ -4,6 +4,7 @@
 mod camera;
 mod caption;
 mod central;
+mod chunked;
 mod consts;
 mod controls;
 mod files;

@@ -1,13 +1,17 @@
-//! The left panel: presets, the method, every parameter and gain, the
-//! realism toggles, the LQR weights and the initial state. Every slider is
-//! a row of a core field table (name, label, unit, range, scale, help), so
-//! a new parameter appears here without an edit.
+//! The left panel: presets, the method, every parameter and gain, every
+//! realism knob (a toggle and a slider, in groups), the LQR weights and the
+//! initial state. Every slider is a row of a core field table (name, label,
+//! unit, range, scale, help), so a new parameter or knob appears here
+//! without an edit.
 
 use eframe::egui;
 
 use super::scenario::{self, Preset, Scenario};
-use crate::control::{EnergyTarget, GainGroup, Gains, Realism, Strategy, GAIN_FIELDS};
-use crate::model::{Field, Scale, PARAM_FIELDS, STATE_FIELDS};
+use crate::control::{
+    Belief, EnergyTarget, GainGroup, Gains, Realism, RealismError, Strategy, GAIN_FIELDS,
+    REALISM_FIELDS,
+};
+use crate::model::{Field, Scale, FRICTION, PARAM_FIELDS, STATE_FIELDS};
 
 /// Whether the reason `why` a scenario is not simulated is about the
 /// field called `name` (core errors start with the field's name).
@@ -168,82 +172,156 @@ fn ghost_row<T>(
     changed
 }
 
-/// A realism limit behind a checkbox: the slider's row (its default is
-/// the value it starts at when switched on) and where the limit lives.
-struct Limit {
-    field: Field<f64>,
-    slot: fn(&mut Realism) -> &mut Option<f64>,
-}
-
-/// The realism limits; keys as the core's realism errors name them.
-#[rustfmt::skip]
-const LIMITS: [Limit; 3] = [
-    Limit {
-        field: crate::field!(f64, "u1_max", "u1 limit", "N", (0.5, 500.0), Log, 40.0, "saturate the cart force at ±this", |v| *v),
-        slot: |r| &mut r.u1_max,
-    },
-    Limit {
-        field: crate::field!(f64, "u2_max", "u2 limit", "N·m", (0.1, 200.0), Log, 15.0, "saturate the joint torque at ±this", |v| *v),
-        slot: |r| &mut r.u2_max,
-    },
-    Limit {
-        field: crate::field!(f64, "rail_half", "rail half-length", "m", (0.001, 5.0), Log, 0.3, "the run stops when the cart reaches an end", |v| *v),
-        slot: |r| &mut r.rail_half,
-    },
+/// The realism rows in the groups the panel shows them in, by name. A
+/// row of [`REALISM_FIELDS`] no group names is shown under "Other", so a
+/// new knob appears without an edit here.
+const REALISM_GROUPS: [(&str, &[&str]); 4] = [
+    (
+        "Actuators",
+        &["u1_max", "u2_max", "u1_noise", "u2_noise", "actuator_lag"],
+    ),
+    (
+        "Sampled control",
+        &[
+            "control_rate",
+            "delay",
+            "enc_counts",
+            "enc_cart",
+            "enc_filter",
+        ],
+    ),
+    ("Sensors", &["noise"]),
+    ("Rail", &["rail_half"]),
 ];
 
-/// An optional value behind a checkbox; returns true if either changed.
-fn toggle(ui: &mut egui::Ui, why: Option<&str>, r: &mut Realism, l: &Limit) -> bool {
-    let f = &l.field;
-    let v = (l.slot)(r);
-    let mut on = v.is_some();
-    let mut changed = ui
-        .checkbox(&mut on, f.label)
-        .on_hover_text(f.help)
-        .changed();
+/// Whether realism row `f` only acts on a sampled controller: asked of
+/// the core's own check (that knob alone, switched on, without a control
+/// rate), so the panel cannot disagree with it.
+fn needs_rate(f: &Field<Realism>) -> bool {
+    let mut r = Realism::default();
+    (f.set)(&mut r, f.default);
+    matches!(r.validate(), Err(RealismError::NeedsRate(_)))
+}
+
+/// A realism knob: a checkbox (on: the row's default; off: cleared) and,
+/// while on, its slider with the reason under it if the scenario is not
+/// simulated because of it. True if either changed.
+fn knob(ui: &mut egui::Ui, why: Option<&str>, r: &mut Realism, f: &Field<Realism>) -> bool {
+    let mut on = !(f.get)(r).is_nan();
+    let help = if needs_rate(f) {
+        format!(
+            "{} (needs a sampled controller: switch on the control rate)",
+            f.help
+        )
+    } else {
+        f.help.to_owned()
+    };
+    let changed = ui.checkbox(&mut on, f.label).on_hover_text(help).changed();
     if changed {
-        *v = on.then_some(f.default);
+        if on {
+            (f.set)(r, f.default);
+        } else {
+            r.clear(f.name);
+        }
     }
-    if let Some(x) = v.as_mut() {
-        changed |= row(ui, why, x, f);
+    // An off knob has no slider: a core error names only knobs that are on.
+    let moved = on && row(ui, why, r, f);
+    changed || moved
+}
+
+/// The noise's seed, beside its σ (the table's `set` keeps it).
+fn noise_seed(ui: &mut egui::Ui, r: &mut Realism) -> bool {
+    let Some(n) = r.noise.as_mut() else {
+        return false;
+    };
+    ui.add(egui::DragValue::new(&mut n.seed).prefix("seed "))
+        .on_hover_text("the same seed gives the same noise")
+        .changed()
+}
+
+/// k3·T of a sampled swing-up: link 1's brake θ̈1 = −k3·θ̇1 is held over a
+/// sample of T = 1/rate, so θ̇1 changes by the factor 1 − k3·T per sample
+/// (forward Euler): it alternates in sign above 1 and grows above 2.
+fn k3_period(ui: &mut egui::Ui, scn: &Scenario) {
+    let uses_k3 = scn
+        .method
+        .spec()
+        .gains
+        .iter()
+        .any(|g| g.names.contains(&"k3"));
+    let Some(rate) = scn.realism.control_rate.filter(|_| uses_k3) else {
+        return;
+    };
+    let k3t = scn.gains.k3 / rate;
+    let text = format!("k3·T = {k3t:.2} (brake oscillates above 1, unstable above 2)");
+    let v = ui.visuals();
+    let color = if k3t > 2.0 {
+        v.error_fg_color
+    } else if k3t > 1.0 {
+        v.warn_fg_color
+    } else {
+        v.weak_text_color()
+    };
+    ui.add(egui::Label::new(egui::RichText::new(text).color(color)).wrap())
+        .on_hover_text(
+            "the brake's −k3·θ̇1 is held for a sample T = 1/rate: θ̇1 changes by 1 − k3·T per sample",
+        );
+}
+
+/// A group's heading, and what the group's knobs need if it is unmet.
+fn group_heading(ui: &mut egui::Ui, heading: &str, names: &[&str], r: &Realism) {
+    ui.add_space(4.0);
+    ui.strong(heading);
+    let sampled: Vec<&str> = REALISM_FIELDS
+        .iter()
+        .filter(|f| names.contains(&f.name) && needs_rate(f))
+        .map(|f| f.label)
+        .collect();
+    if r.control_rate.is_none() && !sampled.is_empty() {
+        let note = format!("{}: only with a control rate", sampled.join(", "));
+        ui.add(egui::Label::new(egui::RichText::new(note).weak().small()).wrap());
+    }
+}
+
+/// Every realism knob, in its group; returns true if any changed.
+fn knobs(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&str>) -> bool {
+    let grouped = |f: &&Field<Realism>| REALISM_GROUPS.iter().any(|(_, g)| g.contains(&f.name));
+    let others: Vec<&str> = REALISM_FIELDS
+        .iter()
+        .filter(|f| !grouped(f))
+        .map(|f| f.name)
+        .collect();
+    let mut changed = false;
+    let groups = REALISM_GROUPS
+        .iter()
+        .copied()
+        .chain((!others.is_empty()).then_some(("Other", others.as_slice())));
+    for (heading, names) in groups {
+        group_heading(ui, heading, names, &scn.realism);
+        for name in names {
+            let Some(f) = crate::model::field::find(&REALISM_FIELDS, name) else {
+                continue;
+            };
+            changed |= knob(ui, why, &mut scn.realism, f);
+            match f.name {
+                "noise" => changed |= noise_seed(ui, &mut scn.realism),
+                "control_rate" => k3_period(ui, scn),
+                _ => {}
+            }
+        }
     }
     changed
 }
 
-/// The noise σ and the mismatch factors, as slider rows.
-#[rustfmt::skip]
-const NOISE_SIGMA: Field<f64> = crate::field!(f64, "noise", "noise σ", "m, rad", (1e-6, 0.1), Log, 1e-3, "σ on positions and angles", |v| *v);
+/// The believed masses' factor, as a slider row.
 #[rustfmt::skip]
 const MASS_FACTOR: Field<f64> = crate::field!(f64, "believe", "believed m ×", "", (0.2, 5.0), Log, 1.0, "believed mass / plant mass", |v| *v);
 
-/// Noise and model mismatch; returns true if changed.
-fn noise_and_mismatch(ui: &mut egui::Ui, r: &mut Realism, why: Option<&str>) -> bool {
+/// Model mismatch as factors on the masses; returns true if changed.
+fn mismatch(ui: &mut egui::Ui, r: &mut Realism, why: Option<&str>) -> bool {
+    ui.add_space(4.0);
+    ui.strong("Controller's model");
     let mut changed = false;
-    let mut on = r.noise.is_some();
-    if ui
-        .checkbox(&mut on, "measurement noise")
-        .on_hover_text("seeded noise on the states the controller sees (velocities 10×)")
-        .changed()
-    {
-        r.noise = on.then(|| scenario::noise(NOISE_SIGMA.default, 1));
-        changed = true;
-    }
-    if let Some(n) = r.noise.as_mut() {
-        let mut sigma = scenario::noise_sigma(n);
-        let look = Look {
-            label: NOISE_SIGMA.label,
-            help: NOISE_SIGMA.help,
-        };
-        let mut seed = n.seed;
-        let moved = slider(ui, why, &mut sigma, &NOISE_SIGMA, look);
-        let reseeded = ui
-            .add(egui::DragValue::new(&mut seed).prefix("seed "))
-            .changed();
-        if moved || reseeded {
-            *n = scenario::noise(sigma, seed);
-            changed = true;
-        }
-    }
     let mut factors = scenario::mass_factors(r);
     let mut on = factors.is_some();
     if ui
@@ -272,16 +350,20 @@ fn noise_and_mismatch(ui: &mut egui::Ui, r: &mut Realism, why: Option<&str>) -> 
     changed
 }
 
-/// Saturation, rail, noise and model mismatch; returns true if changed.
-fn realism(ui: &mut egui::Ui, r: &mut Realism, why: Option<&str>) -> bool {
+/// Width of the realism sliders (points), so that "control rate" and
+/// "input delay" fit beside theirs in the fixed-width panel.
+const REALISM_SLIDER_WIDTH: f32 = 80.0;
+
+/// Every realism knob and model mismatch; returns true if changed.
+fn realism(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&str>) -> bool {
     let mut changed = false;
     egui::CollapsingHeader::new("Realism")
         .default_open(false)
         .show(ui, |ui| {
-            for l in &LIMITS {
-                changed |= toggle(ui, why, r, l);
-            }
-            changed |= noise_and_mismatch(ui, r, why);
+            // Narrower sliders: the knobs' labels are longer than most.
+            ui.spacing_mut().slider_width = REALISM_SLIDER_WIDTH;
+            changed |= knobs(ui, scn, why);
+            changed |= mismatch(ui, &mut scn.realism, why);
         });
     changed
 }
@@ -346,8 +428,25 @@ fn plant(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&str>) -> bool {
         .default_open(true)
         .show(ui, |ui| {
             changed |= rows(ui, why, &mut scn.params, &PARAM_FIELDS, |_| true);
+            friction_note(ui, &scn.realism);
         });
     changed
+}
+
+/// Says that friction is the plant's alone: the controllers compensate
+/// only what their model holds, and a nominal model leaves friction out.
+fn friction_note(ui: &mut egui::Ui, r: &Realism) {
+    let believed = PARAM_FIELDS
+        .iter()
+        .zip(r.believe)
+        .any(|(f, b)| FRICTION.contains(&f.name) && b != Belief::Nominal);
+    let note = if believed {
+        "The controller's model holds friction as believed (model mismatch)."
+    } else {
+        "Friction acts on the plant only: the controller's model leaves it out."
+    };
+    ui.add(egui::Label::new(egui::RichText::new(note).weak().small()).wrap())
+        .on_hover_text(format!("friction rows: {}", FRICTION.join(", ")));
 }
 
 /// Whether a gain is an LQR weight (every method shares them).
@@ -391,7 +490,7 @@ pub fn show(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&str>) -> bool {
     changed |= plant(ui, scn, why);
     // Each method shows its own gains only.
     changed |= method_gains(ui, scn, why);
-    changed |= realism(ui, &mut scn.realism, why);
+    changed |= realism(ui, scn, why);
     changed |= lqr_and_start(ui, scn, why);
     // Also at the end (nothing above moves), for reasons without a field.
     if let Some(w) = why {
@@ -414,5 +513,29 @@ mod tests {
         ));
         assert!(!about("k3 must be positive, got 0", "k"));
         assert!(!about("believed model: m2 must be positive", "m2"));
+    }
+
+    #[test]
+    fn sampled_only_knobs_are_told_apart_by_the_cores_check() {
+        let sampled: Vec<&str> = REALISM_FIELDS
+            .iter()
+            .filter(|f| needs_rate(f))
+            .map(|f| f.name)
+            .collect();
+        assert_eq!(
+            sampled,
+            [
+                "delay",
+                "actuator_lag",
+                "enc_counts",
+                "enc_cart",
+                "enc_filter"
+            ]
+        );
+        // Every knob has its group (none falls to "Other" today).
+        for f in &REALISM_FIELDS {
+            let n = REALISM_GROUPS.iter().filter(|(_, g)| g.contains(&f.name));
+            assert_eq!(n.count(), 1, "{}", f.name);
+        }
     }
 }

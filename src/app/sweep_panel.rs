@@ -5,21 +5,14 @@
 
 use eframe::egui;
 
-use crate::control::GAIN_FIELDS;
+use crate::control::{GAIN_FIELDS, REALISM_FIELDS};
+use crate::model::field::find;
 use crate::model::{State, PARAM_FIELDS};
 use crate::sim::basin::StartBox;
 use crate::sim::sweep::{self, Axis, Cell};
 
+use super::chunked;
 use super::scenario::Scenario;
-
-/// Wall time spent on cells per frame (s): at least this, so frames keep
-/// coming on a fast display …
-const FRAME_BUDGET_S: f64 = 0.012;
-/// … and up to this share of a slow frame (a software-rendered page at a few
-/// frames per second would otherwise take minutes), capped at 0.1 s so input
-/// stays responsive.
-const SLOW_FRAME_SHARE: f64 = 0.6;
-const MAX_BUDGET_S: f64 = 0.1;
 
 /// The metric the heat map shows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -64,8 +57,9 @@ impl Metric {
 }
 
 /// What an axis can sweep: the method's own gains, the LQR weights, the
-/// physical parameters (not l2, which only draws) and the initial state,
-/// all read from the core's tables.
+/// physical parameters (not l2, which only draws), every realism knob (an
+/// axis switches it on at each cell's value) and the initial state, all
+/// read from the core's tables.
 fn axis_names(scn: &Scenario) -> Vec<&'static str> {
     let own = scn
         .method
@@ -78,7 +72,12 @@ fn axis_names(scn: &Scenario) -> Vec<&'static str> {
         .map(|f| f.name)
         .filter(|n| n.starts_with("q_") || n.starts_with("r_"));
     let plant = PARAM_FIELDS.iter().map(|f| f.name).filter(|n| *n != "l2");
-    own.chain(lqr).chain(plant).chain(State::NAMES).collect()
+    let realism = REALISM_FIELDS.iter().map(|f| f.name);
+    own.chain(lqr)
+        .chain(plant)
+        .chain(realism)
+        .chain(State::NAMES)
+        .collect()
 }
 
 /// Simulated time per cell (s), as `dipc sweep`'s default.
@@ -118,7 +117,8 @@ impl Default for SweepPanel {
 }
 
 /// A new axis's range: the basin's recovery box for an initial-state
-/// component (angles all round), ½× … 2× the scenario's value otherwise.
+/// component (angles all round), ½× … 2× the scenario's value otherwise
+/// (of the value a realism knob takes when switched on, if it is off).
 fn default_range(scn: &Scenario, name: &str) -> (f64, f64) {
     let b = StartBox::default();
     let half = match name {
@@ -129,6 +129,10 @@ fn default_range(scn: &Scenario, name: &str) -> (f64, f64) {
         "th2dot0" => b.th2d,
         _ => {
             let v = scn.get(name).unwrap_or(1.0);
+            let v = match find(&REALISM_FIELDS, name) {
+                Some(f) if v.is_nan() => f.default,
+                _ => v,
+            };
             return (0.5 * v, 2.0 * v);
         }
     };
@@ -175,13 +179,12 @@ impl SweepPanel {
     /// duration (s).
     fn work(&mut self, frame_dt: f64) {
         let Some(base) = self.base else { return };
-        let budget = (SLOW_FRAME_SHARE * frame_dt).clamp(FRAME_BUDGET_S, MAX_BUDGET_S);
-        let t0 = web_time_now();
-        while self.next < self.total() && web_time_now() - t0 < budget {
+        chunked::within_budget(frame_dt, || {
             let (i, j) = (self.next % self.x.n, self.next / self.x.n);
             self.cells.push(sweep::cell(&base, &self.x, i, &self.y, j));
             self.next += 1;
-        }
+            self.next < self.total()
+        });
     }
 
     /// Runs this frame's share of the cells (whether the panel is open or
@@ -196,10 +199,15 @@ impl SweepPanel {
     /// The panel's contents; returns the scenario to load into the live
     /// view, if a cell was clicked.
     pub fn ui(&mut self, ui: &mut egui::Ui, scn: &Scenario) -> Option<Scenario> {
-        ui.label(format!(
-            "Controller: {} (as in the live view; switch it there to compare)",
-            scn.method.as_str()
-        ));
+        ui.add(
+            egui::Label::new(format!(
+                "Controller: {} (as in the live view; switch it there to compare). \
+                 The cells use the live view's realism; a realism axis switches \
+                 its knob on at each cell's value.",
+                scn.method.as_str()
+            ))
+            .wrap(),
+        );
         axis_ui(ui, "x", &mut self.x, scn);
         axis_ui(ui, "y", &mut self.y, scn);
         ui.horizontal_wrapped(|ui| {
@@ -291,14 +299,20 @@ impl SweepPanel {
                 color(*v),
             );
         }
+        let lines = self.k3_period_lines(&painter, rect);
         colour_bar(ui, lo, hi, &color);
         ui.label(format!(
-            "{}: {:.3} (blue) … {:.3} (red); grey: failed or no hand-over. x: {}, y: {} (up).",
+            "{}: {:.3} (blue) … {:.3} (red); grey: failed or no hand-over. x: {}, y: {} (up).{}",
             self.metric.label(),
             lo,
             hi,
             self.x.name,
-            self.y.name
+            self.y.name,
+            if lines {
+                " White: k3·T = 2 (a sampled brake is unstable above it), dashed: k3·T = 1 (it oscillates above)."
+            } else {
+                ""
+            }
         ));
         let pos = resp.hover_pos()?;
         let i = (((pos.x - rect.left()) / cw) as usize).min(self.x.n - 1);
@@ -317,14 +331,124 @@ impl SweepPanel {
         if resp.clicked() {
             let mut out = *scn;
             for (name, v) in [(&self.x.name, cell.x), (&self.y.name, cell.y)] {
-                if out.gains.set(name, v).is_err() {
-                    let _ = out.params.set(name, v);
-                }
+                // The names are axis_names', all known to the scenario.
+                let _ = out.set(name, v);
             }
             return Some(out);
         }
         None
     }
+}
+
+impl SweepPanel {
+    /// Over a control_rate × k3 map (either way round), the lines
+    /// k3·T = 2 and, dashed, k3·T = 1 (T = 1/rate), clipped to the map:
+    /// a brake −k3·θ̇1 held for a sample changes θ̇1 by 1 − k3·T, so above
+    /// them it oscillates and then diverges. True if either shows.
+    fn k3_period_lines(&self, painter: &egui::Painter, map: egui::Rect) -> bool {
+        let (x, y) = (self.x.name.as_str(), self.y.name.as_str());
+        // The line k3·T = c as y of x on this map.
+        let y_of: fn(f64, f64) -> f64 = match (x, y) {
+            ("control_rate", "k3") => |x, c| c * x,
+            ("k3", "control_rate") => |x, c| x / c,
+            _ => return false,
+        };
+        let (Some(sx), Some(sy)) = (
+            Screen::of(&self.x, map.width()),
+            Screen::of(&self.y, map.height()),
+        ) else {
+            return false;
+        };
+        let at = |vx: f64, vy: f64| egui::pos2(map.left() + sx.pos(vx), map.bottom() - sy.pos(vy));
+        let (left, right) = (sx.value(0.0), sx.value(map.width()));
+        let white = egui::Color32::WHITE;
+        let mut drawn = false;
+        for (c, dashed) in [(2.0, false), (1.0, true)] {
+            let ends = (at(left, y_of(left, c)), at(right, y_of(right, c)));
+            let Some((a, b)) = clip(ends.0, ends.1, map) else {
+                continue;
+            };
+            if dashed {
+                painter.extend(egui::Shape::dashed_line(&[a, b], (1.5, white), 6.0, 4.0));
+            } else {
+                painter.line_segment([a, b], (2.0, white));
+            }
+            line_label(painter, map, a.lerp(b, 0.5), &format!("k3·T = {c}"));
+            drawn = true;
+        }
+        drawn
+    }
+}
+
+/// A small label on a dark box centred at `at`, moved inside `map`.
+fn line_label(painter: &egui::Painter, map: egui::Rect, at: egui::Pos2, text: &str) {
+    let white = egui::Color32::WHITE;
+    let galley = painter.layout_no_wrap(text.to_owned(), egui::FontId::proportional(11.0), white);
+    let r = egui::Align2::CENTER_CENTER.anchor_size(at, galley.size());
+    let shift = egui::vec2(
+        (map.left() - r.left()).max(0.0) + (map.right() - r.right()).min(0.0),
+        (map.top() - r.top()).max(0.0) + (map.bottom() - r.bottom()).min(0.0),
+    );
+    let r = r.translate(shift);
+    painter.rect_filled(r.expand(2.0), 2.0, egui::Color32::from_black_alpha(160));
+    painter.galley(r.min, galley, white);
+}
+
+/// How an axis's values map to points along the map (from its low edge):
+/// each cell is centred on its value, as the cells are drawn.
+#[derive(Clone, Copy)]
+struct Screen {
+    from: f64,
+    /// Value per point.
+    per_point: f64,
+    /// Points from the edge to the first cell's centre.
+    half_cell: f64,
+}
+
+impl Screen {
+    /// None for an axis of one value or of an empty range.
+    fn of(a: &Axis, len: f32) -> Option<Screen> {
+        let cell = f64::from(len) / a.n as f64;
+        let step = (a.to - a.from) / (a.n as f64 - 1.0);
+        (a.n > 1 && step != 0.0 && step.is_finite()).then_some(Screen {
+            from: a.from,
+            per_point: step / cell,
+            half_cell: 0.5 * cell,
+        })
+    }
+
+    /// Points from the low edge to value v.
+    fn pos(self, v: f64) -> f32 {
+        (self.half_cell + (v - self.from) / self.per_point) as f32
+    }
+
+    /// The value `p` points from the low edge.
+    fn value(self, p: f32) -> f64 {
+        self.from + (f64::from(p) - self.half_cell) * self.per_point
+    }
+}
+
+/// The part of the segment a–b inside `r` (Liang–Barsky), if any.
+fn clip(a: egui::Pos2, b: egui::Pos2, r: egui::Rect) -> Option<(egui::Pos2, egui::Pos2)> {
+    let d = b - a;
+    let (mut t0, mut t1) = (0.0_f32, 1.0_f32);
+    for (p, q) in [
+        (-d.x, a.x - r.left()),
+        (d.x, r.right() - a.x),
+        (-d.y, a.y - r.top()),
+        (d.y, r.bottom() - a.y),
+    ] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return None;
+            }
+        } else if p < 0.0 {
+            t0 = t0.max(q / p);
+        } else {
+            t1 = t1.min(q / p);
+        }
+    }
+    (t0 <= t1).then(|| (a + d * t0, a + d * t1))
 }
 
 /// Room for the heat map's tick labels (points): left of it and below;
@@ -429,18 +553,60 @@ impl SweepPanel {
     }
 }
 
-/// Seconds from a monotonic clock that also works in the browser.
-fn web_time_now() -> f64 {
-    #[cfg(target_arch = "wasm32")]
-    {
-        js_sys::Date::now() / 1e3
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn axis(name: &str, from: f64, to: f64, n: usize) -> Axis {
+        Axis {
+            name: name.into(),
+            from,
+            to,
+            n,
+        }
     }
-    #[cfg(not(target_arch = "wasm32"))]
-    {
-        use std::sync::OnceLock;
-        static T0: OnceLock<std::time::Instant> = OnceLock::new();
-        T0.get_or_init(std::time::Instant::now)
-            .elapsed()
-            .as_secs_f64()
+
+    #[test]
+    fn every_realism_knob_is_an_axis_ranged_about_its_on_value() {
+        let scn = Scenario::default();
+        let names = axis_names(&scn);
+        for f in &REALISM_FIELDS {
+            assert!(names.contains(&f.name), "{}", f.name);
+            assert!(scn.get(f.name).unwrap().is_nan(), "{} is off", f.name);
+            assert_eq!(
+                default_range(&scn, f.name),
+                (0.5 * f.default, 2.0 * f.default)
+            );
+        }
+        let mut on = scn;
+        on.set("control_rate", 400.0).unwrap();
+        assert_eq!(default_range(&on, "control_rate"), (200.0, 800.0));
+    }
+
+    #[test]
+    fn the_screen_map_centres_each_cell_on_its_value() {
+        let a = axis("k3", 100.0, 1200.0, 12);
+        let s = Screen::of(&a, 240.0).unwrap();
+        for i in 0..a.n {
+            let centre = (i as f32 + 0.5) * 20.0;
+            assert!((s.pos(a.value(i)) - centre).abs() < 1e-3, "cell {i}");
+            assert!((s.value(centre) - a.value(i)).abs() < 1e-9);
+        }
+        assert!(Screen::of(&axis("k3", 1.0, 1.0, 5), 100.0).is_none());
+        assert!(Screen::of(&axis("k3", 1.0, 2.0, 1), 100.0).is_none());
+    }
+
+    #[test]
+    fn lines_are_clipped_to_the_map() {
+        let r = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(10.0, 10.0));
+        let (a, b) = clip(egui::pos2(-10.0, 5.0), egui::pos2(20.0, 5.0), r).unwrap();
+        assert_eq!((a, b), (egui::pos2(0.0, 5.0), egui::pos2(10.0, 5.0)));
+        let (a, b) = clip(egui::pos2(-5.0, 15.0), egui::pos2(15.0, -5.0), r).unwrap();
+        assert!((a - egui::pos2(0.0, 10.0)).length() < 1e-5, "{a:?}");
+        assert!((b - egui::pos2(10.0, 0.0)).length() < 1e-5, "{b:?}");
+        assert_eq!(
+            clip(egui::pos2(-5.0, 20.0), egui::pos2(20.0, 30.0), r),
+            None
+        );
     }
 }
