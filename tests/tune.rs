@@ -23,6 +23,7 @@ fn tune(budget: usize) -> Tune {
         },
         objective: Objective::TLqr,
         budget,
+        seed: 1,
     }
 }
 
@@ -32,7 +33,11 @@ fn tuned_gains_meet_limits_the_paper_gains_break() {
     let mut calls = 0;
     let r = t.run(|n, _| calls = n).unwrap();
     assert!(!r.start.feasible, "the paper's gains already meet 30 N");
-    assert!(r.best.feasible, "no feasible gains in 400 runs: {:?}", r.best.cost);
+    assert!(
+        r.best.feasible,
+        "no feasible gains in 400 runs: {:?}",
+        r.best.cost
+    );
     assert!(r.evaluations <= 400 && calls == r.evaluations);
     // Re-run from the printed gains alone, as `dipc simulate --gain` would.
     let mut scn = base();
@@ -40,11 +45,17 @@ fn tuned_gains_meet_limits_the_paper_gains_break() {
         let (k, v) = item.split_once('=').unwrap();
         scn.gains.set(k, v.parse().unwrap()).unwrap();
     }
-    assert_eq!(scn.gains, r.best.gains, "the gains string reads back exactly");
+    assert_eq!(
+        scn.gains, r.best.gains,
+        "the gains string reads back exactly"
+    );
     let again = t.trial(scn.gains);
     let m = again.metrics.unwrap();
     assert!(again.feasible && m.stabilised());
-    assert!(m.max_abs_u1 <= 30.0 && m.max_abs_u2 <= 10.0 && m.max_abs_x <= 0.3, "{m:?}");
+    assert!(
+        m.max_abs_u1 <= 30.0 && m.max_abs_u2 <= 10.0 && m.max_abs_x <= 0.3,
+        "{m:?}"
+    );
 }
 
 #[test]

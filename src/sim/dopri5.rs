@@ -3,6 +3,39 @@
 //!
 //! Generic over the state size; no allocation per step. All powers go
 //! through `libm` so the step sequence is identical on every target.
+//!
+//! [`Options`], [`Dense`], [`Step`] and the event locator are shared with
+//! the higher-order [`super::dop853`], chosen by [`Options::method`].
+
+/// Which adaptive Runge–Kutta pair advances the state.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Method {
+    /// Dormand–Prince 5(4), 4th-order dense output: cheapest per step, the
+    /// default (every committed result is computed with it).
+    #[default]
+    Dopri5,
+    /// Dormand–Prince 8(5,3), 7th-order dense output
+    /// ([`super::dop853::Dop853`]): fewer evaluations at tight tolerances.
+    Dop853,
+}
+
+impl Method {
+    /// Every pair, the default first.
+    pub const ALL: [Method; 2] = [Method::Dopri5, Method::Dop853];
+
+    /// Its name on the CLI (`--solver`) and in the JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Dopri5 => "dopri5",
+            Method::Dop853 => "dop853",
+        }
+    }
+
+    /// The pair called `name`.
+    pub fn parse(name: &str) -> Option<Method> {
+        Self::ALL.into_iter().find(|m| m.name() == name)
+    }
+}
 
 /// Solver settings. Every field has a documented default.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -19,6 +52,9 @@ pub struct Options {
     /// an extremely stiff set (say k3 = 1e12) stops with a message instead
     /// of running for hours. Default: no limit.
     pub max_steps: Option<u64>,
+    /// The Runge–Kutta pair (used by [`crate::sim::Simulation`]; the solver
+    /// types themselves ignore it). Default [`Method::Dopri5`].
+    pub method: Method,
 }
 
 impl Default for Options {
@@ -29,6 +65,7 @@ impl Default for Options {
             h_max: 0.05,
             h_min: 1e-12,
             max_steps: None,
+            method: Method::Dopri5,
         }
     }
 }
@@ -98,23 +135,52 @@ pub struct Stats {
     pub evaluations: u64,
 }
 
-/// The continuous extension of one accepted step, valid on [t0, t0 + h].
+/// The continuous extension of one accepted step, valid on [t0, t0 + h]:
+/// either solver's interpolant, so event location, grid rows and metrics
+/// read one type whichever [`Method`] ran.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Dense<const N: usize> {
     /// The step's start (s).
     pub t0: f64,
     /// The step's length (s).
     pub h: f64,
-    rc: [[f64; N]; 5],
+    poly: Poly<N>,
+}
+
+/// Coefficients in Hairer's nested form (CONTD5 / CONTD8), θ = (t − t0)/h.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Poly<const N: usize> {
+    /// DOPRI5: Shampine's quartic.
+    Quartic([[f64; N]; 5]),
+    /// DOP853: Dormand & Prince's degree-7 polynomial.
+    Septic([[f64; N]; 8]),
 }
 
 impl<const N: usize> Dense<N> {
+    /// DOP853's interpolant from its eight coefficient rows.
+    pub(crate) fn septic(t0: f64, h: f64, rc: [[f64; N]; 8]) -> Self {
+        Self {
+            t0,
+            h,
+            poly: Poly::Septic(rc),
+        }
+    }
+
     /// The end of the interval.
     pub fn t1(&self) -> f64 {
         self.t0 + self.h
     }
 
-    /// The interpolated state at `t` (4th order, exact at both ends).
+    /// The interpolant's order (4 for DOPRI5, 7 for DOP853), for reports
+    /// and tests that check which solver produced a step.
+    pub fn order(&self) -> u32 {
+        match self.poly {
+            Poly::Quartic(_) => 4,
+            Poly::Septic(_) => 7,
+        }
+    }
+
+    /// The interpolated state at `t` (exact at both ends up to rounding).
     pub fn eval(&self, t: f64) -> [f64; N] {
         let th = if self.h == 0.0 {
             0.0
@@ -122,10 +188,15 @@ impl<const N: usize> Dense<N> {
             (t - self.t0) / self.h
         };
         let th1 = 1.0 - th;
-        let rc = &self.rc;
-        std::array::from_fn(|i| {
-            rc[0][i] + th * (rc[1][i] + th1 * (rc[2][i] + th * (rc[3][i] + th1 * rc[4][i])))
-        })
+        match &self.poly {
+            Poly::Quartic(rc) => std::array::from_fn(|i| {
+                rc[0][i] + th * (rc[1][i] + th1 * (rc[2][i] + th * (rc[3][i] + th1 * rc[4][i])))
+            }),
+            Poly::Septic(rc) => std::array::from_fn(|i| {
+                let par = rc[4][i] + th * (rc[5][i] + th1 * (rc[6][i] + th * rc[7][i]));
+                rc[0][i] + th * (rc[1][i] + th1 * (rc[2][i] + th * (rc[3][i] + th1 * par)))
+            }),
+        }
     }
 }
 
@@ -208,8 +279,9 @@ pub struct Dopri5<const N: usize> {
     pub stats: Stats,
 }
 
+/// y + h·Σ cⱼ·kⱼ, the stage and update sums of both solvers.
 #[inline]
-fn axpy<const N: usize>(y: &[f64; N], h: f64, terms: &[(f64, &[f64; N])]) -> [f64; N] {
+pub(crate) fn axpy<const N: usize>(y: &[f64; N], h: f64, terms: &[(f64, &[f64; N])]) -> [f64; N] {
     std::array::from_fn(|i| {
         let mut acc = 0.0;
         for (c, k) in terms {
@@ -217,6 +289,56 @@ fn axpy<const N: usize>(y: &[f64; N], h: f64, terms: &[(f64, &[f64; N])]) -> [f6
         }
         y[i] + h * acc
     })
+}
+
+/// The error scale of each component: atol + rtol·max(|a|, |b|).
+pub(crate) fn weights<const N: usize>(opts: &Options, a: &[f64; N], b: &[f64; N]) -> [f64; N] {
+    std::array::from_fn(|i| opts.atol + opts.rtol * a[i].abs().max(b[i].abs()))
+}
+
+/// The root-mean-square of v/w.
+fn norm<const N: usize>(v: &[f64; N], w: &[f64; N]) -> f64 {
+    let mut s = 0.0;
+    for i in 0..N {
+        let r = v[i] / w[i];
+        s += r * r;
+    }
+    libm::sqrt(s / N as f64)
+}
+
+/// Hairer's starting step (HINIT) from the size of y, f0 = f(t, y) and a
+/// trial f': h such that h^order·max(‖f0‖, ‖f'‖) = 0.01, where
+/// `inv_order` = 1/order. Costs one evaluation, counted in `stats`.
+pub(crate) fn initial_step<const N: usize, F: FnMut(f64, &[f64; N]) -> [f64; N]>(
+    f: &mut F,
+    t: f64,
+    y: &[f64; N],
+    f0: &[f64; N],
+    opts: &Options,
+    inv_order: f64,
+    stats: &mut Stats,
+) -> f64 {
+    let w = weights(opts, y, y);
+    let d0 = norm(y, &w);
+    let d1 = norm(f0, &w);
+    let mut h0 = if d0 < 1e-5 || d1 < 1e-5 {
+        1e-6
+    } else {
+        0.01 * d0 / d1
+    };
+    h0 = h0.min(opts.h_max);
+    let y1 = axpy(y, h0, &[(1.0, f0)]);
+    let f1 = f(t + h0, &y1);
+    stats.evaluations += 1;
+    let df: [f64; N] = std::array::from_fn(|i| f1[i] - f0[i]);
+    let d2 = norm(&df, &w) / h0;
+    let big = d1.max(d2);
+    let h1 = if big <= 1e-15 {
+        (h0 * 1e-3).max(1e-6)
+    } else {
+        libm::pow(0.01 / big, inv_order)
+    };
+    (100.0 * h0).min(h1).min(opts.h_max)
 }
 
 impl<const N: usize> Dopri5<N> {
@@ -255,41 +377,20 @@ impl<const N: usize> Dopri5<N> {
     }
 
     fn weights(&self, a: &[f64; N], b: &[f64; N]) -> [f64; N] {
-        std::array::from_fn(|i| self.opts.atol + self.opts.rtol * a[i].abs().max(b[i].abs()))
+        weights(&self.opts, a, b)
     }
 
-    fn norm(v: &[f64; N], w: &[f64; N]) -> f64 {
-        let mut s = 0.0;
-        for i in 0..N {
-            let r = v[i] / w[i];
-            s += r * r;
-        }
-        libm::sqrt(s / N as f64)
-    }
-
-    /// Hairer's starting step: from the size of y, f and a trial f'.
+    /// Hairer's starting step for a 5th-order method.
     fn initial_step<F: FnMut(f64, &[f64; N]) -> [f64; N]>(&mut self, f: &mut F) -> f64 {
-        let w = self.weights(&self.y, &self.y);
-        let d0 = Self::norm(&self.y, &w);
-        let d1 = Self::norm(&self.k1, &w);
-        let mut h0 = if d0 < 1e-5 || d1 < 1e-5 {
-            1e-6
-        } else {
-            0.01 * d0 / d1
-        };
-        h0 = h0.min(self.opts.h_max);
-        let y1 = axpy(&self.y, h0, &[(1.0, &self.k1)]);
-        let f1 = f(self.t + h0, &y1);
-        self.stats.evaluations += 1;
-        let df: [f64; N] = std::array::from_fn(|i| f1[i] - self.k1[i]);
-        let d2 = Self::norm(&df, &w) / h0;
-        let big = d1.max(d2);
-        let h1 = if big <= 1e-15 {
-            (h0 * 1e-3).max(1e-6)
-        } else {
-            libm::pow(0.01 / big, 0.2)
-        };
-        (100.0 * h0).min(h1).min(self.opts.h_max)
+        initial_step(
+            f,
+            self.t,
+            &self.y,
+            &self.k1,
+            &self.opts,
+            0.2,
+            &mut self.stats,
+        )
     }
 
     /// Takes one accepted step, ending no later than `t_stop`.
@@ -352,7 +453,7 @@ impl<const N: usize> Dopri5<N> {
             let errv: [f64; N] = std::array::from_fn(|i| {
                 h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i])
             });
-            let err = Self::norm(&errv, &self.weights(y, &y7));
+            let err = norm(&errv, &self.weights(y, &y7));
             if !err.is_finite() {
                 // A stage left the domain (overflow, NaN): shrink hard and retry.
                 self.stats.rejected += 1;
@@ -393,7 +494,11 @@ impl<const N: usize> Dopri5<N> {
                     y0: *y,
                     t1,
                     y1: y7,
-                    dense: Dense { t0: t, h, rc },
+                    dense: Dense {
+                        t0: t,
+                        h,
+                        poly: Poly::Quartic(rc),
+                    },
                 };
                 self.stats.accepted += 1;
                 self.t = t1;

@@ -76,7 +76,7 @@ pub fn scenario(s: &Scenario) -> Map<String, Value> {
     let opts = &s.solver;
     o.insert(
         "solver".into(),
-        json!({"rtol": num(opts.rtol), "atol": num(opts.atol), "h_max": num(opts.h_max),
+        json!({"method": opts.method.name(), "rtol": num(opts.rtol), "atol": num(opts.atol), "h_max": num(opts.h_max),
                "h_min": num(opts.h_min), "max_steps": opts.max_steps}),
     );
     o.insert("t_end".into(), num(s.t_end));

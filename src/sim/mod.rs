@@ -3,10 +3,12 @@
 
 pub mod basin;
 pub mod csv;
+pub mod dop853;
 pub mod dopri5;
 pub mod json;
 pub mod metrics;
 pub mod rk4;
+pub mod robustness;
 pub mod run;
 mod scenario;
 mod simulation;
@@ -14,7 +16,8 @@ pub mod sweep;
 mod trace;
 pub mod tune;
 
-pub use dopri5::{Dense, Options, SolveError, Stats};
+pub use dop853::Dop853;
+pub use dopri5::{Dense, Method, Options, SolveError, Stats};
 pub use metrics::Metrics;
 pub use scenario::{Preset, Run, Scenario, ScenarioError};
 pub use simulation::{SimError, Simulation, StepInfo};

@@ -1,10 +1,12 @@
-//! A plant coupled to a controller, advanced by the adaptive solver with the
-//! controller's mode switches located as events.
+//! A plant coupled to a controller, advanced by the adaptive solver
+//! ([`Options::method`]) with the controller's mode switches located as
+//! events.
 
 use crate::control::{Controller, Output, MAX_GUARDS};
 use crate::model::{dynamics, energy, ParamError, Params, State, Terms};
 
-use super::dopri5::{self, Dense, Dopri5, Options, SolveError};
+use super::dop853::Dop853;
+use super::dopri5::{self, Dense, Dopri5, Method, Options, SolveError, Step};
 use super::Sample;
 
 /// Why a simulation could not start or go on.
@@ -76,12 +78,56 @@ pub struct StepInfo {
     pub mode_changed: bool,
 }
 
+/// The adaptive solver [`Options::method`] chose. Both hand back the same
+/// [`Step`] (with its [`Dense`] output), so everything downstream is shared.
+#[derive(Clone, Debug)]
+enum Solver {
+    /// The default.
+    Dopri5(Dopri5<6>),
+    /// For tight tolerances.
+    Dop853(Dop853<6>),
+}
+
+impl Solver {
+    fn new(y0: [f64; 6], opts: Options) -> Result<Self, SolveError> {
+        Ok(match opts.method {
+            Method::Dopri5 => Self::Dopri5(Dopri5::new(0.0, y0, opts)?),
+            Method::Dop853 => Self::Dop853(Dop853::new(0.0, y0, opts)?),
+        })
+    }
+
+    fn step<F: FnMut(f64, &[f64; 6]) -> [f64; 6]>(
+        &mut self,
+        f: &mut F,
+        t_stop: f64,
+    ) -> Result<Step<6>, SolveError> {
+        match self {
+            Self::Dopri5(s) => s.step(f, t_stop),
+            Self::Dop853(s) => s.step(f, t_stop),
+        }
+    }
+
+    fn restart(&mut self, t: f64, y: [f64; 6]) {
+        match self {
+            Self::Dopri5(s) => s.restart(t, y),
+            Self::Dop853(s) => s.restart(t, y),
+        }
+    }
+
+    fn stats(&self) -> dopri5::Stats {
+        match self {
+            Self::Dopri5(s) => s.stats,
+            Self::Dop853(s) => s.stats,
+        }
+    }
+}
+
 /// Plant + controller + solver. The controller is evaluated at every stage.
 #[derive(Clone, Debug)]
 pub struct Simulation<C: Controller> {
     params: Params,
     controller: C,
-    solver: Dopri5<6>,
+    solver: Solver,
     state: State,
     /// Time resolution of located events (s).
     event_tol: f64,
@@ -103,7 +149,7 @@ impl<C: Controller> Simulation<C> {
         if !initial.is_finite() {
             return Err(SimError::InitialState);
         }
-        let solver = Dopri5::new(0.0, initial.to_array(), opts)?;
+        let solver = Solver::new(initial.to_array(), opts)?;
         controller.start(0.0, &initial);
         Ok(Self {
             params,
@@ -155,7 +201,7 @@ impl<C: Controller> Simulation<C> {
 
     /// The solver's step and evaluation counters.
     pub fn stats(&self) -> dopri5::Stats {
-        self.solver.stats
+        self.solver.stats()
     }
 
     /// The controller's output at the current instant.

@@ -10,8 +10,12 @@
 //! clamped to its row's range; a limit is a penalty on its overshoot, and a
 //! run that does not stabilise costs more than any run that does.
 
+use std::cell::RefCell;
+
 use argmin::core::{CostFunction, Error, Executor};
 use argmin::solver::neldermead::NelderMead;
+use rand_chacha::rand_core::{RngCore, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 
 use super::run::{run, Rows};
 use super::{Metrics, Scenario};
@@ -50,6 +54,16 @@ impl Objective {
             Objective::PeakU1 => "max_abs_u1",
         }
     }
+
+    /// One line on what it measures, for `--help`.
+    pub fn help(self) -> &'static str {
+        match self {
+            Objective::TLqr => "when LQR first takes over (s)",
+            Objective::TStab => "since when the state stays near the upright (s)",
+            Objective::Energy => "the actuators' work over the run, ∫ |u1·ẋ| + |u2·θ̇1| dt (J)",
+            Objective::PeakU1 => "the true peak |u1| (N)",
+        }
+    }
 }
 
 /// The rig's limits on the true peaks; `None`: unlimited.
@@ -76,6 +90,10 @@ pub struct Tune {
     pub objective: Objective,
     /// Runs allowed (the search stops at the first iteration past it).
     pub budget: usize,
+    /// Draws each simplex step's sign and length (½ to 1 of the default):
+    /// different seeds explore different neighbourhoods, the same seed
+    /// gives the same search.
+    pub seed: u64,
 }
 
 /// Why a search could not start.
@@ -105,7 +123,7 @@ pub struct Trial {
     pub gains: Gains,
     /// Its cost (lower is better; feasible runs cost their objective).
     pub cost: f64,
-    /// Stabilised within the limits.
+    /// Settled ([`SETTLED_FOR`] before the horizon) within the limits.
     pub feasible: bool,
     /// The run's metrics (`None` if it could not start).
     pub metrics: Option<Metrics>,
@@ -128,6 +146,18 @@ pub struct Tuned {
 const OVERSHOOT: f64 = 100.0;
 /// Added to a run that does not stabilise (more than any horizon's time).
 const UNSTABLE: f64 = 1e4;
+/// How long (s) before the horizon a run must have settled to count as
+/// stabilised: a run that reaches the metrics' tolerance only at its last
+/// sample would pass or fail a re-run on a rounding.
+pub const SETTLED_FOR: f64 = 0.5;
+/// A simplex whose costs differ by less than this (s, J or N: a
+/// millisecond of t_lqr) has converged, and the search starts again
+/// around its best point with the budget left.
+const SD_TOLERANCE: f64 = 1e-3;
+/// Independent searches the budget is split between.
+const STARTS: usize = 4;
+/// Spreads the searches' seeds (an odd 64-bit constant, the golden ratio's).
+const SEED_STRIDE: u64 = 0x9e37_79b9_7f4a_7c15;
 
 impl Tune {
     /// The table rows of the free gains.
@@ -194,7 +224,7 @@ impl Tune {
         let overshoot = over(m.max_abs_u1, self.limits.u1)
             + over(m.max_abs_u2, self.limits.u2)
             + over(m.max_abs_x, self.limits.x);
-        let stable = ok && m.stabilised();
+        let stable = ok && m.stable_since.is_some_and(|t| t <= scn.t_end - SETTLED_FOR);
         let value = match self.objective {
             Objective::TLqr => m.t_lqr.unwrap_or(scn.t_end),
             Objective::TStab => m.stable_since.unwrap_or(scn.t_end),
@@ -218,46 +248,104 @@ impl Tune {
             .map(|f| to_coordinate(f, (f.get)(&self.base.gains)))
             .collect();
         let start = self.trial(self.base.gains);
-        let mut best = start.clone();
-        let mut evaluations = 1;
-        progress(evaluations, &best);
-        // The first simplex: the start and one step along each coordinate
-        // (a factor 2 on log rows, a tenth of the range on linear ones).
-        let mut simplex = vec![start_point.clone()];
+        progress(1, &start);
+        let seen = RefCell::new(Seen {
+            evaluations: 1,
+            limit: 1,
+            best: start.clone(),
+            local: start.clone(),
+            progress,
+        });
+        // Nelder–Mead finds a local minimum, and from the paper's gains
+        // under tight limits that is often an infeasible one (one limit
+        // traded for another): the budget is split between STARTS searches
+        // from the start, each with its own random first simplex. Within
+        // one, a converged simplex starts again around that search's best
+        // point if feasible, else from the start, with the runs left.
+        for k in 0..STARTS {
+            let mut rng =
+                ChaCha8Rng::seed_from_u64(self.seed ^ (k as u64).wrapping_mul(SEED_STRIDE));
+            {
+                let mut seen = seen.borrow_mut();
+                let left = self.budget.saturating_sub(seen.evaluations);
+                seen.limit = seen.evaluations + left / (STARTS - k);
+                seen.local = start.clone();
+            }
+            let mut from = start_point.clone();
+            loop {
+                let made = seen.borrow().evaluations;
+                if made >= seen.borrow().limit {
+                    break;
+                }
+                let solver = NelderMead::new(self.simplex(&rows, &from, &mut rng))
+                    .with_sd_tolerance(SD_TOLERANCE)
+                    .map_err(|e| TuneError::Search(e.to_string()))?;
+                // Each iteration costs one to n + 2 runs; the cost stops
+                // running at the limit.
+                let cost = Cost {
+                    tune: self,
+                    seen: &seen,
+                };
+                Executor::new(cost, solver)
+                    .configure(|s| s.max_iters((self.budget - made) as u64))
+                    .run()
+                    .map_err(|e| TuneError::Search(e.to_string()))?;
+                let seen = seen.borrow();
+                if seen.evaluations == made {
+                    break;
+                }
+                if seen.local.feasible {
+                    from = rows
+                        .iter()
+                        .map(|f| to_coordinate(f, (f.get)(&seen.local.gains)))
+                        .collect();
+                }
+            }
+        }
+        let seen = seen.into_inner();
+        Ok(Tuned {
+            best: seen.best,
+            start,
+            evaluations: seen.evaluations,
+        })
+    }
+}
+
+impl Tune {
+    /// The first simplex around `from`: it and one step along each free
+    /// gain's coordinate (a factor 2 on log rows, a tenth of the range on
+    /// linear ones), each with a drawn sign and ½ to 1 of its length.
+    fn simplex(&self, rows: &[&Field<Gains>], from: &[f64], rng: &mut ChaCha8Rng) -> Vec<Vec<f64>> {
+        let mut simplex = vec![from.to_vec()];
         for (i, f) in rows.iter().enumerate() {
-            let mut p = start_point.clone();
-            p[i] += match f.scale {
+            let mut step = match f.scale {
                 Scale::Log => std::f64::consts::LN_2,
                 Scale::Linear => 0.1 * (f.range.1 - f.range.0),
             };
+            let sign = if rng.next_u64() & 1 == 0 { -1.0 } else { 1.0 };
+            step *= sign * (0.5 + 0.5 * unit(rng));
+            let mut p = from.to_vec();
+            p[i] += step;
             simplex.push(p);
         }
-        let cost = Cost {
-            tune: self,
-            seen: std::cell::RefCell::new((&mut evaluations, &mut best, &mut progress)),
-        };
-        let solver = NelderMead::new(simplex)
-            .with_sd_tolerance(1e-6)
-            .map_err(|e| TuneError::Search(e.to_string()))?;
-        // Each iteration costs one to n + 2 runs: stop by the runs made.
-        let iterations = self.budget.saturating_sub(rows.len() + 1) as u64;
-        Executor::new(cost, solver)
-            .configure(|s| s.max_iters(iterations.max(1)))
-            .run()
-            .map_err(|e| TuneError::Search(e.to_string()))?;
-        Ok(Tuned {
-            best,
-            start,
-            evaluations,
-        })
+        simplex
     }
+}
+
+/// What the search has seen: runs made, where the current search stops,
+/// the best trial overall and the current search's, who to tell.
+struct Seen<P> {
+    evaluations: usize,
+    limit: usize,
+    best: Trial,
+    local: Trial,
+    progress: P,
 }
 
 /// The objective as argmin sees it; it also keeps the best trial.
 struct Cost<'a, P> {
     tune: &'a Tune,
-    /// (runs made, best trial, progress callback).
-    seen: std::cell::RefCell<(&'a mut usize, &'a mut Trial, &'a mut P)>,
+    seen: &'a RefCell<Seen<P>>,
 }
 
 impl<P: FnMut(usize, &Trial)> CostFunction for Cost<'_, P> {
@@ -266,19 +354,32 @@ impl<P: FnMut(usize, &Trial)> CostFunction for Cost<'_, P> {
 
     fn cost(&self, p: &Vec<f64>) -> Result<f64, Error> {
         let mut seen = self.seen.borrow_mut();
-        let (n, best, progress) = &mut *seen;
-        if **n >= self.tune.budget {
-            // Out of budget: a flat landscape lets the simplex converge.
-            return Ok(best.cost);
+        if seen.evaluations >= seen.limit {
+            // Out of runs: a flat landscape lets the simplex converge.
+            return Ok(seen.local.cost);
         }
         let trial = self.tune.trial(self.tune.gains_at(p));
-        **n += 1;
-        if trial.cost < best.cost {
-            **best = trial.clone();
+        seen.evaluations += 1;
+        if trial.cost < seen.local.cost {
+            seen.local = trial.clone();
         }
-        progress(**n, best);
+        if trial.cost < seen.best.cost {
+            seen.best = trial.clone();
+        }
+        let Seen {
+            evaluations,
+            best,
+            progress,
+            ..
+        } = &mut *seen;
+        progress(*evaluations, best);
         Ok(trial.cost)
     }
+}
+
+/// A uniform draw in [0, 1).
+fn unit(rng: &mut ChaCha8Rng) -> f64 {
+    (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64
 }
 
 /// A gain's search coordinate: its log on a log row.

@@ -1,0 +1,615 @@
+//! The robustness scorecard (issue 15), after the robustness benchmark of
+//! dfki-ric-underactuated-lab/double_pendulum: six criteria, each a ladder
+//! of levels from gentle to hard; at each level [`Card::runs`] seeded runs
+//! of the base scenario with that one imperfection; a level's result is the
+//! fraction of its runs that end balanced ([`HOLD`]), a criterion's score
+//! the mean over its levels, the card's the mean of the six.
+//!
+//! Every run is a [`Scenario`] built with [`Scenario::build`] and stepped
+//! by the loop of `dipc simulate` ([`super::run`]); a push is the only
+//! thing added, through [`super::Simulation::set_disturbance`] between
+//! steps. The whole card follows from its seed, bit for bit: each run's
+//! randomness (model factors, noise tones, push time and sign) is drawn
+//! from a seed mixed from the card's seed, the criterion, the level and
+//! the run.
+//!
+//! # The default ladders
+//!
+//! Chosen so that the paper's gains pass the first levels and fail the
+//! last; the counts are the runs that ended balanced out of 18 on the
+//! `paper` preset (seeds 1 to 6, three runs each, 6 s horizon).
+//!
+//! | criterion | levels | balanced of 18 |
+//! |---|---|---|
+//! | `model` | ±2, 5, 10, 30, 60 % | 18, 18, 16, 9, 2 |
+//! | `noise` | σ = 0.1, 1, 3, 10, 30 mrad | 18, 18, 18, 11, 2 |
+//! | `torque_noise` | σ = 0.3, 1, 3, 10, 30 N | 18, 18, 15, 11, 4 |
+//! | `torque_response` | τ = 1, 3, 10, 30, 100 ms | pass, pass, pass, fail, fail |
+//! | `delay` | 0.1, 0.3, 1, 1.5, 3 ms | pass, pass, pass, fail, fail |
+//! | `perturbation` | 0.5, 1, 2, 4, 8 N·s | 18, 18, 18, 18, 0 |
+//!
+//! - `model`: the LQR tolerates a wrong model, the swing-up less so: it
+//!   pumps link 2 to the believed model's E2T and predicts its impulses
+//!   with it, so from ±10 % the catch starts to be missed.
+//! - `noise` and `torque_noise`: the swing-up's switches and the catch are
+//!   what noise breaks first (a failed run is still swinging at the end).
+//! - `torque_response` and `delay` have nothing random: every run of a
+//!   level is the same run, and the level passes or fails as a whole. The
+//!   delay's edge is the brake's (Case II, θ̈1 = −k3·θ̇1): delayed by τ it
+//!   is stable only while k3·τ < π/2, 1.57 ms for the paper's k3 = 1000
+//!   s⁻¹ (the 5 kHz hold adds half a period).
+//! - `perturbation`: the LQR re-catches pushes up to 4 N·s (Δẋ ≈ 3 m/s)
+//!   in every run and loses the pendulum from 5 N·s on in every run (40 of
+//!   40 each), so the ladder doubles up to 4 and ends past the edge.
+
+use rand_chacha::rand_core::{RngCore, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use super::run::{run, Recorder, Rows};
+use super::{Metrics, Sample, Scenario, SimError};
+use crate::control::{noise_of, Belief};
+use crate::model::{wrap_pi, State, PARAM_FIELDS};
+
+/// Simulated time per run (s): the paper's swing-up hands over to the LQR
+/// at 1.66 s, which leaves 2.3 s to settle (or to be pushed and recover)
+/// before the [`HOLD`] window. A slower method (the cart-energy baseline
+/// catches at 9 s) needs a longer horizon.
+pub const HORIZON: f64 = 6.0;
+
+/// The success window: a run ends balanced if it did not stop (rail,
+/// divergence, solver) and over the last `HOLD` seconds of its horizon
+/// both links stay within [`ANGLE_TOL`] of the upright and the speeds
+/// within [`XDOT_TOL`] and [`RATE_TOL`].
+pub const HOLD: f64 = 2.0;
+
+/// Largest angle (rad) of either link from the upright in the hold window:
+/// a pendulum past it is falling or being swung, one inside it is held
+/// (the jitter of passing runs stays below 0.11 rad at every level; a
+/// failed run is typically hanging or spinning, ~π).
+pub const ANGLE_TOL: f64 = 0.2;
+
+/// Largest |ẋ| (m/s) in the hold window: loose enough for the jitter that
+/// 30 N of input noise leaves on a balanced run (up to 1.1 m/s), tight
+/// enough to refuse a cart running away.
+pub const XDOT_TOL: f64 = 2.0;
+
+/// Largest |θ̇1|, |θ̇2| (rad/s) in the hold window: the jitter of balanced
+/// runs under the hardest noise reaches 6–8 rad/s (the links move less
+/// than 0.1 rad, at 2–40 Hz); a link swinging or spinning through the
+/// window goes faster.
+pub const RATE_TOL: f64 = 10.0;
+
+/// Sample rate (Hz) of the controller in the `torque_response` and `delay`
+/// criteria, which need a sampled controller (unless the base scenario is
+/// sampled already): at 5 kHz the paper's braking gain k3 = 1000 s⁻¹ gives
+/// k3·T = 0.2, so sampling alone does not fail the paper's run (its catch
+/// moves by 0.1 ms).
+pub const BASE_RATE: f64 = 5000.0;
+
+/// How long a push lasts (s).
+pub const PUSH_DURATION: f64 = 0.05;
+
+/// Earliest push (s): after the paper's first catch at 1.66 s.
+pub const PUSH_FROM: f64 = 2.0;
+
+/// Time (s) a run is given between the latest push and the hold window:
+/// pushes fall in [`PUSH_FROM`, t_end − [`HOLD`] − `PUSH_RECOVER`]
+/// (2 s to 3 s for the default horizon).
+pub const PUSH_RECOVER: f64 = 1.0;
+
+/// Seeded runs per level of the default card: three keep the default card
+/// (90 runs, a third of them with noise, which makes the solver take
+/// 10–25 times more steps) within 2 s on one core.
+pub const RUNS: usize = 3;
+
+/// One imperfection the card tests; the names are a contract (CLI, JSON).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Criterion {
+    /// Parameter mismatch: the controller's model off by a random factor.
+    Model,
+    /// Measurement noise on the state the controller sees.
+    Noise,
+    /// Noise on the inputs the plant receives.
+    TorqueNoise,
+    /// Actuator lag (first order) of a sampled controller.
+    TorqueResponse,
+    /// Pure input delay of a sampled controller.
+    Delay,
+    /// A force pulse on the cart at a random time.
+    Perturbation,
+}
+
+impl Criterion {
+    /// Every criterion, in the card's (and the summary line's) order.
+    pub const ALL: [Criterion; 6] = [
+        Criterion::Model,
+        Criterion::Noise,
+        Criterion::TorqueNoise,
+        Criterion::TorqueResponse,
+        Criterion::Delay,
+        Criterion::Perturbation,
+    ];
+
+    /// The key in the CLI's summary line and JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            Criterion::Model => "model",
+            Criterion::Noise => "noise",
+            Criterion::TorqueNoise => "torque_noise",
+            Criterion::TorqueResponse => "torque_response",
+            Criterion::Delay => "delay",
+            Criterion::Perturbation => "perturbation",
+        }
+    }
+
+    /// The criterion called `name`.
+    pub fn parse(name: &str) -> Option<Criterion> {
+        Self::ALL.into_iter().find(|c| c.name() == name)
+    }
+
+    /// The unit of its levels (the model's are relative: empty).
+    pub fn unit(self) -> &'static str {
+        match self {
+            Criterion::Model => "",
+            Criterion::Noise => "m, rad",
+            Criterion::TorqueNoise => "N",
+            Criterion::TorqueResponse | Criterion::Delay => "s",
+            Criterion::Perturbation => "N·s",
+        }
+    }
+
+    /// What a level L means, for tables and tooltips.
+    pub fn help(self) -> &'static str {
+        match self {
+            Criterion::Model => "the controller believes m0, m1, m2, l1, d1, d2, I1, I2 each scaled by a random factor in [1 − L, 1 + L]",
+            Criterion::Noise => "measurement noise: σ = L on positions and angles, 10 L on velocities",
+            Criterion::TorqueNoise => "input noise: σ = L on the cart force (N), L/10 on the joint torque (N·m)",
+            Criterion::TorqueResponse => "first-order actuator lag of time constant L, controller sampled at 5 kHz",
+            Criterion::Delay => "input delay L, controller sampled at 5 kHz",
+            Criterion::Perturbation => "a push on the cart: an impulse of L N·s over 0.05 s, random sign and time",
+        }
+    }
+
+    /// Whether `level` is a strength this criterion can run: finite and
+    /// ≥ 0, and below 1 for the model (a factor must stay positive).
+    pub fn check(self, level: f64) -> Result<(), String> {
+        let ok = level.is_finite() && level >= 0.0 && (self != Criterion::Model || level < 1.0);
+        if ok {
+            Ok(())
+        } else if self == Criterion::Model {
+            Err(format!(
+                "{} levels must lie in [0, 1), got {level}",
+                self.name()
+            ))
+        } else {
+            Err(format!(
+                "{} levels must be finite and ≥ 0, got {level}",
+                self.name()
+            ))
+        }
+    }
+
+    /// The default ladder, gentle to hard, chosen so that the paper's
+    /// default gains pass the first levels and fail the last (the module's
+    /// table gives what was measured).
+    pub fn default_levels(self) -> Vec<f64> {
+        match self {
+            Criterion::Model => vec![0.02, 0.05, 0.1, 0.3, 0.6],
+            Criterion::Noise => vec![1e-4, 1e-3, 3e-3, 1e-2, 3e-2],
+            Criterion::TorqueNoise => vec![0.3, 1.0, 3.0, 10.0, 30.0],
+            Criterion::TorqueResponse => vec![1e-3, 3e-3, 1e-2, 3e-2, 0.1],
+            Criterion::Delay => vec![1e-4, 3e-4, 1e-3, 1.5e-3, 3e-3],
+            Criterion::Perturbation => vec![0.5, 1.0, 2.0, 4.0, 8.0],
+        }
+    }
+
+    fn index(self) -> u64 {
+        Self::ALL.iter().position(|c| *c == self).unwrap_or(0) as u64
+    }
+}
+
+/// One criterion's levels, gentle to hard.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Ladder {
+    /// What is varied.
+    pub criterion: Criterion,
+    /// Its strengths, in [`Criterion::unit`].
+    pub levels: Vec<f64>,
+}
+
+/// A whole scorecard: the base scenario, the ladders, runs per level, the
+/// seed every run's randomness follows from, and the horizon.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Card {
+    /// The scenario every run starts from (its own `t_end` is replaced).
+    pub base: Scenario,
+    /// One ladder per criterion, in the order scored.
+    pub ladders: Vec<Ladder>,
+    /// Seeded runs per level.
+    pub runs: usize,
+    /// The same seed gives the same card, bit for bit, on every target.
+    pub seed: u64,
+    /// Simulated time per run (s); the last [`HOLD`] seconds decide.
+    pub t_end: f64,
+}
+
+/// A push on the plant: generalized forces (x, θ1, θ2) for a while.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Push {
+    /// When it starts (s).
+    pub t: f64,
+    /// The generalized forces while it lasts (N, N·m, N·m).
+    pub force: [f64; 3],
+    /// How long it lasts (s).
+    pub duration: f64,
+}
+
+/// One run of a card: which criterion, level and run it is, and all it
+/// needs to run on its own (so a job can be sent to a worker or shown).
+#[derive(Clone, Debug)]
+pub struct Job {
+    /// The criterion tested.
+    pub criterion: Criterion,
+    /// Index into the ladder's levels.
+    pub level: usize,
+    /// Index of the run at this level.
+    pub run: usize,
+    /// The base with this level's imperfection (and the card's horizon):
+    /// `dipc simulate` on it gives the same run, bar the push.
+    pub scenario: Scenario,
+    /// The perturbation criterion's push.
+    pub push: Option<Push>,
+}
+
+/// How one job went.
+#[derive(Clone, Debug, PartialEq)]
+pub struct JobResult {
+    /// Ended balanced: no error and within the tolerances over the hold.
+    pub success: bool,
+    /// Why the run could not start or stopped early.
+    pub error: Option<String>,
+    /// First LQR catch (s).
+    pub t_catch: Option<f64>,
+    /// Largest |x| over the run (m).
+    pub max_abs_x: f64,
+    /// Largest |u1| applied (N).
+    pub max_abs_u1: f64,
+    /// Largest |u2| applied (N·m).
+    pub max_abs_u2: f64,
+    /// Largest angle of either link from the upright over the hold window
+    /// (rad); infinite if the run stopped before the window.
+    pub hold_angle: f64,
+    /// Largest |ẋ| over the hold window (m/s); infinite if not reached.
+    pub hold_xdot: f64,
+    /// Largest |θ̇1|, |θ̇2| over the hold window (rad/s); infinite if not reached.
+    pub hold_rate: f64,
+    /// The larger of the two links' angles from the upright at the end (rad).
+    pub final_angle: f64,
+}
+
+/// One criterion's result.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Score {
+    /// The criterion.
+    pub criterion: Criterion,
+    /// Its levels, as in the card.
+    pub levels: Vec<f64>,
+    /// Per level, the fraction of its runs that ended balanced (NaN for a
+    /// level without results yet).
+    pub fractions: Vec<f64>,
+    /// The mean of the fractions over the levels that have results (NaN
+    /// if none has).
+    pub score: f64,
+}
+
+/// A 64-bit mix (SplitMix64's finaliser): nearby inputs give unrelated
+/// seeds, identically on every target.
+fn mix(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9e37_79b9_7f4a_7c15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
+/// The seed of one run: differs per criterion, level and run.
+fn job_seed(seed: u64, c: Criterion, level: usize, run: usize) -> u64 {
+    mix(mix(mix(seed ^ c.index()) ^ level as u64) ^ run as u64)
+}
+
+/// Uniform draws in [0, 1) from a seed.
+fn uniform(seed: u64) -> impl FnMut() -> f64 {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    move || (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+}
+
+/// The parameter rows the model criterion scales (`l2` only draws, `g`
+/// is known, friction is left out of the nominal model anyway).
+pub const MODEL_ROWS: [&str; 8] = ["m0", "m1", "m2", "l1", "d1", "d2", "I1", "I2"];
+
+/// Draws of the model criterion before giving up on a physical model.
+const MODEL_TRIES: usize = 1000;
+
+impl Card {
+    /// The default card on `base` (its method, plant, gains, realism,
+    /// initial state and solver are kept): every criterion's default
+    /// ladder, [`RUNS`] runs per level, the [`HORIZON`].
+    pub fn new(base: Scenario, seed: u64) -> Card {
+        Card {
+            base,
+            ladders: Criterion::ALL
+                .into_iter()
+                .map(|criterion| Ladder {
+                    criterion,
+                    levels: criterion.default_levels(),
+                })
+                .collect(),
+            runs: RUNS,
+            seed,
+            t_end: HORIZON,
+        }
+    }
+
+    /// Every run of the card, ladder by ladder, level by level: levels ×
+    /// runs per ladder.
+    pub fn jobs(&self) -> Vec<Job> {
+        let mut jobs = Vec::new();
+        for ladder in &self.ladders {
+            for (level, &l) in ladder.levels.iter().enumerate() {
+                for run in 0..self.runs {
+                    jobs.push(self.job(ladder.criterion, level, l, run));
+                }
+            }
+        }
+        jobs
+    }
+
+    /// The job of `run` at level index `level` of strength `l`.
+    fn job(&self, criterion: Criterion, level: usize, l: f64, run: usize) -> Job {
+        let seed = job_seed(self.seed, criterion, level, run);
+        let mut u = uniform(seed);
+        let mut scenario = Scenario {
+            t_end: self.t_end,
+            ..self.base
+        };
+        let r = &mut scenario.realism;
+        let mut push = None;
+        match criterion {
+            Criterion::Model => {
+                // Redrawn until the believed model is physical (d1 ≤ l1 can
+                // break from 12 % on): uniform over the physical factors.
+                for _ in 0..MODEL_TRIES {
+                    for name in MODEL_ROWS {
+                        if let Some(i) = PARAM_FIELDS.iter().position(|f| f.name == name) {
+                            r.believe[i] = Belief::Scale(1.0 + l * (2.0 * u() - 1.0));
+                        }
+                    }
+                    if r.believed(&scenario.params).validate().is_ok() {
+                        break;
+                    }
+                }
+            }
+            Criterion::Noise => r.noise = Some(noise_of(l, seed)),
+            Criterion::TorqueNoise => {
+                r.u1_noise = Some(l);
+                r.u2_noise = Some(l / 10.0);
+                r.seed = seed;
+            }
+            Criterion::TorqueResponse => {
+                r.control_rate = r.control_rate.or(Some(BASE_RATE));
+                r.actuator_lag = Some(l);
+            }
+            Criterion::Delay => {
+                r.control_rate = r.control_rate.or(Some(BASE_RATE));
+                r.delay = Some(l);
+            }
+            Criterion::Perturbation => {
+                let last = (self.t_end - HOLD - PUSH_RECOVER).max(PUSH_FROM);
+                let t = PUSH_FROM + (last - PUSH_FROM) * u();
+                let sign = if u() < 0.5 { -1.0 } else { 1.0 };
+                push = Some(Push {
+                    t,
+                    force: [sign * l / PUSH_DURATION, 0.0, 0.0],
+                    duration: PUSH_DURATION,
+                });
+            }
+        }
+        Job {
+            criterion,
+            level,
+            run,
+            scenario,
+            push,
+        }
+    }
+}
+
+/// The larger of the two links' absolute angles from the upright (rad).
+fn link_angle(s: &State) -> f64 {
+    let e = s.upright_error();
+    e[2].abs().max(wrap_pi(e[2] + e[4]).abs())
+}
+
+/// What the hold window has seen so far.
+struct Hold {
+    from: f64,
+    reached: bool,
+    angle: f64,
+    xdot: f64,
+    rate: f64,
+}
+
+impl Hold {
+    fn observe(&mut self, s: &Sample) {
+        if s.t >= self.from {
+            self.reached = true;
+            self.angle = self.angle.max(link_angle(&s.state));
+            self.xdot = self.xdot.max(s.state.xd.abs());
+            self.rate = self.rate.max(s.state.th1d.abs().max(s.state.th2d.abs()));
+        }
+    }
+}
+
+/// Runs one job through [`Scenario::build`] and the run loop of `dipc
+/// simulate` ([`run`]; with a push, the same [`Recorder`] steps, stopping
+/// at the push's start and end to switch the force on and off).
+pub fn run_job(job: &Job) -> JobResult {
+    let scn = &job.scenario;
+    let mut hold = Hold {
+        from: scn.t_end - HOLD,
+        reached: false,
+        angle: 0.0,
+        xdot: 0.0,
+        rate: 0.0,
+    };
+    let mut out = JobResult {
+        success: false,
+        error: None,
+        t_catch: None,
+        max_abs_x: 0.0,
+        max_abs_u1: 0.0,
+        max_abs_u2: 0.0,
+        hold_angle: f64::INFINITY,
+        hold_xdot: f64::INFINITY,
+        hold_rate: f64::INFINITY,
+        final_angle: f64::INFINITY,
+    };
+    let mut sim = match scn.build() {
+        Ok(s) => s,
+        Err(e) => {
+            out.error = Some(e.to_string());
+            return out;
+        }
+    };
+    let mut m = Metrics::new(scn.peak_dt);
+    let result = match job.push {
+        None => run(&mut sim, scn.t_end, &mut m, Rows::Steps, |s| {
+            hold.observe(s)
+        }),
+        Some(p) => (|| -> Result<(), SimError> {
+            let mut rec = Recorder::new(Rows::Steps);
+            rec.start(&sim, &mut m, |s, _| hold.observe(s));
+            let end = p.t + p.duration;
+            while sim.t() < scn.t_end {
+                let t = sim.t();
+                let stop = if t < p.t {
+                    p.t
+                } else if t < end {
+                    sim.set_disturbance(p.force);
+                    end
+                } else {
+                    sim.set_disturbance([0.0; 3]);
+                    f64::INFINITY
+                };
+                rec.step(&mut sim, stop.min(scn.t_end), &mut m, |s, _| {
+                    hold.observe(s)
+                })?;
+            }
+            Ok(())
+        })(),
+    };
+    out.error = result.err().map(|e| e.to_string());
+    out.t_catch = m.t_lqr;
+    out.max_abs_x = m.max_abs_x;
+    out.max_abs_u1 = m.max_abs_u1;
+    out.max_abs_u2 = m.max_abs_u2;
+    out.final_angle = link_angle(sim.state());
+    if hold.reached {
+        out.hold_angle = hold.angle;
+        out.hold_xdot = hold.xdot;
+        out.hold_rate = hold.rate;
+    }
+    out.success = out.error.is_none()
+        && hold.reached
+        && out.hold_angle < ANGLE_TOL
+        && out.hold_xdot < XDOT_TOL
+        && out.hold_rate < RATE_TOL;
+    out
+}
+
+/// Per level of `levels`, the fraction of the results of `criterion` at
+/// that level that succeeded (NaN where there are none), and their mean
+/// over the levels that have results.
+fn fractions(criterion: Criterion, levels: usize, results: &[(Job, JobResult)]) -> (Vec<f64>, f64) {
+    let mut counts = vec![(0usize, 0usize); levels];
+    for (job, r) in results.iter().filter(|(j, _)| j.criterion == criterion) {
+        if let Some(c) = counts.get_mut(job.level) {
+            c.0 += usize::from(r.success);
+            c.1 += 1;
+        }
+    }
+    let f: Vec<f64> = counts
+        .iter()
+        .map(|&(ok, n)| {
+            if n == 0 {
+                f64::NAN
+            } else {
+                ok as f64 / n as f64
+            }
+        })
+        .collect();
+    let done: Vec<f64> = f.iter().copied().filter(|v| !v.is_nan()).collect();
+    let mean = if done.is_empty() {
+        f64::NAN
+    } else {
+        done.iter().sum::<f64>() / done.len() as f64
+    };
+    (f, mean)
+}
+
+/// Scores the card's ladders from `results` (in any order, possibly
+/// partial): one [`Score`] per ladder, and the total, the mean of the
+/// ladders' scores (over those with results; NaN if none).
+pub fn score(card: &Card, results: &[(Job, JobResult)]) -> (Vec<Score>, f64) {
+    let scores: Vec<Score> = card
+        .ladders
+        .iter()
+        .map(|l| {
+            let (fractions, score) = fractions(l.criterion, l.levels.len(), results);
+            Score {
+                criterion: l.criterion,
+                levels: l.levels.clone(),
+                fractions,
+                score,
+            }
+        })
+        .collect();
+    let done: Vec<f64> = scores
+        .iter()
+        .map(|s| s.score)
+        .filter(|v| !v.is_nan())
+        .collect();
+    let total = if done.is_empty() {
+        f64::NAN
+    } else {
+        done.iter().sum::<f64>() / done.len() as f64
+    };
+    (scores, total)
+}
+
+/// The job to show a user: the first failing run at the lowest failing
+/// level of the worst criterion (lowest score, the first of
+/// [`Criterion::ALL`] on a tie; None if all pass).
+pub fn worst(results: &[(Job, JobResult)]) -> Option<&Job> {
+    let failing = |c: Criterion| {
+        results
+            .iter()
+            .filter(move |(j, r)| j.criterion == c && !r.success)
+    };
+    let criterion = Criterion::ALL
+        .into_iter()
+        .filter(|&c| failing(c).next().is_some())
+        .map(|c| {
+            let levels = results
+                .iter()
+                .filter(|(j, _)| j.criterion == c)
+                .map(|(j, _)| j.level + 1)
+                .max()
+                .unwrap_or(0);
+            (c, fractions(c, levels, results).1)
+        })
+        .reduce(|a, b| if b.1 < a.1 { b } else { a })?
+        .0;
+    failing(criterion)
+        .map(|(j, _)| j)
+        .min_by_key(|j| (j.level, j.run))
+}
