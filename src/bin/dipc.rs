@@ -16,8 +16,10 @@ mod cli {
     mod bench;
     mod plot;
     mod report;
+    mod robustness;
     mod simulate;
     mod sweep;
+    mod tune;
 
     use std::process::ExitCode;
 
@@ -52,6 +54,8 @@ mod cli {
             Command::Plot(args) => plot::run(&args),
             Command::Sweep(args) => sweep::run(&args),
             Command::Basin(args) => basin::run(&args),
+            Command::Robustness(args) => robustness::run(&args),
+            Command::Tune(args) => tune::run(&args),
         };
         match result {
             Ok(()) => ExitCode::SUCCESS,

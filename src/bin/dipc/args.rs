@@ -7,7 +7,9 @@ use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
 use dipc::control::{EnergyTarget, Gains, Strategy, GAIN_FIELDS};
 use dipc::model::{Field, Params, State, PARAM_FIELDS};
-use dipc::sim::{Options, Preset};
+use dipc::sim::robustness::{self, Criterion};
+use dipc::sim::tune::Objective;
+use dipc::sim::{Method, Options, Preset};
 
 /// `name — help (unit)` for every row of a table, one per line.
 fn table_help<T>(title: &str, fields: &[Field<T>]) -> String {
@@ -64,6 +66,14 @@ pub enum Command {
     Sweep(SweepArgs),
     /// Run seeded random starts (the basin of attraction); one CSV row per start.
     Basin(BasinArgs),
+    /// Score robustness: six criteria (model, noise, torque_noise,
+    /// torque_response, delay, perturbation), each a ladder of levels with
+    /// seeded runs; a table and one summary line.
+    Robustness(RobustnessArgs),
+    /// Search the free gains for the best objective whose run stabilises
+    /// within the limits; prints progress, then the gains as --gain reads
+    /// them.
+    Tune(Box<TuneArgs>),
 }
 
 /// `--preset`: the core's presets, by name.
@@ -78,6 +88,16 @@ fn method(list: &'static [Strategy]) -> impl TypedValueParser<Value = Strategy> 
         .iter()
         .map(|m| PossibleValue::new(m.as_str()).help(m.spec().help));
     PossibleValuesParser::new(values).map(|s| Strategy::parse(&s).expect("a listed method"))
+}
+
+/// `--solver`: the adaptive Runge–Kutta pairs, by name.
+fn solver() -> impl TypedValueParser<Value = Method> {
+    let help = |m: Method| match m {
+        Method::Dopri5 => "Dormand–Prince 5(4): the default, cheapest per step",
+        Method::Dop853 => "Dormand–Prince 8(5,3): fewer evaluations below rtol ≈ 1e-10",
+    };
+    PossibleValuesParser::new(Method::ALL.map(|m| PossibleValue::new(m.name()).help(help(m))))
+        .map(|s| Method::parse(&s).expect("a listed solver"))
 }
 
 /// Every method `simulate` runs: the open loops, then the swing-ups.
@@ -121,6 +141,9 @@ pub struct SimulateArgs {
     /// Absolute tolerance of the adaptive solver.
     #[arg(long, default_value_t = Options::default().atol)]
     pub atol: f64,
+    /// The adaptive solver.
+    #[arg(long, default_value = "dopri5", value_parser = solver())]
+    pub solver: Method,
     /// Give up after this many solver steps (exit 3), e.g. for very stiff gains.
     #[arg(long)]
     pub max_steps: Option<u64>,
@@ -273,16 +296,100 @@ pub struct BasinArgs {
 }
 
 #[derive(clap::Args)]
+pub struct RobustnessArgs {
+    /// Plant, gains and initial state every run starts from.
+    #[arg(long, default_value = "paper", value_parser = preset())]
+    pub preset: Preset,
+    /// The controller of every run.
+    #[arg(long, default_value = "swing-up", value_parser = method(&Strategy::ALL))]
+    pub controller: Strategy,
+    /// Seed of every run's randomness (the same seed gives the same card).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Seeded runs per level.
+    #[arg(long, default_value_t = robustness::RUNS)]
+    pub runs: usize,
+    /// Simulated time per run (s); the last 2 s decide whether it ended
+    /// balanced (the cart-energy baseline needs about 14).
+    #[arg(long, default_value_t = robustness::HORIZON)]
+    pub t_end: f64,
+    /// Replace a criterion's ladder, e.g. --levels delay=1e-4,5e-4,1e-3
+    /// (repeatable).
+    #[arg(long = "levels", value_parser = parse_ladder)]
+    pub levels: Vec<(Criterion, Vec<f64>)>,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Write the card (levels, fractions, scores, every run's outcome) as
+    /// JSON to this file.
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+}
+
+#[derive(clap::Args)]
+pub struct TuneArgs {
+    /// The scenario searched around (its gains are the start); --csv and
+    /// --json get the tuned run, as `dipc simulate --gain …` writes it.
+    #[command(flatten)]
+    pub simulate: SimulateArgs,
+    /// Largest |u1| allowed, the true peak (N).
+    #[arg(long)]
+    pub max_u1: Option<f64>,
+    /// Largest |u2| allowed, the true peak (N·m).
+    #[arg(long)]
+    pub max_u2: Option<f64>,
+    /// Largest cart travel |x| allowed (m).
+    #[arg(long)]
+    pub max_x: Option<f64>,
+    /// The gains searched, comma-separated (any gain names).
+    #[arg(long, value_delimiter = ',', default_value = "k1,k2,k3,alpha")]
+    pub free: Vec<String>,
+    /// What is minimised among the runs that stabilise within the limits.
+    #[arg(long, default_value = "t_lqr", value_parser = objective())]
+    pub objective: Objective,
+    /// Runs allowed.
+    #[arg(long, default_value_t = 400)]
+    pub budget: usize,
+    /// Seed of the simplex steps: another seed, another path to (maybe)
+    /// another optimum; the same seed, the same search.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+}
+
+/// `--objective`: the search's objectives, by name.
+fn objective() -> impl TypedValueParser<Value = Objective> {
+    PossibleValuesParser::new(Objective::ALL.map(|o| PossibleValue::new(o.name()).help(o.help())))
+        .map(|s| {
+            Objective::ALL
+                .into_iter()
+                .find(|o| o.name() == s)
+                .expect("a listed objective")
+        })
+}
+
+#[derive(clap::Args)]
 pub struct BenchArgs {
     /// Scenario to time.
     #[arg(long, default_value = "paper", value_parser = preset())]
     pub preset: Preset,
+    /// Which inputs drive the plant (`none`: the passive pendulum).
+    #[arg(long, default_value = "swing-up", value_parser = method(&ANY_METHOD))]
+    pub controller: Strategy,
     /// Timed runs (after one warm-up run).
     #[arg(long, default_value_t = 200)]
     pub runs: usize,
     /// Simulated time per run (s).
     #[arg(long, default_value_t = 6.0)]
     pub t_end: f64,
+    /// Relative tolerance of the adaptive solver.
+    #[arg(long, default_value_t = Options::default().rtol)]
+    pub rtol: f64,
+    /// Absolute tolerance of the adaptive solver.
+    #[arg(long, default_value_t = Options::default().atol)]
+    pub atol: f64,
+    /// The adaptive solver.
+    #[arg(long, default_value = "dopri5", value_parser = solver())]
+    pub solver: Method,
 }
 
 fn parse_state(s: &str) -> Result<State, String> {
@@ -332,6 +439,24 @@ fn parse_gains(s: &str) -> Result<Vec<(String, f64)>, String> {
             Ok((name, value))
         })
         .collect()
+}
+
+fn parse_ladder(s: &str) -> Result<(Criterion, Vec<f64>), String> {
+    let (name, values) = s.split_once('=').ok_or("expected CRITERION=L1,L2,...")?;
+    let names = Criterion::ALL.map(Criterion::name).join(", ");
+    let c = Criterion::parse(name.trim())
+        .ok_or_else(|| format!("unknown criterion `{}` (known: {names})", name.trim()))?;
+    let levels = values
+        .split(',')
+        .map(|v| {
+            let l: f64 = v
+                .trim()
+                .parse()
+                .map_err(|_| format!("`{v}` is not a number"))?;
+            c.check(l).map(|()| l)
+        })
+        .collect::<Result<Vec<f64>, String>>()?;
+    Ok((c, levels))
 }
 
 fn parse_target(s: &str) -> Result<EnergyTarget, String> {

@@ -1,9 +1,9 @@
-//! `dipc bench`: wall time of the preset's scenario, no I/O.
+//! `dipc bench`: wall time of a scenario built as `dipc simulate` builds
+//! it (preset, controller, tolerances, solver), no I/O.
 
 use std::time::Instant;
 
-use dipc::control::SwingUp;
-use dipc::sim::{Options, Simulation};
+use dipc::sim::{Options, Scenario};
 
 use super::args::BenchArgs;
 
@@ -11,14 +11,22 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
     if args.runs == 0 {
         return Err("--runs must be at least 1".into());
     }
-    let scn = args.preset.scenario();
-    let (params, gains, init) = (scn.params, scn.gains, scn.initial);
+    let scn = Scenario {
+        method: args.controller,
+        t_end: args.t_end,
+        solver: Options {
+            rtol: args.rtol,
+            atol: args.atol,
+            method: args.solver,
+            ..Options::default()
+        },
+        ..args.preset.scenario()
+    };
+    scn.validate().map_err(|e| e.to_string())?;
     let once = || -> Result<(u64, f64), String> {
         let t0 = Instant::now();
-        let c = SwingUp::new(params, gains, &init).map_err(|e| e.to_string())?;
-        let mut sim =
-            Simulation::new(params, c, init, Options::default()).map_err(|e| e.to_string())?;
-        sim.run_until(args.t_end, |_, _| {})
+        let mut sim = scn.build().map_err(|e| e.to_string())?;
+        sim.run_until(scn.t_end, |_, _| {})
             .map_err(|e| e.to_string())?;
         Ok((sim.stats().accepted, t0.elapsed().as_secs_f64() * 1e3))
     };
@@ -30,8 +38,12 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
     times.sort_by(f64::total_cmp);
     let median = times[times.len() / 2];
     println!(
-        "preset={} t_end={} runs={} (SwingUp::new, with its LQR design, is inside each run)",
+        "preset={} controller={} solver={} rtol={:e} atol={:e} t_end={} runs={} (building the controller, with its LQR design, is inside each run)",
         args.preset.name(),
+        args.controller.as_str(),
+        args.solver.name(),
+        args.rtol,
+        args.atol,
         args.t_end,
         args.runs
     );

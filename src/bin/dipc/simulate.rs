@@ -48,6 +48,7 @@ pub fn scenario_from(args: &SimulateArgs) -> Result<Scenario, String> {
         rtol: args.rtol,
         atol: args.atol,
         max_steps: args.max_steps,
+        method: args.solver,
         ..Options::default()
     };
     // Realism wraps the swing-up methods only (as documented per flag).
