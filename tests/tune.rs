@@ -78,3 +78,15 @@ fn bad_searches_are_refused_by_name() {
     t.limits.u1 = Some(-1.0);
     assert_eq!(t.validate(), Err(TuneError::Limit("max_u1")));
 }
+
+#[test]
+fn a_search_sliced_into_frames_makes_the_same_runs() {
+    // The app runs a few runs per frame: the slicing must not change the
+    // search.
+    let whole = tune(40).run(|_, _| {}).unwrap();
+    let mut s = dipc::sim::tune::Search::new(tune(40)).unwrap();
+    while s.step(7).unwrap() {}
+    let sliced = s.finish();
+    assert_eq!(sliced.best.gains, whole.best.gains);
+    assert_eq!(sliced.evaluations, whole.evaluations);
+}

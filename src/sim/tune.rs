@@ -11,8 +11,9 @@
 //! run that does not stabilise costs more than any run that does.
 
 use std::cell::RefCell;
+use std::collections::HashMap;
 
-use argmin::core::{CostFunction, Error, Executor};
+use argmin::core::{CostFunction, Error, Executor, TerminationReason, TerminationStatus};
 use argmin::solver::neldermead::NelderMead;
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -156,6 +157,8 @@ pub const SETTLED_FOR: f64 = 0.5;
 const SD_TOLERANCE: f64 = 1e-3;
 /// Independent searches the budget is split between.
 const STARTS: usize = 4;
+/// Iterations in a row without a new run after which a search gives up.
+const MAX_IDLE: usize = 8;
 /// Spreads the searches' seeds (an odd 64-bit constant, the golden ratio's).
 const SEED_STRIDE: u64 = 0x9e37_79b9_7f4a_7c15;
 
@@ -238,80 +241,18 @@ impl Tune {
         trial
     }
 
-    /// Searches, calling `progress` after every run with the runs made and
-    /// the best trial so far.
+    /// Searches to the end of the budget, calling `progress` with the runs
+    /// made and the best trial so far as they grow.
     pub fn run(&self, mut progress: impl FnMut(usize, &Trial)) -> Result<Tuned, TuneError> {
-        self.validate()?;
-        let rows = self.rows()?;
-        let start_point: Vec<f64> = rows
-            .iter()
-            .map(|f| to_coordinate(f, (f.get)(&self.base.gains)))
-            .collect();
-        let start = self.trial(self.base.gains);
-        progress(1, &start);
-        let seen = RefCell::new(Seen {
-            evaluations: 1,
-            limit: 1,
-            best: start.clone(),
-            local: start.clone(),
-            progress,
-        });
-        // Nelder–Mead finds a local minimum, and from the paper's gains
-        // under tight limits that is often an infeasible one (one limit
-        // traded for another): the budget is split between STARTS searches
-        // from the start, each with its own random first simplex. Within
-        // one, a converged simplex starts again around that search's best
-        // point if feasible, else from the start, with the runs left.
-        for k in 0..STARTS {
-            let mut rng =
-                ChaCha8Rng::seed_from_u64(self.seed ^ (k as u64).wrapping_mul(SEED_STRIDE));
-            {
-                let mut seen = seen.borrow_mut();
-                let left = self.budget.saturating_sub(seen.evaluations);
-                seen.limit = seen.evaluations + left / (STARTS - k);
-                seen.local = start.clone();
-            }
-            let mut from = start_point.clone();
-            loop {
-                let made = seen.borrow().evaluations;
-                if made >= seen.borrow().limit {
-                    break;
-                }
-                let solver = NelderMead::new(self.simplex(&rows, &from, &mut rng))
-                    .with_sd_tolerance(SD_TOLERANCE)
-                    .map_err(|e| TuneError::Search(e.to_string()))?;
-                // Each iteration costs one to n + 2 runs; the cost stops
-                // running at the limit.
-                let cost = Cost {
-                    tune: self,
-                    seen: &seen,
-                };
-                Executor::new(cost, solver)
-                    .configure(|s| s.max_iters((self.budget - made) as u64))
-                    .run()
-                    .map_err(|e| TuneError::Search(e.to_string()))?;
-                let seen = seen.borrow();
-                if seen.evaluations == made {
-                    break;
-                }
-                if seen.local.feasible {
-                    from = rows
-                        .iter()
-                        .map(|f| to_coordinate(f, (f.get)(&seen.local.gains)))
-                        .collect();
-                }
-            }
+        let mut search = Search::new(self.clone())?;
+        progress(search.evaluations(), &search.best());
+        while search.step(1)? {
+            progress(search.evaluations(), &search.best());
         }
-        let seen = seen.into_inner();
-        Ok(Tuned {
-            best: seen.best,
-            start,
-            evaluations: seen.evaluations,
-        })
+        progress(search.evaluations(), &search.best());
+        Ok(search.finish())
     }
-}
 
-impl Tune {
     /// The first simplex around `from`: it and one step along each free
     /// gain's coordinate (a factor 2 on log rows, a tenth of the range on
     /// linear ones), each with a drawn sign and ½ to 1 of its length.
@@ -332,47 +273,209 @@ impl Tune {
     }
 }
 
-/// What the search has seen: runs made, where the current search stops,
-/// the best trial overall and the current search's, who to tell.
-struct Seen<P> {
+/// A search in progress, advanced a few runs at a time: the app runs a
+/// share per frame, [`Tune::run`] runs it to the end, and either way the
+/// same runs are made in the same order.
+///
+/// Nelder–Mead finds a local minimum, and from the paper's gains under
+/// tight limits that is often an infeasible one (one limit traded for
+/// another): the budget is split between [`STARTS`] searches from the
+/// start, each with its own seeded first simplex. Within one, a converged
+/// simplex starts again around that search's best point if feasible, else
+/// from the start, with the runs left.
+pub struct Search {
+    tune: Tune,
+    rows: Vec<&'static Field<Gains>>,
+    start_point: Vec<f64>,
+    start: Trial,
+    book: RefCell<Book>,
+    /// Which of the searches runs (`STARTS`: all done).
+    k: usize,
+    /// Its simplex steps' draws.
+    rng: ChaCha8Rng,
+    /// Where its next simplex goes.
+    from: Vec<f64>,
+    /// The simplex being iterated; `None`: make one at `from`.
+    solver: Option<NelderMead<Vec<f64>, f64>>,
+    /// Iterations in a row that made no new run (a collapsed simplex).
+    idle: usize,
+}
+
+/// The runs made so far.
+struct Book {
     evaluations: usize,
+    /// The current search stops at this many runs.
     limit: usize,
     best: Trial,
+    /// The current search's best.
     local: Trial,
-    progress: P,
+    /// Each point's cost by its bits: argmin evaluates a simplex again
+    /// whenever an iteration resumes, and a point is run once.
+    memo: HashMap<Vec<u64>, f64>,
 }
 
-/// The objective as argmin sees it; it also keeps the best trial.
-struct Cost<'a, P> {
+impl Search {
+    /// Checks the search and runs the starting gains.
+    pub fn new(tune: Tune) -> Result<Search, TuneError> {
+        tune.validate()?;
+        let rows = tune.rows()?;
+        let start_point: Vec<f64> = rows
+            .iter()
+            .map(|f| to_coordinate(f, (f.get)(&tune.base.gains)))
+            .collect();
+        let start = tune.trial(tune.base.gains);
+        let book = RefCell::new(Book {
+            evaluations: 1,
+            limit: 1,
+            best: start.clone(),
+            local: start.clone(),
+            memo: HashMap::new(),
+        });
+        let mut search = Search {
+            rng: ChaCha8Rng::seed_from_u64(tune.seed),
+            tune,
+            rows,
+            from: start_point.clone(),
+            start_point,
+            start,
+            book,
+            k: 0,
+            solver: None,
+            idle: 0,
+        };
+        search.begin(0);
+        Ok(search)
+    }
+
+    /// Starts search `k` with its share of the runs left.
+    fn begin(&mut self, k: usize) {
+        self.k = k;
+        self.rng = ChaCha8Rng::seed_from_u64(self.tune.seed ^ (k as u64).wrapping_mul(SEED_STRIDE));
+        self.from.clone_from(&self.start_point);
+        self.solver = None;
+        let b = self.book.get_mut();
+        let left = self.tune.budget.saturating_sub(b.evaluations);
+        b.limit = b.evaluations + left / (STARTS - k);
+        b.local = self.start.clone();
+    }
+
+    /// Runs made so far.
+    pub fn evaluations(&self) -> usize {
+        self.book.borrow().evaluations
+    }
+
+    /// The best trial so far.
+    pub fn best(&self) -> Trial {
+        self.book.borrow().best.clone()
+    }
+
+    /// The search being run.
+    pub fn tune(&self) -> &Tune {
+        &self.tune
+    }
+
+    /// Runs at least `runs` more (whole simplex iterations, so up to n + 1
+    /// beyond), or to the end; false once the budget is spent.
+    pub fn step(&mut self, runs: usize) -> Result<bool, TuneError> {
+        let target = self.evaluations() + runs;
+        while self.k < STARTS && self.evaluations() < target {
+            self.iterate()?;
+        }
+        Ok(self.k < STARTS)
+    }
+
+    /// One Nelder–Mead iteration of the current search, or the move to the
+    /// next search when its runs are spent.
+    fn iterate(&mut self) -> Result<(), TuneError> {
+        let (made, limit) = {
+            let b = self.book.borrow();
+            (b.evaluations, b.limit)
+        };
+        if made >= limit || self.idle >= MAX_IDLE {
+            self.idle = 0;
+            if self.k + 1 < STARTS {
+                self.begin(self.k + 1);
+            } else {
+                self.k = STARTS;
+            }
+            return Ok(());
+        }
+        let solver = match self.solver.take() {
+            Some(s) => s,
+            None => NelderMead::new(self.tune.simplex(&self.rows, &self.from, &mut self.rng))
+                .with_sd_tolerance(SD_TOLERANCE)
+                .map_err(|e| TuneError::Search(e.to_string()))?,
+        };
+        let cost = Cost {
+            tune: &self.tune,
+            book: &self.book,
+        };
+        let result = Executor::new(cost, solver)
+            .configure(|s| s.max_iters(1))
+            .run()
+            .map_err(|e| TuneError::Search(e.to_string()))?;
+        let converged = result.state.termination_status
+            == TerminationStatus::Terminated(TerminationReason::SolverConverged);
+        let b = self.book.borrow();
+        self.idle = if b.evaluations == made {
+            self.idle + 1
+        } else {
+            0
+        };
+        if converged {
+            if b.local.feasible {
+                self.from = self
+                    .rows
+                    .iter()
+                    .map(|f| to_coordinate(f, (f.get)(&b.local.gains)))
+                    .collect();
+            }
+        } else {
+            self.solver = Some(result.solver);
+        }
+        Ok(())
+    }
+
+    /// The result: the best trial, the start's, the runs made.
+    pub fn finish(self) -> Tuned {
+        let b = self.book.into_inner();
+        Tuned {
+            best: b.best,
+            start: self.start,
+            evaluations: b.evaluations,
+        }
+    }
+}
+
+/// The objective as argmin sees it; it books every run.
+struct Cost<'a> {
     tune: &'a Tune,
-    seen: &'a RefCell<Seen<P>>,
+    book: &'a RefCell<Book>,
 }
 
-impl<P: FnMut(usize, &Trial)> CostFunction for Cost<'_, P> {
+impl CostFunction for Cost<'_> {
     type Param = Vec<f64>;
     type Output = f64;
 
     fn cost(&self, p: &Vec<f64>) -> Result<f64, Error> {
-        let mut seen = self.seen.borrow_mut();
-        if seen.evaluations >= seen.limit {
+        let mut b = self.book.borrow_mut();
+        let key: Vec<u64> = p.iter().map(|v| v.to_bits()).collect();
+        if let Some(&c) = b.memo.get(&key) {
+            return Ok(c);
+        }
+        if b.evaluations >= b.limit {
             // Out of runs: a flat landscape lets the simplex converge.
-            return Ok(seen.local.cost);
+            return Ok(b.local.cost);
         }
         let trial = self.tune.trial(self.tune.gains_at(p));
-        seen.evaluations += 1;
-        if trial.cost < seen.local.cost {
-            seen.local = trial.clone();
+        b.evaluations += 1;
+        b.memo.insert(key, trial.cost);
+        if trial.cost < b.local.cost {
+            b.local = trial.clone();
         }
-        if trial.cost < seen.best.cost {
-            seen.best = trial.clone();
+        if trial.cost < b.best.cost {
+            b.best = trial.clone();
         }
-        let Seen {
-            evaluations,
-            best,
-            progress,
-            ..
-        } = &mut *seen;
-        progress(*evaluations, best);
         Ok(trial.cost)
     }
 }
