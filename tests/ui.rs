@@ -798,3 +798,80 @@ fn a_realism_knob_is_a_sweep_axis_and_the_k3_period_line_is_drawn() {
     }
     h.get_by_label_contains("White: k3·T = 2");
 }
+
+#[test]
+fn the_robustness_window_runs_a_tiny_card_and_loads_its_worst_case() {
+    let mut h = harness();
+    h.run_steps(2);
+    h.get_by_label("Robustness").click();
+    h.run_steps(2);
+    // One criterion, one run a level: five short runs.
+    for c in dipc::sim::robustness::Criterion::ALL.iter().skip(1) {
+        h.get_by_role_and_label(Role::CheckBox, c.name()).click();
+        h.run_steps(1);
+    }
+    h.query_all_by_role(Role::SpinButton)
+        .find(|n| n.value().is_some_and(|v| v.starts_with("runs/level ")))
+        .expect("runs per level")
+        .set_value_accesskit(1.0);
+    h.run_steps(2);
+    assert!(!h.state().scenario().realism.mismatched());
+    h.get_by_label("Run scorecard").click();
+    h.run_steps(2);
+    for _ in 0..2000 {
+        h.run_steps(1);
+        if h.query_by_label("Run scorecard").is_some() {
+            break;
+        }
+    }
+    h.get_by_label_contains("Total score: ");
+    // The default ladders end where the paper's gains fail (their doc):
+    // the worst run loads.
+    let t = h.state().live().t();
+    h.get_by_label("Load worst case").click();
+    h.run_steps(2);
+    let scn = h.state().scenario();
+    assert!(scn.realism.mismatched(), "the worst run's believed model");
+    assert!(h.state().live().t() < t, "the live run restarted");
+}
+
+#[test]
+fn the_tune_window_searches_shows_the_best_as_the_ghost_and_applies_it() {
+    let mut h = harness();
+    h.run_steps(2);
+    h.get_by_label("Tune").click();
+    h.run_steps(2);
+    // No limits: the paper's gains already qualify, so Apply has a set.
+    for label in ["max |u1|", "max |u2|", "max |x|"] {
+        h.get_by_role_and_label(Role::CheckBox, label).click();
+        h.run_steps(1);
+    }
+    h.query_all_by_role(Role::SpinButton)
+        .find(|n| n.value().is_some_and(|v| v.starts_with("budget ")))
+        .expect("budget")
+        .set_value_accesskit(12.0);
+    h.run_steps(2);
+    assert!(h.state().ghost().is_none());
+    h.get_by_label("Start").click();
+    h.run_steps(2);
+    for _ in 0..2000 {
+        h.run_steps(1);
+        if h.query_by_label("Start").is_some() {
+            break;
+        }
+    }
+    h.get_by_label_contains("Best of ");
+    h.run_steps(2);
+    assert!(
+        h.state().ghost().is_some(),
+        "the best set runs as the ghost"
+    );
+    let ghost = h.state().ghost_scenario().expect("ghost").gains;
+    h.get_by_label("Apply").click();
+    h.run_steps(2);
+    assert_eq!(
+        h.state().scenario().gains,
+        ghost,
+        "Apply loads the best set"
+    );
+}

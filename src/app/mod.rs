@@ -18,6 +18,7 @@ mod panels;
 mod params_panel;
 mod perturb;
 mod plots;
+mod robustness_panel;
 pub mod scenario;
 mod scene_view;
 mod session;
@@ -27,6 +28,7 @@ mod status_panel;
 mod sweep_panel;
 mod timeline;
 mod top_bar;
+mod tune_panel;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
 
@@ -182,6 +184,11 @@ impl DipcApp {
     /// The ghost run, if one is on.
     pub fn ghost(&self) -> Option<&Live> {
         self.session.ghost()
+    }
+
+    /// The ghost's scenario, if a ghost is on.
+    pub fn ghost_scenario(&self) -> Option<&Scenario> {
+        self.session.ghost_scenario()
     }
 
     /// The share link's fragment for the running scenario and speed.

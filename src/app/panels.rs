@@ -1,5 +1,5 @@
-//! Where the panels go. Wide: Parameters on the left, Status or Sweep on
-//! the right, each of a fixed width (content wraps; opening a section never
+//! Where the panels go. Wide: Parameters on the left, Status, Sweep,
+//! Robustness or Tune on the right, each of a fixed width (content wraps; opening a section never
 //! widens a panel). Narrow: each is a drawer over the scene, one at a time,
 //! with a Close button, so the scene keeps its size.
 
@@ -7,28 +7,39 @@ use eframe::egui;
 
 use super::frame_stats::FrameStats;
 use super::params_panel;
+use super::robustness_panel::RobustnessPanel;
 use super::session::Session;
 use super::status_panel::StatusPanel;
 use super::sweep_panel::SweepPanel;
+use super::tune_panel::{TuneAction, TunePanel};
 
 /// Panel widths (points) on a wide screen.
 const PARAMS_WIDTH: f32 = 270.0;
 const STATUS_WIDTH: f32 = 270.0;
 const SWEEP_WIDTH: f32 = 470.0;
+const ROBUSTNESS_WIDTH: f32 = 360.0;
+const TUNE_WIDTH: f32 = 360.0;
 
 /// The panel beside the scene on the right (one at a time).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Side {
     Status,
     Sweep,
+    Robustness,
+    Tune,
 }
 
 impl Side {
+    /// Every side panel, in the top bar's order.
+    const ALL: [Side; 4] = [Side::Status, Side::Sweep, Side::Robustness, Side::Tune];
+
     /// Its toggle's and drawer's title.
     fn label(self) -> &'static str {
         match self {
             Side::Status => "Status",
             Side::Sweep => "Sweep",
+            Side::Robustness => "Robustness",
+            Side::Tune => "Tune",
         }
     }
 
@@ -37,6 +48,8 @@ impl Side {
         match self {
             Side::Status => ("status", STATUS_WIDTH),
             Side::Sweep => ("sweep", SWEEP_WIDTH),
+            Side::Robustness => ("robustness", ROBUSTNESS_WIDTH),
+            Side::Tune => ("tune", TUNE_WIDTH),
         }
     }
 }
@@ -55,6 +68,8 @@ pub struct Panels {
     side: Option<Side>,
     status: StatusPanel,
     sweep: SweepPanel,
+    robustness: RobustnessPanel,
+    tune: TunePanel,
 }
 
 impl Panels {
@@ -65,6 +80,8 @@ impl Panels {
             side: Some(Side::Status),
             status,
             sweep: SweepPanel::default(),
+            robustness: RobustnessPanel::default(),
+            tune: TunePanel::default(),
         }
     }
 
@@ -84,7 +101,7 @@ impl Panels {
                 self.side = None;
             }
         }
-        for side in [Side::Status, Side::Sweep] {
+        for side in Side::ALL {
             let mut on = self.side == Some(side);
             if ui.toggle_value(&mut on, side.label()).changed() {
                 self.side = on.then_some(side);
@@ -153,9 +170,11 @@ impl Panels {
         }
     }
 
-    /// Runs this frame's share of a sweep, open or not.
+    /// Runs this frame's share of a sweep and of a scorecard, open or not.
     pub fn work_frame(&mut self, ctx: &egui::Context) {
         self.sweep.work_frame(ctx);
+        self.robustness.work_frame(ctx);
+        self.tune.work_frame(ctx);
     }
 
     /// A panel's contents in a scroll area as wide as the panel.
@@ -178,6 +197,19 @@ impl Panels {
                         session.load(scn);
                     }
                 }
+                Panel::Right(Side::Robustness) => {
+                    if let Some(scn) = self.robustness.ui(ui, session.scenario()) {
+                        session.load(scn);
+                    }
+                }
+                Panel::Right(Side::Tune) => match self.tune.ui(ui, session.scenario()) {
+                    Some(TuneAction::Apply(scn)) => session.load(scn),
+                    Some(TuneAction::Ghost(scn)) => session.edit_ghost(|ghost, _| {
+                        *ghost = Some(scn);
+                        true
+                    }),
+                    None => {}
+                },
             });
     }
 }

@@ -345,6 +345,11 @@ impl Session {
         }
     }
 
+    /// The ghost's scenario, if a ghost is on.
+    pub fn ghost_scenario(&self) -> Option<&Scenario> {
+        self.ghost_scn.as_ref()
+    }
+
     /// Lets `edit` change the ghost's scenario (None: no ghost), given the
     /// edited one; a change restarts both runs.
     pub fn edit_ghost(&mut self, edit: impl FnOnce(&mut Option<Scenario>, &Scenario) -> bool) {

@@ -1,0 +1,247 @@
+//! The robustness window: the core's scorecard ([`robustness::Card`]) on
+//! the live scenario, its runs done a few per frame (the page stays
+//! responsive; cancel any time), shown as one bar per criterion and a
+//! total; the worst failing run can be loaded into the live view.
+
+use eframe::egui;
+
+use crate::sim::robustness::{self, Card, Criterion, Job, JobResult, Score};
+
+use super::chunked;
+use super::scenario::Scenario;
+
+/// Most seeded runs per level the panel offers (the card's default is
+/// [`robustness::RUNS`]).
+const MAX_RUNS: usize = 16;
+
+/// Scorecard settings and the running or finished card.
+pub struct RobustnessPanel {
+    seed: u64,
+    runs: usize,
+    /// Which criteria the card tests, per [`Criterion::ALL`]: all by
+    /// default, fewer for a quicker card.
+    include: [bool; Criterion::ALL.len()],
+    /// The card being run or last run, and its jobs in order.
+    card: Option<Card>,
+    jobs: Vec<Job>,
+    /// The finished jobs, a prefix of `jobs`.
+    results: Vec<(Job, JobResult)>,
+    running: bool,
+}
+
+impl Default for RobustnessPanel {
+    fn default() -> Self {
+        Self {
+            seed: 1,
+            runs: robustness::RUNS,
+            include: [true; Criterion::ALL.len()],
+            card: None,
+            jobs: Vec::new(),
+            results: Vec::new(),
+            running: false,
+        }
+    }
+}
+
+impl RobustnessPanel {
+    /// The card of the chosen criteria and runs on `scn`.
+    fn card(&self, scn: &Scenario) -> Card {
+        let mut card = Card::new(*scn, self.seed);
+        card.runs = self.runs;
+        card.ladders.retain(|l| {
+            Criterion::ALL
+                .iter()
+                .zip(self.include)
+                .any(|(c, on)| on && *c == l.criterion)
+        });
+        card
+    }
+
+    /// Runs this frame's share of the jobs (whether the panel is open or
+    /// not) and asks for the next frame while jobs remain.
+    pub fn work_frame(&mut self, ctx: &egui::Context) {
+        if !self.running {
+            return;
+        }
+        chunked::within_budget(ctx.input(|i| i.unstable_dt as f64), || {
+            let Some(job) = self.jobs.get(self.results.len()).cloned() else {
+                return false;
+            };
+            let result = robustness::run_job(&job);
+            self.results.push((job, result));
+            self.results.len() < self.jobs.len()
+        });
+        self.running = self.results.len() < self.jobs.len();
+        ctx.request_repaint();
+    }
+
+    /// The settings: runs per level, seed and the criteria.
+    fn settings(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal_wrapped(|ui| {
+            ui.add(
+                egui::DragValue::new(&mut self.runs)
+                    .range(1..=MAX_RUNS)
+                    .prefix("runs/level "),
+            )
+            .on_hover_text("seeded runs at each level of each criterion");
+            ui.add(egui::DragValue::new(&mut self.seed).prefix("seed "))
+                .on_hover_text("the same seed gives the same card, bit for bit");
+        });
+        ui.horizontal_wrapped(|ui| {
+            for (c, on) in Criterion::ALL.iter().zip(self.include.iter_mut()) {
+                ui.checkbox(on, c.name()).on_hover_text(c.help());
+            }
+        });
+    }
+
+    /// Run scorecard, or Cancel and the progress while it runs.
+    fn run_bar(&mut self, ui: &mut egui::Ui, scn: &Scenario) {
+        ui.horizontal_wrapped(|ui| {
+            if self.running {
+                if ui.button("Cancel").clicked() {
+                    self.running = false;
+                }
+                let (done, total) = (self.results.len(), self.jobs.len());
+                ui.add(
+                    egui::ProgressBar::new(done as f32 / total.max(1) as f32)
+                        .text(format!("{done}/{total} runs")),
+                );
+            } else if ui
+                .add_enabled(
+                    self.include.contains(&true),
+                    egui::Button::new("Run scorecard"),
+                )
+                .clicked()
+            {
+                let card = self.card(scn);
+                self.jobs = card.jobs();
+                self.results.clear();
+                self.card = Some(card);
+                self.running = !self.jobs.is_empty();
+            }
+        });
+    }
+
+    /// The panel's contents; returns the scenario to load into the live
+    /// view, if "Load worst case" was clicked.
+    pub fn ui(&mut self, ui: &mut egui::Ui, scn: &Scenario) -> Option<Scenario> {
+        ui.add(
+            egui::Label::new(format!(
+                "Scores the live scenario ({}): per criterion a ladder of \
+                 imperfections, gentle to hard, each level run with several seeds \
+                 for {} s; a run passes if it ends balanced.",
+                scn.method.as_str(),
+                robustness::HORIZON
+            ))
+            .wrap(),
+        );
+        self.settings(ui);
+        self.run_bar(ui, scn);
+        let card = self.card.as_ref()?;
+        let (scores, total) = robustness::score(card, &self.results);
+        bars(ui, &scores);
+        let total = if total.is_nan() {
+            "—".to_owned()
+        } else {
+            format!("{total:.2}")
+        };
+        let so_far = if self.running { ", so far" } else { "" };
+        ui.strong(format!(
+            "Total score: {total} (the mean of the criteria's{so_far})"
+        ));
+        if card.base != *scn {
+            ui.label(
+                egui::RichText::new("(scored: the live scenario when Run was pressed)").weak(),
+            );
+        }
+        let worst = robustness::worst(&self.results)?;
+        let clicked = ui
+            .button("Load worst case")
+            .on_hover_text(worst_text(card, worst))
+            .clicked();
+        clicked.then_some(worst.scenario)
+    }
+}
+
+/// One bar per criterion: its score from 0 to 1, the fraction of passing
+/// runs per level on hover.
+fn bars(ui: &mut egui::Ui, scores: &[Score]) {
+    egui::Grid::new("robustness bars")
+        .num_columns(2)
+        .show(ui, |ui| {
+            for s in scores {
+                ui.label(s.criterion.name());
+                // A criterion not run yet: an empty bar (no fill at all).
+                let (fill, text) = if s.score.is_nan() {
+                    (ui.visuals().extreme_bg_color, "not run yet".to_owned())
+                } else {
+                    (score_colour(s.score), format!("{:.2}", s.score))
+                };
+                let score = if s.score.is_nan() { 0.0 } else { s.score };
+                ui.add(
+                    egui::ProgressBar::new(score as f32)
+                        .fill(fill)
+                        .text(text)
+                        .desired_width(220.0),
+                )
+                .on_hover_text(levels_text(s));
+                ui.end_row();
+            }
+        });
+}
+
+/// Red at 0 through amber to green at 1.
+fn score_colour(score: f64) -> egui::Color32 {
+    let f = score.clamp(0.0, 1.0) as f32;
+    egui::Color32::from_rgb(
+        (200.0 * (1.0 - f) + 40.0 * f) as u8,
+        (60.0 + 110.0 * f) as u8,
+        60,
+    )
+}
+
+/// What a criterion varies and, per level, the fraction of runs that
+/// ended balanced.
+fn levels_text(s: &Score) -> String {
+    let unit = s.criterion.unit();
+    let lines = s.levels.iter().zip(&s.fractions).map(|(l, f)| {
+        let f = if f.is_nan() {
+            "not run yet".to_owned()
+        } else {
+            format!("{:.0} % passed", 100.0 * f)
+        };
+        format!("L = {l} {unit}: {f}")
+    });
+    std::iter::once(s.criterion.help().to_owned())
+        .chain(lines)
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// Which run of `card` "Load worst case" loads, and what it cannot carry
+/// over.
+fn worst_text(card: &Card, job: &Job) -> String {
+    let level = card
+        .ladders
+        .iter()
+        .find(|l| l.criterion == job.criterion)
+        .and_then(|l| l.levels.get(job.level))
+        .map_or(String::new(), |l| {
+            format!(" (L = {l} {})", job.criterion.unit())
+        });
+    let mut text = format!(
+        "{}, level {}{level}, run {}: the first failing run at the lowest failing \
+         level of the lowest-scoring criterion",
+        job.criterion.name(),
+        job.level + 1,
+        job.run + 1
+    );
+    if let Some(p) = job.push {
+        text += &format!(
+            "\nIts push ({:.3} N·s at t = {:.2} s) is not replayed: use Push or drag",
+            p.force[0] * p.duration,
+            p.t
+        );
+    }
+    text
+}
