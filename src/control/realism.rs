@@ -8,6 +8,12 @@
 //! Noise is band-limited and smooth in time (a sum of sinusoids with seeded
 //! random frequencies and phases), so the right-hand side stays smooth for
 //! the adaptive solver, and the same seed gives the same run bit for bit.
+//! The sum is tabulated: evaluated with its derivative at nodes [`NODE`]
+//! apart and interpolated between them (cubic Hermite: continuous with its
+//! derivative, within 1.1e-5 σ of the sum at the band's top), so a stage
+//! costs a few multiplications instead of 12 sines per component.
+
+use std::cell::RefCell;
 
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -20,6 +26,10 @@ use crate::model::{Field, Params, State, Terms, FRICTION, PARAM_FIELDS};
 const TONES: usize = 12;
 /// Frequency band of the noise (Hz).
 const BAND: (f64, f64) = (2.0, 40.0);
+/// Spacing of the noise's nodes (s): 25 per period at the band's top, where
+/// cubic Hermite interpolation is off by at most (ωh)⁴/384 = 1.04e-5 of a
+/// tone's amplitude.
+pub const NODE: f64 = 1e-3;
 
 /// What noise to add: its size and seed (the tones follow from the seed).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -31,7 +41,7 @@ pub struct NoiseSpec {
 }
 
 /// Seeded, smooth noise on N components (the state's six, or the two inputs).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub struct Noise<const N: usize = 6> {
     /// Standard deviation per component ([x, ẋ, θ1, θ̇1, θ2, θ̇2] for the state).
     pub sigma: [f64; N],
@@ -39,7 +49,15 @@ pub struct Noise<const N: usize = 6> {
     pub seed: u64,
     /// (angular frequency rad/s, phase rad) per component and tone.
     tones: [[(f64, f64); TONES]; N],
+    /// The nodes last computed, by index, with per component the sum and
+    /// its time derivative; and the slot to replace next. Stages advance in
+    /// time and guards look one step back, so a few nodes serve nearly
+    /// every evaluation.
+    cache: RefCell<([(i64, [[f64; 2]; N]); CACHED], usize)>,
 }
+
+/// Nodes a noise keeps.
+const CACHED: usize = 4;
 
 impl<const N: usize> Noise<N> {
     /// Draws the tones of `seed`.
@@ -52,22 +70,65 @@ impl<const N: usize> Noise<N> {
                 (std::f64::consts::TAU * f, std::f64::consts::TAU * uniform())
             })
         });
-        Self { sigma, seed, tones }
+        Self {
+            sigma,
+            seed,
+            tones,
+            cache: RefCell::new(([(i64::MIN, [[0.0; 2]; N]); CACHED], 0)),
+        }
+    }
+
+    /// Per component, the sum of its tones and the sum's time derivative
+    /// at node k (zero for components of zero σ).
+    fn node(&self, k: i64) -> [[f64; 2]; N] {
+        let mut cache = self.cache.borrow_mut();
+        let (ring, next) = &mut *cache;
+        if let Some(hit) = ring.iter().find(|n| n.0 == k) {
+            return hit.1;
+        }
+        let t = k as f64 * NODE;
+        let node = std::array::from_fn(|i| {
+            if self.sigma[i] == 0.0 {
+                return [0.0; 2];
+            }
+            self.tones[i].iter().fold([0.0, 0.0], |[v, d], &(w, ph)| {
+                let (s, c) = libm::sincos(w * t + ph);
+                [v + s, d + w * c]
+            })
+        });
+        ring[*next] = (k, node);
+        *next = (*next + 1) % CACHED;
+        node
     }
 
     /// Adds the noise at time t to `a` (components of zero σ untouched).
     pub fn add(&self, t: f64, a: &mut [f64; N]) {
         // Each tone has variance ½; the sum of TONES has TONES/2.
         let norm = (2.0 / TONES as f64).sqrt();
+        let x = t / NODE;
+        let k = libm::floor(x);
+        let (n0, n1) = (self.node(k as i64), self.node(k as i64 + 1));
+        let u = x - k;
+        // Cubic Hermite basis on [0, 1]; the derivatives scaled by NODE.
+        let (u2, u3) = (u * u, u * u * u);
+        let h00 = 2.0 * u3 - 3.0 * u2 + 1.0;
+        let h10 = u3 - 2.0 * u2 + u;
+        let h01 = -2.0 * u3 + 3.0 * u2;
+        let h11 = u3 - u2;
         for (i, v) in a.iter_mut().enumerate() {
             if self.sigma[i] != 0.0 {
-                let n: f64 = self.tones[i]
-                    .iter()
-                    .map(|&(w, ph)| libm::sin(w * t + ph))
-                    .sum();
+                let ([v0, d0], [v1, d1]) = (n0[i], n1[i]);
+                let n = h00 * v0 + h10 * NODE * d0 + h01 * v1 + h11 * NODE * d1;
                 *v += self.sigma[i] * norm * n;
             }
         }
+    }
+}
+
+/// Equal noises have equal tones; the cache is not part of the value.
+impl<const N: usize> PartialEq for Noise<N> {
+    fn eq(&self, other: &Self) -> bool {
+        self.sigma == other.sigma && self.seed == other.seed && self.tones == other.tones
     }
 }
 
@@ -489,5 +550,38 @@ impl<C: Controller> Controller for Realistic<C> {
 
     fn failure(&self) -> Option<&str> {
         self.failure.as_deref().or(self.inner.failure())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tabulated_noise_follows_the_sum_of_its_tones() {
+        let noise = Noise::<2>::new([1.0, 0.0], 7);
+        let norm = (2.0 / TONES as f64).sqrt();
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let mut worst: f64 = 0.0;
+        let mut t = 0.0;
+        for _ in 0..20_000 {
+            // Forward in small steps, with a jump back now and then.
+            t += 2e-4 * (rng.next_u64() % 8) as f64;
+            if rng.next_u64() % 50 == 0 {
+                t = (t - 0.05).max(0.0);
+            }
+            let mut a = [0.0; 2];
+            noise.add(t, &mut a);
+            let exact: f64 = noise.tones[0]
+                .iter()
+                .map(|&(w, ph)| libm::sin(w * t + ph))
+                .sum::<f64>()
+                * norm;
+            worst = worst.max((a[0] - exact).abs());
+            assert_eq!(a[1], 0.0, "a component of zero σ is untouched");
+        }
+        // 12 tones, each within (ωh)⁴/384 ≤ 1.04e-5 of itself, times norm.
+        assert!(worst < 5.2e-5, "worst {worst:e}");
+        assert!(worst > 0.0, "tabulated, not summed");
     }
 }

@@ -22,8 +22,8 @@
 //! | criterion | levels | balanced of 18 |
 //! |---|---|---|
 //! | `model` | ±2, 5, 10, 30, 60 % | 18, 18, 16, 9, 2 |
-//! | `noise` | σ = 0.1, 1, 3, 10, 30 mrad | 18, 18, 18, 11, 2 |
-//! | `torque_noise` | σ = 0.3, 1, 3, 10, 30 N | 18, 18, 15, 11, 4 |
+//! | `noise` | σ = 0.1, 1, 3, 10, 30 mrad | 18, 18, 18, 11, 0 |
+//! | `torque_noise` | σ = 0.3, 1, 3, 10, 30 N | 18, 18, 15, 11, 6 |
 //! | `torque_response` | τ = 1, 3, 10, 30, 100 ms | pass, pass, pass, fail, fail |
 //! | `delay` | 0.1, 0.3, 1, 1.5, 3 ms | pass, pass, pass, fail, fail |
 //! | `perturbation` | 0.5, 1, 2, 4, 8 N·s | 18, 18, 18, 18, 0 |
