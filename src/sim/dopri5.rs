@@ -74,12 +74,16 @@ impl Default for Options {
 #[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
 pub enum SolveError {
     /// rtol, atol, h_max or h_min is not positive and finite.
-    #[error("tolerances must be positive and finite (rtol = {rtol}, atol = {atol})")]
+    #[error("tolerances must be positive and finite, and so must the step limits (rtol = {rtol}, atol = {atol}, h_max = {h_max}, h_min = {h_min})")]
     BadTolerance {
         /// The relative tolerance given.
         rtol: f64,
         /// The absolute tolerance given.
         atol: f64,
+        /// The largest step given (s).
+        h_max: f64,
+        /// The smallest step given (s).
+        h_min: f64,
     },
     /// The step the error control wants fell below h_min: the right-hand
     /// side is too stiff or singular there.
@@ -118,6 +122,8 @@ impl Options {
             Err(SolveError::BadTolerance {
                 rtol: self.rtol,
                 atol: self.atol,
+                h_max: self.h_max,
+                h_min: self.h_min,
             })
         }
     }
