@@ -49,15 +49,21 @@ pub struct Noise<const N: usize = 6> {
     pub seed: u64,
     /// (angular frequency rad/s, phase rad) per component and tone.
     tones: [[(f64, f64); TONES]; N],
-    /// The nodes last computed, by index, with per component the sum and
-    /// its time derivative; and the slot to replace next. Stages advance in
-    /// time and guards look one step back, so a few nodes serve nearly
-    /// every evaluation.
-    cache: RefCell<([(i64, [[f64; 2]; N]); CACHED], usize)>,
+    /// The nodes last computed. Stages advance in time and guards look one
+    /// step back, so a few nodes serve nearly every evaluation.
+    cache: RefCell<Nodes<N>>,
 }
 
 /// Nodes a noise keeps.
 const CACHED: usize = 4;
+
+/// A ring of computed nodes: by index, per component the sum of the tones
+/// and its time derivative; and the slot to replace next.
+#[derive(Clone, Debug)]
+struct Nodes<const N: usize> {
+    ring: [(i64, [[f64; 2]; N]); CACHED],
+    next: usize,
+}
 
 impl<const N: usize> Noise<N> {
     /// Draws the tones of `seed`.
@@ -74,7 +80,10 @@ impl<const N: usize> Noise<N> {
             sigma,
             seed,
             tones,
-            cache: RefCell::new(([(i64::MIN, [[0.0; 2]; N]); CACHED], 0)),
+            cache: RefCell::new(Nodes {
+                ring: [(i64::MIN, [[0.0; 2]; N]); CACHED],
+                next: 0,
+            }),
         }
     }
 
@@ -82,8 +91,7 @@ impl<const N: usize> Noise<N> {
     /// at node k (zero for components of zero σ).
     fn node(&self, k: i64) -> [[f64; 2]; N] {
         let mut cache = self.cache.borrow_mut();
-        let (ring, next) = &mut *cache;
-        if let Some(hit) = ring.iter().find(|n| n.0 == k) {
+        if let Some(hit) = cache.ring.iter().find(|n| n.0 == k) {
             return hit.1;
         }
         let t = k as f64 * NODE;
@@ -96,8 +104,9 @@ impl<const N: usize> Noise<N> {
                 [v + s, d + w * c]
             })
         });
-        ring[*next] = (k, node);
-        *next = (*next + 1) % CACHED;
+        let slot = cache.next;
+        cache.ring[slot] = (k, node);
+        cache.next = (slot + 1) % CACHED;
         node
     }
 
