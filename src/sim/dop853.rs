@@ -15,7 +15,9 @@
 // checked against it; the compiler rounds each to the nearest f64.
 #![allow(clippy::excessive_precision)]
 
-use super::dopri5::{axpy, initial_step, weights, Dense, Options, SolveError, Stats, Step};
+use super::dopri5::{
+    axpy, initial_step, trial_step, weights, Dense, Options, SolveError, Stats, Step,
+};
 
 // Nodes (stages 12 and 13 sit at c = 1).
 const C2: f64 = 0.526001519587677318785587544488e-01;
@@ -268,24 +270,7 @@ impl<const N: usize> Dop853<N> {
         }
         let mut rejected = false;
         loop {
-            if let Some(max) = self.opts.max_steps {
-                if self.stats.accepted + self.stats.rejected >= max {
-                    return Err(SolveError::TooManySteps { t: self.t, max });
-                }
-            }
-            let remaining = t_stop - self.t;
-            let mut h = self.h.min(self.opts.h_max);
-            let mut last = false;
-            if remaining <= h * (1.0 + 1e-9) {
-                h = remaining;
-                last = true;
-            }
-            if h < self.opts.h_min && !last {
-                return Err(SolveError::StepTooSmall {
-                    t: self.t,
-                    h_min: self.opts.h_min,
-                });
-            }
+            let (h, last) = trial_step(&self.opts, &self.stats, self.t, self.h, t_stop)?;
             let (t, y, k1) = (self.t, &self.y, &self.k1);
             let t1 = if last { t_stop } else { t + h };
             let k2 = f(t + C2 * h, &axpy(y, h, &[(A21, k1)]));

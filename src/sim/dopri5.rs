@@ -285,6 +285,35 @@ pub struct Dopri5<const N: usize> {
     pub stats: Stats,
 }
 
+/// The next step to try from `t` towards `t_stop`: `h` capped by h_max,
+/// cut to land exactly on `t_stop` (then `last`); refused once the step
+/// budget is spent or when it would fall below h_min short of `t_stop`.
+pub(crate) fn trial_step(
+    opts: &Options,
+    stats: &Stats,
+    t: f64,
+    h: f64,
+    t_stop: f64,
+) -> Result<(f64, bool), SolveError> {
+    if let Some(max) = opts.max_steps {
+        if stats.accepted + stats.rejected >= max {
+            return Err(SolveError::TooManySteps { t, max });
+        }
+    }
+    let remaining = t_stop - t;
+    let h = h.min(opts.h_max);
+    if remaining <= h * (1.0 + 1e-9) {
+        return Ok((remaining, true));
+    }
+    if h < opts.h_min {
+        return Err(SolveError::StepTooSmall {
+            t,
+            h_min: opts.h_min,
+        });
+    }
+    Ok((h, false))
+}
+
 /// y + h·Σ cⱼ·kⱼ, the stage and update sums of both solvers.
 #[inline]
 pub(crate) fn axpy<const N: usize>(y: &[f64; N], h: f64, terms: &[(f64, &[f64; N])]) -> [f64; N] {
@@ -415,24 +444,7 @@ impl<const N: usize> Dopri5<N> {
         }
         let mut rejected = false;
         loop {
-            if let Some(max) = self.opts.max_steps {
-                if self.stats.accepted + self.stats.rejected >= max {
-                    return Err(SolveError::TooManySteps { t: self.t, max });
-                }
-            }
-            let remaining = t_stop - self.t;
-            let mut h = self.h.min(self.opts.h_max);
-            let mut last = false;
-            if remaining <= h * (1.0 + 1e-9) {
-                h = remaining;
-                last = true;
-            }
-            if h < self.opts.h_min && !last {
-                return Err(SolveError::StepTooSmall {
-                    t: self.t,
-                    h_min: self.opts.h_min,
-                });
-            }
+            let (h, last) = trial_step(&self.opts, &self.stats, self.t, self.h, t_stop)?;
             let (t, y, k1) = (self.t, &self.y, &self.k1);
             let y2 = axpy(y, h, &[(A21, k1)]);
             let k2 = f(t + C2 * h, &y2);
