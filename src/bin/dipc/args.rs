@@ -135,15 +135,8 @@ pub struct SimulateArgs {
     /// Write the headline metrics as JSON to this file.
     #[arg(long)]
     pub json: Option<PathBuf>,
-    /// Relative tolerance of the adaptive solver.
-    #[arg(long, default_value_t = Options::default().rtol)]
-    pub rtol: f64,
-    /// Absolute tolerance of the adaptive solver.
-    #[arg(long, default_value_t = Options::default().atol)]
-    pub atol: f64,
-    /// The adaptive solver.
-    #[arg(long, default_value = "dopri5", value_parser = solver())]
-    pub solver: Method,
+    #[command(flatten)]
+    pub solver: SolverArgs,
     /// Give up after this many solver steps (exit 3), e.g. for very stiff gains.
     #[arg(long)]
     pub max_steps: Option<u64>,
@@ -367,6 +360,32 @@ fn objective() -> impl TypedValueParser<Value = Objective> {
         })
 }
 
+/// `--rtol`, `--atol`, `--solver`: the adaptive solver's choices.
+#[derive(Clone, clap::Args)]
+pub struct SolverArgs {
+    /// Relative tolerance of the adaptive solver.
+    #[arg(long, default_value_t = Options::default().rtol)]
+    pub rtol: f64,
+    /// Absolute tolerance of the adaptive solver.
+    #[arg(long, default_value_t = Options::default().atol)]
+    pub atol: f64,
+    /// The adaptive solver.
+    #[arg(long = "solver", default_value = "dopri5", value_parser = solver())]
+    pub method: Method,
+}
+
+impl SolverArgs {
+    /// The solver options they give (the rest at their defaults).
+    pub fn options(&self) -> Options {
+        Options {
+            rtol: self.rtol,
+            atol: self.atol,
+            method: self.method,
+            ..Options::default()
+        }
+    }
+}
+
 #[derive(clap::Args)]
 pub struct BenchArgs {
     /// Scenario to time.
@@ -381,15 +400,8 @@ pub struct BenchArgs {
     /// Simulated time per run (s).
     #[arg(long, default_value_t = 6.0)]
     pub t_end: f64,
-    /// Relative tolerance of the adaptive solver.
-    #[arg(long, default_value_t = Options::default().rtol)]
-    pub rtol: f64,
-    /// Absolute tolerance of the adaptive solver.
-    #[arg(long, default_value_t = Options::default().atol)]
-    pub atol: f64,
-    /// The adaptive solver.
-    #[arg(long, default_value = "dopri5", value_parser = solver())]
-    pub solver: Method,
+    #[command(flatten)]
+    pub solver: SolverArgs,
 }
 
 fn parse_state(s: &str) -> Result<State, String> {

@@ -3,7 +3,7 @@
 
 use std::time::Instant;
 
-use dipc::sim::{Options, Scenario};
+use dipc::sim::Scenario;
 
 use super::args::BenchArgs;
 
@@ -14,12 +14,7 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
     let scn = Scenario {
         method: args.controller,
         t_end: args.t_end,
-        solver: Options {
-            rtol: args.rtol,
-            atol: args.atol,
-            method: args.solver,
-            ..Options::default()
-        },
+        solver: args.solver.options(),
         ..args.preset.scenario()
     };
     scn.validate().map_err(|e| e.to_string())?;
@@ -41,9 +36,9 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
         "preset={} controller={} solver={} rtol={:e} atol={:e} t_end={} runs={} (building the controller, with its LQR design, is inside each run)",
         args.preset.name(),
         args.controller.as_str(),
-        args.solver.name(),
-        args.rtol,
-        args.atol,
+        args.solver.method.name(),
+        args.solver.rtol,
+        args.solver.atol,
         args.t_end,
         args.runs
     );

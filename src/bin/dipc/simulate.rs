@@ -45,11 +45,8 @@ pub fn scenario_from(args: &SimulateArgs) -> Result<Scenario, String> {
     scn.t_end = args.t_end;
     scn.peak_dt = args.peak_dt;
     scn.solver = Options {
-        rtol: args.rtol,
-        atol: args.atol,
         max_steps: args.max_steps,
-        method: args.solver,
-        ..Options::default()
+        ..args.solver.options()
     };
     // Realism wraps the swing-up methods only (as documented per flag).
     if !scn.method.is_open_loop() {
