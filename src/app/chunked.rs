@@ -1,6 +1,6 @@
-//! Work spread over frames: the sweep's cells and the scorecard's runs are
-//! done a few per frame, within a time budget, so the page stays
-//! responsive and Cancel works at any time.
+//! Work spread over frames: where no worker can take them, the pool's
+//! requests run a few per frame on the UI thread, within a time budget, so
+//! the page stays responsive and Cancel works at any time.
 
 /// Wall time spent on work per frame (s): at least this, so frames keep
 /// coming on a fast display …
@@ -15,12 +15,12 @@ const MAX_BUDGET_S: f64 = 0.1;
 /// followed one of `frame_dt` seconds is not spent (at least one call).
 pub fn within_budget(frame_dt: f64, mut step: impl FnMut() -> bool) {
     let budget = (SLOW_FRAME_SHARE * frame_dt).clamp(FRAME_BUDGET_S, MAX_BUDGET_S);
-    let t0 = web_time_now();
-    while step() && web_time_now() - t0 < budget {}
+    let t0 = now();
+    while step() && now() - t0 < budget {}
 }
 
 /// Seconds from a monotonic clock that also works in the browser.
-fn web_time_now() -> f64 {
+pub fn now() -> f64 {
     #[cfg(target_arch = "wasm32")]
     {
         js_sys::Date::now() / 1e3

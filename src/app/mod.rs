@@ -18,6 +18,7 @@ mod panels;
 mod params_panel;
 mod perturb;
 mod plots;
+mod pool;
 mod robustness_panel;
 pub mod scenario;
 mod scene_view;
@@ -122,7 +123,7 @@ impl DipcApp {
             session::Session::new(start.link.as_deref(), speed).map_err(StartError::Scenario)?;
         Ok(Self {
             session,
-            panels: panels::Panels::new(status_panel::StatusPanel::new(backend)),
+            panels: panels::Panels::new(status_panel::StatusPanel::new(backend), &cc.egui_ctx),
             stats: frame_stats::FrameStats::default(),
             central: central::CentralView::new(start.whole_run),
             panic_test: start.panic_test,

@@ -7,6 +7,7 @@ use eframe::egui;
 
 use super::frame_stats::FrameStats;
 use super::params_panel;
+use super::pool::Pool;
 use super::robustness_panel::RobustnessPanel;
 use super::session::Session;
 use super::status_panel::StatusPanel;
@@ -70,12 +71,15 @@ pub struct Panels {
     sweep: SweepPanel,
     robustness: RobustnessPanel,
     tune: TunePanel,
+    /// Where the sweep's, the scorecard's and the search's runs go.
+    pool: Pool,
 }
 
 impl Panels {
     /// Parameters and Status open, as a wide screen starts.
-    pub fn new(status: StatusPanel) -> Self {
+    pub fn new(status: StatusPanel, ctx: &egui::Context) -> Self {
         Self {
+            pool: Pool::new(ctx),
             params: true,
             side: Some(Side::Status),
             status,
@@ -170,11 +174,13 @@ impl Panels {
         }
     }
 
-    /// Runs this frame's share of a sweep and of a scorecard, open or not.
+    /// Hands the sweep's, the scorecard's and the search's replies back to
+    /// them and their new requests to the pool, open or not.
     pub fn work_frame(&mut self, ctx: &egui::Context) {
-        self.sweep.work_frame(ctx);
-        self.robustness.work_frame(ctx);
-        self.tune.work_frame(ctx);
+        self.sweep.work_frame(&mut self.pool);
+        self.robustness.work_frame(&mut self.pool);
+        self.tune.work_frame(ctx, &mut self.pool);
+        self.pool.pump(ctx);
     }
 
     /// A panel's contents in a scroll area as wide as the panel.
@@ -193,23 +199,25 @@ impl Panels {
                 Panel::Parameters => parameters(ui, session),
                 Panel::Right(Side::Status) => self.status.ui(ui, session, stats),
                 Panel::Right(Side::Sweep) => {
-                    if let Some(scn) = self.sweep.ui(ui, session.scenario()) {
+                    if let Some(scn) = self.sweep.ui(ui, session.scenario(), &mut self.pool) {
                         session.load(scn);
                     }
                 }
                 Panel::Right(Side::Robustness) => {
-                    if let Some(scn) = self.robustness.ui(ui, session.scenario()) {
+                    if let Some(scn) = self.robustness.ui(ui, session.scenario(), &mut self.pool) {
                         session.load(scn);
                     }
                 }
-                Panel::Right(Side::Tune) => match self.tune.ui(ui, session.scenario()) {
-                    Some(TuneAction::Apply(scn)) => session.load(scn),
-                    Some(TuneAction::Ghost(scn)) => session.edit_ghost(|ghost, _| {
-                        *ghost = Some(scn);
-                        true
-                    }),
-                    None => {}
-                },
+                Panel::Right(Side::Tune) => {
+                    match self.tune.ui(ui, session.scenario(), &mut self.pool) {
+                        Some(TuneAction::Apply(scn)) => session.load(scn),
+                        Some(TuneAction::Ghost(scn)) => session.edit_ghost(|ghost, _| {
+                            *ghost = Some(scn);
+                            true
+                        }),
+                        None => {}
+                    }
+                }
             });
     }
 }

@@ -1,13 +1,16 @@
 //! The robustness window: the core's scorecard ([`robustness::Card`]) on
-//! the live scenario, its runs done a few per frame (the page stays
-//! responsive; cancel any time), shown as one bar per criterion and a
-//! total; the worst failing run can be loaded into the live view.
+//! the live scenario, its runs done by the worker pool off the UI thread
+//! (cancel any time), shown as one bar per criterion and a total as they
+//! arrive; the worst failing run can be loaded into the live view.
+
+use std::collections::HashMap;
 
 use eframe::egui;
 
 use crate::sim::robustness::{self, Card, Criterion, Job, JobResult, Score};
+use crate::sim::work::{Reply, Request};
 
-use super::chunked;
+use super::pool::{Owner, Pool};
 use super::scenario::Scenario;
 
 /// Most seeded runs per level the panel offers (the card's default is
@@ -24,9 +27,12 @@ pub struct RobustnessPanel {
     /// The card being run or last run, and its jobs in order.
     card: Option<Card>,
     jobs: Vec<Job>,
-    /// The finished jobs, a prefix of `jobs`.
+    /// The finished jobs, in the card's order (as one thread would have
+    /// run them, so the worst case is the same).
     results: Vec<(Job, JobResult)>,
-    running: bool,
+    /// Replies so far by job index, and the index of each request in flight.
+    arrived: Vec<Option<JobResult>>,
+    pending: HashMap<u64, usize>,
 }
 
 impl Default for RobustnessPanel {
@@ -38,7 +44,8 @@ impl Default for RobustnessPanel {
             card: None,
             jobs: Vec::new(),
             results: Vec::new(),
-            running: false,
+            arrived: Vec::new(),
+            pending: HashMap::new(),
         }
     }
 }
@@ -57,22 +64,33 @@ impl RobustnessPanel {
         card
     }
 
-    /// Runs this frame's share of the jobs (whether the panel is open or
-    /// not) and asks for the next frame while jobs remain.
-    pub fn work_frame(&mut self, ctx: &egui::Context) {
-        if !self.running {
-            return;
-        }
-        chunked::within_budget(ctx.input(|i| i.unstable_dt as f64), || {
-            let Some(job) = self.jobs.get(self.results.len()).cloned() else {
-                return false;
+    fn running(&self) -> bool {
+        !self.pending.is_empty()
+    }
+
+    /// Books the runs that arrived (whether the panel is open or not).
+    pub fn work_frame(&mut self, pool: &mut Pool) {
+        let mut arrived = false;
+        for (id, reply) in pool.take(Owner::Robustness) {
+            let Some(k) = self.pending.remove(&id) else {
+                continue;
             };
-            let result = robustness::run_job(&job);
-            self.results.push((job, result));
-            self.results.len() < self.jobs.len()
-        });
-        self.running = self.results.len() < self.jobs.len();
-        ctx.request_repaint();
+            let result = match reply {
+                Ok(Reply::Jobs(mut r)) if r.len() == 1 => r.remove(0),
+                Ok(_) => JobResult::failed("a worker answered another request".to_owned()),
+                Err(e) => JobResult::failed(e),
+            };
+            self.arrived[k] = Some(result);
+            arrived = true;
+        }
+        if arrived {
+            self.results = self
+                .jobs
+                .iter()
+                .zip(&self.arrived)
+                .filter_map(|(j, r)| Some((j.clone(), r.clone()?)))
+                .collect();
+        }
     }
 
     /// The settings: runs per level, seed and the criteria.
@@ -95,11 +113,12 @@ impl RobustnessPanel {
     }
 
     /// Run scorecard, or Cancel and the progress while it runs.
-    fn run_bar(&mut self, ui: &mut egui::Ui, scn: &Scenario) {
+    fn run_bar(&mut self, ui: &mut egui::Ui, scn: &Scenario, pool: &mut Pool) {
         ui.horizontal_wrapped(|ui| {
-            if self.running {
+            if self.running() {
                 if ui.button("Cancel").clicked() {
-                    self.running = false;
+                    pool.cancel(Owner::Robustness);
+                    self.pending.clear();
                 }
                 let (done, total) = (self.results.len(), self.jobs.len());
                 ui.add(
@@ -116,15 +135,21 @@ impl RobustnessPanel {
                 let card = self.card(scn);
                 self.jobs = card.jobs();
                 self.results.clear();
+                self.arrived = vec![None; self.jobs.len()];
+                self.pending = (self.jobs.iter().enumerate())
+                    .map(|(k, job)| {
+                        let id = pool.submit(Owner::Robustness, &Request::Jobs(vec![job.clone()]));
+                        (id, k)
+                    })
+                    .collect();
                 self.card = Some(card);
-                self.running = !self.jobs.is_empty();
             }
         });
     }
 
     /// The panel's contents; returns the scenario to load into the live
     /// view, if "Load worst case" was clicked.
-    pub fn ui(&mut self, ui: &mut egui::Ui, scn: &Scenario) -> Option<Scenario> {
+    pub fn ui(&mut self, ui: &mut egui::Ui, scn: &Scenario, pool: &mut Pool) -> Option<Scenario> {
         ui.add(
             egui::Label::new(format!(
                 "Scores the live scenario ({}): per criterion a ladder of \
@@ -136,7 +161,7 @@ impl RobustnessPanel {
             .wrap(),
         );
         self.settings(ui);
-        self.run_bar(ui, scn);
+        self.run_bar(ui, scn, pool);
         let card = self.card.as_ref()?;
         let (scores, total) = robustness::score(card, &self.results);
         bars(ui, &scores);
@@ -145,7 +170,7 @@ impl RobustnessPanel {
         } else {
             format!("{total:.2}")
         };
-        let so_far = if self.running { ", so far" } else { "" };
+        let so_far = if self.running() { ", so far" } else { "" };
         ui.strong(format!(
             "Total score: {total} (the mean of the criteria's{so_far})"
         ));

@@ -1,7 +1,9 @@
-//! The sweep window: a grid over two gains or physical parameters, run a
-//! few cells per frame (the page stays responsive; cancel any time), shown
-//! as a heat map of one metric with a legend; hover shows a cell's numbers,
-//! a click loads its values into the live view.
+//! The sweep window: a grid over two gains or physical parameters, its
+//! cells run by the worker pool off the UI thread (cancel any time), shown
+//! as a heat map of one metric with a legend as they arrive; hover shows a
+//! cell's numbers, a click loads its values into the live view.
+
+use std::collections::HashMap;
 
 use eframe::egui;
 
@@ -10,8 +12,10 @@ use crate::model::field::find;
 use crate::model::{State, PARAM_FIELDS};
 use crate::sim::basin::StartBox;
 use crate::sim::sweep::{self, Axis, Cell};
+use crate::sim::work::{Reply, Request};
 
 use super::chunked;
+use super::pool::{Owner, Pool};
 use super::scenario::Scenario;
 
 /// The metric the heat map shows.
@@ -83,14 +87,33 @@ fn axis_names(scn: &Scenario) -> Vec<&'static str> {
 /// Simulated time per cell (s), as `dipc sweep`'s default.
 const SWEEP_T_END: f64 = 6.0;
 
+/// Cells per request: each is a few milliseconds of work, so a worker's
+/// messages cost little beside it and Cancel stays prompt.
+const CELLS_PER_REQUEST: usize = 4;
+
 /// Sweep settings and the running or finished grid.
 pub struct SweepPanel {
     x: Axis,
     y: Axis,
     metric: Metric,
-    base: Option<Scenario>,
-    cells: Vec<Cell>,
-    next: usize,
+    grid: Option<Grid>,
+}
+
+/// A sweep being run or last run: its axes, its cells as they arrive, and
+/// how long it took.
+struct Grid {
+    x: Axis,
+    y: Axis,
+    /// Row-major, x fastest; `None` until the cell's reply arrives.
+    cells: Vec<Option<Cell>>,
+    done: usize,
+    /// The first cell and the count of each request in flight, by id.
+    pending: HashMap<u64, (usize, usize)>,
+    /// Wall clock at the start (s), and the sweep's time once finished.
+    started: f64,
+    took: Option<f64>,
+    /// Workers at the start (0: the UI thread).
+    workers: usize,
 }
 
 impl Default for SweepPanel {
@@ -109,9 +132,7 @@ impl Default for SweepPanel {
                 n: 12,
             },
             metric: Metric::SwingUpTime,
-            base: None,
-            cells: Vec::new(),
-            next: 0,
+            grid: None,
         }
     }
 }
@@ -166,39 +187,98 @@ fn axis_ui(ui: &mut egui::Ui, id: &str, a: &mut Axis, scn: &Scenario) {
     });
 }
 
-impl SweepPanel {
-    fn total(&self) -> usize {
-        self.x.n * self.y.n
+impl Grid {
+    /// Queues every cell of `base` over the axes, a few per request.
+    fn start(base: &Scenario, x: &Axis, y: &Axis, pool: &mut Pool) -> Grid {
+        let total = x.n * y.n;
+        let mut pending = HashMap::new();
+        for first in (0..total).step_by(CELLS_PER_REQUEST) {
+            let count = CELLS_PER_REQUEST.min(total - first);
+            let scenarios = (first..first + count)
+                .map(|k| sweep::cell_scenario(base, x, k % x.n, y, k / x.n))
+                .collect();
+            let id = pool.submit(Owner::Sweep, &Request::Outcomes(scenarios));
+            pending.insert(id, (first, count));
+        }
+        Grid {
+            x: x.clone(),
+            y: y.clone(),
+            cells: vec![None; total],
+            done: 0,
+            pending,
+            started: chunked::now(),
+            took: None,
+            workers: pool.workers(),
+        }
     }
 
     fn running(&self) -> bool {
-        self.base.is_some() && self.next < self.total()
+        !self.pending.is_empty()
     }
 
-    /// Runs cells for at most the frame budget, given the last frame's
-    /// duration (s).
-    fn work(&mut self, frame_dt: f64) {
-        let Some(base) = self.base else { return };
-        chunked::within_budget(frame_dt, || {
-            let (i, j) = (self.next % self.x.n, self.next / self.x.n);
-            self.cells.push(sweep::cell(&base, &self.x, i, &self.y, j));
-            self.next += 1;
-            self.next < self.total()
-        });
+    /// Books the replies that arrived.
+    fn receive(&mut self, pool: &mut Pool) {
+        for (id, reply) in pool.take(Owner::Sweep) {
+            let Some((first, count)) = self.pending.remove(&id) else {
+                continue;
+            };
+            let outcomes = match reply {
+                Ok(Reply::Outcomes(o)) if o.len() == count => Ok(o),
+                Ok(_) => Err("a worker answered another request".to_owned()),
+                Err(e) => Err(e),
+            };
+            for k in first..first + count {
+                let (x, y) = (self.x.value(k % self.x.n), self.y.value(k / self.x.n));
+                self.cells[k] = Some(match &outcomes {
+                    Ok(o) => Cell::new(x, y, o[k - first].clone()),
+                    Err(e) => Cell {
+                        x,
+                        y,
+                        metrics: None,
+                        n_maneuvers: 0,
+                        t_energy: None,
+                        error: Some(e.clone()),
+                    },
+                });
+                self.done += 1;
+            }
+        }
+        if self.done == self.cells.len() && self.took.is_none() {
+            let took = chunked::now() - self.started;
+            self.took = Some(took);
+            log::info!(
+                "sweep: {} cells in {took:.3} s on {}",
+                self.done,
+                threads(self.workers)
+            );
+        }
+    }
+}
+
+/// "2 workers", or "the page's thread" without any.
+fn threads(workers: usize) -> String {
+    match workers {
+        0 => "the page's thread".to_owned(),
+        1 => "1 worker".to_owned(),
+        n => format!("{n} workers"),
+    }
+}
+
+impl SweepPanel {
+    fn running(&self) -> bool {
+        self.grid.as_ref().is_some_and(Grid::running)
     }
 
-    /// Runs this frame's share of the cells (whether the panel is open or
-    /// not) and asks for the next frame while cells remain.
-    pub fn work_frame(&mut self, ctx: &egui::Context) {
-        if self.running() {
-            self.work(ctx.input(|i| i.unstable_dt as f64));
-            ctx.request_repaint();
+    /// Books the cells that arrived (whether the panel is open or not).
+    pub fn work_frame(&mut self, pool: &mut Pool) {
+        if let Some(g) = self.grid.as_mut() {
+            g.receive(pool);
         }
     }
 
     /// The panel's contents; returns the scenario to load into the live
     /// view, if a cell was clicked.
-    pub fn ui(&mut self, ui: &mut egui::Ui, scn: &Scenario) -> Option<Scenario> {
+    pub fn ui(&mut self, ui: &mut egui::Ui, scn: &Scenario, pool: &mut Pool) -> Option<Scenario> {
         ui.add(
             egui::Label::new(format!(
                 "Controller: {} (as in the live view; switch it there to compare). \
@@ -208,27 +288,32 @@ impl SweepPanel {
             ))
             .wrap(),
         );
-        axis_ui(ui, "x", &mut self.x, scn);
-        axis_ui(ui, "y", &mut self.y, scn);
+        let running = self.running();
+        ui.add_enabled_ui(!running, |ui| {
+            axis_ui(ui, "x", &mut self.x, scn);
+            axis_ui(ui, "y", &mut self.y, scn);
+        });
         ui.horizontal_wrapped(|ui| {
-            if self.running() {
+            if let Some(g) = self.grid.as_mut().filter(|g| g.running()) {
                 if ui.button("Cancel").clicked() {
-                    self.base = None;
+                    pool.cancel(Owner::Sweep);
+                    g.pending.clear();
                 }
-                let frac = self.next as f32 / self.total().max(1) as f32;
-                ui.add(egui::ProgressBar::new(frac).text(format!(
-                    "{}/{} cells",
-                    self.next,
-                    self.total()
-                )));
-            } else if ui.button("Run sweep").clicked() {
-                self.cells.clear();
-                self.next = 0;
+                let total = g.cells.len();
+                ui.add(
+                    egui::ProgressBar::new(g.done as f32 / total.max(1) as f32).text(format!(
+                        "{}/{total} cells on {}",
+                        g.done,
+                        threads(g.workers)
+                    )),
+                );
+            } else if ui.button("Run sweep").clicked() && self.x.name != self.y.name {
                 // Every cell is the live scenario (realism included) over 6 s.
-                self.base = (self.x.name != self.y.name).then_some(Scenario {
+                let base = Scenario {
                     t_end: SWEEP_T_END,
                     ..*scn
-                });
+                };
+                self.grid = Some(Grid::start(&base, &self.x, &self.y, pool));
             }
             egui::ComboBox::from_label("metric")
                 .selected_text(self.metric.label())
@@ -241,17 +326,36 @@ impl SweepPanel {
         if self.x.name == self.y.name {
             ui.colored_label(ui.visuals().error_fg_color, "choose two different names");
         }
-        self.heat_map(ui, scn)
-    }
-
-    fn heat_map(&self, ui: &mut egui::Ui, scn: &Scenario) -> Option<Scenario> {
-        if self.cells.is_empty() {
-            ui.label("Each cell is a full 6 s swing-up of the current scenario.");
-            return None;
+        match &self.grid {
+            Some(g) => {
+                if let Some(took) = g.took {
+                    ui.label(format!(
+                        "{} cells in {took:.2} s on {}.",
+                        g.cells.len(),
+                        threads(g.workers)
+                    ));
+                }
+                g.heat_map(ui, scn, self.metric)
+            }
+            None => {
+                ui.label("Each cell is a full 6 s swing-up of the current scenario.");
+                None
+            }
         }
-        let values: Vec<Option<f64>> = self.cells.iter().map(|c| self.metric.of(c)).collect();
+    }
+}
+
+impl Grid {
+    fn heat_map(&self, ui: &mut egui::Ui, scn: &Scenario, metric: Metric) -> Option<Scenario> {
+        // Cells not yet run are left out (and out of the colour range).
+        let values: Vec<Option<Option<f64>>> = self
+            .cells
+            .iter()
+            .map(|c| c.as_ref().map(|c| metric.of(c)))
+            .collect();
         let (lo, hi) = values
             .iter()
+            .flatten()
             .flatten()
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
                 (a.min(v), b.max(v))
@@ -288,6 +392,7 @@ impl SweepPanel {
             }
         };
         for (k, v) in values.iter().enumerate() {
+            let Some(v) = v else { continue };
             let (i, j) = (k % self.x.n, k / self.x.n);
             let min = egui::pos2(
                 rect.left() + i as f32 * cw,
@@ -303,7 +408,7 @@ impl SweepPanel {
         colour_bar(ui, lo, hi, &color);
         ui.label(format!(
             "{}: {:.3} (blue) … {:.3} (red); grey: failed or no hand-over. x: {}, y: {} (up).{}",
-            self.metric.label(),
+            metric.label(),
             lo,
             hi,
             self.x.name,
@@ -317,7 +422,7 @@ impl SweepPanel {
         let pos = resp.hover_pos()?;
         let i = (((pos.x - rect.left()) / cw) as usize).min(self.x.n - 1);
         let j = (((rect.bottom() - pos.y) / ch) as usize).min(self.y.n - 1);
-        let cell = self.cells.get(j * self.x.n + i)?;
+        let cell = self.cells.get(j * self.x.n + i)?.as_ref()?;
         let m = cell.metrics.as_ref();
         resp.clone().on_hover_text(format!(
             "{} = {:.4}, {} = {:.4}\nstabilised: {}\nswing-up time: {}\npeak |u1| {:.1} N, |u2| {:.1} N·m\ncart travel {:.3} m, manoeuvres {}{}\nclick to load",
@@ -340,7 +445,7 @@ impl SweepPanel {
     }
 }
 
-impl SweepPanel {
+impl Grid {
     /// Over a control_rate × k3 map (either way round), the lines
     /// k3·T = 2 and, dashed, k3·T = 1 (T = 1/rate), clipped to the map:
     /// a brake −k3·θ̇1 held for a sample changes θ̇1 by 1 − k3·T, so above
@@ -496,7 +601,7 @@ fn colour_bar(ui: &mut egui::Ui, lo: f64, hi: f64, color: &dyn Fn(Option<f64>) -
     });
 }
 
-impl SweepPanel {
+impl Grid {
     /// Tick values under and left of the heat map, and the axes' names.
     fn axes(&self, ui: &egui::Ui, outer: egui::Rect, map: egui::Rect) {
         let painter = ui.painter_at(outer);

@@ -1,14 +1,16 @@
-//! The Tune window: the core's gain search ([`tune::Search`]) on the live
-//! scenario under the rig's limits, a few runs per frame (the page stays
-//! responsive; cancel any time), the best set so far as the ghost against
-//! the live gains, and Apply to load it.
+//! The Tune window: the core's gain search ([`tune`]) on the live scenario
+//! under the rig's limits, its independent parts run by the worker pool off
+//! the UI thread side by side (cancel any time), the best set so far as the
+//! ghost against the live gains, and Apply to load it. The parts merge as
+//! [`tune::merge`] does, so the result is `dipc tune`'s.
 
 use eframe::egui;
 
 use crate::control::Gains;
-use crate::sim::tune::{self, Limits, Objective, Search, Trial, Tune};
+use crate::sim::tune::{self, Limits, Objective, PartResult, Trial, Tune, STARTS};
+use crate::sim::work::{Reply, Request};
 
-use super::chunked;
+use super::pool::{Owner, Pool};
 use super::scenario::Scenario;
 
 /// Least wall time (s) between two ghost updates while a search runs: each
@@ -31,8 +33,7 @@ pub struct TunePanel {
     objective: Objective,
     budget: usize,
     seed: u64,
-    search: Option<Search>,
-    running: bool,
+    search: Option<Running>,
     /// Why the last Start was refused.
     error: Option<String>,
     /// The best trial shown as the ghost, and when (s of frame time).
@@ -49,7 +50,6 @@ impl Default for TunePanel {
             budget: 400,
             seed: 1,
             search: None,
-            running: false,
             error: None,
             ghosted: None,
             clock: 0.0,
@@ -57,26 +57,79 @@ impl Default for TunePanel {
     }
 }
 
-impl TunePanel {
-    /// Runs this frame's share of the search (whether the panel is open or
-    /// not) and asks for the next frame while runs remain.
-    pub fn work_frame(&mut self, ctx: &egui::Context) {
-        let dt = ctx.input(|i| i.unstable_dt as f64);
-        self.clock += dt;
-        if !self.running {
-            return;
+/// A search under way or done: the start's trial, then its parts.
+struct Running {
+    tune: Tune,
+    start: Option<Trial>,
+    parts: Vec<Option<PartResult>>,
+    /// Requests in flight: the start (`None`) or part k, by id.
+    pending: Vec<(u64, Option<usize>)>,
+}
+
+impl Running {
+    fn new(tune: Tune, pool: &mut Pool) -> Running {
+        let id = pool.submit(Owner::Tune, &Request::TuneStart(Box::new(tune.clone())));
+        Running {
+            tune,
+            start: None,
+            parts: vec![None; STARTS],
+            pending: vec![(id, None)],
         }
+    }
+
+    fn running(&self) -> bool {
+        !self.pending.is_empty()
+    }
+
+    /// Books the replies; once the start is in, sends every part. A
+    /// failure ends the search with its reason.
+    fn receive(&mut self, pool: &mut Pool) -> Result<(), String> {
+        for (id, reply) in pool.take(Owner::Tune) {
+            let Some(at) = self.pending.iter().position(|p| p.0 == id) else {
+                continue;
+            };
+            let (_, what) = self.pending.remove(at);
+            match (what, reply?) {
+                (None, Reply::TuneStart(start)) => {
+                    let start = start?;
+                    for k in 0..STARTS {
+                        let req = Request::TunePart {
+                            tune: Box::new(self.tune.clone()),
+                            start: Box::new(start.clone()),
+                            k,
+                        };
+                        self.pending.push((pool.submit(Owner::Tune, &req), Some(k)));
+                    }
+                    self.start = Some(start);
+                }
+                (Some(k), Reply::TunePart(part)) => self.parts[k] = Some(part?),
+                _ => return Err("a worker answered another request".to_owned()),
+            }
+        }
+        Ok(())
+    }
+
+    /// The best trial and the runs made so far: the parts in, merged as
+    /// the whole search merges them.
+    fn best(&self) -> Option<(Trial, usize)> {
+        let parts: Vec<PartResult> = self.parts.iter().flatten().cloned().collect();
+        let tuned = tune::merge(self.start.clone()?, &parts);
+        Some((tuned.best, tuned.evaluations))
+    }
+}
+
+impl TunePanel {
+    /// Books the replies that arrived (whether the panel is open or not).
+    pub fn work_frame(&mut self, ctx: &egui::Context, pool: &mut Pool) {
+        self.clock += ctx.input(|i| i.unstable_dt as f64);
         let Some(search) = self.search.as_mut() else {
-            self.running = false;
             return;
         };
-        let mut more = true;
-        chunked::within_budget(dt, || {
-            more = search.step(1).unwrap_or(false);
-            more
-        });
-        self.running = more;
-        ctx.request_repaint();
+        if let Err(e) = search.receive(pool) {
+            pool.cancel(Owner::Tune);
+            search.pending.clear();
+            self.error = Some(e);
+        }
     }
 
     /// The gains of `scn`'s method, the first group ticked, kept across
@@ -161,22 +214,27 @@ impl TunePanel {
     }
 
     /// Start, or Cancel and the progress while it runs; a refusal's reason.
-    fn run_bar(&mut self, ui: &mut egui::Ui, scn: &Scenario) {
+    fn run_bar(&mut self, ui: &mut egui::Ui, scn: &Scenario, pool: &mut Pool) {
         ui.horizontal_wrapped(|ui| {
-            if self.running {
+            if let Some(search) = self.search.as_mut().filter(|s| s.running()) {
                 if ui.button("Cancel").clicked() {
-                    self.running = false;
+                    pool.cancel(Owner::Tune);
+                    search.pending.clear();
                 }
-                let done = self.search.as_ref().map_or(0, Search::evaluations);
+                let parts = search.parts.iter().flatten().count();
+                let runs = search.best().map_or(0, |b| b.1);
                 ui.add(
-                    egui::ProgressBar::new(done as f32 / self.budget.max(1) as f32)
-                        .text(format!("{done}/{} runs", self.budget)),
-                );
+                    egui::ProgressBar::new(parts as f32 / STARTS as f32).text(format!(
+                        "{parts}/{STARTS} searches, {runs}/{} runs",
+                        search.tune.budget
+                    )),
+                )
+                .on_hover_text("the budget's independent searches run side by side");
             } else if ui.button("Start").clicked() {
-                match Search::new(self.tune(scn)) {
-                    Ok(s) => {
-                        self.search = Some(s);
-                        self.running = true;
+                let tune = self.tune(scn);
+                match tune.validate() {
+                    Ok(()) => {
+                        self.search = Some(Running::new(tune, pool));
                         self.ghosted = None;
                         self.error = None;
                     }
@@ -193,7 +251,7 @@ impl TunePanel {
     }
 
     /// The panel's contents; what the session should do, if anything.
-    pub fn ui(&mut self, ui: &mut egui::Ui, scn: &Scenario) -> Option<TuneAction> {
+    pub fn ui(&mut self, ui: &mut egui::Ui, scn: &Scenario, pool: &mut Pool) -> Option<TuneAction> {
         self.sync_free(scn);
         ui.add(
             egui::Label::new(format!(
@@ -207,12 +265,12 @@ impl TunePanel {
             .wrap(),
         );
         self.settings(ui);
-        self.run_bar(ui, scn);
+        self.run_bar(ui, scn, pool);
         let search = self.search.as_ref()?;
-        let best = search.best();
+        let (best, runs) = search.best()?;
         ui.separator();
-        best_text(ui, &best, search);
-        let base = search.tune().base;
+        best_text(ui, &best, runs, &search.tune);
+        let base = search.tune.base;
         let best_scn = Scenario {
             gains: best.gains,
             ..base
@@ -226,7 +284,7 @@ impl TunePanel {
             return Some(TuneAction::Apply(best_scn));
         }
         let due = self.ghosted.is_none_or(|(g, at)| {
-            g != best.gains && (!self.running || self.clock - at >= GHOST_EVERY_S)
+            g != best.gains && (!search.running() || self.clock - at >= GHOST_EVERY_S)
         });
         if due && best.metrics.is_some() {
             self.ghosted = Some((best.gains, self.clock));
@@ -237,16 +295,15 @@ impl TunePanel {
 }
 
 /// The best trial: cost, feasibility, the run's peaks and the gains.
-fn best_text(ui: &mut egui::Ui, best: &Trial, search: &Search) {
+fn best_text(ui: &mut egui::Ui, best: &Trial, runs: usize, tune: &Tune) {
     let verdict = if best.feasible {
         "within the limits"
     } else {
         "not within the limits yet"
     };
     ui.strong(format!(
-        "Best of {} runs: {} {:.4} ({verdict})",
-        search.evaluations(),
-        search.tune().objective.name(),
+        "Best of {runs} runs: {} {:.4} ({verdict})",
+        tune.objective.name(),
         best.cost
     ));
     if let Some(m) = &best.metrics {
@@ -256,6 +313,5 @@ fn best_text(ui: &mut egui::Ui, best: &Trial, search: &Search) {
             m.max_abs_u1, m.max_abs_u2, m.max_abs_x
         ));
     }
-    let free = &search.tune().free;
-    ui.label(tune::gains_arg(free, &best.gains));
+    ui.label(tune::gains_arg(&tune.free, &best.gains));
 }

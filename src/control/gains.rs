@@ -6,7 +6,7 @@ use crate::model::field::{self, Field};
 use crate::model::{energy, Params};
 
 /// Which E2T the pumping aims at.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum EnergyTarget {
     /// m2·g·(l1 + d2), from the parameters (default).
     #[default]
@@ -30,7 +30,7 @@ impl EnergyTarget {
 
 /// Gains of the impulse-momentum swing-up, of the cart-energy baseline, and
 /// of their hand-over to LQR. Defaults, ranges and units: [`FIELDS`].
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Gains {
     /// k1 of eq. (21) (dimensionless, > 0): link 1's acceleration ratio in
     /// Case I; larger pumps more per maneuver.

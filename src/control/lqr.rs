@@ -14,7 +14,7 @@ type M12 = SMatrix<f64, 12, 12>;
 
 /// Diagonal LQR weights: Q on (x, ẋ, θ1, θ̇1, θ2, θ̇2), R on (u1, u2).
 /// Defaults are the gain table's `q_*` and `r_*` rows.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct LqrWeights {
     /// Diagonal of Q on the upright error (x, ẋ, θ1, θ̇1, θ2, θ̇2), each ≥ 0.
     pub q: [f64; 6],

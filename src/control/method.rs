@@ -129,6 +129,20 @@ impl Strategy {
     }
 }
 
+/// Sent by id (`swing-up`, …): what a web worker's message carries.
+impl serde::Serialize for Strategy {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.as_str())
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for Strategy {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let id = <std::borrow::Cow<'de, str>>::deserialize(d)?;
+        Strategy::parse(&id).ok_or_else(|| serde::de::Error::custom(format!("no method `{id}`")))
+    }
+}
+
 impl Default for Strategy {
     fn default() -> Self {
         Self::SWING_UP

@@ -32,7 +32,7 @@ const BAND: (f64, f64) = (2.0, 40.0);
 pub const NODE: f64 = 1e-3;
 
 /// What noise to add: its size and seed (the tones follow from the seed).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct NoiseSpec {
     /// Standard deviation per state component [x, ẋ, θ1, θ̇1, θ2, θ̇2].
     pub sigma: [f64; 6],
@@ -151,7 +151,7 @@ impl Noise {
 }
 
 /// What the controller believes one plant parameter to be.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Belief {
     /// The controller's nominal model: the plant's value, except friction,
     /// which a nominal model leaves out ([`FRICTION`] rows believe 0).
@@ -164,7 +164,7 @@ pub enum Belief {
 }
 
 /// What is made realistic. Every knob is off (`None`) by default.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Realism {
     /// |u1| limit (N).
     pub u1_max: Option<f64>,

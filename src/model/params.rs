@@ -8,7 +8,7 @@ use crate::field;
 /// The default is the paper's Section VI set (from Rubi et al., see
 /// [`FIELDS`] for every value). The paper does not print l2; only drawing
 /// uses it, and the default is l2 = 2·d2.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Params {
     /// Cart mass m0 (kg).
     pub m0: f64,

@@ -18,7 +18,7 @@ pub const FIELDS: [Field<State>; 6] = [
 ];
 
 /// Cart position and velocity, link angles and angular velocities.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct State {
     /// Cart position (m).
     pub x: f64,

@@ -8,7 +8,9 @@
 //! the higher-order [`super::dop853`], chosen by [`Options::method`].
 
 /// Which adaptive Runge–Kutta pair advances the state.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize,
+)]
 pub enum Method {
     /// Dormand–Prince 5(4), 4th-order dense output: cheapest per step, the
     /// default (every committed result is computed with it).
@@ -38,7 +40,7 @@ impl Method {
 }
 
 /// Solver settings. Every field has a documented default.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Options {
     /// Relative tolerance of the local error. Default 1e-8.
     pub rtol: f64,

@@ -21,7 +21,7 @@ pub const MAX_CATCHES: usize = 4096;
 
 /// The headline numbers of one run, updated sample by sample so no trace
 /// needs keeping.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Metrics {
     /// True peak |u1| (N): step ends and both sides of every switch.
     pub max_abs_u1: f64,

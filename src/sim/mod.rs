@@ -15,6 +15,7 @@ mod simulation;
 pub mod sweep;
 mod trace;
 pub mod tune;
+pub mod work;
 
 pub use dop853::Dop853;
 pub use dopri5::{Dense, Method, Options, SolveError, Stats};

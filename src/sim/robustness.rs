@@ -103,7 +103,7 @@ pub const PUSH_RECOVER: f64 = 1.0;
 pub const RUNS: usize = 3;
 
 /// One imperfection the card tests; the names are a contract (CLI, JSON).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 pub enum Criterion {
     /// Parameter mismatch: the controller's model off by a random factor.
     Model,
@@ -234,7 +234,7 @@ pub struct Card {
 }
 
 /// A push on the plant: generalized forces (x, θ1, θ2) for a while.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Push {
     /// When it starts (s).
     pub t: f64,
@@ -246,7 +246,7 @@ pub struct Push {
 
 /// One run of a card: which criterion, level and run it is, and all it
 /// needs to run on its own (so a job can be sent to a worker or shown).
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Job {
     /// The criterion tested.
     pub criterion: Criterion,
@@ -262,7 +262,7 @@ pub struct Job {
 }
 
 /// How one job went.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct JobResult {
     /// Ended balanced: no error and within the tolerances over the hold.
     pub success: bool,
@@ -285,6 +285,25 @@ pub struct JobResult {
     pub hold_rate: f64,
     /// The larger of the two links' angles from the upright at the end (rad).
     pub final_angle: f64,
+}
+
+impl JobResult {
+    /// A run that did not happen or did not finish, and why: nothing
+    /// observed (peaks zero), the hold window never reached.
+    pub fn failed(why: String) -> JobResult {
+        JobResult {
+            success: false,
+            error: Some(why),
+            t_catch: None,
+            max_abs_x: 0.0,
+            max_abs_u1: 0.0,
+            max_abs_u2: 0.0,
+            hold_angle: f64::INFINITY,
+            hold_xdot: f64::INFINITY,
+            hold_rate: f64::INFINITY,
+            final_angle: f64::INFINITY,
+        }
+    }
 }
 
 /// One criterion's result.
@@ -462,16 +481,8 @@ pub fn run_job(job: &Job) -> JobResult {
         rate: 0.0,
     };
     let mut out = JobResult {
-        success: false,
         error: None,
-        t_catch: None,
-        max_abs_x: 0.0,
-        max_abs_u1: 0.0,
-        max_abs_u2: 0.0,
-        hold_angle: f64::INFINITY,
-        hold_xdot: f64::INFINITY,
-        hold_rate: f64::INFINITY,
-        final_angle: f64::INFINITY,
+        ..JobResult::failed(String::new())
     };
     let mut sim = match scn.build() {
         Ok(s) => s,

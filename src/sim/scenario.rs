@@ -16,7 +16,7 @@ use super::{Options, SimError, Simulation, SolveError};
 pub type Run = Simulation<Realistic<Supervisor>>;
 
 /// Everything one run needs.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Scenario {
     /// Which method drives the plant.
     pub method: Strategy,

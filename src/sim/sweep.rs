@@ -21,7 +21,7 @@ pub enum SweepError {
 }
 
 /// One axis of the grid: N values from FROM to TO inclusive.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Axis {
     /// A gain, parameter or initial-state name, as [`Scenario::set`] takes it.
     pub name: String,
@@ -68,7 +68,7 @@ impl Axis {
 }
 
 /// The result of one cell.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Cell {
     /// The x axis's value here.
     pub x: f64,
@@ -85,7 +85,7 @@ pub struct Cell {
 }
 
 /// What one run of a [`Scenario`] gave.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Outcome {
     /// `None` if the run could not start.
     pub metrics: Option<Metrics>,
@@ -127,20 +127,32 @@ pub fn outcome(scn: &Scenario) -> Outcome {
     out
 }
 
-/// Runs the cell at grid indices (i, j): `base` with both axes set.
-pub fn cell(base: &Scenario, x: &Axis, i: usize, y: &Axis, j: usize) -> Cell {
-    let (xv, yv) = (x.value(i), y.value(j));
+/// The scenario of the cell at grid indices (i, j): `base` with both axes
+/// set.
+pub fn cell_scenario(base: &Scenario, x: &Axis, i: usize, y: &Axis, j: usize) -> Scenario {
     let mut b = *base;
     // Axis::parse checked both names.
-    let _ = b.set(&x.name, xv);
-    let _ = b.set(&y.name, yv);
-    let o = outcome(&b);
-    Cell {
-        x: xv,
-        y: yv,
-        metrics: o.metrics,
-        n_maneuvers: o.n_maneuvers,
-        t_energy: o.t_energy,
-        error: o.error,
+    let _ = b.set(&x.name, x.value(i));
+    let _ = b.set(&y.name, y.value(j));
+    b
+}
+
+impl Cell {
+    /// The cell at axis values (x, y) that ran to `o`.
+    pub fn new(x: f64, y: f64, o: Outcome) -> Cell {
+        Cell {
+            x,
+            y,
+            metrics: o.metrics,
+            n_maneuvers: o.n_maneuvers,
+            t_energy: o.t_energy,
+            error: o.error,
+        }
     }
+}
+
+/// Runs the cell at grid indices (i, j): `base` with both axes set.
+pub fn cell(base: &Scenario, x: &Axis, i: usize, y: &Axis, j: usize) -> Cell {
+    let o = outcome(&cell_scenario(base, x, i, y, j));
+    Cell::new(x.value(i), y.value(j), o)
 }

@@ -24,7 +24,7 @@ use crate::control::Gains;
 use crate::model::{Field, Scale};
 
 /// What the search minimises.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Objective {
     /// When LQR first takes over (s).
     #[default]
@@ -68,7 +68,7 @@ impl Objective {
 }
 
 /// The rig's limits on the true peaks; `None`: unlimited.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Limits {
     /// Largest |u1| allowed (N).
     pub u1: Option<f64>,
@@ -79,11 +79,12 @@ pub struct Limits {
 }
 
 /// A search to run.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Tune {
     /// The scenario every evaluation starts from (its gains are the start).
     pub base: Scenario,
     /// The gains searched, by name.
+    #[serde(with = "gain_names")]
     pub free: Vec<&'static str>,
     /// The limits a result must meet.
     pub limits: Limits,
@@ -118,7 +119,7 @@ pub enum TuneError {
 }
 
 /// One evaluated gain set.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Trial {
     /// The full gains run.
     pub gains: Gains,
@@ -155,8 +156,8 @@ pub const SETTLED_FOR: f64 = 0.5;
 /// millisecond of t_lqr) has converged, and the search starts again
 /// around its best point with the budget left.
 const SD_TOLERANCE: f64 = 1e-3;
-/// Independent searches the budget is split between.
-const STARTS: usize = 4;
+/// Independent searches ([`Part`]s) the budget is split between.
+pub const STARTS: usize = 4;
 /// Iterations in a row without a new run after which a search gives up.
 const MAX_IDLE: usize = 8;
 /// Spreads the searches' seeds (an odd 64-bit constant, the golden ratio's).
@@ -280,16 +281,29 @@ impl Tune {
 /// Nelder–Mead finds a local minimum, and from the paper's gains under
 /// tight limits that is often an infeasible one (one limit traded for
 /// another): the budget is split between [`STARTS`] searches from the
-/// start, each with its own seeded first simplex. Within one, a converged
-/// simplex starts again around that search's best point if feasible, else
-/// from the start, with the runs left.
+/// start ([`Part`]s), each with its own seeded first simplex and a fixed
+/// share of the runs. Within one, a converged simplex starts again around
+/// that part's best point if feasible, else from the start, with the runs
+/// left. The parts share nothing but the start, so they can also run side
+/// by side ([`Tune::part`], the browser's workers) and [`merge`] gives the
+/// same result as this sequence.
 pub struct Search {
+    start: Trial,
+    /// The part running; `None` once all are done.
+    part: Option<Part>,
+    /// Parts finished, in order.
+    done: Vec<PartResult>,
+    /// The best of the finished parts and the start.
+    best: Trial,
+}
+
+/// One of a search's [`STARTS`] independent Nelder–Mead searches.
+pub struct Part {
     tune: Tune,
     rows: Vec<&'static Field<Gains>>,
     start_point: Vec<f64>,
-    start: Trial,
     book: RefCell<Book>,
-    /// Which of the searches runs (`STARTS`: all done).
+    /// Which part this is.
     k: usize,
     /// Its simplex steps' draws.
     rng: ChaCha8Rng,
@@ -301,104 +315,167 @@ pub struct Search {
     idle: usize,
 }
 
-/// The runs made so far.
+/// What one part found: its best trial (the start if nothing beat it) and
+/// the runs it made.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct PartResult {
+    /// The part's best trial.
+    pub best: Trial,
+    /// Runs it made (the start's not counted).
+    pub evaluations: usize,
+}
+
+/// A part's runs.
 struct Book {
     evaluations: usize,
-    /// The current search stops at this many runs.
+    /// The part stops at this many runs.
     limit: usize,
+    /// Its best so far (the start at first).
     best: Trial,
-    /// The current search's best.
-    local: Trial,
     /// Each point's cost by its bits: argmin evaluates a simplex again
     /// whenever an iteration resumes, and a point is run once.
     memo: HashMap<Vec<u64>, f64>,
 }
 
+impl Tune {
+    /// Runs the starting gains: the trial every part starts from.
+    pub fn start(&self) -> Result<Trial, TuneError> {
+        self.validate()?;
+        Ok(self.trial(self.base.gains))
+    }
+
+    /// Part `k` (of [`STARTS`]) run to its end from `start`, the trial of
+    /// [`Tune::start`]: what a worker runs.
+    pub fn part(&self, start: &Trial, k: usize) -> Result<PartResult, TuneError> {
+        let mut part = Part::new(self.clone(), start, k)?;
+        while !part.iterate()? {}
+        Ok(part.result())
+    }
+}
+
+/// The search's result from its start and its parts' results in order:
+/// the first trial of least cost, as a sequential search books it.
+pub fn merge(start: Trial, parts: &[PartResult]) -> Tuned {
+    let mut best = start.clone();
+    for p in parts {
+        if p.best.cost < best.cost {
+            best = p.best.clone();
+        }
+    }
+    Tuned {
+        best,
+        start,
+        evaluations: 1 + parts.iter().map(|p| p.evaluations).sum::<usize>(),
+    }
+}
+
 impl Search {
     /// Checks the search and runs the starting gains.
     pub fn new(tune: Tune) -> Result<Search, TuneError> {
-        tune.validate()?;
-        let rows = tune.rows()?;
-        let start_point: Vec<f64> = rows
-            .iter()
-            .map(|f| to_coordinate(f, (f.get)(&tune.base.gains)))
-            .collect();
-        let start = tune.trial(tune.base.gains);
-        let book = RefCell::new(Book {
-            evaluations: 1,
-            limit: 1,
+        let start = tune.start()?;
+        let part = Part::new(tune, &start, 0)?;
+        Ok(Search {
             best: start.clone(),
-            local: start.clone(),
-            memo: HashMap::new(),
-        });
-        let mut search = Search {
-            rng: ChaCha8Rng::seed_from_u64(tune.seed),
-            tune,
-            rows,
-            from: start_point.clone(),
-            start_point,
             start,
-            book,
-            k: 0,
-            solver: None,
-            idle: 0,
-        };
-        search.begin(0);
-        Ok(search)
-    }
-
-    /// Starts search `k` with its share of the runs left.
-    fn begin(&mut self, k: usize) {
-        self.k = k;
-        self.rng = ChaCha8Rng::seed_from_u64(self.tune.seed ^ (k as u64).wrapping_mul(SEED_STRIDE));
-        self.from.clone_from(&self.start_point);
-        self.solver = None;
-        let b = self.book.get_mut();
-        let left = self.tune.budget.saturating_sub(b.evaluations);
-        b.limit = b.evaluations + left / (STARTS - k);
-        b.local = self.start.clone();
+            part: Some(part),
+            done: Vec::new(),
+        })
     }
 
     /// Runs made so far.
     pub fn evaluations(&self) -> usize {
-        self.book.borrow().evaluations
+        let running = self
+            .part
+            .as_ref()
+            .map_or(0, |p| p.book.borrow().evaluations);
+        1 + running + self.done.iter().map(|p| p.evaluations).sum::<usize>()
     }
 
     /// The best trial so far.
     pub fn best(&self) -> Trial {
-        self.book.borrow().best.clone()
-    }
-
-    /// The search being run.
-    pub fn tune(&self) -> &Tune {
-        &self.tune
+        let running = self.part.as_ref().map(|p| p.book.borrow().best.clone());
+        match running {
+            Some(t) if t.cost < self.best.cost => t,
+            _ => self.best.clone(),
+        }
     }
 
     /// Runs at least `runs` more (whole simplex iterations, so up to n + 1
     /// beyond), or to the end; false once the budget is spent.
     pub fn step(&mut self, runs: usize) -> Result<bool, TuneError> {
         let target = self.evaluations() + runs;
-        while self.k < STARTS && self.evaluations() < target {
-            self.iterate()?;
+        while self.evaluations() < target {
+            let Some(part) = self.part.as_mut() else {
+                break;
+            };
+            if part.iterate()? {
+                let r = part.result();
+                let next = part.k + 1;
+                if r.best.cost < self.best.cost {
+                    self.best = r.best.clone();
+                }
+                self.done.push(r);
+                self.part = match next < STARTS {
+                    true => Some(Part::new(part.tune.clone(), &self.start, next)?),
+                    false => None,
+                };
+            }
         }
-        Ok(self.k < STARTS)
+        Ok(self.part.is_some())
     }
 
-    /// One Nelder–Mead iteration of the current search, or the move to the
-    /// next search when its runs are spent.
-    fn iterate(&mut self) -> Result<(), TuneError> {
-        let (made, limit) = {
-            let b = self.book.borrow();
-            (b.evaluations, b.limit)
-        };
-        if made >= limit || self.idle >= MAX_IDLE {
-            self.idle = 0;
-            if self.k + 1 < STARTS {
-                self.begin(self.k + 1);
-            } else {
-                self.k = STARTS;
-            }
-            return Ok(());
+    /// The result: the best trial, the start's, the runs made.
+    pub fn finish(self) -> Tuned {
+        merge(self.start, &self.done)
+    }
+}
+
+impl Part {
+    /// Part `k`: its seeded simplex at the start, its share of the budget
+    /// (the start's run is the search's, so the parts split the rest).
+    fn new(tune: Tune, start: &Trial, k: usize) -> Result<Part, TuneError> {
+        let rows = tune.rows()?;
+        let start_point: Vec<f64> = rows
+            .iter()
+            .map(|f| to_coordinate(f, (f.get)(&tune.base.gains)))
+            .collect();
+        let runs = tune.budget.saturating_sub(1);
+        let limit = runs / STARTS + usize::from(k < runs % STARTS);
+        let key = start_point.iter().map(|v| v.to_bits()).collect();
+        let book = RefCell::new(Book {
+            evaluations: 0,
+            limit,
+            best: start.clone(),
+            memo: HashMap::from([(key, start.cost)]),
+        });
+        Ok(Part {
+            rng: ChaCha8Rng::seed_from_u64(tune.seed ^ (k as u64).wrapping_mul(SEED_STRIDE)),
+            from: start_point.clone(),
+            tune,
+            rows,
+            start_point,
+            book,
+            k,
+            solver: None,
+            idle: 0,
+        })
+    }
+
+    /// What it found so far.
+    fn result(&self) -> PartResult {
+        let b = self.book.borrow();
+        PartResult {
+            best: b.best.clone(),
+            evaluations: b.evaluations,
+        }
+    }
+
+    /// One Nelder–Mead iteration; true once the part's runs are spent (or
+    /// its simplex has collapsed for good).
+    fn iterate(&mut self) -> Result<bool, TuneError> {
+        let made = self.book.borrow().evaluations;
+        if made >= self.book.borrow().limit || self.idle >= MAX_IDLE {
+            return Ok(true);
         }
         let solver = match self.solver.take() {
             Some(s) => s,
@@ -423,27 +500,18 @@ impl Search {
             0
         };
         if converged {
-            if b.local.feasible {
-                self.from = self
-                    .rows
+            self.from = if b.best.feasible {
+                self.rows
                     .iter()
-                    .map(|f| to_coordinate(f, (f.get)(&b.local.gains)))
-                    .collect();
-            }
+                    .map(|f| to_coordinate(f, (f.get)(&b.best.gains)))
+                    .collect()
+            } else {
+                self.start_point.clone()
+            };
         } else {
             self.solver = Some(result.solver);
         }
-        Ok(())
-    }
-
-    /// The result: the best trial, the start's, the runs made.
-    pub fn finish(self) -> Tuned {
-        let b = self.book.into_inner();
-        Tuned {
-            best: b.best,
-            start: self.start,
-            evaluations: b.evaluations,
-        }
+        Ok(false)
     }
 }
 
@@ -465,18 +533,16 @@ impl CostFunction for Cost<'_> {
         }
         if b.evaluations >= b.limit {
             // Out of runs: a flat landscape lets the simplex converge.
-            return Ok(b.local.cost);
+            return Ok(b.best.cost);
         }
         let trial = self.tune.trial(self.tune.gains_at(p));
+        let cost = trial.cost;
         b.evaluations += 1;
-        b.memo.insert(key, trial.cost);
-        if trial.cost < b.local.cost {
-            b.local = trial.clone();
+        b.memo.insert(key, cost);
+        if cost < b.best.cost {
+            b.best = trial;
         }
-        if trial.cost < b.best.cost {
-            b.best = trial.clone();
-        }
-        Ok(trial.cost)
+        Ok(cost)
     }
 }
 
@@ -500,6 +566,25 @@ fn from_coordinate(f: &Field<Gains>, c: f64) -> f64 {
     match f.scale {
         Scale::Log => libm::exp(c).clamp(lo.max(1e-9), hi),
         Scale::Linear => c.clamp(lo, hi),
+    }
+}
+
+/// Gain names on the wire: read back as the table's own `&'static str`.
+mod gain_names {
+    use serde::{de::Error, Deserialize, Deserializer, Serializer};
+
+    use crate::control::Gains;
+
+    pub fn serialize<S: Serializer>(names: &[&'static str], s: S) -> Result<S::Ok, S::Error> {
+        s.collect_seq(names)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<&'static str>, D::Error> {
+        let names = Vec::<std::borrow::Cow<'de, str>>::deserialize(d)?;
+        names
+            .iter()
+            .map(|n| Gains::field(n).map(|f| f.name).map_err(D::Error::custom))
+            .collect()
     }
 }
 

@@ -1,0 +1,84 @@
+//! Work that can run anywhere: the messages of the browser's pool of web
+//! workers (each with its own wasm instance, no shared memory), and the one
+//! function that answers them. A request is self-contained — scenarios,
+//! scorecard jobs, a search part with its start — and its reply depends on
+//! nothing else, so the pool's results equal the single-threaded ones.
+//!
+//! On the wire they are postcard bytes: every f64 keeps its bits (NaN and
+//! infinities too, which JSON cannot carry).
+
+use serde::{de::DeserializeOwned, Deserialize, Serialize};
+
+use super::robustness::{run_job, Job, JobResult};
+use super::sweep::{outcome, Outcome};
+use super::tune::{PartResult, Trial, Tune};
+use super::Scenario;
+
+/// What a worker posts (as a string) once it can take requests: messages
+/// sent before would be lost.
+pub const READY: &str = "dipc-worker ready";
+
+/// What a worker is asked to do.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Request {
+    /// Run each scenario to its horizon (sweep cells, basin starts).
+    Outcomes(Vec<Scenario>),
+    /// Run these scorecard jobs.
+    Jobs(Vec<Job>),
+    /// Run a gain search's starting gains ([`Tune::start`]).
+    TuneStart(Box<Tune>),
+    /// Run part `k` of a gain search from its start trial.
+    TunePart {
+        /// The search.
+        tune: Box<Tune>,
+        /// The starting gains' trial ([`Tune::start`]).
+        start: Box<Trial>,
+        /// Which part.
+        k: usize,
+    },
+}
+
+/// A worker's answer, in the request's order.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Reply {
+    /// One outcome per scenario.
+    Outcomes(Vec<Outcome>),
+    /// One result per job.
+    Jobs(Vec<JobResult>),
+    /// The starting gains' trial, or why the search cannot start.
+    TuneStart(Result<Trial, String>),
+    /// The part's result, or why the search could not run.
+    TunePart(Result<PartResult, String>),
+}
+
+/// Answers a request; the same on every thread, worker and target.
+pub fn handle(req: &Request) -> Reply {
+    match req {
+        Request::Outcomes(s) => Reply::Outcomes(s.iter().map(outcome).collect()),
+        Request::Jobs(j) => Reply::Jobs(j.iter().map(run_job).collect()),
+        Request::TuneStart(tune) => Reply::TuneStart(tune.start().map_err(|e| e.to_string())),
+        Request::TunePart { tune, start, k } => {
+            Reply::TunePart(tune.part(start, *k).map_err(|e| e.to_string()))
+        }
+    }
+}
+
+/// A message's bytes: the request or reply and the id that pairs them.
+pub fn encode<T: Serialize>(id: u64, body: &T) -> Vec<u8> {
+    postcard::to_stdvec(&(id, body)).expect("plain data serialises")
+}
+
+/// The id and body of a message's bytes.
+pub fn decode<T: DeserializeOwned>(bytes: &[u8]) -> Result<(u64, T), String> {
+    postcard::from_bytes(bytes).map_err(|e| format!("a malformed worker message: {e}"))
+}
+
+/// What a worker does with a message: decode, answer, encode. A message it
+/// cannot read is answered with an error under id `u64::MAX` (so the page
+/// can say so) instead of being dropped.
+pub fn answer(bytes: &[u8]) -> Vec<u8> {
+    match decode::<Request>(bytes) {
+        Ok((id, req)) => encode(id, &Ok::<Reply, String>(handle(&req))),
+        Err(e) => encode(u64::MAX, &Err::<Reply, String>(e)),
+    }
+}
