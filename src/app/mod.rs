@@ -70,6 +70,9 @@ pub struct StartOptions {
     /// Where native exports are written (None: the working directory).
     /// The native entry reads `DIPC_EXPORT_DIR` once, before the app starts.
     pub export_dir: Option<std::path::PathBuf>,
+    /// At most this many workers for sweeps, scorecards and searches
+    /// (`?workers=N`; 0: on the UI thread; None: one per core).
+    pub workers: Option<usize>,
 }
 
 impl Default for StartOptions {
@@ -80,6 +83,7 @@ impl Default for StartOptions {
             link: None,
             panic_test: false,
             export_dir: None,
+            workers: None,
         }
     }
 }
@@ -123,7 +127,11 @@ impl DipcApp {
             session::Session::new(start.link.as_deref(), speed).map_err(StartError::Scenario)?;
         Ok(Self {
             session,
-            panels: panels::Panels::new(status_panel::StatusPanel::new(backend), &cc.egui_ctx),
+            panels: panels::Panels::new(
+                status_panel::StatusPanel::new(backend),
+                &cc.egui_ctx,
+                start.workers,
+            ),
             stats: frame_stats::FrameStats::default(),
             central: central::CentralView::new(start.whole_run),
             panic_test: start.panic_test,
@@ -265,6 +273,7 @@ impl eframe::App for DipcApp {
             layout: self.central.layout(),
             overlays: web::overlay_rects(ui.ctx()),
             ppp: ui.ctx().pixels_per_point(),
+            sweep: self.panels.sweep_status(),
         });
     }
 }

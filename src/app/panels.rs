@@ -77,9 +77,9 @@ pub struct Panels {
 
 impl Panels {
     /// Parameters and Status open, as a wide screen starts.
-    pub fn new(status: StatusPanel, ctx: &egui::Context) -> Self {
+    pub fn new(status: StatusPanel, ctx: &egui::Context, workers: Option<usize>) -> Self {
         Self {
-            pool: Pool::new(ctx),
+            pool: Pool::new(ctx, workers),
             params: true,
             side: Some(Side::Status),
             status,
@@ -181,6 +181,12 @@ impl Panels {
         self.robustness.work_frame(&mut self.pool);
         self.tune.work_frame(ctx, &mut self.pool);
         self.pool.pump(ctx);
+    }
+
+    /// The sweep's progress, for the browser tests.
+    #[cfg(target_arch = "wasm32")]
+    pub fn sweep_status(&self) -> Option<super::sweep_panel::SweepStatus> {
+        self.sweep.status()
     }
 
     /// A panel's contents in a scroll area as wide as the panel.

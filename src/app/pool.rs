@@ -46,14 +46,15 @@ pub struct Pool {
 }
 
 impl Pool {
-    /// Starts the workers; `ctx` is asked to repaint when a reply arrives.
-    pub fn new(ctx: &eframe::egui::Context) -> Pool {
+    /// Starts one worker per core, at most `most` (0: none, the UI thread
+    /// runs the requests); `ctx` is asked to repaint when a reply arrives.
+    pub fn new(ctx: &eframe::egui::Context, most: Option<usize>) -> Pool {
         Pool {
             next_id: 0,
             queue: VecDeque::new(),
             in_flight: HashMap::new(),
             done: Vec::new(),
-            workers: backend::Workers::start(ctx),
+            workers: backend::Workers::start(ctx, most.unwrap_or(usize::MAX)),
         }
     }
 
@@ -173,13 +174,13 @@ mod backend {
     }
 
     impl Workers {
-        pub fn start(ctx: &eframe::egui::Context) -> Workers {
+        pub fn start(ctx: &eframe::egui::Context, most: usize) -> Workers {
             let (tx, rx) = channel();
             Workers {
                 ctx: ctx.clone(),
                 tx,
                 rx,
-                held: vec![0; rayon::current_num_threads().max(1)],
+                held: vec![0; rayon::current_num_threads().min(most)],
             }
         }
 
@@ -240,9 +241,9 @@ mod backend {
 
     use crate::sim::work;
 
-    /// The loader Trunk writes for the worker bin (index.html's
-    /// `data-loader-shim`), beside the page.
-    const LOADER: &str = "./dipc-worker_loader.js";
+    /// The worker's script (assets/worker_loader.js, beside the page): it
+    /// loads the glue and the wasm Trunk builds for the worker bin.
+    const LOADER: &str = "./worker_loader.js";
     /// More workers than this would only cost memory (each is a wasm
     /// instance) on any machine this runs on.
     const MAX_WORKERS: usize = 16;
@@ -284,10 +285,9 @@ mod backend {
     }
 
     impl Workers {
-        pub fn start(ctx: &eframe::egui::Context) -> Workers {
-            let n = web_sys::window()
-                .map_or(1.0, |w| w.navigator().hardware_concurrency())
-                .clamp(1.0, MAX_WORKERS as f64) as usize;
+        pub fn start(ctx: &eframe::egui::Context, most: usize) -> Workers {
+            let cores = web_sys::window().map_or(1.0, |w| w.navigator().hardware_concurrency());
+            let n = (cores.clamp(1.0, MAX_WORKERS as f64) as usize).min(most);
             let seen = Rc::new(RefCell::new(Vec::new()));
             let slots = (0..n)
                 .filter_map(|w| match spawn(w, &seen, ctx) {

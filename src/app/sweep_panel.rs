@@ -99,6 +99,18 @@ pub struct SweepPanel {
     grid: Option<Grid>,
 }
 
+/// Where a sweep is, for the browser tests (`window.__dipc.sweep`).
+#[cfg(target_arch = "wasm32")]
+pub struct SweepStatus {
+    pub done: usize,
+    pub total: usize,
+    /// Wall time (s), once finished.
+    pub took: Option<f64>,
+    pub workers: usize,
+    /// FNV-1a of the cells' bytes once all are in: equal sweeps, equal bits.
+    pub fingerprint: Option<u64>,
+}
+
 /// A sweep being run or last run: its axes, its cells as they arrive, and
 /// how long it took.
 struct Grid {
@@ -114,6 +126,8 @@ struct Grid {
     took: Option<f64>,
     /// Workers at the start (0: the UI thread).
     workers: usize,
+    /// FNV-1a of the cells' bytes once all are in: equal sweeps, equal bits.
+    fingerprint: Option<u64>,
 }
 
 impl Default for SweepPanel {
@@ -209,6 +223,7 @@ impl Grid {
             started: chunked::now(),
             took: None,
             workers: pool.workers(),
+            fingerprint: None,
         }
     }
 
@@ -246,6 +261,10 @@ impl Grid {
         if self.done == self.cells.len() && self.took.is_none() {
             let took = chunked::now() - self.started;
             self.took = Some(took);
+            let bytes = crate::sim::work::encode(0, &self.cells);
+            self.fingerprint = Some(bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
+                (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
+            }));
             log::info!(
                 "sweep: {} cells in {took:.3} s on {}",
                 self.done,
@@ -265,6 +284,19 @@ fn threads(workers: usize) -> String {
 }
 
 impl SweepPanel {
+    /// The last or running sweep's progress.
+    #[cfg(target_arch = "wasm32")]
+    pub fn status(&self) -> Option<SweepStatus> {
+        let g = self.grid.as_ref()?;
+        Some(SweepStatus {
+            done: g.done,
+            total: g.cells.len(),
+            took: g.took,
+            workers: g.workers,
+            fingerprint: g.fingerprint,
+        })
+    }
+
     fn running(&self) -> bool {
         self.grid.as_ref().is_some_and(Grid::running)
     }
@@ -328,11 +360,15 @@ impl SweepPanel {
         }
         match &self.grid {
             Some(g) => {
-                if let Some(took) = g.took {
+                if let (Some(took), Some(f)) = (g.took, g.fingerprint) {
                     ui.label(format!(
                         "{} cells in {took:.2} s on {}.",
                         g.cells.len(),
                         threads(g.workers)
+                    ))
+                    .on_hover_text(format!(
+                        "fingerprint of the results {f:016x}: a sweep of the same \
+                         scenario gives the same one on any number of workers"
                     ));
                 }
                 g.heat_map(ui, scn, self.metric)

@@ -110,7 +110,8 @@ fn start_link() -> Option<String> {
     hash.or_else(|| window.local_storage().ok()??.get_item(STORED_LINK).ok()?)
 }
 
-/// Reads `speed=` and `window=all` from the page's query string.
+/// Reads `speed=`, `window=all` and `workers=` from the page's query
+/// string.
 fn start_options() -> super::StartOptions {
     let mut o = super::StartOptions {
         link: start_link(),
@@ -129,6 +130,7 @@ fn start_options() -> super::StartOptions {
                 }
             }
             Some(("window", "all")) => o.whole_run = true,
+            Some(("workers", v)) => o.workers = v.parse().ok(),
             // For the browser test of the panic display only.
             Some(("panic-test", "1")) => o.panic_test = true,
             _ => {}
@@ -151,6 +153,8 @@ pub struct Stats<'a> {
     /// drawers, menus, tooltips).
     pub overlays: Vec<eframe::egui::Rect>,
     pub ppp: f32,
+    /// The sweep window's last or running sweep.
+    pub sweep: Option<super::sweep_panel::SweepStatus>,
 }
 
 /// The rectangles of the visible floating layers (not the panels).
@@ -178,7 +182,9 @@ fn rect_js(r: eframe::egui::Rect, ppp: f32) -> js_sys::Array {
 /// Removes the loading text on the first frame, and publishes the frame
 /// statistics and the layout as `window.__dipc` for the browser tests:
 /// `{ frames, frameCpuMs, simT, traceLen, mode, caption, title, captionRect,
-/// scene, plots, overlays }` (rectangles `[x, y, w, h]` in CSS pixels).
+/// scene, plots, overlays, sweep }` (rectangles `[x, y, w, h]` in CSS
+/// pixels; `sweep`: `{ done, total, seconds, workers, fingerprint }` of the
+/// last sweep, `seconds` NaN while it runs).
 pub fn publish_stats(s: &Stats<'_>) {
     let Some(window) = web_sys::window() else {
         return;
@@ -213,6 +219,18 @@ pub fn publish_stats(s: &Stats<'_>) {
     };
     set("plots", &list(&s.layout.plots));
     set("overlays", &list(&s.overlays));
+    if let Some(w) = &s.sweep {
+        let o = js_sys::Object::new();
+        let put = |k: &str, v: wasm_bindgen::JsValue| {
+            let _ = js_sys::Reflect::set(&o, &k.into(), &v);
+        };
+        put("done", (w.done as f64).into());
+        put("total", (w.total as f64).into());
+        put("seconds", w.took.unwrap_or(f64::NAN).into());
+        put("workers", (w.workers as f64).into());
+        put("fingerprint", w.fingerprint.map(|f| format!("{f:016x}")).into());
+        set("sweep", &o);
+    }
     let _ = js_sys::Reflect::set(&window, &"__dipc".into(), &o);
 }
 

@@ -1,0 +1,154 @@
+//! `sim::work`, the messages of the browser's worker pool: a request
+//! survives its bytes bit for bit (NaN, infinities and all), a worker's
+//! answer equals the run made in place, and a gain search's parts run
+//! separately and in any order merge to the sequential search. Runs natively
+//! and in headless Chromium (where the workers run it).
+
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
+#[cfg(target_arch = "wasm32")]
+wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
+
+use dipc::control::{NoiseSpec, Strategy};
+use dipc::sim::robustness::{run_job, Card};
+use dipc::sim::sweep::{cell_scenario, outcome, Axis};
+use dipc::sim::tune::{self, Limits, Objective, Tune, STARTS};
+use dipc::sim::work::{answer, decode, encode, handle, Reply, Request};
+use dipc::sim::{Preset, Scenario};
+
+/// A worker's round trip: the request's bytes in, the reply decoded.
+fn via_worker(req: &Request) -> Reply {
+    let (id, reply) = decode::<Result<Reply, String>>(&answer(&encode(7, req))).unwrap();
+    assert_eq!(id, 7, "the reply carries its request's id");
+    reply.unwrap()
+}
+
+/// The bytes of a value: equal bytes, equal bits (PartialEq fails on NaN).
+fn bits<T: serde::Serialize>(v: &T) -> Vec<u8> {
+    encode(0, v)
+}
+
+/// The paper's pendulum with every kind of field set: the cart-energy
+/// baseline (its E2T is NaN), noise, a rate, limits off (NaN) and on.
+fn odd_scenario() -> Scenario {
+    let mut s = Preset::Paper.scenario();
+    s.method = Strategy::CART_ENERGY;
+    s.t_end = 1.0;
+    s.realism.noise = Some(NoiseSpec {
+        sigma: [1e-3, f64::NAN, 2e-3, 0.0, f64::INFINITY, 1e-300],
+        seed: u64::MAX,
+    });
+    s.realism.control_rate = Some(1000.0);
+    s.realism.u1_max = Some(40.0);
+    s
+}
+
+#[test]
+fn a_request_survives_its_bytes_bit_for_bit() {
+    let req = Request::Outcomes(vec![odd_scenario(), Preset::Hanging.scenario()]);
+    let bytes = encode(3, &req);
+    let (id, back) = decode::<Request>(&bytes).unwrap();
+    assert_eq!(id, 3);
+    assert_eq!(encode(3, &back), bytes);
+    let Request::Outcomes(s) = back else {
+        panic!("another request")
+    };
+    assert_eq!(s[0].method, Strategy::CART_ENERGY);
+    assert!(s[0].realism.noise.unwrap().sigma[1].is_nan());
+    assert_eq!(s[0].realism.noise.unwrap().sigma[4], f64::INFINITY);
+}
+
+#[test]
+fn a_worker_answers_as_the_run_made_in_place() {
+    let base = Scenario {
+        t_end: 2.0,
+        ..Preset::Paper.scenario()
+    };
+    let (x, y) = (
+        Axis::parse("k1=0.5:2:3").unwrap(),
+        Axis::parse("alpha=0.08:0.3:2").unwrap(),
+    );
+    let cells: Vec<Scenario> = (0..6)
+        .map(|k| cell_scenario(&base, &x, k % 3, &y, k / 3))
+        .chain([odd_scenario()])
+        .collect();
+    let Reply::Outcomes(got) = via_worker(&Request::Outcomes(cells.clone())) else {
+        panic!("another reply")
+    };
+    let here: Vec<_> = cells.iter().map(outcome).collect();
+    assert_eq!(bits(&got), bits(&here));
+    assert!(got[0].metrics.is_some() && got.len() == 7);
+
+    let mut card = Card::new(base, 5);
+    card.runs = 1;
+    card.t_end = 2.0;
+    let jobs: Vec<_> = card.jobs().into_iter().step_by(7).collect();
+    let Reply::Jobs(got) = via_worker(&Request::Jobs(jobs.clone())) else {
+        panic!("another reply")
+    };
+    let here: Vec<_> = jobs.iter().map(run_job).collect();
+    assert_eq!(bits(&got), bits(&here));
+    assert_eq!(via_worker(&Request::Jobs(jobs.clone())), handle(&Request::Jobs(jobs)));
+}
+
+#[test]
+fn search_parts_run_apart_in_any_order_merge_to_the_sequential_search() {
+    let t = Tune {
+        base: Scenario {
+            t_end: 6.0,
+            ..Preset::Paper.scenario()
+        },
+        free: vec!["k1", "alpha"],
+        limits: Limits {
+            u1: Some(100.0),
+            u2: None,
+            x: Some(0.4),
+        },
+        objective: Objective::TLqr,
+        budget: 30,
+        seed: 3,
+    };
+    let whole = t.run(|_, _| {}).unwrap();
+    let Reply::TuneStart(Ok(start)) = via_worker(&Request::TuneStart(Box::new(t.clone()))) else {
+        panic!("no start")
+    };
+    assert_eq!(bits(&start), bits(&whole.start));
+    // The parts as workers would finish them: last first.
+    let mut parts = vec![None; STARTS];
+    for k in (0..STARTS).rev() {
+        let req = Request::TunePart {
+            tune: Box::new(t.clone()),
+            start: Box::new(start.clone()),
+            k,
+        };
+        let Reply::TunePart(Ok(p)) = via_worker(&req) else {
+            panic!("part {k} failed")
+        };
+        parts[k] = Some(p);
+    }
+    let parts: Vec<_> = parts.into_iter().flatten().collect();
+    let merged = tune::merge(start, &parts);
+    assert_eq!(bits(&merged.best), bits(&whole.best));
+    assert_eq!(merged.evaluations, whole.evaluations);
+    assert!(whole.evaluations <= 30 && whole.evaluations > STARTS);
+}
+
+#[test]
+fn bad_messages_are_answered_with_a_reason() {
+    let (id, reply) = decode::<Result<Reply, String>>(&answer(&[0xff, 0xff, 0x07])).unwrap();
+    assert_eq!(id, u64::MAX);
+    assert!(reply.unwrap_err().contains("malformed"));
+    let mut t = Tune {
+        base: Preset::Paper.scenario(),
+        free: vec!["k1"],
+        limits: Limits::default(),
+        objective: Objective::TLqr,
+        budget: 10,
+        seed: 0,
+    };
+    t.limits.x = Some(-1.0);
+    let Reply::TuneStart(Err(why)) = via_worker(&Request::TuneStart(Box::new(t))) else {
+        panic!("a bad limit was accepted")
+    };
+    assert!(why.contains("max_x"), "{why}");
+}

@@ -1,0 +1,78 @@
+// The app's 50×50 (k1, α) sweep in headless Chromium, as a user runs it:
+// open Sweep, drag both axes' n to 50, press Run sweep, wait for the last
+// cell. Once with the worker pool (one worker per core) and once with
+// `?workers=0` (every cell on the page's thread); prints each wall time as
+// the app measured it (from Run to the last cell, `window.__dipc.sweep`),
+// the frame CPU time while it ran, and fails unless both sweeps' results
+// are equal bit for bit (their fingerprints). Saves a screenshot of each
+// finished heat map (target/sweep-workers-N.png).
+//
+// Usage: node web/sweep_workers.mjs [dist] [runs]
+import path from 'node:path';
+import { serve, launch } from './harness.mjs';
+
+const dist = process.argv[2] ?? 'dist';
+const runs = Number(process.argv[3] ?? 1);
+const TIMEOUT = 180000;
+const server = await serve(dist);
+const browser = await launch();
+
+/// One sweep on a fresh page with `query`; resolves to the app's report.
+async function sweep(query, shot) {
+  const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+  const errors = [];
+  page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+  page.on('pageerror', (e) => errors.push(String(e)));
+  await page.goto(server.url + query);
+  await page.waitForFunction(() => (window.__dipc?.frames ?? 0) > 3, null, { timeout: TIMEOUT });
+  const frames = async () => page.evaluate(() => window.__dipc.frames);
+  const settle = async (n = 3) => { const f = await frames(); await page.waitForFunction((f0) => window.__dipc.frames >= f0, f + n, { timeout: TIMEOUT }); };
+  // The top bar's Sweep toggle, then the axes' "n" fields (egui draws no
+  // DOM: positions from the 1280×800 layout), dragged right to 50.
+  await page.mouse.click(SWEEP_TOGGLE[0], SWEEP_TOGGLE[1]);
+  await settle();
+  for (const [x, y] of N_FIELDS) {
+    await page.mouse.move(x, y);
+    await page.mouse.down();
+    for (let dx = 10; dx <= 120; dx += 10) { await page.mouse.move(x + dx, y); }
+    await page.mouse.up();
+    await settle();
+  }
+  await page.mouse.click(RUN_BUTTON[0], RUN_BUTTON[1]);
+  await page.waitForFunction(() => window.__dipc.sweep !== undefined, null, { timeout: TIMEOUT });
+  const cpu = [];
+  while (true) {
+    const s = await page.evaluate(() => ({ ...window.__dipc.sweep, cpu: window.__dipc.frameCpuMs }));
+    if (Number.isFinite(s.cpu)) cpu.push(s.cpu);
+    if (Number.isFinite(s.seconds)) {
+      await settle();
+      await page.screenshot({ path: shot });
+      await page.close();
+      cpu.sort((a, b) => a - b);
+      return { ...s, cpuMedian: cpu[cpu.length >> 1], errors };
+    }
+    await page.waitForTimeout(50);
+  }
+}
+
+// Positions at 1280×800 (from a screenshot of the Sweep panel).
+const SWEEP_TOGGLE = [232, 12];
+const N_FIELDS = [[1132, 85], [1145, 108]];
+const RUN_BUTTON = [857, 131];
+
+let bad = false;
+const prints = new Set();
+for (let r = 0; r < runs; r++) {
+  for (const [query, name] of [['', 'workers'], ['?workers=0', 'page thread']]) {
+    const shot = path.resolve(`target/sweep-workers-${query ? 0 : 'all'}.png`);
+    const s = await sweep(query, shot);
+    console.log(`chromium sweep ${s.total} cells on ${name} (${s.workers}): ${s.seconds.toFixed(3)} s, frame CPU median ${s.cpuMedian?.toFixed(1)} ms, fingerprint ${s.fingerprint}`);
+    if (s.total !== 2500) { console.log(`FAIL the sweep had ${s.total} cells, not 2500 (the n fields were missed)`); bad = true; }
+    if (s.errors.length) { console.log(`FAIL console errors: ${s.errors.join(' | ')}`); bad = true; }
+    prints.add(s.fingerprint);
+  }
+}
+if (prints.size !== 1) { console.log('FAIL the sweeps differ: ' + [...prints].join(' ')); bad = true; } else console.log('ok   equal results with and without workers');
+await browser.close();
+server.close();
+process.exit(bad ? 1 : 0);
