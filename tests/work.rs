@@ -88,7 +88,10 @@ fn a_worker_answers_as_the_run_made_in_place() {
     };
     let here: Vec<_> = jobs.iter().map(run_job).collect();
     assert_eq!(bits(&got), bits(&here));
-    assert_eq!(via_worker(&Request::Jobs(jobs.clone())), handle(&Request::Jobs(jobs)));
+    assert_eq!(
+        via_worker(&Request::Jobs(jobs.clone())),
+        handle(&Request::Jobs(jobs))
+    );
 }
 
 #[test]

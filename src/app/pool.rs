@@ -6,10 +6,13 @@
 //! Either way the bytes are those of [`work::encode`], answered by
 //! [`work::answer`], so a result equals the one computed in place.
 //!
-//! If no worker can start (no `Worker` in the page, the worker's script
-//! missing), the requests run on the UI thread a few per frame instead.
+//! A worker is handed its next request the moment it answers one (in its
+//! reply handler, not at the next frame: a software-rendered page draws a
+//! few frames a second). If no worker can start (no `Worker` in the page,
+//! the worker's script missing), the requests run on the UI thread a few
+//! per frame instead.
 
-use std::collections::{HashMap, VecDeque};
+use std::collections::HashMap;
 
 use crate::sim::work::{self, Reply, Request};
 
@@ -27,20 +30,30 @@ pub enum Owner {
     Tune,
 }
 
-/// Requests one worker holds at once: the next is already there when it
-/// finishes one, and Cancel still drops most of the queue.
+/// Requests a web worker holds at once: the next is already there when it
+/// finishes one, and Cancel still drops the rest of the queue.
+#[cfg(target_arch = "wasm32")]
 const PER_WORKER: usize = 2;
 
 /// A reply as the pool hands it over: its request's id and the answer, or
 /// why there is none.
 pub type Answer = (u64, Result<Reply, String>);
 
-/// The queue, what is in flight, and the workers.
+/// What the workers report to the pool.
+enum Event {
+    /// A reply's bytes (its id inside).
+    Reply(Vec<u8>),
+    /// These requests will not be answered, and why (their worker died, or
+    /// natively: a request panicked, which is a bug).
+    Failed(Vec<u64>, String),
+}
+
+/// The requests not yet answered, whose they are, the answers not yet
+/// taken, and the workers.
 pub struct Pool {
     next_id: u64,
-    queue: VecDeque<(u64, Owner, Vec<u8>)>,
-    /// Sent and not yet answered: its owner and the worker holding it.
-    in_flight: HashMap<u64, (Owner, usize)>,
+    /// Queued or in flight, and not cancelled.
+    owners: HashMap<u64, Owner>,
     done: Vec<(Owner, Answer)>,
     workers: backend::Workers,
 }
@@ -51,8 +64,7 @@ impl Pool {
     pub fn new(ctx: &eframe::egui::Context, most: Option<usize>) -> Pool {
         Pool {
             next_id: 0,
-            queue: VecDeque::new(),
-            in_flight: HashMap::new(),
+            owners: HashMap::new(),
             done: Vec::new(),
             workers: backend::Workers::start(ctx, most.unwrap_or(usize::MAX)),
         }
@@ -63,15 +75,17 @@ impl Pool {
     pub fn submit(&mut self, owner: Owner, req: &Request) -> u64 {
         let id = self.next_id;
         self.next_id += 1;
-        self.queue.push_back((id, owner, work::encode(id, req)));
+        self.owners.insert(id, owner);
+        self.workers.submit(id, work::encode(id, req));
         id
     }
 
     /// Drops `owner`'s queued requests and forgets those in flight (their
     /// replies, when they come, are discarded).
     pub fn cancel(&mut self, owner: Owner) {
-        self.queue.retain(|(_, o, _)| *o != owner);
-        self.in_flight.retain(|_, (o, _)| *o != owner);
+        self.owners.retain(|_, o| *o != owner);
+        let owners = &self.owners;
+        self.workers.drop_queued(|id| owners.contains_key(&id));
         self.done.retain(|(o, _)| *o != owner);
     }
 
@@ -89,22 +103,16 @@ impl Pool {
         self.workers.usable()
     }
 
-    /// Once per frame: collects replies, sends queued requests to free
-    /// workers, and without workers runs some here within the frame's
-    /// budget (asking for the next frame while some remain).
+    /// Once per frame: collects the replies, and without workers runs some
+    /// requests here within the frame's budget (asking for the next frame
+    /// while some remain).
     pub fn pump(&mut self, ctx: &eframe::egui::Context) {
         for event in self.workers.events() {
             match event {
-                backend::Event::Reply(bytes) => self.receive(&bytes),
-                backend::Event::Failed(w, why) => {
-                    let lost: Vec<u64> = self
-                        .in_flight
-                        .iter()
-                        .filter(|(_, (_, at))| *at == w)
-                        .map(|(id, _)| *id)
-                        .collect();
-                    for id in lost {
-                        if let Some((owner, _)) = self.in_flight.remove(&id) {
+                Event::Reply(bytes) => self.receive(&bytes),
+                Event::Failed(ids, why) => {
+                    for id in ids {
+                        if let Some(owner) = self.owners.remove(&id) {
                             let msg = format!("a worker failed: {why}");
                             self.done.push((owner, (id, Err(msg))));
                         }
@@ -112,36 +120,30 @@ impl Pool {
                 }
             }
         }
-        if self.workers.usable() == 0 && self.workers.settled() {
-            chunked::within_budget(ctx.input(|i| i.unstable_dt as f64), || {
-                let Some((id, owner, bytes)) = self.queue.pop_front() else {
-                    return false;
-                };
-                self.in_flight.insert(id, (owner, usize::MAX));
-                self.receive(&work::answer(&bytes));
-                !self.queue.is_empty()
-            });
-            if !self.queue.is_empty() {
-                ctx.request_repaint();
-            }
+        if self.workers.usable() > 0 || !self.workers.settled() {
             return;
         }
-        while let Some(w) = self.workers.free(PER_WORKER) {
-            let Some((id, owner, bytes)) = self.queue.pop_front() else {
-                break;
+        let mut more = false;
+        chunked::within_budget(ctx.input(|i| i.unstable_dt as f64), || {
+            let Some(bytes) = self.workers.pop_queued() else {
+                return false;
             };
-            self.in_flight.insert(id, (owner, w));
-            self.workers.send(w, bytes);
+            self.receive(&work::answer(&bytes));
+            more = self.workers.has_queued();
+            more
+        });
+        if more {
+            ctx.request_repaint();
         }
     }
 
-    /// Books a worker's reply (or drops it, if cancelled).
+    /// Books a reply (or drops it, if cancelled).
     fn receive(&mut self, bytes: &[u8]) {
         let (id, reply) = match work::decode::<Result<Reply, String>>(bytes) {
             Ok(m) => m,
             Err(e) => (u64::MAX, Err(e)),
         };
-        if let Some((owner, _)) = self.in_flight.remove(&id) {
+        if let Some(owner) = self.owners.remove(&id) {
             self.done.push((owner, (id, reply)));
         } else if id == u64::MAX {
             log::error!("worker: {reply:?}");
@@ -149,28 +151,38 @@ impl Pool {
     }
 }
 
-/// Natively: rayon's threads, one "worker" per thread.
+/// The queue of requests not yet handed to a worker.
+#[derive(Default)]
+struct Queue(std::collections::VecDeque<(u64, Vec<u8>)>);
+
+impl Queue {
+    fn drop_where(&mut self, keep: impl Fn(u64) -> bool) {
+        self.0.retain(|(id, _)| keep(*id));
+    }
+}
+
+/// Natively: rayon's threads, a runner per thread while requests remain.
 #[cfg(not(target_arch = "wasm32"))]
 mod backend {
     use std::sync::mpsc::{channel, Receiver, Sender};
+    use std::sync::{Arc, Mutex, MutexGuard};
 
+    use super::{Event, Queue};
     use crate::sim::work;
 
-    /// What the workers reported.
-    pub enum Event {
-        /// A reply's bytes.
-        Reply(Vec<u8>),
-        /// A request panicked on thread slot `w` (a bug): as a web worker
-        /// dies of it, its request fails and the app goes on.
-        Failed(usize, String),
+    /// The queue and how many runners are taking from it.
+    #[derive(Default)]
+    struct Shared {
+        queue: Queue,
+        runners: usize,
     }
 
     pub struct Workers {
         ctx: eframe::egui::Context,
-        tx: Sender<(usize, Result<Vec<u8>, String>)>,
-        rx: Receiver<(usize, Result<Vec<u8>, String>)>,
-        /// Requests each thread slot holds.
-        held: Vec<usize>,
+        threads: usize,
+        shared: Arc<Mutex<Shared>>,
+        tx: Sender<Event>,
+        rx: Receiver<Event>,
     }
 
     impl Workers {
@@ -178,53 +190,75 @@ mod backend {
             let (tx, rx) = channel();
             Workers {
                 ctx: ctx.clone(),
+                threads: rayon::current_num_threads().min(most),
+                shared: Arc::default(),
                 tx,
                 rx,
-                held: vec![0; rayon::current_num_threads().min(most)],
             }
         }
 
+        fn lock(&self) -> MutexGuard<'_, Shared> {
+            // A runner never panics while holding the lock.
+            self.shared.lock().unwrap_or_else(|e| e.into_inner())
+        }
+
         pub fn usable(&self) -> usize {
-            self.held.len()
+            self.threads
         }
 
         pub fn settled(&self) -> bool {
             true
         }
 
+        pub fn submit(&mut self, id: u64, bytes: Vec<u8>) {
+            let mut s = self.lock();
+            s.queue.0.push_back((id, bytes));
+            if s.runners < self.threads {
+                s.runners += 1;
+                let (shared, tx, ctx) = (self.shared.clone(), self.tx.clone(), self.ctx.clone());
+                rayon::spawn(move || runner(&shared, &tx, &ctx));
+            }
+        }
+
+        pub fn drop_queued(&mut self, keep: impl Fn(u64) -> bool) {
+            self.lock().queue.drop_where(keep);
+        }
+
+        pub fn pop_queued(&mut self) -> Option<Vec<u8>> {
+            self.lock().queue.0.pop_front().map(|(_, b)| b)
+        }
+
+        pub fn has_queued(&self) -> bool {
+            !self.lock().queue.0.is_empty()
+        }
+
         pub fn events(&mut self) -> Vec<Event> {
-            self.rx
-                .try_iter()
-                .map(|(w, reply)| {
-                    self.held[w] -= 1;
-                    match reply {
-                        Ok(bytes) => Event::Reply(bytes),
-                        Err(why) => Event::Failed(w, why),
-                    }
-                })
-                .collect()
+            self.rx.try_iter().collect()
         }
+    }
 
-        /// A slot holding fewer than `most` requests.
-        pub fn free(&self, most: usize) -> Option<usize> {
-            (0..self.held.len())
-                .filter(|&w| self.held[w] < most)
-                .min_by_key(|&w| self.held[w])
-        }
-
-        pub fn send(&mut self, w: usize, bytes: Vec<u8>) {
-            self.held[w] += 1;
-            let (tx, ctx) = (self.tx.clone(), self.ctx.clone());
-            rayon::spawn(move || {
-                let reply = std::panic::catch_unwind(|| work::answer(&bytes)).map_err(|p| match p
-                    .downcast_ref::<&str>(
-                ) {
-                    Some(s) => (*s).to_owned(),
-                    None => p.downcast_ref::<String>().cloned().unwrap_or_default(),
-                });
-                let _ = tx.send((w, reply));
-                ctx.request_repaint();
-            });
+    /// Answers queued requests until none is left.
+    fn runner(shared: &Mutex<Shared>, tx: &Sender<Event>, ctx: &eframe::egui::Context) {
+        loop {
+            let next = {
+                let mut s = shared.lock().unwrap_or_else(|e| e.into_inner());
+                let next = s.queue.0.pop_front();
+                if next.is_none() {
+                    s.runners -= 1;
+                }
+                next
+            };
+            let Some((id, bytes)) = next else { return };
+            let event = match std::panic::catch_unwind(|| work::answer(&bytes)) {
+                Ok(reply) => Event::Reply(reply),
+                Err(p) => {
+                    let why = p.downcast_ref::<&str>().map(|s| (*s).to_owned());
+                    let why = why.or_else(|| p.downcast_ref::<String>().cloned());
+                    Event::Failed(vec![id], why.unwrap_or_default())
+                }
+            };
+            let _ = tx.send(event);
+            ctx.request_repaint();
         }
     }
 }
@@ -233,12 +267,14 @@ mod backend {
 #[cfg(target_arch = "wasm32")]
 mod backend {
     use std::cell::RefCell;
+    use std::collections::VecDeque;
     use std::rc::Rc;
 
     use wasm_bindgen::prelude::*;
     use wasm_bindgen::JsCast;
     use web_sys::{ErrorEvent, MessageEvent, Worker};
 
+    use super::{Event, Queue, PER_WORKER};
     use crate::sim::work;
 
     /// The worker's script (assets/worker_loader.js, beside the page): it
@@ -247,21 +283,6 @@ mod backend {
     /// More workers than this would only cost memory (each is a wasm
     /// instance) on any machine this runs on.
     const MAX_WORKERS: usize = 16;
-
-    /// What the workers reported.
-    pub enum Event {
-        /// A reply's bytes.
-        Reply(Vec<u8>),
-        /// Worker `w` stopped, and why.
-        Failed(usize, String),
-    }
-
-    /// What a worker's handlers saw, for the next frame to read.
-    enum Seen {
-        Ready(usize),
-        Reply(usize, Vec<u8>),
-        Failed(usize, String),
-    }
 
     #[derive(Clone, Copy, PartialEq)]
     enum Life {
@@ -273,120 +294,162 @@ mod backend {
     struct Slot {
         worker: Worker,
         life: Life,
-        held: usize,
-        // Kept alive as long as the worker.
-        _on_message: Closure<dyn FnMut(MessageEvent)>,
-        _on_error: Closure<dyn FnMut(ErrorEvent)>,
+        /// The ids it holds, in the order it answers them.
+        held: VecDeque<u64>,
     }
 
-    pub struct Workers {
+    /// What the page and the workers' handlers share.
+    #[derive(Default)]
+    struct Shared {
+        queue: Queue,
         slots: Vec<Slot>,
-        seen: Rc<RefCell<Vec<Seen>>>,
+        events: Vec<Event>,
+    }
+
+    impl Shared {
+        /// Hands worker `w` queued requests until it holds `PER_WORKER`.
+        fn feed(&mut self, w: usize) {
+            while self.slots[w].life == Life::Ready && self.slots[w].held.len() < PER_WORKER {
+                let Some((id, bytes)) = self.queue.0.pop_front() else {
+                    return;
+                };
+                let array = js_sys::Uint8Array::from(&bytes[..]);
+                let transfer = js_sys::Array::of1(&array.buffer());
+                match self.slots[w]
+                    .worker
+                    .post_message_with_transfer(&array, &transfer)
+                {
+                    Ok(()) => self.slots[w].held.push_back(id),
+                    Err(e) => {
+                        self.queue.0.push_front((id, bytes));
+                        self.fail(w, format!("{e:?}"));
+                    }
+                }
+            }
+        }
+
+        /// Worker `w` is gone: what it held fails.
+        fn fail(&mut self, w: usize, why: String) {
+            log::error!("web worker {w}: {why}");
+            let slot = &mut self.slots[w];
+            slot.life = Life::Failed;
+            slot.worker.terminate();
+            let lost = slot.held.drain(..).collect();
+            self.events.push(Event::Failed(lost, why));
+        }
+    }
+
+    /// A worker's message and error handlers.
+    type Handlers = (
+        Closure<dyn FnMut(MessageEvent)>,
+        Closure<dyn FnMut(ErrorEvent)>,
+    );
+
+    pub struct Workers {
+        shared: Rc<RefCell<Shared>>,
+        // The handlers live as long as the workers.
+        _handlers: Vec<Handlers>,
     }
 
     impl Workers {
         pub fn start(ctx: &eframe::egui::Context, most: usize) -> Workers {
             let cores = web_sys::window().map_or(1.0, |w| w.navigator().hardware_concurrency());
             let n = (cores.clamp(1.0, MAX_WORKERS as f64) as usize).min(most);
-            let seen = Rc::new(RefCell::new(Vec::new()));
-            let slots = (0..n)
-                .filter_map(|w| match spawn(w, &seen, ctx) {
-                    Ok(s) => Some(s),
+            let shared = Rc::new(RefCell::new(Shared::default()));
+            let mut handlers = Vec::new();
+            for _ in 0..n {
+                match spawn(&shared, ctx) {
+                    Ok(h) => handlers.push(h),
                     Err(e) => {
                         log::warn!("no web worker ({e:?}): the work runs on the page's thread");
-                        None
+                        break;
                     }
-                })
-                .collect();
-            Workers { slots, seen }
+                }
+            }
+            Workers {
+                shared,
+                _handlers: handlers,
+            }
         }
 
         pub fn usable(&self) -> usize {
-            self.slots.iter().filter(|s| s.life == Life::Ready).count()
+            let s = self.shared.borrow();
+            s.slots.iter().filter(|s| s.life == Life::Ready).count()
         }
 
         /// No worker is still loading.
         pub fn settled(&self) -> bool {
-            self.slots.iter().all(|s| s.life != Life::Loading)
+            let s = self.shared.borrow();
+            s.slots.iter().all(|s| s.life != Life::Loading)
+        }
+
+        pub fn submit(&mut self, id: u64, bytes: Vec<u8>) {
+            let mut s = self.shared.borrow_mut();
+            s.queue.0.push_back((id, bytes));
+            for w in 0..s.slots.len() {
+                s.feed(w);
+            }
+        }
+
+        pub fn drop_queued(&mut self, keep: impl Fn(u64) -> bool) {
+            self.shared.borrow_mut().queue.drop_where(keep);
+        }
+
+        pub fn pop_queued(&mut self) -> Option<Vec<u8>> {
+            let mut s = self.shared.borrow_mut();
+            s.queue.0.pop_front().map(|(_, b)| b)
+        }
+
+        pub fn has_queued(&self) -> bool {
+            !self.shared.borrow().queue.0.is_empty()
         }
 
         pub fn events(&mut self) -> Vec<Event> {
-            let seen = std::mem::take(&mut *self.seen.borrow_mut());
-            let mut out = Vec::new();
-            for s in seen {
-                match s {
-                    Seen::Ready(w) => self.slots[w].life = Life::Ready,
-                    Seen::Reply(w, bytes) => {
-                        self.slots[w].held = self.slots[w].held.saturating_sub(1);
-                        out.push(Event::Reply(bytes));
-                    }
-                    Seen::Failed(w, why) => {
-                        log::error!("web worker {w}: {why}");
-                        self.slots[w].life = Life::Failed;
-                        self.slots[w].worker.terminate();
-                        out.push(Event::Failed(w, why));
-                    }
-                }
-            }
-            out
-        }
-
-        /// A ready worker holding fewer than `most` requests.
-        pub fn free(&self, most: usize) -> Option<usize> {
-            (0..self.slots.len())
-                .filter(|&w| self.slots[w].life == Life::Ready && self.slots[w].held < most)
-                .min_by_key(|&w| self.slots[w].held)
-        }
-
-        pub fn send(&mut self, w: usize, bytes: Vec<u8>) {
-            let slot = &mut self.slots[w];
-            let array = js_sys::Uint8Array::from(&bytes[..]);
-            let transfer = js_sys::Array::of1(&array.buffer());
-            match slot.worker.post_message_with_transfer(&array, &transfer) {
-                Ok(()) => slot.held += 1,
-                Err(e) => self
-                    .seen
-                    .borrow_mut()
-                    .push(Seen::Failed(w, format!("{e:?}"))),
-            }
+            std::mem::take(&mut self.shared.borrow_mut().events)
         }
     }
 
-    /// Worker `w`, its handlers writing into `seen`.
+    /// A new worker in `shared`'s slots; its handlers book replies, feed it
+    /// the next requests and ask `ctx` for a frame.
     fn spawn(
-        w: usize,
-        seen: &Rc<RefCell<Vec<Seen>>>,
+        shared: &Rc<RefCell<Shared>>,
         ctx: &eframe::egui::Context,
-    ) -> Result<Slot, JsValue> {
+    ) -> Result<Handlers, JsValue> {
         let worker = Worker::new(LOADER)?;
-        let (s, c) = (seen.clone(), ctx.clone());
+        let w = {
+            let mut s = shared.borrow_mut();
+            s.slots.push(Slot {
+                worker: worker.clone(),
+                life: Life::Loading,
+                held: VecDeque::new(),
+            });
+            s.slots.len() - 1
+        };
+        let (sh, c) = (shared.clone(), ctx.clone());
         let on_message = Closure::<dyn FnMut(MessageEvent)>::new(move |e: MessageEvent| {
             let data = e.data();
-            let event = if data.as_string().as_deref() == Some(work::READY) {
-                Seen::Ready(w)
+            let mut s = sh.borrow_mut();
+            if data.as_string().as_deref() == Some(work::READY) {
+                s.slots[w].life = Life::Ready;
             } else {
-                Seen::Reply(w, js_sys::Uint8Array::new(&data).to_vec())
-            };
-            s.borrow_mut().push(event);
+                s.slots[w].held.pop_front();
+                let bytes = js_sys::Uint8Array::new(&data).to_vec();
+                s.events.push(Event::Reply(bytes));
+            }
+            s.feed(w);
             c.request_repaint();
         });
-        let (s, c) = (seen.clone(), ctx.clone());
+        let (sh, c) = (shared.clone(), ctx.clone());
         let on_error = Closure::<dyn FnMut(ErrorEvent)>::new(move |e: ErrorEvent| {
             let why = match e.message() {
                 m if m.is_empty() => "it could not load or it stopped".to_owned(),
                 m => m,
             };
-            s.borrow_mut().push(Seen::Failed(w, why));
+            sh.borrow_mut().fail(w, why);
             c.request_repaint();
         });
         worker.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
         worker.set_onerror(Some(on_error.as_ref().unchecked_ref()));
-        Ok(Slot {
-            worker,
-            life: Life::Loading,
-            held: 0,
-            _on_message: on_message,
-            _on_error: on_error,
-        })
+        Ok((on_message, on_error))
     }
 }

@@ -228,7 +228,10 @@ pub fn publish_stats(s: &Stats<'_>) {
         put("total", (w.total as f64).into());
         put("seconds", w.took.unwrap_or(f64::NAN).into());
         put("workers", (w.workers as f64).into());
-        put("fingerprint", w.fingerprint.map(|f| format!("{f:016x}")).into());
+        put(
+            "fingerprint",
+            w.fingerprint.map(|f| format!("{f:016x}")).into(),
+        );
         set("sweep", &o);
     }
     let _ = js_sys::Reflect::set(&window, &"__dipc".into(), &o);

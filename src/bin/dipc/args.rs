@@ -347,6 +347,11 @@ pub struct TuneArgs {
     /// another optimum; the same seed, the same search.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// Threads for the search's four independent parts (default: all
+    /// cores; the result is the same on any number). With 1, progress is
+    /// shown run by run; otherwise part by part.
+    #[arg(long)]
+    pub threads: Option<usize>,
 }
 
 /// `--objective`: the search's objectives, by name.

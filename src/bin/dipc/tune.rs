@@ -6,7 +6,8 @@
 use std::time::Instant;
 
 use dipc::control::Gains;
-use dipc::sim::tune::{gains_arg, Limits, Trial, Tune};
+use dipc::sim::tune::{self, gains_arg, Limits, Trial, Tune, Tuned, STARTS};
+use rayon::prelude::*;
 
 use super::args::TuneArgs;
 use super::report;
@@ -49,19 +50,16 @@ pub fn run(args: &TuneArgs) -> Result<(), String> {
         args.seed
     );
     let started = Instant::now();
-    let (mut last_cost, mut next_tick) = (f64::INFINITY, 0usize);
-    let tuned = tune
-        .run(|n, best| {
-            // A line when the best improves by 0.1 %, and every tenth of
-            // the budget.
-            let improved = best.cost < last_cost * (1.0 - 1e-3);
-            if improved || n >= next_tick || n == args.budget {
-                println!("{}", progress(n, args.budget, best, &free));
-                last_cost = best.cost;
-                next_tick = n + args.budget.div_ceil(10);
-            }
-        })
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.threads.unwrap_or(0))
+        .build()
         .map_err(|e| e.to_string())?;
+    let tuned = if pool.current_num_threads() == 1 {
+        sequential(&tune, &free)
+    } else {
+        pool.install(|| side_by_side(&tune, &free))
+    }
+    .map_err(|e| e.to_string())?;
     let search_ms = started.elapsed().as_secs_f64() * 1e3;
     let names: Vec<&str> = ALWAYS
         .into_iter()
@@ -107,6 +105,43 @@ pub fn run(args: &TuneArgs) -> Result<(), String> {
     Ok(())
 }
 
+/// The search run by run, a progress line when the best improves by 0.1 %
+/// and every tenth of the budget.
+fn sequential(tune: &Tune, free: &[&str]) -> Result<Tuned, tune::TuneError> {
+    let (mut last_cost, mut next_tick) = (f64::INFINITY, 0usize);
+    tune.run(|n, best| {
+        let improved = best.cost < last_cost * (1.0 - 1e-3);
+        if improved || n >= next_tick || n == tune.budget {
+            println!(
+                "{}",
+                progress(&format!("run {n}/{}", tune.budget), best, free)
+            );
+            last_cost = best.cost;
+            next_tick = n + tune.budget.div_ceil(10);
+        }
+    })
+}
+
+/// The search's parts on rayon's threads, a line as each ends; merged as
+/// the sequential search books them, so the result is the same.
+fn side_by_side(tune: &Tune, free: &[&str]) -> Result<Tuned, tune::TuneError> {
+    let start = tune.start()?;
+    println!(
+        "{}",
+        progress(&format!("run 1/{}", tune.budget), &start, free)
+    );
+    let parts = (0..STARTS)
+        .into_par_iter()
+        .map(|k| {
+            let part = tune.part(&start, k)?;
+            let label = format!("part {}/{STARTS}, {} runs", k + 1, part.evaluations);
+            println!("{}", progress(&label, &part.best, free));
+            Ok(part)
+        })
+        .collect::<Result<Vec<_>, tune::TuneError>>()?;
+    Ok(tune::merge(start, &parts))
+}
+
 fn within(peak: f64, limit: Option<f64>) -> bool {
     limit.is_none_or(|l| peak <= l)
 }
@@ -119,8 +154,9 @@ fn cost(t: &Trial) -> String {
     }
 }
 
-/// `run 40/400: best 2.31 (feasible) k1=…,…` with the run's peaks.
-fn progress(n: usize, budget: usize, best: &Trial, free: &[&str]) -> String {
+/// `run 40/400: best 2.31 (feasible) k1=…,…` with the run's peaks, after
+/// `label` (`run 40/400`, `part 2/4, 100 runs`).
+fn progress(label: &str, best: &Trial, free: &[&str]) -> String {
     let peaks = best.metrics.as_ref().map_or(String::new(), |m| {
         format!(
             " |u1| {:.1} N, |u2| {:.1} N·m, |x| {:.3} m,",
@@ -128,7 +164,7 @@ fn progress(n: usize, budget: usize, best: &Trial, free: &[&str]) -> String {
         )
     });
     format!(
-        "run {n}/{budget}: best {} ({}){peaks} {}",
+        "{label}: best {} ({}){peaks} {}",
         cost(best),
         if best.feasible {
             "feasible"
