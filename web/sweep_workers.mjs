@@ -1,7 +1,8 @@
 // The app's 50×50 (k1, α) sweep in headless Chromium, as a user runs it:
 // open Sweep, drag both axes' n to 50, press Run sweep, wait for the last
-// cell. Once with the worker pool (one worker per core) and once with
-// `?workers=0` (every cell on the page's thread); prints each wall time as
+// cell. With the worker pool (one worker per core), the live run paused
+// (software rendering of the playing run takes a core) and playing, and
+// with `?workers=0` (every cell on the page's thread, paused); prints each wall time as
 // the app measured it (from Run to the last cell, `window.__dipc.sweep`),
 // the frame CPU time while it ran, and fails unless both sweeps' results
 // are equal bit for bit (their fingerprints). Saves a screenshot of each
@@ -18,7 +19,7 @@ const server = await serve(dist);
 const browser = await launch();
 
 /// One sweep on a fresh page with `query`; resolves to the app's report.
-async function sweep(query, shot) {
+async function sweep(query, shot, paused) {
   const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
   const errors = [];
   page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
@@ -26,15 +27,20 @@ async function sweep(query, shot) {
   await page.goto(server.url + query);
   await page.waitForFunction(() => (window.__dipc?.frames ?? 0) > 3, null, { timeout: TIMEOUT });
   const frames = async () => page.evaluate(() => window.__dipc.frames);
-  const settle = async (n = 3) => { const f = await frames(); await page.waitForFunction((f0) => window.__dipc.frames >= f0, f + n, { timeout: TIMEOUT }); };
+  // A few frames, or a moment when nothing asks for one (the run paused).
+  const settle = async (n = 3) => {
+    const f = await frames();
+    await page.waitForFunction((f0) => window.__dipc.frames >= f0, f + n, { timeout: 1500 }).catch(() => {});
+  };
   // The top bar's Sweep toggle, then the axes' "n" fields (egui draws no
   // DOM: positions from the 1280×800 layout), dragged right to 50.
+  if (paused) { await page.mouse.click(PAUSE[0], PAUSE[1]); await settle(); }
   await page.mouse.click(SWEEP_TOGGLE[0], SWEEP_TOGGLE[1]);
   await settle();
   for (const [x, y] of N_FIELDS) {
     await page.mouse.move(x, y);
     await page.mouse.down();
-    for (let dx = 10; dx <= 120; dx += 10) { await page.mouse.move(x + dx, y); }
+    for (let dx = 10; dx <= 300; dx += 10) { await page.mouse.move(x + dx, y); }
     await page.mouse.up();
     await settle();
   }
@@ -57,16 +63,17 @@ async function sweep(query, shot) {
 
 // Positions at 1280×800 (from a screenshot of the Sweep panel).
 const SWEEP_TOGGLE = [232, 12];
+const PAUSE = [453, 12];
 const N_FIELDS = [[1132, 85], [1145, 108]];
 const RUN_BUTTON = [857, 131];
 
 let bad = false;
 const prints = new Set();
 for (let r = 0; r < runs; r++) {
-  for (const [query, name] of [['', 'workers'], ['?workers=0', 'page thread']]) {
-    const shot = path.resolve(`target/sweep-workers-${query ? 0 : 'all'}.png`);
-    const s = await sweep(query, shot);
-    console.log(`chromium sweep ${s.total} cells on ${name} (${s.workers}): ${s.seconds.toFixed(3)} s, frame CPU median ${s.cpuMedian?.toFixed(1)} ms, fingerprint ${s.fingerprint}`);
+  for (const [query, name, paused] of [['', 'workers', true], ['', 'workers', false], ['?workers=0', 'page thread', true]]) {
+    const shot = path.resolve(`target/sweep-workers-${query ? 0 : 'all'}${paused ? '-paused' : ''}.png`);
+    const s = await sweep(query, shot, paused);
+    console.log(`chromium sweep ${s.total} cells on ${name} (${s.workers}), live run ${paused ? 'paused' : 'playing'}: ${s.seconds.toFixed(3)} s, frame CPU median ${s.cpuMedian?.toFixed(1)} ms, fingerprint ${s.fingerprint}`);
     if (s.total !== 2500) { console.log(`FAIL the sweep had ${s.total} cells, not 2500 (the n fields were missed)`); bad = true; }
     if (s.errors.length) { console.log(`FAIL console errors: ${s.errors.join(' | ')}`); bad = true; }
     prints.add(s.fingerprint);

@@ -35,6 +35,11 @@ pub enum Owner {
 #[cfg(target_arch = "wasm32")]
 const PER_WORKER: usize = 2;
 
+/// How soon after a reply the page draws it: progress need not redraw at
+/// the display's rate, and on a software-rendered page every frame costs a
+/// core the workers could use.
+const REPLY_FRAME: std::time::Duration = std::time::Duration::from_millis(250);
+
 /// A reply as the pool hands it over: its request's id and the answer, or
 /// why there is none.
 pub type Answer = (u64, Result<Reply, String>);
@@ -258,7 +263,7 @@ mod backend {
                 }
             };
             let _ = tx.send(event);
-            ctx.request_repaint();
+            ctx.request_repaint_after(super::REPLY_FRAME);
         }
     }
 }
@@ -437,7 +442,7 @@ mod backend {
                 s.events.push(Event::Reply(bytes));
             }
             s.feed(w);
-            c.request_repaint();
+            c.request_repaint_after(super::REPLY_FRAME);
         });
         let (sh, c) = (shared.clone(), ctx.clone());
         let on_error = Closure::<dyn FnMut(ErrorEvent)>::new(move |e: ErrorEvent| {
