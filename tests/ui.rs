@@ -219,23 +219,41 @@ fn window_snapshot() {
 }
 
 #[test]
-fn the_sweep_runs_in_chunks_and_shows_a_heat_map() {
-    let mut h = harness();
-    h.run_steps(2);
-    h.get_by_label("Sweep").click();
-    h.run_steps(2);
-    h.get_by_label("Run sweep").click();
-    h.run_steps(3);
-    // Work is spread over frames: a progress bar and Cancel while it runs.
-    h.get_by_label("Cancel");
-    for _ in 0..2000 {
-        if h.query_by_label("Run sweep").is_some() {
-            break;
+fn the_sweep_runs_in_the_pool_or_in_frame_chunks_and_shows_a_heat_map() {
+    // Rayon's threads (as web workers in the browser), then none: the
+    // fallback runs the cells a few per frame on the UI thread.
+    for workers in [None, Some(0)] {
+        let opts = StartOptions {
+            workers,
+            ..Default::default()
+        };
+        let mut h = harness_with([1280.0, 800.0], 1.0 / 60.0, opts);
+        h.run_steps(2);
+        h.get_by_label("Sweep").click();
+        h.run_steps(2);
+        h.get_by_label("Run sweep").click();
+        h.run_steps(3);
+        // A progress bar and Cancel while it runs.
+        h.get_by_label("Cancel");
+        for _ in 0..2000 {
+            if h.query_by_label("Run sweep").is_some() {
+                break;
+            }
+            h.run_steps(1);
         }
-        h.run_steps(1);
+        h.get_by_label("Run sweep");
+        h.get_by_label_contains("(blue)");
+        let on = if workers == Some(0) {
+            "on the page's thread"
+        } else {
+            "worker"
+        };
+        h.get_by_label_contains("144 cells in ");
+        assert!(
+            h.query_all_by_label_contains(on).next().is_some(),
+            "the sweep says where it ran ({on})"
+        );
     }
-    h.get_by_label("Run sweep");
-    h.get_by_label_contains("(blue)");
 }
 
 #[test]

@@ -309,6 +309,10 @@ mod backend {
         queue: Queue,
         slots: Vec<Slot>,
         events: Vec<Event>,
+        /// Asks egui for a frame; set once the pool starts.
+        wake: Option<js_sys::Function>,
+        /// A wake-up is already on the timer.
+        wake_pending: bool,
     }
 
     impl Shared {
@@ -333,6 +337,21 @@ mod backend {
             }
         }
 
+        /// Asks for a frame within [`super::REPLY_FRAME`], once however
+        /// many replies arrive meanwhile. (A timer and then
+        /// `request_repaint`: egui's `request_repaint_after` from outside a
+        /// frame did not wake eframe's web loop here.)
+        fn wake_soon(&mut self) {
+            let (Some(wake), Some(window)) = (&self.wake, web_sys::window()) else {
+                return;
+            };
+            if !self.wake_pending {
+                let ms = super::REPLY_FRAME.as_millis() as i32;
+                let set = window.set_timeout_with_callback_and_timeout_and_arguments_0(wake, ms);
+                self.wake_pending = set.is_ok();
+            }
+        }
+
         /// Worker `w` is gone: what it held fails.
         fn fail(&mut self, w: usize, why: String) {
             log::error!("web worker {w}: {why}");
@@ -352,8 +371,9 @@ mod backend {
 
     pub struct Workers {
         shared: Rc<RefCell<Shared>>,
-        // The handlers live as long as the workers.
+        // The handlers and the timer's callback live as long as the pool.
         _handlers: Vec<Handlers>,
+        _wake: Closure<dyn FnMut()>,
     }
 
     impl Workers {
@@ -361,9 +381,16 @@ mod backend {
             let cores = web_sys::window().map_or(1.0, |w| w.navigator().hardware_concurrency());
             let n = (cores.clamp(1.0, MAX_WORKERS as f64) as usize).min(most);
             let shared = Rc::new(RefCell::new(Shared::default()));
+            let (sh, c) = (shared.clone(), ctx.clone());
+            let wake = Closure::<dyn FnMut()>::new(move || {
+                sh.borrow_mut().wake_pending = false;
+                c.request_repaint();
+            });
+            shared.borrow_mut().wake =
+                Some(wake.as_ref().unchecked_ref::<js_sys::Function>().clone());
             let mut handlers = Vec::new();
             for _ in 0..n {
-                match spawn(&shared, ctx) {
+                match spawn(&shared) {
                     Ok(h) => handlers.push(h),
                     Err(e) => {
                         log::warn!("no web worker ({e:?}): the work runs on the page's thread");
@@ -374,6 +401,7 @@ mod backend {
             Workers {
                 shared,
                 _handlers: handlers,
+                _wake: wake,
             }
         }
 
@@ -415,11 +443,8 @@ mod backend {
     }
 
     /// A new worker in `shared`'s slots; its handlers book replies, feed it
-    /// the next requests and ask `ctx` for a frame.
-    fn spawn(
-        shared: &Rc<RefCell<Shared>>,
-        ctx: &eframe::egui::Context,
-    ) -> Result<Handlers, JsValue> {
+    /// the next requests and ask for a frame.
+    fn spawn(shared: &Rc<RefCell<Shared>>) -> Result<Handlers, JsValue> {
         let worker = Worker::new(LOADER)?;
         let w = {
             let mut s = shared.borrow_mut();
@@ -430,7 +455,7 @@ mod backend {
             });
             s.slots.len() - 1
         };
-        let (sh, c) = (shared.clone(), ctx.clone());
+        let sh = shared.clone();
         let on_message = Closure::<dyn FnMut(MessageEvent)>::new(move |e: MessageEvent| {
             let data = e.data();
             let mut s = sh.borrow_mut();
@@ -442,16 +467,17 @@ mod backend {
                 s.events.push(Event::Reply(bytes));
             }
             s.feed(w);
-            c.request_repaint_after(super::REPLY_FRAME);
+            s.wake_soon();
         });
-        let (sh, c) = (shared.clone(), ctx.clone());
+        let sh = shared.clone();
         let on_error = Closure::<dyn FnMut(ErrorEvent)>::new(move |e: ErrorEvent| {
             let why = match e.message() {
                 m if m.is_empty() => "it could not load or it stopped".to_owned(),
                 m => m,
             };
-            sh.borrow_mut().fail(w, why);
-            c.request_repaint();
+            let mut s = sh.borrow_mut();
+            s.fail(w, why);
+            s.wake_soon();
         });
         worker.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
         worker.set_onerror(Some(on_error.as_ref().unchecked_ref()));
