@@ -30,10 +30,15 @@ pub enum Owner {
     Tune,
 }
 
-/// Requests a web worker holds at once: the next is already there when it
-/// finishes one, and Cancel still drops the rest of the queue.
+/// Requests a web worker holds at once. Its replies wait for the page's
+/// thread, which a software-rendered frame blocks for a few hundred
+/// milliseconds: with two in hand a worker idled most of the time (the 12×12
+/// sweep took 5 s on two workers, 0.95 s in one request); with sixteen
+/// (sweep cells four to a request: about half a second of work) it is
+/// still busy when the page comes back. Cancel drops the rest of the queue
+/// at once; what the workers hold is run and discarded.
 #[cfg(target_arch = "wasm32")]
-const PER_WORKER: usize = 2;
+const PER_WORKER: usize = 16;
 
 /// How soon after a reply the page draws it: progress need not redraw at
 /// the display's rate, and on a software-rendered page every frame costs a
