@@ -13,8 +13,10 @@ wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 use common::Rng;
 use dipc::control::Passive;
+use dipc::model::kinematics::{points, Body};
 use dipc::model::{dynamics, energy, Params, State, Terms, Trig};
-use dipc::sim::{Options, Simulation};
+use dipc::sim::perturb::{DRAG_MAX, DRAG_SPRING, PUSH_TIME};
+use dipc::sim::{Options, Perturbation, Simulation};
 
 fn random_state(rng: &mut Rng) -> State {
     State::from_array([
@@ -111,9 +113,10 @@ fn power_of_inputs_and_force_is_the_rate_of_total_energy() {
 }
 
 #[test]
-fn a_constant_force_does_work_d_dot_delta_q_over_a_run() {
-    // Passive plant, one constant generalized force at a time: the energy
-    // gained is exactly the force times the coordinate's displacement.
+fn a_push_on_the_cart_does_work_f_dot_delta_x() {
+    // Passive plant, a push on the cart: a constant force J/0.05 s on x for
+    // 0.05 s, so the energy gained is exactly that force times the cart's
+    // displacement over the push; afterwards energy is conserved again.
     let p = Params::paper();
     let opts = Options {
         rtol: 1e-11,
@@ -121,31 +124,96 @@ fn a_constant_force_does_work_d_dot_delta_q_over_a_run() {
         ..Options::default()
     };
     let s0 = State::from_array([0.0, 0.2, 1.2, 0.5, -0.8, -1.0]);
-    for d in [
-        [2.0, 0.0, 0.0],
-        [-2.0, 0.0, 0.0],
-        [0.0, 0.3, 0.0],
-        [0.0, 0.0, -0.2],
-        [1.0, -0.2, 0.1],
-    ] {
-        let mut sim = Simulation::new(p, Passive, s0, opts).unwrap();
-        sim.set_disturbance(d);
-        sim.run_until(1.0, |_, _| {}).unwrap();
-        let s1 = *sim.state();
-        let work = d[0] * (s1.x - s0.x) + d[1] * (s1.th1 - s0.th1) + d[2] * (s1.th2 - s0.th2);
-        let gain = energy::total(&p, &s1) - energy::total(&p, &s0);
-        assert!(
-            work.abs() > 1e-3,
-            "d = {d:?} must do measurable work: {work}"
-        );
+    for j in [0.1, -0.1, 0.5] {
+        let push = Perturbation::Push {
+            body: Body::Cart,
+            t: 0.3,
+            j,
+        };
+        let mut sim = Simulation::with_perturbations(p, Passive, s0, opts, vec![push]).unwrap();
+        sim.run_until(0.3, |_, _| {}).unwrap();
+        let (a, e_a) = (*sim.state(), energy::total(&p, sim.state()));
+        sim.run_until(0.3 + PUSH_TIME, |_, _| {}).unwrap();
+        let b = *sim.state();
+        let work = j / PUSH_TIME * (b.x - a.x);
+        let gain = energy::total(&p, &b) - e_a;
+        assert!(work.abs() > 1e-4, "J = {j} must do measurable work: {work}");
         assert!(
             (gain - work).abs() < 1e-7 * (1.0 + work.abs()),
-            "d = {d:?}: ΔE = {gain} vs d·Δq = {work}"
+            "J = {j}: ΔE = {gain} vs F·Δx = {work}"
         );
-        // Lifting it again leaves the passive plant conserving energy.
-        sim.set_disturbance([0.0; 3]);
-        let e1 = energy::total(&p, &s1);
-        sim.run_until(2.0, |_, _| {}).unwrap();
-        assert!((energy::total(&p, sim.state()) - e1).abs() < 1e-7);
+        sim.run_until(1.5, |_, _| {}).unwrap();
+        assert!((energy::total(&p, sim.state()) - energy::total(&p, &b)).abs() < 1e-7);
     }
+}
+
+/// The hand's spring potential at stretch `d` (m): quadratic up to the
+/// force limit, linear beyond (the force is capped at DRAG_MAX).
+fn spring_energy(d: f64) -> f64 {
+    let d_max = DRAG_MAX / DRAG_SPRING;
+    if d <= d_max {
+        0.5 * DRAG_SPRING * d * d
+    } else {
+        0.5 * DRAG_SPRING * d_max * d_max + DRAG_MAX * (d - d_max)
+    }
+}
+
+#[test]
+fn a_hand_on_the_passive_plant_conserves_energy_plus_its_spring() {
+    // A drag towards a fixed point is a conservative spring (capped force,
+    // linear potential beyond the cap): the plant's energy plus the
+    // spring's is constant, however the solver steps, which a force held
+    // constant over a frame would break.
+    let p = Params::paper();
+    let opts = Options {
+        rtol: 1e-11,
+        atol: 1e-12,
+        ..Options::default()
+    };
+    let mut rng = Rng::new(17);
+    let mut stretched = 0.0f64;
+    for _ in 0..6 {
+        let s0 = State::from_array([
+            rng.range(-0.2, 0.2),
+            rng.range(-1.0, 1.0),
+            rng.range(0.5, 2.5),
+            rng.range(-3.0, 3.0),
+            rng.range(-3.0, 3.0),
+            rng.range(-3.0, 3.0),
+        ]);
+        for body in [Body::Cart, Body::Joint2, Body::Tip2] {
+            let target = [rng.range(-0.5, 0.5), rng.range(-0.5, 0.5)];
+            let drag = Perturbation::Drag {
+                body,
+                t0: 0.0,
+                t1: 2.0,
+                x: target[0],
+                y: target[1],
+            };
+            let mut sim = Simulation::with_perturbations(p, Passive, s0, opts, vec![drag]).unwrap();
+            let total = |s: &State| {
+                let q = body.at(&points(&p, s));
+                // The cart's rail takes the vertical pull: only x stretches.
+                let d = if body == Body::Cart {
+                    (target[0] - q[0]).abs()
+                } else {
+                    (target[0] - q[0]).hypot(target[1] - q[1])
+                };
+                energy::total(&p, s) + spring_energy(d)
+            };
+            let e0 = total(&s0);
+            let mut worst = 0.0f64;
+            sim.run_until(1.5, |sim, _| {
+                worst = worst.max((total(sim.state()) - e0).abs());
+                let q = body.at(&points(&p, sim.state()));
+                stretched = stretched.max((target[0] - q[0]).hypot(target[1] - q[1]));
+            })
+            .unwrap();
+            assert!(
+                worst < 1e-6 * (1.0 + e0.abs()),
+                "{body:?}: drift {worst:e} J"
+            );
+        }
+    }
+    assert!(stretched > DRAG_MAX / DRAG_SPRING, "the cap was reached");
 }

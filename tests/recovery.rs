@@ -10,10 +10,11 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 use dipc::control::{Gains, Mode, ModeId, SwingUp, ENERGY_CAP};
+use dipc::model::kinematics::Body;
 use dipc::model::{energy, Params, State};
 use dipc::sim::basin::StartBox;
 use dipc::sim::run::{run, Rows};
-use dipc::sim::{Metrics, Options, Sample, Simulation};
+use dipc::sim::{Metrics, Options, Perturbation, Sample, Simulation};
 
 /// Starts of the property test; `DIPC_RECOVERY_STARTS` runs more. In the
 /// browser a test may not block the page for 20 s (the test runner's
@@ -194,11 +195,15 @@ mod long_runs {
         let mut modes_after_push = Vec::new();
         run(&mut sim, 6.0, &mut metrics, Rows::Steps, |_| {}).unwrap();
         assert_eq!(metrics.catches.len(), 1, "one catch before the push");
-        // A hard shove of link 2 at its tip (3 N·m on θ2 for 0.2 s) throws it
-        // out of the catch region.
-        sim.set_disturbance([0.0, 0.0, 3.0]);
-        run(&mut sim, 6.2, &mut metrics, Rows::Steps, |_| {}).unwrap();
-        sim.set_disturbance([0.0; 3]);
+        // A hard shove of link 2 at its tip (1.2 N·s: 24 N for 0.05 s)
+        // throws it out of the catch region.
+        let t0 = sim.next_edit_time();
+        sim.add_perturbation(Perturbation::Push {
+            body: Body::Tip2,
+            t: t0,
+            j: 1.2,
+        })
+        .unwrap();
         run(&mut sim, 40.0, &mut metrics, Rows::Steps, |s| {
             modes_after_push.push(s.mode)
         })
@@ -242,7 +247,7 @@ mod long_runs {
         // What a teacher does: pull link 2's tip (or joint 2) sideways for
         // a moment while LQR balances. The old controller answered with
         // 19–23 kN and a link 2 still spinning 12 s later.
-        use dipc::model::kinematics::{generalized_force, Body};
+        use dipc::model::kinematics::points;
         let p = Params::paper();
         let s0 = State::paper_initial();
         let mut checked = 0;
@@ -252,16 +257,21 @@ mod long_runs {
                     let c = SwingUp::new(p, Gains::default(), &s0).unwrap();
                     let mut sim = Simulation::new(p, c, s0, Options::default()).unwrap();
                     sim.run_until(6.0, |_, _| {}).unwrap();
+                    // The hand's spring pulls with f at first (at most 20 N).
+                    let at = body.at(&points(&p, sim.state()));
+                    let t0 = sim.next_edit_time();
+                    let k = dipc::sim::perturb::DRAG_SPRING;
+                    sim.add_perturbation(Perturbation::Drag {
+                        body,
+                        t0,
+                        t1: t0 + dur,
+                        x: at[0] + f[0] / k,
+                        y: at[1] + f[1] / k,
+                    })
+                    .unwrap();
                     let mut peak = 0.0f64;
                     while sim.t() < 36.0 {
-                        let on = sim.t() < 6.0 + dur;
-                        let d = if on {
-                            generalized_force(&p, sim.state(), body, f)
-                        } else {
-                            [0.0; 3]
-                        };
-                        sim.set_disturbance(d);
-                        sim.step(if on { 6.0 + dur } else { 36.0 }).unwrap();
+                        sim.step(36.0).unwrap();
                         peak = peak.max(sim.output().u[0].abs());
                     }
                     let e = sim.state().upright_error();

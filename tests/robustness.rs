@@ -9,13 +9,14 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 use dipc::control::{Belief, Realism};
+use dipc::model::kinematics::Body;
 use dipc::model::PARAM_FIELDS;
 use dipc::sim::robustness::{
     run_job, score, worst, Card, Criterion, Job, JobResult, Ladder, BASE_RATE, HOLD, MODEL_ROWS,
-    PUSH_DURATION, PUSH_FROM, PUSH_RECOVER, RUNS,
+    PUSH_FROM, PUSH_RECOVER, RUNS,
 };
 use dipc::sim::sweep::outcome;
-use dipc::sim::{Preset, Scenario};
+use dipc::sim::{Perturbation, Preset, Scenario};
 
 /// A card of one level per criterion at `levels[i]` (in [`Criterion::ALL`]
 /// order), `runs` runs each.
@@ -74,7 +75,6 @@ fn the_card_is_reproducible_from_its_seed() {
     assert_eq!(a.len(), 6);
     for ((ja, ra), (jb, rb)) in a.iter().zip(&b) {
         assert_eq!(ja.scenario, jb.scenario);
-        assert_eq!(ja.push, jb.push);
         assert_eq!(ra, rb, "{:?} level {}", ja.criterion, ja.level);
     }
     // Another seed draws other runs.
@@ -85,7 +85,7 @@ fn the_card_is_reproducible_from_its_seed() {
     let (ja, jb) = (c.jobs(), other.jobs());
     for i in [0, 1, 2, 5] {
         assert!(
-            ja[i].scenario != jb[i].scenario || ja[i].push != jb[i].push,
+            ja[i].scenario != jb[i].scenario,
             "{:?} ignores the seed",
             ja[i].criterion
         );
@@ -138,7 +138,10 @@ fn each_criterion_sets_its_own_knob() {
         for j in &jobs {
             assert_eq!(rest(&j.scenario.realism), rest(&base), "{cr:?}");
             assert_eq!(j.scenario.params, c.base.params);
-            assert_eq!(j.push.is_some(), cr == Criterion::Perturbation);
+            assert_eq!(
+                !j.scenario.perturbations.is_empty(),
+                cr == Criterion::Perturbation
+            );
         }
     }
     for j in runs_of(Criterion::Model) {
@@ -182,17 +185,22 @@ fn each_criterion_sets_its_own_knob() {
         let r = j.scenario.realism;
         assert_eq!((r.control_rate, r.delay), (Some(BASE_RATE), Some(1e-3)));
     }
-    let pushes: Vec<_> = runs_of(Criterion::Perturbation)
+    let pushes: Vec<(f64, f64)> = runs_of(Criterion::Perturbation)
         .iter()
-        .map(|j| j.push.unwrap())
+        .map(|j| match j.scenario.perturbations[..] {
+            [Perturbation::Push {
+                body: Body::Cart,
+                t,
+                j,
+            }] => (t, j),
+            ref other => panic!("one push on the cart, got {other:?}"),
+        })
         .collect();
-    for p in &pushes {
-        assert_eq!(p.duration, PUSH_DURATION);
-        assert_eq!(p.force[0].abs() * p.duration, 0.5);
-        assert_eq!(&p.force[1..], &[0.0, 0.0]);
-        assert!(p.t >= PUSH_FROM && p.t <= c.t_end - HOLD - PUSH_RECOVER);
+    for &(t, j) in &pushes {
+        assert_eq!(j.abs(), 0.5);
+        assert!(t >= PUSH_FROM && t <= c.t_end - HOLD - PUSH_RECOVER);
     }
-    assert!(pushes[0].t != pushes[1].t && pushes[1].t != pushes[2].t);
+    assert!(pushes[0].0 != pushes[1].0 && pushes[1].0 != pushes[2].0);
 }
 
 #[test]
@@ -224,15 +232,24 @@ fn a_gentle_level_passes_and_an_absurd_one_fails() {
 }
 
 #[test]
-fn a_job_without_a_push_is_the_simulate_run() {
-    let c = card([0.2, 1e-9, 1e-9, 1e-9, 1e-9, 1e-9], 1, 4.0);
-    let job = &c.jobs()[0];
-    let r = run_job(job);
-    let m = outcome(&job.scenario).metrics.unwrap();
-    assert_eq!(
-        (r.max_abs_x, r.max_abs_u1, r.max_abs_u2, r.t_catch),
-        (m.max_abs_x, m.max_abs_u1, m.max_abs_u2, m.t_lqr)
-    );
+fn a_job_is_the_simulate_run_of_its_scenario_push_included() {
+    let c = card([0.2, 1e-9, 1e-9, 1e-9, 1e-9, 2.0], 1, 4.0);
+    let jobs = c.jobs();
+    for job in [&jobs[0], &jobs[5]] {
+        let r = run_job(job);
+        let m = outcome(&job.scenario).metrics.unwrap();
+        assert_eq!(
+            (r.max_abs_x, r.max_abs_u1, r.max_abs_u2, r.t_catch),
+            (m.max_abs_x, m.max_abs_u1, m.max_abs_u2, m.t_lqr),
+            "{:?}",
+            job.criterion
+        );
+    }
+    // The push moved the cart more than the run without it.
+    let mut quiet = jobs[5].scenario.clone();
+    quiet.perturbations.clear();
+    let pushed = outcome(&jobs[5].scenario).metrics.unwrap();
+    assert!(pushed.max_abs_x > outcome(&quiet).metrics.unwrap().max_abs_x);
 }
 
 #[test]

@@ -134,7 +134,7 @@ impl CentralView {
         narrow: bool,
     ) {
         let resp = ui.allocate_rect(rect, egui::Sense::click_and_drag());
-        let running = *session.scenario();
+        let running = session.scenario().clone();
         let overlay = overlay(session, shown);
         let ghost_state = session.ghost_pose(shown);
         let target = fit_target(session, shown, ghost_state.as_ref().map(|g| &g.1));

@@ -142,13 +142,13 @@ mod tests {
     #[test]
     fn bad_files_say_what_is_wrong() {
         let d = Shared::default();
-        let e = import("a.json", b"{\"version\": 1}", d).unwrap_err();
+        let e = import("a.json", b"{\"version\": 1}", d.clone()).unwrap_err();
         assert!(e.contains("`link`"), "{e}");
-        let e = import("a.json", b"{nope", d).unwrap_err();
+        let e = import("a.json", b"{nope", d.clone()).unwrap_err();
         assert!(e.starts_with("a.json:"), "{e}");
-        let e = import("a.txt", b"", d).unwrap_err();
+        let e = import("a.txt", b"", d.clone()).unwrap_err();
         assert!(e.contains(".csv"), "{e}");
-        let e = import("a.csv", b"t,x\n0,0\n", d).unwrap_err();
+        let e = import("a.csv", b"t,x\n0,0\n", d.clone()).unwrap_err();
         assert!(e.contains("row 1, column xdot"), "{e}");
     }
 }

@@ -11,9 +11,10 @@
 use std::collections::VecDeque;
 
 use crate::control::{Controller, Gains, Supervisor};
+use crate::model::kinematics::Body;
 use crate::model::State;
 use crate::sim::run::{Recorder, Rows};
-use crate::sim::{Dense, Metrics, Trace};
+use crate::sim::{Dense, Metrics, Perturbation, Trace};
 
 use super::scenario::Scenario;
 
@@ -46,8 +47,8 @@ pub struct Live {
     t_view: f64,
     view: State,
     last: Option<Dense<6>>,
-    /// When a push's force ends (s).
-    release_at: Option<f64>,
+    /// The app's drag still held: its index among the perturbations.
+    open_drag: Option<usize>,
     /// Why the run stopped, if it did.
     pub failure: Option<String>,
 }
@@ -72,7 +73,7 @@ impl Live {
             t_view: 0.0,
             view: scn.initial,
             last: None,
-            release_at: None,
+            open_drag: None,
             failure: None,
         })
     }
@@ -129,11 +130,7 @@ impl Live {
         let target = self.t_view + dt;
         let mut steps = 0;
         while self.run.sim.t() < target && steps < STEP_BUDGET {
-            if self.release_at.is_some_and(|t| self.run.sim.t() >= t) {
-                self.run.sim.set_disturbance([0.0; 3]);
-                self.release_at = None;
-            }
-            if let Err(e) = self.step_once(self.release_at.unwrap_or(f64::INFINITY)) {
+            if let Err(e) = self.step_once(f64::INFINITY) {
                 self.failure = Some(format!("stopped at t = {:.4} s: {e}", self.run.sim.t()));
                 break;
             }
@@ -179,7 +176,7 @@ impl Live {
         self.trace.truncate_after(snap.sim.t());
         self.run = snap;
         self.failure = None;
-        self.release_at = None;
+        self.open_drag = None;
         while self.run.sim.t() < t {
             if let Err(e) = self.step_once(t) {
                 self.failure = Some(format!("stopped at t = {:.4} s: {e}", self.run.sim.t()));
@@ -198,21 +195,49 @@ impl Live {
         Ok(())
     }
 
-    /// External generalized forces (x, θ1, θ2) from now on (a drag or push).
-    pub fn set_disturbance(&mut self, d: [f64; 3]) {
-        if self.t_view < self.run.sim.t() {
-            // The run is ahead of the view inside a step: bring it back so
-            // the force starts at the instant the user sees.
-            let _ = self.continue_from(self.t_view, None);
-        }
-        self.run.sim.set_disturbance(d);
+    /// The perturbations so far (the scenario's and the user's).
+    pub fn perturbations(&self) -> &[Perturbation] {
+        self.run.sim.perturbations()
     }
 
-    /// A push: the generalized forces `d` for `duration` seconds from the
-    /// displayed instant.
-    pub fn push(&mut self, d: [f64; 3], duration: f64) {
-        self.set_disturbance(d);
-        self.release_at = Some(self.run.sim.t() + duration);
+    /// What the perturbations do now: body, its position and the force (N).
+    pub fn external_forces(&self) -> Vec<(Body, [f64; 2], [f64; 2])> {
+        self.run.sim.external_forces()
+    }
+
+    /// A push `j` (N·s) on `body` at the first instant still ahead.
+    pub fn push(&mut self, body: Body, j: f64) -> Result<Perturbation, String> {
+        let t = self.run.sim.next_edit_time();
+        let p = Perturbation::Push { body, t, j };
+        self.run.sim.add_perturbation(p)?;
+        Ok(p)
+    }
+
+    /// The hand pulls `body` towards `target` from the first instant still
+    /// ahead; `None` lets go. A target that did not move keeps the drag
+    /// that runs (so holding still is one perturbation at any frame rate).
+    pub fn drag(&mut self, body: Body, target: Option<[f64; 2]>) -> Result<(), String> {
+        let t = self.run.sim.next_edit_time();
+        if let Some(i) = self.open_drag {
+            if let Some(Perturbation::Drag { body: b, x, y, .. }) = self.perturbations().get(i) {
+                if target == Some([*x, *y]) && *b == body {
+                    return Ok(());
+                }
+            }
+            self.run.sim.end_drag(i, t)?;
+            self.open_drag = None;
+        }
+        if let Some([x, y]) = target {
+            let p = Perturbation::Drag {
+                body,
+                t0: t,
+                t1: f64::INFINITY,
+                x,
+                y,
+            };
+            self.open_drag = Some(self.run.sim.add_perturbation(p)?);
+        }
+        Ok(())
     }
 
     fn step_once(&mut self, t_stop: f64) -> Result<(), crate::sim::SimError> {
@@ -288,7 +313,7 @@ mod tests {
             let mut live = Live::new(&scn).unwrap();
             at(&mut live, 0.4);
             if push {
-                live.push([0.0, 0.0, 0.02], 0.05);
+                live.push(Body::Tip2, 0.05).unwrap();
             }
             at(&mut live, 0.8)
         };

@@ -131,7 +131,7 @@ pub fn ghost(
                 )
                 .changed()
             {
-                *ghost = on.then_some(*live);
+                *ghost = on.then(|| live.clone());
                 changed = true;
             }
             let Some(scn) = ghost.as_mut() else { return };

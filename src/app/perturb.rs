@@ -13,13 +13,8 @@ use super::session::Session;
 
 /// A drag grabs the nearest body point within this distance (m).
 const GRAB_RADIUS: f64 = 0.08;
-/// Drag spring (N/m) and its force limit (N).
-const DRAG_SPRING: f64 = 30.0;
-const DRAG_MAX: f64 = 20.0;
-/// The push: this horizontal force (N) at link 2's tip for this long (s),
-/// an impulse of 0.05 N·s.
-const PUSH_FORCE: f64 = 1.0;
-pub const PUSH_TIME: f64 = 0.05;
+/// The push: this horizontal impulse (N·s) at link 2's tip, over 0.05 s.
+pub const PUSH_J: f64 = 0.05;
 
 /// Where the user disturbed the run (plot markers): start and end (s).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -64,11 +59,6 @@ impl Log {
     pub fn iter(&self) -> impl Iterator<Item = &Perturbation> {
         self.0.iter()
     }
-}
-
-/// The demo push's generalized forces: a horizontal force at link 2's tip.
-pub fn push_force(p: &Params, s: &State) -> [f64; 3] {
-    kinematics::generalized_force(p, s, kinematics::Body::Tip2, [PUSH_FORCE, 0.0])
 }
 
 /// The body being dragged and the pointer's world position (m): the
@@ -118,19 +108,14 @@ impl Drag {
             self.held = Some((body, at));
         }
         if resp.drag_stopped() || scrubbing {
-            if self.held.take().is_some() {
-                session.release();
+            if let Some((body, _)) = self.held.take() {
+                session.release(body);
             }
             return;
         }
         let Some((body, at)) = self.held else { return };
-        let q = point(&kinematics::points(&p, state), body);
-        session.pull(kinematics::generalized_force(
-            &p,
-            state,
-            body,
-            spring(q, at),
-        ));
+        let q = body.at(&kinematics::points(&p, state));
+        session.pull(body, at);
         let to_screen = |w: [f64; 2]| {
             let v = map.to_rect(
                 glam::Vec2::new(w[0] as f32, w[1] as f32),
@@ -150,34 +135,10 @@ impl Drag {
 fn grab(p: &Params, state: &State, at: [f64; 2]) -> Option<kinematics::Body> {
     let pts = kinematics::points(p, state);
     let d = |q: [f64; 2]| (q[0] - at[0]).hypot(q[1] - at[1]);
-    [
-        kinematics::Body::Cart,
-        kinematics::Body::Joint2,
-        kinematics::Body::Tip2,
-    ]
-    .into_iter()
-    .map(|b| (b, d(point(&pts, b))))
-    .filter(|(_, dist)| *dist < GRAB_RADIUS)
-    .min_by(|a, b| a.1.total_cmp(&b.1))
-    .map(|(b, _)| b)
-}
-
-fn point(pts: &kinematics::Points, body: kinematics::Body) -> [f64; 2] {
-    match body {
-        kinematics::Body::Cart => pts.cart,
-        kinematics::Body::Joint2 => pts.joint2,
-        kinematics::Body::Tip2 => pts.tip2,
-    }
-}
-
-/// The drag spring's force on the body at `q` towards `at`, limited to
-/// [`DRAG_MAX`].
-fn spring(q: [f64; 2], at: [f64; 2]) -> [f64; 2] {
-    let f = [DRAG_SPRING * (at[0] - q[0]), DRAG_SPRING * (at[1] - q[1])];
-    let norm = f[0].hypot(f[1]);
-    if norm > DRAG_MAX {
-        [f[0] * DRAG_MAX / norm, f[1] * DRAG_MAX / norm]
-    } else {
-        f
-    }
+    kinematics::Body::ALL
+        .into_iter()
+        .map(|b| (b, d(b.at(&pts))))
+        .filter(|(_, dist)| *dist < GRAB_RADIUS)
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .map(|(b, _)| b)
 }

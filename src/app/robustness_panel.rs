@@ -53,7 +53,7 @@ impl Default for RobustnessPanel {
 impl RobustnessPanel {
     /// The card of the chosen criteria and runs on `scn`.
     fn card(&self, scn: &Scenario) -> Card {
-        let mut card = Card::new(*scn, self.seed);
+        let mut card = Card::new(scn.clone(), self.seed);
         card.runs = self.runs;
         card.ladders.retain(|l| {
             Criterion::ALL
@@ -184,7 +184,7 @@ impl RobustnessPanel {
             .button("Load worst case")
             .on_hover_text(worst_text(card, worst))
             .clicked();
-        clicked.then_some(worst.scenario)
+        clicked.then(|| worst.scenario.clone())
     }
 }
 
@@ -261,12 +261,8 @@ fn worst_text(card: &Card, job: &Job) -> String {
         job.level + 1,
         job.run + 1
     );
-    if let Some(p) = job.push {
-        text += &format!(
-            "\nIts push ({:.3} N·s at t = {:.2} s) is not replayed: use Push or drag",
-            p.force[0] * p.duration,
-            p.t
-        );
+    for p in &job.scenario.perturbations {
+        text += &format!("\nIt replays its perturbation: {p}");
     }
     text
 }

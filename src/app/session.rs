@@ -13,6 +13,7 @@ use super::live::Live;
 use super::perturb::{self, Perturbation};
 use super::scenario::Scenario;
 use super::{caption, pace, share};
+use crate::model::kinematics::Body;
 
 /// The run being watched and everything that steers it.
 pub struct Session {
@@ -57,8 +58,8 @@ impl Session {
         };
         let scn = shared.scenario;
         Ok(Self {
-            edit: scn,
-            running: scn,
+            edit: scn.clone(),
+            running: scn.clone(),
             invalid: None,
             live: Live::new(&scn)?,
             playing: true,
@@ -152,7 +153,7 @@ impl Session {
     /// The running scenario and speed, as a link or an export carries them.
     pub fn shared(&self) -> share::Shared {
         share::Shared {
-            scenario: self.running,
+            scenario: self.running.clone(),
             speed: self.speed,
         }
     }
@@ -225,7 +226,7 @@ impl Session {
         match Live::new(&self.edit) {
             Ok(live) => {
                 self.live = live;
-                self.running = self.edit;
+                self.running = self.edit.clone();
                 self.invalid = None;
                 if was_invalid {
                     self.playing = true;
@@ -238,7 +239,7 @@ impl Session {
                 self.playing = false;
             }
         }
-        self.ghost = self.ghost_scn.and_then(|g| {
+        self.ghost = self.ghost_scn.clone().and_then(|g| {
             let scn = Scenario {
                 initial: self.running.initial,
                 realism: self.running.realism,
@@ -313,10 +314,10 @@ impl Session {
     /// Back to the live run, and the reproducible demo push there.
     pub fn push(&mut self) {
         self.scrub = None;
-        let d = perturb::push_force(&self.running.params, self.live.state());
-        self.live.push(d, perturb::PUSH_TIME);
-        let t = self.live.t();
-        self.perturbations.add("push", t, t + perturb::PUSH_TIME);
+        if let Ok(p) = self.live.push(Body::Tip2, perturb::PUSH_J) {
+            let (t0, t1) = p.span();
+            self.perturbations.add("push", t0, t1);
+        }
     }
 
     /// A drag starts now (marked in the plots).
@@ -325,15 +326,15 @@ impl Session {
         self.perturbations.add("drag", t, t);
     }
 
-    /// The held drag pulls with the generalized forces `d`.
-    pub fn pull(&mut self, d: [f64; 3]) {
+    /// The held drag pulls `body` towards the world point `target` (m).
+    pub fn pull(&mut self, body: Body, target: [f64; 2]) {
         self.perturbations.extend_last(self.live.t());
-        self.live.set_disturbance(d);
+        let _ = self.live.drag(body, Some(target));
     }
 
     /// The drag ends: no more force.
-    pub fn release(&mut self) {
-        self.live.set_disturbance([0.0; 3]);
+    pub fn release(&mut self, body: Body) {
+        let _ = self.live.drag(body, None);
     }
 
     /// Lets `edit` change the edited scenario; a change restarts the run,

@@ -21,7 +21,7 @@ const V1_REALISM: [&str; 4] = ["u1_max", "u2_max", "rail_half", "noise"];
 const STATE: [&str; 6] = ["x0", "xd0", "th1_0", "th1d0", "th2_0", "th2d0"];
 
 /// A scenario plus the playback speed: what a link carries.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Shared {
     pub scenario: Scenario,
     pub speed: f64,
@@ -203,7 +203,7 @@ pub fn decode(fragment: &str, defaults: Shared) -> (Shared, Vec<String>) {
             )],
         );
     }
-    let mut out = defaults;
+    let mut out = defaults.clone();
     let mut messages = Vec::new();
     for item in items.filter(|i| !i.is_empty()) {
         let shown: String = item.chars().take(40).collect();

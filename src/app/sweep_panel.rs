@@ -343,7 +343,7 @@ impl SweepPanel {
                 // Every cell is the live scenario (realism included) over 6 s.
                 let base = Scenario {
                     t_end: SWEEP_T_END,
-                    ..*scn
+                    ..scn.clone()
                 };
                 self.grid = Some(Grid::start(&base, &self.x, &self.y, pool));
             }
@@ -470,7 +470,7 @@ impl Grid {
             cell.error.as_ref().map_or(String::new(), |e| format!("\n{e}")),
         ));
         if resp.clicked() {
-            let mut out = *scn;
+            let mut out = scn.clone();
             for (name, v) in [(&self.x.name, cell.x), (&self.y.name, cell.y)] {
                 // The names are axis_names', all known to the scenario.
                 let _ = out.set(name, v);

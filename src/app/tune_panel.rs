@@ -200,7 +200,7 @@ impl TunePanel {
     fn tune(&self, scn: &Scenario) -> Tune {
         let limit = |i: usize| self.limits[i].0.then_some(self.limits[i].1);
         Tune {
-            base: *scn,
+            base: scn.clone(),
             free: self.free.iter().filter(|f| f.1).map(|f| f.0).collect(),
             limits: Limits {
                 u1: limit(0),
@@ -270,7 +270,7 @@ impl TunePanel {
         let (best, runs) = search.best()?;
         ui.separator();
         best_text(ui, &best, runs, &search.tune);
-        let base = search.tune.base;
+        let base = search.tune.base.clone();
         let best_scn = Scenario {
             gains: best.gains,
             ..base

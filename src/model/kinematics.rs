@@ -49,7 +49,8 @@ pub fn joint2_velocity(p: &Params, s: &State, t: &Trig) -> [f64; 2] {
 }
 
 /// A point of the mechanism a force can act on.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Body {
     /// The cart itself: only a force's horizontal part acts (the rail takes
     /// the rest).
@@ -58,6 +59,34 @@ pub enum Body {
     Joint2,
     /// The free end of link 2.
     Tip2,
+}
+
+impl Body {
+    /// Every body, in the order a grab tries them.
+    pub const ALL: [Body; 3] = [Body::Cart, Body::Joint2, Body::Tip2];
+
+    /// The name the CLI and links use (`cart`, `joint2`, `tip2`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Body::Cart => "cart",
+            Body::Joint2 => "joint2",
+            Body::Tip2 => "tip2",
+        }
+    }
+
+    /// The body called `name`.
+    pub fn parse(name: &str) -> Option<Body> {
+        Self::ALL.into_iter().find(|b| b.as_str() == name)
+    }
+
+    /// Where this body is among `pts`.
+    pub fn at(self, pts: &Points) -> [f64; 2] {
+        match self {
+            Body::Cart => pts.cart,
+            Body::Joint2 => pts.joint2,
+            Body::Tip2 => pts.tip2,
+        }
+    }
 }
 
 /// Generalized forces (N on x, N·m on θ1 and θ2) of a force `f` (N, world

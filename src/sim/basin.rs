@@ -98,7 +98,7 @@ pub fn runaway_level(e2_start: f64, e2_target: f64) -> f64 {
 pub fn run_from(base: &Scenario, start: State) -> BasinRun {
     let b = Scenario {
         initial: start,
-        ..*base
+        ..base.clone()
     };
     BasinRun {
         start,

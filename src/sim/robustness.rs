@@ -6,9 +6,9 @@
 //! the mean over its levels, the card's the mean of the six.
 //!
 //! Every run is a [`Scenario`] built with [`Scenario::build`] and stepped
-//! by the loop of `dipc simulate` ([`super::run`]); a push is the only
-//! thing added, through [`super::Simulation::set_disturbance`] between
-//! steps. The whole card follows from its seed, bit for bit: each run's
+//! by the loop of `dipc simulate` ([`super::run`]); the perturbation
+//! criterion's push is one of the scenario's perturbations, so a job's
+//! scenario replays the run in `dipc simulate`. The whole card follows from its seed, bit for bit: each run's
 //! randomness (model factors, noise tones, push time and sign) is drawn
 //! from a seed mixed from the card's seed, the criterion, the level and
 //! the run.
@@ -45,9 +45,10 @@
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::run::{run, Recorder, Rows};
-use super::{Metrics, Sample, Scenario, SimError};
+use super::run::{run, Rows};
+use super::{Metrics, Perturbation, Sample, Scenario};
 use crate::control::{noise_of, Belief};
+use crate::model::kinematics::Body;
 use crate::model::{wrap_pi, State, PARAM_FIELDS};
 
 /// Simulated time per run (s): the paper's swing-up hands over to the LQR
@@ -85,9 +86,6 @@ pub const RATE_TOL: f64 = 10.0;
 /// k3·T = 0.2, so sampling alone does not fail the paper's run (its catch
 /// moves by 0.1 ms).
 pub const BASE_RATE: f64 = 5000.0;
-
-/// How long a push lasts (s).
-pub const PUSH_DURATION: f64 = 0.05;
 
 /// Earliest push (s): after the paper's first catch at 1.66 s.
 pub const PUSH_FROM: f64 = 2.0;
@@ -233,17 +231,6 @@ pub struct Card {
     pub t_end: f64,
 }
 
-/// A push on the plant: generalized forces (x, θ1, θ2) for a while.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct Push {
-    /// When it starts (s).
-    pub t: f64,
-    /// The generalized forces while it lasts (N, N·m, N·m).
-    pub force: [f64; 3],
-    /// How long it lasts (s).
-    pub duration: f64,
-}
-
 /// One run of a card: which criterion, level and run it is, and all it
 /// needs to run on its own (so a job can be sent to a worker or shown).
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -254,11 +241,10 @@ pub struct Job {
     pub level: usize,
     /// Index of the run at this level.
     pub run: usize,
-    /// The base with this level's imperfection (and the card's horizon):
-    /// `dipc simulate` on it gives the same run, bar the push.
+    /// The base with this level's imperfection (and the card's horizon,
+    /// and the perturbation criterion's push): `dipc simulate` on it gives
+    /// the same run.
     pub scenario: Scenario,
-    /// The perturbation criterion's push.
-    pub push: Option<Push>,
 }
 
 /// How one job went.
@@ -388,10 +374,9 @@ impl Card {
         let mut u = uniform(seed);
         let mut scenario = Scenario {
             t_end: self.t_end,
-            ..self.base
+            ..self.base.clone()
         };
         let r = &mut scenario.realism;
-        let mut push = None;
         match criterion {
             Criterion::Model => {
                 // Redrawn until the believed model is physical (d1 ≤ l1 can
@@ -425,10 +410,10 @@ impl Card {
                 let last = (self.t_end - HOLD - PUSH_RECOVER).max(PUSH_FROM);
                 let t = PUSH_FROM + (last - PUSH_FROM) * u();
                 let sign = if u() < 0.5 { -1.0 } else { 1.0 };
-                push = Some(Push {
+                scenario.perturbations.push(Perturbation::Push {
+                    body: Body::Cart,
                     t,
-                    force: [sign * l / PUSH_DURATION, 0.0, 0.0],
-                    duration: PUSH_DURATION,
+                    j: sign * l,
                 });
             }
         }
@@ -437,7 +422,6 @@ impl Card {
             level,
             run,
             scenario,
-            push,
         }
     }
 }
@@ -469,8 +453,7 @@ impl Hold {
 }
 
 /// Runs one job through [`Scenario::build`] and the run loop of `dipc
-/// simulate` ([`run`]; with a push, the same [`Recorder`] steps, stopping
-/// at the push's start and end to switch the force on and off).
+/// simulate` ([`run`]; a push is one of the scenario's perturbations).
 pub fn run_job(job: &Job) -> JobResult {
     let scn = &job.scenario;
     let mut hold = Hold {
@@ -492,32 +475,9 @@ pub fn run_job(job: &Job) -> JobResult {
         }
     };
     let mut m = Metrics::new(scn.peak_dt);
-    let result = match job.push {
-        None => run(&mut sim, scn.t_end, &mut m, Rows::Steps, |s| {
-            hold.observe(s)
-        }),
-        Some(p) => (|| -> Result<(), SimError> {
-            let mut rec = Recorder::new(Rows::Steps);
-            rec.start(&sim, &mut m, |s, _| hold.observe(s));
-            let end = p.t + p.duration;
-            while sim.t() < scn.t_end {
-                let t = sim.t();
-                let stop = if t < p.t {
-                    p.t
-                } else if t < end {
-                    sim.set_disturbance(p.force);
-                    end
-                } else {
-                    sim.set_disturbance([0.0; 3]);
-                    f64::INFINITY
-                };
-                rec.step(&mut sim, stop.min(scn.t_end), &mut m, |s, _| {
-                    hold.observe(s)
-                })?;
-            }
-            Ok(())
-        })(),
-    };
+    let result = run(&mut sim, scn.t_end, &mut m, Rows::Steps, |s| {
+        hold.observe(s)
+    });
     out.error = result.err().map(|e| e.to_string());
     out.t_catch = m.t_lqr;
     out.max_abs_x = m.max_abs_x;

@@ -10,13 +10,13 @@ use crate::control::{
 };
 use crate::model::{ParamError, Params, State, STATE_FIELDS};
 
-use super::{Options, SimError, Simulation, SolveError};
+use super::{Options, Perturbation, SimError, Simulation, SolveError};
 
 /// A scenario's simulation: any method, seen through its realism.
 pub type Run = Simulation<Realistic<Supervisor>>;
 
 /// Everything one run needs.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Scenario {
     /// Which method drives the plant.
     pub method: Strategy,
@@ -36,6 +36,9 @@ pub struct Scenario {
     pub solver: Options,
     /// Grid spacing (s) of the "sampled" input peaks in the metrics.
     pub peak_dt: f64,
+    /// What a hand (or a test) does to the plant: pushes, drags, holds.
+    /// The controller is not told.
+    pub perturbations: Vec<Perturbation>,
 }
 
 /// The starting points offered by name.
@@ -105,6 +108,7 @@ impl Preset {
             t_end: 6.0,
             solver: Options::default(),
             peak_dt: 0.01,
+            perturbations: Vec::new(),
         }
     }
 }
@@ -157,6 +161,9 @@ pub enum ScenarioError {
     /// The method could not be designed (e.g. the LQR).
     #[error(transparent)]
     Method(SwingUpError),
+    /// A perturbation that cannot run, as `--KIND VALUE: reason`.
+    #[error("{0}")]
+    Perturbation(String),
 }
 
 impl Default for Scenario {
@@ -221,6 +228,14 @@ impl Scenario {
             }
         }
         self.solver.validate()?;
+        for p in &self.perturbations {
+            let (kind, value) = p.to_string().split_once(' ').map_or_else(
+                || (String::new(), String::new()),
+                |(k, v)| (k.to_owned(), v.to_owned()),
+            );
+            p.validate()
+                .map_err(|why| ScenarioError::Perturbation(format!("--{kind} {value}: {why}")))?;
+        }
         self.realism.validate()?;
         if !self.method.is_open_loop() {
             self.gains.validate(&self.params)?;
@@ -250,7 +265,14 @@ impl Scenario {
     /// The simulation at t = 0, ready to run to [`Scenario::t_end`].
     pub fn build(&self) -> Result<Run, ScenarioError> {
         let c = Realistic::new(self.supervisor()?, self.realism)?;
-        Simulation::new(self.params, c, self.initial, self.solver).map_err(|e| match e {
+        Simulation::with_perturbations(
+            self.params,
+            c,
+            self.initial,
+            self.solver,
+            self.perturbations.clone(),
+        )
+        .map_err(|e| match e {
             SimError::Params(p) => ScenarioError::Params(p),
             SimError::Solver(s) => ScenarioError::Solver(s),
             // validate() has checked the state: nothing else can fail here.

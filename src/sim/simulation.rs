@@ -7,6 +7,7 @@ use crate::model::{dynamics, energy, ParamError, Params, State, Terms};
 
 use super::dop853::Dop853;
 use super::dopri5::{self, Dense, Dopri5, Method, Options, SolveError, Step};
+use super::perturb::{Forces, Perturbation};
 use super::Sample;
 
 /// Why a simulation could not start or go on.
@@ -25,6 +26,9 @@ pub enum SimError {
     /// the rail); the message says why.
     #[error("{0}")]
     Stopped(String),
+    /// A perturbation cannot run (its reason).
+    #[error("perturbation: {0}")]
+    Perturbation(String),
     /// The state left its physical bounds; the simulation keeps the last
     /// good state (the step was not taken).
     #[error("diverged at t = {t:.6} s: {why}; rolled back to the last good state")]
@@ -131,11 +135,17 @@ pub struct Simulation<C: Controller> {
     state: State,
     /// Time resolution of located events (s).
     event_tol: f64,
-    /// External generalized forces (x, θ1, θ2) acting now, e.g. a drag.
-    disturbance: [f64; 3],
+    /// The scenario's perturbations: force laws on body points.
+    forces: Forces,
     /// The time of `state` (the solver may be past it after a failure).
     t_state: f64,
 }
+
+/// Edits of a running simulation's perturbations take effect on this grid
+/// (s), strictly after the time reached: a run built with the edited list
+/// from the start then takes the very same steps (bit for bit), and the
+/// times read as round numbers.
+pub const EDIT_GRID: f64 = 1e-3;
 
 impl<C: Controller> Simulation<C> {
     /// Validates parameters and state, then starts at t = 0.
@@ -157,9 +167,75 @@ impl<C: Controller> Simulation<C> {
             solver,
             state: initial,
             event_tol: 1e-10,
-            disturbance: [0.0; 3],
+            forces: Forces::default(),
             t_state: 0.0,
         })
+    }
+
+    /// As [`Simulation::new`], with perturbations (each validated).
+    pub fn with_perturbations(
+        params: Params,
+        controller: C,
+        initial: State,
+        opts: Options,
+        perturbations: Vec<Perturbation>,
+    ) -> Result<Self, SimError> {
+        if let Some(e) = perturbations.iter().find_map(|p| p.validate().err()) {
+            return Err(SimError::Perturbation(e));
+        }
+        let mut sim = Self::new(params, controller, initial, opts)?;
+        sim.forces = Forces::new(perturbations);
+        Ok(sim)
+    }
+
+    /// The perturbations, as given and as added since.
+    pub fn perturbations(&self) -> &[Perturbation] {
+        self.forces.list()
+    }
+
+    /// The first instant on [`EDIT_GRID`] at which an edit of the
+    /// perturbations can still act: strictly after the time reached.
+    pub fn next_edit_time(&self) -> f64 {
+        let t = self.t_state;
+        let mut k = libm::floor(t / EDIT_GRID) + 1.0;
+        while k * EDIT_GRID <= t + 1e-6 {
+            k += 1.0;
+        }
+        k * EDIT_GRID
+    }
+
+    /// Adds a perturbation that starts no earlier than
+    /// [`Simulation::next_edit_time`] (else it is refused, naming why).
+    pub fn add_perturbation(&mut self, p: Perturbation) -> Result<usize, String> {
+        p.validate()?;
+        let earliest = self.next_edit_time();
+        if p.span().0 < earliest {
+            return Err(format!(
+                "{p} starts before {earliest} s, the earliest instant still ahead"
+            ));
+        }
+        self.forces.push(p);
+        Ok(self.forces.list().len() - 1)
+    }
+
+    /// Ends the (open) drag `i` at `t1`, no earlier than
+    /// [`Simulation::next_edit_time`] and after its start.
+    pub fn end_drag(&mut self, i: usize, t1: f64) -> Result<(), String> {
+        let p = *self.forces.list().get(i).ok_or("no such perturbation")?;
+        let earliest = self.next_edit_time();
+        if t1 < earliest || t1 <= p.span().0 {
+            return Err(format!("{p} cannot end at {t1} s"));
+        }
+        self.forces.end_drag(i, t1);
+        Ok(())
+    }
+
+    /// What the perturbations do at the current instant: per acting one,
+    /// its body, where the body is (m) and the force on it (N).
+    pub fn external_forces(&self) -> Vec<(crate::model::kinematics::Body, [f64; 2], [f64; 2])> {
+        let mut f = self.forces.clone();
+        f.begin(&self.params, self.t_state, &self.state);
+        f.forces(&self.params, &self.state).collect()
     }
 
     /// The time of [`Simulation::state`] (s).
@@ -188,15 +264,6 @@ impl<C: Controller> Simulation<C> {
         let r = f(&mut self.controller);
         self.solver.restart(self.t(), self.state.to_array());
         r
-    }
-
-    /// Sets the external generalized forces (N, N·m, N·m) from now on;
-    /// zero means none. The integrator restarts if they change.
-    pub fn set_disturbance(&mut self, d: [f64; 3]) {
-        if d != self.disturbance {
-            self.disturbance = d;
-            self.solver.restart(self.t(), self.state.to_array());
-        }
     }
 
     /// The solver's step and evaluation counters.
@@ -242,13 +309,21 @@ impl<C: Controller> Simulation<C> {
         t_stop: f64,
         before_switch: impl FnOnce(&Self, &StepInfo),
     ) -> Result<StepInfo, SimError> {
-        let (params, d) = (self.params, self.disturbance);
-        // A step never crosses a breakpoint of the inputs (a sample).
-        let t_stop = t_stop.min(self.controller.breakpoint());
-        let ctrl = &self.controller;
+        let params = self.params;
+        // What acts over this step: a step never crosses a perturbation's
+        // start or end, nor a breakpoint of the inputs (a sample).
+        self.forces.begin(&params, self.t_state, &self.state);
+        let boundary = self.forces.boundary_after(self.t_state);
+        let t_stop = t_stop.min(self.controller.breakpoint()).min(boundary);
+        let (ctrl, forces) = (&self.controller, &self.forces);
+        let pushed = forces.any();
         let mut rhs = |t: f64, y: &[f64; 6]| {
             let terms = Terms::new(&params, &State::from_array(*y));
             let u = ctrl.output_given(t, &terms.state, &terms).u;
+            let mut d = [0.0; 3];
+            if pushed {
+                forces.add_to(&params, &terms.state, &mut d);
+            }
             dynamics::derivative(&terms, u, d)
         };
         let step = self.solver.step(&mut rhs, t_stop)?;
@@ -277,7 +352,8 @@ impl<C: Controller> Simulation<C> {
         }
         self.state = state;
         self.t_state = t;
-        if event {
+        // At a perturbation's start or end the force jumps: a new start.
+        if event || t >= boundary {
             self.solver.restart(t, y);
         }
         let mut info = StepInfo {

@@ -130,7 +130,7 @@ pub fn outcome(scn: &Scenario) -> Outcome {
 /// The scenario of the cell at grid indices (i, j): `base` with both axes
 /// set.
 pub fn cell_scenario(base: &Scenario, x: &Axis, i: usize, y: &Axis, j: usize) -> Scenario {
-    let mut b = *base;
+    let mut b = base.clone();
     // Axis::parse checked both names.
     let _ = b.set(&x.name, x.value(i));
     let _ = b.set(&y.name, y.value(j));

@@ -203,7 +203,10 @@ impl Tune {
 
     /// Runs the base scenario with `gains` and scores it.
     pub fn trial(&self, gains: Gains) -> Trial {
-        let scn = Scenario { gains, ..self.base };
+        let scn = Scenario {
+            gains,
+            ..self.base.clone()
+        };
         let mut trial = Trial {
             gains,
             cost: f64::INFINITY,

@@ -9,7 +9,7 @@ use dipc::control::{EnergyTarget, Gains, Strategy, GAIN_FIELDS};
 use dipc::model::{Field, Params, State, PARAM_FIELDS};
 use dipc::sim::robustness::{self, Criterion};
 use dipc::sim::tune::Objective;
-use dipc::sim::{Method, Options, Preset};
+use dipc::sim::{Method, Options, Perturbation, Preset};
 
 /// `name — help (unit)` for every row of a table, one per line.
 fn table_help<T>(title: &str, fields: &[Field<T>]) -> String {
@@ -209,6 +209,13 @@ pub struct SimulateArgs {
     /// Grid spacing (s) of the "sampled" input peaks in the metrics.
     #[arg(long, default_value_t = 0.01)]
     pub peak_dt: f64,
+    #[command(flatten)]
+    pub perturb: PerturbArgs,
+    /// Run the scenario of this file again, to the last bit: a `--json`
+    /// output, an app export, or a file holding a share link. Other
+    /// scenario flags are refused with it (the file says everything).
+    #[arg(long)]
+    pub scenario: Option<PathBuf>,
     /// Print no metrics table.
     #[arg(long)]
     pub quiet: bool,
@@ -255,6 +262,8 @@ pub struct SweepArgs {
     /// Where to write one row per cell.
     #[arg(long)]
     pub csv: PathBuf,
+    #[command(flatten)]
+    pub perturb: PerturbArgs,
 }
 
 #[derive(clap::Args)]
@@ -286,6 +295,8 @@ pub struct BasinArgs {
     /// Where to write one row per start.
     #[arg(long)]
     pub csv: Option<PathBuf>,
+    #[command(flatten)]
+    pub perturb: PerturbArgs,
 }
 
 #[derive(clap::Args)]
@@ -317,6 +328,8 @@ pub struct RobustnessArgs {
     /// JSON to this file.
     #[arg(long)]
     pub json: Option<PathBuf>,
+    #[command(flatten)]
+    pub perturb: PerturbArgs,
 }
 
 #[derive(clap::Args)]
@@ -389,6 +402,42 @@ impl SolverArgs {
             ..Options::default()
         }
     }
+}
+
+/// `--push`, `--drag`, `--hold`: what a hand does to the plant (the
+/// controller is not told). Repeatable; together they are the scenario's
+/// perturbations.
+#[derive(Clone, clap::Args)]
+pub struct PerturbArgs {
+    /// A horizontal impulse J (N·s) on BODY (cart, joint2, tip2) from T (s),
+    /// a constant force over 0.05 s, e.g. --push tip2:3:0.05 (repeatable).
+    #[arg(long = "push", value_name = "BODY:T:J", value_parser = perturbation("push"), allow_hyphen_values = true)]
+    pub push: Vec<Perturbation>,
+    /// From T0 to T1 (s) a spring (30 N/m, at most 20 N) pulls BODY towards
+    /// the world point (X, Y) m, y up, origin at the rail's centre
+    /// (repeatable).
+    #[arg(long = "drag", value_name = "BODY:T0:T1:X:Y", value_parser = perturbation("drag"), allow_hyphen_values = true)]
+    pub drag: Vec<Perturbation>,
+    /// From T0 to T1 (s) the same spring holds BODY where it was at T0: a
+    /// hand holding it still, e.g. --hold tip2:3:8 (repeatable).
+    #[arg(long = "hold", value_name = "BODY:T0:T1", value_parser = perturbation("hold"), allow_hyphen_values = true)]
+    pub hold: Vec<Perturbation>,
+}
+
+impl PerturbArgs {
+    /// Every perturbation given: pushes, then drags, then holds.
+    pub fn list(&self) -> Vec<Perturbation> {
+        [&self.push, &self.drag, &self.hold]
+            .into_iter()
+            .flatten()
+            .copied()
+            .collect()
+    }
+}
+
+/// A perturbation flag's parser: the error names the flag and the reason.
+fn perturbation(kind: &'static str) -> impl Fn(&str) -> Result<Perturbation, String> + Clone {
+    move |s| Perturbation::parse(kind, s)
 }
 
 #[derive(clap::Args)]

@@ -46,6 +46,7 @@ pub fn run(args: &BasinArgs) -> Result<(), String> {
     let mut base = Scenario {
         method: args.controller,
         t_end: args.t_end,
+        perturbations: args.perturb.list(),
         ..args.preset.scenario()
     };
     for (name, value) in args.gains.iter().flatten() {

@@ -26,6 +26,7 @@ pub fn run(args: &RobustnessArgs) -> Result<(), String> {
     }
     let base = Scenario {
         method: args.controller,
+        perturbations: args.perturb.list(),
         ..args.preset.scenario()
     };
     base.validate().map_err(|e| e.to_string())?;
@@ -49,10 +50,7 @@ pub fn run(args: &RobustnessArgs) -> Result<(), String> {
         .map(|i| {
             (0..i).find(|&k| {
                 let (a, b) = (&jobs[k], &jobs[i]);
-                a.criterion == b.criterion
-                    && a.level == b.level
-                    && a.push == b.push
-                    && a.scenario == b.scenario
+                a.criterion == b.criterion && a.level == b.level && a.scenario == b.scenario
             })
         })
         .collect();
@@ -187,11 +185,15 @@ fn outcome(job: &Job, r: &JobResult) -> Value {
     o.insert("hold_xdot".into(), num(r.hold_xdot));
     o.insert("hold_rate".into(), num(r.hold_rate));
     o.insert("final_angle".into(), num(r.final_angle));
-    if let Some(p) = job.push {
-        o.insert(
-            "push".into(),
-            json!({ "t": p.t, "force": p.force, "duration": p.duration }),
-        );
+    // The push's key as it was before pushes were perturbations.
+    for p in &job.scenario.perturbations {
+        if let dipc::sim::Perturbation::Push { t, j, .. } = *p {
+            let duration = dipc::sim::perturb::PUSH_TIME;
+            o.insert(
+                "push".into(),
+                json!({ "t": t, "force": [j / duration, 0.0, 0.0], "duration": duration }),
+            );
+        }
     }
     Value::Object(o)
 }

@@ -44,6 +44,7 @@ pub fn scenario_from(args: &SimulateArgs) -> Result<Scenario, String> {
     scn.inputs = [args.u1, args.u2];
     scn.t_end = args.t_end;
     scn.peak_dt = args.peak_dt;
+    scn.perturbations = args.perturb.list();
     scn.solver = Options {
         max_steps: args.max_steps,
         ..args.solver.options()
@@ -119,7 +120,8 @@ pub fn run(args: &SimulateArgs) -> Result<Option<String>, String> {
 pub fn execute(args: &SimulateArgs, keep_rows: bool) -> Result<(Scenario, Finished), String> {
     let scn = scenario_from(args)?;
     let sim = scn.build().map_err(|e| flag_message(&e))?;
-    Ok((scn, integrate(args, sim, &scn, keep_rows)?))
+    let done = integrate(args, sim, &scn, keep_rows)?;
+    Ok((scn, done))
 }
 
 /// Runs to --t-end, streaming CSV rows: one per accepted step, two at a

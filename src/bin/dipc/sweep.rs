@@ -37,6 +37,7 @@ pub fn run(args: &SweepArgs) -> Result<(), String> {
     let base = dipc::sim::Scenario {
         method: args.controller,
         t_end: args.t_end,
+        perturbations: args.perturb.list(),
         ..args.preset.scenario()
     };
     let threads = args.threads.unwrap_or(0);
