@@ -219,6 +219,19 @@ impl Forces {
         self.anchors.push(None);
     }
 
+    /// A new list; anchors are kept where an entry is unchanged.
+    pub(crate) fn replace(&mut self, list: Vec<Perturbation>) {
+        let anchors = (0..list.len())
+            .map(|i| {
+                (self.list.get(i) == Some(&list[i]))
+                    .then(|| self.anchors[i])
+                    .flatten()
+            })
+            .collect();
+        self.list = list;
+        self.anchors = anchors;
+    }
+
     /// Ends drag `i` at `t1` (an open drag of the app, released).
     pub(crate) fn end_drag(&mut self, i: usize, t1: f64) {
         if let Some(Perturbation::Drag { t1: end, .. }) = self.list.get_mut(i) {

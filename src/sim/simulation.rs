@@ -218,6 +218,13 @@ impl<C: Controller> Simulation<C> {
         Ok(self.forces.list().len() - 1)
     }
 
+    /// Replaces the perturbations (e.g. after restoring a snapshot taken
+    /// before some were added, or to drop those after a restart instant);
+    /// a hold keeps its anchor if it is unchanged.
+    pub fn replace_perturbations(&mut self, list: Vec<Perturbation>) {
+        self.forces.replace(list);
+    }
+
     /// Ends the (open) drag `i` at `t1`, no earlier than
     /// [`Simulation::next_edit_time`] and after its start.
     pub fn end_drag(&mut self, i: usize, t1: f64) -> Result<(), String> {
