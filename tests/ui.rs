@@ -384,10 +384,16 @@ fn push_moves_the_run_and_is_marked() {
     let e = sb.state().to_array();
     let diff = (0..6).map(|i| (d[i] - e[i]).abs()).fold(0.0, f64::max);
     assert!(diff > 1e-4, "the push changed the state: {diff}");
-    let marks: Vec<_> = a.state().perturbations().copied().collect();
+    let marks = a.state().marks();
     assert_eq!(marks.len(), 1, "{marks:?}");
     assert_eq!(marks[0].kind, "push");
-    assert!(b.state().perturbations().next().is_none());
+    // The push is the running scenario's (what links and exports carry).
+    let pushes = a.state().scenario().perturbations.clone();
+    assert!(
+        matches!(pushes[..], [dipc::sim::Perturbation::Push { j: 0.05, .. }]),
+        "{pushes:?}"
+    );
+    assert!(b.state().perturbations().is_empty());
 }
 
 #[test]

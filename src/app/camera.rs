@@ -20,11 +20,19 @@ const SHRINK_TAU: f32 = 0.6;
 pub type Bounds = (Vec2, Vec2);
 
 /// The box around the cart, joint 2 and link 2's tip at `states`, with
-/// room for the cart's labels: what the automatic view fits.
-pub fn reach<'a>(params: &Params, states: impl Iterator<Item = &'a State>) -> Bounds {
+/// room for the cart's labels: what the automatic view fits. States whose
+/// cart is more than the pendulum's reach beyond the rail's ends
+/// (`rail_half`) are left out: a diverged run does not drag the view out
+/// to metres (with none left, the view is the rail's middle).
+pub fn reach<'a>(
+    params: &Params,
+    rail_half: f64,
+    states: impl Iterator<Item = &'a State>,
+) -> Bounds {
     let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
     let mut cart_y = f32::INFINITY;
-    for s in states {
+    let x_max = rail_half + params.l1 + params.l2;
+    for s in states.filter(|s| s.x.abs() <= x_max && s.is_finite()) {
         let p = kinematics::points(params, s);
         for q in [p.cart, p.joint2, p.tip2] {
             let q = Vec2::new(q[0] as f32, q[1] as f32);
@@ -60,13 +68,17 @@ impl Camera {
         self.eased = None;
     }
 
-    /// The bounds to show this frame, `dt` wall seconds after the last.
-    pub fn bounds(&mut self, target: Bounds, dt: f32) -> Bounds {
+    /// The bounds to show this frame, `dt` wall seconds after the last;
+    /// `still`: the automatic view stays where it is (a body is held, so
+    /// the target stays under the pointer; or the run diverged, and the
+    /// last good view is kept).
+    pub fn bounds(&mut self, target: Bounds, dt: f32, still: bool) -> Bounds {
         if let Some(m) = self.manual {
             return m;
         }
         let b = match self.eased {
             None => target,
+            Some(b) if still => b,
             Some((lo, hi)) => {
                 let ease = |from: f32, to: f32, grow: bool| {
                     let tau = if grow { GROW_TAU } else { SHRINK_TAU };
@@ -110,11 +122,18 @@ mod tests {
     #[test]
     fn the_automatic_view_fits_an_upright_pendulum_closely() {
         let p = Params::paper();
-        let (lo, hi) = reach(&p, [State::upright()].iter());
+        let (lo, hi) = reach(&p, 0.6, [State::upright()].iter());
         let reach = (p.l1 + p.l2) as f32;
         // Upright, the links take most of the height.
         assert!(reach / (hi.y - lo.y) > 0.7, "{lo} {hi}");
         assert!(lo.y < -0.15 && hi.y > reach);
+        // A cart gone far beyond the rail does not widen the view.
+        let far = State {
+            x: 6.0,
+            ..State::upright()
+        };
+        let both = [State::upright(), far];
+        assert_eq!(super::reach(&p, 0.6, both.iter()), (lo, hi));
     }
 
     #[test]
@@ -122,16 +141,20 @@ mod tests {
         let mut c = Camera::default();
         let a = (Vec2::splat(-1.0), Vec2::splat(1.0));
         let b = (Vec2::splat(-0.5), Vec2::splat(0.5));
-        assert_eq!(c.bounds(a, 0.016), a);
-        let mid = c.bounds(b, 0.1);
+        assert_eq!(c.bounds(a, 0.016, false), a);
+        let mid = c.bounds(b, 0.1, false);
         assert!(mid.1.x < 1.0 && mid.1.x > 0.5);
+        assert_eq!(c.bounds(a, 0.1, true), mid, "a still view stays");
         for _ in 0..200 {
-            c.bounds(b, 0.05);
+            c.bounds(b, 0.05, false);
         }
-        assert!((c.bounds(b, 0.05).1 - b.1).length() < 1e-3);
+        assert!((c.bounds(b, 0.05, false).1 - b.1).length() < 1e-3);
         c.zoom(b, 2.0, Vec2::ZERO);
         assert!(!c.is_auto());
-        assert_eq!(c.bounds(a, 1.0), (Vec2::splat(-0.25), Vec2::splat(0.25)));
+        assert_eq!(
+            c.bounds(a, 1.0, false),
+            (Vec2::splat(-0.25), Vec2::splat(0.25))
+        );
         c.fit();
         assert!(c.is_auto());
     }

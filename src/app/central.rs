@@ -1,13 +1,14 @@
 //! The central area: the title and the caption of the mode on screen, the
 //! scene (fitted to the pendulum's reach; zoom, pan and Fit), the plots'
 //! options and the plots. An invalid scenario greys all of it out with
-//! the reason.
+//! the reason, and so does a run that diverged (with what and when).
 
 use eframe::egui;
 use glam::Vec2;
 
 use super::camera::{self, Bounds, Camera};
 use super::consts::{NARROW, PLOT_WINDOW, RAIL_HALF};
+use super::live::FailureKind;
 use super::perturb::Drag;
 use super::plots::{self, PlotOptions};
 use super::session::Session;
@@ -25,6 +26,8 @@ pub struct Layout {
     pub scene: egui::Rect,
     /// The plots' data areas.
     pub plots: Vec<egui::Rect>,
+    /// Where the cart, joint 2 and link 2's tip were drawn.
+    pub bodies: [egui::Pos2; 3],
 }
 
 impl Default for Layout {
@@ -34,6 +37,7 @@ impl Default for Layout {
             caption: egui::Rect::NOTHING,
             scene: egui::Rect::NOTHING,
             plots: Vec::new(),
+            bodies: [egui::Pos2::ZERO; 3],
         }
     }
 }
@@ -67,27 +71,49 @@ impl CentralView {
         &self.layout
     }
 
+    /// Whether the scene's view is the automatic fit.
+    pub fn view_is_auto(&self) -> bool {
+        self.camera.is_auto()
+    }
+
     /// The title, caption, scene and plots of the instant `session` shows;
     /// `narrow` gives the caption two lines.
     pub fn ui(&mut self, ui: &mut egui::Ui, session: &mut Session, narrow: bool) {
         let shown = session.shown();
         let top = ui.cursor().min;
-        self.headline(ui, &shown, narrow);
+        let failure = session.live().failure.clone().filter(|_| shown.live);
+        let caption = match &failure {
+            Some(f) => f.caption(),
+            None => caption::caption(shown.mode),
+        };
+        self.headline(ui, &caption, narrow);
         let full = ui.available_rect_before_wrap();
         let scene_h = (full.height() * SCENE_SHARE).max(140.0);
         let scene_rect = egui::Rect::from_min_size(full.min, egui::vec2(full.width(), scene_h));
         self.layout.scene = scene_rect;
         self.scene(ui, scene_rect, &shown, session, narrow);
         self.plots(ui, session, shown.t);
+        let area = egui::Rect::from_min_max(top, ui.max_rect().max);
         if let Some(why) = session.invalid_reason() {
-            let area = egui::Rect::from_min_max(top, ui.max_rect().max);
-            stale(ui, area, scene_rect, why);
+            let text =
+                format!("not simulated: {why}\n(the run shown is the last valid one, paused)");
+            stale(ui, area, scene_rect, &text, true);
+        } else if let Some(f) = failure {
+            // Below the caption: it says "diverged" in plain sight.
+            let below = egui::Rect::from_min_max(scene_rect.min, area.max);
+            stale(
+                ui,
+                below,
+                scene_rect,
+                &f.to_string(),
+                f.kind == FailureKind::Diverged,
+            );
         }
     }
 
     /// The title, and the caption of the mode on screen in a box of fixed
     /// height (two lines when narrow), so the scene never moves.
-    fn headline(&mut self, ui: &mut egui::Ui, shown: &Shown, narrow: bool) {
+    fn headline(&mut self, ui: &mut egui::Ui, text: &str, narrow: bool) {
         ui.horizontal(|ui| {
             let r = ui.heading(caption::TITLE);
             self.layout.title = r.rect;
@@ -101,12 +127,11 @@ impl CentralView {
             egui::vec2(ui.available_width(), lines * line_h),
             egui::Sense::hover(),
         );
-        let text = caption::caption(shown.mode);
         let r = ui.scope_builder(
             egui::UiBuilder::new()
                 .max_rect(cap_rect)
                 .layout(egui::Layout::left_to_right(egui::Align::Min).with_main_wrap(true)),
-            |ui| ui.add(egui::Label::new(egui::RichText::new(&text).strong()).wrap()),
+            |ui| ui.add(egui::Label::new(egui::RichText::new(text).strong()).wrap()),
         );
         self.layout.caption = r.inner.rect;
     }
@@ -115,7 +140,7 @@ impl CentralView {
     /// recording) and the perturbations marked.
     fn plots(&mut self, ui: &mut egui::Ui, session: &Session, t: f64) {
         plots::bar(ui, &mut self.plot);
-        let marks: Vec<_> = session.perturbations().copied().collect();
+        let marks = session.marks();
         let extras = plots::Extras {
             ghost: session.ghost_trace(),
             perturbations: &marks,
@@ -137,16 +162,37 @@ impl CentralView {
         let running = session.scenario().clone();
         let overlay = overlay(session, shown);
         let ghost_state = session.ghost_pose(shown);
-        let target = fit_target(session, shown, ghost_state.as_ref().map(|g| &g.1));
+        let rail_half = running.realism.rail_half.unwrap_or(RAIL_HALF);
+        let target = fit_target(
+            session,
+            shown,
+            ghost_state.as_ref().map(|g| &g.1),
+            rail_half,
+        );
         let dt = ui.input(|i| i.stable_dt);
-        let bounds = self.camera.bounds(target, dt);
+        let diverged = session
+            .live()
+            .failure
+            .as_ref()
+            .is_some_and(|f| f.kind == FailureKind::Diverged && shown.live);
+        let still = self.drag.is_held() || diverged;
+        let bounds = self.camera.bounds(target, dt, still);
         let ghost = ghost_state.as_ref().map(|(p, s)| (p, s));
         let view = scene_view::View {
             rect,
             bounds,
-            rail_half: running.realism.rail_half.unwrap_or(RAIL_HALF),
+            rail_half,
         };
         let map = scene_view::show(ui, &view, &running.params, &shown.state, &overlay, ghost);
+        let pts = crate::model::kinematics::points(&running.params, &shown.state);
+        self.layout.bodies = [pts.cart, pts.joint2, pts.tip2].map(|w| {
+            let v = map.to_rect(
+                Vec2::new(w[0] as f32, w[1] as f32),
+                rect.width(),
+                rect.height(),
+            );
+            rect.min + egui::vec2(v.x, v.y)
+        });
         self.drag.ui(ui, &resp, &map, rect, &shown.state, session);
         self.zoom_and_pan(ui, &resp, &map, rect);
         flags(ui, rect, shown, session, narrow);
@@ -199,8 +245,14 @@ impl CentralView {
 }
 
 /// The bounds the automatic view fits now: the bodies over the last
-/// [`camera::FIT_WINDOW`] seconds up to the instant shown, and the ghost.
-fn fit_target(session: &Session, shown: &Shown, ghost: Option<&crate::model::State>) -> Bounds {
+/// [`camera::FIT_WINDOW`] seconds up to the instant shown, and the ghost,
+/// near the rail of half-length `rail_half` (m).
+fn fit_target(
+    session: &Session,
+    shown: &Shown,
+    ghost: Option<&crate::model::State>,
+    rail_half: f64,
+) -> Bounds {
     let p = &session.scenario().params;
     let recent: Vec<_> = session
         .live()
@@ -214,7 +266,7 @@ fn fit_target(session: &Session, shown: &Shown, ghost: Option<&crate::model::Sta
         .map(|s| &s.state)
         .chain([&shown.state])
         .chain(ghost);
-    camera::reach(p, states)
+    camera::reach(p, rail_half, states)
 }
 
 /// What the scene draws over the pendulum: the inputs' arrows (scaled to
@@ -274,17 +326,20 @@ fn flags(ui: &egui::Ui, rect: egui::Rect, shown: &Shown, session: &Session, narr
     }
 }
 
-/// Greys out `area` (the stale run) and says over the scene why the
-/// edited values are not simulated.
-fn stale(ui: &egui::Ui, area: egui::Rect, scene: egui::Rect, why: &str) {
+/// Greys out `area` (if `grey`: a stale or diverged run) and says `text`
+/// over the scene (why the edited values are not simulated, or what
+/// ended the run).
+fn stale(ui: &egui::Ui, area: egui::Rect, scene: egui::Rect, text: &str, grey: bool) {
     let painter = ui.ctx().layer_painter(egui::LayerId::new(
         egui::Order::Middle,
         egui::Id::unique("stale run"),
     ));
-    let bg = ui.visuals().panel_fill.gamma_multiply(0.75);
-    painter.rect_filled(area, 0.0, bg);
+    if grey {
+        let bg = ui.visuals().panel_fill.gamma_multiply(0.75);
+        painter.rect_filled(area, 0.0, bg);
+    }
     let galley = painter.layout(
-        format!("not simulated: {why}\n(the run shown is the last valid one, paused)"),
+        text.to_owned(),
         egui::FontId::proportional(18.0),
         ui.visuals().error_fg_color,
         (scene.width() - 40.0).max(100.0),

@@ -18,5 +18,3 @@ pub const NARROW: f32 = 800.0;
 pub const RAIL_HALF: f64 = 0.6;
 /// Frames in the CPU-time median.
 pub const FRAME_STATS: usize = 120;
-/// Perturbations remembered for the plots' markers.
-pub const PERTURB_LOG: usize = 256;

@@ -14,7 +14,7 @@ use crate::control::{Controller, Gains, Supervisor};
 use crate::model::kinematics::Body;
 use crate::model::State;
 use crate::sim::run::{Recorder, Rows};
-use crate::sim::{Dense, Metrics, Perturbation, Trace};
+use crate::sim::{Dense, Metrics, Perturbation, SimError, Trace};
 
 use super::scenario::Scenario;
 
@@ -50,7 +50,125 @@ pub struct Live {
     /// The app's drag still held: its index among the perturbations.
     open_drag: Option<usize>,
     /// Why the run stopped, if it did.
-    pub failure: Option<String>,
+    pub failure: Option<Failure>,
+}
+
+/// How a run ended early.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FailureKind {
+    /// The state left its physical bounds (or the solver gave up on it):
+    /// what is on screen is no longer physics.
+    Diverged,
+    /// The controller stopped the run (the cart reached the rail's end).
+    Stopped,
+}
+
+/// Why a run ended early, in words a reader of the app understands.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Failure {
+    pub kind: FailureKind,
+    /// When (s).
+    pub t: f64,
+    /// What happened, e.g. "θ̇1 exceeded 10 000 rad/s".
+    pub what: String,
+}
+
+impl Failure {
+    /// The failure of a step that started at `t` with the error `e`.
+    pub fn of(e: &SimError, t: f64) -> Self {
+        match e {
+            SimError::Diverged { t, why } => Self {
+                kind: FailureKind::Diverged,
+                t: *t,
+                what: diverged_words(why),
+            },
+            SimError::Solver(s) => Self {
+                kind: FailureKind::Diverged,
+                t,
+                what: format!("the solver could not go on ({s})"),
+            },
+            SimError::Stopped(why) => Self {
+                kind: FailureKind::Stopped,
+                t,
+                what: why.clone(),
+            },
+            other => Self {
+                kind: FailureKind::Stopped,
+                t,
+                what: other.to_string(),
+            },
+        }
+    }
+
+    /// The caption's line: "diverged: …" or "stopped: …".
+    pub fn caption(&self) -> String {
+        match self.kind {
+            FailureKind::Diverged => format!(
+                "diverged at t = {:.2} s: the state is no longer physics",
+                self.t
+            ),
+            FailureKind::Stopped => format!("stopped at t = {:.2} s: {}", self.t, self.what),
+        }
+    }
+}
+
+/// The sentence shown over the scene and in the status.
+impl std::fmt::Display for Failure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let verb = match self.kind {
+            FailureKind::Diverged => "diverged",
+            FailureKind::Stopped => "stopped",
+        };
+        write!(
+            f,
+            "The run {verb} at t = {:.2} s: {}. Change a setting or press Reset.",
+            self.t, self.what
+        )
+    }
+}
+
+/// The core's reason for a divergence ("|θ̇1| = 1.03e4 exceeds 1e4", "x
+/// became NaN") in words, with the limit's unit and its digits grouped.
+fn diverged_words(why: &str) -> String {
+    let unit = |name: &str| match name {
+        "x" => "m",
+        "ẋ" => "m/s",
+        n if n.starts_with("θ̇") => "rad/s",
+        _ => "rad",
+    };
+    if let Some((name, rest)) = why.strip_prefix('|').and_then(|w| w.split_once('|')) {
+        if let Some(limit) = rest
+            .split_once("exceeds ")
+            .and_then(|(_, l)| l.trim().parse::<f64>().ok())
+        {
+            return format!("{name} exceeded {} {}", grouped(limit), unit(name));
+        }
+    }
+    if let Some((name, value)) = why.split_once(" became ") {
+        let value = match value.trim() {
+            "NaN" => "not a number",
+            v if v.contains("inf") => "infinite",
+            v => v,
+        };
+        return format!("{name} became {value}");
+    }
+    why.to_owned()
+}
+
+/// `v` rounded, its digits in groups of three ("10 000").
+pub fn grouped(v: f64) -> String {
+    let digits = format!("{:.0}", v.abs());
+    let mut out = String::new();
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i) % 3 == 0 {
+            out.push(' ');
+        }
+        out.push(c);
+    }
+    if v < 0.0 {
+        out.insert(0, '-');
+    }
+    out
 }
 
 impl Live {
@@ -131,7 +249,7 @@ impl Live {
         let mut steps = 0;
         while self.run.sim.t() < target && steps < STEP_BUDGET {
             if let Err(e) = self.step_once(f64::INFINITY) {
-                self.failure = Some(format!("stopped at t = {:.4} s: {e}", self.run.sim.t()));
+                self.failure = Some(Failure::of(&e, self.run.sim.t()));
                 break;
             }
             steps += 1;
@@ -149,7 +267,7 @@ impl Live {
     pub fn step(&mut self) {
         if self.failure.is_none() {
             if let Err(e) = self.step_once(f64::INFINITY) {
-                self.failure = Some(format!("stopped at t = {:.4} s: {e}", self.run.sim.t()));
+                self.failure = Some(Failure::of(&e, self.run.sim.t()));
             }
         }
         self.t_view = self.run.sim.t();
@@ -163,23 +281,28 @@ impl Live {
 
     /// Re-simulates from the last snapshot up to `t` and continues from
     /// there, with `gains` from `t` on if given. The trace after `t` is
-    /// dropped.
+    /// dropped, and so are the perturbations that start at or after `t`;
+    /// a drag still acting at `t` ends there.
     pub fn continue_from(&mut self, t: f64, gains: Option<Gains>) -> Result<(), String> {
         let earliest = self.earliest_restart();
         if t < earliest {
             return Err(format!("snapshots reach back to t = {earliest:.2} s only"));
         }
+        let kept = kept_until(self.perturbations(), t);
         while self.snapshots.back().is_some_and(|r| r.sim.t() > t) {
             self.snapshots.pop_back();
         }
         let snap = self.snapshots.back().expect("one at or before t").clone();
         self.trace.truncate_after(snap.sim.t());
         self.run = snap;
+        // The snapshot's list is older: it may lack what was added since,
+        // or hold a drag that was still open then.
+        self.run.sim.replace_perturbations(kept);
         self.failure = None;
         self.open_drag = None;
         while self.run.sim.t() < t {
             if let Err(e) = self.step_once(t) {
-                self.failure = Some(format!("stopped at t = {:.4} s: {e}", self.run.sim.t()));
+                self.failure = Some(Failure::of(&e, self.run.sim.t()));
                 break;
             }
         }
@@ -193,6 +316,12 @@ impl Live {
         self.view = *self.run.sim.state();
         self.last = None;
         Ok(())
+    }
+
+    /// The simulation's own time: the end of the last step, at or after
+    /// the instant shown.
+    pub fn sim_t(&self) -> f64 {
+        self.run.sim.t()
     }
 
     /// The perturbations so far (the scenario's and the user's).
@@ -215,17 +344,47 @@ impl Live {
 
     /// The hand pulls `body` towards `target` from the first instant still
     /// ahead; `None` lets go. A target that did not move keeps the drag
-    /// that runs (so holding still is one perturbation at any frame rate).
-    pub fn drag(&mut self, body: Body, target: Option<[f64; 2]>) -> Result<(), String> {
+    /// that runs (so holding still is one perturbation at any frame rate);
+    /// a moved one ends it there and starts the next segment. A segment
+    /// that has not begun yet (paused, or a frame shorter than the edit
+    /// grid) is changed in place, or dropped on release: it never acted.
+    /// Returns whether the list changed.
+    pub fn drag(&mut self, body: Body, target: Option<[f64; 2]>) -> Result<bool, String> {
         let t = self.run.sim.next_edit_time();
         if let Some(i) = self.open_drag {
-            if let Some(Perturbation::Drag { body: b, x, y, .. }) = self.perturbations().get(i) {
-                if target == Some([*x, *y]) && *b == body {
-                    return Ok(());
-                }
+            let Some(&Perturbation::Drag {
+                body: b, t0, x, y, ..
+            }) = self.perturbations().get(i)
+            else {
+                return Err(format!("perturbation {i} is not the open drag"));
+            };
+            if target == Some([x, y]) && b == body {
+                return Ok(false);
             }
-            self.run.sim.end_drag(i, t)?;
-            self.open_drag = None;
+            if t0 >= t {
+                let mut list = self.perturbations().to_vec();
+                match target {
+                    Some([x, y]) if b == body => {
+                        list[i] = Perturbation::Drag {
+                            body,
+                            t0,
+                            t1: f64::INFINITY,
+                            x,
+                            y,
+                        };
+                        self.run.sim.replace_perturbations(list);
+                        return Ok(true);
+                    }
+                    _ => {
+                        list.remove(i);
+                        self.run.sim.replace_perturbations(list);
+                        self.open_drag = None;
+                    }
+                }
+            } else {
+                self.run.sim.end_drag(i, t)?;
+                self.open_drag = None;
+            }
         }
         if let Some([x, y]) = target {
             let p = Perturbation::Drag {
@@ -237,7 +396,12 @@ impl Live {
             };
             self.open_drag = Some(self.run.sim.add_perturbation(p)?);
         }
-        Ok(())
+        Ok(true)
+    }
+
+    /// Whether a drag of the app's hand is still held.
+    pub fn holding(&self) -> bool {
+        self.open_drag.is_some()
     }
 
     fn step_once(&mut self, t_stop: f64) -> Result<(), crate::sim::SimError> {
@@ -265,6 +429,24 @@ impl Live {
         }
         Ok(())
     }
+}
+
+/// What "continue from `t`" keeps of `list`: what started before `t`, a
+/// drag still acting at `t` ending there.
+fn kept_until(list: &[Perturbation], t: f64) -> Vec<Perturbation> {
+    list.iter()
+        .filter(|p| p.span().0 < t)
+        .map(|p| match *p {
+            Perturbation::Drag { body, t0, t1, x, y } if t1 > t => Perturbation::Drag {
+                body,
+                t0,
+                t1: t,
+                x,
+                y,
+            },
+            other => other,
+        })
+        .collect()
 }
 
 #[cfg(test)]
@@ -320,6 +502,57 @@ mod tests {
         let (a, b, none) = (run(true), run(true), run(false));
         assert_eq!(a, b);
         assert!(dist(&a, &none) > 1e-4);
+    }
+
+    #[test]
+    fn continuing_inside_a_drag_keeps_what_started_before_and_ends_the_drag_there() {
+        let scn = Scenario::default();
+        let mut live = Live::new(&scn).unwrap();
+        at(&mut live, 1.0);
+        live.drag(Body::Tip2, Some([0.1, 0.8])).unwrap();
+        at(&mut live, 1.6);
+        live.drag(Body::Tip2, Some([0.2, 0.8])).unwrap();
+        at(&mut live, 2.0);
+        live.drag(Body::Tip2, None).unwrap();
+        live.push(Body::Tip2, 0.05).unwrap();
+        at(&mut live, 2.5);
+        // Back to 1.3 s, inside the first segment (after a snapshot taken
+        // while it was open, before the second was added).
+        live.continue_from(1.3, Some(scn.gains)).unwrap();
+        let kept = live.perturbations().to_vec();
+        assert_eq!(kept.len(), 1, "{kept:?}");
+        assert!(matches!(kept[0], Perturbation::Drag { t1, x, .. } if t1 == 1.3 && x == 0.1));
+        assert!(!live.holding());
+        // The future is that list's run from scratch (the drag's end at
+        // 1.3 s is a step boundary in both).
+        let mut scratch = Live::new(&Scenario {
+            perturbations: kept,
+            ..scn
+        })
+        .unwrap();
+        let (a, b) = (at(&mut live, 2.4), at(&mut scratch, 2.4));
+        assert_eq!(a, b, "bit for bit");
+    }
+
+    #[test]
+    fn a_divergence_is_said_in_words() {
+        let e = SimError::Diverged {
+            t: 2.3123,
+            why: "|θ̇1| = 1.0289120241785236e4 exceeds 1e4".into(),
+        };
+        let f = Failure::of(&e, 2.3);
+        assert_eq!(
+            f.to_string(),
+            "The run diverged at t = 2.31 s: θ̇1 exceeded 10 000 rad/s. Change a setting or press Reset."
+        );
+        assert!(f.caption().starts_with("diverged"));
+        let nan = SimError::Diverged {
+            t: 1.0,
+            why: "x became NaN".into(),
+        };
+        assert_eq!(Failure::of(&nan, 1.0).what, "x became not a number");
+        assert_eq!(grouped(1e6), "1 000 000");
+        assert_eq!(grouped(-999.6), "-1 000");
     }
 
     #[test]

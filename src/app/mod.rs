@@ -39,7 +39,7 @@ pub use caption::caption;
 pub use central::Layout;
 pub use instant::{Scrub, Shown};
 pub use live::Live;
-pub use perturb::Perturbation;
+pub use perturb::Mark;
 pub use scenario::{Preset, Scenario};
 
 use consts::{DEFAULT_SPEED, NARROW, SPEED_RANGE};
@@ -175,9 +175,20 @@ impl DipcApp {
         self.central.layout()
     }
 
-    /// Pushes and drags so far (plot markers).
-    pub fn perturbations(&self) -> impl Iterator<Item = &Perturbation> {
+    /// The running scenario's perturbations: its own and the user's pushes
+    /// and drags (a drag still held has an infinite end).
+    pub fn perturbations(&self) -> &[crate::sim::Perturbation] {
         self.session.perturbations()
+    }
+
+    /// The perturbations as the plots mark them.
+    pub fn marks(&self) -> Vec<Mark> {
+        self.session.marks()
+    }
+
+    /// Whether the scene's view is the automatic fit (not zoomed or panned).
+    pub fn view_is_auto(&self) -> bool {
+        self.central.view_is_auto()
     }
 
     /// Median CPU time of the recent frames (ms), as eframe measures it.

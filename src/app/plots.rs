@@ -16,7 +16,7 @@ use crate::sim::{Sample, Trace};
 
 use super::consts::PLOT_WINDOW;
 use super::live::Live;
-use super::Perturbation;
+use super::perturb::Mark;
 
 /// Grid steps on a nested 1–2–10 ladder: egui_plot's default jumps by
 /// 10×, which on a short plot leaves a single tick label (the y axis of a
@@ -213,11 +213,11 @@ pub fn bar(ui: &mut egui::Ui, opts: &mut PlotOptions) {
 /// What the plots mark besides the data: the ghost and the perturbations.
 pub struct Extras<'a> {
     pub ghost: Option<&'a Trace>,
-    pub perturbations: &'a [Perturbation],
+    pub perturbations: &'a [Mark],
 }
 
 /// Pushes (a line) and drags (a band) inside `t0..=t1`.
-fn perturbation_marks(p: &mut egui_plot::PlotUi, marks: &[Perturbation], t0: f64, t1: f64) {
+fn perturbation_marks(p: &mut egui_plot::PlotUi, marks: &[Mark], t0: f64, t1: f64) {
     for m in marks.iter().filter(|m| m.t1 >= t0 && m.t0 <= t1) {
         if m.kind == "push" {
             p.vline(VLine::new("push", m.t0).color(PUSH.gamma_multiply(0.8)));
@@ -243,7 +243,7 @@ struct Frame<'a> {
     visible: Vec<&'a Sample>,
     /// The ghost's samples in view (None: no ghost).
     ghost: Option<Vec<&'a Sample>>,
-    perturbations: &'a [Perturbation],
+    perturbations: &'a [Mark],
     height: f32,
     hidden: Vec<&'static str>,
 }

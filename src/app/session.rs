@@ -1,8 +1,10 @@
 //! What the user is running, apart from how it is laid out: the edited and
 //! the simulated scenario, the live run and its ghost (or an imported
-//! recording), playback, the timeline's scrub, lesson mode and the log of
-//! pushes and drags. Every panel reads and changes the run through this
-//! type, so none needs another panel's state.
+//! recording), playback, the timeline's scrub and lesson mode. What the
+//! user does to the pendulum (Push, drags) is part of the running
+//! scenario: its perturbations are the simulation's own list, so a link,
+//! an export or Reset replays them. Every panel reads and changes the run
+//! through this type, so none needs another panel's state.
 
 use crate::sim::{Sample, Trace};
 
@@ -10,7 +12,7 @@ use super::consts::DEFAULT_SPEED;
 use super::files::{self, Import};
 use super::instant::{Scrub, Shown};
 use super::live::Live;
-use super::perturb::{self, Perturbation};
+use super::perturb::{self, Mark};
 use super::scenario::Scenario;
 use super::{caption, pace, share};
 use crate::model::kinematics::Body;
@@ -19,7 +21,8 @@ use crate::model::kinematics::Body;
 pub struct Session {
     /// What the sliders show (may be invalid).
     edit: Scenario,
-    /// The scenario being simulated (always valid).
+    /// The scenario being simulated (always valid), with what the user
+    /// did to the pendulum so far in its perturbations.
     running: Scenario,
     /// Why `edit` is not simulated, if it is invalid.
     invalid: Option<String>,
@@ -34,7 +37,6 @@ pub struct Session {
     recorded: Option<Trace>,
     /// The scrubbed instant shown instead of the live one (paused).
     scrub: Option<Scrub>,
-    perturbations: perturb::Log,
     /// Lesson mode: pause before each brake and explain it.
     lesson: bool,
     lesson_note: Option<String>,
@@ -69,7 +71,6 @@ impl Session {
             ghost: None,
             recorded: None,
             scrub: None,
-            perturbations: perturb::Log::default(),
             lesson: false,
             lesson_note: None,
             notice,
@@ -135,9 +136,21 @@ impl Session {
             .or(self.recorded.as_ref())
     }
 
-    /// Pushes and drags so far (plot markers).
-    pub fn perturbations(&self) -> impl Iterator<Item = &Perturbation> {
-        self.perturbations.iter()
+    /// The running scenario's perturbations: the scenario's own and the
+    /// user's pushes and drags (a drag still held has no end yet).
+    pub fn perturbations(&self) -> &[crate::sim::Perturbation] {
+        &self.running.perturbations
+    }
+
+    /// The perturbations as the plots mark them, up to the live instant.
+    pub fn marks(&self) -> Vec<Mark> {
+        perturb::marks(&self.running.perturbations, self.live.t())
+    }
+
+    /// What the perturbations do now, per acting one: body, its position
+    /// (m) and the force on it (N).
+    pub fn forces(&self) -> Vec<(Body, [f64; 2], [f64; 2])> {
+        self.live.external_forces()
     }
 
     /// Why the edited scenario is not simulated, if it is invalid.
@@ -216,19 +229,57 @@ impl Session {
         playing
     }
 
-    /// Restarts the live run (and the ghost, from the same start). An
-    /// invalid scenario is not simulated: the old run pauses, greyed out.
+    /// Restarts the live run (and the ghost, from the same start) on the
+    /// edited scenario: the user's pushes and drags are dropped (those the
+    /// scenario itself brought, from a link or a file, stay). An invalid
+    /// scenario is not simulated: the old run pauses, greyed out. A run
+    /// that failed (diverged) plays again at once.
     pub fn restart(&mut self) {
+        let scn = self.edit.clone();
+        self.start(scn);
+    }
+
+    /// Reset (R): the running scenario again from t = 0, the user's pushes
+    /// and drags included (a drag still held ends where the run is now), so
+    /// the same run replays bit for bit; if the edited scenario differs in
+    /// anything but the perturbations (a change waiting while scrubbing),
+    /// it starts instead and the user's perturbations are dropped.
+    pub fn reset(&mut self) {
+        let same = Scenario {
+            perturbations: self.running.perturbations.clone(),
+            ..self.edit.clone()
+        } == self.running;
+        if !same {
+            return self.restart();
+        }
+        // A drag still held ends where the run is now (a segment not begun
+        // yet never acted).
+        let end = self.live.sim_t();
+        let mut scn = self.running.clone();
+        scn.perturbations
+            .retain(|p| p.span().1.is_finite() || p.span().0 < end);
+        for p in &mut scn.perturbations {
+            if let crate::sim::Perturbation::Drag { t1, .. } = p {
+                if t1.is_infinite() {
+                    *t1 = end;
+                }
+            }
+        }
+        self.start(scn);
+    }
+
+    /// Runs `scn` from t = 0 (see [`Session::restart`]).
+    fn start(&mut self, scn: Scenario) {
         self.scrub = None;
         self.pace.reset();
-        self.perturbations.clear();
         let was_invalid = self.invalid.is_some();
-        match Live::new(&self.edit) {
+        let had_failed = self.live.failure.is_some();
+        match Live::new(&scn) {
             Ok(live) => {
                 self.live = live;
-                self.running = self.edit.clone();
+                self.running = scn;
                 self.invalid = None;
-                if was_invalid {
+                if was_invalid || had_failed {
                     self.playing = true;
                 }
                 #[cfg(target_arch = "wasm32")]
@@ -256,8 +307,21 @@ impl Session {
         });
     }
 
+    /// The running scenario's perturbations are the simulation's.
+    fn sync_perturbations(&mut self) {
+        if self.running.perturbations != self.live.perturbations() {
+            self.running.perturbations = self.live.perturbations().to_vec();
+            #[cfg(target_arch = "wasm32")]
+            if !self.live.holding() {
+                super::web::publish_link(&self.link());
+            }
+        }
+    }
+
     /// "Continue from here": the live run (and the ghost) re-simulate from
-    /// the scrubbed instant, the live one with the edited gains.
+    /// the scrubbed instant, the live one with the edited gains; of the
+    /// user's perturbations those that started before it stay (a drag
+    /// acting then ends there).
     pub fn continue_here(&mut self) {
         let Some(s) = self.scrub.take() else { return };
         self.pace.reset();
@@ -267,7 +331,7 @@ impl Session {
                 if let Some(g) = self.ghost.as_mut() {
                     let _ = g.continue_from(s.t, None);
                 }
-                self.perturbations.keep_until(s.t);
+                self.sync_perturbations();
                 self.playing = true;
             }
             Err(e) => self.invalid = Some(e),
@@ -311,30 +375,29 @@ impl Session {
         self.pace.reset();
     }
 
-    /// Back to the live run, and the reproducible demo push there.
+    /// Back to the live run, and the reproducible demo push there: `push
+    /// tip2:T:0.05` at the first instant still ahead.
     pub fn push(&mut self) {
         self.scrub = None;
-        if let Ok(p) = self.live.push(Body::Tip2, perturb::PUSH_J) {
-            let (t0, t1) = p.span();
-            self.perturbations.add("push", t0, t1);
+        if self.live.push(Body::Tip2, perturb::PUSH_J).is_ok() {
+            self.sync_perturbations();
         }
     }
 
-    /// A drag starts now (marked in the plots).
-    pub fn grab(&mut self) {
-        let t = self.live.t();
-        self.perturbations.add("drag", t, t);
-    }
-
-    /// The held drag pulls `body` towards the world point `target` (m).
+    /// The hand pulls `body` towards the world point `target` (m) from the
+    /// first instant still ahead: a new drag segment when the target
+    /// moved, the running one when it did not.
     pub fn pull(&mut self, body: Body, target: [f64; 2]) {
-        self.perturbations.extend_last(self.live.t());
-        let _ = self.live.drag(body, Some(target));
+        if self.scrub.is_none() && self.live.drag(body, Some(target)).is_ok() {
+            self.sync_perturbations();
+        }
     }
 
-    /// The drag ends: no more force.
+    /// The drag ends: no more force from the first instant still ahead.
     pub fn release(&mut self, body: Body) {
-        let _ = self.live.drag(body, None);
+        if self.live.drag(body, None).is_ok() {
+            self.sync_perturbations();
+        }
     }
 
     /// Lets `edit` change the edited scenario; a change restarts the run,
@@ -443,5 +506,183 @@ impl Session {
         new.windows(2)
             .find(|w| w[1].mode.is_brake() && !w[0].mode.is_brake())
             .map(|w| *w[0])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::run::{self, Rows};
+    use crate::sim::{Metrics, Perturbation};
+
+    /// The pointer's path in simulated time: tip 2 grabbed at 3 s and held
+    /// still, moved at 11/3 s, released at 13/3 s (instants both 3 and 60
+    /// fps have a frame at).
+    fn pointer(t: f64) -> Option<[f64; 2]> {
+        let at = |s: f64| t >= s - 1e-6;
+        if at(13.0 / 3.0) {
+            None
+        } else if at(11.0 / 3.0) {
+            Some([0.15, 0.8])
+        } else if at(3.0) {
+            Some([0.05, 0.85])
+        } else {
+            None
+        }
+    }
+
+    /// Plays the default scenario at 1× and `fps` with the gesture, then
+    /// single-steps to the release's end.
+    fn gesture_at(fps: f64) -> Session {
+        let mut s = Session::new(None, 1.0).unwrap();
+        let dt = 1.0 / fps;
+        let mut held = false;
+        for k in 1.. {
+            s.advance_frame(dt, k as f64 * dt);
+            match pointer(s.live().t()) {
+                Some(target) => {
+                    s.pull(Body::Tip2, target);
+                    held = true;
+                }
+                None if held => {
+                    s.release(Body::Tip2);
+                    break;
+                }
+                None => {}
+            }
+        }
+        let end = s.perturbations().last().unwrap().span().1;
+        while s.live().sim_t() < end {
+            s.step();
+        }
+        assert_eq!(s.live().sim_t(), end, "the last step lands on the release");
+        s
+    }
+
+    /// The scenario run from scratch through the core's loop to `t_end`.
+    fn from_scratch(scn: &Scenario, t_end: f64) -> (Metrics, Vec<Sample>, crate::model::State) {
+        let mut sim = scn.build().unwrap();
+        let mut metrics = Metrics::new(scn.peak_dt);
+        let mut rows = Vec::new();
+        run::run(&mut sim, t_end, &mut metrics, Rows::Steps, |s| {
+            rows.push(*s)
+        })
+        .unwrap();
+        (metrics, rows, *sim.state())
+    }
+
+    fn bits(s: &crate::model::State) -> Vec<u64> {
+        s.to_array().iter().map(|v| v.to_bits()).collect()
+    }
+
+    #[test]
+    fn a_drag_records_the_same_list_at_3_and_60_fps_and_replays_bit_for_bit() {
+        let slow = gesture_at(3.0);
+        let fast = gesture_at(60.0);
+        let list = slow.perturbations().to_vec();
+        // (a) The same path in time, the same perturbations: holding still
+        // is one segment, the move starts the next.
+        assert_eq!(list, fast.perturbations(), "3 fps vs 60 fps");
+        assert_eq!(list.len(), 2, "{list:?}");
+        let (
+            Perturbation::Drag {
+                t0: a0,
+                t1: a1,
+                x: ax,
+                ..
+            },
+            Perturbation::Drag {
+                t0: b0,
+                t1: b1,
+                x: bx,
+                ..
+            },
+        ) = (list[0], list[1])
+        else {
+            panic!("two drags: {list:?}");
+        };
+        assert_eq!((ax, bx), (0.05, 0.15));
+        assert_eq!(a1, b0, "the move ends one segment where the next starts");
+        assert!(
+            (a0 - 3.0).abs() < 0.02 && (b0 - 11.0 / 3.0).abs() < 0.02,
+            "{list:?}"
+        );
+        assert!((b1 - 13.0 / 3.0).abs() < 0.02 && b1.is_finite());
+        // The running scenario (what links and exports carry) has them.
+        assert_eq!(slow.scenario().perturbations, list);
+        // (b) The live run is the scenario's run from scratch, bit for bit.
+        let scn = Scenario {
+            perturbations: list.clone(),
+            ..Scenario::default()
+        };
+        let (metrics, rows, state) = from_scratch(&scn, b1);
+        for s in [&slow, &fast] {
+            assert_eq!(*s.live().metrics(), metrics);
+            assert_eq!(bits(s.live().state()), bits(&state));
+            for r in s.live().trace().iter() {
+                assert!(
+                    rows.iter()
+                        .any(|q| q.t == r.t && bits(&q.state) == bits(&r.state)),
+                    "the live sample at t = {} is a step of the replay",
+                    r.t
+                );
+            }
+        }
+        // And the drag did something.
+        let (_, _, undisturbed) = from_scratch(&Scenario::default(), b1);
+        assert_ne!(bits(&undisturbed), bits(&state));
+    }
+
+    #[test]
+    fn reset_replays_the_users_drag_and_an_edit_drops_it() {
+        let mut s = gesture_at(60.0);
+        let list = s.perturbations().to_vec();
+        let (end, metrics) = (s.live().sim_t(), s.live().metrics().clone());
+        s.reset();
+        assert_eq!(s.live().t(), 0.0);
+        assert_eq!(s.perturbations(), list, "Reset keeps the user's drag");
+        while s.live().sim_t() < end {
+            s.step();
+        }
+        assert_eq!(*s.live().metrics(), metrics, "and replays it bit for bit");
+        s.edit_scenario(|scn| {
+            scn.gains.k1 = 1.5;
+            true
+        });
+        assert!(
+            s.perturbations().is_empty(),
+            "a changed scenario starts clean"
+        );
+        assert!(s.marks().is_empty());
+    }
+
+    #[test]
+    fn a_held_drag_is_in_the_scenario_and_reset_ends_it_where_the_run_was() {
+        let mut s = Session::new(None, 1.0).unwrap();
+        s.advance_frame(0.5, 0.5);
+        s.pull(Body::Tip2, [0.1, 0.8]);
+        s.advance_frame(0.5, 1.0);
+        let held = s.perturbations().to_vec();
+        assert!(matches!(held[..], [Perturbation::Drag { t1, .. }] if t1.is_infinite()));
+        assert_eq!(s.marks()[0].t1, s.live().t(), "marked up to now");
+        let at = s.live().sim_t();
+        s.reset();
+        assert!(
+            matches!(s.perturbations()[..], [Perturbation::Drag { t1, .. }] if t1 == at),
+            "{:?}",
+            s.perturbations()
+        );
+    }
+
+    #[test]
+    fn a_target_moved_while_paused_changes_the_segment_that_has_not_begun() {
+        let mut s = Session::new(None, 1.0).unwrap();
+        s.advance_frame(0.5, 0.5);
+        s.toggle_play();
+        s.pull(Body::Tip2, [0.1, 0.8]);
+        s.pull(Body::Tip2, [0.2, 0.8]);
+        assert!(matches!(s.perturbations()[..], [Perturbation::Drag { x, .. }] if x == 0.2));
+        s.release(Body::Tip2);
+        assert!(s.perturbations().is_empty(), "it never acted");
     }
 }

@@ -7,6 +7,7 @@ use eframe::egui;
 use crate::model::{energy, impulse, State};
 
 use super::live::Live;
+use super::perturb::body_name;
 use super::scenario::Scenario;
 use super::Shown;
 use crate::control::Realism;
@@ -119,6 +120,11 @@ pub fn show(
             line("LQR since", lqr(shown), gv(&lqr));
         });
     ui.add(egui::Label::new(egui::RichText::new(format!("Next: {}", shown.next)).italics()).wrap());
+    if shown.live {
+        for line in hands(live) {
+            ui.colored_label(ui.visuals().warn_fg_color, line);
+        }
+    }
     let active = realism_summary(&running.realism);
     if !active.is_empty() {
         ui.label(format!("Realism on: {active}"));
@@ -127,8 +133,29 @@ pub fn show(
         ui.colored_label(ui.visuals().warn_fg_color, f);
     }
     if let Some(f) = &live.failure {
-        ui.colored_label(ui.visuals().error_fg_color, format!("Run paused — {f}"));
+        ui.colored_label(ui.visuals().error_fg_color, f.to_string());
     }
+}
+
+/// What acts on the pendulum now, one line each: "hand on tip 2: 12.3 N"
+/// (a drag or hold) or "push on tip 2: 1.0 N".
+pub fn hands(live: &Live) -> Vec<String> {
+    let t = live.sim_t();
+    // The simulation lists the acting ones in the order of its list.
+    let acting = live.perturbations().iter().filter(|p| {
+        let (t0, t1) = p.span();
+        t0 <= t && t < t1
+    });
+    acting
+        .zip(live.external_forces())
+        .map(|(p, (body, _, f))| {
+            let who = match p {
+                crate::sim::Perturbation::Push { .. } => "push on",
+                _ => "hand on",
+            };
+            format!("{who} {}: {:.1} N", body_name(body), f[0].hypot(f[1]))
+        })
+        .collect()
 }
 
 fn realism_summary(r: &Realism) -> String {

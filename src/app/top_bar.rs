@@ -91,7 +91,7 @@ fn transport(ui: &mut egui::Ui, session: &mut Session, narrow: bool) {
         session.step();
     }
     if r.reset {
-        session.restart();
+        session.reset();
     }
 }
 
