@@ -1,14 +1,14 @@
 //! Share links: encode → decode gives the same scenario for random valid
-//! scenarios; malformed fragments never panic and always yield a valid
-//! scenario plus a message. The property tests run from a fixed, recorded
+//! scenarios (perturbations included); malformed fragments never panic and
+//! always yield a valid scenario plus a message. The property tests run from a fixed, recorded
 //! seed (as tests/fuzz.rs does), so a failure reproduces run after run.
-#![cfg(all(feature = "app", not(target_arch = "wasm32")))]
+#![cfg(not(target_arch = "wasm32"))]
 
-use dipc::app::scenario::{self as app_scenario, set_mass_factors};
-use dipc::app::share::{decode, encode, Shared, VERSION};
-use dipc::app::Scenario;
 use dipc::control::{EnergyTarget, Realism, Strategy as Method};
+use dipc::model::kinematics::Body;
 use dipc::model::State;
+use dipc::sim::share::{self as app_scenario, decode, encode, set_mass_factors, Shared, VERSION};
+use dipc::sim::{Perturbation, Scenario};
 use proptest::prelude::*;
 use proptest::test_runner::{RngAlgorithm, RngSeed};
 
@@ -37,6 +37,27 @@ fn scenario() -> impl Strategy<Value = Shared> {
         )),
         (prop::option::of(1e-3..50.0f64), any::<u64>()),
     );
+    // (kind, body, start, duration, x or J, y, open): an open drag or hold
+    // ends at ∞.
+    let perturbation = (
+        0..3usize,
+        0..3usize,
+        0.0..10.0f64,
+        1e-3..5.0f64,
+        -1.0..1.0f64,
+        -1.0..1.0f64,
+        any::<bool>(),
+    )
+        .prop_map(|(kind, body, t0, dt, x, y, open)| {
+            let body = Body::ALL[body];
+            let t1 = if open { f64::INFINITY } else { t0 + dt };
+            match kind {
+                0 => Perturbation::Push { body, t: t0, j: x },
+                1 => Perturbation::Drag { body, t0, t1, x, y },
+                _ => Perturbation::Hold { body, t0, t1 },
+            }
+        });
+    let perturbations = prop::collection::vec(perturbation, 0..5);
     let e2t = prop_oneof![
         Just(EnergyTarget::Computed),
         Just(EnergyTarget::Printed),
@@ -50,6 +71,7 @@ fn scenario() -> impl Strategy<Value = Shared> {
         e2t,
         any::<bool>(),
         0.05..4.0f64,
+        perturbations,
     )
         .prop_map(
             |(
@@ -60,6 +82,7 @@ fn scenario() -> impl Strategy<Value = Shared> {
                 e2t,
                 ce,
                 speed,
+                perturbations,
             )| {
                 let mut scn = Scenario {
                     method: if ce {
@@ -93,6 +116,7 @@ fn scenario() -> impl Strategy<Value = Shared> {
                     ..Realism::default()
                 };
                 set_mass_factors(&mut scn.realism, believe);
+                scn.perturbations = perturbations;
                 Shared {
                     scenario: scn,
                     speed,
@@ -132,7 +156,12 @@ proptest! {
 /// version, values out of range, keys garbled.
 #[test]
 fn malformed_fragments_fall_back_with_a_message() {
-    let good = encode(&Shared::default());
+    let mut with_perturbations = Shared::default();
+    with_perturbations.scenario.perturbations = ["push tip2:1:0.05", "drag cart:2:inf:0.2:0"]
+        .map(|p| p.split_once(' ').unwrap())
+        .map(|(k, v)| Perturbation::parse(k, v).unwrap())
+        .to_vec();
+    let good = encode(&with_perturbations);
     let mut cases: Vec<String> = Vec::new();
     for cut in 1..good.len() {
         cases.push(good[..cut].to_owned());

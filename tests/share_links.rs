@@ -3,11 +3,10 @@
 //! unchanged: without a message, into the scenario they describe, and
 //! encode back to the very same text plus the keys added since, at their
 //! defaults.
-#![cfg(all(feature = "app", not(target_arch = "wasm32")))]
 
-use dipc::app::scenario::{mass_factors, noise};
-use dipc::app::share::{decode, encode, Shared};
 use dipc::control::{EnergyTarget, Strategy};
+use dipc::sim::share::{decode, encode, find_link, mass_factors, noise, Shared};
+use dipc::sim::Perturbation;
 
 /// Keys written since the links were saved, each at the value that keeps
 /// the old meaning: friction none, the rig's knobs off, the input noise's
@@ -107,4 +106,51 @@ fn saved_links_restore_what_they_say() {
         [0.1, -0.2, 1.3, 0.7, -0.4, 2.1]
     );
     assert_eq!(r.speed, 0.25);
+}
+
+#[test]
+fn perturbations_are_one_item_each_in_list_order_and_read_back_exactly() {
+    let (mut s, _) = load("realism");
+    s.scenario.perturbations = [
+        ("hold", "tip2:3:8"),
+        ("drag", "tip2:1:1.5:0.3:0.4"),
+        ("push", "tip2:2:0.05"),
+        ("drag", "cart:0.1:inf:-0.2:0"),
+        ("push", "joint2:1.6612345678901235:-0.1"),
+    ]
+    .map(|(k, v)| Perturbation::parse(k, v).unwrap())
+    .to_vec();
+    let link = encode(&s);
+    let items: Vec<&str> = link
+        .split('&')
+        .filter(|i| ["push=", "drag=", "hold="].iter().any(|k| i.starts_with(k)))
+        .collect();
+    assert_eq!(
+        items,
+        [
+            "hold=tip2:3:8",
+            "drag=tip2:1:1.5:0.3:0.4",
+            "push=tip2:2:0.05",
+            "drag=cart:0.1:inf:-0.2:0",
+            "push=joint2:1.6612345678901235:-0.1"
+        ]
+    );
+    assert!(link.ends_with("&speed=0.25"), "{link}");
+    let (back, messages) = decode(&link, Shared::default());
+    assert!(messages.is_empty(), "{messages:?}");
+    assert_eq!(back, s);
+    // Found in a file: a bare line or a URL.
+    let file = format!("saved from the app\nhttp://127.0.0.1:8080/?speed=2{link}\n");
+    assert_eq!(find_link(&file), Some(link.as_str()));
+    // A link without perturbation items has none, whatever the defaults.
+    let (plain, _) = decode(&encode(&Shared::default()), s.clone());
+    assert!(plain.scenario.perturbations.is_empty());
+    // A bad item is reported in the flag's words and left out.
+    let bad = link.replacen("hold=tip2:3:8", "hold=tip2:8:3", 1);
+    let (back, messages) = decode(&bad, Shared::default());
+    assert_eq!(back.scenario.perturbations.len(), 4);
+    assert_eq!(
+        messages,
+        ["link item `hold=tip2:8:3`: T1 (3 s) must be after T0 (8 s), ignored"]
+    );
 }

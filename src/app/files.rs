@@ -1,7 +1,8 @@
 //! Export and import: the trajectory as CSV (the CLI's columns), the
 //! scenario plus metrics as JSON (with the app version and every
 //! parameter), and the window as PNG; downloaded in the browser, written to
-//! the working directory natively. Dropping a `.json` scenario or a `.csv`
+//! the working directory natively. Dropping a `.json` scenario (an export,
+//! a `dipc simulate --json` output or a bare scenario) or a `.csv`
 //! trajectory on the window loads it.
 
 use eframe::egui;
@@ -21,8 +22,9 @@ pub fn trajectory_csv(trace: &Trace) -> Vec<u8> {
     w.into_inner().expect("writing to memory")
 }
 
-/// The scenario and the run's metrics as JSON. `link` is the share
-/// fragment, which import reads back exactly; the rest is for people.
+/// The scenario and the run's metrics as JSON: `link` (the share fragment,
+/// with the playback speed) and every scenario key of
+/// [`crate::sim::json::scenario`], which import reads back exactly.
 pub fn scenario_json(s: &Shared, m: &Metrics, t: f64) -> String {
     let mut o = serde_json::Map::new();
     o.insert("app".into(), json!("dipc"));
@@ -42,8 +44,11 @@ pub enum Import {
     Trajectory(Vec<Sample>),
 }
 
-/// Reads a `.json` scenario or a `.csv` trajectory; errors name the key,
-/// or the row and column.
+/// Reads a `.json` scenario (as [`crate::sim::json::read_scenario`]: an
+/// export, a `dipc simulate --json` output or a bare scenario; the speed
+/// is the export's link's, else `defaults`') or a `.csv` trajectory;
+/// errors name the key and line, or the row and column. A scenario that
+/// cannot run is refused.
 pub fn import(name: &str, bytes: &[u8], defaults: Shared) -> Result<Import, String> {
     let lower = name.to_ascii_lowercase();
     if lower.ends_with(".csv") {
@@ -56,13 +61,22 @@ pub fn import(name: &str, bytes: &[u8], defaults: Shared) -> Result<Import, Stri
             "{name}: expected a .json scenario or a .csv trajectory"
         ));
     }
-    let v: Value = serde_json::from_slice(bytes).map_err(|e| format!("{name}: {e}"))?;
-    let link = v
-        .get("link")
-        .and_then(Value::as_str)
-        .ok_or_else(|| format!("{name}: missing the string key `link`"))?;
-    let (shared, messages) = share::decode(link, defaults);
-    Ok(Import::Scenario(Box::new(shared), messages))
+    let text = std::str::from_utf8(bytes).map_err(|e| format!("{name}: not UTF-8 text: {e}"))?;
+    let scenario = crate::sim::json::read_scenario(text).map_err(|e| format!("{name}: {e}"))?;
+    scenario
+        .supervisor()
+        .map_err(|e| format!("{name}: the scenario cannot run: {e}"))?;
+    // read_scenario has checked that a `link` is a link.
+    let speed = serde_json::from_str::<Value>(text)
+        .ok()
+        .and_then(|v| v.get("link")?.as_str().map(str::to_owned))
+        .map_or(defaults.speed, |l| {
+            share::decode(&l, defaults.clone()).0.speed
+        });
+    Ok(Import::Scenario(
+        Box::new(Shared { scenario, speed }),
+        Vec::new(),
+    ))
 }
 
 /// Hands `bytes` to the user as a file called `name`: a download in the
@@ -119,6 +133,11 @@ mod tests {
         let mut s = Shared::default();
         s.scenario.gains.k1 = 1.7;
         s.scenario.realism.rail_half = Some(0.4);
+        s.scenario.realism.u1_noise = Some(0.5);
+        s.scenario.t_end = 9.0;
+        s.scenario.perturbations =
+            vec![crate::sim::Perturbation::parse("hold", "tip2:0.2:0.6").unwrap()];
+        s.speed = 2.0;
         let mut live = Live::new(&s.scenario).unwrap();
         live.advance(0.8);
         let text = scenario_json(&s, live.metrics(), live.t());
@@ -143,7 +162,11 @@ mod tests {
     fn bad_files_say_what_is_wrong() {
         let d = Shared::default();
         let e = import("a.json", b"{\"version\": 1}", d.clone()).unwrap_err();
-        assert!(e.contains("`link`"), "{e}");
+        assert!(e.contains("not a scenario"), "{e}");
+        let e = import("a.json", b"{\"t_end\": 1,\n \"speed\": 1}", d.clone()).unwrap_err();
+        assert!(e.contains("line 2: `speed`: unknown field"), "{e}");
+        let e = import("a.json", b"{\"t_end\": -1}", d.clone()).unwrap_err();
+        assert!(e.contains("cannot run: t_end must be positive"), "{e}");
         let e = import("a.json", b"{nope", d.clone()).unwrap_err();
         assert!(e.starts_with("a.json:"), "{e}");
         let e = import("a.txt", b"", d.clone()).unwrap_err();

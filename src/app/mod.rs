@@ -23,7 +23,6 @@ mod robustness_panel;
 pub mod scenario;
 mod scene_view;
 mod session;
-pub mod share;
 mod status;
 mod status_panel;
 mod sweep_panel;
@@ -35,6 +34,8 @@ pub mod web;
 
 use eframe::egui;
 
+/// The share links' codec lives in the core (`dipc simulate --scenario` reads links too).
+pub use crate::sim::share;
 pub use caption::caption;
 pub use central::Layout;
 pub use instant::{Scrub, Shown};

@@ -12,6 +12,7 @@ pub mod rk4;
 pub mod robustness;
 pub mod run;
 mod scenario;
+pub mod share;
 mod simulation;
 pub mod sweep;
 mod trace;

@@ -39,7 +39,49 @@ pub fn parse() -> Result<Cli, clap::Error> {
     for sub in ["simulate", "plot", "basin"] {
         cmd = cmd.mut_subcommand(sub, |c| c.after_long_help(names.clone()));
     }
-    Cli::from_arg_matches_mut(&mut cmd.try_get_matches()?)
+    let mut matches = cmd.try_get_matches()?;
+    refuse_flags_beside_scenario(&matches)?;
+    Cli::from_arg_matches_mut(&mut matches)
+}
+
+/// Flags of [`SimulateArgs`] that choose outputs, not the scenario: the
+/// only ones `--scenario FILE` takes beside it.
+const OUTPUT_FLAGS: [&str; 5] = ["scenario", "csv", "csv_dt", "json", "quiet"];
+
+/// With `--scenario FILE`, every other flag of [`SimulateArgs`] given on
+/// the command line (any not in [`OUTPUT_FLAGS`], so a flag added later is
+/// refused too) is an error naming them all.
+fn refuse_flags_beside_scenario(m: &clap::ArgMatches) -> Result<(), clap::Error> {
+    use clap::parser::ValueSource;
+    let Some((_, sub)) = m.subcommand() else {
+        return Ok(());
+    };
+    if !matches!(sub.try_contains_id("scenario"), Ok(true))
+        || sub.value_source("scenario") != Some(ValueSource::CommandLine)
+    {
+        return Ok(());
+    }
+    let simulate = <SimulateArgs as clap::Args>::augment_args(clap::Command::new("simulate"));
+    let given: Vec<String> = simulate
+        .get_arguments()
+        .map(|a| a.get_id().as_str())
+        .filter(|id| !OUTPUT_FLAGS.contains(id))
+        .filter(|id| sub.value_source(id) == Some(ValueSource::CommandLine))
+        .map(|id| {
+            let arg = simulate.get_arguments().find(|a| a.get_id() == id);
+            format!("--{}", arg.and_then(|a| a.get_long()).unwrap_or(id))
+        })
+        .collect();
+    if given.is_empty() {
+        return Ok(());
+    }
+    Err(clap::Error::raw(
+        clap::error::ErrorKind::ArgumentConflict,
+        format!(
+            "--scenario defines the whole scenario: remove {} (only --csv, --csv-dt, --json and --quiet may be added)\n",
+            given.join(", ")
+        ),
+    ))
 }
 
 #[derive(Parser)]
@@ -212,9 +254,13 @@ pub struct SimulateArgs {
     #[command(flatten)]
     pub perturb: PerturbArgs,
     /// Run the scenario of this file again, to the last bit: a `--json`
-    /// output, an app export, or a file holding a share link. Other
-    /// scenario flags are refused with it (the file says everything).
-    #[arg(long)]
+    /// output, an app export, a bare JSON scenario, or a file holding a
+    /// share link (a line starting `#v1&`, or a URL containing it; what a
+    /// link does not carry — horizon, solver, peak grid, constant inputs —
+    /// is the paper preset's). Every other scenario flag is refused with it
+    /// (the file says everything); --csv, --csv-dt, --json and --quiet may
+    /// be added. See docs/cli.md.
+    #[arg(long, value_name = "FILE")]
     pub scenario: Option<PathBuf>,
     /// Print no metrics table.
     #[arg(long)]

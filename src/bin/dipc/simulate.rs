@@ -2,12 +2,14 @@
 
 use std::fs::File;
 use std::io::{BufWriter, Write};
+use std::path::Path;
 use std::time::Instant;
 
 use dipc::control::{Belief, NoiseSpec, RealismError};
 use dipc::model::{energy, Params, State, PARAM_FIELDS};
 use dipc::sim::csv::CsvWriter;
 use dipc::sim::run::{self, Rows};
+use dipc::sim::{json, share};
 use dipc::sim::{Metrics, Options, Run, Sample, Scenario, ScenarioError};
 
 use super::args::SimulateArgs;
@@ -25,8 +27,13 @@ pub struct Finished {
     pub failure: Option<String>,
 }
 
-/// The scenario the flags describe: the preset, then every override.
+/// The scenario the flags describe: the preset, then every override; or,
+/// with `--scenario FILE`, the file's (the command line cannot combine it
+/// with scenario flags: see `args::parse`).
 pub fn scenario_from(args: &SimulateArgs) -> Result<Scenario, String> {
+    if let Some(path) = &args.scenario {
+        return from_file(path, args);
+    }
     let mut scn = args.preset.scenario();
     scn.method = args.controller;
     for (name, value) in &args.params {
@@ -78,6 +85,42 @@ pub fn scenario_from(args: &SimulateArgs) -> Result<Scenario, String> {
     Ok(scn)
 }
 
+/// The scenario of `path`: a JSON scenario (`dipc simulate --json`'s
+/// output, an app export or a bare scenario object, read by
+/// `sim::json::read_scenario`) or a share link (a line starting `#v1&`, or
+/// a URL containing `#v1&`; what a link does not carry keeps the paper
+/// preset's value). Gains in `args` (only `dipc tune`'s re-run puts any
+/// there with a file) apply on top.
+fn from_file(path: &Path, args: &SimulateArgs) -> Result<Scenario, String> {
+    let shown = path.display();
+    let fail = |why: String| format!("--scenario {shown}: {why}");
+    let text = std::fs::read_to_string(path).map_err(|e| fail(format!("cannot read it: {e}")))?;
+    let mut scn = match (text.trim_start().starts_with('{'), share::find_link(&text)) {
+        (false, Some(link)) => {
+            let (shared, messages) = share::decode(link, share::Shared::default());
+            if let Some(m) = messages.first() {
+                return Err(fail(m.clone()));
+            }
+            shared.scenario
+        }
+        (false, None) if !text.trim_start().starts_with('[') => {
+            return Err(fail(format!(
+                "neither a JSON scenario nor a share link (a line with `#{}&`)",
+                share::VERSION
+            )))
+        }
+        _ => json::read_scenario(&text).map_err(fail)?,
+    };
+    for (name, value) in args.gains.iter().flatten() {
+        scn.gains.set(name, *value).map_err(|e| e.to_string())?;
+    }
+    if let Some(dt) = args.csv_dt.filter(|dt| !(dt.is_finite() && *dt > 0.0)) {
+        return Err(format!("--csv-dt must be positive, got {dt}"));
+    }
+    scn.validate().map_err(|e| fail(e.to_string()))?;
+    Ok(scn)
+}
+
 /// The error in the words of the flag that set the field.
 fn flag_message(e: &ScenarioError) -> String {
     // Flags are the fields' names, dashed; the rail's is short.
@@ -119,7 +162,10 @@ pub fn run(args: &SimulateArgs) -> Result<Option<String>, String> {
 /// CSV row in memory as well.
 pub fn execute(args: &SimulateArgs, keep_rows: bool) -> Result<(Scenario, Finished), String> {
     let scn = scenario_from(args)?;
-    let sim = scn.build().map_err(|e| flag_message(&e))?;
+    let sim = scn.build().map_err(|e| match &args.scenario {
+        Some(path) => format!("--scenario {}: {e}", path.display()),
+        None => flag_message(&e),
+    })?;
     let done = integrate(args, sim, &scn, keep_rows)?;
     Ok((scn, done))
 }

@@ -1,14 +1,64 @@
-//! The whole scenario as a URL fragment, `#v1&strategy=swing-up&m0=1.1&…`,
-//! so a link restores it. Every value is written with Rust's shortest
+//! A scenario as a URL fragment, `#v1&strategy=swing-up&m0=1.1&…`, so a
+//! link restores it (the app's Copy link; `dipc simulate --scenario` reads
+//! a file holding one). Every value is written with Rust's shortest
 //! round-trip float format, so decode(encode(s)) == s exactly. Decoding
 //! never fails: a bad key or value keeps that field's default, a wrong
 //! version or an invalid combination falls back to the defaults, and each
 //! case is reported in the returned messages.
+//!
+//! A link carries the method, every parameter and gain, E2T, the initial
+//! state, every realism knob, the perturbations (one item per
+//! perturbation, in list order: `push=tip2:2:0.05`, `drag=tip2:1:inf:0.3:0.4`,
+//! `hold=tip2:3:8`, spelled as the CLI's flags) and the playback speed. It
+//! does not carry the horizon, the solver options, the peak grid or the
+//! constant open-loop inputs: those keep the defaults' values.
 
-use crate::control::{EnergyTarget, Gains, Strategy, REALISM_FIELDS};
+use std::ops::RangeInclusive;
+
+use crate::control::{Belief, EnergyTarget, Gains, NoiseSpec, Realism, Strategy, REALISM_FIELDS};
 use crate::model::{Params, STATE_FIELDS};
 
-use super::scenario::{self, Scenario};
+use super::perturb::KINDS;
+use super::{Perturbation, Scenario};
+
+/// Noise of σ on positions and angles, ten times it on velocities: the
+/// one-knob form a link writes.
+pub use crate::control::noise_of as noise;
+
+/// Playback speeds (simulated seconds per wall-clock second) a link may
+/// carry; the app's slider uses the same range.
+pub const SPEED_RANGE: RangeInclusive<f64> = 0.05..=4.0;
+/// The playback speed of [`Shared::default`] (the app's start-up speed).
+pub const DEFAULT_SPEED: f64 = 0.5;
+
+/// Rows of the parameter table the mismatch factors scale: m0, m1, m2.
+const MASSES: std::ops::Range<usize> = 0..3;
+
+/// The one-knob σ of `n` (its position σ).
+pub fn noise_sigma(n: &NoiseSpec) -> f64 {
+    n.sigma[0]
+}
+
+/// The believed masses as factors of the plant's (1 where unchanged), or
+/// `None` when the controller believes the plant.
+pub fn mass_factors(r: &Realism) -> Option<[f64; 3]> {
+    r.mismatched().then(|| {
+        std::array::from_fn(|i| match r.believe[MASSES.start + i] {
+            Belief::Scale(f) => f,
+            _ => 1.0,
+        })
+    })
+}
+
+/// Sets (or, with `None`, clears) the believed masses as factors.
+pub fn set_mass_factors(r: &mut Realism, factors: Option<[f64; 3]>) {
+    r.believe = [Belief::Nominal; crate::model::PARAM_FIELDS.len()];
+    if let Some(f) = factors {
+        for (b, f) in r.believe[MASSES].iter_mut().zip(f) {
+            *b = Belief::Scale(f);
+        }
+    }
+}
 
 /// The format's version, the fragment's first item.
 pub const VERSION: &str = "v1";
@@ -23,7 +73,9 @@ const STATE: [&str; 6] = ["x0", "xd0", "th1_0", "th1d0", "th2_0", "th2d0"];
 /// A scenario plus the playback speed: what a link carries.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Shared {
+    /// The scenario (see the module's documentation for what a link keeps).
     pub scenario: Scenario,
+    /// The app's playback speed, in [`SPEED_RANGE`].
     pub speed: f64,
 }
 
@@ -64,13 +116,12 @@ pub fn encode(s: &Shared) -> String {
     let num = |v: f64| (!v.is_nan()).then_some(v);
     put(
         "noise",
-        r.noise.map_or("off".into(), |n| {
-            format!("{},{}", scenario::noise_sigma(&n), n.seed)
-        }),
+        r.noise
+            .map_or("off".into(), |n| format!("{},{}", noise_sigma(&n), n.seed)),
     );
     put(
         "believe",
-        scenario::mass_factors(r).map_or("off".into(), |[a, b, c]| format!("{a},{b},{c}")),
+        mass_factors(r).map_or("off".into(), |[a, b, c]| format!("{a},{b},{c}")),
     );
     // Knobs added since v1 began, by their table names (NaN: off).
     for f in REALISM_FIELDS
@@ -80,6 +131,11 @@ pub fn encode(s: &Shared) -> String {
         put(f.name, opt(num((f.get)(r))));
     }
     put("seed", r.seed.to_string());
+    for p in &scn.perturbations {
+        let shown = p.to_string();
+        let (kind, value) = shown.split_once(' ').expect("`KIND VALUE`");
+        put(kind, value.to_owned());
+    }
     put("speed", s.speed.to_string());
     format!("#{}", out.join("&"))
 }
@@ -153,7 +209,7 @@ fn apply(s: &mut Shared, key: &str, v: &str) -> Result<(), String> {
         "noise" => {
             r.noise = match v.split_once(',') {
                 _ if v == "off" => None,
-                Some((sigma, seed)) => Some(scenario::noise(
+                Some((sigma, seed)) => Some(noise(
                     number(sigma)?,
                     seed.parse::<u64>()
                         .map_err(|_| format!("`{seed}` is not a seed"))?,
@@ -171,14 +227,22 @@ fn apply(s: &mut Shared, key: &str, v: &str) -> Result<(), String> {
                         .map_err(|_| "expected three factors".to_owned())?,
                 )
             };
-            scenario::set_mass_factors(r, factors);
+            set_mass_factors(r, factors);
         }
         "speed" => {
             let x = number(v)?;
-            if !super::consts::SPEED_RANGE.contains(&x) {
+            if !SPEED_RANGE.contains(&x) {
                 return Err(format!("speed must lie in 0.05…4, got {x}"));
             }
             s.speed = x;
+        }
+        kind if KINDS.contains(&kind) => {
+            // The flag's own words, without its `--KIND VALUE: ` prefix.
+            let p = Perturbation::parse(kind, v).map_err(|e| {
+                let prefix = format!("--{kind} {v}: ");
+                e.strip_prefix(&prefix).map_or(e.clone(), str::to_owned)
+            })?;
+            scn.perturbations.push(p);
         }
         _ => return Err("unknown key".into()),
     }
@@ -204,6 +268,8 @@ pub fn decode(fragment: &str, defaults: Shared) -> (Shared, Vec<String>) {
         );
     }
     let mut out = defaults.clone();
+    // A link holds all its perturbations (none: none).
+    out.scenario.perturbations.clear();
     let mut messages = Vec::new();
     for item in items.filter(|i| !i.is_empty()) {
         let shown: String = item.chars().take(40).collect();
@@ -224,11 +290,48 @@ pub fn decode(fragment: &str, defaults: Shared) -> (Shared, Vec<String>) {
     (out, messages)
 }
 
+/// The paper's scenario at [`DEFAULT_SPEED`].
 impl Default for Shared {
     fn default() -> Self {
         Self {
             scenario: Scenario::default(),
-            speed: super::StartOptions::default().speed,
+            speed: DEFAULT_SPEED,
         }
+    }
+}
+
+/// The share link in `text`: a line starting `#v1&`, or a URL (or any
+/// line) containing `#v1&`, from its `#` to the end of the line.
+pub fn find_link(text: &str) -> Option<&str> {
+    let marker = format!("#{VERSION}&");
+    text.lines()
+        .find_map(|l| l.find(&marker).map(|i| l[i..].trim_end()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn one_knob_forms_read_back() {
+        let n = noise(2e-3, 9);
+        assert_eq!((noise_sigma(&n), n.sigma[3], n.seed), (2e-3, 2e-2, 9));
+        let mut r = Realism::default();
+        assert_eq!(mass_factors(&r), None);
+        set_mass_factors(&mut r, Some([1.0, 0.5, 2.0]));
+        assert_eq!(mass_factors(&r), Some([1.0, 0.5, 2.0]));
+        let p = r.believed(&crate::model::Params::paper());
+        assert_eq!((p.m1, p.m2), (0.1, 0.2));
+        set_mass_factors(&mut r, None);
+        assert!(!r.mismatched());
+    }
+
+    #[test]
+    fn links_are_found_in_a_file() {
+        let link = "#v1&strategy=swing-up";
+        assert_eq!(find_link(&format!("{link}\n")), Some(link));
+        let url = format!("see http://127.0.0.1:8080/?speed=1{link}  \n");
+        assert_eq!(find_link(&url), Some(link));
+        assert_eq!(find_link("#v2&x=1\n{}"), None);
     }
 }
