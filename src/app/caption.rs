@@ -47,6 +47,9 @@ pub fn caption(mode: ModeId) -> String {
             "cart-energy baseline: the cart alone pumps the total energy towards E*"
         }
         ModeId::CartEnergy(EnergyMode::Lqr) => LQR,
+        ModeId::Held => {
+            "held: a hand holds the pendulum; the controller yields (no pumping) until it lets go"
+        }
     };
     text.to_owned()
 }

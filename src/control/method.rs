@@ -49,6 +49,9 @@ pub trait Method: Controller + Send + Sync + std::fmt::Debug {
     fn as_swing_up(&self) -> Option<&SwingUp> {
         None
     }
+    /// Starts over from (t, s), whatever the mode: after a hand let go.
+    /// Default: carry on from the current mode.
+    fn restart(&mut self, _t: f64, _s: &State) {}
     /// A copy behind a new box (a trait object cannot derive `Clone`).
     fn clone_box(&self) -> Box<dyn Method>;
 }

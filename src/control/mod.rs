@@ -5,6 +5,7 @@
 
 mod cart_energy;
 mod gains;
+pub mod hand;
 pub mod laws;
 pub mod lqr;
 mod method;
@@ -48,11 +49,13 @@ pub enum Law {
     Lqr,
     /// The baseline's cart-only energy pumping.
     CartEnergy,
+    /// A hand holds the pendulum: cart and link 1 held softly, no pumping.
+    Held,
 }
 
 impl Law {
     /// Every law, so the CSV's `law` column can be read back by name.
-    pub const ALL: [Law; 7] = [
+    pub const ALL: [Law; 8] = [
         Law::None,
         Law::Constant,
         Law::Case1,
@@ -60,6 +63,7 @@ impl Law {
         Law::Raise,
         Law::Lqr,
         Law::CartEnergy,
+        Law::Held,
     ];
 
     /// The name written in CSV files.
@@ -72,6 +76,7 @@ impl Law {
             Law::Raise => "raise",
             Law::Lqr => "lqr",
             Law::CartEnergy => "cart_energy",
+            Law::Held => "held",
         }
     }
 }

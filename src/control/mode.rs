@@ -15,12 +15,14 @@ pub enum ModeId {
     SwingUp(Mode),
     /// A mode of the cart-energy baseline.
     CartEnergy(EnergyMode),
+    /// A swing-up method noticed a hand and yields until it lets go.
+    Held,
 }
 
 impl ModeId {
     /// Every mode, in the order names are looked up: a name two methods
     /// share (`lqr`) reads as the first.
-    pub const ALL: [ModeId; 13] = [
+    pub const ALL: [ModeId; 14] = [
         ModeId::Passive,
         ModeId::Constant,
         ModeId::SwingUp(Mode::Stop),
@@ -34,6 +36,7 @@ impl ModeId {
         ModeId::SwingUp(Mode::Lqr),
         ModeId::CartEnergy(EnergyMode::Pump),
         ModeId::CartEnergy(EnergyMode::Lqr),
+        ModeId::Held,
     ];
 
     /// The name in the CSV's `mode` column and the JSON's `final_mode`.
@@ -43,6 +46,7 @@ impl ModeId {
             ModeId::Constant => "constant",
             ModeId::SwingUp(m) => m.as_str(),
             ModeId::CartEnergy(m) => m.as_str(),
+            ModeId::Held => "held",
         }
     }
 

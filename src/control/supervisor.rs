@@ -1,14 +1,38 @@
 //! Any method behind one type, so the CLI, the sweep and the app run and
 //! report every method through the same code.
 
-use super::{Controller, Method, MethodInput, ModeId, Output, Strategy, SwingUpError, MAX_GUARDS};
-use crate::model::{State, Terms};
+use super::hand::{hand_force, Observer, Watch, Yield};
+use super::{
+    Controller, Law, Method, MethodInput, Mode, ModeId, Output, Strategy, SwingUpError, MAX_GUARDS,
+};
+use crate::model::{Params, State, Terms};
 
-/// A running method and which one it is.
+/// A running method and which one it is. A swing-up method also watches
+/// for a hand (docs/design.md §11): a momentum observer on the method's
+/// model estimates the external force from the measured state and the
+/// inputs sent; while a hand is noticed the method is set aside and the
+/// cart and link 1 are held softly ([`Yield`]), then it starts again.
 #[derive(Debug)]
 pub struct Supervisor {
     strategy: Strategy,
     method: Box<dyn Method>,
+    /// The hand watch, for swing-up methods (not the open loops).
+    hand: Option<Hand>,
+}
+
+/// What the supervisor knows of a hand.
+#[derive(Clone, Debug)]
+struct Hand {
+    /// The method's model.
+    params: Params,
+    /// The actuators' limits the inputs are sent through.
+    limits: [Option<f64>; 2],
+    /// The inputs are held between samples (a sampled controller).
+    zoh: bool,
+    observer: Observer,
+    watch: Watch,
+    /// Set while a hand holds the pendulum.
+    held: Option<Yield>,
 }
 
 impl Clone for Supervisor {
@@ -16,6 +40,7 @@ impl Clone for Supervisor {
         Self {
             strategy: self.strategy,
             method: self.method.clone_box(),
+            hand: self.hand.clone(),
         }
     }
 }
@@ -26,7 +51,90 @@ impl Supervisor {
         Ok(Self {
             strategy,
             method: strategy.build(input)?,
+            hand: (!strategy.is_open_loop()).then(|| Hand {
+                params: input.params,
+                limits: [None; 2],
+                zoh: false,
+                observer: Observer::default(),
+                watch: Watch::default(),
+                held: None,
+            }),
         })
+    }
+
+    /// Tells the hand watch how the inputs reach the plant: through these
+    /// limits, and held between samples if `zoh`.
+    pub fn set_actuators(&mut self, limits: [Option<f64>; 2], zoh: bool) {
+        if let Some(h) = &mut self.hand {
+            (h.limits, h.zoh) = (limits, zoh);
+        }
+    }
+
+    /// The external generalized force the watch estimates (N, N·m, N·m).
+    pub fn hand_estimate(&self) -> Option<[f64; 3]> {
+        self.hand.as_ref().map(|h| h.observer.estimate())
+    }
+
+    /// Whether a hand holds the pendulum (the controller yields).
+    pub fn held(&self) -> bool {
+        self.hand.as_ref().is_some_and(|h| h.held.is_some())
+    }
+
+    /// The inputs now, from the model's terms at `s`.
+    fn law(&self, t: f64, s: &State, terms: &Terms) -> Output {
+        match self.hand.as_ref().and_then(|h| h.held) {
+            Some(y) => Output {
+                u: y.inputs(terms, s),
+                law: Law::Held,
+            },
+            None => self.method.output_given(t, s, terms),
+        }
+    }
+
+    /// The inputs as sent: through the actuators' limits.
+    fn sent(&self, t: f64, s: &State, terms: &Terms) -> [f64; 2] {
+        let mut u = self.law(t, s, terms).u;
+        if let Some(h) = &self.hand {
+            for (u, m) in u.iter_mut().zip(h.limits) {
+                if let Some(m) = m {
+                    *u = u.clamp(-m, m);
+                }
+            }
+        }
+        u
+    }
+
+    /// The watch's step at an update: the observer advanced to (t, s), the
+    /// hand noticed or let go. Returns whether that changed the law, and
+    /// whether a hand holds now.
+    fn watch(&mut self, t: f64, s: &State, terms: &Terms) -> (bool, bool) {
+        // The inputs that drove the motion up to t, before anything switches.
+        let before = self.sent(t, s, terms);
+        let Some(mut h) = self.hand.take() else {
+            return (false, false);
+        };
+        let before = (!h.zoh).then_some(before);
+        h.observer.advance(terms, t, before);
+        let force = hand_force(&h.params, h.observer.estimate());
+        // LQR answers a push or a light hand itself: the watch waits until
+        // the method leaves it.
+        let in_lqr = self.method.mode() == ModeId::SwingUp(Mode::Lqr);
+        if in_lqr && h.held.is_none() {
+            h.watch = Watch::default();
+        }
+        let changed = !in_lqr && h.watch.update(t, force);
+        let mut switched = false;
+        if changed && h.watch.held {
+            h.held = Some(Yield::at(s));
+            switched = true;
+        } else if changed {
+            h.held = None;
+            self.method.restart(t, s);
+            switched = true;
+        }
+        let held = h.held.is_some();
+        self.hand = Some(h);
+        (switched, held)
     }
 
     /// Which method runs.
@@ -47,19 +155,35 @@ impl Supervisor {
 
 impl Controller for Supervisor {
     fn output(&self, t: f64, s: &State) -> Output {
-        self.method.output(t, s)
+        match &self.hand {
+            Some(h) if h.held.is_some() => self.law(t, s, &Terms::new(&h.params, s)),
+            _ => self.method.output(t, s),
+        }
     }
 
     fn output_given(&self, t: f64, s: &State, plant: &Terms) -> Output {
-        self.method.output_given(t, s, plant)
+        match &self.hand {
+            Some(h) if h.held.is_some() && !plant.is_for(&h.params, s) => self.output(t, s),
+            _ => self.law(t, s, plant),
+        }
     }
 
     fn guards(&self, t: f64, s: &State) -> [f64; MAX_GUARDS] {
+        if self.held() {
+            return [1.0; MAX_GUARDS];
+        }
         self.method.guards(t, s)
     }
 
     fn start(&mut self, t: f64, s: &State) {
         self.method.start(t, s);
+        if let Some(h) = &self.hand {
+            let terms = Terms::new(&h.params, s);
+            let u = self.sent(t, s, &terms);
+            let h = self.hand.as_mut().expect("checked");
+            h.observer.advance(&terms, t, None);
+            h.observer.inputs_from(&terms, t, u);
+        }
     }
 
     fn breakpoint(&self) -> f64 {
@@ -67,10 +191,25 @@ impl Controller for Supervisor {
     }
 
     fn update(&mut self, t: f64, s: &State) -> bool {
-        self.method.update(t, s)
+        let Some(params) = self.hand.as_ref().map(|h| h.params) else {
+            return self.method.update(t, s);
+        };
+        let terms = Terms::new(&params, s);
+        let changed = match self.watch(t, s, &terms) {
+            (switched, true) => switched,
+            (switched, false) => self.method.update(t, s) || switched,
+        };
+        let u = self.sent(t, s, &terms);
+        if let Some(h) = &mut self.hand {
+            h.observer.inputs_from(&terms, t, u);
+        }
+        changed
     }
 
     fn mode(&self) -> ModeId {
+        if self.held() {
+            return ModeId::Held;
+        }
         self.method.mode()
     }
 

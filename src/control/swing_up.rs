@@ -888,6 +888,12 @@ impl Method for SwingUp {
     fn as_swing_up(&self) -> Option<&SwingUp> {
         Some(self)
     }
+    /// A stop, as when LQR loses its catch: the ceiling from here.
+    fn restart(&mut self, t: f64, s: &State) {
+        self.pumped = false;
+        self.restart_ceiling(s);
+        self.switch(t, Mode::Stop, "the hand let go: start again");
+    }
     fn clone_box(&self) -> Box<dyn Method> {
         Box::new(self.clone())
     }

@@ -11,6 +11,7 @@ pub mod field;
 pub mod impulse;
 pub mod kinematics;
 pub mod linear;
+pub mod momentum;
 mod params;
 mod state;
 mod trig;

@@ -255,11 +255,14 @@ impl Scenario {
             initial: self.initial,
             inputs: self.inputs,
         };
-        Supervisor::new(self.method, &input).map_err(|e| match e {
+        let mut sup = Supervisor::new(self.method, &input).map_err(|e| match e {
             SwingUpError::Params(p) => ScenarioError::Believed(p),
             SwingUpError::Gains(g) => ScenarioError::Gains(g),
             other => ScenarioError::Method(other),
-        })
+        })?;
+        let r = &self.realism;
+        sup.set_actuators([r.u1_max, r.u2_max], r.control_rate.is_some());
+        Ok(sup)
     }
 
     /// The simulation at t = 0, ready to run to [`Scenario::t_end`].
