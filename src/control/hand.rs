@@ -13,11 +13,30 @@
 //! at a mode switch, which ends a step.
 //!
 //! The watch turns the estimate into a decision: a hand is on when the
-//! force it implies stays above [`ON_FORCE`] for [`ON_TIME`]; it is off
-//! again once it stays below [`OFF_FORCE`] for [`OFF_TIME`].
+//! force it implies stays above [`ON_FORCE`] (or the rig's noise floor) for
+//! [`ON_TIME`] ([`ON_TIME_LQR`] while LQR balances: LQR answers a push
+//! itself, and a push's estimate decays with 1/K_O = 50 ms); it is off again
+//! once it stays below [`OFF_FORCE`] for [`OFF_TIME`].
 
 use crate::model::momentum::{momentum, momentum_rate};
 use crate::model::{Params, State, Terms};
+
+/// The noise floor (N) of a rig whose inputs carry noise of σ (N, N·m) and
+/// whose sensors see velocities with noise of σ (m/s, rad/s): what the
+/// estimate reads without a hand, about three σ of each.
+pub fn noise_floor(p: &Params, input_sigma: [f64; 2], velocity_sigma: [f64; 3]) -> f64 {
+    let inputs = input_sigma[0].max(input_sigma[1] / p.l1);
+    // r = K_O·(A q̇ − …): velocity noise enters through the mass matrix.
+    let a = [
+        p.m0 + p.m1 + p.m2,
+        p.i1 + p.m1 * p.d1 * p.d1 + p.m2 * p.l1 * p.l1,
+        p.i2 + p.m2 * p.d2 * p.d2,
+    ];
+    let sensors = (BANDWIDTH * a[0] * velocity_sigma[0])
+        .max(BANDWIDTH * a[1] * velocity_sigma[1] / p.l1)
+        .max(BANDWIDTH * a[2] * velocity_sigma[2] / p.l2);
+    3.0 * (inputs + sensors)
+}
 
 /// The observer's bandwidth K_O (1/s): the estimate follows a step of
 /// force with a 50 ms time constant.
@@ -27,10 +46,13 @@ pub const ON_FORCE: f64 = 1.5;
 /// … confirmed once the suspicion lasted this long (s): a push of the size
 /// LQR absorbs (≤ 0.5 N·s over 50 ms) passes before it.
 pub const ON_TIME: f64 = 0.12;
+/// While LQR balances, a hand must push this long (s): a push of 8 N·s
+/// on the cart (160 N over 50 ms) reads above 1.5 N for about 0.26 s.
+pub const ON_TIME_LQR: f64 = 0.5;
 /// The hand is gone once the force stays below this (N) …
 pub const OFF_FORCE: f64 = 0.6;
 /// … for this long (s).
-pub const OFF_TIME: f64 = 0.4;
+pub const OFF_TIME: f64 = 0.25;
 
 /// The momentum observer's running state.
 #[derive(Clone, Debug, PartialEq)]
@@ -97,22 +119,29 @@ pub struct Watch {
     pub held: bool,
     /// Since when the force is on the other side of its threshold.
     since: Option<f64>,
+    /// What the rig's own noise reads as (N): thresholds sit above it.
+    pub floor: f64,
 }
 
 impl Watch {
-    /// Takes the force at `t`; true if the decision changed.
-    pub fn update(&mut self, t: f64, force: f64) -> bool {
+    /// Takes the force at `t` (`patient`: wait [`ON_TIME_LQR`] before
+    /// deciding on a hand); true if the decision changed.
+    pub fn update(&mut self, t: f64, force: f64, patient: bool) -> bool {
         let crossing = if self.held {
-            force < OFF_FORCE
+            force < OFF_FORCE + self.floor
         } else {
-            force > ON_FORCE
+            force > ON_FORCE + self.floor
         };
         if !crossing {
             self.since = None;
             return false;
         }
         let since = *self.since.get_or_insert(t);
-        let wait = if self.held { OFF_TIME } else { ON_TIME };
+        let wait = match (self.held, patient) {
+            (true, _) => OFF_TIME,
+            (false, true) => ON_TIME_LQR,
+            (false, false) => ON_TIME,
+        };
         if t - since >= wait {
             self.held = !self.held;
             self.since = None;
@@ -123,19 +152,25 @@ impl Watch {
 }
 
 /// What the controller does while a hand holds the pendulum: it stops
-/// fighting. Cart and link 1 are held softly where they were when the hand
-/// was noticed (a critically damped second-order pull, computed torque on
-/// the model), so the hand can move them; link 2 is left to the hand.
+/// fighting. Cart and link 1 are held by springs and dampers towards where
+/// they were when the hand was noticed, and nothing else: a passive law
+/// (no model, no gravity compensation, link 2 not fed back), so the energy
+/// of plant, springs and hand can only fall while the hand holds still —
+/// link 2 cannot be pumped — and the hand can move the cart and link 1.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Yield {
-    /// Where the cart and link 1 are held (m, rad).
+    /// Where the cart is held (m).
     pub x: f64,
-    /// Link 1's held angle (rad).
+    /// Where link 1 is held (rad).
     pub th1: f64,
 }
 
-/// Natural frequency (rad/s) of the soft hold on the cart and on link 1.
-const YIELD_OMEGA: f64 = 4.0;
+/// The cart's spring (N/m) and damper (N·s/m): about 4 rad/s with the
+/// whole pendulum on it, critically damped; the hand's 30 N/m moves it.
+const CART_SPRING: [f64; 2] = [20.0, 10.0];
+/// Link 1's spring (N·m/rad) and damper (N·m·s/rad): gravity's 1.2 N·m at
+/// most sags it by 0.06 rad.
+const LINK1_SPRING: [f64; 2] = [20.0, 1.5];
 
 impl Yield {
     /// Holds where `s` is.
@@ -143,12 +178,14 @@ impl Yield {
         Self { x: s.x, th1: s.th1 }
     }
 
-    /// The inputs of the soft hold at `s`.
-    pub fn inputs(&self, terms: &Terms, s: &State) -> [f64; 2] {
-        let (w, z) = (YIELD_OMEGA, 2.0 * YIELD_OMEGA);
-        let ax = -w * w * (s.x - self.x) - z * s.xd;
-        let a1 = -w * w * crate::model::wrap_pi(s.th1 - self.th1) - z * s.th1d;
-        super::laws::computed_torque(terms, ax, a1)
+    /// The inputs at `s`.
+    pub fn inputs(&self, s: &State) -> [f64; 2] {
+        let [kx, dx] = CART_SPRING;
+        let [k1, d1] = LINK1_SPRING;
+        [
+            -kx * (s.x - self.x) - dx * s.xd,
+            -k1 * crate::model::wrap_pi(s.th1 - self.th1) - d1 * s.th1d,
+        ]
     }
 }
 
@@ -159,13 +196,20 @@ mod tests {
     #[test]
     fn the_watch_needs_time_on_both_sides() {
         let mut w = Watch::default();
-        assert!(!w.update(0.0, 5.0));
-        assert!(!w.update(0.1, 5.0));
-        assert!(!w.update(0.11, 0.0), "a short pulse is not a hand");
-        assert!(!w.update(0.2, 5.0));
-        assert!(w.update(0.2 + ON_TIME, 5.0) && w.held);
-        assert!(!w.update(1.0, 1.0), "between the thresholds: still held");
-        assert!(!w.update(1.1, 0.1));
-        assert!(w.update(1.1 + OFF_TIME, 0.1) && !w.held);
+        assert!(!w.update(0.0, 5.0, false));
+        assert!(!w.update(0.1, 5.0, false));
+        assert!(!w.update(0.11, 0.0, false), "a short pulse is not a hand");
+        assert!(!w.update(0.2, 5.0, true));
+        assert!(!w.update(0.2 + ON_TIME, 5.0, true), "LQR waits longer");
+        assert!(w.update(0.2 + ON_TIME_LQR, 5.0, true) && w.held);
+        assert!(!w.update(1.0, 1.0, false), "between the thresholds: held");
+        assert!(!w.update(1.1, 0.1, false));
+        assert!(w.update(1.1 + OFF_TIME, 0.1, false) && !w.held);
+        // Above the rig's noise floor only.
+        let mut w = Watch {
+            floor: 10.0,
+            ..Watch::default()
+        };
+        assert!(!w.update(0.0, 5.0, false) && !w.update(1.0, 5.0, false));
     }
 }

@@ -62,11 +62,12 @@ impl Supervisor {
         })
     }
 
-    /// Tells the hand watch how the inputs reach the plant: through these
-    /// limits, and held between samples if `zoh`.
-    pub fn set_actuators(&mut self, limits: [Option<f64>; 2], zoh: bool) {
+    /// Tells the hand watch about the rig: the inputs go through these
+    /// limits, are held between samples if `zoh`, and its noise reads as
+    /// `floor` N (see [`super::hand::noise_floor`]).
+    pub fn set_rig(&mut self, limits: [Option<f64>; 2], zoh: bool, floor: f64) {
         if let Some(h) = &mut self.hand {
-            (h.limits, h.zoh) = (limits, zoh);
+            (h.limits, h.zoh, h.watch.floor) = (limits, zoh, floor);
         }
     }
 
@@ -80,11 +81,12 @@ impl Supervisor {
         self.hand.as_ref().is_some_and(|h| h.held.is_some())
     }
 
-    /// The inputs now, from the model's terms at `s`.
+    /// The inputs now, given the terms at `s` (the method's, if they are
+    /// its model's).
     fn law(&self, t: f64, s: &State, terms: &Terms) -> Output {
         match self.hand.as_ref().and_then(|h| h.held) {
             Some(y) => Output {
-                u: y.inputs(terms, s),
+                u: y.inputs(s),
                 law: Law::Held,
             },
             None => self.method.output_given(t, s, terms),
@@ -116,13 +118,9 @@ impl Supervisor {
         let before = (!h.zoh).then_some(before);
         h.observer.advance(terms, t, before);
         let force = hand_force(&h.params, h.observer.estimate());
-        // LQR answers a push or a light hand itself: the watch waits until
-        // the method leaves it.
+        // LQR answers a push itself: the watch is patient while it runs.
         let in_lqr = self.method.mode() == ModeId::SwingUp(Mode::Lqr);
-        if in_lqr && h.held.is_none() {
-            h.watch = Watch::default();
-        }
-        let changed = !in_lqr && h.watch.update(t, force);
+        let changed = h.watch.update(t, force, in_lqr);
         let mut switched = false;
         if changed && h.watch.held {
             h.held = Some(Yield::at(s));
@@ -155,17 +153,17 @@ impl Supervisor {
 
 impl Controller for Supervisor {
     fn output(&self, t: f64, s: &State) -> Output {
-        match &self.hand {
-            Some(h) if h.held.is_some() => self.law(t, s, &Terms::new(&h.params, s)),
-            _ => self.method.output(t, s),
+        match self.hand.as_ref().and_then(|h| h.held) {
+            Some(y) => Output {
+                u: y.inputs(s),
+                law: Law::Held,
+            },
+            None => self.method.output(t, s),
         }
     }
 
     fn output_given(&self, t: f64, s: &State, plant: &Terms) -> Output {
-        match &self.hand {
-            Some(h) if h.held.is_some() && !plant.is_for(&h.params, s) => self.output(t, s),
-            _ => self.law(t, s, plant),
-        }
+        self.law(t, s, plant)
     }
 
     fn guards(&self, t: f64, s: &State) -> [f64; MAX_GUARDS] {
