@@ -899,3 +899,122 @@ fn the_tune_window_searches_shows_the_best_as_the_ghost_and_applies_it() {
         "Apply loads the best set"
     );
 }
+
+/// Presses the primary button at `at` and moves to `to` in the same frame
+/// (a quick drag on a slow machine), or releases it at `at`.
+fn press_and_move(h: &Harness<'static, DipcApp>, at: egui::Pos2, to: egui::Pos2) {
+    h.event(egui::Event::PointerMoved(at));
+    h.event(egui::Event::PointerButton {
+        pos: at,
+        button: egui::PointerButton::Primary,
+        pressed: true,
+        modifiers: egui::Modifiers::NONE,
+    });
+    h.event(egui::Event::PointerMoved(to));
+}
+
+fn release_at(h: &Harness<'static, DipcApp>, at: egui::Pos2) {
+    h.event(egui::Event::PointerButton {
+        pos: at,
+        button: egui::PointerButton::Primary,
+        pressed: false,
+        modifiers: egui::Modifiers::NONE,
+    });
+}
+
+#[test]
+fn a_quick_drag_on_tip_2_grabs_it_and_the_scenario_records_the_drag() {
+    use dipc::model::kinematics::Body;
+    use dipc::sim::Perturbation;
+    // Balancing upright, so tip 2 stays where it was drawn.
+    let mut shared = dipc::app::share::Shared::default();
+    shared.scenario.initial = dipc::model::State::upright();
+    let opts = StartOptions {
+        link: Some(dipc::app::share::encode(&shared)),
+        ..Default::default()
+    };
+    let mut h = harness_with([1280.0, 800.0], 1.0 / 60.0, opts);
+    h.run_steps(3);
+    // Press on tip 2 where it was drawn and move 60 points, all in one frame.
+    let tip = h.state().layout().bodies[2];
+    let to = tip + egui::vec2(60.0, 0.0);
+    press_and_move(&h, tip, to);
+    h.run_steps(1);
+    assert!(h.state().view_is_auto(), "the grab did not pan the view");
+    // Held still: one drag, acting on tip 2, and the Status says so.
+    h.run_steps(4);
+    let list = h.state().perturbations().to_vec();
+    assert!(
+        matches!(list[..], [Perturbation::Drag { body: Body::Tip2, t1, .. }] if t1.is_infinite()),
+        "{list:?}"
+    );
+    let hand = h
+        .query_all_by_label_contains("hand on tip 2: ")
+        .filter_map(|n| n.value().or_else(|| n.accesskit_node().label()))
+        .next()
+        .expect("the Status names the hand");
+    assert!(hand.ends_with(" N"), "{hand}");
+    release_at(&h, to);
+    h.run_steps(2);
+    let list = h.state().scenario().perturbations.clone();
+    assert!(
+        matches!(list[..], [Perturbation::Drag { body: Body::Tip2, t1, .. }] if t1.is_finite()),
+        "released: {list:?}"
+    );
+    assert!(
+        h.state().link().contains("drag=tip2:"),
+        "{}",
+        h.state().link()
+    );
+    assert_eq!(h.state().marks()[0].kind, "drag");
+    assert!(h.query_by_label_contains("hand on").is_none(), "let go");
+    assert!(h.state().view_is_auto());
+}
+
+#[test]
+fn a_diverged_run_says_so_and_a_valid_change_restarts_it() {
+    // Sampled at 400 Hz the brake's k3·T is 2.5: the run blows up at once.
+    let mut shared = dipc::app::share::Shared::default();
+    shared.scenario.realism.control_rate = Some(400.0);
+    shared.speed = 4.0;
+    let opts = StartOptions {
+        link: Some(dipc::app::share::encode(&shared)),
+        ..Default::default()
+    };
+    let mut h = harness_with([1280.0, 800.0], 1.0 / 60.0, opts);
+    for _ in 0..40 {
+        h.run_steps(1);
+        if h.state().live().failure.is_some() {
+            break;
+        }
+    }
+    let f = h.state().live().failure.clone().expect("the run diverged");
+    h.run_steps(1);
+    // The caption (over the scene) names the failure, not the last mode.
+    let caption = h.state().layout().caption;
+    let said: Vec<_> = h
+        .query_all_by_role(Role::Label)
+        .filter(|n| caption.contains(n.rect().center()))
+        .filter_map(|n| n.value().or_else(|| n.accesskit_node().label()))
+        .collect();
+    assert!(
+        said.len() == 1 && said[0].starts_with("diverged at t = "),
+        "{said:?}"
+    );
+    let msg = f.to_string();
+    assert!(
+        msg.starts_with("The run diverged at t = 0.3") && msg.contains("exceeded 10 000 rad/s"),
+        "{msg}"
+    );
+    h.get_by_label(&msg);
+    assert!(!h.state().is_playing());
+    // Any valid change: a new run, playing.
+    h.get_by_role_and_label(Role::Slider, "k1").focus();
+    h.run_steps(1);
+    h.key_press(egui::Key::ArrowRight);
+    h.run_steps(2);
+    assert!(h.state().live().failure.is_none());
+    assert!(h.state().is_playing(), "never paused silently");
+    assert!(h.state().live().t() < f.t);
+    assert!(h.query_by_label_contains("diverged").is_none());
+}

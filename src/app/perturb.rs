@@ -107,8 +107,10 @@ struct Held {
 #[derive(Default)]
 pub struct Drag {
     held: Option<Held>,
-    /// The frame drawn last (for the press's hit test).
+    /// The frame drawn last, and the one on screen when the button went
+    /// down (for the press's hit test).
     drawn: Option<Drawn>,
+    pressed_on: Option<Drawn>,
 }
 
 impl Drag {
@@ -141,12 +143,16 @@ impl Drag {
             rect,
             state: *state,
         });
+        if ui.input(|i| i.pointer.primary_pressed()) {
+            self.pressed_on = drawn;
+        }
         let scrubbing = session.scrubbed().is_some();
         if resp.drag_started() && !scrubbing && self.held.is_none() {
             let origin = ui.input(|i| i.pointer.press_origin());
             if let Some(o) = origin.or(resp.interact_pointer_pos()) {
-                // What the user saw when pressing: the frame before this one.
-                let seen = drawn.unwrap_or(Drawn {
+                // What the user saw when pressing: the frame before the
+                // press (the drag may start frames later).
+                let seen = self.pressed_on.or(drawn).unwrap_or(Drawn {
                     bounds: map.bounds,
                     rect,
                     state: *state,
