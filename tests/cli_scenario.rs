@@ -91,16 +91,18 @@ fn a_json_output_runs_again_to_the_last_bit() {
     assert_eq!(v["t_end"], 20.0);
     assert_eq!(v["scenario"]["perturbations"][0]["kind"], "hold");
     // Every realism knob the flags have, and the solver's options: the
-    // sampled rig with input noise, then limits, noise and mismatch.
+    // sampled rig with input noise (at 1 kHz with a 0.5 ms delay the brake
+    // itself diverges: k3·(T + delay) is past its limit), then limits,
+    // noise and mismatch.
     let v = reruns_identically(
         "rig",
         &[
             "--t-end",
             "3",
             "--control-rate",
-            "1000",
+            "5000",
             "--delay",
-            "0.0005",
+            "0.0002",
             "--actuator-lag",
             "0.0005",
             "--u1-noise",
@@ -108,7 +110,7 @@ fn a_json_output_runs_again_to_the_last_bit() {
             "--u2-noise",
             "0.02",
             "--enc-counts",
-            "65536",
+            "262144",
             "--enc-cart",
             "1e-6",
             "--enc-filter",
@@ -154,7 +156,7 @@ fn a_json_output_runs_again_to_the_last_bit() {
     let r = &v["scenario"]["realism"];
     assert_eq!(
         (r["delay"].as_f64(), r["seed"].as_u64()),
-        (Some(0.0005), Some(7))
+        (Some(0.0002), Some(7))
     );
 }
 
