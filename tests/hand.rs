@@ -11,7 +11,7 @@
 //!   (within `metrics::STABLE_TOL` of the upright, 5 s later: LQR brings
 //!   the cart home in 3–4 s).
 //!
-//! `DIPC_HAND_CASES` sets the number of cases (default 24); the worst case
+//! `DIPC_HAND_CASES` sets the number of cases (default 48); the worst case
 //! of each bound is printed with its seed:
 //! `DIPC_HAND_CASES=400 cargo test --release --test hand -- --nocapture`.
 #![cfg(not(target_arch = "wasm32"))]
@@ -165,7 +165,7 @@ fn holds_drags_and_pushes_at_any_phase_stay_within_the_bounds() {
     let n: u64 = std::env::var("DIPC_HAND_CASES")
         .ok()
         .and_then(|v| v.parse().ok())
-        .unwrap_or(24);
+        .unwrap_or(48);
     let cases: Vec<Case> = (0..n).map(|i| case(1000 + i)).collect();
     let worst = |key: &dyn Fn(&Case) -> f64| {
         cases

@@ -281,7 +281,11 @@ impl eframe::App for DipcApp {
             sim_t: self.session.live().t(),
             trace_len: self.session.live().trace().len(),
             mode: self.shown().mode.as_str(),
-            caption: caption(self.shown().mode),
+            // What the headline says: a failure's caption over the mode's.
+            caption: match self.session.live().failure.as_ref() {
+                Some(f) if self.shown().live => f.caption(),
+                _ => caption(self.shown().mode),
+            },
             layout: self.central.layout(),
             overlays: web::overlay_rects(ui.ctx()),
             ppp: ui.ctx().pixels_per_point(),

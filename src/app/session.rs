@@ -387,7 +387,10 @@ impl Session {
     /// The hand pulls `body` towards the world point `target` (m) from the
     /// first instant still ahead: a new drag segment when the target
     /// moved, the running one when it did not.
+    /// The target is kept on a 1 mm grid, so a hand's tremor below that
+    /// adds no segments to the scenario (and its link).
     pub fn pull(&mut self, body: Body, target: [f64; 2]) {
+        let target = target.map(|v| (v * 1e3).round() / 1e3);
         if self.scrub.is_none() && self.live.drag(body, Some(target)).is_ok() {
             self.sync_perturbations();
         }
