@@ -199,12 +199,12 @@ mod tests {
         assert!(!w.update(0.0, 5.0, false));
         assert!(!w.update(0.1, 5.0, false));
         assert!(!w.update(0.11, 0.0, false), "a short pulse is not a hand");
-        assert!(!w.update(0.2, 5.0, true));
-        assert!(!w.update(0.2 + ON_TIME, 5.0, true), "LQR waits longer");
-        assert!(w.update(0.2 + ON_TIME_LQR, 5.0, true) && w.held);
+        assert!(!w.update(0.25, 5.0, true));
+        assert!(!w.update(0.25 + ON_TIME, 5.0, true), "LQR waits longer");
+        assert!(w.update(0.25 + ON_TIME_LQR, 5.0, true) && w.held);
         assert!(!w.update(1.0, 1.0, false), "between the thresholds: held");
-        assert!(!w.update(1.1, 0.1, false));
-        assert!(w.update(1.1 + OFF_TIME, 0.1, false) && !w.held);
+        assert!(!w.update(1.5, 0.1, false));
+        assert!(w.update(1.5 + OFF_TIME, 0.1, false) && !w.held);
         // Above the rig's noise floor only.
         let mut w = Watch {
             floor: 10.0,
