@@ -10,11 +10,10 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 use dipc::control::{Gains, Mode, ModeId, SwingUp, ENERGY_CAP};
-use dipc::model::kinematics::Body;
 use dipc::model::{energy, Params, State};
 use dipc::sim::basin::StartBox;
 use dipc::sim::run::{run, Rows};
-use dipc::sim::{Metrics, Options, Perturbation, Sample, Simulation};
+use dipc::sim::{Metrics, Options, Sample, Simulation};
 
 /// Starts of the property test; `DIPC_RECOVERY_STARTS` runs more. In the
 /// browser a test may not block the page for 20 s (the test runner's
@@ -152,6 +151,8 @@ mod long_runs {
 
     use super::*;
     use dipc::control::{Controller, Law, MethodInput, Strategy, Supervisor};
+    use dipc::model::kinematics::Body;
+    use dipc::sim::Perturbation;
 
     #[test]
     fn a_spinning_link2_is_slowed_then_caught_from_any_link1_angle() {

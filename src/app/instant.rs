@@ -78,7 +78,7 @@ impl Shown {
                 max_x: m.max_abs_x,
                 t_lqr: m.catches.last().copied(),
                 maneuvers: c.method().maneuvers().len(),
-                next: c.method().next_switch().to_owned(),
+                next: c.next_switch().to_owned(),
             };
         };
         let (mut peak_u, mut max_x) = ([0.0f64; 2], 0.0f64);

@@ -76,6 +76,16 @@ impl Supervisor {
         self.hand.as_ref().map(|h| h.observer.estimate())
     }
 
+    /// What ends the current mode, in words (the method's, or the hand's).
+    pub fn next_switch(&self) -> &'static str {
+        if self.held() {
+            "a hand holds it: cart and link 1 yield on soft springs, nothing is pumped; \
+             once the hand lets go (its force under 0.6 N for 0.25 s) the swing-up starts again"
+        } else {
+            self.method.next_switch()
+        }
+    }
+
     /// Whether a hand holds the pendulum (the controller yields).
     pub fn held(&self) -> bool {
         self.hand.as_ref().is_some_and(|h| h.held.is_some())
