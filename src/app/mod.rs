@@ -12,6 +12,7 @@ mod files_menu;
 mod frame_stats;
 mod instant;
 mod live;
+mod marks;
 mod method;
 mod pace;
 mod panels;
@@ -40,7 +41,7 @@ pub use caption::caption;
 pub use central::Layout;
 pub use instant::{Scrub, Shown};
 pub use live::Live;
-pub use perturb::Mark;
+pub use marks::Mark;
 pub use scenario::{Preset, Scenario};
 
 use consts::{DEFAULT_SPEED, NARROW, SPEED_RANGE};

@@ -16,7 +16,7 @@ use crate::sim::{Sample, Trace};
 
 use super::consts::PLOT_WINDOW;
 use super::live::Live;
-use super::perturb::Mark;
+use super::marks::Mark;
 
 /// Grid steps on a nested 1–2–10 ladder: egui_plot's default jumps by
 /// 10×, which on a short plot leaves a single tick label (the y axis of a

@@ -12,7 +12,7 @@ use super::consts::DEFAULT_SPEED;
 use super::files::{self, Import};
 use super::instant::{Scrub, Shown};
 use super::live::Live;
-use super::perturb::{self, Mark};
+use super::marks::{self, Mark};
 use super::scenario::Scenario;
 use super::{caption, pace, share};
 use crate::model::kinematics::Body;
@@ -144,7 +144,7 @@ impl Session {
 
     /// The perturbations as the plots mark them, up to the live instant.
     pub fn marks(&self) -> Vec<Mark> {
-        perturb::marks(&self.running.perturbations, self.live.t())
+        marks::marks(&self.running.perturbations, self.live.t())
     }
 
     /// What the perturbations do now, per acting one: body, its position
@@ -379,7 +379,7 @@ impl Session {
     /// tip2:T:0.05` at the first instant still ahead.
     pub fn push(&mut self) {
         self.scrub = None;
-        if self.live.push(Body::Tip2, perturb::PUSH_J).is_ok() {
+        if self.live.push(Body::Tip2, marks::PUSH_J).is_ok() {
             self.sync_perturbations();
         }
     }

@@ -7,7 +7,7 @@ use eframe::egui;
 use crate::model::{energy, impulse, State};
 
 use super::live::Live;
-use super::perturb::body_name;
+use super::marks::body_name;
 use super::scenario::Scenario;
 use super::Shown;
 use crate::control::Realism;

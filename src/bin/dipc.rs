@@ -43,7 +43,7 @@ mod cli {
             }
         };
         let result = match cli.command {
-            Command::Simulate(args) => match simulate::run(&args) {
+            Command::Simulate(args) => match report::run(&args) {
                 Ok(Some(why)) => {
                     eprintln!("run stopped: {why}");
                     return ExitCode::from(3);

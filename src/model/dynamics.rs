@@ -39,6 +39,11 @@ pub fn gravity(p: &Params, t: &Trig) -> [f64; 3] {
     [0.0, (p.m1 * p.d1 + p.m2 * p.l1) * p.g * t.c1 + g3, g3]
 }
 
+/// Speed (m/s) over which the cart's Coulomb friction turns from −c0 to
+/// +c0 (a tanh): smooth for the adaptive solver, and within 1 % of ±c0
+/// above 2.6 cm/s.
+pub const COULOMB_SPEED: f64 = 0.01;
+
 /// Friction joins the velocity terms B: b0·ẋ + c0·tanh(ẋ/V_C) on the cart,
 /// b1·θ̇1 and b2·θ̇2 on the joints. A friction that is zero adds nothing at
 /// all (not even the sign of a zero), so frictionless runs keep their bits.
@@ -48,7 +53,7 @@ fn add_friction(p: &Params, s: &State, b: &mut [f64; 3]) {
         b[0] += p.b0 * s.xd;
     }
     if p.c0 != 0.0 {
-        b[0] += p.c0 * libm::tanh(s.xd / super::params::COULOMB_SPEED);
+        b[0] += p.c0 * libm::tanh(s.xd / COULOMB_SPEED);
     }
     if p.b1 != 0.0 {
         b[1] += p.b1 * s.th1d;

@@ -47,7 +47,7 @@ pub fn upright(p: &Params) -> Option<Linear> {
         }
         // Friction is the one velocity term linear at rest: F = diag(b0 +
         // c0/V_C, b1, b2) (the tanh's slope at ẋ = 0 for Coulomb).
-        let damping = [p.b0 + p.c0 / super::params::COULOMB_SPEED, p.b1, p.b2];
+        let damping = [p.b0 + p.c0 / super::dynamics::COULOMB_SPEED, p.b1, p.b2];
         for (j, f) in damping.iter().enumerate().filter(|(_, f)| **f != 0.0) {
             a[(2 * i + 1, 2 * j + 1)] = -minv[(i, j)] * f;
         }

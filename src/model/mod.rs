@@ -16,8 +16,8 @@ mod params;
 mod state;
 mod trig;
 
-pub use dynamics::Terms;
+pub use dynamics::{Terms, COULOMB_SPEED};
 pub use field::{Field, Scale};
-pub use params::{ParamError, Params, COULOMB_SPEED, FIELDS as PARAM_FIELDS, FRICTION};
+pub use params::{ParamError, Params, FIELDS as PARAM_FIELDS, FRICTION};
 pub use state::{State, FIELDS as STATE_FIELDS};
 pub use trig::{wrap_pi, Trig};

@@ -41,11 +41,6 @@ pub struct Params {
     pub b2: f64,
 }
 
-/// Speed (m/s) over which the cart's Coulomb friction turns from −c0 to
-/// +c0 (a tanh): smooth for the adaptive solver, and within 1 % of ±c0
-/// above 2.6 cm/s.
-pub const COULOMB_SPEED: f64 = 0.01;
-
 /// Friction rows: the controllers' model leaves them out unless told
 /// (`--believe b0=…`), as a rig's model usually does.
 pub const FRICTION: [&str; 4] = ["b0", "c0", "b1", "b2"];

@@ -74,6 +74,14 @@ pub fn metrics_json(args: &SimulateArgs, scn: &Scenario, done: &Finished) -> Val
     Value::Object(o)
 }
 
+/// `dipc simulate`: runs, reports, and returns why the run stopped early,
+/// if it did (the outputs are still written up to that instant).
+pub fn run(args: &SimulateArgs) -> Result<Option<String>, String> {
+    let (scn, done) = super::simulate::execute(args, false)?;
+    emit(args, &scn, &done)?;
+    Ok(done.failure)
+}
+
 /// Writes --json and prints the table (unless --quiet).
 pub fn emit(args: &SimulateArgs, scn: &Scenario, done: &Finished) -> Result<(), String> {
     let v = metrics_json(args, scn, done);

@@ -13,7 +13,6 @@ use dipc::sim::{json, share};
 use dipc::sim::{Metrics, Options, Run, Sample, Scenario, ScenarioError};
 
 use super::args::SimulateArgs;
-use super::report;
 
 /// Everything a report needs from a finished run.
 pub struct Finished {
@@ -148,14 +147,6 @@ fn flag_message(e: &ScenarioError) -> String {
         }
         other => other.to_string(),
     }
-}
-
-/// Runs, reports, and returns why the run stopped early, if it did (the
-/// outputs are still written up to that instant).
-pub fn run(args: &SimulateArgs) -> Result<Option<String>, String> {
-    let (scn, done) = execute(args, false)?;
-    report::emit(args, &scn, &done)?;
-    Ok(done.failure)
 }
 
 /// Validates the arguments and runs the scenario; `keep_rows` keeps every
