@@ -172,8 +172,8 @@ pub fn grouped(v: f64) -> String {
 }
 
 impl Live {
-    pub fn new(scn: &Scenario) -> Result<Self, String> {
-        let sim = scn.build().map_err(|e| e.to_string())?;
+    pub fn new(scn: &Scenario) -> Result<Self, crate::sim::ScenarioError> {
+        let sim = scn.build()?;
         let mut trace = Trace::with_capacity(TRACE_CAPACITY);
         let mut metrics = Metrics::new(scn.peak_dt);
         let mut recorder = Recorder::new(Rows::Steps);

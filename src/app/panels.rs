@@ -230,15 +230,15 @@ impl Panels {
 
 /// The Parameters panel: the edited scenario, then the ghost's.
 fn parameters(ui: &mut egui::Ui, session: &mut Session) {
-    let invalid = session.invalid_reason().map(str::to_owned);
-    session.edit_scenario(|scn| params_panel::show(ui, scn, invalid.as_deref()));
+    let invalid = session.invalid().cloned();
+    session.edit_scenario(|scn| params_panel::show(ui, scn, invalid.as_ref()));
     if session.scrubbed().is_some() && session.edited() != session.scenario() {
         ui.colored_label(
             ui.visuals().warn_fg_color,
             "Scrubbing: new gains apply with Continue from here (other changes with Reset).",
         );
     }
-    session.edit_ghost(|ghost, edit| params_panel::ghost(ui, ghost, edit, invalid.as_deref()));
+    session.edit_ghost(|ghost, edit| params_panel::ghost(ui, ghost, edit, invalid.as_ref()));
 }
 
 /// The width of a panel's scroll area: the panel's (a fixed scroll bar

@@ -13,17 +13,17 @@ use crate::control::{
 };
 use crate::model::{Field, Scale, FRICTION, PARAM_FIELDS, STATE_FIELDS};
 
-/// Whether the reason `why` a scenario is not simulated is about the
-/// field called `name` (core errors start with the field's name).
-fn about(why: &str, name: &str) -> bool {
-    let why = why.strip_prefix("ghost: ").unwrap_or(why);
-    why.strip_prefix(name)
-        .is_some_and(|rest| rest.starts_with([' ', '`', ',', ':']))
+use super::session::Invalid;
+
+/// Whether the reason a scenario is not simulated is about the field
+/// called `name` (the core names the field it rejects).
+fn about(why: &Invalid, name: &str) -> bool {
+    why.field == Some(name)
 }
 
 /// The reason under the field it is about.
-fn flag(ui: &mut egui::Ui, why: Option<&str>, name: &str) {
-    if let Some(why) = why.filter(|w| about(w, name)) {
+fn flag(ui: &mut egui::Ui, why: Option<&Invalid>, name: &str) {
+    if let Some(why) = why.filter(|w| about(w, name)).map(|w| &w.why) {
         ui.add(
             egui::Label::new(
                 egui::RichText::new(format!("not simulated: {why}"))
@@ -43,7 +43,13 @@ struct Look<'a> {
 
 /// One slider for `v` over the range of `f`; the reason under it if the
 /// scenario is not simulated because of this field. True if it changed.
-fn slider<T>(ui: &mut egui::Ui, why: Option<&str>, v: &mut f64, f: &Field<T>, look: Look) -> bool {
+fn slider<T>(
+    ui: &mut egui::Ui,
+    why: Option<&Invalid>,
+    v: &mut f64,
+    f: &Field<T>,
+    look: Look,
+) -> bool {
     let mut s = egui::Slider::new(v, f.range.0..=f.range.1)
         .text(look.label)
         .clamping(egui::SliderClamping::Never);
@@ -59,7 +65,7 @@ fn slider<T>(ui: &mut egui::Ui, why: Option<&str>, v: &mut f64, f: &Field<T>, lo
 }
 
 /// The slider of table row `f` inside `obj`; true if it changed.
-fn row<T>(ui: &mut egui::Ui, why: Option<&str>, obj: &mut T, f: &Field<T>) -> bool {
+fn row<T>(ui: &mut egui::Ui, why: Option<&Invalid>, obj: &mut T, f: &Field<T>) -> bool {
     let mut v = (f.get)(obj);
     let look = Look {
         label: f.label,
@@ -75,7 +81,7 @@ fn row<T>(ui: &mut egui::Ui, why: Option<&str>, obj: &mut T, f: &Field<T>) -> bo
 /// The sliders of every row of `fields` that `keep` selects.
 fn rows<T>(
     ui: &mut egui::Ui,
-    why: Option<&str>,
+    why: Option<&Invalid>,
     obj: &mut T,
     fields: &[Field<T>],
     keep: impl Fn(&Field<T>) -> bool,
@@ -116,9 +122,9 @@ pub fn ghost(
     ui: &mut egui::Ui,
     ghost: &mut Option<Scenario>,
     live: &Scenario,
-    why: Option<&str>,
+    why: Option<&Invalid>,
 ) -> bool {
-    let why = why.filter(|w| w.starts_with("ghost: "));
+    let why = why.filter(|w| w.ghost);
     let mut changed = false;
     egui::CollapsingHeader::new("Ghost comparison")
         .default_open(false)
@@ -149,7 +155,7 @@ pub fn ghost(
 /// A row labelled `ghost …`.
 fn ghost_row<T>(
     ui: &mut egui::Ui,
-    why: Option<&str>,
+    why: Option<&Invalid>,
     obj: &mut T,
     f: &Field<T>,
     help: &str,
@@ -206,7 +212,7 @@ fn needs_rate(f: &Field<Realism>) -> bool {
 /// A realism knob: a checkbox (on: the row's default; off: cleared) and,
 /// while on, its slider with the reason under it if the scenario is not
 /// simulated because of it. True if either changed.
-fn knob(ui: &mut egui::Ui, why: Option<&str>, r: &mut Realism, f: &Field<Realism>) -> bool {
+fn knob(ui: &mut egui::Ui, why: Option<&Invalid>, r: &mut Realism, f: &Field<Realism>) -> bool {
     let mut on = !(f.get)(r).is_nan();
     let help = if needs_rate(f) {
         format!(
@@ -284,7 +290,7 @@ fn group_heading(ui: &mut egui::Ui, heading: &str, names: &[&str], r: &Realism) 
 }
 
 /// Every realism knob, in its group; returns true if any changed.
-fn knobs(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&str>) -> bool {
+fn knobs(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&Invalid>) -> bool {
     let grouped = |f: &&Field<Realism>| REALISM_GROUPS.iter().any(|(_, g)| g.contains(&f.name));
     let others: Vec<&str> = REALISM_FIELDS
         .iter()
@@ -318,7 +324,7 @@ fn knobs(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&str>) -> bool {
 const MASS_FACTOR: Field<f64> = crate::field!(f64, "believe", "believed m ×", "", (0.2, 5.0), Log, 1.0, "believed mass / plant mass", |v| *v);
 
 /// Model mismatch as factors on the masses; returns true if changed.
-fn mismatch(ui: &mut egui::Ui, r: &mut Realism, why: Option<&str>) -> bool {
+fn mismatch(ui: &mut egui::Ui, r: &mut Realism, why: Option<&Invalid>) -> bool {
     ui.add_space(4.0);
     ui.strong("Controller's model");
     let mut changed = false;
@@ -355,7 +361,7 @@ fn mismatch(ui: &mut egui::Ui, r: &mut Realism, why: Option<&str>) -> bool {
 const REALISM_SLIDER_WIDTH: f32 = 80.0;
 
 /// Every realism knob and model mismatch; returns true if changed.
-fn realism(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&str>) -> bool {
+fn realism(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&Invalid>) -> bool {
     let mut changed = false;
     egui::CollapsingHeader::new("Realism")
         .default_open(false)
@@ -385,7 +391,7 @@ fn printed_target(ui: &mut egui::Ui, g: &mut Gains) -> bool {
 }
 
 /// A group's sliders.
-fn group_rows(ui: &mut egui::Ui, why: Option<&str>, g: &mut Gains, group: &GainGroup) -> bool {
+fn group_rows(ui: &mut egui::Ui, why: Option<&Invalid>, g: &mut Gains, group: &GainGroup) -> bool {
     let mut changed = false;
     for name in group.names {
         changed |= row(ui, why, g, gain(name));
@@ -395,7 +401,7 @@ fn group_rows(ui: &mut egui::Ui, why: Option<&str>, g: &mut Gains, group: &GainG
 
 /// The method's own gains, as its spec groups them: the first group open,
 /// the others folded inside it. Returns true if changed.
-fn method_gains(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&str>) -> bool {
+fn method_gains(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&Invalid>) -> bool {
     let spec = scn.method.spec();
     let Some((first, rest)) = spec.gains.split_first() else {
         return false;
@@ -419,9 +425,12 @@ fn method_gains(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&str>) -> boo
 }
 
 /// The plant's parameters; returns true if changed.
-fn plant(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&str>) -> bool {
+fn plant(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&Invalid>) -> bool {
     let mut changed = false;
-    if let Some(w) = why.filter(|w| w.starts_with("the mass matrix")) {
+    if let Some(w) = why
+        .filter(|w| w.field.is_none() && w.why.starts_with("the mass matrix"))
+        .map(|w| &w.why)
+    {
         ui.colored_label(ui.visuals().error_fg_color, format!("not simulated: {w}"));
     }
     egui::CollapsingHeader::new("Plant")
@@ -455,12 +464,15 @@ fn is_lqr_weight(f: &Field<Gains>) -> bool {
 }
 
 /// The LQR weights and the initial state; returns true if changed.
-fn lqr_and_start(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&str>) -> bool {
+fn lqr_and_start(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&Invalid>) -> bool {
     let mut changed = false;
     egui::CollapsingHeader::new("LQR weights")
         .default_open(false)
         .show(ui, |ui| {
-            if let Some(w) = why.filter(|w| w.starts_with("LQR")) {
+            if let Some(w) = why
+                .filter(|w| w.field.is_none() && w.why.starts_with("LQR"))
+                .map(|w| &w.why)
+            {
                 ui.colored_label(ui.visuals().error_fg_color, format!("not simulated: {w}"));
             }
             changed |= rows(ui, why, &mut scn.gains, &GAIN_FIELDS, is_lqr_weight);
@@ -475,9 +487,9 @@ fn lqr_and_start(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&str>) -> bo
 
 /// Shows the panel, with `why` (the reason the edited scenario is not
 /// simulated) at the field it is about; returns true if `scn` changed.
-pub fn show(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&str>) -> bool {
+pub fn show(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&Invalid>) -> bool {
     let mut changed = false;
-    let why = why.filter(|w| !w.starts_with("ghost: "));
+    let why = why.filter(|w| !w.ghost);
     ui.horizontal_wrapped(|ui| {
         for p in Preset::ALL {
             if ui.button(p.label()).clicked() {
@@ -494,7 +506,10 @@ pub fn show(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&str>) -> bool {
     changed |= lqr_and_start(ui, scn, why);
     // Also at the end (nothing above moves), for reasons without a field.
     if let Some(w) = why {
-        ui.colored_label(ui.visuals().error_fg_color, format!("Not simulated: {w}"));
+        ui.colored_label(
+            ui.visuals().error_fg_color,
+            format!("Not simulated: {}", w.why),
+        );
     }
     changed
 }
@@ -505,14 +520,29 @@ mod tests {
 
     #[test]
     fn reasons_are_matched_to_their_field_by_name() {
-        assert!(about("k3 must be positive, got 0", "k3"));
-        assert!(about("ghost: m2 must be positive, got 0", "m2"));
-        assert!(about(
-            "u1_max must be a positive finite number, got 0",
-            "u1_max"
-        ));
-        assert!(!about("k3 must be positive, got 0", "k"));
-        assert!(!about("believed model: m2 must be positive", "m2"));
+        // Each invalid scenario's reason goes under the control of the
+        // field the core names, and under no other.
+        let invalid = |name: &str, v: f64| {
+            let mut scn = Scenario::default();
+            scn.set(name, v).unwrap();
+            Invalid {
+                why: String::new(),
+                field: scn.validate().unwrap_err().field(),
+                ghost: false,
+            }
+        };
+        assert!(about(&invalid("k3", 0.0), "k3"));
+        assert!(!about(&invalid("k3", 0.0), "k"));
+        assert!(about(&invalid("m2", 0.0), "m2"));
+        assert!(about(&invalid("u1_max", 0.0), "u1_max"));
+        let mut scn = Scenario::default();
+        scn.realism.believe[2] = Belief::Scale(-1.0);
+        let believed = Invalid {
+            why: String::new(),
+            field: scn.validate().unwrap_err().field(),
+            ghost: false,
+        };
+        assert!(!about(&believed, "m2"), "the mismatch is to blame");
     }
 
     #[test]

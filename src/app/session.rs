@@ -17,6 +17,33 @@ use super::scenario::Scenario;
 use super::{caption, pace, share};
 use crate::model::kinematics::Body;
 
+/// Why the edited scenario is not simulated: the core's reason, the field
+/// it names (the control it is shown under) and whether it is the ghost's.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Invalid {
+    /// The reason, as shown (`ghost: …` for the ghost's).
+    pub why: String,
+    /// The field to blame, by its table name ([`crate::sim::ScenarioError::field`]).
+    pub field: Option<&'static str>,
+    /// The ghost's scenario, not the edited one.
+    pub ghost: bool,
+}
+
+impl Invalid {
+    fn of(e: &crate::sim::ScenarioError, ghost: bool) -> Self {
+        let why = if ghost {
+            format!("ghost: {e}")
+        } else {
+            e.to_string()
+        };
+        Self {
+            why,
+            field: e.field(),
+            ghost,
+        }
+    }
+}
+
 /// The run being watched and everything that steers it.
 pub struct Session {
     /// What the sliders show (may be invalid).
@@ -25,7 +52,7 @@ pub struct Session {
     /// did to the pendulum so far in its perturbations.
     running: Scenario,
     /// Why `edit` is not simulated, if it is invalid.
-    invalid: Option<String>,
+    invalid: Option<Invalid>,
     live: Live,
     playing: bool,
     speed: f64,
@@ -63,7 +90,7 @@ impl Session {
             edit: scn.clone(),
             running: scn.clone(),
             invalid: None,
-            live: Live::new(&scn)?,
+            live: Live::new(&scn).map_err(|e| e.to_string())?,
             playing: true,
             speed: shared.speed,
             pace: pace::Pace::default(),
@@ -155,7 +182,12 @@ impl Session {
 
     /// Why the edited scenario is not simulated, if it is invalid.
     pub fn invalid_reason(&self) -> Option<&str> {
-        self.invalid.as_deref()
+        self.invalid.as_ref().map(|i| i.why.as_str())
+    }
+
+    /// Why the edited scenario is not simulated, and which field is to blame.
+    pub fn invalid(&self) -> Option<&Invalid> {
+        self.invalid.as_ref()
     }
 
     /// The ghost run, if one is on.
@@ -286,7 +318,7 @@ impl Session {
                 super::web::publish_link(&self.link());
             }
             Err(e) => {
-                self.invalid = Some(e);
+                self.invalid = Some(Invalid::of(&e, false));
                 self.playing = false;
             }
         }
@@ -299,7 +331,7 @@ impl Session {
             match Live::new(&scn) {
                 Ok(l) => Some(l),
                 Err(e) => {
-                    self.invalid = Some(format!("ghost: {e}"));
+                    self.invalid = Some(Invalid::of(&e, true));
                     self.playing = false;
                     None
                 }
@@ -334,7 +366,13 @@ impl Session {
                 self.sync_perturbations();
                 self.playing = true;
             }
-            Err(e) => self.invalid = Some(e),
+            Err(why) => {
+                self.invalid = Some(Invalid {
+                    why,
+                    field: None,
+                    ghost: false,
+                })
+            }
         }
     }
 

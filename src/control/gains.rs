@@ -167,6 +167,22 @@ pub enum GainError {
     KvMargin(f64),
 }
 
+impl GainError {
+    /// The gain the error is about (a row of [`FIELDS`]; `e2_target` for
+    /// E2T); `None` for an unknown name.
+    pub fn field(&self) -> Option<&'static str> {
+        match self {
+            GainError::NotFinite { field, .. } | GainError::NotPositive { field, .. } => {
+                Some(field)
+            }
+            GainError::AlphaRange(_) => Some("alpha"),
+            GainError::Target(_) => Some("e2_target"),
+            GainError::KvMargin(_) => Some("kv_margin"),
+            GainError::Unknown(_) => None,
+        }
+    }
+}
+
 impl Gains {
     /// Names accepted by [`Gains::set`] (and the CLI's `--gain NAME=VALUE`).
     pub const NAMES: [&'static str; FIELDS.len()] = field::names(&FIELDS);

@@ -291,6 +291,16 @@ pub enum RealismError {
     NeedsRate(&'static str),
 }
 
+impl RealismError {
+    /// The knob the error is about (a row of [`FIELDS`]).
+    pub fn field(&self) -> &'static str {
+        match self {
+            RealismError::NotPositive { field, .. } | RealismError::NeedsRate(field) => field,
+            RealismError::Noise(_) => "noise",
+        }
+    }
+}
+
 /// Rows that only act on a sampled controller.
 const SAMPLED_ONLY: [&str; 5] = [
     "delay",

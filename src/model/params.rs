@@ -99,6 +99,20 @@ pub enum ParamError {
     NotPositiveDefinite(f64),
 }
 
+impl ParamError {
+    /// The parameter the error is about (a row of [`FIELDS`]); `None` for
+    /// an unknown name or the mass matrix as a whole.
+    pub fn field(&self) -> Option<&'static str> {
+        match self {
+            ParamError::NotFinite { field, .. }
+            | ParamError::NotPositive { field, .. }
+            | ParamError::Negative { field, .. } => Some(field),
+            ParamError::ComOutsideLink { d, .. } => Some(d),
+            ParamError::Unknown(_) | ParamError::NotPositiveDefinite(_) => None,
+        }
+    }
+}
+
 /// Every parameter: key, label, unit, slider range, scale, default, help.
 /// The defaults are the paper's Section VI set (from Rubi et al.).
 #[rustfmt::skip]

@@ -166,6 +166,30 @@ pub enum ScenarioError {
     Perturbation(String),
 }
 
+impl ScenarioError {
+    /// The field the error is about, by its table name (`m1`, `k3`,
+    /// `u1_max`, `th2_0`, `t_end`, …); `perturbations` for a perturbation,
+    /// `solver` for the solver's options, `believe` for the believed
+    /// model; `None` where no one field is to
+    /// blame (an unknown name, the mass matrix, the LQR's design). The app
+    /// puts a reason under the control it is about by this, not by its text.
+    pub fn field(&self) -> Option<&'static str> {
+        match self {
+            ScenarioError::Unknown(_) | ScenarioError::Method(_) => None,
+            ScenarioError::Params(p) => p.field(),
+            // The mismatch, not the plant's row, makes the believed model bad.
+            ScenarioError::Believed(_) => Some("believe"),
+            ScenarioError::Gains(g) => g.field(),
+            ScenarioError::Realism(r) => Some(r.field()),
+            ScenarioError::Initial { field, .. }
+            | ScenarioError::Input { field, .. }
+            | ScenarioError::NotPositive { field, .. } => Some(field),
+            ScenarioError::Solver(_) => Some("solver"),
+            ScenarioError::Perturbation(_) => Some("perturbations"),
+        }
+    }
+}
+
 impl Default for Scenario {
     fn default() -> Self {
         Preset::Paper.scenario()
@@ -305,9 +329,16 @@ mod tests {
         for (name, v, msg) in cases {
             let mut s = Scenario::default();
             s.set(name, v).unwrap();
-            let e = s.build().err().unwrap().to_string();
-            assert!(e.starts_with(msg), "{name}={v}: {e}");
+            let e = s.build().err().unwrap();
+            assert_eq!(e.field(), Some(name), "{e}");
+            assert!(e.to_string().starts_with(msg), "{name}={v}: {e}");
         }
+        let mut s = Scenario::default();
+        s.set("delay", 1e-3).unwrap();
+        assert_eq!(s.validate().unwrap_err().field(), Some("delay"));
+        s = Scenario::default();
+        s.params.d1 = 0.5;
+        assert_eq!(s.validate().unwrap_err().field(), Some("d1"));
         let mut s = Scenario {
             t_end: 0.0,
             ..Scenario::default()
