@@ -2,7 +2,7 @@
 eq. (34), RK4 at dt = 1e-4: the wall time of 50 000 steps (one mj_step call
 with nstep, so no Python runs per step). The reference `dipc bench
 --controller none --t-end 5 --rtol 1e-13 --atol 1e-13 --solver dop853` is
-compared with in README's Performance table; `.ci/bench` installs MuJoCo
+compared with in docs/performance.md's table; `.ci/bench` installs MuJoCo
 from PyPI into target/mujoco-venv and runs this beside it.
 
 Same masses, lengths and inertias as the paper (Params::paper); the links'
