@@ -9,7 +9,7 @@ use dipc::control::{EnergyTarget, Gains, Strategy, GAIN_FIELDS};
 use dipc::model::{Field, Params, State, PARAM_FIELDS};
 use dipc::sim::robustness::{self, Criterion};
 use dipc::sim::tune::Objective;
-use dipc::sim::{Method, Options, Perturbation, Preset};
+use dipc::sim::{Method, Options, Perturbation, Preset, Scenario};
 
 /// `name — help (unit)` for every row of a table, one per line.
 fn table_help<T>(title: &str, fields: &[Field<T>]) -> String {
@@ -36,7 +36,7 @@ pub fn parse() -> Result<Cli, clap::Error> {
         table_help("Gains (--gain NAME=VALUE)", &GAIN_FIELDS)
     );
     let mut cmd = Cli::command();
-    for sub in ["simulate", "plot", "basin"] {
+    for sub in ["simulate", "plot", "basin", "sweep", "robustness", "tune"] {
         cmd = cmd.mut_subcommand(sub, |c| c.after_long_help(names.clone()));
     }
     let mut matches = cmd.try_get_matches()?;
@@ -182,13 +182,8 @@ pub struct SimulateArgs {
     /// Give up after this many solver steps (exit 3), e.g. for very stiff gains.
     #[arg(long)]
     pub max_steps: Option<u64>,
-    /// Override a physical parameter, e.g. --param m2=0.12 (repeatable).
-    #[arg(long = "param", value_parser = parse_param)]
-    pub params: Vec<(String, f64)>,
-    /// Override gains, e.g. --gain k1=2,alpha=0.15 (repeatable; every name
-    /// is listed at the end of --help).
-    #[arg(long = "gain", value_parser = parse_gains)]
-    pub gains: Vec<Vec<(String, f64)>>,
+    #[command(flatten)]
+    pub plant: PlantArgs,
     /// E2T: `computed` (m2·g·(l1 + d2), default), `printed` (0.615087 J) or
     /// a value in J; overrides the preset's.
     #[arg(long, value_parser = parse_target)]
@@ -310,6 +305,8 @@ pub struct SweepArgs {
     pub csv: PathBuf,
     #[command(flatten)]
     pub perturb: PerturbArgs,
+    #[command(flatten)]
+    pub plant: PlantArgs,
 }
 
 #[derive(clap::Args)]
@@ -332,12 +329,8 @@ pub struct BasinArgs {
     /// Worker threads (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
-    /// Gains, NAME=VALUE[,NAME=VALUE...] (as `simulate --gain`).
-    #[arg(long = "gain", value_parser = parse_gains)]
-    pub gains: Vec<Vec<(String, f64)>>,
-    /// A plant parameter, NAME=VALUE (as `simulate --param`); repeatable.
-    #[arg(long = "param", value_parser = parse_param)]
-    pub params: Vec<(String, f64)>,
+    #[command(flatten)]
+    pub plant: PlantArgs,
     /// Where to write one row per start.
     #[arg(long)]
     pub csv: Option<PathBuf>,
@@ -376,6 +369,8 @@ pub struct RobustnessArgs {
     pub json: Option<PathBuf>,
     #[command(flatten)]
     pub perturb: PerturbArgs,
+    #[command(flatten)]
+    pub plant: PlantArgs,
 }
 
 #[derive(clap::Args)]
@@ -447,6 +442,37 @@ impl SolverArgs {
             method: self.method,
             ..Options::default()
         }
+    }
+}
+
+/// `--param`, `--gain`: the plant and the gains over the preset's, the same
+/// on every verb that runs scenarios.
+#[derive(Clone, clap::Args)]
+pub struct PlantArgs {
+    /// Override a physical parameter, e.g. --param m2=0.12 (repeatable).
+    #[arg(long = "param", value_parser = parse_param)]
+    pub params: Vec<(String, f64)>,
+    /// Override gains, e.g. --gain k1=2,alpha=0.15 (repeatable; every name
+    /// is listed at the end of --help).
+    #[arg(long = "gain", value_parser = parse_gains)]
+    pub gains: Vec<Vec<(String, f64)>>,
+}
+
+impl PlantArgs {
+    /// Sets the parameters, then the gains, on `scn`.
+    pub fn apply(&self, scn: &mut Scenario) -> Result<(), String> {
+        for (name, value) in &self.params {
+            scn.params.set(name, *value).map_err(|e| e.to_string())?;
+        }
+        self.apply_gains(scn)
+    }
+
+    /// Sets the gains only (over a scenario file's own).
+    pub fn apply_gains(&self, scn: &mut Scenario) -> Result<(), String> {
+        for (name, value) in self.gains.iter().flatten() {
+            scn.gains.set(name, *value).map_err(|e| e.to_string())?;
+        }
+        Ok(())
     }
 }
 

@@ -49,12 +49,7 @@ pub fn run(args: &BasinArgs) -> Result<(), String> {
         perturbations: args.perturb.list(),
         ..args.preset.scenario()
     };
-    for (name, value) in args.gains.iter().flatten() {
-        base.gains.set(name, *value).map_err(|e| e.to_string())?;
-    }
-    for (name, value) in &args.params {
-        base.params.set(name, *value).map_err(|e| e.to_string())?;
-    }
+    args.plant.apply(&mut base)?;
     base.validate().map_err(|e| e.to_string())?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.threads.unwrap_or(0))

@@ -24,11 +24,12 @@ pub fn run(args: &RobustnessArgs) -> Result<(), String> {
     if args.runs == 0 {
         return Err("--runs must be at least 1".into());
     }
-    let base = Scenario {
+    let mut base = Scenario {
         method: args.controller,
         perturbations: args.perturb.list(),
         ..args.preset.scenario()
     };
+    args.plant.apply(&mut base)?;
     base.validate().map_err(|e| e.to_string())?;
     let mut card = Card::new(base, args.seed);
     card.runs = args.runs;

@@ -35,12 +35,7 @@ pub fn scenario_from(args: &SimulateArgs) -> Result<Scenario, String> {
     }
     let mut scn = args.preset.scenario();
     scn.method = args.controller;
-    for (name, value) in &args.params {
-        scn.params.set(name, *value).map_err(|e| e.to_string())?;
-    }
-    for (name, value) in args.gains.iter().flatten() {
-        scn.gains.set(name, *value).map_err(|e| e.to_string())?;
-    }
+    args.plant.apply(&mut scn)?;
     if let Some(t) = args.e2t {
         scn.gains.e2_target = t;
     }
@@ -110,9 +105,7 @@ fn from_file(path: &Path, args: &SimulateArgs) -> Result<Scenario, String> {
         }
         _ => json::read_scenario(&text).map_err(fail)?,
     };
-    for (name, value) in args.gains.iter().flatten() {
-        scn.gains.set(name, *value).map_err(|e| e.to_string())?;
-    }
+    args.plant.apply_gains(&mut scn)?;
     if let Some(dt) = args.csv_dt.filter(|dt| !(dt.is_finite() && *dt > 0.0)) {
         return Err(format!("--csv-dt must be positive, got {dt}"));
     }

@@ -34,12 +34,14 @@ pub fn run(args: &SweepArgs) -> Result<(), String> {
     if !(args.t_end.is_finite() && args.t_end > 0.0) {
         return Err(format!("--t-end must be positive, got {}", args.t_end));
     }
-    let base = dipc::sim::Scenario {
+    let mut base = dipc::sim::Scenario {
         method: args.controller,
         t_end: args.t_end,
         perturbations: args.perturb.list(),
         ..args.preset.scenario()
     };
+    args.plant.apply(&mut base)?;
+    base.validate().map_err(|e| e.to_string())?;
     let threads = args.threads.unwrap_or(0);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)

@@ -68,7 +68,7 @@ pub fn run(args: &TuneArgs) -> Result<(), String> {
     let gains = gains_arg(&names, &tuned.best.gains);
     // The re-run: the same flags plus the tuned gains, through simulate.
     let mut again = args.simulate.clone();
-    again.gains.push(
+    again.plant.gains.push(
         names
             .iter()
             .map(|n| ((*n).to_owned(), tuned.best.gains.get(n).unwrap_or(f64::NAN)))
