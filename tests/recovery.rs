@@ -9,7 +9,7 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 #[cfg(target_arch = "wasm32")]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
-use dipc::control::{Gains, Mode, ModeId, SwingUp, ENERGY_CAP};
+use dipc::control::{Gains, Law, Mode, ModeId, SwingUp, ENERGY_CAP};
 use dipc::model::{energy, Params, State};
 use dipc::sim::basin::StartBox;
 use dipc::sim::run::{run, Rows};
@@ -125,6 +125,7 @@ fn a_removal_manoeuvre_never_adds_energy() {
 #[allow(clippy::approx_constant)]
 #[test]
 fn the_issues_cli_starts_now_stabilise_without_kilonewtons_in_the_raise() {
+    let mut raised_samples = 0;
     for init in [
         [0.0, 0.0, 1.5708, 0.0, 0.0, 15.0],
         [0.0, 0.0, 1.5708, 0.0, 0.0, 30.0],
@@ -141,7 +142,34 @@ fn the_issues_cli_starts_now_stabilise_without_kilonewtons_in_the_raise() {
             "{init:?}: max E2 {}",
             r.metrics.max_e2
         );
+        // The peaks the name promises (issue 23): the raise (link 1 turned
+        // to the upright by computed torque, the cart driven home) stays
+        // far below a kilonewton, and every other mode of the recovery
+        // (stop, removal, brake, catch) below one: the run's peaks as the
+        // metrics report them too.
+        let peak = |f: &dyn Fn(&Sample) -> bool| {
+            r.samples
+                .iter()
+                .filter(|s| f(s))
+                .map(|s| s.u[0].abs().max(s.u[1].abs()))
+                .fold(0.0, f64::max)
+        };
+        raised_samples += r.samples.iter().filter(|s| s.law == Law::Raise).count();
+        let raise_peak = peak(&|s| s.law == Law::Raise);
+        // As in the spinning-link test below: a raise begun only once link
+        // 2's energy is removed needs tens of newtons at most.
+        assert!(raise_peak < 100.0, "{init:?}: raise peak {raise_peak}");
+        let all_peak = peak(&|_| true);
+        assert!(all_peak < 1000.0, "{init:?}: peak {all_peak}");
+        assert!(
+            r.metrics.max_abs_u1 < 1000.0 && r.metrics.max_abs_u2 < 1000.0,
+            "{init:?}: metrics' peaks {} N, {} N·m",
+            r.metrics.max_abs_u1,
+            r.metrics.max_abs_u2
+        );
     }
+    // The third start (link 1 at 1 rad, 0.57 rad from the upright) raises.
+    assert!(raised_samples > 10, "{raised_samples} raise samples");
 }
 
 /// Long runs: native only (a browser test may not block the page for 20 s).

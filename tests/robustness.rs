@@ -314,3 +314,68 @@ fn scores_and_the_worst_job_follow_from_the_results() {
         .collect();
     assert!(worst(&all_ok).is_none());
 }
+
+/// Issue 23: strict isolation. Every field of a job's scenario other than
+/// its criterion's own knob equals the base's (the horizon is the card's):
+/// a criterion that also set another knob, or dropped one of the base's,
+/// fails here. The base has knobs of its own on (limits, a rail, encoders'
+/// filter) that no criterion may touch.
+#[test]
+fn a_job_differs_from_the_base_only_in_its_criterions_own_fields() {
+    let mut base = Preset::Paper.scenario();
+    base.realism.u1_max = Some(300.0);
+    base.realism.u2_max = Some(50.0);
+    base.realism.rail_half = Some(2.0);
+    base.realism.seed = 9;
+    let mut c = card([0.3, 2e-3, 4.0, 5e-3, 1e-3, 0.5], 3, 10.0);
+    c.base = base.clone();
+    let jobs = c.jobs();
+    assert_eq!(jobs.len(), 6 * 3);
+    for j in &jobs {
+        assert_eq!(j.scenario.t_end, c.t_end);
+        let mut s = j.scenario.clone();
+        s.t_end = base.t_end;
+        // Put the criterion's own fields back to the base's.
+        let own: &[&str] = match j.criterion {
+            Criterion::Model => {
+                s.realism.believe = base.realism.believe;
+                &["believe"]
+            }
+            Criterion::Noise => {
+                s.realism.noise = base.realism.noise;
+                &["noise"]
+            }
+            Criterion::TorqueNoise => {
+                s.realism.u1_noise = base.realism.u1_noise;
+                s.realism.u2_noise = base.realism.u2_noise;
+                s.realism.seed = base.realism.seed;
+                &["u1_noise", "u2_noise", "seed"]
+            }
+            Criterion::TorqueResponse => {
+                s.realism.control_rate = base.realism.control_rate;
+                s.realism.actuator_lag = base.realism.actuator_lag;
+                &["control_rate", "actuator_lag"]
+            }
+            Criterion::Delay => {
+                s.realism.control_rate = base.realism.control_rate;
+                s.realism.delay = base.realism.delay;
+                &["control_rate", "delay"]
+            }
+            Criterion::Perturbation => {
+                s.perturbations.clone_from(&base.perturbations);
+                &["perturbations"]
+            }
+        };
+        assert_eq!(
+            s, base,
+            "{:?} (run {}) changed more than {own:?}",
+            j.criterion, j.run
+        );
+        // And it did change its own knob.
+        if j.criterion == Criterion::Perturbation {
+            assert_ne!(j.scenario.perturbations, base.perturbations);
+        } else {
+            assert_ne!(j.scenario.realism, base.realism, "{:?}", j.criterion);
+        }
+    }
+}

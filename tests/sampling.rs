@@ -251,3 +251,94 @@ fn delays_lags_and_encoders_need_a_control_rate_and_say_so() {
         s.validate().unwrap();
     }
 }
+
+/// The paper's scenario sampled so that k3·T = `k3t`, run for 10 s.
+fn at_k3t(k3t: f64) -> (Metrics, bool) {
+    let base = Preset::Paper.scenario();
+    let mut s = sampled(base.gains.k3 / k3t);
+    s.t_end = 10.0;
+    let (_, m, ran) = run_rows(&s, Rows::Steps);
+    (m, ran)
+}
+
+/// Issue 23: the limit itself. θ̇1 ← (1 − k3·T)·θ̇1 per sample is an
+/// oscillating but shrinking map at k3·T = 1.9 (|1 − 1.9| = 0.9) and a
+/// growing one at 2.1 (|1 − 2.1| = 1.1): with the paper's k3 = 1000 1/s,
+/// 526 Hz swings up and 476 Hz does not (docs/design.md §7).
+#[test]
+fn the_brake_holds_at_k3_t_1_9_and_fails_at_2_1() {
+    let (below, ran) = at_k3t(1.9);
+    assert!(ran && below.stabilised(), "k3·T = 1.9 did not swing up");
+    let (above, ran) = at_k3t(2.1);
+    assert!(!(ran && above.stabilised()), "k3·T = 2.1 swung up anyway");
+}
+
+/// Issue 23: a delay through [`Scenario::build`] and the simulation, not a
+/// test rig: inputs that depend on time only (the `constant` open loop,
+/// from rest hanging down) reach the plant `delay` later, and until then
+/// the actuators are at rest, so the plant stays where it is. The delayed
+/// run is the undelayed one shifted by the delay (within the solver's
+/// tolerance: the runs take different steps).
+#[test]
+fn a_delayed_simulation_is_the_undelayed_one_shifted_in_time() {
+    let mut now = Preset::Hanging.scenario();
+    now.method = dipc::control::Strategy::CONSTANT;
+    now.inputs = [3.0, 0.4];
+    now.t_end = 2.0;
+    now.realism.control_rate = Some(1000.0);
+    // 5.3 samples: each command takes effect between two samples.
+    let delay = 0.0053;
+    let mut late = now.clone();
+    late.realism.delay = Some(delay);
+    let dt = 1e-4;
+    let shift = 53;
+    let (a, _, ok_a) = run_rows(&now, Rows::Grid(dt));
+    let (b, _, ok_b) = run_rows(&late, Rows::Grid(dt));
+    assert!(ok_a && ok_b);
+    // The state on the grid: the first row at each grid instant.
+    let on_grid = |rows: &[Sample]| {
+        let mut g: Vec<Option<State>> = vec![None; (now.t_end / dt).round() as usize + 1];
+        for r in rows {
+            let k = (r.t / dt).round() as usize;
+            if (r.t - k as f64 * dt).abs() < 1e-9 && g[k].is_none() {
+                g[k] = Some(r.state);
+            }
+        }
+        g
+    };
+    let (ga, gb) = (on_grid(&a), on_grid(&b));
+    let rest = State::hanging().to_array();
+    for s in gb.iter().take(shift + 1) {
+        let s = s.unwrap().to_array();
+        for (v, r) in s.iter().zip(rest) {
+            assert!(
+                (v - r).abs() < 1e-12,
+                "moved before the first command: {s:?}"
+            );
+        }
+    }
+    // The inputs did move the plant (a shift of nothing would pass).
+    let end = ga[ga.len() - 1 - shift].unwrap().to_array();
+    assert!(end[0].abs() > 0.1, "the cart barely moved: {end:?}");
+    let mut compared = 0;
+    for k in 0..ga.len() - shift {
+        let (x, y) = (ga[k].unwrap().to_array(), gb[k + shift].unwrap().to_array());
+        for (i, (p, q)) in x.iter().zip(y).enumerate() {
+            assert!(
+                (p - q).abs() < 1e-6 * (1.0 + p.abs()),
+                "t = {}: component {i} undelayed {p}, delayed {q}",
+                k as f64 * dt
+            );
+        }
+        compared += 1;
+    }
+    assert!(compared > 19_000);
+    // The delayed run's inputs: zero before the delay, the constant after.
+    for r in &b {
+        if r.t < delay - 1e-9 {
+            assert_eq!(r.u, [0.0, 0.0], "t = {}", r.t);
+        } else if r.t > delay + 1e-9 {
+            assert_eq!(r.u, now.inputs, "t = {}", r.t);
+        }
+    }
+}

@@ -155,3 +155,112 @@ fn bad_messages_are_answered_with_a_reason() {
     };
     assert!(why.contains("max_x"), "{why}");
 }
+
+/// Issue 23: on a non-square grid (3 × 5) every cell's result is the run of
+/// that cell's own (x, y) — built here by hand from the axes, not through
+/// `cell_scenario` — both through a worker's bytes (requests of a few cells
+/// answered out of order, each reply in its request's order) and in place
+/// (`sweep::cell`, as `dipc sweep` runs it).
+#[test]
+fn each_cell_of_a_non_square_grid_is_the_run_of_its_own_x_and_y() {
+    let base = Scenario {
+        t_end: 1.5,
+        ..Preset::Paper.scenario()
+    };
+    let (x, y) = (
+        Axis::parse("x0=-0.2:0.2:3").unwrap(),
+        Axis::parse("xdot0=-0.1:0.3:5").unwrap(),
+    );
+    let (nx, ny) = (3, 5);
+    let total = nx * ny;
+    // Cell k is (k % nx, k / nx): x runs fastest, as the app and the CLI lay
+    // the grid out.
+    let by_hand = |i: usize, j: usize| {
+        // FROM + (TO − FROM)·i/(N − 1), in Axis::value's order of operations.
+        let xv = -0.2 + (0.2 - -0.2) * i as f64 / 2.0;
+        let yv = -0.1 + (0.3 - -0.1) * j as f64 / 4.0;
+        let mut s = base.clone();
+        s.set("x0", xv).unwrap();
+        s.set("xdot0", yv).unwrap();
+        (xv, yv, s)
+    };
+    let expected: Vec<_> = (0..total)
+        .map(|k| {
+            let (xv, yv, s) = by_hand(k % nx, k / nx);
+            (xv, yv, outcome(&s))
+        })
+        .collect();
+    // A mix-up must show: no two cells ran alike.
+    for a in 0..total {
+        for b in a + 1..total {
+            assert_ne!(
+                bits(&expected[a].2),
+                bits(&expected[b].2),
+                "cells {a} and {b} ran alike"
+            );
+        }
+    }
+    for k in 0..total {
+        let (i, j) = (k % nx, k / nx);
+        let s = cell_scenario(&base, &x, i, &y, j);
+        let (xv, yv, _) = by_hand(i, j);
+        assert!((s.get("x0").unwrap() - xv).abs() < 1e-12, "cell ({i}, {j})");
+        assert!(
+            (s.get("xdot0").unwrap() - yv).abs() < 1e-12,
+            "cell ({i}, {j})"
+        );
+    }
+
+    // Through a worker: four cells per request, the replies booked by id
+    // as they come back, last request first.
+    let chunks: Vec<(u64, usize, usize)> = (0..total)
+        .step_by(4)
+        .enumerate()
+        .map(|(n, first)| (100 + n as u64, first, 4.min(total - first)))
+        .collect();
+    let mut got: Vec<Option<dipc::sim::sweep::Outcome>> = vec![None; total];
+    for &(id, first, count) in chunks.iter().rev() {
+        let scenarios = (first..first + count)
+            .map(|k| cell_scenario(&base, &x, k % nx, &y, k / nx))
+            .collect();
+        let (back, reply) =
+            decode::<Result<Reply, String>>(&answer(&encode(id, &Request::Outcomes(scenarios))))
+                .unwrap();
+        let Reply::Outcomes(o) = reply.unwrap() else {
+            panic!("another reply")
+        };
+        let &(_, first, count) = chunks.iter().find(|c| c.0 == back).unwrap();
+        assert_eq!(o.len(), count);
+        for (n, o) in o.into_iter().enumerate() {
+            got[first + n] = Some(o);
+        }
+    }
+    for (k, (g, e)) in got.iter().zip(&expected).enumerate() {
+        assert_eq!(
+            bits(g.as_ref().unwrap()),
+            bits(&e.2),
+            "worker, cell ({}, {})",
+            k % nx,
+            k / nx
+        );
+    }
+
+    // In place.
+    for (k, (xv, yv, o)) in expected.iter().enumerate() {
+        let (i, j) = (k % nx, k / nx);
+        let c = dipc::sim::sweep::cell(&base, &x, i, &y, j);
+        assert!(
+            (c.x - xv).abs() < 1e-12 && (c.y - yv).abs() < 1e-12,
+            "cell ({i}, {j})"
+        );
+        assert_eq!(
+            bits(&c.metrics),
+            bits(&o.metrics),
+            "in place, cell ({i}, {j})"
+        );
+        assert_eq!(
+            (c.n_maneuvers, c.t_energy, &c.error),
+            (o.n_maneuvers, o.t_energy, &o.error)
+        );
+    }
+}
