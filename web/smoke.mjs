@@ -28,6 +28,12 @@ const failures = [];
 let passed = 0;
 const check = (ok, what) => { if (ok) { passed++; console.log(`ok   ${what}`); } else { failures.push(what); console.log(`FAIL ${what}`); } };
 
+// The page as served: no template left unfilled (a `trunk serve` with its
+// live-reload script once left `{{__trunk_address__}}` in dist/index.html).
+const html = fs.readFileSync(path.join(process.argv[2] ?? 'dist', 'index.html'), 'utf8');
+const unfilled = html.match(/\{\{[^}]*\}\}/g) ?? [];
+check(unfilled.length === 0, `index.html has no unfilled template${unfilled.length ? ': ' + unfilled.join(', ') : ''}`);
+
 const near = (png, i, c) => Math.abs(png.data[i] - c[0]) + Math.abs(png.data[i + 1] - c[1]) + Math.abs(png.data[i + 2] - c[2]) < 12;
 /// Pixels of any of `rgbs` inside `rect` ([x, y, w, h]; whole image if absent), and their bounding box.
 function find(png, rgbs, rect) {
