@@ -378,7 +378,11 @@ fn realism(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&Invalid>) -> bool
 fn printed_target(ui: &mut egui::Ui, g: &mut Gains) -> bool {
     let printed = matches!(g.e2_target, EnergyTarget::Printed);
     let mut want = printed;
-    ui.checkbox(&mut want, "use the printed E2T = 0.615087 J")
+    let label = format!(
+        "use the printed E2T = {} J",
+        crate::model::energy::E2T_PRINTED
+    );
+    ui.checkbox(&mut want, label)
         .on_hover_text("Default: E2T = m2·g·(l1 + d2) from the parameters");
     if want != printed {
         g.e2_target = if want {

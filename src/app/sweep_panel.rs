@@ -85,7 +85,7 @@ fn axis_names(scn: &Scenario) -> Vec<&'static str> {
 }
 
 /// Simulated time per cell (s), as `dipc sweep`'s default.
-const SWEEP_T_END: f64 = 6.0;
+const SWEEP_T_END: f64 = crate::sim::PAPER_T_END;
 
 /// Cells per request: each is a few milliseconds of work, so a worker's
 /// messages cost little beside it and Cancel stays prompt.

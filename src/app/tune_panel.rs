@@ -47,7 +47,7 @@ impl Default for TunePanel {
             limits: [(true, 30.0), (true, 10.0), (true, 0.3)],
             free: Vec::new(),
             objective: Objective::default(),
-            budget: 400,
+            budget: crate::sim::tune::BUDGET,
             seed: 1,
             search: None,
             error: None,

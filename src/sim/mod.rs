@@ -23,6 +23,6 @@ pub use dop853::Dop853;
 pub use dopri5::{Dense, Method, Options, SolveError, Stats};
 pub use metrics::Metrics;
 pub use perturb::Perturbation;
-pub use scenario::{Preset, Run, Scenario, ScenarioError};
+pub use scenario::{Preset, Run, Scenario, ScenarioError, PAPER_T_END};
 pub use simulation::{SimError, Simulation, StepInfo, EDIT_GRID};
 pub use trace::{Sample, Trace};

@@ -41,6 +41,9 @@ pub struct Scenario {
     pub perturbations: Vec<Perturbation>,
 }
 
+/// The paper's horizon (s): every preset's, and the CLI's default `--t-end`.
+pub const PAPER_T_END: f64 = 6.0;
+
 /// The starting points offered by name.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Preset {
@@ -105,7 +108,7 @@ impl Preset {
             realism: Realism::default(),
             initial,
             inputs: [0.0; 2],
-            t_end: 6.0,
+            t_end: PAPER_T_END,
             solver: Options::default(),
             peak_dt: 0.01,
             perturbations: Vec::new(),

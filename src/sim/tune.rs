@@ -67,6 +67,10 @@ impl Objective {
     }
 }
 
+/// Runs a search is allowed by default (the CLI's `--budget`, the Tune
+/// window's).
+pub const BUDGET: usize = 400;
+
 /// The rig's limits on the true peaks; `None`: unlimited.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Limits {

@@ -8,8 +8,8 @@ use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use dipc::control::{EnergyTarget, Gains, Strategy, GAIN_FIELDS};
 use dipc::model::{Field, Params, State, PARAM_FIELDS};
 use dipc::sim::robustness::{self, Criterion};
-use dipc::sim::tune::Objective;
-use dipc::sim::{Method, Options, Perturbation, Preset, Scenario};
+use dipc::sim::tune::{self, Objective};
+use dipc::sim::{Method, Options, Perturbation, Preset, Scenario, PAPER_T_END};
 
 /// `name — help (unit)` for every row of a table, one per line.
 fn table_help<T>(title: &str, fields: &[Field<T>]) -> String {
@@ -164,7 +164,7 @@ pub struct SimulateArgs {
     #[arg(long, value_parser = parse_state, allow_hyphen_values = true)]
     pub init: Option<State>,
     /// End time (s).
-    #[arg(long, default_value_t = 6.0)]
+    #[arg(long, default_value_t = PAPER_T_END)]
     pub t_end: f64,
     /// Write the trajectory to this CSV file.
     #[arg(long)]
@@ -298,7 +298,7 @@ pub struct SweepArgs {
     #[arg(long)]
     pub threads: Option<usize>,
     /// Simulated time per cell (s).
-    #[arg(long, default_value_t = 6.0)]
+    #[arg(long, default_value_t = PAPER_T_END)]
     pub t_end: f64,
     /// Where to write one row per cell.
     #[arg(long)]
@@ -395,7 +395,7 @@ pub struct TuneArgs {
     #[arg(long, default_value = "t_lqr", value_parser = objective())]
     pub objective: Objective,
     /// Runs allowed.
-    #[arg(long, default_value_t = 400)]
+    #[arg(long, default_value_t = tune::BUDGET)]
     pub budget: usize,
     /// Seed of the simplex steps: another seed, another path to (maybe)
     /// another optimum; the same seed, the same search.
@@ -524,7 +524,7 @@ pub struct BenchArgs {
     #[arg(long, default_value_t = 200)]
     pub runs: usize,
     /// Simulated time per run (s).
-    #[arg(long, default_value_t = 6.0)]
+    #[arg(long, default_value_t = PAPER_T_END)]
     pub t_end: f64,
     #[command(flatten)]
     pub solver: SolverArgs,
