@@ -1,0 +1,179 @@
+//! The app's work off the UI thread: sweep cells, scorecard jobs and search
+//! parts go out as [`work::Request`] bytes and come back as replies. In the
+//! browser each of `navigator.hardwareConcurrency` web workers runs its own
+//! wasm instance of the `dipc-worker` bin (no SharedArrayBuffer, so no
+//! cross-origin isolation is needed); natively they run on rayon's threads.
+//! Either way the bytes are those of [`work::encode`], answered by
+//! [`work::answer`], so a result equals the one computed in place.
+//!
+//! A worker is handed its next request the moment it answers one (in its
+//! reply handler, not at the next frame: a software-rendered page draws a
+//! few frames a second). If no worker can start (no `Worker` in the page,
+//! the worker's script missing), the requests run on the UI thread a few
+//! per frame instead.
+
+use std::collections::HashMap;
+
+use crate::sim::work::{self, Reply, Request};
+
+use super::chunked;
+
+/// Who a request belongs to: its replies go back there, and it can be
+/// cancelled as a whole.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Owner {
+    /// The sweep window's cells.
+    Sweep,
+    /// The robustness window's jobs.
+    Robustness,
+    /// The Tune window's search.
+    Tune,
+}
+
+/// Requests a web worker holds at once. Its replies wait for the page's
+/// thread, which a software-rendered frame blocks for a few hundred
+/// milliseconds: with two in hand a worker idled most of the time (the 12×12
+/// sweep took 5 s on two workers, 0.95 s in one request); with sixteen
+/// (sweep cells four to a request: about half a second of work) it is
+/// still busy when the page comes back. Cancel drops the rest of the queue
+/// at once; what the workers hold is run and discarded.
+#[cfg(target_arch = "wasm32")]
+const PER_WORKER: usize = 16;
+
+/// How soon after a reply the page draws it: progress need not redraw at
+/// the display's rate, and on a software-rendered page every frame costs a
+/// core the workers could use.
+const REPLY_FRAME: std::time::Duration = std::time::Duration::from_millis(250);
+
+/// A reply as the pool hands it over: its request's id and the answer, or
+/// why there is none.
+pub type Answer = (u64, Result<Reply, String>);
+
+/// What the workers report to the pool.
+enum Event {
+    /// A reply's bytes (its id inside).
+    Reply(Vec<u8>),
+    /// These requests will not be answered, and why (their worker died, or
+    /// natively: a request panicked, which is a bug).
+    Failed(Vec<u64>, String),
+}
+
+/// The requests not yet answered, whose they are, the answers not yet
+/// taken, and the workers.
+pub struct Pool {
+    next_id: u64,
+    /// Queued or in flight, and not cancelled.
+    owners: HashMap<u64, Owner>,
+    done: Vec<(Owner, Answer)>,
+    workers: backend::Workers,
+}
+
+impl Pool {
+    /// Starts one worker per core, at most `most` (0: none, the UI thread
+    /// runs the requests); `ctx` is asked to repaint when a reply arrives.
+    pub fn new(ctx: &eframe::egui::Context, most: Option<usize>) -> Pool {
+        Pool {
+            next_id: 0,
+            owners: HashMap::new(),
+            done: Vec::new(),
+            workers: backend::Workers::start(ctx, most.unwrap_or(usize::MAX)),
+        }
+    }
+
+    /// Queues `req` for `owner`; its reply comes back from [`Pool::take`]
+    /// under the returned id.
+    pub fn submit(&mut self, owner: Owner, req: &Request) -> u64 {
+        let id = self.next_id;
+        self.next_id += 1;
+        self.owners.insert(id, owner);
+        self.workers.submit(id, work::encode(id, req));
+        id
+    }
+
+    /// Drops `owner`'s queued requests and forgets those in flight (their
+    /// replies, when they come, are discarded).
+    pub fn cancel(&mut self, owner: Owner) {
+        self.owners.retain(|_, o| *o != owner);
+        let owners = &self.owners;
+        self.workers.drop_queued(|id| owners.contains_key(&id));
+        self.done.retain(|(o, _)| *o != owner);
+    }
+
+    /// The replies for `owner` that arrived since the last call.
+    pub fn take(&mut self, owner: Owner) -> Vec<Answer> {
+        let (mine, rest) = std::mem::take(&mut self.done)
+            .into_iter()
+            .partition(|(o, _)| *o == owner);
+        self.done = rest;
+        mine.into_iter().map(|(_, a)| a).collect()
+    }
+
+    /// How many workers run requests (0: they run on the UI thread).
+    pub fn workers(&self) -> usize {
+        self.workers.usable()
+    }
+
+    /// Once per frame: collects the replies, and without workers runs some
+    /// requests here within the frame's budget (asking for the next frame
+    /// while some remain).
+    pub fn pump(&mut self, ctx: &eframe::egui::Context) {
+        for event in self.workers.events() {
+            match event {
+                Event::Reply(bytes) => self.receive(&bytes),
+                Event::Failed(ids, why) => {
+                    for id in ids {
+                        if let Some(owner) = self.owners.remove(&id) {
+                            let msg = format!("a worker failed: {why}");
+                            self.done.push((owner, (id, Err(msg))));
+                        }
+                    }
+                }
+            }
+        }
+        if self.workers.usable() > 0 || !self.workers.settled() {
+            return;
+        }
+        let mut more = false;
+        chunked::within_budget(ctx.input(|i| i.unstable_dt as f64), || {
+            let Some(bytes) = self.workers.pop_queued() else {
+                return false;
+            };
+            self.receive(&work::answer(&bytes));
+            more = self.workers.has_queued();
+            more
+        });
+        if more {
+            ctx.request_repaint();
+        }
+    }
+
+    /// Books a reply (or drops it, if cancelled).
+    fn receive(&mut self, bytes: &[u8]) {
+        let (id, reply) = match work::decode::<Result<Reply, String>>(bytes) {
+            Ok(m) => m,
+            Err(e) => (u64::MAX, Err(e)),
+        };
+        if let Some(owner) = self.owners.remove(&id) {
+            self.done.push((owner, (id, reply)));
+        } else if id == u64::MAX {
+            log::error!("worker: {reply:?}");
+        }
+    }
+}
+
+/// The queue of requests not yet handed to a worker.
+#[derive(Default)]
+struct Queue(std::collections::VecDeque<(u64, Vec<u8>)>);
+
+impl Queue {
+    fn drop_where(&mut self, keep: impl Fn(u64) -> bool) {
+        self.0.retain(|(id, _)| keep(*id));
+    }
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+#[path = "native.rs"]
+mod backend;
+#[cfg(target_arch = "wasm32")]
+#[path = "web.rs"]
+mod backend;

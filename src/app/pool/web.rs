@@ -1,0 +1,213 @@
+//! In the browser: web workers running the `dipc-worker` bin.
+
+use std::cell::RefCell;
+use std::collections::VecDeque;
+use std::rc::Rc;
+
+use wasm_bindgen::prelude::*;
+use wasm_bindgen::JsCast;
+use web_sys::{ErrorEvent, MessageEvent, Worker};
+
+use super::{Event, Queue, PER_WORKER};
+use crate::sim::work;
+
+/// The worker's script (assets/worker_loader.js, beside the page): it
+/// loads the glue and the wasm Trunk builds for the worker bin.
+const LOADER: &str = "./worker_loader.js";
+/// More workers than this would only cost memory (each is a wasm
+/// instance) on any machine this runs on.
+const MAX_WORKERS: usize = 16;
+
+#[derive(Clone, Copy, PartialEq)]
+enum Life {
+    Loading,
+    Ready,
+    Failed,
+}
+
+struct Slot {
+    worker: Worker,
+    life: Life,
+    /// The ids it holds, in the order it answers them.
+    held: VecDeque<u64>,
+}
+
+/// What the page and the workers' handlers share.
+#[derive(Default)]
+struct Shared {
+    queue: Queue,
+    slots: Vec<Slot>,
+    events: Vec<Event>,
+    /// Asks egui for a frame; set once the pool starts.
+    wake: Option<js_sys::Function>,
+    /// A wake-up is already on the timer.
+    wake_pending: bool,
+}
+
+impl Shared {
+    /// Hands worker `w` queued requests until it holds `PER_WORKER`.
+    fn feed(&mut self, w: usize) {
+        while self.slots[w].life == Life::Ready && self.slots[w].held.len() < PER_WORKER {
+            let Some((id, bytes)) = self.queue.0.pop_front() else {
+                return;
+            };
+            let array = js_sys::Uint8Array::from(&bytes[..]);
+            let transfer = js_sys::Array::of1(&array.buffer());
+            match self.slots[w]
+                .worker
+                .post_message_with_transfer(&array, &transfer)
+            {
+                Ok(()) => self.slots[w].held.push_back(id),
+                Err(e) => {
+                    self.queue.0.push_front((id, bytes));
+                    self.fail(w, format!("{e:?}"));
+                }
+            }
+        }
+    }
+
+    /// Asks for a frame within [`super::REPLY_FRAME`], once however
+    /// many replies arrive meanwhile. (A timer and then
+    /// `request_repaint`: egui's `request_repaint_after` from outside a
+    /// frame did not wake eframe's web loop here.)
+    fn wake_soon(&mut self) {
+        let (Some(wake), Some(window)) = (&self.wake, web_sys::window()) else {
+            return;
+        };
+        if !self.wake_pending {
+            let ms = super::REPLY_FRAME.as_millis() as i32;
+            let set = window.set_timeout_with_callback_and_timeout_and_arguments_0(wake, ms);
+            self.wake_pending = set.is_ok();
+        }
+    }
+
+    /// Worker `w` is gone: what it held fails.
+    fn fail(&mut self, w: usize, why: String) {
+        log::error!("web worker {w}: {why}");
+        let slot = &mut self.slots[w];
+        slot.life = Life::Failed;
+        slot.worker.terminate();
+        let lost = slot.held.drain(..).collect();
+        self.events.push(Event::Failed(lost, why));
+    }
+}
+
+/// A worker's message and error handlers.
+type Handlers = (
+    Closure<dyn FnMut(MessageEvent)>,
+    Closure<dyn FnMut(ErrorEvent)>,
+);
+
+pub struct Workers {
+    shared: Rc<RefCell<Shared>>,
+    // The handlers and the timer's callback live as long as the pool.
+    _handlers: Vec<Handlers>,
+    _wake: Closure<dyn FnMut()>,
+}
+
+impl Workers {
+    pub fn start(ctx: &eframe::egui::Context, most: usize) -> Workers {
+        let cores = web_sys::window().map_or(1.0, |w| w.navigator().hardware_concurrency());
+        let n = (cores.clamp(1.0, MAX_WORKERS as f64) as usize).min(most);
+        let shared = Rc::new(RefCell::new(Shared::default()));
+        let (sh, c) = (shared.clone(), ctx.clone());
+        let wake = Closure::<dyn FnMut()>::new(move || {
+            sh.borrow_mut().wake_pending = false;
+            c.request_repaint();
+        });
+        shared.borrow_mut().wake = Some(wake.as_ref().unchecked_ref::<js_sys::Function>().clone());
+        let mut handlers = Vec::new();
+        for _ in 0..n {
+            match spawn(&shared) {
+                Ok(h) => handlers.push(h),
+                Err(e) => {
+                    log::warn!("no web worker ({e:?}): the work runs on the page's thread");
+                    break;
+                }
+            }
+        }
+        Workers {
+            shared,
+            _handlers: handlers,
+            _wake: wake,
+        }
+    }
+
+    pub fn usable(&self) -> usize {
+        let s = self.shared.borrow();
+        s.slots.iter().filter(|s| s.life == Life::Ready).count()
+    }
+
+    /// No worker is still loading.
+    pub fn settled(&self) -> bool {
+        let s = self.shared.borrow();
+        s.slots.iter().all(|s| s.life != Life::Loading)
+    }
+
+    pub fn submit(&mut self, id: u64, bytes: Vec<u8>) {
+        let mut s = self.shared.borrow_mut();
+        s.queue.0.push_back((id, bytes));
+        for w in 0..s.slots.len() {
+            s.feed(w);
+        }
+    }
+
+    pub fn drop_queued(&mut self, keep: impl Fn(u64) -> bool) {
+        self.shared.borrow_mut().queue.drop_where(keep);
+    }
+
+    pub fn pop_queued(&mut self) -> Option<Vec<u8>> {
+        let mut s = self.shared.borrow_mut();
+        s.queue.0.pop_front().map(|(_, b)| b)
+    }
+
+    pub fn has_queued(&self) -> bool {
+        !self.shared.borrow().queue.0.is_empty()
+    }
+
+    pub fn events(&mut self) -> Vec<Event> {
+        std::mem::take(&mut self.shared.borrow_mut().events)
+    }
+}
+
+/// A new worker in `shared`'s slots; its handlers book replies, feed it
+/// the next requests and ask for a frame.
+fn spawn(shared: &Rc<RefCell<Shared>>) -> Result<Handlers, JsValue> {
+    let worker = Worker::new(LOADER)?;
+    let w = {
+        let mut s = shared.borrow_mut();
+        s.slots.push(Slot {
+            worker: worker.clone(),
+            life: Life::Loading,
+            held: VecDeque::new(),
+        });
+        s.slots.len() - 1
+    };
+    let sh = shared.clone();
+    let on_message = Closure::<dyn FnMut(MessageEvent)>::new(move |e: MessageEvent| {
+        let data = e.data();
+        let mut s = sh.borrow_mut();
+        if data.as_string().as_deref() == Some(work::READY) {
+            s.slots[w].life = Life::Ready;
+        } else {
+            s.slots[w].held.pop_front();
+            let bytes = js_sys::Uint8Array::new(&data).to_vec();
+            s.events.push(Event::Reply(bytes));
+        }
+        s.feed(w);
+        s.wake_soon();
+    });
+    let sh = shared.clone();
+    let on_error = Closure::<dyn FnMut(ErrorEvent)>::new(move |e: ErrorEvent| {
+        let why = match e.message() {
+            m if m.is_empty() => "it could not load or it stopped".to_owned(),
+            m => m,
+        };
+        let mut s = sh.borrow_mut();
+        s.fail(w, why);
+        s.wake_soon();
+    });
+    worker.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
+    worker.set_onerror(Some(on_error.as_ref().unchecked_ref()));
+    Ok((on_message, on_error))
+}
