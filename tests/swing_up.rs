@@ -13,7 +13,8 @@ wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 use std::f64::consts::FRAC_PI_2;
 
 use common::{assert_lqr_travel_bounded, hard_stop, Rng};
-use dipc::control::{EnergyTarget, Gains, Mode, ModeId, SwingUp};
+use dipc::control::lqr::{PREDICT_DT, PREDICT_HORIZON};
+use dipc::control::{Controller, EnergyTarget, Gains, Lqr, Mode, ModeId, Output, SwingUp};
 use dipc::model::{energy, wrap_pi, Params, State};
 use dipc::sim::{Metrics, Options, Sample, Simulation};
 
@@ -423,4 +424,186 @@ fn cart_travel_is_bounded_during_the_raise_and_after_the_hand_over() {
         );
         assert!(r.metrics.stabilised(), "{name}: final {:?}", r.sim.state());
     }
+}
+
+/// u = −K e of one LQR, alone: the plant the prediction linearises.
+#[derive(Clone, Debug)]
+struct Alone(Lqr);
+
+impl Controller for Alone {
+    fn output(&self, _t: f64, s: &State) -> Output {
+        self.0.output(s)
+    }
+
+    fn mode(&self) -> ModeId {
+        ModeId::SwingUp(Mode::Lqr)
+    }
+}
+
+/// The upright plus a small error.
+fn near_upright(e: [f64; 6]) -> State {
+    let u = State::upright().to_array();
+    State::from_array(std::array::from_fn(|i| u[i] + e[i]))
+}
+
+#[test]
+fn predicted_travel_is_the_closed_loops_largest_cart_excursion() {
+    let p = Params::paper();
+    let lqr = Lqr::design(&p, &Gains::default().lqr).unwrap();
+    assert_eq!(lqr.predicted_travel(&State::upright()), 0.0);
+    // The cart at the origin: all the travel is the catch's doing.
+    let e = [0.0, -1e-3, 3e-3, 1e-2, -2e-3, -2e-2];
+    let travel = lqr.predicted_travel(&near_upright(e));
+    assert!(travel >= e[0].abs());
+    // The closed loop is linear: twice the error, twice the travel.
+    let twice = lqr.predicted_travel(&near_upright(e.map(|v| 2.0 * v)));
+    assert!(
+        (twice - 2.0 * travel).abs() < 1e-9 * travel,
+        "{twice} vs 2·{travel}"
+    );
+    // The nonlinear plant under the same law, read on the prediction's
+    // grid over its horizon: this small an error moves it as the linear
+    // model says (to 1 %).
+    let s0 = near_upright(e);
+    let mut sim = Simulation::new(p, Alone(lqr), s0, Options::default()).unwrap();
+    let mut m = Metrics::new(0.01);
+    let mut peak = 0.0f64;
+    dipc::sim::run::run(
+        &mut sim,
+        PREDICT_HORIZON,
+        &mut m,
+        dipc::sim::run::Rows::Grid(PREDICT_DT),
+        |r| peak = peak.max(r.state.x.abs()),
+    )
+    .unwrap();
+    assert!(
+        (peak - travel).abs() < 0.01 * travel,
+        "simulated {peak} m, predicted {travel} m"
+    );
+    assert!(travel > 1e-4, "{travel} m");
+}
+
+/// The designed LQR and the rail-shaped one a catch may switch to (100×
+/// the weight on x, as the module doc of `swing_up` says).
+fn catch_lqrs(gains: &Gains) -> (Lqr, Lqr) {
+    let p = Params::paper();
+    let designed = Lqr::design(&p, &gains.lqr).unwrap();
+    let mut w = gains.lqr;
+    w.q[0] *= 100.0;
+    (designed, Lqr::design(&p, &w).unwrap())
+}
+
+/// A run from `s0` with `gains`, stepped until the first hand-over
+/// decision: entering LQR, or leaving final otherwise (a re-centre).
+fn to_first_catch(gains: Gains, s0: State) -> Simulation<SwingUp> {
+    let p = Params::paper();
+    let c = SwingUp::new(p, gains, &s0).unwrap();
+    let mut sim = Simulation::new(p, c, s0, Options::default()).unwrap();
+    let mut was_final = false;
+    while sim.t() < 10.0 {
+        sim.step(10.0).unwrap();
+        let m = sim.controller().current();
+        if m == Mode::Lqr || (was_final && m != Mode::Final) {
+            return sim;
+        }
+        was_final = m == Mode::Final;
+    }
+    panic!("no hand-over decision by 10 s");
+}
+
+fn assert_output(got: [f64; 2], want: [f64; 2], what: &str) {
+    assert!(
+        (got[0] - want[0]).abs() < 1e-9 && (got[1] - want[1]).abs() < 1e-9,
+        "{what}: u {got:?}, expected {want:?}"
+    );
+}
+
+#[test]
+fn a_catch_takes_the_designed_lqr_within_80_percent_of_the_rail_else_the_rail_lqr() {
+    let gains = |catch_rail| Gains {
+        catch_rail,
+        ..Gains::default()
+    };
+    let (designed, rail) = catch_lqrs(&Gains::default());
+    // The paper's catch with a long rail: the designed LQR.
+    let wide = to_first_catch(gains(2.0), State::paper_initial());
+    let s = *wide.state();
+    assert_eq!(wide.controller().current(), Mode::Lqr);
+    assert_output(wide.output().u, designed.output(&s).u, "2 m rail");
+    let (d, r) = (designed.predicted_travel(&s), rail.predicted_travel(&s));
+    assert!(r < d, "the rail LQR keeps the cart nearer: {r} vs {d}");
+    // catch_rail plays no part before the catch: the same decision state
+    // whatever the rail, so the rail decides which LQR catches.
+    for (k, want, what) in [
+        (1.01, &designed, "the designed LQR's travel within 80 %"),
+        (0.99, &rail, "the designed LQR's travel just past 80 %"),
+    ] {
+        let cr = d / 0.8 * k;
+        assert!(r <= 0.8 * cr && cr >= 0.05);
+        let sim = to_first_catch(gains(cr), State::paper_initial());
+        assert_eq!((sim.t(), *sim.state()), (wide.t(), s), "{what}");
+        assert_eq!(sim.controller().current(), Mode::Lqr, "{what}");
+        assert_output(sim.output().u, want.output(&s).u, what);
+    }
+    assert!(
+        (designed.output(&s).u[1] - rail.output(&s).u[1]).abs() > 0.1,
+        "the two LQRs must differ here for the check to mean anything"
+    );
+    // Caught by the rail LQR, the run stays on the rail and balances.
+    let cr = d / 0.8 * 0.99;
+    let r = run(gains(cr), State::paper_initial(), 12.0);
+    assert!(r.metrics.stabilised());
+    let lqr_x = r
+        .samples
+        .iter()
+        .filter(|s| s.mode == ModeId::SwingUp(Mode::Lqr))
+        .map(|s| s.state.x.abs())
+        .fold(0.0, f64::max);
+    assert!(lqr_x <= cr, "|x| {lqr_x} m in LQR on a {cr} m rail");
+}
+
+#[test]
+fn a_catch_neither_lqr_keeps_on_the_rail_re_centres_link_1_first() {
+    // Link 1 held 0.57 rad off the upright (α = 0.6): at the first
+    // hand-over both LQRs would run the cart past 80 % of a 5 cm rail.
+    let gains = Gains {
+        catch_rail: 0.05,
+        alpha: 0.6,
+        ..Gains::default()
+    };
+    let s0 = State {
+        th1: 1.0,
+        ..State::paper_initial()
+    };
+    let (designed, rail) = catch_lqrs(&gains);
+    let sim = to_first_catch(gains, s0);
+    let (t, s) = (sim.t(), *sim.state());
+    let limit = 0.8 * gains.catch_rail;
+    assert!(designed.predicted_travel(&s) > limit && rail.predicted_travel(&s) > limit);
+    assert_eq!(sim.controller().current(), Mode::Stop);
+    let last = sim.controller().events().last().unwrap();
+    assert!(last.reason.contains("re-centre"), "{last:?}");
+    // With a 20 cm rail the same decision is a catch.
+    let roomy = to_first_catch(
+        Gains {
+            catch_rail: 0.2,
+            ..gains
+        },
+        s0,
+    );
+    assert_eq!((roomy.t(), *roomy.state()), (sim.t(), s));
+    assert_eq!(roomy.controller().current(), Mode::Lqr);
+    // The re-centred run: a raise puts link 1 upright, and the later catch
+    // fits the rail.
+    let r = run(gains, s0, 20.0);
+    assert!(r.metrics.stabilised(), "final {:?}", r.sim.state());
+    let after = |m: Mode| {
+        r.samples
+            .iter()
+            .position(|x| x.t > t && x.mode == ModeId::SwingUp(m))
+    };
+    let (raise, catch) = (after(Mode::Raise).unwrap(), after(Mode::Lqr).unwrap());
+    assert!(raise < catch);
+    let c = r.samples[catch].state;
+    assert!(designed.predicted_travel(&c).min(rail.predicted_travel(&c)) <= limit);
 }
