@@ -145,3 +145,50 @@ fn sweep_axes_take_initial_state_components() {
     let t_lqr: Vec<&str> = rows.iter().map(|row| row[3].as_str()).collect();
     assert!(t_lqr.windows(2).any(|w| w[0] != w[1]), "{t_lqr:?}");
 }
+
+/// Issue 23: the summary's `runaways=` counts the runs whose largest E2
+/// passed `runaway_level`, as the CSV's column and the library's runs of the
+/// same starts say. The cart-energy baseline runs away from most starts of
+/// the box, not all, so a count stuck at 0 or at every start shows.
+#[test]
+fn basin_counts_the_runaways_of_its_starts() {
+    use dipc::control::Strategy;
+    use dipc::sim::basin::{run_from, StartBox};
+    use dipc::sim::{Preset, Scenario};
+    let csv = tmp("basin_runaways.csv");
+    let out = dipc(&[
+        "basin",
+        "--controller",
+        "cart-energy",
+        "--starts",
+        "16",
+        "--seed",
+        "1",
+        "--t-end",
+        "8",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let runaways: usize = summary(&out)["runaways"].parse().unwrap();
+    let (header, rows) = rows(&csv);
+    let col = header.iter().position(|h| h == "runaway").unwrap();
+    let in_csv = rows.iter().filter(|row| row[col] == "true").count();
+    assert_eq!(runaways, in_csv, "the summary and the CSV agree");
+    let base = Scenario {
+        method: Strategy::CART_ENERGY,
+        t_end: 8.0,
+        ..Preset::Paper.scenario()
+    };
+    let here = StartBox::default()
+        .starts(1, 16)
+        .iter()
+        .filter(|s| run_from(&base, **s).runaway())
+        .count();
+    assert_eq!(runaways, here, "the library's runs of the same starts");
+    assert!(runaways > 0 && runaways < 16, "{runaways} of 16");
+}
