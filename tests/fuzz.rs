@@ -417,7 +417,9 @@ const DERIVED: [&str; 6] = [
 ];
 
 /// The modes of the paper's supervisor, and the baseline's.
-const SWING_UP_MODES: [&str; 7] = ["raise", "hold", "pump+", "pump-", "brake", "final", "lqr"];
+const SWING_UP_MODES: [&str; 9] = [
+    "stop", "raise", "hold", "pump+", "pump-", "remove", "brake", "final", "lqr",
+];
 const CART_ENERGY_MODES: [&str; 2] = ["energy", "lqr"];
 
 #[derive(Default, Debug)]
@@ -628,7 +630,14 @@ fn the_fuzz_visits_every_mode() {
     //   a few manoeuvres; half of the runs at least, a fifth per direction;
     // - final, lqr: the window starts alone (¼) are the paper's scenario
     //   on a nearby plant, which hands over within the 4 s run; a tenth.
-    for (mode, min) in [
+    // - stop: the near-upright and the random starts (½) move, so each
+    //   begins with a stop; two fifths of the runs at least;
+    // - remove: the random starts (¼, |θ̇2| up to 8 rad/s) and the
+    //   near-upright ones (¼, link 2 moving near the top) often carry more
+    //   than E2T; a tenth of the runs at least.
+    let bounds = [
+        ("stop", 0.4),
+        ("remove", 0.1),
         ("raise", 0.3),
         ("hold", 0.5),
         ("pump+", 0.2),
@@ -636,7 +645,8 @@ fn the_fuzz_visits_every_mode() {
         ("brake", 0.5),
         ("final", 0.1),
         ("lqr", 0.1),
-    ] {
+    ];
+    for (mode, min) in bounds {
         let (visited, all) = t.share("swing-up", mode);
         assert!(
             visited as f64 >= min * all as f64,
@@ -644,10 +654,29 @@ fn the_fuzz_visits_every_mode() {
             100.0 * min
         );
     }
-    assert_eq!(SWING_UP_MODES.len(), 7);
+    // Every mode the swing-up has (held, the supervisor's, aside) is bound
+    // above: a mode added to it, or dropped from the list, fails here.
+    let names = |f: fn(&ModeId) -> bool| -> Vec<&'static str> {
+        let mut v: Vec<_> = ModeId::ALL
+            .iter()
+            .filter(|m| f(m))
+            .map(|m| m.as_str())
+            .collect();
+        v.sort_unstable();
+        v
+    };
+    let sorted = |v: &[&'static str]| {
+        let mut v = v.to_vec();
+        v.sort_unstable();
+        v
+    };
+    let swing_up = names(|m| matches!(m, ModeId::SwingUp(_)));
+    assert_eq!(swing_up, sorted(&SWING_UP_MODES));
+    assert_eq!(swing_up, sorted(&bounds.map(|(m, _)| m)));
     // The baseline pumps from rest and from random states (half of its
     // runs), and catches at once near the upright (a quarter).
-    for (mode, min) in [("energy", 0.4), ("lqr", 0.15)] {
+    let bounds = [("energy", 0.4), ("lqr", 0.15)];
+    for (mode, min) in bounds {
         let (visited, all) = t.share("cart-energy", mode);
         assert!(
             visited as f64 >= min * all as f64,
@@ -655,5 +684,7 @@ fn the_fuzz_visits_every_mode() {
             100.0 * min
         );
     }
-    assert_eq!(CART_ENERGY_MODES.len(), 2);
+    let cart_energy = names(|m| matches!(m, ModeId::CartEnergy(_)));
+    assert_eq!(cart_energy, sorted(&CART_ENERGY_MODES));
+    assert_eq!(cart_energy, sorted(&bounds.map(|(m, _)| m)));
 }
