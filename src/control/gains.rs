@@ -18,6 +18,29 @@ pub enum EnergyTarget {
 }
 
 impl EnergyTarget {
+    /// The spelling of the CLI, links and JSON: `computed`, `printed`, or
+    /// the value in J (shortest round-trip text).
+    pub fn spelling(&self) -> String {
+        match *self {
+            EnergyTarget::Computed => "computed".into(),
+            EnergyTarget::Printed => "printed".into(),
+            EnergyTarget::Custom(v) => v.to_string(),
+        }
+    }
+
+    /// Reads [`EnergyTarget::spelling`] back (to the same bits).
+    pub fn parse(s: &str) -> Result<Self, String> {
+        match s {
+            "computed" => Ok(EnergyTarget::Computed),
+            "printed" => Ok(EnergyTarget::Printed),
+            v => v
+                .trim()
+                .parse::<f64>()
+                .map(EnergyTarget::Custom)
+                .map_err(|_| format!("`{v}`: expected computed, printed or a number (J)")),
+        }
+    }
+
     /// E2T (J) for the plant `p`: what the pumping aims at.
     pub fn value(&self, p: &Params) -> f64 {
         match *self {
@@ -226,5 +249,22 @@ impl Gains {
             return Err(GainError::Target(e2t));
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn energy_targets_read_back_from_their_spelling() {
+        for t in [
+            EnergyTarget::Computed,
+            EnergyTarget::Printed,
+            EnergyTarget::Custom(0.6123456789012345),
+        ] {
+            assert_eq!(EnergyTarget::parse(&t.spelling()), Ok(t));
+        }
+        assert!(EnergyTarget::parse("compute").is_err());
     }
 }

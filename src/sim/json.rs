@@ -66,10 +66,10 @@ pub fn scenario(s: &Scenario) -> Map<String, Value> {
     };
     let mut o = Map::new();
     o.insert("method".into(), json!(s.method.as_str()));
+    // A custom E2T is a number in the JSON, the names are strings.
     let e2t = match s.gains.e2_target {
-        EnergyTarget::Computed => json!("computed"),
-        EnergyTarget::Printed => json!("printed"),
         EnergyTarget::Custom(v) => num(v),
+        t => json!(t.spelling()),
     };
     o.insert("E2T".into(), e2t);
     let params = PARAM_FIELDS.iter().map(|f| (f.name, (f.get)(&s.params)));
@@ -402,9 +402,8 @@ impl Reader<'_> {
                     })?;
                 }
                 "E2T" => {
-                    scn.gains.e2_target = match v.as_str() {
-                        Some("computed") => EnergyTarget::Computed,
-                        Some("printed") => EnergyTarget::Printed,
+                    scn.gains.e2_target = match v.as_str().map(EnergyTarget::parse) {
+                        Some(Ok(t)) if !matches!(t, EnergyTarget::Custom(_)) => t,
                         _ if v.is_number() => EnergyTarget::Custom(self.number(v, key)?),
                         _ => {
                             return Err(self.at(

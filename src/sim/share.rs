@@ -97,14 +97,7 @@ pub fn encode(s: &Shared) -> String {
             scn.gains.get(name).expect("NAMES are known").to_string(),
         );
     }
-    put(
-        "e2t",
-        match scn.gains.e2_target {
-            EnergyTarget::Computed => "computed".into(),
-            EnergyTarget::Printed => "printed".into(),
-            EnergyTarget::Custom(v) => v.to_string(),
-        },
-    );
+    put("e2t", scn.gains.e2_target.spelling());
     for (k, v) in STATE.iter().zip(scn.initial.to_array()) {
         put(k, v.to_string());
     }
@@ -196,13 +189,7 @@ fn apply(s: &mut Shared, key: &str, v: &str) -> Result<(), String> {
                 .find(|st| st.as_str() == v)
                 .ok_or_else(|| format!("unknown method `{v}`"))?;
         }
-        "e2t" => {
-            scn.gains.e2_target = match v {
-                "computed" => EnergyTarget::Computed,
-                "printed" => EnergyTarget::Printed,
-                _ => EnergyTarget::Custom(number(v)?),
-            }
-        }
+        "e2t" => scn.gains.e2_target = EnergyTarget::parse(v)?,
         "u1_max" => r.u1_max = optional(v)?,
         "u2_max" => r.u2_max = optional(v)?,
         "rail" => r.rail_half = optional(v)?,

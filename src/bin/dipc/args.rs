@@ -598,12 +598,5 @@ fn parse_ladder(s: &str) -> Result<(Criterion, Vec<f64>), String> {
 }
 
 fn parse_target(s: &str) -> Result<EnergyTarget, String> {
-    match s {
-        "computed" => Ok(EnergyTarget::Computed),
-        "printed" => Ok(EnergyTarget::Printed),
-        v => v
-            .parse::<f64>()
-            .map(EnergyTarget::Custom)
-            .map_err(|_| format!("`{v}`: expected computed, printed or a number (J)")),
-    }
+    EnergyTarget::parse(s)
 }
