@@ -141,7 +141,7 @@ fn bad_input_prints_one_line_and_exits_2() {
     );
     assert_one_line_error(
         &dipc(&["simulate", "--rtol", "0"]),
-        "tolerances must be positive",
+        "--rtol must be positive",
     );
     assert_one_line_error(&dipc(&["simulate", "--controller", "magic"]), "magic");
     assert_one_line_error(&dipc(&["frobnicate"]), "frobnicate");
@@ -531,21 +531,20 @@ fn each_bad_flag_value_names_its_flag() {
     }
 }
 
-/// Issue 23: bad values whose errors do not name their flag today (found
-/// while writing the test above). Run with `--ignored` to see them.
+/// Bad values whose errors did not name their flag (found while writing the
+/// test above): each names it now.
 #[test]
-#[ignore = "issue 23: these errors name no flag yet (see the cases)"]
-fn bad_values_that_do_not_name_their_flag_yet() {
+fn bad_values_that_once_did_not_name_their_flag_now_do() {
     let csv = tmp("names2.csv");
     let c = csv.to_str().unwrap();
     let cases: Vec<(Vec<&str>, &str)> = vec![
-        // "E2T must be positive, got -1"
+        // was "E2T must be positive, got -1"
         (vec!["simulate", "--e2t", "-1"], "--e2t"),
-        // "tolerances must be positive … (rtol = 0, atol = …)": all four named
+        // was "tolerances must be positive … (rtol = 0, atol = …)"
         (vec!["simulate", "--rtol", "0"], "--rtol"),
-        // basin takes no negative numbers: "unexpected argument '-1' found"
+        // was "unexpected argument '-1' found": basin took no negative numbers
         (vec!["basin", "--t-end", "-1"], "--t-end"),
-        // "axis `k1=1:2`: expected NAME=FROM:TO:N"
+        // was "axis `k1=1:2`: expected NAME=FROM:TO:N"
         (
             vec!["sweep", "--x", "k1=1:2", "--y", "k3=1:2:2", "--csv", c],
             "--x",

@@ -310,6 +310,7 @@ pub struct SweepArgs {
 }
 
 #[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct BasinArgs {
     /// Plant and gains every start uses (its initial state is replaced).
     #[arg(long, default_value = "paper", value_parser = preset())]
@@ -339,6 +340,7 @@ pub struct BasinArgs {
 }
 
 #[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct RobustnessArgs {
     /// Plant, gains and initial state every run starts from.
     #[arg(long, default_value = "paper", value_parser = preset())]
@@ -374,6 +376,7 @@ pub struct RobustnessArgs {
 }
 
 #[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct TuneArgs {
     /// The scenario searched around (its gains are the start); --csv and
     /// --json get the tuned run, as `dipc simulate --gain …` writes it.
@@ -513,6 +516,7 @@ fn perturbation(kind: &'static str) -> impl Fn(&str) -> Result<Perturbation, Str
 }
 
 #[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct BenchArgs {
     /// Scenario to time.
     #[arg(long, default_value = "paper", value_parser = preset())]

@@ -5,12 +5,12 @@ use std::io::{BufWriter, Write};
 use std::path::Path;
 use std::time::Instant;
 
-use dipc::control::{Belief, NoiseSpec, RealismError};
+use dipc::control::{Belief, GainError, NoiseSpec, RealismError};
 use dipc::model::{energy, Params, State, PARAM_FIELDS};
 use dipc::sim::csv::CsvWriter;
 use dipc::sim::run::{self, Rows};
 use dipc::sim::{json, share};
-use dipc::sim::{Metrics, Options, Run, Sample, Scenario, ScenarioError};
+use dipc::sim::{Metrics, Options, Run, Sample, Scenario, ScenarioError, SolveError};
 
 use super::args::SimulateArgs;
 
@@ -135,6 +135,18 @@ fn flag_message(e: &ScenarioError) -> String {
             )
         }
         ScenarioError::Believed(p) => format!("--believe: {p}"),
+        ScenarioError::Gains(GainError::Target(v)) => {
+            format!("--e2t: E2T must be positive, got {v}")
+        }
+        // Name the one tolerance at fault (the solver's sentence lists all).
+        ScenarioError::Solver(SolveError::BadTolerance { rtol, atol, .. }) => {
+            let bad = |v: f64| !(v.is_finite() && v > 0.0);
+            match (bad(*rtol), bad(*atol)) {
+                (true, _) => format!("--rtol must be positive and finite, got {rtol}"),
+                (_, true) => format!("--atol must be positive and finite, got {atol}"),
+                _ => e.to_string(),
+            }
+        }
         ScenarioError::Input { field, value } => {
             format!("{} must be a finite number, got {value}", flag(field))
         }

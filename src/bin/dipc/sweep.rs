@@ -26,8 +26,8 @@ const COLUMNS: [&str; 11] = [
 ];
 
 pub fn run(args: &SweepArgs) -> Result<(), String> {
-    let x = Axis::parse(&args.x).map_err(|e| e.to_string())?;
-    let y = Axis::parse(&args.y).map_err(|e| e.to_string())?;
+    let x = Axis::parse(&args.x).map_err(|e| format!("--x: {e}"))?;
+    let y = Axis::parse(&args.y).map_err(|e| format!("--y: {e}"))?;
     if x.name == y.name {
         return Err(format!("--x and --y sweep the same name `{}`", x.name));
     }
