@@ -80,7 +80,7 @@ impl Supervisor {
     pub fn next_switch(&self) -> &'static str {
         if self.held() {
             "a hand holds it: cart and link 1 yield on soft springs, nothing is pumped; \
-             once the hand lets go (its force under 0.6 N for 0.25 s) the swing-up starts again"
+             once the hand lets go (its estimated force stays low) the swing-up starts again"
         } else {
             self.method.next_switch()
         }
@@ -130,15 +130,12 @@ impl Supervisor {
         let force = hand_force(&h.params, h.observer.estimate());
         // LQR answers a push itself: the watch is patient while it runs.
         let in_lqr = self.method.mode() == ModeId::SwingUp(Mode::Lqr);
-        let changed = h.watch.update(t, force, in_lqr);
-        let mut switched = false;
-        if changed && h.watch.held {
-            h.held = Some(Yield::at(s));
-            switched = true;
-        } else if changed {
-            h.held = None;
-            self.method.restart(t, s);
-            switched = true;
+        let switched = h.watch.update(t, force, in_lqr);
+        if switched {
+            h.held = h.watch.held.then(|| Yield::at(s));
+            if !h.watch.held {
+                self.method.restart(t, s);
+            }
         }
         let held = h.held.is_some();
         self.hand = Some(h);
