@@ -3,7 +3,8 @@
 
 use dipc::control::Passive;
 use dipc::model::{dynamics, Params, State};
-use dipc::sim::{rk4, Options, Simulation, Stats};
+use dipc::sim::Simulation;
+use dipc::solver::{rk4, Options, Stats};
 
 /// The passive plant for 5 s from the paper's initial state at rtol 1e-10.
 pub fn passive_paper(t_end: f64, rtol: f64) -> (State, Stats) {

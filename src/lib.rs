@@ -13,6 +13,10 @@ pub mod control;
 pub mod model;
 #[warn(missing_docs)]
 pub mod sim;
+#[warn(missing_docs)]
+pub mod solver;
+#[warn(missing_docs)]
+pub mod study;
 
 #[cfg(feature = "app")]
 pub mod app;

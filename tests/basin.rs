@@ -5,11 +5,11 @@
 //! pumps link 2 is one.
 #![cfg(not(target_arch = "wasm32"))]
 
-use dipc::control::Strategy;
+use dipc::control::ControllerKind;
 use dipc::model::State;
-use dipc::sim::basin::{run_from, runaway_level, BasinRun, StartBox};
-use dipc::sim::sweep::Outcome;
 use dipc::sim::{Metrics, Preset, Scenario};
+use dipc::study::basin::{run_from, runaway_level, BasinRun, StartBox};
+use dipc::study::Outcome;
 
 /// A finished run whose largest E2 was `max_e2`.
 fn run_with(e2_start: f64, e2_target: f64, max_e2: Option<f64>) -> BasinRun {
@@ -25,6 +25,8 @@ fn run_with(e2_start: f64, e2_target: f64, max_e2: Option<f64>) -> BasinRun {
             n_maneuvers: 0,
             t_energy: None,
             e2_target,
+            work: 0.0,
+            end: None,
             error: None,
         },
     }
@@ -69,7 +71,7 @@ fn the_swing_up_never_runs_away_and_a_pumping_open_loop_does() {
     // A constant 3 N·m on joint 1 from hanging spins link 1 up and throws
     // link 2 around: E2 climbs far past twice its start.
     let pump = Scenario {
-        method: Strategy::CONSTANT,
+        controller: ControllerKind::CONSTANT,
         inputs: [0.0, 3.0],
         t_end: 4.0,
         ..Preset::Hanging.scenario()

@@ -8,21 +8,23 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 use dipc::control::{
-    CartEnergy, EnergyMode, Gains, MethodInput, ModeId, Realism, Realistic, Strategy, Supervisor,
+    CartEnergy, ControllerInput, ControllerKind, EnergyMode, Gains, ModeId, Realism, Realistic,
+    Supervisor,
 };
 use dipc::model::{energy, Params, State};
 use dipc::sim::run::{run, Rows};
-use dipc::sim::{Metrics, Options, Sample, SimError, Simulation};
+use dipc::sim::{Metrics, Sample, SimError, Simulation};
+use dipc::solver::Options;
 
 fn baseline(realism: Realism, t_end: f64) -> (Result<(), SimError>, Vec<Sample>, Metrics) {
     let (p, s0) = (Params::paper(), State::paper_initial());
-    let input = MethodInput {
+    let input = ControllerInput {
         params: p,
         gains: Gains::default(),
         initial: s0,
         inputs: [0.0; 2],
     };
-    let c = Supervisor::new(Strategy::CART_ENERGY, &input).unwrap();
+    let c = Supervisor::new(ControllerKind::CART_ENERGY, &input).unwrap();
     let mut sim = Simulation::new(
         p,
         Realistic::new(c, realism).unwrap(),
@@ -66,7 +68,7 @@ fn the_baseline_swings_up_and_stabilises_with_a_long_rail() {
 fn the_lyapunov_function_never_rises_while_pumping() {
     let p = Params::paper();
     let g = Gains::default();
-    // The method behind Strategy::CART_ENERGY, built as its spec builds it.
+    // The method behind ControllerKind::CART_ENERGY, built as its spec builds it.
     let c = CartEnergy::new(p, g, &State::paper_initial()).unwrap();
     let (kv, e_star) = (c.kv(), c.energy_target());
     let v = |s: &State| {

@@ -152,9 +152,9 @@ fn sweep_axes_take_initial_state_components() {
 /// the box, not all, so a count stuck at 0 or at every start shows.
 #[test]
 fn basin_counts_the_runaways_of_its_starts() {
-    use dipc::control::Strategy;
-    use dipc::sim::basin::{run_from, StartBox};
+    use dipc::control::ControllerKind;
     use dipc::sim::{Preset, Scenario};
+    use dipc::study::basin::{run_from, StartBox};
     let csv = tmp("basin_runaways.csv");
     let out = dipc(&[
         "basin",
@@ -180,7 +180,7 @@ fn basin_counts_the_runaways_of_its_starts() {
     let in_csv = rows.iter().filter(|row| row[col] == "true").count();
     assert_eq!(runaways, in_csv, "the summary and the CSV agree");
     let base = Scenario {
-        method: Strategy::CART_ENERGY,
+        controller: ControllerKind::CART_ENERGY,
         t_end: 8.0,
         ..Preset::Paper.scenario()
     };

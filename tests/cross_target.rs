@@ -14,7 +14,8 @@ wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 use dipc::control::{Gains, Passive, SwingUp};
 use dipc::model::{Params, State};
-use dipc::sim::{Metrics, Options, Simulation};
+use dipc::sim::{Metrics, Simulation};
+use dipc::solver::Options;
 
 const GOLDEN: &str = include_str!("data/passive_6s.golden");
 const GOLDEN_SWING_UP: &str = include_str!("data/paper_swing_up_6s.golden");

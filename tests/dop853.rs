@@ -9,8 +9,8 @@ wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 use dipc::control::{Controller, ModeId, Output, Passive, MAX_GUARDS};
 use dipc::model::{dynamics, energy, Params, State};
-use dipc::sim::dopri5::{self, Dopri5};
-use dipc::sim::{Dop853, Method, Options, Simulation};
+use dipc::sim::Simulation;
+use dipc::solver::{self, Dop853, Dopri5, Options, Scheme};
 
 /// Eccentricity of the test orbit: periapsis at r = 0.9. At 0.5 the step
 /// sizes that keep the error above rounding (h ≥ 0.026) are not yet in the
@@ -238,8 +238,8 @@ fn event_location_finds_a_known_crossing() {
     while s.t() < 3.0 {
         let step = s.step(&mut f, 3.0).unwrap();
         let (ga, gb) = (g(step.t0, &step.y0), g(step.t1, &step.y1));
-        if dopri5::crosses(ga, gb) {
-            found.push(dopri5::locate(&step.dense, &mut g, ga, gb, 1e-13));
+        if solver::crosses(ga, gb) {
+            found.push(solver::locate(&step.dense, &mut g, ga, gb, 1e-13));
         }
     }
     assert_eq!(found.len(), 1, "one crossing in [0, 3]");
@@ -270,11 +270,11 @@ impl Controller for TurningPoints {
     }
 }
 
-fn turning_points(method: Method, rtol: f64) -> Vec<f64> {
+fn turning_points(scheme: Scheme, rtol: f64) -> Vec<f64> {
     let opts = Options {
         rtol,
         atol: rtol * 1e-2,
-        method,
+        scheme,
         ..Options::default()
     };
     let start = State::from_array([0.0, 0.0, -1.2, 0.0, 0.4, 0.0]);
@@ -283,7 +283,7 @@ fn turning_points(method: Method, rtol: f64) -> Vec<f64> {
     sim.run_until(3.0, |sim, info| {
         assert_eq!(
             info.dense.order(),
-            if method == Method::Dop853 { 7 } else { 4 }
+            if scheme == Scheme::Dop853 { 7 } else { 4 }
         );
         if info.event {
             events.push(sim.t());
@@ -297,8 +297,8 @@ fn turning_points(method: Method, rtol: f64) -> Vec<f64> {
 fn simulation_locates_guard_crossings_with_dop853() {
     // The same guard crossings through Simulation::step_observed with
     // either solver, at a tight tolerance: they agree to 1e-10 s.
-    let a = turning_points(Method::Dop853, 1e-13);
-    let b = turning_points(Method::Dopri5, 1e-13);
+    let a = turning_points(Scheme::Dop853, 1e-13);
+    let b = turning_points(Scheme::Dopri5, 1e-13);
     assert!(a.len() >= 3, "turning points {a:?}");
     assert_eq!(a.len(), b.len(), "{a:?} vs {b:?}");
     let worst = a
@@ -314,14 +314,14 @@ fn passive_rhs(p: Params) -> impl FnMut(f64, &[f64; 6]) -> [f64; 6] {
     move |_t, y| dynamics::state_derivative(&p, &State::from_array(*y), [0.0, 0.0])
 }
 
-fn passive_run(method: Method, rtol: f64, t_end: f64) -> (State, dipc::sim::Stats, f64) {
+fn passive_run(scheme: Scheme, rtol: f64, t_end: f64) -> (State, dipc::solver::Stats, f64) {
     let p = Params::paper();
     let s0 = State::paper_initial();
     let e0 = energy::total(&p, &s0);
     let opts = Options {
         rtol,
         atol: rtol * 1e-2,
-        method,
+        scheme,
         ..Options::default()
     };
     let mut sim = Simulation::new(p, Passive, s0, opts).unwrap();
@@ -337,8 +337,8 @@ fn passive_run(method: Method, rtol: f64, t_end: f64) -> (State, dipc::sim::Stat
 fn passive_pendulum_agrees_with_dopri5_at_tight_tolerance() {
     // The paper's start, 5 s passive (a violent fall of link 2): both
     // solvers at rtol 1e-13 land on the same state.
-    let (a, sa, _) = passive_run(Method::Dop853, 1e-13, 5.0);
-    let (b, sb, _) = passive_run(Method::Dopri5, 1e-13, 5.0);
+    let (a, sa, _) = passive_run(Scheme::Dop853, 1e-13, 5.0);
+    let (b, sb, _) = passive_run(Scheme::Dopri5, 1e-13, 5.0);
     let diff = max_abs_diff(&a.to_array(), &b.to_array());
     println!(
         "passive 5 s at 1e-13: differ by {diff:e}; DOP853 {} steps {} evaluations, DOPRI5 {} steps {} evaluations",
@@ -355,7 +355,7 @@ fn passive_energy_drift_is_small() {
     // tolerance (a non-symplectic method's drift grows with time).
     let mut last = f64::INFINITY;
     for rtol in [1e-9, 1e-11, 1e-13] {
-        let (_, stats, drift) = passive_run(Method::Dop853, rtol, 10.0);
+        let (_, stats, drift) = passive_run(Scheme::Dop853, rtol, 10.0);
         println!(
             "energy drift at rtol {rtol:e}: {drift:e} J ({} steps)",
             stats.accepted
@@ -392,7 +392,7 @@ fn bad_tolerances_are_rejected_and_limits_hold() {
     };
     assert!(matches!(
         err,
-        dopri5::SolveError::TooManySteps { max: 5, .. }
+        solver::SolveError::TooManySteps { max: 5, .. }
     ));
     // A stage that turns non-finite is retried smaller, then reported.
     let mut blow = |_t: f64, y: &[f64; 1]| [1.0 / (1.0 - y[0])];
@@ -402,8 +402,8 @@ fn bad_tolerances_are_rejected_and_limits_hold() {
 }
 
 #[test]
-fn default_method_is_dopri5() {
-    assert_eq!(Options::default().method, Method::Dopri5);
+fn default_scheme_is_dopri5() {
+    assert_eq!(Options::default().scheme, Scheme::Dopri5);
     let p = Params::paper();
     let mut sim = Simulation::new(p, Passive, State::paper_initial(), Options::default()).unwrap();
     let info = sim.step(1.0).unwrap();

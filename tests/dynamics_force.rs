@@ -16,7 +16,8 @@ use dipc::control::Passive;
 use dipc::model::kinematics::{points, Body};
 use dipc::model::{dynamics, energy, Params, State, Terms, Trig};
 use dipc::sim::perturb::{DRAG_MAX, DRAG_SPRING, PUSH_TIME};
-use dipc::sim::{Options, Perturbation, Simulation};
+use dipc::sim::{Perturbation, Simulation};
+use dipc::solver::Options;
 
 fn random_state(rng: &mut Rng) -> State {
     State::from_array([

@@ -10,7 +10,8 @@ wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 use dipc::control::Passive;
 use dipc::model::{dynamics, energy, linear, Params, State, Terms, COULOMB_SPEED};
-use dipc::sim::{Options, Simulation};
+use dipc::sim::Simulation;
+use dipc::solver::Options;
 
 fn with_friction(b0: f64) -> Params {
     Params {

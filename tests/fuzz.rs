@@ -25,12 +25,13 @@ use std::collections::BTreeMap;
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use dipc::control::{
-    EnergyTarget, Gains, MethodInput, ModeId, NoiseSpec, Realism, Realistic, Strategy as Method,
+    ControllerInput, ControllerKind, EnergyTarget, Gains, ModeId, NoiseSpec, Realism, Realistic,
     Supervisor,
 };
 use dipc::model::{Params, State};
 use dipc::sim::run::{run, Rows};
-use dipc::sim::{Metrics, Options, SimError, Simulation};
+use dipc::sim::{Metrics, SimError, Simulation};
+use dipc::solver::Options;
 use proptest::prelude::*;
 use proptest::sample::Index;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
@@ -151,7 +152,7 @@ struct Case {
     gains: Gains,
     state: State,
     start: Start,
-    method: Method,
+    controller: ControllerKind,
     realism: Realism,
     /// The one field made invalid, and its value.
     fault: Option<(Slot, f64)>,
@@ -336,10 +337,10 @@ fn build(d: &Draw) -> Case {
         gains: g,
         state: State::from_array(state),
         start,
-        method: if d.cart_energy {
-            Method::CART_ENERGY
+        controller: if d.cart_energy {
+            ControllerKind::CART_ENERGY
         } else {
-            Method::SWING_UP
+            ControllerKind::SWING_UP
         },
         realism,
         fault: None,
@@ -480,13 +481,13 @@ fn check(c: &Case, tally: &mut Tally) -> Result<(), TestCaseError> {
     if let Err(e) = c.params.validate() {
         return reject(tally, e.to_string());
     }
-    let input = MethodInput {
+    let input = ControllerInput {
         params: c.params,
         gains: c.gains,
         initial: c.state,
         inputs: [0.0; 2],
     };
-    let ctrl = match Supervisor::new(c.method, &input) {
+    let ctrl = match Supervisor::new(c.controller, &input) {
         Ok(s) => s,
         Err(e) => return reject(tally, e.to_string()),
     };
@@ -537,7 +538,7 @@ fn check(c: &Case, tally: &mut Tally) -> Result<(), TestCaseError> {
         }
     }
     if c.fault.is_none() && c.stressed.is_empty() {
-        let key = (c.method.as_str(), c.start);
+        let key = (c.controller.as_str(), c.start);
         *tally.runs.entry(key).or_default() += 1;
         let modes = tally.modes.entry(key).or_default();
         for mode in visited {

@@ -20,9 +20,9 @@ mod common;
 
 use common::Rng;
 use dipc::model::kinematics::{points, Body};
-use dipc::sim::basin::runaway_level;
 use dipc::sim::run::{run, Rows};
 use dipc::sim::{Metrics, Perturbation, Preset, Scenario};
+use dipc::study::basin::runaway_level;
 
 /// The bounds of the issue.
 const MAX_E2: f64 = 10.0;
@@ -140,7 +140,7 @@ fn case(seed: u64) -> Case {
         }
     });
     assert!(result.is_ok(), "{what} (seed {seed}): {result:?}");
-    let target = sim.controller().inner.method().e2_target().unwrap_or(0.62);
+    let target = sim.controller().inner.chosen().e2_target().unwrap_or(0.62);
     let runaway = after > runaway_level(e2_release.unwrap_or(0.0), target);
     let balancing = sim.sample().law == dipc::control::Law::Lqr;
     let recaught = m

@@ -10,8 +10,9 @@ wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 use dipc::control::Passive;
 use dipc::model::{dynamics, energy, Params, State};
-use dipc::sim::dopri5::{self, Dopri5, Options};
-use dipc::sim::{rk4, Simulation};
+use dipc::sim::Simulation;
+use dipc::solver::rk4;
+use dipc::solver::{self, Dopri5, Options};
 
 fn passive_rhs(p: Params) -> impl FnMut(f64, &[f64; 6]) -> [f64; 6] {
     move |_t, y| dynamics::state_derivative(&p, &State::from_array(*y), [0.0, 0.0])
@@ -236,8 +237,8 @@ fn event_location_finds_a_known_crossing() {
         let (step, found) = loop {
             let step = s.step(&mut f, 3.0).unwrap();
             let (ga, gb) = (g(step.t0, &step.y0), g(step.t1, &step.y1));
-            if dopri5::crosses(ga, gb) {
-                break (step, dopri5::locate(&step.dense, &mut g, ga, gb, tol));
+            if solver::crosses(ga, gb) {
+                break (step, solver::locate(&step.dense, &mut g, ga, gb, tol));
             }
         };
         let (t, y) = found;
@@ -275,8 +276,8 @@ fn event_location_finds_a_known_crossing() {
     while with.t() < 3.0 {
         let step = with.step(&mut f, 3.0).unwrap();
         let (ga, gb) = (g(step.t0, &step.y0), g(step.t1, &step.y1));
-        if dopri5::crosses(ga, gb) {
-            dopri5::locate(&step.dense, &mut g, ga, gb, 1e-12);
+        if solver::crosses(ga, gb) {
+            solver::locate(&step.dense, &mut g, ga, gb, 1e-12);
             located += 1;
         }
         without.step(&mut f, 3.0).unwrap();

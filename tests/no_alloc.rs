@@ -8,7 +8,8 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use dipc::control::{Gains, Passive, SwingUp};
 use dipc::model::{Params, State};
-use dipc::sim::{Options, Simulation};
+use dipc::sim::Simulation;
+use dipc::solver::Options;
 
 struct Counting;
 

@@ -18,7 +18,8 @@ use common::assert_lqr_travel_bounded;
 use dipc::control::{Gains, Mode, ModeId, SwingUp};
 use dipc::model::{wrap_pi, Params, State};
 use dipc::sim::run::{run, Rows};
-use dipc::sim::{Metrics, Options, Simulation};
+use dipc::sim::{Metrics, Simulation};
+use dipc::solver::Options;
 
 /// The paper's pendulum with every length ×λ and inertia ×λ² (masses
 /// kept): the same pendulum at another scale, slower by √λ.

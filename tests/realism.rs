@@ -16,7 +16,8 @@ use dipc::control::{
 };
 use dipc::model::{energy, Params, State, Terms};
 use dipc::sim::run::{run, Rows};
-use dipc::sim::{Metrics, Options, Sample, SimError, Simulation};
+use dipc::sim::{Metrics, Sample, SimError, Simulation};
+use dipc::solver::Options;
 
 /// Passes everything through to `inner` and records what the simulation
 /// integrates: the right-hand side calls `output_given` at every stage,

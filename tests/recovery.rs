@@ -11,9 +11,10 @@ wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 use dipc::control::{Gains, Law, Mode, ModeId, SwingUp, ENERGY_CAP};
 use dipc::model::{energy, Params, State};
-use dipc::sim::basin::StartBox;
 use dipc::sim::run::{run, Rows};
-use dipc::sim::{Metrics, Options, Sample, Simulation};
+use dipc::sim::{Metrics, Sample, Simulation};
+use dipc::solver::Options;
+use dipc::study::basin::StartBox;
 
 /// Starts of the property test; `DIPC_RECOVERY_STARTS` runs more. In the
 /// browser a test may not block the page for 20 s (the test runner's
@@ -178,7 +179,7 @@ mod long_runs {
     use std::f64::consts::FRAC_PI_2;
 
     use super::*;
-    use dipc::control::{Controller, Law, MethodInput, Strategy, Supervisor};
+    use dipc::control::{Controller, ControllerInput, ControllerKind, Law, Supervisor};
     use dipc::model::kinematics::Body;
     use dipc::sim::Perturbation;
 
@@ -253,13 +254,13 @@ mod long_runs {
         let p = Params::paper();
         let (mut inside, n) = (0, 100);
         for s0 in StartBox::default().starts(3, n) {
-            let input = MethodInput {
+            let input = ControllerInput {
                 params: p,
                 gains: Gains::default(),
                 initial: s0,
                 inputs: [0.0; 2],
             };
-            let su = Supervisor::new(Strategy::SWING_UP, &input).unwrap();
+            let su = Supervisor::new(ControllerKind::SWING_UP, &input).unwrap();
             let mut sim = Simulation::new(p, su, s0, Options::default()).unwrap();
             let mut m = Metrics::new(0.01);
             run(&mut sim, 12.0, &mut m, Rows::Steps, |_| {}).unwrap();

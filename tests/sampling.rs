@@ -213,7 +213,7 @@ fn encoders_read_angles_and_the_cart_on_their_grids() {
         dipc::model::Params::paper(),
         c,
         start,
-        dipc::sim::Options::default(),
+        dipc::solver::Options::default(),
     )
     .unwrap();
     sim.run_until(0.5, |_, _| {}).unwrap();
@@ -282,7 +282,7 @@ fn the_brake_holds_at_k3_t_1_9_and_fails_at_2_1() {
 #[test]
 fn a_delayed_simulation_is_the_undelayed_one_shifted_in_time() {
     let mut now = Preset::Hanging.scenario();
-    now.method = dipc::control::Strategy::CONSTANT;
+    now.controller = dipc::control::ControllerKind::CONSTANT;
     now.inputs = [3.0, 0.4];
     now.t_end = 2.0;
     now.realism.control_rate = Some(1000.0);

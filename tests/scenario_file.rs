@@ -4,11 +4,12 @@
 //! missing keys keep the preset's values; malformed, foreign and unknown
 //! input is refused with the field and the line.
 
-use dipc::control::{Belief, EnergyTarget, NoiseSpec, Strategy, REALISM_FIELDS};
+use dipc::control::{Belief, ControllerKind, EnergyTarget, NoiseSpec, REALISM_FIELDS};
 use dipc::model::{State, PARAM_FIELDS};
 use dipc::sim::json::{read_scenario, scenario};
 use dipc::sim::share::{self, Shared};
-use dipc::sim::{Method, Options, Perturbation, Scenario};
+use dipc::sim::{Perturbation, Scenario};
+use dipc::solver::{Options, Scheme};
 use serde_json::{json, Value};
 
 fn p(kind: &str, text: &str) -> Perturbation {
@@ -19,7 +20,7 @@ fn p(kind: &str, text: &str) -> Perturbation {
 /// max_steps set, and several perturbations of each kind.
 fn full() -> Scenario {
     let mut s = Scenario {
-        method: Strategy::CART_ENERGY,
+        controller: ControllerKind::CART_ENERGY,
         initial: State::from_array([0.01, -0.02, 1.4, 0.3, -2.0, 0.4]),
         inputs: [0.5, -0.25],
         t_end: 7.5,
@@ -30,7 +31,7 @@ fn full() -> Scenario {
             h_max: 0.02,
             h_min: 1e-13,
             max_steps: Some(123_456),
-            method: Method::Dop853,
+            scheme: Scheme::Dop853,
         },
         perturbations: vec![
             p("push", "tip2:1:0.05"),

@@ -4,7 +4,7 @@
 //! seed (as tests/fuzz.rs does), so a failure reproduces run after run.
 #![cfg(not(target_arch = "wasm32"))]
 
-use dipc::control::{EnergyTarget, Realism, Strategy as Method};
+use dipc::control::{ControllerKind, EnergyTarget, Realism};
 use dipc::model::kinematics::Body;
 use dipc::model::State;
 use dipc::sim::share::{self as app_scenario, decode, encode, set_mass_factors, Shared, VERSION};
@@ -85,10 +85,10 @@ fn scenario() -> impl Strategy<Value = Shared> {
                 perturbations,
             )| {
                 let mut scn = Scenario {
-                    method: if ce {
-                        Method::CART_ENERGY
+                    controller: if ce {
+                        ControllerKind::CART_ENERGY
                     } else {
-                        Method::SWING_UP
+                        ControllerKind::SWING_UP
                     },
                     ..Scenario::default()
                 };

@@ -4,7 +4,7 @@
 //! encode back to the very same text plus the keys added since, at their
 //! defaults.
 
-use dipc::control::{EnergyTarget, Strategy};
+use dipc::control::{ControllerKind, EnergyTarget};
 use dipc::sim::share::{decode, encode, find_link, mass_factors, noise, Shared};
 use dipc::sim::Perturbation;
 
@@ -78,7 +78,7 @@ fn saved_links_restore_what_they_say() {
     assert_eq!(g.speed, 2.0);
 
     let (c, _) = load("cart-energy");
-    assert_eq!(c.scenario.method, Strategy::CART_ENERGY);
+    assert_eq!(c.scenario.controller, ControllerKind::CART_ENERGY);
     assert_eq!(c.scenario.gains.kd, 25.0);
     assert_eq!(c.scenario.gains.e2_target, EnergyTarget::Custom(0.6));
 

@@ -16,7 +16,8 @@ use common::{assert_lqr_travel_bounded, hard_stop, Rng};
 use dipc::control::lqr::{PREDICT_DT, PREDICT_HORIZON};
 use dipc::control::{Controller, EnergyTarget, Gains, Lqr, Mode, ModeId, Output, SwingUp};
 use dipc::model::{energy, wrap_pi, Params, State};
-use dipc::sim::{Metrics, Options, Sample, Simulation};
+use dipc::sim::{Metrics, Sample, Simulation};
+use dipc::solver::Options;
 
 struct Run {
     samples: Vec<Sample>,

@@ -1,9 +1,9 @@
-//! `sim::tune`: the search finds gains that stabilise the paper's pendulum
+//! `study::tune`: the search finds gains that stabilise the paper's pendulum
 //! within limits its default gains break, spends no more runs than its
 //! budget, and is deterministic.
 
-use dipc::sim::tune::{gains_arg, Limits, Objective, Tune, TuneError};
 use dipc::sim::{Preset, Scenario};
+use dipc::study::tune::{gains_arg, Limits, Objective, Tune, TuneError};
 
 fn base() -> Scenario {
     Scenario {
@@ -84,7 +84,7 @@ fn a_search_sliced_into_frames_makes_the_same_runs() {
     // The app runs a few runs per frame: the slicing must not change the
     // search.
     let whole = tune(40).run(|_, _| {}).unwrap();
-    let mut s = dipc::sim::tune::Search::new(tune(40)).unwrap();
+    let mut s = dipc::study::tune::Search::new(tune(40)).unwrap();
     while s.step(7).unwrap() {}
     let sliced = s.finish();
     assert_eq!(sliced.best.gains, whole.best.gains);

@@ -55,7 +55,7 @@ fn toggle(h: &mut Harness<'static, DipcApp>, names: &[&str]) {
 /// Every row of the parameter table, the swing-up's own gains and the
 /// LQR weights, by label (the speed is the top bar's).
 fn sliders() -> Vec<&'static str> {
-    let own = dipc::control::Strategy::SWING_UP.spec().gains[0].names;
+    let own = dipc::control::ControllerKind::SWING_UP.spec().gains[0].names;
     let lqr = dipc::control::GAIN_FIELDS
         .iter()
         .filter(|f| f.name.starts_with("q_") || f.name.starts_with("r_"));
@@ -125,7 +125,7 @@ fn moving_a_slider_restarts_the_run_with_the_new_value() {
     let after = slider_value(&h, "k1");
     assert!(after > before, "k1 moved: {before} → {after}");
     assert!(h.state().live().t() < t_before, "the run restarted");
-    assert_eq!(h.state().live().controller().method().gains().k1, after);
+    assert_eq!(h.state().live().controller().chosen().gains().k1, after);
 }
 
 #[test]
@@ -272,7 +272,7 @@ fn a_ghost_run_compares_two_gain_sets_from_the_same_start() {
     }
     h.run_steps(40);
     let (live, ghost) = (h.state().live(), h.state().ghost().unwrap());
-    assert!(ghost.controller().method().gains().k1 > live.controller().method().gains().k1);
+    assert!(ghost.controller().chosen().gains().k1 > live.controller().chosen().gains().k1);
     assert_eq!(ghost.t(), live.t(), "both runs on one clock");
     assert_ne!(
         ghost.state(),
@@ -285,14 +285,14 @@ fn a_ghost_run_compares_two_gain_sets_from_the_same_start() {
 fn the_controller_choice_runs_the_cart_energy_baseline() {
     let mut h = harness();
     h.run_steps(2);
-    h.get_by_label("swing-up method").click();
+    h.get_by_label("swing-up controller").click();
     h.run_steps(2);
     h.get_by_label("cart-energy").click();
     h.run_steps(10);
     let live = h.state().live();
     assert_eq!(
-        live.controller().strategy(),
-        dipc::control::Strategy::CART_ENERGY
+        live.controller().kind(),
+        dipc::control::ControllerKind::CART_ENERGY
     );
     assert!(live.t() > 0.0);
     assert_eq!(live.inputs()[1], 0.0, "cart only while pumping");
@@ -319,7 +319,7 @@ fn a_ghost_can_run_the_baseline_on_other_masses() {
     h.run_steps(2);
     h.get_by_label("ghost run").click();
     h.run_steps(2);
-    h.get_by_label("ghost method").click();
+    h.get_by_label("ghost controller").click();
     h.run_steps(2);
     h.get_by_label("cart-energy").click();
     h.run_steps(2);
@@ -329,8 +329,8 @@ fn a_ghost_can_run_the_baseline_on_other_masses() {
     h.run_steps(20);
     let (live, ghost) = (h.state().live(), h.state().ghost().unwrap());
     assert_eq!(
-        ghost.controller().strategy(),
-        dipc::control::Strategy::CART_ENERGY
+        ghost.controller().kind(),
+        dipc::control::ControllerKind::CART_ENERGY
     );
     assert!(ghost.params().m2 > live.params().m2);
     assert_eq!(ghost.t(), live.t());
@@ -463,7 +463,7 @@ fn a_share_link_is_restored_at_start_and_a_bad_one_says_why() {
 fn lesson_mode_pauses_just_before_a_brake_and_explains_it() {
     let mut h = harness();
     h.run_steps(2);
-    h.get_by_label("The method, live").click();
+    h.get_by_label("The controller, live").click();
     h.run_steps(2);
     h.get_by_label("lesson: pause before each brake").click();
     h.run_steps(2);
@@ -613,26 +613,26 @@ fn the_top_bar_and_the_panels_keep_their_places() {
     h.run_steps(2);
     let before = top_bar_rects(&h, "Pause");
     let scene = h.state().layout().scene;
-    let key = h.get_by_label("controller").rect();
+    let key = h.get_by_label("swing-up controller").rect();
     h.get_by_label("Pause").click();
     h.run_steps(2);
     assert_eq!(top_bar_rects(&h, "Play"), before, "Pause → Play");
     h.get_by_label("inputs").click();
     h.run_steps(2);
-    h.get_by_label("The method, live").click();
+    h.get_by_label("The controller, live").click();
     h.run_steps(2);
     h.get_by_label("About").click();
     h.run_steps(2);
     assert_eq!(top_bar_rects(&h, "Play"), before, "after the toggles");
     assert_eq!(h.state().layout().scene, scene, "the scene stays put");
     assert_eq!(
-        h.get_by_label("controller").rect(),
+        h.get_by_label("swing-up controller").rect(),
         key,
         "the Status panel does not widen"
     );
-    h.get_by_label("The method, live").click();
+    h.get_by_label("The controller, live").click();
     h.run_steps(2);
-    assert_eq!(h.get_by_label("controller").rect(), key);
+    assert_eq!(h.get_by_label("swing-up controller").rect(), key);
 }
 
 #[test]
@@ -672,7 +672,7 @@ fn the_cart_energy_method_shows_its_own_gains_only() {
     let mut h = harness();
     h.run_steps(2);
     assert!(h.query_by_role_and_label(Role::Slider, "kd").is_none());
-    h.get_by_label("swing-up method").click();
+    h.get_by_label("swing-up controller").click();
     h.run_steps(2);
     h.get_by_label("cart-energy").click();
     h.run_steps(3);
@@ -730,7 +730,7 @@ fn the_recovery_gains_have_sliders_that_reach_the_scenario() {
     let after = slider_value(&h, "catch rail");
     assert!(after > 0.5, "catch rail 0.5 -> {after}");
     assert_eq!(
-        h.state().live().controller().method().gains().catch_rail,
+        h.state().live().controller().chosen().gains().catch_rail,
         after
     );
 }
@@ -830,7 +830,7 @@ fn the_robustness_window_runs_a_tiny_card_and_loads_its_worst_case() {
     h.get_by_label("Robustness").click();
     h.run_steps(2);
     // One criterion, one run a level: five short runs.
-    for c in dipc::sim::robustness::Criterion::ALL.iter().skip(1) {
+    for c in dipc::study::robustness::Criterion::ALL.iter().skip(1) {
         h.get_by_role_and_label(Role::CheckBox, c.name()).click();
         h.run_steps(1);
     }

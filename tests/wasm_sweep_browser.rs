@@ -3,8 +3,8 @@
 //! speed: `.ci/bench` runs it in release mode and prints the line.
 #![cfg(target_arch = "wasm32")]
 
-use dipc::sim::sweep::{cell, Axis};
 use dipc::sim::Preset;
+use dipc::study::sweep::{cell, Axis};
 use wasm_bindgen_test::{console_log, wasm_bindgen_test, wasm_bindgen_test_configure};
 
 wasm_bindgen_test_configure!(run_in_browser);

@@ -1,4 +1,4 @@
-//! `sim::work`, the messages of the browser's worker pool: a request
+//! `study::work`, the messages of the browser's worker pool: a request
 //! survives its bytes bit for bit (NaN, infinities and all), a worker's
 //! answer equals the run made in place, and a gain search's parts run
 //! separately and in any order merge to the sequential search. Runs natively
@@ -9,12 +9,13 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 #[cfg(target_arch = "wasm32")]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
-use dipc::control::{NoiseSpec, Strategy};
-use dipc::sim::robustness::{run_job, Card};
-use dipc::sim::sweep::{cell_scenario, outcome, Axis};
-use dipc::sim::tune::{self, Limits, Objective, Tune, STARTS};
-use dipc::sim::work::{answer, decode, encode, handle, Reply, Request};
+use dipc::control::{ControllerKind, NoiseSpec};
 use dipc::sim::{Preset, Scenario};
+use dipc::study::outcome;
+use dipc::study::robustness::{run_job, Card};
+use dipc::study::sweep::{cell_scenario, Axis};
+use dipc::study::tune::{self, Limits, Objective, Tune, STARTS};
+use dipc::study::work::{answer, decode, encode, handle, Reply, Request};
 
 /// A worker's round trip: the request's bytes in, the reply decoded.
 fn via_worker(req: &Request) -> Reply {
@@ -32,7 +33,7 @@ fn bits<T: serde::Serialize>(v: &T) -> Vec<u8> {
 /// baseline (its E2T is NaN), noise, a rate, limits off (NaN) and on.
 fn odd_scenario() -> Scenario {
     let mut s = Preset::Paper.scenario();
-    s.method = Strategy::CART_ENERGY;
+    s.controller = ControllerKind::CART_ENERGY;
     s.t_end = 1.0;
     s.realism.noise = Some(NoiseSpec {
         sigma: [1e-3, f64::NAN, 2e-3, 0.0, f64::INFINITY, 1e-300],
@@ -53,7 +54,7 @@ fn a_request_survives_its_bytes_bit_for_bit() {
     let Request::Outcomes(s) = back else {
         panic!("another request")
     };
-    assert_eq!(s[0].method, Strategy::CART_ENERGY);
+    assert_eq!(s[0].controller, ControllerKind::CART_ENERGY);
     assert!(s[0].realism.noise.unwrap().sigma[1].is_nan());
     assert_eq!(s[0].realism.noise.unwrap().sigma[4], f64::INFINITY);
 }
@@ -218,7 +219,7 @@ fn each_cell_of_a_non_square_grid_is_the_run_of_its_own_x_and_y() {
         .enumerate()
         .map(|(n, first)| (100 + n as u64, first, 4.min(total - first)))
         .collect();
-    let mut got: Vec<Option<dipc::sim::sweep::Outcome>> = vec![None; total];
+    let mut got: Vec<Option<dipc::study::Outcome>> = vec![None; total];
     for &(id, first, count) in chunks.iter().rev() {
         let scenarios = (first..first + count)
             .map(|k| cell_scenario(&base, &x, k % nx, &y, k / nx))
@@ -248,7 +249,7 @@ fn each_cell_of_a_non_square_grid_is_the_run_of_its_own_x_and_y() {
     // In place.
     for (k, (xv, yv, o)) in expected.iter().enumerate() {
         let (i, j) = (k % nx, k / nx);
-        let c = dipc::sim::sweep::cell(&base, &x, i, &y, j);
+        let c = dipc::study::sweep::cell(&base, &x, i, &y, j);
         assert!(
             (c.x - xv).abs() < 1e-12 && (c.y - yv).abs() < 1e-12,
             "cell ({i}, {j})"

@@ -292,7 +292,7 @@ fn overlay(session: &Session, shown: &Shown) -> Overlay {
         u: shown.u,
         u_scale: [m.max_abs_u1.clamp(5.0, 50.0), m.max_abs_u2.clamp(1.0, 10.0)],
         // The α window is drawn for methods that brake link 1 into it.
-        alpha: if running.method.spec().aims_at_e2 {
+        alpha: if running.controller.spec().aims_at_e2 {
             running.gains.alpha
         } else {
             0.0

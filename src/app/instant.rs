@@ -77,7 +77,7 @@ impl Shown {
                 peak_u: [m.max_abs_u1, m.max_abs_u2],
                 max_x: m.max_abs_x,
                 t_lqr: m.catches.last().copied(),
-                maneuvers: c.method().maneuvers().len(),
+                maneuvers: c.chosen().maneuvers().len(),
                 next: c.next_switch().to_owned(),
             };
         };
@@ -112,7 +112,7 @@ impl Shown {
                 .find(|t| **t <= s.t)
                 .copied(),
             maneuvers: c
-                .method()
+                .chosen()
                 .maneuvers()
                 .iter()
                 .filter(|m| m.t_start <= s.t)

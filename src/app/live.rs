@@ -14,7 +14,8 @@ use crate::control::{Controller, Gains, Supervisor};
 use crate::model::kinematics::Body;
 use crate::model::State;
 use crate::sim::run::{Recorder, Rows};
-use crate::sim::{Dense, Metrics, Perturbation, SimError, Trace};
+use crate::sim::{Metrics, Perturbation, SimError, Trace};
+use crate::solver::Dense;
 
 use super::scenario::Scenario;
 
@@ -225,7 +226,7 @@ impl Live {
     /// baseline (a reference line for both).
     pub fn e2_target(&self) -> f64 {
         self.controller()
-            .method()
+            .chosen()
             .e2_target()
             .unwrap_or_else(|| crate::model::energy::e2_target(self.run.sim.params()))
     }
@@ -485,7 +486,7 @@ mod tests {
         };
         other.continue_from(0.93, Some(gains)).unwrap();
         assert!(dist(&at(&mut other, 2.4), &want[1]) > 1e-3);
-        assert_eq!(other.controller().method().gains().k1, 2.0);
+        assert_eq!(other.controller().chosen().gains().k1, 2.0);
     }
 
     #[test]

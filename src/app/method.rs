@@ -20,14 +20,14 @@ const ERRATA: [&str; 7] = [
 ];
 
 pub fn show(ui: &mut egui::Ui, live: &Live, p: &Params, s: &State) {
-    let Some(su) = live.controller().method().as_swing_up() else {
+    let Some(su) = live.controller().chosen().as_swing_up() else {
         ui.label(
-            "The baseline does not brake: switch the method to swing-up to follow eq. (17)–(22).",
+            "The baseline does not brake: switch the controller to swing-up to follow eq. (17)–(22).",
         );
         return;
     };
     let k1 = su.gains().k1;
-    super::status::table(ui, "method", |line| {
+    super::status::table(ui, "controller, live", |line| {
         line(
             "θ̇1 now (θ̇1(-) if it stopped)",
             format!("{:+.4} rad/s", s.th1d),

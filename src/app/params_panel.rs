@@ -8,7 +8,7 @@ use eframe::egui;
 
 use super::scenario::{self, Preset, Scenario};
 use crate::control::{
-    Belief, EnergyTarget, GainGroup, Gains, Realism, RealismError, Strategy, GAIN_FIELDS,
+    Belief, ControllerKind, EnergyTarget, GainGroup, Gains, Realism, RealismError, GAIN_FIELDS,
     REALISM_FIELDS,
 };
 use crate::model::{Field, Scale, FRICTION, PARAM_FIELDS, STATE_FIELDS};
@@ -93,18 +93,18 @@ fn rows<T>(
     changed
 }
 
-/// The gain row called `name` (method specs list names of the gain table).
+/// The gain row called `name` (controller specs list names of the gain table).
 fn gain(name: &str) -> &'static Field<Gains> {
-    Gains::field(name).expect("method specs list gain-table names")
+    Gains::field(name).expect("controller specs list gain-table names")
 }
 
-/// The method choice; returns true if it changed.
-fn method(ui: &mut egui::Ui, id: &str, v: &mut Strategy) -> bool {
+/// The controller choice; returns true if it changed.
+fn controller(ui: &mut egui::Ui, id: &str, v: &mut ControllerKind) -> bool {
     let before = *v;
     egui::ComboBox::from_label(id)
         .selected_text(v.as_str())
         .show_ui(ui, |ui| {
-            for s in Strategy::ALL {
+            for s in ControllerKind::ALL {
                 ui.selectable_value(v, s, s.as_str())
                     .on_hover_text(s.spec().help);
             }
@@ -141,7 +141,7 @@ pub fn ghost(
                 changed = true;
             }
             let Some(scn) = ghost.as_mut() else { return };
-            changed |= method(ui, "ghost method", &mut scn.method);
+            changed |= controller(ui, "ghost controller", &mut scn.controller);
             for f in GAIN_FIELDS.iter().filter(|f| GHOST_GAINS.contains(&f.name)) {
                 changed |= ghost_row(ui, why, &mut scn.gains, f, "the ghost run's value");
             }
@@ -250,7 +250,7 @@ fn noise_seed(ui: &mut egui::Ui, r: &mut Realism) -> bool {
 /// (forward Euler): it alternates in sign above 1 and grows above 2.
 fn k3_period(ui: &mut egui::Ui, scn: &Scenario) {
     let uses_k3 = scn
-        .method
+        .controller
         .spec()
         .gains
         .iter()
@@ -406,7 +406,7 @@ fn group_rows(ui: &mut egui::Ui, why: Option<&Invalid>, g: &mut Gains, group: &G
 /// The method's own gains, as its spec groups them: the first group open,
 /// the others folded inside it. Returns true if changed.
 fn method_gains(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&Invalid>) -> bool {
-    let spec = scn.method.spec();
+    let spec = scn.controller.spec();
     let Some((first, rest)) = spec.gains.split_first() else {
         return false;
     };
@@ -502,9 +502,9 @@ pub fn show(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&Invalid>) -> boo
             }
         }
     });
-    changed |= method(ui, "swing-up method", &mut scn.method);
+    changed |= controller(ui, "swing-up controller", &mut scn.controller);
     changed |= plant(ui, scn, why);
-    // Each method shows its own gains only.
+    // Each controller shows its own gains only.
     changed |= method_gains(ui, scn, why);
     changed |= realism(ui, scn, why);
     changed |= lqr_and_start(ui, scn, why);

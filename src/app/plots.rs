@@ -310,7 +310,7 @@ fn energy_legend(live: &Live, frame: &Frame<'_>) -> Vec<(&'static str, Color32)>
         ("push, drag", PUSH),
     ];
     // Recovery markers only when the run has them: the paper's legend stays.
-    let events = live.controller().method().events();
+    let events = live.controller().chosen().events();
     if events.iter().any(|e| e.to == ModeId::SwingUp(Mode::Remove)) {
         entries.push(("removal", REMOVAL));
     }
@@ -343,7 +343,7 @@ fn energy_plot(ui: &mut egui::Ui, live: &Live, f: &Frame<'_>) -> egui::Rect {
             if let Some(ghost) = f.ghost.as_ref().filter(|_| f.on("ghost")) {
                 p.line(Line::new("E2 (ghost)", series(ghost, |s| s.e2)).color(faint()));
             }
-            let events = live.controller().method().events();
+            let events = live.controller().chosen().events();
             if let Some(t) = live
                 .metrics()
                 .t_lqr

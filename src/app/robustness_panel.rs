@@ -7,8 +7,8 @@ use std::collections::HashMap;
 
 use eframe::egui;
 
-use crate::sim::robustness::{self, Card, Criterion, Job, JobResult, Score};
-use crate::sim::work::{Reply, Request};
+use crate::study::robustness::{self, Card, Criterion, Job, JobResult, Score};
+use crate::study::work::{Reply, Request};
 
 use super::pool::{Owner, Pool};
 use super::scenario::Scenario;
@@ -155,7 +155,7 @@ impl RobustnessPanel {
                 "Scores the live scenario ({}): per criterion a ladder of \
                  imperfections, gentle to hard, each level run with several seeds \
                  for {} s; a run passes if it ends balanced.",
-                scn.method.as_str(),
+                scn.controller.as_str(),
                 robustness::HORIZON
             ))
             .wrap(),

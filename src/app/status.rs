@@ -65,9 +65,9 @@ pub fn show(
             }
             let at = if shown.live { "t" } else { "t (timeline)" };
             line(at, format!("{:.3} s", shown.t), None);
-            line("controller", c.strategy().as_str().to_owned(), None);
+            line("controller", c.kind().as_str().to_owned(), None);
             line("mode", shown.mode.to_string(), gv(&|g| g.mode.to_string()));
-            match c.method().e2_target() {
+            match c.chosen().e2_target() {
                 Some(e2t) => {
                     line(
                         "manoeuvres",

@@ -38,7 +38,7 @@ impl StatusPanel {
             );
         }
         ui.separator();
-        egui::CollapsingHeader::new("The method, live")
+        egui::CollapsingHeader::new("The controller, live")
             .default_open(false)
             .show(ui, |ui| {
                 let p = &session.scenario().params;

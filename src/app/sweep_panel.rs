@@ -10,9 +10,9 @@ use eframe::egui;
 use crate::control::{GAIN_FIELDS, REALISM_FIELDS};
 use crate::model::field::find;
 use crate::model::{State, PARAM_FIELDS};
-use crate::sim::basin::StartBox;
-use crate::sim::sweep::{self, Axis, Cell};
-use crate::sim::work::{Reply, Request};
+use crate::study::basin::StartBox;
+use crate::study::sweep::{self, Axis, Cell};
+use crate::study::work::{Reply, Request};
 
 use super::chunked;
 use super::pool::{Owner, Pool};
@@ -66,7 +66,7 @@ impl Metric {
 /// read from the core's tables.
 fn axis_names(scn: &Scenario) -> Vec<&'static str> {
     let own = scn
-        .method
+        .controller
         .spec()
         .gains
         .iter()
@@ -261,7 +261,7 @@ impl Grid {
         if self.done == self.cells.len() && self.took.is_none() {
             let took = chunked::now() - self.started;
             self.took = Some(took);
-            let bytes = crate::sim::work::encode(0, &self.cells);
+            let bytes = crate::study::work::encode(0, &self.cells);
             self.fingerprint = Some(bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
                 (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
             }));
@@ -316,7 +316,7 @@ impl SweepPanel {
                 "Controller: {} (as in the live view; switch it there to compare). \
                  The cells use the live view's realism; a realism axis switches \
                  its knob on at each cell's value.",
-                scn.method.as_str()
+                scn.controller.as_str()
             ))
             .wrap(),
         );

@@ -7,8 +7,8 @@
 use eframe::egui;
 
 use crate::control::Gains;
-use crate::sim::tune::{self, Limits, Objective, PartResult, Trial, Tune, STARTS};
-use crate::sim::work::{Reply, Request};
+use crate::study::tune::{self, Limits, Objective, PartResult, Trial, Tune, STARTS};
+use crate::study::work::{Reply, Request};
 
 use super::pool::{Owner, Pool};
 use super::scenario::Scenario;
@@ -47,7 +47,7 @@ impl Default for TunePanel {
             limits: [(true, 30.0), (true, 10.0), (true, 0.3)],
             free: Vec::new(),
             objective: Objective::default(),
-            budget: crate::sim::tune::BUDGET,
+            budget: crate::study::tune::BUDGET,
             seed: 1,
             search: None,
             error: None,
@@ -136,14 +136,19 @@ impl TunePanel {
     /// frames while the method stays.
     fn sync_free(&mut self, scn: &Scenario) {
         let names: Vec<&'static str> = scn
-            .method
+            .controller
             .spec()
             .gains
             .iter()
             .flat_map(|g| g.names.iter().copied())
             .collect();
         if self.free.iter().map(|f| f.0).ne(names.iter().copied()) {
-            let first = scn.method.spec().gains.first().map_or(&[][..], |g| g.names);
+            let first = scn
+                .controller
+                .spec()
+                .gains
+                .first()
+                .map_or(&[][..], |g| g.names);
             self.free = names.iter().map(|n| (*n, first.contains(n))).collect();
         }
     }
@@ -258,7 +263,7 @@ impl TunePanel {
                 "Searches the ticked gains of {} (Nelder–Mead) for the best {} \
                  among runs that settle {} s before the horizon within the limits. \
                  The best so far runs as the ghost.",
-                scn.method.as_str(),
+                scn.controller.as_str(),
                 self.objective.name(),
                 tune::SETTLED_FOR
             ))

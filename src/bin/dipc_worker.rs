@@ -1,5 +1,5 @@
 //! The browser's worker: a web worker running its own wasm instance of the
-//! core, answering the app's [`dipc::sim::work`] requests one at a time.
+//! core, answering the app's [`dipc::study::work`] requests one at a time.
 //! Trunk builds it beside the app (index.html: `data-type="worker"`) and
 //! writes the loader the app starts it from. It has nothing to do
 //! natively, where the app runs the same requests on rayon's threads.
@@ -14,7 +14,7 @@ fn main() {
     let reply_to = scope.clone();
     let on_message = Closure::<dyn FnMut(MessageEvent)>::new(move |e: MessageEvent| {
         let bytes = js_sys::Uint8Array::new(&e.data()).to_vec();
-        let reply = js_sys::Uint8Array::from(&dipc::sim::work::answer(&bytes)[..]);
+        let reply = js_sys::Uint8Array::from(&dipc::study::work::answer(&bytes)[..]);
         let transfer = js_sys::Array::of1(&reply.buffer());
         // The page is gone if this fails: nobody to tell.
         let _ = reply_to.post_message_with_transfer(&reply, &transfer);
@@ -22,7 +22,7 @@ fn main() {
     scope.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
     // The handler lives as long as the worker.
     on_message.forget();
-    let _ = scope.post_message(&JsValue::from_str(dipc::sim::work::READY));
+    let _ = scope.post_message(&JsValue::from_str(dipc::study::work::READY));
 }
 
 #[cfg(not(target_arch = "wasm32"))]

@@ -22,8 +22,8 @@
 use std::f64::consts::FRAC_PI_2;
 
 use super::{
-    Controller, GainGroup, Gains, Law, Lqr, Method, MethodSpec, ModeEvent, ModeId, Output,
-    SwingUpError, MAX_GUARDS,
+    ChosenController, Controller, ControllerSpec, GainGroup, Gains, Law, Lqr, ModeEvent, ModeId,
+    Output, SwingUpError, MAX_GUARDS,
 };
 use crate::model::{energy, wrap_pi, Params, State, Terms};
 
@@ -239,7 +239,7 @@ impl Controller for CartEnergy {
 }
 
 /// The cart-energy baseline in the method list.
-pub const METHOD: MethodSpec = MethodSpec {
+pub const METHOD: ControllerSpec = ControllerSpec {
     id: "cart-energy",
     help: "baseline: cart-only energy pumping (Xin 2011, the paper's [12]), u2 = 0, with hand-over to the same LQR",
     gains: &[GainGroup {
@@ -251,7 +251,7 @@ pub const METHOD: MethodSpec = MethodSpec {
     build: |i| Ok(Box::new(CartEnergy::new(i.params, i.gains, &i.initial)?)),
 };
 
-impl Method for CartEnergy {
+impl ChosenController for CartEnergy {
     fn gains(&self) -> &Gains {
         CartEnergy::gains(self)
     }
@@ -267,7 +267,7 @@ impl Method for CartEnergy {
     fn events(&self) -> &[ModeEvent] {
         &self.events
     }
-    fn clone_box(&self) -> Box<dyn Method> {
+    fn clone_box(&self) -> Box<dyn ChosenController> {
         Box::new(self.clone())
     }
 }

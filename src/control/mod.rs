@@ -6,9 +6,9 @@
 mod cart_energy;
 mod gains;
 pub mod hand;
+mod kind;
 pub mod laws;
 pub mod lqr;
-mod method;
 mod mode;
 mod open_loop;
 mod raise;
@@ -19,8 +19,8 @@ mod swing_up;
 
 pub use cart_energy::{CartEnergy, EnergyMode};
 pub use gains::{EnergyTarget, GainError, Gains, FIELDS as GAIN_FIELDS};
+pub use kind::{ChosenController, ControllerInput, ControllerKind, ControllerSpec, GainGroup};
 pub use lqr::{Lqr, LqrError, LqrWeights};
-pub use method::{GainGroup, Method, MethodInput, MethodSpec, Strategy};
 pub use mode::ModeId;
 pub use open_loop::{Constant, Passive};
 pub use raise::RaisePlan;

@@ -1,7 +1,9 @@
 //! Open-loop inputs: none at all, or constant; also as methods, so that
 //! `dipc simulate --controller none|constant` runs through the same seam.
 
-use super::{Controller, Gains, Law, Method, MethodSpec, ModeId, Output, SwingUpError};
+use super::{
+    ChosenController, Controller, ControllerSpec, Gains, Law, ModeId, Output, SwingUpError,
+};
 use crate::model::State;
 
 /// The unforced plant.
@@ -60,7 +62,9 @@ impl<C: Controller> Controller for OpenLoop<C> {
     }
 }
 
-impl<C: Controller + Clone + Send + Sync + std::fmt::Debug + 'static> Method for OpenLoop<C> {
+impl<C: Controller + Clone + Send + Sync + std::fmt::Debug + 'static> ChosenController
+    for OpenLoop<C>
+{
     fn gains(&self) -> &Gains {
         &self.gains
     }
@@ -71,13 +75,13 @@ impl<C: Controller + Clone + Send + Sync + std::fmt::Debug + 'static> Method for
     fn next_switch(&self) -> &'static str {
         "nothing: the inputs never change"
     }
-    fn clone_box(&self) -> Box<dyn Method> {
+    fn clone_box(&self) -> Box<dyn ChosenController> {
         Box::new(self.clone())
     }
 }
 
 /// No input, as a method (`none`).
-pub const PASSIVE: MethodSpec = MethodSpec {
+pub const PASSIVE: ControllerSpec = ControllerSpec {
     id: "none",
     help: "no input: the passive plant",
     gains: &[],
@@ -91,7 +95,7 @@ pub const PASSIVE: MethodSpec = MethodSpec {
 };
 
 /// Constant inputs, as a method (`constant`).
-pub const CONSTANT: MethodSpec = MethodSpec {
+pub const CONSTANT: ControllerSpec = ControllerSpec {
     id: "constant",
     help: "constant inputs --u1 and --u2",
     gains: &[],

@@ -3,7 +3,8 @@
 
 use super::hand::{hand_force, Observer, Watch, Yield};
 use super::{
-    Controller, Law, Method, MethodInput, Mode, ModeId, Output, Strategy, SwingUpError, MAX_GUARDS,
+    ChosenController, Controller, ControllerInput, ControllerKind, Law, Mode, ModeId, Output,
+    SwingUpError, MAX_GUARDS,
 };
 use crate::model::{Params, State, Terms};
 
@@ -14,8 +15,8 @@ use crate::model::{Params, State, Terms};
 /// cart and link 1 are held softly ([`Yield`]), then it starts again.
 #[derive(Debug)]
 pub struct Supervisor {
-    strategy: Strategy,
-    method: Box<dyn Method>,
+    kind: ControllerKind,
+    chosen: Box<dyn ChosenController>,
     /// The hand watch, for swing-up methods (not the open loops).
     hand: Option<Hand>,
 }
@@ -38,20 +39,20 @@ struct Hand {
 impl Clone for Supervisor {
     fn clone(&self) -> Self {
         Self {
-            strategy: self.strategy,
-            method: self.method.clone_box(),
+            kind: self.kind,
+            chosen: self.chosen.clone_box(),
             hand: self.hand.clone(),
         }
     }
 }
 
 impl Supervisor {
-    /// Builds `strategy` for `input` (validating its gains and model).
-    pub fn new(strategy: Strategy, input: &MethodInput) -> Result<Self, SwingUpError> {
+    /// Builds `kind` for `input` (validating its gains and model).
+    pub fn new(kind: ControllerKind, input: &ControllerInput) -> Result<Self, SwingUpError> {
         Ok(Self {
-            strategy,
-            method: strategy.build(input)?,
-            hand: (!strategy.is_open_loop()).then(|| Hand {
+            kind,
+            chosen: kind.build(input)?,
+            hand: (!kind.is_open_loop()).then(|| Hand {
                 params: input.params,
                 limits: [None; 2],
                 zoh: false,
@@ -82,7 +83,7 @@ impl Supervisor {
             "a hand holds it: cart and link 1 yield on soft springs, nothing is pumped; \
              once the hand lets go (its estimated force stays low) the swing-up starts again"
         } else {
-            self.method.next_switch()
+            self.chosen.next_switch()
         }
     }
 
@@ -99,7 +100,7 @@ impl Supervisor {
                 u: y.inputs(s),
                 law: Law::Held,
             },
-            None => self.method.output_given(t, s, terms),
+            None => self.chosen.output_given(t, s, terms),
         }
     }
 
@@ -129,12 +130,12 @@ impl Supervisor {
         h.observer.advance(terms, t, before);
         let force = hand_force(&h.params, h.observer.estimate());
         // LQR answers a push itself: the watch is patient while it runs.
-        let in_lqr = self.method.mode() == ModeId::SwingUp(Mode::Lqr);
+        let in_lqr = self.chosen.mode() == ModeId::SwingUp(Mode::Lqr);
         let switched = h.watch.update(t, force, in_lqr);
         if switched {
             h.held = h.watch.held.then(|| Yield::at(s));
             if !h.watch.held {
-                self.method.restart(t, s);
+                self.chosen.restart(t, s);
             }
         }
         let held = h.held.is_some();
@@ -143,18 +144,18 @@ impl Supervisor {
     }
 
     /// Which method runs.
-    pub fn strategy(&self) -> Strategy {
-        self.strategy
+    pub fn kind(&self) -> ControllerKind {
+        self.kind
     }
 
     /// The method itself: gains, energy target, events, next switch.
-    pub fn method(&self) -> &dyn Method {
-        self.method.as_ref()
+    pub fn chosen(&self) -> &dyn ChosenController {
+        self.chosen.as_ref()
     }
 
     /// New gains from now on, keeping the mode.
     pub fn set_gains(&mut self, gains: super::Gains) -> Result<(), SwingUpError> {
-        self.method.set_gains(gains)
+        self.chosen.set_gains(gains)
     }
 }
 
@@ -165,7 +166,7 @@ impl Controller for Supervisor {
                 u: y.inputs(s),
                 law: Law::Held,
             },
-            None => self.method.output(t, s),
+            None => self.chosen.output(t, s),
         }
     }
 
@@ -177,11 +178,11 @@ impl Controller for Supervisor {
         if self.held() {
             return [1.0; MAX_GUARDS];
         }
-        self.method.guards(t, s)
+        self.chosen.guards(t, s)
     }
 
     fn start(&mut self, t: f64, s: &State) {
-        self.method.start(t, s);
+        self.chosen.start(t, s);
         if let Some(h) = &self.hand {
             let terms = Terms::new(&h.params, s);
             let u = self.sent(t, s, &terms);
@@ -192,17 +193,17 @@ impl Controller for Supervisor {
     }
 
     fn breakpoint(&self) -> f64 {
-        self.method.breakpoint()
+        self.chosen.breakpoint()
     }
 
     fn update(&mut self, t: f64, s: &State) -> bool {
         let Some(params) = self.hand.as_ref().map(|h| h.params) else {
-            return self.method.update(t, s);
+            return self.chosen.update(t, s);
         };
         let terms = Terms::new(&params, s);
         let changed = match self.watch(t, s, &terms) {
             (switched, true) => switched,
-            (switched, false) => self.method.update(t, s) || switched,
+            (switched, false) => self.chosen.update(t, s) || switched,
         };
         let u = self.sent(t, s, &terms);
         if let Some(h) = &mut self.hand {
@@ -215,10 +216,10 @@ impl Controller for Supervisor {
         if self.held() {
             return ModeId::Held;
         }
-        self.method.mode()
+        self.chosen.mode()
     }
 
     fn failure(&self) -> Option<&str> {
-        self.method.failure()
+        self.chosen.failure()
     }
 }

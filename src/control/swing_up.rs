@@ -61,8 +61,8 @@ use std::f64::consts::FRAC_PI_2;
 
 use super::laws;
 use super::{
-    Controller, GainGroup, Gains, Law, Lqr, Method, MethodSpec, ModeId, Output, RaisePlan,
-    MAX_GUARDS,
+    ChosenController, Controller, ControllerSpec, GainGroup, Gains, Law, Lqr, ModeId, Output,
+    RaisePlan, MAX_GUARDS,
 };
 use crate::model::{energy, impulse, wrap_pi, Params, State, Terms};
 
@@ -839,7 +839,7 @@ impl Controller for SwingUp {
 }
 
 /// The impulse-momentum swing-up in the method list.
-pub const METHOD: MethodSpec = MethodSpec {
+pub const METHOD: ControllerSpec = ControllerSpec {
     id: "swing-up",
     help: "the paper's impulse-momentum swing-up with LQR hand-over",
     gains: &[
@@ -863,7 +863,7 @@ pub const METHOD: MethodSpec = MethodSpec {
     build: |i| Ok(Box::new(SwingUp::new(i.params, i.gains, &i.initial)?)),
 };
 
-impl Method for SwingUp {
+impl ChosenController for SwingUp {
     fn gains(&self) -> &Gains {
         SwingUp::gains(self)
     }
@@ -894,7 +894,7 @@ impl Method for SwingUp {
         self.restart_ceiling(s);
         self.switch(t, Mode::Stop, "the hand let go: start again");
     }
-    fn clone_box(&self) -> Box<dyn Method> {
+    fn clone_box(&self) -> Box<dyn ChosenController> {
         Box::new(self.clone())
     }
 }

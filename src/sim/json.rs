@@ -7,12 +7,13 @@
 use serde_json::{json, Map, Value};
 
 use super::perturb::KINDS;
-use super::{Method, Metrics, Options, Perturbation, Scenario};
+use super::{Metrics, Perturbation, Scenario};
 use crate::control::{
-    Belief, EnergyTarget, NoiseSpec, Realism, Strategy, GAIN_FIELDS, REALISM_FIELDS,
+    Belief, ControllerKind, EnergyTarget, NoiseSpec, Realism, GAIN_FIELDS, REALISM_FIELDS,
 };
 use crate::model::kinematics::Body;
 use crate::model::{Field, State, PARAM_FIELDS, STATE_FIELDS};
+use crate::solver::{Options, Scheme};
 
 /// A number, or null for NaN and infinities (JSON has no form for them).
 pub fn num(v: f64) -> Value {
@@ -65,7 +66,7 @@ pub fn scenario(s: &Scenario) -> Map<String, Value> {
         )
     };
     let mut o = Map::new();
-    o.insert("method".into(), json!(s.method.as_str()));
+    o.insert("method".into(), json!(s.controller.as_str()));
     // A custom E2T is a number in the JSON, the names are strings.
     let e2t = match s.gains.e2_target {
         EnergyTarget::Custom(v) => num(v),
@@ -84,7 +85,7 @@ pub fn scenario(s: &Scenario) -> Map<String, Value> {
     let opts = &s.solver;
     o.insert(
         "solver".into(),
-        json!({"method": opts.method.name(), "rtol": num(opts.rtol), "atol": num(opts.atol), "h_max": num(opts.h_max),
+        json!({"method": opts.scheme.name(), "rtol": num(opts.rtol), "atol": num(opts.atol), "h_max": num(opts.h_max),
                "h_min": num(opts.h_min), "max_steps": opts.max_steps}),
     );
     o.insert("t_end".into(), num(s.t_end));
@@ -389,11 +390,11 @@ impl Reader<'_> {
                 k if skip.contains(&k) => {}
                 "method" => {
                     let id = v.as_str().unwrap_or_default();
-                    scn.method = Strategy::parse(id).ok_or_else(|| {
-                        let known: Vec<&str> = Strategy::ALL
+                    scn.controller = ControllerKind::parse(id).ok_or_else(|| {
+                        let known: Vec<&str> = ControllerKind::ALL
                             .into_iter()
-                            .chain(Strategy::OPEN_LOOP)
-                            .map(Strategy::as_str)
+                            .chain(ControllerKind::OPEN_LOOP)
+                            .map(ControllerKind::as_str)
                             .collect();
                         self.at(
                             key,
@@ -579,8 +580,8 @@ impl Reader<'_> {
             let key = &key[..];
             match k.as_str() {
                 "method" => {
-                    opts.method = v.as_str().and_then(Method::parse).ok_or_else(|| {
-                        let names: Vec<&str> = Method::ALL.iter().map(|m| m.name()).collect();
+                    opts.scheme = v.as_str().and_then(Scheme::parse).ok_or_else(|| {
+                        let names: Vec<&str> = Scheme::ALL.iter().map(|m| m.name()).collect();
                         self.at(
                             key,
                             format!("unknown solver {v} (known: {})", names.join(", ")),

@@ -5,12 +5,13 @@
 //! field, and builds the [`Simulation`].
 
 use crate::control::{
-    EnergyTarget, GainError, Gains, MethodInput, Realism, RealismError, Realistic, Strategy,
-    Supervisor, SwingUpError, REALISM_FIELDS,
+    ControllerInput, ControllerKind, EnergyTarget, GainError, Gains, Realism, RealismError,
+    Realistic, Supervisor, SwingUpError, REALISM_FIELDS,
 };
 use crate::model::{ParamError, Params, State, STATE_FIELDS};
 
-use super::{Options, Perturbation, SimError, Simulation, SolveError};
+use super::{Perturbation, SimError, Simulation};
+use crate::solver::{Options, SolveError};
 
 /// A scenario's simulation: any method, seen through its realism.
 pub type Run = Simulation<Realistic<Supervisor>>;
@@ -19,7 +20,7 @@ pub type Run = Simulation<Realistic<Supervisor>>;
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Scenario {
     /// Which method drives the plant.
-    pub method: Strategy,
+    pub controller: ControllerKind,
     /// The plant.
     pub params: Params,
     /// Every method's gains (each reads its own).
@@ -102,7 +103,7 @@ impl Preset {
             Preset::Hanging => State::hanging(),
         };
         Scenario {
-            method: Strategy::SWING_UP,
+            controller: ControllerKind::SWING_UP,
             params: Params::paper(),
             gains,
             realism: Realism::default(),
@@ -163,7 +164,7 @@ pub enum ScenarioError {
     Solver(#[from] SolveError),
     /// The method could not be designed (e.g. the LQR).
     #[error(transparent)]
-    Method(SwingUpError),
+    Controller(SwingUpError),
     /// A perturbation that cannot run, as `--KIND VALUE: reason`.
     #[error("{0}")]
     Perturbation(String),
@@ -178,7 +179,7 @@ impl ScenarioError {
     /// puts a reason under the control it is about by this, not by its text.
     pub fn field(&self) -> Option<&'static str> {
         match self {
-            ScenarioError::Unknown(_) | ScenarioError::Method(_) => None,
+            ScenarioError::Unknown(_) | ScenarioError::Controller(_) => None,
             ScenarioError::Params(p) => p.field(),
             // The mismatch, not the plant's row, makes the believed model bad.
             ScenarioError::Believed(_) => Some("believe"),
@@ -264,7 +265,7 @@ impl Scenario {
                 .map_err(|why| ScenarioError::Perturbation(format!("--{kind} {value}: {why}")))?;
         }
         self.realism.validate()?;
-        if !self.method.is_open_loop() {
+        if !self.controller.is_open_loop() {
             self.gains.validate(&self.params)?;
         }
         self.realism
@@ -276,16 +277,16 @@ impl Scenario {
     /// The method, built on the believed model.
     pub fn supervisor(&self) -> Result<Supervisor, ScenarioError> {
         self.validate()?;
-        let input = MethodInput {
+        let input = ControllerInput {
             params: self.realism.believed(&self.params),
             gains: self.gains,
             initial: self.initial,
             inputs: self.inputs,
         };
-        let mut sup = Supervisor::new(self.method, &input).map_err(|e| match e {
+        let mut sup = Supervisor::new(self.controller, &input).map_err(|e| match e {
             SwingUpError::Params(p) => ScenarioError::Believed(p),
             SwingUpError::Gains(g) => ScenarioError::Gains(g),
-            other => ScenarioError::Method(other),
+            other => ScenarioError::Controller(other),
         })?;
         let r = &self.realism;
         let v = r

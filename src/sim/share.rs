@@ -15,7 +15,9 @@
 
 use std::ops::RangeInclusive;
 
-use crate::control::{Belief, EnergyTarget, Gains, NoiseSpec, Realism, Strategy, REALISM_FIELDS};
+use crate::control::{
+    Belief, ControllerKind, EnergyTarget, Gains, NoiseSpec, Realism, REALISM_FIELDS,
+};
 use crate::model::{Params, STATE_FIELDS};
 
 use super::perturb::KINDS;
@@ -84,7 +86,7 @@ pub fn encode(s: &Shared) -> String {
     let scn = &s.scenario;
     let mut out = vec![VERSION.to_owned()];
     let mut put = |k: &str, v: String| out.push(format!("{k}={v}"));
-    put("strategy", scn.method.as_str().to_owned());
+    put("strategy", scn.controller.as_str().to_owned());
     for name in Params::NAMES {
         put(
             name,
@@ -184,7 +186,7 @@ fn apply(s: &mut Shared, key: &str, v: &str) -> Result<(), String> {
                 .map_err(|_| format!("`{v}` is not a seed"))?
         }
         "strategy" => {
-            scn.method = Strategy::ALL
+            scn.controller = ControllerKind::ALL
                 .into_iter()
                 .find(|st| st.as_str() == v)
                 .ok_or_else(|| format!("unknown method `{v}`"))?;

@@ -5,10 +5,9 @@
 use crate::control::{Controller, Output, MAX_GUARDS};
 use crate::model::{dynamics, energy, ParamError, Params, State, Terms};
 
-use super::dop853::Dop853;
-use super::dopri5::{self, Dense, Dopri5, Method, Options, SolveError, Step};
 use super::perturb::{Forces, Perturbation};
 use super::Sample;
+use crate::solver::{self, Dense, Dop853, Dopri5, Options, Scheme, SolveError, Step};
 
 /// Why a simulation could not start or go on.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -94,9 +93,9 @@ enum Solver {
 
 impl Solver {
     fn new(y0: [f64; 6], opts: Options) -> Result<Self, SolveError> {
-        Ok(match opts.method {
-            Method::Dopri5 => Self::Dopri5(Dopri5::new(0.0, y0, opts)?),
-            Method::Dop853 => Self::Dop853(Dop853::new(0.0, y0, opts)?),
+        Ok(match opts.scheme {
+            Scheme::Dopri5 => Self::Dopri5(Dopri5::new(0.0, y0, opts)?),
+            Scheme::Dop853 => Self::Dop853(Dop853::new(0.0, y0, opts)?),
         })
     }
 
@@ -118,7 +117,7 @@ impl Solver {
         }
     }
 
-    fn stats(&self) -> dopri5::Stats {
+    fn stats(&self) -> solver::Stats {
         match self {
             Self::Dopri5(s) => s.stats,
             Self::Dop853(s) => s.stats,
@@ -274,7 +273,7 @@ impl<C: Controller> Simulation<C> {
     }
 
     /// The solver's step and evaluation counters.
-    pub fn stats(&self) -> dopri5::Stats {
+    pub fn stats(&self) -> solver::Stats {
         self.solver.stats()
     }
 
@@ -339,9 +338,9 @@ impl<C: Controller> Simulation<C> {
         // The earliest located crossing of any guard ends the step.
         let mut first: Option<(f64, [f64; 6])> = None;
         for i in 0..MAX_GUARDS {
-            if dopri5::crosses(ga[i], gb[i]) {
+            if solver::crosses(ga[i], gb[i]) {
                 let mut g = |t: f64, y: &[f64; 6]| ctrl.guards(t, &State::from_array(*y))[i];
-                let (te, ye) = dopri5::locate(&step.dense, &mut g, ga[i], gb[i], self.event_tol);
+                let (te, ye) = solver::locate(&step.dense, &mut g, ga[i], gb[i], self.event_tol);
                 if first.is_none_or(|(tf, _)| te < tf) {
                     first = Some((te, ye));
                 }

@@ -67,7 +67,8 @@ impl Controller for HardBrake {
 /// [`HardBrake`] for 40/k3 s (link 1 then rests to e⁻⁴⁰), at a tight
 /// tolerance.
 pub fn hard_stop(p: &Params, s0: &State, k3: f64) -> State {
-    use dipc::sim::{Options, Simulation};
+    use dipc::sim::Simulation;
+    use dipc::solver::Options;
     let opts = Options {
         rtol: 1e-11,
         atol: 1e-12,

@@ -14,7 +14,7 @@
 
 use std::collections::HashMap;
 
-use crate::sim::work::{self, Reply, Request};
+use crate::study::work::{self, Reply, Request};
 
 use super::chunked;
 

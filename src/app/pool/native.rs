@@ -4,7 +4,7 @@ use std::sync::mpsc::{channel, Receiver, Sender};
 use std::sync::{Arc, Mutex, MutexGuard};
 
 use super::{Event, Queue};
-use crate::sim::work;
+use crate::study::work;
 
 /// The queue and how many runners are taking from it.
 #[derive(Default)]

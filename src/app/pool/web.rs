@@ -9,7 +9,7 @@ use wasm_bindgen::JsCast;
 use web_sys::{ErrorEvent, MessageEvent, Worker};
 
 use super::{Event, Queue, PER_WORKER};
-use crate::sim::work;
+use crate::study::work;
 
 /// The worker's script (assets/worker_loader.js, beside the page): it
 /// loads the glue and the wasm Trunk builds for the worker bin.

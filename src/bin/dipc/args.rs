@@ -5,11 +5,12 @@ use std::path::PathBuf;
 use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
-use dipc::control::{EnergyTarget, Gains, Strategy, GAIN_FIELDS};
+use dipc::control::{ControllerKind, EnergyTarget, Gains, GAIN_FIELDS};
 use dipc::model::{Field, Params, State, PARAM_FIELDS};
-use dipc::sim::robustness::{self, Criterion};
-use dipc::sim::tune::{self, Objective};
-use dipc::sim::{Method, Options, Perturbation, Preset, Scenario, PAPER_T_END};
+use dipc::sim::{Perturbation, Preset, Scenario, PAPER_T_END};
+use dipc::solver::{Options, Scheme};
+use dipc::study::robustness::{self, Criterion};
+use dipc::study::tune::{self, Objective};
 
 /// `name — help (unit)` for every row of a table, one per line.
 fn table_help<T>(title: &str, fields: &[Field<T>]) -> String {
@@ -125,29 +126,29 @@ fn preset() -> impl TypedValueParser<Value = Preset> {
 }
 
 /// `--controller`: the methods of `list`, by id.
-fn method(list: &'static [Strategy]) -> impl TypedValueParser<Value = Strategy> {
+fn method(list: &'static [ControllerKind]) -> impl TypedValueParser<Value = ControllerKind> {
     let values = list
         .iter()
         .map(|m| PossibleValue::new(m.as_str()).help(m.spec().help));
-    PossibleValuesParser::new(values).map(|s| Strategy::parse(&s).expect("a listed method"))
+    PossibleValuesParser::new(values).map(|s| ControllerKind::parse(&s).expect("a listed method"))
 }
 
 /// `--solver`: the adaptive Runge–Kutta pairs, by name.
-fn solver() -> impl TypedValueParser<Value = Method> {
-    let help = |m: Method| match m {
-        Method::Dopri5 => "Dormand–Prince 5(4): the default, cheapest per step",
-        Method::Dop853 => "Dormand–Prince 8(5,3): fewer evaluations below rtol ≈ 1e-10",
+fn solver() -> impl TypedValueParser<Value = Scheme> {
+    let help = |m: Scheme| match m {
+        Scheme::Dopri5 => "Dormand–Prince 5(4): the default, cheapest per step",
+        Scheme::Dop853 => "Dormand–Prince 8(5,3): fewer evaluations below rtol ≈ 1e-10",
     };
-    PossibleValuesParser::new(Method::ALL.map(|m| PossibleValue::new(m.name()).help(help(m))))
-        .map(|s| Method::parse(&s).expect("a listed solver"))
+    PossibleValuesParser::new(Scheme::ALL.map(|m| PossibleValue::new(m.name()).help(help(m))))
+        .map(|s| Scheme::parse(&s).expect("a listed solver"))
 }
 
 /// Every method `simulate` runs: the open loops, then the swing-ups.
-const ANY_METHOD: [Strategy; 4] = [
-    Strategy::OPEN_LOOP[0],
-    Strategy::OPEN_LOOP[1],
-    Strategy::ALL[0],
-    Strategy::ALL[1],
+const ANY_METHOD: [ControllerKind; 4] = [
+    ControllerKind::OPEN_LOOP[0],
+    ControllerKind::OPEN_LOOP[1],
+    ControllerKind::ALL[0],
+    ControllerKind::ALL[1],
 ];
 
 #[derive(Clone, clap::Args)]
@@ -158,7 +159,7 @@ pub struct SimulateArgs {
     pub preset: Preset,
     /// Which inputs drive the plant.
     #[arg(long, default_value = "swing-up", value_parser = method(&ANY_METHOD))]
-    pub controller: Strategy,
+    pub controller: ControllerKind,
     /// Initial state X,XD,TH1,TH1D,TH2,TH2D (m, m/s, rad, rad/s, rad, rad/s);
     /// overrides the preset's.
     #[arg(long, value_parser = parse_state, allow_hyphen_values = true)]
@@ -292,8 +293,8 @@ pub struct SweepArgs {
     #[arg(long)]
     pub y: String,
     /// The controller of every cell.
-    #[arg(long, default_value = "swing-up", value_parser = method(&Strategy::ALL))]
-    pub controller: Strategy,
+    #[arg(long, default_value = "swing-up", value_parser = method(&ControllerKind::ALL))]
+    pub controller: ControllerKind,
     /// Worker threads (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
@@ -316,8 +317,8 @@ pub struct BasinArgs {
     #[arg(long, default_value = "paper", value_parser = preset())]
     pub preset: Preset,
     /// The controller of every run.
-    #[arg(long, default_value = "swing-up", value_parser = method(&Strategy::ALL))]
-    pub controller: Strategy,
+    #[arg(long, default_value = "swing-up", value_parser = method(&ControllerKind::ALL))]
+    pub controller: ControllerKind,
     /// Number of random starts.
     #[arg(long, default_value_t = 1000)]
     pub starts: usize,
@@ -346,8 +347,8 @@ pub struct RobustnessArgs {
     #[arg(long, default_value = "paper", value_parser = preset())]
     pub preset: Preset,
     /// The controller of every run.
-    #[arg(long, default_value = "swing-up", value_parser = method(&Strategy::ALL))]
-    pub controller: Strategy,
+    #[arg(long, default_value = "swing-up", value_parser = method(&ControllerKind::ALL))]
+    pub controller: ControllerKind,
     /// Seed of every run's randomness (the same seed gives the same card).
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
@@ -433,7 +434,7 @@ pub struct SolverArgs {
     pub atol: f64,
     /// The adaptive solver.
     #[arg(long = "solver", default_value = "dopri5", value_parser = solver())]
-    pub method: Method,
+    pub scheme: Scheme,
 }
 
 impl SolverArgs {
@@ -442,7 +443,7 @@ impl SolverArgs {
         Options {
             rtol: self.rtol,
             atol: self.atol,
-            method: self.method,
+            scheme: self.scheme,
             ..Options::default()
         }
     }
@@ -523,7 +524,7 @@ pub struct BenchArgs {
     pub preset: Preset,
     /// Which inputs drive the plant (`none`: the passive pendulum).
     #[arg(long, default_value = "swing-up", value_parser = method(&ANY_METHOD))]
-    pub controller: Strategy,
+    pub controller: ControllerKind,
     /// Timed runs (after one warm-up run).
     #[arg(long, default_value_t = 200)]
     pub runs: usize,

@@ -7,8 +7,8 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 use dipc::model::State;
-use dipc::sim::basin::{run_from, BasinRun, StartBox};
 use dipc::sim::Scenario;
+use dipc::study::basin::{run_from, BasinRun, StartBox};
 
 use super::args::BasinArgs;
 use super::simulate::write_file;
@@ -44,7 +44,7 @@ pub fn run(args: &BasinArgs) -> Result<(), String> {
         return Err("--starts must be at least 1".into());
     }
     let mut base = Scenario {
-        method: args.controller,
+        controller: args.controller,
         t_end: args.t_end,
         perturbations: args.perturb.list(),
         ..args.preset.scenario()

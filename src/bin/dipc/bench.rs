@@ -12,7 +12,7 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
         return Err("--runs must be at least 1".into());
     }
     let scn = Scenario {
-        method: args.controller,
+        controller: args.controller,
         t_end: args.t_end,
         solver: args.solver.options(),
         ..args.preset.scenario()
@@ -36,7 +36,7 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
         "preset={} controller={} solver={} rtol={:e} atol={:e} t_end={} runs={} (building the controller, with its LQR design, is inside each run)",
         args.preset.name(),
         args.controller.as_str(),
-        args.solver.method.name(),
+        args.solver.scheme.name(),
         args.solver.rtol,
         args.solver.atol,
         args.t_end,

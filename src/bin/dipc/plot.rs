@@ -31,7 +31,7 @@ pub fn run(args: &PlotArgs) -> Result<(), String> {
     }
     sim_args.quiet = true;
     let (_, done) = simulate::execute(&sim_args, true)?;
-    let method = done.sim.controller().inner.method();
+    let method = done.sim.controller().inner.chosen();
     let (rows, e2t): (&[Sample], Option<f64>) = (&done.rows, method.e2_target());
     let (maneuvers, t_lqr) = (method.maneuvers().len(), done.metrics.t_lqr);
     let peak = |i: usize| rows.iter().map(|s| s.u[i].abs()).fold(0.0, f64::max);

@@ -14,14 +14,14 @@ use super::simulate::{e2_initial, write_file, Finished};
 pub fn metrics_json(args: &SimulateArgs, scn: &Scenario, done: &Finished) -> Value {
     let params = &scn.params;
     let supervisor = &done.sim.controller().inner;
-    let method = supervisor.method();
+    let method = supervisor.chosen();
     let m = &done.metrics;
     let s = done.sim.state();
     let st = done.sim.stats();
     let mut o = Map::new();
     o.insert("version".into(), json!(dipc::VERSION));
     o.insert("preset".into(), json!(args.preset.name()));
-    o.insert("controller".into(), json!(supervisor.strategy().as_str()));
+    o.insert("controller".into(), json!(supervisor.kind().as_str()));
     // Everything the run was made of, so the file alone reproduces it.
     o.insert(
         "scenario".into(),

@@ -1,5 +1,5 @@
 //! `dipc robustness`: the robustness scorecard of the library
-//! (`sim::robustness`), every run a job in parallel with rayon; a table
+//! (`study::robustness`), every run a job in parallel with rayon; a table
 //! with a row per criterion, the worst run, and one summary line.
 
 use std::time::Instant;
@@ -8,8 +8,8 @@ use rayon::prelude::*;
 use serde_json::{json, Map, Value};
 
 use dipc::sim::json::{num, opt};
-use dipc::sim::robustness::{run_job, score, worst, Card, Job, JobResult, Score, HOLD};
 use dipc::sim::Scenario;
+use dipc::study::robustness::{run_job, score, worst, Card, Job, JobResult, Score, HOLD};
 
 use super::args::RobustnessArgs;
 use super::simulate::write_file;
@@ -25,7 +25,7 @@ pub fn run(args: &RobustnessArgs) -> Result<(), String> {
         return Err("--runs must be at least 1".into());
     }
     let mut base = Scenario {
-        method: args.controller,
+        controller: args.controller,
         perturbations: args.perturb.list(),
         ..args.preset.scenario()
     };

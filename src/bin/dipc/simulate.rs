@@ -10,7 +10,8 @@ use dipc::model::{energy, Params, State, PARAM_FIELDS};
 use dipc::sim::csv::CsvWriter;
 use dipc::sim::run::{self, Rows};
 use dipc::sim::{json, share};
-use dipc::sim::{Metrics, Options, Run, Sample, Scenario, ScenarioError, SolveError};
+use dipc::sim::{Metrics, Run, Sample, Scenario, ScenarioError};
+use dipc::solver::{Options, SolveError};
 
 use super::args::SimulateArgs;
 
@@ -34,7 +35,7 @@ pub fn scenario_from(args: &SimulateArgs) -> Result<Scenario, String> {
         return from_file(path, args);
     }
     let mut scn = args.preset.scenario();
-    scn.method = args.controller;
+    scn.controller = args.controller;
     args.plant.apply(&mut scn)?;
     if let Some(t) = args.e2t {
         scn.gains.e2_target = t;
@@ -51,7 +52,7 @@ pub fn scenario_from(args: &SimulateArgs) -> Result<Scenario, String> {
         ..args.solver.options()
     };
     // Realism wraps the swing-up methods only (as documented per flag).
-    if !scn.method.is_open_loop() {
+    if !scn.controller.is_open_loop() {
         let r = &mut scn.realism;
         (r.u1_max, r.u2_max, r.rail_half) = (args.u1_max, args.u2_max, args.rail);
         r.noise = args.noise.map(|sigma| NoiseSpec {

@@ -5,7 +5,7 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
-use dipc::sim::sweep::{self, Axis, Cell};
+use dipc::study::sweep::{self, Axis, Cell};
 
 use super::args::SweepArgs;
 use super::simulate::write_file;
@@ -35,7 +35,7 @@ pub fn run(args: &SweepArgs) -> Result<(), String> {
         return Err(format!("--t-end must be positive, got {}", args.t_end));
     }
     let mut base = dipc::sim::Scenario {
-        method: args.controller,
+        controller: args.controller,
         t_end: args.t_end,
         perturbations: args.perturb.list(),
         ..args.preset.scenario()

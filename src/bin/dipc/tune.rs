@@ -1,4 +1,4 @@
-//! `dipc tune`: the library's search (`sim::tune`) over the free gains of
+//! `dipc tune`: the library's search (`study::tune`) over the free gains of
 //! the scenario the `simulate` flags describe. Progress goes to stdout as
 //! the best set improves; the tuned gains are then re-run exactly as
 //! `dipc simulate --gain …` runs them, and that run's peaks end the output.
@@ -6,7 +6,7 @@
 use std::time::Instant;
 
 use dipc::control::Gains;
-use dipc::sim::tune::{self, gains_arg, Limits, Trial, Tune, Tuned, STARTS};
+use dipc::study::tune::{self, gains_arg, Limits, Trial, Tune, Tuned, STARTS};
 use rayon::prelude::*;
 
 use super::args::TuneArgs;

@@ -15,7 +15,7 @@
 // checked against it; the compiler rounds each to the nearest f64.
 #![allow(clippy::excessive_precision)]
 
-use super::dopri5::{
+use super::kit::{
     axpy, initial_step, trial_step, weights, Dense, Options, SolveError, Stats, Step,
 };
 

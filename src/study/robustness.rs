@@ -6,7 +6,7 @@
 //! the mean over its levels, the card's the mean of the six.
 //!
 //! Every run is a [`Scenario`] built with [`Scenario::build`] and stepped
-//! by the loop of `dipc simulate` ([`super::run`]); the perturbation
+//! by the loop of `dipc simulate` ([`crate::sim::run`]); the perturbation
 //! criterion's push is one of the scenario's perturbations, so a job's
 //! scenario replays the run in `dipc simulate`. The whole card follows from its seed, bit for bit: each run's
 //! randomness (model factors, noise tones, push time and sign) is drawn
@@ -42,14 +42,13 @@
 //!   in every run and loses the pendulum from 5 N·s on in every run (40 of
 //!   40 each), so the ladder doubles up to 4 and ends past the edge.
 
-use rand_chacha::rand_core::{RngCore, SeedableRng};
-use rand_chacha::ChaCha8Rng;
+use super::rng::{mix, Uniform};
 
-use super::run::{run, Rows};
-use super::{Metrics, Perturbation, Sample, Scenario};
+use super::outcome::observed;
 use crate::control::{noise_of, Belief};
 use crate::model::kinematics::Body;
 use crate::model::{wrap_pi, State, PARAM_FIELDS};
+use crate::sim::{Perturbation, Sample, Scenario};
 
 /// Simulated time per run (s): the paper's swing-up hands over to the LQR
 /// at 1.66 s, which leaves 2.3 s to settle (or to be pushed and recover)
@@ -307,24 +306,9 @@ pub struct Score {
     pub score: f64,
 }
 
-/// A 64-bit mix (SplitMix64's finaliser): nearby inputs give unrelated
-/// seeds, identically on every target.
-fn mix(mut z: u64) -> u64 {
-    z = z.wrapping_add(0x9e37_79b9_7f4a_7c15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-    z ^ (z >> 31)
-}
-
 /// The seed of one run: differs per criterion, level and run.
 fn job_seed(seed: u64, c: Criterion, level: usize, run: usize) -> u64 {
     mix(mix(mix(seed ^ c.index()) ^ level as u64) ^ run as u64)
-}
-
-/// Uniform draws in [0, 1) from a seed.
-fn uniform(seed: u64) -> impl FnMut() -> f64 {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    move || (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64
 }
 
 /// The parameter rows the model criterion scales (`l2` only draws, `g`
@@ -371,7 +355,8 @@ impl Card {
     /// The job of `run` at level index `level` of strength `l`.
     fn job(&self, criterion: Criterion, level: usize, l: f64, run: usize) -> Job {
         let seed = job_seed(self.seed, criterion, level, run);
-        let mut u = uniform(seed);
+        let mut rng = Uniform::new(seed);
+        let mut u = move || rng.draw();
         let mut scenario = Scenario {
             t_end: self.t_end,
             ..self.base.clone()
@@ -463,27 +448,19 @@ pub fn run_job(job: &Job) -> JobResult {
         xdot: 0.0,
         rate: 0.0,
     };
+    let o = observed(scn, |s| hold.observe(s));
+    let Some(m) = o.metrics else {
+        return JobResult::failed(o.error.unwrap_or_default());
+    };
     let mut out = JobResult {
-        error: None,
+        error: o.error,
+        t_catch: m.t_lqr,
+        max_abs_x: m.max_abs_x,
+        max_abs_u1: m.max_abs_u1,
+        max_abs_u2: m.max_abs_u2,
+        final_angle: o.end.as_ref().map_or(f64::INFINITY, link_angle),
         ..JobResult::failed(String::new())
     };
-    let mut sim = match scn.build() {
-        Ok(s) => s,
-        Err(e) => {
-            out.error = Some(e.to_string());
-            return out;
-        }
-    };
-    let mut m = Metrics::new(scn.peak_dt);
-    let result = run(&mut sim, scn.t_end, &mut m, Rows::Steps, |s| {
-        hold.observe(s)
-    });
-    out.error = result.err().map(|e| e.to_string());
-    out.t_catch = m.t_lqr;
-    out.max_abs_x = m.max_abs_x;
-    out.max_abs_u1 = m.max_abs_u1;
-    out.max_abs_u2 = m.max_abs_u2;
-    out.final_angle = link_angle(sim.state());
     if hold.reached {
         out.hold_angle = hold.angle;
         out.hold_xdot = hold.xdot;

@@ -1,14 +1,13 @@
 //! The basin of attraction: seeded random starts from a box of states, each
 //! run to its horizon through the same loop as `dipc simulate`
-//! ([`super::sweep::outcome`]), summarised as stabilised or not, and as a
+//! ([`super::outcome`]), summarised as stabilised or not, and as a
 //! run-away if link 2's energy grew far beyond where it started.
 
-use rand_chacha::rand_core::{RngCore, SeedableRng};
-use rand_chacha::ChaCha8Rng;
+use super::rng::Uniform;
 
-use super::sweep::{outcome, Outcome};
-use super::Scenario;
+use super::{outcome, Outcome};
 use crate::model::{energy, State};
+use crate::sim::Scenario;
 
 /// The box starts are drawn from: angles anywhere, |x| ≤ x, |ẋ| ≤ xd,
 /// |θ̇1| ≤ th1d, |θ̇2| ≤ th2d (m, m/s, rad/s).
@@ -41,8 +40,8 @@ impl StartBox {
     /// `n` starts from `seed`, uniform in the box (angles in [−π, π)); the
     /// same seed gives the same starts on every target.
     pub fn starts(&self, seed: u64, n: usize) -> Vec<State> {
-        let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        let mut u = move || (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+        let mut rng = Uniform::new(seed);
+        let mut u = move || rng.draw();
         let pi = std::f64::consts::PI;
         (0..n)
             .map(|_| {

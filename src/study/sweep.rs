@@ -1,10 +1,10 @@
 //! Gain sweeps: a grid over two gains, parameters or initial-state
 //! components of a [`Scenario`], each cell a full run through
-//! [`super::run::run`] — the code path of `dipc simulate`, so a cell's
+//! [`crate::sim::run::run`] — the code path of `dipc simulate`, so a cell's
 //! metrics equal a single run's exactly.
 
-use super::run::{run, Rows};
-use super::{Metrics, Scenario};
+use super::{outcome, Outcome};
+use crate::sim::{Metrics, Scenario};
 
 /// Why a sweep could not be set up.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -17,7 +17,7 @@ pub enum SweepError {
     Range(String),
     /// NAME is nothing a scenario has.
     #[error(transparent)]
-    Unknown(#[from] super::ScenarioError),
+    Unknown(#[from] crate::sim::ScenarioError),
 }
 
 /// One axis of the grid: N values from FROM to TO inclusive.
@@ -82,49 +82,6 @@ pub struct Cell {
     pub t_energy: Option<f64>,
     /// Why the cell did not run or stopped (invalid values, solver failure).
     pub error: Option<String>,
-}
-
-/// What one run of a [`Scenario`] gave.
-#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct Outcome {
-    /// `None` if the run could not start.
-    pub metrics: Option<Metrics>,
-    /// Manoeuvres the method logged (0 for methods without them).
-    pub n_maneuvers: usize,
-    /// When the method's energy test was first met (s).
-    pub t_energy: Option<f64>,
-    /// E2T of the run (NaN for the baseline).
-    pub e2_target: f64,
-    /// Why the run did not start or stopped early.
-    pub error: Option<String>,
-}
-
-/// Runs `scn` to its horizon through [`run`], as `dipc simulate` does.
-pub fn outcome(scn: &Scenario) -> Outcome {
-    let mut out = Outcome {
-        metrics: None,
-        n_maneuvers: 0,
-        t_energy: None,
-        e2_target: f64::NAN,
-        error: None,
-    };
-    let mut sim = match scn.build() {
-        Ok(s) => s,
-        Err(e) => {
-            out.error = Some(e.to_string());
-            return out;
-        }
-    };
-    let mut m = Metrics::new(scn.peak_dt);
-    if let Err(e) = run(&mut sim, scn.t_end, &mut m, Rows::Steps, |_| {}) {
-        out.error = Some(e.to_string());
-    }
-    let method = sim.controller().inner.method();
-    out.n_maneuvers = method.maneuvers().len();
-    out.t_energy = method.t_energy_reached();
-    out.e2_target = method.e2_target().unwrap_or(f64::NAN);
-    out.metrics = Some(m);
-    out
 }
 
 /// The scenario of the cell at grid indices (i, j): `base` with both axes

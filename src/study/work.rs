@@ -10,9 +10,9 @@
 use serde::{de::DeserializeOwned, Deserialize, Serialize};
 
 use super::robustness::{run_job, Job, JobResult};
-use super::sweep::{outcome, Outcome};
 use super::tune::{PartResult, Trial, Tune};
-use super::Scenario;
+use super::{outcome, Outcome};
+use crate::sim::Scenario;
 
 /// What a worker posts (as a string) once it can take requests: messages
 /// sent before would be lost.

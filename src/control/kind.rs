@@ -1,6 +1,6 @@
 //! The seam between a swing-up method and everything that runs or shows it.
 //! A method is one file that implements [`Method`] and states a
-//! [`MethodSpec`], plus one entry in [`Strategy::ALL`]: the CLI's
+//! [`ControllerSpec`], plus one entry in [`ControllerKind::ALL`]: the CLI's
 //! `--controller`, share links, sweeps, the app's method menu and its gain
 //! sliders all read the list.
 
@@ -9,10 +9,10 @@ use crate::model::{Params, State};
 
 /// What a method is built from.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct MethodInput {
+pub struct ControllerInput {
     /// The model the controller believes (the plant's, unless mismatched).
     pub params: Params,
-    /// Every gain; a method reads those it lists in [`MethodSpec::gains`].
+    /// Every gain; a method reads those it lists in [`ControllerSpec::gains`].
     pub gains: Gains,
     /// Where the run starts: a method may start in another mode.
     pub initial: State,
@@ -21,7 +21,7 @@ pub struct MethodInput {
 }
 
 /// What the app, the CLI and the metrics ask of a method while it runs.
-pub trait Method: Controller + Send + Sync + std::fmt::Debug {
+pub trait ChosenController: Controller + Send + Sync + std::fmt::Debug {
     /// The gains in use.
     fn gains(&self) -> &Gains;
     /// New gains from now on, keeping the mode.
@@ -53,7 +53,7 @@ pub trait Method: Controller + Send + Sync + std::fmt::Debug {
     /// Default: carry on from the current mode.
     fn restart(&mut self, _t: f64, _s: &State) {}
     /// A copy behind a new box (a trait object cannot derive `Clone`).
-    fn clone_box(&self) -> Box<dyn Method>;
+    fn clone_box(&self) -> Box<dyn ChosenController>;
 }
 
 /// A folded group of gain sliders.
@@ -69,7 +69,7 @@ pub struct GainGroup {
 
 /// A method's identity and how to build it.
 #[derive(Debug)]
-pub struct MethodSpec {
+pub struct ControllerSpec {
     /// The CLI's `--controller` value, the link's `strategy`, the JSON's `controller`.
     pub id: &'static str,
     /// One line for `--help` and tooltips.
@@ -81,30 +81,30 @@ pub struct MethodSpec {
     /// It pumps link 2 to E2T and reads [`Gains::e2_target`].
     pub aims_at_e2: bool,
     /// Builds the method, or says which gain or parameter is invalid.
-    pub build: fn(&MethodInput) -> Result<Box<dyn Method>, SwingUpError>,
+    pub build: fn(&ControllerInput) -> Result<Box<dyn ChosenController>, SwingUpError>,
 }
 
 /// A method, by its spec. Compares by id.
 #[derive(Clone, Copy)]
-pub struct Strategy(&'static MethodSpec);
+pub struct ControllerKind(&'static ControllerSpec);
 
-impl Strategy {
+impl ControllerKind {
     /// The paper's impulse-momentum swing-up.
-    pub const SWING_UP: Strategy = Strategy(&super::swing_up::METHOD);
+    pub const SWING_UP: ControllerKind = ControllerKind(&super::swing_up::METHOD);
     /// The cart-only energy-pumping baseline.
-    pub const CART_ENERGY: Strategy = Strategy(&super::cart_energy::METHOD);
+    pub const CART_ENERGY: ControllerKind = ControllerKind(&super::cart_energy::METHOD);
     /// No input (`none`).
-    pub const PASSIVE: Strategy = Strategy(&super::open_loop::PASSIVE);
+    pub const PASSIVE: ControllerKind = ControllerKind(&super::open_loop::PASSIVE);
     /// Constant inputs (`constant`).
-    pub const CONSTANT: Strategy = Strategy(&super::open_loop::CONSTANT);
+    pub const CONSTANT: ControllerKind = ControllerKind(&super::open_loop::CONSTANT);
 
     /// Every swing-up method: the app's menu, links, sweeps and basins.
-    pub const ALL: [Strategy; 2] = [Self::SWING_UP, Self::CART_ENERGY];
+    pub const ALL: [ControllerKind; 2] = [Self::SWING_UP, Self::CART_ENERGY];
     /// The open loops `dipc simulate` also runs.
-    pub const OPEN_LOOP: [Strategy; 2] = [Self::PASSIVE, Self::CONSTANT];
+    pub const OPEN_LOOP: [ControllerKind; 2] = [Self::PASSIVE, Self::CONSTANT];
 
     /// The method's spec.
-    pub fn spec(self) -> &'static MethodSpec {
+    pub fn spec(self) -> &'static ControllerSpec {
         self.0
     }
 
@@ -114,7 +114,7 @@ impl Strategy {
     }
 
     /// The swing-up method or open loop called `id`.
-    pub fn parse(id: &str) -> Option<Strategy> {
+    pub fn parse(id: &str) -> Option<ControllerKind> {
         Self::ALL
             .into_iter()
             .chain(Self::OPEN_LOOP)
@@ -127,48 +127,49 @@ impl Strategy {
     }
 
     /// Builds the method for `input`.
-    pub fn build(self, input: &MethodInput) -> Result<Box<dyn Method>, SwingUpError> {
+    pub fn build(self, input: &ControllerInput) -> Result<Box<dyn ChosenController>, SwingUpError> {
         (self.0.build)(input)
     }
 }
 
 /// Sent by id (`swing-up`, …): what a web worker's message carries.
-impl serde::Serialize for Strategy {
+impl serde::Serialize for ControllerKind {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         s.serialize_str(self.as_str())
     }
 }
 
-impl<'de> serde::Deserialize<'de> for Strategy {
+impl<'de> serde::Deserialize<'de> for ControllerKind {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         let id = <std::borrow::Cow<'de, str>>::deserialize(d)?;
-        Strategy::parse(&id).ok_or_else(|| serde::de::Error::custom(format!("no method `{id}`")))
+        ControllerKind::parse(&id)
+            .ok_or_else(|| serde::de::Error::custom(format!("no method `{id}`")))
     }
 }
 
-impl Default for Strategy {
+impl Default for ControllerKind {
     fn default() -> Self {
         Self::SWING_UP
     }
 }
 
-impl PartialEq for Strategy {
+impl PartialEq for ControllerKind {
     fn eq(&self, other: &Self) -> bool {
         self.0.id == other.0.id
     }
 }
 
-impl Eq for Strategy {}
+impl Eq for ControllerKind {}
 
-impl std::hash::Hash for Strategy {
+impl std::hash::Hash for ControllerKind {
     fn hash<H: std::hash::Hasher>(&self, h: &mut H) {
         self.0.id.hash(h);
     }
 }
 
-impl std::fmt::Debug for Strategy {
+impl std::fmt::Debug for ControllerKind {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "Strategy({})", self.0.id)
+        write!(f, "ControllerKind({})", self.0.id)
     }
 }
 
@@ -178,12 +179,12 @@ mod tests {
 
     #[test]
     fn every_listed_gain_is_a_gain_and_ids_are_unique() {
-        let all: Vec<Strategy> = Strategy::ALL
+        let all: Vec<ControllerKind> = ControllerKind::ALL
             .into_iter()
-            .chain(Strategy::OPEN_LOOP)
+            .chain(ControllerKind::OPEN_LOOP)
             .collect();
         for (i, s) in all.iter().enumerate() {
-            assert_eq!(Strategy::parse(s.as_str()), Some(*s));
+            assert_eq!(ControllerKind::parse(s.as_str()), Some(*s));
             assert!(all[..i].iter().all(|o| o.as_str() != s.as_str()));
             for g in s.spec().gains {
                 for n in g.names {

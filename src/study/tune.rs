@@ -13,15 +13,14 @@
 use std::cell::RefCell;
 use std::collections::HashMap;
 
+use super::rng::Uniform;
 use argmin::core::{CostFunction, Error, Executor, TerminationReason, TerminationStatus};
 use argmin::solver::neldermead::NelderMead;
-use rand_chacha::rand_core::{RngCore, SeedableRng};
-use rand_chacha::ChaCha8Rng;
 
-use super::run::{run, Rows};
-use super::{Metrics, Scenario};
+use super::outcome;
 use crate::control::Gains;
 use crate::model::{Field, Scale};
+use crate::sim::{Metrics, Scenario};
 
 /// What the search minimises.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -211,26 +210,17 @@ impl Tune {
             gains,
             ..self.base.clone()
         };
-        let mut trial = Trial {
-            gains,
-            cost: f64::INFINITY,
-            feasible: false,
-            metrics: None,
-            energy: f64::NAN,
+        let out = outcome(&scn);
+        let Some(m) = out.metrics else {
+            return Trial {
+                gains,
+                cost: f64::INFINITY,
+                feasible: false,
+                metrics: None,
+                energy: f64::NAN,
+            };
         };
-        let Ok(mut sim) = scn.build() else {
-            return trial;
-        };
-        let mut m = Metrics::new(scn.peak_dt);
-        let (mut energy, mut last) = (0.0, None::<(f64, f64)>);
-        let ok = run(&mut sim, scn.t_end, &mut m, Rows::Steps, |s| {
-            let power = (s.u[0] * s.state.xd).abs() + (s.u[1] * s.state.th1d).abs();
-            if let Some((t0, p0)) = last {
-                energy += 0.5 * (p0 + power) * (s.t - t0);
-            }
-            last = Some((s.t, power));
-        })
-        .is_ok();
+        let ok = out.error.is_none();
         let over = |peak: f64, lim: Option<f64>| lim.map_or(0.0, |l| (peak / l - 1.0).max(0.0));
         let overshoot = over(m.max_abs_u1, self.limits.u1)
             + over(m.max_abs_u2, self.limits.u2)
@@ -239,14 +229,16 @@ impl Tune {
         let value = match self.objective {
             Objective::TLqr => m.t_lqr.unwrap_or(scn.t_end),
             Objective::TStab => m.stable_since.unwrap_or(scn.t_end),
-            Objective::Energy => energy,
+            Objective::Energy => out.work,
             Objective::PeakU1 => m.max_abs_u1,
         };
-        trial.feasible = stable && overshoot == 0.0;
-        trial.cost = value + OVERSHOOT * overshoot + if stable { 0.0 } else { UNSTABLE };
-        trial.energy = energy;
-        trial.metrics = Some(m);
-        trial
+        Trial {
+            gains,
+            cost: value + OVERSHOOT * overshoot + if stable { 0.0 } else { UNSTABLE },
+            feasible: stable && overshoot == 0.0,
+            metrics: Some(m),
+            energy: out.work,
+        }
     }
 
     /// Searches to the end of the budget, calling `progress` with the runs
@@ -264,15 +256,15 @@ impl Tune {
     /// The first simplex around `from`: it and one step along each free
     /// gain's coordinate (a factor 2 on log rows, a tenth of the range on
     /// linear ones), each with a drawn sign and ½ to 1 of its length.
-    fn simplex(&self, rows: &[&Field<Gains>], from: &[f64], rng: &mut ChaCha8Rng) -> Vec<Vec<f64>> {
+    fn simplex(&self, rows: &[&Field<Gains>], from: &[f64], rng: &mut Uniform) -> Vec<Vec<f64>> {
         let mut simplex = vec![from.to_vec()];
         for (i, f) in rows.iter().enumerate() {
             let mut step = match f.scale {
                 Scale::Log => std::f64::consts::LN_2,
                 Scale::Linear => 0.1 * (f.range.1 - f.range.0),
             };
-            let sign = if rng.next_u64() & 1 == 0 { -1.0 } else { 1.0 };
-            step *= sign * (0.5 + 0.5 * unit(rng));
+            let sign = rng.sign();
+            step *= sign * (0.5 + 0.5 * rng.draw());
             let mut p = from.to_vec();
             p[i] += step;
             simplex.push(p);
@@ -313,7 +305,7 @@ pub struct Part {
     /// Which part this is.
     k: usize,
     /// Its simplex steps' draws.
-    rng: ChaCha8Rng,
+    rng: Uniform,
     /// Where its next simplex goes.
     from: Vec<f64>,
     /// The simplex being iterated; `None`: make one at `from`.
@@ -456,7 +448,7 @@ impl Part {
             memo: HashMap::from([(key, start.cost)]),
         });
         Ok(Part {
-            rng: ChaCha8Rng::seed_from_u64(tune.seed ^ (k as u64).wrapping_mul(SEED_STRIDE)),
+            rng: Uniform::new(tune.seed ^ (k as u64).wrapping_mul(SEED_STRIDE)),
             from: start_point.clone(),
             tune,
             rows,
@@ -551,11 +543,6 @@ impl CostFunction for Cost<'_> {
         }
         Ok(cost)
     }
-}
-
-/// A uniform draw in [0, 1).
-fn unit(rng: &mut ChaCha8Rng) -> f64 {
-    (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64
 }
 
 /// A gain's search coordinate: its log on a log row.
