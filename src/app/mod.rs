@@ -4,7 +4,6 @@
 mod camera;
 mod caption;
 mod central;
-mod chunked;
 mod consts;
 mod controls;
 mod files;

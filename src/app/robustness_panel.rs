@@ -3,13 +3,13 @@
 //! (cancel any time), shown as one bar per criterion and a total as they
 //! arrive; the worst failing run can be loaded into the live view.
 
-use std::collections::HashMap;
-
 use eframe::egui;
 
 use crate::study::robustness::{self, Card, Criterion, Job, JobResult, Score};
 use crate::study::work::{Reply, Request};
 
+use super::pool::batch::Batch;
+use super::pool::run_bar::{Progress, RunBar};
 use super::pool::{Owner, Pool};
 use super::scenario::Scenario;
 
@@ -30,9 +30,9 @@ pub struct RobustnessPanel {
     /// The finished jobs, in the card's order (as one thread would have
     /// run them, so the worst case is the same).
     results: Vec<(Job, JobResult)>,
-    /// Replies so far by job index, and the index of each request in flight.
+    /// Replies so far by job index, and the run (keyed by job index).
     arrived: Vec<Option<JobResult>>,
-    pending: HashMap<u64, usize>,
+    batch: Option<Batch<usize>>,
 }
 
 impl Default for RobustnessPanel {
@@ -45,7 +45,7 @@ impl Default for RobustnessPanel {
             jobs: Vec::new(),
             results: Vec::new(),
             arrived: Vec::new(),
-            pending: HashMap::new(),
+            batch: None,
         }
     }
 }
@@ -65,16 +65,16 @@ impl RobustnessPanel {
     }
 
     fn running(&self) -> bool {
-        !self.pending.is_empty()
+        self.batch.as_ref().is_some_and(Batch::running)
     }
 
     /// Books the runs that arrived (whether the panel is open or not).
     pub fn work_frame(&mut self, pool: &mut Pool) {
+        let Some(batch) = self.batch.as_mut() else {
+            return;
+        };
         let mut arrived = false;
-        for (id, reply) in pool.take(Owner::Robustness) {
-            let Some(k) = self.pending.remove(&id) else {
-                continue;
-            };
+        for (k, reply) in batch.receive(pool) {
             let result = match reply {
                 Ok(Reply::Jobs(mut r)) if r.len() == 1 => r.remove(0),
                 Ok(_) => JobResult::failed("a worker answered another request".to_owned()),
@@ -114,37 +114,25 @@ impl RobustnessPanel {
 
     /// Run scorecard, or Cancel and the progress while it runs.
     fn run_bar(&mut self, ui: &mut egui::Ui, scn: &Scenario, pool: &mut Pool) {
-        ui.horizontal_wrapped(|ui| {
-            if self.running() {
-                if ui.button("Cancel").clicked() {
-                    pool.cancel(Owner::Robustness);
-                    self.pending.clear();
-                }
-                let (done, total) = (self.results.len(), self.jobs.len());
-                ui.add(
-                    egui::ProgressBar::new(done as f32 / total.max(1) as f32)
-                        .text(format!("{done}/{total} runs")),
-                );
-            } else if ui
-                .add_enabled(
-                    self.include.contains(&true),
-                    egui::Button::new("Run scorecard"),
-                )
-                .clicked()
-            {
-                let card = self.card(scn);
-                self.jobs = card.jobs();
-                self.results.clear();
-                self.arrived = vec![None; self.jobs.len()];
-                self.pending = (self.jobs.iter().enumerate())
-                    .map(|(k, job)| {
-                        let id = pool.submit(Owner::Robustness, &Request::Jobs(vec![job.clone()]));
-                        (id, k)
-                    })
-                    .collect();
-                self.card = Some(card);
+        let (done, total) = (self.results.len(), self.jobs.len());
+        let running = (self.batch.as_mut())
+            .filter(|b| b.running())
+            .map(|b| (b, Progress::new(done, total, "runs")));
+        let start = RunBar::new("Run scorecard")
+            .enabled(self.include.contains(&true))
+            .show(ui, pool, running, |_| {});
+        if start {
+            let card = self.card(scn);
+            self.jobs = card.jobs();
+            self.results.clear();
+            self.arrived = vec![None; self.jobs.len()];
+            let mut batch = Batch::new(Owner::Robustness, pool);
+            for (k, job) in self.jobs.iter().enumerate() {
+                batch.submit(pool, &Request::Jobs(vec![job.clone()]), k);
             }
-        });
+            self.batch = Some(batch);
+            self.card = Some(card);
+        }
     }
 
     /// The panel's contents; returns the scenario to load into the live

@@ -3,8 +3,6 @@
 //! as a heat map of one metric with a legend as they arrive; hover shows a
 //! cell's numbers, a click loads its values into the live view.
 
-use std::collections::HashMap;
-
 use eframe::egui;
 
 use crate::control::{GAIN_FIELDS, REALISM_FIELDS};
@@ -14,7 +12,8 @@ use crate::study::basin::StartBox;
 use crate::study::sweep::{self, Axis, Cell};
 use crate::study::work::{Reply, Request};
 
-use super::chunked;
+use super::pool::batch::Batch;
+use super::pool::run_bar::{Progress, RunBar};
 use super::pool::{Owner, Pool};
 use super::scenario::Scenario;
 
@@ -119,13 +118,10 @@ struct Grid {
     /// Row-major, x fastest; `None` until the cell's reply arrives.
     cells: Vec<Option<Cell>>,
     done: usize,
-    /// The first cell and the count of each request in flight, by id.
-    pending: HashMap<u64, (usize, usize)>,
-    /// Wall clock at the start (s), and the sweep's time once finished.
-    started: f64,
+    /// The run, each request keyed by its first cell and count.
+    batch: Batch<(usize, usize)>,
+    /// The sweep's wall time once finished (s).
     took: Option<f64>,
-    /// Workers at the start (0: the UI thread).
-    workers: usize,
     /// FNV-1a of the cells' bytes once all are in: equal sweeps, equal bits.
     fingerprint: Option<u64>,
 }
@@ -205,38 +201,32 @@ impl Grid {
     /// Queues every cell of `base` over the axes, a few per request.
     fn start(base: &Scenario, x: &Axis, y: &Axis, pool: &mut Pool) -> Grid {
         let total = x.n * y.n;
-        let mut pending = HashMap::new();
+        let mut batch = Batch::new(Owner::Sweep, pool);
         for first in (0..total).step_by(CELLS_PER_REQUEST) {
             let count = CELLS_PER_REQUEST.min(total - first);
             let scenarios = (first..first + count)
                 .map(|k| sweep::cell_scenario(base, x, k % x.n, y, k / x.n))
                 .collect();
-            let id = pool.submit(Owner::Sweep, &Request::Outcomes(scenarios));
-            pending.insert(id, (first, count));
+            batch.submit(pool, &Request::Outcomes(scenarios), (first, count));
         }
         Grid {
             x: x.clone(),
             y: y.clone(),
             cells: vec![None; total],
             done: 0,
-            pending,
-            started: chunked::now(),
+            batch,
             took: None,
-            workers: pool.workers(),
             fingerprint: None,
         }
     }
 
     fn running(&self) -> bool {
-        !self.pending.is_empty()
+        self.batch.running()
     }
 
     /// Books the replies that arrived.
     fn receive(&mut self, pool: &mut Pool) {
-        for (id, reply) in pool.take(Owner::Sweep) {
-            let Some((first, count)) = self.pending.remove(&id) else {
-                continue;
-            };
+        for ((first, count), reply) in self.batch.receive(pool) {
             let outcomes = match reply {
                 Ok(Reply::Outcomes(o)) if o.len() == count => Ok(o),
                 Ok(_) => Err("a worker answered another request".to_owned()),
@@ -259,7 +249,7 @@ impl Grid {
             }
         }
         if self.done == self.cells.len() && self.took.is_none() {
-            let took = chunked::now() - self.started;
+            let took = self.batch.elapsed();
             self.took = Some(took);
             let bytes = crate::study::work::encode(0, &self.cells);
             self.fingerprint = Some(bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
@@ -268,18 +258,9 @@ impl Grid {
             log::info!(
                 "sweep: {} cells in {took:.3} s on {}",
                 self.done,
-                threads(self.workers)
+                self.batch.ran_on()
             );
         }
-    }
-}
-
-/// "2 workers", or "the page's thread" without any.
-fn threads(workers: usize) -> String {
-    match workers {
-        0 => "the page's thread".to_owned(),
-        1 => "1 worker".to_owned(),
-        n => format!("{n} workers"),
     }
 }
 
@@ -292,7 +273,7 @@ impl SweepPanel {
             done: g.done,
             total: g.cells.len(),
             took: g.took,
-            workers: g.workers,
+            workers: g.batch.workers(),
             fingerprint: g.fingerprint,
         })
     }
@@ -325,36 +306,29 @@ impl SweepPanel {
             axis_ui(ui, "x", &mut self.x, scn);
             axis_ui(ui, "y", &mut self.y, scn);
         });
-        ui.horizontal_wrapped(|ui| {
-            if let Some(g) = self.grid.as_mut().filter(|g| g.running()) {
-                if ui.button("Cancel").clicked() {
-                    pool.cancel(Owner::Sweep);
-                    g.pending.clear();
-                }
-                let total = g.cells.len();
-                ui.add(
-                    egui::ProgressBar::new(g.done as f32 / total.max(1) as f32).text(format!(
-                        "{}/{total} cells on {}",
-                        g.done,
-                        threads(g.workers)
-                    )),
-                );
-            } else if ui.button("Run sweep").clicked() && self.x.name != self.y.name {
-                // Every cell is the live scenario (realism included) over 6 s.
-                let base = Scenario {
-                    t_end: SWEEP_T_END,
-                    ..scn.clone()
-                };
-                self.grid = Some(Grid::start(&base, &self.x, &self.y, pool));
-            }
+        let running = (self.grid.as_mut()).filter(|g| g.running()).map(|g| {
+            let total = g.cells.len();
+            let progress = Progress::new(g.done, total, "cells").on(&g.batch.ran_on());
+            (&mut g.batch, progress)
+        });
+        let metric = &mut self.metric;
+        let start = RunBar::new("Run sweep").show(ui, pool, running, |ui| {
             egui::ComboBox::from_label("metric")
-                .selected_text(self.metric.label())
+                .selected_text(metric.label())
                 .show_ui(ui, |ui| {
                     for m in Metric::ALL {
-                        ui.selectable_value(&mut self.metric, m, m.label());
+                        ui.selectable_value(metric, m, m.label());
                     }
                 });
         });
+        if start && self.x.name != self.y.name {
+            // Every cell is the live scenario (realism included) over 6 s.
+            let base = Scenario {
+                t_end: SWEEP_T_END,
+                ..scn.clone()
+            };
+            self.grid = Some(Grid::start(&base, &self.x, &self.y, pool));
+        }
         if self.x.name == self.y.name {
             ui.colored_label(ui.visuals().error_fg_color, "choose two different names");
         }
@@ -364,7 +338,7 @@ impl SweepPanel {
                     ui.label(format!(
                         "{} cells in {took:.2} s on {}.",
                         g.cells.len(),
-                        threads(g.workers)
+                        g.batch.ran_on()
                     ))
                     .on_hover_text(format!(
                         "fingerprint of the results {f:016x}: a sweep of the same \

@@ -10,6 +10,8 @@ use crate::control::Gains;
 use crate::study::tune::{self, Limits, Objective, PartResult, Trial, Tune, STARTS};
 use crate::study::work::{Reply, Request};
 
+use super::pool::batch::Batch;
+use super::pool::run_bar::{Progress, RunBar};
 use super::pool::{Owner, Pool};
 use super::scenario::Scenario;
 
@@ -62,33 +64,30 @@ struct Running {
     tune: Tune,
     start: Option<Trial>,
     parts: Vec<Option<PartResult>>,
-    /// Requests in flight: the start (`None`) or part k, by id.
-    pending: Vec<(u64, Option<usize>)>,
+    /// The start's request (`None`), then each part's (`Some(k)`).
+    batch: Batch<Option<usize>>,
 }
 
 impl Running {
     fn new(tune: Tune, pool: &mut Pool) -> Running {
-        let id = pool.submit(Owner::Tune, &Request::TuneStart(Box::new(tune.clone())));
+        let mut batch = Batch::new(Owner::Tune, pool);
+        batch.submit(pool, &Request::TuneStart(Box::new(tune.clone())), None);
         Running {
             tune,
             start: None,
             parts: vec![None; STARTS],
-            pending: vec![(id, None)],
+            batch,
         }
     }
 
     fn running(&self) -> bool {
-        !self.pending.is_empty()
+        self.batch.running()
     }
 
     /// Books the replies; once the start is in, sends every part. A
     /// failure ends the search with its reason.
     fn receive(&mut self, pool: &mut Pool) -> Result<(), String> {
-        for (id, reply) in pool.take(Owner::Tune) {
-            let Some(at) = self.pending.iter().position(|p| p.0 == id) else {
-                continue;
-            };
-            let (_, what) = self.pending.remove(at);
+        for (what, reply) in self.batch.receive(pool) {
             match (what, reply?) {
                 (None, Reply::TuneStart(start)) => {
                     let start = start?;
@@ -98,7 +97,7 @@ impl Running {
                             start: Box::new(start.clone()),
                             k,
                         };
-                        self.pending.push((pool.submit(Owner::Tune, &req), Some(k)));
+                        self.batch.submit(pool, &req, Some(k));
                     }
                     self.start = Some(start);
                 }
@@ -107,6 +106,15 @@ impl Running {
             }
         }
         Ok(())
+    }
+
+    /// The searches and runs done so far.
+    fn progress(&self) -> Progress {
+        let parts = self.parts.iter().flatten().count();
+        let runs = self.best().map_or(0, |b| b.1);
+        Progress::new(parts, STARTS, "searches")
+            .and(&format!("{runs}/{} runs", self.tune.budget))
+            .hover("the budget's independent searches run side by side")
     }
 
     /// The best trial and the runs made so far: the parts in, merged as
@@ -126,8 +134,7 @@ impl TunePanel {
             return;
         };
         if let Err(e) = search.receive(pool) {
-            pool.cancel(Owner::Tune);
-            search.pending.clear();
+            search.batch.cancel(pool);
             self.error = Some(e);
         }
     }
@@ -220,36 +227,24 @@ impl TunePanel {
 
     /// Start, or Cancel and the progress while it runs; a refusal's reason.
     fn run_bar(&mut self, ui: &mut egui::Ui, scn: &Scenario, pool: &mut Pool) {
-        ui.horizontal_wrapped(|ui| {
-            if let Some(search) = self.search.as_mut().filter(|s| s.running()) {
-                if ui.button("Cancel").clicked() {
-                    pool.cancel(Owner::Tune);
-                    search.pending.clear();
+        let running = (self.search.as_mut()).filter(|s| s.running()).map(|s| {
+            let progress = s.progress();
+            (&mut s.batch, progress)
+        });
+        if RunBar::new("Start").show(ui, pool, running, |_| {}) {
+            let tune = self.tune(scn);
+            match tune.validate() {
+                Ok(()) => {
+                    self.search = Some(Running::new(tune, pool));
+                    self.ghosted = None;
+                    self.error = None;
                 }
-                let parts = search.parts.iter().flatten().count();
-                let runs = search.best().map_or(0, |b| b.1);
-                ui.add(
-                    egui::ProgressBar::new(parts as f32 / STARTS as f32).text(format!(
-                        "{parts}/{STARTS} searches, {runs}/{} runs",
-                        search.tune.budget
-                    )),
-                )
-                .on_hover_text("the budget's independent searches run side by side");
-            } else if ui.button("Start").clicked() {
-                let tune = self.tune(scn);
-                match tune.validate() {
-                    Ok(()) => {
-                        self.search = Some(Running::new(tune, pool));
-                        self.ghosted = None;
-                        self.error = None;
-                    }
-                    Err(e) => {
-                        self.search = None;
-                        self.error = Some(e.to_string());
-                    }
+                Err(e) => {
+                    self.search = None;
+                    self.error = Some(e.to_string());
                 }
             }
-        });
+        }
         if let Some(e) = &self.error {
             ui.colored_label(ui.visuals().error_fg_color, e);
         }

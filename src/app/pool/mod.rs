@@ -16,7 +16,12 @@ use std::collections::HashMap;
 
 use crate::study::work::{self, Reply, Request};
 
-use super::chunked;
+use queue::Event;
+
+pub mod batch;
+mod chunked;
+mod queue;
+pub mod run_bar;
 
 /// Who a request belongs to: its replies go back there, and it can be
 /// cancelled as a whole.
@@ -30,33 +35,9 @@ pub enum Owner {
     Tune,
 }
 
-/// Requests a web worker holds at once. Its replies wait for the page's
-/// thread, which a software-rendered frame blocks for a few hundred
-/// milliseconds: with two in hand a worker idled most of the time (the 12×12
-/// sweep took 5 s on two workers, 0.95 s in one request); with sixteen
-/// (sweep cells four to a request: about half a second of work) it is
-/// still busy when the page comes back. Cancel drops the rest of the queue
-/// at once; what the workers hold is run and discarded.
-#[cfg(target_arch = "wasm32")]
-const PER_WORKER: usize = 16;
-
-/// How soon after a reply the page draws it: progress need not redraw at
-/// the display's rate, and on a software-rendered page every frame costs a
-/// core the workers could use.
-const REPLY_FRAME: std::time::Duration = std::time::Duration::from_millis(250);
-
 /// A reply as the pool hands it over: its request's id and the answer, or
 /// why there is none.
 pub type Answer = (u64, Result<Reply, String>);
-
-/// What the workers report to the pool.
-enum Event {
-    /// A reply's bytes (its id inside).
-    Reply(Vec<u8>),
-    /// These requests will not be answered, and why (their worker died, or
-    /// natively: a request panicked, which is a bug).
-    Failed(Vec<u64>, String),
-}
 
 /// The requests not yet answered, whose they are, the answers not yet
 /// taken, and the workers.
@@ -158,16 +139,6 @@ impl Pool {
         } else if id == u64::MAX {
             log::error!("worker: {reply:?}");
         }
-    }
-}
-
-/// The queue of requests not yet handed to a worker.
-#[derive(Default)]
-struct Queue(std::collections::VecDeque<(u64, Vec<u8>)>);
-
-impl Queue {
-    fn drop_where(&mut self, keep: impl Fn(u64) -> bool) {
-        self.0.retain(|(id, _)| keep(*id));
     }
 }
 

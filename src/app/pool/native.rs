@@ -3,7 +3,7 @@
 use std::sync::mpsc::{channel, Receiver, Sender};
 use std::sync::{Arc, Mutex, MutexGuard};
 
-use super::{Event, Queue};
+use super::queue::{Event, Queue, REPLY_FRAME};
 use crate::study::work;
 
 /// The queue and how many runners are taking from it.
@@ -94,6 +94,6 @@ fn runner(shared: &Mutex<Shared>, tx: &Sender<Event>, ctx: &eframe::egui::Contex
             }
         };
         let _ = tx.send(event);
-        ctx.request_repaint_after(super::REPLY_FRAME);
+        ctx.request_repaint_after(REPLY_FRAME);
     }
 }

@@ -8,7 +8,7 @@ use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 use web_sys::{ErrorEvent, MessageEvent, Worker};
 
-use super::{Event, Queue, PER_WORKER};
+use super::queue::{Event, Queue, PER_WORKER, REPLY_FRAME};
 use crate::study::work;
 
 /// The worker's script (assets/worker_loader.js, beside the page): it
@@ -66,7 +66,7 @@ impl Shared {
         }
     }
 
-    /// Asks for a frame within [`super::REPLY_FRAME`], once however
+    /// Asks for a frame within [`REPLY_FRAME`], once however
     /// many replies arrive meanwhile. (A timer and then
     /// `request_repaint`: egui's `request_repaint_after` from outside a
     /// frame did not wake eframe's web loop here.)
@@ -75,7 +75,7 @@ impl Shared {
             return;
         };
         if !self.wake_pending {
-            let ms = super::REPLY_FRAME.as_millis() as i32;
+            let ms = REPLY_FRAME.as_millis() as i32;
             let set = window.set_timeout_with_callback_and_timeout_and_arguments_0(wake, ms);
             self.wake_pending = set.is_ok();
         }
