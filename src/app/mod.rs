@@ -1,34 +1,14 @@
 //! The eframe application: controls, parameters, status, the wgpu scene
 //! and live plots. It reads the simulation and never computes physics.
 
-mod camera;
-mod caption;
-mod central;
+mod bars;
 mod consts;
-mod controls;
-mod files;
-mod files_menu;
-mod frame_stats;
-mod instant;
-mod live;
-mod marks;
-mod method;
-mod pace;
+mod io;
 mod panels;
-mod params_panel;
-mod perturb;
-mod plots;
 mod pool;
-mod robustness_panel;
 pub mod scenario;
-mod scene_view;
 mod session;
-mod status;
-mod status_panel;
-mod sweep_panel;
-mod timeline;
-mod top_bar;
-mod tune_panel;
+mod view;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
 
@@ -36,14 +16,20 @@ use eframe::egui;
 
 /// The share links' codec lives in the core (`dipc simulate --scenario` reads links too).
 pub use crate::sim::share;
-pub use caption::caption;
-pub use central::Layout;
-pub use instant::{Scrub, Shown};
-pub use live::Live;
-pub use marks::Mark;
 pub use scenario::{Preset, Scenario};
+pub use session::instant::{Scrub, Shown};
+pub use session::live::Live;
+pub use session::marks::Mark;
+pub use view::caption::caption;
+pub use view::Layout;
 
+use bars::{timeline, top};
 use consts::{DEFAULT_SPEED, NARROW, SPEED_RANGE};
+use io::files::FilesMenu;
+use panels::Panels;
+use session::Session;
+use view::frame_stats::FrameStats;
+use view::CentralView;
 
 /// Why the app could not start.
 #[derive(Debug, thiserror::Error)]
@@ -93,12 +79,12 @@ impl Default for StartOptions {
 /// `Session` that every part reads and steers, and each panel is a struct
 /// owning only its own state.
 pub struct DipcApp {
-    session: session::Session,
+    session: Session,
     /// The panels beside the scene (or drawers over it) and their toggles.
-    panels: panels::Panels,
-    central: central::CentralView,
-    files: files_menu::FilesMenu,
-    stats: frame_stats::FrameStats,
+    panels: Panels,
+    central: CentralView,
+    files: FilesMenu,
+    stats: FrameStats,
     /// Panic on the tenth frame (see [`StartOptions::panic_test`]).
     panic_test: bool,
 }
@@ -124,19 +110,14 @@ impl DipcApp {
             format!("{:?} ({})", info.backend, info.name)
         };
         let speed = start.speed.clamp(*SPEED_RANGE.start(), *SPEED_RANGE.end());
-        let session =
-            session::Session::new(start.link.as_deref(), speed).map_err(StartError::Scenario)?;
+        let session = Session::new(start.link.as_deref(), speed).map_err(StartError::Scenario)?;
         Ok(Self {
             session,
-            panels: panels::Panels::new(
-                status_panel::StatusPanel::new(backend),
-                &cc.egui_ctx,
-                start.workers,
-            ),
-            stats: frame_stats::FrameStats::default(),
-            central: central::CentralView::new(start.whole_run),
+            panels: Panels::new(backend, &cc.egui_ctx, start.workers),
+            stats: FrameStats::default(),
+            central: CentralView::new(start.whole_run),
             panic_test: start.panic_test,
-            files: files_menu::FilesMenu::new(start.export_dir),
+            files: FilesMenu::new(start.export_dir),
         })
     }
 
@@ -230,7 +211,7 @@ impl DipcApp {
     /// Loads a `.json` scenario or replays a `.csv` trajectory; returns
     /// what happened, or why not (naming the key, or the row and column).
     pub fn import_file(&mut self, name: &str, bytes: &[u8]) -> String {
-        self.session.import_file(name, bytes)
+        io::files::open(&mut self.session, name, bytes)
     }
 
     /// The imported trajectory being replayed, if any.
@@ -262,7 +243,7 @@ impl eframe::App for DipcApp {
         let narrow = ui.ctx().content_rect().width() < NARROW;
         let s = &mut self.session;
         egui::Panel::top("controls").show(ui, |ui| {
-            top_bar::show(ui, narrow, s, &mut self.panels, &mut self.files)
+            top::show(ui, narrow, s, &mut self.panels, &mut self.files)
         });
         egui::Panel::bottom("timeline").show(ui, |ui| timeline::show(ui, s, narrow));
         if narrow {
@@ -275,7 +256,19 @@ impl eframe::App for DipcApp {
         }
         self.panels.work_frame(ui.ctx());
         #[cfg(target_arch = "wasm32")]
-        web::publish_stats(&web::Stats {
+        self.publish(ui.ctx());
+    }
+}
+
+#[cfg(target_arch = "wasm32")]
+impl DipcApp {
+    /// The page's address shows the running scenario's link, and
+    /// `window.__dipc` what the browser tests read.
+    fn publish(&mut self, ctx: &egui::Context) {
+        if let Some(link) = self.session.take_new_link() {
+            io::page::publish_link(&link);
+        }
+        io::page::publish_stats(&io::page::Stats {
             frames: self.stats.frames(),
             frame_cpu_ms: self.frame_cpu_ms(),
             sim_t: self.session.live().t(),
@@ -287,8 +280,8 @@ impl eframe::App for DipcApp {
                 _ => caption(self.shown().mode),
             },
             layout: self.central.layout(),
-            overlays: web::overlay_rects(ui.ctx()),
-            ppp: ui.ctx().pixels_per_point(),
+            overlays: io::page::overlay_rects(ctx),
+            ppp: ctx.pixels_per_point(),
             sweep: self.panels.sweep_status(),
         });
     }

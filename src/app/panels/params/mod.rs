@@ -6,14 +6,47 @@
 
 use eframe::egui;
 
-use super::scenario::{self, Preset, Scenario};
+use crate::app::scenario::{self, Preset, Scenario};
 use crate::control::{
     Belief, ControllerKind, EnergyTarget, GainGroup, Gains, Realism, RealismError, GAIN_FIELDS,
     REALISM_FIELDS,
 };
 use crate::model::{Field, Scale, FRICTION, PARAM_FIELDS, STATE_FIELDS};
 
-use super::session::Invalid;
+use crate::app::session::{Invalid, Session};
+
+use super::panel::{Panel, PanelCtx};
+
+/// The left panel. It keeps no state of its own: it edits the session's
+/// scenario and ghost.
+pub struct ParamsPanel;
+
+impl Panel for ParamsPanel {
+    fn name(&self) -> &'static str {
+        "Parameters"
+    }
+
+    fn width(&self) -> f32 {
+        270.0
+    }
+
+    fn show(&mut self, ui: &mut egui::Ui, cx: &mut PanelCtx<'_>) {
+        parameters(ui, cx.session);
+    }
+}
+
+/// The edited scenario, then the ghost's.
+fn parameters(ui: &mut egui::Ui, session: &mut Session) {
+    let invalid = session.invalid().cloned();
+    session.edit_scenario(|scn| show(ui, scn, invalid.as_ref()));
+    if session.scrubbed().is_some() && session.edited() != session.scenario() {
+        ui.colored_label(
+            ui.visuals().warn_fg_color,
+            "Scrubbing: new gains apply with Continue from here (other changes with Reset).",
+        );
+    }
+    session.edit_ghost(|ghost, edit| self::ghost(ui, ghost, edit, invalid.as_ref()));
+}
 
 /// Whether the reason a scenario is not simulated is about the field
 /// called `name` (the core names the field it rejects).
@@ -118,7 +151,7 @@ const GHOST_PARAMS: [&str; 3] = ["m0", "m1", "m2"];
 
 /// The ghost run's scenario (None: no ghost); its initial state and realism
 /// always follow the live run's. Returns true if it changed.
-pub fn ghost(
+fn ghost(
     ui: &mut egui::Ui,
     ghost: &mut Option<Scenario>,
     live: &Scenario,
@@ -491,7 +524,7 @@ fn lqr_and_start(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&Invalid>) -
 
 /// Shows the panel, with `why` (the reason the edited scenario is not
 /// simulated) at the field it is about; returns true if `scn` changed.
-pub fn show(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&Invalid>) -> bool {
+fn show(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&Invalid>) -> bool {
     let mut changed = false;
     let why = why.filter(|w| !w.ghost);
     ui.horizontal_wrapped(|ui| {

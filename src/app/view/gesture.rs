@@ -6,7 +6,7 @@ use eframe::egui;
 use crate::model::kinematics::{self, Body};
 use crate::model::{Params, State};
 
-use super::session::Session;
+use crate::app::session::Session;
 
 /// A drag grabs the nearest body point within this distance (m).
 const GRAB_RADIUS: f64 = 0.08;

@@ -6,10 +6,10 @@ use eframe::egui;
 
 use crate::model::{energy, impulse, State};
 
-use super::live::Live;
-use super::marks::body_name;
-use super::scenario::Scenario;
-use super::Shown;
+use crate::app::scenario::Scenario;
+use crate::app::session::instant::Shown;
+use crate::app::session::live::Live;
+use crate::app::session::marks::body_name;
 use crate::control::Realism;
 
 /// Widest a column of `n` may get: an equal share of the room, so the
@@ -178,7 +178,6 @@ fn realism_summary(r: &Realism) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::app::Scenario;
 
     fn flags_after(realism: Realism, t: f64) -> Vec<String> {
         let scn = Scenario {

@@ -1,71 +1,19 @@
-//! The File menu: exports of the run (CSV, JSON, PNG) and the import of
-//! dropped files, with a note of what the last one did. It owns where
-//! exports go and the inbox where the browser's asynchronous results land.
-
-use std::sync::{Arc, Mutex};
+//! Files in and out: the File menu's exports of the run (CSV, JSON, PNG),
+//! downloaded in the browser and written to the working directory
+//! natively, and the import of files dropped on the window, with a note of
+//! what the last one did. It owns where exports go and the inbox where the
+//! browser's asynchronous results land.
 
 use eframe::egui;
 
-use super::files::{png, save, scenario_json, trajectory_csv};
-use super::session::Session;
+use crate::app::session::Session;
+use crate::sim::share::Shared;
 
-/// A file's name and contents (or why it could not be read).
-pub type Received = (String, Result<Vec<u8>, String>);
+use formats::{png, scenario_json, trajectory_csv, Import};
+use inbox::Inbox;
 
-/// Where asynchronous results land until the next frame picks them up:
-/// screenshots, and the contents of dropped files.
-#[derive(Default)]
-pub struct Inbox {
-    shot: Arc<Mutex<Option<Arc<egui::ColorImage>>>>,
-    files: Arc<Mutex<Vec<Received>>>,
-}
-
-impl Inbox {
-    /// A callback for `ViewportCommand::Screenshot` that fills this inbox.
-    pub fn screenshot_callback(&self) -> egui::ScreenshotCallback {
-        let slot = Arc::clone(&self.shot);
-        egui::ScreenshotCallback::new(move |image| {
-            if let Ok(mut s) = slot.lock() {
-                *s = Some(image);
-            }
-        })
-    }
-
-    /// The screenshot taken since the last call, if any.
-    pub fn take_screenshot(&self) -> Option<Arc<egui::ColorImage>> {
-        self.shot.lock().ok()?.take()
-    }
-
-    /// Starts reading a dropped file (at once natively, asynchronously in
-    /// the browser).
-    pub fn read_dropped(&self, f: Arc<dyn egui::DroppedFile + Send + Sync>) {
-        let name = f.path().file_name().map_or_else(
-            || f.path().display().to_string(),
-            |n| n.to_string_lossy().into_owned(),
-        );
-        #[cfg(not(target_arch = "wasm32"))]
-        if let Ok(mut v) = self.files.lock() {
-            v.push((name, f.bytes()));
-        }
-        #[cfg(target_arch = "wasm32")]
-        let files = Arc::clone(&self.files);
-        #[cfg(target_arch = "wasm32")]
-        wasm_bindgen_futures::spawn_local(async move {
-            let bytes = f.bytes_async().await;
-            if let Ok(mut v) = files.lock() {
-                v.push((name, bytes));
-            }
-        });
-    }
-
-    /// The dropped files read since the last call.
-    pub fn take_files(&self) -> Vec<Received> {
-        self.files
-            .lock()
-            .map(|mut v| std::mem::take(&mut *v))
-            .unwrap_or_default()
-    }
-}
+mod formats;
+mod inbox;
 
 /// The File menu's state.
 pub struct FilesMenu {
@@ -146,9 +94,56 @@ impl FilesMenu {
         }
         for (name, bytes) in self.inbox.take_files() {
             self.note = Some(match bytes {
-                Ok(b) => session.import_file(&name, &b),
+                Ok(b) => open(session, &name, &b),
                 Err(e) => format!("{name}: {e}"),
             });
         }
+    }
+}
+
+/// Loads a `.json` scenario or replays a `.csv` trajectory into
+/// `session`; returns what happened, or why not (naming the key, or the
+/// row and column).
+pub fn open(session: &mut Session, name: &str, bytes: &[u8]) -> String {
+    match formats::import(name, bytes, Shared::default()) {
+        Ok(Import::Scenario(shared, messages)) => {
+            session.load_shared(*shared, messages);
+            format!("loaded {name}")
+        }
+        Ok(Import::Trajectory(rows)) => {
+            let n = rows.len();
+            session.load_recording(rows);
+            format!("replaying {name} ({n} rows) as the ghost, from its first state")
+        }
+        Err(e) => e,
+    }
+}
+
+/// Hands `bytes` to the user as a file called `name`: a download in the
+/// browser, a file in `dir` natively (None: the working directory; the
+/// native entry passes `$DIPC_EXPORT_DIR`, read once at start-up). Returns
+/// where it went.
+fn save(
+    dir: Option<&std::path::Path>,
+    name: &str,
+    mime: &str,
+    bytes: &[u8],
+) -> Result<String, String> {
+    #[cfg(target_arch = "wasm32")]
+    {
+        let _ = dir;
+        crate::app::io::page::download(name, mime, bytes).map(|()| format!("downloaded {name}"))
+    }
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        let _ = mime;
+        let dir = match dir {
+            Some(d) => d.to_path_buf(),
+            None => std::env::current_dir().map_err(|e| e.to_string())?,
+        };
+        let path = dir.join(name);
+        std::fs::write(&path, bytes)
+            .map(|()| format!("wrote {}", path.display()))
+            .map_err(|e| format!("cannot write {}: {e}", path.display()))
     }
 }

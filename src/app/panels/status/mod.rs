@@ -4,14 +4,32 @@
 
 use eframe::egui;
 
-use super::frame_stats::FrameStats;
-use super::session::Session;
-use super::{method, status};
+use crate::app::session::Session;
+use crate::app::view::frame_stats::FrameStats;
+
+use super::panel::{Panel, PanelCtx};
+
+mod controller;
+mod instant;
 
 /// The Status panel's own state: what it reports about the machine.
 pub struct StatusPanel {
     /// The graphics backend wgpu chose (WebGPU, WebGL2/GL, Vulkan, …).
     backend: String,
+}
+
+impl Panel for StatusPanel {
+    fn name(&self) -> &'static str {
+        "Status"
+    }
+
+    fn width(&self) -> f32 {
+        270.0
+    }
+
+    fn show(&mut self, ui: &mut egui::Ui, cx: &mut PanelCtx<'_>) {
+        self.ui(ui, cx.session, cx.stats);
+    }
 }
 
 impl StatusPanel {
@@ -21,10 +39,10 @@ impl StatusPanel {
     }
 
     /// The panel's contents (lesson mode is the one thing it changes).
-    pub fn ui(&mut self, ui: &mut egui::Ui, session: &mut Session, stats: &FrameStats) {
+    fn ui(&mut self, ui: &mut egui::Ui, session: &mut Session, stats: &FrameStats) {
         let shown = session.shown();
         let ghost = session.ghost_shown();
-        status::show(
+        instant::show(
             ui,
             session.live(),
             &shown,
@@ -42,7 +60,7 @@ impl StatusPanel {
             .default_open(false)
             .show(ui, |ui| {
                 let p = &session.scenario().params;
-                method::show(ui, session.live(), p, &shown.state);
+                controller::show(ui, session.live(), p, &shown.state);
                 let mut lesson = session.lesson();
                 ui.checkbox(&mut lesson, "lesson: pause before each brake")
                     .on_hover_text(

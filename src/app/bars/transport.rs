@@ -4,7 +4,7 @@
 
 use eframe::egui;
 
-use super::consts::SPEED_RANGE;
+use crate::app::consts::SPEED_RANGE;
 
 /// What the user asked for this frame.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

@@ -6,8 +6,8 @@ use eframe::egui;
 
 use crate::sim::Trace;
 
-use super::live::Live;
-use super::session::Session;
+use crate::app::session::live::Live;
+use crate::app::session::Session;
 
 /// What the user asked for this frame.
 #[derive(Default)]

@@ -14,9 +14,9 @@ use crate::control::{EnergyMode, Mode, ModeId};
 use crate::model::wrap_pi;
 use crate::sim::{Sample, Trace};
 
-use super::consts::PLOT_WINDOW;
-use super::live::Live;
-use super::marks::Mark;
+use crate::app::consts::PLOT_WINDOW;
+use crate::app::session::live::Live;
+use crate::app::session::marks::Mark;
 
 /// Grid steps on a nested 1–2–10 ladder: egui_plot's default jumps by
 /// 10×, which on a short plot leaves a single tick label (the y axis of a

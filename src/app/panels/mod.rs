@@ -1,29 +1,32 @@
 //! Where the panels go. Wide: Parameters on the left, Status, Sweep,
-//! Robustness or Tune on the right, each of a fixed width (content wraps; opening a section never
-//! widens a panel). Narrow: each is a drawer over the scene, one at a time,
-//! with a Close button, so the scene keeps its size.
+//! Robustness or Tune on the right, each of a fixed width (content wraps;
+//! opening a section never widens a panel). Narrow: each is a drawer over
+//! the scene, one at a time, with a Close button, so the scene keeps its
+//! size. Each panel is a [`Panel`] owning its own state.
 
 use eframe::egui;
 
-use super::frame_stats::FrameStats;
-use super::params_panel;
-use super::pool::Pool;
-use super::robustness_panel::RobustnessPanel;
-use super::session::Session;
-use super::status_panel::StatusPanel;
-use super::sweep_panel::SweepPanel;
-use super::tune_panel::{TuneAction, TunePanel};
+use crate::app::pool::Pool;
+use crate::app::session::Session;
+use crate::app::view::frame_stats::FrameStats;
 
-/// Panel widths (points) on a wide screen.
-const PARAMS_WIDTH: f32 = 270.0;
-const STATUS_WIDTH: f32 = 270.0;
-const SWEEP_WIDTH: f32 = 470.0;
-const ROBUSTNESS_WIDTH: f32 = 360.0;
-const TUNE_WIDTH: f32 = 360.0;
+use panel::{Panel, PanelCtx};
+use params::ParamsPanel;
+use robustness::RobustnessPanel;
+use status::StatusPanel;
+use sweep::SweepPanel;
+use tune::TunePanel;
+
+mod panel;
+mod params;
+mod robustness;
+mod status;
+pub mod sweep;
+mod tune;
 
 /// The panel beside the scene on the right (one at a time).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Side {
+enum Side {
     Status,
     Sweep,
     Robustness,
@@ -33,40 +36,21 @@ pub enum Side {
 impl Side {
     /// Every side panel, in the top bar's order.
     const ALL: [Side; 4] = [Side::Status, Side::Sweep, Side::Robustness, Side::Tune];
-
-    /// Its toggle's and drawer's title.
-    fn label(self) -> &'static str {
-        match self {
-            Side::Status => "Status",
-            Side::Sweep => "Sweep",
-            Side::Robustness => "Robustness",
-            Side::Tune => "Tune",
-        }
-    }
-
-    /// Its egui id and width on a wide screen.
-    fn panel(self) -> (&'static str, f32) {
-        match self {
-            Side::Status => ("status", STATUS_WIDTH),
-            Side::Sweep => ("sweep", SWEEP_WIDTH),
-            Side::Robustness => ("robustness", ROBUSTNESS_WIDTH),
-            Side::Tune => ("tune", TUNE_WIDTH),
-        }
-    }
 }
 
 /// One of the panels, wherever it goes.
 #[derive(Clone, Copy)]
-enum Panel {
+enum Slot {
     Parameters,
     Right(Side),
 }
 
-/// The panels around the scene: which are open, and those with state of
-/// their own (the Parameters panel edits the session only).
+/// The panels around the scene: which are open, each panel's own state,
+/// and the pool their runs go to.
 pub struct Panels {
-    params: bool,
+    params_open: bool,
     side: Option<Side>,
+    params: ParamsPanel,
     status: StatusPanel,
     sweep: SweepPanel,
     robustness: RobustnessPanel,
@@ -76,41 +60,66 @@ pub struct Panels {
 }
 
 impl Panels {
-    /// Parameters and Status open, as a wide screen starts.
-    pub fn new(status: StatusPanel, ctx: &egui::Context, workers: Option<usize>) -> Self {
+    /// Parameters and Status open, as a wide screen starts; the Status
+    /// panel names the graphics `backend`.
+    pub fn new(backend: String, ctx: &egui::Context, workers: Option<usize>) -> Self {
         Self {
             pool: Pool::new(ctx, workers),
-            params: true,
+            params_open: true,
             side: Some(Side::Status),
-            status,
+            params: ParamsPanel,
+            status: StatusPanel::new(backend),
             sweep: SweepPanel::default(),
             robustness: RobustnessPanel::default(),
             tune: TunePanel::default(),
         }
     }
 
+    /// The panel in `slot`, and the pool beside it.
+    fn split(&mut self, slot: Slot) -> (&mut dyn Panel, &mut Pool) {
+        let panel: &mut dyn Panel = match slot {
+            Slot::Parameters => &mut self.params,
+            Slot::Right(Side::Status) => &mut self.status,
+            Slot::Right(Side::Sweep) => &mut self.sweep,
+            Slot::Right(Side::Robustness) => &mut self.robustness,
+            Slot::Right(Side::Tune) => &mut self.tune,
+        };
+        (panel, &mut self.pool)
+    }
+
+    /// The name of the panel in `slot`.
+    fn name(&mut self, slot: Slot) -> &'static str {
+        self.split(slot).0.name()
+    }
+
     /// Every panel closed (a narrow screen starts so, and Close does it).
     pub fn close(&mut self) {
-        self.params = false;
+        self.params_open = false;
         self.side = None;
     }
 
     /// The panel toggles; on a narrow screen opening one closes the others
     /// (they are drawers over the scene).
     pub fn toggles(&mut self, ui: &mut egui::Ui, narrow: bool) {
-        let mut params = self.params;
-        if ui.toggle_value(&mut params, "Parameters").changed() {
-            self.params = params;
+        let mut params = self.params_open;
+        if ui
+            .toggle_value(&mut params, self.name(Slot::Parameters))
+            .changed()
+        {
+            self.params_open = params;
             if narrow && params {
                 self.side = None;
             }
         }
         for side in Side::ALL {
             let mut on = self.side == Some(side);
-            if ui.toggle_value(&mut on, side.label()).changed() {
+            if ui
+                .toggle_value(&mut on, self.name(Slot::Right(side)))
+                .changed()
+            {
                 self.side = on.then_some(side);
                 if narrow && on {
-                    self.params = false;
+                    self.params_open = false;
                 }
             }
         }
@@ -118,23 +127,30 @@ impl Panels {
 
     /// The open panels beside the scene (wide screens).
     pub fn beside(&mut self, ui: &mut egui::Ui, session: &mut Session, stats: &FrameStats) {
-        if self.params {
-            egui::Panel::left("parameters")
+        if self.params_open {
+            let (id, width) = self.place(Slot::Parameters);
+            egui::Panel::left(id)
                 .resizable(false)
-                .exact_size(PARAMS_WIDTH)
+                .exact_size(width)
                 .show(ui, |ui| {
-                    self.contents(Panel::Parameters, &mut fixed(ui), session, stats)
+                    self.contents(Slot::Parameters, &mut fixed(ui), session, stats)
                 });
         }
         if let Some(side) = self.side {
-            let (id, width) = side.panel();
+            let (id, width) = self.place(Slot::Right(side));
             egui::Panel::right(id)
                 .resizable(false)
                 .exact_size(width)
                 .show(ui, |ui| {
-                    self.contents(Panel::Right(side), &mut fixed(ui), session, stats)
+                    self.contents(Slot::Right(side), &mut fixed(ui), session, stats)
                 });
         }
+    }
+
+    /// The egui id and the wide screen's width of the panel in `slot`.
+    fn place(&mut self, slot: Slot) -> (String, f32) {
+        let panel = self.split(slot).0;
+        (panel.name().to_lowercase(), panel.width())
     }
 
     /// The open drawer (narrow screens), over `area` (the space between
@@ -146,11 +162,12 @@ impl Panels {
         session: &mut Session,
         stats: &FrameStats,
     ) {
-        let (panel, title) = match (self.params, self.side) {
-            (true, _) => (Panel::Parameters, "Parameters"),
-            (false, Some(side)) => (Panel::Right(side), side.label()),
+        let slot = match (self.params_open, self.side) {
+            (true, _) => Slot::Parameters,
+            (false, Some(side)) => Slot::Right(side),
             (false, None) => return,
         };
+        let title = self.name(slot);
         let width = area.width().min(420.0);
         let mut close = false;
         egui::Area::new(egui::Id::unique("drawer"))
@@ -166,7 +183,7 @@ impl Panels {
                         close = ui.button("Close").clicked();
                     });
                     ui.separator();
-                    self.contents(panel, ui, session, stats);
+                    self.contents(slot, ui, session, stats);
                 });
             });
         if close {
@@ -177,68 +194,39 @@ impl Panels {
     /// Hands the sweep's, the scorecard's and the search's replies back to
     /// them and their new requests to the pool, open or not.
     pub fn work_frame(&mut self, ctx: &egui::Context) {
-        self.sweep.work_frame(&mut self.pool);
-        self.robustness.work_frame(&mut self.pool);
-        self.tune.work_frame(ctx, &mut self.pool);
+        for side in Side::ALL {
+            let (panel, pool) = self.split(Slot::Right(side));
+            panel.work_frame(ctx, pool);
+        }
         self.pool.pump(ctx);
     }
 
     /// The sweep's progress, for the browser tests.
     #[cfg(target_arch = "wasm32")]
-    pub fn sweep_status(&self) -> Option<super::sweep_panel::SweepStatus> {
+    pub fn sweep_status(&self) -> Option<sweep::SweepStatus> {
         self.sweep.status()
     }
 
     /// A panel's contents in a scroll area as wide as the panel.
     fn contents(
         &mut self,
-        panel: Panel,
+        slot: Slot,
         ui: &mut egui::Ui,
         session: &mut Session,
         stats: &FrameStats,
     ) {
         let w = content_width(ui);
+        let (panel, pool) = self.split(slot);
+        let mut cx = PanelCtx {
+            session,
+            stats,
+            pool,
+        };
         egui::ScrollArea::vertical()
             .auto_shrink([false, false])
             .max_width(w)
-            .show(ui, |ui| match panel {
-                Panel::Parameters => parameters(ui, session),
-                Panel::Right(Side::Status) => self.status.ui(ui, session, stats),
-                Panel::Right(Side::Sweep) => {
-                    if let Some(scn) = self.sweep.ui(ui, session.scenario(), &mut self.pool) {
-                        session.load(scn);
-                    }
-                }
-                Panel::Right(Side::Robustness) => {
-                    if let Some(scn) = self.robustness.ui(ui, session.scenario(), &mut self.pool) {
-                        session.load(scn);
-                    }
-                }
-                Panel::Right(Side::Tune) => {
-                    match self.tune.ui(ui, session.scenario(), &mut self.pool) {
-                        Some(TuneAction::Apply(scn)) => session.load(scn),
-                        Some(TuneAction::Ghost(scn)) => session.edit_ghost(|ghost, _| {
-                            *ghost = Some(scn);
-                            true
-                        }),
-                        None => {}
-                    }
-                }
-            });
+            .show(ui, |ui| panel.show(ui, &mut cx));
     }
-}
-
-/// The Parameters panel: the edited scenario, then the ghost's.
-fn parameters(ui: &mut egui::Ui, session: &mut Session) {
-    let invalid = session.invalid().cloned();
-    session.edit_scenario(|scn| params_panel::show(ui, scn, invalid.as_ref()));
-    if session.scrubbed().is_some() && session.edited() != session.scenario() {
-        ui.colored_label(
-            ui.visuals().warn_fg_color,
-            "Scrubbing: new gains apply with Continue from here (other changes with Reset).",
-        );
-    }
-    session.edit_ghost(|ghost, edit| params_panel::ghost(ui, ghost, edit, invalid.as_ref()));
 }
 
 /// The width of a panel's scroll area: the panel's (a fixed scroll bar

@@ -2,24 +2,11 @@
 //! watch in the mode on screen.
 
 use crate::control::{EnergyMode, Mode, ModeId};
-use crate::model::{impulse, Params, State};
 
 /// The title over the scene.
 pub const TITLE: &str = "Double inverted pendulum on a cart";
 /// Its second half, on screens wide enough.
 pub const SUBTITLE: &str = "impulse-momentum swing-up";
-
-/// The lesson's line, shown paused just before a brake at state `s`.
-pub fn brake_lesson(p: &Params, s: &State) -> String {
-    format!(
-        "Next: a brake. Link 1 turns at θ̇1 = {:+.3} rad/s and is about to be stopped. \
-         Eq. (19) predicts link 2 loses {:.4} J and eq. (17) that its relative speed jumps \
-         to θ̇2(+) = {:+.3} rad/s. Press Play and watch E2 drop by that much.",
-        s.th1d,
-        -impulse::stop_energy_change(p, s),
-        impulse::theta2d_after_stop(p, s),
-    )
-}
 
 /// What to watch while the controller is in `mode`. The match is
 /// exhaustive: a new mode does not compile until it has a caption.

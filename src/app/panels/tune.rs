@@ -10,17 +10,19 @@ use crate::control::Gains;
 use crate::study::tune::{self, Limits, Objective, PartResult, Trial, Tune, STARTS};
 use crate::study::work::{Reply, Request};
 
-use super::pool::batch::Batch;
-use super::pool::run_bar::{Progress, RunBar};
-use super::pool::{Owner, Pool};
-use super::scenario::Scenario;
+use crate::app::pool::batch::Batch;
+use crate::app::pool::run_bar::{Progress, RunBar};
+use crate::app::pool::{Owner, Pool};
+use crate::app::scenario::Scenario;
+
+use super::panel::{Panel, PanelCtx};
 
 /// Least wall time (s) between two ghost updates while a search runs: each
 /// update restarts both runs on screen.
 const GHOST_EVERY_S: f64 = 1.5;
 
 /// What the panel asks of the session.
-pub enum TuneAction {
+enum TuneAction {
     /// Show this scenario (the best gains so far) as the ghost.
     Ghost(Scenario),
     /// Load the best gains into the live view.
@@ -126,9 +128,28 @@ impl Running {
     }
 }
 
-impl TunePanel {
-    /// Books the replies that arrived (whether the panel is open or not).
-    pub fn work_frame(&mut self, ctx: &egui::Context, pool: &mut Pool) {
+impl Panel for TunePanel {
+    fn name(&self) -> &'static str {
+        "Tune"
+    }
+
+    fn width(&self) -> f32 {
+        360.0
+    }
+
+    fn show(&mut self, ui: &mut egui::Ui, cx: &mut PanelCtx<'_>) {
+        match self.ui(ui, cx.session.scenario(), cx.pool) {
+            Some(TuneAction::Apply(scn)) => cx.session.load(scn),
+            Some(TuneAction::Ghost(scn)) => cx.session.edit_ghost(|ghost, _| {
+                *ghost = Some(scn);
+                true
+            }),
+            None => {}
+        }
+    }
+
+    /// Books what arrived (whether the panel is open or not).
+    fn work_frame(&mut self, ctx: &egui::Context, pool: &mut Pool) {
         self.clock += ctx.input(|i| i.unstable_dt as f64);
         let Some(search) = self.search.as_mut() else {
             return;
@@ -138,7 +159,9 @@ impl TunePanel {
             self.error = Some(e);
         }
     }
+}
 
+impl TunePanel {
     /// The gains of `scn`'s method, the first group ticked, kept across
     /// frames while the method stays.
     fn sync_free(&mut self, scn: &Scenario) {
@@ -251,7 +274,7 @@ impl TunePanel {
     }
 
     /// The panel's contents; what the session should do, if anything.
-    pub fn ui(&mut self, ui: &mut egui::Ui, scn: &Scenario, pool: &mut Pool) -> Option<TuneAction> {
+    fn ui(&mut self, ui: &mut egui::Ui, scn: &Scenario, pool: &mut Pool) -> Option<TuneAction> {
         self.sync_free(scn);
         ui.add(
             egui::Label::new(format!(
@@ -260,7 +283,7 @@ impl TunePanel {
                  The best so far runs as the ghost.",
                 scn.controller.as_str(),
                 self.objective.name(),
-                tune::SETTLED_FOR
+                crate::sim::metrics::SETTLED_FOR
             ))
             .wrap(),
         );

@@ -1,9 +1,8 @@
-//! Export and import: the trajectory as CSV (the CLI's columns), the
+//! The files' contents: the trajectory as CSV (the CLI's columns), the
 //! scenario plus metrics as JSON (with the app version and every
-//! parameter), and the window as PNG; downloaded in the browser, written to
-//! the working directory natively. Dropping a `.json` scenario (an export,
-//! a `dipc simulate --json` output or a bare scenario) or a `.csv`
-//! trajectory on the window loads it.
+//! parameter) and the window as PNG, and what a dropped `.json` scenario
+//! (an export, a `dipc simulate --json` output or a bare scenario) or
+//! `.csv` trajectory holds.
 
 use eframe::egui;
 use serde_json::{json, Value};
@@ -11,7 +10,7 @@ use serde_json::{json, Value};
 use crate::sim::csv::{self, CsvWriter};
 use crate::sim::{Metrics, Sample, Trace};
 
-use super::share::{self, Shared};
+use crate::sim::share::{self, Shared};
 
 /// The trajectory as CSV.
 pub fn trajectory_csv(trace: &Trace) -> Vec<u8> {
@@ -79,35 +78,6 @@ pub fn import(name: &str, bytes: &[u8], defaults: Shared) -> Result<Import, Stri
     ))
 }
 
-/// Hands `bytes` to the user as a file called `name`: a download in the
-/// browser, a file in `dir` natively (None: the working directory; the
-/// native entry passes `$DIPC_EXPORT_DIR`, read once at start-up). Returns
-/// where it went.
-pub fn save(
-    dir: Option<&std::path::Path>,
-    name: &str,
-    mime: &str,
-    bytes: &[u8],
-) -> Result<String, String> {
-    #[cfg(target_arch = "wasm32")]
-    {
-        let _ = dir;
-        super::web::download(name, mime, bytes).map(|()| format!("downloaded {name}"))
-    }
-    #[cfg(not(target_arch = "wasm32"))]
-    {
-        let _ = mime;
-        let dir = match dir {
-            Some(d) => d.to_path_buf(),
-            None => std::env::current_dir().map_err(|e| e.to_string())?,
-        };
-        let path = dir.join(name);
-        std::fs::write(&path, bytes)
-            .map(|()| format!("wrote {}", path.display()))
-            .map_err(|e| format!("cannot write {}: {e}", path.display()))
-    }
-}
-
 /// An RGBA screenshot as PNG.
 pub fn png(image: &egui::ColorImage) -> Result<Vec<u8>, String> {
     let mut out = Vec::new();
@@ -126,7 +96,7 @@ pub fn png(image: &egui::ColorImage) -> Result<Vec<u8>, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::app::Live;
+    use crate::app::session::live::Live;
 
     #[test]
     fn exports_import_back_exactly() {

@@ -7,12 +7,14 @@ use eframe::egui;
 use glam::Vec2;
 
 use super::camera::{self, Bounds, Camera};
-use super::consts::{NARROW, PLOT_WINDOW, RAIL_HALF};
-use super::live::FailureKind;
-use super::perturb::Drag;
+use crate::app::consts::{NARROW, PLOT_WINDOW, RAIL_HALF};
+use crate::app::session::failure::FailureKind;
+use crate::app::session::instant::Shown;
+use crate::app::session::Session;
+
+use super::gesture::Drag;
 use super::plots::{self, PlotOptions};
-use super::session::Session;
-use super::{caption, scene_view, Shown};
+use super::{caption, scene};
 use crate::render::Overlay;
 
 /// Share of the height below the caption that the scene takes.
@@ -178,12 +180,12 @@ impl CentralView {
         let still = self.drag.is_held() || diverged;
         let bounds = self.camera.bounds(target, dt, still);
         let ghost = ghost_state.as_ref().map(|(p, s)| (p, s));
-        let view = scene_view::View {
+        let view = scene::View {
             rect,
             bounds,
             rail_half,
         };
-        let map = scene_view::show(ui, &view, &running.params, &shown.state, &overlay, ghost);
+        let map = scene::show(ui, &view, &running.params, &shown.state, &overlay, ghost);
         let pts = crate::model::kinematics::points(&running.params, &shown.state);
         self.layout.bodies = [pts.cart, pts.joint2, pts.tip2].map(|w| {
             let v = map.to_rect(

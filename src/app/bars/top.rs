@@ -5,9 +5,11 @@
 
 use eframe::egui;
 
-use super::files_menu::FilesMenu;
-use super::panels::Panels;
-use super::session::Session;
+use crate::app::io::files::FilesMenu;
+use crate::app::panels::Panels;
+use crate::app::session::Session;
+
+use super::transport;
 
 /// The bar and the notice under it. It keeps no state: the toggles are
 /// the panels', the File menu its own.
@@ -53,7 +55,7 @@ fn share_bar(ui: &mut egui::Ui, session: &mut Session) {
         .clicked()
     {
         #[cfg(target_arch = "wasm32")]
-        let url = format!("{}{}", super::web::page_url(), session.link());
+        let url = format!("{}{}", crate::app::io::page::page_url(), session.link());
         #[cfg(not(target_arch = "wasm32"))]
         let url = session.link();
         ui.ctx().copy_text(url);
@@ -80,7 +82,7 @@ fn push_button(ui: &mut egui::Ui, session: &mut Session) {
 /// Play/pause, step, reset and speed, applied to the session.
 fn transport(ui: &mut egui::Ui, session: &mut Session, narrow: bool) {
     let (playing, speed, achieved) = (session.is_playing(), session.speed(), session.off_pace());
-    let r = super::controls::show(ui, playing, speed, achieved, narrow);
+    let r = transport::show(ui, playing, speed, achieved, narrow);
     if let Some(speed) = r.speed {
         session.set_speed(speed);
     }

@@ -12,10 +12,12 @@ use crate::study::basin::StartBox;
 use crate::study::sweep::{self, Axis, Cell};
 use crate::study::work::{Reply, Request};
 
-use super::pool::batch::Batch;
-use super::pool::run_bar::{Progress, RunBar};
-use super::pool::{Owner, Pool};
-use super::scenario::Scenario;
+use crate::app::pool::batch::Batch;
+use crate::app::pool::run_bar::{Progress, RunBar};
+use crate::app::pool::{Owner, Pool};
+use crate::app::scenario::Scenario;
+
+use super::panel::{Panel, PanelCtx};
 
 /// The metric the heat map shows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -264,6 +266,29 @@ impl Grid {
     }
 }
 
+impl Panel for SweepPanel {
+    fn name(&self) -> &'static str {
+        "Sweep"
+    }
+
+    fn width(&self) -> f32 {
+        470.0
+    }
+
+    fn show(&mut self, ui: &mut egui::Ui, cx: &mut PanelCtx<'_>) {
+        if let Some(scn) = self.ui(ui, cx.session.scenario(), cx.pool) {
+            cx.session.load(scn);
+        }
+    }
+
+    /// Books what arrived (whether the panel is open or not).
+    fn work_frame(&mut self, _ctx: &egui::Context, pool: &mut Pool) {
+        if let Some(g) = self.grid.as_mut() {
+            g.receive(pool);
+        }
+    }
+}
+
 impl SweepPanel {
     /// The last or running sweep's progress.
     #[cfg(target_arch = "wasm32")]
@@ -282,16 +307,9 @@ impl SweepPanel {
         self.grid.as_ref().is_some_and(Grid::running)
     }
 
-    /// Books the cells that arrived (whether the panel is open or not).
-    pub fn work_frame(&mut self, pool: &mut Pool) {
-        if let Some(g) = self.grid.as_mut() {
-            g.receive(pool);
-        }
-    }
-
     /// The panel's contents; returns the scenario to load into the live
     /// view, if a cell was clicked.
-    pub fn ui(&mut self, ui: &mut egui::Ui, scn: &Scenario, pool: &mut Pool) -> Option<Scenario> {
+    fn ui(&mut self, ui: &mut egui::Ui, scn: &Scenario, pool: &mut Pool) -> Option<Scenario> {
         ui.add(
             egui::Label::new(format!(
                 "Controller: {} (as in the live view; switch it there to compare). \

@@ -8,10 +8,12 @@ use eframe::egui;
 use crate::study::robustness::{self, Card, Criterion, Job, JobResult, Score};
 use crate::study::work::{Reply, Request};
 
-use super::pool::batch::Batch;
-use super::pool::run_bar::{Progress, RunBar};
-use super::pool::{Owner, Pool};
-use super::scenario::Scenario;
+use crate::app::pool::batch::Batch;
+use crate::app::pool::run_bar::{Progress, RunBar};
+use crate::app::pool::{Owner, Pool};
+use crate::app::scenario::Scenario;
+
+use super::panel::{Panel, PanelCtx};
 
 /// Most seeded runs per level the panel offers (the card's default is
 /// [`robustness::RUNS`]).
@@ -50,26 +52,23 @@ impl Default for RobustnessPanel {
     }
 }
 
-impl RobustnessPanel {
-    /// The card of the chosen criteria and runs on `scn`.
-    fn card(&self, scn: &Scenario) -> Card {
-        let mut card = Card::new(scn.clone(), self.seed);
-        card.runs = self.runs;
-        card.ladders.retain(|l| {
-            Criterion::ALL
-                .iter()
-                .zip(self.include)
-                .any(|(c, on)| on && *c == l.criterion)
-        });
-        card
+impl Panel for RobustnessPanel {
+    fn name(&self) -> &'static str {
+        "Robustness"
     }
 
-    fn running(&self) -> bool {
-        self.batch.as_ref().is_some_and(Batch::running)
+    fn width(&self) -> f32 {
+        360.0
     }
 
-    /// Books the runs that arrived (whether the panel is open or not).
-    pub fn work_frame(&mut self, pool: &mut Pool) {
+    fn show(&mut self, ui: &mut egui::Ui, cx: &mut PanelCtx<'_>) {
+        if let Some(scn) = self.ui(ui, cx.session.scenario(), cx.pool) {
+            cx.session.load(scn);
+        }
+    }
+
+    /// Books what arrived (whether the panel is open or not).
+    fn work_frame(&mut self, _ctx: &egui::Context, pool: &mut Pool) {
         let Some(batch) = self.batch.as_mut() else {
             return;
         };
@@ -91,6 +90,25 @@ impl RobustnessPanel {
                 .filter_map(|(j, r)| Some((j.clone(), r.clone()?)))
                 .collect();
         }
+    }
+}
+
+impl RobustnessPanel {
+    /// The card of the chosen criteria and runs on `scn`.
+    fn card(&self, scn: &Scenario) -> Card {
+        let mut card = Card::new(scn.clone(), self.seed);
+        card.runs = self.runs;
+        card.ladders.retain(|l| {
+            Criterion::ALL
+                .iter()
+                .zip(self.include)
+                .any(|(c, on)| on && *c == l.criterion)
+        });
+        card
+    }
+
+    fn running(&self) -> bool {
+        self.batch.as_ref().is_some_and(Batch::running)
     }
 
     /// The settings: runs per level, seed and the criteria.
@@ -137,7 +155,7 @@ impl RobustnessPanel {
 
     /// The panel's contents; returns the scenario to load into the live
     /// view, if "Load worst case" was clicked.
-    pub fn ui(&mut self, ui: &mut egui::Ui, scn: &Scenario, pool: &mut Pool) -> Option<Scenario> {
+    fn ui(&mut self, ui: &mut egui::Ui, scn: &Scenario, pool: &mut Pool) -> Option<Scenario> {
         ui.add(
             egui::Label::new(format!(
                 "Scores the live scenario ({}): per criterion a ladder of \

@@ -3,7 +3,7 @@
 
 use std::collections::VecDeque;
 
-use super::consts::FRAME_STATS;
+use crate::app::consts::FRAME_STATS;
 
 /// The frames drawn so far and the CPU time of the last [`FRAME_STATS`].
 pub struct FrameStats {

@@ -145,7 +145,7 @@ impl Shown {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::app::Scenario;
+    use crate::app::scenario::Scenario;
 
     #[test]
     fn a_scrubbed_instant_reads_the_recording_not_the_live_run() {

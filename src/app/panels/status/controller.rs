@@ -6,7 +6,9 @@ use eframe::egui;
 
 use crate::model::{impulse, Params, State};
 
-use super::live::Live;
+use crate::app::session::live::Live;
+
+use super::instant;
 
 /// The misprints of the paper (docs/design.md §3) and what the app uses instead.
 const ERRATA: [&str; 7] = [
@@ -27,7 +29,7 @@ pub fn show(ui: &mut egui::Ui, live: &Live, p: &Params, s: &State) {
         return;
     };
     let k1 = su.gains().k1;
-    super::status::table(ui, "controller, live", |line| {
+    instant::table(ui, "controller, live", |line| {
         line(
             "θ̇1 now (θ̇1(-) if it stopped)",
             format!("{:+.4} rad/s", s.th1d),

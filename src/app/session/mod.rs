@@ -1,0 +1,370 @@
+//! What the user is running, apart from how it is laid out: the edited and
+//! the simulated scenario, the live run and its ghost (or an imported
+//! recording), playback, the timeline's scrub and lesson mode. What the
+//! user does to the pendulum (Push, drags) is part of the running
+//! scenario: its perturbations are the simulation's own list, so a link,
+//! an export or Reset replays them. Every panel reads and changes the run
+//! through this type, so none needs another panel's state. It is the
+//! app's model: it draws nothing and knows no page or file.
+
+use crate::model::kinematics::Body;
+use crate::sim::{share, Trace};
+
+use crate::app::consts::DEFAULT_SPEED;
+use crate::app::scenario::Scenario;
+use instant::{Scrub, Shown};
+use live::Live;
+use marks::Mark;
+
+pub mod failure;
+mod imported;
+pub mod instant;
+mod lesson;
+pub mod live;
+pub mod marks;
+mod pace;
+mod perturb;
+mod playback;
+
+/// Why the edited scenario is not simulated: the core's reason, the field
+/// it names (the control it is shown under) and whether it is the ghost's.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Invalid {
+    /// The reason, as shown (`ghost: …` for the ghost's).
+    pub why: String,
+    /// The field to blame, by its table name ([`crate::sim::ScenarioError::field`]).
+    pub field: Option<&'static str>,
+    /// The ghost's scenario, not the edited one.
+    pub ghost: bool,
+}
+
+impl Invalid {
+    fn of(e: &crate::sim::ScenarioError, ghost: bool) -> Self {
+        let why = if ghost {
+            format!("ghost: {e}")
+        } else {
+            e.to_string()
+        };
+        Self {
+            why,
+            field: e.field(),
+            ghost,
+        }
+    }
+}
+
+/// The run being watched and everything that steers it.
+pub struct Session {
+    /// What the sliders show (may be invalid).
+    edit: Scenario,
+    /// The scenario being simulated (always valid), with what the user
+    /// did to the pendulum so far in its perturbations.
+    running: Scenario,
+    /// Why `edit` is not simulated, if it is invalid.
+    invalid: Option<Invalid>,
+    live: Live,
+    playing: bool,
+    speed: f64,
+    pace: pace::Pace,
+    /// The ghost's scenario (None: off) and the run itself.
+    ghost_scn: Option<Scenario>,
+    ghost: Option<Live>,
+    /// An imported trajectory, replayed as the ghost from t = 0.
+    recorded: Option<Trace>,
+    /// The scrubbed instant shown instead of the live one (paused).
+    scrub: Option<Scrub>,
+    /// Lesson mode: pause before each brake and explain it.
+    lesson: bool,
+    lesson_note: Option<String>,
+    /// What a share link or an import could not restore (shown until
+    /// dismissed).
+    notice: Vec<String>,
+    /// The share link since it last changed, until the page shows it in
+    /// its address bar.
+    #[cfg(target_arch = "wasm32")]
+    new_link: Option<String>,
+}
+
+impl Session {
+    /// The scenario and speed a share link restores (None: the defaults
+    /// at `speed`), playing; what the link could not restore is the
+    /// notice. Fails only if that scenario cannot be simulated.
+    pub fn new(link: Option<&str>, speed: f64) -> Result<Self, String> {
+        let defaults = share::Shared {
+            speed,
+            ..share::Shared::default()
+        };
+        let (shared, notice) = match link {
+            Some(link) => share::decode(link, defaults),
+            None => (defaults, Vec::new()),
+        };
+        let scn = shared.scenario;
+        Ok(Self {
+            edit: scn.clone(),
+            running: scn.clone(),
+            invalid: None,
+            live: Live::new(&scn).map_err(|e| e.to_string())?,
+            playing: true,
+            speed: shared.speed,
+            pace: pace::Pace::default(),
+            ghost_scn: None,
+            ghost: None,
+            recorded: None,
+            scrub: None,
+            lesson: false,
+            lesson_note: None,
+            notice,
+            #[cfg(target_arch = "wasm32")]
+            new_link: None,
+        })
+    }
+
+    /// The scenario being simulated.
+    pub fn scenario(&self) -> &Scenario {
+        &self.running
+    }
+
+    /// The scenario the controls show (it may be invalid).
+    pub fn edited(&self) -> &Scenario {
+        &self.edit
+    }
+
+    /// The live run.
+    pub fn live(&self) -> &Live {
+        &self.live
+    }
+
+    /// Whether the run plays (it pauses at a failure, a scrub or a lesson).
+    pub fn is_playing(&self) -> bool {
+        self.playing
+    }
+
+    /// The chosen playback speed.
+    pub fn speed(&self) -> f64 {
+        self.speed
+    }
+
+    /// The instant on screen (the scrubbed sample or the live state).
+    pub fn shown(&self) -> Shown {
+        Shown::of(&self.live, self.scrub)
+    }
+
+    /// The ghost's instant beside [`Session::shown`], if a ghost runs.
+    pub fn ghost_shown(&self) -> Option<Shown> {
+        let scrub = self.scrub.map(|s| Scrub::at(s.t));
+        self.ghost.as_ref().map(|g| Shown::of(g, scrub))
+    }
+
+    /// The ghost's (or the recording's) plant and state at the instant
+    /// `shown`, for the scene.
+    pub fn ghost_pose(&self, shown: &Shown) -> Option<(crate::model::Params, crate::model::State)> {
+        match (&self.ghost, &self.recorded) {
+            (Some(g), _) => {
+                let s = self.scrub.and_then(|s| g.trace().at_or_before(s.t));
+                Some((*g.params(), s.map_or(*g.state(), |s| s.state)))
+            }
+            (None, Some(rec)) => rec
+                .at_or_before(shown.t)
+                .map(|s| (self.running.params, s.state)),
+            (None, None) => None,
+        }
+    }
+
+    /// What the plots draw faintly: the ghost's trace, else the recording.
+    pub fn ghost_trace(&self) -> Option<&Trace> {
+        self.ghost
+            .as_ref()
+            .map(Live::trace)
+            .or(self.recorded.as_ref())
+    }
+
+    /// The running scenario's perturbations: the scenario's own and the
+    /// user's pushes and drags (a drag still held has no end yet).
+    pub fn perturbations(&self) -> &[crate::sim::Perturbation] {
+        &self.running.perturbations
+    }
+
+    /// The perturbations as the plots mark them, up to the live instant.
+    pub fn marks(&self) -> Vec<Mark> {
+        marks::marks(&self.running.perturbations, self.live.t())
+    }
+
+    /// What the perturbations do now, per acting one: body, its position
+    /// (m) and the force on it (N).
+    pub fn forces(&self) -> Vec<(Body, [f64; 2], [f64; 2])> {
+        self.live.external_forces()
+    }
+
+    /// Why the edited scenario is not simulated, if it is invalid.
+    pub fn invalid_reason(&self) -> Option<&str> {
+        self.invalid.as_ref().map(|i| i.why.as_str())
+    }
+
+    /// Why the edited scenario is not simulated, and which field is to blame.
+    pub fn invalid(&self) -> Option<&Invalid> {
+        self.invalid.as_ref()
+    }
+
+    /// The ghost run, if one is on.
+    pub fn ghost(&self) -> Option<&Live> {
+        self.ghost.as_ref()
+    }
+
+    /// The running scenario and speed, as a link or an export carries them.
+    pub fn shared(&self) -> share::Shared {
+        share::Shared {
+            scenario: self.running.clone(),
+            speed: self.speed,
+        }
+    }
+
+    /// The share link's fragment for the running scenario and speed.
+    pub fn link(&self) -> String {
+        share::encode(&self.shared())
+    }
+
+    /// The running scenario changed (not while a drag is held): the page
+    /// shows its link at the frame's end.
+    fn link_changed(&mut self) {
+        #[cfg(target_arch = "wasm32")]
+        {
+            self.new_link = Some(self.link());
+        }
+    }
+
+    /// The share link if it changed since the last call, for the page's
+    /// address bar.
+    #[cfg(target_arch = "wasm32")]
+    pub fn take_new_link(&mut self) -> Option<String> {
+        self.new_link.take()
+    }
+
+    /// The scrubbed instant, if the timeline is away from the live run.
+    pub fn scrubbed(&self) -> Option<f64> {
+        self.scrub.map(|s| s.t)
+    }
+
+    /// What a share link or an import could not restore.
+    pub fn notice(&self) -> &[String] {
+        &self.notice
+    }
+
+    /// The user has read the notice.
+    pub fn dismiss_notice(&mut self) {
+        self.notice.clear();
+    }
+
+    /// Restarts the live run (and the ghost, from the same start) on the
+    /// edited scenario: the user's pushes and drags are dropped (those the
+    /// scenario itself brought, from a link or a file, stay). An invalid
+    /// scenario is not simulated: the old run pauses, greyed out. A run
+    /// that failed (diverged) plays again at once.
+    pub fn restart(&mut self) {
+        let scn = self.edit.clone();
+        self.start(scn);
+    }
+
+    /// Reset (R): the running scenario again from t = 0, the user's pushes
+    /// and drags included (a drag still held ends where the run is now), so
+    /// the same run replays bit for bit; if the edited scenario differs in
+    /// anything but the perturbations (a change waiting while scrubbing),
+    /// it starts instead and the user's perturbations are dropped.
+    pub fn reset(&mut self) {
+        let same = Scenario {
+            perturbations: self.running.perturbations.clone(),
+            ..self.edit.clone()
+        } == self.running;
+        if !same {
+            return self.restart();
+        }
+        // A drag still held ends where the run is now (a segment not begun
+        // yet never acted).
+        let end = self.live.sim_t();
+        let mut scn = self.running.clone();
+        scn.perturbations
+            .retain(|p| p.span().1.is_finite() || p.span().0 < end);
+        for p in &mut scn.perturbations {
+            if let crate::sim::Perturbation::Drag { t1, .. } = p {
+                if t1.is_infinite() {
+                    *t1 = end;
+                }
+            }
+        }
+        self.start(scn);
+    }
+
+    /// Runs `scn` from t = 0 (see [`Session::restart`]).
+    fn start(&mut self, scn: Scenario) {
+        self.scrub = None;
+        self.pace.reset();
+        let was_invalid = self.invalid.is_some();
+        let had_failed = self.live.failure.is_some();
+        match Live::new(&scn) {
+            Ok(live) => {
+                self.live = live;
+                self.running = scn;
+                self.invalid = None;
+                if was_invalid || had_failed {
+                    self.playing = true;
+                }
+                self.link_changed();
+            }
+            Err(e) => {
+                self.invalid = Some(Invalid::of(&e, false));
+                self.playing = false;
+            }
+        }
+        self.ghost = self.ghost_scn.clone().and_then(|g| {
+            let scn = Scenario {
+                initial: self.running.initial,
+                realism: self.running.realism,
+                ..g
+            };
+            match Live::new(&scn) {
+                Ok(l) => Some(l),
+                Err(e) => {
+                    self.invalid = Some(Invalid::of(&e, true));
+                    self.playing = false;
+                    None
+                }
+            }
+        });
+    }
+
+    /// Lets `edit` change the edited scenario; a change restarts the run,
+    /// unless the timeline is scrubbed (then new gains wait for Continue
+    /// from here, other changes for Reset).
+    pub fn edit_scenario(&mut self, edit: impl FnOnce(&mut Scenario) -> bool) {
+        if edit(&mut self.edit) && self.scrub.is_none() {
+            self.restart();
+        }
+    }
+
+    /// The ghost's scenario, if a ghost is on.
+    pub fn ghost_scenario(&self) -> Option<&Scenario> {
+        self.ghost_scn.as_ref()
+    }
+
+    /// Lets `edit` change the ghost's scenario (None: no ghost), given the
+    /// edited one; a change restarts both runs.
+    pub fn edit_ghost(&mut self, edit: impl FnOnce(&mut Option<Scenario>, &Scenario) -> bool) {
+        if edit(&mut self.ghost_scn, &self.edit) {
+            self.restart();
+        }
+    }
+
+    /// Runs `scn` (a sweep cell's values) from its start.
+    pub fn load(&mut self, scn: Scenario) {
+        self.edit = scn;
+        self.restart();
+    }
+
+    /// Every value back to the paper's scenario, no ghost, the default
+    /// speed.
+    pub fn reset_to_defaults(&mut self) {
+        self.edit = Scenario::default();
+        self.ghost_scn = None;
+        self.speed = DEFAULT_SPEED;
+        self.restart();
+    }
+}
