@@ -1,0 +1,95 @@
+//! A sweep being run or last run: its cells queued on the pool a few per
+//! request, booked as they arrive, and fingerprinted once all are in.
+
+use crate::study::sweep::{self, Axis, Cell};
+use crate::study::work::{Reply, Request};
+
+use crate::app::pool::batch::Batch;
+use crate::app::pool::{Owner, Pool};
+use crate::app::scenario::Scenario;
+
+/// Cells per request: each is a few milliseconds of work, so a worker's
+/// messages cost little beside it and Cancel stays prompt.
+const CELLS_PER_REQUEST: usize = 4;
+
+/// A sweep's axes, its cells as they arrive, and how long it took.
+pub struct Grid {
+    pub x: Axis,
+    pub y: Axis,
+    /// Row-major, x fastest; `None` until the cell's reply arrives.
+    pub cells: Vec<Option<Cell>>,
+    pub done: usize,
+    /// The run, each request keyed by its first cell and count.
+    pub batch: Batch<(usize, usize)>,
+    /// The sweep's wall time once finished (s).
+    pub took: Option<f64>,
+    /// FNV-1a of the cells' bytes once all are in: equal sweeps, equal bits.
+    pub fingerprint: Option<u64>,
+}
+
+impl Grid {
+    /// Queues every cell of `base` over the axes, a few per request.
+    pub fn start(base: &Scenario, x: &Axis, y: &Axis, pool: &mut Pool) -> Grid {
+        let total = x.n * y.n;
+        let mut batch = Batch::new(Owner::Sweep, pool);
+        for first in (0..total).step_by(CELLS_PER_REQUEST) {
+            let count = CELLS_PER_REQUEST.min(total - first);
+            let scenarios = (first..first + count)
+                .map(|k| sweep::cell_scenario(base, x, k % x.n, y, k / x.n))
+                .collect();
+            batch.submit(pool, &Request::Outcomes(scenarios), (first, count));
+        }
+        Grid {
+            x: x.clone(),
+            y: y.clone(),
+            cells: vec![None; total],
+            done: 0,
+            batch,
+            took: None,
+            fingerprint: None,
+        }
+    }
+
+    pub fn running(&self) -> bool {
+        self.batch.running()
+    }
+
+    /// Books the replies that arrived.
+    pub fn receive(&mut self, pool: &mut Pool) {
+        for ((first, count), reply) in self.batch.receive(pool) {
+            let outcomes = match reply {
+                Ok(Reply::Outcomes(o)) if o.len() == count => Ok(o),
+                Ok(_) => Err("a worker answered another request".to_owned()),
+                Err(e) => Err(e),
+            };
+            for k in first..first + count {
+                let (x, y) = (self.x.value(k % self.x.n), self.y.value(k / self.x.n));
+                self.cells[k] = Some(match &outcomes {
+                    Ok(o) => Cell::new(x, y, o[k - first].clone()),
+                    Err(e) => Cell {
+                        x,
+                        y,
+                        metrics: None,
+                        n_maneuvers: 0,
+                        t_energy: None,
+                        error: Some(e.clone()),
+                    },
+                });
+                self.done += 1;
+            }
+        }
+        if self.done == self.cells.len() && self.took.is_none() {
+            let took = self.batch.elapsed();
+            self.took = Some(took);
+            let bytes = crate::study::work::encode(0, &self.cells);
+            self.fingerprint = Some(bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
+                (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
+            }));
+            log::info!(
+                "sweep: {} cells in {took:.3} s on {}",
+                self.done,
+                self.batch.ran_on()
+            );
+        }
+    }
+}
