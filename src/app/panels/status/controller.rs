@@ -1,6 +1,7 @@
-//! "The method", beside the live view: eq. (17), (19), (21), (22) with the
-//! current numbers plugged in, the last manoeuvre's measured gain against
-//! both predictions, and the paper's misprints with their corrected forms.
+//! "The controller, live", in the Status panel: eq. (17), (19), (21), (22)
+//! with the current numbers plugged in, the last manoeuvre's measured gain
+//! against both predictions, and the paper's misprints with their
+//! corrected forms.
 
 use eframe::egui;
 
@@ -8,7 +9,7 @@ use crate::model::{impulse, Params, State};
 
 use crate::app::session::live::Live;
 
-use super::instant;
+use super::table;
 
 /// The misprints of the paper (docs/design.md §3) and what the app uses instead.
 const ERRATA: [&str; 7] = [
@@ -29,7 +30,7 @@ pub fn show(ui: &mut egui::Ui, live: &Live, p: &Params, s: &State) {
         return;
     };
     let k1 = su.gains().k1;
-    instant::table(ui, "controller, live", |line| {
+    table::table(ui, "controller, live", |line| {
         line(
             "θ̇1 now (θ̇1(-) if it stopped)",
             format!("{:+.4} rad/s", s.th1d),

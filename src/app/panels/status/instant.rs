@@ -1,10 +1,10 @@
-//! The status panel: what the controller is doing and why it will switch
-//! next, the energies, the run's peaks so far, and which realism limits are
-//! active right now.
+//! The Status panel's table of the instant on screen: what the controller
+//! is doing and why it will switch next, the energies, the run's peaks so
+//! far, and which realism limits are active right now.
 
 use eframe::egui;
 
-use crate::model::{energy, impulse, State};
+use crate::model::{energy, impulse, Params, State};
 
 use crate::app::scenario::Scenario;
 use crate::app::session::instant::Shown;
@@ -12,30 +12,14 @@ use crate::app::session::live::Live;
 use crate::app::session::marks::body_name;
 use crate::control::Realism;
 
-/// Widest a column of `n` may get: an equal share of the room, so the
-/// table never overflows its panel (longer text wraps).
-fn col_width(ui: &egui::Ui, n: usize) -> f32 {
-    let gaps = ui.spacing().item_spacing.x * (n as f32 - 1.0) + 2.0;
-    ((ui.available_width() - gaps) / n as f32).max(40.0)
-}
+use super::table::col_width;
 
-/// A striped two-column table; `rows` gets a function adding one row.
-pub fn table(ui: &mut egui::Ui, id: &str, rows: impl FnOnce(&mut dyn FnMut(&str, String))) {
-    egui::Grid::new(id)
-        .num_columns(2)
-        .striped(true)
-        .max_col_width(col_width(ui, 2))
-        .show(ui, |ui| {
-            rows(&mut |k: &str, v: String| {
-                ui.add(egui::Label::new(k).wrap());
-                ui.add(egui::Label::new(v).wrap());
-                ui.end_row();
-            })
-        });
-}
+/// A row: key, value, and the ghost's value in a third column.
+type Line<'a> = dyn FnMut(&str, String, Option<String>) + 'a;
 
 /// The instant on screen (and the ghost's at the same instant, in a third
-/// column): mode, energies, the eq. 19 prediction, peaks up to now.
+/// column): mode, energies, the eq. 19 prediction, peaks up to now; then
+/// what ends the mode, the hands, the realism on and the limits hit.
 pub fn show(
     ui: &mut egui::Ui,
     live: &Live,
@@ -43,8 +27,6 @@ pub fn show(
     ghost: Option<&Shown>,
     running: &Scenario,
 ) {
-    let c = live.controller();
-    let p = &running.params;
     let columns = if ghost.is_some() { 3 } else { 2 };
     egui::Grid::new("status")
         .num_columns(columns)
@@ -59,66 +41,85 @@ pub fn show(
                 }
                 ui.end_row();
             };
-            let gv = |f: &dyn Fn(&Shown) -> String| ghost.map(f);
-            if ghost.is_some() {
-                line("", "live".into(), Some("ghost".into()));
-            }
-            let at = if shown.live { "t" } else { "t (timeline)" };
-            line(at, format!("{:.3} s", shown.t), None);
-            line("controller", c.kind().as_str().to_owned(), None);
-            line("mode", shown.mode.to_string(), gv(&|g| g.mode.to_string()));
-            match c.chosen().e2_target() {
-                Some(e2t) => {
-                    line(
-                        "manoeuvres",
-                        shown.maneuvers.to_string(),
-                        gv(&|g| g.maneuvers.to_string()),
-                    );
-                    line(
-                        "E2",
-                        format!("{:.4} J", shown.e2),
-                        gv(&|g| format!("{:.4} J", g.e2)),
-                    );
-                    line("E2T", format!("{e2t:.4} J"), None);
-                    line(
-                        "lost if link 1 stopped now (eq. 19)",
-                        format!("{:.4} J", -impulse::stop_energy_change(p, &shown.state)),
-                        None,
-                    );
-                }
-                None => {
-                    let e_star = energy::potential(p, &State::upright());
-                    line(
-                        "E (total)",
-                        format!("{:.4} J", energy::total(p, &shown.state)),
-                        None,
-                    );
-                    line("E* (upright at rest)", format!("{e_star:.4} J"), None);
-                    line(
-                        "E2",
-                        format!("{:.4} J", shown.e2),
-                        gv(&|g| format!("{:.4} J", g.e2)),
-                    );
-                }
-            }
-            line(
-                "peak |u1| so far",
-                format!("{:.1} N", shown.peak_u[0]),
-                gv(&|g| format!("{:.1} N", g.peak_u[0])),
-            );
-            line(
-                "peak |u2| so far",
-                format!("{:.1} N·m", shown.peak_u[1]),
-                gv(&|g| format!("{:.1} N·m", g.peak_u[1])),
-            );
-            line(
-                "max cart travel",
-                format!("{:.3} m", shown.max_x),
-                gv(&|g| format!("{:.3} m", g.max_x)),
-            );
-            let lqr = |s: &Shown| s.t_lqr.map_or("—".to_owned(), |t| format!("{t:.3} s"));
-            line("LQR since", lqr(shown), gv(&lqr));
+            rows(&mut line, live, shown, ghost, &running.params);
         });
+    notes(ui, live, shown, running);
+}
+
+/// The table's rows: the instant, the controller and its mode, the
+/// energies its method aims at, the peaks and the catch.
+fn rows(line: &mut Line<'_>, live: &Live, shown: &Shown, ghost: Option<&Shown>, p: &Params) {
+    let c = live.controller();
+    let gv = |f: &dyn Fn(&Shown) -> String| ghost.map(f);
+    if ghost.is_some() {
+        line("", "live".into(), Some("ghost".into()));
+    }
+    let at = if shown.live { "t" } else { "t (timeline)" };
+    line(at, format!("{:.3} s", shown.t), None);
+    line("controller", c.kind().as_str().to_owned(), None);
+    line("mode", shown.mode.to_string(), gv(&|g| g.mode.to_string()));
+    match c.chosen().e2_target() {
+        Some(e2t) => {
+            line(
+                "manoeuvres",
+                shown.maneuvers.to_string(),
+                gv(&|g| g.maneuvers.to_string()),
+            );
+            line(
+                "E2",
+                format!("{:.4} J", shown.e2),
+                gv(&|g| format!("{:.4} J", g.e2)),
+            );
+            line("E2T", format!("{e2t:.4} J"), None);
+            line(
+                "lost if link 1 stopped now (eq. 19)",
+                format!("{:.4} J", -impulse::stop_energy_change(p, &shown.state)),
+                None,
+            );
+        }
+        None => {
+            let e_star = energy::potential(p, &State::upright());
+            line(
+                "E (total)",
+                format!("{:.4} J", energy::total(p, &shown.state)),
+                None,
+            );
+            line("E* (upright at rest)", format!("{e_star:.4} J"), None);
+            line(
+                "E2",
+                format!("{:.4} J", shown.e2),
+                gv(&|g| format!("{:.4} J", g.e2)),
+            );
+        }
+    }
+    peaks(line, shown, ghost);
+}
+
+/// The peaks so far and the latest catch.
+fn peaks(line: &mut Line<'_>, shown: &Shown, ghost: Option<&Shown>) {
+    let gv = |f: &dyn Fn(&Shown) -> String| ghost.map(f);
+    line(
+        "peak |u1| so far",
+        format!("{:.1} N", shown.peak_u[0]),
+        gv(&|g| format!("{:.1} N", g.peak_u[0])),
+    );
+    line(
+        "peak |u2| so far",
+        format!("{:.1} N·m", shown.peak_u[1]),
+        gv(&|g| format!("{:.1} N·m", g.peak_u[1])),
+    );
+    line(
+        "max cart travel",
+        format!("{:.3} m", shown.max_x),
+        gv(&|g| format!("{:.3} m", g.max_x)),
+    );
+    let lqr = |s: &Shown| s.t_lqr.map_or("—".to_owned(), |t| format!("{t:.3} s"));
+    line("LQR since", lqr(shown), gv(&lqr));
+}
+
+/// Under the table: what ends the mode, the hands on the pendulum, the
+/// realism on, the limits hit and why the run ended.
+fn notes(ui: &mut egui::Ui, live: &Live, shown: &Shown, running: &Scenario) {
     ui.add(egui::Label::new(egui::RichText::new(format!("Next: {}", shown.next)).italics()).wrap());
     if shown.live {
         for line in hands(live) {

@@ -1,6 +1,6 @@
 //! The Status panel: the instant on screen (and the ghost's) with the
-//! achieved speed, "the method, live" with lesson mode, and About (the
-//! version, the graphics backend and the frame time).
+//! achieved speed, "The controller, live" with lesson mode, and About
+//! (the version, the graphics backend and the frame time).
 
 use eframe::egui;
 
@@ -11,6 +11,7 @@ use super::panel::{Panel, PanelCtx};
 
 mod controller;
 mod instant;
+mod table;
 
 /// The Status panel's own state: what it reports about the machine.
 pub struct StatusPanel {
