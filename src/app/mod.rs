@@ -1,5 +1,12 @@
 //! The eframe application: controls, parameters, status, the wgpu scene
 //! and live plots. It reads the simulation and never computes physics.
+//!
+//! `DipcApp` lays the parts out around one `Session` (the model: the run
+//! every part reads and steers): `bars/` above and below, `io/` for files
+//! and the browser page, `panels/` beside the scene (each a `Panel` owning
+//! its state), `view/` in the middle, `session/` itself, and `pool/` for
+//! the work off the UI thread. In that order each folder imports only
+//! folders after it.
 
 mod bars;
 mod consts;

@@ -1,7 +1,7 @@
 //! What every panel beside the scene (or drawer over it) is, as
 //! egui_demo_lib's `Demo` and `View` are: a name, a width, and its
 //! contents drawn from what the frame hands it. A new panel is one struct
-//! owning its state and one line in [`super::Panels`].
+//! owning its state and one line in `Panels`.
 
 use eframe::egui;
 

@@ -2,11 +2,9 @@
 //! scene (its camera, the hand's gesture, the wgpu hand-off) and the
 //! plots; and how long the frames take.
 
-mod camera;
 pub mod caption;
 mod central;
 pub mod frame_stats;
-mod gesture;
 mod plots;
 mod scene;
 
