@@ -61,19 +61,32 @@ impl Default for TunePanel {
     }
 }
 
+/// What a search's request asks for.
+#[derive(Clone, Copy)]
+enum Ask {
+    /// The starting gains' trial.
+    Start,
+    /// Part k, from the start's trial.
+    Part(usize),
+}
+
 /// A search under way or done: the start's trial, then its parts.
 struct Running {
     tune: Tune,
     start: Option<Trial>,
     parts: Vec<Option<PartResult>>,
-    /// The start's request (`None`), then each part's (`Some(k)`).
-    batch: Batch<Option<usize>>,
+    /// The start's request, then the parts'.
+    batch: Batch<Ask>,
 }
 
 impl Running {
     fn new(tune: Tune, pool: &mut Pool) -> Running {
         let mut batch = Batch::new(Owner::Tune, pool);
-        batch.submit(pool, &Request::TuneStart(Box::new(tune.clone())), None);
+        batch.submit(
+            pool,
+            &Request::TuneStart(Box::new(tune.clone())),
+            Ask::Start,
+        );
         Running {
             tune,
             start: None,
@@ -89,9 +102,9 @@ impl Running {
     /// Books the replies; once the start is in, sends every part. A
     /// failure ends the search with its reason.
     fn receive(&mut self, pool: &mut Pool) -> Result<(), String> {
-        for (what, reply) in self.batch.receive(pool) {
-            match (what, reply?) {
-                (None, Reply::TuneStart(start)) => {
+        for (ask, reply) in self.batch.receive(pool) {
+            match (ask, reply?) {
+                (Ask::Start, Reply::TuneStart(start)) => {
                     let start = start?;
                     for k in 0..STARTS {
                         let req = Request::TunePart {
@@ -99,11 +112,11 @@ impl Running {
                             start: Box::new(start.clone()),
                             k,
                         };
-                        self.batch.submit(pool, &req, Some(k));
+                        self.batch.submit(pool, &req, Ask::Part(k));
                     }
                     self.start = Some(start);
                 }
-                (Some(k), Reply::TunePart(part)) => self.parts[k] = Some(part?),
+                (Ask::Part(k), Reply::TunePart(part)) => self.parts[k] = Some(part?),
                 _ => return Err("a worker answered another request".to_owned()),
             }
         }
