@@ -51,8 +51,26 @@ pub struct Lqr {
     /// The stabilising Riccati solution P.
     pub p: M6,
     /// The linear closed loop's transition over [`PREDICT_DT`],
-    /// exp((A − BK)·PREDICT_DT): predicts where a catch takes the cart.
+    /// exp((A − BK)·PREDICT_DT): predicts where a catch takes the cart
+    /// (for a sampled design, (A_d − B_d K)ⁿ with n·T ≈ PREDICT_DT).
     phi: M6,
+    /// Gain on the cart's integrated position ∫x dt (N and N·m per m·s):
+    /// u = −K e − ki·z. Zero without integral action.
+    pub ki: [f64; 2],
+    /// The sample period the gain was designed for (zero-order hold);
+    /// `None`: designed for the continuous plant.
+    pub period: Option<f64>,
+}
+
+/// What the balancing LQR is designed for: the continuous plant (the
+/// paper), or the plant sampled at `period` behind a zero-order hold,
+/// optionally with integral action on the cart position.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Design {
+    /// Sample period T (s) of a discrete design; `None`: continuous.
+    pub period: Option<f64>,
+    /// Weight on z = ∫x dt in the discrete design's Q (needs `period`).
+    pub integral: Option<f64>,
 }
 
 /// Time step (s) of the catch prediction: [`Lqr`] keeps the closed loop's
@@ -135,6 +153,88 @@ pub fn care(a: &M6, b: &SMatrix<f64, 6, 2>, q: &M6, r: &SMatrix<f64, 2, 2>) -> O
     Some(p)
 }
 
+/// The zero-order-hold discretisation of ṡ = A s + B u over T: A_d = e^{AT},
+/// B_d = ∫₀ᵀ e^{Aτ} dτ B, both read off exp([[A, B], [0, 0]]·T) (plain
+/// arithmetic: the same on every target).
+pub fn zoh(a: &M6, b: &SMatrix<f64, 6, 2>, period: f64) -> (M6, SMatrix<f64, 6, 2>) {
+    let mut m = DMatrix::<f64>::zeros(8, 8);
+    for i in 0..6 {
+        for j in 0..6 {
+            m[(i, j)] = a[(i, j)] * period;
+        }
+        m[(i, 6)] = b[(i, 0)] * period;
+        m[(i, 7)] = b[(i, 1)] * period;
+    }
+    let e = expm_dyn(&m);
+    (
+        M6::from_fn(|i, j| e[(i, j)]),
+        SMatrix::<f64, 6, 2>::from_fn(|i, j| e[(i, 6 + j)]),
+    )
+}
+
+/// exp(M) for any square M: scaled by 2⁻ˢ until its norm is below ½,
+/// a Taylor series to 16 terms, then s squarings.
+fn expm_dyn(m: &DMatrix<f64>) -> DMatrix<f64> {
+    let norm = m.abs().row_sum().max();
+    let mut squarings = 0;
+    let mut scale = 1.0;
+    while norm * scale > 0.5 && squarings < 60 {
+        scale *= 0.5;
+        squarings += 1;
+    }
+    let a = m * scale;
+    let n = m.nrows();
+    let mut term = DMatrix::<f64>::identity(n, n);
+    let mut sum = term.clone();
+    for k in 1..=16 {
+        term = term * &a / f64::from(k);
+        sum += &term;
+    }
+    for _ in 0..squarings {
+        sum = &sum * &sum;
+    }
+    sum
+}
+
+/// Solves the discrete algebraic Riccati equation
+/// P = AᵀPA − AᵀPB(R + BᵀPB)⁻¹BᵀPA + Q by the structure-preserving doubling
+/// algorithm (Chu, Fan and Lin): A_{k+1} = A_k W⁻¹ A_k, G_{k+1} = G_k +
+/// A_k W⁻¹ G_k A_kᵀ, H_{k+1} = H_k + A_kᵀ H_k W⁻¹ A_k with W = I + G_k H_k,
+/// from A₀ = A, G₀ = BR⁻¹Bᵀ, H₀ = Q; H_k converges quadratically to P for a
+/// stabilisable (A, B) and detectable (Q, A). `None` if a solve fails or it
+/// does not converge in 60 doublings.
+pub fn dare(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    r: &DMatrix<f64>,
+) -> Option<DMatrix<f64>> {
+    let n = a.nrows();
+    let id = DMatrix::<f64>::identity(n, n);
+    let mut ak = a.clone();
+    let mut gk = b * r.clone().try_inverse()? * b.transpose();
+    let mut hk = q.clone();
+    for _ in 0..60 {
+        let w = (&id + &gk * &hk).lu();
+        let wa = w.solve(&ak)?;
+        let wg = w.solve(&gk)?;
+        let h_next = &hk + ak.transpose() * &hk * &wa;
+        let g_next = &gk + &ak * wg * ak.transpose();
+        let a_next = &ak * wa;
+        let delta = (&h_next - &hk).abs().sum();
+        hk = (&h_next + h_next.transpose()) * 0.5;
+        gk = (&g_next + g_next.transpose()) * 0.5;
+        ak = a_next;
+        if !hk.iter().all(|v| v.is_finite()) {
+            return None;
+        }
+        if delta <= 1e-13 * hk.abs().sum() {
+            return Some(hk);
+        }
+    }
+    None
+}
+
 /// Solves Xᵀ P + P X = S for P by the Kronecker form (36×36 LU).
 fn lyapunov(x: &M6, s: &M6) -> Option<M6> {
     let mut big = DMatrix::<f64>::zeros(36, 36);
@@ -155,6 +255,90 @@ fn lyapunov(x: &M6, s: &M6) -> Option<M6> {
 }
 
 impl Lqr {
+    /// The LQR for `params` and `weights` as `design` says: continuous
+    /// ([`Lqr::design`]) or sampled ([`Lqr::design_sampled`]).
+    pub fn design_for(
+        params: &Params,
+        weights: &LqrWeights,
+        design: &Design,
+    ) -> Result<Self, LqrError> {
+        match design.period {
+            None => Self::design(params, weights),
+            Some(t) => Self::design_sampled(params, weights, t, design.integral),
+        }
+    }
+
+    /// The LQR for the plant sampled every `period` seconds behind a
+    /// zero-order hold: the exact discretisation (A_d, B_d) of the
+    /// linearisation about the upright, and the gain of the discrete
+    /// algebraic Riccati equation P = A_dᵀPA_d − A_dᵀPB_d(R + B_dᵀPB_d)⁻¹B_dᵀPA_d + Q.
+    /// With `integral` the state is augmented with z = ∫x dt (z ← z + T·x
+    /// per sample) weighted by it in Q, and [`Lqr::ki`] is its gain.
+    pub fn design_sampled(
+        params: &Params,
+        weights: &LqrWeights,
+        period: f64,
+        integral: Option<f64>,
+    ) -> Result<Self, LqrError> {
+        let finite = weights.q.iter().chain(&weights.r).all(|v| v.is_finite());
+        if !finite || weights.q.iter().any(|&v| v < 0.0) || weights.r.iter().any(|&v| v <= 0.0) {
+            return Err(LqrError::BadWeights);
+        }
+        if !(period.is_finite() && period > 0.0)
+            || integral.is_some_and(|w| !(w.is_finite() && w > 0.0))
+        {
+            return Err(LqrError::BadWeights);
+        }
+        let lin = linear::upright(params).ok_or(LqrError::NoLinearisation)?;
+        let (ad, bd) = zoh(&lin.a, &lin.b, period);
+        let n = if integral.is_some() { 7 } else { 6 };
+        let mut a = DMatrix::<f64>::zeros(n, n);
+        let mut b = DMatrix::<f64>::zeros(n, 2);
+        let mut q = DMatrix::<f64>::zeros(n, n);
+        for i in 0..6 {
+            for j in 0..6 {
+                a[(i, j)] = ad[(i, j)];
+            }
+            b[(i, 0)] = bd[(i, 0)];
+            b[(i, 1)] = bd[(i, 1)];
+            q[(i, i)] = weights.q[i];
+        }
+        if let Some(w) = integral {
+            a[(6, 0)] = period;
+            a[(6, 6)] = 1.0;
+            q[(6, 6)] = w;
+        }
+        let r = DMatrix::from_diagonal(&nalgebra::DVector::from_column_slice(&weights.r));
+        let p = dare(&a, &b, &q, &r).ok_or(LqrError::NoConvergence)?;
+        let gain = (&r + b.transpose() * &p * &b)
+            .try_inverse()
+            .ok_or(LqrError::NoConvergence)?
+            * b.transpose()
+            * &p
+            * &a;
+        if !gain.iter().chain(p.iter()).all(|v| v.is_finite()) {
+            return Err(LqrError::NoConvergence);
+        }
+        let k = SMatrix::<f64, 2, 6>::from_fn(|i, j| gain[(i, j)]);
+        let ki = if n == 7 {
+            [gain[(0, 6)], gain[(1, 6)]]
+        } else {
+            [0.0; 2]
+        };
+        let step = ad - bd * k;
+        let mut phi = M6::identity();
+        for _ in 0..libm::round(PREDICT_DT / period).max(1.0) as usize {
+            phi = step * phi;
+        }
+        Ok(Self {
+            k,
+            p: M6::from_fn(|i, j| p[(i, j)]),
+            phi,
+            ki,
+            period: Some(period),
+        })
+    }
+
     /// The LQR about the upright for `params` with diagonal `weights`.
     pub fn design(params: &Params, weights: &LqrWeights) -> Result<Self, LqrError> {
         let finite = weights.q.iter().chain(&weights.r).all(|v| v.is_finite());
@@ -170,7 +354,13 @@ impl Lqr {
         }
         let k = r.try_inverse().ok_or(LqrError::BadWeights)? * lin.b.transpose() * p;
         let phi = expm(&((lin.a - lin.b * k) * PREDICT_DT));
-        Ok(Self { k, p, phi })
+        Ok(Self {
+            k,
+            p,
+            phi,
+            ki: [0.0; 2],
+            period: None,
+        })
     }
 
     /// The largest |x| (m) the linearised closed loop reaches from `s` over
@@ -183,6 +373,14 @@ impl Lqr {
             peak = peak.max(e[0].abs());
         }
         peak
+    }
+
+    /// u = −K e − ki·z: with the integrated cart position z (m·s).
+    pub fn output_integral(&self, s: &State, z: f64) -> Output {
+        let mut out = self.output(s);
+        out.u[0] -= self.ki[0] * z;
+        out.u[1] -= self.ki[1] * z;
+        out
     }
 
     /// u = −K e, e the upright error of `s` with angles wrapped (a full turn

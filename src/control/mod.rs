@@ -20,7 +20,7 @@ mod swing_up;
 pub use cart_energy::{CartEnergy, EnergyMode};
 pub use gains::{EnergyTarget, GainError, Gains, FIELDS as GAIN_FIELDS};
 pub use kind::{ChosenController, ControllerInput, ControllerKind, ControllerSpec, GainGroup};
-pub use lqr::{Lqr, LqrError, LqrWeights};
+pub use lqr::{Design, Lqr, LqrError, LqrWeights};
 pub use mode::ModeId;
 pub use open_loop::{Constant, Passive};
 pub use raise::RaisePlan;
@@ -91,6 +91,22 @@ pub struct Output {
     pub law: Law,
 }
 
+/// What a sampled controller is told about its rig when it is built: the
+/// rig-ready rows of the realism table (docs/rig.md). The default is the
+/// paper's controller: nothing changes.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RigDesign {
+    /// How the balancing LQR is designed: for the sampled plant, with
+    /// integral action on the cart position.
+    pub lqr: Design,
+    /// Fraction of the believed cart friction (b0·ẋ + c0·tanh(ẋ/V_C))
+    /// fed forward while LQR balances; the LQR is then designed with the
+    /// rest of it only.
+    pub friction_ff: Option<f64>,
+    /// The cart force's limit (N): the integrator does not wind up against it.
+    pub u1_max: Option<f64>,
+}
+
 /// How many guard functions a controller may report; [`Realistic`] uses
 /// the last slot for the rail's end.
 pub const MAX_GUARDS: usize = 5;
@@ -138,5 +154,11 @@ pub trait Controller {
     /// Why the run must stop (e.g. the cart hit the end of the rail).
     fn failure(&self) -> Option<&str> {
         None
+    }
+
+    /// Redesigns for the rig (a sampled LQR, integral action, friction
+    /// feed-forward), once, before the run. Default: nothing to redesign.
+    fn design_for(&mut self, _rig: &RigDesign) -> Result<(), LqrError> {
+        Ok(())
     }
 }

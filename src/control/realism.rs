@@ -194,6 +194,15 @@ pub struct Realism {
     pub enc_cart: Option<f64>,
     /// Cut-off of the velocity estimate's low-pass (Hz); `None`: the row's default.
     pub enc_filter: Option<f64>,
+    /// Rig-ready: the balancing LQR designed for the sampled plant
+    /// (discrete Riccati, zero-order hold); any value switches it on.
+    pub dlqr: Option<f64>,
+    /// Rig-ready: integral action on the cart position in the (discrete)
+    /// balancing LQR, this the weight on ∫x dt in Q.
+    pub integral: Option<f64>,
+    /// Rig-ready: the fraction of the believed cart friction fed forward
+    /// while LQR balances (the believed c0, b0 are `believe` rows).
+    pub friction_ff: Option<f64>,
     /// Seed of the input noise (the measurement noise has its own).
     pub seed: u64,
 }
@@ -214,6 +223,9 @@ impl Default for Realism {
             enc_counts: None,
             enc_cart: None,
             enc_filter: None,
+            dlqr: None,
+            integral: None,
+            friction_ff: None,
             seed: 1,
         }
     }
@@ -252,7 +264,7 @@ macro_rules! optional {
 /// Every realism knob. `default` is the value a knob takes when switched
 /// on; `get` is NaN while it is off.
 #[rustfmt::skip]
-pub const FIELDS: [Field<Realism>; 12] = [
+pub const FIELDS: [Field<Realism>; 15] = [
     optional!("u1_max", "u1 limit", "N", (0.5, 500.0), Log, 40.0, "saturate the cart force at ±this", u1_max),
     optional!("u2_max", "u2 limit", "N·m", (0.1, 200.0), Log, 15.0, "saturate the joint torque at ±this", u2_max),
     optional!("rail_half", "rail half-length", "m", (0.001, 5.0), Log, 0.3, "the run stops when the cart reaches an end", rail_half),
@@ -270,6 +282,9 @@ pub const FIELDS: [Field<Realism>; 12] = [
     optional!("enc_counts", "encoder counts", "/rev", (64.0, 1e6), Log, 4096.0, "joint encoders: angles on a grid of 2π/counts", enc_counts),
     optional!("enc_cart", "cart encoder", "m/count", (1e-7, 1e-2), Log, 1e-5, "cart encoder: position on a grid of this", enc_cart),
     optional!("enc_filter", "velocity filter", "Hz", (1.0, 1e4), Log, 200.0, "cut-off of the low-pass on the encoders' backward difference", enc_filter),
+    optional!("dlqr", "discrete LQR", "", (1.0, 1.0), Linear, 1.0, "rig-ready: the balancing LQR designed for the sampled plant (discrete Riccati, zero-order hold)", dlqr),
+    optional!("integral", "cart integral", "1/(m·s)²", (1e-2, 1e6), Log, 1000.0, "rig-ready: integral action on the cart position in the discrete LQR (this weight on ∫x dt)", integral),
+    optional!("friction_ff", "friction feed-forward", "", (0.05, 2.0), Linear, 1.0, "rig-ready: this fraction of the believed cart friction (believe c0, b0) fed forward while LQR balances", friction_ff),
 ];
 
 /// A rejected realism setting, naming the field.
@@ -286,6 +301,9 @@ pub enum RealismError {
     /// A noise σ that is negative or not finite.
     #[error("noise σ must be finite and ≥ 0, got {0}")]
     Noise(f64),
+    /// The rig-ready LQR could not be designed.
+    #[error("the rig-ready LQR could not be designed: {0}")]
+    Design(super::LqrError),
     /// A delay, lag or encoder without a sampled controller.
     #[error("{0} needs a sampled controller: set control_rate (a continuous law with it would be a delay-differential equation or have no sample to difference over)")]
     NeedsRate(&'static str),
@@ -297,17 +315,21 @@ impl RealismError {
         match self {
             RealismError::NotPositive { field, .. } | RealismError::NeedsRate(field) => field,
             RealismError::Noise(_) => "noise",
+            RealismError::Design(_) => "dlqr",
         }
     }
 }
 
 /// Rows that only act on a sampled controller.
-const SAMPLED_ONLY: [&str; 5] = [
+const SAMPLED_ONLY: [&str; 8] = [
     "delay",
     "actuator_lag",
     "enc_counts",
     "enc_cart",
     "enc_filter",
+    "dlqr",
+    "integral",
+    "friction_ff",
 ];
 
 impl Realism {
@@ -331,7 +353,7 @@ impl Realism {
     }
 
     /// Every optional knob but the noise, by its row's name.
-    fn knobs(&self) -> [(&'static str, Option<f64>); 11] {
+    fn knobs(&self) -> [(&'static str, Option<f64>); 14] {
         [
             ("u1_max", self.u1_max),
             ("u2_max", self.u2_max),
@@ -344,6 +366,9 @@ impl Realism {
             ("enc_counts", self.enc_counts),
             ("enc_cart", self.enc_cart),
             ("enc_filter", self.enc_filter),
+            ("dlqr", self.dlqr),
+            ("integral", self.integral),
+            ("friction_ff", self.friction_ff),
         ]
     }
 
@@ -361,6 +386,9 @@ impl Realism {
             "enc_counts" => &mut self.enc_counts,
             "enc_cart" => &mut self.enc_cart,
             "enc_filter" => &mut self.enc_filter,
+            "dlqr" => &mut self.dlqr,
+            "integral" => &mut self.integral,
+            "friction_ff" => &mut self.friction_ff,
             "noise" => {
                 self.noise = None;
                 return true;
@@ -386,6 +414,24 @@ impl Realism {
             delay: self.delay.unwrap_or(0.0),
             lag: self.actuator_lag.unwrap_or(0.0),
             encoders,
+        })
+    }
+
+    /// What the controller is told to redesign for the rig, if any
+    /// rig-ready row is on: the LQR sampled at the control rate (with
+    /// `dlqr` or `integral`), integral action, friction feed-forward.
+    pub fn rig_design(&self) -> Option<super::RigDesign> {
+        if self.dlqr.is_none() && self.integral.is_none() && self.friction_ff.is_none() {
+            return None;
+        }
+        let discrete = self.dlqr.is_some() || self.integral.is_some();
+        Some(super::RigDesign {
+            lqr: super::Design {
+                period: self.control_rate.filter(|_| discrete).map(|r| 1.0 / r),
+                integral: self.integral,
+            },
+            friction_ff: self.friction_ff,
+            u1_max: self.u1_max,
         })
     }
 
@@ -429,8 +475,11 @@ pub struct Realistic<C> {
 impl<C: Controller> Realistic<C> {
     /// Fails on a knob that is not positive, a σ that is not ≥ 0, or a
     /// delay, lag or encoder without a control rate.
-    pub fn new(inner: C, realism: Realism) -> Result<Self, RealismError> {
+    pub fn new(mut inner: C, realism: Realism) -> Result<Self, RealismError> {
         realism.validate()?;
+        if let Some(d) = realism.rig_design() {
+            inner.design_for(&d).map_err(RealismError::Design)?;
+        }
         let input = [realism.u1_noise, realism.u2_noise];
         Ok(Self {
             inner,

@@ -222,4 +222,8 @@ impl Controller for Supervisor {
     fn failure(&self) -> Option<&str> {
         self.chosen.failure()
     }
+
+    fn design_for(&mut self, rig: &super::RigDesign) -> Result<(), super::LqrError> {
+        self.chosen.design_for(rig)
+    }
 }

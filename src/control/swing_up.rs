@@ -61,10 +61,10 @@ use std::f64::consts::FRAC_PI_2;
 
 use super::laws;
 use super::{
-    ChosenController, Controller, ControllerSpec, GainGroup, Gains, Law, Lqr, ModeId, Output,
-    RaisePlan, MAX_GUARDS,
+    ChosenController, Controller, ControllerSpec, GainGroup, Gains, Law, Lqr, LqrError, ModeId,
+    Output, RaisePlan, RigDesign, MAX_GUARDS,
 };
-use crate::model::{energy, impulse, wrap_pi, Params, State, Terms};
+use crate::model::{energy, impulse, wrap_pi, Params, State, Terms, COULOMB_SPEED};
 
 /// Decay rate (1/s) of the cart's velocity while link 1 is stopped.
 const CART_STOP: f64 = 100.0;
@@ -84,6 +84,9 @@ const RAIL_USE: f64 = 0.8;
 /// The rail-shaped LQR weighs the cart position this much more: a slower
 /// return of the angles for a cart kept near the middle.
 const RAIL_Q_X: f64 = 100.0;
+/// The integral action's share of u1 is kept within this (N): enough for
+/// a rig's unmodelled cart friction, not enough to wind up into a run-away.
+pub const INTEGRAL_FORCE: f64 = 5.0;
 /// LQR gives up when |E2 − E2T| exceeds this fraction of E2T.
 const LQR_ENERGY_BAND: f64 = 0.2;
 /// The raise goes on past its schedule until the cart is this close to
@@ -207,6 +210,12 @@ pub struct SwingUp {
     rail_lqr: Option<Box<Lqr>>,
     /// The running catch uses `rail_lqr`.
     on_rail_lqr: bool,
+    /// What the LQR is designed for (docs/rig.md); default: the paper's.
+    rig: RigDesign,
+    /// The integrated cart position z = ∫x dt (m·s) of the running catch.
+    z: f64,
+    /// The cart position at the previous sample of the running catch.
+    last_x: Option<f64>,
     mode: Mode,
     raise: RaisePlan,
     /// The energy test was met: the next rest leads to final, not hold.
@@ -254,6 +263,9 @@ impl SwingUp {
             lqr,
             rail_lqr: None,
             on_rail_lqr: false,
+            rig: RigDesign::default(),
+            z: 0.0,
+            last_x: None,
             mode: Mode::Hold,
             raise: RaisePlan::new(0.0, s0, gains.raise_time),
             pumped: false,
@@ -292,7 +304,7 @@ impl SwingUp {
     /// from here" with changed gains); the LQR is redesigned.
     pub fn set_gains(&mut self, gains: Gains) -> Result<(), SwingUpError> {
         gains.validate(&self.params)?;
-        self.lqr = Lqr::design(&self.params, &gains.lqr)?;
+        self.lqr = Lqr::design_for(&self.lqr_model(), &gains.lqr, &self.rig.lqr)?;
         self.rail_lqr = None;
         self.on_rail_lqr = false;
         self.e2t = gains.e2_target.value(&self.params);
@@ -527,7 +539,7 @@ impl SwingUp {
         let terms = match plant.filter(|p| p.is_for(&self.params, s)) {
             Some(p) => p,
             // LQR needs no terms: do not compute them for it.
-            None if self.mode == Mode::Lqr => return self.active_lqr().output(s),
+            None if self.mode == Mode::Lqr => return self.balance(s),
             None => {
                 own = Terms::new(&self.params, s);
                 &own
@@ -557,8 +569,70 @@ impl SwingUp {
             // removal stops it as fast as a stop does.
             Mode::Remove => case1(self.remove_k1(), CART_STOP),
             Mode::Hold | Mode::Brake | Mode::Final => hold(),
-            Mode::Lqr => self.active_lqr().output(s),
+            Mode::Lqr => self.balance(s),
         }
+    }
+
+    /// The model the LQR is designed on: the believed one, less the cart
+    /// friction fed forward.
+    fn lqr_model(&self) -> Params {
+        let mut p = self.params;
+        if let Some(f) = self.rig.friction_ff {
+            let rest = (1.0 - f).max(0.0);
+            p.b0 *= rest;
+            p.c0 *= rest;
+        }
+        p
+    }
+
+    /// The believed cart friction force at `s` fed forward (N).
+    fn friction_feed_forward(&self, s: &State) -> f64 {
+        self.rig.friction_ff.map_or(0.0, |f| {
+            let p = &self.params;
+            f * (p.b0 * s.xd + p.c0 * libm::tanh(s.xd / COULOMB_SPEED))
+        })
+    }
+
+    /// LQR's inputs: u = −K e (the paper), and with the rig-ready rows the
+    /// integral term −ki·z and the friction feed-forward.
+    fn balance(&self, s: &State) -> Output {
+        let lqr = self.active_lqr();
+        if self.rig == RigDesign::default() {
+            return lqr.output(s);
+        }
+        let mut out = lqr.output_integral(s, self.z);
+        out.u[0] += self.friction_feed_forward(s);
+        out
+    }
+
+    /// At a sample in LQR: z advanced by T·x of the previous sample (the
+    /// design's z ← z + T·x), unless the cart force is at its limit and the
+    /// step would push it further (anti-windup); the integral's share of u1
+    /// is kept within [`INTEGRAL_FORCE`].
+    fn integrate(&mut self, s: &State) {
+        let Some(period) = self
+            .rig
+            .lqr
+            .period
+            .filter(|_| self.rig.lqr.integral.is_some())
+        else {
+            return;
+        };
+        let ki = self.active_lqr().ki[0];
+        if let Some(x) = self.last_x {
+            let dz = period * x;
+            let u1 = self.balance(s).u[0];
+            let pushes_further = (-ki * dz) * u1 > 0.0;
+            let saturated = self.rig.u1_max.is_some_and(|m| u1.abs() >= m);
+            if !(saturated && pushes_further) {
+                self.z += dz;
+            }
+            if ki != 0.0 {
+                let cap = INTEGRAL_FORCE / ki.abs();
+                self.z = self.z.clamp(-cap, cap);
+            }
+        }
+        self.last_x = Some(s.x);
     }
 }
 
@@ -629,7 +703,9 @@ impl SwingUp {
         if self.rail_lqr.is_none() {
             let mut w = self.gains.lqr;
             w.q[0] *= RAIL_Q_X;
-            self.rail_lqr = Lqr::design(&self.params, &w).ok().map(Box::new);
+            self.rail_lqr = Lqr::design_for(&self.lqr_model(), &w, &self.rig.lqr)
+                .ok()
+                .map(Box::new);
         }
         self.on_rail_lqr = self
             .rail_lqr
@@ -805,6 +881,7 @@ impl Controller for SwingUp {
             Mode::Final => {
                 if link2_from_top(s).abs() <= self.gains.handover_angle {
                     if self.choose_catch(s) {
+                        (self.z, self.last_x) = (0.0, None);
                         self.switch(t, Mode::Lqr, "link 2 near the top")
                     } else {
                         // Link 1 rests too far off the upright for this
@@ -829,8 +906,21 @@ impl Controller for SwingUp {
                 self.restart_ceiling(s);
                 self.switch(t, Mode::Stop, "left the LQR catch region: re-catch")
             }
+            Mode::Lqr => {
+                self.integrate(s);
+                false
+            }
             _ => false,
         }
+    }
+
+    /// Redesigns the LQR (and the rail-shaped one) for `rig`.
+    fn design_for(&mut self, rig: &RigDesign) -> Result<(), LqrError> {
+        self.rig = *rig;
+        self.lqr = Lqr::design_for(&self.lqr_model(), &self.gains.lqr, &rig.lqr)?;
+        self.rail_lqr = None;
+        self.on_rail_lqr = false;
+        Ok(())
     }
 
     fn mode(&self) -> ModeId {
