@@ -283,8 +283,8 @@ pub const FIELDS: [Field<Realism>; 15] = [
     optional!("enc_cart", "cart encoder", "m/count", (1e-7, 1e-2), Log, 1e-5, "cart encoder: position on a grid of this", enc_cart),
     optional!("enc_filter", "velocity filter", "Hz", (1.0, 1e4), Log, 200.0, "cut-off of the low-pass on the encoders' backward difference", enc_filter),
     optional!("dlqr", "discrete LQR", "", (1.0, 1.0), Linear, 1.0, "rig-ready: the balancing LQR designed for the sampled plant (discrete Riccati, zero-order hold)", dlqr),
-    optional!("integral", "cart integral", "1/(m·s)²", (1e-2, 1e6), Log, 1000.0, "rig-ready: integral action on the cart position in the discrete LQR (this weight on ∫x dt)", integral),
-    optional!("friction_ff", "friction feed-forward", "", (0.05, 2.0), Linear, 1.0, "rig-ready: this fraction of the believed cart friction (believe c0, b0) fed forward while LQR balances", friction_ff),
+    optional!("integral", "cart integral", "1/(m·s)²", (1e-2, 1e7), Log, 1e5, "rig-ready: integral action on the cart position in the discrete LQR (this weight on ∫x dt)", integral),
+    optional!("friction_ff", "friction feed-forward", "", (0.05, 1.0), Linear, 0.6, "rig-ready: this fraction of the believed cart friction (believe c0, b0) fed forward while LQR balances", friction_ff),
 ];
 
 /// A rejected realism setting, naming the field.

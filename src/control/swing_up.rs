@@ -87,6 +87,13 @@ const RAIL_Q_X: f64 = 100.0;
 /// The integral action's share of u1 is kept within this (N): enough for
 /// a rig's unmodelled cart friction, not enough to wind up into a run-away.
 pub const INTEGRAL_FORCE: f64 = 5.0;
+/// The believed Coulomb friction is fed forward as c0·tanh(ẋ / FF_SPEED)
+/// (m/s), twice the plant's boundary layer: near rest the compensation's
+/// slope is then below the friction's own for a c0 believed up to twice
+/// the true one, so an over-estimate cannot turn friction into negative
+/// damping (with the plant's own 1 cm/s, believing 1.5 N of a true 1 N
+/// ran the cart away at 50 N·s/m of negative damping).
+pub const FF_SPEED: f64 = 2.0 * COULOMB_SPEED;
 /// LQR gives up when |E2 − E2T| exceeds this fraction of E2T.
 const LQR_ENERGY_BAND: f64 = 0.2;
 /// The raise goes on past its schedule until the cart is this close to
@@ -216,6 +223,10 @@ pub struct SwingUp {
     z: f64,
     /// The cart position at the previous sample of the running catch.
     last_x: Option<f64>,
+    /// With friction feed-forward: the believed cart friction (b0, c0),
+    /// the Coulomb part taken out of the laws' model and fed forward with
+    /// a boundary layer of [`FF_SPEED`].
+    friction: (f64, f64),
     mode: Mode,
     raise: RaisePlan,
     /// The energy test was met: the next rest leads to final, not hold.
@@ -266,6 +277,7 @@ impl SwingUp {
             rig: RigDesign::default(),
             z: 0.0,
             last_x: None,
+            friction: (0.0, 0.0),
             mode: Mode::Hold,
             raise: RaisePlan::new(0.0, s0, gains.raise_time),
             pumped: false,
@@ -555,7 +567,7 @@ impl SwingUp {
             // Singular Case I: hold safely rather than divide by ~0.
             Err(_) => hold(),
         };
-        match self.mode {
+        let mut out = match self.mode {
             Mode::Stop => Output {
                 u: laws::computed_torque(terms, -CART_STOP * s.xd, -k3 * s.th1d),
                 law: Law::Case2,
@@ -569,39 +581,45 @@ impl SwingUp {
             // removal stops it as fast as a stop does.
             Mode::Remove => case1(self.remove_k1(), CART_STOP),
             Mode::Hold | Mode::Brake | Mode::Final => hold(),
-            Mode::Lqr => self.balance(s),
+            Mode::Lqr => return self.balance(s),
+        };
+        if self.rig.friction_ff.is_some() {
+            out.u[0] += self.coulomb_feed_forward(s);
         }
+        out
     }
 
     /// The model the LQR is designed on: the believed one, less the cart
-    /// friction fed forward.
+    /// friction fed forward (with feed-forward its Coulomb part is already
+    /// out of `params`).
     fn lqr_model(&self) -> Params {
         let mut p = self.params;
         if let Some(f) = self.rig.friction_ff {
-            let rest = (1.0 - f).max(0.0);
-            p.b0 *= rest;
-            p.c0 *= rest;
+            p.b0 = self.friction.0 * (1.0 - f).max(0.0);
+            p.c0 = self.friction.1 * (1.0 - f).max(0.0);
         }
         p
     }
 
-    /// The believed cart friction force at `s` fed forward (N).
-    fn friction_feed_forward(&self, s: &State) -> f64 {
-        self.rig.friction_ff.map_or(0.0, |f| {
-            let p = &self.params;
-            f * (p.b0 * s.xd + p.c0 * libm::tanh(s.xd / COULOMB_SPEED))
-        })
+    /// The believed Coulomb friction fed forward at `s` (N), in every mode.
+    fn coulomb_feed_forward(&self, s: &State) -> f64 {
+        self.rig
+            .friction_ff
+            .map_or(0.0, |f| f * self.friction.1 * libm::tanh(s.xd / FF_SPEED))
     }
 
     /// LQR's inputs: u = −K e (the paper), and with the rig-ready rows the
-    /// integral term −ki·z and the friction feed-forward.
+    /// integral term −ki·z and the friction feed-forward (the viscous part
+    /// here; the laws' model carries it in the other modes).
     fn balance(&self, s: &State) -> Output {
         let lqr = self.active_lqr();
         if self.rig == RigDesign::default() {
             return lqr.output(s);
         }
         let mut out = lqr.output_integral(s, self.z);
-        out.u[0] += self.friction_feed_forward(s);
+        if let Some(f) = self.rig.friction_ff {
+            out.u[0] += f * self.friction.0 * s.xd + self.coulomb_feed_forward(s);
+        }
         out
     }
 
@@ -916,6 +934,11 @@ impl Controller for SwingUp {
 
     /// Redesigns the LQR (and the rail-shaped one) for `rig`.
     fn design_for(&mut self, rig: &RigDesign) -> Result<(), LqrError> {
+        if rig.friction_ff.is_some() && self.rig.friction_ff.is_none() {
+            // The Coulomb part leaves the laws' model: it is fed forward.
+            self.friction = (self.params.b0, self.params.c0);
+            self.params.c0 = 0.0;
+        }
         self.rig = *rig;
         self.lqr = Lqr::design_for(&self.lqr_model(), &self.gains.lqr, &rig.lqr)?;
         self.rail_lqr = None;
