@@ -11,6 +11,7 @@ pub mod laws;
 pub mod lqr;
 mod mode;
 mod open_loop;
+pub mod predict;
 mod raise;
 mod realism;
 pub mod sampling;
@@ -160,5 +161,11 @@ pub trait Controller {
     /// feed-forward), once, before the run. Default: nothing to redesign.
     fn design_for(&mut self, _rig: &RigDesign) -> Result<(), LqrError> {
         Ok(())
+    }
+
+    /// The plant model the controller believes, if it has one: what a
+    /// predictor steps ([`predict`]). Default: none.
+    fn model(&self) -> Option<crate::model::Params> {
+        None
     }
 }

@@ -18,6 +18,7 @@ use std::cell::RefCell;
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+use super::predict::Predictor;
 use super::sampling::{Encoders, Rig, Sampler};
 use super::{Controller, ModeId, Output, MAX_GUARDS};
 use crate::model::{Field, Params, State, Terms, FRICTION, PARAM_FIELDS};
@@ -203,6 +204,12 @@ pub struct Realism {
     /// Rig-ready: the fraction of the believed cart friction fed forward
     /// while LQR balances (the believed c0, b0 are `believe` rows).
     pub friction_ff: Option<f64>,
+    /// Rig-ready: the delay (s) the predictor believes; the state is
+    /// predicted this far ahead on the controller's model.
+    pub predict_delay: Option<f64>,
+    /// Rig-ready: the actuator lag (s) the predictor believes: the inputs
+    /// in flight pass through it in the prediction (it is not inverted).
+    pub predict_lag: Option<f64>,
     /// Seed of the input noise (the measurement noise has its own).
     pub seed: u64,
 }
@@ -226,6 +233,8 @@ impl Default for Realism {
             dlqr: None,
             integral: None,
             friction_ff: None,
+            predict_delay: None,
+            predict_lag: None,
             seed: 1,
         }
     }
@@ -264,7 +273,7 @@ macro_rules! optional {
 /// Every realism knob. `default` is the value a knob takes when switched
 /// on; `get` is NaN while it is off.
 #[rustfmt::skip]
-pub const FIELDS: [Field<Realism>; 15] = [
+pub const FIELDS: [Field<Realism>; 17] = [
     optional!("u1_max", "u1 limit", "N", (0.5, 500.0), Log, 40.0, "saturate the cart force at ±this", u1_max),
     optional!("u2_max", "u2 limit", "N·m", (0.1, 200.0), Log, 15.0, "saturate the joint torque at ±this", u2_max),
     optional!("rail_half", "rail half-length", "m", (0.001, 5.0), Log, 0.3, "the run stops when the cart reaches an end", rail_half),
@@ -284,6 +293,8 @@ pub const FIELDS: [Field<Realism>; 15] = [
     optional!("enc_filter", "velocity filter", "Hz", (1.0, 1e4), Log, 200.0, "cut-off of the low-pass on the encoders' backward difference", enc_filter),
     optional!("dlqr", "discrete LQR", "", (1.0, 1.0), Linear, 1.0, "rig-ready: the balancing LQR designed for the sampled plant (discrete Riccati, zero-order hold)", dlqr),
     optional!("integral", "cart integral", "1/(m·s)²", (1e-2, 1e7), Log, 1e5, "rig-ready: integral action on the cart position in the discrete LQR (this weight on ∫x dt)", integral),
+    optional!("predict_delay", "predicted delay", "s", (1e-5, 0.05), Log, 1e-3, "rig-ready: the state is predicted this far ahead (the delay the controller believes) with the inputs in flight", predict_delay),
+    optional!("predict_lag", "predicted lag", "s", (1e-5, 0.05), Log, 1e-3, "rig-ready: the actuator lag the predictor believes (shapes the inputs in flight in the prediction)", predict_lag),
     optional!("friction_ff", "friction feed-forward", "", (0.05, 1.0), Linear, 0.6, "rig-ready: this fraction of the believed cart friction (believe c0, b0) fed forward while LQR balances", friction_ff),
 ];
 
@@ -321,7 +332,9 @@ impl RealismError {
 }
 
 /// Rows that only act on a sampled controller.
-const SAMPLED_ONLY: [&str; 8] = [
+const SAMPLED_ONLY: [&str; 10] = [
+    "predict_delay",
+    "predict_lag",
     "delay",
     "actuator_lag",
     "enc_counts",
@@ -353,7 +366,7 @@ impl Realism {
     }
 
     /// Every optional knob but the noise, by its row's name.
-    fn knobs(&self) -> [(&'static str, Option<f64>); 14] {
+    fn knobs(&self) -> [(&'static str, Option<f64>); 16] {
         [
             ("u1_max", self.u1_max),
             ("u2_max", self.u2_max),
@@ -369,6 +382,8 @@ impl Realism {
             ("dlqr", self.dlqr),
             ("integral", self.integral),
             ("friction_ff", self.friction_ff),
+            ("predict_delay", self.predict_delay),
+            ("predict_lag", self.predict_lag),
         ]
     }
 
@@ -389,6 +404,8 @@ impl Realism {
             "dlqr" => &mut self.dlqr,
             "integral" => &mut self.integral,
             "friction_ff" => &mut self.friction_ff,
+            "predict_delay" => &mut self.predict_delay,
+            "predict_lag" => &mut self.predict_lag,
             "noise" => {
                 self.noise = None;
                 return true;
@@ -469,6 +486,9 @@ pub struct Realistic<C> {
     input_noise: Option<Noise<2>>,
     /// The sampled rig's state, if the controller is sampled.
     sampler: Option<Sampler>,
+    /// The controller's prediction of the state at the instant its
+    /// command acts (`predict_delay`, `predict_lag`).
+    predictor: Option<Predictor>,
     failure: Option<String>,
 }
 
@@ -482,12 +502,25 @@ impl<C: Controller> Realistic<C> {
         }
         let input = [realism.u1_noise, realism.u2_noise];
         Ok(Self {
-            inner,
             realism,
             noise: realism.noise.map(|n| Noise::new(n.sigma, n.seed)),
             input_noise: (input != [None; 2])
                 .then(|| Noise::new(input.map(|s| s.unwrap_or(0.0)), realism.seed ^ INPUT_SEED)),
             sampler: realism.rig().map(Sampler::new),
+            predictor: match (realism.rig(), inner.model()) {
+                (Some(rig), Some(params))
+                    if realism.predict_delay.is_some() || realism.predict_lag.is_some() =>
+                {
+                    Some(Predictor::new(
+                        params,
+                        rig.period,
+                        realism.predict_delay.unwrap_or(0.0),
+                        realism.predict_lag.unwrap_or(0.0),
+                    ))
+                }
+                _ => None,
+            },
+            inner,
             failure: None,
         })
     }
@@ -534,9 +567,22 @@ impl<C: Controller> Realistic<C> {
     fn sample(&mut self, t: f64, s: &State) {
         let seen = self.measured(t, s);
         let sampler = self.sampler.as_mut().expect("sampled");
-        let m = sampler.measure(&seen);
-        self.inner.update(t, &m);
-        let out = self.command(t, self.inner.output(t, &m));
+        let mut m = sampler.measure(&seen);
+        // With a predictor the law runs on the state, and at the time, its
+        // command will act.
+        let mut at = t;
+        if let Some(p) = &mut self.predictor {
+            m = p.predict(t, &m);
+            at = t + p.horizon();
+        }
+        self.inner.update(at, &m);
+        let law = self.inner.output(at, &m);
+        if let Some(p) = &mut self.predictor {
+            let lim = [self.realism.u1_max, self.realism.u2_max];
+            let sent = std::array::from_fn(|i| lim[i].map_or(law.u[i], |l| law.u[i].clamp(-l, l)));
+            p.sent(t, sent);
+        }
+        let out = self.command(t, law);
         let sampler = self.sampler.as_mut().expect("sampled");
         sampler.command(t, out.u, out.law);
         sampler.apply_due(t);

@@ -160,6 +160,11 @@ impl Sampler {
         State::from_array([q[0], v[0], q[1], v[1], q[2], v[2]])
     }
 
+    /// When the oldest command in flight takes effect (∞: none in flight).
+    pub fn next_arrival(&self) -> f64 {
+        self.queue.front().map_or(f64::INFINITY, |c| c.at)
+    }
+
     /// Records the command sampled at `t`; it takes effect after the delay.
     /// Advances to the next sample.
     pub fn command(&mut self, t: f64, u: [f64; 2], law: Law) {

@@ -226,4 +226,9 @@ impl Controller for Supervisor {
     fn design_for(&mut self, rig: &super::RigDesign) -> Result<(), super::LqrError> {
         self.chosen.design_for(rig)
     }
+
+    /// The believed model of a swing-up method (open loops have none).
+    fn model(&self) -> Option<Params> {
+        self.hand.as_ref().map(|h| h.params)
+    }
 }

@@ -1,0 +1,94 @@
+//! Delay and lag prediction (Smith-predictor style, docs/rig.md §3): a
+//! sampled controller's command acts only after the rig's delay, so the
+//! state it is computed from is predicted to that instant by stepping the
+//! controller's own model from the measurement with the inputs it already
+//! sent and that are still in flight (through the believed actuator lag).
+//! It knows only what a rig's controller knows: its measurement, the
+//! commands it sent, and the delay and lag it believes.
+
+use super::sampling::{Rig, Sampler};
+use super::Law;
+use crate::model::{Params, State, Terms};
+
+/// Largest RK4 step (s) of the prediction.
+const STEP: f64 = 2.5e-4;
+
+/// The controller's copy of its own actuators: the commands it sent, in
+/// flight with the believed delay and lag.
+#[derive(Clone, Debug)]
+pub struct Predictor {
+    /// The controller's model.
+    params: Params,
+    /// The believed rig (no encoders): what the commands sent do.
+    mirror: Sampler,
+    /// How far ahead the state is predicted (s): the believed delay. The
+    /// believed lag shapes the inputs in flight; it is not inverted.
+    horizon: f64,
+}
+
+impl Predictor {
+    /// A predictor on `params` for a rig sampled every `period` s with the
+    /// believed `delay` and `lag` (s, 0: none).
+    pub fn new(params: Params, period: f64, delay: f64, lag: f64) -> Self {
+        Self {
+            params,
+            mirror: Sampler::new(Rig {
+                period,
+                delay,
+                lag,
+                encoders: None,
+            }),
+            horizon: delay,
+        }
+    }
+
+    /// How far ahead the state is predicted (s).
+    pub fn horizon(&self) -> f64 {
+        self.horizon
+    }
+
+    /// The state `m` measured at `t`, predicted to `t + horizon` on the
+    /// model with the inputs in flight.
+    pub fn predict(&mut self, t: f64, m: &State) -> State {
+        self.mirror.apply_due(t);
+        let end = t + self.horizon;
+        let mut ahead = self.mirror.clone();
+        let (mut now, mut s) = (t, *m);
+        while now < end - 1e-15 {
+            ahead.apply_due(now);
+            let seg = ahead.next_arrival().min(end);
+            let n = libm::ceil((seg - now) / STEP).max(1.0);
+            let h = (seg - now) / n;
+            for _ in 0..n as usize {
+                s = self.rk4(&ahead, now, h, &s);
+                now += h;
+            }
+            now = seg;
+        }
+        s
+    }
+
+    /// Records the command sent at `t` (after the actuators' limits).
+    pub fn sent(&mut self, t: f64, u: [f64; 2]) {
+        self.mirror.command(t, u, Law::None);
+        self.mirror.apply_due(t);
+    }
+
+    fn rate(&self, ahead: &Sampler, t: f64, s: &State) -> [f64; 6] {
+        let u = ahead.applied(t).0;
+        let a = Terms::new(&self.params, s).accel(u[0], u[1]);
+        [s.xd, a[0], s.th1d, a[1], s.th2d, a[2]]
+    }
+
+    fn rk4(&self, ahead: &Sampler, t: f64, h: f64, s: &State) -> State {
+        let y = s.to_array();
+        let at = |k: &[f64; 6], c: f64| State::from_array(std::array::from_fn(|i| y[i] + c * k[i]));
+        let k1 = self.rate(ahead, t, s);
+        let k2 = self.rate(ahead, t + 0.5 * h, &at(&k1, 0.5 * h));
+        let k3 = self.rate(ahead, t + 0.5 * h, &at(&k2, 0.5 * h));
+        let k4 = self.rate(ahead, t + h, &at(&k3, h));
+        State::from_array(std::array::from_fn(|i| {
+            y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+        }))
+    }
+}
