@@ -7,9 +7,9 @@
 
 use dipc::control::ControllerKind;
 use dipc::model::State;
+use dipc::sim::Outcome;
 use dipc::sim::{Metrics, Preset, Scenario};
 use dipc::study::basin::{run_from, runaway_level, BasinRun, StartBox};
-use dipc::study::Outcome;
 
 /// A finished run whose largest E2 was `max_e2`.
 fn run_with(e2_start: f64, e2_target: f64, max_e2: Option<f64>) -> BasinRun {

@@ -287,7 +287,7 @@ fn scenario_flags_beside_the_file_are_refused_by_name() {
             "--preset",
             "paper",
         ]),
-        &["--scenario defines the whole scenario: remove --preset, --t-end, --gain, --hold"],
+        &["--scenario defines the whole scenario: remove --preset, --gain, --hold, --t-end"],
     );
     // Output flags are welcome.
     let csv = tmp("beside.csv");
@@ -302,4 +302,53 @@ fn scenario_flags_beside_the_file_are_refused_by_name() {
         "0.1",
     ]));
     assert_eq!(std::fs::read_to_string(&csv).unwrap().lines().count(), 12);
+}
+
+#[test]
+fn a_study_takes_a_scenario_file_and_refuses_scenario_flags_beside_it() {
+    let good = tmp("study_beside.json");
+    ok(&dipc(&[
+        "simulate",
+        "--quiet",
+        "--gain",
+        "k1=1.5",
+        "--json",
+        s(&good),
+    ]));
+    one_line_error(
+        &dipc(&[
+            "basin",
+            "--scenario",
+            s(&good),
+            "--starts",
+            "2",
+            "--param",
+            "m2=0.1",
+        ]),
+        &["--scenario defines the whole scenario: remove --param"],
+    );
+    // The study's own flags (its horizon among them) are welcome, and the
+    // file's gains are the study's: its starts run with k1 = 1.5.
+    let csv = tmp("study_file.csv");
+    let with = |extra: &[&str]| {
+        let mut a = vec![
+            "basin",
+            "--starts",
+            "3",
+            "--seed",
+            "2",
+            "--t-end",
+            "4",
+            "--threads",
+            "1",
+            "--csv",
+            s(&csv),
+        ];
+        a.extend_from_slice(extra);
+        ok(&dipc(&a));
+        std::fs::read_to_string(&csv).unwrap()
+    };
+    let from_file = with(&["--scenario", s(&good)]);
+    assert_eq!(from_file, with(&["--gain", "k1=1.5"]));
+    assert_ne!(from_file, with(&[]), "the file's gain changed nothing");
 }

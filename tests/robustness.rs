@@ -11,8 +11,8 @@ wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 use dipc::control::{Belief, Realism};
 use dipc::model::kinematics::Body;
 use dipc::model::PARAM_FIELDS;
+use dipc::sim::outcome;
 use dipc::sim::{Perturbation, Preset, Scenario};
-use dipc::study::outcome;
 use dipc::study::robustness::{
     run_job, score, worst, Card, Criterion, Job, JobResult, Ladder, BASE_RATE, HOLD, MODEL_ROWS,
     PUSH_FROM, PUSH_RECOVER, RUNS,

@@ -10,8 +10,8 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 use dipc::control::{ControllerKind, NoiseSpec};
+use dipc::sim::outcome;
 use dipc::sim::{Preset, Scenario};
-use dipc::study::outcome;
 use dipc::study::robustness::{run_job, Card};
 use dipc::study::sweep::{cell_scenario, Axis};
 use dipc::study::tune::{self, Limits, Objective, Tune, STARTS};
@@ -219,7 +219,7 @@ fn each_cell_of_a_non_square_grid_is_the_run_of_its_own_x_and_y() {
         .enumerate()
         .map(|(n, first)| (100 + n as u64, first, 4.min(total - first)))
         .collect();
-    let mut got: Vec<Option<dipc::study::Outcome>> = vec![None; total];
+    let mut got: Vec<Option<dipc::sim::Outcome>> = vec![None; total];
     for &(id, first, count) in chunks.iter().rev() {
         let scenarios = (first..first + count)
             .map(|k| cell_scenario(&base, &x, k % nx, &y, k / nx))

@@ -5,7 +5,7 @@
 //! (docs/design.md §3 item 1). Everything is fixed-size 3×3 algebra with no
 //! allocation, because this runs at every integrator stage.
 
-use super::{Params, State, Trig};
+use super::{ParamError, Params, State, Trig};
 
 /// Mass matrix A(q), eq. (3)–(4). Symmetric positive definite.
 #[inline]
@@ -69,6 +69,33 @@ pub fn det3(a: &[[f64; 3]; 3]) -> f64 {
     a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1])
         - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0])
         + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0])
+}
+
+impl Params {
+    /// Checks every rule; the first one broken is returned.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        self.validate_fields()?;
+        // Positive masses and inertias make A(q) positive definite in exact
+        // arithmetic; guard the floating-point case of wildly disparate values
+        // by the worst determinant over θ2 relative to the product of diagonals.
+        let worst = [
+            0.0,
+            std::f64::consts::FRAC_PI_4,
+            std::f64::consts::FRAC_PI_2,
+        ]
+        .iter()
+        .flat_map(|&th1| [0.0, 1.0, 2.0, 3.0].map(move |th2| (th1, th2)))
+        .map(|(th1, th2)| {
+            let a = mass_matrix(self, &Trig::new(th1, th2));
+            let det = det3(&a);
+            det / (a[0][0] * a[1][1] * a[2][2])
+        })
+        .fold(f64::INFINITY, f64::min);
+        if worst.is_nan() || worst <= 1e-12 {
+            return Err(ParamError::NotPositiveDefinite(worst));
+        }
+        Ok(())
+    }
 }
 
 /// Everything the plant and the controllers need at one state: A, A⁻¹, B, G

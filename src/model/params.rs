@@ -180,8 +180,9 @@ impl Params {
         Ok(())
     }
 
-    /// Checks every rule; the first one broken is returned.
-    pub fn validate(&self) -> Result<(), ParamError> {
+    /// Checks every field's own rule (the mass matrix's is
+    /// [`Params::validate`]'s, beside the matrix in `dynamics`).
+    pub(crate) fn validate_fields(&self) -> Result<(), ParamError> {
         for name in Self::NAMES {
             let value = self.get(name).expect("NAMES are all known");
             if !value.is_finite() {
@@ -203,25 +204,6 @@ impl Params {
             if dv > lv {
                 return Err(ParamError::ComOutsideLink { d, dv, l, lv });
             }
-        }
-        // Positive masses and inertias make A(q) positive definite in exact
-        // arithmetic; guard the floating-point case of wildly disparate values
-        // by the worst determinant over θ2 relative to the product of diagonals.
-        let worst = [
-            0.0,
-            std::f64::consts::FRAC_PI_4,
-            std::f64::consts::FRAC_PI_2,
-        ]
-        .iter()
-        .flat_map(|&th1| [0.0, 1.0, 2.0, 3.0].map(move |th2| (th1, th2)))
-        .map(|(th1, th2)| {
-            let a = crate::model::dynamics::mass_matrix(self, &crate::model::Trig::new(th1, th2));
-            let det = super::dynamics::det3(&a);
-            det / (a[0][0] * a[1][1] * a[2][2])
-        })
-        .fold(f64::INFINITY, f64::min);
-        if worst.is_nan() || worst <= 1e-12 {
-            return Err(ParamError::NotPositiveDefinite(worst));
         }
         Ok(())
     }

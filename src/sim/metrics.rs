@@ -16,6 +16,12 @@ use super::Simulation;
 /// stabilised.
 pub const STABLE_TOL: f64 = 1e-2;
 
+/// How long (s) before its last sample a run must have come within
+/// [`STABLE_TOL`] (and stayed) to count as stabilised: a run that reaches
+/// the tolerance only at its last sample would pass or fail a re-run on a
+/// rounding.
+pub const SETTLED_FOR: f64 = 0.5;
+
 /// At most this many catch times are kept (an hour of pushes fits).
 pub const MAX_CATCHES: usize = 4096;
 
@@ -46,6 +52,8 @@ pub struct Metrics {
     pub max_e2: f64,
     /// Since when the state has stayed within [`STABLE_TOL`] of the upright.
     pub stable_since: Option<f64>,
+    /// The time of the last sample observed (s): the horizon, once a run ended.
+    pub t_last: f64,
     next_grid: u64,
     /// The last observed sample was in LQR.
     in_lqr: bool,
@@ -72,6 +80,7 @@ impl Metrics {
             catches: Vec::new(),
             max_e2: f64::NEG_INFINITY,
             stable_since: None,
+            t_last: f64::NEG_INFINITY,
             next_grid: 0,
             in_lqr: false,
         }
@@ -79,6 +88,7 @@ impl Metrics {
 
     /// Every distinct sample: step ends and both sides of a switch.
     pub fn observe(&mut self, s: &Sample) {
+        self.t_last = s.t;
         self.max_abs_u1 = self.max_abs_u1.max(s.u[0].abs());
         self.max_abs_u2 = self.max_abs_u2.max(s.u[1].abs());
         self.max_abs_x = self.max_abs_x.max(s.state.x.abs());
@@ -116,10 +126,13 @@ impl Metrics {
         }
     }
 
-    /// Stabilised: within tolerance of the upright from some time on, and
-    /// still there at the end.
+    /// Stabilised, the one meaning every study and view uses (the
+    /// scorecard's success under noise is its own, beside it): within
+    /// [`STABLE_TOL`] of the upright in every component from some time until
+    /// the last sample, that time at least [`SETTLED_FOR`] before it.
     pub fn stabilised(&self) -> bool {
-        self.stable_since.is_some()
+        self.stable_since
+            .is_some_and(|t| t <= self.t_last - SETTLED_FOR)
     }
 }
 

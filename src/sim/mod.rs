@@ -4,7 +4,9 @@
 
 pub mod csv;
 pub mod json;
+pub mod metric_table;
 pub mod metrics;
+pub mod outcome;
 pub mod perturb;
 pub mod run;
 mod scenario;
@@ -13,6 +15,7 @@ mod simulation;
 mod trace;
 
 pub use metrics::Metrics;
+pub use outcome::{outcome, Outcome};
 pub use perturb::Perturbation;
 pub use scenario::{Preset, Run, Scenario, ScenarioError, PAPER_T_END};
 pub use simulation::{SimError, Simulation, StepInfo, EDIT_GRID};

@@ -1,9 +1,9 @@
 //! One run of a [`Scenario`] to its horizon, summarised: what every study
 //! (sweep cell, basin start, scorecard job, tune trial) reads of a run.
 
+use super::run::{run, Rows};
+use super::{Metrics, Sample, Scenario};
 use crate::model::State;
-use crate::sim::run::{run, Rows};
-use crate::sim::{Metrics, Sample, Scenario};
 
 /// What one run of a [`Scenario`] gave.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]

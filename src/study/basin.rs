@@ -1,13 +1,13 @@
 //! The basin of attraction: seeded random starts from a box of states, each
 //! run to its horizon through the same loop as `dipc simulate`
-//! ([`super::outcome`]), summarised as stabilised or not, and as a
+//! ([`crate::sim::outcome()`]), summarised as stabilised or not, and as a
 //! run-away if link 2's energy grew far beyond where it started.
 
 use super::rng::Uniform;
 
-use super::{outcome, Outcome};
 use crate::model::{energy, State};
 use crate::sim::Scenario;
+use crate::sim::{outcome, Outcome};
 
 /// The box starts are drawn from: angles anywhere, |x| ≤ x, |ẋ| ≤ xd,
 /// |θ̇1| ≤ th1d, |θ̇2| ≤ th2d (m, m/s, rad/s).

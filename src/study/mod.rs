@@ -4,11 +4,8 @@
 //! goes through the one run loop of `dipc simulate` ([`crate::sim::run`]).
 
 pub mod basin;
-pub mod outcome;
 pub mod rng;
 pub mod robustness;
 pub mod sweep;
 pub mod tune;
 pub mod work;
-
-pub use outcome::{outcome, Outcome};

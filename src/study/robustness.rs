@@ -44,10 +44,10 @@
 
 use super::rng::{mix, Uniform};
 
-use super::outcome::observed;
 use crate::control::{noise_of, Belief};
 use crate::model::kinematics::Body;
 use crate::model::{wrap_pi, State, PARAM_FIELDS};
+use crate::sim::outcome::observed;
 use crate::sim::{Perturbation, Sample, Scenario};
 
 /// Simulated time per run (s): the paper's swing-up hands over to the LQR

@@ -3,7 +3,7 @@
 //! [`crate::sim::run::run`] — the code path of `dipc simulate`, so a cell's
 //! metrics equal a single run's exactly.
 
-use super::{outcome, Outcome};
+use crate::sim::{outcome, Outcome};
 use crate::sim::{Metrics, Scenario};
 
 /// Why a sweep could not be set up.

@@ -17,9 +17,10 @@ use super::rng::Uniform;
 use argmin::core::{CostFunction, Error, Executor, TerminationReason, TerminationStatus};
 use argmin::solver::neldermead::NelderMead;
 
-use super::outcome;
 use crate::control::Gains;
 use crate::model::{Field, Scale};
+use crate::sim::metric_table::{named, MetricRow};
+use crate::sim::outcome;
 use crate::sim::{Metrics, Scenario};
 
 /// What the search minimises.
@@ -45,24 +46,24 @@ impl Objective {
         Objective::PeakU1,
     ];
 
-    /// The CLI's `--objective` value.
-    pub fn name(self) -> &'static str {
-        match self {
+    /// Its row of the metric table.
+    pub fn metric(self) -> &'static MetricRow {
+        named(match self {
             Objective::TLqr => "t_lqr",
             Objective::TStab => "t_stab",
             Objective::Energy => "energy",
             Objective::PeakU1 => "max_abs_u1",
-        }
+        })
     }
 
-    /// One line on what it measures, for `--help`.
-    pub fn help(self) -> &'static str {
-        match self {
-            Objective::TLqr => "when LQR first takes over (s)",
-            Objective::TStab => "since when the state stays near the upright (s)",
-            Objective::Energy => "the actuators' work over the run, ∫ |u1·ẋ| + |u2·θ̇1| dt (J)",
-            Objective::PeakU1 => "the true peak |u1| (N)",
-        }
+    /// The CLI's `--objective` value: the metric's key.
+    pub fn name(self) -> &'static str {
+        self.metric().key
+    }
+
+    /// What it measures, for `--help`.
+    pub fn help(self) -> String {
+        self.metric().titled()
     }
 }
 
@@ -128,7 +129,7 @@ pub struct Trial {
     pub gains: Gains,
     /// Its cost (lower is better; feasible runs cost their objective).
     pub cost: f64,
-    /// Settled ([`SETTLED_FOR`] before the horizon) within the limits.
+    /// Stabilised ([`Metrics::stabilised`]) within the limits.
     pub feasible: bool,
     /// The run's metrics (`None` if it could not start).
     pub metrics: Option<Metrics>,
@@ -151,10 +152,6 @@ pub struct Tuned {
 const OVERSHOOT: f64 = 100.0;
 /// Added to a run that does not stabilise (more than any horizon's time).
 const UNSTABLE: f64 = 1e4;
-/// How long (s) before the horizon a run must have settled to count as
-/// stabilised: a run that reaches the metrics' tolerance only at its last
-/// sample would pass or fail a re-run on a rounding.
-pub const SETTLED_FOR: f64 = 0.5;
 /// A simplex whose costs differ by less than this (s, J or N: a
 /// millisecond of t_lqr) has converged, and the search starts again
 /// around its best point with the budget left.
@@ -211,7 +208,7 @@ impl Tune {
             ..self.base.clone()
         };
         let out = outcome(&scn);
-        let Some(m) = out.metrics else {
+        let Some(m) = out.metrics.as_ref() else {
             return Trial {
                 gains,
                 cost: f64::INFINITY,
@@ -225,18 +222,14 @@ impl Tune {
         let overshoot = over(m.max_abs_u1, self.limits.u1)
             + over(m.max_abs_u2, self.limits.u2)
             + over(m.max_abs_x, self.limits.x);
-        let stable = ok && m.stable_since.is_some_and(|t| t <= scn.t_end - SETTLED_FOR);
-        let value = match self.objective {
-            Objective::TLqr => m.t_lqr.unwrap_or(scn.t_end),
-            Objective::TStab => m.stable_since.unwrap_or(scn.t_end),
-            Objective::Energy => out.work,
-            Objective::PeakU1 => m.max_abs_u1,
-        };
+        let stable = ok && m.stabilised();
+        // A time never reached costs the horizon.
+        let value = (self.objective.metric().get)(&out).unwrap_or(scn.t_end);
         Trial {
             gains,
             cost: value + OVERSHOOT * overshoot + if stable { 0.0 } else { UNSTABLE },
             feasible: stable && overshoot == 0.0,
-            metrics: Some(m),
+            metrics: out.metrics.clone(),
             energy: out.work,
         }
     }

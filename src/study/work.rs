@@ -11,8 +11,8 @@ use serde::{de::DeserializeOwned, Deserialize, Serialize};
 
 use super::robustness::{run_job, Job, JobResult};
 use super::tune::{PartResult, Trial, Tune};
-use super::{outcome, Outcome};
 use crate::sim::Scenario;
+use crate::sim::{outcome, Outcome};
 
 /// What a worker posts (as a string) once it can take requests: messages
 /// sent before would be lost.

@@ -7,24 +7,21 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 use dipc::model::State;
-use dipc::sim::Scenario;
+use dipc::sim::metric_table::named;
 use dipc::study::basin::{run_from, BasinRun, StartBox};
 
 use super::args::BasinArgs;
 use super::simulate::write_file;
 
 /// CSV columns after `start` and the initial state's components (named
-/// as the sweep's axes), one row per start.
-const COLUMNS: [&str; 8] = [
-    "E2_start",
-    "stabilised",
-    "runaway",
-    "t_stab",
-    "max_E2",
-    "max_abs_x",
-    "max_abs_u1",
-    "error",
-];
+/// as the sweep's axes), one row per start: E2 at the start, the verdicts,
+/// these rows of the metric table, and the error.
+const METRIC_COLUMNS: [&str; 4] = ["t_stab", "max_E2", "max_abs_x", "max_abs_u1"];
+
+/// A run's value of the metric `key`; `t_stab` only for a stabilised run.
+fn value(r: &BasinRun, key: &str) -> Option<f64> {
+    (named(key).get)(&r.outcome).filter(|_| key != "t_stab" || r.stabilised())
+}
 
 /// The q-quantile (0..1) of `v` by the nearest-rank rule; NaN when empty.
 fn quantile(v: &mut [f64], q: f64) -> f64 {
@@ -43,18 +40,8 @@ pub fn run(args: &BasinArgs) -> Result<(), String> {
     if args.starts == 0 {
         return Err("--starts must be at least 1".into());
     }
-    let mut base = Scenario {
-        controller: args.controller,
-        t_end: args.t_end,
-        perturbations: args.perturb.list(),
-        ..args.preset.scenario()
-    };
-    args.plant.apply(&mut base)?;
-    base.validate().map_err(|e| e.to_string())?;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(args.threads.unwrap_or(0))
-        .build()
-        .map_err(|e| e.to_string())?;
+    let base = args.base.scenario(Some(args.t_end))?;
+    let pool = args.threads.pool()?;
     let starts = StartBox::default().starts(args.seed, args.starts);
     let started = Instant::now();
     let runs: Vec<BasinRun> =
@@ -69,61 +56,56 @@ pub fn run(args: &BasinArgs) -> Result<(), String> {
 
 fn csv_bytes(runs: &[BasinRun]) -> Result<Vec<u8>, String> {
     let mut w = csv::Writer::from_writer(Vec::new());
-    let header = ["start"].into_iter().chain(State::NAMES).chain(COLUMNS);
+    let header = ["start"]
+        .into_iter()
+        .chain(State::NAMES)
+        .chain(["E2_start", "stabilised", "runaway"])
+        .chain(METRIC_COLUMNS)
+        .chain(["error"]);
     w.write_record(header).map_err(|e| e.to_string())?;
     let opt = |v: Option<f64>| v.map(|v| v.to_string()).unwrap_or_default();
     for (i, r) in runs.iter().enumerate() {
-        let m = r.outcome.metrics.as_ref();
         let mut rec = vec![i.to_string()];
         rec.extend(r.start.to_array().iter().map(f64::to_string));
         rec.extend([
             r.e2_start.to_string(),
             r.stabilised().to_string(),
             r.runaway().to_string(),
-            opt(m.and_then(|m| m.stable_since).filter(|_| r.stabilised())),
-            opt(m.map(|m| m.max_e2)),
-            opt(m.map(|m| m.max_abs_x)),
-            opt(m.map(|m| m.max_abs_u1)),
-            r.outcome.error.clone().unwrap_or_default(),
         ]);
+        rec.extend(METRIC_COLUMNS.map(|k| opt(value(r, k))));
+        rec.push(r.outcome.error.clone().unwrap_or_default());
         w.write_record(&rec).map_err(|e| e.to_string())?;
     }
     w.into_inner().map_err(|e| e.to_string())
 }
 
 fn print_summary(runs: &[BasinRun], threads: usize, wall_ms: f64) {
-    let metric =
-        |f: &dyn Fn(&BasinRun) -> Option<f64>| -> Vec<f64> { runs.iter().filter_map(f).collect() };
-    let mut t_stab = metric(&|r| {
-        r.outcome
-            .metrics
-            .as_ref()
-            .and_then(|m| m.stable_since)
-            .filter(|_| r.stabilised())
-    });
-    let mut x = metric(&|r| r.outcome.metrics.as_ref().map(|m| m.max_abs_x));
-    let mut u1 = metric(&|r| r.outcome.metrics.as_ref().map(|m| m.max_abs_u1));
-    let mut u2 = metric(&|r| r.outcome.metrics.as_ref().map(|m| m.max_abs_u2));
+    let metric = |key: &str| -> Vec<f64> { runs.iter().filter_map(|r| value(r, key)).collect() };
+    let mut t_stab = metric("t_stab");
+    let mut x = metric("max_abs_x");
+    let mut u1 = metric("max_abs_u1");
+    let mut u2 = metric("max_abs_u2");
     let stabilised = runs.iter().filter(|r| r.stabilised()).count();
     let runaways = runs.iter().filter(|r| r.runaway()).count();
     let within_rail = x.iter().filter(|v| **v <= 0.5).count();
     println!("threads={threads}");
     println!(
-        "{:<14} {:>10} {:>10} {:>10} {:>10}",
+        "{:<16} {:>10} {:>10} {:>10} {:>10}",
         "", "median", "p90", "p99", "max"
     );
-    for (name, v) in [
-        ("t_stab (s)", &mut t_stab),
-        ("max|x| (m)", &mut x),
-        ("max|u1| (N)", &mut u1),
-        ("max|u2| (N·m)", &mut u2),
+    for (key, v) in [
+        ("t_stab", &mut t_stab),
+        ("max_abs_x", &mut x),
+        ("max_abs_u1", &mut u1),
+        ("max_abs_u2", &mut u2),
     ] {
+        let name = format!("{key} ({})", named(key).unit);
         let q: Vec<f64> = [0.5, 0.9, 0.99, 1.0]
             .iter()
             .map(|&q| quantile(v, q))
             .collect();
         println!(
-            "{name:<14} {:>10.4} {:>10.4} {:>10.4} {:>10.4}",
+            "{name:<16} {:>10.4} {:>10.4} {:>10.4} {:>10.4}",
             q[0], q[1], q[2], q[3]
         );
     }

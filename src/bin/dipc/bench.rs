@@ -3,21 +3,13 @@
 
 use std::time::Instant;
 
-use dipc::sim::Scenario;
-
 use super::args::BenchArgs;
 
 pub fn run(args: &BenchArgs) -> Result<(), String> {
     if args.runs == 0 {
         return Err("--runs must be at least 1".into());
     }
-    let scn = Scenario {
-        controller: args.controller,
-        t_end: args.t_end,
-        solver: args.solver.options(),
-        ..args.preset.scenario()
-    };
-    scn.validate().map_err(|e| e.to_string())?;
+    let scn = args.base.scenario(Some(args.t_end))?;
     let once = || -> Result<(u64, f64), String> {
         let t0 = Instant::now();
         let mut sim = scn.build().map_err(|e| e.to_string())?;
@@ -34,11 +26,11 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
     let median = times[times.len() / 2];
     println!(
         "preset={} controller={} solver={} rtol={:e} atol={:e} t_end={} runs={} (building the controller, with its LQR design, is inside each run)",
-        args.preset.name(),
-        args.controller.as_str(),
-        args.solver.scheme.name(),
-        args.solver.rtol,
-        args.solver.atol,
+        args.base.preset.name(),
+        scn.controller.as_str(),
+        scn.solver.scheme.name(),
+        scn.solver.rtol,
+        scn.solver.atol,
         args.t_end,
         args.runs
     );

@@ -44,7 +44,7 @@ pub fn run(args: &PlotArgs) -> Result<(), String> {
     let title = format!(
         "dipc {} — preset {}: {} manoeuvres, LQR from {}  (inputs sampled every {} s)",
         dipc::VERSION,
-        sim_args.preset.name(),
+        sim_args.base.preset.name(),
         maneuvers,
         t_lqr
             .map(|t| format!("{t:.3} s"))

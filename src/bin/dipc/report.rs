@@ -20,7 +20,7 @@ pub fn metrics_json(args: &SimulateArgs, scn: &Scenario, done: &Finished) -> Val
     let st = done.sim.stats();
     let mut o = Map::new();
     o.insert("version".into(), json!(dipc::VERSION));
-    o.insert("preset".into(), json!(args.preset.name()));
+    o.insert("preset".into(), json!(args.base.preset.name()));
     o.insert("controller".into(), json!(supervisor.kind().as_str()));
     // Everything the run was made of, so the file alone reproduces it.
     o.insert(

@@ -8,7 +8,6 @@ use rayon::prelude::*;
 use serde_json::{json, Map, Value};
 
 use dipc::sim::json::{num, opt};
-use dipc::sim::Scenario;
 use dipc::study::robustness::{run_job, score, worst, Card, Job, JobResult, Score, HOLD};
 
 use super::args::RobustnessArgs;
@@ -24,13 +23,7 @@ pub fn run(args: &RobustnessArgs) -> Result<(), String> {
     if args.runs == 0 {
         return Err("--runs must be at least 1".into());
     }
-    let mut base = Scenario {
-        controller: args.controller,
-        perturbations: args.perturb.list(),
-        ..args.preset.scenario()
-    };
-    args.plant.apply(&mut base)?;
-    base.validate().map_err(|e| e.to_string())?;
+    let base = args.base.scenario(None)?;
     let mut card = Card::new(base, args.seed);
     card.runs = args.runs;
     card.t_end = args.t_end;
@@ -39,10 +32,7 @@ pub fn run(args: &RobustnessArgs) -> Result<(), String> {
             l.levels.clone_from(levels);
         }
     }
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(args.threads.unwrap_or(0))
-        .build()
-        .map_err(|e| e.to_string())?;
+    let pool = args.threads.pool()?;
     let jobs = card.jobs();
     // A job equal to an earlier one of its level (the lag and delay runs
     // have nothing random: all runs of a level are the same run) takes
@@ -236,8 +226,8 @@ fn card_json(
         "seed": card.seed,
         "runs": card.runs,
         "t_end": card.t_end,
-        "preset": args.preset.name(),
-        "controller": args.controller.as_str(),
+        "preset": args.base.preset.name(),
+        "controller": card.base.controller.as_str(),
         "criteria": criteria,
     })
 }

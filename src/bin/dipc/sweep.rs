@@ -34,19 +34,8 @@ pub fn run(args: &SweepArgs) -> Result<(), String> {
     if !(args.t_end.is_finite() && args.t_end > 0.0) {
         return Err(format!("--t-end must be positive, got {}", args.t_end));
     }
-    let mut base = dipc::sim::Scenario {
-        controller: args.controller,
-        t_end: args.t_end,
-        perturbations: args.perturb.list(),
-        ..args.preset.scenario()
-    };
-    args.plant.apply(&mut base)?;
-    base.validate().map_err(|e| e.to_string())?;
-    let threads = args.threads.unwrap_or(0);
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| e.to_string())?;
+    let base = args.base.scenario(Some(args.t_end))?;
+    let pool = args.threads.pool()?;
     let started = Instant::now();
     let idx: Vec<(usize, usize)> = (0..y.n)
         .flat_map(|j| (0..x.n).map(move |i| (i, j)))

@@ -50,10 +50,7 @@ pub fn run(args: &TuneArgs) -> Result<(), String> {
         args.seed
     );
     let started = Instant::now();
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(args.threads.unwrap_or(0))
-        .build()
-        .map_err(|e| e.to_string())?;
+    let pool = args.threads.pool()?;
     let tuned = if pool.current_num_threads() == 1 {
         sequential(&tune, &free)
     } else {
@@ -68,11 +65,10 @@ pub fn run(args: &TuneArgs) -> Result<(), String> {
     let gains = gains_arg(&names, &tuned.best.gains);
     // The re-run: the same flags plus the tuned gains, through simulate.
     let mut again = args.simulate.clone();
-    again.plant.gains.push(
+    again.base.plant.gains.extend(
         names
             .iter()
-            .map(|n| ((*n).to_owned(), tuned.best.gains.get(n).unwrap_or(f64::NAN)))
-            .collect(),
+            .map(|n| ((*n).to_owned(), tuned.best.gains.get(n).unwrap_or(f64::NAN))),
     );
     again.quiet = true;
     let (scn, done) = execute(&again, false)?;
