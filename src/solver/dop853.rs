@@ -273,130 +273,9 @@ impl<const N: usize> Dop853<N> {
             let (h, last) = trial_step(&self.opts, &self.stats, self.t, self.h, t_stop)?;
             let (t, y, k1) = (self.t, &self.y, &self.k1);
             let t1 = if last { t_stop } else { t + h };
-            let k2 = f(t + C2 * h, &axpy(y, h, &[(A21, k1)]));
-            let k3 = f(t + C3 * h, &axpy(y, h, &[(A31, k1), (A32, &k2)]));
-            let k4 = f(t + C4 * h, &axpy(y, h, &[(A41, k1), (A43, &k3)]));
-            let k5 = f(
-                t + C5 * h,
-                &axpy(y, h, &[(A51, k1), (A53, &k3), (A54, &k4)]),
-            );
-            let k6 = f(
-                t + C6 * h,
-                &axpy(y, h, &[(A61, k1), (A64, &k4), (A65, &k5)]),
-            );
-            let k7 = f(
-                t + C7 * h,
-                &axpy(y, h, &[(A71, k1), (A74, &k4), (A75, &k5), (A76, &k6)]),
-            );
-            let k8 = f(
-                t + C8 * h,
-                &axpy(
-                    y,
-                    h,
-                    &[(A81, k1), (A84, &k4), (A85, &k5), (A86, &k6), (A87, &k7)],
-                ),
-            );
-            let k9 = f(
-                t + C9 * h,
-                &axpy(
-                    y,
-                    h,
-                    &[
-                        (A91, k1),
-                        (A94, &k4),
-                        (A95, &k5),
-                        (A96, &k6),
-                        (A97, &k7),
-                        (A98, &k8),
-                    ],
-                ),
-            );
-            let k10 = f(
-                t + C10 * h,
-                &axpy(
-                    y,
-                    h,
-                    &[
-                        (A101, k1),
-                        (A104, &k4),
-                        (A105, &k5),
-                        (A106, &k6),
-                        (A107, &k7),
-                        (A108, &k8),
-                        (A109, &k9),
-                    ],
-                ),
-            );
-            let k11 = f(
-                t + C11 * h,
-                &axpy(
-                    y,
-                    h,
-                    &[
-                        (A111, k1),
-                        (A114, &k4),
-                        (A115, &k5),
-                        (A116, &k6),
-                        (A117, &k7),
-                        (A118, &k8),
-                        (A119, &k9),
-                        (A1110, &k10),
-                    ],
-                ),
-            );
-            let k12 = f(
-                t1,
-                &axpy(
-                    y,
-                    h,
-                    &[
-                        (A121, k1),
-                        (A124, &k4),
-                        (A125, &k5),
-                        (A126, &k6),
-                        (A127, &k7),
-                        (A128, &k8),
-                        (A129, &k9),
-                        (A1210, &k10),
-                        (A1211, &k11),
-                    ],
-                ),
-            );
+            let k = stages(f, t, t1, y, k1, h);
             self.stats.evaluations += 11;
-            // Σ bᵢkᵢ, and the 8th-order solution y + h·Σ bᵢkᵢ.
-            let bk: [f64; N] = std::array::from_fn(|i| {
-                B1 * k1[i]
-                    + B6 * k6[i]
-                    + B7 * k7[i]
-                    + B8 * k8[i]
-                    + B9 * k9[i]
-                    + B10 * k10[i]
-                    + B11 * k11[i]
-                    + B12 * k12[i]
-            });
-            let y1: [f64; N] = std::array::from_fn(|i| y[i] + h * bk[i]);
-            // Hairer's combined estimate: err5²/√(err5² + 0.01·err3²) ~ h⁸.
-            let sk = weights(&self.opts, y, &y1);
-            let (mut err5, mut err3) = (0.0, 0.0);
-            for i in 0..N {
-                let e3 = (bk[i] - BHH1 * k1[i] - BHH2 * k9[i] - BHH3 * k12[i]) / sk[i];
-                let e5 = (ER1 * k1[i]
-                    + ER6 * k6[i]
-                    + ER7 * k7[i]
-                    + ER8 * k8[i]
-                    + ER9 * k9[i]
-                    + ER10 * k10[i]
-                    + ER11 * k11[i]
-                    + ER12 * k12[i])
-                    / sk[i];
-                err3 += e3 * e3;
-                err5 += e5 * e5;
-            }
-            let mut deno = err5 + 0.01 * err3;
-            if deno <= 0.0 {
-                deno = 1.0;
-            }
-            let err = h.abs() * err5 * libm::sqrt(1.0 / (N as f64 * deno));
+            let (y1, err) = solution(&self.opts, y, h, &k);
             if !err.is_finite() {
                 // A stage left the domain (overflow, NaN): shrink and retry.
                 self.stats.rejected += 1;
@@ -417,120 +296,8 @@ impl<const N: usize> Dop853<N> {
                 }
                 // Stage 13, f at the new point: the next step's first stage.
                 let k13 = f(t1, &y1);
-                // The three extra stages of the dense output.
-                let k14 = f(
-                    t + C14 * h,
-                    &axpy(
-                        y,
-                        h,
-                        &[
-                            (A141, k1),
-                            (A147, &k7),
-                            (A148, &k8),
-                            (A149, &k9),
-                            (A1410, &k10),
-                            (A1411, &k11),
-                            (A1412, &k12),
-                            (A1413, &k13),
-                        ],
-                    ),
-                );
-                let k15 = f(
-                    t + C15 * h,
-                    &axpy(
-                        y,
-                        h,
-                        &[
-                            (A151, k1),
-                            (A156, &k6),
-                            (A157, &k7),
-                            (A158, &k8),
-                            (A1511, &k11),
-                            (A1512, &k12),
-                            (A1513, &k13),
-                            (A1514, &k14),
-                        ],
-                    ),
-                );
-                let k16 = f(
-                    t + C16 * h,
-                    &axpy(
-                        y,
-                        h,
-                        &[
-                            (A161, k1),
-                            (A166, &k6),
-                            (A167, &k7),
-                            (A168, &k8),
-                            (A169, &k9),
-                            (A1613, &k13),
-                            (A1614, &k14),
-                            (A1615, &k15),
-                        ],
-                    ),
-                );
+                let rc = dense(f, t, h, y, &y1, &k, &k13);
                 self.stats.evaluations += 4;
-                let mut rc = [[0.0; N]; 8];
-                for i in 0..N {
-                    let dy = y1[i] - y[i];
-                    let bspl = h * k1[i] - dy;
-                    rc[0][i] = y[i];
-                    rc[1][i] = dy;
-                    rc[2][i] = bspl;
-                    rc[3][i] = dy - h * k13[i] - bspl;
-                    rc[4][i] = h
-                        * (D41 * k1[i]
-                            + D46 * k6[i]
-                            + D47 * k7[i]
-                            + D48 * k8[i]
-                            + D49 * k9[i]
-                            + D410 * k10[i]
-                            + D411 * k11[i]
-                            + D412 * k12[i]
-                            + D413 * k13[i]
-                            + D414 * k14[i]
-                            + D415 * k15[i]
-                            + D416 * k16[i]);
-                    rc[5][i] = h
-                        * (D51 * k1[i]
-                            + D56 * k6[i]
-                            + D57 * k7[i]
-                            + D58 * k8[i]
-                            + D59 * k9[i]
-                            + D510 * k10[i]
-                            + D511 * k11[i]
-                            + D512 * k12[i]
-                            + D513 * k13[i]
-                            + D514 * k14[i]
-                            + D515 * k15[i]
-                            + D516 * k16[i]);
-                    rc[6][i] = h
-                        * (D61 * k1[i]
-                            + D66 * k6[i]
-                            + D67 * k7[i]
-                            + D68 * k8[i]
-                            + D69 * k9[i]
-                            + D610 * k10[i]
-                            + D611 * k11[i]
-                            + D612 * k12[i]
-                            + D613 * k13[i]
-                            + D614 * k14[i]
-                            + D615 * k15[i]
-                            + D616 * k16[i]);
-                    rc[7][i] = h
-                        * (D71 * k1[i]
-                            + D76 * k6[i]
-                            + D77 * k7[i]
-                            + D78 * k8[i]
-                            + D79 * k9[i]
-                            + D710 * k10[i]
-                            + D711 * k11[i]
-                            + D712 * k12[i]
-                            + D713 * k13[i]
-                            + D714 * k14[i]
-                            + D715 * k15[i]
-                            + D716 * k16[i]);
-                }
                 let step = Step {
                     t0: t,
                     y0: *y,
@@ -552,4 +319,290 @@ impl<const N: usize> Dop853<N> {
             self.h = h / (fac11 / SAFETY).min(1.0 / FAC1);
         }
     }
+}
+
+/// Stages 2 to 12 of a step of `h` from (t, y), whose first stage is
+/// `k1`; stage 12 sits at `t1` (the step's end). All twelve, in order.
+fn stages<const N: usize, F: FnMut(f64, &[f64; N]) -> [f64; N]>(
+    f: &mut F,
+    t: f64,
+    t1: f64,
+    y: &[f64; N],
+    k1: &[f64; N],
+    h: f64,
+) -> [[f64; N]; 12] {
+    let k2 = f(t + C2 * h, &axpy(y, h, &[(A21, k1)]));
+    let k3 = f(t + C3 * h, &axpy(y, h, &[(A31, k1), (A32, &k2)]));
+    let k4 = f(t + C4 * h, &axpy(y, h, &[(A41, k1), (A43, &k3)]));
+    let k5 = f(
+        t + C5 * h,
+        &axpy(y, h, &[(A51, k1), (A53, &k3), (A54, &k4)]),
+    );
+    let k6 = f(
+        t + C6 * h,
+        &axpy(y, h, &[(A61, k1), (A64, &k4), (A65, &k5)]),
+    );
+    let k7 = f(
+        t + C7 * h,
+        &axpy(y, h, &[(A71, k1), (A74, &k4), (A75, &k5), (A76, &k6)]),
+    );
+    let k8 = f(
+        t + C8 * h,
+        &axpy(
+            y,
+            h,
+            &[(A81, k1), (A84, &k4), (A85, &k5), (A86, &k6), (A87, &k7)],
+        ),
+    );
+    let k9 = f(
+        t + C9 * h,
+        &axpy(
+            y,
+            h,
+            &[
+                (A91, k1),
+                (A94, &k4),
+                (A95, &k5),
+                (A96, &k6),
+                (A97, &k7),
+                (A98, &k8),
+            ],
+        ),
+    );
+    let k10 = f(
+        t + C10 * h,
+        &axpy(
+            y,
+            h,
+            &[
+                (A101, k1),
+                (A104, &k4),
+                (A105, &k5),
+                (A106, &k6),
+                (A107, &k7),
+                (A108, &k8),
+                (A109, &k9),
+            ],
+        ),
+    );
+    let k11 = f(
+        t + C11 * h,
+        &axpy(
+            y,
+            h,
+            &[
+                (A111, k1),
+                (A114, &k4),
+                (A115, &k5),
+                (A116, &k6),
+                (A117, &k7),
+                (A118, &k8),
+                (A119, &k9),
+                (A1110, &k10),
+            ],
+        ),
+    );
+    let k12 = f(
+        t1,
+        &axpy(
+            y,
+            h,
+            &[
+                (A121, k1),
+                (A124, &k4),
+                (A125, &k5),
+                (A126, &k6),
+                (A127, &k7),
+                (A128, &k8),
+                (A129, &k9),
+                (A1210, &k10),
+                (A1211, &k11),
+            ],
+        ),
+    );
+    [*k1, k2, k3, k4, k5, k6, k7, k8, k9, k10, k11, k12]
+}
+
+/// The 8th-order solution y + h·Σ bᵢkᵢ and its error norm (Hairer's
+/// combined 5th/3rd-order estimate).
+fn solution<const N: usize>(
+    opts: &Options,
+    y: &[f64; N],
+    h: f64,
+    k: &[[f64; N]; 12],
+) -> ([f64; N], f64) {
+    let [k1, _, _, _, _, k6, k7, k8, k9, k10, k11, k12] = k;
+    let bk: [f64; N] = std::array::from_fn(|i| {
+        B1 * k1[i]
+            + B6 * k6[i]
+            + B7 * k7[i]
+            + B8 * k8[i]
+            + B9 * k9[i]
+            + B10 * k10[i]
+            + B11 * k11[i]
+            + B12 * k12[i]
+    });
+    let y1: [f64; N] = std::array::from_fn(|i| y[i] + h * bk[i]);
+    // Hairer's combined estimate: err5²/√(err5² + 0.01·err3²) ~ h⁸.
+    let sk = weights(opts, y, &y1);
+    let (mut err5, mut err3) = (0.0, 0.0);
+    for i in 0..N {
+        let e3 = (bk[i] - BHH1 * k1[i] - BHH2 * k9[i] - BHH3 * k12[i]) / sk[i];
+        let e5 = (ER1 * k1[i]
+            + ER6 * k6[i]
+            + ER7 * k7[i]
+            + ER8 * k8[i]
+            + ER9 * k9[i]
+            + ER10 * k10[i]
+            + ER11 * k11[i]
+            + ER12 * k12[i])
+            / sk[i];
+        err3 += e3 * e3;
+        err5 += e5 * e5;
+    }
+    let mut deno = err5 + 0.01 * err3;
+    if deno <= 0.0 {
+        deno = 1.0;
+    }
+    let err = h.abs() * err5 * libm::sqrt(1.0 / (N as f64 * deno));
+    (y1, err)
+}
+
+/// The dense output's eight coefficient rows: stages 14 to 16 evaluated
+/// here, beside the step's twelve and `k13` = f at its end.
+fn dense<const N: usize, F: FnMut(f64, &[f64; N]) -> [f64; N]>(
+    f: &mut F,
+    t: f64,
+    h: f64,
+    y: &[f64; N],
+    y1: &[f64; N],
+    k: &[[f64; N]; 12],
+    k13: &[f64; N],
+) -> [[f64; N]; 8] {
+    let [k1, _, _, _, _, k6, k7, k8, k9, k10, k11, k12] = k;
+    let k14 = f(
+        t + C14 * h,
+        &axpy(
+            y,
+            h,
+            &[
+                (A141, k1),
+                (A147, k7),
+                (A148, k8),
+                (A149, k9),
+                (A1410, k10),
+                (A1411, k11),
+                (A1412, k12),
+                (A1413, k13),
+            ],
+        ),
+    );
+    let k15 = f(
+        t + C15 * h,
+        &axpy(
+            y,
+            h,
+            &[
+                (A151, k1),
+                (A156, k6),
+                (A157, k7),
+                (A158, k8),
+                (A1511, k11),
+                (A1512, k12),
+                (A1513, k13),
+                (A1514, &k14),
+            ],
+        ),
+    );
+    let k16 = f(
+        t + C16 * h,
+        &axpy(
+            y,
+            h,
+            &[
+                (A161, k1),
+                (A166, k6),
+                (A167, k7),
+                (A168, k8),
+                (A169, k9),
+                (A1613, k13),
+                (A1614, &k14),
+                (A1615, &k15),
+            ],
+        ),
+    );
+    rows(h, y, y1, k, [k13, &k14, &k15, &k16])
+}
+
+/// Hairer's CONTD8 rows from the step's sixteen stages.
+fn rows<const N: usize>(
+    h: f64,
+    y: &[f64; N],
+    y1: &[f64; N],
+    k: &[[f64; N]; 12],
+    [k13, k14, k15, k16]: [&[f64; N]; 4],
+) -> [[f64; N]; 8] {
+    let [k1, _, _, _, _, k6, k7, k8, k9, k10, k11, k12] = k;
+    let mut rc = [[0.0; N]; 8];
+    for i in 0..N {
+        let dy = y1[i] - y[i];
+        let bspl = h * k1[i] - dy;
+        rc[0][i] = y[i];
+        rc[1][i] = dy;
+        rc[2][i] = bspl;
+        rc[3][i] = dy - h * k13[i] - bspl;
+        rc[4][i] = h
+            * (D41 * k1[i]
+                + D46 * k6[i]
+                + D47 * k7[i]
+                + D48 * k8[i]
+                + D49 * k9[i]
+                + D410 * k10[i]
+                + D411 * k11[i]
+                + D412 * k12[i]
+                + D413 * k13[i]
+                + D414 * k14[i]
+                + D415 * k15[i]
+                + D416 * k16[i]);
+        rc[5][i] = h
+            * (D51 * k1[i]
+                + D56 * k6[i]
+                + D57 * k7[i]
+                + D58 * k8[i]
+                + D59 * k9[i]
+                + D510 * k10[i]
+                + D511 * k11[i]
+                + D512 * k12[i]
+                + D513 * k13[i]
+                + D514 * k14[i]
+                + D515 * k15[i]
+                + D516 * k16[i]);
+        rc[6][i] = h
+            * (D61 * k1[i]
+                + D66 * k6[i]
+                + D67 * k7[i]
+                + D68 * k8[i]
+                + D69 * k9[i]
+                + D610 * k10[i]
+                + D611 * k11[i]
+                + D612 * k12[i]
+                + D613 * k13[i]
+                + D614 * k14[i]
+                + D615 * k15[i]
+                + D616 * k16[i]);
+        rc[7][i] = h
+            * (D71 * k1[i]
+                + D76 * k6[i]
+                + D77 * k7[i]
+                + D78 * k8[i]
+                + D79 * k9[i]
+                + D710 * k10[i]
+                + D711 * k11[i]
+                + D712 * k12[i]
+                + D713 * k13[i]
+                + D714 * k14[i]
+                + D715 * k15[i]
+                + D716 * k16[i]);
+    }
+    rc
 }
