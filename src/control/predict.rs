@@ -51,21 +51,8 @@ impl Predictor {
     /// model with the inputs in flight.
     pub fn predict(&mut self, t: f64, m: &State) -> State {
         self.mirror.apply_due(t);
-        let end = t + self.horizon;
         let mut ahead = self.mirror.clone();
-        let (mut now, mut s) = (t, *m);
-        while now < end - 1e-15 {
-            ahead.apply_due(now);
-            let seg = ahead.next_arrival().min(end);
-            let n = libm::ceil((seg - now) / STEP).max(1.0);
-            let h = (seg - now) / n;
-            for _ in 0..n as usize {
-                s = self.rk4(&ahead, now, h, &s);
-                now += h;
-            }
-            now = seg;
-        }
-        s
+        propagate(&self.params, &mut ahead, t, t + self.horizon, m)
     }
 
     /// Records the command sent at `t` (after the actuators' limits).
@@ -73,22 +60,41 @@ impl Predictor {
         self.mirror.command(t, u, Law::None);
         self.mirror.apply_due(t);
     }
+}
 
-    fn rate(&self, ahead: &Sampler, t: f64, s: &State) -> [f64; 6] {
-        let u = ahead.applied(t).0;
-        let a = Terms::new(&self.params, s).accel(u[0], u[1]);
-        [s.xd, a[0], s.th1d, a[1], s.th2d, a[2]]
+/// `s` at `t0` stepped on the model `params` to `t1` with the inputs of
+/// `actuators` (advanced to `t1`: the commands due by then take effect).
+pub fn propagate(params: &Params, actuators: &mut Sampler, t0: f64, t1: f64, s: &State) -> State {
+    let (mut now, mut s) = (t0, *s);
+    while now < t1 - 1e-15 {
+        actuators.apply_due(now);
+        let seg = actuators.next_arrival().min(t1);
+        let n = libm::ceil((seg - now) / STEP).max(1.0);
+        let h = (seg - now) / n;
+        for _ in 0..n as usize {
+            s = rk4(params, actuators, now, h, &s);
+            now += h;
+        }
+        now = seg;
     }
+    actuators.apply_due(t1);
+    s
+}
 
-    fn rk4(&self, ahead: &Sampler, t: f64, h: f64, s: &State) -> State {
-        let y = s.to_array();
-        let at = |k: &[f64; 6], c: f64| State::from_array(std::array::from_fn(|i| y[i] + c * k[i]));
-        let k1 = self.rate(ahead, t, s);
-        let k2 = self.rate(ahead, t + 0.5 * h, &at(&k1, 0.5 * h));
-        let k3 = self.rate(ahead, t + 0.5 * h, &at(&k2, 0.5 * h));
-        let k4 = self.rate(ahead, t + h, &at(&k3, h));
-        State::from_array(std::array::from_fn(|i| {
-            y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
-        }))
-    }
+fn rate(params: &Params, actuators: &Sampler, t: f64, s: &State) -> [f64; 6] {
+    let u = actuators.applied(t).0;
+    let a = Terms::new(params, s).accel(u[0], u[1]);
+    [s.xd, a[0], s.th1d, a[1], s.th2d, a[2]]
+}
+
+fn rk4(params: &Params, actuators: &Sampler, t: f64, h: f64, s: &State) -> State {
+    let y = s.to_array();
+    let at = |k: &[f64; 6], c: f64| State::from_array(std::array::from_fn(|i| y[i] + c * k[i]));
+    let k1 = rate(params, actuators, t, s);
+    let k2 = rate(params, actuators, t + 0.5 * h, &at(&k1, 0.5 * h));
+    let k3 = rate(params, actuators, t + 0.5 * h, &at(&k2, 0.5 * h));
+    let k4 = rate(params, actuators, t + h, &at(&k3, h));
+    State::from_array(std::array::from_fn(|i| {
+        y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+    }))
 }

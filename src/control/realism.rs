@@ -18,6 +18,7 @@ use std::cell::RefCell;
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+use super::estimate::Estimator;
 use super::predict::Predictor;
 use super::sampling::{Encoders, Rig, Sampler};
 use super::{Controller, ModeId, Output, MAX_GUARDS};
@@ -210,6 +211,10 @@ pub struct Realism {
     /// Rig-ready: the actuator lag (s) the predictor believes: the inputs
     /// in flight pass through it in the prediction (it is not inverted).
     pub predict_lag: Option<f64>,
+    /// Rig-ready: a model-based observer runs the controller on its
+    /// estimate instead of the measurement; this is the process noise σ
+    /// (on the accelerations, m/s² and rad/s²) its steady-state gain assumes.
+    pub estimator: Option<f64>,
     /// Seed of the input noise (the measurement noise has its own).
     pub seed: u64,
 }
@@ -235,6 +240,7 @@ impl Default for Realism {
             friction_ff: None,
             predict_delay: None,
             predict_lag: None,
+            estimator: None,
             seed: 1,
         }
     }
@@ -273,7 +279,7 @@ macro_rules! optional {
 /// Every realism knob. `default` is the value a knob takes when switched
 /// on; `get` is NaN while it is off.
 #[rustfmt::skip]
-pub const FIELDS: [Field<Realism>; 17] = [
+pub const FIELDS: [Field<Realism>; 18] = [
     optional!("u1_max", "u1 limit", "N", (0.5, 500.0), Log, 40.0, "saturate the cart force at ±this", u1_max),
     optional!("u2_max", "u2 limit", "N·m", (0.1, 200.0), Log, 15.0, "saturate the joint torque at ±this", u2_max),
     optional!("rail_half", "rail half-length", "m", (0.001, 5.0), Log, 0.3, "the run stops when the cart reaches an end", rail_half),
@@ -295,6 +301,7 @@ pub const FIELDS: [Field<Realism>; 17] = [
     optional!("integral", "cart integral", "1/(m·s)²", (1e-2, 1e7), Log, 1e5, "rig-ready: integral action on the cart position in the discrete LQR (this weight on ∫x dt)", integral),
     optional!("predict_delay", "predicted delay", "s", (1e-5, 0.05), Log, 1e-3, "rig-ready: the state is predicted this far ahead (the delay the controller believes) with the inputs in flight", predict_delay),
     optional!("predict_lag", "predicted lag", "s", (1e-5, 0.05), Log, 1e-3, "rig-ready: the actuator lag the predictor believes (shapes the inputs in flight in the prediction)", predict_lag),
+    optional!("estimator", "state observer", "m/s², rad/s²", (1e-2, 1e5), Log, 30.0, "rig-ready: the controller runs on a model-based estimate corrected by the encoders (steady-state Kalman gain for this process noise σ)", estimator),
     optional!("friction_ff", "friction feed-forward", "", (0.05, 1.0), Linear, 0.6, "rig-ready: this fraction of the believed cart friction (believe c0, b0) fed forward while LQR balances", friction_ff),
 ];
 
@@ -332,7 +339,8 @@ impl RealismError {
 }
 
 /// Rows that only act on a sampled controller.
-const SAMPLED_ONLY: [&str; 10] = [
+const SAMPLED_ONLY: [&str; 11] = [
+    "estimator",
     "predict_delay",
     "predict_lag",
     "delay",
@@ -366,7 +374,7 @@ impl Realism {
     }
 
     /// Every optional knob but the noise, by its row's name.
-    fn knobs(&self) -> [(&'static str, Option<f64>); 16] {
+    fn knobs(&self) -> [(&'static str, Option<f64>); 17] {
         [
             ("u1_max", self.u1_max),
             ("u2_max", self.u2_max),
@@ -384,6 +392,7 @@ impl Realism {
             ("friction_ff", self.friction_ff),
             ("predict_delay", self.predict_delay),
             ("predict_lag", self.predict_lag),
+            ("estimator", self.estimator),
         ]
     }
 
@@ -406,6 +415,7 @@ impl Realism {
             "friction_ff" => &mut self.friction_ff,
             "predict_delay" => &mut self.predict_delay,
             "predict_lag" => &mut self.predict_lag,
+            "estimator" => &mut self.estimator,
             "noise" => {
                 self.noise = None;
                 return true;
@@ -489,6 +499,8 @@ pub struct Realistic<C> {
     /// The controller's prediction of the state at the instant its
     /// command acts (`predict_delay`, `predict_lag`).
     predictor: Option<Predictor>,
+    /// The controller's observer (`estimator`).
+    estimator: Option<Estimator>,
     failure: Option<String>,
 }
 
@@ -520,9 +532,39 @@ impl<C: Controller> Realistic<C> {
                 }
                 _ => None,
             },
+            estimator: match (realism.rig(), inner.model(), realism.estimator) {
+                (Some(rig), Some(params), Some(sigma)) => {
+                    let res = rig.encoders.map_or([0.0; 3], |e| {
+                        let angle = if e.counts > 0.0 {
+                            std::f64::consts::TAU / e.counts
+                        } else {
+                            0.0
+                        };
+                        [e.cart, angle, angle]
+                    });
+                    Some(
+                        Estimator::new(
+                            params,
+                            rig.period,
+                            res,
+                            realism.predict_delay.unwrap_or(0.0),
+                            realism.predict_lag.unwrap_or(0.0),
+                            sigma,
+                        )
+                        .ok_or(RealismError::Design(super::LqrError::NoConvergence))?,
+                    )
+                }
+                _ => None,
+            },
             inner,
             failure: None,
         })
+    }
+
+    /// The observer's last estimate and its time, with `estimator` on:
+    /// compare with the true state to see what the filter does.
+    pub fn estimate(&self) -> Option<(f64, State)> {
+        self.estimator.as_ref().and_then(Estimator::estimate)
     }
 
     /// What is made realistic.
@@ -570,6 +612,9 @@ impl<C: Controller> Realistic<C> {
         let mut m = sampler.measure(&seen);
         // With a predictor the law runs on the state, and at the time, its
         // command will act.
+        if let Some(e) = &mut self.estimator {
+            m = e.update(t, [m.x, m.th1, m.th2]);
+        }
         let mut at = t;
         if let Some(p) = &mut self.predictor {
             m = p.predict(t, &m);
@@ -577,10 +622,13 @@ impl<C: Controller> Realistic<C> {
         }
         self.inner.update(at, &m);
         let law = self.inner.output(at, &m);
+        let lim = [self.realism.u1_max, self.realism.u2_max];
+        let sent = std::array::from_fn(|i| lim[i].map_or(law.u[i], |l| law.u[i].clamp(-l, l)));
         if let Some(p) = &mut self.predictor {
-            let lim = [self.realism.u1_max, self.realism.u2_max];
-            let sent = std::array::from_fn(|i| lim[i].map_or(law.u[i], |l| law.u[i].clamp(-l, l)));
             p.sent(t, sent);
+        }
+        if let Some(e) = &mut self.estimator {
+            e.sent(t, sent);
         }
         let out = self.command(t, law);
         let sampler = self.sampler.as_mut().expect("sampled");

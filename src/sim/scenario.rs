@@ -54,11 +54,20 @@ pub enum Preset {
     PaperPrintedE2t,
     /// Both links hanging at rest: the full algorithm from the bottom.
     Hanging,
+    /// The bench of issue 25 (1 kHz, 4096-count joint encoders, a
+    /// 2.3e-5 m cart encoder, 1 ms delay, 1 N + 2 N·s/m cart friction,
+    /// 100 N / 20 N·m) with the rig-ready controller on (docs/rig.md).
+    Rig,
 }
 
 impl Preset {
     /// Every preset, in menu order.
-    pub const ALL: [Preset; 3] = [Preset::Paper, Preset::PaperPrintedE2t, Preset::Hanging];
+    pub const ALL: [Preset; 4] = [
+        Preset::Paper,
+        Preset::PaperPrintedE2t,
+        Preset::Hanging,
+        Preset::Rig,
+    ];
 
     /// The CLI's `--preset` value.
     pub fn name(self) -> &'static str {
@@ -66,6 +75,7 @@ impl Preset {
             Preset::Paper => "paper",
             Preset::PaperPrintedE2t => "paper-printed-e2t",
             Preset::Hanging => "hanging",
+            Preset::Rig => "rig",
         }
     }
 
@@ -75,6 +85,7 @@ impl Preset {
             Preset::Paper => "Paper (Section VI)",
             Preset::PaperPrintedE2t => "Paper, printed E2T",
             Preset::Hanging => "Hanging at rest",
+            Preset::Rig => "Bench rig, rig-ready controller",
         }
     }
 
@@ -84,6 +95,7 @@ impl Preset {
             Preset::Paper => "Section VI: the paper's parameters, gains and eq. (34) start",
             Preset::PaperPrintedE2t => "as `paper`, aiming at the printed E2T = 0.615087 J",
             Preset::Hanging => "the paper's pendulum with both links hanging at rest: runs step 2",
+            Preset::Rig => "1 kHz, 4096-count encoders, 1 ms delay, cart friction, 100 N / 20 N·m, with the rig-ready controller (docs/rig.md)",
         }
     }
 
@@ -99,9 +111,12 @@ impl Preset {
             gains.e2_target = EnergyTarget::Printed;
         }
         let initial = match self {
-            Preset::Paper | Preset::PaperPrintedE2t => State::paper_initial(),
+            Preset::Paper | Preset::PaperPrintedE2t | Preset::Rig => State::paper_initial(),
             Preset::Hanging => State::hanging(),
         };
+        if self == Preset::Rig {
+            return rig_scenario(gains, initial);
+        }
         Scenario {
             controller: ControllerKind::SWING_UP,
             params: Params::paper(),
@@ -114,6 +129,51 @@ impl Preset {
             peak_dt: 0.01,
             perturbations: Vec::new(),
         }
+    }
+}
+
+/// The `rig` preset: the bench of issue 25 and the rig-ready controller
+/// (docs/rig.md, where each value is explained and measured).
+fn rig_scenario(mut gains: Gains, initial: State) -> Scenario {
+    let mut params = Params::paper();
+    (params.c0, params.b0) = (1.0, 2.0);
+    // A quantised rest test and a brake the observer's noise does not
+    // excite (docs/rig.md §5).
+    gains.rest_speed = 0.05;
+    gains.k3 = 300.0;
+    let mut realism = Realism {
+        control_rate: Some(1000.0),
+        enc_counts: Some(4096.0),
+        enc_cart: Some(2.3e-5),
+        delay: Some(1e-3),
+        u1_max: Some(100.0),
+        u2_max: Some(20.0),
+        dlqr: Some(1.0),
+        integral: Some(1e5),
+        friction_ff: Some(0.6),
+        predict_delay: Some(1e-3),
+        estimator: Some(0.03),
+        ..Realism::default()
+    };
+    // The bench identification: the friction as it is.
+    for (f, b) in crate::model::PARAM_FIELDS.iter().zip(realism.believe.iter_mut()) {
+        match f.name {
+            "c0" => *b = crate::control::Belief::Value(1.0),
+            "b0" => *b = crate::control::Belief::Value(2.0),
+            _ => {}
+        }
+    }
+    Scenario {
+        controller: ControllerKind::SWING_UP,
+        params,
+        gains,
+        realism,
+        initial,
+        inputs: [0.0; 2],
+        t_end: PAPER_T_END,
+        solver: Options::default(),
+        peak_dt: 0.01,
+        perturbations: Vec::new(),
     }
 }
 

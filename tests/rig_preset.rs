@@ -1,0 +1,49 @@
+//! The `rig` preset (issue 25 item 5, docs/rig.md §5): the bench's realism
+//! as the issue gives it, the rig-ready controller on, and what it does
+//! from the paper's start over 20 s.
+
+use dipc::sim::run::{run, Rows};
+use dipc::sim::{Metrics, Preset};
+
+#[test]
+fn the_rig_preset_is_the_bench_with_the_rig_ready_controller() {
+    let s = Preset::parse("rig").expect("listed");
+    let scn = s.scenario();
+    let r = &scn.realism;
+    assert_eq!(
+        (r.control_rate, r.enc_counts, r.enc_cart, r.delay, r.u1_max, r.u2_max),
+        (Some(1000.0), Some(4096.0), Some(2.3e-5), Some(1e-3), Some(100.0), Some(20.0))
+    );
+    assert_eq!((scn.params.c0, scn.params.b0), (1.0, 2.0));
+    assert!(r.dlqr.is_some() && r.integral.is_some() && r.friction_ff.is_some());
+    assert!(r.predict_delay == r.delay && r.estimator.is_some());
+}
+
+#[test]
+fn the_rig_preset_swings_up_once_and_balances_within_counts() {
+    let mut scn = Preset::Rig.scenario();
+    scn.t_end = 20.0;
+    let mut sim = scn.build().unwrap();
+    let mut m = Metrics::new(scn.peak_dt);
+    let mut last = Vec::new();
+    run(&mut sim, scn.t_end, &mut m, Rows::Grid(1e-3), |s| {
+        if s.t >= 15.0 {
+            last.push(s.state.upright_error());
+        }
+    })
+    .unwrap();
+    assert_eq!(m.catches.len(), 1, "caught once: {:?}", m.catches);
+    let worst = |i: usize| last.iter().map(|e| e[i].abs()).fold(0.0, f64::max);
+    eprintln!(
+        "last 5 s: |x| {:e} m, |θ1| {:e}, |θ2| {:e} rad, |θ̇1| {:e}, |θ̇2| {:e} rad/s",
+        worst(0),
+        worst(2),
+        worst(4),
+        worst(3),
+        worst(5)
+    );
+    // The cart home within 0.1 mm, the links within 5 counts of the top.
+    assert!(worst(0) < 1e-4, "{}", worst(0));
+    let count = std::f64::consts::TAU / 4096.0;
+    assert!(worst(2) < 5.0 * count && worst(4) < 5.0 * count);
+}
