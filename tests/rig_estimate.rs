@@ -88,7 +88,10 @@ fn run(realism: Realism) -> (Option<[f64; 6]>, f64) {
 fn the_observer_converges_and_balances_on_counts() {
     // Differenced counts: the encoders' own velocity estimate, no observer.
     let (none, plain) = run(encoders(None));
-    assert!(none.is_none() && plain < 0.01, "the LQR balances on counts too: {plain}");
+    assert!(
+        none.is_none() && plain < 0.01,
+        "the LQR balances on counts too: {plain}"
+    );
     let (err, with) = run(encoders(Some(0.1)));
     let err = err.expect("an estimate");
     eprintln!("σ 0.1: worst angle {with}, estimate error {err:?}");
@@ -98,7 +101,12 @@ fn the_observer_converges_and_balances_on_counts() {
     // (2.3e-2 m/s): measured 7.4e-3 m/s, 0.050 and 0.039 rad/s.
     let bound = [2.3e-5, 1.0e-2, 1.53e-3, 0.153, 1.53e-3, 0.153];
     for i in 0..6 {
-        assert!(err[i] < bound[i], "component {i}: {} ≥ {}", err[i], bound[i]);
+        assert!(
+            err[i] < bound[i],
+            "component {i}: {} ≥ {}",
+            err[i],
+            bound[i]
+        );
     }
     assert!(with < 0.01, "balanced on the estimate: {with}");
     // A gain for much more process noise trusts the counts: its velocities
@@ -106,5 +114,8 @@ fn the_observer_converges_and_balances_on_counts() {
     let (rough, _) = run(encoders(Some(30.0)));
     let rough = rough.expect("an estimate");
     eprintln!("σ 30: estimate error {rough:?}");
-    assert!(rough[3] > 5.0 * err[3] && rough[5] > 5.0 * err[5], "{rough:?}");
+    assert!(
+        rough[3] > 5.0 * err[3] && rough[5] > 5.0 * err[5],
+        "{rough:?}"
+    );
 }

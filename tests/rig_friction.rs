@@ -56,8 +56,15 @@ fn compensated() -> Realism {
 #[test]
 fn believed_friction_is_compensated_and_the_cart_settles_at_the_origin() {
     let (m, x) = outcome(&scenario(Some((1.0, 2.0)), compensated()));
-    eprintln!("believed = true: stable since {:?}, x(20 s) = {x:e}", m.stable_since);
-    assert!(m.stable_since.is_some_and(|t| t < 5.0), "{:?}", m.stable_since);
+    eprintln!(
+        "believed = true: stable since {:?}, x(20 s) = {x:e}",
+        m.stable_since
+    );
+    assert!(
+        m.stable_since.is_some_and(|t| t < 5.0),
+        "{:?}",
+        m.stable_since
+    );
     assert!(x.abs() < 1e-6, "x = {x}");
 }
 
@@ -65,13 +72,23 @@ fn believed_friction_is_compensated_and_the_cart_settles_at_the_origin() {
 fn friction_believed_fifty_percent_off_still_settles() {
     for (c0, b0) in [(0.5, 1.0), (1.5, 3.0)] {
         let (m, x) = outcome(&scenario(Some((c0, b0)), compensated()));
-        eprintln!("believed c0 = {c0}, b0 = {b0}: stable since {:?}, x(20 s) = {x:e}", m.stable_since);
-        assert!(m.stable_since.is_some_and(|t| t < 5.0), "c0 = {c0}: {:?}", m.stable_since);
+        eprintln!(
+            "believed c0 = {c0}, b0 = {b0}: stable since {:?}, x(20 s) = {x:e}",
+            m.stable_since
+        );
+        assert!(
+            m.stable_since.is_some_and(|t| t < 5.0),
+            "c0 = {c0}: {:?}",
+            m.stable_since
+        );
         assert!(x.abs() < 1e-4, "c0 = {c0}: x = {x}");
     }
     // Unknown friction (believed 0): the integral alone.
     let (m, x) = outcome(&scenario(None, compensated()));
-    eprintln!("unknown friction: stable since {:?}, x(20 s) = {x:e}", m.stable_since);
+    eprintln!(
+        "unknown friction: stable since {:?}, x(20 s) = {x:e}",
+        m.stable_since
+    );
     assert!(m.stable_since.is_some() && x.abs() < 1e-4, "x = {x}");
 }
 
@@ -79,7 +96,11 @@ fn friction_believed_fifty_percent_off_still_settles() {
 fn without_compensation_the_cart_does_not_settle() {
     // The paper's controller, friction unknown: caught, never settled.
     let (m, x) = outcome(&scenario(None, Realism::default()));
-    assert!(m.t_lqr.is_some() && m.stable_since.is_none(), "{:?}", m.stable_since);
+    assert!(
+        m.t_lqr.is_some() && m.stable_since.is_none(),
+        "{:?}",
+        m.stable_since
+    );
     assert!(x.abs() > 1e-2, "x = {x}");
     // Feed-forward without the integral, friction believed half of what it is.
     let ff = Realism {
@@ -95,10 +116,20 @@ fn without_compensation_the_cart_does_not_settle() {
 fn the_friction_rows_leave_a_frictionless_run_to_the_discrete_lqr() {
     // With no friction believed, feed-forward adds nothing: the run equals
     // the one with the discrete LQR alone, bit for bit.
-    let mut a = scenario(None, Realism { dlqr: Some(1.0), ..Realism::default() });
+    let mut a = scenario(
+        None,
+        Realism {
+            dlqr: Some(1.0),
+            ..Realism::default()
+        },
+    );
     let mut b = scenario(
         None,
-        Realism { dlqr: Some(1.0), friction_ff: Some(0.6), ..Realism::default() },
+        Realism {
+            dlqr: Some(1.0),
+            friction_ff: Some(0.6),
+            ..Realism::default()
+        },
     );
     for s in [&mut a, &mut b] {
         s.params = Params::paper();

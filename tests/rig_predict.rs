@@ -39,7 +39,13 @@ fn upright() -> State {
 fn trajectory(realism: Realism) -> Vec<[f64; 6]> {
     let p = Params::paper();
     let c = Excited(Lqr::design(&p, &LqrWeights::default()).unwrap());
-    let mut sim = Simulation::new(p, Realistic::new(c, realism).unwrap(), upright(), Options::default()).unwrap();
+    let mut sim = Simulation::new(
+        p,
+        Realistic::new(c, realism).unwrap(),
+        upright(),
+        Options::default(),
+    )
+    .unwrap();
     let mut out = Vec::new();
     for k in 1..=300 {
         let t = k as f64 * 0.01;

@@ -11,8 +11,22 @@ fn the_rig_preset_is_the_bench_with_the_rig_ready_controller() {
     let scn = s.scenario();
     let r = &scn.realism;
     assert_eq!(
-        (r.control_rate, r.enc_counts, r.enc_cart, r.delay, r.u1_max, r.u2_max),
-        (Some(1000.0), Some(4096.0), Some(2.3e-5), Some(1e-3), Some(100.0), Some(20.0))
+        (
+            r.control_rate,
+            r.enc_counts,
+            r.enc_cart,
+            r.delay,
+            r.u1_max,
+            r.u2_max
+        ),
+        (
+            Some(1000.0),
+            Some(4096.0),
+            Some(2.3e-5),
+            Some(1e-3),
+            Some(100.0),
+            Some(20.0)
+        )
     );
     assert_eq!((scn.params.c0, scn.params.b0), (1.0, 2.0));
     assert!(r.dlqr.is_some() && r.integral.is_some() && r.friction_ff.is_some());

@@ -156,7 +156,10 @@ fn rig_scenario(mut gains: Gains, initial: State) -> Scenario {
         ..Realism::default()
     };
     // The bench identification: the friction as it is.
-    for (f, b) in crate::model::PARAM_FIELDS.iter().zip(realism.believe.iter_mut()) {
+    for (f, b) in crate::model::PARAM_FIELDS
+        .iter()
+        .zip(realism.believe.iter_mut())
+    {
         match f.name {
             "c0" => *b = crate::control::Belief::Value(1.0),
             "b0" => *b = crate::control::Belief::Value(2.0),
