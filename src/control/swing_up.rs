@@ -329,6 +329,12 @@ impl SwingUp {
         self.e2t
     }
 
+    /// The integrated cart position z = ∫x dt (m·s) of the running catch's
+    /// integral action (0 without it).
+    pub fn cart_integral(&self) -> f64 {
+        self.z
+    }
+
     /// The designed regulator (not the rail-shaped one a catch may switch to).
     pub fn lqr(&self) -> &Lqr {
         &self.lqr
