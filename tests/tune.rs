@@ -3,7 +3,8 @@
 //! budget, and is deterministic.
 
 use dipc::sim::{Preset, Scenario};
-use dipc::study::tune::{gains_arg, Limits, Objective, Tune, TuneError};
+use dipc::study::robustness::{run_job, score, Card};
+use dipc::study::tune::{gains_arg, Limits, Objective, Tune, TuneError, CARD_SEED};
 
 fn base() -> Scenario {
     Scenario {
@@ -89,4 +90,38 @@ fn a_search_sliced_into_frames_makes_the_same_runs() {
     let sliced = s.finish();
     assert_eq!(sliced.best.gains, whole.best.gains);
     assert_eq!(sliced.evaluations, whole.evaluations);
+}
+
+#[test]
+fn the_robustness_objective_scores_the_trial_gains_on_the_default_card() {
+    let t = Tune {
+        base: Preset::Paper.scenario(),
+        limits: Limits::default(),
+        objective: Objective::Robustness,
+        ..tune(1)
+    };
+    // k3 = 300 scores 0.711 on the default card, the paper's gains 0.722:
+    // an objective that scored the base's gains would be caught.
+    let mut g = t.base.gains;
+    g.set("k3", 300.0).unwrap();
+    let trial = t.trial(g);
+    let card = Card::new(
+        Scenario {
+            gains: g,
+            ..t.base.clone()
+        },
+        CARD_SEED,
+    );
+    let results: Vec<_> = card
+        .jobs()
+        .into_iter()
+        .map(|j| {
+            let r = run_job(&j);
+            (j, r)
+        })
+        .collect();
+    let (_, total) = score(&card, &results);
+    assert!(trial.feasible, "the nominal run with k3 = 300 stabilises");
+    assert_eq!(trial.cost, 1.0 - total);
+    assert_eq!(Objective::Robustness.name(), "robustness");
 }

@@ -534,6 +534,36 @@ pub fn score(card: &Card, results: &[(Job, JobResult)]) -> (Vec<Score>, f64) {
     (scores, total)
 }
 
+/// For each job, the index of an earlier job of the same criterion and
+/// level with the same scenario, if any: the lag and delay runs have
+/// nothing random, so all runs of a level are one run, run once.
+pub fn twins(jobs: &[Job]) -> Vec<Option<usize>> {
+    (0..jobs.len())
+        .map(|i| {
+            (0..i).find(|&k| {
+                let (a, b) = (&jobs[k], &jobs[i]);
+                a.criterion == b.criterion && a.level == b.level && a.scenario == b.scenario
+            })
+        })
+        .collect()
+}
+
+/// Runs every job of `card` here, one after another (twins once), and
+/// scores them: what `dipc robustness` prints, on one thread.
+pub fn run_card(card: &Card) -> (Vec<Score>, f64) {
+    let jobs = card.jobs();
+    let twin = twins(&jobs);
+    let mut results: Vec<(Job, JobResult)> = Vec::with_capacity(jobs.len());
+    for (i, job) in jobs.into_iter().enumerate() {
+        let r = match twin[i] {
+            Some(k) => results[k].1.clone(),
+            None => run_job(&job),
+        };
+        results.push((job, r));
+    }
+    score(card, &results)
+}
+
 /// The job to show a user: the first failing run at the lowest failing
 /// level of the worst criterion (lowest score, the first of
 /// [`Criterion::ALL`] on a tie; None if all pass).

@@ -14,6 +14,7 @@ use std::cell::RefCell;
 use std::collections::HashMap;
 
 use super::rng::Uniform;
+use super::robustness::{run_card, Card};
 use argmin::core::{CostFunction, Error, Executor, TerminationReason, TerminationStatus};
 use argmin::solver::neldermead::NelderMead;
 
@@ -35,37 +36,50 @@ pub enum Objective {
     Energy,
     /// The true peak |u1| (N).
     PeakU1,
+    /// One minus the robustness scorecard's total ([`super::robustness`],
+    /// the default card, seed [`CARD_SEED`]): 90 runs an evaluation.
+    Robustness,
 }
 
 impl Objective {
     /// Every objective, by its CLI name.
-    pub const ALL: [Objective; 4] = [
+    pub const ALL: [Objective; 5] = [
         Objective::TLqr,
         Objective::TStab,
         Objective::Energy,
         Objective::PeakU1,
+        Objective::Robustness,
     ];
 
-    /// Its row of the metric table.
-    pub fn metric(self) -> &'static MetricRow {
-        named(match self {
+    /// Its row of the metric table (none for the scorecard, a study of
+    /// its own).
+    pub fn metric(self) -> Option<&'static MetricRow> {
+        Some(named(match self {
             Objective::TLqr => "t_lqr",
             Objective::TStab => "t_stab",
             Objective::Energy => "energy",
             Objective::PeakU1 => "max_abs_u1",
-        })
+            Objective::Robustness => return None,
+        }))
     }
 
     /// The CLI's `--objective` value: the metric's key.
     pub fn name(self) -> &'static str {
-        self.metric().key
+        self.metric().map_or("robustness", |m| m.key)
     }
 
     /// What it measures, for `--help`.
     pub fn help(self) -> String {
-        self.metric().titled()
+        self.metric().map_or_else(
+            || "1 − the robustness scorecard's score (90 runs an evaluation)".to_owned(),
+            MetricRow::titled,
+        )
     }
 }
+
+/// The scorecard's seed when it is the objective: `dipc robustness`'s
+/// default, so its score of the gains found is the one the search saw.
+pub const CARD_SEED: u64 = 1;
 
 /// Runs a search is allowed by default (the CLI's `--budget`, the Tune
 /// window's).
@@ -223,8 +237,11 @@ impl Tune {
             + over(m.max_abs_u2, self.limits.u2)
             + over(m.max_abs_x, self.limits.x);
         let stable = ok && m.stabilised();
-        // A time never reached costs the horizon.
-        let value = (self.objective.metric().get)(&out).unwrap_or(scn.t_end);
+        let value = match self.objective.metric() {
+            // A time never reached costs the horizon.
+            Some(row) => (row.get)(&out).unwrap_or(scn.t_end),
+            None => 1.0 - run_card(&Card::new(scn.clone(), CARD_SEED)).1,
+        };
         Trial {
             gains,
             cost: value + OVERSHOOT * overshoot + if stable { 0.0 } else { UNSTABLE },

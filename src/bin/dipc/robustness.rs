@@ -8,7 +8,7 @@ use rayon::prelude::*;
 use serde_json::{json, Map, Value};
 
 use dipc::sim::json::{num, opt};
-use dipc::study::robustness::{run_job, score, worst, Card, Job, JobResult, Score, HOLD};
+use dipc::study::robustness::{run_job, score, twins, worst, Card, Job, JobResult, Score, HOLD};
 
 use super::args::RobustnessArgs;
 use super::simulate::write_file;
@@ -34,17 +34,9 @@ pub fn run(args: &RobustnessArgs) -> Result<(), String> {
     }
     let pool = args.threads.pool()?;
     let jobs = card.jobs();
-    // A job equal to an earlier one of its level (the lag and delay runs
-    // have nothing random: all runs of a level are the same run) takes
+    // A twin (an earlier job of its level with the same scenario) takes
     // that one's result instead of running again: same bits, less time.
-    let twin: Vec<Option<usize>> = (0..jobs.len())
-        .map(|i| {
-            (0..i).find(|&k| {
-                let (a, b) = (&jobs[k], &jobs[i]);
-                a.criterion == b.criterion && a.level == b.level && a.scenario == b.scenario
-            })
-        })
-        .collect();
+    let twin = twins(&jobs);
     let started = Instant::now();
     let ran: Vec<Option<(JobResult, f64)>> = pool.install(|| {
         jobs.par_iter()

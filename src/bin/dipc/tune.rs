@@ -6,7 +6,7 @@
 use std::time::Instant;
 
 use dipc::control::Gains;
-use dipc::study::tune::{self, gains_arg, Limits, Trial, Tune, Tuned, STARTS};
+use dipc::study::tune::{self, gains_arg, Limits, Objective, Trial, Tune, Tuned, STARTS};
 use rayon::prelude::*;
 
 use super::args::TuneArgs;
@@ -90,6 +90,12 @@ pub fn run(args: &TuneArgs) -> Result<(), String> {
             "NOT within the limits: no run in the budget was; try a larger --budget or another --seed"
         }
     );
+    if args.objective == Objective::Robustness && tuned.best.feasible {
+        println!(
+            "the scorecard's score of the gains found: {:.3} (dipc robustness --gain {gains})",
+            1.0 - tuned.best.cost
+        );
+    }
     println!(
         "evaluations={} t_lqr={} max_abs_u1={} max_abs_u2={} max_abs_x={} gains={gains}",
         tuned.evaluations,
