@@ -30,7 +30,8 @@ pub fn opt(v: Option<f64>) -> Value {
 }
 
 /// The metrics' keys: `t_lqr`, `catches`, `max_E2`, the peaks (true and
-/// sampled), the cart's travel, and whether and since when it stabilised.
+/// sampled), the cart's travel, and whether and since when it stabilised
+/// (with the tolerance and settling time that word means).
 pub fn metrics(m: &Metrics) -> Map<String, Value> {
     let mut o = Map::new();
     let mut put = |k: &str, v: Value| {
@@ -48,6 +49,9 @@ pub fn metrics(m: &Metrics) -> Map<String, Value> {
     put("max_abs_x_swingup", num(m.max_abs_x_swingup));
     put("stabilised", json!(m.stabilised()));
     put("stable_since", opt(m.stable_since));
+    // What "stabilised" means, beside it (docs/cli.md).
+    put("stable_tol", num(super::metrics::STABLE_TOL));
+    put("settled_for", num(super::metrics::SETTLED_FOR));
     o
 }
 
