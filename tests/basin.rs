@@ -25,7 +25,6 @@ fn run_with(e2_start: f64, e2_target: f64, max_e2: Option<f64>) -> BasinRun {
             n_maneuvers: 0,
             t_energy: None,
             e2_target,
-            work: 0.0,
             end: None,
             error: None,
         },

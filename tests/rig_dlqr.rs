@@ -34,7 +34,8 @@ fn at_a_slow_rate_only_the_discrete_design_stabilises_the_sampled_plant() {
     let continuous = Lqr::design(&p, &w).unwrap();
     // 50 Hz: the slowest the control_rate row offers (at 60 Hz both are
     // stable, ρ = 0.984 and 0.982).
-    for rate in [50.0] {
+    {
+        let rate = 50.0;
         let t = 1.0 / rate;
         let discrete = Lqr::design_sampled(&p, &w, t, None).unwrap();
         let rho_c = spectral_radius(&sampled_loop(&p, &continuous.k, t));

@@ -11,7 +11,7 @@ use dipc::sim::Perturbation;
 /// Keys written since the links were saved, each at the value that keeps
 /// the old meaning: friction none, the rig's knobs off, the input noise's
 /// seed at its default.
-const ADDED: [&str; 13] = [
+const ADDED: [&str; 19] = [
     "b0=0",
     "c0=0",
     "b1=0",
@@ -24,6 +24,12 @@ const ADDED: [&str; 13] = [
     "enc_counts=off",
     "enc_cart=off",
     "enc_filter=off",
+    "dlqr=off",
+    "integral=off",
+    "friction_ff=off",
+    "predict_delay=off",
+    "predict_lag=off",
+    "estimator=off",
     "seed=1",
 ];
 

@@ -6,8 +6,9 @@
 
 use serde_json::{json, Map, Value};
 
+use super::metric_table::METRICS;
 use super::perturb::KINDS;
-use super::{Metrics, Perturbation, Scenario};
+use super::{Outcome, Perturbation, Scenario};
 use crate::control::{
     Belief, ControllerKind, EnergyTarget, NoiseSpec, Realism, GAIN_FIELDS, REALISM_FIELDS,
 };
@@ -29,30 +30,32 @@ pub fn opt(v: Option<f64>) -> Value {
     v.map_or(Value::Null, num)
 }
 
-/// The metrics' keys: `t_lqr`, `catches`, `max_E2`, the peaks (true and
-/// sampled), the cart's travel, and whether and since when it stabilised
-/// (with the tolerance and settling time that word means).
-pub fn metrics(m: &Metrics) -> Map<String, Value> {
-    let mut o = Map::new();
-    let mut put = |k: &str, v: Value| {
-        o.insert(k.to_owned(), v);
-    };
-    put("t_lqr", opt(m.t_lqr));
-    put("catches", m.catches.iter().map(|&t| num(t)).collect());
-    put("max_E2", num(m.max_e2));
-    put("max_abs_u1", num(m.max_abs_u1));
-    put("max_abs_u2", num(m.max_abs_u2));
-    put("max_abs_u1_sampled_10ms", num(m.max_abs_u1_sampled));
-    put("max_abs_u2_sampled_10ms", num(m.max_abs_u2_sampled));
-    put("peak_sample_dt", num(m.sample_dt));
-    put("max_abs_x", num(m.max_abs_x));
-    put("max_abs_x_swingup", num(m.max_abs_x_swingup));
-    put("stabilised", json!(m.stabilised()));
-    put("stable_since", opt(m.stable_since));
+/// The metrics' keys: every row of the metric table
+/// ([`super::metric_table::METRICS`], by its JSON key; null where the run
+/// never got there), the LQR catches' times, the peak grid's spacing, and
+/// whether the run stabilised with the tolerance and settling time that
+/// word means.
+pub fn metrics(o: &Outcome) -> Map<String, Value> {
+    let mut out = Map::new();
+    for row in &METRICS {
+        let v = match (row.get)(o) {
+            Some(v) if row.count => json!(v as u64),
+            v => opt(v),
+        };
+        out.insert(row.json_key.to_owned(), v);
+    }
+    if let Some(m) = &o.metrics {
+        out.insert(
+            "catches".into(),
+            m.catches.iter().map(|&t| num(t)).collect(),
+        );
+        out.insert("peak_sample_dt".into(), num(m.sample_dt));
+        out.insert("stabilised".into(), json!(m.stabilised()));
+    }
     // What "stabilised" means, beside it (docs/cli.md).
-    put("stable_tol", num(super::metrics::STABLE_TOL));
-    put("settled_for", num(super::metrics::SETTLED_FOR));
-    o
+    out.insert("stable_tol".into(), num(super::metrics::STABLE_TOL));
+    out.insert("settled_for".into(), num(super::metrics::SETTLED_FOR));
+    out
 }
 
 /// The scenario's keys: `method`, `params` and `gains` (objects keyed by
@@ -677,8 +680,19 @@ mod tests {
         assert_eq!(o["gains"].as_object().unwrap().len(), GAIN_FIELDS.len());
         assert_eq!(o["initial_named"]["th1_0"], json!(1.45));
         assert_eq!(num(f64::NAN), Value::Null);
-        let m = metrics(&Metrics::new(0.01));
+        let o = crate::sim::Outcome {
+            metrics: Some(crate::sim::Metrics::new(0.01)),
+            n_maneuvers: 3,
+            t_energy: None,
+            e2_target: f64::NAN,
+            end: None,
+            error: None,
+        };
+        let m = metrics(&o);
         assert_eq!(m["t_lqr"], Value::Null);
         assert_eq!(m["max_E2"], Value::Null, "−∞ before any sample");
+        assert_eq!(m["n_maneuvers"], json!(3), "a count is written whole");
+        assert_eq!(m["stable_since"], Value::Null, "t_stab under its JSON key");
+        assert!(m.get("t_stab").is_none());
     }
 }

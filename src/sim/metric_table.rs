@@ -130,7 +130,7 @@ pub const METRICS: [MetricRow; 12] = [
         "actuators' work ∫ |u1·ẋ| + |u2·θ̇1| dt",
         "J",
         Better::Lower,
-        |o| o.metrics.as_ref().map(|_| o.work),
+        |o| Some(o.metrics.as_ref()?.work),
     ),
 ];
 

@@ -54,6 +54,11 @@ pub struct Metrics {
     pub stable_since: Option<f64>,
     /// The time of the last sample observed (s): the horizon, once a run ended.
     pub t_last: f64,
+    /// The actuators' work so far, ∫ |u1·ẋ| + |u2·θ̇1| dt by the trapezoid
+    /// over the observed samples (J).
+    pub work: f64,
+    /// The last sample's time and actuator power, for the next trapezoid.
+    last_power: Option<(f64, f64)>,
     next_grid: u64,
     /// The last observed sample was in LQR.
     in_lqr: bool,
@@ -81,6 +86,8 @@ impl Metrics {
             max_e2: f64::NEG_INFINITY,
             stable_since: None,
             t_last: f64::NEG_INFINITY,
+            work: 0.0,
+            last_power: None,
             next_grid: 0,
             in_lqr: false,
         }
@@ -89,6 +96,11 @@ impl Metrics {
     /// Every distinct sample: step ends and both sides of a switch.
     pub fn observe(&mut self, s: &Sample) {
         self.t_last = s.t;
+        let power = (s.u[0] * s.state.xd).abs() + (s.u[1] * s.state.th1d).abs();
+        if let Some((t0, p0)) = self.last_power {
+            self.work += 0.5 * (p0 + power) * (s.t - t0);
+        }
+        self.last_power = Some((s.t, power));
         self.max_abs_u1 = self.max_abs_u1.max(s.u[0].abs());
         self.max_abs_u2 = self.max_abs_u2.max(s.u[1].abs());
         self.max_abs_x = self.max_abs_x.max(s.state.x.abs());

@@ -247,7 +247,7 @@ impl Tune {
             cost: value + OVERSHOOT * overshoot + if stable { 0.0 } else { UNSTABLE },
             feasible: stable && overshoot == 0.0,
             metrics: out.metrics.clone(),
-            energy: out.work,
+            energy: m.work,
         }
     }
 

@@ -5,7 +5,7 @@ use serde_json::{json, Map, Value};
 use dipc::sim::json::{num, opt};
 
 use dipc::control::Controller;
-use dipc::sim::Scenario;
+use dipc::sim::{Outcome, Scenario};
 
 use super::args::SimulateArgs;
 use super::simulate::{e2_initial, write_file, Finished};
@@ -31,8 +31,8 @@ pub fn metrics_json(args: &SimulateArgs, scn: &Scenario, done: &Finished) -> Val
     o.insert("E2T".into(), opt(method.e2_target()));
     o.insert("E2_initial".into(), num(e2_initial(params, &done.initial)));
     o.insert("E2_final".into(), num(dipc::model::energy::e2(params, s)));
-    o.insert("t_E2_reaches_E2T".into(), opt(method.t_energy_reached()));
-    o.extend(dipc::sim::json::metrics(m));
+    let outcome = Outcome::of(supervisor, m.clone(), *s, done.failure.clone());
+    o.extend(dipc::sim::json::metrics(&outcome));
     let maneuvers: Vec<Value> = method
         .maneuvers()
         .iter()
@@ -50,7 +50,6 @@ pub fn metrics_json(args: &SimulateArgs, scn: &Scenario, done: &Finished) -> Val
             })
         })
         .collect();
-    o.insert("n_maneuvers".into(), json!(maneuvers.len()));
     o.insert("maneuvers".into(), Value::Array(maneuvers));
     o.insert(
         "final_state".into(),

@@ -7,8 +7,9 @@
 use eframe::egui;
 use serde_json::{json, Value};
 
+use crate::app::session::live::Live;
 use crate::sim::csv::{self, CsvWriter};
-use crate::sim::{Metrics, Sample, Trace};
+use crate::sim::{Outcome, Sample, Trace};
 
 use crate::sim::share::{self, Shared};
 
@@ -24,14 +25,20 @@ pub fn trajectory_csv(trace: &Trace) -> Vec<u8> {
 /// The scenario and the run's metrics as JSON: `link` (the share fragment,
 /// with the playback speed) and every scenario key of
 /// [`crate::sim::json::scenario`], which import reads back exactly.
-pub fn scenario_json(s: &Shared, m: &Metrics, t: f64) -> String {
+pub fn scenario_json(s: &Shared, live: &Live) -> String {
     let mut o = serde_json::Map::new();
     o.insert("app".into(), json!("dipc"));
     o.insert("version".into(), json!(crate::VERSION));
     o.insert("link".into(), json!(share::encode(s)));
     o.extend(crate::sim::json::scenario(&s.scenario));
-    let mut metrics = crate::sim::json::metrics(m);
-    metrics.insert("t".into(), crate::sim::json::num(t));
+    let run = Outcome::of(
+        live.controller(),
+        live.metrics().clone(),
+        *live.state(),
+        None,
+    );
+    let mut metrics = crate::sim::json::metrics(&run);
+    metrics.insert("t".into(), crate::sim::json::num(live.t()));
     o.insert("metrics".into(), Value::Object(metrics));
     serde_json::to_string_pretty(&Value::Object(o)).expect("JSON of plain values")
 }
@@ -110,7 +117,7 @@ mod tests {
         s.speed = 2.0;
         let mut live = Live::new(&s.scenario).unwrap();
         live.advance(0.8);
-        let text = scenario_json(&s, live.metrics(), live.t());
+        let text = scenario_json(&s, &live);
         match import("run.json", text.as_bytes(), Shared::default()).unwrap() {
             Import::Scenario(back, messages) => {
                 assert_eq!(*back, s);

@@ -54,7 +54,7 @@ impl FilesMenu {
             }
             if ui.button("Export scenario + metrics (JSON)").clicked() {
                 let live = session.live();
-                let text = scenario_json(&session.shared(), live.metrics(), live.t());
+                let text = scenario_json(&session.shared(), live);
                 let dir = self.export_dir.as_deref();
                 self.note = Some(
                     save(dir, "dipc-run.json", "application/json", text.as_bytes())
