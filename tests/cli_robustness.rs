@@ -160,3 +160,48 @@ fn bad_input_is_one_line_and_exit_2() {
         assert!(out.stdout.is_empty(), "{bad:?}");
     }
 }
+
+/// `simulate --json`'s `balanced` is the scorecard's test of the same run:
+/// with noise that keeps it from the noise-free `stabilised`, and without.
+#[test]
+fn simulates_balanced_is_the_scorecards_verdict() {
+    use dipc::sim::Scenario;
+    use dipc::study::robustness::{run_job, Criterion, Job};
+    let cases: [(&[&str], bool); 3] = [
+        (&[], true),
+        (&["--noise", "0.003,0.03,0.003,0.03,0.003,0.03"], true),
+        (&["--controller", "none"], false),
+    ];
+    for (flags, expected) in cases {
+        let json = tmp("balanced.json");
+        let mut args = vec!["simulate", "--quiet", "--json", json.to_str().unwrap()];
+        args.extend_from_slice(flags);
+        let out = dipc(&args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let m = read_json(&json);
+        let scenario: Scenario =
+            dipc::sim::json::read_scenario(&std::fs::read_to_string(&json).unwrap()).unwrap();
+        let job = Job {
+            criterion: Criterion::Noise,
+            level: 0,
+            run: 0,
+            scenario,
+        };
+        let card = run_job(&job);
+        assert_eq!(
+            m["balanced"], card.success,
+            "{flags:?}: simulate and the scorecard disagree"
+        );
+        assert_eq!(card.success, expected, "{flags:?}");
+        if !flags.is_empty() && expected {
+            assert_eq!(
+                m["stabilised"], false,
+                "{flags:?}: noise keeps it out of the 1e-2 box"
+            );
+        }
+    }
+}

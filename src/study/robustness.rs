@@ -417,8 +417,12 @@ fn link_angle(s: &State) -> f64 {
     e[2].abs().max(wrap_pi(e[2] + e[4]).abs())
 }
 
-/// What the hold window has seen so far.
-struct Hold {
+/// The scorecard's "balanced", its own test under noise (the metrics'
+/// `stabilised` is the noise-free one): over the last [`HOLD`] s of a run,
+/// both links within [`ANGLE_TOL`] of the upright, |ẋ| within
+/// [`XDOT_TOL`], |θ̇1| and |θ̇2| within [`RATE_TOL`]. Fed sample by sample.
+#[derive(Clone, Debug)]
+pub struct Balance {
     from: f64,
     reached: bool,
     angle: f64,
@@ -426,8 +430,25 @@ struct Hold {
     rate: f64,
 }
 
-impl Hold {
-    fn observe(&mut self, s: &Sample) {
+impl Balance {
+    /// Nothing seen yet of a run to `t_end`.
+    pub fn new(t_end: f64) -> Balance {
+        Balance {
+            from: t_end - HOLD,
+            reached: false,
+            angle: 0.0,
+            xdot: 0.0,
+            rate: 0.0,
+        }
+    }
+
+    /// The window reached, and every sample in it within the tolerances.
+    pub fn balanced(&self) -> bool {
+        self.reached && self.angle < ANGLE_TOL && self.xdot < XDOT_TOL && self.rate < RATE_TOL
+    }
+
+    /// One sample of the run.
+    pub fn observe(&mut self, s: &Sample) {
         if s.t >= self.from {
             self.reached = true;
             self.angle = self.angle.max(link_angle(&s.state));
@@ -441,13 +462,7 @@ impl Hold {
 /// simulate` ([`run`]; a push is one of the scenario's perturbations).
 pub fn run_job(job: &Job) -> JobResult {
     let scn = &job.scenario;
-    let mut hold = Hold {
-        from: scn.t_end - HOLD,
-        reached: false,
-        angle: 0.0,
-        xdot: 0.0,
-        rate: 0.0,
-    };
+    let mut hold = Balance::new(scn.t_end);
     let o = observed(scn, |s| hold.observe(s));
     let Some(m) = o.metrics else {
         return JobResult::failed(o.error.unwrap_or_default());
@@ -466,11 +481,7 @@ pub fn run_job(job: &Job) -> JobResult {
         out.hold_xdot = hold.xdot;
         out.hold_rate = hold.rate;
     }
-    out.success = out.error.is_none()
-        && hold.reached
-        && out.hold_angle < ANGLE_TOL
-        && out.hold_xdot < XDOT_TOL
-        && out.hold_rate < RATE_TOL;
+    out.success = out.error.is_none() && hold.balanced();
     out
 }
 

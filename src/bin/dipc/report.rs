@@ -33,6 +33,8 @@ pub fn metrics_json(args: &SimulateArgs, scn: &Scenario, done: &Finished) -> Val
     o.insert("E2_final".into(), num(dipc::model::energy::e2(params, s)));
     let outcome = Outcome::of(supervisor, m.clone(), *s, done.failure.clone());
     o.extend(dipc::sim::json::metrics(&outcome));
+    // The scorecard's test under noise, beside the noise-free `stabilised`.
+    o.insert("balanced".into(), json!(done.balanced));
     let maneuvers: Vec<Value> = method
         .maneuvers()
         .iter()

@@ -8,6 +8,7 @@ use dipc::model::{energy, Params, State};
 use dipc::sim::csv::CsvWriter;
 use dipc::sim::run::{self, Rows};
 use dipc::sim::{Metrics, Run, Sample, Scenario};
+use dipc::study::robustness::Balance;
 
 use super::args::SimulateArgs;
 
@@ -21,6 +22,8 @@ pub struct Finished {
     pub wall_ms: f64,
     /// Why the run stopped before --t-end.
     pub failure: Option<String>,
+    /// The scorecard's "balanced" over the rows (its test under noise).
+    pub balanced: bool,
 }
 
 /// The scenario the flags describe (the file's horizon with
@@ -61,7 +64,9 @@ fn integrate(
         None => None,
     };
     let mut io_error: Option<String> = None;
+    let mut balance = Balance::new(scn.t_end);
     let mut write = |csv: &mut Option<CsvWriter<BufWriter<File>>>, s: &Sample| {
+        balance.observe(s);
         if keep_rows {
             rows.push(*s);
         }
@@ -91,6 +96,7 @@ fn integrate(
         metrics,
         initial: scn.initial,
         wall_ms: started.elapsed().as_secs_f64() * 1e3,
+        balanced: failure.is_none() && balance.balanced(),
         failure,
     })
 }
