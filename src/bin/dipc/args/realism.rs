@@ -121,6 +121,7 @@ impl clap::Args for RealismArgs {
         .arg(
             Arg::new("noise_seed")
                 .long("noise-seed")
+                .value_name("SEED")
                 .value_parser(clap::value_parser!(u64))
                 .help("Seed of the measurement and input noise (default 1)"),
         )
