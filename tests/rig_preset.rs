@@ -61,3 +61,22 @@ fn the_rig_preset_swings_up_once_and_balances_within_counts() {
     let count = std::f64::consts::TAU / 4096.0;
     assert!(worst(2) < 5.0 * count && worst(4) < 5.0 * count);
 }
+
+#[test]
+fn the_robust_preset_is_the_paper_pendulum_with_delay_prediction_and_swings_up() {
+    let paper = Preset::Paper.scenario();
+    let scn = Preset::parse("robust").expect("listed").scenario();
+    assert_eq!(scn.params, paper.params, "the paper's plant, unchanged");
+    assert_eq!(scn.initial, paper.initial);
+    let r = &scn.realism;
+    assert_eq!(
+        (r.control_rate, r.predict_delay),
+        (Some(5000.0), Some(2e-3))
+    );
+    // Nothing of the plant's imperfection: the scorecard adds that.
+    assert!(r.delay.is_none() && r.noise.is_none() && r.u1_max.is_none());
+    let mut sim = scn.build().unwrap();
+    let mut m = Metrics::new(scn.peak_dt);
+    run(&mut sim, scn.t_end, &mut m, Rows::Steps, |_| {}).unwrap();
+    assert!(m.stabilised(), "the nominal run stabilises: {m:?}");
+}

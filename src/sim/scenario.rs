@@ -58,15 +58,20 @@ pub enum Preset {
     /// 2.3e-5 m cart encoder, 1 ms delay, 1 N + 2 N·s/m cart friction,
     /// 100 N / 20 N·m) with the rig-ready controller on (docs/rig.md).
     Rig,
+    /// The paper's pendulum with the rig-ready controller sampled at the
+    /// scorecard's 5 kHz (delay prediction) and gains tuned for the
+    /// scorecard (`dipc tune --objective robustness`, docs/rig.md §6).
+    Robust,
 }
 
 impl Preset {
     /// Every preset, in menu order.
-    pub const ALL: [Preset; 4] = [
+    pub const ALL: [Preset; 5] = [
         Preset::Paper,
         Preset::PaperPrintedE2t,
         Preset::Hanging,
         Preset::Rig,
+        Preset::Robust,
     ];
 
     /// The CLI's `--preset` value.
@@ -76,6 +81,7 @@ impl Preset {
             Preset::PaperPrintedE2t => "paper-printed-e2t",
             Preset::Hanging => "hanging",
             Preset::Rig => "rig",
+            Preset::Robust => "robust",
         }
     }
 
@@ -86,6 +92,7 @@ impl Preset {
             Preset::PaperPrintedE2t => "Paper, printed E2T",
             Preset::Hanging => "Hanging at rest",
             Preset::Rig => "Bench rig, rig-ready controller",
+            Preset::Robust => "Paper plant, tuned for the scorecard",
         }
     }
 
@@ -96,6 +103,7 @@ impl Preset {
             Preset::PaperPrintedE2t => "as `paper`, aiming at the printed E2T = 0.615087 J",
             Preset::Hanging => "the paper's pendulum with both links hanging at rest: runs step 2",
             Preset::Rig => "1 kHz, 4096-count encoders, 1 ms delay, cart friction, 100 N / 20 N·m, with the rig-ready controller (docs/rig.md)",
+            Preset::Robust => "the paper's pendulum, sampled at 5 kHz with 2 ms delay prediction and gains tuned for the robustness scorecard (docs/rig.md)",
         }
     }
 
@@ -104,24 +112,40 @@ impl Preset {
         Self::ALL.into_iter().find(|p| p.name() == name)
     }
 
-    /// Its scenario: the swing-up, no realism, 6 s, default solver.
+    /// Its scenario: the swing-up over 6 s with the default solver; no
+    /// realism but for the rig-ready presets' (`rig`, `robust`).
     pub fn scenario(self) -> Scenario {
         let mut gains = Gains::default();
         if self == Preset::PaperPrintedE2t {
             gains.e2_target = EnergyTarget::Printed;
         }
         let initial = match self {
-            Preset::Paper | Preset::PaperPrintedE2t | Preset::Rig => State::paper_initial(),
+            Preset::Paper | Preset::PaperPrintedE2t | Preset::Rig | Preset::Robust => {
+                State::paper_initial()
+            }
             Preset::Hanging => State::hanging(),
         };
         if self == Preset::Rig {
             return rig_scenario(gains, initial);
         }
+        if self == Preset::Robust {
+            // Found by `dipc tune --objective robustness --control-rate 5000
+            // --predict-delay 0.002 --gain k3=595 --budget 48` (docs/rig.md §6).
+            (gains.k2, gains.k3) = (1.235274050605642, 595.0000000000002);
+        }
+        let realism = match self {
+            Preset::Robust => Realism {
+                control_rate: Some(5000.0),
+                predict_delay: Some(2e-3),
+                ..Realism::default()
+            },
+            _ => Realism::default(),
+        };
         Scenario {
             controller: ControllerKind::SWING_UP,
             params: Params::paper(),
             gains,
-            realism: Realism::default(),
+            realism,
             initial,
             inputs: [0.0; 2],
             t_end: PAPER_T_END,
