@@ -6,6 +6,11 @@
 //! the upright, sampled at the control rate, for process noise of σ (on
 //! the accelerations) and the encoders' quantisation (one count²/12). The
 //! controller then runs on the estimate instead of differenced counts.
+//!
+//! The steady-state error covariances that gain comes with are kept
+//! ([`Estimator::covariance`], [`Estimator::prior_covariance`]): on the
+//! linear plant with the noise the gain assumes, the estimate's error after
+//! a correction has the covariance P⁺ (tests/rig_covariance.rs).
 
 use nalgebra::{DMatrix, DVector};
 
@@ -23,6 +28,11 @@ pub struct Estimator {
     actuators: Sampler,
     /// Steady-state gain, 6 states × 3 positions.
     gain: [[f64; 3]; 6],
+    /// Steady-state error covariance before a correction, P⁻ (the dual
+    /// Riccati equation's solution).
+    prior: [[f64; 6]; 6],
+    /// Steady-state error covariance after a correction, P⁺ = (I − LC) P⁻.
+    posterior: [[f64; 6]; 6],
     /// The estimate at `at`, after the first sample.
     estimate: Option<(f64, State)>,
 }
@@ -44,8 +54,9 @@ impl Estimator {
         let (ad, _) = zoh(&lin.a, &lin.b, period);
         let a = DMatrix::from_fn(6, 6, |i, j| ad[(j, i)]); // Aᵀ: the dual problem
         let c = DMatrix::from_fn(6, 3, |i, j| if i == 2 * j { 1.0 } else { 0.0 }); // Cᵀ
-                                                                                   // Process noise: white accelerations of σ² over a sample, on the
-                                                                                   // positions and velocities as a constant acceleration would move them.
+
+        // Process noise: white accelerations of spectral density σ² on each
+        // coordinate, integrated over a sample onto its position and velocity.
         let mut q = DMatrix::<f64>::zeros(6, 6);
         let t = period;
         for k in 0..3 {
@@ -65,6 +76,11 @@ impl Estimator {
         if !l.iter().all(|v| v.is_finite()) {
             return None;
         }
+        // P⁺ = (I − LC) P⁻, symmetrised (it is symmetric at the optimal gain).
+        let post = (DMatrix::<f64>::identity(6, 6) - &l * &ct) * &p;
+        let sym = |m: &DMatrix<f64>| -> [[f64; 6]; 6] {
+            std::array::from_fn(|i| std::array::from_fn(|j| 0.5 * (m[(i, j)] + m[(j, i)])))
+        };
         Some(Self {
             params,
             actuators: Sampler::new(Rig {
@@ -74,6 +90,8 @@ impl Estimator {
                 encoders: None,
             }),
             gain: std::array::from_fn(|i| std::array::from_fn(|j| l[(i, j)])),
+            prior: sym(&p),
+            posterior: sym(&post),
             estimate: None,
         })
     }
@@ -103,5 +121,38 @@ impl Estimator {
     /// The last estimate and its time.
     pub fn estimate(&self) -> Option<(f64, State)> {
         self.estimate
+    }
+
+    /// The estimate of the state at `t`: the last estimate, stepped on the
+    /// model with the inputs in flight to `t` if `t` is later (as the next
+    /// sample's prediction steps it); the last estimate itself at or before
+    /// its time. `None` before the first sample. Leaves the observer as it is.
+    pub fn estimate_at(&self, t: f64) -> Option<State> {
+        let (at, s) = self.estimate?;
+        if t <= at {
+            return Some(s);
+        }
+        let mut actuators = self.actuators.clone();
+        Some(propagate(&self.params, &mut actuators, at, t, &s))
+    }
+
+    /// The steady-state covariance of the estimate's error just after a
+    /// correction, P⁺ = (I − LC) P⁻, over [x, ẋ, θ1, θ̇1, θ2, θ̇2] (m, m/s,
+    /// rad, rad/s): what the error's covariance is on the upright
+    /// linearisation when the process and measurement noise are as the
+    /// gain assumes.
+    pub fn covariance(&self) -> [[f64; 6]; 6] {
+        self.posterior
+    }
+
+    /// The steady-state covariance of the prediction's error, just before
+    /// a correction: P⁻, the dual discrete Riccati equation's solution.
+    pub fn prior_covariance(&self) -> [[f64; 6]; 6] {
+        self.prior
+    }
+
+    /// The steady-state gain L (6 states × the 3 encoder positions).
+    pub fn gain(&self) -> [[f64; 3]; 6] {
+        self.gain
     }
 }

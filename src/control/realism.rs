@@ -567,6 +567,27 @@ impl<C: Controller> Realistic<C> {
         self.estimator.as_ref().and_then(Estimator::estimate)
     }
 
+    /// The observer's estimate of the state at `t` ([`Estimator::estimate_at`]),
+    /// with `estimator` on.
+    pub fn estimate_at(&self, t: f64) -> Option<State> {
+        self.estimator.as_ref().and_then(|e| e.estimate_at(t))
+    }
+
+    /// The estimate's error at `t` against the true state `truth`:
+    /// estimate − true, per component [x, ẋ, θ1, θ̇1, θ2, θ̇2], with
+    /// `estimator` on. A diagnostic for the simulation's records: the
+    /// controller never sees it.
+    pub fn estimate_error(&self, t: f64, truth: &State) -> Option<[f64; 6]> {
+        let (e, s) = (self.estimate_at(t)?.to_array(), truth.to_array());
+        Some(std::array::from_fn(|i| e[i] - s[i]))
+    }
+
+    /// The observer's steady-state error covariance after a correction
+    /// ([`Estimator::covariance`]), with `estimator` on.
+    pub fn estimate_covariance(&self) -> Option<[[f64; 6]; 6]> {
+        self.estimator.as_ref().map(Estimator::covariance)
+    }
+
     /// What is made realistic.
     pub fn realism(&self) -> &Realism {
         &self.realism
