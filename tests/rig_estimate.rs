@@ -5,7 +5,8 @@
 
 use dipc::control::{Controller, Law, Lqr, LqrWeights, ModeId, Output, Realism, Realistic};
 use dipc::model::{Params, State};
-use dipc::sim::Simulation;
+use dipc::sim::csv::{self, CsvWriter};
+use dipc::sim::{Preset, Scenario, Simulation};
 use dipc::solver::Options;
 
 #[derive(Clone, Debug)]
@@ -118,4 +119,96 @@ fn the_observer_converges_and_balances_on_counts() {
         rough[3] > 5.0 * err[3] && rough[5] > 5.0 * err[5],
         "{rough:?}"
     );
+}
+
+/// Every row of a run: the sample and, with an observer, its estimate
+/// error, as the CSV writer is given them; the CSV's bytes.
+fn rows_and_csv(scn: &Scenario) -> (Vec<csv::Row>, Vec<u8>) {
+    let mut sim = scn.build().unwrap();
+    let mut rows = Vec::new();
+    let mut row = |sim: &dipc::sim::Run| {
+        let s = sim.sample();
+        let e = sim.controller().estimate_error(s.t, &s.state);
+        // At a sample's instant: the observer's estimate minus the truth.
+        if let (Some((at, est)), Some(e)) = (sim.controller().estimate(), e) {
+            if at == s.t {
+                let (est, x) = (est.to_array(), s.state.to_array());
+                assert_eq!(e, std::array::from_fn(|i| est[i] - x[i]));
+            }
+        }
+        rows.push((s, e));
+    };
+    row(&sim);
+    while sim.t() < scn.t_end {
+        sim.step(scn.t_end).unwrap();
+        row(&sim);
+    }
+    let mut w = CsvWriter::new(Vec::new()).unwrap();
+    for (s, e) in &rows {
+        w.write_with_error(s, e.as_ref()).unwrap();
+    }
+    (rows, w.into_inner().unwrap())
+}
+
+/// The estimate's error is recorded with the run: six CSV columns when the
+/// observer is on (estimate − true at each row, read back exactly), none
+/// and the same bytes as ever when it is off.
+#[test]
+fn the_estimate_error_is_recorded_only_with_an_observer() {
+    let mut rig = Preset::Rig.scenario();
+    rig.t_end = 2.0;
+    let (rows, bytes) = rows_and_csv(&rig);
+    let text = std::str::from_utf8(&bytes).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let want: Vec<&str> = csv::COLUMNS
+        .iter()
+        .chain(&csv::ERROR_COLUMNS)
+        .copied()
+        .collect();
+    assert_eq!(header, want);
+    assert!(
+        rows.iter().all(|(_, e)| e.is_some()),
+        "every row has an error"
+    );
+    assert_eq!(csv::read_with_error(&bytes).unwrap(), rows);
+    assert_eq!(
+        csv::read(&bytes).unwrap(),
+        rows.iter().map(|r| r.0).collect::<Vec<_>>()
+    );
+    // At the samples' instants the error is the observer's estimate there
+    // minus the truth; over the catch's balance (after 1.8 s) it is within
+    // a count on the angles and the cart.
+    let mut at_samples = 0;
+    for (s, e) in &rows {
+        let e = e.unwrap();
+        let k = (s.t * 1e3).round();
+        if (s.t - k * 1e-3).abs() < 1e-12 && s.t > 1.8 {
+            at_samples += 1;
+            assert!(
+                e[0].abs() < 2.3e-5 && e[2].abs() < 1.53e-3 && e[4].abs() < 1.53e-3,
+                "{e:?}"
+            );
+        }
+        assert!(e.iter().all(|v| v.is_finite()));
+    }
+    assert!(at_samples > 100, "{at_samples}");
+
+    // The same bench without the observer: no error, the plain header, and
+    // the writer's bytes are those of the twelve-column rows.
+    let mut plain = rig.clone();
+    plain.realism.estimator = None;
+    let (rows, bytes) = rows_and_csv(&plain);
+    assert!(rows.iter().all(|(_, e)| e.is_none()));
+    let mut w = CsvWriter::new(Vec::new()).unwrap();
+    for (s, _) in &rows {
+        w.write(s).unwrap();
+    }
+    assert_eq!(bytes, w.into_inner().unwrap());
+    let text = std::str::from_utf8(&bytes).unwrap();
+    assert_eq!(text.lines().next().unwrap(), csv::COLUMNS.join(","));
+    assert!(text.lines().all(|l| l.split(',').count() == 12));
+    assert!(csv::read_with_error(&bytes)
+        .unwrap()
+        .iter()
+        .all(|r| r.1.is_none()));
 }

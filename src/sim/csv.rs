@@ -1,5 +1,9 @@
 //! CSV output and input with the columns of docs/design.md §2:
-//! `t,x,xdot,th1,th1dot,th2,th2dot,u1,u2,E2,mode,law`.
+//! `t,x,xdot,th1,th1dot,th2,th2dot,u1,u2,E2,mode,law`, and, only for a run
+//! whose controller runs on an observer (the `estimator` row,
+//! docs/rig.md §4), six more after them: [`ERROR_COLUMNS`], the estimate's
+//! error (estimate − true) at each row. A run without an observer writes the
+//! twelve columns as it always did, to the byte; [`read`] reads both forms.
 //! Numbers are written in Rust's shortest round-trip form, so reading a file
 //! back gives the same f64 values; very small or large magnitudes in
 //! exponent form (1.534e-24, not 24 zeros), which every CSV reader parses.
@@ -16,47 +20,115 @@ pub const COLUMNS: [&str; 12] = [
     "t", "x", "xdot", "th1", "th1dot", "th2", "th2dot", "u1", "u2", "E2", "mode", "law",
 ];
 
+/// The estimate's error columns (estimate − true, per state component),
+/// after [`COLUMNS`] in a run with an observer.
+pub const ERROR_COLUMNS: [&str; 6] = [
+    "err_x",
+    "err_xdot",
+    "err_th1",
+    "err_th1dot",
+    "err_th2",
+    "err_th2dot",
+];
+
 /// Writes samples as CSV rows under a header.
 pub struct CsvWriter<W: Write> {
     inner: ::csv::Writer<W>,
     /// Reused for formatting numbers: no allocation per field.
     buf: String,
+    /// Whether the header has the [`ERROR_COLUMNS`]; `None` until the
+    /// header is written (by the first row, or on flushing without one).
+    errors: Option<bool>,
 }
 
 impl<W: Write> CsvWriter<W> {
-    /// Wraps `out` and writes the [`COLUMNS`] header.
+    /// Wraps `out`. The header follows from the first row: [`COLUMNS`],
+    /// and the [`ERROR_COLUMNS`] if that row carries an estimate error
+    /// ([`CsvWriter::write_with_error`]); a writer flushed with no row
+    /// writes the [`COLUMNS`] alone. (The `Result` is kept for callers: the
+    /// header's bytes are buffered until then, as they always were.)
     pub fn new(out: W) -> Result<Self, ::csv::Error> {
-        let mut inner = ::csv::Writer::from_writer(out);
-        inner.write_record(COLUMNS)?;
         Ok(Self {
-            inner,
+            inner: ::csv::Writer::from_writer(out),
             buf: String::with_capacity(32),
+            errors: None,
         })
+    }
+
+    /// Writes the header once: with the error columns if `errors`.
+    fn header(&mut self, errors: bool) -> Result<bool, ::csv::Error> {
+        if let Some(e) = self.errors {
+            return Ok(e);
+        }
+        if errors {
+            self.inner
+                .write_record(COLUMNS.iter().chain(ERROR_COLUMNS.iter()))?;
+        } else {
+            self.inner.write_record(COLUMNS)?;
+        }
+        self.errors = Some(errors);
+        Ok(errors)
     }
 
     /// One row, numbers by [`shortest`] so they read back bit for bit.
     pub fn write(&mut self, s: &Sample) -> Result<(), ::csv::Error> {
+        self.write_with_error(s, None)
+    }
+
+    /// One row with the estimate's error at it (estimate − true, per
+    /// component [x, ẋ, θ1, θ̇1, θ2, θ̇2]), from
+    /// `Realistic::estimate_error`. The first row decides the header: a
+    /// file whose first row has no error has no error columns (a later
+    /// row's error is then not written), and a row without an error under
+    /// the error columns leaves them empty.
+    pub fn write_with_error(
+        &mut self,
+        s: &Sample,
+        error: Option<&[f64; 6]>,
+    ) -> Result<(), ::csv::Error> {
+        let with_errors = self.header(error.is_some())?;
         let st = s.state;
         let nums = [
             s.t, st.x, st.xd, st.th1, st.th1d, st.th2, st.th2d, s.u[0], s.u[1], s.e2,
         ];
         for v in nums {
-            self.buf.clear();
-            shortest(&mut self.buf, v);
-            self.inner.write_field(&self.buf)?;
+            self.number(v)?;
         }
         self.inner.write_field(s.mode.as_str())?;
         self.inner.write_field(s.law.as_str())?;
+        if with_errors {
+            match error {
+                Some(e) => {
+                    for &v in e {
+                        self.number(v)?;
+                    }
+                }
+                None => {
+                    for _ in ERROR_COLUMNS {
+                        self.inner.write_field("")?;
+                    }
+                }
+            }
+        }
         self.inner.write_record(None::<&[u8]>)
     }
 
-    /// Pushes buffered rows on to the output.
+    fn number(&mut self, v: f64) -> Result<(), ::csv::Error> {
+        self.buf.clear();
+        shortest(&mut self.buf, v);
+        self.inner.write_field(&self.buf)
+    }
+
+    /// Pushes buffered rows on to the output (the header too, if no row
+    /// has been written yet).
     pub fn flush(&mut self) -> Result<(), std::io::Error> {
+        self.header(false).map_err(std::io::Error::other)?;
         self.inner.flush()
     }
 
     /// Flushes and returns the output.
-    pub fn into_inner(self) -> Result<W, std::io::Error> {
+    pub fn into_inner(mut self) -> Result<W, std::io::Error> {
+        self.header(false).map_err(std::io::Error::other)?;
         self.inner.into_inner().map_err(|e| e.into_error())
     }
 }
@@ -84,9 +156,24 @@ pub struct ReadError {
     pub message: String,
 }
 
-/// Reads rows written by [`CsvWriter`] (extra columns are ignored). Times
-/// must be finite and non-decreasing.
+/// Reads rows written by [`CsvWriter`] (extra columns are ignored; the
+/// [`ERROR_COLUMNS`], if present, are checked and dropped: see
+/// [`read_with_error`]). Times must be finite and non-decreasing.
 pub fn read(bytes: &[u8]) -> Result<Vec<Sample>, ReadError> {
+    Ok(read_with_error(bytes)?
+        .into_iter()
+        .map(|(s, _)| s)
+        .collect())
+}
+
+/// A row read back: the sample and its estimate error, if the file has one.
+pub type Row = (Sample, Option<[f64; 6]>);
+
+/// As [`read`], with each row's estimate error: `None` in a file without
+/// the [`ERROR_COLUMNS`] (a run without an observer) and in a row whose six
+/// error fields are empty. A header with some of the six but not all is an
+/// error naming the first missing one.
+pub fn read_with_error(bytes: &[u8]) -> Result<Vec<Row>, ReadError> {
     let err = |row: usize, column: &str, message: String| ReadError {
         row,
         column: column.to_owned(),
@@ -103,7 +190,17 @@ pub fn read(bytes: &[u8]) -> Result<Vec<Sample>, ReadError> {
             .position(|h| h.trim() == *name)
             .ok_or_else(|| err(1, name, "missing column".into()))?;
     }
-    let mut out: Vec<Sample> = Vec::new();
+    let find = |name: &str| header.iter().position(|h| h.trim() == name);
+    let errors: Option<[usize; 6]> = if ERROR_COLUMNS.iter().any(|c| find(c).is_some()) {
+        let mut e = [0usize; 6];
+        for (k, name) in ERROR_COLUMNS.iter().enumerate() {
+            e[k] = find(name).ok_or_else(|| err(1, name, "missing column".into()))?;
+        }
+        Some(e)
+    } else {
+        None
+    };
+    let mut out: Vec<Row> = Vec::new();
     for (i, rec) in r.records().enumerate() {
         let row = i + 2;
         let rec = rec.map_err(|e| err(row, "-", e.to_string()))?;
@@ -122,7 +219,7 @@ pub fn read(bytes: &[u8]) -> Result<Vec<Sample>, ReadError> {
                     )
                 })?;
         }
-        if out.last().is_some_and(|p| nums[0] < p.t) {
+        if out.last().is_some_and(|p| nums[0] < p.0.t) {
             return Err(err(row, "t", "time goes backwards".into()));
         }
         let mode = ModeId::parse(field(10))
@@ -131,23 +228,54 @@ pub fn read(bytes: &[u8]) -> Result<Vec<Sample>, ReadError> {
             .into_iter()
             .find(|l| l.as_str() == field(11))
             .ok_or_else(|| err(row, "law", format!("unknown law `{}`", field(11))))?;
-        out.push(Sample {
+        let error = match errors {
+            None => None,
+            Some(e)
+                if e.iter()
+                    .all(|&c| rec.get(c).unwrap_or("").trim().is_empty()) =>
+            {
+                None
+            }
+            Some(e) => {
+                let mut v = [0.0; 6];
+                for k in 0..6 {
+                    let f = rec.get(e[k]).unwrap_or("").trim();
+                    v[k] = f
+                        .parse::<f64>()
+                        .ok()
+                        .filter(|x| x.is_finite())
+                        .ok_or_else(|| {
+                            err(
+                                row,
+                                ERROR_COLUMNS[k],
+                                format!("`{f}` is not a finite number"),
+                            )
+                        })?;
+                }
+                Some(v)
+            }
+        };
+        let sample = Sample {
             t: nums[0],
             state: State::from_array([nums[1], nums[2], nums[3], nums[4], nums[5], nums[6]]),
             u: [nums[7], nums[8]],
             e2: nums[9],
             mode,
             law,
-        });
+        };
+        out.push((sample, error));
     }
     if out.is_empty() {
         return Err(err(2, "-", "no data rows".into()));
     }
     // `lqr` is shared: in the baseline's trajectory it is the baseline's.
-    if out.iter().any(|s| matches!(s.mode, ModeId::CartEnergy(_))) {
+    if out
+        .iter()
+        .any(|s| matches!(s.0.mode, ModeId::CartEnergy(_)))
+    {
         let swing_up_lqr = ModeId::SwingUp(Mode::Lqr);
-        for s in out.iter_mut().filter(|s| s.mode == swing_up_lqr) {
-            s.mode = ModeId::CartEnergy(EnergyMode::Lqr);
+        for s in out.iter_mut().filter(|s| s.0.mode == swing_up_lqr) {
+            s.0.mode = ModeId::CartEnergy(EnergyMode::Lqr);
         }
     }
     Ok(out)
@@ -177,6 +305,44 @@ mod tests {
         }
         let bytes = w.into_inner().unwrap();
         assert_eq!(read(&bytes).unwrap(), rows);
+    }
+
+    #[test]
+    fn error_columns_only_when_a_row_has_an_error_and_read_back() {
+        // Without an error: the twelve columns, as before.
+        let mut w = CsvWriter::new(Vec::new()).unwrap();
+        w.write(&sample(0.0)).unwrap();
+        let plain = w.into_inner().unwrap();
+        let text = String::from_utf8(plain.clone()).unwrap();
+        assert!(text.starts_with("t,x,xdot,th1,th1dot,th2,th2dot,u1,u2,E2,mode,law\n"));
+        assert_eq!(text.lines().nth(1).unwrap().split(',').count(), 12);
+        assert_eq!(read_with_error(&plain).unwrap(), vec![(sample(0.0), None)]);
+        // With: six more, read back exactly; `read` drops them.
+        let e = [1e-6, -2.5e-3, 7.7e-4, 1.0 / 3.0, -1e-300, 0.0];
+        let mut w = CsvWriter::new(Vec::new()).unwrap();
+        w.write_with_error(&sample(0.0), Some(&e)).unwrap();
+        w.write(&sample(0.5)).unwrap();
+        let with = w.into_inner().unwrap();
+        let text = String::from_utf8(with.clone()).unwrap();
+        assert!(text.starts_with(
+            "t,x,xdot,th1,th1dot,th2,th2dot,u1,u2,E2,mode,law,\
+             err_x,err_xdot,err_th1,err_th1dot,err_th2,err_th2dot\n"
+        ));
+        assert_eq!(
+            read_with_error(&with).unwrap(),
+            vec![(sample(0.0), Some(e)), (sample(0.5), None)]
+        );
+        assert_eq!(read(&with).unwrap(), vec![sample(0.0), sample(0.5)]);
+        // An empty writer still writes the plain header.
+        let empty = CsvWriter::new(Vec::new()).unwrap().into_inner().unwrap();
+        assert_eq!(empty, format!("{}\n", COLUMNS.join(",")).into_bytes());
+        // A bad error field names its column; a partial set of columns is refused.
+        let bad = text.replacen("1e-6,", "oops,", 1);
+        let e = read_with_error(bad.as_bytes()).unwrap_err();
+        assert_eq!((e.row, e.column.as_str()), (2, "err_x"));
+        let partial = text.replacen(",err_th2dot", "", 1);
+        let e = read(partial.as_bytes()).unwrap_err();
+        assert_eq!((e.row, e.column.as_str()), (1, "err_th2dot"));
     }
 
     #[test]
