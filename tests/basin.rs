@@ -28,6 +28,7 @@ fn run_with(e2_start: f64, e2_target: f64, max_e2: Option<f64>) -> BasinRun {
             end: None,
             error: None,
         },
+        balanced: false,
     }
 }
 
@@ -85,4 +86,29 @@ fn the_swing_up_never_runs_away_and_a_pumping_open_loop_does() {
         r.e2_start
     );
     assert!(r.runaway());
+}
+
+#[test]
+fn a_start_that_stabilises_is_balanced_and_one_that_falls_is_neither() {
+    let base = Scenario {
+        t_end: 8.0,
+        ..Preset::Paper.scenario()
+    };
+    let good = run_from(&base, State::paper_initial());
+    assert!(
+        good.stabilised() && good.balanced,
+        "{:?}",
+        good.outcome.error
+    );
+    let fall = run_from(
+        &Scenario {
+            controller: ControllerKind::PASSIVE,
+            ..base.clone()
+        },
+        State::paper_initial(),
+    );
+    assert!(!fall.stabilised() && !fall.balanced);
+    // Balanced is judged at the horizon: a run cut before its window is not.
+    let short = run_from(&Scenario { t_end: 1.0, ..base }, State::paper_initial());
+    assert!(!short.balanced, "no catch by 1 s, yet balanced");
 }

@@ -5,9 +5,11 @@
 
 use super::rng::Uniform;
 
+use super::robustness::Balance;
 use crate::model::{energy, State};
+use crate::sim::outcome::observed;
+use crate::sim::Outcome;
 use crate::sim::Scenario;
-use crate::sim::{outcome, Outcome};
 
 /// The box starts are drawn from: angles anywhere, |x| ≤ x, |ẋ| ≤ xd,
 /// |θ̇1| ≤ th1d, |θ̇2| ≤ th2d (m, m/s, rad/s).
@@ -68,6 +70,9 @@ pub struct BasinRun {
     pub e2_start: f64,
     /// How the run went: metrics, manoeuvres, error.
     pub outcome: Outcome,
+    /// The scorecard's "balanced" over the run's last 2 s (its test under
+    /// noise; for a rig with sensors the verdict that can be met).
+    pub balanced: bool,
 }
 
 impl BasinRun {
@@ -99,9 +104,12 @@ pub fn run_from(base: &Scenario, start: State) -> BasinRun {
         initial: start,
         ..base.clone()
     };
+    let mut balance = Balance::new(b.t_end);
+    let outcome = observed(&b, |s| balance.observe(s));
     BasinRun {
         start,
         e2_start: energy::e2(&base.params, &start),
-        outcome: outcome(&b),
+        balanced: outcome.error.is_none() && balance.balanced(),
+        outcome,
     }
 }

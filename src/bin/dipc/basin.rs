@@ -61,7 +61,7 @@ fn csv_bytes(runs: &[BasinRun]) -> Result<Vec<u8>, String> {
         .chain(State::NAMES)
         .chain(["E2_start", "stabilised", "runaway"])
         .chain(METRIC_COLUMNS)
-        .chain(["error"]);
+        .chain(["error", "balanced"]);
     w.write_record(header).map_err(|e| e.to_string())?;
     let opt = |v: Option<f64>| v.map(|v| v.to_string()).unwrap_or_default();
     for (i, r) in runs.iter().enumerate() {
@@ -74,6 +74,7 @@ fn csv_bytes(runs: &[BasinRun]) -> Result<Vec<u8>, String> {
         ]);
         rec.extend(METRIC_COLUMNS.map(|k| opt(value(r, k))));
         rec.push(r.outcome.error.clone().unwrap_or_default());
+        rec.push(r.balanced.to_string());
         w.write_record(&rec).map_err(|e| e.to_string())?;
     }
     w.into_inner().map_err(|e| e.to_string())
@@ -87,6 +88,7 @@ fn print_summary(runs: &[BasinRun], threads: usize, wall_ms: f64) {
     let mut u2 = metric("max_abs_u2");
     let stabilised = runs.iter().filter(|r| r.stabilised()).count();
     let runaways = runs.iter().filter(|r| r.runaway()).count();
+    let balanced = runs.iter().filter(|r| r.balanced).count();
     let within_rail = x.iter().filter(|v| **v <= 0.5).count();
     println!("threads={threads}");
     println!(
@@ -130,7 +132,7 @@ fn print_summary(runs: &[BasinRun], threads: usize, wall_ms: f64) {
         );
     }
     println!(
-        "starts={} stabilised={stabilised} runaways={runaways} t_stab_median={:.4} t_stab_p90={:.4} max_abs_x_p90={:.4} max_abs_u1_p90={:.4} wall_ms={wall_ms:.1}",
+        "starts={} stabilised={stabilised} runaways={runaways} balanced={balanced} t_stab_median={:.4} t_stab_p90={:.4} max_abs_x_p90={:.4} max_abs_u1_p90={:.4} wall_ms={wall_ms:.1}",
         runs.len(),
         quantile(&mut t_stab, 0.5),
         quantile(&mut t_stab, 0.9),
