@@ -179,7 +179,7 @@ fn show(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&Invalid>) -> bool {
     let why = why.filter(|w| !w.ghost);
     ui.horizontal_wrapped(|ui| {
         for p in Preset::ALL {
-            if ui.button(p.label()).clicked() {
+            if ui.button(p.label()).on_hover_text(p.help()).clicked() {
                 *scn = p.scenario();
                 changed = true;
             }

@@ -15,7 +15,7 @@ use super::widgets::{row, slider, Look};
 /// The realism rows in the groups the panel shows them in, by name. A
 /// row of [`REALISM_FIELDS`] no group names is shown under "Other", so a
 /// new knob appears without an edit here.
-const REALISM_GROUPS: [(&str, &[&str]); 4] = [
+const REALISM_GROUPS: [(&str, &[&str]); 5] = [
     (
         "Actuators",
         &["u1_max", "u2_max", "u1_noise", "u2_noise", "actuator_lag"],
@@ -32,6 +32,17 @@ const REALISM_GROUPS: [(&str, &[&str]); 4] = [
     ),
     ("Sensors", &["noise"]),
     ("Rail", &["rail_half"]),
+    (
+        "Rig-ready controller",
+        &[
+            "dlqr",
+            "integral",
+            "friction_ff",
+            "predict_delay",
+            "predict_lag",
+            "estimator",
+        ],
+    ),
 ];
 
 /// Whether realism row `f` only acts on a sampled controller: asked of
@@ -64,8 +75,10 @@ fn knob(ui: &mut egui::Ui, why: Option<&Invalid>, r: &mut Realism, f: &Field<Rea
             r.clear(f.name);
         }
     }
-    // An off knob has no slider: a core error names only knobs that are on.
-    let moved = on && row(ui, why, r, f);
+    // An off knob has no slider: a core error names only knobs that are on;
+    // a switch (a row whose range is one value, such as dlqr) has none either.
+    let switch = f.range.0 == f.range.1;
+    let moved = on && !switch && row(ui, why, r, f);
     changed || moved
 }
 
@@ -226,7 +239,13 @@ mod tests {
                 "actuator_lag",
                 "enc_counts",
                 "enc_cart",
-                "enc_filter"
+                "enc_filter",
+                "dlqr",
+                "integral",
+                "predict_delay",
+                "predict_lag",
+                "estimator",
+                "friction_ff"
             ]
         );
         // Every knob has its group (none falls to "Other" today).
