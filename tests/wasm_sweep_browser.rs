@@ -20,7 +20,7 @@ fn time_a_50_by_50_sweep() {
     for j in 0..y.n {
         for i in 0..x.n {
             let c = cell(&base, &x, i, &y, j);
-            stabilised += usize::from(c.metrics.is_some_and(|m| m.stabilised()));
+            stabilised += usize::from(c.stabilised());
         }
     }
     let ms = js_sys::Date::now() - t0;

@@ -255,12 +255,12 @@ fn each_cell_of_a_non_square_grid_is_the_run_of_its_own_x_and_y() {
             "cell ({i}, {j})"
         );
         assert_eq!(
-            bits(&c.metrics),
+            bits(&c.outcome.metrics),
             bits(&o.metrics),
             "in place, cell ({i}, {j})"
         );
         assert_eq!(
-            (c.n_maneuvers, c.t_energy, &c.error),
+            (c.outcome.n_maneuvers, c.outcome.t_energy, &c.outcome.error),
             (o.n_maneuvers, o.t_energy, &o.error)
         );
     }

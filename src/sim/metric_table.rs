@@ -65,7 +65,7 @@ const fn row(
 }
 
 /// Every metric. The first ten are the sweep CSV's columns, in order.
-pub const METRICS: [MetricRow; 12] = [
+pub static METRICS: [MetricRow; 12] = [
     row(
         "t_lqr",
         "swing-up time (LQR takes over)",

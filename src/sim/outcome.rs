@@ -32,16 +32,7 @@ pub fn outcome(scn: &Scenario) -> Outcome {
 pub fn observed(scn: &Scenario, mut watch: impl FnMut(&Sample)) -> Outcome {
     let mut sim = match scn.build() {
         Ok(s) => s,
-        Err(e) => {
-            return Outcome {
-                metrics: None,
-                n_maneuvers: 0,
-                t_energy: None,
-                e2_target: f64::NAN,
-                end: None,
-                error: Some(e.to_string()),
-            }
-        }
+        Err(e) => return Outcome::failed(e.to_string()),
     };
     let mut m = Metrics::new(scn.peak_dt);
     let result = run(&mut sim, scn.t_end, &mut m, Rows::Steps, |s| watch(s));
@@ -55,6 +46,18 @@ pub fn observed(scn: &Scenario, mut watch: impl FnMut(&Sample)) -> Outcome {
 }
 
 impl Outcome {
+    /// A run that did not happen, and why.
+    pub fn failed(why: String) -> Outcome {
+        Outcome {
+            metrics: None,
+            n_maneuvers: 0,
+            t_energy: None,
+            e2_target: f64::NAN,
+            end: None,
+            error: Some(why),
+        }
+    }
+
     /// What a run so far gave: its metrics, what its controller logged, the
     /// state it is in and why it stopped, if it did.
     pub fn of(c: &Supervisor, metrics: Metrics, end: State, error: Option<String>) -> Outcome {

@@ -67,21 +67,15 @@ impl Axis {
     }
 }
 
-/// The result of one cell.
+/// The result of one cell: where it is and what its run gave.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Cell {
     /// The x axis's value here.
     pub x: f64,
     /// The y axis's value here.
     pub y: f64,
-    /// `None` if the run could not start.
-    pub metrics: Option<Metrics>,
-    /// Manoeuvres the method logged (0 for methods without them).
-    pub n_maneuvers: usize,
-    /// When the method's energy test was first met (s).
-    pub t_energy: Option<f64>,
-    /// Why the cell did not run or stopped (invalid values, solver failure).
-    pub error: Option<String>,
+    /// The cell's run (the metric table's rows read it).
+    pub outcome: Outcome,
 }
 
 /// The scenario of the cell at grid indices (i, j): `base` with both axes
@@ -96,15 +90,19 @@ pub fn cell_scenario(base: &Scenario, x: &Axis, i: usize, y: &Axis, j: usize) ->
 
 impl Cell {
     /// The cell at axis values (x, y) that ran to `o`.
-    pub fn new(x: f64, y: f64, o: Outcome) -> Cell {
-        Cell {
-            x,
-            y,
-            metrics: o.metrics,
-            n_maneuvers: o.n_maneuvers,
-            t_energy: o.t_energy,
-            error: o.error,
-        }
+    pub fn new(x: f64, y: f64, outcome: Outcome) -> Cell {
+        Cell { x, y, outcome }
+    }
+
+    /// Stabilised ([`Metrics::stabilised`]) and without an error: the
+    /// sweep's verdict, in the CLI's column and the app's heat map alike.
+    pub fn stabilised(&self) -> bool {
+        self.outcome.error.is_none()
+            && self
+                .outcome
+                .metrics
+                .as_ref()
+                .is_some_and(Metrics::stabilised)
     }
 }
 

@@ -5,14 +5,15 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
+use dipc::sim::metric_table::named;
 use dipc::study::sweep::{self, Axis, Cell};
 
 use super::args::SweepArgs;
 use super::simulate::write_file;
 
-/// Columns after the two axis columns (keys as in `simulate --json`).
-const COLUMNS: [&str; 11] = [
-    "stabilised",
+/// The metric table's rows after the two axis columns and `stabilised`
+/// (keys as in `simulate --json`); `error` is the last column.
+const METRIC_COLUMNS: [&str; 9] = [
     "t_lqr",
     "t_E2_reaches_E2T",
     "max_abs_u1",
@@ -22,7 +23,6 @@ const COLUMNS: [&str; 11] = [
     "max_abs_x",
     "max_abs_x_swingup",
     "n_maneuvers",
-    "error",
 ];
 
 pub fn run(args: &SweepArgs) -> Result<(), String> {
@@ -47,38 +47,22 @@ pub fn run(args: &SweepArgs) -> Result<(), String> {
     });
     let wall_ms = started.elapsed().as_secs_f64() * 1e3;
     let mut w = csv::Writer::from_writer(Vec::new());
-    let header: Vec<&str> = [x.name.as_str(), y.name.as_str()]
+    let header: Vec<&str> = [x.name.as_str(), y.name.as_str(), "stabilised"]
         .into_iter()
-        .chain(COLUMNS)
+        .chain(METRIC_COLUMNS)
+        .chain(["error"])
         .collect();
     w.write_record(&header).map_err(|e| e.to_string())?;
     let opt = |v: Option<f64>| v.map(|v| v.to_string()).unwrap_or_default();
     for c in &cells {
-        let m = c.metrics.as_ref();
-        let rec = [
-            c.x.to_string(),
-            c.y.to_string(),
-            m.is_some_and(|m| m.stabilised() && c.error.is_none())
-                .to_string(),
-            opt(m.and_then(|m| m.t_lqr)),
-            opt(c.t_energy),
-            opt(m.map(|m| m.max_abs_u1)),
-            opt(m.map(|m| m.max_abs_u2)),
-            opt(m.map(|m| m.max_abs_u1_sampled)),
-            opt(m.map(|m| m.max_abs_u2_sampled)),
-            opt(m.map(|m| m.max_abs_x)),
-            opt(m.map(|m| m.max_abs_x_swingup)),
-            c.n_maneuvers.to_string(),
-            c.error.clone().unwrap_or_default(),
-        ];
+        let mut rec = vec![c.x.to_string(), c.y.to_string(), c.stabilised().to_string()];
+        rec.extend(METRIC_COLUMNS.map(|k| opt((named(k).get)(&c.outcome))));
+        rec.push(c.outcome.error.clone().unwrap_or_default());
         w.write_record(&rec).map_err(|e| e.to_string())?;
     }
     let bytes = w.into_inner().map_err(|e| e.to_string())?;
     write_file(&args.csv, &bytes)?;
-    let stabilised = cells
-        .iter()
-        .filter(|c| c.error.is_none() && c.metrics.as_ref().is_some_and(|m| m.stabilised()))
-        .count();
+    let stabilised = cells.iter().filter(|c| c.stabilised()).count();
     println!("threads={}", pool.current_num_threads());
     println!(
         "cells={} stabilised={stabilised} wall_ms={wall_ms:.1}",

@@ -177,14 +177,22 @@ fn lqr_and_start(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&Invalid>) -
 fn show(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&Invalid>) -> bool {
     let mut changed = false;
     let why = why.filter(|w| !w.ghost);
-    ui.horizontal_wrapped(|ui| {
-        for p in Preset::ALL {
-            if ui.button(p.label()).on_hover_text(p.help()).clicked() {
-                *scn = p.scenario();
-                changed = true;
+    // The presets as one menu, each with its one-line help: a row of
+    // buttons would wrap and move every widget under it as presets grow.
+    egui::ComboBox::from_label("preset")
+        .selected_text("load a preset…")
+        .show_ui(ui, |ui| {
+            for p in Preset::ALL {
+                if ui
+                    .selectable_label(false, p.label())
+                    .on_hover_text(p.help())
+                    .clicked()
+                {
+                    *scn = p.scenario();
+                    changed = true;
+                }
             }
-        }
-    });
+        });
     changed |= controller(ui, "swing-up controller", &mut scn.controller);
     changed |= plant(ui, scn, why);
     // Each controller shows its own gains only.

@@ -1,6 +1,7 @@
 //! A sweep being run or last run: its cells queued on the pool a few per
 //! request, booked as they arrive, and fingerprinted once all are in.
 
+use crate::sim::Outcome;
 use crate::study::sweep::{self, Axis, Cell};
 use crate::study::work::{Reply, Request};
 
@@ -66,14 +67,7 @@ impl Grid {
                 let (x, y) = (self.x.value(k % self.x.n), self.y.value(k / self.x.n));
                 self.cells[k] = Some(match &outcomes {
                     Ok(o) => Cell::new(x, y, o[k - first].clone()),
-                    Err(e) => Cell {
-                        x,
-                        y,
-                        metrics: None,
-                        n_maneuvers: 0,
-                        t_energy: None,
-                        error: Some(e.clone()),
-                    },
+                    Err(e) => Cell::new(x, y, Outcome::failed(e.clone())),
                 });
                 self.done += 1;
             }

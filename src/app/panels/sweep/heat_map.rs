@@ -87,8 +87,12 @@ impl<'a> HeatMap<'a> {
 
     /// What the colours and the lines mean.
     fn legend(&self, ui: &mut egui::Ui, lo: f64, hi: f64, lines: bool) {
+        let unit = match self.metric.unit() {
+            "" => String::new(),
+            u => format!(" {u}"),
+        };
         ui.label(format!(
-            "{}: {:.3} (blue) … {:.3} (red); grey: failed or no hand-over. x: {}, y: {} (up).{}",
+            "{}: {:.3}{unit} (blue) … {:.3}{unit} (red); grey: failed or no hand-over. x: {}, y: {} (up).{}",
             self.metric.label(),
             lo,
             hi,
@@ -115,15 +119,16 @@ impl<'a> HeatMap<'a> {
 
     /// A cell's axis values and numbers.
     fn cell_text(&self, cell: &Cell) -> String {
-        let m = cell.metrics.as_ref();
+        let o = &cell.outcome;
+        let m = o.metrics.as_ref();
         format!(
             "{} = {:.4}, {} = {:.4}\nstabilised: {}\nswing-up time: {}\npeak |u1| {:.1} N, |u2| {:.1} N·m\ncart travel {:.3} m, manoeuvres {}{}\nclick to load",
             self.x.name, cell.x, self.y.name, cell.y,
-            m.is_some_and(|m| m.stabilised()),
+            cell.stabilised(),
             m.and_then(|m| m.t_lqr).map_or("—".into(), |t| format!("{t:.3} s")),
             m.map_or(f64::NAN, |m| m.max_abs_u1), m.map_or(f64::NAN, |m| m.max_abs_u2),
-            m.map_or(f64::NAN, |m| m.max_abs_x), cell.n_maneuvers,
-            cell.error.as_ref().map_or(String::new(), |e| format!("\n{e}")),
+            m.map_or(f64::NAN, |m| m.max_abs_x), o.n_maneuvers,
+            o.error.as_ref().map_or(String::new(), |e| format!("\n{e}")),
         )
     }
 

@@ -1,45 +1,58 @@
-//! The metric the sweep's heat map shows, and how it reads a cell.
+//! The metric the sweep's heat map shows: a row of the core's metric
+//! table, so its name, unit and value are the CLI's.
 
+use crate::sim::metric_table::{named, MetricRow};
 use crate::study::sweep::Cell;
 
-/// The metric the heat map shows.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Metric {
-    SwingUpTime,
-    PeakU1,
-    PeakU2,
-    CartTravel,
-    Maneuvers,
+/// The metric the heat map shows: a row of the metric table.
+#[derive(Clone, Copy, Debug)]
+pub struct Metric(&'static MetricRow);
+
+/// The rows offered, in menu order (the first is the default).
+const OFFERED: [&str; 8] = [
+    "t_lqr",
+    "t_stab",
+    "max_abs_u1",
+    "max_abs_u2",
+    "max_abs_x",
+    "n_maneuvers",
+    "energy",
+    "max_E2",
+];
+
+impl PartialEq for Metric {
+    fn eq(&self, other: &Self) -> bool {
+        std::ptr::eq(self.0, other.0)
+    }
+}
+
+impl Default for Metric {
+    fn default() -> Self {
+        Metric(named(OFFERED[0]))
+    }
 }
 
 impl Metric {
-    pub const ALL: [Metric; 5] = [
-        Metric::SwingUpTime,
-        Metric::PeakU1,
-        Metric::PeakU2,
-        Metric::CartTravel,
-        Metric::Maneuvers,
-    ];
-
-    pub fn label(self) -> &'static str {
-        match self {
-            Metric::SwingUpTime => "swing-up time (s)",
-            Metric::PeakU1 => "peak |u1| (N)",
-            Metric::PeakU2 => "peak |u2| (N·m)",
-            Metric::CartTravel => "max cart travel (m)",
-            Metric::Maneuvers => "manoeuvres",
-        }
+    /// Every metric the menu offers.
+    pub fn all() -> impl Iterator<Item = Metric> {
+        OFFERED.into_iter().map(|k| Metric(named(k)))
     }
 
-    /// The value of a cell; `None` if it failed or never handed over.
+    /// "name (unit)", from the table.
+    pub fn label(self) -> String {
+        self.0.titled()
+    }
+
+    /// Its unit, for the colour bar.
+    pub fn unit(self) -> &'static str {
+        self.0.unit
+    }
+
+    /// The value of a cell; `None` if it failed or never got there.
     pub fn of(self, c: &Cell) -> Option<f64> {
-        let m = c.metrics.as_ref().filter(|_| c.error.is_none())?;
-        match self {
-            Metric::SwingUpTime => m.t_lqr,
-            Metric::PeakU1 => Some(m.max_abs_u1),
-            Metric::PeakU2 => Some(m.max_abs_u2),
-            Metric::CartTravel => Some(m.max_abs_x),
-            Metric::Maneuvers => Some(c.n_maneuvers as f64),
+        if c.outcome.error.is_some() {
+            return None;
         }
+        (self.0.get)(&c.outcome)
     }
 }

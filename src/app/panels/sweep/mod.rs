@@ -61,7 +61,7 @@ impl Default for SweepPanel {
                 to: 0.3,
                 n: 12,
             },
-            metric: Metric::SwingUpTime,
+            metric: Metric::default(),
             grid: None,
         }
     }
@@ -135,7 +135,7 @@ impl SweepPanel {
             egui::ComboBox::from_label("metric")
                 .selected_text(metric.label())
                 .show_ui(ui, |ui| {
-                    for m in Metric::ALL {
+                    for m in Metric::all() {
                         ui.selectable_value(metric, m, m.label());
                     }
                 });
