@@ -6,7 +6,7 @@
 use dipc::control::{Controller, Law, Lqr, LqrWeights, ModeId, Output, Realism, Realistic};
 use dipc::model::{Params, State};
 use dipc::sim::csv::{self, CsvWriter};
-use dipc::sim::{Preset, Scenario, Simulation};
+use dipc::sim::{Preset, Sample, Scenario, Simulation};
 use dipc::solver::Options;
 
 #[derive(Clone, Debug)]
@@ -121,22 +121,26 @@ fn the_observer_converges_and_balances_on_counts() {
     );
 }
 
-/// Every row of a run: the sample and, with an observer, its estimate
-/// error, as the CSV writer is given them; the CSV's bytes.
-fn rows_and_csv(scn: &Scenario) -> (Vec<csv::Row>, Vec<u8>) {
+/// Every row of a run as the CSV writer is given them (each sample with
+/// its estimate error, if the controller has an observer); the CSV's bytes.
+fn rows_and_csv(scn: &Scenario) -> (Vec<Sample>, Vec<u8>) {
     let mut sim = scn.build().unwrap();
     let mut rows = Vec::new();
     let mut row = |sim: &dipc::sim::Run| {
         let s = sim.sample();
-        let e = sim.controller().estimate_error(s.t, &s.state);
+        assert_eq!(
+            s.estimate_error,
+            sim.controller().estimate_error(s.t, &s.state),
+            "the sample carries the observer's error at its instant"
+        );
         // At a sample's instant: the observer's estimate minus the truth.
-        if let (Some((at, est)), Some(e)) = (sim.controller().estimate(), e) {
+        if let (Some((at, est)), Some(e)) = (sim.controller().estimate(), s.estimate_error) {
             if at == s.t {
                 let (est, x) = (est.to_array(), s.state.to_array());
                 assert_eq!(e, std::array::from_fn(|i| est[i] - x[i]));
             }
         }
-        rows.push((s, e));
+        rows.push(s);
     };
     row(&sim);
     while sim.t() < scn.t_end {
@@ -144,8 +148,8 @@ fn rows_and_csv(scn: &Scenario) -> (Vec<csv::Row>, Vec<u8>) {
         row(&sim);
     }
     let mut w = CsvWriter::new(Vec::new()).unwrap();
-    for (s, e) in &rows {
-        w.write_with_error(s, e.as_ref()).unwrap();
+    for s in &rows {
+        w.write(s).unwrap();
     }
     (rows, w.into_inner().unwrap())
 }
@@ -167,20 +171,16 @@ fn the_estimate_error_is_recorded_only_with_an_observer() {
         .collect();
     assert_eq!(header, want);
     assert!(
-        rows.iter().all(|(_, e)| e.is_some()),
+        rows.iter().all(|s| s.estimate_error.is_some()),
         "every row has an error"
     );
-    assert_eq!(csv::read_with_error(&bytes).unwrap(), rows);
-    assert_eq!(
-        csv::read(&bytes).unwrap(),
-        rows.iter().map(|r| r.0).collect::<Vec<_>>()
-    );
+    assert_eq!(csv::read(&bytes).unwrap(), rows);
     // At the samples' instants the error is the observer's estimate there
     // minus the truth; over the catch's balance (after 1.8 s) it is within
     // a count on the angles and the cart.
     let mut at_samples = 0;
-    for (s, e) in &rows {
-        let e = e.unwrap();
+    for s in &rows {
+        let e = s.estimate_error.unwrap();
         let k = (s.t * 1e3).round();
         if (s.t - k * 1e-3).abs() < 1e-12 && s.t > 1.8 {
             at_samples += 1;
@@ -198,17 +198,9 @@ fn the_estimate_error_is_recorded_only_with_an_observer() {
     let mut plain = rig.clone();
     plain.realism.estimator = None;
     let (rows, bytes) = rows_and_csv(&plain);
-    assert!(rows.iter().all(|(_, e)| e.is_none()));
-    let mut w = CsvWriter::new(Vec::new()).unwrap();
-    for (s, _) in &rows {
-        w.write(s).unwrap();
-    }
-    assert_eq!(bytes, w.into_inner().unwrap());
+    assert!(rows.iter().all(|s| s.estimate_error.is_none()));
     let text = std::str::from_utf8(&bytes).unwrap();
     assert_eq!(text.lines().next().unwrap(), csv::COLUMNS.join(","));
     assert!(text.lines().all(|l| l.split(',').count() == 12));
-    assert!(csv::read_with_error(&bytes)
-        .unwrap()
-        .iter()
-        .all(|r| r.1.is_none()));
+    assert_eq!(csv::read(&bytes).unwrap(), rows);
 }

@@ -169,4 +169,11 @@ pub trait Controller {
     fn model(&self) -> Option<crate::model::Params> {
         None
     }
+
+    /// Its state estimate's error at `t` against the true state `truth`
+    /// (estimate − true), if it runs on an observer: a diagnostic the
+    /// simulation records, never an input of the controller. Default: none.
+    fn estimate_error(&self, _t: f64, _truth: &State) -> Option<[f64; 6]> {
+        None
+    }
 }

@@ -663,6 +663,10 @@ impl<C: Controller> Realistic<C> {
 const INPUT_SEED: u64 = 0x9e37_79b9_7f4a_7c15;
 
 impl<C: Controller> Controller for Realistic<C> {
+    fn estimate_error(&self, t: f64, truth: &State) -> Option<[f64; 6]> {
+        Realistic::estimate_error(self, t, truth)
+    }
+
     fn output(&self, t: f64, s: &State) -> Output {
         if let Some(sampler) = &self.sampler {
             let (u, law) = sampler.applied(t);

@@ -44,7 +44,7 @@ pub struct CsvWriter<W: Write> {
 impl<W: Write> CsvWriter<W> {
     /// Wraps `out`. The header follows from the first row: [`COLUMNS`],
     /// and the [`ERROR_COLUMNS`] if that row carries an estimate error
-    /// ([`CsvWriter::write_with_error`]); a writer flushed with no row
+    /// (a sample with an estimate error); a writer flushed with no row
     /// writes the [`COLUMNS`] alone. (The `Result` is kept for callers: the
     /// header's bytes are buffered until then, as they always were.)
     pub fn new(out: W) -> Result<Self, ::csv::Error> {
@@ -70,22 +70,14 @@ impl<W: Write> CsvWriter<W> {
         Ok(errors)
     }
 
-    /// One row, numbers by [`shortest`] so they read back bit for bit.
+    /// One row, numbers by [`shortest`] so they read back bit for bit,
+    /// with the estimate's error if the sample has one (estimate − true,
+    /// per component [x, ẋ, θ1, θ̇1, θ2, θ̇2]). The first row decides the
+    /// header: a file whose first row has no error has no error columns (a
+    /// later row's error is then not written), and a row without an error
+    /// under the error columns leaves them empty.
     pub fn write(&mut self, s: &Sample) -> Result<(), ::csv::Error> {
-        self.write_with_error(s, None)
-    }
-
-    /// One row with the estimate's error at it (estimate − true, per
-    /// component [x, ẋ, θ1, θ̇1, θ2, θ̇2]), from
-    /// `Realistic::estimate_error`. The first row decides the header: a
-    /// file whose first row has no error has no error columns (a later
-    /// row's error is then not written), and a row without an error under
-    /// the error columns leaves them empty.
-    pub fn write_with_error(
-        &mut self,
-        s: &Sample,
-        error: Option<&[f64; 6]>,
-    ) -> Result<(), ::csv::Error> {
+        let error = s.estimate_error.as_ref();
         let with_errors = self.header(error.is_some())?;
         let st = s.state;
         let nums = [
@@ -156,24 +148,12 @@ pub struct ReadError {
     pub message: String,
 }
 
-/// Reads rows written by [`CsvWriter`] (extra columns are ignored; the
-/// [`ERROR_COLUMNS`], if present, are checked and dropped: see
-/// [`read_with_error`]). Times must be finite and non-decreasing.
+/// Reads rows written by [`CsvWriter`] (extra columns are ignored). Times
+/// must be finite and non-decreasing. A sample's estimate error is `None`
+/// in a file without the [`ERROR_COLUMNS`] (a run without an observer) and
+/// in a row whose six error fields are empty; a header with some of the six
+/// but not all is an error naming the first missing one.
 pub fn read(bytes: &[u8]) -> Result<Vec<Sample>, ReadError> {
-    Ok(read_with_error(bytes)?
-        .into_iter()
-        .map(|(s, _)| s)
-        .collect())
-}
-
-/// A row read back: the sample and its estimate error, if the file has one.
-pub type Row = (Sample, Option<[f64; 6]>);
-
-/// As [`read`], with each row's estimate error: `None` in a file without
-/// the [`ERROR_COLUMNS`] (a run without an observer) and in a row whose six
-/// error fields are empty. A header with some of the six but not all is an
-/// error naming the first missing one.
-pub fn read_with_error(bytes: &[u8]) -> Result<Vec<Row>, ReadError> {
     let err = |row: usize, column: &str, message: String| ReadError {
         row,
         column: column.to_owned(),
@@ -200,7 +180,7 @@ pub fn read_with_error(bytes: &[u8]) -> Result<Vec<Row>, ReadError> {
     } else {
         None
     };
-    let mut out: Vec<Row> = Vec::new();
+    let mut out: Vec<Sample> = Vec::new();
     for (i, rec) in r.records().enumerate() {
         let row = i + 2;
         let rec = rec.map_err(|e| err(row, "-", e.to_string()))?;
@@ -219,7 +199,7 @@ pub fn read_with_error(bytes: &[u8]) -> Result<Vec<Row>, ReadError> {
                     )
                 })?;
         }
-        if out.last().is_some_and(|p| nums[0] < p.0.t) {
+        if out.last().is_some_and(|p| nums[0] < p.t) {
             return Err(err(row, "t", "time goes backwards".into()));
         }
         let mode = ModeId::parse(field(10))
@@ -262,20 +242,18 @@ pub fn read_with_error(bytes: &[u8]) -> Result<Vec<Row>, ReadError> {
             e2: nums[9],
             mode,
             law,
+            estimate_error: error,
         };
-        out.push((sample, error));
+        out.push(sample);
     }
     if out.is_empty() {
         return Err(err(2, "-", "no data rows".into()));
     }
     // `lqr` is shared: in the baseline's trajectory it is the baseline's.
-    if out
-        .iter()
-        .any(|s| matches!(s.0.mode, ModeId::CartEnergy(_)))
-    {
+    if out.iter().any(|s| matches!(s.mode, ModeId::CartEnergy(_))) {
         let swing_up_lqr = ModeId::SwingUp(Mode::Lqr);
-        for s in out.iter_mut().filter(|s| s.0.mode == swing_up_lqr) {
-            s.0.mode = ModeId::CartEnergy(EnergyMode::Lqr);
+        for s in out.iter_mut().filter(|s| s.mode == swing_up_lqr) {
+            s.mode = ModeId::CartEnergy(EnergyMode::Lqr);
         }
     }
     Ok(out)
@@ -293,6 +271,7 @@ mod tests {
             e2: 0.123456789,
             mode: ModeId::SwingUp(Mode::PumpCcw),
             law: Law::Case1,
+            estimate_error: None,
         }
     }
 
@@ -316,11 +295,15 @@ mod tests {
         let text = String::from_utf8(plain.clone()).unwrap();
         assert!(text.starts_with("t,x,xdot,th1,th1dot,th2,th2dot,u1,u2,E2,mode,law\n"));
         assert_eq!(text.lines().nth(1).unwrap().split(',').count(), 12);
-        assert_eq!(read_with_error(&plain).unwrap(), vec![(sample(0.0), None)]);
-        // With: six more, read back exactly; `read` drops them.
+        assert_eq!(read(&plain).unwrap(), vec![sample(0.0)]);
+        // With: six more, read back exactly.
         let e = [1e-6, -2.5e-3, 7.7e-4, 1.0 / 3.0, -1e-300, 0.0];
+        let with_e = Sample {
+            estimate_error: Some(e),
+            ..sample(0.0)
+        };
         let mut w = CsvWriter::new(Vec::new()).unwrap();
-        w.write_with_error(&sample(0.0), Some(&e)).unwrap();
+        w.write(&with_e).unwrap();
         w.write(&sample(0.5)).unwrap();
         let with = w.into_inner().unwrap();
         let text = String::from_utf8(with.clone()).unwrap();
@@ -328,17 +311,13 @@ mod tests {
             "t,x,xdot,th1,th1dot,th2,th2dot,u1,u2,E2,mode,law,\
              err_x,err_xdot,err_th1,err_th1dot,err_th2,err_th2dot\n"
         ));
-        assert_eq!(
-            read_with_error(&with).unwrap(),
-            vec![(sample(0.0), Some(e)), (sample(0.5), None)]
-        );
-        assert_eq!(read(&with).unwrap(), vec![sample(0.0), sample(0.5)]);
+        assert_eq!(read(&with).unwrap(), vec![with_e, sample(0.5)]);
         // An empty writer still writes the plain header.
         let empty = CsvWriter::new(Vec::new()).unwrap().into_inner().unwrap();
         assert_eq!(empty, format!("{}\n", COLUMNS.join(",")).into_bytes());
         // A bad error field names its column; a partial set of columns is refused.
         let bad = text.replacen("1e-6,", "oops,", 1);
-        let e = read_with_error(bad.as_bytes()).unwrap_err();
+        let e = read(bad.as_bytes()).unwrap_err();
         assert_eq!((e.row, e.column.as_str()), (2, "err_x"));
         let partial = text.replacen(",err_th2dot", "", 1);
         let e = read(partial.as_bytes()).unwrap_err();

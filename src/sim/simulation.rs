@@ -297,6 +297,7 @@ impl<C: Controller> Simulation<C> {
             e2: energy::e2(&self.params, s),
             mode: self.controller.mode(),
             law: out.law,
+            estimate_error: self.controller.estimate_error(t, s),
         }
     }
 

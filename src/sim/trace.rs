@@ -21,6 +21,9 @@ pub struct Sample {
     pub mode: ModeId,
     /// The law that produced `u` (the CSV's `law` column).
     pub law: Law,
+    /// The controller's state estimate − the true state here, when it runs
+    /// on an observer (the CSV's `err_*` columns): recorded, never fed back.
+    pub estimate_error: Option<[f64; 6]>,
 }
 
 /// A ring buffer of [`Sample`]s.
@@ -109,6 +112,7 @@ mod tests {
                 e2: 0.0,
                 mode: ModeId::Passive,
                 law: Law::None,
+                estimate_error: None,
             });
         }
         assert_eq!(tr.len(), 3);

@@ -149,6 +149,7 @@ mod tests {
                 e2: 0.0,
                 mode: ModeId::SwingUp(Mode::Hold),
                 law: Law::Case2,
+                estimate_error: None,
             })
             .collect();
         let refs: Vec<&Sample> = samples.iter().collect();
