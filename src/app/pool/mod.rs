@@ -137,7 +137,15 @@ impl Pool {
         if let Some(owner) = self.owners.remove(&id) {
             self.done.push((owner, (id, reply)));
         } else if id == u64::MAX {
+            // A worker that cannot read a request (say, a page and a worker
+            // from two builds) would leave every panel waiting: fail what is
+            // outstanding, with the reason, where the panels show it.
             log::error!("worker: {reply:?}");
+            let why = reply.err().unwrap_or_default();
+            for (id, owner) in std::mem::take(&mut self.owners) {
+                let msg = format!("a worker could not read its request ({why}); reload the page");
+                self.done.push((owner, (id, Err(msg))));
+            }
         }
     }
 }
@@ -148,3 +156,27 @@ mod backend;
 #[cfg(target_arch = "wasm32")]
 #[path = "web.rs"]
 mod backend;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_unreadable_request_fails_what_is_outstanding_with_the_reason() {
+        let ctx = eframe::egui::Context::default();
+        let mut pool = Pool::new(&ctx, Some(0));
+        let sweep = pool.submit(Owner::Sweep, &Request::Outcomes(Vec::new()));
+        let tune = pool.submit(Owner::Tune, &Request::Outcomes(Vec::new()));
+        // What a worker answers a message it cannot read.
+        pool.receive(&work::answer(b"not a request"));
+        let (s, t) = (pool.take(Owner::Sweep), pool.take(Owner::Tune));
+        assert_eq!(s.len(), 1, "{s:?}");
+        assert_eq!(s[0].0, sweep);
+        assert!(s[0]
+            .1
+            .as_ref()
+            .is_err_and(|e| e.contains("reload the page")));
+        assert_eq!((t.len(), t[0].0), (1, tune));
+        assert!(pool.owners.is_empty());
+    }
+}
