@@ -46,6 +46,12 @@ pub fn observed(scn: &Scenario, mut watch: impl FnMut(&Sample)) -> Outcome {
 }
 
 impl Outcome {
+    /// Stabilised ([`Metrics::stabilised`]) and without an error: the
+    /// verdict of a study's run (a sweep cell, a basin start).
+    pub fn stabilised(&self) -> bool {
+        self.error.is_none() && self.metrics.as_ref().is_some_and(Metrics::stabilised)
+    }
+
     /// A run that did not happen, and why.
     pub fn failed(why: String) -> Outcome {
         Outcome {

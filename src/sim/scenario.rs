@@ -191,16 +191,11 @@ fn rig_scenario(mut gains: Gains, initial: State) -> Scenario {
         }
     }
     Scenario {
-        controller: ControllerKind::SWING_UP,
         params,
         gains,
         realism,
         initial,
-        inputs: [0.0; 2],
-        t_end: PAPER_T_END,
-        solver: Options::default(),
-        peak_dt: 0.01,
-        perturbations: Vec::new(),
+        ..Preset::Paper.scenario()
     }
 }
 

@@ -76,14 +76,9 @@ pub struct BasinRun {
 }
 
 impl BasinRun {
-    /// Stabilised at the horizon, without an error.
+    /// Stabilised at the horizon, without an error ([`Outcome::stabilised`]).
     pub fn stabilised(&self) -> bool {
-        self.outcome.error.is_none()
-            && self
-                .outcome
-                .metrics
-                .as_ref()
-                .is_some_and(|m| m.stabilised())
+        self.outcome.stabilised()
     }
 
     /// E2 rose above 2·max(E2 at the start, E2T) + 0.1 J.

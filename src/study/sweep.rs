@@ -3,8 +3,8 @@
 //! [`crate::sim::run::run`] — the code path of `dipc simulate`, so a cell's
 //! metrics equal a single run's exactly.
 
+use crate::sim::Scenario;
 use crate::sim::{outcome, Outcome};
-use crate::sim::{Metrics, Scenario};
 
 /// Why a sweep could not be set up.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -94,15 +94,10 @@ impl Cell {
         Cell { x, y, outcome }
     }
 
-    /// Stabilised ([`Metrics::stabilised`]) and without an error: the
-    /// sweep's verdict, in the CLI's column and the app's heat map alike.
+    /// The sweep's verdict ([`Outcome::stabilised`]), in the CLI's column
+    /// and the app's heat map alike.
     pub fn stabilised(&self) -> bool {
-        self.outcome.error.is_none()
-            && self
-                .outcome
-                .metrics
-                .as_ref()
-                .is_some_and(Metrics::stabilised)
+        self.outcome.stabilised()
     }
 }
 
