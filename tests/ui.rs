@@ -1018,3 +1018,26 @@ fn a_diverged_run_says_so_and_a_valid_change_restarts_it() {
     assert!(h.state().live().t() < f.t);
     assert!(h.query_by_label_contains("diverged").is_none());
 }
+
+#[test]
+fn a_typed_value_applies_on_enter_not_per_keystroke() {
+    let mut h = harness();
+    h.run_steps(2);
+    let before = h.state().scenario().gains.alpha;
+    // A click on α's value field edits it as text.
+    h.get_by_role_and_label(Role::SpinButton, "α").click();
+    h.run_steps(2);
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
+    h.run_steps(1);
+    h.get_by_role_and_label(Role::SpinButton, "α")
+        .type_text("0.15");
+    h.run_steps(3);
+    assert_eq!(
+        h.state().scenario().gains.alpha,
+        before,
+        "a half-typed 0.15 (0, 0.1) reached the run"
+    );
+    h.key_press(egui::Key::Enter);
+    h.run_steps(3);
+    assert_eq!(h.state().scenario().gains.alpha, 0.15);
+}

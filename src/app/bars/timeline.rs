@@ -126,7 +126,8 @@ fn slider(ui: &mut egui::Ui, act: &mut Action, at: f64, t0: f64, t_live: f64) {
         egui::Slider::new(&mut t, t0..=t_live.max(t0 + 1e-9))
             .text("timeline")
             .suffix(" s")
-            .max_decimals(4),
+            .max_decimals(4)
+            .update_while_editing(false),
     );
     // Only the user's own moves scrub: the slider may also report a
     // change when it rounds or clamps the live time it displays.

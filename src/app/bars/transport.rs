@@ -50,6 +50,7 @@ pub fn show(
         .logarithmic(true)
         .suffix("×")
         .max_decimals(2)
+        .update_while_editing(false)
         .text("speed");
     let moved = ui
         .add(s)

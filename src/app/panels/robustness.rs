@@ -116,12 +116,17 @@ impl RobustnessPanel {
         ui.horizontal_wrapped(|ui| {
             ui.add(
                 egui::DragValue::new(&mut self.runs)
+                    .update_while_editing(false)
                     .range(1..=MAX_RUNS)
                     .prefix("runs/level "),
             )
             .on_hover_text("seeded runs at each level of each criterion");
-            ui.add(egui::DragValue::new(&mut self.seed).prefix("seed "))
-                .on_hover_text("the same seed gives the same card, bit for bit");
+            ui.add(
+                egui::DragValue::new(&mut self.seed)
+                    .update_while_editing(false)
+                    .prefix("seed "),
+            )
+            .on_hover_text("the same seed gives the same card, bit for bit");
         });
         ui.horizontal_wrapped(|ui| {
             for (c, on) in Criterion::ALL.iter().zip(self.include.iter_mut()) {

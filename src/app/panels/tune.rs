@@ -209,6 +209,7 @@ impl TunePanel {
                     ui.add_enabled(
                         *on,
                         egui::DragValue::new(v)
+                            .update_while_editing(false)
                             .range(1e-3..=1e4)
                             .speed(speed)
                             .suffix(format!(" {unit}")),
@@ -235,12 +236,17 @@ impl TunePanel {
                 .on_hover_text("minimised among the runs that settle within the limits");
             ui.add(
                 egui::DragValue::new(&mut self.budget)
+                    .update_while_editing(false)
                     .range(10..=5000)
                     .prefix("budget "),
             )
             .on_hover_text("runs allowed");
-            ui.add(egui::DragValue::new(&mut self.seed).prefix("seed "))
-                .on_hover_text("the same seed gives the same search");
+            ui.add(
+                egui::DragValue::new(&mut self.seed)
+                    .update_while_editing(false)
+                    .prefix("seed "),
+            )
+            .on_hover_text("the same seed gives the same search");
         });
     }
 

@@ -87,9 +87,13 @@ fn noise_seed(ui: &mut egui::Ui, r: &mut Realism) -> bool {
     let Some(n) = r.noise.as_mut() else {
         return false;
     };
-    ui.add(egui::DragValue::new(&mut n.seed).prefix("seed "))
-        .on_hover_text("the same seed gives the same noise")
-        .changed()
+    ui.add(
+        egui::DragValue::new(&mut n.seed)
+            .update_while_editing(false)
+            .prefix("seed "),
+    )
+    .on_hover_text("the same seed gives the same noise")
+    .changed()
 }
 
 /// k3·T of a sampled swing-up: link 1's brake θ̈1 = −k3·θ̇1 is held over a

@@ -43,9 +43,12 @@ pub fn slider<T>(
     f: &Field<T>,
     look: Look,
 ) -> bool {
+    // A typed value applies on Enter or when the field loses focus: typing
+    // 0.15 must not run 0 and 0.1 on the way.
     let mut s = egui::Slider::new(v, f.range.0..=f.range.1)
         .text(look.label)
-        .clamping(egui::SliderClamping::Never);
+        .clamping(egui::SliderClamping::Never)
+        .update_while_editing(false);
     if !f.unit.is_empty() {
         s = s.suffix(format!(" {}", f.unit));
     }

@@ -78,11 +78,22 @@ pub fn axis_ui(ui: &mut egui::Ui, id: &str, a: &mut Axis, scn: &Scenario) {
         let speed = 0.01 * a.from.abs().max(a.to.abs()).max(1e-3);
         ui.add(
             egui::DragValue::new(&mut a.from)
+                .update_while_editing(false)
                 .speed(speed)
                 .prefix("from "),
         );
-        ui.add(egui::DragValue::new(&mut a.to).speed(speed).prefix("to "));
-        ui.add(egui::DragValue::new(&mut a.n).range(1..=50).prefix("n "));
+        ui.add(
+            egui::DragValue::new(&mut a.to)
+                .update_while_editing(false)
+                .speed(speed)
+                .prefix("to "),
+        );
+        ui.add(
+            egui::DragValue::new(&mut a.n)
+                .update_while_editing(false)
+                .range(1..=50)
+                .prefix("n "),
+        );
     });
 }
 
