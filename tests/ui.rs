@@ -831,7 +831,7 @@ fn the_robustness_window_runs_a_tiny_card_and_loads_its_worst_case() {
     h.run_steps(2);
     // One criterion, one run a level: five short runs.
     for c in dipc::study::robustness::Criterion::ALL.iter().skip(1) {
-        h.get_by_role_and_label(Role::CheckBox, c.name()).click();
+        h.get_by_role_and_label(Role::CheckBox, c.label()).click();
         h.run_steps(1);
     }
     h.query_all_by_role(Role::SpinButton)
@@ -852,6 +852,10 @@ fn the_robustness_window_runs_a_tiny_card_and_loads_its_worst_case() {
     // The default ladders end where the paper's gains fail (their doc):
     // the worst run loads.
     let t = h.state().live().t();
+    // It says what it changes: the model criterion's knob, in words.
+    h.get_by_label("Load worst case").hover();
+    h.run_steps(60);
+    h.get_by_label_contains("What it changed: the controller believes");
     h.get_by_label("Load worst case").click();
     h.run_steps(2);
     let scn = h.state().scenario();

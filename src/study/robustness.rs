@@ -139,6 +139,15 @@ impl Criterion {
         }
     }
 
+    /// Its name for people (the app's checkboxes, tables and captions).
+    pub fn label(self) -> &'static str {
+        match self {
+            Criterion::TorqueNoise => "torque noise",
+            Criterion::TorqueResponse => "torque response",
+            other => other.name(),
+        }
+    }
+
     /// The criterion called `name`.
     pub fn parse(name: &str) -> Option<Criterion> {
         Self::ALL.into_iter().find(|c| c.name() == name)

@@ -130,7 +130,7 @@ impl RobustnessPanel {
         });
         ui.horizontal_wrapped(|ui| {
             for (c, on) in Criterion::ALL.iter().zip(self.include.iter_mut()) {
-                ui.checkbox(on, c.name()).on_hover_text(c.help());
+                ui.checkbox(on, c.label()).on_hover_text(c.help());
             }
         });
     }
@@ -206,7 +206,7 @@ fn bars(ui: &mut egui::Ui, scores: &[Score]) {
         .num_columns(2)
         .show(ui, |ui| {
             for s in scores {
-                ui.label(s.criterion.name());
+                ui.label(s.criterion.label());
                 // A criterion not run yet: an empty bar (no fill at all).
                 let (fill, text) = if s.score.is_nan() {
                     (ui.visuals().extreme_bg_color, "not run yet".to_owned())
@@ -267,10 +267,11 @@ fn worst_text(card: &Card, job: &Job) -> String {
         });
     let mut text = format!(
         "{}, level {}{level}, run {}: the first failing run at the lowest failing \
-         level of the lowest-scoring criterion",
-        job.criterion.name(),
+         level of the lowest-scoring criterion. What it changed: {}",
+        job.criterion.label(),
         job.level + 1,
-        job.run + 1
+        job.run + 1,
+        job.criterion.help()
     );
     for p in &job.scenario.perturbations {
         text += &format!("\nIt replays its perturbation: {p}");

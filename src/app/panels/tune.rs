@@ -343,11 +343,14 @@ fn best_text(ui: &mut egui::Ui, best: &Trial, runs: usize, tune: &Tune) {
     } else {
         "not within the limits yet"
     };
-    ui.strong(format!(
-        "Best of {runs} runs: {} {:.4} ({verdict})",
-        tune.objective.name(),
-        best.cost
-    ));
+    // For people: the objective's name and unit; a run outside the limits
+    // shows its penalised cost instead of a value it did not earn.
+    let value = match (tune.objective.metric(), best.feasible) {
+        (Some(m), true) => format!("{}: {}{}", m.label, significant(best.cost, 4), unit(m.unit)),
+        (None, true) => format!("scorecard score {:.3}", 1.0 - best.cost),
+        (_, false) => format!("cost {} (penalised)", significant(best.cost, 4)),
+    };
+    ui.strong(format!("Best of {runs} runs: {value} ({verdict})"));
     if let Some(m) = &best.metrics {
         let t = m.t_lqr.map_or("—".into(), |t| format!("{t:.3} s"));
         ui.label(format!(
@@ -355,5 +358,55 @@ fn best_text(ui: &mut egui::Ui, best: &Trial, runs: usize, tune: &Tune) {
             m.max_abs_u1, m.max_abs_u2, m.max_abs_x
         ));
     }
-    ui.label(tune::gains_arg(&tune.free, &best.gains));
+    let rounded: Vec<String> = tune
+        .free
+        .iter()
+        .map(|n| {
+            format!(
+                "{n} = {}",
+                significant(best.gains.get(n).unwrap_or(f64::NAN), 4)
+            )
+        })
+        .collect();
+    ui.label(rounded.join(", ")).on_hover_text(format!(
+        "exactly, as --gain reads it: {}",
+        tune::gains_arg(&tune.free, &best.gains)
+    ));
+}
+
+/// " unit", or nothing for a count.
+fn unit(u: &str) -> String {
+    if u.is_empty() {
+        String::new()
+    } else {
+        format!(" {u}")
+    }
+}
+
+/// `v` to `digits` significant digits, as people write it (no exponent
+/// between 1e-4 and 1e6).
+fn significant(v: f64, digits: i32) -> String {
+    if !v.is_finite() || v == 0.0 {
+        return format!("{v}");
+    }
+    let magnitude = v.abs().log10().floor() as i32;
+    if !(-4..6).contains(&magnitude) {
+        return format!("{:.*e}", (digits - 1).max(0) as usize, v);
+    }
+    format!("{:.*}", (digits - 1 - magnitude).max(0) as usize, v)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::significant;
+
+    #[test]
+    fn gains_are_shown_to_four_significant_digits() {
+        assert_eq!(significant(0.9571739546089734, 4), "0.9572");
+        assert_eq!(significant(1078.0266472706871, 4), "1078");
+        assert_eq!(significant(0.15717105743796797, 4), "0.1572");
+        assert_eq!(significant(1.5025, 4), "1.502");
+        assert_eq!(significant(123456.0, 4), "123456");
+        assert_eq!(significant(2.5e-7, 3), "2.50e-7");
+    }
 }

@@ -12,7 +12,7 @@ use crate::app::session::live::Live;
 use crate::app::session::marks::body_name;
 use crate::control::Realism;
 
-use super::table::col_width;
+use super::table::{col_width, unsigned_zero};
 
 /// A row: key, value, and the ghost's value in a third column.
 type Line<'a> = dyn FnMut(&str, String, Option<String>) + 'a;
@@ -35,8 +35,9 @@ pub fn show(
         .show(ui, |ui| {
             let mut line = |k: &str, v: String, g: Option<String>| {
                 ui.add(egui::Label::new(k).wrap());
-                ui.add(egui::Label::new(v).wrap());
+                ui.add(egui::Label::new(unsigned_zero(v)).wrap());
                 if let Some(g) = g {
+                    let g = unsigned_zero(g);
                     ui.add(egui::Label::new(egui::RichText::new(g).weak()).wrap());
                 }
                 ui.end_row();
