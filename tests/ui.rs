@@ -14,6 +14,18 @@ fn harness() -> Harness<'static, DipcApp> {
         .build_eframe(|cc| DipcApp::new(cc).expect("wgpu render state"))
 }
 
+/// The default harness, the first swing-up played at speed (not guided).
+fn unguided() -> Harness<'static, DipcApp> {
+    let opts = StartOptions {
+        guide: false,
+        ..Default::default()
+    };
+    Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .wgpu()
+        .build_eframe(move |cc| DipcApp::with_options(cc, opts).expect("wgpu render state"))
+}
+
 /// A harness of the given size, frame time (s) and start-up options.
 fn harness_with(size: [f32; 2], step_dt: f32, opts: StartOptions) -> Harness<'static, DipcApp> {
     Harness::builder()
@@ -338,7 +350,7 @@ fn a_ghost_can_run_the_baseline_on_other_masses() {
 
 #[test]
 fn the_timeline_scrubs_and_continues_from_there() {
-    let mut h = harness();
+    let mut h = unguided();
     h.run_steps(60);
     h.get_by_label("Pause").click();
     h.run_steps(2);
@@ -369,8 +381,8 @@ fn the_timeline_scrubs_and_continues_from_there() {
 #[test]
 fn push_moves_the_run_and_is_marked() {
     // Two identical runs in lockstep; only one is pushed.
-    let mut a = harness();
-    let mut b = harness();
+    let mut a = unguided();
+    let mut b = unguided();
     a.run_steps(3);
     b.run_steps(3);
     // The same clicks (each pointer event is a frame), one on Push.
@@ -468,6 +480,11 @@ fn lesson_mode_pauses_just_before_a_brake_and_explains_it() {
     h.get_by_label("lesson: pause before each brake").click();
     h.run_steps(2);
     h.get_by_label("Defaults").click();
+    h.run_steps(2);
+    if !h.state().is_playing() {
+        // The guided first swing-up reached its first brake already.
+        h.get_by_label("Play").click();
+    }
     for _ in 0..200 {
         h.run_steps(1);
         if !h.state().is_playing() {
@@ -484,8 +501,42 @@ fn lesson_mode_pauses_just_before_a_brake_and_explains_it() {
         trace.between(shown.t, shown.t).any(|s| s.mode.is_brake()),
         "a brake starts at the instant shown"
     );
-    h.get_by_label_contains("Eq. (19) predicts link 2 loses");
+    let note = h
+        .get_by_label_contains("Eq. (19) predicts link 2 loses")
+        .rect();
+    let scene = h.state().layout().scene;
+    assert!(
+        scene.contains(note.left_top()),
+        "the note is over the scene: {note:?} {scene:?}"
+    );
     h.get_by_label("(17) θ̇2(+) after an instant stop");
+    // Unticking lesson mode takes the note away.
+    h.get_by_label("lesson: pause before each brake").click();
+    h.run_steps(2);
+    assert!(h.query_by_label_contains("Eq. (19) predicts").is_none());
+}
+
+#[test]
+fn at_3_fps_the_first_swing_up_shows_the_brake_caption_and_says_it_is_slowed() {
+    let mut h = harness_with([1280.0, 800.0], 1.0 / 3.0, StartOptions::default());
+    let (mut brake, mut slowed, mut pump_frames) = (false, false, 0);
+    for _ in 0..100 {
+        h.run_steps(1);
+        brake |= h.query_by_label_contains("brake: link 1 stops").is_some();
+        slowed |= h.query_by_label_contains("slowed").is_some();
+        pump_frames += usize::from(h.query_by_label_contains("link 1 pumps energy").is_some());
+    }
+    assert!(brake, "the brake's caption was on screen");
+    assert!(slowed, "the top bar said the view is slowed");
+    assert!(
+        pump_frames >= 6 * 4,
+        "{pump_frames} frames with the pump caption"
+    );
+    assert_eq!(h.state().shown().mode.as_str(), "lqr", "caught within 33 s");
+    assert!(
+        h.query_by_label_contains("slowed").is_none(),
+        "and played at speed"
+    );
 }
 
 #[test]
@@ -532,6 +583,7 @@ fn exports_write_files_and_imports_load_them() {
 fn the_status_panel_and_the_caption_follow_the_scrubber() {
     let opts = StartOptions {
         speed: 4.0,
+        guide: false,
         ..Default::default()
     };
     let mut h = harness_with([1280.0, 800.0], 0.25, opts);
@@ -572,6 +624,7 @@ fn simulated_time_per_wall_second_equals_the_speed_at_6_and_60_fps() {
         for speed in [0.5, 4.0] {
             let opts = StartOptions {
                 speed,
+                guide: false,
                 ..Default::default()
             };
             let mut h = harness_with([1280.0, 800.0], 1.0 / fps, opts);
@@ -983,6 +1036,7 @@ fn a_diverged_run_says_so_and_a_valid_change_restarts_it() {
     shared.speed = 4.0;
     let opts = StartOptions {
         link: Some(dipc::app::share::encode(&shared)),
+        guide: false,
         ..Default::default()
     };
     let mut h = harness_with([1280.0, 800.0], 1.0 / 60.0, opts);

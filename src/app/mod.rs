@@ -67,6 +67,9 @@ pub struct StartOptions {
     /// At most this many workers for sweeps, scorecards and searches
     /// (`?workers=N`; 0: on the UI thread; None: one per core).
     pub workers: Option<usize>,
+    /// Guide the first swing-up: every switch held on screen with its
+    /// caption (`?guide=0` turns it off).
+    pub guide: bool,
 }
 
 impl Default for StartOptions {
@@ -78,6 +81,7 @@ impl Default for StartOptions {
             panic_test: false,
             export_dir: None,
             workers: None,
+            guide: true,
         }
     }
 }
@@ -117,7 +121,11 @@ impl DipcApp {
             format!("{:?} ({})", info.backend, info.name)
         };
         let speed = start.speed.clamp(*SPEED_RANGE.start(), *SPEED_RANGE.end());
-        let session = Session::new(start.link.as_deref(), speed).map_err(StartError::Scenario)?;
+        let mut session =
+            Session::new(start.link.as_deref(), speed).map_err(StartError::Scenario)?;
+        if start.guide {
+            session.guide_first_swing_up();
+        }
         Ok(Self {
             session,
             panels: Panels::new(backend, &cc.egui_ctx, start.workers),
@@ -239,11 +247,21 @@ impl DipcApp {
     }
 }
 
+/// Frames run before the first picture is on screen.
+const UNSEEN_FRAMES: u64 = 2;
+
 impl eframe::App for DipcApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         self.frame_stats(ui, frame);
         self.files.receive(ui.ctx(), &mut self.session);
         let (dt, now) = ui.input(|i| (i.stable_dt as f64, i.time));
+        // The clock starts with the first painted frame: the first frame's
+        // time and the next one's (which spans its painting) pass unseen.
+        let dt = if self.stats.frames() > UNSEEN_FRAMES {
+            dt
+        } else {
+            0.0
+        };
         if self.session.advance_frame(dt, now) {
             ui.ctx().request_repaint();
         }
@@ -284,7 +302,7 @@ impl DipcApp {
             // What the headline says: a failure's caption over the mode's.
             caption: match self.session.live().failure.as_ref() {
                 Some(f) if self.shown().live => f.caption(),
-                _ => caption(self.shown().mode),
+                _ => caption(self.session.caption_mode(&self.shown())),
             },
             layout: self.central.layout(),
             overlays: io::page::overlay_rects(ctx),

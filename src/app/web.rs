@@ -75,7 +75,7 @@ fn show_panics_in_page() {
     }));
 }
 
-/// Reads `speed=`, `window=all` and `workers=` from the page's query
+/// Reads `speed=`, `window=all`, `workers=` and `guide=0` from the page's query
 /// string.
 fn start_options() -> StartOptions {
     let mut o = StartOptions {
@@ -96,6 +96,7 @@ fn start_options() -> StartOptions {
             }
             Some(("window", "all")) => o.whole_run = true,
             Some(("workers", v)) => o.workers = v.parse().ok(),
+            Some(("guide", "0")) => o.guide = false,
             // For the browser test of the panic display only.
             Some(("panic-test", "1")) => o.panic_test = true,
             _ => {}

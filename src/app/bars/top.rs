@@ -81,8 +81,9 @@ fn push_button(ui: &mut egui::Ui, session: &mut Session) {
 
 /// Play/pause, step, reset and speed, applied to the session.
 fn transport(ui: &mut egui::Ui, session: &mut Session, narrow: bool) {
-    let (playing, speed, achieved) = (session.is_playing(), session.speed(), session.off_pace());
-    let r = transport::show(ui, playing, speed, achieved, narrow);
+    let (playing, speed) = (session.is_playing(), session.speed());
+    let pace = (session.off_pace(), session.guided());
+    let r = transport::show(ui, playing, speed, pace, narrow);
     if let Some(speed) = r.speed {
         session.set_speed(speed);
     }

@@ -21,15 +21,23 @@ const PLAY_WIDTH: f32 = 56.0;
 /// Width kept for the achieved-speed note, shown or not.
 const ACHIEVED_WIDTH: f32 = 96.0;
 
+/// Why the achieved speed is off: the machine.
+const BEHIND: &str = "the simulation cannot keep up with the chosen speed here";
+/// Why it is off: guided playback.
+const GUIDED: &str = "guided: the view stops at each mode switch until its caption has been seen \
+     and spreads each manoeuvre over several frames (lesson mode, or the first swing-up until \
+     the catch); the run itself is the same";
+
 /// `speed`: the chosen one; `achieved`: the measured speed when it
-/// differs from the chosen one.
+/// differs from the chosen one; `guided`: slowed on purpose.
 pub fn show(
     ui: &mut egui::Ui,
     playing: bool,
     mut speed: f64,
-    achieved: Option<f64>,
+    pace: (Option<f64>, bool),
     narrow: bool,
 ) -> Requests {
+    let (achieved, guided) = pace;
     let mut r = Requests::default();
     let label = if playing { "Pause" } else { "Play" };
     let size = egui::vec2(PLAY_WIDTH, ui.spacing().interact_size.y);
@@ -60,15 +68,17 @@ pub fn show(
     if !narrow {
         let (rect, _) =
             ui.allocate_exact_size(egui::vec2(ACHIEVED_WIDTH, size.y), egui::Sense::hover());
-        if let Some(a) = achieved {
-            ui.put(
-                rect,
-                egui::Label::new(
-                    egui::RichText::new(format!("achieved {a:.2}×"))
-                        .color(ui.visuals().warn_fg_color),
-                ),
-            )
-            .on_hover_text("the simulation cannot keep up with the chosen speed here");
+        let note = match (guided, achieved) {
+            (true, a) => Some((
+                a.map_or("slowed".into(), |a| format!("slowed {a:.2}×")),
+                GUIDED,
+            )),
+            (false, Some(a)) => Some((format!("achieved {a:.2}×"), BEHIND)),
+            (false, None) => None,
+        };
+        if let Some((text, why)) = note {
+            let text = egui::RichText::new(text).color(ui.visuals().warn_fg_color);
+            ui.put(rect, egui::Label::new(text)).on_hover_text(why);
         }
     }
     if !ui.ctx().egui_wants_keyboard_input() {

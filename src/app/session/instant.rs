@@ -3,7 +3,7 @@
 //! and the scene flags say about it. Everything shown describes this
 //! instant, never the simulation's own (possibly later) time.
 
-use crate::control::{Controller as _, ModeId};
+use crate::control::ModeId;
 use crate::model::{energy, State};
 use crate::sim::{Sample, Trace};
 
@@ -71,7 +71,7 @@ impl Shown {
                 t: live.t(),
                 state,
                 u: live.inputs(),
-                mode: c.mode(),
+                mode: live.mode(),
                 e2: energy::e2(live.params(), &state),
                 live: true,
                 peak_u: [m.max_abs_u1, m.max_abs_u2],

@@ -13,9 +13,12 @@ impl Session {
         self.lesson
     }
 
-    /// Lesson mode on or off.
+    /// Lesson mode on or off; off takes its note away.
     pub fn set_lesson(&mut self, on: bool) {
         self.lesson = on;
+        if !on {
+            self.lesson_note = None;
+        }
     }
 
     /// The lesson's explanation of the brake it paused before.

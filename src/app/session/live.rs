@@ -10,7 +10,7 @@
 
 use std::collections::VecDeque;
 
-use crate::control::{Controller, Gains, Supervisor};
+use crate::control::{Controller, Gains, ModeId, Supervisor};
 use crate::model::kinematics::Body;
 use crate::model::State;
 use crate::sim::run::{Recorder, Rows};
@@ -54,6 +54,9 @@ pub struct Live {
     open_drag: Option<usize>,
     /// Why the run stopped, if it did.
     pub failure: Option<Failure>,
+    /// The latest mode switch's instant (a step ends there) and the mode
+    /// before it: the view may not have reached it yet.
+    switch_at: Option<(f64, ModeId)>,
 }
 
 impl Live {
@@ -78,6 +81,7 @@ impl Live {
             last: None,
             open_drag: None,
             failure: None,
+            switch_at: None,
         })
     }
 
@@ -99,6 +103,15 @@ impl Live {
 
     pub fn controller(&self) -> &Supervisor {
         &self.run.sim.controller().inner
+    }
+
+    /// The mode at the instant shown: the controller's, unless its latest
+    /// switch lies ahead of the view (the last step ended past it).
+    pub fn mode(&self) -> ModeId {
+        match self.switch_at {
+            Some((ts, before)) if ts > self.t_view => before,
+            _ => self.controller().mode(),
+        }
     }
 
     /// The plant's parameters.
@@ -127,15 +140,37 @@ impl Live {
 
     /// Advances the view by `dt` seconds of simulated time.
     pub fn advance(&mut self, dt: f64) {
+        self.advance_until(dt, false);
+    }
+
+    /// Advances the view by `dt`, or less: to the first mode switch on the
+    /// way if `at_switch`. Returns whether it stopped at one (the view then
+    /// shows the switch's instant, in the new mode).
+    pub fn advance_until(&mut self, dt: f64, at_switch: bool) -> bool {
         if self.failure.is_some() || dt.is_nan() || dt <= 0.0 {
-            return;
+            return false;
         }
-        let target = self.t_view + dt;
+        let mut target = self.t_view + dt;
+        // A step ends at each switch; the last one may have ended past the view.
+        let ahead = self
+            .switch_at
+            .filter(|&(ts, _)| ts > self.t_view && ts <= target);
+        let mut switched = at_switch && ahead.is_some();
+        if switched {
+            target = ahead.map_or(target, |(ts, _)| ts);
+        }
         let mut steps = 0;
         while self.run.sim.t() < target && steps < STEP_BUDGET {
-            if let Err(e) = self.step_once(f64::INFINITY) {
-                self.failure = Some(Failure::of(&e, self.run.sim.t()));
-                break;
+            match self.step_once(f64::INFINITY) {
+                Ok(true) if at_switch && self.run.sim.t() <= target => {
+                    target = self.run.sim.t();
+                    switched = true;
+                }
+                Ok(_) => {}
+                Err(e) => {
+                    self.failure = Some(Failure::of(&e, self.run.sim.t()));
+                    break;
+                }
             }
             steps += 1;
         }
@@ -146,6 +181,24 @@ impl Live {
             }
             _ => *self.run.sim.state(),
         };
+        switched
+    }
+
+    /// How long the current mode lasts if nothing else happens, at most
+    /// `horizon` (s): foreseen on a copy of the run, the run itself untouched.
+    pub fn mode_left(&self, horizon: f64) -> f64 {
+        let mut run = self.run.clone();
+        let (t0, end) = (run.sim.t(), run.sim.t() + horizon);
+        while run.sim.t() < end {
+            match run
+                .recorder
+                .step(&mut run.sim, end, &mut run.metrics, |_, _| {})
+            {
+                Ok(info) if !info.mode_changed => {}
+                _ => break,
+            }
+        }
+        run.sim.t() - t0
     }
 
     /// One integrator step (the "single step" control).
@@ -185,6 +238,7 @@ impl Live {
         self.run.sim.replace_perturbations(kept);
         self.failure = None;
         self.open_drag = None;
+        self.switch_at = None;
         while self.run.sim.t() < t {
             if let Err(e) = self.step_once(t) {
                 self.failure = Some(Failure::of(&e, self.run.sim.t()));
@@ -289,8 +343,10 @@ impl Live {
         self.open_drag.is_some()
     }
 
-    fn step_once(&mut self, t_stop: f64) -> Result<(), crate::sim::SimError> {
+    /// One step; returns whether it ended at a mode switch.
+    fn step_once(&mut self, t_stop: f64) -> Result<bool, crate::sim::SimError> {
         let run = &mut self.run;
+        let mode_before = run.sim.controller().mode();
         let (trace, next_record) = (&mut self.trace, &mut run.next_record);
         let info = run
             .recorder
@@ -302,6 +358,9 @@ impl Live {
                 }
             })?;
         self.last = Some(info.dense);
+        if info.mode_changed {
+            self.switch_at = Some((run.sim.t(), mode_before));
+        }
         let due = self
             .snapshots
             .back()
@@ -312,7 +371,7 @@ impl Live {
             }
             self.snapshots.push_back(run.clone());
         }
-        Ok(())
+        Ok(info.mode_changed)
     }
 }
 

@@ -16,6 +16,7 @@ use live::Live;
 use marks::Mark;
 
 pub mod failure;
+mod guide;
 mod imported;
 pub mod instant;
 mod lesson;
@@ -66,6 +67,10 @@ pub struct Session {
     playing: bool,
     speed: f64,
     pace: pace::Pace,
+    /// The caption's latch and the guided pace (every switch on screen).
+    guide: guide::Guide,
+    /// Guided playback this frame (lesson mode, or the first swing-up).
+    guided: bool,
     /// The ghost's scenario (None: off) and the run itself.
     ghost_scn: Option<Scenario>,
     ghost: Option<Live>,
@@ -107,6 +112,8 @@ impl Session {
             playing: true,
             speed: shared.speed,
             pace: pace::Pace::default(),
+            guide: guide::Guide::default(),
+            guided: false,
             ghost_scn: None,
             ghost: None,
             recorded: None,

@@ -11,6 +11,7 @@ impl Session {
     /// tip2:T:0.05` at the first instant still ahead.
     pub fn push(&mut self) {
         self.scrub = None;
+        self.guide.hand_acts();
         if self.live.push(Body::Tip2, marks::PUSH_J).is_ok() {
             self.sync_perturbations();
         }
@@ -23,6 +24,7 @@ impl Session {
     /// adds no segments to the scenario (and its link).
     pub fn pull(&mut self, body: Body, target: [f64; 2]) {
         let target = target.map(|v| (v * 1e3).round() / 1e3);
+        self.guide.hand_acts();
         if self.scrub.is_none() && self.live.drag(body, Some(target)).is_ok() {
             self.sync_perturbations();
         }

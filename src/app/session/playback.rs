@@ -2,8 +2,10 @@
 //! single steps, play and pause, the timeline's scrub and "continue from
 //! here".
 
-use super::instant::Scrub;
-use super::{pace, Invalid, Session};
+use crate::control::ModeId;
+
+use super::instant::{Scrub, Shown};
+use super::{guide, pace, Invalid, Session};
 
 impl Session {
     /// The speed actually achieved while playing, when it is noticeably
@@ -13,21 +15,63 @@ impl Session {
     }
 
     /// Advances the run by one frame of `wall_dt` if it plays; returns
-    /// whether it played (then the next frame is wanted).
+    /// whether it played (then the next frame is wanted). The caption's
+    /// latch follows at wall time `wall_now`.
     pub fn advance_frame(&mut self, wall_dt: f64, wall_now: f64) -> bool {
         let playing = self.playing;
         if playing {
             self.play(wall_dt, wall_now);
         } else {
             self.pace.reset();
+            self.guided = false;
+        }
+        let shown = self.shown();
+        if self.playing && shown.live {
+            self.guide.caption(shown.mode, wall_now);
+        } else {
+            self.guide.still(shown.mode, wall_now);
         }
         playing
     }
 
-    /// Advances the live run (and the ghost) by one frame of `wall_dt`.
+    /// The mode whose caption is on screen for `shown`: while the live run
+    /// plays, the latched one (each stays up its minimum); else `shown`'s.
+    pub fn caption_mode(&self, shown: &Shown) -> ModeId {
+        match self.guide.latched() {
+            Some(m) if self.playing && shown.live => m,
+            _ => shown.mode,
+        }
+    }
+
+    /// Guide the first swing-up (until its catch, a failure or a restart).
+    pub fn guide_first_swing_up(&mut self) {
+        self.guide.first_run_on();
+    }
+
+    /// Whether the view is paced to show every switch (lesson mode, or
+    /// the page's first swing-up), as the speed shown says.
+    pub fn guided(&self) -> bool {
+        self.guided
+    }
+
+    /// Advances the live run (and the ghost) by one frame of `wall_dt`;
+    /// guided, to the next switch at most, held there until its caption
+    /// has been seen, a manoeuvre spread over its frames.
     fn play(&mut self, wall_dt: f64, wall_now: f64) {
         let t_before = self.live.trace().last().map_or(0.0, |s| s.t);
-        self.live.advance(pace::sim_dt(wall_dt, self.speed));
+        let mode = self.live.mode();
+        self.guided = self.guiding(mode, wall_now);
+        let dt = pace::sim_dt(wall_dt, self.speed);
+        if !self.guided {
+            self.live.advance(dt);
+        } else if (!self.guide.holds(mode, wall_now) || self.live.holding())
+            && self.live.advance_until(self.guide.limit(dt), true)
+        {
+            let live = &self.live;
+            let left = || live.mode_left(guide::FORESIGHT);
+            self.guide.switched(live.mode(), left);
+        }
+        self.guided = self.guiding(self.live.mode(), wall_now);
         self.pace.record(wall_now, self.live.t());
         self.pause_for_lesson(t_before);
         if let Some(g) = self.ghost.as_mut() {
@@ -38,6 +82,12 @@ impl Session {
         if self.live.failure.is_some() {
             self.playing = false;
         }
+    }
+
+    /// Whether this frame (at wall time `now`) is guided, the live run in `mode`.
+    fn guiding(&mut self, mode: ModeId, now: f64) -> bool {
+        let failed = self.live.failure.is_some();
+        self.guide.first_run(self.live.t(), mode, failed, now) || self.lesson
     }
 
     /// Shows the recorded instant `t` (pausing), or the live run again.
@@ -101,5 +151,115 @@ impl Session {
                 })
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::control::{Mode, ModeId};
+
+    /// One painted frame: the instant, its mode, the caption's mode, wall time.
+    type Frame = (f64, ModeId, ModeId, f64);
+
+    /// The guided first swing-up at `fps` and `speed`, frame by frame,
+    /// until the catch.
+    fn frames(fps: f64, speed: f64) -> (Session, Vec<Frame>) {
+        let mut s = Session::new(None, speed).unwrap();
+        s.guide_first_swing_up();
+        let mut out = Vec::new();
+        for k in 0..2000 {
+            let wall = k as f64 / fps;
+            s.advance_frame(1.0 / fps, wall);
+            let sh = s.shown();
+            out.push((sh.t, sh.mode, s.caption_mode(&sh), wall));
+            if sh.mode == ModeId::SwingUp(Mode::Lqr) && !s.guided() {
+                return (s, out);
+            }
+        }
+        panic!("no catch in {} frames", out.len());
+    }
+
+    #[test]
+    fn guided_at_3_fps_every_switch_is_painted_and_held_with_its_caption() {
+        for speed in [1.0, 4.0] {
+            let (s, f) = frames(3.0, speed);
+            let trace = s.live().trace();
+            let switches: Vec<_> = trace
+                .iter()
+                .zip(trace.iter().skip(1))
+                .filter(|(a, b)| a.mode != b.mode)
+                .map(|(_, b)| (b.t, b.mode))
+                .collect();
+            assert!(switches.len() >= 12, "{} switches", switches.len());
+            for &(t, m) in &switches {
+                let held: Vec<f64> = f
+                    .iter()
+                    .filter(|fr| fr.0 == t && fr.1 == m && fr.2 == m)
+                    .map(|fr| fr.3)
+                    .collect();
+                let (first, last) = (held.first(), held.last());
+                let span = last.zip(first).map_or(-1.0, |(l, f)| l - f);
+                // The frame after the last held one still shows it: ≥ 0.4 s.
+                assert!(
+                    span + 1.0 / 3.0 >= guide::SWITCH_HOLD - 1e-9,
+                    "{speed}×: switch to {m} at {t} s painted with its caption for {span} s"
+                );
+            }
+            let brake = ModeId::SwingUp(Mode::Brake);
+            assert!(f.iter().any(|fr| fr.2 == brake), "the brake's caption");
+            // Each manoeuvre: at least six distinct pictures.
+            for w in switches.windows(2) {
+                let ((t0, m), (t1, _)) = (w[0], w[1]);
+                if guide::is_manoeuvre(m) {
+                    let mut ts: Vec<f64> = f
+                        .iter()
+                        .filter(|fr| fr.0 >= t0 && fr.0 < t1)
+                        .map(|fr| fr.0)
+                        .collect();
+                    ts.dedup();
+                    assert!(
+                        ts.len() >= 6,
+                        "{speed}×: {m} at {t0} s: {} frames",
+                        ts.len()
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_caption_stays_up_one_and_a_half_seconds_guided_or_not() {
+        let (mut s, f) = frames(3.0, 1.0);
+        let check = |f: &[Frame]| {
+            let mut since = f[0].3;
+            for w in f.windows(2) {
+                if w[1].2 != w[0].2 {
+                    assert!(
+                        w[1].3 - since >= guide::CAPTION_MIN - 1e-9,
+                        "{} replaced after {} s at t = {}",
+                        w[0].2,
+                        w[1].3 - since,
+                        w[1].0
+                    );
+                    since = w[1].3;
+                }
+            }
+        };
+        check(&f);
+        // After it, a push at 4× on 3 fps: the re-catch's switches are not
+        // held, their captions still are.
+        s.set_speed(4.0);
+        s.push();
+        let wall0 = f.last().unwrap().3;
+        let mut after = Vec::new();
+        for k in 1..60 {
+            let wall = wall0 + k as f64 / 3.0;
+            s.advance_frame(1.0 / 3.0, wall);
+            assert!(!s.guided());
+            let sh = s.shown();
+            after.push((sh.t, sh.mode, s.caption_mode(&sh), wall));
+        }
+        check(&after);
     }
 }

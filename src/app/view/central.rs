@@ -79,7 +79,7 @@ impl CentralView {
         let failure = session.live().failure.clone().filter(|_| shown.live);
         let caption = match &failure {
             Some(f) => f.caption(),
-            None => caption::caption(shown.mode),
+            None => caption::caption(session.caption_mode(&shown)),
         };
         self.headline(ui, &caption, narrow);
         let full = ui.available_rect_before_wrap();
@@ -88,6 +88,9 @@ impl CentralView {
         self.layout.scene = scene_rect;
         self.layout.bodies = self.scene.show(ui, scene_rect, &shown, session, narrow);
         self.plots(ui, session, shown.t);
+        if let Some(note) = session.lesson_note() {
+            lesson_box(ui, scene_rect, note);
+        }
         let area = egui::Rect::from_min_max(top, ui.max_rect().max);
         if let Some(why) = session.invalid_reason() {
             let text =
@@ -164,4 +167,20 @@ fn stale(ui: &egui::Ui, area: egui::Rect, scene: egui::Rect, text: &str, grey: b
     );
     let pos = scene.center_top() + egui::vec2(-galley.size().x * 0.5, 40.0);
     painter.galley(pos, galley, ui.visuals().error_fg_color);
+}
+
+/// Lesson mode's note, over the top of the scene where the eye already is
+/// (it was a line at the bottom of the status panel, easily missed).
+fn lesson_box(ui: &egui::Ui, scene: egui::Rect, note: &str) {
+    egui::Area::new(egui::Id::unique("lesson note"))
+        .fixed_pos(scene.left_top() + egui::vec2(12.0, 8.0))
+        .order(egui::Order::Foreground)
+        .show(ui.ctx(), |ui| {
+            egui::Frame::popup(ui.style()).show(ui, |ui| {
+                ui.set_max_width((scene.width() - 24.0).max(160.0));
+                ui.label(egui::RichText::new("Lesson").strong());
+                ui.label(note);
+                ui.small("Play goes on; untick lesson mode to stop these pauses.");
+            });
+        });
 }

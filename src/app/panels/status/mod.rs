@@ -69,9 +69,6 @@ impl StatusPanel {
                     );
                 session.set_lesson(lesson);
             });
-        if let Some(msg) = session.lesson_note() {
-            ui.colored_label(ui.visuals().warn_fg_color, msg);
-        }
         ui.separator();
         self.about(ui, stats);
     }

@@ -1,0 +1,197 @@
+//! Every moment visible at any frame rate. A slow machine paints a few
+//! frames a second: at 3 fps a 0.27 s pump is one frame and an 8 ms brake
+//! none, and a caption that follows the mode is gone before it is read.
+//!
+//! - The caption latches: a new mode's caption replaces the one on screen
+//!   only once that has been up [`CAPTION_MIN`] of wall time.
+//! - Guided playback (lesson mode, and the page's first swing-up until the
+//!   first catch): the view stops at each mode switch and stays there until
+//!   the new mode's caption has been painted for [`SWITCH_HOLD`]; a
+//!   manoeuvre (pump or removal) advances by at most a [`MANOEUVRE_FRAMES`]th
+//!   of its length per frame, so it gets that many frames at any rate.
+//!
+//! Only the view's pace changes: the simulation is the same run. A push or
+//! a drag ends the first run's guidance (the run must answer the hand at
+//! once), and a drag held in lesson mode is never frozen.
+
+use crate::control::{Mode, ModeId};
+
+/// Least wall time (s) a caption stays on screen while the run plays.
+pub const CAPTION_MIN: f64 = 1.5;
+/// Least wall time (s) a switch's frame is held with its caption (guided).
+pub const SWITCH_HOLD: f64 = 0.4;
+/// Frames a manoeuvre is spread over at least (guided): one more than the
+/// six promised, as its length is foreseen on a copy of the run and a
+/// hand may change it.
+pub const MANOEUVRE_FRAMES: f64 = 7.0;
+
+/// How far ahead (s) a manoeuvre's length is foreseen.
+pub const FORESIGHT: f64 = 2.0;
+
+/// The caption on screen and when it first was.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Latched {
+    mode: ModeId,
+    since: f64,
+}
+
+/// The caption's latch and the guided pace.
+#[derive(Clone, Debug)]
+pub struct Guide {
+    caption: Option<Latched>,
+    /// The page's first swing-up is still under way (guided by default).
+    first_run: bool,
+    /// Most simulated time a frame may advance in this manoeuvre (s).
+    cap: Option<f64>,
+    /// The live time last seen: a run that went back was restarted.
+    last_t: f64,
+}
+
+impl Default for Guide {
+    fn default() -> Self {
+        Self {
+            caption: None,
+            first_run: false,
+            cap: None,
+            last_t: 0.0,
+        }
+    }
+}
+
+impl Guide {
+    /// The mode whose caption is on screen for a live run in `mode`, at
+    /// wall time `now`, while it plays.
+    pub fn caption(&mut self, mode: ModeId, now: f64) -> ModeId {
+        match self.caption {
+            Some(c) if c.mode == mode || now - c.since < CAPTION_MIN => c.mode,
+            _ => {
+                self.caption = Some(Latched { mode, since: now });
+                mode
+            }
+        }
+    }
+
+    /// Paused (or scrubbed): the caption says what is on screen now.
+    pub fn still(&mut self, mode: ModeId, now: f64) {
+        self.caption = Some(Latched { mode, since: now });
+    }
+
+    /// The caption latched, if any.
+    pub fn latched(&self) -> Option<ModeId> {
+        self.caption.map(|c| c.mode)
+    }
+
+    /// Whether this frame stays where it is: guided, the caption is not yet
+    /// the live `mode`'s, or has been up less than [`SWITCH_HOLD`].
+    pub fn holds(&self, mode: ModeId, now: f64) -> bool {
+        self.caption
+            .is_some_and(|c| c.mode != mode || now - c.since < SWITCH_HOLD)
+    }
+
+    /// Guide the run from here until its first catch.
+    pub fn first_run_on(&mut self) {
+        self.first_run = true;
+    }
+
+    /// The user pushes or drags: the run answers at once, unguided.
+    pub fn hand_acts(&mut self) {
+        self.first_run = false;
+    }
+
+    /// Whether the page's first swing-up is still being guided at wall
+    /// time `now`; `t` is the live time, `mode` its mode. A catch (once
+    /// held on screen), a failure or a restart (the live time went back)
+    /// ends it.
+    pub fn first_run(&mut self, t: f64, mode: ModeId, failed: bool, now: f64) -> bool {
+        // The catch's own switch is still shown and held.
+        let caught = matches!(mode, ModeId::SwingUp(Mode::Lqr) | ModeId::CartEnergy(_))
+            && !self.holds(mode, now);
+        if t < self.last_t || caught || failed {
+            self.first_run = false;
+        }
+        self.last_t = t;
+        self.first_run
+    }
+
+    /// The view stopped at a switch into `mode`; `left` is how long the
+    /// mode would last (foreseen), asked only for a manoeuvre.
+    pub fn switched(&mut self, mode: ModeId, left: impl FnOnce() -> f64) {
+        self.cap = is_manoeuvre(mode).then(|| left() / MANOEUVRE_FRAMES);
+    }
+
+    /// `dt` limited to this manoeuvre's share per frame.
+    pub fn limit(&self, dt: f64) -> f64 {
+        self.cap.map_or(dt, |c| dt.min(c))
+    }
+}
+
+/// A rest-to-rest manoeuvre of link 1: a pump or a removal.
+pub fn is_manoeuvre(mode: ModeId) -> bool {
+    matches!(
+        mode,
+        ModeId::SwingUp(Mode::PumpCcw | Mode::PumpCw | Mode::Remove)
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const PUMP: ModeId = ModeId::SwingUp(Mode::PumpCcw);
+    const BRAKE: ModeId = ModeId::SwingUp(Mode::Brake);
+    const HOLD: ModeId = ModeId::SwingUp(Mode::Hold);
+
+    #[test]
+    fn a_caption_stays_up_its_minimum_then_shows_the_mode_of_now() {
+        let mut g = Guide::default();
+        assert_eq!(g.caption(PUMP, 0.0), PUMP);
+        assert_eq!(g.caption(BRAKE, 0.3), PUMP);
+        assert_eq!(g.caption(HOLD, 1.4), PUMP);
+        // The brake passed unseen outside guided playback: now's mode shows.
+        assert_eq!(g.caption(HOLD, 1.5), HOLD);
+        assert_eq!(g.caption(HOLD, 1.6), HOLD);
+    }
+
+    #[test]
+    fn a_switch_is_held_until_its_caption_has_been_up_the_hold() {
+        let mut g = Guide::default();
+        g.caption(PUMP, 0.0);
+        assert!(g.holds(BRAKE, 0.5), "the pump's caption is still up");
+        assert_eq!(g.caption(BRAKE, 1.6), BRAKE);
+        assert!(g.holds(BRAKE, 1.9));
+        assert!(!g.holds(BRAKE, 2.01));
+    }
+
+    #[test]
+    fn a_manoeuvre_is_spread_over_its_frames_and_other_modes_are_not() {
+        let mut g = Guide::default();
+        g.switched(PUMP, || 0.28);
+        assert!((g.limit(1.0) - 0.04).abs() < 1e-12);
+        assert_eq!(g.limit(0.01), 0.01);
+        g.switched(BRAKE, || unreachable!("a brake is not foreseen"));
+        assert_eq!(g.limit(1.0), 1.0);
+    }
+
+    #[test]
+    fn the_first_run_ends_at_the_catch_a_failure_or_a_restart() {
+        let on = || {
+            let mut g = Guide::default();
+            g.first_run_on();
+            g
+        };
+        assert!(
+            !Guide::default().first_run(0.5, PUMP, false, 0.0),
+            "off unless asked"
+        );
+        let mut g = on();
+        assert!(g.first_run(0.5, PUMP, false, 0.0));
+        assert!(!g.first_run(0.2, PUMP, false, 0.0), "restarted");
+        let mut g = on();
+        assert!(!g.first_run(1.7, ModeId::SwingUp(Mode::Lqr), false, 0.0));
+        assert!(!g.first_run(1.8, PUMP, false, 0.0), "stays ended");
+        assert!(!on().first_run(0.1, PUMP, true, 0.0));
+        let mut g = on();
+        g.hand_acts();
+        assert!(!g.first_run(0.1, PUMP, false, 0.0), "a hand ends it");
+    }
+}
