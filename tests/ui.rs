@@ -363,7 +363,10 @@ fn the_timeline_scrubs_and_continues_from_there() {
     assert!(t < t_live, "the run went back: {t} < {t_live}");
     assert!(h.state().scrubbed().is_none());
     assert!(h.state().is_playing());
-    assert!(h.query_by_label("Continue from here").is_none());
+    assert!(h
+        .get_by_label("Continue from here")
+        .accesskit_node()
+        .is_disabled());
 }
 
 #[test]
@@ -1044,4 +1047,44 @@ fn a_typed_value_applies_on_enter_not_per_keystroke() {
     h.key_press(egui::Key::Enter);
     h.run_steps(3);
     assert_eq!(h.state().scenario().gains.alpha, 0.15);
+}
+
+// ---- Share link and timeline (issue 24, defects 3 and 4) ----
+
+#[test]
+fn the_first_drag_on_the_timeline_moves_the_time_to_the_pointer() {
+    let mut h = harness();
+    h.run_steps(60);
+    let rail = h.get_by_role_and_label(Role::Slider, "timeline").rect();
+    let t_live = h.state().live().t();
+    assert!(t_live > 0.5, "{t_live}");
+    let at = |f: f32| egui::pos2(rail.left() + f * rail.width(), rail.center().y);
+    // Press at 30 % of the rail and drag to 70 % over a few frames: the
+    // press begins the scrub (the row must not re-lay itself out under it).
+    h.event(egui::Event::PointerMoved(at(0.3)));
+    h.event(egui::Event::PointerButton {
+        pos: at(0.3),
+        button: egui::PointerButton::Primary,
+        pressed: true,
+        modifiers: egui::Modifiers::NONE,
+    });
+    h.run_steps(1);
+    for k in 1..=4 {
+        h.event(egui::Event::PointerMoved(at(0.3 + 0.1 * k as f32)));
+        h.run_steps(1);
+    }
+    release_at(&h, at(0.7));
+    h.run_steps(2);
+    let t0 = h.state().live().trace().iter().next().unwrap().t;
+    let want = t0 + 0.7 * (t_live - t0);
+    let got = h.state().scrubbed().expect("the drag scrubs");
+    assert!(
+        (got - want).abs() < 0.03 * (t_live - t0),
+        "the first drag ended at {got:.3} s, the pointer at {want:.3} s"
+    );
+    assert_eq!(
+        h.get_by_role_and_label(Role::Slider, "timeline").rect(),
+        rail,
+        "the scrubber kept its place"
+    );
 }

@@ -84,26 +84,34 @@ fn requests(ui: &mut egui::Ui, live: &Live, scrub: Option<f64>, narrow: bool) ->
         {
             jump = go(switch_from(trace, at, 1.0));
         }
-        if let Some(t) = scrub {
-            let can = t >= earliest;
-            if ui
-                .add_enabled(
-                    can,
-                    egui::Button::new(if narrow {
-                        "Continue"
-                    } else {
-                        "Continue from here"
-                    }),
-                )
-                .on_hover_text("re-simulate from this instant with the current gains")
-                .on_disabled_hover_text(format!("snapshots reach back to {earliest:.2} s"))
-                .clicked()
-            {
-                act.continue_here = true;
-            }
-            if ui.button("Live").clicked() {
-                act.scrub = Some(None);
-            }
+        // Always laid out (greyed while live), so the row and the
+        // scrubber keep their places when scrubbing begins.
+        let can = scrub.is_some_and(|t| t >= earliest);
+        if ui
+            .add_enabled(
+                can,
+                egui::Button::new(if narrow {
+                    "Continue"
+                } else {
+                    "Continue from here"
+                }),
+            )
+            .on_hover_text("re-simulate from this instant with the current gains")
+            .on_disabled_hover_text(if scrub.is_some() {
+                format!("snapshots reach back to {earliest:.2} s")
+            } else {
+                "scrub the timeline to an earlier instant first".to_owned()
+            })
+            .clicked()
+        {
+            act.continue_here = true;
+        }
+        if ui
+            .add_enabled(scrub.is_some(), egui::Button::new("Live"))
+            .on_hover_text("back to the live run")
+            .clicked()
+        {
+            act.scrub = Some(None);
         }
         if !narrow {
             slider(ui, &mut act, at, t0, t_live);
