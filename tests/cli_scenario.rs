@@ -179,6 +179,7 @@ fn a_link_file_runs_the_same_scenario() {
     let link = encode(&Shared {
         scenario: read_scenario(&text).unwrap(),
         speed: 1.0,
+        ..Shared::default()
     });
     for (name, content) in [
         ("link.txt", format!("{link}\n")),

@@ -108,6 +108,7 @@ fn every_field_round_trips_through_each_wrapping() {
         let shared = Shared {
             scenario: s.clone(),
             speed: 1.0,
+            ..Shared::default()
         };
         export.insert("link".into(), json!(share::encode(&shared)));
         export.extend(scenario(&s));

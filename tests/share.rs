@@ -1,5 +1,5 @@
 //! Share links: encode → decode gives the same scenario for random valid
-//! scenarios (perturbations included); malformed fragments never panic and
+//! scenarios (perturbations, a ghost, continues and lesson mode included); malformed fragments never panic and
 //! always yield a valid scenario plus a message. The property tests run from a fixed, recorded
 //! seed (as tests/fuzz.rs does), so a failure reproduces run after run.
 #![cfg(not(target_arch = "wasm32"))]
@@ -12,7 +12,47 @@ use dipc::sim::{Perturbation, Scenario};
 use proptest::prelude::*;
 use proptest::test_runner::{RngAlgorithm, RngSeed};
 
+/// A scenario with a ghost (another method, k1, m0 and its own
+/// perturbations), continues (later instants, other k1 and α) and lesson
+/// mode, built on [`base`].
 fn scenario() -> impl Strategy<Value = Shared> {
+    let push = (0.0..10.0f64, -1.0..1.0f64).prop_map(|(t, j)| Perturbation::Push {
+        body: Body::Tip2,
+        t,
+        j,
+    });
+    let ghost = prop::option::of((
+        any::<bool>(),
+        0.05..10.0f64,
+        0.05..5.0f64,
+        prop::collection::vec(push, 0..2),
+    ));
+    let resumes = prop::collection::vec((0.0..3.0f64, 0.05..10.0f64, 0.02..1.2f64), 0..3);
+    (base(), ghost, resumes, any::<bool>()).prop_map(|(mut s, ghost, resumes, lesson)| {
+        s.ghost = ghost.map(|(ce, k1, m0, perturbations)| {
+            let mut g = Scenario {
+                perturbations,
+                ..s.scenario.clone()
+            };
+            if ce {
+                g.controller = ControllerKind::CART_ENERGY;
+            }
+            (g.gains.k1, g.params.m0) = (k1, m0);
+            g
+        });
+        let (mut t, mut gains) = (0.0, s.scenario.gains);
+        for (dt, k1, alpha) in resumes {
+            t += dt;
+            (gains.k1, gains.alpha) = (k1, alpha);
+            s.resumes.push(app_scenario::Resume { t, gains });
+        }
+        s.lesson = lesson;
+        s
+    })
+}
+
+/// The scenario and speed alone.
+fn base() -> impl Strategy<Value = Shared> {
     let masses = (0.05..5.0f64, 0.01..2.0f64, 0.01..2.0f64);
     let gains = (
         0.05..10.0f64,
@@ -120,6 +160,7 @@ fn scenario() -> impl Strategy<Value = Shared> {
                 Shared {
                     scenario: scn,
                     speed,
+                    ..Shared::default()
                 }
             },
         )
@@ -137,6 +178,8 @@ proptest! {
     #[test]
     fn a_link_round_trips_exactly(s in scenario()) {
         prop_assume!(s.scenario.supervisor().is_ok());
+        prop_assume!(s.ghost.as_ref().is_none_or(|g| g.supervisor().is_ok()));
+        prop_assume!(s.resumes.iter().all(|r| Scenario { gains: r.gains, ..s.scenario.clone() }.supervisor().is_ok()));
         let (back, messages) = decode(&encode(&s), Shared::default());
         prop_assert!(messages.is_empty(), "{:?}", messages);
         prop_assert_eq!(back, s);

@@ -5,13 +5,13 @@
 //! defaults.
 
 use dipc::control::{ControllerKind, EnergyTarget};
-use dipc::sim::share::{decode, encode, find_link, mass_factors, noise, Shared};
-use dipc::sim::Perturbation;
+use dipc::sim::share::{decode, encode, find_link, mass_factors, noise, Resume, Shared};
+use dipc::sim::{Perturbation, Scenario};
 
 /// Keys written since the links were saved, each at the value that keeps
 /// the old meaning: friction none, the rig's knobs off, the input noise's
-/// seed at its default.
-const ADDED: [&str; 19] = [
+/// seed at its default, no lesson mode, no ghost.
+const ADDED: [&str; 21] = [
     "b0=0",
     "c0=0",
     "b1=0",
@@ -31,6 +31,8 @@ const ADDED: [&str; 19] = [
     "predict_lag=off",
     "estimator=off",
     "seed=1",
+    "lesson=off",
+    "ghost=off",
 ];
 
 const SAVED: &str = include_str!("data/share_links_v1.txt");
@@ -141,7 +143,7 @@ fn perturbations_are_one_item_each_in_list_order_and_read_back_exactly() {
             "push=joint2:1.6612345678901235:-0.1"
         ]
     );
-    assert!(link.ends_with("&speed=0.25"), "{link}");
+    assert!(link.ends_with("&speed=0.25&lesson=off&ghost=off"), "{link}");
     let (back, messages) = decode(&link, Shared::default());
     assert!(messages.is_empty(), "{messages:?}");
     assert_eq!(back, s);
@@ -159,4 +161,78 @@ fn perturbations_are_one_item_each_in_list_order_and_read_back_exactly() {
         messages,
         ["link item `hold=tip2:8:3`: T1 (3 s) must be after T0 (8 s), ignored"]
     );
+}
+
+/// The app's screen around the scenario: lesson mode, the ghost as its
+/// differences from the live run plus its own perturbations, and each
+/// "Continue from here" as the gains it changed; all read back exactly,
+/// in any item order, and a bad one is reported and left out.
+#[test]
+fn the_ghost_continues_and_lesson_mode_round_trip() {
+    let mut s = Shared::default();
+    s.scenario.gains.k1 = 1.5;
+    s.lesson = true;
+    let mut ghost = Scenario {
+        controller: ControllerKind::CART_ENERGY,
+        ..s.scenario.clone()
+    };
+    (ghost.gains.kd, ghost.params.m2) = (30.0, 0.15);
+    ghost.perturbations = vec![Perturbation::parse("push", "tip2:2:0.05").unwrap()];
+    s.ghost = Some(ghost);
+    let mut later = s.scenario.gains;
+    later.k1 = 2.0;
+    let mut last = later;
+    (last.alpha, last.e2_target) = (0.3, EnergyTarget::Printed);
+    s.resumes = vec![
+        Resume {
+            t: 0.93,
+            gains: later,
+        },
+        Resume {
+            t: 1.6612345678901235,
+            gains: last,
+        },
+    ];
+    let link = encode(&s);
+    let tail = "&lesson=on&ghost=on&ghost.strategy=cart-energy&ghost.m2=0.15&ghost.kd=30\
+                &ghost.push=tip2:2:0.05&continue=0.93:k1=2&continue=1.6612345678901235:alpha=0.3:e2t=printed";
+    assert!(link.ends_with(tail), "{link}");
+    assert!(link.contains("&k1=1.5&"), "the start's gains: {link}");
+    let (back, messages) = decode(&link, Shared::default());
+    assert!(messages.is_empty(), "{messages:?}");
+    assert_eq!(back, s);
+    // Hand-written, the screen's items first: the same screen.
+    let (head, _) = link.split_once("&lesson=").unwrap();
+    let first = format!("#v1&{}{}", &tail[1..], &head["#v1".len()..]);
+    assert_eq!(decode(&first, Shared::default()), (s.clone(), vec![]));
+    // Bad items are named and left out; the rest is kept.
+    let bad = link.replacen("ghost.kd=30", "ghost.rail=0.5", 1).replacen(
+        "continue=1.66",
+        "continue=0.66",
+        1,
+    );
+    let (back, messages) = decode(&bad, Shared::default());
+    assert_eq!(
+        messages,
+        [
+            "link item `ghost.rail=0.5`: not a ghost's setting, ignored",
+            "link item `continue=0.6612345678901235:alpha=0.3:e2`: \
+             0.6612345678901235 s is before the previous continue, ignored",
+        ]
+    );
+    assert_eq!(back.ghost.unwrap().gains.kd, s.scenario.gains.kd);
+    assert_eq!(back.resumes, s.resumes[..1]);
+    let bad = link.replacen("continue=0.93:k1=2", "continue=0.93:k9=2", 1);
+    let (back, messages) = decode(&bad, Shared::default());
+    assert_eq!(
+        messages,
+        ["link item `continue=0.93:k9=2`: `k9` is not a gain, ignored"]
+    );
+    assert_eq!(back.resumes.len(), 1);
+    assert_eq!(back.resumes[0].gains.k1, 1.5, "on the start's gains");
+    // Ghost items with the ghost off do nothing but say so.
+    let off = link.replacen("ghost=on", "ghost=off", 1);
+    let (back, messages) = decode(&off, Shared::default());
+    assert_eq!(back.ghost, None);
+    assert_eq!(messages.len(), 4, "{messages:?}");
 }

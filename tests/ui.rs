@@ -1088,3 +1088,65 @@ fn the_first_drag_on_the_timeline_moves_the_time_to_the_pointer() {
         "the scrubber kept its place"
     );
 }
+
+#[test]
+fn after_continue_from_here_the_link_opens_the_same_screen() {
+    let mut h = harness();
+    h.run_steps(2);
+    // A ghost with a larger k1.
+    h.get_by_label("Ghost comparison").click();
+    h.run_steps(2);
+    h.get_by_label("ghost run").click();
+    h.run_steps(2);
+    h.get_by_role_and_label(Role::Slider, "ghost k1").focus();
+    h.run_steps(1);
+    for _ in 0..3 {
+        h.key_press(egui::Key::ArrowRight);
+    }
+    h.run_steps(60);
+    // Back two mode switches, a smaller k1, and on from there.
+    for _ in 0..2 {
+        h.get_by_label("|< switch").click();
+        h.run_steps(2);
+    }
+    let at = h.state().scrubbed().expect("scrubbed");
+    h.get_by_role_and_label(Role::Slider, "k1").focus();
+    h.run_steps(1);
+    h.key_press(egui::Key::ArrowLeft);
+    h.run_steps(2);
+    h.get_by_label("Continue from here").click();
+    h.run_steps(2);
+    let link = h.state().link();
+    assert!(link.contains(&format!("&continue={at}:k1=")), "{link}");
+    assert!(link.contains("&ghost=on&ghost.k1="), "{link}");
+    let k1 = h.state().scenario().gains.k1;
+    let ghost_k1 = h.state().ghost_scenario().unwrap().gains.k1;
+    assert!(k1 < 1.0 && ghost_k1 > 1.0, "{k1} {ghost_k1}");
+
+    // The link in a fresh app: the same screen, and the same runs on.
+    let opts = StartOptions {
+        link: Some(link.clone()),
+        ..Default::default()
+    };
+    let mut fresh = harness_with([1280.0, 800.0], 1.0 / 60.0, opts);
+    fresh.run_steps(2);
+    assert_eq!(slider_value(&fresh, "k1"), slider_value(&h, "k1"));
+    assert_eq!(fresh.state().link(), link);
+    let later = at + 0.5;
+    for app in [&mut h, &mut fresh] {
+        while app.state().live().t() < later + 0.1 {
+            app.run_steps(5);
+        }
+    }
+    let sample = |app: &Harness<'static, DipcApp>, ghost: bool| {
+        let run = if ghost {
+            app.state().ghost().expect("a ghost")
+        } else {
+            app.state().live()
+        };
+        let s = run.trace().at_or_before(later).unwrap();
+        (s.t, s.state, run.controller().chosen().gains().k1)
+    };
+    assert_eq!(sample(&fresh, false), sample(&h, false), "the live run");
+    assert_eq!(sample(&fresh, true), sample(&h, true), "the ghost");
+}

@@ -12,6 +12,16 @@
 //! `hold=tip2:3:8`, spelled as the CLI's flags) and the playback speed. It
 //! does not carry the horizon, the solver options, the peak grid or the
 //! constant open-loop inputs: those keep the defaults' values.
+//!
+//! For the app's screen it also carries lesson mode (`lesson=on`), the
+//! ghost run (`ghost=on`, then `ghost.KEY=VALUE` for each method, parameter
+//! or gain where the ghost differs from the live run, and its own
+//! perturbations as `ghost.push=…`; its start and realism are the live
+//! run's) and every "Continue from here" since t = 0 (`continue=T` or
+//! `continue=T:k1=2:alpha=0.3`, the gains changed there): the run is the
+//! link's scenario with its gains until the first `continue`, then each
+//! entry's from its instant, so the link replays what was on screen.
+//! Links without these items read as before: no ghost, no lesson, one run.
 
 use std::ops::RangeInclusive;
 
@@ -72,13 +82,75 @@ const V1_REALISM: [&str; 4] = ["u1_max", "u2_max", "rail_half", "noise"];
 /// [`STATE_FIELDS`], are also read).
 const STATE: [&str; 6] = ["x0", "xd0", "th1_0", "th1d0", "th2_0", "th2d0"];
 
-/// A scenario plus the playback speed: what a link carries.
+/// A scenario plus the app's screen around it: what a link carries.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Shared {
-    /// The scenario (see the module's documentation for what a link keeps).
+    /// The scenario (see the module's documentation for what a link
+    /// keeps), with the gains it starts with.
     pub scenario: Scenario,
     /// The app's playback speed, in [`SPEED_RANGE`].
     pub speed: f64,
+    /// The ghost run's scenario (None: no ghost); it starts from the
+    /// scenario's initial state with its realism.
+    pub ghost: Option<Scenario>,
+    /// Each "Continue from here", in time order.
+    pub resumes: Vec<Resume>,
+    /// The app's lesson mode.
+    pub lesson: bool,
+}
+
+/// "Continue from here" at `t`: the run (and the ghost) goes on from the
+/// instant `t` with `gains`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Resume {
+    /// The instant (s).
+    pub t: f64,
+    /// The gains from `t` on.
+    pub gains: Gains,
+}
+
+/// The ghost's keys are the live run's with this prefix.
+const GHOST: &str = "ghost.";
+
+/// Every gain by its key, E2T as `e2t`.
+fn gain_items(g: &Gains) -> Vec<(&'static str, String)> {
+    let mut out: Vec<_> = Gains::NAMES
+        .iter()
+        .map(|&n| (n, g.get(n).expect("NAMES are known").to_string()))
+        .collect();
+    out.push(("e2t", g.e2_target.spelling()));
+    out
+}
+
+/// What a ghost may differ in: the method, the parameters and the gains.
+fn ghost_items(scn: &Scenario) -> Vec<(&'static str, String)> {
+    let mut out = vec![("strategy", scn.controller.as_str().to_owned())];
+    out.extend(
+        Params::NAMES
+            .iter()
+            .map(|&n| (n, scn.params.get(n).expect("NAMES are known").to_string())),
+    );
+    out.extend(gain_items(&scn.gains));
+    out
+}
+
+/// Whether the ghost may set `key` (see [`ghost_items`]).
+fn ghost_key(key: &str) -> bool {
+    ["strategy", "e2t"].contains(&key)
+        || Params::NAMES.contains(&key)
+        || Gains::NAMES.contains(&key)
+        || KINDS.contains(&key)
+}
+
+/// `KIND=VALUE` of each perturbation, `prefix` before the kind.
+fn perturbation_items(list: &[Perturbation], prefix: &str) -> Vec<String> {
+    list.iter()
+        .map(|p| {
+            let shown = p.to_string();
+            let (kind, value) = shown.split_once(' ').expect("`KIND VALUE`");
+            format!("{prefix}{kind}={value}")
+        })
+        .collect()
 }
 
 /// `#v1&…` for `s`.
@@ -86,20 +158,10 @@ pub fn encode(s: &Shared) -> String {
     let scn = &s.scenario;
     let mut out = vec![VERSION.to_owned()];
     let mut put = |k: &str, v: String| out.push(format!("{k}={v}"));
-    put("strategy", scn.controller.as_str().to_owned());
-    for name in Params::NAMES {
-        put(
-            name,
-            scn.params.get(name).expect("NAMES are known").to_string(),
-        );
+    let mine = ghost_items(scn);
+    for (k, v) in &mine {
+        put(k, v.clone());
     }
-    for name in Gains::NAMES {
-        put(
-            name,
-            scn.gains.get(name).expect("NAMES are known").to_string(),
-        );
-    }
-    put("e2t", scn.gains.e2_target.spelling());
     for (k, v) in STATE.iter().zip(scn.initial.to_array()) {
         put(k, v.to_string());
     }
@@ -126,12 +188,33 @@ pub fn encode(s: &Shared) -> String {
         put(f.name, opt(num((f.get)(r))));
     }
     put("seed", r.seed.to_string());
-    for p in &scn.perturbations {
-        let shown = p.to_string();
-        let (kind, value) = shown.split_once(' ').expect("`KIND VALUE`");
-        put(kind, value.to_owned());
+    out.extend(perturbation_items(&scn.perturbations, ""));
+    out.push(format!("speed={}", s.speed));
+    out.push(format!("lesson={}", if s.lesson { "on" } else { "off" }));
+    match &s.ghost {
+        None => out.push("ghost=off".into()),
+        Some(g) => {
+            out.push("ghost=on".into());
+            for ((k, v), (_, own)) in ghost_items(g).into_iter().zip(&mine) {
+                if v != *own {
+                    out.push(format!("{GHOST}{k}={v}"));
+                }
+            }
+            out.extend(perturbation_items(&g.perturbations, GHOST));
+        }
     }
-    put("speed", s.speed.to_string());
+    let mut before = gain_items(&scn.gains);
+    for r in &s.resumes {
+        let now = gain_items(&r.gains);
+        let mut item = format!("continue={}", r.t);
+        for ((k, v), (_, was)) in now.iter().zip(&before) {
+            if v != was {
+                item += &format!(":{k}={v}");
+            }
+        }
+        out.push(item);
+        before = now;
+    }
     format!("#{}", out.join("&"))
 }
 
@@ -148,6 +231,52 @@ fn optional(v: &str) -> Result<Option<f64>, String> {
     } else {
         number(v).map(Some)
     }
+}
+
+fn on_off(v: &str) -> Result<bool, String> {
+    match v {
+        "on" => Ok(true),
+        "off" => Ok(false),
+        _ => Err(format!("`{v}`: expected on or off")),
+    }
+}
+
+/// Applies one `ghost.KEY=value` to the ghost's scenario.
+fn apply_ghost(ghost: &mut Scenario, key: &str, v: &str) -> Result<(), String> {
+    if !ghost_key(key) {
+        return Err("not a ghost's setting".into());
+    }
+    let mut s = Shared {
+        scenario: std::mem::take(ghost),
+        ..Shared::default()
+    };
+    let done = apply(&mut s, key, v);
+    *ghost = s.scenario;
+    done
+}
+
+/// `T[:NAME=VALUE]…` of a `continue` item: the gains after `before`'s
+/// changed from `T` on.
+fn resume(v: &str, before: &Gains) -> Result<Resume, String> {
+    let mut parts = v.split(':');
+    let t = number(parts.next().unwrap_or_default())?;
+    if t < 0.0 {
+        return Err(format!("the instant {t} is before the start"));
+    }
+    let mut gains = *before;
+    for change in parts {
+        let (name, value) = change
+            .split_once('=')
+            .ok_or_else(|| format!("`{change}`: expected GAIN=VALUE"))?;
+        if name == "e2t" {
+            gains.e2_target = EnergyTarget::parse(value)?;
+        } else if Gains::NAMES.contains(&name) {
+            gains.set(name, number(value)?).map_err(|e| e.to_string())?;
+        } else {
+            return Err(format!("`{name}` is not a gain"));
+        }
+    }
+    Ok(Resume { t, gains })
 }
 
 /// Applies one `key=value` to `s`.
@@ -218,6 +347,7 @@ fn apply(s: &mut Shared, key: &str, v: &str) -> Result<(), String> {
             };
             set_mass_factors(r, factors);
         }
+        "lesson" => s.lesson = on_off(v)?,
         "speed" => {
             let x = number(v)?;
             if !SPEED_RANGE.contains(&x) {
@@ -257,34 +387,88 @@ pub fn decode(fragment: &str, defaults: Shared) -> (Shared, Vec<String>) {
         );
     }
     let mut out = defaults.clone();
-    // A link holds all its perturbations (none: none).
+    // A link holds all its perturbations and resumes (none: none).
     out.scenario.perturbations.clear();
+    out.resumes.clear();
     let mut messages = Vec::new();
+    let shown = |item: &str| item.chars().take(40).collect::<String>();
+    // The ghost's and the resumes' items build on the live run's, read first.
+    let (mut ghost_on, mut later) = (None, Vec::new());
     for item in items.filter(|i| !i.is_empty()) {
-        let shown: String = item.chars().take(40).collect();
         let Some((key, value)) = item.split_once('=') else {
-            messages.push(format!("link item `{shown}`: expected KEY=VALUE, ignored"));
+            let item = shown(item);
+            messages.push(format!("link item `{item}`: expected KEY=VALUE, ignored"));
             continue;
         };
-        if let Err(e) = apply(&mut out, key, value) {
-            messages.push(format!("link item `{shown}`: {e}, ignored"));
+        let done = match key {
+            "ghost" => on_off(value).map(|on| ghost_on = Some(on)),
+            k if k == "continue" || k.starts_with(GHOST) => {
+                later.push(item);
+                Ok(())
+            }
+            _ => apply(&mut out, key, value),
+        };
+        if let Err(e) = done {
+            let item = shown(item);
+            messages.push(format!("link item `{item}`: {e}, ignored"));
+        }
+    }
+    if let Some(on) = ghost_on {
+        out.ghost = on.then(|| Scenario {
+            perturbations: Vec::new(),
+            ..out.scenario.clone()
+        });
+    }
+    let mut gains = out.scenario.gains;
+    for item in later {
+        let (key, value) = item.split_once('=').expect("split above");
+        let done = match (key.strip_prefix(GHOST), out.ghost.as_mut()) {
+            (Some(_), None) => Err("the link's ghost is off".into()),
+            (Some(k), Some(g)) => apply_ghost(g, k, value),
+            (None, _) => resume(value, &gains).and_then(|r| {
+                let after = out.resumes.last().map_or(0.0, |p| p.t);
+                let scn = Scenario {
+                    gains: r.gains,
+                    ..out.scenario.clone()
+                };
+                if r.t < after {
+                    Err(format!("{} s is before the previous continue", r.t))
+                } else if let Err(e) = scn.supervisor() {
+                    Err(format!("invalid gains ({e})"))
+                } else {
+                    gains = r.gains;
+                    out.resumes.push(r);
+                    Ok(())
+                }
+            }),
+        };
+        if let Err(e) = done {
+            let item = shown(item);
+            messages.push(format!("link item `{item}`: {e}, ignored"));
         }
     }
     if let Err(e) = out.scenario.supervisor() {
         messages.push(format!(
             "the linked scenario is invalid ({e}): defaults loaded"
         ));
-        out = defaults;
+        return (defaults, messages);
+    }
+    if let Some(Err(e)) = out.ghost.as_ref().map(Scenario::supervisor) {
+        messages.push(format!("the linked ghost is invalid ({e}): no ghost"));
+        out.ghost = None;
     }
     (out, messages)
 }
 
-/// The paper's scenario at [`DEFAULT_SPEED`].
+/// The paper's scenario at [`DEFAULT_SPEED`], no ghost, no lesson.
 impl Default for Shared {
     fn default() -> Self {
         Self {
             scenario: Scenario::default(),
             speed: DEFAULT_SPEED,
+            ghost: None,
+            resumes: Vec::new(),
+            lesson: false,
         }
     }
 }

@@ -14,6 +14,7 @@ use crate::control::{Controller, Gains, Supervisor};
 use crate::model::kinematics::Body;
 use crate::model::State;
 use crate::sim::run::{Recorder, Rows};
+use crate::sim::share::Resume;
 use crate::sim::{Metrics, Perturbation, Trace};
 use crate::solver::Dense;
 
@@ -54,6 +55,10 @@ pub struct Live {
     open_drag: Option<usize>,
     /// Why the run stopped, if it did.
     pub failure: Option<Failure>,
+    /// The gains the run started with, and each "continue from here"
+    /// since: what a link needs to replay it.
+    start_gains: Gains,
+    resumes: Vec<Resume>,
 }
 
 impl Live {
@@ -78,7 +83,20 @@ impl Live {
             last: None,
             open_drag: None,
             failure: None,
+            start_gains: scn.gains,
+            resumes: Vec::new(),
         })
+    }
+
+    /// The gains the run started with (before any "continue from here").
+    pub fn start_gains(&self) -> &Gains {
+        &self.start_gains
+    }
+
+    /// Each "continue from here" with gains that shaped this run, in time
+    /// order (a later continue to an earlier instant drops those after it).
+    pub fn resumes(&self) -> &[Resume] {
+        &self.resumes
     }
 
     pub fn t(&self) -> f64 {
@@ -191,11 +209,13 @@ impl Live {
                 break;
             }
         }
+        self.resumes.retain(|r| r.t < t);
         if let Some(g) = gains {
             self.run
                 .sim
                 .modify_controller(|c| c.inner.set_gains(g))
                 .map_err(|e| e.to_string())?;
+            self.resumes.push(Resume { t, gains: g });
         }
         self.t_view = self.run.sim.t();
         self.view = *self.run.sim.state();

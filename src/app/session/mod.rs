@@ -79,16 +79,16 @@ pub struct Session {
     /// What a share link or an import could not restore (shown until
     /// dismissed).
     notice: Vec<String>,
-    /// The share link since it last changed, until the page shows it in
-    /// its address bar.
-    #[cfg(target_arch = "wasm32")]
-    new_link: Option<String>,
+    /// The share link the page's address bar last showed.
+    #[cfg(any(target_arch = "wasm32", test))]
+    published: String,
 }
 
 impl Session {
-    /// The scenario and speed a share link restores (None: the defaults
-    /// at `speed`), playing; what the link could not restore is the
-    /// notice. Fails only if that scenario cannot be simulated.
+    /// The screen a share link restores (None: the defaults at `speed`),
+    /// playing: its scenario, speed, lesson mode and ghost, both runs
+    /// continued where the link's were; what the link could not restore
+    /// is the notice. Fails only if that scenario cannot be simulated.
     pub fn new(link: Option<&str>, speed: f64) -> Result<Self, String> {
         let defaults = share::Shared {
             speed,
@@ -98,8 +98,8 @@ impl Session {
             Some(link) => share::decode(link, defaults),
             None => (defaults, Vec::new()),
         };
-        let scn = shared.scenario;
-        Ok(Self {
+        let scn = shared.scenario.clone();
+        let mut session = Self {
             edit: scn.clone(),
             running: scn.clone(),
             invalid: None,
@@ -113,10 +113,18 @@ impl Session {
             scrub: None,
             lesson: false,
             lesson_note: None,
-            notice,
-            #[cfg(target_arch = "wasm32")]
-            new_link: None,
-        })
+            notice: Vec::new(),
+            #[cfg(any(target_arch = "wasm32", test))]
+            published: String::new(),
+        };
+        session.begin(shared);
+        session.notice = notice;
+        // The address bar shows the link it was opened with until it changes.
+        #[cfg(any(target_arch = "wasm32", test))]
+        {
+            session.published = session.link();
+        }
+        Ok(session)
     }
 
     /// The scenario being simulated.
@@ -210,33 +218,48 @@ impl Session {
         self.ghost.as_ref()
     }
 
-    /// The running scenario and speed, as a link or an export carries them.
+    /// What a link or an export carries: the running scenario with the
+    /// gains it started with, each "continue from here" since, the ghost
+    /// as it runs, the speed and lesson mode.
     pub fn shared(&self) -> share::Shared {
         share::Shared {
-            scenario: self.running.clone(),
+            scenario: Scenario {
+                gains: *self.live.start_gains(),
+                ..self.running.clone()
+            },
             speed: self.speed,
+            ghost: self
+                .ghost
+                .as_ref()
+                .and(self.ghost_scn.as_ref())
+                .map(|g| Scenario {
+                    initial: self.running.initial,
+                    realism: self.running.realism,
+                    ..g.clone()
+                }),
+            resumes: self.live.resumes().to_vec(),
+            lesson: self.lesson,
         }
     }
 
-    /// The share link's fragment for the running scenario and speed.
+    /// The share link's fragment: the screen as [`Session::shared`] has it.
     pub fn link(&self) -> String {
         share::encode(&self.shared())
     }
 
-    /// The running scenario changed (not while a drag is held): the page
-    /// shows its link at the frame's end.
-    fn link_changed(&mut self) {
-        #[cfg(target_arch = "wasm32")]
-        {
-            self.new_link = Some(self.link());
-        }
-    }
-
-    /// The share link if it changed since the last call, for the page's
-    /// address bar.
-    #[cfg(target_arch = "wasm32")]
+    /// The share link if it differs from the one last returned, for the
+    /// page's address bar (not while a drag is held: its end is not
+    /// known yet). Compared each frame, so no change can leave it behind.
+    #[cfg(any(target_arch = "wasm32", test))]
     pub fn take_new_link(&mut self) -> Option<String> {
-        self.new_link.take()
+        if self.live.holding() {
+            return None;
+        }
+        let link = self.link();
+        (link != self.published).then(|| {
+            self.published = link.clone();
+            link
+        })
     }
 
     /// The scrubbed instant, if the timeline is away from the live run.

@@ -39,9 +39,6 @@ impl Session {
     pub(super) fn sync_perturbations(&mut self) {
         if self.running.perturbations != self.live.perturbations() {
             self.running.perturbations = self.live.perturbations().to_vec();
-            if !self.live.holding() {
-                self.link_changed();
-            }
         }
     }
 }

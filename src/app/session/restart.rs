@@ -4,6 +4,7 @@
 
 use crate::app::consts::DEFAULT_SPEED;
 use crate::app::scenario::Scenario;
+use crate::sim::share;
 
 use super::live::Live;
 use super::{Invalid, Session};
@@ -62,13 +63,18 @@ impl Session {
                 if was_invalid || had_failed {
                     self.playing = true;
                 }
-                self.link_changed();
             }
             Err(e) => {
                 self.invalid = Some(Invalid::of(&e, false));
                 self.playing = false;
             }
         }
+        self.start_ghost();
+    }
+
+    /// Starts the ghost (if one is chosen) from the running scenario's
+    /// start, with its realism.
+    fn start_ghost(&mut self) {
         self.ghost = self.ghost_scn.clone().and_then(|g| {
             let scn = Scenario {
                 initial: self.running.initial,
@@ -103,6 +109,29 @@ impl Session {
         }
     }
 
+    /// The screen of a link: its ghost and lesson mode, its scenario run
+    /// from t = 0 and continued (with the ghost) at each of its resumes,
+    /// so the runs are the link's to the bit.
+    pub(super) fn begin(&mut self, shared: share::Shared) {
+        self.edit = shared.scenario.clone();
+        self.ghost_scn = shared.ghost;
+        self.lesson = shared.lesson;
+        self.speed = shared.speed;
+        self.start(shared.scenario);
+        for r in &shared.resumes {
+            if let Err(e) = self.live.continue_from(r.t, Some(r.gains)) {
+                self.notice
+                    .push(format!("the link's continue at {} s: {e}", r.t));
+                break;
+            }
+            self.running.gains = r.gains;
+            self.edit.gains = r.gains;
+            if let Some(g) = self.ghost.as_mut() {
+                let _ = g.continue_from(r.t, None);
+            }
+        }
+    }
+
     /// Runs `scn` (a sweep cell's values) from its start.
     pub fn load(&mut self, scn: Scenario) {
         self.edit = scn;
@@ -116,5 +145,62 @@ impl Session {
         self.ghost_scn = None;
         self.speed = DEFAULT_SPEED;
         self.restart();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Plays `s` at 1× in 1/60 s frames until the live run reaches `t`.
+    fn play_to(s: &mut Session, t: f64) {
+        while s.live().t() < t - 1e-9 {
+            s.advance_frame(1.0 / 60.0, 0.0);
+        }
+    }
+
+    #[test]
+    fn after_continue_from_here_the_link_replays_the_screen() {
+        let mut s = Session::new(None, 1.0).unwrap();
+        s.edit_ghost(|g, edit| {
+            *g = Some(Scenario {
+                controller: crate::control::ControllerKind::CART_ENERGY,
+                ..edit.clone()
+            });
+            true
+        });
+        play_to(&mut s, 1.5);
+        s.push();
+        play_to(&mut s, 2.0);
+        assert_eq!(s.take_new_link().as_deref(), Some(s.link().as_str()));
+        // Back to 1.2 s with another k1: the push (at 1.5 s) is dropped.
+        s.scrub_to(Some(1.2));
+        s.edit_scenario(|e| {
+            e.gains.k1 = 2.0;
+            true
+        });
+        s.continue_here();
+        let link = s.take_new_link().expect("the address bar hears of it");
+        assert!(link.contains("&continue=1.2:k1=2"), "{link}");
+        assert!(
+            link.contains("&ghost=on&ghost.strategy=cart-energy"),
+            "{link}"
+        );
+        assert_eq!(s.take_new_link(), None, "once");
+        // The link in a fresh app: the same runs, bit for bit, later on.
+        let mut fresh = Session::new(Some(&link), 0.5).unwrap();
+        assert!(fresh.notice().is_empty(), "{:?}", fresh.notice());
+        assert_eq!(fresh.link(), link);
+        assert_eq!(fresh.live().t(), s.live().t());
+        assert_eq!(fresh.edited().gains.k1, 2.0, "the sliders show the new k1");
+        for session in [&mut s, &mut fresh] {
+            play_to(session, 3.0);
+        }
+        assert_eq!(fresh.live().state(), s.live().state());
+        assert_eq!(fresh.live().trace().len(), s.live().trace().len());
+        let (g, h) = (fresh.ghost().unwrap(), s.ghost().unwrap());
+        assert_eq!(g.controller().kind(), h.controller().kind());
+        assert_eq!(g.state(), h.state());
+        assert_eq!(fresh.link(), s.link());
     }
 }

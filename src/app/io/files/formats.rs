@@ -80,7 +80,11 @@ pub fn import(name: &str, bytes: &[u8], defaults: Shared) -> Result<Import, Stri
             share::decode(&l, defaults.clone()).0.speed
         });
     Ok(Import::Scenario(
-        Box::new(Shared { scenario, speed }),
+        Box::new(Shared {
+            scenario,
+            speed,
+            ..Shared::default()
+        }),
         Vec::new(),
     ))
 }
