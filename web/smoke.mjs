@@ -1,4 +1,5 @@
-// Browser smoke test: serves dist/ on 127.0.0.1, opens it in Debian's
+// Browser smoke test: serves dist/ on 127.0.0.1 (or tests the server at a
+// URL given instead, such as `bash .ci/serve`'s), opens it in Debian's
 // headless Chromium through playwright-core at 1280×800 and at 390×844
 // (a phone), fails on any console error or panic, saves a screenshot of
 // each (target/smoke.png and target/smoke-390x844.png), and checks from the
@@ -22,17 +23,22 @@ const LINK1 = [[204, 133, 26], [232, 163, 61]];
 const LINK2 = [[191, 56, 51], [217, 84, 79]];
 const UPRIGHT_SHARE = 0.35;
 const TIMEOUT = 90000;
-const server = await serve(process.argv[2] ?? 'dist');
+const root = process.argv[2] ?? 'dist';
+const server = /^https?:\/\//.test(root) ? { url: root.replace(/\/?$/, '/'), close() {} } : await serve(root);
 
 const failures = [];
 let passed = 0;
 const check = (ok, what) => { if (ok) { passed++; console.log(`ok   ${what}`); } else { failures.push(what); console.log(`FAIL ${what}`); } };
 
-// The page as served: no template left unfilled (a `trunk serve` with its
-// live-reload script once left `{{__trunk_address__}}` in dist/index.html).
-const html = fs.readFileSync(path.join(process.argv[2] ?? 'dist', 'index.html'), 'utf8');
-const unfilled = html.match(/\{\{[^}]*\}\}/g) ?? [];
-check(unfilled.length === 0, `index.html has no unfilled template${unfilled.length ? ': ' + unfilled.join(', ') : ''}`);
+// The page as served: no template left unfilled. Trunk's live-reload script
+// leaves `{{__TRUNK_ADDRESS__}}` in dist/index.html (trunk fills it only when
+// it serves the page itself): served from dist/ by anything else it is a
+// console error per retry, so dist/ must be built without it.
+const html = await (await fetch(server.url)).text();
+const unfilled = [...new Set(html.match(/\{\{[^}]*\}\}/g) ?? [])];
+check(unfilled.length === 0, unfilled.length
+  ? `the served index.html has unfilled templates ${unfilled.join(', ')}: a build tool's placeholder was never replaced (trunk's live-reload script? see Trunk.toml [serve])`
+  : 'the served index.html has no unfilled {{…}} template');
 
 const near = (png, i, c) => Math.abs(png.data[i] - c[0]) + Math.abs(png.data[i + 1] - c[1]) + Math.abs(png.data[i + 2] - c[2]) < 12;
 /// Pixels of any of `rgbs` inside `rect` ([x, y, w, h]; whole image if absent), and their bounding box.
@@ -103,7 +109,7 @@ async function atSize(viewport, file) {
   const inPlots = [now.scene, now.captionRect, now.title].filter((r) => now.plots.some((p) => overlaps(r, p)));
   check(now.plots.length === 2 && floating.length === 0 && inPlots.length === 0,
     `${tag}: nothing overlaps the plots' data areas (${now.plots.length} plots, ${now.overlays.length} floating layers, ${floating.length + inPlots.length} overlapping)`);
-  check(errors.length === 0, `${tag}: no console errors or panics${errors.length ? ':\n  ' + errors.join('\n  ') : ''}`);
+  check(errors.length === 0, `${tag}: ${errors.length} console errors or panics${errors.length ? ':\n  ' + errors.slice(0, 10).join('\n  ') : ''}`);
   console.log(`${tag}: first frame ${firstFrame} ms after navigation; ${stats.frames} frames; median frame CPU ${now.frameCpuMs.toFixed(2)} ms`);
   await page.context().close();
   // Upright under LQR (at 4× to get there sooner): the links' pixels span
@@ -118,7 +124,7 @@ async function atSize(viewport, file) {
   const share = (links.bottom - links.top + 1) / u.scene[3];
   check(upright && share >= UPRIGHT_SHARE,
     `${tag}: the upright pendulum spans ${(100 * share).toFixed(0)} % of the scene's height (≥ ${100 * UPRIGHT_SHARE} %; mode ${u.mode} at t = ${u.simT.toFixed(1)} s, scene ${u.scene.map(Math.round)})`);
-  check(fast.errors.length === 0, `${tag} at 4×: no console errors${fast.errors.length ? ':\n  ' + fast.errors.join('\n  ') : ''}`);
+  check(fast.errors.length === 0, `${tag} at 4×: ${fast.errors.length} console errors${fast.errors.length ? ':\n  ' + fast.errors.slice(0, 10).join('\n  ') : ''}`);
   await fast.page.context().close();
 }
 
