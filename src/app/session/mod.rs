@@ -79,9 +79,9 @@ pub struct Session {
     /// What a share link or an import could not restore (shown until
     /// dismissed).
     notice: Vec<String>,
-    /// The share link the page's address bar last showed.
+    /// What the page's address bar last showed as the share link.
     #[cfg(any(target_arch = "wasm32", test))]
-    published: String,
+    published: Option<share::Shared>,
 }
 
 impl Session {
@@ -115,14 +115,14 @@ impl Session {
             lesson_note: None,
             notice: Vec::new(),
             #[cfg(any(target_arch = "wasm32", test))]
-            published: String::new(),
+            published: None,
         };
         session.begin(shared);
         session.notice = notice;
         // The address bar shows the link it was opened with until it changes.
         #[cfg(any(target_arch = "wasm32", test))]
         {
-            session.published = session.link();
+            session.published = Some(session.shared());
         }
         Ok(session)
     }
@@ -249,17 +249,17 @@ impl Session {
 
     /// The share link if it differs from the one last returned, for the
     /// page's address bar (not while a drag is held: its end is not
-    /// known yet). Compared each frame, so no change can leave it behind.
+    /// known yet). Compared each frame, so no change can leave it behind;
+    /// encoded only when it changed (a long drag's link takes milliseconds).
     #[cfg(any(target_arch = "wasm32", test))]
     pub fn take_new_link(&mut self) -> Option<String> {
-        if self.live.holding() {
+        let now = self.shared();
+        if self.live.holding() || self.published.as_ref() == Some(&now) {
             return None;
         }
-        let link = self.link();
-        (link != self.published).then(|| {
-            self.published = link.clone();
-            link
-        })
+        let link = share::encode(&now);
+        self.published = Some(now);
+        Some(link)
     }
 
     /// The scrubbed instant, if the timeline is away from the live run.
