@@ -207,13 +207,13 @@ impl Live {
     pub fn mode_left(&self, horizon: f64) -> f64 {
         let mut run = self.run.clone();
         let (t0, end) = (run.sim.t(), run.sim.t() + horizon);
-        while run.sim.t() < end {
-            match run
+        let mode = run.sim.controller().mode();
+        while run.sim.t() < end && run.sim.controller().mode() == mode {
+            let step = run
                 .recorder
-                .step(&mut run.sim, end, &mut run.metrics, |_, _| {})
-            {
-                Ok(info) if !info.mode_changed => {}
-                _ => break,
+                .step(&mut run.sim, end, &mut run.metrics, |_, _| {});
+            if step.is_err() {
+                break;
             }
         }
         run.sim.t() - t0
@@ -363,7 +363,7 @@ impl Live {
         self.open_drag.is_some()
     }
 
-    /// One step; returns whether it ended at a mode switch.
+    /// One step; returns whether it ended at a switch to another mode.
     fn step_once(&mut self, t_stop: f64) -> Result<bool, crate::sim::SimError> {
         let run = &mut self.run;
         let mode_before = run.sim.controller().mode();
@@ -378,7 +378,10 @@ impl Live {
                 }
             })?;
         self.last = Some(info.dense);
-        if info.mode_changed {
+        // A sampled controller's every sample ends a step as a switch would
+        // (`mode_changed`): only a new mode counts here.
+        let switched = run.sim.controller().mode() != mode_before;
+        if switched {
             self.switch_at = Some((run.sim.t(), mode_before));
         }
         let due = self
@@ -391,7 +394,7 @@ impl Live {
             }
             self.snapshots.push_back(run.clone());
         }
-        Ok(info.mode_changed)
+        Ok(switched)
     }
 }
 

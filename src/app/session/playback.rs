@@ -158,6 +158,7 @@ impl Session {
 mod tests {
     use super::*;
     use crate::control::{Mode, ModeId};
+    use crate::sim::share;
 
     /// One painted frame: the instant, its mode, the caption's mode, wall time.
     type Frame = (f64, ModeId, ModeId, f64);
@@ -165,7 +166,11 @@ mod tests {
     /// The guided first swing-up at `fps` and `speed`, frame by frame,
     /// until the catch.
     fn frames(fps: f64, speed: f64) -> (Session, Vec<Frame>) {
-        let mut s = Session::new(None, speed).unwrap();
+        frames_of(Session::new(None, speed).unwrap(), fps)
+    }
+
+    /// As [`frames`], for the session `s`.
+    fn frames_of(mut s: Session, fps: f64) -> (Session, Vec<Frame>) {
         s.guide_first_swing_up();
         let mut out = Vec::new();
         for k in 0..2000 {
@@ -226,6 +231,18 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn a_sampled_controller_is_guided_by_its_modes_not_its_samples() {
+        // At 1 kHz every control sample ends a step as a switch does.
+        let (_, continuous) = frames(10.0, 1.0);
+        let mut shared = share::Shared::default();
+        shared.scenario.realism.control_rate = Some(1000.0);
+        let s = Session::new(Some(&share::encode(&shared)), 1.0).unwrap();
+        let (_, sampled) = frames_of(s, 10.0);
+        let (a, b) = (continuous.len(), sampled.len());
+        assert!(b < a * 3 / 2, "{b} frames sampled, {a} continuous");
     }
 
     #[test]
