@@ -1,8 +1,9 @@
 //! Soak: one hour of simulated time through the app's own stepping loop
 //! (`Live::advance`, 4× speed at 60 frames per second, headless), with the
 //! heap in use measured by a counting allocator after the first minute and
-//! at the end. The trace, the snapshots and the event logs are bounded, so
-//! the heap must stay flat. Prints the numbers (`-- --nocapture`).
+//! at the end. The snapshots and the event logs are bounded, so the heap
+//! besides the trace must stay flat; the trace keeps every sample, within
+//! its capacity. Prints the numbers (`-- --nocapture`).
 #![cfg(all(feature = "app", not(target_arch = "wasm32")))]
 
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -49,18 +50,22 @@ fn an_hour_of_the_app_loop_keeps_memory_flat() {
         live.advance(frame);
         assert!(live.failure.is_none(), "{:?}", live.failure);
         if at_minute.is_none() && live.t() >= 120.0 {
-            at_minute = Some(in_use() - before);
+            at_minute = Some(in_use() - before - live.trace().heap_bytes() as isize);
         }
     }
     let start = at_minute.unwrap();
-    let end = in_use() - before;
+    let trace = live.trace();
+    let end = in_use() - before - trace.heap_bytes() as isize;
     eprintln!(
-        "soak: heap in use by the run {start} B at t = 120 s, {end} B at t = 3600 s; trace {} samples",
-        live.trace().len()
+        "soak: heap in use by the run besides the trace {start} B at t = 120 s, {end} B at t = 3600 s; trace {} samples, {} B",
+        trace.len(),
+        trace.heap_bytes()
     );
     assert!(live.metrics().stabilised());
     assert!(
         (end - start).abs() < start / 20,
         "heap grew: {start} -> {end} bytes"
     );
+    assert_eq!(trace.dropped(), 0, "an hour of the paper's run is all kept");
+    assert!(trace.heap_bytes() <= trace.capacity() * std::mem::size_of::<dipc::sim::Sample>());
 }

@@ -1,7 +1,10 @@
-//! A bounded history of samples: the newest `capacity` are kept, so memory
-//! stays flat however long a run goes.
+//! A bounded history of samples: every sample is kept up to `capacity`,
+//! then the oldest are dropped (and counted), so memory stays bounded
+//! however long a run goes and a reader can say what is missing.
 
 use std::collections::VecDeque;
+use std::ops::Range;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use crate::control::{Law, ModeId};
 use crate::model::State;
@@ -26,27 +29,63 @@ pub struct Sample {
     pub estimate_error: Option<[f64; 6]>,
 }
 
-/// A ring buffer of [`Sample`]s.
-#[derive(Clone, Debug)]
+/// Source of [`Trace::revision`]s, unique in the process.
+static REVISIONS: AtomicU64 = AtomicU64::new(0);
+
+fn next_revision() -> u64 {
+    REVISIONS.fetch_add(1, Ordering::Relaxed)
+}
+
+/// A ring buffer of [`Sample`]s. Samples have a run-wide index (0 for the
+/// first ever pushed), which stays put when older samples are dropped, so
+/// a reader caching something per sample (the plots' min/max pyramid) can
+/// follow the trace incrementally while its [`Trace::revision`] holds.
+#[derive(Debug)]
 pub struct Trace {
     samples: VecDeque<Sample>,
     capacity: usize,
+    /// Samples dropped from the front: the run-wide index of the first kept.
+    dropped: usize,
+    /// Changes whenever the trace changes other than by pushing (a
+    /// truncation, a clone): what was read of it before may be stale.
+    revision: u64,
+}
+
+impl Clone for Trace {
+    /// A copy with its own revision: the two may diverge.
+    fn clone(&self) -> Self {
+        Self {
+            samples: self.samples.clone(),
+            capacity: self.capacity,
+            dropped: self.dropped,
+            revision: next_revision(),
+        }
+    }
 }
 
 impl Trace {
-    /// A trace holding at most `capacity` samples (at least one).
+    /// A trace holding at most `capacity` samples (at least one). Memory
+    /// grows with the samples held, not with the capacity.
     pub fn with_capacity(capacity: usize) -> Self {
-        let capacity = capacity.max(1);
         Self {
-            samples: VecDeque::with_capacity(capacity),
-            capacity,
+            samples: VecDeque::new(),
+            capacity: capacity.max(1),
+            dropped: 0,
+            revision: next_revision(),
         }
     }
 
     /// Appends `s`, dropping the oldest sample once full.
     pub fn push(&mut self, s: Sample) {
-        if self.samples.len() == self.capacity {
+        let len = self.samples.len();
+        if len == self.capacity {
             self.samples.pop_front();
+            self.dropped += 1;
+        } else if len == self.samples.capacity() {
+            // Grow by doubling, but never past the capacity (a plain push
+            // would round a 600 000 budget up to 2^20 samples).
+            self.samples
+                .reserve_exact(len.max(1024).min(self.capacity - len));
         }
         self.samples.push_back(s);
     }
@@ -59,6 +98,41 @@ impl Trace {
     /// No sample yet.
     pub fn is_empty(&self) -> bool {
         self.samples.is_empty()
+    }
+
+    /// The most samples held.
+    pub fn capacity(&self) -> usize {
+        self.capacity
+    }
+
+    /// Bytes the samples take on the heap (what the trace costs as it
+    /// grows towards its capacity).
+    pub fn heap_bytes(&self) -> usize {
+        self.samples.capacity() * std::mem::size_of::<Sample>()
+    }
+
+    /// How many of the oldest samples were dropped to stay within the
+    /// capacity (0 while every sample of the run is held).
+    pub fn dropped(&self) -> usize {
+        self.dropped
+    }
+
+    /// See the field: equal revisions mean only pushes (and the drops
+    /// they caused) happened in between.
+    pub fn revision(&self) -> u64 {
+        self.revision
+    }
+
+    /// The sample of run-wide index `i` (see [`Trace::dropped`]), if held.
+    pub fn get(&self, i: usize) -> Option<&Sample> {
+        self.samples.get(i.checked_sub(self.dropped)?)
+    }
+
+    /// The run-wide indices of the samples with t0 ≤ t ≤ t1, by bisection.
+    pub fn span(&self, t0: f64, t1: f64) -> Range<usize> {
+        let a = self.samples.partition_point(|s| s.t < t0);
+        let b = self.samples.partition_point(|s| s.t <= t1).max(a);
+        self.dropped + a..self.dropped + b
     }
 
     /// Oldest to newest.
@@ -79,9 +153,9 @@ impl Trace {
 
     /// The samples with t0 ≤ t ≤ t1, found by bisection.
     pub fn between(&self, t0: f64, t1: f64) -> impl DoubleEndedIterator<Item = &Sample> {
-        let a = self.samples.partition_point(|s| s.t < t0);
-        let b = self.samples.partition_point(|s| s.t <= t1).max(a);
-        self.samples.range(a..b)
+        let r = self.span(t0, t1);
+        self.samples
+            .range(r.start - self.dropped..r.end - self.dropped)
     }
 
     /// The first sample after `t`.
@@ -93,7 +167,10 @@ impl Trace {
     /// Drops every sample later than `t` (for re-simulating from there).
     pub fn truncate_after(&mut self, t: f64) {
         let i = self.samples.partition_point(|s| s.t <= t);
-        self.samples.truncate(i);
+        if i < self.samples.len() {
+            self.samples.truncate(i);
+            self.revision = next_revision();
+        }
     }
 }
 
@@ -101,23 +178,32 @@ impl Trace {
 mod tests {
     use super::*;
 
+    fn at(t: f64) -> Sample {
+        Sample {
+            t,
+            state: State::default(),
+            u: [0.0; 2],
+            e2: 0.0,
+            mode: ModeId::Passive,
+            law: Law::None,
+            estimate_error: None,
+        }
+    }
+
     #[test]
     fn keeps_only_the_newest_samples() {
         let mut tr = Trace::with_capacity(3);
+        let rev = tr.revision();
         for i in 0..10 {
-            tr.push(Sample {
-                t: i as f64,
-                state: State::default(),
-                u: [0.0; 2],
-                e2: 0.0,
-                mode: ModeId::Passive,
-                law: Law::None,
-                estimate_error: None,
-            });
+            tr.push(at(i as f64));
         }
         assert_eq!(tr.len(), 3);
+        assert_eq!((tr.dropped(), tr.revision()), (7, rev));
         let ts: Vec<f64> = tr.iter().map(|s| s.t).collect();
         assert_eq!(ts, vec![7.0, 8.0, 9.0]);
+        assert_eq!(tr.get(8).map(|s| s.t), Some(8.0));
+        assert_eq!(tr.get(6), None);
+        assert_eq!(tr.span(7.5, 9.0), 8..10);
         assert_eq!(tr.at_or_before(8.5).map(|s| s.t), Some(8.0));
         assert_eq!(tr.at_or_before(6.0), None);
         assert_eq!(tr.after(8.0).map(|s| s.t), Some(9.0));
@@ -126,5 +212,18 @@ mod tests {
         assert_eq!(tr.between(9.5, 1.0).count(), 0);
         tr.truncate_after(7.5);
         assert_eq!(tr.len(), 1);
+        assert_ne!(tr.revision(), rev, "a truncation is not a push");
+        assert_ne!(tr.clone().revision(), tr.revision());
+    }
+
+    #[test]
+    fn memory_grows_with_the_samples_not_past_the_capacity() {
+        let mut tr = Trace::with_capacity(5000);
+        assert_eq!(tr.samples.capacity(), 0);
+        for i in 0..6000 {
+            tr.push(at(i as f64));
+            assert!(tr.samples.capacity() <= 5000);
+        }
+        assert_eq!((tr.len(), tr.dropped()), (5000, 1000));
     }
 }

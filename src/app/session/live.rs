@@ -21,11 +21,12 @@ use crate::app::scenario::Scenario;
 
 use super::failure::Failure;
 
-/// At most this many samples are kept: 60 s at the recording interval, plus
-/// the switch instants.
-pub const TRACE_CAPACITY: usize = 40_000;
-/// Step-end samples closer than this (s) are not all recorded.
-const RECORD_DT: f64 = 0.002;
+/// At most this many samples are kept (every step end and both sides of
+/// every switch, the rows of the CLI's `--csv`; about 86 MB at 144 bytes a
+/// sample): a run longer than that drops its oldest. A 5 kHz control rate
+/// records two samples a control step, so this holds 60 s of it; the paper's
+/// continuous controller, hours.
+pub const TRACE_CAPACITY: usize = 600_000;
 /// Integrator steps allowed per frame before the view time is held back.
 const STEP_BUDGET: usize = 20_000;
 /// Simulated time between snapshots (s).
@@ -39,7 +40,6 @@ struct Run {
     sim: crate::sim::Run,
     metrics: Metrics,
     recorder: Recorder,
-    next_record: f64,
 }
 
 pub struct Live {
@@ -67,7 +67,6 @@ impl Live {
             sim,
             metrics,
             recorder,
-            next_record: RECORD_DT,
         };
         Ok(Self {
             snapshots: VecDeque::from([run.clone()]),
@@ -291,15 +290,11 @@ impl Live {
 
     fn step_once(&mut self, t_stop: f64) -> Result<(), crate::sim::SimError> {
         let run = &mut self.run;
-        let (trace, next_record) = (&mut self.trace, &mut run.next_record);
+        let trace = &mut self.trace;
         let info = run
             .recorder
-            .step(&mut run.sim, t_stop, &mut run.metrics, |s, switch| {
-                // Both sides of a switch are kept; otherwise one sample per RECORD_DT.
-                if switch || s.t >= *next_record {
-                    trace.push(*s);
-                    *next_record = s.t + RECORD_DT;
-                }
+            .step(&mut run.sim, t_stop, &mut run.metrics, |s, _| {
+                trace.push(*s)
             })?;
         self.last = Some(info.dense);
         let due = self

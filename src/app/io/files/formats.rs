@@ -136,6 +136,36 @@ mod tests {
     }
 
     #[test]
+    fn the_csv_of_a_20_s_run_at_5_khz_is_the_clis_every_row() {
+        let mut scn = crate::sim::Scenario::default();
+        scn.realism.control_rate = Some(5000.0);
+        let mut live = Live::new(&scn).unwrap();
+        while live.t() < 20.0 {
+            live.advance(0.5);
+            assert!(live.failure.is_none(), "{:?}", live.failure);
+        }
+        let app = trajectory_csv(live.trace());
+        // The core's run loop and CSV writer, as `dipc simulate --csv`,
+        // to where the app's last step ended.
+        let mut sim = scn.build().unwrap();
+        let mut metrics = crate::sim::Metrics::new(scn.peak_dt);
+        let mut w = CsvWriter::new(Vec::new()).unwrap();
+        let rows = crate::sim::run::Rows::Steps;
+        crate::sim::run::run(&mut sim, live.sim_t(), &mut metrics, rows, |s| {
+            w.write(s).unwrap()
+        })
+        .unwrap();
+        let cli = w.into_inner().unwrap();
+        let lines = app.iter().filter(|&&b| b == b'\n').count();
+        // Two rows a control step (both sides of each sample) and t = 0.
+        assert!(lines > 2 * 100_000, "{lines} lines");
+        assert_eq!(live.trace().iter().next().unwrap().t, 0.0);
+        assert!(app == cli, "{lines} lines against the core's {}", {
+            cli.iter().filter(|&&b| b == b'\n').count()
+        });
+    }
+
+    #[test]
     fn bad_files_say_what_is_wrong() {
         let d = Shared::default();
         let e = import("a.json", b"{\"version\": 1}", d.clone()).unwrap_err();

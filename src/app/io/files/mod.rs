@@ -41,7 +41,8 @@ impl FilesMenu {
     pub fn ui(&mut self, ui: &mut egui::Ui, session: &Session) {
         ui.menu_button("File", |ui| {
             if ui.button("Export trajectory (CSV)").clicked() {
-                let bytes = trajectory_csv(session.live().trace());
+                let trace = session.live().trace();
+                let bytes = trajectory_csv(trace);
                 self.note = Some(
                     save(
                         self.export_dir.as_deref(),
@@ -49,7 +50,7 @@ impl FilesMenu {
                         "text/csv",
                         &bytes,
                     )
-                    .unwrap_or_else(|e| e),
+                    .map_or_else(|e| e, |saved| saved + &dropped_note(trace)),
                 );
             }
             if ui.button("Export scenario + metrics (JSON)").clicked() {
@@ -98,6 +99,21 @@ impl FilesMenu {
                 Err(e) => format!("{name}: {e}"),
             });
         }
+    }
+}
+
+/// What an exported trajectory lacks: every sample of the run is in it
+/// unless the run outgrew the trace's memory budget.
+fn dropped_note(trace: &crate::sim::Trace) -> String {
+    match trace.iter().next().filter(|_| trace.dropped() > 0) {
+        Some(first) => format!(
+            " (from t = {:.2} s: the first {} samples of the run were over the \
+             {}-sample memory budget and are not in the file)",
+            first.t,
+            trace.dropped(),
+            trace.capacity()
+        ),
+        None => String::new(),
     }
 }
 

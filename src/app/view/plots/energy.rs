@@ -9,7 +9,7 @@ use crate::control::{EnergyMode, Mode, ModeId};
 
 use crate::app::session::live::Live;
 
-use super::frame::{faint, perturbation_marks, series, Frame, PUSH};
+use super::frame::{faint, perturbation_marks, Frame, PUSH};
 
 /// The smallest top of the y axis: at rest E2 is rounding noise (1e-9),
 /// which must not fill the axis.
@@ -63,10 +63,10 @@ pub fn energy_plot(ui: &mut egui::Ui, live: &Live, f: &Frame<'_>) -> egui::Rect 
                 p.hline(HLine::new("E2T", e2t).color(Color32::GRAY));
             }
             if f.on("E2") {
-                p.line(Line::new("E2", series(&f.visible, |s| s.e2)).color(E2_COLOR));
+                p.line(Line::new("E2", f.series("E2", |s| s.e2)).color(E2_COLOR));
             }
-            if let Some(ghost) = f.ghost.as_ref().filter(|_| f.on("ghost")) {
-                p.line(Line::new("E2 (ghost)", series(ghost, |s| s.e2)).color(faint()));
+            if let Some(ghost) = f.ghost_series("E2", |s| s.e2) {
+                p.line(Line::new("E2 (ghost)", ghost).color(faint()));
             }
             let events = live.controller().chosen().events();
             if let Some(t) = live

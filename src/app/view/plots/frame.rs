@@ -1,14 +1,19 @@
 //! What both plots share: the frame's time axis and samples, the 1–2–10
-//! grid and its labels, the decimation that keeps a long run's spikes,
+//! grid and its labels, the decimated series (a long run's spikes kept),
 //! the ghost's colour and the marks of pushes and drags.
+
+use std::cell::RefCell;
+use std::ops::Range;
 
 use eframe::egui;
 use egui::Color32;
 use egui_plot::{uniform_grid_spacer, GridInput, GridMark, Plot, PlotPoints, Span, VLine};
 
-use crate::sim::Sample;
+use crate::sim::Trace;
 
 use crate::app::session::marks::Mark;
+
+use super::pyramid::{Pyramids, Value};
 
 /// What both plots share this frame: the time axis, the samples on it,
 /// their height and the series hidden (as at the frame's start, so a
@@ -18,9 +23,14 @@ pub struct Frame<'a> {
     pub t_now: f64,
     /// The time axis's right end (a rolling window's is ahead of `t_now`).
     pub x_max: f64,
-    pub visible: Vec<&'a Sample>,
-    /// The ghost's samples in view (None: no ghost).
-    pub ghost: Option<Vec<&'a Sample>>,
+    /// The time axis's label (it says what the trace no longer holds).
+    pub t_label: String,
+    /// The live trace and the run-wide indices of its samples in view.
+    pub live: (&'a Trace, Range<usize>),
+    /// The ghost's (None: no ghost).
+    pub ghost: Option<(&'a Trace, Range<usize>)>,
+    /// The series' decimation, kept between frames.
+    pub pyramids: RefCell<Pyramids>,
     pub perturbations: &'a [Mark],
     pub height: f32,
     pub hidden: Vec<&'static str>,
@@ -29,6 +39,25 @@ pub struct Frame<'a> {
 impl Frame<'_> {
     pub fn on(&self, name: &str) -> bool {
         !self.hidden.contains(&name)
+    }
+
+    /// The live run's series `name` in view, decimated.
+    pub fn series(&self, name: &'static str, value: Value) -> PlotPoints<'static> {
+        let (trace, span) = &self.live;
+        let mut p = self.pyramids.borrow_mut();
+        PlotPoints::new(p.points((false, name), trace, span.clone(), value))
+    }
+
+    /// The ghost's, if a ghost runs and is not hidden.
+    pub fn ghost_series(&self, name: &'static str, value: Value) -> Option<PlotPoints<'static>> {
+        let (trace, span) = self.ghost.as_ref().filter(|_| self.on("ghost"))?;
+        let mut p = self.pyramids.borrow_mut();
+        Some(PlotPoints::new(p.points(
+            (true, name),
+            trace,
+            span.clone(),
+            value,
+        )))
     }
 
     /// A plot of this frame's height on the shared time axis.
@@ -40,44 +69,8 @@ impl Frame<'_> {
             .x_axis_formatter(tick_label)
             .y_axis_formatter(tick_label)
             .link_axis(egui::Id::unique("dipc-plots"), [true, false])
-            .x_axis_label("t (s)")
+            .x_axis_label(self.t_label.clone())
     }
-}
-
-/// Points drawn per series at most (two per bucket: see [`series`]).
-pub const MAX_POINTS: usize = 1200;
-
-/// The points of one series, at most two per bucket of samples: each
-/// bucket's minimum and maximum in time order, so a brake's spike survives
-/// the decimation however long the run.
-pub fn series(samples: &[&Sample], f: impl Fn(&Sample) -> f64) -> PlotPoints<'static> {
-    let bucket = samples.len().div_ceil(MAX_POINTS / 2).max(1);
-    let mut pts: Vec<[f64; 2]> = Vec::with_capacity(MAX_POINTS + 1);
-    for chunk in samples.chunks(bucket) {
-        let first = (0, f(chunk[0]));
-        let (mut lo, mut hi) = (first, first);
-        for (i, s) in chunk.iter().enumerate().skip(1) {
-            let v = f(s);
-            if v < lo.1 {
-                lo = (i, v);
-            }
-            if v > hi.1 {
-                hi = (i, v);
-            }
-        }
-        let (a, b) = if lo.0 <= hi.0 { (lo, hi) } else { (hi, lo) };
-        pts.push([chunk[a.0].t, a.1]);
-        if b.0 != a.0 {
-            pts.push([chunk[b.0].t, b.1]);
-        }
-    }
-    if let Some(last) = samples
-        .last()
-        .filter(|l| pts.last().is_some_and(|p| p[0] < l.t))
-    {
-        pts.push([last.t, f(last)]);
-    }
-    PlotPoints::new(pts)
 }
 
 /// Grid steps on a nested 1–2–10 ladder: egui_plot's default jumps by
@@ -124,39 +117,4 @@ pub fn perturbation_marks(p: &mut egui_plot::PlotUi, marks: &[Mark], t0: f64, t1
 /// The ghost's colour in both plots.
 pub fn faint() -> Color32 {
     Color32::GRAY.gamma_multiply(0.6)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::control::{Law, Mode, ModeId};
-    use crate::model::State;
-
-    #[test]
-    fn decimation_keeps_spikes_and_bounds_the_points() {
-        let samples: Vec<Sample> = (0..100_000)
-            .map(|i| Sample {
-                t: i as f64 * 1e-3,
-                state: State::default(),
-                u: [
-                    if i == 43_210 {
-                        500.0
-                    } else {
-                        (i as f64 * 0.01).sin()
-                    },
-                    0.0,
-                ],
-                e2: 0.0,
-                mode: ModeId::SwingUp(Mode::Hold),
-                law: Law::Case2,
-                estimate_error: None,
-            })
-            .collect();
-        let refs: Vec<&Sample> = samples.iter().collect();
-        let pts = series(&refs, |s| s.u[0]).points().to_vec();
-        assert!(pts.len() <= MAX_POINTS + 1, "{}", pts.len());
-        assert!(pts.iter().any(|p| p.y == 500.0), "the spike survives");
-        assert!(pts.windows(2).all(|w| w[0].x <= w[1].x), "time order");
-        assert_eq!(pts.last().unwrap().x, samples.last().unwrap().t);
-    }
 }

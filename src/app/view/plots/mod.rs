@@ -1,8 +1,9 @@
 //! Live plots (egui_plot): E2 against E2T with the mode switches marked,
 //! and the states or the inputs, with pushes and drags marked. Legends sit
 //! above the plots (a click hides a series), never over the data. Drawing
-//! is decimated to a bounded number of points, so a long run keeps its
-//! frame rate.
+//! is decimated to a bounded number of points from min/max pyramids kept
+//! up as the run goes (`pyramid`), so a frame costs the points it draws,
+//! however long the run and whatever its control rate.
 
 use eframe::egui;
 use egui::Color32;
@@ -20,6 +21,7 @@ use second::{second_plot, second_series};
 
 mod energy;
 mod frame;
+mod pyramid;
 mod second;
 
 /// User choices for the plots.
@@ -121,12 +123,19 @@ pub fn show(
 ) -> Vec<egui::Rect> {
     let t0 = opts.window.map_or(0.0, |w| (t_now - w).max(0.0));
     let legend_h = 2.0 * ui.spacing().interact_size.y;
+    let trace = live.trace();
+    let pyramids_id = egui::Id::unique("dipc-plot-pyramids");
     let frame = Frame {
         t0,
         t_now,
         x_max: opts.window.map_or(t_now.max(1.0), |w| t0 + w),
-        visible: live.trace().between(t0, t_now).collect(),
-        ghost: extras.ghost.map(|g| g.between(t0, t_now).collect()),
+        t_label: time_label(trace, t0),
+        live: (trace, trace.span(t0, t_now)),
+        ghost: extras.ghost.map(|g| (g, g.span(t0, t_now))),
+        pyramids: ui
+            .data_mut(|d| d.remove_temp::<pyramid::Pyramids>(pyramids_id))
+            .unwrap_or_default()
+            .into(),
         perturbations: extras.perturbations,
         height: ((ui.available_height() - 2.0 * legend_h) * 0.5 - 6.0).max(60.0),
         hidden: opts.hidden.clone(),
@@ -140,5 +149,20 @@ pub fn show(
     }
     legend(ui, &entries, &mut opts.hidden);
     let second = second_plot(ui, &frame, opts.second, opts.clip_inputs, &series);
+    ui.data_mut(|d| d.insert_temp(pyramids_id, frame.pyramids.into_inner()));
     vec![energy, second]
+}
+
+/// The time axis's label: "t (s)", and where the view reaches back past
+/// what the trace still holds, from when it holds the run.
+fn time_label(trace: &Trace, t0: f64) -> String {
+    match trace.iter().next().filter(|_| trace.dropped() > 0) {
+        Some(first) if t0 < first.t => format!(
+            "t (s): from {:.1} s, the {} samples before over the {}-sample memory budget",
+            first.t,
+            trace.dropped(),
+            trace.capacity()
+        ),
+        _ => "t (s)".to_owned(),
+    }
 }

@@ -8,7 +8,8 @@ use egui_plot::Line;
 use crate::model::wrap_pi;
 use crate::sim::Sample;
 
-use super::frame::{faint, perturbation_marks, series, Frame};
+use super::frame::{faint, perturbation_marks, Frame};
+use super::pyramid::Value;
 
 /// The smallest half-span of the y axis: at rest the data are rounding
 /// noise (1e-9), which must not fill the axis.
@@ -21,8 +22,6 @@ pub enum Second {
     States,
     Inputs,
 }
-
-pub type Value = fn(&Sample) -> f64;
 
 fn th1_rel(s: &Sample) -> f64 {
     wrap_pi(s.state.th1 - std::f64::consts::FRAC_PI_2)
@@ -71,11 +70,10 @@ pub fn second_plot(
             }
             for (name, color, value) in series_spec.iter().filter(|s| !s.0.is_empty()) {
                 if f.on(name) {
-                    p.line(Line::new(*name, series(&f.visible, value)).color(*color));
+                    p.line(Line::new(*name, f.series(name, *value)).color(*color));
                 }
-                if let Some(ghost) = f.ghost.as_ref().filter(|_| f.on("ghost")) {
-                    let g = format!("{name} (ghost)");
-                    p.line(Line::new(g, series(ghost, value)).color(faint()));
+                if let Some(ghost) = f.ghost_series(name, *value) {
+                    p.line(Line::new(format!("{name} (ghost)"), ghost).color(faint()));
                 }
             }
             if f.on("push, drag") {
