@@ -1045,3 +1045,79 @@ fn a_typed_value_applies_on_enter_not_per_keystroke() {
     h.run_steps(3);
     assert_eq!(h.state().scenario().gains.alpha, 0.15);
 }
+
+// ---- Issue 24, defect 7: the inputs' labels in the scene ----
+
+/// The scene's label beginning `prefix` ("u1 = "): its text and rect.
+fn scene_label(h: &Harness<'static, DipcApp>, prefix: &str) -> (String, egui::Rect) {
+    let scene = h.state().layout().scene;
+    let found: Vec<_> = h
+        .query_all_by_label_contains(prefix)
+        .filter(|n| scene.contains_rect(n.rect()))
+        .map(|n| {
+            let text = n.value().or_else(|| n.accesskit_node().label());
+            (text.unwrap_or_default(), n.rect())
+        })
+        .collect();
+    assert_eq!(
+        found.len(),
+        1,
+        "one `{prefix}` label in the scene: {found:?}"
+    );
+    found[0].clone()
+}
+
+#[test]
+fn the_u1_label_shows_its_sign_clear_of_the_cart_and_the_arrow() {
+    use dipc::render::scene::{CART_SIZE, FORCE_ARROW, FORCE_HEAD, FORCE_ROW};
+    let mut signs = Vec::new();
+    // The paper's start (the cart mid-scene, the label under the arrow)
+    // and link 1 leaning either way while balancing (the cart low in the
+    // view, the label beside the arrow).
+    for lean in [None, Some(0.04), Some(-0.04)] {
+        let mut shared = dipc::app::share::Shared::default();
+        if let Some(d) = lean {
+            shared.scenario.initial = dipc::model::State {
+                th1: std::f64::consts::FRAC_PI_2 + d,
+                ..dipc::model::State::upright()
+            };
+        }
+        let opts = StartOptions {
+            link: Some(dipc::app::share::encode(&shared)),
+            ..Default::default()
+        };
+        let mut h = harness_with([1280.0, 800.0], 1.0 / 60.0, opts);
+        h.run_steps(12);
+        let u1 = h.state().shown().u[0];
+        assert!(u1.abs() > 0.01, "a force to show: {u1}");
+        let (text, r) = scene_label(&h, "u1 = ");
+        let sign = if u1 < 0.0 { '\u{2212}' } else { '+' };
+        assert_eq!(text, format!("u1 = {sign}{:.2} N", u1.abs()));
+        signs.push(sign);
+        // Clear of the cart's body and of the arrow at its full length,
+        // its head included (the drawing's scale from link 1's length).
+        let [cart, joint2, _] = h.state().layout().bodies;
+        let l1 = h.state().scenario().params.l1 as f32;
+        let px = (joint2 - cart).length() / l1;
+        let body = egui::Rect::from_center_size(cart, egui::vec2(CART_SIZE.x, CART_SIZE.y) * px);
+        let row = cart.y - FORCE_ROW * px;
+        let arrow = egui::Rect::from_min_max(
+            egui::pos2(cart.x - FORCE_ARROW * px, row - FORCE_HEAD * px),
+            egui::pos2(cart.x + FORCE_ARROW * px, row + FORCE_HEAD * px),
+        );
+        assert!(
+            !r.intersects(body),
+            "{text} at {r:?} over the cart {body:?}"
+        );
+        assert!(
+            !r.intersects(arrow),
+            "{text} at {r:?} over the arrow {arrow:?}"
+        );
+        let (u2, r2) = scene_label(&h, "u2 = ");
+        assert!(u2.ends_with(" N·m") && !r2.intersects(body) && !r2.intersects(arrow));
+    }
+    assert!(
+        signs.contains(&'\u{2212}') && signs.contains(&'+'),
+        "{signs:?}"
+    );
+}

@@ -131,7 +131,7 @@ pub struct Scene {
 }
 
 /// Cart body size (m): drawing only, the model has a point-mass cart.
-const CART_SIZE: Vec2 = Vec2::new(0.24, 0.10);
+pub const CART_SIZE: Vec2 = Vec2::new(0.24, 0.10);
 
 /// What is drawn on top of the pendulum: inputs, the α window, the trail.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -157,7 +157,11 @@ fn arc(c: Vec2, r: f32, a0: f32, a1: f32, thickness: f32, color: [f32; 4]) -> Ve
 }
 
 /// Arrow lengths (m) at full scale.
-const FORCE_ARROW: f32 = 0.30;
+pub const FORCE_ARROW: f32 = 0.30;
+/// The u1 arrow's height (m): under the rail, clear of the cart.
+pub const FORCE_ROW: f32 = -0.09;
+/// Half the height of the u1 arrow's head (m).
+pub const FORCE_HEAD: f32 = 0.025;
 const TORQUE_ARC: f32 = 2.5;
 
 impl Scene {
@@ -256,15 +260,14 @@ impl Scene {
         // u1: a horizontal arrow at the cart, clipped at full scale.
         let f = (overlay.u[0] / overlay.u_scale[0].max(1e-9)).clamp(-1.0, 1.0) as f32;
         if f.abs() > 1e-3 {
-            let y = -0.09;
-            let a = Vec2::new(cart.x, y);
+            let a = Vec2::new(cart.x, FORCE_ROW);
             let b = a + Vec2::X * f * FORCE_ARROW;
             scene.shapes.push(Shape::bar(a, b, 0.012, palette.force));
             let back = -Vec2::X * f.signum() * 0.035;
             for s in [1.0f32, -1.0] {
                 scene.shapes.push(Shape::bar(
                     b,
-                    b + back + Vec2::Y * s * 0.025,
+                    b + back + Vec2::Y * s * FORCE_HEAD,
                     0.012,
                     palette.force,
                 ));

@@ -7,13 +7,14 @@ use std::ops::Range;
 
 use eframe::egui;
 use egui::Color32;
-use egui_plot::{uniform_grid_spacer, GridInput, GridMark, Plot, PlotPoints, Span, VLine};
+use egui_plot::{uniform_grid_spacer, Plot, PlotPoints, Span, VLine};
 
 use crate::sim::Trace;
 
 use crate::app::session::marks::Mark;
 
 use super::pyramid::{Pyramids, Value};
+use super::ticks;
 
 /// What both plots share this frame: the time axis, the samples on it,
 /// their height and the series hidden (as at the frame's start, so a
@@ -64,40 +65,14 @@ impl Frame<'_> {
     pub fn plot(&self, id: &str) -> Plot<'static> {
         Plot::new(id.to_owned())
             .height(self.height)
-            .x_grid_spacer(uniform_grid_spacer(nice_steps))
-            .y_grid_spacer(uniform_grid_spacer(nice_steps))
-            .x_axis_formatter(tick_label)
-            .y_axis_formatter(tick_label)
+            .x_grid_spacer(uniform_grid_spacer(ticks::nice_steps))
+            .y_grid_spacer(Box::new(ticks::y_ticks))
+            .grid_spacing(ticks::GRID_PX..=300.0)
+            .x_axis_formatter(ticks::label)
+            .custom_y_axes(vec![ticks::y_axis()])
             .link_axis(egui::Id::unique("dipc-plots"), [true, false])
             .x_axis_label(self.t_label.clone())
     }
-}
-
-/// Grid steps on a nested 1–2–10 ladder: egui_plot's default jumps by
-/// 10×, which on a short plot leaves a single tick label (the y axis of a
-/// 0…0.7 J plot 150 px high showed only "0"). Nested, so the labels of two
-/// levels never collide (a 5 between 2 and 10 would put 0.5 beside 0.6).
-fn nice_steps(input: GridInput) -> [f64; 3] {
-    let b = input.base_step_size.abs().max(1e-12);
-    let p = 10f64.powf(b.log10().floor());
-    if b <= p * (1.0 + 1e-9) {
-        [p, 2.0 * p, 10.0 * p]
-    } else if b <= 2.0 * p {
-        [2.0 * p, 10.0 * p, 20.0 * p]
-    } else {
-        [10.0 * p, 20.0 * p, 100.0 * p]
-    }
-}
-
-/// A tick label with the decimals its step needs (0.5-steps print "0.5").
-fn tick_label(mark: GridMark, _range: &std::ops::RangeInclusive<f64>) -> String {
-    let decimals = (-(mark.step_size.abs().max(1e-12).log10() + 1e-9).floor()).max(0.0) as usize;
-    let v = if mark.value.abs() < mark.step_size * 1e-6 {
-        0.0
-    } else {
-        mark.value
-    };
-    format!("{v:.decimals$}")
 }
 
 /// Pushes and drags, in both plots.
