@@ -117,7 +117,9 @@ fn signed(v: f64) -> String {
 /// the world to the screen): under the u1 arrow's head, or, where the
 /// scene ends first (a cart low in the view), beside the arrow at its
 /// height past its full length, on the side with room. Either way clear of
-/// the cart, the arrow and the u2 arc, whichever way the inputs point.
+/// the cart, the arrow and the u2 arc, whichever way the inputs point
+/// (unless the scene is too narrow for the arrow and the box side by side:
+/// then the box keeps to its left edge).
 fn inputs_box(
     rect: egui::Rect,
     at: &impl Fn(Vec2) -> egui::Pos2,
