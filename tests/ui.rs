@@ -1045,3 +1045,69 @@ fn a_typed_value_applies_on_enter_not_per_keystroke() {
     h.run_steps(3);
     assert_eq!(h.state().scenario().gains.alpha, 0.15);
 }
+
+// ---- Issue 24, defects 5, 8, 9, 10: the panels' numbers, bars, widths and names ----
+
+/// The labels in the right panel that are numbers, with their rects.
+fn number_labels(h: &Harness<'static, DipcApp>) -> Vec<(String, egui::Rect)> {
+    let right_of_scene = h.state().layout().scene.right();
+    h.query_all_by_role(Role::Label)
+        .filter(|n| n.rect().left() > right_of_scene)
+        .filter_map(|n| {
+            let text = n.value().or_else(|| n.accesskit_node().label())?;
+            text.parse::<f64>().ok().map(|_| (text, n.rect()))
+        })
+        .collect()
+}
+
+#[test]
+fn the_heat_maps_ticks_are_round_with_only_the_digits_their_spacing_needs() {
+    let mut h = harness();
+    h.run_steps(2);
+    h.get_by_label("Sweep").click();
+    h.run_steps(2);
+    // y: α over 0.1 … 0.3 in 12 cells (a cell every 0.0182); x: k1 in 2.
+    let spins = |h: &Harness<'static, DipcApp>, prefix: &str| -> Vec<String> {
+        h.query_all_by_role(Role::SpinButton)
+            .filter_map(|n| n.value())
+            .filter(|v| v.starts_with(prefix))
+            .collect()
+    };
+    let set = |h: &Harness<'static, DipcApp>, value: &str, to: f64| {
+        h.query_all_by_role(Role::SpinButton)
+            .find(|n| n.value().is_some_and(|v| v.starts_with(value)))
+            .unwrap_or_else(|| panic!("{value}"))
+            .set_value_accesskit(to);
+    };
+    set(&h, "from 0.080", 0.1);
+    h.run_steps(2);
+    set(&h, "n 12", 2.0);
+    h.run_steps(2);
+    assert_eq!(spins(&h, "n "), ["n 2", "n 12"]);
+    assert!(spins(&h, "from ")[1].starts_with("from 0.10"));
+    h.get_by_label("Run sweep").click();
+    h.run_steps(4);
+    // The y ticks share one right edge (right-aligned left of the map).
+    let numbers = number_labels(&h);
+    let mut y_ticks: Vec<_> = numbers
+        .iter()
+        .filter(|(_, r)| {
+            let same = |o: &egui::Rect| (o.right() - r.right()).abs() < 0.5;
+            numbers.iter().filter(|(_, o)| same(o)).count() >= 3
+        })
+        .collect();
+    y_ticks.sort_by(|a, b| b.1.top().total_cmp(&a.1.top()));
+    let y: Vec<&str> = y_ticks.iter().map(|(t, _)| t.as_str()).collect();
+    assert_eq!(y, ["0.10", "0.15", "0.20", "0.25", "0.30"], "bottom to top");
+    // The x ticks: one row under the map, k1 from 0.5 to 2 every 0.5.
+    let row = y_ticks[0].1.bottom();
+    let mut x_ticks: Vec<_> = numbers
+        .iter()
+        .filter(|(_, r)| r.top() > row && r.top() < row + 30.0)
+        .collect();
+    x_ticks.sort_by(|a, b| a.1.left().total_cmp(&b.1.left()));
+    let x: Vec<&str> = x_ticks.iter().map(|(t, _)| t.as_str()).collect();
+    assert_eq!(x, ["0.5", "1.0", "1.5", "2.0"]);
+    // The axes are named by their labels and units, in the legend too.
+    h.get_by_label_contains("x: k1, y: α (rad) (up)");
+}

@@ -6,11 +6,13 @@ use eframe::egui;
 
 use crate::control::{GAIN_FIELDS, REALISM_FIELDS};
 use crate::model::field::find;
-use crate::model::{State, PARAM_FIELDS};
+use crate::model::{Field, State, PARAM_FIELDS, STATE_FIELDS};
 use crate::study::basin::StartBox;
 use crate::study::sweep::Axis;
 
 use crate::app::scenario::Scenario;
+
+use super::ticks::sig;
 
 /// What an axis can sweep: the method's own gains, the LQR weights, the
 /// physical parameters (not l2, which only draws), every realism knob (an
@@ -34,6 +36,35 @@ fn axis_names(scn: &Scenario) -> Vec<&'static str> {
         .chain(realism)
         .chain(State::NAMES)
         .collect()
+}
+
+/// The label and unit the core's tables give the axis called `name`.
+fn label_unit(name: &str) -> Option<(&'static str, &'static str)> {
+    fn row<T>(fields: &[Field<T>], name: &str) -> Option<(&'static str, &'static str)> {
+        find(fields, name).map(|f| (f.label, f.unit))
+    }
+    row(&PARAM_FIELDS, name)
+        .or_else(|| row(&GAIN_FIELDS, name))
+        .or_else(|| row(&REALISM_FIELDS, name))
+        .or_else(|| row(&STATE_FIELDS, name))
+}
+
+/// An axis's name for people: its label and, if it has one, its unit
+/// ("α (rad)").
+pub fn title(name: &str) -> String {
+    match label_unit(name) {
+        Some((label, "")) => label.to_owned(),
+        Some((label, unit)) => format!("{label} ({unit})"),
+        None => name.to_owned(),
+    }
+}
+
+/// A cell's value on the axis called `name`, labelled ("α = 0.2 rad").
+pub fn value_text(name: &str, v: f64) -> String {
+    let (label, unit) = label_unit(name).unwrap_or((name, ""));
+    format!("{label} = {} {unit}", sig(v, 4))
+        .trim_end()
+        .to_owned()
 }
 
 /// A new axis's range: the basin's recovery box for an initial-state

@@ -6,8 +6,10 @@ use eframe::egui;
 
 use crate::study::sweep::{Axis, Cell};
 
+use super::axis::{title, value_text};
 use super::metric::Metric;
-use super::period_lines::k3_period_lines;
+use super::period_lines::{k3_period_lines, Screen};
+use super::ticks::{sig, Ticks};
 
 /// A sweep's cells over its two axes, shown as one metric.
 pub struct HeatMap<'a> {
@@ -92,12 +94,12 @@ impl<'a> HeatMap<'a> {
             u => format!(" {u}"),
         };
         ui.label(format!(
-            "{}: {:.3}{unit} (blue) … {:.3}{unit} (red); grey: failed or no hand-over. x: {}, y: {} (up).{}",
+            "{}: {}{unit} (blue) … {}{unit} (red); grey: failed or no hand-over. x: {}, y: {} (up).{}",
             self.metric.label(),
-            lo,
-            hi,
-            self.x.name,
-            self.y.name,
+            sig(lo, 3),
+            sig(hi, 3),
+            title(&self.x.name),
+            title(&self.y.name),
             if lines {
                 " White: k3·T = 2 (a sampled brake is unstable above it), dashed: k3·T = 1 (it oscillates above)."
             } else {
@@ -122,8 +124,8 @@ impl<'a> HeatMap<'a> {
         let o = &cell.outcome;
         let m = o.metrics.as_ref();
         format!(
-            "{} = {:.4}, {} = {:.4}\nstabilised: {}\nswing-up time: {}\npeak |u1| {:.1} N, |u2| {:.1} N·m\ncart travel {:.3} m, manoeuvres {}{}\nclick to load",
-            self.x.name, cell.x, self.y.name, cell.y,
+            "{}, {}\nstabilised: {}\nswing-up time: {}\npeak |u1| {:.1} N, |u2| {:.1} N·m\ncart travel {:.3} m, manoeuvres {}{}\nclick to load",
+            value_text(&self.x.name, cell.x), value_text(&self.y.name, cell.y),
             cell.stabilised(),
             m.and_then(|m| m.t_lqr).map_or("—".into(), |t| format!("{t:.3} s")),
             m.map_or(f64::NAN, |m| m.max_abs_u1), m.map_or(f64::NAN, |m| m.max_abs_u2),
@@ -132,13 +134,21 @@ impl<'a> HeatMap<'a> {
         )
     }
 
-    /// Tick values under and left of the map, and the axes' names.
-    fn axes(&self, ui: &egui::Ui, outer: egui::Rect, map: egui::Rect) {
+    /// Ticks at round values under and left of the map (labels a screen
+    /// reader or test can find), and the axes' names with their units.
+    fn axes(&self, ui: &mut egui::Ui, outer: egui::Rect, map: egui::Rect) {
+        // A child, so the labels placed over the allocated rect never move
+        // the panel's cursor.
+        let ui = &mut ui.new_child(egui::UiBuilder::new().max_rect(outer));
         let painter = ui.painter_at(outer);
-        let (font, color) = (egui::FontId::proportional(11.0), ui.visuals().text_color());
-        let (cw, ch) = self.cell_size(map);
-        for i in tick_cells(self.x.n) {
-            let x = map.left() + (i as f32 + 0.5) * cw;
+        let color = ui.visuals().text_color();
+        let text = |s: String| {
+            egui::Label::new(egui::RichText::new(s).size(TICK_SIZE).color(color))
+                .selectable(false)
+                .extend()
+        };
+        for (at, label) in ticks(self.x, map.width(), X_TICKS) {
+            let x = map.left() + at;
             painter.line_segment(
                 [
                     egui::pos2(x, map.bottom()),
@@ -146,43 +156,72 @@ impl<'a> HeatMap<'a> {
                 ],
                 (1.0, color),
             );
-            painter.text(
-                egui::pos2(x, map.bottom() + 5.0),
-                egui::Align2::CENTER_TOP,
-                tick(self.x.value(i)),
-                font.clone(),
-                color,
+            let r = egui::Rect::from_center_size(
+                egui::pos2(x, map.bottom() + 5.0 + 0.5 * TICK_ROW),
+                egui::vec2(AXIS_LEFT * 2.0, TICK_ROW),
+            );
+            place(
+                ui,
+                r,
+                egui::Layout::top_down(egui::Align::Center),
+                text(label),
             );
         }
-        for j in tick_cells(self.y.n) {
-            let y = map.bottom() - (j as f32 + 0.5) * ch;
+        for (at, label) in ticks(self.y, map.height(), Y_TICKS) {
+            let y = map.bottom() - at;
             painter.line_segment(
                 [egui::pos2(map.left() - 4.0, y), egui::pos2(map.left(), y)],
                 (1.0, color),
             );
-            painter.text(
-                egui::pos2(map.left() - 6.0, y),
-                egui::Align2::RIGHT_CENTER,
-                tick(self.y.value(j)),
-                font.clone(),
-                color,
+            let r = egui::Rect::from_min_max(
+                egui::pos2(outer.left(), y - 0.5 * TICK_ROW),
+                egui::pos2(map.left() - 6.0, y + 0.5 * TICK_ROW),
+            );
+            place(
+                ui,
+                r,
+                egui::Layout::right_to_left(egui::Align::Center),
+                text(label),
             );
         }
+        let font = egui::FontId::proportional(TICK_SIZE);
         painter.text(
             egui::pos2(map.center().x, outer.bottom()),
             egui::Align2::CENTER_BOTTOM,
-            format!("x: {}", self.x.name),
+            format!("x: {}", title(&self.x.name)),
             font.clone(),
             color,
         );
         painter.text(
             outer.left_top(),
             egui::Align2::LEFT_TOP,
-            format!("y: {}", self.y.name),
+            format!("y: {}", title(&self.y.name)),
             font,
             color,
         );
     }
+}
+
+/// Where along an axis `len` points long (from its low edge) its ticks
+/// go, and their labels: about `target` round values, or the one value
+/// in the middle of a one-cell axis.
+fn ticks(a: &Axis, len: f32, target: usize) -> Vec<(f32, String)> {
+    let (Some(screen), Some(t)) = (
+        Screen::of(a, len),
+        Ticks::over(a.value(0), a.value(a.n - 1), target),
+    ) else {
+        return vec![(0.5 * len, sig(a.from, 3))];
+    };
+    (t.values.iter())
+        .map(|&v| (screen.pos(v), t.label(v)))
+        .collect()
+}
+
+/// `widget` laid out by `layout` inside `rect`.
+fn place(ui: &mut egui::Ui, rect: egui::Rect, layout: egui::Layout, widget: impl egui::Widget) {
+    ui.scope_builder(egui::UiBuilder::new().max_rect(rect).layout(layout), |ui| {
+        ui.add(widget)
+    });
 }
 
 /// Blue at `lo` to red at `hi`; grey for a cell that failed or never
@@ -210,30 +249,17 @@ const AXIS_LEFT: f32 = 46.0;
 const AXIS_BOTTOM: f32 = 30.0;
 /// Room above it for the y axis's name.
 const AXIS_TOP: f32 = 16.0;
-
-/// A tick value with four significant digits.
-fn tick(v: f64) -> String {
-    let s = format!("{v:.4}");
-    if v != 0.0 && (v.abs() >= 1e4 || v.abs() < 1e-3) {
-        format!("{v:.2e}")
-    } else if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_owned()
-    } else {
-        s
-    }
-}
-
-/// The cells a few ticks label: first, middle and last.
-fn tick_cells(n: usize) -> Vec<usize> {
-    let mut v = vec![0, n / 2, n.saturating_sub(1)];
-    v.dedup();
-    v
-}
+/// The tick labels' text size and row height (points).
+const TICK_SIZE: f32 = 11.0;
+const TICK_ROW: f32 = 14.0;
+/// About how many ticks each axis gets (the map is at most 440 × 300).
+const X_TICKS: usize = 4;
+const Y_TICKS: usize = 5;
 
 /// The metric's colours from `lo` to `hi`, labelled at both ends.
 fn colour_bar(ui: &mut egui::Ui, lo: f64, hi: f64, color: &dyn Fn(Option<f64>) -> egui::Color32) {
     ui.horizontal(|ui| {
-        ui.label(tick(lo));
+        ui.label(sig(lo, 3));
         let (bar, _) = ui.allocate_exact_size(egui::vec2(160.0, 12.0), egui::Sense::hover());
         let steps = 32;
         for k in 0..steps {
@@ -246,6 +272,6 @@ fn colour_bar(ui: &mut egui::Ui, lo: f64, hi: f64, color: &dyn Fn(Option<f64>) -
             ui.painter()
                 .rect_filled(r, 0.0, color(Some(lo + f * (hi - lo))));
         }
-        ui.label(tick(hi));
+        ui.label(sig(hi, 3));
     });
 }

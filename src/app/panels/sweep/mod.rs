@@ -22,6 +22,7 @@ mod grid;
 mod heat_map;
 mod metric;
 mod period_lines;
+mod ticks;
 
 /// Simulated time per cell (s), as `dipc sweep`'s default.
 const SWEEP_T_END: f64 = crate::sim::PAPER_T_END;

@@ -57,7 +57,7 @@ fn line_label(painter: &egui::Painter, map: egui::Rect, at: egui::Pos2, text: &s
 /// How an axis's values map to points along the map (from its low edge):
 /// each cell is centred on its value, as the cells are drawn.
 #[derive(Clone, Copy)]
-struct Screen {
+pub struct Screen {
     from: f64,
     /// Value per point.
     per_point: f64,
@@ -67,7 +67,7 @@ struct Screen {
 
 impl Screen {
     /// None for an axis of one value or of an empty range.
-    fn of(a: &Axis, len: f32) -> Option<Screen> {
+    pub fn of(a: &Axis, len: f32) -> Option<Screen> {
         let cell = f64::from(len) / a.n as f64;
         let step = (a.to - a.from) / (a.n as f64 - 1.0);
         (a.n > 1 && step != 0.0 && step.is_finite()).then_some(Screen {
@@ -78,7 +78,7 @@ impl Screen {
     }
 
     /// Points from the low edge to value v.
-    fn pos(self, v: f64) -> f32 {
+    pub fn pos(self, v: f64) -> f32 {
         (self.half_cell + (v - self.from) / self.per_point) as f32
     }
 
