@@ -207,33 +207,95 @@ fn bars(ui: &mut egui::Ui, scores: &[Score]) {
         .show(ui, |ui| {
             for s in scores {
                 ui.label(s.criterion.label());
-                // A criterion not run yet: an empty bar (no fill at all).
-                let (fill, text) = if s.score.is_nan() {
-                    (ui.visuals().extreme_bg_color, "not run yet".to_owned())
-                } else {
-                    (score_colour(s.score), format!("{:.2}", s.score))
-                };
-                let score = if s.score.is_nan() { 0.0 } else { s.score };
-                ui.add(
-                    egui::ProgressBar::new(score as f32)
-                        .fill(fill)
-                        .text(text)
-                        .desired_width(220.0),
-                )
-                .on_hover_text(levels_text(s));
+                bar(ui, s.score).on_hover_text(levels_text(s));
                 ui.end_row();
             }
         });
 }
 
-/// Red at 0 through amber to green at 1.
+/// The bars' length (points).
+const BAR_WIDTH: f32 = 200.0;
+
+/// A score's bar: the fill over a track, the score written on it in a
+/// colour legible on whichever of the two lies under each letter (a
+/// criterion not run yet: the track alone, "not run yet").
+fn bar(ui: &mut egui::Ui, score: f64) -> egui::Response {
+    let text = if score.is_nan() {
+        "not run yet".to_owned()
+    } else {
+        format!("{score:.2}")
+    };
+    let size = egui::vec2(BAR_WIDTH, ui.spacing().interact_size.y);
+    let (rect, resp) = ui.allocate_exact_size(size, egui::Sense::hover());
+    let v = ui.visuals();
+    let painter = ui.painter_at(rect);
+    let radius = 3.0;
+    painter.rect_filled(rect, radius, v.extreme_bg_color);
+    let galley = painter.layout_no_wrap(
+        text.clone(),
+        egui::TextStyle::Body.resolve(ui.style()),
+        v.text_color(),
+    );
+    let at = egui::pos2(rect.left() + 6.0, rect.center().y - 0.5 * galley.size().y);
+    let filled = if score.is_nan() {
+        rect.with_max_x(rect.left())
+    } else {
+        rect.with_max_x(rect.left() + rect.width() * score.clamp(0.0, 1.0) as f32)
+    };
+    let fill = score_colour(score);
+    painter.rect_filled(filled, radius, fill);
+    (painter.with_clip_rect(rect.with_min_x(filled.right()))).galley_with_override_text_color(
+        at,
+        galley.clone(),
+        v.text_color(),
+    );
+    (painter.with_clip_rect(filled)).galley_with_override_text_color(at, galley, on(fill));
+    resp.widget_info(|| egui::WidgetInfo::labeled(egui::Role::ProgressIndicator, true, &text));
+    resp
+}
+
+/// Red at 0 through amber to green at 1, each dark enough for white text
+/// (contrast ≥ 4.5) and light enough to stand out from a dark track, and
+/// as dark from a light one (≥ 3): the same colours in both themes.
 fn score_colour(score: f64) -> egui::Color32 {
+    const RED: [f32; 3] = [200.0, 40.0, 40.0];
+    const AMBER: [f32; 3] = [160.0, 95.0, 0.0];
+    const GREEN: [f32; 3] = [30.0, 130.0, 60.0];
     let f = score.clamp(0.0, 1.0) as f32;
-    egui::Color32::from_rgb(
-        (200.0 * (1.0 - f) + 40.0 * f) as u8,
-        (60.0 + 110.0 * f) as u8,
-        60,
-    )
+    let (a, b, t) = if f < 0.5 {
+        (RED, AMBER, 2.0 * f)
+    } else {
+        (AMBER, GREEN, 2.0 * f - 1.0)
+    };
+    let c = |k: usize| (a[k] + (b[k] - a[k]) * t).round() as u8;
+    egui::Color32::from_rgb(c(0), c(1), c(2))
+}
+
+/// The text colour on `fill`: white or black, whichever contrasts more.
+fn on(fill: egui::Color32) -> egui::Color32 {
+    let (w, k) = (egui::Color32::WHITE, egui::Color32::BLACK);
+    if contrast(fill, w) >= contrast(fill, k) {
+        w
+    } else {
+        k
+    }
+}
+
+/// WCAG's contrast ratio of two colours, 1 to 21.
+fn contrast(a: egui::Color32, b: egui::Color32) -> f32 {
+    let lum = |c: egui::Color32| {
+        let lin = |u: u8| {
+            let x = f32::from(u) / 255.0;
+            if x <= 0.04045 {
+                x / 12.92
+            } else {
+                ((x + 0.055) / 1.055).powf(2.4)
+            }
+        };
+        0.2126 * lin(c.r()) + 0.7152 * lin(c.g()) + 0.0722 * lin(c.b())
+    };
+    let (la, lb) = (lum(a), lum(b));
+    (la.max(lb) + 0.05) / (la.min(lb) + 0.05)
 }
 
 /// What a criterion varies and, per level, the fraction of runs that
@@ -277,4 +339,26 @@ fn worst_text(card: &Card, job: &Job) -> String {
         text += &format!("\nIt replays its perturbation: {p}");
     }
     text
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_bars_and_their_text_are_legible_in_both_themes() {
+        for v in [egui::Visuals::dark(), egui::Visuals::light()] {
+            // The score over the empty track, and "not run yet".
+            assert!(contrast(v.text_color(), v.extreme_bg_color) >= 4.5);
+            for k in 0..=100 {
+                let fill = score_colour(f64::from(k) / 100.0);
+                let text = contrast(fill, on(fill));
+                assert!(text >= 4.5, "score {k}: text on the bar {text:.2}");
+                for bg in [v.extreme_bg_color, v.panel_fill] {
+                    let c = contrast(fill, bg);
+                    assert!(c >= 3.0, "score {k}: bar on {bg:?} {c:.2}");
+                }
+            }
+        }
+    }
 }
