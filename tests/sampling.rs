@@ -9,7 +9,7 @@ wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 use std::cell::RefCell;
 
-use dipc::control::{Controller, Law, ModeId, Output, Realism, Realistic};
+use dipc::control::{Controller, Law, ModeId, Output, Realism, Realistic, REALISM_FIELDS};
 use dipc::model::State;
 use dipc::sim::run::{run, Rows};
 use dipc::sim::{Metrics, Preset, Sample, Scenario};
@@ -243,8 +243,14 @@ fn delays_lags_and_encoders_need_a_control_rate_and_say_so() {
         let mut s = Preset::Paper.scenario();
         s.set(name, v).unwrap();
         let e = s.validate().unwrap_err().to_string();
+        // Worded with the table's labels ("actuator lag", "control rate").
+        let label = |n: &str| dipc::model::field::find(&REALISM_FIELDS, n).unwrap().label;
         assert!(
-            e.starts_with(&format!("{name} needs a sampled controller")),
+            e.starts_with(&format!(
+                "{} needs a sampled controller: switch on the {}",
+                label(name),
+                label("control_rate")
+            )),
             "{e}"
         );
         s.set("control_rate", 1000.0).unwrap();

@@ -751,7 +751,7 @@ fn realism_knobs_come_from_the_table_and_a_sampled_one_says_it_needs_a_rate() {
     assert_eq!(h.state().edited().realism.delay, Some(1e-3));
     let reason = h.state().invalid_reason().expect("flagged").to_owned();
     assert!(
-        reason.starts_with("delay needs a sampled controller"),
+        reason.starts_with("input delay needs a sampled controller"),
         "{reason}"
     );
     let slider = h.get_by_role_and_label(Role::Slider, "input delay").rect();
@@ -794,8 +794,8 @@ fn a_realism_knob_is_a_sweep_axis_and_the_k3_period_line_is_drawn() {
     h.get_by_label("Sweep").click();
     h.run_steps(2);
     h.get_by_label_contains("cells use the live view's realism");
-    pick_axis(&mut h, "x axis", "control_rate");
-    pick_axis(&mut h, "y axis", "k3");
+    pick_axis(&mut h, "x axis", "control rate (Hz)");
+    pick_axis(&mut h, "y axis", "k3 (1/s)");
     // A 3 × 3 grid: the n fields are the axes' third drag values.
     let axes: Vec<_> = h
         .query_all_by_role(Role::SpinButton)
@@ -1110,4 +1110,79 @@ fn the_heat_maps_ticks_are_round_with_only_the_digits_their_spacing_needs() {
     assert_eq!(x, ["0.5", "1.0", "1.5", "2.0"]);
     // The axes are named by their labels and units, in the legend too.
     h.get_by_label_contains("x: k1, y: α (rad) (up)");
+}
+
+#[test]
+fn switching_the_right_panel_never_resizes_the_scene() {
+    let mut h = harness();
+    h.run_steps(2);
+    let scene = h.state().layout().scene;
+    for panel in ["Sweep", "Tune", "Robustness", "Status"] {
+        h.get_by_label(panel).click();
+        h.run_steps(2);
+        assert_eq!(h.state().layout().scene, scene, "{panel} open");
+    }
+}
+
+#[test]
+fn a_realism_error_names_the_knobs_by_their_labels() {
+    let mut h = harness();
+    h.run_steps(2);
+    toggle(&mut h, &["Plant", "Realism"]);
+    h.get_by_role_and_label(Role::CheckBox, "actuator lag")
+        .click();
+    h.run_steps(3);
+    let reason = h.state().invalid_reason().expect("flagged").to_owned();
+    assert!(
+        reason.starts_with("actuator lag needs a sampled controller: switch on the control rate"),
+        "{reason}"
+    );
+    let snake = reason
+        .split(|c: char| !(c.is_alphanumeric() || c == '_'))
+        .find(|w| w.contains('_'));
+    assert_eq!(snake, None, "an internal name in {reason:?}");
+    h.get_by_label(&format!("not simulated: {reason}"));
+}
+
+#[test]
+fn every_parameter_row_fits_the_panel_unclipped() {
+    let mut h = harness();
+    h.run_steps(2);
+    // The baseline's gains (kd's unit J²·s/m², "catch angle") and the
+    // ghost's rows are the widest.
+    h.get_by_label("swing-up controller").click();
+    h.run_steps(2);
+    h.get_by_label("cart-energy").click();
+    h.run_steps(4);
+    toggle(&mut h, &["Plant", "Ghost comparison"]);
+    h.get_by_label("ghost run").click();
+    h.run_steps(4);
+    // The Parameters panel ends where the central panel's 8-point margin
+    // before the scene begins.
+    let panel = h.state().layout().scene.left() - 8.0;
+    let rows: Vec<_> = h
+        .query_all_by_role(Role::Slider)
+        .filter(|n| n.rect().left() < panel)
+        .map(|n| (n.accesskit_node().label(), n.rect()))
+        .collect();
+    for label in ["catch angle", "kd", "ghost kd", "ghost m2"] {
+        assert!(
+            rows.iter().any(|(l, _)| l.as_deref() == Some(label)),
+            "{label} shown"
+        );
+    }
+    // A slider's node spans its track; its value and label follow it on
+    // the row: every row's label ends inside the panel.
+    for label in ["catch angle", "kd", "ghost kd"] {
+        let text = h
+            .query_all_by_role(Role::Label)
+            .filter(|n| n.rect().left() < panel && n.value().as_deref() == Some(label))
+            .map(|n| n.rect())
+            .next()
+            .unwrap_or_else(|| panic!("{label}'s label"));
+        assert!(
+            text.right() <= panel,
+            "{label} clipped: {text:?}, panel ends at {panel}"
+        );
+    }
 }

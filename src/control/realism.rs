@@ -309,7 +309,7 @@ pub const FIELDS: [Field<Realism>; 18] = [
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum RealismError {
     /// A knob is not a positive finite number.
-    #[error("{field} must be a positive finite number, got {value}")]
+    #[error("{} must be a positive finite number, got {value}", label(field))]
     NotPositive {
         /// The row's name in [`FIELDS`].
         field: &'static str,
@@ -323,8 +323,14 @@ pub enum RealismError {
     #[error("the rig-ready LQR could not be designed: {0}")]
     Design(super::LqrError),
     /// A delay, lag or encoder without a sampled controller.
-    #[error("{0} needs a sampled controller: set control_rate (a continuous law with it would be a delay-differential equation or have no sample to difference over)")]
+    #[error("{} needs a sampled controller: switch on the {} (a continuous law with it would be a delay-differential equation or have no sample to difference over)", label(.0), label("control_rate"))]
     NeedsRate(&'static str),
+}
+
+/// The label people see for realism row `name` (the CLI words its own
+/// messages by flag).
+fn label(name: &str) -> &str {
+    crate::model::field::find(&FIELDS, name).map_or(name, |f| f.label)
 }
 
 impl RealismError {

@@ -1,5 +1,6 @@
 //! Where the panels go. Wide: Parameters on the left, Status, Sweep,
-//! Robustness or Tune on the right, each of a fixed width (content wraps;
+//! Robustness or Tune on the right, all four of one fixed width, so
+//! switching between them never resizes the scene (content wraps;
 //! opening a section never widens a panel). Narrow: each is a drawer over
 //! the scene, one at a time, with a Close button, so the scene keeps its
 //! size. Each panel is a [`Panel`] owning its own state.
@@ -23,6 +24,13 @@ mod robustness;
 mod status;
 pub mod sweep;
 mod tune;
+
+/// The Parameters panel's width on a wide screen (points).
+const LEFT_WIDTH: f32 = 270.0;
+/// Every right panel's width on a wide screen (points): the sweep's heat
+/// map and the scorecard's bars fit it, and the scene keeps its size
+/// whichever is open.
+const RIGHT_WIDTH: f32 = 360.0;
 
 /// The panel beside the scene on the right (one at a time).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -149,8 +157,11 @@ impl Panels {
 
     /// The egui id and the wide screen's width of the panel in `slot`.
     fn place(&mut self, slot: Slot) -> (String, f32) {
-        let panel = self.split(slot).0;
-        (panel.name().to_lowercase(), panel.width())
+        let width = match slot {
+            Slot::Parameters => LEFT_WIDTH,
+            Slot::Right(_) => RIGHT_WIDTH,
+        };
+        (self.name(slot).to_lowercase(), width)
     }
 
     /// The open drawer (narrow screens), over `area` (the space between

@@ -1,5 +1,5 @@
 //! What every panel beside the scene (or drawer over it) is, as
-//! egui_demo_lib's `Demo` and `View` are: a name, a width, and its
+//! egui_demo_lib's `Demo` and `View` are: a name and its
 //! contents drawn from what the frame hands it. A new panel is one struct
 //! owning its state and one line in `Panels`.
 
@@ -20,13 +20,10 @@ pub struct PanelCtx<'a> {
     pub pool: &'a mut Pool,
 }
 
-/// A panel: its title and width, and its contents.
+/// A panel: its title and its contents.
 pub trait Panel {
     /// Its toggle's and drawer's title (and, in lower case, its egui id).
     fn name(&self) -> &'static str;
-
-    /// Its width on a wide screen (points); content wraps to it.
-    fn width(&self) -> f32;
 
     /// Its contents.
     fn show(&mut self, ui: &mut egui::Ui, cx: &mut PanelCtx<'_>);

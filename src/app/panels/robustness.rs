@@ -57,10 +57,6 @@ impl Panel for RobustnessPanel {
         "Robustness"
     }
 
-    fn width(&self) -> f32 {
-        360.0
-    }
-
     fn show(&mut self, ui: &mut egui::Ui, cx: &mut PanelCtx<'_>) {
         if let Some(scn) = self.ui(ui, cx.session.scenario(), cx.pool) {
             cx.session.load(scn);

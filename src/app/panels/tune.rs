@@ -146,10 +146,6 @@ impl Panel for TunePanel {
         "Tune"
     }
 
-    fn width(&self) -> f32 {
-        360.0
-    }
-
     fn show(&mut self, ui: &mut egui::Ui, cx: &mut PanelCtx<'_>) {
         match self.ui(ui, cx.session.scenario(), cx.pool) {
             Some(TuneAction::Apply(scn)) => cx.session.load(scn),
@@ -220,15 +216,19 @@ impl TunePanel {
         ui.horizontal_wrapped(|ui| {
             ui.label("free:");
             for (name, on) in &mut self.free {
-                ui.checkbox(on, *name);
+                let f = Gains::field(name).ok();
+                let r = ui.checkbox(on, f.map_or(*name, |f| f.label));
+                if let Some(f) = f {
+                    r.on_hover_text(f.help);
+                }
             }
         });
         ui.horizontal_wrapped(|ui| {
             egui::ComboBox::from_id_salt("tune objective")
-                .selected_text(self.objective.name())
+                .selected_text(objective(self.objective))
                 .show_ui(ui, |ui| {
                     for o in Objective::ALL {
-                        ui.selectable_value(&mut self.objective, o, o.name())
+                        ui.selectable_value(&mut self.objective, o, objective(o))
                             .on_hover_text(o.help());
                     }
                 })
@@ -301,7 +301,7 @@ impl TunePanel {
                  among runs that settle {} s before the horizon within the limits. \
                  The best so far runs as the ghost.",
                 scn.controller.as_str(),
-                self.objective.name(),
+                objective(self.objective),
                 crate::sim::metrics::SETTLED_FOR
             ))
             .wrap(),
@@ -362,8 +362,9 @@ fn best_text(ui: &mut egui::Ui, best: &Trial, runs: usize, tune: &Tune) {
         .free
         .iter()
         .map(|n| {
+            let label = Gains::field(n).map_or(*n, |f| f.label);
             format!(
-                "{n} = {}",
+                "{label} = {}",
                 significant(best.gains.get(n).unwrap_or(f64::NAN), 4)
             )
         })
@@ -372,6 +373,12 @@ fn best_text(ui: &mut egui::Ui, best: &Trial, runs: usize, tune: &Tune) {
         "exactly, as --gain reads it: {}",
         tune::gains_arg(&tune.free, &best.gains)
     ));
+}
+
+/// An objective for people: its metric's label ("swing-up time …"), not
+/// the CLI's key.
+fn objective(o: Objective) -> &'static str {
+    o.metric().map_or("robustness score", |m| m.label)
 }
 
 /// " unit", or nothing for a count.

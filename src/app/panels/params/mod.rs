@@ -30,10 +30,6 @@ impl Panel for ParamsPanel {
         "Parameters"
     }
 
-    fn width(&self) -> f32 {
-        270.0
-    }
-
     fn show(&mut self, ui: &mut egui::Ui, cx: &mut PanelCtx<'_>) {
         parameters(ui, cx.session);
     }

@@ -55,9 +55,39 @@ pub fn slider<T>(
     if f.scale == Scale::Log {
         s = s.logarithmic(true).smallest_positive(1e-6);
     }
-    let changed = ui.add(s).on_hover_text(look.help).changed();
+    let changed = fitted(ui, look.label, s).on_hover_text(look.help).changed();
     flag(ui, why, f.name);
     changed
+}
+
+/// The narrowest a slider's track gets to make room for its value, unit
+/// and label (points).
+const MIN_TRACK: f32 = 40.0;
+
+/// `slider` with a track short enough that the row (track, value with
+/// its unit, label) fits the panel instead of running past its edge and
+/// being clipped: what the row overflowed by is taken off the track in
+/// the next frame (remembered per row, redrawn at once).
+fn fitted(ui: &mut egui::Ui, label: &str, slider: egui::Slider<'_>) -> egui::Response {
+    let id = egui::Id::unique(("slider track", label));
+    let full = ui.spacing().slider_width;
+    let track = ui.data(|d| d.get_temp::<f32>(id)).unwrap_or(full);
+    // Read before the row is added: a row running past it widens it.
+    let right = ui.max_rect().right();
+    let resp = ui
+        .scope(|ui| {
+            ui.spacing_mut().slider_width = track;
+            ui.add(slider)
+        })
+        .inner;
+    let room = right - resp.rect.right();
+    let fits = (track + room).clamp(MIN_TRACK.min(full), full);
+    if (fits - track).abs() > 0.5 {
+        ui.data_mut(|d| d.insert_temp(id, fits));
+        ui.ctx()
+            .request_discard("a slider row made to fit its panel");
+    }
+    resp
 }
 
 /// The slider of table row `f` inside `obj`; true if it changed.

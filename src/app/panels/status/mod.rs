@@ -24,10 +24,6 @@ impl Panel for StatusPanel {
         "Status"
     }
 
-    fn width(&self) -> f32 {
-        270.0
-    }
-
     fn show(&mut self, ui: &mut egui::Ui, cx: &mut PanelCtx<'_>) {
         self.ui(ui, cx.session, cx.stats);
     }

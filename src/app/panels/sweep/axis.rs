@@ -96,11 +96,11 @@ pub fn axis_ui(ui: &mut egui::Ui, id: &str, a: &mut Axis, scn: &Scenario) {
     ui.horizontal_wrapped(|ui| {
         let before = a.name.clone();
         egui::ComboBox::from_label(format!("{id} axis"))
-            .selected_text(a.name.clone())
+            .selected_text(title(&a.name))
             .show_ui(ui, |ui| {
                 // The initial state's components too: the basin as a map.
                 for n in axis_names(scn) {
-                    ui.selectable_value(&mut a.name, n.to_owned(), n);
+                    ui.selectable_value(&mut a.name, n.to_owned(), title(n));
                 }
             });
         if a.name != before {

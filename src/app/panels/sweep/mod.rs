@@ -73,10 +73,6 @@ impl Panel for SweepPanel {
         "Sweep"
     }
 
-    fn width(&self) -> f32 {
-        470.0
-    }
-
     fn show(&mut self, ui: &mut egui::Ui, cx: &mut PanelCtx<'_>) {
         if let Some(scn) = self.ui(ui, cx.session.scenario(), cx.pool) {
             cx.session.load(scn);
