@@ -1186,3 +1186,32 @@ fn every_parameter_row_fits_the_panel_unclipped() {
         );
     }
 }
+
+#[test]
+fn no_two_parameter_names_look_alike() {
+    let mut h = harness();
+    h.run_steps(2);
+    let panel = h.state().layout().scene.left();
+    let labels: Vec<String> = h
+        .query_all_by_role(Role::Slider)
+        .filter(|n| n.rect().left() < panel)
+        .filter_map(|n| n.accesskit_node().label())
+        .collect();
+    // The link lengths are ℓ1, ℓ2 beside the inertias I1, I2 (the CLI and
+    // JSON keys stay l1, l2).
+    for l in ["ℓ1", "ℓ2", "I1", "I2", "d1", "m0"] {
+        assert!(labels.iter().any(|x| x == l), "{l} in {labels:?}");
+    }
+    // In the default proportional font l, I and | are one upright stroke.
+    let mut seen = std::collections::HashMap::new();
+    for l in &labels {
+        let shape: String = l
+            .chars()
+            .map(|c| if matches!(c, 'l' | 'I' | '|') { 'I' } else { c })
+            .collect();
+        if let Some(other) = seen.insert(shape, l) {
+            panic!("{l} and {other} look alike");
+        }
+    }
+    assert_eq!(dipc::model::Params::field("l1").unwrap().label, "ℓ1");
+}

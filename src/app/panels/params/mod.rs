@@ -204,3 +204,29 @@ fn show(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&Invalid>) -> bool {
     }
     changed
 }
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::control::{GAIN_FIELDS, REALISM_FIELDS};
+    use crate::model::{PARAM_FIELDS, STATE_FIELDS};
+
+    /// A label whose glyph is missing would show as a box.
+    #[test]
+    fn every_label_has_its_glyphs_in_the_default_fonts() {
+        let ctx = egui::Context::default();
+        // Fonts exist once a frame has run.
+        let mut out = ctx.run_ui(Default::default(), |_| {});
+        out.textures_delta.clear();
+        let labels = (PARAM_FIELDS.iter().map(|f| f.label))
+            .chain(GAIN_FIELDS.iter().map(|f| f.label))
+            .chain(REALISM_FIELDS.iter().map(|f| f.label))
+            .chain(STATE_FIELDS.iter().map(|f| f.label));
+        let font = egui::FontId::proportional(14.0);
+        for label in labels {
+            assert!(
+                ctx.fonts_mut(|f| f.has_glyphs(&font, label)),
+                "{label} has a glyph the default fonts lack"
+            );
+        }
+    }
+}

@@ -14,7 +14,7 @@ use super::table;
 /// The misprints of the paper (docs/design.md §3) and what the app uses instead.
 const ERRATA: [&str; 7] = [
     "eq. (4), b1: the link-2 term is −m2 d2 C12 (θ̇1 + θ̇2)², not θ̇2² (checked against the Lagrangian).",
-    "eq. (6): the term l1 θ̇1² S2 has the wrong sign; it is +.",
+    "eq. (6): the term ℓ1 θ̇1² S2 has the wrong sign; it is +.",
     "eq. (7): d2 (θ̇1 + θ̇2) C2 should be d2 (θ̈1 + θ̈2) C2; eq. (8) and (11) are right.",
     "eq. (29), N4: the divider is 1/a12, not 1/a22; the app solves the 2×2 system directly.",
     "eq. (22) is a lower bound; the impulse model gives ½ m2 l1² (θ̇1(-))² (k1 + m2 d2² C2² / (I2 + m2 d2²)).",
@@ -44,7 +44,7 @@ pub fn show(ui: &mut egui::Ui, live: &Live, p: &Params, s: &State) {
             format!("{:+.5} J", impulse::stop_energy_change(p, s)),
         );
         line(
-            "(21) Case I makes F = m2 (1 + k1) l1 θ̈1, with k1",
+            "(21) Case I makes F = m2 (1 + k1) ℓ1 θ̈1, with k1",
             format!("{k1}"),
         );
         line(
