@@ -326,6 +326,7 @@ fn a_short_rail_stops_the_run_with_a_message() {
 
 #[test]
 fn realism_values_are_checked_and_named() {
+    // Named by the realism table's labels, as the app shows them.
     let c = || SwingUp::new(Params::paper(), Gains::default(), &State::paper_initial()).unwrap();
     for (r, field) in [
         (
@@ -333,21 +334,21 @@ fn realism_values_are_checked_and_named() {
                 u1_max: Some(f64::NAN),
                 ..Realism::default()
             },
-            "u1_max",
+            "u1 limit",
         ),
         (
             Realism {
                 u2_max: Some(0.0),
                 ..Realism::default()
             },
-            "u2_max",
+            "u2 limit",
         ),
         (
             Realism {
                 rail_half: Some(-1.0),
                 ..Realism::default()
             },
-            "rail_half",
+            "rail half-length",
         ),
         (
             Realism {
