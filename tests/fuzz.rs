@@ -407,6 +407,14 @@ fn names_word(msg: &str, word: &str) -> bool {
     })
 }
 
+/// Whether `msg` names the field called `name`: by its key, or (as the
+/// realism errors word it for people) by its realism table label.
+fn names_field(msg: &str, name: &str) -> bool {
+    names_word(msg, name)
+        || dipc::model::field::find(&dipc::control::REALISM_FIELDS, name)
+            .is_some_and(|f| names_word(msg, f.label))
+}
+
 /// What an extreme but valid-signed value can break beyond its own rule.
 const DERIVED: [&str; 6] = [
     "mass matrix",
@@ -461,7 +469,7 @@ fn check(c: &Case, tally: &mut Tally) -> Result<(), TestCaseError> {
     let reject = |tally: &mut Tally, msg: String| {
         match (c.fault, c.stressed.is_empty()) {
             (Some((slot, value)), _) => prop_assert!(
-                names_word(&msg, slot.name()),
+                names_field(&msg, slot.name()),
                 "{} = {value} was rejected without naming it: {msg}",
                 slot.name()
             ),
@@ -469,7 +477,7 @@ fn check(c: &Case, tally: &mut Tally) -> Result<(), TestCaseError> {
                 c.stressed
                     .iter()
                     .chain(DERIVED.iter())
-                    .any(|w| names_word(&msg, w)),
+                    .any(|w| names_field(&msg, w)),
                 "rejection names none of {:?}: {msg}",
                 c.stressed
             ),
