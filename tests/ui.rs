@@ -807,7 +807,7 @@ fn realism_knobs_come_from_the_table_and_a_sampled_one_says_it_needs_a_rate() {
     assert_eq!(h.state().edited().realism.delay, Some(1e-3));
     let reason = h.state().invalid_reason().expect("flagged").to_owned();
     assert!(
-        reason.starts_with("delay needs a sampled controller"),
+        reason.starts_with("input delay needs a sampled controller"),
         "{reason}"
     );
     let slider = h.get_by_role_and_label(Role::Slider, "input delay").rect();
@@ -850,8 +850,8 @@ fn a_realism_knob_is_a_sweep_axis_and_the_k3_period_line_is_drawn() {
     h.get_by_label("Sweep").click();
     h.run_steps(2);
     h.get_by_label_contains("cells use the live view's realism");
-    pick_axis(&mut h, "x axis", "control_rate");
-    pick_axis(&mut h, "y axis", "k3");
+    pick_axis(&mut h, "x axis", "control rate (Hz)");
+    pick_axis(&mut h, "y axis", "k3 (1/s)");
     // A 3 × 3 grid: the n fields are the axes' third drag values.
     let axes: Vec<_> = h
         .query_all_by_role(Role::SpinButton)
@@ -1279,4 +1279,174 @@ fn the_u1_label_shows_its_sign_clear_of_the_cart_and_the_arrow() {
         signs.contains(&'\u{2212}') && signs.contains(&'+'),
         "{signs:?}"
     );
+}
+
+// ---- Issue 24, defects 5, 8, 9, 10: the panels' numbers, bars, widths and names ----
+
+/// The labels in the right panel that are numbers, with their rects.
+fn number_labels(h: &Harness<'static, DipcApp>) -> Vec<(String, egui::Rect)> {
+    let right_of_scene = h.state().layout().scene.right();
+    h.query_all_by_role(Role::Label)
+        .filter(|n| n.rect().left() > right_of_scene)
+        .filter_map(|n| {
+            let text = n.value().or_else(|| n.accesskit_node().label())?;
+            text.parse::<f64>().ok().map(|_| (text, n.rect()))
+        })
+        .collect()
+}
+
+#[test]
+fn the_heat_maps_ticks_are_round_with_only_the_digits_their_spacing_needs() {
+    let mut h = harness();
+    h.run_steps(2);
+    h.get_by_label("Sweep").click();
+    h.run_steps(2);
+    // y: α over 0.1 … 0.3 in 12 cells (a cell every 0.0182); x: k1 in 2.
+    let spins = |h: &Harness<'static, DipcApp>, prefix: &str| -> Vec<String> {
+        h.query_all_by_role(Role::SpinButton)
+            .filter_map(|n| n.value())
+            .filter(|v| v.starts_with(prefix))
+            .collect()
+    };
+    let set = |h: &Harness<'static, DipcApp>, value: &str, to: f64| {
+        h.query_all_by_role(Role::SpinButton)
+            .find(|n| n.value().is_some_and(|v| v.starts_with(value)))
+            .unwrap_or_else(|| panic!("{value}"))
+            .set_value_accesskit(to);
+    };
+    set(&h, "from 0.080", 0.1);
+    h.run_steps(2);
+    set(&h, "n 12", 2.0);
+    h.run_steps(2);
+    assert_eq!(spins(&h, "n "), ["n 2", "n 12"]);
+    assert!(spins(&h, "from ")[1].starts_with("from 0.10"));
+    h.get_by_label("Run sweep").click();
+    h.run_steps(4);
+    // The y ticks share one right edge (right-aligned left of the map).
+    let numbers = number_labels(&h);
+    let mut y_ticks: Vec<_> = numbers
+        .iter()
+        .filter(|(_, r)| {
+            let same = |o: &egui::Rect| (o.right() - r.right()).abs() < 0.5;
+            numbers.iter().filter(|(_, o)| same(o)).count() >= 3
+        })
+        .collect();
+    y_ticks.sort_by(|a, b| b.1.top().total_cmp(&a.1.top()));
+    let y: Vec<&str> = y_ticks.iter().map(|(t, _)| t.as_str()).collect();
+    assert_eq!(y, ["0.10", "0.15", "0.20", "0.25", "0.30"], "bottom to top");
+    // The x ticks: one row under the map, k1 from 0.5 to 2 every 0.5.
+    let row = y_ticks[0].1.bottom();
+    let mut x_ticks: Vec<_> = numbers
+        .iter()
+        .filter(|(_, r)| r.top() > row && r.top() < row + 30.0)
+        .collect();
+    x_ticks.sort_by(|a, b| a.1.left().total_cmp(&b.1.left()));
+    let x: Vec<&str> = x_ticks.iter().map(|(t, _)| t.as_str()).collect();
+    assert_eq!(x, ["0.5", "1.0", "1.5", "2.0"]);
+    // The axes are named by their labels and units, in the legend too.
+    h.get_by_label_contains("x: k1, y: α (rad) (up)");
+}
+
+#[test]
+fn switching_the_right_panel_never_resizes_the_scene() {
+    let mut h = harness();
+    h.run_steps(2);
+    let scene = h.state().layout().scene;
+    for panel in ["Sweep", "Tune", "Robustness", "Status"] {
+        h.get_by_label(panel).click();
+        h.run_steps(2);
+        assert_eq!(h.state().layout().scene, scene, "{panel} open");
+    }
+}
+
+#[test]
+fn a_realism_error_names_the_knobs_by_their_labels() {
+    let mut h = harness();
+    h.run_steps(2);
+    toggle(&mut h, &["Plant", "Realism"]);
+    h.get_by_role_and_label(Role::CheckBox, "actuator lag")
+        .click();
+    h.run_steps(3);
+    let reason = h.state().invalid_reason().expect("flagged").to_owned();
+    assert!(
+        reason.starts_with("actuator lag needs a sampled controller: switch on the control rate"),
+        "{reason}"
+    );
+    let snake = reason
+        .split(|c: char| !(c.is_alphanumeric() || c == '_'))
+        .find(|w| w.contains('_'));
+    assert_eq!(snake, None, "an internal name in {reason:?}");
+    h.get_by_label(&format!("not simulated: {reason}"));
+}
+
+#[test]
+fn every_parameter_row_fits_the_panel_unclipped() {
+    let mut h = harness();
+    h.run_steps(2);
+    // The baseline's gains (kd's unit J²·s/m², "catch angle") and the
+    // ghost's rows are the widest.
+    h.get_by_label("swing-up controller").click();
+    h.run_steps(2);
+    h.get_by_label("cart-energy").click();
+    h.run_steps(4);
+    toggle(&mut h, &["Plant", "Ghost comparison"]);
+    h.get_by_label("ghost run").click();
+    h.run_steps(4);
+    // The Parameters panel ends where the central panel's 8-point margin
+    // before the scene begins.
+    let panel = h.state().layout().scene.left() - 8.0;
+    let rows: Vec<_> = h
+        .query_all_by_role(Role::Slider)
+        .filter(|n| n.rect().left() < panel)
+        .map(|n| (n.accesskit_node().label(), n.rect()))
+        .collect();
+    for label in ["catch angle", "kd", "ghost kd", "ghost m2"] {
+        assert!(
+            rows.iter().any(|(l, _)| l.as_deref() == Some(label)),
+            "{label} shown"
+        );
+    }
+    // A slider's node spans its track; its value and label follow it on
+    // the row: every row's label ends inside the panel.
+    for label in ["catch angle", "kd", "ghost kd"] {
+        let text = h
+            .query_all_by_role(Role::Label)
+            .filter(|n| n.rect().left() < panel && n.value().as_deref() == Some(label))
+            .map(|n| n.rect())
+            .next()
+            .unwrap_or_else(|| panic!("{label}'s label"));
+        assert!(
+            text.right() <= panel,
+            "{label} clipped: {text:?}, panel ends at {panel}"
+        );
+    }
+}
+
+#[test]
+fn no_two_parameter_names_look_alike() {
+    let mut h = harness();
+    h.run_steps(2);
+    let panel = h.state().layout().scene.left();
+    let labels: Vec<String> = h
+        .query_all_by_role(Role::Slider)
+        .filter(|n| n.rect().left() < panel)
+        .filter_map(|n| n.accesskit_node().label())
+        .collect();
+    // The link lengths are ℓ1, ℓ2 beside the inertias I1, I2 (the CLI and
+    // JSON keys stay l1, l2).
+    for l in ["ℓ1", "ℓ2", "I1", "I2", "d1", "m0"] {
+        assert!(labels.iter().any(|x| x == l), "{l} in {labels:?}");
+    }
+    // In the default proportional font l, I and | are one upright stroke.
+    let mut seen = std::collections::HashMap::new();
+    for l in &labels {
+        let shape: String = l
+            .chars()
+            .map(|c| if matches!(c, 'l' | 'I' | '|') { 'I' } else { c })
+            .collect();
+        if let Some(other) = seen.insert(shape, l) {
+            panic!("{l} and {other} look alike");
+        }
+    }
+    assert_eq!(dipc::model::Params::field("l1").unwrap().label, "ℓ1");
 }

@@ -113,7 +113,8 @@ impl CentralView {
     /// height (two lines when narrow), so the scene never moves.
     fn headline(&mut self, ui: &mut egui::Ui, text: &str, narrow: bool) {
         ui.horizontal(|ui| {
-            let r = ui.heading(caption::TITLE);
+            // Strong: the heading style alone is thin and grey in both themes.
+            let r = ui.label(egui::RichText::new(caption::TITLE).heading().strong());
             self.layout.title = r.rect;
             if ui.available_width() > 220.0 {
                 ui.label(egui::RichText::new(caption::SUBTITLE).weak());

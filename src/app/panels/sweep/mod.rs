@@ -22,6 +22,7 @@ mod grid;
 mod heat_map;
 mod metric;
 mod period_lines;
+mod ticks;
 
 /// Simulated time per cell (s), as `dipc sweep`'s default.
 const SWEEP_T_END: f64 = crate::sim::PAPER_T_END;
@@ -70,10 +71,6 @@ impl Default for SweepPanel {
 impl Panel for SweepPanel {
     fn name(&self) -> &'static str {
         "Sweep"
-    }
-
-    fn width(&self) -> f32 {
-        470.0
     }
 
     fn show(&mut self, ui: &mut egui::Ui, cx: &mut PanelCtx<'_>) {
