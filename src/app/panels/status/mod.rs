@@ -47,9 +47,14 @@ impl StatusPanel {
             session.scenario(),
         );
         if let Some(a) = session.off_pace() {
+            let why = if session.guided() {
+                ", slowed to show each switch"
+            } else {
+                ""
+            };
             ui.colored_label(
                 ui.visuals().warn_fg_color,
-                format!("playing at {a:.2}× (chosen {:.2}×)", session.speed()),
+                format!("playing at {a:.2}× (chosen {:.2}×{why})", session.speed()),
             );
         }
         ui.separator();
