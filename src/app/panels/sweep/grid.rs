@@ -87,3 +87,39 @@ impl Grid {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_cell_of_the_apps_sweep_is_the_clis_cell() {
+        // The pool's threads, as the app runs a sweep natively.
+        let ctx = eframe::egui::Context::default();
+        let mut pool = Pool::new(&ctx, Some(2));
+        let base = Scenario::default();
+        let x = Axis::parse("k1=0.5:2:4").unwrap();
+        let y = Axis::parse("alpha=0.1:0.35:3").unwrap();
+        let mut g = Grid::start(&base, &x, &y, &mut pool);
+        for _ in 0..6000 {
+            pool.pump(&ctx);
+            g.receive(&mut pool);
+            if g.done == g.cells.len() {
+                break;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(5));
+        }
+        assert_eq!(g.done, 12, "the sweep finished");
+        let mut verdicts = [0; 2];
+        for (k, cell) in g.cells.iter().enumerate() {
+            let cli = sweep::cell(&base, &x, k % x.n, &y, k / x.n);
+            let app = cell.as_ref().unwrap();
+            assert_eq!(app, &cli, "cell {k}");
+            verdicts[usize::from(app.stabilised())] += 1;
+        }
+        assert!(
+            verdicts[0] > 0 && verdicts[1] > 0,
+            "both verdicts: {verdicts:?}"
+        );
+    }
+}

@@ -124,9 +124,9 @@ impl<'a> HeatMap<'a> {
         let o = &cell.outcome;
         let m = o.metrics.as_ref();
         format!(
-            "{}, {}\nstabilised: {}\nswing-up time: {}\npeak |u1| {:.1} N, |u2| {:.1} N·m\ncart travel {:.3} m, manoeuvres {}{}\nclick to load",
+            "{}, {}\n{}\nswing-up time: {}\npeak |u1| {:.1} N, |u2| {:.1} N·m\ncart travel {:.3} m, manoeuvres {}{}\nclick to load",
             value_text(&self.x.name, cell.x), value_text(&self.y.name, cell.y),
-            cell.stabilised(),
+            verdict(cell),
             m.and_then(|m| m.t_lqr).map_or("—".into(), |t| format!("{t:.3} s")),
             m.map_or(f64::NAN, |m| m.max_abs_u1), m.map_or(f64::NAN, |m| m.max_abs_u2),
             m.map_or(f64::NAN, |m| m.max_abs_x), o.n_maneuvers,
@@ -274,4 +274,20 @@ fn colour_bar(ui: &mut egui::Ui, lo: f64, hi: f64, color: &dyn Fn(Option<f64>) -
         }
         ui.label(sig(hi, 3));
     });
+}
+
+/// The cell's verdict with what it means: the CLI's `stabilised` column.
+fn verdict(cell: &Cell) -> String {
+    use crate::sim::metrics::{SETTLED_FOR, STABLE_TOL};
+    let since = cell.outcome.metrics.as_ref().and_then(|m| m.stable_since);
+    let yes = cell.stabilised();
+    let when = match since {
+        Some(t) if yes => format!(" from t = {t:.2} s"),
+        Some(t) => format!(" (only from t = {t:.2} s: under {SETTLED_FOR} s before the end)"),
+        None => String::new(),
+    };
+    format!(
+        "stabilised: {}{when} (within {STABLE_TOL} of upright to the end)",
+        if yes { "yes" } else { "no" }
+    )
 }
