@@ -6,12 +6,14 @@
 
 mod common;
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::Output;
 
 use common::cli::{dipc, read_json, tmp};
+use dipc::control::Gains;
 use dipc::sim::json::read_scenario;
-use dipc::sim::share::{encode, Shared};
+use dipc::sim::share::{encode, Resume, Shared};
+use dipc::sim::Scenario;
 use serde_json::Value;
 
 fn ok(out: &Output) {
@@ -352,4 +354,155 @@ fn a_study_takes_a_scenario_file_and_refuses_scenario_flags_beside_it() {
     let from_file = with(&["--scenario", s(&good)]);
     assert_eq!(from_file, with(&["--gain", "k1=1.5"]));
     assert_ne!(from_file, with(&[]), "the file's gain changed nothing");
+}
+
+/// The paper's scenario as a link, with `resumes` (the app's Continue from
+/// here), `ghost` and `lesson`, written to `name`.
+fn link_file(name: &str, resumes: &[Resume], ghost: bool, lesson: bool) -> PathBuf {
+    let scenario = Scenario::default();
+    let link = encode(&Shared {
+        ghost: ghost.then(|| Scenario {
+            gains: Gains {
+                k1: 3.0,
+                ..scenario.gains
+            },
+            ..scenario.clone()
+        }),
+        resumes: resumes.to_vec(),
+        lesson,
+        scenario,
+        ..Shared::default()
+    });
+    let file = tmp(name);
+    std::fs::write(&file, format!("{link}\n")).unwrap();
+    file
+}
+
+/// At 1.2 s the gains become k1 = 2 (as Continue from here writes it).
+fn k1_at_1_2() -> Resume {
+    Resume {
+        t: 1.2,
+        gains: Gains {
+            k1: 2.0,
+            ..Gains::default()
+        },
+    }
+}
+
+/// The times and the CSV rows of `--scenario file`.
+fn csv_of(file: &Path, name: &str) -> Vec<(f64, String)> {
+    let csv = tmp(name);
+    ok(&dipc(&[
+        "simulate",
+        "--quiet",
+        "--scenario",
+        s(file),
+        "--csv",
+        s(&csv),
+    ]));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    text.lines()
+        .skip(1)
+        .map(|l| (l.split(',').next().unwrap().parse().unwrap(), l.to_owned()))
+        .collect()
+}
+
+#[test]
+fn a_link_after_continue_from_here_changes_the_gains_at_its_instant() {
+    let plain_file = link_file("plain.txt", &[], false, false);
+    let plain = csv_of(&plain_file, "plain.csv");
+    let cont = link_file("continued.txt", &[k1_at_1_2()], false, false);
+    let continued = csv_of(&cont, "continued.csv");
+    // The same run until 1.2 s, a step ending there (as the app's continue
+    // re-simulates exactly to it), another run after.
+    let before = |rows: &[(f64, String)]| rows.iter().take_while(|r| r.0 < 1.2).count();
+    let n = before(&plain);
+    assert!(n > 10 && n == before(&continued), "{n}");
+    assert_eq!(plain[..n], continued[..n]);
+    assert_eq!(continued[n].0, 1.2, "a row at the continue's instant");
+    assert_ne!(plain[n + 1..], continued[n + 1..]);
+    // Its --json keeps the continue in `link`, so it runs again exactly,
+    // and so does an app export (the scenario's keys beside `link`).
+    let v = reruns_identically("continued", &["--scenario", s(&cont)]);
+    let link = v["link"].as_str().unwrap();
+    assert!(link.ends_with("&continue=1.2:k1=2"), "{link}");
+    let mut export = v["scenario"].as_object().unwrap().clone();
+    export.insert("link".into(), v["link"].clone());
+    let export_file = tmp("continued-export.json");
+    std::fs::write(&export_file, Value::Object(export).to_string()).unwrap();
+    assert_eq!(csv_of(&export_file, "continued-export.csv"), continued);
+    // Without a continue, no `link` key (the output's keys as ever).
+    let json = tmp("plain.json");
+    ok(&dipc(&[
+        "simulate",
+        "--quiet",
+        "--scenario",
+        s(&plain_file),
+        "--json",
+        s(&json),
+    ]));
+    assert_eq!(read_json(&json).get("link"), None);
+}
+
+#[test]
+fn a_verb_that_cannot_replay_a_continue_refuses_the_link_naming_it() {
+    let cont = link_file("continued-study.txt", &[k1_at_1_2()], false, false);
+    for verb in [
+        vec!["basin", "--starts", "2"],
+        vec!["bench", "--runs", "1"],
+        vec![
+            "tune", "--max-u1", "30", "--max-u2", "10", "--max-x", "0.3", "--budget", "2",
+        ],
+    ] {
+        let mut args = verb.clone();
+        args.extend(["--scenario", s(&cont)]);
+        one_line_error(
+            &dipc(&args),
+            &[
+                "the link's `continue=1.2` changes the gains during the run",
+                "only simulate and plot replay it",
+            ],
+        );
+    }
+}
+
+#[test]
+fn a_links_ghost_and_lesson_mode_are_noted_as_the_apps_only() {
+    let run = |file: &Path, name: &str| {
+        let json = tmp(name);
+        let out = dipc(&[
+            "simulate",
+            "--quiet",
+            "--scenario",
+            s(file),
+            "--json",
+            s(&json),
+        ]);
+        ok(&out);
+        (
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+            untimed(&json),
+        )
+    };
+    let (quiet, live) = run(&link_file("app-off.txt", &[], false, false), "app-off.json");
+    assert_eq!(quiet, "", "lesson=off&ghost=off: nothing to say");
+    for (ghost, lesson, what) in [
+        (
+            true,
+            true,
+            "the link's ghost and lesson mode are the app's only",
+        ),
+        (true, false, "the link's ghost is the app's only"),
+        (false, true, "the link's lesson mode is the app's only"),
+    ] {
+        let file = link_file("app-on.txt", &[], ghost, lesson);
+        let (note, v) = run(&file, "app-on.json");
+        assert_eq!(note.lines().count(), 1, "one note: {note}");
+        assert!(
+            note.starts_with("note: --scenario ") && note.contains(what),
+            "{note}"
+        );
+        assert!(note.contains("this runs the live run alone"), "{note}");
+        assert_eq!(v, live, "the live run, as without them");
+    }
 }

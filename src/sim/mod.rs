@@ -10,6 +10,7 @@ pub mod outcome;
 pub mod perturb;
 pub mod run;
 mod scenario;
+pub mod schedule;
 pub mod share;
 mod simulation;
 mod trace;

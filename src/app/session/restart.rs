@@ -203,4 +203,81 @@ mod tests {
         assert_eq!(g.state(), h.state());
         assert_eq!(fresh.link(), s.link());
     }
+
+    /// What `dipc simulate --scenario` runs from `link` (its path without
+    /// the file): the link's scenario to `t_end` with its gain changes.
+    fn cli_run(link: &str, t_end: f64) -> (crate::sim::Metrics, Vec<crate::sim::Sample>) {
+        use crate::sim::{run::Rows, schedule::run_scheduled, Metrics};
+        let (shared, messages) = share::decode(link, share::Shared::default());
+        assert!(messages.is_empty(), "{messages:?}");
+        let scn = Scenario {
+            t_end,
+            ..shared.scenario
+        };
+        let mut sim = scn.build().unwrap();
+        let (mut metrics, mut rows) = (Metrics::new(scn.peak_dt), Vec::new());
+        run_scheduled(
+            &mut sim,
+            t_end,
+            &shared.resumes,
+            &mut metrics,
+            Rows::Steps,
+            |r| rows.push(*r),
+        )
+        .unwrap();
+        (metrics, rows)
+    }
+
+    /// Plays to just past `t_end` and has the live run end a step at
+    /// `t_end` (as the CLI's run ends), keeping the gains.
+    fn end_at(s: &mut Session, t_end: f64) {
+        play_to(s, t_end + 0.1);
+        s.live.continue_from(t_end, None).unwrap();
+    }
+
+    /// Every sample the app recorded is one of the CLI's rows, bit for bit
+    /// (the app keeps one per 2 ms and both sides of each switch), and the
+    /// metrics are the same.
+    fn assert_same_run(s: &Session, cli: &(crate::sim::Metrics, Vec<crate::sim::Sample>)) {
+        let (metrics, rows) = cli;
+        let trace: Vec<_> = s.live.trace().iter().copied().collect();
+        assert!(trace.len() > 500, "{}", trace.len());
+        for a in &trace {
+            assert!(rows.contains(a), "the app's sample {a:?} is not the CLI's");
+        }
+        assert_eq!(rows.last(), trace.last());
+        assert_eq!(metrics, s.live.metrics());
+    }
+
+    #[test]
+    fn the_cli_replays_the_live_run_after_continue_from_here() {
+        let t_end = crate::sim::PAPER_T_END;
+        let mut s = Session::new(None, 1.0).unwrap();
+        play_to(&mut s, 0.5);
+        s.push();
+        play_to(&mut s, 2.0);
+        s.scrub_to(Some(1.2));
+        s.edit_scenario(|e| {
+            e.gains.k1 = 2.0;
+            true
+        });
+        s.continue_here();
+        play_to(&mut s, 2.5);
+        s.push();
+        // A second continue, after that push.
+        play_to(&mut s, 3.2);
+        s.scrub_to(Some(2.9));
+        s.edit_scenario(|e| {
+            e.gains.k2 = 1.5;
+            true
+        });
+        s.continue_here();
+        end_at(&mut s, t_end);
+        let link = s.link();
+        assert!(
+            link.contains("&continue=1.2:k1=2&continue=2.9:k2=1.5"),
+            "{link}"
+        );
+        assert_same_run(&s, &cli_run(&link, t_end));
+    }
 }

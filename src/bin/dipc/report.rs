@@ -27,6 +27,16 @@ pub fn metrics_json(args: &SimulateArgs, scn: &Scenario, done: &Finished) -> Val
         "scenario".into(),
         Value::Object(dipc::sim::json::scenario(scn)),
     );
+    // Its gain changes, which the scenario cannot hold: as the link that
+    // had them (`--scenario` reads them back from it).
+    if !done.resumes.is_empty() {
+        let shared = dipc::sim::share::Shared {
+            scenario: scn.clone(),
+            resumes: done.resumes.clone(),
+            ..Default::default()
+        };
+        o.insert("link".into(), json!(dipc::sim::share::encode(&shared)));
+    }
     o.insert("t_end".into(), num(done.sim.t()));
     o.insert("E2T".into(), opt(method.e2_target()));
     o.insert("E2_initial".into(), num(e2_initial(params, &done.initial)));

@@ -6,7 +6,9 @@ use std::time::Instant;
 
 use dipc::model::{energy, Params, State};
 use dipc::sim::csv::CsvWriter;
-use dipc::sim::run::{self, Rows};
+use dipc::sim::run::Rows;
+use dipc::sim::schedule::run_scheduled;
+use dipc::sim::share::Resume;
 use dipc::sim::{Metrics, Run, Sample, Scenario};
 use dipc::study::robustness::Balance;
 
@@ -24,33 +26,51 @@ pub struct Finished {
     pub failure: Option<String>,
     /// The scorecard's "balanced" over the rows (its test under noise).
     pub balanced: bool,
+    /// Each "Continue from here" the run replayed (a link's).
+    pub resumes: Vec<Resume>,
 }
 
 /// The scenario the flags describe (the file's horizon with
-/// `--scenario`, else --t-end's).
+/// `--scenario`, else --t-end's); a file whose gains change during the
+/// run is refused (see [`scheduled_from`]).
 pub fn scenario_from(args: &SimulateArgs) -> Result<Scenario, String> {
-    if let Some(dt) = args.csv_dt.filter(|dt| !(dt.is_finite() && *dt > 0.0)) {
-        return Err(format!("--csv-dt must be positive, got {dt}"));
-    }
+    check_csv_dt(args)?;
     let t_end = args.base.scenario.is_none().then_some(args.t_end);
     args.base.scenario(t_end)
+}
+
+/// As [`scenario_from`], with the gain changes of a file's link (its
+/// "Continue from here"s) to replay.
+fn scheduled_from(args: &SimulateArgs) -> Result<(Scenario, Vec<Resume>), String> {
+    check_csv_dt(args)?;
+    let t_end = args.base.scenario.is_none().then_some(args.t_end);
+    args.base.scheduled(t_end)
+}
+
+fn check_csv_dt(args: &SimulateArgs) -> Result<(), String> {
+    match args.csv_dt.filter(|dt| !(dt.is_finite() && *dt > 0.0)) {
+        Some(dt) => Err(format!("--csv-dt must be positive, got {dt}")),
+        None => Ok(()),
+    }
 }
 
 /// Validates the arguments and runs the scenario; `keep_rows` keeps every
 /// CSV row in memory as well.
 pub fn execute(args: &SimulateArgs, keep_rows: bool) -> Result<(Scenario, Finished), String> {
-    let scn = scenario_from(args)?;
+    let (scn, resumes) = scheduled_from(args)?;
     let sim = scn.build().map_err(|e| args.base.message(&e))?;
-    let done = integrate(args, sim, &scn, keep_rows)?;
+    let done = integrate(args, sim, &scn, resumes, keep_rows)?;
     Ok((scn, done))
 }
 
 /// Runs to --t-end, streaming CSV rows: one per accepted step, two at a
-/// switch (the old law's inputs, then the new one's), or a uniform grid.
+/// switch (the old law's inputs, then the new one's), or a uniform grid;
+/// the gains change at each of `resumes`.
 fn integrate(
     args: &SimulateArgs,
     mut sim: Run,
     scn: &Scenario,
+    resumes: Vec<Resume>,
     keep_rows: bool,
 ) -> Result<Finished, String> {
     let started = Instant::now();
@@ -79,9 +99,14 @@ fn integrate(
     let mut metrics = Metrics::new(scn.peak_dt);
     let rows_kind = args.csv_dt.map_or(Rows::Steps, Rows::Grid);
     // A run that stops early (solver failure, the rail's end) still reports.
-    let failure = run::run(&mut sim, scn.t_end, &mut metrics, rows_kind, |s| {
-        write(&mut csv, s)
-    })
+    let failure = run_scheduled(
+        &mut sim,
+        scn.t_end,
+        &resumes,
+        &mut metrics,
+        rows_kind,
+        |s| write(&mut csv, s),
+    )
     .err()
     .map(|e| e.to_string());
     if let Some(e) = io_error {
@@ -98,6 +123,7 @@ fn integrate(
         wall_ms: started.elapsed().as_secs_f64() * 1e3,
         balanced: failure.is_none() && balance.balanced(),
         failure,
+        resumes,
     })
 }
 

@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 
 use dipc::control::{ControllerKind, EnergyTarget, GainError, RealismError};
 use dipc::model::State;
+use dipc::sim::share::Resume;
 use dipc::sim::{json, share, Perturbation, Preset, Scenario, ScenarioError};
 use dipc::solver::{Options, Scheme, SolveError};
 
@@ -53,25 +54,44 @@ pub struct ScenarioArgs {
     /// output, an app export, a bare JSON scenario, or a file holding a
     /// share link (a line starting `#v1&`, or a URL containing it; what a
     /// link does not carry — horizon, solver, peak grid, constant inputs —
-    /// is the paper preset's). Every other scenario flag is refused with it
-    /// (the file says everything). See docs/cli.md.
+    /// is the paper preset's; its Continue from here items change the gains
+    /// at their instants in simulate and plot, and are refused elsewhere).
+    /// Every other scenario flag is refused with it (the file says
+    /// everything). See docs/cli.md.
     #[arg(long, value_name = "FILE")]
     pub scenario: Option<PathBuf>,
 }
 
 impl ScenarioArgs {
     /// The scenario the flags describe, validated, with horizon `t_end`
-    /// (`None`: the file's, or the preset's).
+    /// (`None`: the file's, or the preset's). A file whose gains change
+    /// during the run (a link's `continue=`) is refused: only
+    /// [`ScenarioArgs::scheduled`] runs those.
     pub fn scenario(&self, t_end: Option<f64>) -> Result<Scenario, String> {
-        let mut scn = match &self.scenario {
+        let (scn, resumes) = self.scheduled(t_end)?;
+        match (resumes.first(), &self.scenario) {
+            (Some(r), Some(path)) => Err(format!(
+                "--scenario {}: the link's `continue={}` changes the gains during the run (the app's Continue from here): only simulate and plot replay it, this verb would run the starting gains throughout",
+                path.display(),
+                r.t
+            )),
+            _ => Ok(scn),
+        }
+    }
+
+    /// The scenario as [`ScenarioArgs::scenario`] gives it, and each
+    /// "Continue from here" of a file's link (the gains from each instant
+    /// on; none without `--scenario`), for a run that replays them.
+    pub fn scheduled(&self, t_end: Option<f64>) -> Result<(Scenario, Vec<Resume>), String> {
+        let (mut scn, resumes) = match &self.scenario {
             Some(path) => self.file_scenario(path)?,
-            None => self.flags_scenario()?,
+            None => (self.flags_scenario()?, Vec::new()),
         };
         if let Some(t) = t_end {
             scn.t_end = t;
         }
         scn.validate().map_err(|e| self.message(&e))?;
-        Ok(scn)
+        Ok((scn, resumes))
     }
 
     /// A scenario error in the words of the flag (or file) that set it.
@@ -107,20 +127,18 @@ impl ScenarioArgs {
     /// output, an app export or a bare scenario object, read by
     /// `sim::json::read_scenario`) or a share link (a line starting `#v1&`,
     /// or a URL containing `#v1&`; what a link does not carry keeps the
-    /// paper preset's value). Gains in `self` (only `dipc tune`'s re-run
-    /// puts any there with a file) apply on top.
-    fn file_scenario(&self, path: &Path) -> Result<Scenario, String> {
+    /// paper preset's value); and the resumes of its link (a JSON file's
+    /// top-level `link`). Gains in `self` (only `dipc tune`'s re-run puts
+    /// any there with a file) apply on top.
+    fn file_scenario(&self, path: &Path) -> Result<(Scenario, Vec<Resume>), String> {
         let shown = path.display();
         let fail = |why: String| format!("--scenario {shown}: {why}");
         let text =
             std::fs::read_to_string(path).map_err(|e| fail(format!("cannot read it: {e}")))?;
-        let mut scn = match (text.trim_start().starts_with('{'), share::find_link(&text)) {
+        let (mut scn, link) = match (text.trim_start().starts_with('{'), share::find_link(&text)) {
             (false, Some(link)) => {
-                let (shared, messages) = share::decode(link, share::Shared::default());
-                if let Some(m) = messages.first() {
-                    return Err(fail(m.clone()));
-                }
-                shared.scenario
+                let shared = read_link(link).map_err(fail)?;
+                (shared.scenario.clone(), Some(shared))
             }
             (false, None) if !text.trim_start().starts_with('[') => {
                 return Err(fail(format!(
@@ -128,10 +146,40 @@ impl ScenarioArgs {
                     share::VERSION
                 )))
             }
-            _ => json::read_scenario(&text).map_err(fail)?,
+            _ => {
+                let scn = json::read_scenario(&text).map_err(fail)?;
+                // read_scenario has checked an app export's link.
+                let link = serde_json::from_str::<serde_json::Value>(&text)
+                    .ok()
+                    .and_then(|v| v.get("link")?.as_str().map(read_link))
+                    .transpose()
+                    .map_err(fail)?;
+                (scn, link)
+            }
         };
         self.plant.apply_gains(&mut scn)?;
-        Ok(scn)
+        let Some(shared) = link else {
+            return Ok((scn, Vec::new()));
+        };
+        let app_only = match (shared.ghost.is_some(), shared.lesson) {
+            (true, true) => Some("ghost and lesson mode are"),
+            (true, false) => Some("ghost is"),
+            (false, true) => Some("lesson mode is"),
+            (false, false) => None,
+        };
+        if let Some(what) = app_only {
+            eprintln!("note: --scenario {shown}: the link's {what} the app's only; this runs the live run alone");
+        }
+        Ok((scn, shared.resumes))
+    }
+}
+
+/// A share link decoded; any item it could not use is an error.
+fn read_link(link: &str) -> Result<share::Shared, String> {
+    let (shared, messages) = share::decode(link, share::Shared::default());
+    match messages.into_iter().next() {
+        Some(m) => Err(m),
+        None => Ok(shared),
     }
 }
 
