@@ -270,11 +270,29 @@ impl Live {
                 .modify_controller(|c| c.inner.set_gains(g))
                 .map_err(|e| e.to_string())?;
             self.resumes.push(Resume { t, gains: g });
+            // A later continue restarts from the last snapshot before it:
+            // that one must hold these gains.
+            if self.failure.is_none() {
+                if self.snapshots.back().is_some_and(|r| r.sim.t() >= t) {
+                    self.snapshots.pop_back();
+                }
+                if self.snapshots.len() == SNAPSHOTS {
+                    self.snapshots.pop_front();
+                }
+                self.snapshots.push_back(self.run.clone());
+            }
         }
         self.t_view = self.run.sim.t();
         self.view = *self.run.sim.state();
         self.last = None;
         Ok(())
+    }
+
+    /// Sets the perturbations to `list`: a link's, all of them, after a
+    /// continue dropped those starting after its instant (they start after
+    /// it: the run is the same).
+    pub fn set_perturbations(&mut self, list: Vec<Perturbation>) {
+        self.run.sim.replace_perturbations(list);
     }
 
     /// The simulation's own time: the end of the last step, at or after

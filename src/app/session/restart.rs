@@ -118,16 +118,21 @@ impl Session {
         self.lesson = shared.lesson;
         self.speed = shared.speed;
         self.start(shared.scenario);
+        // Each continue drops what starts after it: the link's come later.
+        let list = self.live.perturbations().to_vec();
+        let ghost_list = self.ghost.as_ref().map(|g| g.perturbations().to_vec());
         for r in &shared.resumes {
             if let Err(e) = self.live.continue_from(r.t, Some(r.gains)) {
                 self.notice
                     .push(format!("the link's continue at {} s: {e}", r.t));
                 break;
             }
+            self.live.set_perturbations(list.clone());
             self.running.gains = r.gains;
             self.edit.gains = r.gains;
-            if let Some(g) = self.ghost.as_mut() {
+            if let (Some(g), Some(list)) = (self.ghost.as_mut(), &ghost_list) {
                 let _ = g.continue_from(r.t, None);
+                g.set_perturbations(list.clone());
             }
         }
     }
@@ -276,6 +281,35 @@ mod tests {
         let link = s.link();
         assert!(
             link.contains("&continue=1.2:k1=2&continue=2.9:k2=1.5"),
+            "{link}"
+        );
+        let cli = cli_run(&link, t_end);
+        assert_same_run(&s, &cli);
+        // The app opening the link runs the same, too.
+        let mut fresh = Session::new(Some(&link), 0.5).unwrap();
+        assert!(fresh.notice().is_empty(), "{:?}", fresh.notice());
+        end_at(&mut fresh, t_end);
+        assert_same_run(&fresh, &cli);
+        assert_eq!(fresh.link(), link);
+    }
+
+    #[test]
+    fn a_continue_soon_after_another_keeps_its_gains_until_then() {
+        let t_end = crate::sim::PAPER_T_END;
+        let mut s = Session::new(None, 1.0).unwrap();
+        for (t, k1) in [(1.01, 2.0), (1.03, 2.5)] {
+            play_to(&mut s, t + 0.5);
+            s.scrub_to(Some(t));
+            s.edit_scenario(|e| {
+                e.gains.k1 = k1;
+                true
+            });
+            s.continue_here();
+        }
+        end_at(&mut s, t_end);
+        let link = s.link();
+        assert!(
+            link.ends_with("&continue=1.01:k1=2&continue=1.03:k1=2.5"),
             "{link}"
         );
         assert_same_run(&s, &cli_run(&link, t_end));
