@@ -442,6 +442,18 @@ fn a_link_after_continue_from_here_changes_the_gains_at_its_instant() {
         s(&json),
     ]));
     assert_eq!(read_json(&json).get("link"), None);
+    // A continue past the horizon (6 s, a link has none) is said to be unreached.
+    let late = Resume {
+        t: 7.5,
+        ..k1_at_1_2()
+    };
+    let late_file = link_file("late.txt", &[k1_at_1_2(), late], false, false);
+    let out = dipc(&["simulate", "--quiet", "--scenario", s(&late_file)]);
+    ok(&out);
+    assert_eq!(
+        String::from_utf8_lossy(&out.stderr).trim_end(),
+        "note: the link's continue at 7.5 s lies at or past the horizon (6 s): not reached"
+    );
 }
 
 #[test]

@@ -44,7 +44,15 @@ pub fn scenario_from(args: &SimulateArgs) -> Result<Scenario, String> {
 fn scheduled_from(args: &SimulateArgs) -> Result<(Scenario, Vec<Resume>), String> {
     check_csv_dt(args)?;
     let t_end = args.base.scenario.is_none().then_some(args.t_end);
-    args.base.scheduled(t_end)
+    let (scn, resumes) = args.base.scheduled(t_end)?;
+    // A link has no horizon: the app's run may have gone on past this one's.
+    if let Some(r) = resumes.iter().find(|r| r.t >= scn.t_end) {
+        eprintln!(
+            "note: the link's continue at {} s lies at or past the horizon ({} s): not reached",
+            r.t, scn.t_end
+        );
+    }
+    Ok((scn, resumes))
 }
 
 fn check_csv_dt(args: &SimulateArgs) -> Result<(), String> {
