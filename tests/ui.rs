@@ -526,7 +526,8 @@ fn at_3_fps_the_first_swing_up_shows_the_brake_caption_and_says_it_is_slowed() {
     for _ in 0..100 {
         h.run_steps(1);
         brake |= h.query_by_label_contains("brake: link 1 stops").is_some();
-        slowed |= h.query_by_label_contains("slowed").is_some();
+        // The top bar's note and Status's line both say so.
+        slowed |= h.query_all_by_label_contains("slowed").next().is_some();
         pump_frames += usize::from(h.query_by_label_contains("link 1 pumps energy").is_some());
     }
     assert!(brake, "the brake's caption was on screen");
@@ -537,7 +538,7 @@ fn at_3_fps_the_first_swing_up_shows_the_brake_caption_and_says_it_is_slowed() {
     );
     assert_eq!(h.state().shown().mode.as_str(), "lqr", "caught within 33 s");
     assert!(
-        h.query_by_label_contains("slowed").is_none(),
+        h.query_all_by_label_contains("slowed").next().is_none(),
         "and played at speed"
     );
 }
