@@ -105,7 +105,7 @@ fn every_slider_is_found_by_its_label() {
     h.run_steps(2);
     toggle(&mut h, &["LQR weights"]);
     let labels = sliders();
-    assert!(labels.contains(&"b0") && labels.contains(&"α") && labels.contains(&"r_u2"));
+    assert!(labels.contains(&"b0") && labels.contains(&"α") && labels.contains(&"R on u2"));
     for label in labels {
         h.get_by_role_and_label(Role::Slider, label);
     }
@@ -947,6 +947,13 @@ fn the_tune_window_searches_shows_the_best_as_the_ghost_and_applies_it() {
     }
     h.get_by_label_contains("Best of ");
     h.run_steps(2);
+    // The gains found, with their units.
+    let line = h.get_by_label_contains("α = ");
+    let text = line
+        .value()
+        .or_else(|| line.accesskit_node().label())
+        .unwrap_or_default();
+    assert!(text.contains(" 1/s") && text.ends_with(" rad"), "{text}");
     assert!(
         h.state().ghost().is_some(),
         "the best set runs as the ghost"

@@ -9,12 +9,12 @@ use crate::field;
 /// the paper's eq. (34) start ([`State::paper_initial`]).
 #[rustfmt::skip]
 pub const FIELDS: [Field<State>; 6] = [
-    field!(State, "x0", "x0", "m", (-1.0, 1.0), Linear, 0.0, "cart position", |s| s.x),
-    field!(State, "xdot0", "xdot0", "m/s", (-3.0, 3.0), Linear, 0.0, "cart velocity", |s| s.xd),
-    field!(State, "th1_0", "th1_0", "rad", (-TAU, TAU), Linear, 1.45, "link 1 angle from +X (π/2 is up)", |s| s.th1),
-    field!(State, "th1dot0", "th1dot0", "rad/s", (-10.0, 10.0), Linear, 0.0, "link 1 angular velocity", |s| s.th1d),
-    field!(State, "th2_0", "th2_0", "rad", (-TAU, TAU), Linear, -2.0 * PI / 3.0, "link 2 angle relative to link 1", |s| s.th2),
-    field!(State, "th2dot0", "th2dot0", "rad/s", (-20.0, 20.0), Linear, 0.0, "link 2 relative angular velocity", |s| s.th2d),
+    field!(State, "x0", "x at start", "m", (-1.0, 1.0), Linear, 0.0, "cart position", |s| s.x),
+    field!(State, "xdot0", "x rate at start", "m/s", (-3.0, 3.0), Linear, 0.0, "cart velocity", |s| s.xd),
+    field!(State, "th1_0", "θ1 at start", "rad", (-TAU, TAU), Linear, 1.45, "link 1 angle from +X (π/2 is up)", |s| s.th1),
+    field!(State, "th1dot0", "θ1 rate at start", "rad/s", (-10.0, 10.0), Linear, 0.0, "link 1 angular velocity", |s| s.th1d),
+    field!(State, "th2_0", "θ2 at start", "rad", (-TAU, TAU), Linear, -2.0 * PI / 3.0, "link 2 angle relative to link 1", |s| s.th2),
+    field!(State, "th2dot0", "θ2 rate at start", "rad/s", (-20.0, 20.0), Linear, 0.0, "link 2 relative angular velocity", |s| s.th2d),
 ];
 
 /// Cart position and velocity, link angles and angular velocities.

@@ -179,7 +179,7 @@ impl RobustnessPanel {
         };
         let so_far = if self.running() { ", so far" } else { "" };
         ui.strong(format!(
-            "Total score: {total} (the mean of the criteria's{so_far})"
+            "Total score: {total} (the mean of the criteria's scores{so_far})"
         ));
         if card.base != *scn {
             ui.label(

@@ -362,10 +362,11 @@ fn best_text(ui: &mut egui::Ui, best: &Trial, runs: usize, tune: &Tune) {
         .free
         .iter()
         .map(|n| {
-            let label = Gains::field(n).map_or(*n, |f| f.label);
+            let (label, u) = Gains::field(n).map_or((*n, ""), |f| (f.label, f.unit));
             format!(
-                "{label} = {}",
-                significant(best.gains.get(n).unwrap_or(f64::NAN), 4)
+                "{label} = {}{}",
+                significant(best.gains.get(n).unwrap_or(f64::NAN), 4),
+                unit(u)
             )
         })
         .collect();

@@ -281,13 +281,12 @@ fn verdict(cell: &Cell) -> String {
     use crate::sim::metrics::{SETTLED_FOR, STABLE_TOL};
     let since = cell.outcome.metrics.as_ref().and_then(|m| m.stable_since);
     let yes = cell.stabilised();
-    let when = match since {
-        Some(t) if yes => format!(" from t = {t:.2} s"),
-        Some(t) => format!(" (only from t = {t:.2} s: under {SETTLED_FOR} s before the end)"),
-        None => String::new(),
-    };
-    format!(
-        "stabilised: {}{when} (within {STABLE_TOL} of upright to the end)",
-        if yes { "yes" } else { "no" }
-    )
+    let box_ = format!("within {STABLE_TOL} of upright");
+    match since {
+        Some(t) if yes => format!("stabilised: yes, {box_} from t = {t:.2} s to the end"),
+        Some(t) => format!(
+            "stabilised: no, {box_} only from t = {t:.2} s (under {SETTLED_FOR} s before the end)"
+        ),
+        None => format!("stabilised: no, never {box_} to the end"),
+    }
 }
