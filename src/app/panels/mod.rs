@@ -205,11 +205,13 @@ impl Panels {
     /// Hands the sweep's, the scorecard's and the search's replies back to
     /// them and their new requests to the pool, open or not.
     pub fn work_frame(&mut self, ctx: &egui::Context) {
+        // Replies first, so the panels take them this frame (and the next
+        // frame, which the pool asks for, draws them).
+        self.pool.pump(ctx);
         for side in Side::ALL {
             let (panel, pool) = self.split(Slot::Right(side));
             panel.work_frame(ctx, pool);
         }
-        self.pool.pump(ctx);
     }
 
     /// The sweep's progress, for the browser tests.

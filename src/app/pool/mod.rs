@@ -94,11 +94,16 @@ impl Pool {
         self.workers.usable()
     }
 
-    /// Once per frame: collects the replies, and without workers runs some
+    /// Once per frame: collects the replies (asking for a frame to draw
+    /// them: a paused page gets no other), and without workers runs some
     /// requests here within the frame's budget (asking for the next frame
     /// while some remain).
     pub fn pump(&mut self, ctx: &eframe::egui::Context) {
-        for event in self.workers.events() {
+        let events = self.workers.events();
+        if !events.is_empty() {
+            ctx.request_repaint();
+        }
+        for event in events {
             match event {
                 Event::Reply(bytes) => self.receive(&bytes),
                 Event::Failed(ids, why) => {
@@ -114,16 +119,17 @@ impl Pool {
         if self.workers.usable() > 0 || !self.workers.settled() {
             return;
         }
-        let mut more = false;
+        let (mut more, mut ran) = (false, false);
         chunked::within_budget(ctx.input(|i| i.unstable_dt as f64), || {
             let Some(bytes) = self.workers.pop_queued() else {
                 return false;
             };
             self.receive(&work::answer(&bytes));
+            ran = true;
             more = self.workers.has_queued();
             more
         });
-        if more {
+        if more || ran {
             ctx.request_repaint();
         }
     }
@@ -178,5 +184,25 @@ mod tests {
             .is_err_and(|e| e.contains("reload the page")));
         assert_eq!((t.len(), t[0].0), (1, tune));
         assert!(pool.owners.is_empty());
+    }
+
+    #[test]
+    fn a_reply_booked_in_a_frame_asks_for_the_next_to_draw_it() {
+        // No workers: the request runs within the frame's budget.
+        let ctx = eframe::egui::Context::default();
+        let mut pool = Pool::new(&ctx, Some(0));
+        let id = pool.submit(Owner::Tune, &Request::Outcomes(Vec::new()));
+        let frame = |f: &mut dyn FnMut(&mut eframe::egui::Ui)| {
+            // A headless frame: its textures go nowhere.
+            ctx.run_ui(Default::default(), f).textures_delta.clear();
+        };
+        // egui's own first frames ask for more; then it is idle.
+        for _ in 0..5 {
+            frame(&mut |_| {});
+        }
+        assert!(!ctx.has_requested_repaint(), "an idle frame asks for none");
+        frame(&mut |ui| pool.pump(ui.ctx()));
+        assert_eq!(pool.take(Owner::Tune)[0].0, id);
+        assert!(ctx.has_requested_repaint(), "the reply is drawn next frame");
     }
 }
