@@ -74,7 +74,7 @@ struct Stats {
 fn run(sigma: f64, reading: Reading, seconds: f64, seed: u64) -> Stats {
     let p = Params::paper();
     let lqr = Lqr::design_sampled(&p, &LqrWeights::default(), PERIOD, None).unwrap();
-    let mut est = Estimator::new(p, PERIOD, RES, 0.0, 0.0, sigma).unwrap();
+    let mut est = Estimator::new(p, PERIOD, RES, 0.0, 0.0, sigma, false).unwrap();
     let mut plant = Sampler::new(Rig {
         period: PERIOD,
         delay: 0.0,

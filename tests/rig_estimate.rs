@@ -197,6 +197,7 @@ fn the_estimate_error_is_recorded_only_with_an_observer() {
     // the writer's bytes are those of the twelve-column rows.
     let mut plain = rig.clone();
     plain.realism.estimator = None;
+    plain.realism.ekf = None;
     let (rows, bytes) = rows_and_csv(&plain);
     assert!(rows.iter().all(|s| s.estimate_error.is_none()));
     let text = std::str::from_utf8(&bytes).unwrap();

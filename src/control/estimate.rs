@@ -12,10 +12,11 @@
 //! linear plant with the noise the gain assumes, the estimate's error after
 //! a correction has the covariance P⁺ (tests/rig_covariance.rs).
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::{DMatrix, DVector, SMatrix};
 
+use super::ekf::Extended;
 use super::lqr::{dare, zoh};
-use super::predict::propagate;
+use super::predict::{propagate, transition_jacobian};
 use super::sampling::{Rig, Sampler};
 use super::Law;
 use crate::model::{linear, Params, State};
@@ -33,6 +34,9 @@ pub struct Estimator {
     prior: [[f64; 6]; 6],
     /// Steady-state error covariance after a correction, P⁺ = (I − LC) P⁻.
     posterior: [[f64; 6]; 6],
+    /// The extended filter, if on: the covariance stepped with the model
+    /// and the encoders' readings used for what they say.
+    extended: Option<Extended>,
     /// The estimate at `at`, after the first sample.
     estimate: Option<(f64, State)>,
 }
@@ -41,7 +45,9 @@ impl Estimator {
     /// The observer on `params` for a rig sampled every `period` s whose
     /// encoders read on grids of `resolution` (m, rad, rad; 0: exact),
     /// believed delay and lag (s), and process noise of σ `sigma` on the
-    /// accelerations. `None` if the Riccati equation has no solution.
+    /// accelerations; an extended filter if `extended` (its covariance
+    /// starts from the encoders' cells and unknown velocities). `None` if
+    /// the Riccati equation has no solution.
     pub fn new(
         params: Params,
         period: f64,
@@ -49,6 +55,7 @@ impl Estimator {
         delay: f64,
         lag: f64,
         sigma: f64,
+        extended: bool,
     ) -> Option<Self> {
         let lin = linear::upright(&params)?;
         let (ad, _) = zoh(&lin.a, &lin.b, period);
@@ -92,6 +99,8 @@ impl Estimator {
             gain: std::array::from_fn(|i| std::array::from_fn(|j| l[(i, j)])),
             prior: sym(&p),
             posterior: sym(&post),
+            extended: extended
+                .then(|| Extended::new(SMatrix::from_fn(|i, j| q[(i, j)]), resolution, period)),
             estimate: None,
         })
     }
@@ -100,8 +109,25 @@ impl Estimator {
     pub fn update(&mut self, t: f64, y: [f64; 3]) -> State {
         let prior = match self.estimate {
             None => State::from_array([y[0], 0.0, y[1], 0.0, y[2], 0.0]),
-            Some((at, s)) => propagate(&self.params, &mut self.actuators, at, t, &s),
+            Some((at, s)) => {
+                if let Some(ext) = &mut self.extended {
+                    self.actuators.apply_due(at);
+                    ext.predict(&transition_jacobian(
+                        &self.params,
+                        &self.actuators,
+                        at,
+                        t - at,
+                        &s,
+                    ));
+                }
+                propagate(&self.params, &mut self.actuators, at, t, &s)
+            }
         };
+        if let Some(ext) = &mut self.extended {
+            let s = ext.correct(&prior, y);
+            self.estimate = Some((t, s));
+            return s;
+        }
         let mut s = prior.to_array();
         let innovation = [y[0] - s[0], y[1] - s[2], y[2] - s[4]];
         for (i, row) in self.gain.iter().enumerate() {
@@ -136,13 +162,15 @@ impl Estimator {
         Some(propagate(&self.params, &mut actuators, at, t, &s))
     }
 
-    /// The steady-state covariance of the estimate's error just after a
-    /// correction, P⁺ = (I − LC) P⁻, over [x, ẋ, θ1, θ̇1, θ2, θ̇2] (m, m/s,
-    /// rad, rad/s): what the error's covariance is on the upright
-    /// linearisation when the process and measurement noise are as the
-    /// gain assumes.
+    /// The covariance of the estimate's error just after a correction:
+    /// the extended filter's own P now; else the steady state's
+    /// P⁺ = (I − LC) P⁻, over [x, ẋ, θ1, θ̇1, θ2, θ̇2] (m, m/s, rad, rad/s),
+    /// what the error's covariance is on the upright linearisation when the
+    /// process and measurement noise are as the gain assumes.
     pub fn covariance(&self) -> [[f64; 6]; 6] {
-        self.posterior
+        self.extended
+            .as_ref()
+            .map_or(self.posterior, Extended::covariance)
     }
 
     /// The steady-state covariance of the prediction's error, just before

@@ -4,6 +4,7 @@
 //! mode only in [`Controller::update`], never inside a step.
 
 mod cart_energy;
+mod ekf;
 pub mod estimate;
 mod gains;
 pub mod hand;

@@ -98,3 +98,33 @@ fn rk4(params: &Params, actuators: &Sampler, t: f64, h: f64, s: &State) -> State
         y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
     }))
 }
+
+/// The Jacobian of the one-sample transition from `s` at `t` over `h` s,
+/// with the inputs `actuators` apply at `t` held: e^{Ah} to third order,
+/// A the model's rate Jacobian by central differences (the extended
+/// filter's F; h is a sample, so |A|h is small).
+pub fn transition_jacobian(
+    params: &Params,
+    actuators: &Sampler,
+    t: f64,
+    h: f64,
+    s: &State,
+) -> nalgebra::SMatrix<f64, 6, 6> {
+    let y = s.to_array();
+    let mut a = nalgebra::SMatrix::<f64, 6, 6>::zeros();
+    for j in 0..6 {
+        let d = 1e-6 * y[j].abs().max(1.0);
+        let shifted = |c: f64| {
+            let mut z = y;
+            z[j] += c;
+            rate(params, actuators, t, &State::from_array(z))
+        };
+        let (up, down) = (shifted(d), shifted(-d));
+        for i in 0..6 {
+            a[(i, j)] = (up[i] - down[i]) / (2.0 * d);
+        }
+    }
+    let ah = a * h;
+    let ah2 = ah * ah;
+    nalgebra::SMatrix::<f64, 6, 6>::identity() + ah + ah2 * 0.5 + ah2 * ah / 6.0
+}

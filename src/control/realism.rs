@@ -215,6 +215,10 @@ pub struct Realism {
     /// estimate instead of the measurement; this is the process noise σ
     /// (on the accelerations, m/s² and rad/s²) its steady-state gain assumes.
     pub estimator: Option<f64>,
+    /// Rig-ready: the observer is an extended Kalman filter (covariance
+    /// stepped with the model's Jacobian, encoder readings used for what
+    /// they say); any value switches it on. Needs `estimator`.
+    pub ekf: Option<f64>,
     /// Seed of the input noise (the measurement noise has its own).
     pub seed: u64,
 }
@@ -241,6 +245,7 @@ impl Default for Realism {
             predict_delay: None,
             predict_lag: None,
             estimator: None,
+            ekf: None,
             seed: 1,
         }
     }
@@ -279,7 +284,7 @@ macro_rules! optional {
 /// Every realism knob. `default` is the value a knob takes when switched
 /// on; `get` is NaN while it is off.
 #[rustfmt::skip]
-pub const FIELDS: [Field<Realism>; 18] = [
+pub const FIELDS: [Field<Realism>; 19] = [
     optional!("u1_max", "u1 limit", "N", (0.5, 500.0), Log, 40.0, "saturate the cart force at ±this", u1_max),
     optional!("u2_max", "u2 limit", "N·m", (0.1, 200.0), Log, 15.0, "saturate the joint torque at ±this", u2_max),
     optional!("rail_half", "rail half-length", "m", (0.001, 5.0), Log, 0.3, "the run stops when the cart reaches an end", rail_half),
@@ -301,7 +306,8 @@ pub const FIELDS: [Field<Realism>; 18] = [
     optional!("integral", "cart integral", "1/(m·s)²", (1e-2, 1e7), Log, 1e5, "rig-ready: integral action on the cart position in the discrete LQR (this weight on ∫x dt)", integral),
     optional!("predict_delay", "predicted delay", "s", (1e-5, 0.05), Log, 1e-3, "rig-ready: the state is predicted this far ahead (the delay the controller believes) with the inputs in flight", predict_delay),
     optional!("predict_lag", "predicted lag", "s", (1e-5, 0.05), Log, 1e-3, "rig-ready: the actuator lag the predictor believes (shapes the inputs in flight in the prediction)", predict_lag),
-    optional!("estimator", "state observer", "m/s², rad/s²", (1e-2, 1e5), Log, 30.0, "rig-ready: the controller runs on a model-based estimate corrected by the encoders (steady-state Kalman gain for this process noise σ)", estimator),
+    optional!("estimator", "state observer", "m/s², rad/s²", (1e-5, 1e5), Log, 30.0, "rig-ready: the controller runs on a model-based estimate corrected by the encoders (steady-state Kalman gain for this process noise σ)", estimator),
+    optional!("ekf", "extended filter", "", (1.0, 1.0), Linear, 1.0, "rig-ready: the observer's covariance follows the model through the swing-up, and an encoder's reading counts for what it says (a new count: its cell's edge was crossed; the same count: inside the cell); needs the state observer", ekf),
     optional!("friction_ff", "friction feed-forward", "", (0.05, 1.0), Linear, 0.6, "rig-ready: this fraction of the believed cart friction (believe c0, b0) fed forward while LQR balances", friction_ff),
 ];
 
@@ -325,6 +331,9 @@ pub enum RealismError {
     /// A delay, lag or encoder without a sampled controller.
     #[error("{} needs a sampled controller: switch on the {} (a continuous law with it would be a delay-differential equation or have no sample to difference over)", label(.0), label("control_rate"))]
     NeedsRate(&'static str),
+    /// A row that refines the observer without the observer on.
+    #[error("{} refines the {}: switch that on too", label(.0), label("estimator"))]
+    NeedsEstimator(&'static str),
 }
 
 /// The label people see for realism row `name` (the CLI words its own
@@ -337,7 +346,9 @@ impl RealismError {
     /// The knob the error is about (a row of [`FIELDS`]).
     pub fn field(&self) -> &'static str {
         match self {
-            RealismError::NotPositive { field, .. } | RealismError::NeedsRate(field) => field,
+            RealismError::NotPositive { field, .. }
+            | RealismError::NeedsRate(field)
+            | RealismError::NeedsEstimator(field) => field,
             RealismError::Noise(_) => "noise",
             RealismError::Design(_) => "dlqr",
         }
@@ -345,8 +356,9 @@ impl RealismError {
 }
 
 /// Rows that only act on a sampled controller.
-const SAMPLED_ONLY: [&str; 11] = [
+const SAMPLED_ONLY: [&str; 12] = [
     "estimator",
+    "ekf",
     "predict_delay",
     "predict_lag",
     "delay",
@@ -380,7 +392,7 @@ impl Realism {
     }
 
     /// Every optional knob but the noise, by its row's name.
-    fn knobs(&self) -> [(&'static str, Option<f64>); 17] {
+    fn knobs(&self) -> [(&'static str, Option<f64>); 18] {
         [
             ("u1_max", self.u1_max),
             ("u2_max", self.u2_max),
@@ -399,6 +411,7 @@ impl Realism {
             ("predict_delay", self.predict_delay),
             ("predict_lag", self.predict_lag),
             ("estimator", self.estimator),
+            ("ekf", self.ekf),
         ]
     }
 
@@ -422,6 +435,7 @@ impl Realism {
             "predict_delay" => &mut self.predict_delay,
             "predict_lag" => &mut self.predict_lag,
             "estimator" => &mut self.estimator,
+            "ekf" => &mut self.ekf,
             "noise" => {
                 self.noise = None;
                 return true;
@@ -479,6 +493,9 @@ impl Realism {
             if self.control_rate.is_none() && SAMPLED_ONLY.contains(&field) {
                 return Err(RealismError::NeedsRate(field));
             }
+        }
+        if self.ekf.is_some() && self.estimator.is_none() {
+            return Err(RealismError::NeedsEstimator("ekf"));
         }
         let sigma = self.noise.as_ref().map_or(&[0.0; 6], |n| &n.sigma);
         if let Some(&s) = sigma.iter().find(|s| !(s.is_finite() && **s >= 0.0)) {
@@ -556,6 +573,7 @@ impl<C: Controller> Realistic<C> {
                             realism.predict_delay.unwrap_or(0.0),
                             realism.predict_lag.unwrap_or(0.0),
                             sigma,
+                            realism.ekf.is_some(),
                         )
                         .ok_or(RealismError::Design(super::LqrError::NoConvergence))?,
                     )

@@ -176,7 +176,8 @@ fn rig_scenario(mut gains: Gains, initial: State) -> Scenario {
         integral: Some(1e5),
         friction_ff: Some(0.6),
         predict_delay: Some(1e-3),
-        estimator: Some(0.03),
+        estimator: Some(1e-4),
+        ekf: Some(1.0),
         ..Realism::default()
     };
     // The bench identification: the friction as it is.

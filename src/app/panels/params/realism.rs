@@ -41,6 +41,7 @@ const REALISM_GROUPS: [(&str, &[&str]); 5] = [
             "predict_delay",
             "predict_lag",
             "estimator",
+            "ekf",
         ],
     ),
 ];
@@ -249,6 +250,7 @@ mod tests {
                 "predict_delay",
                 "predict_lag",
                 "estimator",
+                "ekf",
                 "friction_ff"
             ]
         );
