@@ -1458,3 +1458,34 @@ fn no_two_parameter_names_look_alike() {
     }
     assert_eq!(dipc::model::Params::field("l1").unwrap().label, "ℓ1");
 }
+
+#[test]
+fn the_estimate_error_plot_shows_the_observers_error_or_says_how_to_get_one() {
+    // The paper's controller reads its sensors directly: the plot says so.
+    let mut h = unguided();
+    h.run_steps(2);
+    h.get_by_label("estimate error").click();
+    h.run_steps(2);
+    h.get_by_label_contains("No estimate to compare");
+
+    // The rig's observer: its error is drawn, and the samples carry it.
+    let shared = dipc::app::share::Shared {
+        scenario: dipc::sim::Preset::Rig.scenario(),
+        ..Default::default()
+    };
+    let link = dipc::app::share::encode(&shared);
+    let opts = StartOptions {
+        link: Some(link),
+        guide: false,
+        ..Default::default()
+    };
+    let mut h = harness_with([1280.0, 800.0], 0.25, opts);
+    h.run_steps(4);
+    h.get_by_label("estimate error").click();
+    h.run_steps(4);
+    assert!(h.state().scenario().realism.ekf.is_some());
+    h.get_by_label_contains("θ1 error (mrad)");
+    assert!(h
+        .query_by_label_contains("No estimate to compare")
+        .is_none());
+}

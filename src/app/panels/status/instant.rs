@@ -129,7 +129,7 @@ fn notes(ui: &mut egui::Ui, live: &Live, shown: &Shown, running: &Scenario) {
     }
     let active = realism_summary(&running.realism);
     if !active.is_empty() {
-        ui.label(format!("Realism on: {active}"));
+        ui.add(egui::Label::new(format!("Realism on: {active}")).wrap());
     }
     for f in shown.flags(&running.realism) {
         ui.colored_label(ui.visuals().warn_fg_color, f);
@@ -174,6 +174,31 @@ fn realism_summary(r: &Realism) -> String {
     if r.mismatched() {
         on.push("model mismatch");
     }
+    let rate;
+    if let Some(hz) = r.control_rate {
+        rate = format!("sampled at {hz} Hz");
+        on.push(&rate);
+    }
+    for (set, name) in [
+        (r.delay.is_some(), "delay"),
+        (r.actuator_lag.is_some(), "actuator lag"),
+        (r.u1_noise.is_some() || r.u2_noise.is_some(), "input noise"),
+        (r.enc_counts.is_some() || r.enc_cart.is_some(), "encoders"),
+        (
+            r.dlqr.is_some() || r.integral.is_some() || r.friction_ff.is_some(),
+            "rig-ready LQR",
+        ),
+        (
+            r.predict_delay.is_some() || r.predict_lag.is_some(),
+            "prediction",
+        ),
+        (r.estimator.is_some() && r.ekf.is_none(), "observer"),
+        (r.ekf.is_some(), "extended filter"),
+    ] {
+        if set {
+            on.push(name);
+        }
+    }
     on.join(", ")
 }
 
@@ -213,5 +238,15 @@ mod tests {
         assert!(flags_after(rail, 6.0)
             .iter()
             .any(|f| f.contains("rail's end")));
+    }
+
+    #[test]
+    fn the_realism_summary_names_the_rigs_parts() {
+        let rig = crate::sim::Preset::Rig.scenario().realism;
+        assert_eq!(
+            realism_summary(&rig),
+            "saturation, model mismatch, sampled at 1000 Hz, delay, encoders, rig-ready LQR, prediction, extended filter"
+        );
+        assert_eq!(realism_summary(&Realism::default()), "");
     }
 }

@@ -99,6 +99,8 @@ pub fn bar(ui: &mut egui::Ui, opts: &mut PlotOptions) {
             .on_hover_text("plot window");
         ui.selectable_value(&mut opts.second, Second::States, "states");
         ui.selectable_value(&mut opts.second, Second::Inputs, "inputs");
+        ui.selectable_value(&mut opts.second, Second::Estimate, "estimate error")
+            .on_hover_text("the observer's estimate − the true state: what the filter gets wrong (recorded, never fed to the controller)");
         let mut clip = opts.clip_inputs.is_some();
         ui.add_enabled(
             opts.second == Second::Inputs,

@@ -1,5 +1,5 @@
-//! The second plot: the states or the inputs, clipped if asked, with the
-//! ghost's and the perturbations marked.
+//! The second plot: the states, the inputs (clipped if asked) or the
+//! observer's estimate error, with the ghost's and the perturbations marked.
 
 use eframe::egui;
 use egui::Color32;
@@ -15,12 +15,25 @@ use super::pyramid::Value;
 /// noise (1e-9), which must not fill the axis.
 const STATE_FLOOR: f64 = 0.1;
 const INPUT_FLOOR: f64 = 1.0;
+/// In mm and mrad: a tenth of a 4096-count encoder's step is 0.15 mrad.
+const ESTIMATE_FLOOR: f64 = 0.1;
+
+/// Said in place of the estimate error when no observer runs.
+pub const NO_OBSERVER: &str = "No estimate to compare: this run's controller reads its sensors directly. Switch on the state observer (Realism › Rig-ready controller) or pick the rig preset.";
 
 /// Which second plot is shown.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Second {
     States,
     Inputs,
+    /// The observer's estimate − the truth (recorded, never fed back).
+    Estimate,
+}
+
+/// Component `i` of a sample's estimate error, scaled by 1000 (mm, mrad);
+/// 0 without an observer (then the plot says so instead of drawing).
+fn error_milli(s: &Sample, i: usize) -> f64 {
+    s.estimate_error.map_or(0.0, |e| 1e3 * e[i])
 }
 
 fn th1_rel(s: &Sample) -> f64 {
@@ -42,11 +55,27 @@ pub fn second_series(which: Second) -> [(&'static str, Color32, Value); 3] {
             ("u2 (N·m)", Color32::from_rgb(0x9a, 0x6c, 0xd8), |s| s.u[1]),
             ("", Color32::TRANSPARENT, |_| f64::NAN),
         ],
+        Second::Estimate => [
+            ("x error (mm)", Color32::from_rgb(0x3d, 0x9b, 0xd0), |s| {
+                error_milli(s, 0)
+            }),
+            (
+                "θ1 error (mrad)",
+                Color32::from_rgb(0xe0, 0xa0, 0x30),
+                |s| error_milli(s, 2),
+            ),
+            (
+                "θ2 error (mrad)",
+                Color32::from_rgb(0x9a, 0x6c, 0xd8),
+                |s| error_milli(s, 4),
+            ),
+        ],
     }
 }
 
-/// The states or the inputs (`series`), the inputs clipped to ±`clip`
-/// if asked, with the perturbations marked; returns the data area.
+/// The states, the inputs or the estimate error (`series`), the inputs
+/// clipped to ±`clip` if asked, with the perturbations marked; returns the
+/// data area. A run without an observer gets a line saying how to get one.
 pub fn second_plot(
     ui: &mut egui::Ui,
     f: &Frame<'_>,
@@ -57,7 +86,17 @@ pub fn second_plot(
     let (unit, floor) = match which {
         Second::States => ("m, rad", STATE_FLOOR),
         Second::Inputs => ("N, N·m", INPUT_FLOOR),
+        Second::Estimate => ("mm, mrad", ESTIMATE_FLOOR),
     };
+    let observed = f
+        .live
+        .0
+        .iter()
+        .next_back()
+        .is_some_and(|s| s.estimate_error.is_some());
+    if which == Second::Estimate && !observed {
+        ui.label(NO_OBSERVER);
+    }
     let r = f
         .plot("second")
         .y_axis_label(unit)
@@ -68,7 +107,8 @@ pub fn second_plot(
             if let (Some(c), Second::Inputs) = (clip, which) {
                 p.set_plot_bounds_y(-c..=c);
             }
-            for (name, color, value) in series_spec.iter().filter(|s| !s.0.is_empty()) {
+            let drawn = which != Second::Estimate || observed;
+            for (name, color, value) in series_spec.iter().filter(|s| drawn && !s.0.is_empty()) {
                 if f.on(name) {
                     p.line(Line::new(*name, f.series(name, *value)).color(*color));
                 }
