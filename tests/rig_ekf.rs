@@ -91,6 +91,6 @@ fn the_extended_filter_needs_the_observer() {
         ..Realism::default()
     };
     let e = r.validate().unwrap_err();
-    assert_eq!(e, RealismError::NeedsEstimator("ekf"));
+    assert_eq!(e, RealismError::Needs("ekf", "estimator"));
     assert!(e.to_string().contains("state observer"), "{e}");
 }

@@ -128,3 +128,36 @@ fn a_wrongly_believed_delay_is_not_removed() {
     };
     assert!(err > 1e-5, "{err}");
 }
+
+#[test]
+fn inverting_a_believed_lag_makes_the_loop_the_short_lags_one() {
+    let rate = 1000.0;
+    let short = Realism {
+        control_rate: Some(rate),
+        actuator_lag: Some(1e-3),
+        ..Realism::default()
+    };
+    let reference = trajectory(short);
+    assert_eq!(reference.len(), 300);
+    let slow = Realism {
+        actuator_lag: Some(0.03),
+        ..short
+    };
+    let inverted = trajectory(Realism {
+        predict_lag: Some(0.03),
+        invert_lag: Some(1e-3),
+        ..slow
+    });
+    // At the samples the believed actuators reach what the short lag
+    // would; between them the long lag's curve differs from the short
+    // one's, so the runs are close, not equal.
+    let err = largest_difference(&reference, &inverted);
+    let plain = trajectory(slow);
+    let off = if plain.len() < reference.len() {
+        f64::INFINITY
+    } else {
+        largest_difference(&reference, &plain)
+    };
+    eprintln!("30 ms lag inverted to 1 ms: {err:e} from the 1 ms loop; not inverted: {off:e}");
+    assert!(err * 20.0 < off, "inverted {err}, plain {off}");
+}

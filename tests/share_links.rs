@@ -11,7 +11,7 @@ use dipc::sim::{Perturbation, Scenario};
 /// Keys written since the links were saved, each at the value that keeps
 /// the old meaning: friction none, the rig's knobs off, the input noise's
 /// seed at its default, no lesson mode, no ghost.
-const ADDED: [&str; 22] = [
+const ADDED: [&str; 23] = [
     "b0=0",
     "c0=0",
     "b1=0",
@@ -29,6 +29,7 @@ const ADDED: [&str; 22] = [
     "friction_ff=off",
     "predict_delay=off",
     "predict_lag=off",
+    "invert_lag=off",
     "estimator=off",
     "ekf=off",
     "seed=1",

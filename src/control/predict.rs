@@ -22,14 +22,25 @@ pub struct Predictor {
     /// The believed rig (no encoders): what the commands sent do.
     mirror: Sampler,
     /// How far ahead the state is predicted (s): the believed delay. The
-    /// believed lag shapes the inputs in flight; it is not inverted.
+    /// believed lag shapes the inputs in flight.
     horizon: f64,
+    /// The factor a command's step is scaled by so the believed lag acts as
+    /// a shorter one over a sample (1: not inverted).
+    lead: f64,
 }
 
 impl Predictor {
     /// A predictor on `params` for a rig sampled every `period` s with the
-    /// believed `delay` and `lag` (s, 0: none).
-    pub fn new(params: Params, period: f64, delay: f64, lag: f64) -> Self {
+    /// believed `delay` and `lag` (s, 0: none), shaping commands so that
+    /// lag acts as `invert` (s) if given.
+    pub fn new(params: Params, period: f64, delay: f64, lag: f64, invert: Option<f64>) -> Self {
+        // Over a held sample a lag τ moves the output by (1 − e^{−T/τ}) of
+        // the step: scale the step so that τ̂ moves it as the target does.
+        let reach = |tau: f64| 1.0 - libm::exp(-period / tau);
+        let lead = match invert {
+            Some(target) if lag > target => reach(target) / reach(lag),
+            _ => 1.0,
+        };
         Self {
             params,
             mirror: Sampler::new(Rig {
@@ -39,7 +50,23 @@ impl Predictor {
                 encoders: None,
             }),
             horizon: delay,
+            lead,
         }
+    }
+
+    /// The command to send at `t` for the actuators to move towards `u` as
+    /// the shorter lag would: the step from where the believed actuators
+    /// will be when it arrives (after the delay), scaled by the lead. `u`
+    /// itself when the lag is not inverted.
+    pub fn shape(&self, t: f64, u: [f64; 2]) -> [f64; 2] {
+        if self.lead == 1.0 {
+            return u;
+        }
+        let mut ahead = self.mirror.clone();
+        let arrival = t + self.horizon;
+        ahead.apply_due(arrival);
+        let y = ahead.applied(arrival).0;
+        std::array::from_fn(|i| y[i] + self.lead * (u[i] - y[i]))
     }
 
     /// How far ahead the state is predicted (s).
@@ -127,4 +154,38 @@ pub fn transition_jacobian(
     let ah = a * h;
     let ah2 = ah * ah;
     nalgebra::SMatrix::<f64, 6, 6>::identity() + ah + ah2 * 0.5 + ah2 * ah / 6.0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_shaped_command_moves_the_believed_lag_as_the_target_lag_would() {
+        let (period, lag, target) = (1e-3, 0.03, 2e-3);
+        let mut p = Predictor::new(Params::paper(), period, 0.0, lag, Some(target));
+        let mut y = [0.0; 2];
+        for k in 0..20 {
+            let t = k as f64 * period;
+            let want = [1.0 + 0.1 * k as f64, -2.0];
+            let c = p.shape(t, want);
+            p.sent(t, c);
+            let mut next = p.mirror.clone();
+            next.apply_due(t + period);
+            let got = next.applied(t + period).0;
+            let reach = 1.0 - libm::exp(-period / target);
+            for i in 0..2 {
+                let expect = y[i] + (want[i] - y[i]) * reach;
+                assert!(
+                    (got[i] - expect).abs() < 1e-12,
+                    "{k} {i}: {} {expect}",
+                    got[i]
+                );
+            }
+            y = got;
+        }
+        // Not inverted: the command is the law's.
+        let q = Predictor::new(Params::paper(), period, 0.0, lag, None);
+        assert_eq!(q.shape(0.0, [3.0, 4.0]), [3.0, 4.0]);
+    }
 }

@@ -209,8 +209,12 @@ pub struct Realism {
     /// predicted this far ahead on the controller's model.
     pub predict_delay: Option<f64>,
     /// Rig-ready: the actuator lag (s) the predictor believes: the inputs
-    /// in flight pass through it in the prediction (it is not inverted).
+    /// in flight pass through it in the prediction (`invert_lag` inverts it).
     pub predict_lag: Option<f64>,
+    /// Rig-ready: commands shaped so the believed actuator lag
+    /// (`predict_lag`) acts as this shorter one (s): the lag inverted down
+    /// to it. Needs `predict_lag`.
+    pub invert_lag: Option<f64>,
     /// Rig-ready: a model-based observer runs the controller on its
     /// estimate instead of the measurement; this is the process noise σ
     /// (on the accelerations, m/s² and rad/s²) its steady-state gain assumes.
@@ -244,6 +248,7 @@ impl Default for Realism {
             friction_ff: None,
             predict_delay: None,
             predict_lag: None,
+            invert_lag: None,
             estimator: None,
             ekf: None,
             seed: 1,
@@ -284,7 +289,7 @@ macro_rules! optional {
 /// Every realism knob. `default` is the value a knob takes when switched
 /// on; `get` is NaN while it is off.
 #[rustfmt::skip]
-pub const FIELDS: [Field<Realism>; 19] = [
+pub const FIELDS: [Field<Realism>; 20] = [
     optional!("u1_max", "u1 limit", "N", (0.5, 500.0), Log, 40.0, "saturate the cart force at ±this", u1_max),
     optional!("u2_max", "u2 limit", "N·m", (0.1, 200.0), Log, 15.0, "saturate the joint torque at ±this", u2_max),
     optional!("rail_half", "rail half-length", "m", (0.001, 5.0), Log, 0.3, "the run stops when the cart reaches an end", rail_half),
@@ -306,6 +311,7 @@ pub const FIELDS: [Field<Realism>; 19] = [
     optional!("integral", "cart integral", "1/(m·s)²", (1e-2, 1e7), Log, 1e5, "rig-ready: integral action on the cart position in the discrete LQR (this weight on ∫x dt)", integral),
     optional!("predict_delay", "predicted delay", "s", (1e-5, 0.05), Log, 1e-3, "rig-ready: the state is predicted this far ahead (the delay the controller believes) with the inputs in flight", predict_delay),
     optional!("predict_lag", "predicted lag", "s", (1e-5, 0.05), Log, 1e-3, "rig-ready: the actuator lag the predictor believes (shapes the inputs in flight in the prediction)", predict_lag),
+    optional!("invert_lag", "lag inverted to", "s", (1e-5, 0.05), Log, 1e-3, "rig-ready: each command shaped so the believed actuator lag (predicted lag) acts as this shorter one, as far as the limits allow; needs the predicted lag", invert_lag),
     optional!("estimator", "state observer", "m/s², rad/s²", (1e-5, 1e5), Log, 30.0, "rig-ready: the controller runs on a model-based estimate corrected by the encoders (steady-state Kalman gain for this process noise σ)", estimator),
     optional!("ekf", "extended filter", "", (1.0, 1.0), Linear, 1.0, "rig-ready: the observer's covariance follows the model through the swing-up, and an encoder's reading counts for what it says (a new count: its cell's edge was crossed; the same count: inside the cell); needs the state observer", ekf),
     optional!("friction_ff", "friction feed-forward", "", (0.05, 1.0), Linear, 0.6, "rig-ready: this fraction of the believed cart friction (believe c0, b0) fed forward while LQR balances", friction_ff),
@@ -331,9 +337,10 @@ pub enum RealismError {
     /// A delay, lag or encoder without a sampled controller.
     #[error("{} needs a sampled controller: switch on the {} (a continuous law with it would be a delay-differential equation or have no sample to difference over)", label(.0), label("control_rate"))]
     NeedsRate(&'static str),
-    /// A row that refines the observer without the observer on.
-    #[error("{} refines the {}: switch that on too", label(.0), label("estimator"))]
-    NeedsEstimator(&'static str),
+    /// A row that refines another without that one on (the row, the one
+    /// it needs).
+    #[error("{} refines the {}: switch that on too", label(.0), label(.1))]
+    Needs(&'static str, &'static str),
 }
 
 /// The label people see for realism row `name` (the CLI words its own
@@ -348,7 +355,7 @@ impl RealismError {
         match self {
             RealismError::NotPositive { field, .. }
             | RealismError::NeedsRate(field)
-            | RealismError::NeedsEstimator(field) => field,
+            | RealismError::Needs(field, _) => field,
             RealismError::Noise(_) => "noise",
             RealismError::Design(_) => "dlqr",
         }
@@ -356,9 +363,10 @@ impl RealismError {
 }
 
 /// Rows that only act on a sampled controller.
-const SAMPLED_ONLY: [&str; 12] = [
+const SAMPLED_ONLY: [&str; 13] = [
     "estimator",
     "ekf",
+    "invert_lag",
     "predict_delay",
     "predict_lag",
     "delay",
@@ -392,7 +400,7 @@ impl Realism {
     }
 
     /// Every optional knob but the noise, by its row's name.
-    fn knobs(&self) -> [(&'static str, Option<f64>); 18] {
+    fn knobs(&self) -> [(&'static str, Option<f64>); 19] {
         [
             ("u1_max", self.u1_max),
             ("u2_max", self.u2_max),
@@ -410,6 +418,7 @@ impl Realism {
             ("friction_ff", self.friction_ff),
             ("predict_delay", self.predict_delay),
             ("predict_lag", self.predict_lag),
+            ("invert_lag", self.invert_lag),
             ("estimator", self.estimator),
             ("ekf", self.ekf),
         ]
@@ -434,6 +443,7 @@ impl Realism {
             "friction_ff" => &mut self.friction_ff,
             "predict_delay" => &mut self.predict_delay,
             "predict_lag" => &mut self.predict_lag,
+            "invert_lag" => &mut self.invert_lag,
             "estimator" => &mut self.estimator,
             "ekf" => &mut self.ekf,
             "noise" => {
@@ -494,8 +504,18 @@ impl Realism {
                 return Err(RealismError::NeedsRate(field));
             }
         }
-        if self.ekf.is_some() && self.estimator.is_none() {
-            return Err(RealismError::NeedsEstimator("ekf"));
+        for (row, on, needs, needed) in [
+            ("ekf", self.ekf, "estimator", self.estimator),
+            (
+                "invert_lag",
+                self.invert_lag,
+                "predict_lag",
+                self.predict_lag,
+            ),
+        ] {
+            if on.is_some() && needed.is_none() {
+                return Err(RealismError::Needs(row, needs));
+            }
         }
         let sigma = self.noise.as_ref().map_or(&[0.0; 6], |n| &n.sigma);
         if let Some(&s) = sigma.iter().find(|s| !(s.is_finite() && **s >= 0.0)) {
@@ -551,6 +571,7 @@ impl<C: Controller> Realistic<C> {
                         rig.period,
                         realism.predict_delay.unwrap_or(0.0),
                         realism.predict_lag.unwrap_or(0.0),
+                        realism.invert_lag,
                     ))
                 }
                 _ => None,
@@ -666,7 +687,10 @@ impl<C: Controller> Realistic<C> {
             at = t + p.horizon();
         }
         self.inner.update(at, &m);
-        let law = self.inner.output(at, &m);
+        let mut law = self.inner.output(at, &m);
+        if let Some(p) = &self.predictor {
+            law.u = p.shape(t, law.u);
+        }
         let lim = [self.realism.u1_max, self.realism.u2_max];
         let sent = std::array::from_fn(|i| lim[i].map_or(law.u[i], |l| law.u[i].clamp(-l, l)));
         if let Some(p) = &mut self.predictor {

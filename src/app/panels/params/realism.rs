@@ -40,6 +40,7 @@ const REALISM_GROUPS: [(&str, &[&str]); 5] = [
             "friction_ff",
             "predict_delay",
             "predict_lag",
+            "invert_lag",
             "estimator",
             "ekf",
         ],
@@ -249,6 +250,7 @@ mod tests {
                 "integral",
                 "predict_delay",
                 "predict_lag",
+                "invert_lag",
                 "estimator",
                 "ekf",
                 "friction_ff"
