@@ -1,24 +1,48 @@
-// Frame CPU time in headless Chromium with 60 s of history on screen:
-// loads dist/ with ?speed=4&window=all, waits until 60 s are simulated,
-// then reads the app's own frame statistics (eframe's CPU time per frame,
-// median of 120 frames) and the frame rate over 3 s.
+// Frame CPU time in headless Chromium: the app with 60 s of history on
+// screen (dist/ with ?speed=4&window=all, waiting until 60 s are simulated),
+// then, given a second directory, the one-label baseline built from
+// web/bare.html, in the same browser and minute. Each reads eframe's CPU
+// time per frame (the median of 120 frames) and the frame rate over 3 s;
+// with the baseline it prints both ratios (frame CPU, first frame).
 import { serve, launch } from './harness.mjs';
 
-const server = await serve(process.argv[2] ?? 'dist');
+const [appDir = 'dist', bareDir] = process.argv.slice(2);
+const W = Number(process.env.W ?? 1280);
+const H = Number(process.env.H ?? 800);
+
+// Loads `dir`, waits for `ready` (a predicate on window.__dipc), then
+// measures; returns { first, cpu, fps, stats }.
+async function measure(browser, dir, query, ready) {
+  const server = await serve(dir);
+  try {
+    const page = await (await browser.newContext({ viewport: { width: W, height: H } })).newPage();
+    const t0 = Date.now();
+    await page.goto(`${server.url}${query}`);
+    await page.waitForFunction(() => window.__dipc && window.__dipc.frames >= 1, null, { timeout: 30000 });
+    const first = Date.now() - t0;
+    await page.waitForFunction(ready, null, { timeout: 120000, polling: 500 });
+    const a = await page.evaluate(() => ({ ...window.__dipc, now: performance.now() }));
+    await page.waitForTimeout(3000);
+    const b = await page.evaluate(() => ({ ...window.__dipc, now: performance.now() }));
+    const fps = (b.frames - a.frames) / ((b.now - a.now) / 1000);
+    await page.close();
+    return { first, cpu: b.frameCpuMs, fps, stats: b };
+  } finally {
+    server.close();
+  }
+}
+
 const browser = await launch();
 try {
-  const page = await (await browser.newContext({ viewport: { width: Number(process.env.W ?? 1280), height: Number(process.env.H ?? 800) } })).newPage();
-  const t0 = Date.now();
-  await page.goto(`${server.url}?speed=4&window=all`);
-  await page.waitForFunction(() => window.__dipc && window.__dipc.frames >= 1, null, { timeout: 30000 });
-  console.log(`first frame: ${Date.now() - t0} ms after navigation`);
-  await page.waitForFunction(() => window.__dipc.simT >= 60, null, { timeout: 120000, polling: 500 });
-  const a = await page.evaluate(() => ({ ...window.__dipc, now: performance.now() }));
-  await page.waitForTimeout(3000);
-  const b = await page.evaluate(() => ({ ...window.__dipc, now: performance.now() }));
-  const fps = (b.frames - a.frames) / ((b.now - a.now) / 1000);
-  console.log(`history ${b.simT.toFixed(1)} s (${b.traceLen} samples): median frame CPU ${b.frameCpuMs.toFixed(2)} ms, ${fps.toFixed(1)} fps`);
+  const app = await measure(browser, appDir, '?speed=4&window=all', () => window.__dipc.simT >= 60);
+  console.log(`first frame: ${app.first} ms after navigation`);
+  console.log(`history ${app.stats.simT.toFixed(1)} s (${app.stats.traceLen} samples): median frame CPU ${app.cpu.toFixed(2)} ms, ${app.fps.toFixed(1)} fps`);
+  if (bareDir) {
+    // 150 frames: the median is over the last 120.
+    const bare = await measure(browser, bareDir, '', () => window.__dipc.frames >= 150);
+    console.log(`baseline (one label): first frame ${bare.first} ms, median frame CPU ${bare.cpu.toFixed(2)} ms, ${bare.fps.toFixed(1)} fps`);
+    console.log(`ratio app/baseline: frame CPU ${(app.cpu / bare.cpu).toFixed(2)}x, first frame ${(app.first / bare.first).toFixed(2)}x`);
+  }
 } finally {
   await browser.close();
-  server.close();
 }

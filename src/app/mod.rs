@@ -8,6 +8,7 @@
 //! the work off the UI thread. In that order each folder imports only
 //! folders after it.
 
+pub mod bare;
 mod bars;
 mod consts;
 mod io;

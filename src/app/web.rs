@@ -7,7 +7,8 @@ use wasm_bindgen::JsCast as _;
 use super::io::page;
 use super::{DipcApp, StartOptions};
 
-const CANVAS_ID: &str = "dipc_canvas";
+/// The canvas the page gives eframe (index.html, web/bare.html).
+pub(super) const CANVAS_ID: &str = "dipc_canvas";
 
 /// Starts the app on `<canvas id="dipc_canvas">`.
 pub fn start() {

@@ -73,7 +73,7 @@ fn rows(line: &mut Line<'_>, live: &Live, shown: &Shown, ghost: Option<&Shown>, 
             );
             line("E2T", format!("{e2t:.4} J"), None);
             line(
-                "lost if link 1 stopped now (eq. 19)",
+                "stop loss (eq. 19)",
                 format!("{:.4} J", -impulse::stop_energy_change(p, &shown.state)),
                 None,
             );
