@@ -195,6 +195,10 @@ const EXPO: f64 = 1.0 / 8.0;
 const FAC1: f64 = 0.333;
 /// FAC2: the largest increase per step, h_new ≤ 6·h.
 const FAC2: f64 = 6.0;
+/// An error at or below this gives the largest increase, FAC2:
+/// err^(1/8) / SAFETY ≤ 1/FAC2 up to err = 0.15^8 ≈ 2.6e-7; 1e-7 keeps a
+/// margin over the power's rounding.
+const SATURATED: f64 = 1e-7;
 
 /// The solver's running state.
 #[derive(Clone, Debug)]
@@ -286,10 +290,14 @@ impl<const N: usize> Dop853<N> {
                 }
                 continue;
             }
-            let fac11 = libm::pow(err, EXPO);
             if err <= 1.0 {
-                // h_new/h within [FAC1, FAC2].
-                let fac = (fac11 / SAFETY).clamp(1.0 / FAC2, 1.0 / FAC1);
+                // h_new/h within [FAC1, FAC2]; at or below SATURATED the
+                // factor is clamped to 1/FAC2 and the power is skipped.
+                let fac = if err <= SATURATED {
+                    1.0 / FAC2
+                } else {
+                    (libm::pow(err, EXPO) / SAFETY).clamp(1.0 / FAC2, 1.0 / FAC1)
+                };
                 let mut h_new = h / fac;
                 if rejected {
                     h_new = h_new.min(h);
@@ -316,7 +324,7 @@ impl<const N: usize> Dop853<N> {
             }
             self.stats.rejected += 1;
             rejected = true;
-            self.h = h / (fac11 / SAFETY).min(1.0 / FAC1);
+            self.h = h / (libm::pow(err, EXPO) / SAFETY).min(1.0 / FAC1);
         }
     }
 }

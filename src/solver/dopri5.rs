@@ -52,6 +52,11 @@ const BETA: f64 = 0.04;
 const EXPO1: f64 = 0.2 - BETA * 0.75;
 const FAC_MIN: f64 = 0.2; // largest decrease per step: ×0.2
 const FAC_MAX: f64 = 10.0; // largest increase per step: ×10
+/// An error at or below this gives the largest increase, FAC_MAX, for any
+/// facold in [1e-4, 1]: err^EXPO1 / facold^BETA / SAFETY ≤ 1/FAC_MAX holds
+/// up to err ≈ 8.1e-8 (facold^BETA ≥ 1e-4^0.04 = 0.69), so 1e-8 keeps a
+/// wide margin over the powers' rounding.
+const SATURATED: f64 = 1e-8;
 
 /// The solver's running state.
 #[derive(Clone, Debug)]
@@ -176,10 +181,16 @@ impl<const N: usize> Dopri5<N> {
                 }
                 continue;
             }
-            let fac11 = libm::pow(err, EXPO1);
             if err <= 1.0 {
-                let fac = fac11 / libm::pow(self.facold, BETA);
-                let fac = (fac / SAFETY).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
+                // Below SATURATED the factor is clamped to 1/FAC_MAX whatever
+                // facold is (the most accurate steps, such as a sampled
+                // controller's short ones): its two powers are skipped.
+                let fac = if err <= SATURATED {
+                    1.0 / FAC_MAX
+                } else {
+                    let fac = libm::pow(err, EXPO1) / libm::pow(self.facold, BETA);
+                    (fac / SAFETY).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN)
+                };
                 let mut h_new = h / fac;
                 if rejected {
                     h_new = h_new.min(h);
@@ -219,7 +230,7 @@ impl<const N: usize> Dopri5<N> {
             }
             self.stats.rejected += 1;
             rejected = true;
-            self.h = h / (fac11 / SAFETY).min(1.0 / FAC_MIN);
+            self.h = h / (libm::pow(err, EXPO1) / SAFETY).min(1.0 / FAC_MIN);
         }
     }
 }
