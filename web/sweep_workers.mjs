@@ -33,15 +33,16 @@ async function sweep(query, shot, paused) {
     await page.waitForFunction((f0) => window.__dipc.frames >= f0, f + n, { timeout: 1500 }).catch(() => {});
   };
   // The top bar's Sweep toggle, then the axes' "n" fields (egui draws no
-  // DOM: positions from the 1280×800 layout), dragged right to 50.
+  // DOM: positions from the 1280×800 layout), each clicked and typed 50.
   if (paused) { await page.mouse.click(PAUSE[0], PAUSE[1]); await settle(); }
   await page.mouse.click(SWEEP_TOGGLE[0], SWEEP_TOGGLE[1]);
   await settle();
   for (const [x, y] of N_FIELDS) {
-    await page.mouse.move(x, y);
-    await page.mouse.down();
-    for (let dx = 10; dx <= 300; dx += 10) { await page.mouse.move(x + dx, y); }
-    await page.mouse.up();
+    await page.mouse.click(x, y);
+    await settle();
+    await page.keyboard.press('Control+A');
+    await page.keyboard.type('50');
+    await page.keyboard.press('Enter');
     await settle();
   }
   await page.mouse.click(RUN_BUTTON[0], RUN_BUTTON[1]);
@@ -64,8 +65,8 @@ async function sweep(query, shot, paused) {
 // Positions at 1280×800 (from a screenshot of the Sweep panel).
 const SWEEP_TOGGLE = [232, 12];
 const PAUSE = [453, 12];
-const N_FIELDS = [[1132, 85], [1145, 108]];
-const RUN_BUTTON = [857, 131];
+const N_FIELDS = [[1242, 85], [950, 131]];
+const RUN_BUTTON = [968, 154];
 
 let bad = false;
 const prints = new Set();
