@@ -63,6 +63,15 @@ fn trajectory(realism: Realism) -> Vec<[f64; 6]> {
     out
 }
 
+/// How far `run` strays from `reference`: infinite if it left the top.
+fn distance(reference: &[[f64; 6]], run: &[[f64; 6]]) -> f64 {
+    if run.len() < reference.len() {
+        f64::INFINITY
+    } else {
+        largest_difference(reference, run)
+    }
+}
+
 fn largest_difference(a: &[[f64; 6]], b: &[[f64; 6]]) -> f64 {
     assert_eq!(a.len(), b.len(), "one run left the top");
     a.iter()
@@ -98,12 +107,7 @@ fn the_predictor_removes_a_pure_delay_on_the_model() {
         eprintln!("delay {delay} s: predicted run within {err:e} of the undelayed one");
         assert!(err < 1e-6, "delay {delay}: {err}");
         // Without the prediction the delayed loop is another loop (or lost).
-        let plain = trajectory(delayed);
-        let off = if plain.len() < reference.len() {
-            f64::INFINITY
-        } else {
-            largest_difference(&reference, &plain)
-        };
+        let off = distance(&reference, &trajectory(delayed));
         eprintln!("delay {delay} s: unpredicted run {off:e} away");
         assert!(off > 1e-3, "delay {delay}: {off}");
     }
@@ -152,12 +156,7 @@ fn inverting_a_believed_lag_makes_the_loop_the_short_lags_one() {
     // would; between them the long lag's curve differs from the short
     // one's, so the runs are close, not equal.
     let err = largest_difference(&reference, &inverted);
-    let plain = trajectory(slow);
-    let off = if plain.len() < reference.len() {
-        f64::INFINITY
-    } else {
-        largest_difference(&reference, &plain)
-    };
+    let off = distance(&reference, &trajectory(slow));
     eprintln!("30 ms lag inverted to 1 ms: {err:e} from the 1 ms loop; not inverted: {off:e}");
     assert!(err * 20.0 < off, "inverted {err}, plain {off}");
 }
