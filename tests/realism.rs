@@ -16,7 +16,7 @@ use dipc::control::{
 };
 use dipc::model::{energy, Params, State, Terms};
 use dipc::sim::run::{run, Rows};
-use dipc::sim::{Metrics, Sample, SimError, Simulation};
+use dipc::sim::{Metrics, Preset, Sample, SimError, Simulation};
 use dipc::solver::Options;
 
 /// Passes everything through to `inner` and records what the simulation
@@ -364,4 +364,33 @@ fn realism_values_are_checked_and_named() {
         let e = Realistic::new(c(), r).unwrap_err();
         assert!(e.to_string().contains(field), "{e}");
     }
+}
+
+/// A stop under sensor noise ends: sensors whose speeds never read both
+/// under the rest thresholds (1e-4 m/s, rest_speed) at once held the
+/// controller braking for ever (the scorecard's noise levels 0.01 and 0.03
+/// did); the rest test now looks above the noise the scenario declares.
+#[test]
+fn a_stop_under_sensor_noise_ends() {
+    let first_exit = |sigma: Option<[f64; 6]>| {
+        let mut s = Preset::Robust.scenario();
+        s.initial = State::from_array([0.0, 0.5, 1.3, 3.0, 0.2, -1.0]);
+        s.realism.noise = sigma.map(|sigma| NoiseSpec { sigma, seed: 3 });
+        s.t_end = 1.0;
+        let mut sim = s.build().unwrap();
+        let mut m = Metrics::new(s.peak_dt);
+        run(&mut sim, s.t_end, &mut m, Rows::Steps, |_| {}).unwrap();
+        let sup = &sim.controller().inner;
+        let ev = sup.chosen().events();
+        // A moving start brakes first.
+        ev.first()
+            .filter(|e| e.from == ModeId::SwingUp(Mode::Stop))
+            .map(|e| e.t)
+    };
+    let clean = first_exit(None).expect("a noise-free stop ends");
+    let noisy = first_exit(Some([0.03, 0.3, 0.03, 0.3, 0.03, 0.3])).expect("a noisy stop ends");
+    assert!(
+        clean < 0.2 && noisy < 0.2,
+        "stops ended at {clean} s and {noisy} s"
+    );
 }

@@ -49,6 +49,10 @@ pub trait ChosenController: Controller + Send + Sync + std::fmt::Debug {
     fn as_swing_up(&self) -> Option<&SwingUp> {
         None
     }
+    /// The noise (σ, m/s and rad/s) on the cart's and link 1's speeds the
+    /// sensors read, as their data sheet gives it: rest tests look above
+    /// it. Default: no rest tests.
+    fn set_speed_noise(&mut self, _sigma: [f64; 2]) {}
     /// Starts over from (t, s), whatever the mode: after a hand let go.
     /// Default: carry on from the current mode.
     fn restart(&mut self, _t: f64, _s: &State) {}

@@ -66,7 +66,14 @@ impl Supervisor {
     /// Tells the hand watch about the rig: the inputs go through these
     /// limits, are held between samples if `zoh`, and its noise reads as
     /// `floor` N (see [`super::hand::noise_floor`]).
-    pub fn set_rig(&mut self, limits: [Option<f64>; 2], zoh: bool, floor: f64) {
+    pub fn set_rig(
+        &mut self,
+        limits: [Option<f64>; 2],
+        zoh: bool,
+        floor: f64,
+        speed_sigma: [f64; 2],
+    ) {
+        self.chosen.set_speed_noise(speed_sigma);
         if let Some(h) = &mut self.hand {
             (h.limits, h.zoh, h.watch.floor) = (limits, zoh, floor);
         }

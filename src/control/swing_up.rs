@@ -74,6 +74,10 @@ const CART_STOP: f64 = 100.0;
 pub const ENERGY_CAP: f64 = 0.1;
 /// Cart speed (m/s) under which a stop counts as done.
 const CART_REST: f64 = 1e-4;
+/// With noisy speed sensors a stop is done once both speeds read within
+/// this many σ of zero (or under their thresholds, if larger): sensors that
+/// never read both under 1e-4 at once would hold the stop for ever.
+const REST_SIGMAS: f64 = 3.0;
 /// A removal brakes once link 1 turns this fast (rad/s): the brake's peak
 /// inputs grow with θ̇1 (k3·θ̇1 against link 1's inertia), while a slower
 /// manoeuvre only removes less per swing. About the paper's own pumping
@@ -228,6 +232,9 @@ pub struct SwingUp {
     /// a boundary layer of [`FF_SPEED`].
     friction: (f64, f64),
     mode: Mode,
+    /// The noise (σ) on the cart's and link 1's speeds the sensors read
+    /// (m/s, rad/s): a stop's rest test looks above it ([`REST_SIGMAS`]).
+    speed_noise: [f64; 2],
     raise: RaisePlan,
     /// The energy test was met: the next rest leads to final, not hold.
     pumped: bool,
@@ -279,6 +286,7 @@ impl SwingUp {
             last_x: None,
             friction: (0.0, 0.0),
             mode: Mode::Hold,
+            speed_noise: [0.0; 2],
             raise: RaisePlan::new(0.0, s0, gains.raise_time),
             pumped: false,
             centre: FRAC_PI_2,
@@ -484,6 +492,19 @@ impl SwingUp {
         self.event_count += 1;
         self.mode = to;
         true
+    }
+
+    /// The speeds (m/s, rad/s) under which the cart and link 1 count as
+    /// stopped: the thresholds, or [`REST_SIGMAS`] σ of the sensors' noise.
+    fn rest_thresholds(&self) -> [f64; 2] {
+        let [cart, link] = self.speed_noise.map(|v| REST_SIGMAS * v);
+        [cart.max(CART_REST), link.max(self.gains.rest_speed)]
+    }
+
+    /// Whether a stop is done: both speeds read under their thresholds.
+    fn at_rest(&self, s: &State) -> bool {
+        let [cart, link] = self.rest_thresholds();
+        s.th1d.abs() <= link && s.xd.abs() <= cart
     }
 
     /// Energy link 2 would keep if link 1 stopped now, minus E2T.
@@ -810,8 +831,9 @@ impl Controller for SwingUp {
         let a = self.gains.alpha;
         match self.mode {
             Mode::Stop => {
-                g[0] = s.th1d.abs() - self.gains.rest_speed;
-                g[1] = s.xd.abs() - CART_REST;
+                let [cart, link] = self.rest_thresholds();
+                g[0] = s.th1d.abs() - link;
+                g[1] = s.xd.abs() - cart;
             }
             Mode::Raise => {
                 g[0] = self.raise.t_end() - t;
@@ -851,7 +873,7 @@ impl Controller for SwingUp {
 
     fn update(&mut self, t: f64, s: &State) -> bool {
         match self.mode {
-            Mode::Stop if s.th1d.abs() <= self.gains.rest_speed && s.xd.abs() <= CART_REST => {
+            Mode::Stop if self.at_rest(s) => {
                 let to = self.after_stop(t, s);
                 self.switch(t, to, "link 1 and the cart stopped")
             }
@@ -1006,6 +1028,9 @@ impl ChosenController for SwingUp {
     }
     fn as_swing_up(&self) -> Option<&SwingUp> {
         Some(self)
+    }
+    fn set_speed_noise(&mut self, sigma: [f64; 2]) {
+        self.speed_noise = sigma;
     }
     /// A stop, as when LQR loses its catch: the ceiling from here.
     fn restart(&mut self, t: f64, s: &State) {

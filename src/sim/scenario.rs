@@ -377,7 +377,12 @@ impl Scenario {
             .map_or([0.0; 3], |n| [n.sigma[1], n.sigma[3], n.sigma[5]]);
         let inputs = [r.u1_noise.unwrap_or(0.0), r.u2_noise.unwrap_or(0.0)];
         let floor = crate::control::hand::noise_floor(&input.params, inputs, v);
-        sup.set_rig([r.u1_max, r.u2_max], r.control_rate.is_some(), floor);
+        sup.set_rig(
+            [r.u1_max, r.u2_max],
+            r.control_rate.is_some(),
+            floor,
+            [v[0], v[1]],
+        );
         Ok(sup)
     }
 
