@@ -11,16 +11,26 @@ use wasm_bindgen_test::{console_log, wasm_bindgen_test};
 #[allow(dead_code)]
 mod workloads;
 
+/// `performance.now()` (ms, sub-millisecond in node and browsers; `Date`
+/// ticks in whole milliseconds, which quantised a 40-run batch to 25 µs).
+fn now_ms() -> f64 {
+    let perf = js_sys::Reflect::get(&js_sys::global(), &"performance".into()).expect("performance");
+    let now: js_sys::Function = js_sys::Reflect::get(&perf, &"now".into())
+        .expect("performance.now")
+        .into();
+    now.call0(&perf).expect("now()").as_f64().expect("a number")
+}
+
 /// Median over `batches` of the mean time (ms) of `per_batch` runs.
 fn median_ms(batches: usize, per_batch: usize, mut f: impl FnMut()) -> f64 {
     f();
     let mut t: Vec<f64> = (0..batches)
         .map(|_| {
-            let t0 = js_sys::Date::now();
+            let t0 = now_ms();
             for _ in 0..per_batch {
                 f();
             }
-            (js_sys::Date::now() - t0) / per_batch as f64
+            (now_ms() - t0) / per_batch as f64
         })
         .collect();
     t.sort_by(f64::total_cmp);
