@@ -1,11 +1,15 @@
-//! Timing of the benchmark workloads in wasm (node), for the wasm/native
-//! ratio. Not a test of speed (no assertion on time): `.ci/bench` runs it in
-//! release mode and prints the medians next to the native ones.
-#![cfg(target_arch = "wasm32")]
+//! Timing of the benchmark workloads with one harness on both targets, for
+//! the wasm/native ratio: natively (`cargo test --release --test
+//! wasm_bench -- --nocapture`) and in wasm (node, the same with
+//! `--target wasm32-unknown-unknown` and wasm-bindgen's runner). Each
+//! prints `<target> <workload> median_ms=…` lines. Not a test of speed (no
+//! assertion on time): `.ci/bench` runs both in the same minutes and prints
+//! the medians and their ratio.
 
 use std::hint::black_box;
 
-use wasm_bindgen_test::{console_log, wasm_bindgen_test};
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
 
 #[path = "../benches/workloads.rs"]
 #[allow(dead_code)]
@@ -13,12 +17,34 @@ mod workloads;
 
 /// `performance.now()` (ms, sub-millisecond in node and browsers; `Date`
 /// ticks in whole milliseconds, which quantised a 40-run batch to 25 µs).
+#[cfg(target_arch = "wasm32")]
 fn now_ms() -> f64 {
     let perf = js_sys::Reflect::get(&js_sys::global(), &"performance".into()).expect("performance");
     let now: js_sys::Function = js_sys::Reflect::get(&perf, &"now".into())
         .expect("performance.now")
         .into();
     now.call0(&perf).expect("now()").as_f64().expect("a number")
+}
+
+/// Milliseconds since the first call.
+#[cfg(not(target_arch = "wasm32"))]
+fn now_ms() -> f64 {
+    use std::sync::OnceLock;
+    use std::time::Instant;
+    static START: OnceLock<Instant> = OnceLock::new();
+    START.get_or_init(Instant::now).elapsed().as_secs_f64() * 1e3
+}
+
+#[cfg(target_arch = "wasm32")]
+const TARGET: &str = "wasm";
+#[cfg(not(target_arch = "wasm32"))]
+const TARGET: &str = "native";
+
+fn report(line: &str) {
+    #[cfg(target_arch = "wasm32")]
+    wasm_bindgen_test::console_log!("{line}");
+    #[cfg(not(target_arch = "wasm32"))]
+    eprintln!("{line}");
 }
 
 /// Median over `batches` of the mean time (ms) of `per_batch` runs.
@@ -37,7 +63,11 @@ fn median_ms(batches: usize, per_batch: usize, mut f: impl FnMut()) -> f64 {
     t[t.len() / 2]
 }
 
-#[wasm_bindgen_test]
+#[test]
+#[cfg_attr(
+    not(target_arch = "wasm32"),
+    ignore = "a timing run, not a test: .ci/bench runs it with --ignored"
+)]
 fn time_workloads() {
     let passive = median_ms(15, 40, || {
         black_box(workloads::passive_paper(black_box(5.0), 1e-10));
@@ -45,6 +75,8 @@ fn time_workloads() {
     let paper = median_ms(15, 40, || {
         black_box(workloads::paper_swing_up(black_box(6.0)));
     });
-    console_log!("wasm passive_5s_rtol1e-10 median_ms={passive:.4}");
-    console_log!("wasm paper_swing_up_6s median_ms={paper:.4}");
+    report(&format!(
+        "{TARGET} passive_5s_rtol1e-10 median_ms={passive:.4}"
+    ));
+    report(&format!("{TARGET} paper_swing_up_6s median_ms={paper:.4}"));
 }
