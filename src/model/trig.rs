@@ -42,7 +42,8 @@ impl Trig {
 #[inline]
 pub fn wrap_pi(a: f64) -> f64 {
     use std::f64::consts::{PI, TAU};
-    let w = a - TAU * libm::floor((a + PI) / TAU);
+    // std's floor: exact on every target, one instruction in wasm.
+    let w = a - TAU * ((a + PI) / TAU).floor();
     if w <= -PI {
         w + TAU
     } else {

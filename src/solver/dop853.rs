@@ -472,7 +472,8 @@ fn solution<const N: usize>(
     if deno <= 0.0 {
         deno = 1.0;
     }
-    let err = h.abs() * err5 * libm::sqrt(1.0 / (N as f64 * deno));
+    // std's sqrt, as in `kit::norm`: correctly rounded on every target.
+    let err = h.abs() * err5 * (1.0 / (N as f64 * deno)).sqrt();
     (y1, err)
 }
 

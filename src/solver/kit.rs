@@ -282,7 +282,10 @@ pub(crate) fn norm<const N: usize>(v: &[f64; N], w: &[f64; N]) -> f64 {
         let r = v[i] / w[i];
         s += r * r;
     }
-    libm::sqrt(s / N as f64)
+    // Not libm's: a square root is correctly rounded on every IEEE 754
+    // target (so native and wasm agree to the bit), and std's is one
+    // instruction on both, where libm's is a software routine in wasm.
+    (s / N as f64).sqrt()
 }
 
 /// Hairer's starting step (HINIT) from the size of y, f0 = f(t, y) and a
