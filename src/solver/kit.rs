@@ -272,7 +272,13 @@ pub(crate) fn axpy<const N: usize>(y: &[f64; N], h: f64, terms: &[(f64, &[f64; N
 
 /// The error scale of each component: atol + rtol·max(|a|, |b|).
 pub(crate) fn weights<const N: usize>(opts: &Options, a: &[f64; N], b: &[f64; N]) -> [f64; N] {
-    std::array::from_fn(|i| opts.atol + opts.rtol * a[i].abs().max(b[i].abs()))
+    std::array::from_fn(|i| {
+        // A compare and select, not f64::max: wasm lowers that to a call to
+        // fmax for its NaN rule (a NaN state fails the step's error test
+        // either way).
+        let (x, y) = (a[i].abs(), b[i].abs());
+        opts.atol + opts.rtol * if x < y { y } else { x }
+    })
 }
 
 /// The root-mean-square of v/w.
