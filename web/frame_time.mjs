@@ -3,7 +3,11 @@
 // then, given a second directory, the one-label baseline built from
 // web/bare.html, in the same browser and minute. Each reads eframe's CPU
 // time per frame (the median of 120 frames) and the frame rate over 3 s;
-// with the baseline it prints both ratios (frame CPU, first frame).
+// with the baseline it prints both ratios (frame CPU, first frame). The
+// baseline is timed just before and just after the app and the ratios are
+// taken against the mean of the two: on a shared machine the load drifts
+// within the minute, and one baseline run alone was seen anywhere from
+// 0.8 to 5 ms.
 import { serve, launch } from './harness.mjs';
 
 const [appDir = 'dist', bareDir] = process.argv.slice(2);
@@ -32,16 +36,24 @@ async function measure(browser, dir, query, ready) {
   }
 }
 
+// The one-label baseline: 150 frames, so the median is over the last 120.
+async function baseline(browser, when) {
+  const bare = await measure(browser, bareDir, '', () => window.__dipc.frames >= 150);
+  console.log(`baseline (one label, ${when}): first frame ${bare.first} ms, median frame CPU ${bare.cpu.toFixed(2)} ms, ${bare.fps.toFixed(1)} fps`);
+  return bare;
+}
+
 const browser = await launch();
 try {
+  const before = bareDir && (await baseline(browser, 'before the app'));
   const app = await measure(browser, appDir, '?speed=4&window=all', () => window.__dipc.simT >= 60);
   console.log(`first frame: ${app.first} ms after navigation`);
   console.log(`history ${app.stats.simT.toFixed(1)} s (${app.stats.traceLen} samples): median frame CPU ${app.cpu.toFixed(2)} ms, ${app.fps.toFixed(1)} fps`);
   if (bareDir) {
-    // 150 frames: the median is over the last 120.
-    const bare = await measure(browser, bareDir, '', () => window.__dipc.frames >= 150);
-    console.log(`baseline (one label): first frame ${bare.first} ms, median frame CPU ${bare.cpu.toFixed(2)} ms, ${bare.fps.toFixed(1)} fps`);
-    console.log(`ratio app/baseline: frame CPU ${(app.cpu / bare.cpu).toFixed(2)}x, first frame ${(app.first / bare.first).toFixed(2)}x`);
+    const after = await baseline(browser, 'after the app');
+    const cpu = (before.cpu + after.cpu) / 2;
+    const first = (before.first + after.first) / 2;
+    console.log(`ratio app/baseline (mean of both): frame CPU ${(app.cpu / cpu).toFixed(2)}x, first frame ${(app.first / first).toFixed(2)}x`);
   }
 } finally {
   await browser.close();
