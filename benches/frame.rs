@@ -7,7 +7,9 @@
 //! (`web/frame_time.mjs`) adds that painting and the wasm slowdown; this
 //! one finds where the egui part goes, e.g. under `perf record`.
 //!
-//! `cargo bench --bench frame` (FRAMES=N timed frames, default 600).
+//! `cargo bench --bench frame` (FRAMES=N timed frames, default 600; FPS=F
+//! frames a second, default 60: headless Chromium here runs at 3–7, and
+//! each frame then simulates 4/F s).
 //! egui_kittest builds the app (it makes the wgpu render state the app
 //! needs) and plays the warm-up; the timed frames are run on its context
 //! with AccessKit off, as in the browser.
@@ -23,7 +25,6 @@ use egui_kittest::Harness;
 /// Simulated seconds of history before timing, as `web/frame_time.mjs`.
 const HISTORY: f64 = 60.0;
 const SIZE: egui::Vec2 = egui::vec2(1280.0, 800.0);
-const DT: f32 = 1.0 / 60.0;
 
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
@@ -32,17 +33,25 @@ fn median(mut v: Vec<f64>) -> f64 {
 
 /// Meshes, vertices and indices of a frame's primitives.
 fn count(prims: &[ClippedPrimitive]) -> (usize, usize, usize) {
-    prims.iter().fold((0, 0, 0), |(n, v, i), p| match &p.primitive {
-        Primitive::Mesh(m) => (n + 1, v + m.vertices.len(), i + m.indices.len()),
-        Primitive::Callback(_) => (n, v, i),
-    })
+    prims
+        .iter()
+        .fold((0, 0, 0), |(n, v, i), p| match &p.primitive {
+            Primitive::Mesh(m) => (n + 1, v + m.vertices.len(), i + m.indices.len()),
+            Primitive::Callback(_) => (n, v, i),
+        })
+}
+
+/// The environment variable `name` as a number, or `default`.
+fn env(name: &str, default: usize) -> usize {
+    std::env::var(name)
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(default)
 }
 
 fn main() {
-    let frames: usize = std::env::var("FRAMES")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(600);
+    let frames = env("FRAMES", 600);
+    let dt = 1.0 / env("FPS", 60) as f32;
     let opts = StartOptions {
         speed: 4.0,
         whole_run: true,
@@ -50,7 +59,7 @@ fn main() {
     };
     let mut h = Harness::builder()
         .with_size(SIZE)
-        .with_step_dt(DT)
+        .with_step_dt(dt)
         .wgpu()
         .build_eframe(move |cc| DipcApp::with_options(cc, opts).expect("wgpu render state"));
     while h.state().live().t() < HISTORY {
@@ -65,11 +74,11 @@ fn main() {
     let mut last = Vec::new();
     let mut shapes = Vec::new();
     for _ in 0..frames {
-        time += f64::from(DT);
+        time += f64::from(dt);
         let input = egui::RawInput {
             screen_rect: Some(egui::Rect::from_min_size(egui::Pos2::ZERO, SIZE)),
             time: Some(time),
-            predicted_dt: DT,
+            predicted_dt: dt,
             ..Default::default()
         };
         let t = Instant::now();
