@@ -22,6 +22,7 @@ pub mod batch;
 mod chunked;
 mod queue;
 pub mod run_bar;
+pub use queue::knob;
 
 /// Who a request belongs to: its replies go back there, and it can be
 /// cancelled as a whole.
@@ -101,7 +102,7 @@ impl Pool {
     pub fn pump(&mut self, ctx: &eframe::egui::Context) {
         let events = self.workers.events();
         if !events.is_empty() {
-            ctx.request_repaint();
+            ctx.request_repaint_after(queue::reply_frame());
         }
         for event in events {
             match event {

@@ -17,6 +17,32 @@ pub const PER_WORKER: usize = 16;
 /// core the workers could use.
 pub const REPLY_FRAME: std::time::Duration = std::time::Duration::from_millis(250);
 
+/// TEMP (measurement only): a number from the page's query string.
+pub fn knob(name: &str, default: usize) -> usize {
+    #[cfg(target_arch = "wasm32")]
+    {
+        let search = web_sys::window()
+            .and_then(|w| w.location().search().ok())
+            .unwrap_or_default();
+        for pair in search.trim_start_matches('?').split('&') {
+            if let Some((k, v)) = pair.split_once('=') {
+                if k == name {
+                    if let Ok(n) = v.parse() {
+                        return n;
+                    }
+                }
+            }
+        }
+    }
+    let _ = name;
+    default
+}
+
+/// TEMP: [`REPLY_FRAME`], or `?pool_frame_ms=`.
+pub fn reply_frame() -> std::time::Duration {
+    std::time::Duration::from_millis(knob("pool_frame_ms", REPLY_FRAME.as_millis() as usize) as u64)
+}
+
 /// What the workers report to the pool.
 pub enum Event {
     /// A reply's bytes (its id inside).

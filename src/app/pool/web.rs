@@ -8,7 +8,7 @@ use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 use web_sys::{ErrorEvent, MessageEvent, Worker};
 
-use super::queue::{Event, Queue, PER_WORKER, REPLY_FRAME};
+use super::queue::{knob, reply_frame, Event, Queue, PER_WORKER};
 use crate::study::work;
 
 /// The worker's script (assets/worker_loader.js, beside the page): it
@@ -45,9 +45,20 @@ struct Shared {
 }
 
 impl Shared {
-    /// Hands worker `w` queued requests until it holds `PER_WORKER`.
-    fn feed(&mut self, w: usize) {
-        while self.slots[w].life == Life::Ready && self.slots[w].held.len() < PER_WORKER {
+    /// Hands queued requests to the ready workers, each time to the one
+    /// holding fewest, until each holds `PER_WORKER` (so a small batch, the
+    /// search's four parts say, is spread over the workers instead of
+    /// filling the first one).
+    fn feed(&mut self) {
+        let cap = knob("pool_hold", PER_WORKER);
+        while !self.queue.0.is_empty() {
+            let ready = (0..self.slots.len()).filter(|&w| self.slots[w].life == Life::Ready);
+            let Some(w) = ready.min_by_key(|&w| self.slots[w].held.len()) else {
+                return;
+            };
+            if self.slots[w].held.len() >= cap {
+                return;
+            }
             let Some((id, bytes)) = self.queue.0.pop_front() else {
                 return;
             };
@@ -75,7 +86,7 @@ impl Shared {
             return;
         };
         if !self.wake_pending {
-            let ms = REPLY_FRAME.as_millis() as i32;
+            let ms = reply_frame().as_millis() as i32;
             let set = window.set_timeout_with_callback_and_timeout_and_arguments_0(wake, ms);
             self.wake_pending = set.is_ok();
         }
@@ -147,9 +158,7 @@ impl Workers {
     pub fn submit(&mut self, id: u64, bytes: Vec<u8>) {
         let mut s = self.shared.borrow_mut();
         s.queue.0.push_back((id, bytes));
-        for w in 0..s.slots.len() {
-            s.feed(w);
-        }
+        s.feed();
     }
 
     pub fn drop_queued(&mut self, keep: impl Fn(u64) -> bool) {
@@ -194,7 +203,7 @@ fn spawn(shared: &Rc<RefCell<Shared>>) -> Result<Handlers, JsValue> {
             let bytes = js_sys::Uint8Array::new(&data).to_vec();
             s.events.push(Event::Reply(bytes));
         }
-        s.feed(w);
+        s.feed();
         s.wake_soon();
     });
     let sh = shared.clone();

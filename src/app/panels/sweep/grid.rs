@@ -33,8 +33,9 @@ impl Grid {
     pub fn start(base: &Scenario, x: &Axis, y: &Axis, pool: &mut Pool) -> Grid {
         let total = x.n * y.n;
         let mut batch = Batch::new(Owner::Sweep, pool);
-        for first in (0..total).step_by(CELLS_PER_REQUEST) {
-            let count = CELLS_PER_REQUEST.min(total - first);
+        let per = crate::app::pool::knob("sweep_cells", CELLS_PER_REQUEST).max(1);
+        for first in (0..total).step_by(per) {
+            let count = per.min(total - first);
             let scenarios = (first..first + count)
                 .map(|k| sweep::cell_scenario(base, x, k % x.n, y, k / x.n))
                 .collect();
