@@ -102,7 +102,7 @@ impl Pool {
     pub fn pump(&mut self, ctx: &eframe::egui::Context) {
         let events = self.workers.events();
         if !events.is_empty() {
-            ctx.request_repaint_after(queue::reply_frame());
+            self.workers.wake_soon(ctx);
         }
         for event in events {
             match event {

@@ -71,6 +71,11 @@ impl Workers {
     pub fn events(&mut self) -> Vec<Event> {
         self.rx.try_iter().collect()
     }
+
+    /// A frame within [`REPLY_FRAME`].
+    pub fn wake_soon(&mut self, ctx: &eframe::egui::Context) {
+        ctx.request_repaint_after(REPLY_FRAME);
+    }
 }
 
 /// Answers queued requests until none is left.

@@ -177,6 +177,14 @@ impl Workers {
     pub fn events(&mut self) -> Vec<Event> {
         std::mem::take(&mut self.shared.borrow_mut().events)
     }
+
+    /// A frame within [`REPLY_FRAME`], on the same timer the replies arm,
+    /// so frames come at most once per period however many ask. (egui's
+    /// `request_repaint_after` from the frame would be a second clock, out
+    /// of phase with the timer: twice the frames.)
+    pub fn wake_soon(&mut self, _ctx: &eframe::egui::Context) {
+        self.shared.borrow_mut().wake_soon();
+    }
 }
 
 /// A new worker in `shared`'s slots; its handlers book replies, feed it
