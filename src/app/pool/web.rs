@@ -18,6 +18,9 @@ const LOADER: &str = "./worker_loader.js";
 /// instance) on any machine this runs on.
 const MAX_WORKERS: usize = 16;
 
+/// The smallest delay egui takes as "one frame, now" rather than "two".
+const ONE_FRAME_NOW: std::time::Duration = std::time::Duration::from_millis(1);
+
 #[derive(Clone, Copy, PartialEq)]
 enum Life {
     Loading,
@@ -124,7 +127,10 @@ impl Workers {
         let (sh, c) = (shared.clone(), ctx.clone());
         let wake = Closure::<dyn FnMut()>::new(move || {
             sh.borrow_mut().wake_pending = false;
-            c.request_repaint();
+            // One frame: egui answers a zero-delay request with two (to let
+            // things settle), and on a software-rendered page the second
+            // costs as much CPU as the first while drawing nothing new.
+            c.request_repaint_after(ONE_FRAME_NOW);
         });
         shared.borrow_mut().wake = Some(wake.as_ref().unchecked_ref::<js_sys::Function>().clone());
         let mut handlers = Vec::new();
