@@ -22,7 +22,6 @@ pub mod batch;
 mod chunked;
 mod queue;
 pub mod run_bar;
-pub use queue::knob;
 
 /// Who a request belongs to: its replies go back there, and it can be
 /// cancelled as a whole.

@@ -3,45 +3,21 @@
 //! worker holds and how soon a reply is drawn.
 
 /// Requests a web worker holds at once. Its replies wait for the page's
-/// thread, which a software-rendered frame blocks for a few hundred
-/// milliseconds: with two in hand a worker idled most of the time (the 12×12
-/// sweep took 5 s on two workers, 0.95 s in one request); with sixteen
-/// (sweep cells four to a request: about half a second of work) it is
-/// still busy when the page comes back. Cancel drops the rest of the queue
-/// at once; what the workers hold is run and discarded.
+/// thread, which a software-rendered page blocks for up to ~0.8 s at a time
+/// (SwiftShader, playing or not): a worker must hold more work than that or
+/// it idles. With sixteen requests of four cells (~0.15 s of work with the
+/// speed-built worker) the 50×50 sweep took 6.1-9.5 s on two workers; with
+/// 32 of sixteen cells (512 cells, ~1.2 s) 4.2-4.9 s, and deeper (64, or 32
+/// cells a request) was no faster. Cancel drops the rest of the queue at
+/// once; what the workers hold (at most ~1.2 s of sweep) is run and
+/// discarded.
 #[cfg(target_arch = "wasm32")]
-pub const PER_WORKER: usize = 16;
+pub const PER_WORKER: usize = 32;
 
 /// How soon after a reply the page draws it: progress need not redraw at
 /// the display's rate, and on a software-rendered page every frame costs a
 /// core the workers could use.
 pub const REPLY_FRAME: std::time::Duration = std::time::Duration::from_millis(250);
-
-/// TEMP (measurement only): a number from the page's query string.
-pub fn knob(name: &str, default: usize) -> usize {
-    #[cfg(target_arch = "wasm32")]
-    {
-        let search = web_sys::window()
-            .and_then(|w| w.location().search().ok())
-            .unwrap_or_default();
-        for pair in search.trim_start_matches('?').split('&') {
-            if let Some((k, v)) = pair.split_once('=') {
-                if k == name {
-                    if let Ok(n) = v.parse() {
-                        return n;
-                    }
-                }
-            }
-        }
-    }
-    let _ = name;
-    default
-}
-
-/// TEMP: [`REPLY_FRAME`], or `?pool_frame_ms=`.
-pub fn reply_frame() -> std::time::Duration {
-    std::time::Duration::from_millis(knob("pool_frame_ms", REPLY_FRAME.as_millis() as usize) as u64)
-}
 
 /// What the workers report to the pool.
 pub enum Event {

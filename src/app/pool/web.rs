@@ -8,7 +8,7 @@ use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 use web_sys::{ErrorEvent, MessageEvent, Worker};
 
-use super::queue::{knob, reply_frame, Event, Queue, PER_WORKER};
+use super::queue::{Event, Queue, PER_WORKER, REPLY_FRAME};
 use crate::study::work;
 
 /// The worker's script (assets/worker_loader.js, beside the page): it
@@ -53,13 +53,12 @@ impl Shared {
     /// search's four parts say, is spread over the workers instead of
     /// filling the first one).
     fn feed(&mut self) {
-        let cap = knob("pool_hold", PER_WORKER);
         while !self.queue.0.is_empty() {
             let ready = (0..self.slots.len()).filter(|&w| self.slots[w].life == Life::Ready);
             let Some(w) = ready.min_by_key(|&w| self.slots[w].held.len()) else {
                 return;
             };
-            if self.slots[w].held.len() >= cap {
+            if self.slots[w].held.len() >= PER_WORKER {
                 return;
             }
             let Some((id, bytes)) = self.queue.0.pop_front() else {
@@ -89,7 +88,7 @@ impl Shared {
             return;
         };
         if !self.wake_pending {
-            let ms = reply_frame().as_millis() as i32;
+            let ms = REPLY_FRAME.as_millis() as i32;
             let set = window.set_timeout_with_callback_and_timeout_and_arguments_0(wake, ms);
             self.wake_pending = set.is_ok();
         }

@@ -9,9 +9,13 @@ use crate::app::pool::batch::Batch;
 use crate::app::pool::{Owner, Pool};
 use crate::app::scenario::Scenario;
 
-/// Cells per request: each is a few milliseconds of work, so a worker's
-/// messages cost little beside it and Cancel stays prompt.
-const CELLS_PER_REQUEST: usize = 4;
+/// Cells per request: each cell is ~2.3 ms of work in a web worker, so a
+/// request is ~40 ms: its messages cost little beside it, Cancel stays
+/// prompt, and the pool's [`PER_WORKER`](crate::app::pool) requests in a
+/// worker's hand (~1.2 s) outlast the page's longest software-rendered
+/// frame. (Four cells a request with sixteen in hand: 6.1-9.5 s for the 50×50
+/// sweep on two workers; sixteen with 32 in hand: 4.2-4.9 s.)
+const CELLS_PER_REQUEST: usize = 16;
 
 /// A sweep's axes, its cells as they arrive, and how long it took.
 pub struct Grid {
@@ -33,9 +37,8 @@ impl Grid {
     pub fn start(base: &Scenario, x: &Axis, y: &Axis, pool: &mut Pool) -> Grid {
         let total = x.n * y.n;
         let mut batch = Batch::new(Owner::Sweep, pool);
-        let per = crate::app::pool::knob("sweep_cells", CELLS_PER_REQUEST).max(1);
-        for first in (0..total).step_by(per) {
-            let count = per.min(total - first);
+        for first in (0..total).step_by(CELLS_PER_REQUEST) {
+            let count = CELLS_PER_REQUEST.min(total - first);
             let scenarios = (first..first + count)
                 .map(|k| sweep::cell_scenario(base, x, k % x.n, y, k / x.n))
                 .collect();
