@@ -8,12 +8,16 @@
 // are equal bit for bit (their fingerprints). Saves a screenshot of each
 // finished heat map (target/sweep-workers-N.png).
 //
-// Usage: node web/sweep_workers.mjs [dist] [runs]
+// Usage: node web/sweep_workers.mjs [dist] [runs] [workers]
+// (`workers`: only the two runs on the pool, not the page-thread one, which
+// takes several times as long; .ci/bench alternates these with the native
+// CLI.)
 import path from 'node:path';
 import { serve, launch } from './harness.mjs';
 
 const dist = process.argv[2] ?? 'dist';
 const runs = Number(process.argv[3] ?? 1);
+const workersOnly = process.argv[4] === 'workers';
 const TIMEOUT = 180000;
 const server = await serve(dist);
 const browser = await launch();
@@ -71,7 +75,8 @@ const RUN_BUTTON = [968, 154];
 let bad = false;
 const prints = new Set();
 for (let r = 0; r < runs; r++) {
-  for (const [query, name, paused] of [['', 'workers', true], ['', 'workers', false], ['?workers=0', 'page thread', true]]) {
+  const kinds = [['', 'workers', true], ['', 'workers', false], ['?workers=0', 'page thread', true]];
+  for (const [query, name, paused] of workersOnly ? kinds.slice(0, 2) : kinds) {
     const shot = path.resolve(`target/sweep-workers-${query ? 0 : 'all'}${paused ? '-paused' : ''}.png`);
     const s = await sweep(query, shot, paused);
     console.log(`chromium sweep ${s.total} cells on ${name} (${s.workers}), live run ${paused ? 'paused' : 'playing'}: ${s.seconds.toFixed(3)} s, frame CPU median ${s.cpuMedian?.toFixed(1)} ms, fingerprint ${s.fingerprint}`);
@@ -80,7 +85,8 @@ for (let r = 0; r < runs; r++) {
     prints.add(s.fingerprint);
   }
 }
-if (prints.size !== 1) { console.log('FAIL the sweeps differ: ' + [...prints].join(' ')); bad = true; } else console.log('ok   equal results with and without workers');
+if (prints.size !== 1) { console.log('FAIL the sweeps differ: ' + [...prints].join(' ')); bad = true; }
+else console.log(`ok   equal results ${workersOnly ? 'paused and playing' : 'with and without workers'}`);
 await browser.close();
 server.close();
 process.exit(bad ? 1 : 0);
