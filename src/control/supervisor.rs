@@ -65,7 +65,9 @@ impl Supervisor {
 
     /// Tells the hand watch about the rig: the inputs go through these
     /// limits, are held between samples if `zoh`, and its noise reads as
-    /// `floor` N (see [`super::hand::noise_floor`]).
+    /// `floor` N (see [`super::hand::noise_floor`]); and the method about
+    /// the noise σ on the cart's and link 1's measured speeds (m/s, rad/s),
+    /// which its rest tests look above.
     pub fn set_rig(
         &mut self,
         limits: [Option<f64>; 2],
