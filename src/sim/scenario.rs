@@ -129,9 +129,14 @@ impl Preset {
             return rig_scenario(gains, initial);
         }
         if self == Preset::Robust {
-            // Found by `dipc tune --objective robustness --control-rate 5000
-            // --predict-delay 0.002 --gain k3=595 --budget 48` (docs/rig.md §6).
+            // k2, k3 found by `dipc tune --objective robustness --control-rate
+            // 5000 --predict-delay 0.002 --gain k3=595 --budget 48`; then a
+            // scan of the scorecard over R and the hand-over angle: a cart
+            // force weighted a tenth holds the 8 N·s push, a hand-over at
+            // 0.25 rad catches under sensor noise (docs/rig.md §6).
             (gains.k2, gains.k3) = (1.235274050605642, 595.0000000000002);
+            gains.lqr.r[0] = 0.1;
+            gains.handover_angle = 0.25;
         }
         let realism = match self {
             Preset::Robust => Realism {
