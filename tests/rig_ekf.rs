@@ -37,8 +37,10 @@ fn worst_error(rows: &[Sample], a: f64, b: f64, i: usize) -> f64 {
 
 #[test]
 fn the_extended_filter_shrinks_the_rigs_limit_cycle() {
+    // 30 s: the preset is stabilised from 18.7 s, so the last 5 s are
+    // the balance itself, not the settling.
     let mut ekf = Preset::Rig.scenario();
-    ekf.t_end = 20.0;
+    ekf.t_end = 30.0;
     assert!(
         ekf.realism.ekf.is_some(),
         "the rig preset runs the extended filter"
@@ -51,15 +53,15 @@ fn the_extended_filter_shrinks_the_rigs_limit_cycle() {
     let (e, me) = samples(&ekf);
     let (s, ms) = samples(&steady);
     assert_eq!((me.catches.len(), ms.catches.len()), (1, 1));
-    let (we, ws) = (worst(&e, 15.0, 20.0, 5), worst(&s, 15.0, 20.0, 5));
+    let (we, ws) = (worst(&e, 25.0, 30.0, 5), worst(&s, 25.0, 30.0, 5));
     let count = std::f64::consts::TAU / 4096.0;
     eprintln!(
         "last 5 s |θ̇2|: extended {we:e}, steady {ws:e} rad/s; extended's |θ1 error| {:e} rad (a count {count:e})",
-        worst_error(&e, 15.0, 20.0, 2)
+        worst_error(&e, 25.0, 30.0, 2)
     );
     assert!(we < ws / 3.0, "extended {we}, steady {ws}");
     // Within a count of the truth on both angles.
-    assert!(worst_error(&e, 15.0, 20.0, 2) < count && worst_error(&e, 15.0, 20.0, 4) < count);
+    assert!(worst_error(&e, 25.0, 30.0, 2) < count && worst_error(&e, 25.0, 30.0, 4) < count);
 }
 
 #[test]

@@ -80,3 +80,52 @@ fn the_robust_preset_is_the_paper_pendulum_with_delay_prediction_and_swings_up()
     run(&mut sim, scn.t_end, &mut m, Rows::Steps, |_| {}).unwrap();
     assert!(m.stabilised(), "the nominal run stabilises: {m:?}");
 }
+
+/// The balance point on the encoders' edges (`balance_edge`, docs/rig.md
+/// §4): link 1 half a count past the top, link 2 upright, so the counts
+/// keep changing while the pendulum balances: over the last 5 s the links
+/// sit by the edges, the readings change, and the state is in the 1e-2 box.
+#[test]
+fn the_rig_balances_on_the_encoders_edges() {
+    let mut scn = Preset::Rig.scenario();
+    assert!(scn.realism.balance_edge.is_some());
+    scn.t_end = 20.0;
+    let count = std::f64::consts::TAU / 4096.0;
+    let mut sim = scn.build().unwrap();
+    let mut m = Metrics::new(scn.peak_dt);
+    let (mut sum, mut n, mut changes, mut last) = ([0.0; 2], 0.0, 0, None);
+    run(&mut sim, scn.t_end, &mut m, Rows::Grid(1e-3), |s| {
+        if s.t >= 15.0 {
+            let e = s.state.upright_error();
+            sum[0] += e[2];
+            sum[1] += e[4];
+            n += 1.0;
+            let read = ((e[2] / count).round(), (e[4] / count).round());
+            changes += usize::from(last.is_some_and(|l| l != read));
+            last = Some(read);
+        }
+    })
+    .unwrap();
+    let mean = [sum[0] / n / count, sum[1] / n / count];
+    eprintln!(
+        "last 5 s: mean θ1 − π/2 {:.3} and θ2 {:.3} counts, {changes} count changes",
+        mean[0], mean[1]
+    );
+    // Off the cells' centres (0), within a count of the edges (±0.5): the
+    // filter's reading of the cell pulls the estimate into the cell the
+    // encoder reads, so the links sit on the far side of the edge.
+    assert!(
+        (mean[0] - 0.5).abs() < 0.5 && (mean[1] + 0.5).abs() < 0.5,
+        "{mean:?}"
+    );
+    assert!(changes >= 20, "{changes}");
+    assert!(m.stabilised(), "{m:?}");
+}
+
+#[test]
+fn balancing_on_an_edge_needs_the_joint_encoders() {
+    let mut scn = Preset::Rig.scenario();
+    scn.realism.enc_counts = None;
+    let e = scn.build().err().expect("refused");
+    assert!(e.to_string().contains("encoder"), "{e}");
+}

@@ -11,7 +11,7 @@ use dipc::sim::{Perturbation, Scenario};
 /// Keys written since the links were saved, each at the value that keeps
 /// the old meaning: friction none, the rig's knobs off, the input noise's
 /// seed at its default, no lesson mode, no ghost.
-const ADDED: [&str; 23] = [
+const ADDED: [&str; 24] = [
     "b0=0",
     "c0=0",
     "b1=0",
@@ -32,6 +32,7 @@ const ADDED: [&str; 23] = [
     "invert_lag=off",
     "estimator=off",
     "ekf=off",
+    "balance_edge=off",
     "seed=1",
     "lesson=off",
     "ghost=off",

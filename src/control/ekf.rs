@@ -37,6 +37,22 @@ const EXACT: f64 = 1e-16;
 /// inflated to take it in.
 const GATE: f64 = 3.0;
 
+/// Probability of the cell under the prediction below which the cell
+/// says nothing more (the prediction is then outside it: a point update).
+const MIN_MASS: f64 = 1e-12;
+
+const SQRT_2: f64 = std::f64::consts::SQRT_2;
+/// √(2π), the normal density's divisor.
+const SQRT_TAU: f64 = 2.506_628_274_631_000_2;
+
+/// What an encoder's reading says.
+enum Reading {
+    /// The position, with this variance.
+    Point(f64, f64),
+    /// Only that the position lies in this cell.
+    Cell(f64, f64),
+}
+
 /// Velocity variance of the first estimate ((m/s)², (rad/s)²): the first
 /// sample reads positions only.
 const FIRST_SPEED: f64 = 1.0;
@@ -77,34 +93,67 @@ impl Extended {
         let last = self.last.replace(y).unwrap_or(y);
         for j in 0..3 {
             let (pos, vel) = (2 * j, 2 * j + 1);
-            let Some((z, r)) = self.measurement(y[j], last[j], s[pos], s[vel], j) else {
-                continue;
-            };
-            let innovation = z - s[pos];
-            // A reading far outside what the filter expects (a push, a hand:
-            // forces its model does not know): forget, as much as it says.
-            let spread = GATE * GATE * (self.p[(pos, pos)] + r);
-            if innovation * innovation > spread {
-                self.p *= innovation * innovation / spread;
+            match self.measurement(y[j], last[j], s[pos], s[vel], j) {
+                Reading::Point(z, r) => self.point(&mut s, pos, z, r),
+                Reading::Cell(lo, hi) => self.truncate(&mut s, pos, lo, hi),
             }
-            let gain = self.p.column(pos) / (self.p[(pos, pos)] + r);
-            for (i, v) in s.iter_mut().enumerate() {
-                *v += gain[i] * innovation;
-            }
-            self.p -= gain * self.p.row(pos);
         }
         self.p = 0.5 * (self.p + self.p.transpose());
         State::from_array(s)
     }
 
-    /// What the reading `y` (previous `last`) of encoder `j` measures, and
-    /// its variance, against the predicted position `pred` moving at `v`;
-    /// `None`: nothing beyond what the prediction knows.
-    fn measurement(&self, y: f64, last: f64, pred: f64, v: f64, j: usize) -> Option<(f64, f64)> {
+    /// A measurement `z` of variance `r` of the position at `pos`.
+    fn point(&mut self, s: &mut [f64; 6], pos: usize, z: f64, r: f64) {
+        let innovation = z - s[pos];
+        // A reading far outside what the filter expects (a push, a hand:
+        // forces its model does not know): forget, as much as it says.
+        let spread = GATE * GATE * (self.p[(pos, pos)] + r);
+        if innovation * innovation > spread {
+            self.p *= innovation * innovation / spread;
+        }
+        let gain = self.p.column(pos) / (self.p[(pos, pos)] + r);
+        for (i, v) in s.iter_mut().enumerate() {
+            *v += gain[i] * innovation;
+        }
+        self.p -= gain * self.p.row(pos);
+    }
+
+    /// The position at `pos` is known to lie in [`lo`, `hi`]: the estimate
+    /// takes the mean and variance of its Gaussian truncated to the cell
+    /// (the density truncation of D. Simon's survey of constrained Kalman
+    /// filters, 2010), the other components
+    /// follow through their covariance with it. A prediction at a cell's
+    /// edge is thus moved into the cell the encoder reads, by as much as
+    /// its spread allows, sample after sample.
+    fn truncate(&mut self, s: &mut [f64; 6], pos: usize, lo: f64, hi: f64) {
+        let var = self.p[(pos, pos)];
+        if var < EXACT {
+            return;
+        }
+        let sd = libm::sqrt(var);
+        let (a, b) = ((lo - s[pos]) / sd, (hi - s[pos]) / sd);
+        let mass = 0.5 * (libm::erfc(-b / SQRT_2) - libm::erfc(-a / SQRT_2));
+        if mass < MIN_MASS {
+            return;
+        }
+        let pdf = |x: f64| libm::exp(-0.5 * x * x) / SQRT_TAU;
+        let (pa, pb) = (pdf(a), pdf(b));
+        let shift = (pa - pb) / mass;
+        let ratio = (1.0 + (a * pa - b * pb) / mass - shift * shift).clamp(0.0, 1.0);
+        let gain = self.p.column(pos) / var;
+        for (i, v) in s.iter_mut().enumerate() {
+            *v += gain[i] * sd * shift;
+        }
+        self.p -= gain * self.p.row(pos) * (1.0 - ratio);
+    }
+
+    /// What the reading `y` (previous `last`) of encoder `j` says against
+    /// the predicted position `pred` moving at `v`.
+    fn measurement(&self, y: f64, last: f64, pred: f64, v: f64, j: usize) -> Reading {
         let q = self.resolution[j];
         let cell = (q * q / 12.0).max(EXACT);
         if q <= 0.0 {
-            return Some((y, cell));
+            return Reading::Point(y, cell);
         }
         let step = libm::round((y - last) / q);
         let travel = v.abs() * self.period;
@@ -112,15 +161,77 @@ impl Extended {
             // Crossed the edge at some instant of the last sample: now it is
             // past the edge by the distance covered since.
             let edge = 0.5 * (y + last);
-            Some((edge + 0.5 * v * self.period, travel * travel / 12.0 + EXACT))
+            Reading::Point(edge + 0.5 * v * self.period, travel * travel / 12.0 + EXACT)
         } else if step == 0.0 && (pred - y).abs() > 0.5 * q {
             // Predicted outside the cell it is in: the nearest point inside.
-            Some((y + 0.5 * q * (pred - y).signum(), cell))
-        } else if step == 0.0 && self.p[(2 * j, 2 * j)] < cell {
-            // Inside the cell, and surer of it than the cell is wide.
-            None
+            Reading::Point(y + 0.5 * q * (pred - y).signum(), cell)
+        } else if step == 0.0 {
+            Reading::Cell(y - 0.5 * q, y + 0.5 * q)
         } else {
-            Some((y, cell))
+            Reading::Point(y, cell)
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A filter on one joint encoder of cell `q`, with P = `p` (the other
+    /// components' variances 1, uncorrelated but for `p`'s entries).
+    fn filter(q: f64, p: &[((usize, usize), f64)]) -> Extended {
+        let mut f = Extended::new(M6::zeros(), [0.0, q, 0.0], 1e-3);
+        f.p = M6::identity();
+        for &((i, j), v) in p {
+            f.p[(i, j)] = v;
+            f.p[(j, i)] = v;
+        }
+        f
+    }
+
+    #[test]
+    fn a_prediction_on_a_cells_edge_moves_into_the_cell() {
+        // σ a hundredth of the cell, the prediction on its lower edge: to
+        // the prior the cell is a half-line, and the truncated Gaussian
+        // a half-normal, mean σ·√(2/π) inside, variance σ²(1 − 2/π).
+        let (q, sd, cov) = (1e-3, 1e-5, 3e-6);
+        let mut f = filter(q, &[((2, 2), sd * sd), ((2, 3), cov)]);
+        let mut s = [0.0; 6];
+        f.truncate(&mut s, 2, 0.0, q);
+        let half = (2.0 / std::f64::consts::PI).sqrt();
+        assert!((s[2] / (sd * half) - 1.0).abs() < 1e-9, "{}", s[2]);
+        let var = f.p[(2, 2)] / (sd * sd);
+        assert!(
+            (var - (1.0 - 2.0 / std::f64::consts::PI)).abs() < 1e-9,
+            "{var}"
+        );
+        // The velocity follows through its covariance with the angle.
+        assert!((s[3] - cov / (sd * sd) * s[2]).abs() < 1e-12, "{}", s[3]);
+    }
+
+    #[test]
+    fn a_prediction_deep_inside_its_cell_is_left_alone() {
+        let (q, sd) = (1e-3, 1e-5);
+        let mut f = filter(q, &[((2, 2), sd * sd)]);
+        let mut s = [0.0, 0.0, 0.5 * q, 0.0, 0.0, 0.0];
+        f.truncate(&mut s, 2, 0.0, q);
+        assert_eq!(s[2], 0.5 * q);
+        assert!((f.p[(2, 2)] / (sd * sd) - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_same_count_reads_as_its_cell_and_a_new_count_as_its_edge() {
+        let q = 1e-3;
+        let f = filter(q, &[]);
+        // Inside the cell the last count read: the cell itself.
+        assert!(matches!(
+            f.measurement(2.0 * q, 2.0 * q, 2.2 * q, 0.0, 1),
+            Reading::Cell(lo, hi) if (lo - 1.5 * q).abs() < 1e-15 && (hi - 2.5 * q).abs() < 1e-15
+        ));
+        // One count on: the edge between the two, plus half a sample's travel.
+        assert!(matches!(
+            f.measurement(3.0 * q, 2.0 * q, 2.5 * q, 0.1, 1),
+            Reading::Point(z, _) if (z - (2.5 * q + 0.5 * 0.1 * 1e-3)).abs() < 1e-15
+        ));
     }
 }

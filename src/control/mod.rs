@@ -108,6 +108,9 @@ pub struct RigDesign {
     pub friction_ff: Option<f64>,
     /// The cart force's limit (N): the integrator does not wind up against it.
     pub u1_max: Option<f64>,
+    /// The balance point's offset (rad): link 1 this far past the vertical
+    /// (θ1 = π/2 + edge) and link 2 upright (θ2 = −edge); 0: the upright.
+    pub edge: f64,
 }
 
 /// How many guard functions a controller may report; [`Realistic`] uses

@@ -223,6 +223,12 @@ pub struct Realism {
     /// stepped with the model's Jacobian, encoder readings used for what
     /// they say); any value switches it on. Needs `estimator`.
     pub ekf: Option<f64>,
+    /// Rig-ready: the balance point half a count of the joint encoders off
+    /// the top, on their cells' edges (link 1 past the vertical, link 2
+    /// upright, the joint torque holding link 1's share of gravity), so
+    /// that any motion of the links changes a count; any value switches it
+    /// on. Needs `enc_counts`.
+    pub balance_edge: Option<f64>,
     /// Seed of the input noise (the measurement noise has its own).
     pub seed: u64,
 }
@@ -251,6 +257,7 @@ impl Default for Realism {
             invert_lag: None,
             estimator: None,
             ekf: None,
+            balance_edge: None,
             seed: 1,
         }
     }
@@ -289,7 +296,7 @@ macro_rules! optional {
 /// Every realism knob. `default` is the value a knob takes when switched
 /// on; `get` is NaN while it is off.
 #[rustfmt::skip]
-pub const FIELDS: [Field<Realism>; 20] = [
+pub const FIELDS: [Field<Realism>; 21] = [
     optional!("u1_max", "u1 limit", "N", (0.5, 500.0), Log, 40.0, "saturate the cart force at ±this", u1_max),
     optional!("u2_max", "u2 limit", "N·m", (0.1, 200.0), Log, 15.0, "saturate the joint torque at ±this", u2_max),
     optional!("rail_half", "rail half-length", "m", (0.001, 5.0), Log, 0.3, "the run stops when the cart reaches an end", rail_half),
@@ -314,6 +321,7 @@ pub const FIELDS: [Field<Realism>; 20] = [
     optional!("invert_lag", "lag inverted to", "s", (1e-5, 0.05), Log, 1e-3, "rig-ready: each command shaped so the believed actuator lag (predicted lag) acts as this shorter one, as far as the limits allow; needs the predicted lag", invert_lag),
     optional!("estimator", "state observer", "m/s², rad/s²", (1e-5, 1e5), Log, 30.0, "rig-ready: the controller runs on a model-based estimate corrected by the encoders (steady-state Kalman gain for this process noise σ)", estimator),
     optional!("ekf", "extended filter", "", (1.0, 1.0), Linear, 1.0, "rig-ready: the observer's covariance follows the model through the swing-up, and an encoder's reading counts for what it says (a new count: its cell's edge was crossed; the same count: inside the cell); needs the state observer", ekf),
+    optional!("balance_edge", "balance on an edge", "", (1.0, 1.0), Linear, 1.0, "rig-ready: the balance point half a count of the joint encoders off the top, on their cells' edges, so that any motion of the links changes a count; needs the joint encoders", balance_edge),
     optional!("friction_ff", "friction feed-forward", "", (0.05, 1.0), Linear, 0.6, "rig-ready: this fraction of the believed cart friction (believe c0, b0) fed forward while LQR balances", friction_ff),
 ];
 
@@ -363,7 +371,8 @@ impl RealismError {
 }
 
 /// Rows that only act on a sampled controller.
-const SAMPLED_ONLY: [&str; 13] = [
+const SAMPLED_ONLY: [&str; 14] = [
+    "balance_edge",
     "estimator",
     "ekf",
     "invert_lag",
@@ -400,7 +409,7 @@ impl Realism {
     }
 
     /// Every optional knob but the noise, by its row's name.
-    fn knobs(&self) -> [(&'static str, Option<f64>); 19] {
+    fn knobs(&self) -> [(&'static str, Option<f64>); 20] {
         [
             ("u1_max", self.u1_max),
             ("u2_max", self.u2_max),
@@ -421,6 +430,7 @@ impl Realism {
             ("invert_lag", self.invert_lag),
             ("estimator", self.estimator),
             ("ekf", self.ekf),
+            ("balance_edge", self.balance_edge),
         ]
     }
 
@@ -446,6 +456,7 @@ impl Realism {
             "invert_lag" => &mut self.invert_lag,
             "estimator" => &mut self.estimator,
             "ekf" => &mut self.ekf,
+            "balance_edge" => &mut self.balance_edge,
             "noise" => {
                 self.noise = None;
                 return true;
@@ -476,9 +487,14 @@ impl Realism {
 
     /// What the controller is told to redesign for the rig, if any
     /// rig-ready row is on: the LQR sampled at the control rate (with
-    /// `dlqr` or `integral`), integral action, friction feed-forward.
+    /// `dlqr` or `integral`), integral action, friction feed-forward, the
+    /// balance point on the encoders' edges.
     pub fn rig_design(&self) -> Option<super::RigDesign> {
-        if self.dlqr.is_none() && self.integral.is_none() && self.friction_ff.is_none() {
+        if self.dlqr.is_none()
+            && self.integral.is_none()
+            && self.friction_ff.is_none()
+            && self.balance_edge.is_none()
+        {
             return None;
         }
         let discrete = self.dlqr.is_some() || self.integral.is_some();
@@ -489,6 +505,10 @@ impl Realism {
             },
             friction_ff: self.friction_ff,
             u1_max: self.u1_max,
+            edge: match (self.balance_edge, self.enc_counts) {
+                (Some(_), Some(counts)) => 0.5 * std::f64::consts::TAU / counts,
+                _ => 0.0,
+            },
         })
     }
 
@@ -506,6 +526,12 @@ impl Realism {
         }
         for (row, on, needs, needed) in [
             ("ekf", self.ekf, "estimator", self.estimator),
+            (
+                "balance_edge",
+                self.balance_edge,
+                "enc_counts",
+                self.enc_counts,
+            ),
             (
                 "invert_lag",
                 self.invert_lag,

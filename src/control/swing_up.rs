@@ -643,10 +643,32 @@ impl SwingUp {
         if self.rig == RigDesign::default() {
             return lqr.output(s);
         }
-        let mut out = lqr.output_integral(s, self.z);
+        let mut out = if self.rig.edge == 0.0 {
+            lqr.output_integral(s, self.z)
+        } else {
+            self.balance_on_edge(lqr, s)
+        };
         if let Some(f) = self.rig.friction_ff {
             out.u[0] += f * self.friction.0 * s.xd + self.coulomb_feed_forward(s);
         }
+        out
+    }
+
+    /// LQR about the equilibrium on the encoders' edges: link 1 at
+    /// π/2 + edge, link 2 upright (θ2 = −edge), held by the joint torque's
+    /// share of link 1's gravity, (m1·d1 + m2·l1)·g·cos θ1 (link 2, upright,
+    /// adds none). At rest in the upright a state sits in the middle of a
+    /// count and drifts unseen until it crosses an edge; on an edge any
+    /// motion changes a count, and the extended filter's reading of the
+    /// cell it is in pulls the estimate back every sample (docs/rig.md §4).
+    fn balance_on_edge(&self, lqr: &Lqr, s: &State) -> Output {
+        let edge = self.rig.edge;
+        let mut off = *s;
+        off.th1 -= edge;
+        off.th2 += edge;
+        let mut out = lqr.output_integral(&off, self.z);
+        let p = &self.params;
+        out.u[1] += (p.m1 * p.d1 + p.m2 * p.l1) * p.g * libm::cos(FRAC_PI_2 + edge);
         out
     }
 

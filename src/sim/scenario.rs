@@ -170,6 +170,9 @@ fn rig_scenario(mut gains: Gains, initial: State) -> Scenario {
     // excite (docs/rig.md §5).
     gains.rest_speed = 0.05;
     gains.k3 = 300.0;
+    // A joint torque a hundred times as expensive: LQR's moves back from a
+    // count's error are slow enough to stay inside the 1e-2 box (§5).
+    gains.lqr.r[1] = 100.0;
     let mut realism = Realism {
         control_rate: Some(1000.0),
         enc_counts: Some(4096.0),
@@ -183,6 +186,7 @@ fn rig_scenario(mut gains: Gains, initial: State) -> Scenario {
         predict_delay: Some(1e-3),
         estimator: Some(1e-4),
         ekf: Some(1.0),
+        balance_edge: Some(1.0),
         ..Realism::default()
     };
     // The bench identification: the friction as it is.

@@ -43,6 +43,7 @@ const REALISM_GROUPS: [(&str, &[&str]); 5] = [
             "invert_lag",
             "estimator",
             "ekf",
+            "balance_edge",
         ],
     ),
 ];
@@ -253,6 +254,7 @@ mod tests {
                 "invert_lag",
                 "estimator",
                 "ekf",
+                "balance_edge",
                 "friction_ff"
             ]
         );
