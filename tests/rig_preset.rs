@@ -126,6 +126,8 @@ fn the_rig_balances_on_the_encoders_edges() {
 fn balancing_on_an_edge_needs_the_joint_encoders() {
     let mut scn = Preset::Rig.scenario();
     scn.realism.enc_counts = None;
-    let e = scn.build().err().expect("refused");
+    let Err(e) = scn.build() else {
+        panic!("built without joint encoders")
+    };
     assert!(e.to_string().contains("encoder"), "{e}");
 }
