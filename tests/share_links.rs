@@ -6,12 +6,13 @@
 
 use dipc::control::{ControllerKind, EnergyTarget};
 use dipc::sim::share::{decode, encode, find_link, mass_factors, noise, Resume, Shared};
-use dipc::sim::{Perturbation, Scenario};
+use dipc::sim::{Perturbation, Preset, Scenario};
 
 /// Keys written since the links were saved, each at the value that keeps
 /// the old meaning: friction none, the rig's knobs off, the input noise's
 /// seed at its default, no lesson mode, no ghost.
-const ADDED: [&str; 24] = [
+const ADDED: [&str; 25] = [
+    "believed=off",
     "b0=0",
     "c0=0",
     "b1=0",
@@ -238,4 +239,31 @@ fn the_ghost_continues_and_lesson_mode_round_trip() {
     let (back, messages) = decode(&off, Shared::default());
     assert_eq!(back.ghost, None);
     assert_eq!(messages.len(), 4, "{messages:?}");
+}
+
+/// A link of each preset gives its scenario back, the believed model
+/// included: the rig's controller believes the bench's friction (c0 = 1 N,
+/// b0 = 2 N·s/m), which the masses' factors of `believe` cannot say.
+#[test]
+fn a_presets_link_restores_its_believed_model() {
+    for p in Preset::ALL {
+        let s = Shared {
+            scenario: p.scenario(),
+            ..Shared::default()
+        };
+        let (back, messages) = decode(&encode(&s), Shared::default());
+        assert!(messages.is_empty(), "{p:?}: {messages:?}");
+        assert_eq!(back.scenario.realism, s.scenario.realism, "{p:?}");
+    }
+    let rig = Preset::Rig.scenario();
+    let link = encode(&Shared {
+        scenario: rig,
+        ..Shared::default()
+    });
+    assert!(link.contains("&believed=b0:2,c0:1&"), "{link}");
+    let (_, messages) = decode(
+        &link.replace("believed=b0:2", "believed=q9:2"),
+        Shared::default(),
+    );
+    assert!(messages.iter().any(|m| m.contains("q9")), "{messages:?}");
 }

@@ -7,7 +7,9 @@
 //! case is reported in the returned messages.
 //!
 //! A link carries the method, every parameter and gain, E2T, the initial
-//! state, every realism knob, the perturbations (one item per
+//! state, every realism knob, the believed model (`believe=F0,F1,F2`, the
+//! masses' factors; `believed=c0:1,b0:2,l1:x1.1` when more is believed
+//! otherwise: values, `x` factors), the perturbations (one item per
 //! perturbation, in list order: `push=tip2:2:0.05`, `drag=tip2:1:inf:0.3:0.4`,
 //! `hold=tip2:3:8`, spelled as the CLI's flags) and the playback speed. It
 //! does not carry the horizon, the solver options, the peak grid or the
@@ -60,6 +62,51 @@ pub fn mass_factors(r: &Realism) -> Option<[f64; 3]> {
             _ => 1.0,
         })
     })
+}
+
+/// The `believed` item: every row the controller believes otherwise than
+/// the plant, `name:F` for a value and `name:xF` for a factor, when the
+/// mass factors of `believe` cannot say it (a believed friction, a
+/// length); `off` when they can.
+fn believed_item(r: &Realism) -> String {
+    let says = |i: usize, b: &Belief| {
+        *b == Belief::Nominal || (MASSES.contains(&i) && matches!(b, Belief::Scale(_)))
+    };
+    if r.believe.iter().enumerate().all(|(i, b)| says(i, b)) {
+        return "off".into();
+    }
+    let rows = crate::model::PARAM_FIELDS.iter().zip(&r.believe);
+    rows.filter_map(|(f, b)| match b {
+        Belief::Nominal => None,
+        Belief::Scale(k) => Some(format!("{}:x{k}", f.name)),
+        Belief::Value(v) => Some(format!("{}:{v}", f.name)),
+    })
+    .collect::<Vec<_>>()
+    .join(",")
+}
+
+/// Reads a `believed` item: the whole believed model (rows not named are
+/// the plant's).
+fn set_believed(r: &mut Realism, v: &str) -> Result<(), String> {
+    if v == "off" {
+        return Ok(());
+    }
+    let mut believe = [Belief::Nominal; crate::model::PARAM_FIELDS.len()];
+    for row in v.split(',') {
+        let (name, b) = row
+            .split_once(':')
+            .ok_or_else(|| format!("expected NAME:VALUE or NAME:xFACTOR, got `{row}`"))?;
+        let i = crate::model::PARAM_FIELDS
+            .iter()
+            .position(|f| f.name == name)
+            .ok_or_else(|| format!("`{name}` is not a parameter"))?;
+        believe[i] = match b.strip_prefix('x') {
+            Some(k) => Belief::Scale(number(k)?),
+            None => Belief::Value(number(b)?),
+        };
+    }
+    r.believe = believe;
+    Ok(())
 }
 
 /// Sets (or, with `None`, clears) the believed masses as factors.
@@ -180,6 +227,7 @@ pub fn encode(s: &Shared) -> String {
         "believe",
         mass_factors(r).map_or("off".into(), |[a, b, c]| format!("{a},{b},{c}")),
     );
+    put("believed", believed_item(r));
     // Knobs added since v1 began, by their table names (NaN: off).
     for f in REALISM_FIELDS
         .iter()
@@ -347,6 +395,7 @@ fn apply(s: &mut Shared, key: &str, v: &str) -> Result<(), String> {
             };
             set_mass_factors(r, factors);
         }
+        "believed" => set_believed(r, v)?,
         "lesson" => s.lesson = on_off(v)?,
         "speed" => {
             let x = number(v)?;
