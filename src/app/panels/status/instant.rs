@@ -194,6 +194,7 @@ fn realism_summary(r: &Realism) -> String {
         ),
         (r.estimator.is_some() && r.ekf.is_none(), "observer"),
         (r.ekf.is_some(), "extended filter"),
+        (r.balance_edge.is_some(), "balance on the encoders' edges"),
     ] {
         if set {
             on.push(name);
@@ -245,7 +246,7 @@ mod tests {
         let rig = crate::sim::Preset::Rig.scenario().realism;
         assert_eq!(
             realism_summary(&rig),
-            "saturation, model mismatch, sampled at 1000 Hz, delay, encoders, rig-ready LQR, prediction, extended filter"
+            "saturation, model mismatch, sampled at 1000 Hz, delay, encoders, rig-ready LQR, prediction, extended filter, balance on the encoders' edges"
         );
         assert_eq!(realism_summary(&Realism::default()), "");
     }
