@@ -54,14 +54,18 @@ pub fn noise_sigma(n: &NoiseSpec) -> f64 {
 }
 
 /// The believed masses as factors of the plant's (1 where unchanged), or
-/// `None` when the controller believes the plant.
+/// `None` when the controller believes the plant's masses (whatever else
+/// it believes otherwise: the `believed` item carries that).
 pub fn mass_factors(r: &Realism) -> Option<[f64; 3]> {
-    r.mismatched().then(|| {
-        std::array::from_fn(|i| match r.believe[MASSES.start + i] {
-            Belief::Scale(f) => f,
-            _ => 1.0,
+    r.believe[MASSES]
+        .iter()
+        .any(|b| *b != Belief::Nominal)
+        .then(|| {
+            std::array::from_fn(|i| match r.believe[MASSES.start + i] {
+                Belief::Scale(f) => f,
+                _ => 1.0,
+            })
         })
-    })
 }
 
 /// The `believed` item: every row the controller believes otherwise than
@@ -109,12 +113,16 @@ fn set_believed(r: &mut Realism, v: &str) -> Result<(), String> {
     Ok(())
 }
 
-/// Sets (or, with `None`, clears) the believed masses as factors.
+/// Sets (or, with `None`, clears) the believed masses as factors; the
+/// rest of the believed model (a friction, a length) stays as it is.
 pub fn set_mass_factors(r: &mut Realism, factors: Option<[f64; 3]>) {
-    r.believe = [Belief::Nominal; crate::model::PARAM_FIELDS.len()];
-    if let Some(f) = factors {
-        for (b, f) in r.believe[MASSES].iter_mut().zip(f) {
-            *b = Belief::Scale(f);
+    let masses = &mut r.believe[MASSES];
+    match factors {
+        None => masses.fill(Belief::Nominal),
+        Some(f) => {
+            for (b, f) in masses.iter_mut().zip(f) {
+                *b = Belief::Scale(f);
+            }
         }
     }
 }
@@ -546,6 +554,21 @@ mod tests {
         assert_eq!((p.m1, p.m2), (0.1, 0.2));
         set_mass_factors(&mut r, None);
         assert!(!r.mismatched());
+    }
+
+    /// The app's mass factors leave the rest of the belief alone: on the
+    /// rig preset (believed friction, the plant's masses) they read as
+    /// off, and setting or clearing them keeps the friction.
+    #[test]
+    fn the_mass_factors_keep_a_believed_friction() {
+        let mut r = crate::sim::Preset::Rig.scenario().realism;
+        let friction = r.believe;
+        assert_eq!(mass_factors(&r), None);
+        set_mass_factors(&mut r, Some([1.0, 1.0, 1.2]));
+        let p = r.believed(&crate::model::Params::paper());
+        assert_eq!((p.m2, p.c0, p.b0), (0.1 * 1.2, 1.0, 2.0));
+        set_mass_factors(&mut r, None);
+        assert_eq!(r.believe, friction);
     }
 
     #[test]
