@@ -121,10 +121,10 @@ impl Extended {
     /// The position at `pos` is known to lie in [`lo`, `hi`]: the estimate
     /// takes the mean and variance of its Gaussian truncated to the cell
     /// (the density truncation of D. Simon's survey of constrained Kalman
-    /// filters, 2010), the other components
-    /// follow through their covariance with it. A prediction at a cell's
-    /// edge is thus moved into the cell the encoder reads, by as much as
-    /// its spread allows, sample after sample.
+    /// filters, 2010), the other components follow through their
+    /// covariance with it. A prediction at a cell's edge is thus moved into
+    /// the cell the encoder reads, by as much as its spread allows, sample
+    /// after sample.
     fn truncate(&mut self, s: &mut [f64; 6], pos: usize, lo: f64, hi: f64) {
         let var = self.p[(pos, pos)];
         if var < EXACT {
