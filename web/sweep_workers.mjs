@@ -49,6 +49,8 @@ async function sweep(query, shot, paused) {
     await page.keyboard.press('Enter');
     await settle();
   }
+  const f0 = await frames();
+  const sim0 = await page.evaluate(() => [window.__dipc.simT, performance.now()]);
   await page.mouse.click(RUN_BUTTON[0], RUN_BUTTON[1]);
   await page.waitForFunction(() => window.__dipc.sweep !== undefined, null, { timeout: TIMEOUT });
   const cpu = [];
@@ -56,11 +58,17 @@ async function sweep(query, shot, paused) {
     const s = await page.evaluate(() => ({ ...window.__dipc.sweep, cpu: window.__dipc.frameCpuMs }));
     if (Number.isFinite(s.cpu)) cpu.push(s.cpu);
     if (Number.isFinite(s.seconds)) {
+      const fps = ((await frames()) - f0) / s.seconds;
+      // Simulated seconds per wall second meanwhile: the live run keeps
+      // its speed (0.5 by default, less while the first swing-up is
+      // guided) however few frames are drawn.
+      const sim1 = await page.evaluate(() => [window.__dipc.simT, performance.now()]);
+      const pace = (sim1[0] - sim0[0]) / ((sim1[1] - sim0[1]) / 1000);
       await settle();
       await page.screenshot({ path: shot });
       await page.close();
       cpu.sort((a, b) => a - b);
-      return { ...s, cpuMedian: cpu[cpu.length >> 1], errors };
+      return { ...s, cpuMedian: cpu[cpu.length >> 1], fps, pace, errors };
     }
     await page.waitForTimeout(50);
   }
@@ -79,7 +87,7 @@ for (let r = 0; r < runs; r++) {
   for (const [query, name, paused] of workersOnly ? kinds.slice(0, 2) : kinds) {
     const shot = path.resolve(`target/sweep-workers-${query ? 0 : 'all'}${paused ? '-paused' : ''}.png`);
     const s = await sweep(query, shot, paused);
-    console.log(`chromium sweep ${s.total} cells on ${name} (${s.workers}), live run ${paused ? 'paused' : 'playing'}: ${s.seconds.toFixed(3)} s, frame CPU median ${s.cpuMedian?.toFixed(1)} ms, fingerprint ${s.fingerprint}`);
+    console.log(`chromium sweep ${s.total} cells on ${name} (${s.workers}), live run ${paused ? 'paused' : 'playing'}: ${s.seconds.toFixed(3)} s, frame CPU median ${s.cpuMedian?.toFixed(1)} ms at ${s.fps.toFixed(1)} fps${paused ? '' : `, live run at ${s.pace.toFixed(2)} sim s/s`}, fingerprint ${s.fingerprint}`);
     if (s.total !== 2500) { console.log(`FAIL the sweep had ${s.total} cells, not 2500 (the n fields were missed)`); bad = true; }
     if (s.errors.length) { console.log(`FAIL console errors: ${s.errors.join(' | ')}`); bad = true; }
     prints.add(s.fingerprint);

@@ -99,6 +99,8 @@ pub struct DipcApp {
     stats: FrameStats,
     /// Panic on the tenth frame (see [`StartOptions::panic_test`]).
     panic_test: bool,
+    /// The last frame asked for the next one after a gap ([`pool::Pool::pace`]).
+    paced: bool,
 }
 
 impl DipcApp {
@@ -116,11 +118,16 @@ impl DipcApp {
         let render_state = cc.wgpu_render_state.as_ref().ok_or(StartError::NoWgpu)?;
         crate::render::SceneRenderer::install(render_state);
         let info = render_state.adapter.get_info();
-        let backend = if info.name.is_empty() {
+        // SwiftShader, llvmpipe: every frame is drawn on the CPU.
+        let software = info.device_type == egui_wgpu::wgpu::DeviceType::Cpu;
+        let mut backend = if info.name.is_empty() {
             format!("{:?}", info.backend)
         } else {
             format!("{:?} ({})", info.backend, info.name)
         };
+        if software {
+            backend.push_str(", a software rasteriser: while runs are out, frames are paced");
+        }
         let speed = start.speed.clamp(*SPEED_RANGE.start(), *SPEED_RANGE.end());
         let mut session =
             Session::new(start.link.as_deref(), speed).map_err(StartError::Scenario)?;
@@ -129,10 +136,11 @@ impl DipcApp {
         }
         Ok(Self {
             session,
-            panels: Panels::new(backend, &cc.egui_ctx, start.workers),
+            panels: Panels::new(backend, &cc.egui_ctx, start.workers, software),
             stats: FrameStats::default(),
             central: CentralView::new(start.whole_run),
             panic_test: start.panic_test,
+            paced: false,
             files: FilesMenu::new(start.export_dir),
         })
     }
@@ -255,7 +263,15 @@ impl eframe::App for DipcApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         self.frame_stats(ui, frame);
         self.files.receive(ui.ctx(), &mut self.session);
-        let (dt, now) = ui.input(|i| (i.stable_dt as f64, i.time));
+        // After a paced gap egui's stable dt is its guess of a display
+        // frame; the time that passed is the unstable one.
+        let paced = std::mem::take(&mut self.paced);
+        let (dt, now) = ui.input(|i| {
+            (
+                if paced { i.unstable_dt } else { i.stable_dt } as f64,
+                i.time,
+            )
+        });
         // The clock starts with the first painted frame: the first frame's
         // time and the next one's (which spans its painting) pass unseen.
         let dt = if self.stats.frames() > UNSEEN_FRAMES {
@@ -264,7 +280,13 @@ impl eframe::App for DipcApp {
             0.0
         };
         if self.session.advance_frame(dt, now) {
-            ui.ctx().request_repaint();
+            match self.panels.pace() {
+                Some(gap) => {
+                    ui.ctx().request_repaint_after(gap);
+                    self.paced = true;
+                }
+                None => ui.ctx().request_repaint(),
+            }
         }
         let narrow = ui.ctx().content_rect().width() < NARROW;
         let s = &mut self.session;

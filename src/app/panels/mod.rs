@@ -70,9 +70,14 @@ pub struct Panels {
 impl Panels {
     /// Parameters and Status open, as a wide screen starts; the Status
     /// panel names the graphics `backend`.
-    pub fn new(backend: String, ctx: &egui::Context, workers: Option<usize>) -> Self {
+    pub fn new(
+        backend: String,
+        ctx: &egui::Context,
+        workers: Option<usize>,
+        software: bool,
+    ) -> Self {
         Self {
-            pool: Pool::new(ctx, workers),
+            pool: Pool::new(ctx, workers, software),
             params_open: true,
             side: Some(Side::Status),
             params: ParamsPanel,
@@ -212,6 +217,11 @@ impl Panels {
             let (panel, pool) = self.split(Slot::Right(side));
             panel.work_frame(ctx, pool);
         }
+    }
+
+    /// The frame period the pool asks for now, if any ([`Pool::pace`]).
+    pub fn pace(&self) -> Option<std::time::Duration> {
+        self.pool.pace()
     }
 
     /// The sweep's progress, for the browser tests.

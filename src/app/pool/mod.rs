@@ -13,10 +13,11 @@
 //! per frame instead.
 
 use std::collections::HashMap;
+use std::time::Duration;
 
 use crate::study::work::{self, Reply, Request};
 
-use queue::Event;
+use queue::{Event, REPLY_FRAME, SOFTWARE_FRAME};
 
 pub mod batch;
 mod chunked;
@@ -47,18 +48,36 @@ pub struct Pool {
     owners: HashMap<u64, Owner>,
     done: Vec<(Owner, Answer)>,
     workers: backend::Workers,
+    /// The page is drawn by a software rasteriser, on the workers' cores.
+    software: bool,
 }
 
 impl Pool {
     /// Starts one worker per core, at most `most` (0: none, the UI thread
-    /// runs the requests); `ctx` is asked to repaint when a reply arrives.
-    pub fn new(ctx: &eframe::egui::Context, most: Option<usize>) -> Pool {
+    /// runs the requests); `ctx` is asked to repaint when a reply arrives,
+    /// less often if a `software` rasteriser draws the page.
+    pub fn new(ctx: &eframe::egui::Context, most: Option<usize>, software: bool) -> Pool {
+        let period = if software {
+            SOFTWARE_FRAME
+        } else {
+            REPLY_FRAME
+        };
         Pool {
             next_id: 0,
             owners: HashMap::new(),
             done: Vec::new(),
-            workers: backend::Workers::start(ctx, most.unwrap_or(usize::MAX)),
+            workers: backend::Workers::start(ctx, most.unwrap_or(usize::MAX), period),
+            software,
         }
+    }
+
+    /// The page's frame period while workers answer requests and a
+    /// software rasteriser draws the page (None: draw at the display's
+    /// rate): its frames would take the workers' cores. (Without workers
+    /// the frames run the requests and come as fast as they can.)
+    pub fn pace(&self) -> Option<Duration> {
+        let working = self.workers.usable() > 0 && !self.owners.is_empty();
+        (self.software && working).then_some(SOFTWARE_FRAME)
     }
 
     /// Queues `req` for `owner`; its reply comes back from [`Pool::take`]
@@ -170,7 +189,7 @@ mod tests {
     #[test]
     fn an_unreadable_request_fails_what_is_outstanding_with_the_reason() {
         let ctx = eframe::egui::Context::default();
-        let mut pool = Pool::new(&ctx, Some(0));
+        let mut pool = Pool::new(&ctx, Some(0), false);
         let sweep = pool.submit(Owner::Sweep, &Request::Outcomes(Vec::new()));
         let tune = pool.submit(Owner::Tune, &Request::Outcomes(Vec::new()));
         // What a worker answers a message it cannot read.
@@ -187,10 +206,28 @@ mod tests {
     }
 
     #[test]
+    fn a_software_rendered_page_is_paced_only_while_workers_answer() {
+        let ctx = eframe::egui::Context::default();
+        let none = || Request::Outcomes(Vec::new());
+        let mut soft = Pool::new(&ctx, Some(1), true);
+        assert_eq!(soft.pace(), None, "nothing outstanding");
+        soft.submit(Owner::Sweep, &none());
+        assert_eq!(soft.pace(), Some(SOFTWARE_FRAME));
+        soft.cancel(Owner::Sweep);
+        assert_eq!(soft.pace(), None, "cancelled");
+        let mut gpu = Pool::new(&ctx, Some(1), false);
+        gpu.submit(Owner::Sweep, &none());
+        assert_eq!(gpu.pace(), None, "a GPU draws beside the workers");
+        let mut alone = Pool::new(&ctx, Some(0), true);
+        alone.submit(Owner::Sweep, &none());
+        assert_eq!(alone.pace(), None, "without workers the frames run it");
+    }
+
+    #[test]
     fn a_reply_booked_in_a_frame_asks_for_the_next_to_draw_it() {
         // No workers: the request runs within the frame's budget.
         let ctx = eframe::egui::Context::default();
-        let mut pool = Pool::new(&ctx, Some(0));
+        let mut pool = Pool::new(&ctx, Some(0), false);
         let id = pool.submit(Owner::Tune, &Request::Outcomes(Vec::new()));
         let frame = |f: &mut dyn FnMut(&mut eframe::egui::Ui)| {
             // A headless frame: its textures go nowhere.

@@ -3,7 +3,9 @@
 use std::sync::mpsc::{channel, Receiver, Sender};
 use std::sync::{Arc, Mutex, MutexGuard};
 
-use super::queue::{Event, Queue, REPLY_FRAME};
+use std::time::Duration;
+
+use super::queue::{Event, Queue};
 use crate::study::work;
 
 /// The queue and how many runners are taking from it.
@@ -15,6 +17,8 @@ struct Shared {
 
 pub struct Workers {
     ctx: eframe::egui::Context,
+    /// How soon after a reply a frame draws it.
+    period: Duration,
     threads: usize,
     shared: Arc<Mutex<Shared>>,
     tx: Sender<Event>,
@@ -22,10 +26,11 @@ pub struct Workers {
 }
 
 impl Workers {
-    pub fn start(ctx: &eframe::egui::Context, most: usize) -> Workers {
+    pub fn start(ctx: &eframe::egui::Context, most: usize, period: Duration) -> Workers {
         let (tx, rx) = channel();
         Workers {
             ctx: ctx.clone(),
+            period,
             threads: rayon::current_num_threads().min(most),
             shared: Arc::default(),
             tx,
@@ -52,7 +57,8 @@ impl Workers {
         if s.runners < self.threads {
             s.runners += 1;
             let (shared, tx, ctx) = (self.shared.clone(), self.tx.clone(), self.ctx.clone());
-            rayon::spawn(move || runner(&shared, &tx, &ctx));
+            let period = self.period;
+            rayon::spawn(move || runner(&shared, &tx, &ctx, period));
         }
     }
 
@@ -72,14 +78,19 @@ impl Workers {
         self.rx.try_iter().collect()
     }
 
-    /// A frame within [`REPLY_FRAME`].
+    /// A frame within the reply period.
     pub fn wake_soon(&mut self, ctx: &eframe::egui::Context) {
-        ctx.request_repaint_after(REPLY_FRAME);
+        ctx.request_repaint_after(self.period);
     }
 }
 
 /// Answers queued requests until none is left.
-fn runner(shared: &Mutex<Shared>, tx: &Sender<Event>, ctx: &eframe::egui::Context) {
+fn runner(
+    shared: &Mutex<Shared>,
+    tx: &Sender<Event>,
+    ctx: &eframe::egui::Context,
+    period: Duration,
+) {
     loop {
         let next = {
             let mut s = shared.lock().unwrap_or_else(|e| e.into_inner());
@@ -99,6 +110,6 @@ fn runner(shared: &Mutex<Shared>, tx: &Sender<Event>, ctx: &eframe::egui::Contex
             }
         };
         let _ = tx.send(event);
-        ctx.request_repaint_after(REPLY_FRAME);
+        ctx.request_repaint_after(period);
     }
 }

@@ -19,6 +19,15 @@ pub const PER_WORKER: usize = 32;
 /// core the workers could use.
 pub const REPLY_FRAME: std::time::Duration = std::time::Duration::from_millis(250);
 
+/// The page's frame period while the pool works on a software renderer
+/// (wgpu's adapter a CPU: SwiftShader, llvmpipe), replies and the playing
+/// run alike. There a frame costs the rasteriser 0.14 s of CPU for one
+/// label at 1280×800 and 0.24–0.3 s for the app (headless Chromium: both
+/// cores busy at any frame rate), the cores the workers need: at 2 frames
+/// a second the rasteriser still took 0.63 of a core. Under the playback's
+/// pause gap (2 s), so a playing run keeps time.
+pub const SOFTWARE_FRAME: std::time::Duration = std::time::Duration::from_millis(1000);
+
 /// What the workers report to the pool.
 pub enum Event {
     /// A reply's bytes (its id inside).

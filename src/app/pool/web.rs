@@ -8,7 +8,9 @@ use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 use web_sys::{ErrorEvent, MessageEvent, Worker};
 
-use super::queue::{Event, Queue, PER_WORKER, REPLY_FRAME};
+use std::time::Duration;
+
+use super::queue::{Event, Queue, PER_WORKER};
 use crate::study::work;
 
 /// The worker's script (assets/worker_loader.js, beside the page): it
@@ -45,6 +47,8 @@ struct Shared {
     wake: Option<js_sys::Function>,
     /// A wake-up is already on the timer.
     wake_pending: bool,
+    /// How soon after a reply a frame draws it.
+    period: Duration,
 }
 
 impl Shared {
@@ -79,7 +83,7 @@ impl Shared {
         }
     }
 
-    /// Asks for a frame within [`REPLY_FRAME`], once however
+    /// Asks for a frame within the reply period, once however
     /// many replies arrive meanwhile. (A timer and then
     /// `request_repaint`: egui's `request_repaint_after` from outside a
     /// frame did not wake eframe's web loop here.)
@@ -88,7 +92,7 @@ impl Shared {
             return;
         };
         if !self.wake_pending {
-            let ms = REPLY_FRAME.as_millis() as i32;
+            let ms = self.period.as_millis() as i32;
             let set = window.set_timeout_with_callback_and_timeout_and_arguments_0(wake, ms);
             self.wake_pending = set.is_ok();
         }
@@ -119,10 +123,13 @@ pub struct Workers {
 }
 
 impl Workers {
-    pub fn start(ctx: &eframe::egui::Context, most: usize) -> Workers {
+    pub fn start(ctx: &eframe::egui::Context, most: usize, period: Duration) -> Workers {
         let cores = web_sys::window().map_or(1.0, |w| w.navigator().hardware_concurrency());
         let n = (cores.clamp(1.0, MAX_WORKERS as f64) as usize).min(most);
-        let shared = Rc::new(RefCell::new(Shared::default()));
+        let shared = Rc::new(RefCell::new(Shared {
+            period,
+            ..Shared::default()
+        }));
         let (sh, c) = (shared.clone(), ctx.clone());
         let wake = Closure::<dyn FnMut()>::new(move || {
             sh.borrow_mut().wake_pending = false;
@@ -183,7 +190,7 @@ impl Workers {
         std::mem::take(&mut self.shared.borrow_mut().events)
     }
 
-    /// A frame within [`REPLY_FRAME`], on the same timer the replies arm,
+    /// A frame within the reply period, on the same timer the replies arm,
     /// so frames come at most once per period however many ask. (egui's
     /// `request_repaint_after` from the frame would be a second clock, out
     /// of phase with the timer: twice the frames.)

@@ -7,8 +7,10 @@
 
 use std::collections::VecDeque;
 
-/// Wall-clock gaps longer than this (s) are a pause, not a slow frame.
-pub const PAUSE_GAP: f64 = 1.0;
+/// Wall-clock gaps longer than this (s) are a pause, not a slow frame: a
+/// hidden tab's, not a software-rendered page's paced frame (the pool's
+/// 1 s gap and the frame's own drawing).
+pub const PAUSE_GAP: f64 = 2.0;
 /// Wall seconds over which the achieved speed is measured.
 const WINDOW: f64 = 2.0;
 /// The achieved speed is shown when it is off by more than this fraction.

@@ -100,7 +100,7 @@ mod tests {
     fn every_cell_of_the_apps_sweep_is_the_clis_cell() {
         // The pool's threads, as the app runs a sweep natively.
         let ctx = eframe::egui::Context::default();
-        let mut pool = Pool::new(&ctx, Some(2));
+        let mut pool = Pool::new(&ctx, Some(2), false);
         let base = Scenario::default();
         let x = Axis::parse("k1=0.5:2:4").unwrap();
         let y = Axis::parse("alpha=0.1:0.35:3").unwrap();
