@@ -1489,3 +1489,46 @@ fn the_estimate_error_plot_shows_the_observers_error_or_says_how_to_get_one() {
         .query_by_label_contains("No estimate to compare")
         .is_none());
 }
+
+#[test]
+fn a_realism_knobs_slider_is_named_by_its_checkbox_and_fits_the_panel() {
+    // Tall, so the whole Realism section is on screen to click.
+    let mut h = harness_with([1280.0, 1600.0], 1.0 / 60.0, StartOptions::default());
+    h.run_steps(2);
+    toggle(&mut h, &["Plant", "Swing-up gains", "Realism"]);
+    // The longest names and values (a unit of 1/(m·s)²): beside their
+    // sliders they ran past the panel's edge.
+    let knobs = [
+        "cart encoder",
+        "cart integral",
+        "friction feed-forward",
+        "predicted delay",
+    ];
+    for name in knobs {
+        h.get_by_role_and_label(Role::CheckBox, name).click();
+        h.run_steps(3);
+    }
+    let panel = h.state().layout().scene.left() - 8.0;
+    for name in knobs {
+        let check = h.get_by_role_and_label(Role::CheckBox, name).rect();
+        let slider = h.get_by_role_and_label(Role::Slider, name).rect();
+        assert!(
+            slider.top() > check.top(),
+            "{name}: the slider under its checkbox"
+        );
+        let value = h
+            .query_all_by_role(Role::SpinButton)
+            .map(|n| n.rect())
+            .find(|r| (r.center().y - slider.center().y).abs() < 4.0 && r.left() > slider.right())
+            .unwrap_or_else(|| panic!("{name}: its value beside it"));
+        assert!(
+            value.right() <= panel,
+            "{name}'s value clipped: {value:?}, panel ends at {panel}"
+        );
+        let beside = h
+            .query_all_by_role(Role::Label)
+            .filter(|n| n.value().as_deref() == Some(name))
+            .count();
+        assert_eq!(beside, 0, "{name}: no second label beside its slider");
+    }
+}

@@ -69,6 +69,7 @@ fn ghost_row<T>(
         Look {
             label: &label,
             help,
+            named_by: None,
         },
     );
     if changed {

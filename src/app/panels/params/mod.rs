@@ -77,7 +77,7 @@ fn gain(name: &str) -> &'static Field<Gains> {
 fn group_rows(ui: &mut egui::Ui, why: Option<&Invalid>, g: &mut Gains, group: &GainGroup) -> bool {
     let mut changed = false;
     for name in group.names {
-        changed |= row(ui, why, g, gain(name));
+        changed |= row(ui, why, g, gain(name), None);
     }
     changed
 }

@@ -70,7 +70,8 @@ fn knob(ui: &mut egui::Ui, why: Option<&Invalid>, r: &mut Realism, f: &Field<Rea
     } else {
         f.help.to_owned()
     };
-    let changed = ui.checkbox(&mut on, f.label).on_hover_text(help).changed();
+    let check = ui.checkbox(&mut on, f.label).on_hover_text(help);
+    let changed = check.changed();
     if changed {
         if on {
             (f.set)(r, f.default);
@@ -81,7 +82,7 @@ fn knob(ui: &mut egui::Ui, why: Option<&Invalid>, r: &mut Realism, f: &Field<Rea
     // An off knob has no slider: a core error names only knobs that are on;
     // a switch (a row whose range is one value, such as dlqr) has none either.
     let switch = f.range.0 == f.range.1;
-    let moved = on && !switch && row(ui, why, r, f);
+    let moved = on && !switch && row(ui, why, r, f, Some(check.id));
     changed || moved
 }
 
@@ -200,6 +201,7 @@ fn mismatch(ui: &mut egui::Ui, r: &mut Realism, why: Option<&Invalid>) -> bool {
             let look = Look {
                 label,
                 help: MASS_FACTOR.help,
+                named_by: None,
             };
             changed |= slider(ui, why, v, &MASS_FACTOR, look);
         }
@@ -210,18 +212,12 @@ fn mismatch(ui: &mut egui::Ui, r: &mut Realism, why: Option<&Invalid>) -> bool {
     changed
 }
 
-/// Width of the realism sliders (points), so that "control rate" and
-/// "input delay" fit beside theirs in the fixed-width panel.
-const REALISM_SLIDER_WIDTH: f32 = 80.0;
-
 /// Every realism knob and model mismatch; returns true if changed.
 pub fn realism(ui: &mut egui::Ui, scn: &mut Scenario, why: Option<&Invalid>) -> bool {
     let mut changed = false;
     egui::CollapsingHeader::new("Realism")
         .default_open(false)
         .show(ui, |ui| {
-            // Narrower sliders: the knobs' labels are longer than most.
-            ui.spacing_mut().slider_width = REALISM_SLIDER_WIDTH;
             changed |= knobs(ui, scn, why);
             changed |= mismatch(ui, &mut scn.realism, why);
         });

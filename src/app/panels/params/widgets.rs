@@ -32,6 +32,10 @@ pub fn flag(ui: &mut egui::Ui, why: Option<&Invalid>, name: &str) {
 pub struct Look<'a> {
     pub label: &'a str,
     pub help: &'a str,
+    /// The widget that names the slider, if one above it does (a realism
+    /// knob's checkbox): then no label is drawn beside it, which left the
+    /// longer knobs' rows no room (cut at the panel's edge).
+    pub named_by: Option<egui::Id>,
 }
 
 /// One slider for `v` over the range of `f`; the reason under it if the
@@ -46,16 +50,22 @@ pub fn slider<T>(
     // A typed value applies on Enter or when the field loses focus: typing
     // 0.15 must not run 0 and 0.1 on the way.
     let mut s = egui::Slider::new(v, f.range.0..=f.range.1)
-        .text(look.label)
         .clamping(egui::SliderClamping::Never)
         .update_while_editing(false);
+    if look.named_by.is_none() {
+        s = s.text(look.label);
+    }
     if !f.unit.is_empty() {
         s = s.suffix(format!(" {}", f.unit));
     }
     if f.scale == Scale::Log {
         s = s.logarithmic(true).smallest_positive(1e-6);
     }
-    let changed = fitted(ui, look.label, s).on_hover_text(look.help).changed();
+    let mut resp = fitted(ui, look.label, s);
+    if let Some(name) = look.named_by {
+        resp = resp.labelled_by(name);
+    }
+    let changed = resp.on_hover_text(look.help).changed();
     flag(ui, why, f.name);
     changed
 }
@@ -90,12 +100,20 @@ fn fitted(ui: &mut egui::Ui, label: &str, slider: egui::Slider<'_>) -> egui::Res
     resp
 }
 
-/// The slider of table row `f` inside `obj`; true if it changed.
-pub fn row<T>(ui: &mut egui::Ui, why: Option<&Invalid>, obj: &mut T, f: &Field<T>) -> bool {
+/// The slider of table row `f` inside `obj`, named by the widget
+/// `named_by` if one is (else by its own label); true if it changed.
+pub fn row<T>(
+    ui: &mut egui::Ui,
+    why: Option<&Invalid>,
+    obj: &mut T,
+    f: &Field<T>,
+    named_by: Option<egui::Id>,
+) -> bool {
     let mut v = (f.get)(obj);
     let look = Look {
         label: f.label,
         help: f.help,
+        named_by,
     };
     let changed = slider(ui, why, &mut v, f, look);
     if changed {
@@ -114,7 +132,7 @@ pub fn rows<T>(
 ) -> bool {
     let mut changed = false;
     for f in fields.iter().filter(|f| keep(f)) {
-        changed |= row(ui, why, obj, f);
+        changed |= row(ui, why, obj, f, None);
     }
     changed
 }
