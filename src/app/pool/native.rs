@@ -110,6 +110,15 @@ fn runner(
             }
         };
         let _ = tx.send(event);
-        ctx.request_repaint_after(period);
+        // The last reply is drawn at once (no other runner is still busy).
+        let last = {
+            let s = shared.lock().unwrap_or_else(|e| e.into_inner());
+            s.queue.0.is_empty() && s.runners == 1
+        };
+        if last {
+            ctx.request_repaint();
+        } else {
+            ctx.request_repaint_after(period);
+        }
     }
 }

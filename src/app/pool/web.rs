@@ -84,15 +84,21 @@ impl Shared {
     }
 
     /// Asks for a frame within the reply period, once however
-    /// many replies arrive meanwhile. (A timer and then
-    /// `request_repaint`: egui's `request_repaint_after` from outside a
-    /// frame did not wake eframe's web loop here.)
+    /// many replies arrive meanwhile, and at once for the last (no worker
+    /// holds or waits for more: its result need not wait a period). (A
+    /// timer and then `request_repaint`: egui's `request_repaint_after`
+    /// from outside a frame did not wake eframe's web loop here.)
     fn wake_soon(&mut self) {
         let (Some(wake), Some(window)) = (&self.wake, web_sys::window()) else {
             return;
         };
-        if !self.wake_pending {
-            let ms = self.period.as_millis() as i32;
+        let last = self.queue.0.is_empty() && self.slots.iter().all(|s| s.held.is_empty());
+        if !self.wake_pending || last {
+            let ms = if last {
+                0
+            } else {
+                self.period.as_millis() as i32
+            };
             let set = window.set_timeout_with_callback_and_timeout_and_arguments_0(wake, ms);
             self.wake_pending = set.is_ok();
         }
