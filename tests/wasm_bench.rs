@@ -75,8 +75,18 @@ fn time_workloads() {
     let paper = median_ms(15, 40, || {
         black_box(workloads::paper_swing_up(black_box(6.0)));
     });
+    // The paper run's LQR design alone: the part of that run the passive
+    // one does not have (linear algebra rather than the model's terms).
+    let lqr = median_ms(15, 40, || {
+        black_box(dipc::control::Lqr::design(
+            black_box(&dipc::model::Params::paper()),
+            &dipc::control::Gains::default().lqr,
+        ))
+        .expect("the paper's LQR");
+    });
     report(&format!(
         "{TARGET} passive_5s_rtol1e-10 median_ms={passive:.4}"
     ));
     report(&format!("{TARGET} paper_swing_up_6s median_ms={paper:.4}"));
+    report(&format!("{TARGET} lqr_design median_ms={lqr:.4}"));
 }

@@ -8,22 +8,25 @@
 // are equal bit for bit (their fingerprints). Saves a screenshot of each
 // finished heat map (target/sweep-workers-N.png).
 //
-// Usage: node web/sweep_workers.mjs [dist] [runs] [workers]
+// Usage: node web/sweep_workers.mjs [dist] [runs] [workers|cancel]
 // (`workers`: only the two runs on the pool, not the page-thread one, which
 // takes several times as long; .ci/bench alternates these with the native
-// CLI.)
+// CLI. `cancel`: a paused sweep on the pool, then one started, cancelled
+// after 1.5 s and started again at once: its time says how long the work
+// the workers held when Cancel was pressed kept them.)
 import path from 'node:path';
 import { serve, launch } from './harness.mjs';
 
 const dist = process.argv[2] ?? 'dist';
 const runs = Number(process.argv[3] ?? 1);
-const workersOnly = process.argv[4] === 'workers';
+const mode = process.argv[4];
+const workersOnly = mode === 'workers' || mode === 'cancel';
 const TIMEOUT = 180000;
 const server = await serve(dist);
 const browser = await launch();
 
 /// One sweep on a fresh page with `query`; resolves to the app's report.
-async function sweep(query, shot, paused) {
+async function sweep(query, shot, paused, cancelAfter = 0) {
   const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
   const errors = [];
   page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
@@ -48,6 +51,13 @@ async function sweep(query, shot, paused) {
     await page.keyboard.type('50');
     await page.keyboard.press('Enter');
     await settle();
+  }
+  if (cancelAfter) {
+    await page.mouse.click(RUN_BUTTON[0], RUN_BUTTON[1]);
+    await page.waitForTimeout(cancelAfter);
+    await page.mouse.click(CANCEL_BUTTON[0], CANCEL_BUTTON[1]);
+    await settle(2);
+    if (await page.evaluate(() => Number.isFinite(window.__dipc.sweep?.seconds))) throw new Error('the sweep ended before Cancel');
   }
   const f0 = await frames();
   const sim0 = await page.evaluate(() => [window.__dipc.simT, performance.now()]);
@@ -79,22 +89,31 @@ const SWEEP_TOGGLE = [232, 12];
 const PAUSE = [453, 12];
 const N_FIELDS = [[1242, 85], [950, 131]];
 const RUN_BUTTON = [968, 154];
+const CANCEL_BUTTON = [955, 154];
 
 let bad = false;
 const prints = new Set();
+const workers = new Set();
 for (let r = 0; r < runs; r++) {
-  const kinds = [['', 'workers', true], ['', 'workers', false], ['?workers=0', 'page thread', true]];
-  for (const [query, name, paused] of workersOnly ? kinds.slice(0, 2) : kinds) {
-    const shot = path.resolve(`target/sweep-workers-${query ? 0 : 'all'}${paused ? '-paused' : ''}.png`);
-    const s = await sweep(query, shot, paused);
+  const kinds = mode === 'cancel'
+    ? [['', 'workers', true], ['', 'workers, after a Cancel', true, 1500]]
+    : [['', 'workers', true], ['', 'workers', false], ['?workers=0', 'page thread', true]];
+  for (const [query, name, paused, cancelAfter] of workersOnly ? kinds.slice(0, 2) : kinds) {
+    const shot = path.resolve(`target/sweep-workers-${query ? 0 : 'all'}${paused ? '-paused' : ''}${cancelAfter ? '-cancel' : ''}.png`);
+    const s = await sweep(query, shot, paused, cancelAfter);
     console.log(`chromium sweep ${s.total} cells on ${name} (${s.workers}), live run ${paused ? 'paused' : 'playing'}: ${s.seconds.toFixed(3)} s, frame CPU median ${s.cpuMedian?.toFixed(1)} ms at ${s.fps.toFixed(1)} fps${paused ? '' : `, live run at ${s.pace.toFixed(2)} sim s/s`}, fingerprint ${s.fingerprint}`);
     if (s.total !== 2500) { console.log(`FAIL the sweep had ${s.total} cells, not 2500 (the n fields were missed)`); bad = true; }
     if (s.errors.length) { console.log(`FAIL console errors: ${s.errors.join(' | ')}`); bad = true; }
     prints.add(s.fingerprint);
+    workers.add(s.workers);
   }
 }
+// After a Cancel the workers that held only cancelled work are replaced:
+// the restarted sweep must find as many ready as the fresh one did.
+if (workers.size !== 1) { console.log('FAIL the sweeps ran on different numbers of workers: ' + [...workers].join(' ')); bad = true; }
 if (prints.size !== 1) { console.log('FAIL the sweeps differ: ' + [...prints].join(' ')); bad = true; }
-else console.log(`ok   equal results ${workersOnly ? 'paused and playing' : 'with and without workers'}`);
+else console.log(`ok   equal results ${mode === 'cancel' ? 'fresh and after a Cancel' : workersOnly ? 'paused and playing' : 'with and without workers'}`);
+console.log(`sweep: ${bad ? 'FAILED' : 'ok'} (${runs} run${runs > 1 ? 's' : ''}${mode ? `, ${mode}` : ''})`);
 await browser.close();
 server.close();
 process.exit(bad ? 1 : 0);

@@ -9,8 +9,8 @@
 /// speed-built worker) the 50×50 sweep took 6.1-9.5 s on two workers; with
 /// 32 of sixteen cells (512 cells, ~1.2 s) 4.2-4.9 s, and deeper (64, or 32
 /// cells a request) was no faster. Cancel drops the rest of the queue at
-/// once; what the workers hold (at most ~1.2 s of sweep) is run and
-/// discarded.
+/// once and replaces each worker that holds only cancelled work (it would
+/// run up to ~1.2 s of it first).
 #[cfg(target_arch = "wasm32")]
 pub const PER_WORKER: usize = 32;
 

@@ -123,8 +123,9 @@ type Handlers = (
 
 pub struct Workers {
     shared: Rc<RefCell<Shared>>,
-    // The handlers and the timer's callback live as long as the pool.
-    _handlers: Vec<Handlers>,
+    // Each worker's handlers live as long as it; the timer's callback as
+    // long as the pool.
+    handlers: Vec<Handlers>,
     _wake: Closure<dyn FnMut()>,
 }
 
@@ -147,7 +148,7 @@ impl Workers {
         shared.borrow_mut().wake = Some(wake.as_ref().unchecked_ref::<js_sys::Function>().clone());
         let mut handlers = Vec::new();
         for _ in 0..n {
-            match spawn(&shared) {
+            match spawn(&shared, None) {
                 Ok(h) => handlers.push(h),
                 Err(e) => {
                     log::warn!("no web worker ({e:?}): the work runs on the page's thread");
@@ -157,7 +158,7 @@ impl Workers {
         }
         Workers {
             shared,
-            _handlers: handlers,
+            handlers,
             _wake: wake,
         }
     }
@@ -179,8 +180,35 @@ impl Workers {
         s.feed();
     }
 
+    /// Drops the queued requests `keep` refuses, and replaces each worker
+    /// that holds only such requests: it would run them to the end (up to
+    /// ~1.2 s of a sweep, see `PER_WORKER`) before the next work it is
+    /// handed, and a fresh one loads its cached module in less.
     pub fn drop_queued(&mut self, keep: impl Fn(u64) -> bool) {
-        self.shared.borrow_mut().queue.drop_where(keep);
+        let idle = {
+            let mut s = self.shared.borrow_mut();
+            s.queue.drop_where(&keep);
+            (0..s.slots.len())
+                .filter(|&w| {
+                    let slot = &s.slots[w];
+                    slot.life == Life::Ready
+                        && !slot.held.is_empty()
+                        && !slot.held.iter().any(|&id| keep(id))
+                })
+                .collect::<Vec<_>>()
+        };
+        for w in idle {
+            let old = self.shared.borrow().slots[w].worker.clone();
+            // Detached first: a reply already on the page's queue finds no
+            // handler, so it is not taken for the new worker's.
+            old.set_onmessage(None);
+            old.set_onerror(None);
+            old.terminate();
+            match spawn(&self.shared, Some(w)) {
+                Ok(h) => self.handlers[w] = h,
+                Err(e) => self.shared.borrow_mut().fail(w, format!("{e:?}")),
+            }
+        }
     }
 
     pub fn pop_queued(&mut self) -> Option<Vec<u8>> {
@@ -205,18 +233,28 @@ impl Workers {
     }
 }
 
-/// A new worker in `shared`'s slots; its handlers book replies, feed it
-/// the next requests and ask for a frame.
-fn spawn(shared: &Rc<RefCell<Shared>>) -> Result<Handlers, JsValue> {
+/// A new worker in `shared`'s slots (in slot `at`, replacing its worker,
+/// or a new one); its handlers book replies, feed it the next requests and
+/// ask for a frame.
+fn spawn(shared: &Rc<RefCell<Shared>>, at: Option<usize>) -> Result<Handlers, JsValue> {
     let worker = Worker::new(LOADER)?;
     let w = {
         let mut s = shared.borrow_mut();
-        s.slots.push(Slot {
+        let slot = Slot {
             worker: worker.clone(),
             life: Life::Loading,
             held: VecDeque::new(),
-        });
-        s.slots.len() - 1
+        };
+        match at {
+            Some(w) => {
+                s.slots[w] = slot;
+                w
+            }
+            None => {
+                s.slots.push(slot);
+                s.slots.len() - 1
+            }
+        }
     };
     let sh = shared.clone();
     let on_message = Closure::<dyn FnMut(MessageEvent)>::new(move |e: MessageEvent| {
