@@ -192,8 +192,8 @@ impl Controller for Supervisor {
 
     fn start(&mut self, t: f64, s: &State) {
         self.chosen.start(t, s);
-        if let Some(h) = &self.hand {
-            let terms = Terms::new(&h.params, s);
+        if let Some(params) = self.hand.as_ref().map(|h| h.params) {
+            let terms = Terms::new(&params, s);
             let u = self.sent(t, s, &terms);
             let h = self.hand.as_mut().expect("checked");
             h.observer.advance(&terms, t, None);

@@ -104,9 +104,12 @@ impl Params {
 /// the parameters and state it was computed for, so a controller with the
 /// plant's model can reuse the plant's instead of recomputing it.
 #[derive(Clone, Copy, Debug)]
-pub struct Terms {
+pub struct Terms<'p> {
     /// The parameters these terms are for ([`Terms::is_for`] compares them).
-    pub params: Params,
+    /// Borrowed: a copy would be a 112-byte `memory.copy` at every
+    /// integrator stage, which V8 runs as a call (about 3× the cost of the
+    /// inline moves it replaces; 3 % of the paper run in wasm).
+    pub params: &'p Params,
     /// The state they were computed at.
     pub state: State,
     /// Sines and cosines of `state`, reused by the laws.
@@ -127,11 +130,11 @@ pub struct Terms {
     pub h: [f64; 3],
 }
 
-impl Terms {
+impl<'p> Terms<'p> {
     /// The terms of `p` at `s`: computed once per integrator stage and handed
     /// to the controller, which would otherwise repeat the 3×3 algebra.
     #[inline]
-    pub fn new(p: &Params, s: &State) -> Self {
+    pub fn new(p: &'p Params, s: &State) -> Self {
         let trig = Trig::new(s.th1, s.th2);
         let a = mass_matrix(p, &trig);
         let mut b = coriolis(p, &trig, &s.qd());
@@ -158,7 +161,7 @@ impl Terms {
             -(ainv[2][0] * bg[0] + ainv[2][1] * bg[1] + ainv[2][2] * bg[2]),
         ];
         Self {
-            params: *p,
+            params: p,
             state: *s,
             trig,
             a,
@@ -173,7 +176,7 @@ impl Terms {
     /// True if these are the terms of `p` at `s` (bit for bit).
     #[inline]
     pub fn is_for(&self, p: &Params, s: &State) -> bool {
-        self.state == *s && self.params == *p
+        self.state == *s && (std::ptr::eq(self.params, p) || *self.params == *p)
     }
 
     /// q̈ for inputs U = (u1, u2, 0), eq. (27).

@@ -316,20 +316,21 @@ impl<C: Controller> Simulation<C> {
         t_stop: f64,
         before_switch: impl FnOnce(&Self, &StepInfo),
     ) -> Result<StepInfo, SimError> {
-        let params = self.params;
+        // Borrowed, not copied (a copy is a `memory.copy` call in wasm).
+        let params = &self.params;
         // What acts over this step: a step never crosses a perturbation's
         // start or end, nor a breakpoint of the inputs (a sample).
-        self.forces.begin(&params, self.t_state, &self.state);
+        self.forces.begin(params, self.t_state, &self.state);
         let boundary = self.forces.boundary_after(self.t_state);
         let t_stop = t_stop.min(self.controller.breakpoint()).min(boundary);
         let (ctrl, forces) = (&self.controller, &self.forces);
         let pushed = forces.any();
         let mut rhs = |t: f64, y: &[f64; 6]| {
-            let terms = Terms::new(&params, &State::from_array(*y));
+            let terms = Terms::new(params, &State::from_array(*y));
             let u = ctrl.output_given(t, &terms.state, &terms).u;
             let mut d = [0.0; 3];
             if pushed {
-                forces.add_to(&params, &terms.state, &mut d);
+                forces.add_to(params, &terms.state, &mut d);
             }
             dynamics::derivative(&terms, u, d)
         };
