@@ -57,7 +57,14 @@ async function sweep(query, shot, paused, cancelAfter = 0) {
     await page.waitForTimeout(cancelAfter);
     await page.mouse.click(CANCEL_BUTTON[0], CANCEL_BUTTON[1]);
     await settle(2);
-    if (await page.evaluate(() => Number.isFinite(window.__dipc.sweep?.seconds))) throw new Error('the sweep ended before Cancel');
+    // Cancelled, not missed: no cell is booked a second later (a sweep
+    // still running books one every few frames).
+    const done = () => page.evaluate(() => window.__dipc.sweep);
+    const a = await done();
+    await page.waitForTimeout(1000);
+    await settle(2);
+    const b = await done();
+    if (Number.isFinite(b.seconds) || b.done !== a.done) throw new Error(`Cancel was missed (cells ${a.done} then ${b.done} of ${b.total})`);
   }
   const f0 = await frames();
   const sim0 = await page.evaluate(() => [window.__dipc.simT, performance.now()]);

@@ -108,7 +108,7 @@ pub struct Terms<'p> {
     /// The parameters these terms are for ([`Terms::is_for`] compares them).
     /// Borrowed: a copy would be a 112-byte `memory.copy` at every
     /// integrator stage, which V8 runs as a call (about 3× the cost of the
-    /// inline moves it replaces; 3 % of the paper run in wasm).
+    /// inline moves it replaces; 2–3.5 % of a run in wasm).
     pub params: &'p Params,
     /// The state they were computed at.
     pub state: State,
