@@ -21,6 +21,9 @@ pub struct Predictor {
     params: Params,
     /// The believed rig (no encoders): what the commands sent do.
     mirror: Sampler,
+    /// The mirror copied and run ahead by each prediction (kept, so the
+    /// copy at every sample allocates nothing).
+    ahead: Sampler,
     /// How far ahead the state is predicted (s): the believed delay. The
     /// believed lag shapes the inputs in flight.
     horizon: f64,
@@ -41,14 +44,16 @@ impl Predictor {
             Some(target) if lag > target => reach(target) / reach(lag),
             _ => 1.0,
         };
+        let mirror = Sampler::new(Rig {
+            period,
+            delay,
+            lag,
+            encoders: None,
+        });
         Self {
             params,
-            mirror: Sampler::new(Rig {
-                period,
-                delay,
-                lag,
-                encoders: None,
-            }),
+            ahead: mirror.clone(),
+            mirror,
             horizon: delay,
             lead,
         }
@@ -78,8 +83,8 @@ impl Predictor {
     /// model with the inputs in flight.
     pub fn predict(&mut self, t: f64, m: &State) -> State {
         self.mirror.apply_due(t);
-        let mut ahead = self.mirror.clone();
-        propagate(&self.params, &mut ahead, t, t + self.horizon, m)
+        self.ahead.clone_from(&self.mirror);
+        propagate(&self.params, &mut self.ahead, t, t + self.horizon, m)
     }
 
     /// Records the command sent at `t` (after the actuators' limits).

@@ -75,7 +75,7 @@ struct Command {
 }
 
 /// The rig's running state.
-#[derive(Clone, Debug)]
+#[derive(Debug)]
 pub struct Sampler {
     rig: Rig,
     /// Index of the next sample; its time is `next · period` (multiplied,
@@ -90,6 +90,27 @@ pub struct Sampler {
     since: f64,
     /// The last encoder reading and velocity estimate, after the first sample.
     estimate: Option<([f64; 3], [f64; 3])>,
+}
+
+impl Clone for Sampler {
+    fn clone(&self) -> Self {
+        Self {
+            queue: self.queue.clone(),
+            ..*self
+        }
+    }
+
+    /// Keeps the delay line's allocation: a predictor copies its mirror
+    /// into the same scratch at every sample.
+    fn clone_from(&mut self, source: &Self) {
+        self.queue.clone_from(&source.queue);
+        self.rig = source.rig;
+        self.next = source.next;
+        self.target = source.target;
+        self.from = source.from;
+        self.since = source.since;
+        self.estimate = source.estimate;
+    }
 }
 
 /// Breakpoints closer than this to `t` (s) are due at `t`.
