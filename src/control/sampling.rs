@@ -103,13 +103,9 @@ impl Clone for Sampler {
     /// Keeps the delay line's allocation: a predictor copies its mirror
     /// into the same scratch at every sample.
     fn clone_from(&mut self, source: &Self) {
-        self.queue.clone_from(&source.queue);
-        self.rig = source.rig;
-        self.next = source.next;
-        self.target = source.target;
-        self.from = source.from;
-        self.since = source.since;
-        self.estimate = source.estimate;
+        let mut queue = std::mem::take(&mut self.queue);
+        queue.clone_from(&source.queue);
+        *self = Self { queue, ..*source };
     }
 }
 
