@@ -3,7 +3,7 @@
 
 use eframe::egui;
 use egui::Color32;
-use egui_plot::{HLine, Line, VLine};
+use egui_plot::{HLine, VLine};
 
 use crate::control::{EnergyMode, Mode, ModeId};
 
@@ -63,10 +63,10 @@ pub fn energy_plot(ui: &mut egui::Ui, live: &Live, f: &Frame<'_>) -> egui::Rect 
                 p.hline(HLine::new("E2T", e2t).color(Color32::GRAY));
             }
             if f.on("E2") {
-                p.line(Line::new("E2", f.series("E2", |s| s.e2)).color(E2_COLOR));
+                p.add(f.series("E2", |s| s.e2, E2_COLOR));
             }
             if let Some(ghost) = f.ghost_series("E2", |s| s.e2) {
-                p.line(Line::new("E2 (ghost)", ghost).color(faint()));
+                p.add(ghost);
             }
             let events = live.controller().chosen().events();
             if let Some(t) = live

@@ -7,13 +7,14 @@ use std::ops::Range;
 
 use eframe::egui;
 use egui::Color32;
-use egui_plot::{uniform_grid_spacer, Plot, PlotPoints, Span, VLine};
+use egui_plot::{uniform_grid_spacer, Plot, Span, VLine};
 
 use crate::sim::Trace;
 
 use crate::app::session::marks::Mark;
 
 use super::pyramid::{Pyramids, Value};
+use super::series::Series;
 use super::ticks;
 
 /// What both plots share this frame: the time axis, the samples on it,
@@ -43,22 +44,22 @@ impl Frame<'_> {
     }
 
     /// The live run's series `name` in view, decimated.
-    pub fn series(&self, name: &'static str, value: Value) -> PlotPoints<'static> {
+    pub fn series(&self, name: &'static str, value: Value, color: Color32) -> Series {
         let (trace, span) = &self.live;
         let mut p = self.pyramids.borrow_mut();
-        PlotPoints::new(p.points((false, name), trace, span.clone(), value))
+        Series::new(
+            name,
+            &p.points((false, name), trace, span.clone(), value),
+            color,
+        )
     }
 
     /// The ghost's, if a ghost runs and is not hidden.
-    pub fn ghost_series(&self, name: &'static str, value: Value) -> Option<PlotPoints<'static>> {
+    pub fn ghost_series(&self, name: &'static str, value: Value) -> Option<Series> {
         let (trace, span) = self.ghost.as_ref().filter(|_| self.on("ghost"))?;
         let mut p = self.pyramids.borrow_mut();
-        Some(PlotPoints::new(p.points(
-            (true, name),
-            trace,
-            span.clone(),
-            value,
-        )))
+        let points = p.points((true, name), trace, span.clone(), value);
+        Some(Series::new(format!("{name} (ghost)"), &points, faint()))
     }
 
     /// A plot of this frame's height on the shared time axis.

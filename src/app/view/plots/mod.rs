@@ -23,6 +23,7 @@ mod energy;
 mod frame;
 mod pyramid;
 mod second;
+mod series;
 mod ticks;
 
 /// User choices for the plots.

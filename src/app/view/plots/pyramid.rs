@@ -182,8 +182,9 @@ impl Pyramid {
     pub fn points(&self, trace: &Trace, span: Range<usize>) -> Vec<[f64; 2]> {
         let bucket = span.len().div_ceil(MAX_POINTS / 2).max(1);
         if bucket < BLOCK {
-            let samples: Vec<&Sample> = span.filter_map(|i| trace.get(i)).collect();
-            return scan(&samples, self.value);
+            let held = span.start.saturating_sub(trace.dropped());
+            let samples = trace.iter().skip(held).take(span.len());
+            return scan(samples, self.value);
         }
         let size = bucket.next_power_of_two();
         let mut pts = Vec::with_capacity(MAX_POINTS + 5);
@@ -210,29 +211,46 @@ impl Pyramid {
 
 /// The full scan: `samples` in buckets of `len / (MAX_POINTS / 2)` from the
 /// first, each bucket's first minimum and maximum in time order, and the
-/// last sample, so a brake's spike survives however long the span.
-pub fn scan(samples: &[&Sample], f: Value) -> Vec<[f64; 2]> {
+/// last sample, so a brake's spike survives however long the span. One
+/// pass, in the trace's order: the samples are read once, not collected.
+pub fn scan<'a>(samples: impl ExactSizeIterator<Item = &'a Sample>, f: Value) -> Vec<[f64; 2]> {
     let bucket = samples.len().div_ceil(MAX_POINTS / 2).max(1);
     let mut pts: Vec<[f64; 2]> = Vec::with_capacity(MAX_POINTS + 1);
-    for chunk in samples.chunks(bucket) {
-        let first = (0, f(chunk[0]));
-        let (mut lo, mut hi) = (first, first);
-        for (i, s) in chunk.iter().enumerate().skip(1) {
-            let v = f(s);
-            if v < lo.1 {
-                lo = (i, v);
-            }
-            if v > hi.1 {
-                hi = (i, v);
-            }
-        }
+    // Position in the bucket, and its first minimum and maximum as
+    // (position, [t, value]).
+    let mut k = 0;
+    let (mut lo, mut hi) = ((0, [0.0; 2]), (0, [0.0; 2]));
+    let mut flush = |lo: (usize, [f64; 2]), hi: (usize, [f64; 2])| {
         let (a, b) = if lo.0 <= hi.0 { (lo, hi) } else { (hi, lo) };
-        pts.push([chunk[a.0].t, a.1]);
+        pts.push(a.1);
         if b.0 != a.0 {
-            pts.push([chunk[b.0].t, b.1]);
+            pts.push(b.1);
         }
+    };
+    let mut last = None;
+    for s in samples {
+        let v = f(s);
+        if k == 0 {
+            (lo, hi) = ((0, [s.t, v]), (0, [s.t, v]));
+        } else {
+            if v < lo.1[1] {
+                lo = (k, [s.t, v]);
+            }
+            if v > hi.1[1] {
+                hi = (k, [s.t, v]);
+            }
+        }
+        k += 1;
+        if k == bucket {
+            flush(lo, hi);
+            k = 0;
+        }
+        last = Some(s);
     }
-    push_last(&mut pts, samples.last().copied(), f);
+    if k > 0 {
+        flush(lo, hi);
+    }
+    push_last(&mut pts, last, f);
     pts
 }
 
@@ -306,8 +324,7 @@ mod tests {
     fn brute(trace: &Trace, span: Range<usize>) -> Vec<[f64; 2]> {
         let bucket = span.len().div_ceil(MAX_POINTS / 2);
         if bucket < BLOCK {
-            let refs: Vec<&Sample> = span.map(|i| trace.get(i).unwrap()).collect();
-            return scan(&refs, u1);
+            return scan(span.map(|i| trace.get(i).unwrap()), u1);
         }
         let size = bucket.next_power_of_two();
         let mut pts = Vec::new();
@@ -397,6 +414,46 @@ mod tests {
         check(&mut p, &trace);
     }
 
+    /// The full scan by slices: each chunk's first minimum and maximum.
+    fn chunked(samples: &[&Sample]) -> Vec<[f64; 2]> {
+        let bucket = samples.len().div_ceil(MAX_POINTS / 2).max(1);
+        let mut pts = Vec::new();
+        for chunk in samples.chunks(bucket) {
+            let (mut lo, mut hi) = (0, 0);
+            for i in 1..chunk.len() {
+                if u1(chunk[i]) < u1(chunk[lo]) {
+                    lo = i;
+                }
+                if u1(chunk[i]) > u1(chunk[hi]) {
+                    hi = i;
+                }
+            }
+            let at = |i: usize| [chunk[i].t, u1(chunk[i])];
+            pts.push(at(lo.min(hi)));
+            if lo != hi {
+                pts.push(at(lo.max(hi)));
+            }
+        }
+        push_last(&mut pts, samples.last().copied(), u1);
+        pts
+    }
+
+    #[test]
+    fn the_scan_in_one_pass_is_the_scan_by_chunks() {
+        let mut trace = Trace::with_capacity(10_000);
+        for i in 0..7_000 {
+            trace.push(sample(i as f64 * 1e-3, jumble(i % 97)));
+        }
+        for n in [1, 2, 3, 599, 600, 601, 1_199, 1_201, 6_999] {
+            let refs: Vec<&Sample> = trace.iter().take(n).collect();
+            assert_eq!(
+                scan(refs.iter().copied(), u1),
+                chunked(&refs),
+                "{n} samples"
+            );
+        }
+    }
+
     #[test]
     fn the_drawing_is_the_full_scans() {
         // Buckets of a power of two samples from the run's start are the
@@ -408,13 +465,15 @@ mod tests {
                 jumble(i) + (i == 9_999) as u8 as f64 * 1e3,
             ));
         }
-        let all: Vec<&Sample> = trace.iter().collect();
         let mut p = Pyramids::default();
         let whole = 0..trace.len();
-        assert_eq!(p.points((false, "u1"), &trace, whole, u1), scan(&all, u1));
+        assert_eq!(
+            p.points((false, "u1"), &trace, whole, u1),
+            scan(trace.iter(), u1)
+        );
         // A short span (under 16 samples a bucket) is the full scan itself.
         let small = 100..5_000;
-        let refs: Vec<&Sample> = small.clone().map(|i| all[i]).collect();
-        assert_eq!(p.points((false, "u1"), &trace, small, u1), scan(&refs, u1));
+        let refs = small.clone().map(|i| trace.get(i).unwrap());
+        assert_eq!(p.points((false, "u1"), &trace, small, u1), scan(refs, u1));
     }
 }

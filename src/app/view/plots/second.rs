@@ -3,12 +3,11 @@
 
 use eframe::egui;
 use egui::Color32;
-use egui_plot::Line;
 
 use crate::model::wrap_pi;
 use crate::sim::Sample;
 
-use super::frame::{faint, perturbation_marks, Frame};
+use super::frame::{perturbation_marks, Frame};
 use super::pyramid::Value;
 
 /// The smallest half-span of the y axis: at rest the data are rounding
@@ -110,10 +109,10 @@ pub fn second_plot(
             let drawn = which != Second::Estimate || observed;
             for (name, color, value) in series_spec.iter().filter(|s| drawn && !s.0.is_empty()) {
                 if f.on(name) {
-                    p.line(Line::new(*name, f.series(name, *value)).color(*color));
+                    p.add(f.series(name, *value, *color));
                 }
                 if let Some(ghost) = f.ghost_series(name, *value) {
-                    p.line(Line::new(format!("{name} (ghost)"), ghost).color(faint()));
+                    p.add(ghost);
                 }
             }
             if f.on("push, drag") {
