@@ -9,7 +9,7 @@
 //! tessellated every frame (the plots were half the app's frame).
 
 use egui::epaint::{BandPoint, BandShape};
-use egui::{Color32, Pos2, Rangef, Shape, Stroke, Ui};
+use egui::{Color32, Pos2, Shape, Stroke, Ui};
 use egui_plot::{
     ClosestElem, PlotBounds, PlotGeometry, PlotItem, PlotItemBase, PlotPoint, PlotTransform,
 };
@@ -167,14 +167,23 @@ fn affine(transform: &PlotTransform) -> impl Fn(PlotPoint) -> Pos2 {
 /// first at its start, the last at the run's last point).
 fn columns(run: &[Pos2]) -> Vec<BandPoint> {
     let mut out: Vec<BandPoint> = Vec::with_capacity(run.len());
-    for &p in run {
-        match out.last_mut() {
-            Some(c) if c.is_finite() && p.is_finite() && c.x <= p.x && p.x - c.x <= 1.0 => {
-                c.y = Rangef::new(c.y.min.min(p.y), c.y.max.max(p.y));
-            }
-            _ => out.push(BandPoint::new(p.x, p.y..=p.y)),
+    let Some(&first) = run.first() else {
+        return out;
+    };
+    // The open column, in registers: updating it in the vector each point
+    // waited on the store before.
+    let (mut x, mut lo, mut hi) = (first.x, first.y, first.y);
+    for &p in &run[1..] {
+        let open = x.is_finite() && lo.is_finite() && hi.is_finite() && p.is_finite();
+        if open && x <= p.x && p.x - x <= 1.0 {
+            lo = lo.min(p.y);
+            hi = hi.max(p.y);
+        } else {
+            out.push(BandPoint::new(x, lo..=hi));
+            (x, lo, hi) = (p.x, p.y, p.y);
         }
     }
+    out.push(BandPoint::new(x, lo..=hi));
     for c in out.iter_mut().skip(1) {
         c.x += 0.5;
     }
@@ -256,6 +265,7 @@ fn dist_sq_to_segment(p: Pos2, a: Pos2, b: Pos2) -> f32 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use egui::Rangef;
 
     /// A band of `n` columns a pixel apart, edges `f(x)` ± 1.
     fn band(n: usize, f: impl Fn(f32) -> f32) -> Vec<BandPoint> {
