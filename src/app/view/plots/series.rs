@@ -1,27 +1,26 @@
 //! A plotted series, drawn as egui_plot's `Line` draws a dense solid one:
 //! one band point per pixel column, the column's extremes widened by the
 //! stroke's width (a polyline where the points are sparser than the
-//! pixels). Two things differ, neither visible: no per-frame copies of the
-//! points (`Line` collects them into runs, then into band points), and the
-//! columns a straight edge passes within [`TOLERANCE`] of are left out of
-//! the band's outline. At balance most of a long run is flat, and its
+//! pixels). Two things differ, neither visible: fewer copies of the points
+//! a frame (`Line` collects them into runs of runs, then into band points),
+//! and the columns a straight edge passes within [`TOLERANCE`] of are left
+//! out of the band's outline. At balance most of a long run is flat, and its
 //! outline carried a point per pixel that changed nothing drawn, each one
 //! tessellated every frame (the plots were half the app's frame).
 
+use eframe::egui;
 use egui::epaint::{BandPoint, BandShape};
 use egui::{Color32, Pos2, Shape, Stroke, Ui};
 use egui_plot::{
     ClosestElem, PlotBounds, PlotGeometry, PlotItem, PlotItemBase, PlotPoint, PlotTransform,
 };
 
-use eframe::egui;
-
 /// egui_plot's default line width (px).
 const WIDTH: f32 = 1.5;
 
 /// How far (px) a left-out column's edge may lie from the straight edge
 /// drawn in its place.
-pub const TOLERANCE: f32 = 0.05;
+const TOLERANCE: f32 = 0.05;
 
 /// A named series of points in time order, in one colour.
 pub struct Series {
@@ -198,7 +197,7 @@ fn columns(run: &[Pos2]) -> Vec<BandPoint> {
 /// last point kept to the next kept one. Each kept segment satisfies every
 /// point it spans (a cone of slopes from its start, narrowed by each
 /// point passed), so the error never adds up along a slow curve.
-pub fn simplify(points: &[BandPoint]) -> Vec<BandPoint> {
+fn simplify(points: &[BandPoint]) -> Vec<BandPoint> {
     let Some(&first) = points.first() else {
         return Vec::new();
     };
