@@ -135,6 +135,18 @@ impl Trace {
         self.dropped + a..self.dropped + b
     }
 
+    /// The held samples of run-wide indices `span`, oldest first (a slice
+    /// of the deque, not a walk from its start).
+    pub fn range(
+        &self,
+        span: Range<usize>,
+    ) -> impl DoubleEndedIterator<Item = &Sample> + ExactSizeIterator {
+        let len = self.samples.len();
+        let a = span.start.saturating_sub(self.dropped).min(len);
+        let b = span.end.saturating_sub(self.dropped).clamp(a, len);
+        self.samples.range(a..b)
+    }
+
     /// Oldest to newest.
     pub fn iter(&self) -> impl DoubleEndedIterator<Item = &Sample> + ExactSizeIterator {
         self.samples.iter()

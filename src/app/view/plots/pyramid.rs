@@ -182,9 +182,7 @@ impl Pyramid {
     pub fn points(&self, trace: &Trace, span: Range<usize>) -> Vec<[f64; 2]> {
         let bucket = span.len().div_ceil(MAX_POINTS / 2).max(1);
         if bucket < BLOCK {
-            let held = span.start.saturating_sub(trace.dropped());
-            let samples = trace.iter().skip(held).take(span.len());
-            return scan(samples, self.value);
+            return scan(trace.range(span), self.value);
         }
         let size = bucket.next_power_of_two();
         let mut pts = Vec::with_capacity(MAX_POINTS + 5);
