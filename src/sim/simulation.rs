@@ -123,6 +123,13 @@ impl Solver {
             Self::Dop853(s) => s.stats,
         }
     }
+
+    fn reach(&self) -> f64 {
+        match self {
+            Self::Dopri5(s) => s.reach(),
+            Self::Dop853(s) => s.reach(),
+        }
+    }
 }
 
 /// Plant + controller + solver. The controller is evaluated at every stage.
@@ -141,9 +148,9 @@ pub struct Simulation<C: Controller> {
 }
 
 /// Edits of a running simulation's perturbations take effect on this grid
-/// (s), strictly after the time reached: a run built with the edited list
-/// from the start then takes the very same steps (bit for bit), and the
-/// times read as round numbers.
+/// (s), strictly after the time reached and after every step the solver
+/// has tried: a run built with the edited list from the start then takes
+/// the very same steps (bit for bit), and the times read as round numbers.
 pub const EDIT_GRID: f64 = 1e-3;
 
 impl<C: Controller> Simulation<C> {
@@ -193,9 +200,20 @@ impl<C: Controller> Simulation<C> {
     }
 
     /// The first instant on [`EDIT_GRID`] at which an edit of the
-    /// perturbations can still act: strictly after the time reached.
+    /// perturbations can still act: strictly after the time reached, and
+    /// after the end of every step tried so far. A step is cut at the
+    /// perturbations' starts and ends it knows of, so a rejected trial, or
+    /// a step cut short at an event, that ended past the time reached would
+    /// have been cut at an earlier edit (a run built with the final list
+    /// from the start knows it there): the run would take other steps.
     pub fn next_edit_time(&self) -> f64 {
-        let t = self.t_state;
+        // A compare, not f64::max (a call to fmax in wasm).
+        let reach = self.solver.reach();
+        let t = if reach > self.t_state {
+            reach
+        } else {
+            self.t_state
+        };
         let mut k = libm::floor(t / EDIT_GRID) + 1.0;
         while k * EDIT_GRID <= t + 1e-6 {
             k += 1.0;

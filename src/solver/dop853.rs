@@ -211,6 +211,8 @@ pub struct Dop853<const N: usize> {
     fsal: bool,
     /// The next step to try; 0 means "choose one".
     h: f64,
+    /// The furthest end of any step tried, accepted or rejected.
+    reach: f64,
     /// Step and evaluation counters since creation (the CLI's report and the
     /// benchmark read them).
     pub stats: Stats,
@@ -228,6 +230,7 @@ impl<const N: usize> Dop853<N> {
             k1: [0.0; N],
             fsal: false,
             h: 0.0,
+            reach: t0,
             stats: Stats::default(),
         })
     }
@@ -240,6 +243,15 @@ impl<const N: usize> Dop853<N> {
     /// The current state.
     pub fn y(&self) -> &[f64; N] {
         &self.y
+    }
+
+    /// The furthest instant any step tried so far ended at, rejected ones
+    /// included (a rejected trial, or an accepted step cut short at an
+    /// event, looked past [`Self::t`]). A stop placed after it changes no
+    /// step taken so far: the same steps are taken whether it was known
+    /// from the start or only from now on (`Simulation::next_edit_time`).
+    pub fn reach(&self) -> f64 {
+        self.reach
     }
 
     /// Continues from (t, y) after a discontinuity of the right-hand side (an
@@ -277,6 +289,10 @@ impl<const N: usize> Dop853<N> {
             let (h, last) = trial_step(&self.opts, &self.stats, self.t, self.h, t_stop)?;
             let (t, y, k1) = (self.t, &self.y, &self.k1);
             let t1 = if last { t_stop } else { t + h };
+            // A compare, not f64::max (a call to fmax in wasm).
+            if t1 > self.reach {
+                self.reach = t1;
+            }
             let k = stages(f, t, t1, y, k1, h);
             self.stats.evaluations += 11;
             let (y1, err) = solution(&self.opts, y, h, &k);

@@ -69,6 +69,8 @@ pub struct Dopri5<const N: usize> {
     fsal: bool,
     /// The next step to try; 0 means "choose one".
     h: f64,
+    /// The furthest end of any step tried, accepted or rejected.
+    reach: f64,
     facold: f64,
     /// Step and evaluation counters since creation (the CLI's report and the
     /// benchmark read them).
@@ -87,6 +89,7 @@ impl<const N: usize> Dopri5<N> {
             k1: [0.0; N],
             fsal: false,
             h: 0.0,
+            reach: t0,
             facold: 1e-4,
             stats: Stats::default(),
         })
@@ -100,6 +103,15 @@ impl<const N: usize> Dopri5<N> {
     /// The current state.
     pub fn y(&self) -> &[f64; N] {
         &self.y
+    }
+
+    /// The furthest instant any step tried so far ended at, rejected ones
+    /// included (a rejected trial, or an accepted step cut short at an
+    /// event, looked past [`Self::t`]). A stop placed after it changes no
+    /// step taken so far: the same steps are taken whether it was known
+    /// from the start or only from now on (`Simulation::next_edit_time`).
+    pub fn reach(&self) -> f64 {
+        self.reach
     }
 
     /// Continues from (t, y) after a discontinuity of the right-hand side (an
@@ -159,6 +171,10 @@ impl<const N: usize> Dopri5<N> {
                 &[(A61, k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)],
             );
             let t1 = if last { t_stop } else { t + h };
+            // A compare, not f64::max (a call to fmax in wasm).
+            if t1 > self.reach {
+                self.reach = t1;
+            }
             let k6 = f(t1, &y6);
             let y7 = axpy(
                 y,
