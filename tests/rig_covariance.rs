@@ -73,7 +73,12 @@ struct Stats {
 /// the observer's assumption) and the encoders read as `reading`.
 fn run(sigma: f64, reading: Reading, seconds: f64, seed: u64) -> Stats {
     let p = Params::paper();
-    let lqr = Lqr::design_sampled(&p, &LqrWeights::default(), PERIOD, None).unwrap();
+    // The weights the bounds below were measured with (link 1's rate
+    // weighted 1, the default before issue 37): how the loop moves decides
+    // how far rounding is from Gaussian.
+    let mut w = LqrWeights::default();
+    w.q[3] = 1.0;
+    let lqr = Lqr::design_sampled(&p, &w, PERIOD, None).unwrap();
     let mut est = Estimator::new(p, PERIOD, RES, 0.0, 0.0, sigma, false).unwrap();
     let mut plant = Sampler::new(Rig {
         period: PERIOD,

@@ -15,6 +15,7 @@ mod cli {
     mod basin;
     mod bench;
     mod plot;
+    mod push_margin;
     mod report;
     mod robustness;
     mod simulate;
@@ -56,6 +57,7 @@ mod cli {
             Command::Basin(args) => basin::run(&args),
             Command::Robustness(args) => robustness::run(&args),
             Command::Tune(args) => tune::run(&args),
+            Command::PushMargin(args) => push_margin::run(&args),
         };
         match result {
             Ok(()) => ExitCode::SUCCESS,

@@ -241,6 +241,7 @@ impl Controller for CartEnergy {
 /// The cart-energy baseline in the method list.
 pub const METHOD: ControllerSpec = ControllerSpec {
     id: "cart-energy",
+    title: "cart-energy baseline",
     help: "baseline: cart-only energy pumping (Xin 2011, the paper's [12]), u2 = 0, with hand-over to the same LQR",
     gains: &[GainGroup {
         heading: "Baseline gains (cart-energy)",

@@ -141,7 +141,7 @@ pub const FIELDS: [Field<Gains>; 22] = [
     field!(Gains, "q_x", "Q on x", "", (0.0, 1e4), Log, 10.0, "state weight (diagonal of Q)", |g| g.lqr.q[0]),
     field!(Gains, "q_xd", "Q on x rate", "", (0.0, 1e4), Log, 1.0, "state weight (diagonal of Q)", |g| g.lqr.q[1]),
     field!(Gains, "q_th1", "Q on θ1", "", (0.0, 1e4), Log, 100.0, "state weight (diagonal of Q)", |g| g.lqr.q[2]),
-    field!(Gains, "q_th1d", "Q on θ1 rate", "", (0.0, 1e4), Log, 1.0, "state weight (diagonal of Q)", |g| g.lqr.q[3]),
+    field!(Gains, "q_th1d", "Q on θ1 rate", "", (0.0, 1e4), Log, 10.0, "state weight (diagonal of Q); 10 damps link 1 enough that a hand holding tip 2 does not start a growing oscillation", |g| g.lqr.q[3]),
     field!(Gains, "q_th2", "Q on θ2", "", (0.0, 1e4), Log, 100.0, "state weight (diagonal of Q)", |g| g.lqr.q[4]),
     field!(Gains, "q_th2d", "Q on θ2 rate", "", (0.0, 1e4), Log, 1.0, "state weight (diagonal of Q)", |g| g.lqr.q[5]),
     field!(Gains, "r_u1", "R on u1", "", (1e-3, 100.0), Log, 1.0, "input weight (diagonal of R)", |g| g.lqr.r[0]),

@@ -76,6 +76,8 @@ pub struct GainGroup {
 pub struct ControllerSpec {
     /// The CLI's `--controller` value, the link's `strategy`, the JSON's `controller`.
     pub id: &'static str,
+    /// A few words naming it: the app's subtitle over the scene.
+    pub title: &'static str,
     /// One line for `--help` and tooltips.
     pub help: &'static str,
     /// The gains it reads, grouped as the app shows them: the first group

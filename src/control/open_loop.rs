@@ -83,6 +83,7 @@ impl<C: Controller + Clone + Send + Sync + std::fmt::Debug + 'static> ChosenCont
 /// No input, as a method (`none`).
 pub const PASSIVE: ControllerSpec = ControllerSpec {
     id: "none",
+    title: "no input",
     help: "no input: the passive plant",
     gains: &[],
     aims_at_e2: false,
@@ -97,6 +98,7 @@ pub const PASSIVE: ControllerSpec = ControllerSpec {
 /// Constant inputs, as a method (`constant`).
 pub const CONSTANT: ControllerSpec = ControllerSpec {
     id: "constant",
+    title: "constant inputs",
     help: "constant inputs --u1 and --u2",
     gains: &[],
     aims_at_e2: false,

@@ -99,7 +99,7 @@ pub const INTEGRAL_FORCE: f64 = 5.0;
 /// ran the cart away at 50 N·s/m of negative damping).
 pub const FF_SPEED: f64 = 2.0 * COULOMB_SPEED;
 /// LQR gives up when |E2 − E2T| exceeds this fraction of E2T.
-const LQR_ENERGY_BAND: f64 = 0.2;
+const LQR_ENERGY_BAND: f64 = 0.5;
 /// The raise goes on past its schedule until the cart is this close to
 /// home (m, m/s): the paper's hold keeps the cart where it is.
 const HOME_X: f64 = 0.01;
@@ -205,6 +205,9 @@ pub enum SwingUpError {
 const ROOM: f64 = 0.05;
 /// Half-width of LQR's catch region (rad) before the swing-up restarts.
 const CATCH: f64 = 1.0;
+/// A catch on the rail-shaped LQR hands over to the designed one once every
+/// component of the upright error is within this (m, m/s, rad, rad/s).
+const SETTLED_ERROR: f64 = 0.01;
 /// At most this many mode events are kept (the count goes on).
 const EVENT_LOG: usize = 4096;
 
@@ -781,6 +784,40 @@ impl SwingUp {
         self.on_rail_lqr
     }
 
+    /// Back from the rail-shaped LQR to the designed one once the catch has
+    /// settled ([`SETTLED_ERROR`]) where the designed one's prediction fits
+    /// the rail: the rail-shaped gains answer the next push more violently
+    /// (they pushed a 0.05 N·s push on tip 2 out of the energy band), and
+    /// the balance at rest should not depend on how it was caught. The
+    /// integral's force is kept across the change. True if the law changed.
+    fn leave_rail_lqr(&mut self, s: &State) -> bool {
+        let settled = s.upright_error().iter().all(|e| e.abs() <= SETTLED_ERROR);
+        if !self.on_rail_lqr
+            || !settled
+            || self.lqr.predicted_travel(s) > RAIL_USE * self.gains.catch_rail
+        {
+            return false;
+        }
+        let rail_ki = self.active_lqr().ki[0];
+        self.on_rail_lqr = false;
+        let ki = self.lqr.ki[0];
+        if ki != 0.0 {
+            self.z *= rail_ki / ki;
+        }
+        true
+    }
+
+    /// A released state LQR takes directly: link 1 inside the α window,
+    /// link 2 within handover_angle of the top (the swing-up's own catch
+    /// test), E2 within LQR's band, and a catch whose predicted cart travel
+    /// fits the rail.
+    fn resumes_balance(&mut self, s: &State) -> bool {
+        th1_rel(s).abs() <= self.gains.alpha
+            && link2_from_top(s).abs() <= self.gains.handover_angle
+            && self.lqr_margin(s) > 0.0
+            && self.choose_catch(s)
+    }
+
     /// Removal is done: E2 after an instant stop is within half the margin
     /// of the target.
     fn removed_enough(&self, s: &State) -> bool {
@@ -976,7 +1013,7 @@ impl Controller for SwingUp {
             }
             Mode::Lqr => {
                 self.integrate(s);
-                false
+                self.leave_rail_lqr(s)
             }
             _ => false,
         }
@@ -1004,6 +1041,7 @@ impl Controller for SwingUp {
 /// The impulse-momentum swing-up in the method list.
 pub const METHOD: ControllerSpec = ControllerSpec {
     id: "swing-up",
+    title: "impulse-momentum swing-up",
     help: "the paper's impulse-momentum swing-up with LQR hand-over",
     gains: &[
         GainGroup {
@@ -1054,11 +1092,18 @@ impl ChosenController for SwingUp {
     fn set_speed_noise(&mut self, sigma: [f64; 2]) {
         self.speed_noise = sigma;
     }
-    /// A stop, as when LQR loses its catch: the ceiling from here.
+    /// LQR again if the hand let go where the swing-up itself would hand
+    /// over ([`SwingUp::resumes_balance`]); else a stop, as when LQR loses
+    /// its catch: the ceiling from here.
     fn restart(&mut self, t: f64, s: &State) {
         self.pumped = false;
         self.restart_ceiling(s);
-        self.switch(t, Mode::Stop, "the hand let go: start again");
+        if self.resumes_balance(s) {
+            (self.z, self.last_x) = (0.0, None);
+            self.switch(t, Mode::Lqr, "the hand let go inside the catch region");
+        } else {
+            self.switch(t, Mode::Stop, "the hand let go: start again");
+        }
     }
     fn clone_box(&self) -> Box<dyn ChosenController> {
         Box::new(self.clone())

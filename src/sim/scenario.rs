@@ -136,6 +136,9 @@ impl Preset {
             // 0.25 rad catches under sensor noise (docs/rig.md §6).
             (gains.k2, gains.k3) = (1.235274050605642, 595.0000000000002);
             gains.lqr.r[0] = 0.1;
+            // Measured with link 1's rate weighted 1 (the default before
+            // issue 37 raised it to 10): docs/rig.md's figures hold.
+            gains.lqr.q[3] = 1.0;
             gains.handover_angle = 0.25;
         }
         let realism = match self {
@@ -173,6 +176,9 @@ fn rig_scenario(mut gains: Gains, initial: State) -> Scenario {
     // A joint torque a hundred times as expensive: LQR's moves back from a
     // count's error are slow enough to stay inside the 1e-2 box (§5).
     gains.lqr.r[1] = 100.0;
+    // Measured with link 1's rate weighted 1 (the default before issue 37
+    // raised it to 10); this preset balances through a held tip 2 as it is.
+    gains.lqr.q[3] = 1.0;
     let mut realism = Realism {
         control_rate: Some(1000.0),
         enc_counts: Some(4096.0),

@@ -4,6 +4,7 @@
 //! goes through the one run loop of `dipc simulate` ([`crate::sim::run`]).
 
 pub mod basin;
+pub mod push_margin;
 pub mod rng;
 pub mod robustness;
 pub mod sweep;

@@ -9,8 +9,10 @@
 
 use serde::{de::DeserializeOwned, Deserialize, Serialize};
 
+use super::push_margin::{largest_push, PushMargin};
 use super::robustness::{run_job, Job, JobResult};
 use super::tune::{PartResult, Trial, Tune};
+use crate::model::kinematics::Body;
 use crate::sim::Scenario;
 use crate::sim::{outcome, Outcome};
 
@@ -36,6 +38,8 @@ pub enum Request {
         /// Which part.
         k: usize,
     },
+    /// Find the largest push at `body` the scenario's balance takes.
+    PushMargin(Box<Scenario>, Body),
 }
 
 /// A worker's answer, in the request's order.
@@ -49,6 +53,8 @@ pub enum Reply {
     TuneStart(Result<Trial, String>),
     /// The part's result, or why the search could not run.
     TunePart(Result<PartResult, String>),
+    /// The largest push taken, or why there is no balance to push.
+    PushMargin(Result<PushMargin, String>),
 }
 
 /// Answers a request; the same on every thread, worker and target.
@@ -60,6 +66,7 @@ pub fn handle(req: &Request) -> Reply {
         Request::TunePart { tune, start, k } => {
             Reply::TunePart(tune.part(start, *k).map_err(|e| e.to_string()))
         }
+        Request::PushMargin(scn, body) => Reply::PushMargin(largest_push(scn, *body)),
     }
 }
 
