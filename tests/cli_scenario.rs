@@ -266,7 +266,7 @@ fn bad_scenario_files_are_one_line_errors() {
 }
 
 #[test]
-fn scenario_flags_beside_the_file_are_refused_by_name() {
+fn scenario_flags_beside_the_file_are_refused_by_name_and_t_end_overrides_its_horizon() {
     let good = tmp("beside.json");
     ok(&dipc(&[
         "simulate",
@@ -290,8 +290,29 @@ fn scenario_flags_beside_the_file_are_refused_by_name() {
             "--preset",
             "paper",
         ]),
-        &["--scenario defines the whole scenario: remove --preset, --gain, --hold, --t-end"],
+        &["--scenario defines the whole scenario: remove --preset, --gain, --hold"],
     );
+    // --t-end overrides the file's horizon, with a note (issue 37), in
+    // simulate, plot and tune as in the studies.
+    let longer = tmp("beside-longer.json");
+    let out = dipc(&[
+        "simulate",
+        "--scenario",
+        s(&good),
+        "--t-end",
+        "2.5",
+        "--quiet",
+        "--json",
+        s(&longer),
+    ]);
+    ok(&out);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("note: --t-end 2.5 overrides the horizon of the --scenario file"),
+        "{err}"
+    );
+    assert_eq!(read_json(&longer)["t_end"], 2.5);
+    assert_eq!(read_json(&longer)["scenario"]["t_end"], 2.5);
     // Output flags are welcome.
     let csv = tmp("beside.csv");
     ok(&dipc(&[

@@ -10,8 +10,9 @@ use dipc::sim::{Perturbation, Preset, Scenario};
 
 /// Keys written since the links were saved, each at the value that keeps
 /// the old meaning: friction none, the rig's knobs off, the input noise's
-/// seed at its default, no lesson mode, no ghost.
-const ADDED: [&str; 25] = [
+/// seed at its default, no lesson mode, no ghost, and the paper preset's
+/// horizon, solver, peak grid and open-loop inputs (issue 37).
+const ADDED: [&str; 34] = [
     "believed=off",
     "b0=0",
     "c0=0",
@@ -37,6 +38,15 @@ const ADDED: [&str; 25] = [
     "seed=1",
     "lesson=off",
     "ghost=off",
+    "t_end=6",
+    "solver=dopri5",
+    "rtol=0.00000001",
+    "atol=0.0000000001",
+    "h_max=0.05",
+    "h_min=0.000000000001",
+    "max_steps=off",
+    "peak_dt=0.01",
+    "inputs=0,0",
 ];
 
 const SAVED: &str = include_str!("data/share_links_v1.txt");
@@ -75,7 +85,11 @@ fn every_saved_link_loads_without_a_message_and_encodes_back_to_itself() {
 #[test]
 fn saved_links_restore_what_they_say() {
     let (d, _) = load("default");
-    assert_eq!(d, Shared::default());
+    // Saved when link 1's rate weighed 1 in LQR (the default since is 10):
+    // the link keeps its own.
+    let mut then = Shared::default();
+    then.scenario.gains.lqr.q[3] = 1.0;
+    assert_eq!(d, then);
 
     let (g, _) = load("gains");
     let scn = &g.scenario;

@@ -11,9 +11,12 @@
 //! masses' factors; `believed=c0:1,b0:2,l1:x1.1` when more is believed
 //! otherwise: values, `x` factors), the perturbations (one item per
 //! perturbation, in list order: `push=tip2:2:0.05`, `drag=tip2:1:inf:0.3:0.4`,
-//! `hold=tip2:3:8`, spelled as the CLI's flags) and the playback speed. It
-//! does not carry the horizon, the solver options, the peak grid or the
-//! constant open-loop inputs: those keep the defaults' values.
+//! `hold=tip2:3:8`, spelled as the CLI's flags), the playback speed, and
+//! what the run needs besides: the horizon (`t_end`: the app writes the
+//! simulated time on screen), the solver (`solver=dopri5`, `rtol`, `atol`,
+//! `h_max`, `h_min`, `max_steps`), the peak grid (`peak_dt`) and the
+//! constant open-loop inputs (`inputs=U1,U2`). Links written before those
+//! items existed keep the defaults' values for them.
 //!
 //! For the app's screen it also carries lesson mode (`lesson=on`), the
 //! ghost run (`ghost=on`, then `ghost.KEY=VALUE` for each method, parameter
@@ -244,6 +247,19 @@ pub fn encode(s: &Shared) -> String {
         put(f.name, opt(num((f.get)(r))));
     }
     put("seed", r.seed.to_string());
+    put("t_end", scn.t_end.to_string());
+    let o = &scn.solver;
+    put("solver", o.scheme.name().to_owned());
+    put("rtol", o.rtol.to_string());
+    put("atol", o.atol.to_string());
+    put("h_max", o.h_max.to_string());
+    put("h_min", o.h_min.to_string());
+    put(
+        "max_steps",
+        o.max_steps.map_or("off".into(), |n| n.to_string()),
+    );
+    put("peak_dt", scn.peak_dt.to_string());
+    put("inputs", format!("{},{}", scn.inputs[0], scn.inputs[1]));
     out.extend(perturbation_items(&scn.perturbations, ""));
     out.push(format!("speed={}", s.speed));
     out.push(format!("lesson={}", if s.lesson { "on" } else { "off" }));
@@ -404,6 +420,31 @@ fn apply(s: &mut Shared, key: &str, v: &str) -> Result<(), String> {
             set_mass_factors(r, factors);
         }
         "believed" => set_believed(r, v)?,
+        "t_end" => scn.t_end = number(v)?,
+        "peak_dt" => scn.peak_dt = number(v)?,
+        "solver" => {
+            scn.solver.scheme = crate::solver::Scheme::parse(v)
+                .ok_or_else(|| format!("unknown solver `{v}` (dopri5 or dop853)"))?
+        }
+        "rtol" => scn.solver.rtol = number(v)?,
+        "atol" => scn.solver.atol = number(v)?,
+        "h_max" => scn.solver.h_max = number(v)?,
+        "h_min" => scn.solver.h_min = number(v)?,
+        "max_steps" => {
+            scn.solver.max_steps = match v {
+                "off" => None,
+                _ => Some(
+                    v.parse::<u64>()
+                        .map_err(|_| format!("`{v}` is not a step count"))?,
+                ),
+            }
+        }
+        "inputs" => {
+            let (u1, u2) = v
+                .split_once(',')
+                .ok_or_else(|| "expected U1,U2".to_owned())?;
+            scn.inputs = [number(u1)?, number(u2)?];
+        }
         "lesson" => s.lesson = on_off(v)?,
         "speed" => {
             let x = number(v)?;

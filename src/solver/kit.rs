@@ -246,6 +246,12 @@ pub(crate) fn trial_step(
     }
     let remaining = t_stop - t;
     let h = h.min(opts.h_max);
+    // A stop the step lands on anyway keeps the step's own h: t_stop − t
+    // may differ from it in the last bit, and a run to the end of an
+    // earlier run's step (a link's horizon) must take that very step.
+    if t + h == t_stop {
+        return Ok((h, true));
+    }
     if remaining <= h * (1.0 + 1e-9) {
         return Ok((remaining, true));
     }

@@ -24,6 +24,7 @@ pub mod live;
 pub mod marks;
 mod pace;
 mod perturb;
+pub use perturb::PUSH_RANGE;
 mod playback;
 mod restart;
 
@@ -81,6 +82,8 @@ pub struct Session {
     /// Lesson mode: pause before each brake and explain it.
     lesson: bool,
     lesson_note: Option<String>,
+    /// The Push button's impulse on tip 2 (N·s).
+    push_size: f64,
     /// What a share link or an import could not restore (shown until
     /// dismissed).
     notice: Vec<String>,
@@ -88,6 +91,11 @@ pub struct Session {
     #[cfg(any(target_arch = "wasm32", test))]
     published: Option<share::Shared>,
 }
+
+/// The address bar's link is written again when the simulated time has
+/// gone on this long (s) and nothing else changed.
+#[cfg(any(target_arch = "wasm32", test))]
+const LINK_HORIZON_STEP: f64 = 1.0;
 
 impl Session {
     /// The screen a share link restores (None: the defaults at `speed`),
@@ -120,6 +128,7 @@ impl Session {
             scrub: None,
             lesson: false,
             lesson_note: None,
+            push_size: marks::PUSH_J,
             notice: Vec::new(),
             #[cfg(any(target_arch = "wasm32", test))]
             published: None,
@@ -226,12 +235,18 @@ impl Session {
     }
 
     /// What a link or an export carries: the running scenario with the
-    /// gains it started with, each "continue from here" since, the ghost
-    /// as it runs, the speed and lesson mode.
+    /// gains it started with and, as its horizon, the time the simulation
+    /// has reached (the end of its last step, within a step of the instant
+    /// on screen: the metrics an export carries are up to it, and a replay
+    /// to it ends on the same step; before the run has begun, the
+    /// scenario's own), each "continue from here" since, the ghost as it
+    /// runs, the speed and lesson mode.
     pub fn shared(&self) -> share::Shared {
+        let t = self.live.sim_t();
         share::Shared {
             scenario: Scenario {
                 gains: *self.live.start_gains(),
+                t_end: if t > 0.0 { t } else { self.running.t_end },
                 ..self.running.clone()
             },
             speed: self.speed,
@@ -261,7 +276,14 @@ impl Session {
     #[cfg(any(target_arch = "wasm32", test))]
     pub fn take_new_link(&mut self) -> Option<String> {
         let now = self.shared();
-        if self.live.holding() || self.published.as_ref() == Some(&now) {
+        // The horizon grows every frame: written again once a second.
+        let unchanged = self.published.as_ref().is_some_and(|p| {
+            let was = p.scenario.t_end;
+            let mut p = p.clone();
+            p.scenario.t_end = now.scenario.t_end;
+            p == now && now.scenario.t_end - was < LINK_HORIZON_STEP
+        });
+        if self.live.holding() || unchanged {
             return None;
         }
         let link = share::encode(&now);

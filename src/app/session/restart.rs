@@ -53,6 +53,8 @@ impl Session {
     fn start(&mut self, scn: Scenario) {
         self.scrub = None;
         self.pace.reset();
+        self.guide.restart();
+        self.lesson_note = None;
         let was_invalid = self.invalid.is_some();
         let had_failed = self.live.failure.is_some();
         match Live::new(&scn) {
@@ -156,6 +158,7 @@ impl Session {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::kinematics::Body;
 
     /// Plays `s` at 1× in 1/60 s frames until the live run reaches `t`.
     fn play_to(s: &mut Session, t: f64) {
@@ -291,6 +294,30 @@ mod tests {
         end_at(&mut fresh, t_end);
         assert_same_run(&fresh, &cli);
         assert_eq!(fresh.link(), link);
+    }
+
+    #[test]
+    fn a_link_made_mid_run_carries_its_horizon_and_replays_to_the_last_bit() {
+        // A 9 s run with a push and a slow drag of the cart, linked while it
+        // plays (no "Continue"): the link's horizon is the time reached,
+        // and the CLI's run to it is the app's, metrics and every sample.
+        let mut s = Session::new(None, 1.0).unwrap();
+        play_to(&mut s, 2.5);
+        s.push();
+        play_to(&mut s, 4.0);
+        for k in 0..40 {
+            s.pull(Body::Cart, [0.002 * f64::from(k), 0.0]);
+            s.advance_frame(1.0 / 60.0, 0.0);
+        }
+        s.release(Body::Cart);
+        play_to(&mut s, 9.0);
+        let link = s.link();
+        let t = s.live().sim_t();
+        assert!(link.contains(&format!("&t_end={t}&")), "{link}");
+        let (shared, _) = share::decode(&link, share::Shared::default());
+        assert_eq!(shared.scenario.t_end, t);
+        let cli = cli_run(&link, t);
+        assert_same_run(&s, &cli);
     }
 
     #[test]

@@ -31,21 +31,24 @@ pub struct Finished {
 }
 
 /// The scenario the flags describe (the file's horizon with
-/// `--scenario`, else --t-end's); a file whose gains change during the
-/// run is refused (see [`scheduled_from`]).
+/// `--scenario` unless `--t-end` is given, else --t-end's); a file whose
+/// gains change during the run is refused (see [`scheduled_from`]).
 pub fn scenario_from(args: &SimulateArgs) -> Result<Scenario, String> {
     check_csv_dt(args)?;
-    let t_end = args.base.scenario.is_none().then_some(args.t_end);
-    args.base.scenario(t_end)
+    args.base.scenario(horizon(args))
+}
+
+/// The horizon the flags set over the scenario's (`None`: the file's).
+fn horizon(args: &SimulateArgs) -> Option<f64> {
+    (args.base.scenario.is_none() || args.t_end_given).then_some(args.t_end)
 }
 
 /// As [`scenario_from`], with the gain changes of a file's link (its
 /// "Continue from here"s) to replay.
 fn scheduled_from(args: &SimulateArgs) -> Result<(Scenario, Vec<Resume>), String> {
     check_csv_dt(args)?;
-    let t_end = args.base.scenario.is_none().then_some(args.t_end);
-    let (scn, resumes) = args.base.scheduled(t_end)?;
-    // A link has no horizon: the app's run may have gone on past this one's.
+    let (scn, resumes) = args.base.scheduled(horizon(args))?;
+    // An old link has no horizon: the app's run may have gone on past it.
     if let Some(r) = resumes.iter().find(|r| r.t >= scn.t_end) {
         eprintln!(
             "note: the link's continue at {} s lies at or past the horizon ({} s): not reached",

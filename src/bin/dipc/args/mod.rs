@@ -39,24 +39,48 @@ pub fn parse() -> Result<Cli, clap::Error> {
         "robustness",
         "tune",
         "bench",
+        "push-margin",
     ] {
         cmd = cmd.mut_subcommand(sub, |c| c.after_long_help(names.clone()));
     }
     let mut matches = cmd.try_get_matches()?;
     refuse_flags_beside_scenario(&matches)?;
-    Cli::from_arg_matches_mut(&mut matches)
+    let t_end_given = t_end_beside_scenario(&matches);
+    let mut cli = Cli::from_arg_matches_mut(&mut matches)?;
+    if let Some(t) = t_end_given {
+        eprintln!("note: --t-end {t} overrides the horizon of the --scenario file");
+        match &mut cli.command {
+            Command::Simulate(a) => a.t_end_given = true,
+            Command::Plot(a) => a.simulate.t_end_given = true,
+            Command::Tune(a) => a.simulate.t_end_given = true,
+            _ => {}
+        }
+    }
+    Ok(cli)
 }
 
-/// Verbs whose `--t-end` is the scenario's own (a file brings its own);
-/// the studies' horizon is theirs.
-const T_END_IS_THE_SCENARIOS: [&str; 3] = ["simulate", "plot", "tune"];
+/// `--t-end`'s value when given on the command line beside `--scenario`:
+/// it overrides the file's horizon (every verb; the studies' own default
+/// horizon is theirs, the file's is not used by them).
+fn t_end_beside_scenario(m: &clap::ArgMatches) -> Option<f64> {
+    use clap::parser::ValueSource;
+    let (_, sub) = m.subcommand()?;
+    let given = |id: &str| {
+        matches!(sub.try_contains_id(id), Ok(true))
+            && sub.value_source(id) == Some(ValueSource::CommandLine)
+    };
+    (given("scenario") && given("t_end"))
+        .then(|| sub.get_one::<f64>("t_end").copied())
+        .flatten()
+}
 
 /// With `--scenario FILE`, every scenario flag given on the command line
-/// (every flag of [`ScenarioArgs`], so a flag added later is refused too,
-/// and simulate's `--t-end`) is an error naming them all.
+/// (every flag of [`ScenarioArgs`], so a flag added later is refused too)
+/// is an error naming them all. `--t-end` is not one: it overrides the
+/// file's horizon ([`t_end_beside_scenario`]).
 fn refuse_flags_beside_scenario(m: &clap::ArgMatches) -> Result<(), clap::Error> {
     use clap::parser::ValueSource;
-    let Some((verb, sub)) = m.subcommand() else {
+    let Some((_, sub)) = m.subcommand() else {
         return Ok(());
     };
     if !matches!(sub.try_contains_id("scenario"), Ok(true))
@@ -65,12 +89,9 @@ fn refuse_flags_beside_scenario(m: &clap::ArgMatches) -> Result<(), clap::Error>
         return Ok(());
     }
     let scenario = <ScenarioArgs as clap::Args>::augment_args(clap::Command::new("scenario"));
-    let t_end = clap::Arg::new("t_end").long("t-end");
-    let t_end = T_END_IS_THE_SCENARIOS.contains(&verb).then_some(&t_end);
     let given: Vec<String> = scenario
         .get_arguments()
         .filter(|a| a.get_id() != "scenario")
-        .chain(t_end)
         .filter(|a| sub.value_source(a.get_id().as_str()) == Some(ValueSource::CommandLine))
         .map(|a| format!("--{}", a.get_long().unwrap_or(a.get_id().as_str())))
         .collect();
@@ -118,6 +139,30 @@ pub enum Command {
     /// within the limits; prints progress, then the gains as --gain reads
     /// them.
     Tune(Box<TuneArgs>),
+    /// The largest push the balance takes: run until it rests balanced,
+    /// then bisect the impulse at a body (its own exit tests and the limits
+    /// decide); one line.
+    PushMargin(Box<PushMarginArgs>),
+}
+
+#[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
+pub struct PushMarginArgs {
+    /// The scenario whose balance is pushed (its own perturbations are
+    /// left out).
+    #[command(flatten)]
+    pub base: ScenarioArgs,
+    /// Where the pushes act: cart, joint2 or tip2.
+    #[arg(long, default_value = "tip2", value_parser = body())]
+    pub body: dipc::model::kinematics::Body,
+}
+
+/// A body by its name (`cart`, `joint2`, `tip2`).
+fn body() -> impl clap::builder::TypedValueParser<Value = dipc::model::kinematics::Body> {
+    use clap::builder::TypedValueParser;
+    use dipc::model::kinematics::Body;
+    clap::builder::PossibleValuesParser::new(Body::ALL.map(Body::as_str))
+        .map(|s: String| Body::parse(&s).expect("a listed body"))
 }
 
 #[derive(Clone, clap::Args)]
@@ -125,9 +170,12 @@ pub enum Command {
 pub struct SimulateArgs {
     #[command(flatten)]
     pub base: ScenarioArgs,
-    /// End time (s).
+    /// End time (s). With --scenario, the file's horizon unless given.
     #[arg(long, default_value_t = PAPER_T_END)]
     pub t_end: f64,
+    /// `--t-end` was given beside `--scenario` (set by [`parse`]).
+    #[arg(skip)]
+    pub t_end_given: bool,
     /// Write the trajectory to this CSV file.
     #[arg(long)]
     pub csv: Option<PathBuf>,

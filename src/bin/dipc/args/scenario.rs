@@ -52,12 +52,13 @@ pub struct ScenarioArgs {
     pub perturb: PerturbArgs,
     /// Run the scenario of this file again, to the last bit: a `--json`
     /// output, an app export, a bare JSON scenario, or a file holding a
-    /// share link (a line starting `#v1&`, or a URL containing it; what a
-    /// link does not carry — horizon, solver, peak grid, constant inputs —
-    /// is the paper preset's; its Continue from here items change the gains
-    /// at their instants in simulate and plot, and are refused elsewhere).
-    /// Every other scenario flag is refused with it (the file says
-    /// everything). See docs/cli.md.
+    /// share link (a line starting `#v1&`, or a URL containing it; what an
+    /// older link does not carry — horizon, solver, peak grid, constant
+    /// inputs — is the paper preset's; its Continue from here items change
+    /// the gains at their instants in simulate and plot, and are refused
+    /// elsewhere). Every other scenario flag is refused with it (the file
+    /// says everything); `--t-end` overrides its horizon, with a note on
+    /// stderr. See docs/cli.md.
     #[arg(long, value_name = "FILE")]
     pub scenario: Option<PathBuf>,
 }
