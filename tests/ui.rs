@@ -14,6 +14,16 @@ fn harness() -> Harness<'static, DipcApp> {
         .build_eframe(|cc| DipcApp::new(cc).expect("wgpu render state"))
 }
 
+/// A share link without its horizon (`t_end`, the time the run reached
+/// when the link was made).
+fn without_horizon(link: &str) -> String {
+    let items: Vec<&str> = link
+        .split('&')
+        .filter(|i| !i.starts_with("t_end="))
+        .collect();
+    items.join("&")
+}
+
 /// The default harness, the first swing-up played at speed (not guided).
 fn unguided() -> Harness<'static, DipcApp> {
     let opts = StartOptions {
@@ -412,6 +422,51 @@ fn push_moves_the_run_and_is_marked() {
 }
 
 #[test]
+fn the_push_size_is_a_setting_and_the_largest_push_the_balance_takes_is_shown() {
+    let mut h = unguided();
+    h.run_steps(2);
+    h.get_by_label("The balance under a push").click();
+    h.run_steps(2);
+    h.get_by_role_and_label(Role::SpinButton, "Push size")
+        .click();
+    h.run_steps(2);
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
+    h.run_steps(1);
+    h.get_by_role_and_label(Role::SpinButton, "Push size")
+        .type_text("0.08");
+    h.key_press(egui::Key::Enter);
+    h.run_steps(2);
+    h.get_by_label("Push").click();
+    h.run_steps(3);
+    let pushes = h.state().scenario().perturbations.clone();
+    assert!(
+        matches!(pushes[..], [dipc::sim::Perturbation::Push { j: 0.08, .. }]),
+        "{pushes:?}"
+    );
+    // The largest push on tip 2, found off the frame for the scenario
+    // without the user's push: the CLI's figure to its resolution.
+    let mut line = None;
+    for _ in 0..400 {
+        h.run_steps(1);
+        line = h
+            .query_by_label_contains("largest push on tip 2 the balance takes: 0")
+            .and_then(|n| n.value());
+        if line.is_some() {
+            break;
+        }
+    }
+    let line = line.expect("the largest push was found");
+    let mut scn = h.state().scenario().clone();
+    scn.perturbations.clear();
+    let m =
+        dipc::study::push_margin::largest_push(&scn, dipc::model::kinematics::Body::Tip2).unwrap();
+    assert!(
+        line.contains(&format!("{:.2} N·s", m.taken)),
+        "{line} vs {m:?}"
+    );
+}
+
+#[test]
 fn copy_link_puts_the_share_link_on_the_clipboard_and_defaults_reset() {
     let mut h = harness();
     h.run_steps(2);
@@ -438,7 +493,15 @@ fn copy_link_puts_the_share_link_on_the_clipboard_and_defaults_reset() {
             _ => None,
         })
         .collect();
-    assert_eq!(copied, vec![link], "the clipboard gets the share link");
+    // The same link, but for its horizon: the time reached, a frame later.
+    assert_eq!(
+        copied
+            .iter()
+            .map(|l| without_horizon(l))
+            .collect::<Vec<_>>(),
+        vec![without_horizon(&link)],
+        "the clipboard gets the share link"
+    );
     h.get_by_label("Defaults").click();
     h.run_steps(2);
     assert_eq!(h.state().scenario().gains.k1, 1.0);
@@ -504,14 +567,28 @@ fn lesson_mode_pauses_just_before_a_brake_and_explains_it() {
         trace.between(shown.t, shown.t).any(|s| s.mode.is_brake()),
         "a brake starts at the instant shown"
     );
+    // The box is sized in its first frame, placed in the next.
+    h.run_steps(2);
     let note = h
         .get_by_label_contains("Eq. (19) predicts link 2 loses")
         .rect();
-    let scene = h.state().layout().scene;
+    let layout = h.state().layout();
+    let scene = layout.scene;
     assert!(
         scene.contains(note.left_top()),
         "the note is over the scene: {note:?} {scene:?}"
     );
+    // It covers neither link: no point of cart–joint 2–tip 2 lies in it.
+    let [pivot, joint2, tip2] = layout.bodies;
+    for (a, b) in [(pivot, joint2), (joint2, tip2)] {
+        for k in 0..=50 {
+            let p = a.lerp(b, k as f32 / 50.0);
+            assert!(
+                !note.contains(p),
+                "the note {note:?} covers a link at {p:?}"
+            );
+        }
+    }
     h.get_by_label("(17) θ̇2(+) after an instant stop");
     // Unticking lesson mode takes the note away.
     h.get_by_label("lesson: pause before each brake").click();
@@ -1193,7 +1270,10 @@ fn after_continue_from_here_the_link_opens_the_same_screen() {
     let mut fresh = harness_with([1280.0, 800.0], 1.0 / 60.0, opts);
     fresh.run_steps(2);
     assert_eq!(slider_value(&fresh, "k1"), slider_value(&h, "k1"));
-    assert_eq!(fresh.state().link(), link);
+    assert_eq!(
+        without_horizon(&fresh.state().link()),
+        without_horizon(&link)
+    );
     let later = at + 0.5;
     for app in [&mut h, &mut fresh] {
         while app.state().live().t() < later + 0.1 {

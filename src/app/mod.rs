@@ -302,7 +302,7 @@ impl eframe::App for DipcApp {
             self.panels.beside(ui, s, &self.stats);
             egui::CentralPanel::default().show(ui, |ui| self.central.ui(ui, s, narrow));
         }
-        self.panels.work_frame(ui.ctx());
+        self.panels.work_frame(ui.ctx(), s);
         #[cfg(target_arch = "wasm32")]
         self.publish(ui.ctx());
     }

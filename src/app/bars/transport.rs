@@ -69,10 +69,7 @@ pub fn show(
         let (rect, _) =
             ui.allocate_exact_size(egui::vec2(ACHIEVED_WIDTH, size.y), egui::Sense::hover());
         let note = match (guided, achieved) {
-            (true, a) => Some((
-                a.map_or("slowed".into(), |a| format!("slowed {a:.2}×")),
-                GUIDED,
-            )),
+            (true, _) => Some(("slowed".to_owned(), GUIDED)),
             (false, Some(a)) => Some((format!("achieved {a:.2}×"), BEHIND)),
             (false, None) => None,
         };

@@ -209,13 +209,13 @@ impl Panels {
 
     /// Hands the sweep's, the scorecard's and the search's replies back to
     /// them and their new requests to the pool, open or not.
-    pub fn work_frame(&mut self, ctx: &egui::Context) {
+    pub fn work_frame(&mut self, ctx: &egui::Context, session: &Session) {
         // Replies first, so the panels take them this frame (and the next
         // frame, which the pool asks for, draws them).
         self.pool.pump(ctx);
         for side in Side::ALL {
             let (panel, pool) = self.split(Slot::Right(side));
-            panel.work_frame(ctx, pool);
+            panel.work_frame(ctx, pool, session);
         }
     }
 

@@ -28,6 +28,7 @@ pub trait Panel {
     /// Its contents.
     fn show(&mut self, ui: &mut egui::Ui, cx: &mut PanelCtx<'_>);
 
-    /// Once per frame, open or not: books what the pool answered.
-    fn work_frame(&mut self, _ctx: &egui::Context, _pool: &mut Pool) {}
+    /// Once per frame, open or not: books what the pool answered (and may
+    /// ask it more about the running `session`).
+    fn work_frame(&mut self, _ctx: &egui::Context, _pool: &mut Pool, _session: &Session) {}
 }

@@ -12,6 +12,7 @@ use crate::app::pool::batch::Batch;
 use crate::app::pool::run_bar::{Progress, RunBar};
 use crate::app::pool::{Owner, Pool};
 use crate::app::scenario::Scenario;
+use crate::app::session::Session;
 
 use super::panel::{Panel, PanelCtx};
 
@@ -64,7 +65,7 @@ impl Panel for RobustnessPanel {
     }
 
     /// Books what arrived (whether the panel is open or not).
-    fn work_frame(&mut self, _ctx: &egui::Context, pool: &mut Pool) {
+    fn work_frame(&mut self, _ctx: &egui::Context, pool: &mut Pool, _session: &Session) {
         let Some(batch) = self.batch.as_mut() else {
             return;
         };

@@ -14,6 +14,7 @@ use crate::app::pool::batch::Batch;
 use crate::app::pool::run_bar::{Progress, RunBar};
 use crate::app::pool::{Owner, Pool};
 use crate::app::scenario::Scenario;
+use crate::app::session::Session;
 
 use super::panel::{Panel, PanelCtx};
 
@@ -158,7 +159,7 @@ impl Panel for TunePanel {
     }
 
     /// Books what arrived (whether the panel is open or not).
-    fn work_frame(&mut self, ctx: &egui::Context, pool: &mut Pool) {
+    fn work_frame(&mut self, ctx: &egui::Context, pool: &mut Pool, _session: &Session) {
         self.clock += ctx.input(|i| i.unstable_dt as f64);
         let Some(search) = self.search.as_mut() else {
             return;

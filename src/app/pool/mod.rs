@@ -34,6 +34,8 @@ pub enum Owner {
     Robustness,
     /// The Tune window's search.
     Tune,
+    /// The Status panel's largest push.
+    PushMargin,
 }
 
 /// A reply as the pool hands it over: its request's id and the answer, or

@@ -45,6 +45,8 @@ pub struct Guide {
     cap: Option<f64>,
     /// The live time last seen: a run that went back was restarted.
     last_t: f64,
+    /// A brake passed while another caption was up: shown next.
+    missed: Option<ModeId>,
 }
 
 impl Default for Guide {
@@ -54,6 +56,7 @@ impl Default for Guide {
             first_run: false,
             cap: None,
             last_t: 0.0,
+            missed: None,
         }
     }
 }
@@ -61,14 +64,36 @@ impl Default for Guide {
 impl Guide {
     /// The mode whose caption is on screen for a live run in `mode`, at
     /// wall time `now`, while it plays.
-    pub fn caption(&mut self, mode: ModeId, now: f64) -> ModeId {
-        match self.caption {
-            Some(c) if c.mode == mode || now - c.since < CAPTION_MIN => c.mode,
-            _ => {
-                self.caption = Some(Latched { mode, since: now });
-                mode
+    /// `passed` is a brake the run went through since the last frame (an
+    /// 8 ms brake is rarely the mode at a frame's instant): while another
+    /// caption is up it waits, and shows once that one has had its time.
+    pub fn caption(&mut self, mode: ModeId, passed: Option<ModeId>, now: f64) -> ModeId {
+        if let Some(b) = passed.filter(|b| *b != mode) {
+            if self.caption.is_some_and(|c| c.mode != b) {
+                self.missed = Some(b);
             }
         }
+        match self.caption {
+            Some(c) if (c.mode == mode && self.missed.is_none()) || now - c.since < CAPTION_MIN => {
+                c.mode
+            }
+            _ => {
+                let shown = self.missed.take().unwrap_or(mode);
+                self.caption = Some(Latched {
+                    mode: shown,
+                    since: now,
+                });
+                shown
+            }
+        }
+    }
+
+    /// A new run from t = 0: the old run's caption and manoeuvre cap go
+    /// with it (its caption stayed up to [`CAPTION_MIN`] over the new run).
+    pub fn restart(&mut self) {
+        self.caption = None;
+        self.cap = None;
+        self.missed = None;
     }
 
     /// Paused (or scrubbed): the caption says what is on screen now.
@@ -144,20 +169,37 @@ mod tests {
     #[test]
     fn a_caption_stays_up_its_minimum_then_shows_the_mode_of_now() {
         let mut g = Guide::default();
-        assert_eq!(g.caption(PUMP, 0.0), PUMP);
-        assert_eq!(g.caption(BRAKE, 0.3), PUMP);
-        assert_eq!(g.caption(HOLD, 1.4), PUMP);
-        // The brake passed unseen outside guided playback: now's mode shows.
-        assert_eq!(g.caption(HOLD, 1.5), HOLD);
-        assert_eq!(g.caption(HOLD, 1.6), HOLD);
+        assert_eq!(g.caption(PUMP, None, 0.0), PUMP);
+        assert_eq!(g.caption(HOLD, None, 1.4), PUMP);
+        assert_eq!(g.caption(HOLD, None, 1.5), HOLD);
+        assert_eq!(g.caption(HOLD, None, 1.6), HOLD);
+    }
+
+    #[test]
+    fn a_brake_passed_between_frames_is_captioned_once_the_latch_frees() {
+        let mut g = Guide::default();
+        assert_eq!(g.caption(PUMP, None, 0.0), PUMP);
+        // The 8 ms brake fell between two frames: it waits its turn.
+        assert_eq!(g.caption(HOLD, Some(BRAKE), 0.3), PUMP);
+        assert_eq!(g.caption(HOLD, None, 1.5), BRAKE);
+        assert_eq!(g.caption(HOLD, None, 2.9), BRAKE);
+        assert_eq!(g.caption(HOLD, None, 3.0), HOLD);
+        // Passed while its own caption is up: nothing waits.
+        assert_eq!(g.caption(BRAKE, None, 5.0), BRAKE);
+        assert_eq!(g.caption(HOLD, Some(BRAKE), 5.1), BRAKE);
+        assert_eq!(g.caption(HOLD, None, 6.5), HOLD);
+        // A restart forgets it.
+        g.caption(HOLD, Some(BRAKE), 7.0);
+        g.restart();
+        assert_eq!(g.caption(PUMP, None, 7.1), PUMP);
     }
 
     #[test]
     fn a_switch_is_held_until_its_caption_has_been_up_the_hold() {
         let mut g = Guide::default();
-        g.caption(PUMP, 0.0);
+        g.caption(PUMP, None, 0.0);
         assert!(g.holds(BRAKE, 0.5), "the pump's caption is still up");
-        assert_eq!(g.caption(BRAKE, 1.6), BRAKE);
+        assert_eq!(g.caption(BRAKE, None, 1.6), BRAKE);
         assert!(g.holds(BRAKE, 1.9));
         assert!(!g.holds(BRAKE, 2.01));
     }

@@ -43,12 +43,15 @@ impl Session {
         }
     }
 
-    /// The last recorded sample before the first brake onset after `t`
-    /// (the trace keeps the old mode's row at each switch), if one started.
+    /// The last recorded sample before the first brake onset strictly
+    /// after `t` (the trace keeps the old mode's row at each switch), if
+    /// one started. Strictly: after a pause at a brake the frame starts at
+    /// the brake's own instant, and that brake has been shown (Play used
+    /// to pause there again, for ever).
     fn brake_onset_after(&self, t: f64) -> Option<Sample> {
         let new: Vec<_> = self.live.trace().between(t, f64::INFINITY).collect();
         new.windows(2)
-            .find(|w| w[1].mode.is_brake() && !w[0].mode.is_brake())
+            .find(|w| w[1].t > t && w[1].mode.is_brake() && !w[0].mode.is_brake())
             .map(|w| *w[0])
     }
 }

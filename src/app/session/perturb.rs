@@ -4,17 +4,31 @@
 
 use crate::model::kinematics::Body;
 
-use super::{marks, Session};
+use super::Session;
+
+/// The Push button's impulses (N·s): from a tap to twice the hardest the
+/// scorecard gives the cart.
+pub const PUSH_RANGE: std::ops::RangeInclusive<f64> = 0.005..=16.0;
 
 impl Session {
-    /// Back to the live run, and the reproducible demo push there: `push
-    /// tip2:T:0.05` at the first instant still ahead.
+    /// Back to the live run, and the reproducible push there: `push
+    /// tip2:T:J` at the first instant still ahead, J the push size.
     pub fn push(&mut self) {
         self.scrub = None;
         self.guide.hand_acts();
-        if self.live.push(Body::Tip2, marks::PUSH_J).is_ok() {
+        if self.live.push(Body::Tip2, self.push_size).is_ok() {
             self.sync_perturbations();
         }
+    }
+
+    /// The Push button's impulse on tip 2 (N·s).
+    pub fn push_size(&self) -> f64 {
+        self.push_size
+    }
+
+    /// Sets the Push button's impulse (N·s), kept within [`PUSH_RANGE`].
+    pub fn set_push_size(&mut self, j: f64) {
+        self.push_size = j.clamp(*PUSH_RANGE.start(), *PUSH_RANGE.end());
     }
 
     /// The hand pulls `body` towards the world point `target` (m) from the

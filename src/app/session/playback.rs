@@ -11,7 +11,10 @@ impl Session {
     /// The speed actually achieved while playing, when it is noticeably
     /// off the chosen one.
     pub fn off_pace(&self) -> Option<f64> {
-        self.pace.off_by(self.speed).filter(|_| self.playing)
+        // Guided, the view holds at each switch on purpose: no figure.
+        self.pace
+            .off_by(self.speed)
+            .filter(|_| self.playing && !self.guided)
     }
 
     /// Advances the run by one frame of `wall_dt` if it plays; returns
@@ -19,6 +22,7 @@ impl Session {
     /// latch follows at wall time `wall_now`.
     pub fn advance_frame(&mut self, wall_dt: f64, wall_now: f64) -> bool {
         let playing = self.playing;
+        let t0 = self.live.t();
         if playing {
             self.play(wall_dt, wall_now);
         } else {
@@ -27,7 +31,18 @@ impl Session {
         }
         let shown = self.shown();
         if self.playing && shown.live {
-            self.guide.caption(shown.mode, wall_now);
+            // Unguided, a brake may fall between two frames (guided
+            // playback stops at every switch).
+            let passed = (shown.t > t0 && !self.guided)
+                .then(|| {
+                    self.live
+                        .trace()
+                        .between(t0, shown.t)
+                        .find(|s| s.mode.is_brake())
+                })
+                .flatten()
+                .map(|s| s.mode);
+            self.guide.caption(shown.mode, passed, wall_now);
         } else {
             self.guide.still(shown.mode, wall_now);
         }
@@ -231,6 +246,63 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn lesson_mode_plays_through_every_brake_of_the_first_swing_up_with_play_alone() {
+        for fps in [2.0, 9.0] {
+            let mut s = Session::new(None, 0.5).unwrap();
+            s.guide_first_swing_up();
+            s.set_lesson(true);
+            let mut paused_at = Vec::new();
+            let mut k = 0;
+            while s.live().mode() != ModeId::SwingUp(Mode::Lqr) {
+                k += 1;
+                assert!(k < 5000, "{fps} fps: no catch; paused at {paused_at:?}");
+                s.advance_frame(1.0 / fps, k as f64 / fps);
+                if !s.is_playing() {
+                    let t = s.shown().t;
+                    assert!(
+                        s.lesson_note().is_some(),
+                        "{fps} fps: paused without a note"
+                    );
+                    assert!(!paused_at.contains(&t), "{fps} fps: paused twice at {t} s");
+                    paused_at.push(t);
+                    s.toggle_play();
+                }
+            }
+            let trace = s.live().trace();
+            let brakes = trace
+                .iter()
+                .zip(trace.iter().skip(1))
+                .filter(|(a, b)| b.mode.is_brake() && !a.mode.is_brake())
+                .count();
+            assert!(brakes >= 4, "{brakes} brakes");
+            assert_eq!(paused_at.len(), brakes, "{fps} fps: one pause a brake");
+        }
+    }
+
+    #[test]
+    fn after_a_restart_the_caption_is_the_new_runs() {
+        // Balancing, then an edit restarts the run: its first frame's
+        // caption is its own mode, not the old run's "LQR: balancing".
+        let (mut s, f) = frames(3.0, 1.0);
+        let mut wall = f.last().unwrap().3;
+        for _ in 0..3 {
+            wall += 1.0 / 3.0;
+            s.advance_frame(1.0 / 3.0, wall);
+        }
+        assert_eq!(s.caption_mode(&s.shown()), ModeId::SwingUp(Mode::Lqr));
+        s.edit_scenario(|scn| {
+            scn.gains.k1 = 1.5;
+            true
+        });
+        assert!(s.is_playing());
+        wall += 1.0 / 3.0;
+        s.advance_frame(1.0 / 3.0, wall);
+        let sh = s.shown();
+        assert!(sh.t < 1.0, "the new run at {} s", sh.t);
+        assert_eq!(s.caption_mode(&sh), sh.mode, "at {} s", sh.t);
     }
 
     #[test]

@@ -5,8 +5,6 @@ use crate::control::{EnergyMode, Mode, ModeId};
 
 /// The title over the scene.
 pub const TITLE: &str = "Double inverted pendulum on a cart";
-/// Its second half, on screens wide enough.
-pub const SUBTITLE: &str = "impulse-momentum swing-up";
 
 /// What to watch while the controller is in `mode`. The match is
 /// exhaustive: a new mode does not compile until it has a caption.
@@ -20,7 +18,7 @@ pub fn caption(mode: ModeId) -> String {
             Mode::PumpCcw | Mode::PumpCw => {
                 "link 1 pumps energy into link 2: watch E2 climb to the E2T line"
             }
-            Mode::Brake => "brake: link 1 stops, E2 jumps (eq. 19)",
+            Mode::Brake => "brake: link 1 stops, θ̇2 jumps (eq. 17) and E2 drops (eq. 19)",
             Mode::Remove => {
                 "removing energy: link 2 has more than E2T, each stop of link 1 takes some out (eq. 19)"
             }
@@ -31,7 +29,8 @@ pub fn caption(mode: ModeId) -> String {
             }
         },
         ModeId::CartEnergy(EnergyMode::Pump) => {
-            "cart-energy baseline: the cart alone pumps the total energy towards E*"
+            "cart-energy baseline: the cart alone pumps the total energy towards E* \
+             (from rest hanging it never starts, the bottom is its equilibrium: push or drag it)"
         }
         ModeId::CartEnergy(EnergyMode::Lqr) => LQR,
         ModeId::Held => {

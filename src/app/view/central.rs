@@ -81,7 +81,8 @@ impl CentralView {
             Some(f) => f.caption(),
             None => caption::caption(session.caption_mode(&shown)),
         };
-        self.headline(ui, &caption, narrow);
+        let subtitle = session.scenario().controller.spec().title;
+        self.headline(ui, &caption, subtitle, narrow);
         let full = ui.available_rect_before_wrap();
         let scene_h = (full.height() * SCENE_SHARE).max(140.0);
         let scene_rect = egui::Rect::from_min_size(full.min, egui::vec2(full.width(), scene_h));
@@ -89,7 +90,7 @@ impl CentralView {
         self.layout.bodies = self.scene.show(ui, scene_rect, &shown, session, narrow);
         self.plots(ui, session, shown.t);
         if let Some(note) = session.lesson_note() {
-            lesson_box(ui, scene_rect, note);
+            lesson_box(ui, scene_rect, self.layout.bodies, note);
         }
         let area = egui::Rect::from_min_max(top, ui.max_rect().max);
         if let Some(why) = session.invalid_reason() {
@@ -109,15 +110,16 @@ impl CentralView {
         }
     }
 
-    /// The title, and the caption of the mode on screen in a box of fixed
-    /// height (two lines when narrow), so the scene never moves.
-    fn headline(&mut self, ui: &mut egui::Ui, text: &str, narrow: bool) {
+    /// The title with the running method's `subtitle`, and the caption
+    /// `text` of the mode on screen in a box of fixed height (two lines
+    /// when narrow), so the scene never moves.
+    fn headline(&mut self, ui: &mut egui::Ui, text: &str, subtitle: &str, narrow: bool) {
         ui.horizontal(|ui| {
             // Strong: the heading style alone is thin and grey in both themes.
             let r = ui.label(egui::RichText::new(caption::TITLE).heading().strong());
             self.layout.title = r.rect;
             if ui.available_width() > 220.0 {
-                ui.label(egui::RichText::new(caption::SUBTITLE).weak());
+                ui.label(egui::RichText::new(subtitle).weak());
             }
         });
         let lines = if narrow { 2.0 } else { 1.0 };
@@ -172,13 +174,51 @@ fn stale(ui: &egui::Ui, area: egui::Rect, scene: egui::Rect, text: &str, grey: b
 
 /// Lesson mode's note, over the top of the scene where the eye already is
 /// (it was a line at the bottom of the status panel, easily missed).
-fn lesson_box(ui: &egui::Ui, scene: egui::Rect, note: &str) {
-    egui::Area::new(egui::Id::unique("lesson note"))
-        .fixed_pos(scene.left_top() + egui::vec2(12.0, 8.0))
+/// The lesson's note in the widest strip of the scene beside or above the
+/// links (`bodies`: the cart's pivot, joint 2 and tip 2 on screen) and the
+/// circle link 2 sweeps about joint 2 as it jumps: it never covers them.
+/// Without room for it (a phone), under the scene.
+fn lesson_box(ui: &egui::Ui, scene: egui::Rect, bodies: [egui::Pos2; 3], note: &str) {
+    const MARGIN: f32 = 12.0;
+    const MIN_WIDTH: f32 = 160.0;
+    let id = egui::Id::unique("lesson note");
+    let [_, joint2, tip2] = bodies;
+    let sweep = joint2.distance(tip2) + 8.0;
+    let busy = egui::Rect::from_points(&bodies)
+        .union(egui::Rect::from_center_size(
+            joint2,
+            egui::Vec2::splat(2.0 * sweep),
+        ))
+        .expand(8.0);
+    let inner = scene.shrink(MARGIN);
+    // Last frame's height (a first frame guesses; the box is sized then).
+    let height = ui
+        .ctx()
+        .memory(|m| m.area_rect(id))
+        .map_or(140.0, |r| r.height());
+    let strips = [
+        egui::Rect::from_x_y_ranges(inner.left()..=busy.left(), inner.y_range()),
+        egui::Rect::from_x_y_ranges(busy.right()..=inner.right(), inner.y_range()),
+        egui::Rect::from_x_y_ranges(inner.x_range(), inner.top()..=busy.top()),
+        egui::Rect::from_x_y_ranges(inner.x_range(), busy.bottom()..=inner.bottom()),
+    ];
+    let room = strips
+        .into_iter()
+        .filter(|r| r.width() >= MIN_WIDTH && r.height() >= height.min(inner.height()))
+        .max_by(|a, b| a.area().total_cmp(&b.area()));
+    let (pos, width) = room.map_or(
+        (
+            scene.left_bottom() + egui::vec2(MARGIN, 4.0),
+            scene.width() - 2.0 * MARGIN,
+        ),
+        |r| (r.left_top(), r.width().min(420.0)),
+    );
+    egui::Area::new(id)
+        .fixed_pos(pos)
         .order(egui::Order::Foreground)
         .show(ui.ctx(), |ui| {
             egui::Frame::popup(ui.style()).show(ui, |ui| {
-                ui.set_max_width((scene.width() - 24.0).max(160.0));
+                ui.set_max_width(width - 16.0);
                 ui.label(egui::RichText::new("Lesson").strong());
                 ui.label(note);
                 ui.small("Play goes on; untick lesson mode to stop these pauses.");

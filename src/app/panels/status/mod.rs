@@ -4,19 +4,23 @@
 
 use eframe::egui;
 
+use crate::app::pool::Pool;
 use crate::app::session::Session;
 use crate::app::view::frame_stats::FrameStats;
 
 use super::panel::{Panel, PanelCtx};
 
+mod balance;
 mod controller;
 mod instant;
 mod table;
 
-/// The Status panel's own state: what it reports about the machine.
+/// The Status panel's own state: what it reports about the machine, and
+/// the largest push the balance takes.
 pub struct StatusPanel {
     /// The graphics backend wgpu chose (WebGPU, WebGL2/GL, Vulkan, …).
     backend: String,
+    balance: balance::Balance,
 }
 
 impl Panel for StatusPanel {
@@ -27,12 +31,20 @@ impl Panel for StatusPanel {
     fn show(&mut self, ui: &mut egui::Ui, cx: &mut PanelCtx<'_>) {
         self.ui(ui, cx.session, cx.stats);
     }
+
+    /// The largest push follows the running scenario.
+    fn work_frame(&mut self, _ctx: &egui::Context, pool: &mut Pool, session: &Session) {
+        self.balance.work_frame(pool, session);
+    }
 }
 
 impl StatusPanel {
     /// A panel naming `backend` in its About section.
     pub fn new(backend: String) -> Self {
-        Self { backend }
+        Self {
+            backend,
+            balance: balance::Balance::default(),
+        }
     }
 
     /// The panel's contents (lesson mode is the one thing it changes).
@@ -46,16 +58,18 @@ impl StatusPanel {
             ghost.as_ref(),
             session.scenario(),
         );
-        if let Some(a) = session.off_pace() {
-            let why = if session.guided() {
-                ", slowed to show each switch"
-            } else {
-                ""
-            };
-            ui.colored_label(
-                ui.visuals().warn_fg_color,
-                format!("playing at {a:.2}× (chosen {:.2}×{why})", session.speed()),
-            );
+        let pace = if session.guided() {
+            Some(format!(
+                "slowed to show each switch (chosen {:.2}×)",
+                session.speed()
+            ))
+        } else {
+            session
+                .off_pace()
+                .map(|a| format!("playing at {a:.2}× (chosen {:.2}×)", session.speed()))
+        };
+        if let Some(pace) = pace {
+            ui.colored_label(ui.visuals().warn_fg_color, pace);
         }
         ui.separator();
         egui::CollapsingHeader::new("The controller, live")
@@ -70,6 +84,9 @@ impl StatusPanel {
                     );
                 session.set_lesson(lesson);
             });
+        egui::CollapsingHeader::new("The balance under a push")
+            .default_open(false)
+            .show(ui, |ui| self.balance.show(ui, session));
         ui.separator();
         self.about(ui, stats);
     }

@@ -10,6 +10,7 @@ use crate::study::sweep::Axis;
 use crate::app::pool::run_bar::{Progress, RunBar};
 use crate::app::pool::Pool;
 use crate::app::scenario::Scenario;
+use crate::app::session::Session;
 
 use super::panel::{Panel, PanelCtx};
 use axis::axis_ui;
@@ -80,7 +81,7 @@ impl Panel for SweepPanel {
     }
 
     /// Books what arrived (whether the panel is open or not).
-    fn work_frame(&mut self, _ctx: &egui::Context, pool: &mut Pool) {
+    fn work_frame(&mut self, _ctx: &egui::Context, pool: &mut Pool, _session: &Session) {
         if let Some(g) = self.grid.as_mut() {
             g.receive(pool);
         }

@@ -35,8 +35,11 @@ fn error_milli(s: &Sample, i: usize) -> f64 {
     s.estimate_error.map_or(0.0, |e| 1e3 * e[i])
 }
 
+/// θ1 − π/2 in (−3π/2, π/2]: upright 0, hanging −π, the cut at link 1
+/// pointing left, where neither rest lies (wrapping about the upright put
+/// the cut at hanging, and a pendulum at rest drew a ±π square wave).
 fn th1_rel(s: &Sample) -> f64 {
-    wrap_pi(s.state.th1 - std::f64::consts::FRAC_PI_2)
+    wrap_pi(s.state.th1) - std::f64::consts::FRAC_PI_2
 }
 
 /// The second plot's series: name, colour, value.

@@ -192,7 +192,9 @@ fn overlay(session: &Session, shown: &Shown) -> Overlay {
 fn flags(ui: &egui::Ui, rect: egui::Rect, shown: &Shown, session: &Session, narrow: bool) {
     let mut flags = shown.flags(&session.scenario().realism);
     if narrow || ui.ctx().content_rect().width() < NARROW {
-        if let Some(a) = session.off_pace() {
+        if session.guided() {
+            flags.push("slowed to show each switch".into());
+        } else if let Some(a) = session.off_pace() {
             flags.push(format!("achieved {a:.2}× (chosen {:.2}×)", session.speed()));
         }
     }
