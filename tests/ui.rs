@@ -264,7 +264,7 @@ fn the_sweep_runs_in_the_pool_or_in_frame_chunks_and_shows_a_heat_map() {
             h.run_steps(1);
         }
         h.get_by_label("Run sweep");
-        h.get_by_label_contains("(blue)");
+        h.get_by_label_contains("(dark purple)");
         let on = if workers == Some(0) {
             "on the page's thread"
         } else {
@@ -464,6 +464,32 @@ fn the_push_size_is_a_setting_and_the_largest_push_the_balance_takes_is_shown() 
         line.contains(&format!("{:.2} N·s", m.taken)),
         "{line} vs {m:?}"
     );
+}
+
+#[test]
+fn the_manoeuvre_table_sets_each_brake_beside_eq_19_and_the_swing_up_replays_slowly() {
+    let mut h = unguided();
+    while h.state().live().t() < 2.0 {
+        h.run_steps(10);
+    }
+    h.get_by_label("The controller, live").click();
+    h.run_steps(2);
+    h.get_by_label("Manoeuvres: eq. (19) and (22) beside the measured")
+        .click();
+    h.run_steps(2);
+    // The paper's four pumps, each a row; the zoom shows the last brake.
+    h.get_by_label("brake ΔE2: eq. 19 / measured J");
+    assert_eq!(h.query_all_by_label("pump ccw").count(), 3);
+    assert_eq!(h.query_all_by_label("pump cw").count(), 1);
+    h.get_by_label_contains("E2 about brake 4");
+    h.get_by_label("#1").click();
+    h.run_steps(2);
+    h.get_by_label_contains("E2 about brake 1 (t = 0.275 s)");
+    h.get_by_label("Play the swing-up slowly again").click();
+    h.run_steps(2);
+    assert!(h.state().live().t() < 0.1, "{}", h.state().live().t());
+    assert!(h.state().speed() <= 0.25);
+    assert!(h.state().is_playing());
 }
 
 #[test]

@@ -96,6 +96,14 @@ impl Guide {
         self.missed = None;
     }
 
+    /// The run starts again from t = 0 to be watched: guided again until
+    /// its first catch, whatever ended the guidance before.
+    pub fn replay(&mut self) {
+        self.restart();
+        self.first_run = true;
+        self.last_t = 0.0;
+    }
+
     /// Paused (or scrubbed): the caption says what is on screen now.
     pub fn still(&mut self, mode: ModeId, now: f64) {
         self.caption = Some(Latched { mode, since: now });

@@ -7,6 +7,9 @@ use crate::sim::Sample;
 use super::instant::Scrub;
 use super::Session;
 
+/// The playback speed of "play the swing-up slowly again" (at most).
+pub const REPLAY_SPEED: f64 = 0.25;
+
 impl Session {
     /// Whether lesson mode pauses before each brake.
     pub fn lesson(&self) -> bool {
@@ -19,6 +22,16 @@ impl Session {
         if !on {
             self.lesson_note = None;
         }
+    }
+
+    /// "Play the swing-up slowly again": the same run from t = 0 (the
+    /// user's pushes and drags included, as Reset), guided to its first
+    /// catch at [`REPLAY_SPEED`] at most.
+    pub fn replay_slowly(&mut self) {
+        self.reset();
+        self.guide.replay();
+        self.set_speed(self.speed.min(REPLAY_SPEED));
+        self.playing = self.invalid.is_none();
     }
 
     /// The lesson's explanation of the brake it paused before.

@@ -13,6 +13,7 @@ use super::panel::{Panel, PanelCtx};
 mod balance;
 mod controller;
 mod instant;
+mod maneuvers;
 mod table;
 
 /// The Status panel's own state: what it reports about the machine, and
@@ -21,6 +22,7 @@ pub struct StatusPanel {
     /// The graphics backend wgpu chose (WebGPU, WebGL2/GL, Vulkan, …).
     backend: String,
     balance: balance::Balance,
+    maneuvers: maneuvers::Maneuvers,
 }
 
 impl Panel for StatusPanel {
@@ -44,6 +46,7 @@ impl StatusPanel {
         Self {
             backend,
             balance: balance::Balance::default(),
+            maneuvers: maneuvers::Maneuvers::default(),
         }
     }
 
@@ -83,6 +86,9 @@ impl StatusPanel {
                         "Pauses just before a brake starts, with a one-line explanation",
                     );
                 session.set_lesson(lesson);
+                egui::CollapsingHeader::new("Manoeuvres: eq. (19) and (22) beside the measured")
+                    .default_open(false)
+                    .show(ui, |ui| self.maneuvers.show(ui, session));
             });
         egui::CollapsingHeader::new("The balance under a push")
             .default_open(false)

@@ -30,6 +30,8 @@ pub struct Grid {
     pub took: Option<f64>,
     /// FNV-1a of the cells' bytes once all are in: equal sweeps, equal bits.
     pub fingerprint: Option<u64>,
+    /// Each cell's simulated time (s): what "stabilised" is judged by.
+    pub horizon: f64,
 }
 
 impl Grid {
@@ -52,6 +54,7 @@ impl Grid {
             batch,
             took: None,
             fingerprint: None,
+            horizon: base.t_end,
         }
     }
 

@@ -18,6 +18,8 @@ pub struct HeatMap<'a> {
     /// Row-major, x fastest; `None` until the cell's reply arrives.
     pub cells: &'a [Option<Cell>],
     pub metric: Metric,
+    /// Each cell's simulated time (s).
+    pub horizon: f64,
 }
 
 impl<'a> HeatMap<'a> {
@@ -96,7 +98,7 @@ impl<'a> HeatMap<'a> {
             u => format!(" {u}"),
         };
         ui.label(format!(
-            "{}: {}{unit} (blue) … {}{unit} (red); grey: failed or no hand-over. x: {}, y: {} (up).{}",
+            "{}: {}{unit} (dark purple) … {}{unit} (yellow); grey: failed or no hand-over. x: {}, y: {} (up).{}",
             self.metric.label(),
             sig(lo, 3),
             sig(hi, 3),
@@ -128,7 +130,7 @@ impl<'a> HeatMap<'a> {
         format!(
             "{}, {}\n{}\nswing-up time: {}\npeak |u1| {:.1} N, |u2| {:.1} N·m\ncart travel {:.3} m, manoeuvres {}{}\nclick to load",
             value_text(&self.x.name, cell.x), value_text(&self.y.name, cell.y),
-            verdict(cell),
+            verdict(cell, self.horizon),
             m.and_then(|m| m.t_lqr).map_or("—".into(), |t| format!("{t:.3} s")),
             m.map_or(f64::NAN, |m| m.max_abs_u1), m.map_or(f64::NAN, |m| m.max_abs_u2),
             m.map_or(f64::NAN, |m| m.max_abs_x), o.n_maneuvers,
@@ -226,25 +228,40 @@ fn place(ui: &mut egui::Ui, rect: egui::Rect, layout: egui::Layout, widget: impl
     });
 }
 
-/// Blue at `lo` to red at `hi`; grey for a cell that failed or never
-/// handed over.
+/// Viridis (dark purple at `lo` through teal and green to yellow at
+/// `hi`): no colour of it is a grey, so the grey of a cell that failed or
+/// never handed over stands apart (a blue–red blend went through a
+/// mauve grey at mid-range, beside the failed cells' grey).
 fn colour(v: Option<f64>, lo: f64, hi: f64) -> egui::Color32 {
-    match v {
-        None => egui::Color32::from_gray(90),
-        Some(v) => {
-            let f = if hi > lo {
-                ((v - lo) / (hi - lo)) as f32
-            } else {
-                0.5
-            };
-            egui::Color32::from_rgb(
-                (40.0 + 215.0 * f) as u8,
-                (170.0 - 110.0 * f) as u8,
-                (230.0 - 190.0 * f) as u8,
-            )
-        }
-    }
+    /// Viridis at 0, 1/8, …, 1 (matplotlib's table, rounded).
+    const STOPS: [[f32; 3]; 9] = [
+        [68.0, 1.0, 84.0],
+        [71.0, 44.0, 122.0],
+        [59.0, 81.0, 139.0],
+        [44.0, 113.0, 142.0],
+        [33.0, 144.0, 141.0],
+        [39.0, 173.0, 129.0],
+        [92.0, 200.0, 99.0],
+        [170.0, 220.0, 50.0],
+        [253.0, 231.0, 37.0],
+    ];
+    let Some(v) = v else {
+        return FAILED;
+    };
+    let f = if hi > lo {
+        (((v - lo) / (hi - lo)) as f32).clamp(0.0, 1.0)
+    } else {
+        0.5
+    };
+    let at = f * (STOPS.len() - 1) as f32;
+    let k = (at as usize).min(STOPS.len() - 2);
+    let w = at - k as f32;
+    let [r, g, b] = std::array::from_fn(|i| STOPS[k][i] + w * (STOPS[k + 1][i] - STOPS[k][i]));
+    egui::Color32::from_rgb(r as u8, g as u8, b as u8)
 }
+
+/// A cell that failed or never handed over.
+const FAILED: egui::Color32 = egui::Color32::from_gray(150);
 
 /// Room for the heat map's tick labels (points): left of it and below;
 const AXIS_LEFT: f32 = 46.0;
@@ -278,17 +295,47 @@ fn colour_bar(ui: &mut egui::Ui, lo: f64, hi: f64, color: &dyn Fn(Option<f64>) -
     });
 }
 
-/// The cell's verdict with what it means: the CLI's `stabilised` column.
-fn verdict(cell: &Cell) -> String {
+/// The cell's verdict with what it means: the CLI's `stabilised` column,
+/// judged at the sweep's `horizon` (s), which it names (most "no"s of a
+/// short horizon are runs still settling).
+fn verdict(cell: &Cell, horizon: f64) -> String {
     use crate::sim::metrics::{SETTLED_FOR, STABLE_TOL};
     let since = cell.outcome.metrics.as_ref().and_then(|m| m.stable_since);
     let yes = cell.stabilised();
     let box_ = format!("within {STABLE_TOL} of upright");
+    let end = format!("the sweep's {horizon} s horizon");
     match since {
-        Some(t) if yes => format!("stabilised: yes, {box_} from t = {t:.2} s to the end"),
+        Some(t) if yes => format!("stabilised: yes, {box_} from t = {t:.2} s to {end}"),
         Some(t) => format!(
-            "stabilised: no, {box_} only from t = {t:.2} s (under {SETTLED_FOR} s before the end)"
+            "stabilised: not by {end}: {box_} only from t = {t:.2} s, under {SETTLED_FOR} s before \
+             it (a longer horizon may say yes)"
         ),
-        None => format!("stabilised: no, never {box_} to the end"),
+        None => format!("stabilised: no, never {box_} to {end}"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// How far a colour is from any grey: its largest channel minus its
+    /// smallest.
+    fn chroma(c: egui::Color32) -> u8 {
+        let [r, g, b, _] = c.to_array();
+        r.max(g).max(b) - r.min(g).min(b)
+    }
+
+    #[test]
+    fn no_value_is_drawn_in_a_grey_like_a_failed_cell() {
+        // The blue–red blend this replaced reached a chroma of 32 at
+        // mid-range (147, 115, 135), beside the failed cells' grey.
+        for k in 0..=100 {
+            let c = colour(Some(f64::from(k)), 0.0, 100.0);
+            assert!(chroma(c) >= 60, "value {k}: {c:?} is nearly grey");
+        }
+        assert_eq!(chroma(colour(None, 0.0, 1.0)), 0);
+        // The ends are the map's ends; out of range stays at them.
+        assert_eq!(colour(Some(-5.0), 0.0, 1.0), colour(Some(0.0), 0.0, 1.0));
+        assert_eq!(colour(Some(9.0), 0.0, 1.0), colour(Some(1.0), 0.0, 1.0));
     }
 }

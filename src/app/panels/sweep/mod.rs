@@ -27,12 +27,16 @@ mod ticks;
 
 /// Simulated time per cell (s), as `dipc sweep`'s default.
 const SWEEP_T_END: f64 = crate::sim::PAPER_T_END;
+/// The horizons a sweep may run (s).
+const HORIZON_RANGE: std::ops::RangeInclusive<f64> = 1.0..=120.0;
 
 /// Sweep settings and the running or finished grid.
 pub struct SweepPanel {
     x: Axis,
     y: Axis,
     metric: Metric,
+    /// Each cell's simulated time (s).
+    horizon: f64,
     grid: Option<Grid>,
 }
 
@@ -64,6 +68,7 @@ impl Default for SweepPanel {
                 n: 12,
             },
             metric: Metric::default(),
+            horizon: SWEEP_T_END,
             grid: None,
         }
     }
@@ -122,6 +127,21 @@ impl SweepPanel {
         ui.add_enabled_ui(!running, |ui| {
             axis_ui(ui, "x", &mut self.x, scn);
             axis_ui(ui, "y", &mut self.y, scn);
+            ui.horizontal(|ui| {
+                let label = ui.label("horizon");
+                ui.add(
+                    egui::DragValue::new(&mut self.horizon)
+                        .range(HORIZON_RANGE)
+                        .speed(0.1)
+                        .max_decimals(1)
+                        .suffix(" s"),
+                )
+                .labelled_by(label.id)
+                .on_hover_text(
+                    "each cell's simulated time: a cell is stabilised if it is within \
+                     1e-2 of the upright for its last 0.5 s",
+                );
+            });
         });
         let running = (self.grid.as_mut()).filter(|g| g.running()).map(|g| {
             let total = g.cells.len();
@@ -139,9 +159,10 @@ impl SweepPanel {
                 });
         });
         if start && self.x.name != self.y.name {
-            // Every cell is the live scenario (realism included) over 6 s.
+            // Every cell is the live scenario (realism included) over the
+            // horizon.
             let base = Scenario {
-                t_end: SWEEP_T_END,
+                t_end: self.horizon,
                 ..scn.clone()
             };
             self.grid = Some(Grid::start(&base, &self.x, &self.y, pool));
@@ -167,6 +188,7 @@ impl SweepPanel {
                     y: &g.y,
                     cells: &g.cells,
                     metric: self.metric,
+                    horizon: g.horizon,
                 };
                 let cell = map.show(ui)?;
                 let mut out = scn.clone();
