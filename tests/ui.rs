@@ -493,6 +493,26 @@ fn the_manoeuvre_table_sets_each_brake_beside_eq_19_and_the_swing_up_replays_slo
 }
 
 #[test]
+fn the_status_panels_rows_stay_put_while_lines_come_and_go() {
+    // Played, paused, pushed, through every mode of a swing-up and a
+    // re-catch: the headers a user clicks never move.
+    let mut h = harness_with([1280.0, 800.0], 1.0 / 3.0, StartOptions::default());
+    h.run_steps(2);
+    let header = |h: &Harness<'static, DipcApp>| h.get_by_label("The controller, live").rect();
+    let at = header(&h);
+    for k in 0..120 {
+        match k {
+            30 => h.get_by_label("Pause").click(),
+            33 => h.get_by_label("Play").click(),
+            60 => h.get_by_label("Push").click(),
+            _ => {}
+        }
+        h.run_steps(1);
+        assert_eq!(header(&h), at, "frame {k}, t = {}", h.state().live().t());
+    }
+}
+
+#[test]
 fn copy_link_puts_the_share_link_on_the_clipboard_and_defaults_reset() {
     let mut h = harness();
     h.run_steps(2);

@@ -44,7 +44,16 @@ pub fn show(
             };
             rows(&mut line, live, shown, ghost, &running.params);
         });
-    notes(ui, live, shown, running);
+    // A fixed height (scrolled when longer), so the rows below never move
+    // under a pointer as a line comes and goes.
+    let h = NOTE_LINES * ui.text_style_height(&egui::TextStyle::Body);
+    ui.allocate_ui(egui::vec2(ui.available_width(), h), |ui| {
+        ui.set_min_height(h);
+        egui::ScrollArea::vertical()
+            .id_salt("status notes")
+            .max_height(h)
+            .show(ui, |ui| notes(ui, live, shown, running));
+    });
 }
 
 /// The table's rows: the instant, the controller and its mode, the
@@ -117,6 +126,9 @@ fn peaks(line: &mut Line<'_>, shown: &Shown, ghost: Option<&Shown>) {
     let lqr = |s: &Shown| s.t_lqr.map_or("—".to_owned(), |t| format!("{t:.3} s"));
     line("LQR since", lqr(shown), gv(&lqr));
 }
+
+/// Lines of text the notes under the table are given.
+const NOTE_LINES: f32 = 5.0;
 
 /// Under the table: what ends the mode, the hands on the pendulum, the
 /// realism on, the limits hit and why the run ended.

@@ -61,19 +61,27 @@ impl StatusPanel {
             ghost.as_ref(),
             session.scenario(),
         );
-        let pace = if session.guided() {
-            Some(format!(
-                "slowed to show each switch (chosen {:.2}×)",
-                session.speed()
-            ))
+        // Always one line, so the rows below never move under a pointer
+        // when the pace changes.
+        let chosen = session.speed();
+        let (pace, warn) = if !session.is_playing() {
+            (format!("paused (chosen speed {chosen:.2}×)"), false)
+        } else if session.guided() {
+            (
+                format!("slowed to show each switch (chosen {chosen:.2}×)"),
+                true,
+            )
+        } else if let Some(a) = session.off_pace() {
+            (format!("playing at {a:.2}× (chosen {chosen:.2}×)"), true)
         } else {
-            session
-                .off_pace()
-                .map(|a| format!("playing at {a:.2}× (chosen {:.2}×)", session.speed()))
+            (format!("playing at {chosen:.2}×"), false)
         };
-        if let Some(pace) = pace {
-            ui.colored_label(ui.visuals().warn_fg_color, pace);
-        }
+        let color = if warn {
+            ui.visuals().warn_fg_color
+        } else {
+            ui.visuals().weak_text_color()
+        };
+        ui.colored_label(color, pace);
         ui.separator();
         egui::CollapsingHeader::new("The controller, live")
             .default_open(false)
