@@ -3,80 +3,17 @@
 //! on) replays from its final list bit for bit (docs/design.md §11): every
 //! recorded sample, the final state and the metrics are equal with `==`.
 //!
-//! The edits are made as the app's `Live::drag` makes them, through the
-//! core's `Simulation` methods only: `next_edit_time`, `add_perturbation`
-//! (a segment from the next edit instant, open: T1 = ∞),
-//! `end_drag` (the open segment ends there when the target moved) and
-//! `replace_perturbations` (a segment that has not begun yet is changed in
-//! place, or dropped on release). The live run steps as the app does, with
-//! no stop (`f64::INFINITY`), frame after frame.
+//! The edits are made by the app's own recorder (`sim::hand::Hand`, which
+//! `Live::drag` calls): a segment from the next edit instant, open
+//! (T1 = ∞), ended there when the target moved, or changed in place (or
+//! dropped on release) while it has not begun. The live run steps as the
+//! app does, with no stop (`f64::INFINITY`), frame after frame.
 
 use dipc::model::kinematics::Body;
+use dipc::sim::hand::{DragEdit, Hand};
 use dipc::sim::run::{self, Recorder, Rows};
-use dipc::sim::{Metrics, Perturbation, Preset, Run, Sample, Scenario};
+use dipc::sim::{Metrics, Perturbation, Preset, Sample, Scenario};
 use dipc::solver::{Options, Scheme};
-
-/// The app's hand (`Live::drag`): the open drag's index.
-#[derive(Default)]
-struct Hand {
-    open: Option<usize>,
-    /// Segments changed in place before they began.
-    in_place: usize,
-}
-
-impl Hand {
-    /// As `Live::drag`: `body` pulled towards `target` from the first
-    /// instant still ahead; `None` lets go.
-    fn drag(&mut self, sim: &mut Run, body: Body, target: Option<[f64; 2]>) {
-        let t = sim.next_edit_time();
-        if let Some(i) = self.open {
-            let Perturbation::Drag {
-                body: b, t0, x, y, ..
-            } = sim.perturbations()[i]
-            else {
-                panic!("perturbation {i} is not the open drag");
-            };
-            if target == Some([x, y]) && b == body {
-                return;
-            }
-            if t0 >= t {
-                let mut list = sim.perturbations().to_vec();
-                match target {
-                    Some([x, y]) if b == body => {
-                        list[i] = Perturbation::Drag {
-                            body,
-                            t0,
-                            t1: f64::INFINITY,
-                            x,
-                            y,
-                        };
-                        sim.replace_perturbations(list);
-                        self.in_place += 1;
-                        return;
-                    }
-                    _ => {
-                        list.remove(i);
-                        sim.replace_perturbations(list);
-                        self.open = None;
-                    }
-                }
-            } else {
-                sim.end_drag(i, t).unwrap();
-                self.open = None;
-            }
-        }
-        if let Some([x, y]) = target {
-            let p = Perturbation::Drag {
-                body,
-                t0: t,
-                t1: f64::INFINITY,
-                x,
-                y,
-            };
-            self.open = Some(sim.add_perturbation(p).unwrap());
-        }
-    }
-}
 
 /// A gesture: where the pointer is at simulated time t (None: not held).
 type Pointer = dyn Fn(f64) -> Option<[f64; 2]>;
@@ -99,6 +36,7 @@ fn live(
     let mut rows = Vec::new();
     rec.start(&sim, &mut metrics, |s, _| rows.push(*s));
     let mut hand = Hand::default();
+    let mut in_place = 0;
     for k in 1.. {
         let view = k as f64 * frame;
         while sim.t() < view {
@@ -108,10 +46,11 @@ fn live(
         match pointer(view) {
             Some(target) => {
                 let target = target.map(|v| (v * 1e3).round() / 1e3);
-                hand.drag(&mut sim, body, Some(target));
+                let edit = hand.drag(&mut sim, body, Some(target)).unwrap();
+                in_place += usize::from(edit == DragEdit::InPlace);
             }
-            None if hand.open.is_some() => {
-                hand.drag(&mut sim, body, None);
+            None if hand.holding() => {
+                hand.drag(&mut sim, body, None).unwrap();
                 break;
             }
             None => {}
@@ -129,7 +68,7 @@ fn live(
         metrics,
         sim.perturbations().to_vec(),
         end,
-        hand.in_place,
+        in_place,
     )
 }
 

@@ -3,6 +3,7 @@
 //! [`Scenario`] and its files (CSV, JSON, share links).
 
 pub mod csv;
+pub mod hand;
 pub mod json;
 pub mod metric_table;
 pub mod metrics;

@@ -13,6 +13,7 @@ use std::collections::VecDeque;
 use crate::control::{Controller, Gains, ModeId, Supervisor};
 use crate::model::kinematics::Body;
 use crate::model::State;
+use crate::sim::hand::{DragEdit, Hand};
 use crate::sim::run::{Recorder, Rows};
 use crate::sim::share::Resume;
 use crate::sim::{Metrics, Perturbation, Trace};
@@ -51,8 +52,8 @@ pub struct Live {
     t_view: f64,
     view: State,
     last: Option<Dense<6>>,
-    /// The app's drag still held: its index among the perturbations.
-    open_drag: Option<usize>,
+    /// The app's hand: the drag it still holds.
+    hand: Hand,
     /// Why the run stopped, if it did.
     pub failure: Option<Failure>,
     /// The latest mode switch's instant (a step ends there) and the mode
@@ -83,7 +84,7 @@ impl Live {
             t_view: 0.0,
             view: scn.initial,
             last: None,
-            open_drag: None,
+            hand: Hand::default(),
             failure: None,
             switch_at: None,
             start_gains: scn.gains,
@@ -254,7 +255,7 @@ impl Live {
         // or hold a drag that was still open then.
         self.run.sim.replace_perturbations(kept);
         self.failure = None;
-        self.open_drag = None;
+        self.hand.forget();
         self.switch_at = None;
         while self.run.sim.t() < t {
             if let Err(e) = self.step_once(t) {
@@ -326,58 +327,13 @@ impl Live {
     /// grid) is changed in place, or dropped on release: it never acted.
     /// Returns whether the list changed.
     pub fn drag(&mut self, body: Body, target: Option<[f64; 2]>) -> Result<bool, String> {
-        let t = self.run.sim.next_edit_time();
-        if let Some(i) = self.open_drag {
-            let Some(&Perturbation::Drag {
-                body: b, t0, x, y, ..
-            }) = self.perturbations().get(i)
-            else {
-                return Err(format!("perturbation {i} is not the open drag"));
-            };
-            if target == Some([x, y]) && b == body {
-                return Ok(false);
-            }
-            if t0 >= t {
-                let mut list = self.perturbations().to_vec();
-                match target {
-                    Some([x, y]) if b == body => {
-                        list[i] = Perturbation::Drag {
-                            body,
-                            t0,
-                            t1: f64::INFINITY,
-                            x,
-                            y,
-                        };
-                        self.run.sim.replace_perturbations(list);
-                        return Ok(true);
-                    }
-                    _ => {
-                        list.remove(i);
-                        self.run.sim.replace_perturbations(list);
-                        self.open_drag = None;
-                    }
-                }
-            } else {
-                self.run.sim.end_drag(i, t)?;
-                self.open_drag = None;
-            }
-        }
-        if let Some([x, y]) = target {
-            let p = Perturbation::Drag {
-                body,
-                t0: t,
-                t1: f64::INFINITY,
-                x,
-                y,
-            };
-            self.open_drag = Some(self.run.sim.add_perturbation(p)?);
-        }
-        Ok(true)
+        let edit = self.hand.drag(&mut self.run.sim, body, target)?;
+        Ok(edit != DragEdit::None)
     }
 
     /// Whether a drag of the app's hand is still held.
     pub fn holding(&self) -> bool {
-        self.open_drag.is_some()
+        self.hand.holding()
     }
 
     /// One step; returns whether it ended at a switch to another mode.
