@@ -832,6 +832,12 @@ fn on_a_phone_the_top_bar_is_one_row_and_panels_are_drawers() {
     }
     let scene = h.state().layout().scene;
     assert!(scene.height() > 250.0, "{scene:?}");
+    // The plots and their options row stay on the screen (the row did not
+    // wrap and pushed the plots 15 px past the right edge).
+    for p in &h.state().layout().plots {
+        assert!(p.right() <= 390.0, "a plot past the right edge: {p:?}");
+    }
+    assert!(h.get_by_label("clip ±20").rect().right() <= 390.0);
     h.get_by_label("Menu").click();
     h.run_steps(2);
     h.get_by_label("Parameters").click();
@@ -1111,6 +1117,42 @@ fn release_at(h: &Harness<'static, DipcApp>, at: egui::Pos2) {
         pressed: false,
         modifiers: egui::Modifiers::NONE,
     });
+}
+
+#[test]
+fn a_flick_whose_press_and_release_share_a_slow_frame_still_pulls_the_body() {
+    use dipc::model::kinematics::Body;
+    use dipc::sim::Perturbation;
+    let mut shared = dipc::app::share::Shared::default();
+    shared.scenario.initial = dipc::model::State::upright();
+    let opts = StartOptions {
+        link: Some(dipc::app::share::encode(&shared)),
+        ..Default::default()
+    };
+    // 3 fps: press on the cart, no hover first, a frame (the browser runs
+    // one at once on a press), then the 120-point move and the release
+    // together before the next frame (the browser at 2 fps did this).
+    let mut h = harness_with([1280.0, 800.0], 1.0 / 3.0, opts);
+    h.run_steps(3);
+    let cart = h.state().layout().bodies[0] + egui::vec2(0.0, 8.0);
+    let to = cart + egui::vec2(120.0, 0.0);
+    h.event(egui::Event::PointerButton {
+        pos: cart,
+        button: egui::PointerButton::Primary,
+        pressed: true,
+        modifiers: egui::Modifiers::NONE,
+    });
+    h.run_steps(1);
+    h.event(egui::Event::PointerMoved(to));
+    release_at(&h, to);
+    h.run_steps(1);
+    assert!(h.state().view_is_auto(), "the flick did not pan the view");
+    h.run_steps(2);
+    let list = h.state().scenario().perturbations.clone();
+    assert!(
+        matches!(list[..], [Perturbation::Drag { body: Body::Cart, t0, t1, .. }] if t1 > t0 && t1.is_finite()),
+        "one frame's pull of the cart: {list:?}"
+    );
 }
 
 #[test]

@@ -75,6 +75,7 @@ impl Session {
     fn play(&mut self, wall_dt: f64, wall_now: f64) {
         let t_before = self.live.trace().last().map_or(0.0, |s| s.t);
         let mode = self.live.mode();
+        let was_guided = self.guided;
         self.guided = self.guiding(mode, wall_now);
         let dt = pace::sim_dt(wall_dt, self.speed);
         if !self.guided {
@@ -87,6 +88,10 @@ impl Session {
             self.guide.switched(live.mode(), left);
         }
         self.guided = self.guiding(self.live.mode(), wall_now);
+        if was_guided && !self.guided {
+            // The guided frames held still on purpose: not a slow machine.
+            self.pace.reset();
+        }
         self.pace.record(wall_now, self.live.t());
         self.pause_for_lesson(t_before);
         if let Some(g) = self.ghost.as_mut() {
@@ -303,6 +308,37 @@ mod tests {
         let sh = s.shown();
         assert!(sh.t < 1.0, "the new run at {} s", sh.t);
         assert_eq!(s.caption_mode(&sh), sh.mode, "at {} s", sh.t);
+    }
+
+    #[test]
+    fn the_achieved_speed_after_the_guided_swing_up_leaves_its_holds_out() {
+        let (mut s, f) = frames(3.0, 1.0);
+        let mut wall = f.last().unwrap().3;
+        for k in 0..9 {
+            wall += 1.0 / 3.0;
+            s.advance_frame(1.0 / 3.0, wall);
+            assert_eq!(s.off_pace(), None, "frame {k} after the guidance");
+        }
+    }
+
+    #[test]
+    fn an_edit_during_a_lesson_pause_restarts_the_run() {
+        let mut s = Session::new(None, 0.5).unwrap();
+        s.set_lesson(true);
+        let mut k = 0;
+        while s.is_playing() {
+            k += 1;
+            assert!(k < 2000, "no lesson pause");
+            s.advance_frame(1.0 / 3.0, k as f64 / 3.0);
+        }
+        assert!(s.lesson_note().is_some() && s.scrubbed().is_some());
+        s.edit_scenario(|scn| {
+            scn.params.m0 = 1.0;
+            true
+        });
+        assert_eq!(s.scenario().params.m0, 1.0, "the run is the edited one");
+        assert!(s.scrubbed().is_none() && s.lesson_note().is_none());
+        assert!(s.live().t() < 0.01, "from the start: {}", s.live().t());
     }
 
     #[test]

@@ -95,10 +95,13 @@ impl Session {
     }
 
     /// Lets `edit` change the edited scenario; a change restarts the run,
-    /// unless the timeline is scrubbed (then new gains wait for Continue
-    /// from here, other changes for Reset).
+    /// unless the user scrubbed the timeline (then new gains wait for
+    /// Continue from here, other changes for Reset). A lesson's pause is
+    /// not such a scrub: there an edit restarts too (it waited, and Play
+    /// went on with the old run while the sliders showed the new one).
     pub fn edit_scenario(&mut self, edit: impl FnOnce(&mut Scenario) -> bool) {
-        if edit(&mut self.edit) && self.scrub.is_none() {
+        let scrubbed = self.scrub.is_some() && self.lesson_note.is_none();
+        if edit(&mut self.edit) && !scrubbed {
             self.restart();
         }
     }

@@ -174,22 +174,16 @@ fn stale(ui: &egui::Ui, area: egui::Rect, scene: egui::Rect, text: &str, grey: b
 
 /// Lesson mode's note, over the top of the scene where the eye already is
 /// (it was a line at the bottom of the status panel, easily missed).
-/// The lesson's note in the widest strip of the scene beside or above the
-/// links (`bodies`: the cart's pivot, joint 2 and tip 2 on screen) and the
-/// circle link 2 sweeps about joint 2 as it jumps: it never covers them.
-/// Without room for it (a phone), under the scene.
+/// The lesson's note in the widest strip of the scene beside, above or
+/// below the links as they are drawn at the pause (`bodies`: the cart's
+/// pivot, joint 2 and tip 2 on screen): it never covers them, and it is
+/// gone with Play, before link 2 jumps. Without room for it (a phone),
+/// under the scene.
 fn lesson_box(ui: &egui::Ui, scene: egui::Rect, bodies: [egui::Pos2; 3], note: &str) {
     const MARGIN: f32 = 12.0;
     const MIN_WIDTH: f32 = 160.0;
     let id = egui::Id::unique("lesson note");
-    let [_, joint2, tip2] = bodies;
-    let sweep = joint2.distance(tip2) + 8.0;
-    let busy = egui::Rect::from_points(&bodies)
-        .union(egui::Rect::from_center_size(
-            joint2,
-            egui::Vec2::splat(2.0 * sweep),
-        ))
-        .expand(8.0);
+    let busy = egui::Rect::from_points(&bodies).expand(12.0);
     let inner = scene.shrink(MARGIN);
     // Last frame's height (a first frame guesses; the box is sized then).
     let height = ui

@@ -83,10 +83,12 @@ fn legend(ui: &mut egui::Ui, entries: &[(&'static str, Color32)], hidden: &mut V
 }
 
 /// The plots' options: the window, the second plot, the input clip (shown
-/// for both plots, enabled for the inputs, so the row never changes).
+/// for both plots, enabled for the inputs, so the row never changes). The
+/// row wraps on a narrow screen: one that does not widened the column and
+/// pushed the plots past a phone's right edge.
 pub fn bar(ui: &mut egui::Ui, opts: &mut PlotOptions) {
     let last = format!("last {PLOT_WINDOW} s");
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
         egui::ComboBox::from_id_salt("plot window")
             .selected_text(match opts.window {
                 Some(_) => last.as_str(),

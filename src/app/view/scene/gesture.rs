@@ -67,6 +67,39 @@ pub struct Drag {
     /// down (for the press's hit test).
     drawn: Option<Drawn>,
     pressed_on: Option<Drawn>,
+    /// A flick (press, move and release within one slow frame) pulled this
+    /// body over the frame: it lets go at the next one.
+    flicked: Option<Body>,
+    /// Where the primary button went down, while it is.
+    down: Option<egui::Pos2>,
+}
+
+/// Follows the primary button through this frame's events from `down`
+/// (where it went down, kept between frames): a release further than a
+/// click may move (`max_click`, points) from its press is a flick, and
+/// its press and release points are returned.
+fn flick(
+    i: &egui::InputState,
+    down: &mut Option<egui::Pos2>,
+    max_click: f32,
+) -> Option<(egui::Pos2, egui::Pos2)> {
+    let mut out = None;
+    for e in &i.raw.events {
+        if let egui::Event::PointerButton {
+            pos,
+            button: egui::PointerButton::Primary,
+            pressed,
+            ..
+        } = *e
+        {
+            if pressed {
+                *down = Some(pos);
+            } else if let Some(d) = down.take() {
+                out = (d.distance(pos) > max_click).then_some((d, pos));
+            }
+        }
+    }
+    out
 }
 
 impl Drag {
@@ -103,6 +136,26 @@ impl Drag {
             self.pressed_on = drawn;
         }
         let scrubbing = session.scrubbed().is_some();
+        if let Some(body) = self.flicked.take() {
+            session.release(body);
+        }
+        // On a slow machine a quick drag's moves and release can fall
+        // between two frames, after the frame of its press: egui then sees
+        // neither a drag nor a click, and the gesture was lost. The body
+        // under the press (in the frame the user saw) is pulled towards
+        // the release point for one frame.
+        let max_click = ui.ctx().options(|o| o.input_options.max_click_dist);
+        let flicked = ui.input(|i| flick(i, &mut self.down, max_click));
+        let seen = self.pressed_on.or(drawn);
+        if let (Some((down, up)), Some(seen), None) = (flicked, seen, self.held) {
+            if rect.contains(down) && !scrubbing {
+                if let Some(body) = grab(&p, &seen.state, seen.world_of(down)) {
+                    session.pull(body, to_world(map, rect, up));
+                    self.flicked = Some(body);
+                    return;
+                }
+            }
+        }
         if resp.drag_started() && !scrubbing && self.held.is_none() {
             let origin = ui.input(|i| i.pointer.press_origin());
             if let Some(o) = origin.or(resp.interact_pointer_pos()) {

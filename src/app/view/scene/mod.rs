@@ -79,7 +79,7 @@ impl SceneView {
         });
         self.drag.ui(ui, &resp, &map, rect, &shown.state, session);
         self.zoom_and_pan(ui, &resp, &map, rect);
-        flags(ui, rect, shown, session, narrow);
+        flags(ui, rect, &bodies, shown, session, narrow);
         bodies
     }
 
@@ -189,7 +189,14 @@ fn overlay(session: &Session, shown: &Shown) -> Overlay {
 /// The warnings over the scene's top right corner: active limits, the
 /// achieved speed (narrow screens, which have no room for it in the top
 /// bar) and the scrubbed instant.
-fn flags(ui: &egui::Ui, rect: egui::Rect, shown: &Shown, session: &Session, narrow: bool) {
+fn flags(
+    ui: &egui::Ui,
+    rect: egui::Rect,
+    bodies: &[egui::Pos2; 3],
+    shown: &Shown,
+    session: &Session,
+    narrow: bool,
+) {
     let mut flags = shown.flags(&session.scenario().realism);
     if narrow || ui.ctx().content_rect().width() < NARROW {
         if session.guided() {
@@ -201,14 +208,48 @@ fn flags(ui: &egui::Ui, rect: egui::Rect, shown: &Shown, session: &Session, narr
     if !shown.live {
         flags.push(format!("t = {:.3} s (timeline)", shown.t));
     }
+    if flags.is_empty() {
+        return;
+    }
     let painter = ui.painter_at(rect);
-    for (i, f) in flags.iter().enumerate() {
-        painter.text(
-            rect.right_top() + egui::vec2(-8.0, 8.0 + 16.0 * i as f32),
-            egui::Align2::RIGHT_TOP,
-            f,
-            egui::FontId::proportional(14.0),
-            ui.visuals().warn_fg_color,
-        );
+    let color = ui.visuals().warn_fg_color;
+    let font = egui::FontId::proportional(14.0);
+    let galleys: Vec<_> = flags
+        .into_iter()
+        .map(|f| painter.layout_no_wrap(f, font.clone(), color))
+        .collect();
+    let size = egui::vec2(
+        galleys.iter().map(|g| g.size().x).fold(0.0, f32::max),
+        FLAG_ROW * galleys.len() as f32,
+    );
+    // The first corner whose block covers neither link (on a phone the
+    // upright link 2 reaches the top right); else the top right.
+    let links = egui::Rect::from_points(bodies).expand(8.0);
+    let inner = rect.shrink(8.0);
+    let corners = [
+        egui::Align2::RIGHT_TOP,
+        egui::Align2::LEFT_TOP,
+        egui::Align2::RIGHT_BOTTOM,
+        egui::Align2::LEFT_BOTTOM,
+    ];
+    let (align, block) = corners
+        .into_iter()
+        .map(|a| (a, a.align_size_within_rect(size, inner)))
+        .find(|(_, b)| !b.intersects(links))
+        .unwrap_or_else(|| {
+            let a = egui::Align2::RIGHT_TOP;
+            (a, a.align_size_within_rect(size, inner))
+        });
+    for (i, g) in galleys.into_iter().enumerate() {
+        let row = block.top() + FLAG_ROW * i as f32;
+        let x = if align.x() == egui::Align::Max {
+            block.right() - g.size().x
+        } else {
+            block.left()
+        };
+        painter.galley(egui::pos2(x, row), g, color);
     }
 }
+
+/// The height of one flag's line (points).
+const FLAG_ROW: f32 = 16.0;
