@@ -89,8 +89,8 @@ fn rect_js(r: eframe::egui::Rect, ppp: f32) -> js_sys::Array {
 /// Removes the loading text on the first frame, and publishes the frame
 /// statistics and the layout as `window.__dipc` for the browser tests:
 /// `{ frames, frameCpuMs, simT, traceLen, mode, caption, title, captionRect,
-/// scene, plots, overlays, sweep }` (rectangles `[x, y, w, h]` in CSS
-/// pixels; `sweep`: `{ done, total, seconds, workers, fingerprint }` of the
+/// scene, plots, overlays, bodies, sweep }` (rectangles `[x, y, w, h]` and
+/// the cart's, joint 2's and tip 2's `[x, y]` in CSS pixels; `sweep`: `{ done, total, seconds, workers, fingerprint }` of the
 /// last sweep, `seconds` NaN while it runs).
 pub fn publish_stats(s: &Stats<'_>) {
     let Some(window) = web_sys::window() else {
@@ -126,6 +126,14 @@ pub fn publish_stats(s: &Stats<'_>) {
     };
     set("plots", &list(&s.layout.plots));
     set("overlays", &list(&s.overlays));
+    let bodies = js_sys::Array::new();
+    for b in s.layout.bodies {
+        let xy = js_sys::Array::new();
+        xy.push(&f64::from(b.x * s.ppp).into());
+        xy.push(&f64::from(b.y * s.ppp).into());
+        bodies.push(&xy);
+    }
+    set("bodies", &bodies);
     if let Some(w) = &s.sweep {
         let o = js_sys::Object::new();
         let put = |k: &str, v: wasm_bindgen::JsValue| {
