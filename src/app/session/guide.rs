@@ -147,15 +147,23 @@ impl Guide {
     }
 
     /// The view stopped at a switch into `mode`; `left` is how long the
-    /// mode would last (foreseen), asked only for a manoeuvre.
+    /// mode would last (foreseen), asked only for a mode [`spread`] over
+    /// frames.
     pub fn switched(&mut self, mode: ModeId, left: impl FnOnce() -> f64) {
-        self.cap = is_manoeuvre(mode).then(|| left() / MANOEUVRE_FRAMES);
+        self.cap = spread(mode).then(|| left() / MANOEUVRE_FRAMES);
     }
 
     /// `dt` limited to this manoeuvre's share per frame.
     pub fn limit(&self, dt: f64) -> f64 {
         self.cap.map_or(dt, |c| dt.min(c))
     }
+}
+
+/// A mode the guided view spreads over [`MANOEUVRE_FRAMES`] frames: a
+/// manoeuvre, and the final swing of link 2 to the top (it got one to
+/// three frames, the moment a class waits for).
+pub fn spread(mode: ModeId) -> bool {
+    is_manoeuvre(mode) || mode == ModeId::SwingUp(Mode::Final)
 }
 
 /// A rest-to-rest manoeuvre of link 1: a pump or a removal.

@@ -233,10 +233,10 @@ mod tests {
             }
             let brake = ModeId::SwingUp(Mode::Brake);
             assert!(f.iter().any(|fr| fr.2 == brake), "the brake's caption");
-            // Each manoeuvre: at least six distinct pictures.
+            // Each manoeuvre and the final swing: at least six pictures.
             for w in switches.windows(2) {
                 let ((t0, m), (t1, _)) = (w[0], w[1]);
-                if guide::is_manoeuvre(m) {
+                if guide::spread(m) {
                     let mut ts: Vec<f64> = f
                         .iter()
                         .filter(|fr| fr.0 >= t0 && fr.0 < t1)
