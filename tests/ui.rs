@@ -319,6 +319,9 @@ fn the_controller_choice_runs_the_cart_energy_baseline() {
     assert!(live.t() > 0.0);
     assert_eq!(live.inputs()[1], 0.0, "cart only while pumping");
     h.get_by_label("E* (upright at rest)");
+    // The subtitle names the method running (it said impulse-momentum).
+    h.get_by_label("cart-energy baseline");
+    assert!(h.query_by_label("impulse-momentum swing-up").is_none());
 }
 
 #[test]
@@ -651,6 +654,12 @@ fn at_3_fps_the_first_swing_up_shows_the_brake_caption_and_says_it_is_slowed() {
         brake |= h.query_by_label_contains("brake: link 1 stops").is_some();
         // The top bar's note and Status's line both say so.
         slowed |= h.query_all_by_label_contains("slowed").next().is_some();
+        // While guided the view holds on purpose: no achieved speed shown
+        // (it read "slowed 0.00×").
+        assert!(
+            !h.state().is_playing() || h.query_all_by_label_contains("0.00×").next().is_none(),
+            "an achieved 0.00× on screen"
+        );
         pump_frames += usize::from(h.query_by_label_contains("link 1 pumps energy").is_some());
     }
     assert!(brake, "the brake's caption was on screen");

@@ -61,4 +61,18 @@ mod tests {
         assert!(caption(ModeId::SwingUp(Mode::Stop)).starts_with("re-catching"));
         assert!(caption(ModeId::SwingUp(Mode::Brake)).contains("eq. 19"));
     }
+
+    #[test]
+    fn the_captions_say_what_the_equations_predict_and_when_nothing_happens() {
+        // Eq. (19) is a loss: the brake's caption said "E2 jumps".
+        let brake = caption(ModeId::SwingUp(Mode::Brake));
+        assert!(
+            brake.contains("E2 drops (eq. 19)") && !brake.contains("E2 jumps"),
+            "{brake}"
+        );
+        assert!(brake.contains("θ̇2 jumps (eq. 17)"), "{brake}");
+        // From rest hanging the baseline never starts: the caption says so.
+        let pump = caption(ModeId::CartEnergy(EnergyMode::Pump));
+        assert!(pump.contains("from rest hanging it never starts"), "{pump}");
+    }
 }

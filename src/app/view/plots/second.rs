@@ -124,3 +124,34 @@ pub fn second_plot(
         });
     *r.transform.frame()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::control::{Law, ModeId};
+    use crate::model::State;
+
+    fn at(th1: f64) -> Sample {
+        Sample {
+            t: 0.0,
+            state: State::from_array([0.0, 0.0, th1, 0.0, 0.0, 0.0]),
+            u: [0.0; 2],
+            e2: 0.0,
+            mode: ModeId::Passive,
+            law: Law::None,
+            estimate_error: None,
+        }
+    }
+
+    #[test]
+    fn link_1_hanging_reads_minus_pi_on_both_sides_of_the_bottom() {
+        // Wrapped about the upright, hanging sat on the cut: a rest with
+        // a hair of noise drew a ±π square wave.
+        let pi = std::f64::consts::PI;
+        for d in [-1e-9, 0.0, 1e-9] {
+            let v = th1_rel(&at(-pi / 2.0 + d));
+            assert!((v + pi).abs() < 1e-6, "{d}: {v}");
+        }
+        assert!(th1_rel(&at(pi / 2.0)).abs() < 1e-12, "upright reads 0");
+    }
+}
