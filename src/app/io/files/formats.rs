@@ -140,6 +140,36 @@ mod tests {
     }
 
     #[test]
+    fn an_export_made_mid_run_replays_to_the_same_metrics() {
+        // A 7 s run with a push, exported while it plays: its horizon is the
+        // time reached, and `dipc simulate --scenario` of the file (read as
+        // the CLI reads it, run to its horizon) ends on the app's metrics.
+        let mut s = crate::app::session::Session::new(None, 1.0).unwrap();
+        while s.live().t() < 3.0 {
+            s.advance_frame(1.0 / 30.0, 0.0);
+        }
+        s.push();
+        while s.live().t() < 7.0 {
+            s.advance_frame(1.0 / 30.0, 0.0);
+        }
+        let text = scenario_json(&s.shared(), s.live());
+        let scn = crate::sim::json::read_scenario(&text).unwrap();
+        assert_eq!(scn.t_end, s.live().sim_t());
+        let mut sim = scn.build().unwrap();
+        let mut metrics = crate::sim::Metrics::new(scn.peak_dt);
+        crate::sim::run::run(
+            &mut sim,
+            scn.t_end,
+            &mut metrics,
+            crate::sim::run::Rows::Steps,
+            |_| {},
+        )
+        .unwrap();
+        assert_eq!(&metrics, s.live().metrics());
+        assert_eq!(Some(&sim.sample()), s.live().trace().last());
+    }
+
+    #[test]
     fn the_csv_of_a_20_s_run_at_5_khz_is_the_clis_every_row() {
         let mut scn = crate::sim::Scenario::default();
         scn.realism.control_rate = Some(5000.0);
