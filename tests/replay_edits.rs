@@ -63,13 +63,7 @@ fn live(
             .unwrap();
     }
     assert_eq!(sim.t(), end, "the last step lands on the release");
-    (
-        rows,
-        metrics,
-        sim.perturbations().to_vec(),
-        end,
-        in_place,
-    )
+    (rows, metrics, sim.perturbations().to_vec(), end, in_place)
 }
 
 /// The scenario with `list` from the start, run as the CLI runs it, to
