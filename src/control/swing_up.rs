@@ -52,10 +52,12 @@
 //!   upright for this catch, and a stop and a raise centre it. If link 2
 //!   turns back first (its angular velocity changes sign), it fell short:
 //!   pumping resumes from hold.
-//! - **lqr**: the linear regulator. If the state leaves the catch region
-//!   (|θ1 − π/2| or link 2's wrapped angle beyond 1 rad, or E2 more than
-//!   0.2·E2T from E2T), the swing-up starts again from the current
-//!   state with a stop.
+//! - **lqr**: the linear regulator (a catch on the rail-shaped one hands
+//!   back to the designed one once settled). If the state leaves the catch
+//!   region (|θ1 − π/2| or link 2's wrapped angle beyond 1 rad, or E2 more
+//!   than 0.5·E2T from E2T), the swing-up starts again from the current
+//!   state with a stop. A hand that lets go where the swing-up would hand
+//!   over resumes LQR directly.
 
 use std::f64::consts::FRAC_PI_2;
 
