@@ -331,6 +331,8 @@ impl DipcApp {
             overlays: io::page::overlay_rects(ctx),
             ppp: ctx.pixels_per_point(),
             sweep: self.panels.sweep_status(),
+            robustness: self.panels.robustness_status(),
+            tune: self.panels.tune_status(),
         });
     }
 }

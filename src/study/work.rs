@@ -40,6 +40,16 @@ pub enum Request {
     },
     /// Find the largest push at `body` the scenario's balance takes.
     PushMargin(Box<Scenario>, Body),
+    /// Run part `k` of a gain search, running its start trial first (one
+    /// run, the same bits on every worker as in [`Request::TuneStart`]):
+    /// the parts go out beside the start instead of after its reply, which
+    /// in a software-rendered page waited for a frame (~0.3–0.5 s).
+    TunePartFromStart {
+        /// The search.
+        tune: Box<Tune>,
+        /// Which part.
+        k: usize,
+    },
 }
 
 /// A worker's answer, in the request's order.
@@ -67,6 +77,11 @@ pub fn handle(req: &Request) -> Reply {
             Reply::TunePart(tune.part(start, *k).map_err(|e| e.to_string()))
         }
         Request::PushMargin(scn, body) => Reply::PushMargin(largest_push(scn, *body)),
+        Request::TunePartFromStart { tune, k } => Reply::TunePart(
+            (tune.start())
+                .and_then(|start| tune.part(&start, *k))
+                .map_err(|e| e.to_string()),
+        ),
     }
 }
 

@@ -5,6 +5,7 @@
 use wasm_bindgen::JsCast as _;
 
 use crate::app::panels::sweep::SweepStatus;
+use crate::app::pool::batch::Status;
 use crate::app::view::Layout;
 
 /// The page's address without its fragment.
@@ -62,6 +63,10 @@ pub struct Stats<'a> {
     pub ppp: f32,
     /// The sweep window's last or running sweep.
     pub sweep: Option<SweepStatus>,
+    /// The robustness window's last or running scorecard.
+    pub robustness: Option<Status>,
+    /// The Tune window's last or running search.
+    pub tune: Option<Status>,
 }
 
 /// The rectangles of the visible floating layers (not the panels).
@@ -89,9 +94,13 @@ fn rect_js(r: eframe::egui::Rect, ppp: f32) -> js_sys::Array {
 /// Removes the loading text on the first frame, and publishes the frame
 /// statistics and the layout as `window.__dipc` for the browser tests:
 /// `{ frames, frameCpuMs, simT, traceLen, mode, caption, title, captionRect,
-/// scene, plots, overlays, bodies, sweep }` (rectangles `[x, y, w, h]` and
-/// the cart's, joint 2's and tip 2's `[x, y]` in CSS pixels; `sweep`: `{ done, total, seconds, workers, fingerprint }` of the
-/// last sweep, `seconds` NaN while it runs).
+/// scene, plots, overlays, bodies, sweep, robustness, tune }` (rectangles
+/// `[x, y, w, h]` and the cart's, joint 2's and tip 2's `[x, y]` in CSS
+/// pixels; `sweep`: `{ done, total, seconds, workers, fingerprint }` of the
+/// last sweep, `seconds` NaN while it runs; `robustness` and `tune`: `{
+/// done, total, seconds, workers, summary }` of the last scorecard (jobs)
+/// and search (parts), `summary` what `dipc robustness` and `dipc tune`
+/// print of the result, once done).
 pub fn publish_stats(s: &Stats<'_>) {
     let Some(window) = web_sys::window() else {
         return;
@@ -148,6 +157,19 @@ pub fn publish_stats(s: &Stats<'_>) {
             w.fingerprint.map(|f| format!("{f:016x}")).into(),
         );
         set("sweep", &o);
+    }
+    for (key, w) in [("robustness", &s.robustness), ("tune", &s.tune)] {
+        let Some(w) = w else { continue };
+        let o = js_sys::Object::new();
+        let put = |k: &str, v: wasm_bindgen::JsValue| {
+            let _ = js_sys::Reflect::set(&o, &k.into(), &v);
+        };
+        put("done", (w.done as f64).into());
+        put("total", (w.total as f64).into());
+        put("seconds", w.took.unwrap_or(f64::NAN).into());
+        put("workers", (w.workers as f64).into());
+        put("summary", w.summary.as_deref().into());
+        set(key, &o);
     }
     let _ = js_sys::Reflect::set(&window, &"__dipc".into(), &o);
 }

@@ -35,7 +35,14 @@ pub struct RobustnessPanel {
     results: Vec<(Job, JobResult)>,
     /// Replies so far by job index, and the run (keyed by job index).
     arrived: Vec<Option<JobResult>>,
+    /// Per job, the earlier job whose result it takes ([`robustness::twins`]:
+    /// the lag's and the delay's runs of a level are one run), as `dipc
+    /// robustness` does: they are the card's dearest runs (5 kHz sampled),
+    /// and the page ran each three times where the CLI runs it once.
+    twin: Vec<Option<usize>>,
     batch: Option<Batch<usize>>,
+    /// Wall time (s) from Run to the last result booked.
+    took: Option<f64>,
 }
 
 impl Default for RobustnessPanel {
@@ -48,7 +55,9 @@ impl Default for RobustnessPanel {
             jobs: Vec::new(),
             results: Vec::new(),
             arrived: Vec::new(),
+            twin: Vec::new(),
             batch: None,
+            took: None,
         }
     }
 }
@@ -76,7 +85,7 @@ impl Panel for RobustnessPanel {
                 Ok(_) => JobResult::failed("a worker answered another request".to_owned()),
                 Err(e) => JobResult::failed(e),
             };
-            self.arrived[k] = Some(result);
+            book(&mut self.arrived, &self.twin, k, result);
             arrived = true;
         }
         if arrived {
@@ -86,11 +95,55 @@ impl Panel for RobustnessPanel {
                 .zip(&self.arrived)
                 .filter_map(|(j, r)| Some((j.clone(), r.clone()?)))
                 .collect();
+            if self.results.len() == self.jobs.len() && self.took.is_none() {
+                self.took = Some(batch.elapsed());
+            }
         }
     }
 }
 
+/// Books job `k`'s result for it and for its twins (which run the same
+/// scenario and were not sent).
+fn book(arrived: &mut [Option<JobResult>], twin: &[Option<usize>], k: usize, r: JobResult) {
+    for (i, t) in twin.iter().enumerate() {
+        if *t == Some(k) {
+            arrived[i] = Some(r.clone());
+        }
+    }
+    arrived[k] = Some(r);
+}
+
+impl super::Panels {
+    /// The scorecard's progress, for the browser tests.
+    #[cfg(target_arch = "wasm32")]
+    pub fn robustness_status(&self) -> Option<crate::app::pool::batch::Status> {
+        self.robustness.status()
+    }
+}
+
 impl RobustnessPanel {
+    /// The last or running card's progress; once done, its scores as
+    /// `dipc robustness`'s summary line prints them.
+    #[cfg(target_arch = "wasm32")]
+    fn status(&self) -> Option<crate::app::pool::batch::Status> {
+        let (card, batch) = (self.card.as_ref()?, self.batch.as_ref()?);
+        let summary = self.took.map(|_| {
+            let (scores, total) = robustness::score(card, &self.results);
+            let per: Vec<String> = scores
+                .iter()
+                .map(|s| format!("{}={:.3}", s.criterion.name(), s.score))
+                .collect();
+            format!("score={total:.3} {}", per.join(" "))
+        });
+        Some(crate::app::pool::batch::Status {
+            done: self.results.len(),
+            total: self.jobs.len(),
+            took: self.took,
+            workers: batch.workers(),
+            summary,
+        })
+    }
+
     /// The card of the chosen criteria and runs on `scn`.
     fn card(&self, scn: &Scenario) -> Card {
         let mut card = Card::new(scn.clone(), self.seed);
@@ -144,11 +197,15 @@ impl RobustnessPanel {
         if start {
             let card = self.card(scn);
             self.jobs = card.jobs();
+            self.twin = robustness::twins(&self.jobs);
             self.results.clear();
             self.arrived = vec![None; self.jobs.len()];
+            self.took = None;
             let mut batch = Batch::new(Owner::Robustness, pool);
             for (k, job) in self.jobs.iter().enumerate() {
-                batch.submit(pool, &Request::Jobs(vec![job.clone()]), k);
+                if self.twin[k].is_none() {
+                    batch.submit(pool, &Request::Jobs(vec![job.clone()]), k);
+                }
             }
             self.batch = Some(batch);
             self.card = Some(card);
@@ -341,6 +398,27 @@ fn worst_text(card: &Card, job: &Job) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_levels_twins_are_sent_once_and_all_booked() {
+        let mut card = Card::new(Scenario::default(), 1);
+        card.ladders.retain(|l| l.criterion == Criterion::Delay);
+        let jobs = card.jobs();
+        let twin = robustness::twins(&jobs);
+        // Nothing random in a delay run: one run a level is sent.
+        let sent: Vec<usize> = (0..jobs.len()).filter(|&k| twin[k].is_none()).collect();
+        assert_eq!(sent.len(), card.ladders[0].levels.len());
+        let mut arrived = vec![None; jobs.len()];
+        for &k in &sent {
+            let mut r = JobResult::failed(String::new());
+            r.max_abs_x = k as f64;
+            book(&mut arrived, &twin, k, r);
+        }
+        for (i, r) in arrived.iter().enumerate() {
+            let r = r.as_ref().expect("every job booked");
+            assert_eq!(r.max_abs_x, twin[i].unwrap_or(i) as f64, "job {i}");
+        }
+    }
 
     #[test]
     fn the_bars_and_their_text_are_legible_in_both_themes() {

@@ -71,13 +71,16 @@ enum Ask {
     Part(usize),
 }
 
-/// A search under way or done: the start's trial, then its parts.
+/// A search under way or done: the start's trial and its parts, all sent
+/// at once (each part runs the start itself, [`Request::TunePartFromStart`]).
 struct Running {
     tune: Tune,
     start: Option<Trial>,
     parts: Vec<Option<PartResult>>,
     /// The start's request, then the parts'.
     batch: Batch<Ask>,
+    /// Wall time (s) from Start to the last part booked.
+    took: Option<f64>,
 }
 
 impl Running {
@@ -88,11 +91,19 @@ impl Running {
             &Request::TuneStart(Box::new(tune.clone())),
             Ask::Start,
         );
+        for k in 0..STARTS {
+            let req = Request::TunePartFromStart {
+                tune: Box::new(tune.clone()),
+                k,
+            };
+            batch.submit(pool, &req, Ask::Part(k));
+        }
         Running {
             tune,
             start: None,
             parts: vec![None; STARTS],
             batch,
+            took: None,
         }
     }
 
@@ -100,28 +111,40 @@ impl Running {
         self.batch.running()
     }
 
-    /// Books the replies; once the start is in, sends every part. A
-    /// failure ends the search with its reason.
+    /// Books the replies. A failure ends the search with its reason.
     fn receive(&mut self, pool: &mut Pool) -> Result<(), String> {
         for (ask, reply) in self.batch.receive(pool) {
             match (ask, reply?) {
-                (Ask::Start, Reply::TuneStart(start)) => {
-                    let start = start?;
-                    for k in 0..STARTS {
-                        let req = Request::TunePart {
-                            tune: Box::new(self.tune.clone()),
-                            start: Box::new(start.clone()),
-                            k,
-                        };
-                        self.batch.submit(pool, &req, Ask::Part(k));
-                    }
-                    self.start = Some(start);
-                }
+                (Ask::Start, Reply::TuneStart(start)) => self.start = Some(start?),
                 (Ask::Part(k), Reply::TunePart(part)) => self.parts[k] = Some(part?),
                 _ => return Err("a worker answered another request".to_owned()),
             }
         }
+        let done = self.start.is_some() && self.parts.iter().all(Option::is_some);
+        if done && self.took.is_none() {
+            self.took = Some(self.batch.elapsed());
+        }
         Ok(())
+    }
+
+    /// Its progress; once done, the best gains as `dipc tune`'s last line
+    /// names them.
+    #[cfg(target_arch = "wasm32")]
+    fn status(&self) -> crate::app::pool::batch::Status {
+        let summary = self.took.and_then(|_| {
+            let (best, runs) = self.best()?;
+            Some(format!(
+                "evaluations={runs} gains={}",
+                tune::gains_arg(&self.tune.free, &best.gains)
+            ))
+        });
+        crate::app::pool::batch::Status {
+            done: self.parts.iter().flatten().count(),
+            total: STARTS,
+            took: self.took,
+            workers: self.batch.workers(),
+            summary,
+        }
     }
 
     /// The searches and runs done so far.
@@ -168,6 +191,14 @@ impl Panel for TunePanel {
             search.batch.cancel(pool);
             self.error = Some(e);
         }
+    }
+}
+
+impl super::Panels {
+    /// The search's progress, for the browser tests.
+    #[cfg(target_arch = "wasm32")]
+    pub fn tune_status(&self) -> Option<crate::app::pool::batch::Status> {
+        self.tune.search.as_ref().map(Running::status)
     }
 }
 

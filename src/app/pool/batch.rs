@@ -74,6 +74,23 @@ impl<K> Batch<K> {
     }
 }
 
+/// Where a panel's run is, for the browser tests (`window.__dipc.robustness`
+/// and `.tune`, as `.sweep`).
+#[cfg(target_arch = "wasm32")]
+pub struct Status {
+    /// Results in, of `total`.
+    pub done: usize,
+    pub total: usize,
+    /// Wall time (s) from Run to the frame that booked the last result,
+    /// once finished.
+    pub took: Option<f64>,
+    /// Workers it ran on (0: the page's thread).
+    pub workers: usize,
+    /// What it found once finished, as the CLI's summary line says it (the
+    /// scorecard's scores, the search's best gains).
+    pub summary: Option<String>,
+}
+
 /// "2 workers", "1 worker", or "the page's thread" without any.
 fn ran_on(workers: usize) -> String {
     match workers {

@@ -23,6 +23,14 @@ const MAX_WORKERS: usize = 16;
 /// The smallest delay egui takes as "one frame, now" rather than "two".
 const ONE_FRAME_NOW: std::time::Duration = std::time::Duration::from_millis(1);
 
+/// The id of the run a worker is handed once it is ready, before any
+/// request (no owner: its reply is dropped, and draws no frame). V8 runs a
+/// wasm function as baseline code first and optimises the hot ones in the
+/// background as they run; warmed up, the workers are past that when Run
+/// is pressed: the default scorecard took 0.80 s in the page against
+/// 0.92 s without it (medians of three, alternated; docs/performance.md).
+const WARM_UP: u64 = u64::MAX - 1;
+
 #[derive(Clone, Copy, PartialEq)]
 enum Life {
     Loading,
@@ -68,17 +76,28 @@ impl Shared {
             let Some((id, bytes)) = self.queue.0.pop_front() else {
                 return;
             };
-            let array = js_sys::Uint8Array::from(&bytes[..]);
-            let transfer = js_sys::Array::of1(&array.buffer());
-            match self.slots[w]
-                .worker
-                .post_message_with_transfer(&array, &transfer)
-            {
-                Ok(()) => self.slots[w].held.push_back(id),
-                Err(e) => {
-                    self.queue.0.push_front((id, bytes));
-                    self.fail(w, format!("{e:?}"));
-                }
+            if let Err(bytes) = self.post(w, id, bytes) {
+                self.queue.0.push_front((id, bytes));
+            }
+        }
+    }
+
+    /// Hands request `id` to worker `w` (which holds it until it answers);
+    /// if it cannot take it, the worker fails and the bytes come back.
+    fn post(&mut self, w: usize, id: u64, bytes: Vec<u8>) -> Result<(), Vec<u8>> {
+        let array = js_sys::Uint8Array::from(&bytes[..]);
+        let transfer = js_sys::Array::of1(&array.buffer());
+        match self.slots[w]
+            .worker
+            .post_message_with_transfer(&array, &transfer)
+        {
+            Ok(()) => {
+                self.slots[w].held.push_back(id);
+                Ok(())
+            }
+            Err(e) => {
+                self.fail(w, format!("{e:?}"));
+                Err(bytes)
             }
         }
     }
@@ -191,9 +210,10 @@ impl Workers {
             (0..s.slots.len())
                 .filter(|&w| {
                     let slot = &s.slots[w];
+                    let mut held = slot.held.iter().filter(|&&id| id != WARM_UP);
                     slot.life == Life::Ready
-                        && !slot.held.is_empty()
-                        && !slot.held.iter().any(|&id| keep(id))
+                        && held.clone().next().is_some()
+                        && !held.any(|&id| keep(id))
                 })
                 .collect::<Vec<_>>()
         };
@@ -233,6 +253,12 @@ impl Workers {
     }
 }
 
+/// The warm-up run's request: the paper's swing-up and catch, ~1 ms.
+fn warm_up() -> Vec<u8> {
+    let paper = crate::sim::Scenario::default();
+    work::encode(WARM_UP, &work::Request::Outcomes(vec![paper]))
+}
+
 /// A new worker in `shared`'s slots (in slot `at`, replacing its worker,
 /// or a new one); its handlers book replies, feed it the next requests and
 /// ask for a frame.
@@ -262,8 +288,12 @@ fn spawn(shared: &Rc<RefCell<Shared>>, at: Option<usize>) -> Result<Handlers, Js
         let mut s = sh.borrow_mut();
         if data.as_string().as_deref() == Some(work::READY) {
             s.slots[w].life = Life::Ready;
+            let _ = s.post(w, WARM_UP, warm_up());
+        } else if s.slots[w].held.pop_front() == Some(WARM_UP) {
+            // Nobody waits for it: no frame either.
+            s.feed();
+            return;
         } else {
-            s.slots[w].held.pop_front();
             let bytes = js_sys::Uint8Array::new(&data).to_vec();
             s.events.push(Event::Reply(bytes));
         }
