@@ -95,8 +95,8 @@ async function sweep(query, shot, paused, cancelAfter = 0) {
 const SWEEP_TOGGLE = [232, 12];
 const PAUSE = [453, 12];
 const N_FIELDS = [[1242, 85], [950, 131]];
-const RUN_BUTTON = [968, 154];
-const CANCEL_BUTTON = [955, 154];
+const RUN_BUTTON = [968, 177];
+const CANCEL_BUTTON = [955, 177];
 
 let bad = false;
 const prints = new Set();

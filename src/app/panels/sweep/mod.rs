@@ -199,7 +199,10 @@ impl SweepPanel {
                 Some(out)
             }
             None => {
-                ui.label("Each cell is a full 6 s swing-up of the current scenario.");
+                ui.label(format!(
+                    "Each cell is a full {} s run of the current scenario.",
+                    self.horizon
+                ));
                 None
             }
         }
