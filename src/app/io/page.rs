@@ -144,34 +144,33 @@ pub fn publish_stats(s: &Stats<'_>) {
     }
     set("bodies", &bodies);
     if let Some(w) = &s.sweep {
-        let o = js_sys::Object::new();
-        let put = |k: &str, v: wasm_bindgen::JsValue| {
-            let _ = js_sys::Reflect::set(&o, &k.into(), &v);
-        };
-        put("done", (w.done as f64).into());
-        put("total", (w.total as f64).into());
-        put("seconds", w.took.unwrap_or(f64::NAN).into());
-        put("workers", (w.workers as f64).into());
-        put(
-            "fingerprint",
-            w.fingerprint.map(|f| format!("{f:016x}")).into(),
-        );
+        let o = progress(w.done, w.total, w.took, w.workers);
+        let fingerprint = w.fingerprint.map(|f| format!("{f:016x}"));
+        let _ = js_sys::Reflect::set(&o, &"fingerprint".into(), &fingerprint.into());
         set("sweep", &o);
     }
     for (key, w) in [("robustness", &s.robustness), ("tune", &s.tune)] {
         let Some(w) = w else { continue };
-        let o = js_sys::Object::new();
-        let put = |k: &str, v: wasm_bindgen::JsValue| {
-            let _ = js_sys::Reflect::set(&o, &k.into(), &v);
-        };
-        put("done", (w.done as f64).into());
-        put("total", (w.total as f64).into());
-        put("seconds", w.took.unwrap_or(f64::NAN).into());
-        put("workers", (w.workers as f64).into());
-        put("summary", w.summary.as_deref().into());
+        let o = progress(w.done, w.total, w.took, w.workers);
+        let _ = js_sys::Reflect::set(&o, &"summary".into(), &w.summary.as_deref().into());
         set(key, &o);
     }
     let _ = js_sys::Reflect::set(&window, &"__dipc".into(), &o);
+}
+
+/// A run's progress as the browser tests read it: `{ done, total,
+/// seconds, workers }`, `seconds` NaN while it runs.
+fn progress(done: usize, total: usize, took: Option<f64>, workers: usize) -> js_sys::Object {
+    let o = js_sys::Object::new();
+    for (k, v) in [
+        ("done", done as f64),
+        ("total", total as f64),
+        ("seconds", took.unwrap_or(f64::NAN)),
+        ("workers", workers as f64),
+    ] {
+        let _ = js_sys::Reflect::set(&o, &k.into(), &v.into());
+    }
+    o
 }
 
 /// Offers `bytes` as a download called `name` (Blob + a temporary link).
