@@ -4,7 +4,6 @@
 
 use wasm_bindgen::JsCast as _;
 
-use crate::app::panels::sweep::SweepStatus;
 use crate::app::pool::batch::Status;
 use crate::app::view::Layout;
 
@@ -62,7 +61,7 @@ pub struct Stats<'a> {
     pub overlays: Vec<eframe::egui::Rect>,
     pub ppp: f32,
     /// The sweep window's last or running sweep.
-    pub sweep: Option<SweepStatus>,
+    pub sweep: Option<Status>,
     /// The robustness window's last or running scorecard.
     pub robustness: Option<Status>,
     /// The Tune window's last or running search.
@@ -145,8 +144,7 @@ pub fn publish_stats(s: &Stats<'_>) {
     set("bodies", &bodies);
     if let Some(w) = &s.sweep {
         let o = progress(w.done, w.total, w.took, w.workers);
-        let fingerprint = w.fingerprint.map(|f| format!("{f:016x}"));
-        let _ = js_sys::Reflect::set(&o, &"fingerprint".into(), &fingerprint.into());
+        let _ = js_sys::Reflect::set(&o, &"fingerprint".into(), &w.summary.as_deref().into());
         set("sweep", &o);
     }
     for (key, w) in [("robustness", &s.robustness), ("tune", &s.tune)] {

@@ -226,7 +226,7 @@ impl Panels {
 
     /// The sweep's progress, for the browser tests.
     #[cfg(target_arch = "wasm32")]
-    pub fn sweep_status(&self) -> Option<sweep::SweepStatus> {
+    pub fn sweep_status(&self) -> Option<crate::app::pool::batch::Status> {
         self.sweep.status()
     }
 

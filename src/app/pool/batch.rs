@@ -74,8 +74,8 @@ impl<K> Batch<K> {
     }
 }
 
-/// Where a panel's run is, for the browser tests (`window.__dipc.robustness`
-/// and `.tune`, as `.sweep`).
+/// Where a panel's run is, for the browser tests (`window.__dipc.sweep`,
+/// `.robustness` and `.tune`).
 #[cfg(target_arch = "wasm32")]
 pub struct Status {
     /// Results in, of `total`.
@@ -86,8 +86,8 @@ pub struct Status {
     pub took: Option<f64>,
     /// Workers it ran on (0: the page's thread).
     pub workers: usize,
-    /// What it found once finished, as the CLI's summary line says it (the
-    /// scorecard's scores, the search's best gains).
+    /// What it found once finished: the sweep's fingerprint, the
+    /// scorecard's scores and the search's best gains as the CLI prints them.
     pub summary: Option<String>,
 }
 

@@ -40,18 +40,6 @@ pub struct SweepPanel {
     grid: Option<Grid>,
 }
 
-/// Where a sweep is, for the browser tests (`window.__dipc.sweep`).
-#[cfg(target_arch = "wasm32")]
-pub struct SweepStatus {
-    pub done: usize,
-    pub total: usize,
-    /// Wall time (s), once finished.
-    pub took: Option<f64>,
-    pub workers: usize,
-    /// FNV-1a of the cells' bytes once all are in: equal sweeps, equal bits.
-    pub fingerprint: Option<u64>,
-}
-
 impl Default for SweepPanel {
     fn default() -> Self {
         Self {
@@ -94,16 +82,17 @@ impl Panel for SweepPanel {
 }
 
 impl SweepPanel {
-    /// The last or running sweep's progress.
+    /// The last or running sweep's progress; once done, its summary is the
+    /// FNV-1a of the cells' bytes in hex (equal sweeps, equal bits).
     #[cfg(target_arch = "wasm32")]
-    pub fn status(&self) -> Option<SweepStatus> {
+    pub fn status(&self) -> Option<crate::app::pool::batch::Status> {
         let g = self.grid.as_ref()?;
-        Some(SweepStatus {
+        Some(crate::app::pool::batch::Status {
             done: g.done,
             total: g.cells.len(),
             took: g.took,
             workers: g.batch.workers(),
-            fingerprint: g.fingerprint,
+            summary: g.fingerprint.map(|f| format!("{f:016x}")),
         })
     }
 
