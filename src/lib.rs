@@ -12,6 +12,8 @@ pub mod control;
 #[warn(missing_docs)]
 pub mod model;
 #[warn(missing_docs)]
+pub mod rig;
+#[warn(missing_docs)]
 pub mod sim;
 #[warn(missing_docs)]
 pub mod solver;

@@ -494,6 +494,7 @@ fn check(c: &Case, tally: &mut Tally) -> Result<(), TestCaseError> {
         gains: c.gains,
         initial: c.state,
         inputs: [0.0; 2],
+        commands: None,
     };
     let ctrl = match Supervisor::new(c.controller, &input) {
         Ok(s) => s,

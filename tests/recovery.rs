@@ -259,6 +259,7 @@ mod long_runs {
                 gains: Gains::default(),
                 initial: s0,
                 inputs: [0.0; 2],
+                commands: None,
             };
             let su = Supervisor::new(ControllerKind::SWING_UP, &input).unwrap();
             let mut sim = Simulation::new(p, su, s0, Options::default()).unwrap();

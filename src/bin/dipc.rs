@@ -14,6 +14,8 @@ mod cli {
     mod args;
     mod basin;
     mod bench;
+    mod excite;
+    mod identify;
     mod plot;
     mod push_margin;
     mod report;
@@ -58,6 +60,8 @@ mod cli {
             Command::Robustness(args) => robustness::run(&args),
             Command::Tune(args) => tune::run(&args),
             Command::PushMargin(args) => push_margin::run(&args),
+            Command::Identify(args) => identify::run(&args),
+            Command::Excite(args) => excite::run(&args),
         };
         match result {
             Ok(()) => ExitCode::SUCCESS,

@@ -8,7 +8,7 @@ use super::{Controller, Gains, Maneuver, ModeEvent, SwingUp, SwingUpError};
 use crate::model::{Params, State};
 
 /// What a method is built from.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct ControllerInput {
     /// The model the controller believes (the plant's, unless mismatched).
     pub params: Params,
@@ -18,6 +18,8 @@ pub struct ControllerInput {
     pub initial: State,
     /// Cart force and joint torque of the `constant` open loop (N, N·m).
     pub inputs: [f64; 2],
+    /// The command sequence of the `inputs` open loop.
+    pub commands: Option<std::sync::Arc<super::recorded::Commands>>,
 }
 
 /// What the app, the CLI and the metrics ask of a method while it runs.
@@ -103,18 +105,20 @@ impl ControllerKind {
     pub const PASSIVE: ControllerKind = ControllerKind(&super::open_loop::PASSIVE);
     /// Constant inputs (`constant`).
     pub const CONSTANT: ControllerKind = ControllerKind(&super::open_loop::CONSTANT);
+    /// Recorded inputs played back (`inputs`).
+    pub const RECORDED: ControllerKind = ControllerKind(&super::recorded::RECORDED);
 
     /// Every swing-up method: the app's menu, links, sweeps and basins.
     pub const ALL: [ControllerKind; 2] = [Self::SWING_UP, Self::CART_ENERGY];
     /// The open loops `dipc simulate` also runs.
-    pub const OPEN_LOOP: [ControllerKind; 2] = [Self::PASSIVE, Self::CONSTANT];
+    pub const OPEN_LOOP: [ControllerKind; 3] = [Self::PASSIVE, Self::CONSTANT, Self::RECORDED];
 
     /// The method's spec.
     pub fn spec(self) -> &'static ControllerSpec {
         self.0
     }
 
-    /// The method's id (`swing-up`, `cart-energy`, `none`, `constant`).
+    /// The method's id (`swing-up`, `cart-energy`, `none`, `constant`, `inputs`).
     pub fn as_str(self) -> &'static str {
         self.0.id
     }

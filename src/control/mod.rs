@@ -16,6 +16,7 @@ mod open_loop;
 pub mod predict;
 mod raise;
 mod realism;
+pub mod recorded;
 pub mod sampling;
 mod supervisor;
 mod swing_up;
@@ -28,7 +29,8 @@ pub use mode::ModeId;
 pub use open_loop::{Constant, Passive};
 pub use raise::RaisePlan;
 pub use realism::{
-    noise_of, Belief, Noise, NoiseSpec, Realism, RealismError, Realistic, FIELDS as REALISM_FIELDS,
+    noise_of, Belief, Noise, NoiseSpec, Reading, Realism, RealismError, Realistic,
+    FIELDS as REALISM_FIELDS,
 };
 pub use supervisor::Supervisor;
 pub use swing_up::{Maneuver, Mode, ModeEvent, SwingUp, SwingUpError, ENERGY_CAP};
@@ -54,11 +56,13 @@ pub enum Law {
     CartEnergy,
     /// A hand holds the pendulum: cart and link 1 held softly, no pumping.
     Held,
+    /// Recorded inputs played back (`--inputs FILE`).
+    Recorded,
 }
 
 impl Law {
     /// Every law, so the CSV's `law` column can be read back by name.
-    pub const ALL: [Law; 8] = [
+    pub const ALL: [Law; 9] = [
         Law::None,
         Law::Constant,
         Law::Case1,
@@ -67,6 +71,7 @@ impl Law {
         Law::Lqr,
         Law::CartEnergy,
         Law::Held,
+        Law::Recorded,
     ];
 
     /// The name written in CSV files.
@@ -80,6 +85,7 @@ impl Law {
             Law::Lqr => "lqr",
             Law::CartEnergy => "cart_energy",
             Law::Held => "held",
+            Law::Recorded => "recorded",
         }
     }
 }

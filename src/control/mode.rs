@@ -11,6 +11,8 @@ pub enum ModeId {
     Passive,
     /// Constant inputs (`constant`).
     Constant,
+    /// Recorded inputs played back (`inputs`).
+    Recorded,
     /// A mode of the impulse-momentum swing-up.
     SwingUp(Mode),
     /// A mode of the cart-energy baseline.
@@ -22,9 +24,10 @@ pub enum ModeId {
 impl ModeId {
     /// Every mode, in the order names are looked up: a name two methods
     /// share (`lqr`) reads as the first.
-    pub const ALL: [ModeId; 14] = [
+    pub const ALL: [ModeId; 15] = [
         ModeId::Passive,
         ModeId::Constant,
+        ModeId::Recorded,
         ModeId::SwingUp(Mode::Stop),
         ModeId::SwingUp(Mode::Raise),
         ModeId::SwingUp(Mode::Hold),
@@ -44,6 +47,7 @@ impl ModeId {
         match self {
             ModeId::Passive => "none",
             ModeId::Constant => "constant",
+            ModeId::Recorded => "inputs",
             ModeId::SwingUp(m) => m.as_str(),
             ModeId::CartEnergy(m) => m.as_str(),
             ModeId::Held => "held",

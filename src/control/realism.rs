@@ -570,7 +570,24 @@ pub struct Realistic<C> {
     predictor: Option<Predictor>,
     /// The controller's observer (`estimator`).
     estimator: Option<Estimator>,
+    /// What a rig's log holds, sample by sample, once asked to keep it.
+    readings: Option<Vec<Reading>>,
     failure: Option<String>,
+}
+
+/// What a rig records at one sample ([`Realistic::record_readings`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Reading {
+    /// The sample's time (s): its index times the period, as the rig's
+    /// clock has it.
+    pub t: f64,
+    /// The sensors' reading: encoder positions (the velocities are then
+    /// the controller's own filtered differences, not readings), or the
+    /// state with its noise where no encoders are modelled.
+    pub measured: State,
+    /// The command sent: after the actuators' limits, before the input
+    /// noise and the delay.
+    pub sent: [f64; 2],
 }
 
 impl<C: Controller> Realistic<C> {
@@ -628,8 +645,26 @@ impl<C: Controller> Realistic<C> {
                 _ => None,
             },
             inner,
+            readings: None,
             failure: None,
         })
+    }
+
+    /// From now on keeps every sample's [`Reading`] (a sampled controller
+    /// only: a continuous one has no samples to log).
+    pub fn record_readings(&mut self) {
+        self.readings.get_or_insert_with(Vec::new);
+    }
+
+    /// The readings kept since [`Realistic::record_readings`].
+    pub fn readings(&self) -> &[Reading] {
+        self.readings.as_deref().unwrap_or(&[])
+    }
+
+    /// Whether the sensors read rates: without encoders a sample reads the
+    /// whole state; with them, positions only.
+    pub fn reads_rates(&self) -> bool {
+        self.realism.rig().is_some_and(|r| r.encoders.is_none())
     }
 
     /// The observer's last estimate and its time, with `estimator` on:
@@ -701,7 +736,10 @@ impl<C: Controller> Realistic<C> {
     fn sample(&mut self, t: f64, s: &State) {
         let seen = self.measured(t, s);
         let sampler = self.sampler.as_mut().expect("sampled");
+        // The rig's clock: the sample's own instant (t is within 1e-12 s).
+        let clock = sampler.next_sample();
         let mut m = sampler.measure(&seen);
+        let read = m;
         // With a predictor the law runs on the state, and at the time, its
         // command will act.
         if let Some(e) = &mut self.estimator {
@@ -724,6 +762,13 @@ impl<C: Controller> Realistic<C> {
         }
         if let Some(e) = &mut self.estimator {
             e.sent(t, sent);
+        }
+        if let Some(log) = &mut self.readings {
+            log.push(Reading {
+                t: clock,
+                measured: read,
+                sent,
+            });
         }
         let out = self.command(t, law);
         let sampler = self.sampler.as_mut().expect("sampled");
@@ -779,10 +824,12 @@ impl<C: Controller> Controller for Realistic<C> {
         }
     }
 
+    /// Sampled, the inner controller acts only at samples; continuous,
+    /// its own breakpoints (recorded inputs' rows) end the steps.
     fn breakpoint(&self) -> f64 {
         self.sampler
             .as_ref()
-            .map_or(f64::INFINITY, Sampler::breakpoint)
+            .map_or_else(|| self.inner.breakpoint(), Sampler::breakpoint)
     }
 
     fn update(&mut self, t: f64, s: &State) -> bool {

@@ -200,6 +200,9 @@ pub enum SwingUpError {
     /// No LQR gain for this model and these weights.
     #[error("LQR design failed: {0}")]
     Lqr(#[from] super::LqrError),
+    /// The `inputs` open loop without a command sequence to play.
+    #[error("the recorded inputs need a command sequence (--inputs FILE)")]
+    NoCommands,
 }
 
 /// Room a manoeuvre needs: link 1 must start this fraction of α inside the

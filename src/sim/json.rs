@@ -88,6 +88,11 @@ pub fn scenario(s: &Scenario) -> Map<String, Value> {
     let named = STATE_FIELDS.iter().map(|f| (f.name, (f.get)(&s.initial)));
     o.insert("initial_named".into(), table(named.collect()));
     o.insert("inputs".into(), json!(s.inputs.map(num)));
+    // Only a run of recorded inputs has them (other files stay as they were).
+    if let Some(c) = &s.commands {
+        let rows = c.rows().iter().map(|r| json!(r.map(num))).collect();
+        o.insert("commands".into(), Value::Array(rows));
+    }
     o.insert("realism".into(), realism(&s.realism));
     let opts = &s.solver;
     o.insert(
@@ -158,7 +163,7 @@ pub fn perturbation(p: &Perturbation) -> Value {
 const APP_KEYS: [&str; 4] = ["app", "version", "link", "metrics"];
 
 /// The scenario's top-level keys, as [`scenario`] writes them.
-const KEYS: [&str; 12] = [
+const KEYS: [&str; 13] = [
     "method",
     "E2T",
     "params",
@@ -166,6 +171,7 @@ const KEYS: [&str; 12] = [
     "initial",
     "initial_named",
     "inputs",
+    "commands",
     "realism",
     "solver",
     "t_end",
@@ -428,6 +434,20 @@ impl Reader<'_> {
                 "initial" => initial = Some(State::from_array(self.numbers(v, key)?)),
                 "initial_named" => named = Some(self.object(v, key)?),
                 "inputs" => scn.inputs = self.numbers(v, key)?,
+                "commands" => {
+                    let items = v.as_array().ok_or_else(|| {
+                        self.at(key, format!("expected an array, got {}", kind_of(v)))
+                    })?;
+                    let mut rows = Vec::with_capacity(items.len());
+                    for (i, item) in items.iter().enumerate() {
+                        let i = i.to_string();
+                        let at: Vec<&str> = key.iter().copied().chain([i.as_str()]).collect();
+                        rows.push(self.numbers(item, &at)?);
+                    }
+                    let commands = crate::control::recorded::Commands::new(rows)
+                        .map_err(|e| self.at(key, e))?;
+                    scn.commands = Some(std::sync::Arc::new(commands));
+                }
                 "realism" => self.realism(v, key, &mut scn.realism)?,
                 "solver" => self.solver(v, key, &mut scn.solver)?,
                 "t_end" => scn.t_end = self.number(v, key)?,

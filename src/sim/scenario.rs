@@ -4,6 +4,7 @@
 //! exports serialize one. It is validated once, with errors that name the
 //! field, and builds the [`Simulation`].
 
+use crate::control::recorded::Commands;
 use crate::control::{
     ControllerInput, ControllerKind, EnergyTarget, GainError, Gains, Realism, RealismError,
     Realistic, Supervisor, SwingUpError, REALISM_FIELDS,
@@ -31,6 +32,9 @@ pub struct Scenario {
     pub initial: State,
     /// Cart force and joint torque of the `constant` open loop (N, N·m).
     pub inputs: [f64; 2],
+    /// The command sequence the `inputs` open loop plays (`--inputs FILE`).
+    #[serde(default)]
+    pub commands: Option<std::sync::Arc<Commands>>,
     /// The horizon (s).
     pub t_end: f64,
     /// The adaptive solver's tolerances and limits.
@@ -156,6 +160,7 @@ impl Preset {
             realism,
             initial,
             inputs: [0.0; 2],
+            commands: None,
             t_end: PAPER_T_END,
             solver: Options::default(),
             peak_dt: 0.01,
@@ -380,6 +385,7 @@ impl Scenario {
             gains: self.gains,
             initial: self.initial,
             inputs: self.inputs,
+            commands: self.commands.clone(),
         };
         let mut sup = Supervisor::new(self.controller, &input).map_err(|e| match e {
             SwingUpError::Params(p) => ScenarioError::Believed(p),
@@ -403,7 +409,16 @@ impl Scenario {
 
     /// The simulation at t = 0, ready to run to [`Scenario::t_end`].
     pub fn build(&self) -> Result<Run, ScenarioError> {
-        let c = Realistic::new(self.supervisor()?, self.realism)?;
+        self.build_recording(false)
+    }
+
+    /// As [`Scenario::build`]; with `record`, the controller keeps what a
+    /// rig logs at every sample from the first ([`Realistic::readings`]).
+    pub fn build_recording(&self, record: bool) -> Result<Run, ScenarioError> {
+        let mut c = Realistic::new(self.supervisor()?, self.realism)?;
+        if record {
+            c.record_readings();
+        }
         Simulation::with_perturbations(
             self.params,
             c,

@@ -10,18 +10,20 @@ use super::simulate;
 
 type DrawResult<T> = Result<T, Box<dyn std::error::Error>>;
 
-struct Series {
-    name: String,
-    color: RGBColor,
-    points: Vec<(f64, f64)>,
+/// One line of a panel.
+pub struct Series {
+    pub name: String,
+    pub color: RGBColor,
+    pub points: Vec<(f64, f64)>,
 }
 
-struct Panel {
-    title: &'static str,
-    unit: &'static str,
-    series: Vec<Series>,
+/// One chart of a figure.
+pub struct Panel {
+    pub title: &'static str,
+    pub unit: &'static str,
+    pub series: Vec<Series>,
     /// Clip the y range to this half-width (inputs: braking peaks dwarf the rest).
-    clip: Option<f64>,
+    pub clip: Option<f64>,
 }
 
 pub fn run(args: &PlotArgs) -> Result<(), String> {
@@ -51,7 +53,8 @@ pub fn run(args: &PlotArgs) -> Result<(), String> {
             .unwrap_or_else(|| "never".into()),
         sim_args.csv_dt.unwrap_or(0.002)
     );
-    draw(args, &title, &panels).map_err(|e| format!("drawing {}: {e}", args.png.display()))?;
+    draw(&args.png, &title, &panels, (3, 2))
+        .map_err(|e| format!("drawing {}: {e}", args.png.display()))?;
     println!("wrote {}", args.png.display());
     Ok(())
 }
@@ -115,14 +118,20 @@ fn panels(rows: &[Sample], e2t: Option<f64>, clip_u1: f64, clip_u2: f64) -> Vec<
     ]
 }
 
-fn draw(args: &PlotArgs, title: &str, panels: &[Panel]) -> DrawResult<()> {
+/// Draws `panels` on a `grid` (rows, columns) under `title` into `png`.
+pub fn draw(
+    png: &std::path::Path,
+    title: &str,
+    panels: &[Panel],
+    grid: (usize, usize),
+) -> DrawResult<()> {
     // ab_glyph needs the font registered once; egui's font ships in a crate.
     let _ = plotters::style::register_font(
         "sans-serif",
         FontStyle::Normal,
         epaint_default_fonts::UBUNTU_LIGHT,
     );
-    let root = BitMapBackend::new(&args.png, (1400, 1000)).into_drawing_area();
+    let root = BitMapBackend::new(png, (1400, 1000)).into_drawing_area();
     root.fill(&WHITE)?;
     let (header, body) = root.split_vertically(36);
     header.draw(&Text::new(
@@ -135,7 +144,7 @@ fn draw(args: &PlotArgs, title: &str, panels: &[Panel]) -> DrawResult<()> {
         .flat_map(|p| p.series.iter().flat_map(|s| s.points.last().map(|p| p.0)))
         .fold(0.0f64, f64::max)
         .max(1e-3);
-    for (area, panel) in body.split_evenly((3, 2)).iter().zip(panels) {
+    for (area, panel) in body.split_evenly(grid).iter().zip(panels) {
         let (mut lo, mut hi) = panel
             .series
             .iter()
@@ -151,6 +160,13 @@ fn draw(args: &PlotArgs, title: &str, panels: &[Panel]) -> DrawResult<()> {
             (lo, hi) = (-1.0, 1.0);
         }
         let pad = ((hi - lo) * 0.08).max(1e-6);
+        let t0 = panel
+            .series
+            .iter()
+            .flat_map(|s| s.points.first().map(|p| p.0))
+            .fold(f64::INFINITY, f64::min)
+            .min(t_end - 1e-3);
+        let t0 = if t0 < 0.05 * t_end { 0.0 } else { t0 };
         let mut chart = ChartBuilder::on(area)
             .caption(
                 format!("{} ({})", panel.title, panel.unit),
@@ -159,7 +175,7 @@ fn draw(args: &PlotArgs, title: &str, panels: &[Panel]) -> DrawResult<()> {
             .margin(8)
             .x_label_area_size(28)
             .y_label_area_size(56)
-            .build_cartesian_2d(0.0..t_end, (lo - pad)..(hi + pad))?;
+            .build_cartesian_2d(t0..t_end, (lo - pad)..(hi + pad))?;
         chart
             .configure_mesh()
             .x_desc("t (s)")

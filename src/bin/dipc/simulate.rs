@@ -69,8 +69,21 @@ fn check_csv_dt(args: &SimulateArgs) -> Result<(), String> {
 /// CSV row in memory as well.
 pub fn execute(args: &SimulateArgs, keep_rows: bool) -> Result<(Scenario, Finished), String> {
     let (scn, resumes) = scheduled_from(args)?;
-    let sim = scn.build().map_err(|e| args.base.message(&e))?;
+    if args.rig_log.is_some() && scn.realism.control_rate.is_none() {
+        return Err("--rig-log writes one row per control sample: give --control-rate HZ (the rig's sample rate)".into());
+    }
+    let sim = scn
+        .build_recording(args.rig_log.is_some())
+        .map_err(|e| args.base.message(&e))?;
     let done = integrate(args, sim, &scn, resumes, keep_rows)?;
+    if let Some(path) = &args.rig_log {
+        let c = done.sim.controller();
+        let log = dipc::rig::RigLog::from_readings(c.readings(), c.reads_rates());
+        let file =
+            File::create(path).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        log.write(BufWriter::new(file))
+            .map_err(|e| format!("writing {}: {e}", path.display()))?;
+    }
     Ok((scn, done))
 }
 

@@ -13,6 +13,7 @@ use dipc::control::{GAIN_FIELDS, REALISM_FIELDS};
 use dipc::model::PARAM_FIELDS;
 use dipc::sim::PAPER_T_END;
 use dipc::study::robustness::{self, Criterion};
+use dipc::rig::FitOptions;
 use dipc::study::tune::{self, Objective};
 
 pub use scenario::{ScenarioArgs, ThreadsArgs};
@@ -40,6 +41,8 @@ pub fn parse() -> Result<Cli, clap::Error> {
         "tune",
         "bench",
         "push-margin",
+        "identify",
+        "excite",
     ] {
         cmd = cmd.mut_subcommand(sub, |c| c.after_long_help(names.clone()));
     }
@@ -143,6 +146,103 @@ pub enum Command {
     /// then bisect the impulse at a body (its own exit tests and the limits
     /// decide); one line.
     PushMargin(Box<PushMarginArgs>),
+    /// Fit the plant to a rig's log: the six combinations of masses,
+    /// lengths and inertias the motion depends on and the friction, with
+    /// 95 % intervals, the unexcited ones named, the prediction error on a
+    /// held-out part; the model as a scenario (--json) or --believe flags.
+    Identify(Box<IdentifyArgs>),
+    /// Write an excitation to play on the bench (t,u1,u2 at the control
+    /// rate): multisines on both inputs and a cart-centring PD, from
+    /// hanging, inside the limits and the rail.
+    Excite(Box<ExciteArgs>),
+}
+
+#[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
+pub struct IdentifyArgs {
+    /// The rig's log (CSV: t, x, th1, th2, u1, u2; xdot, th1dot, th2dot
+    /// used when present; docs/cli.md).
+    pub log: PathBuf,
+    /// The rig's scenario: its g and delay are used, its plant and
+    /// believed model replaced in --json.
+    #[command(flatten)]
+    pub base: ScenarioArgs,
+    /// Another layout: READING=COLUMN[:unit=U][:sign=-1][:offset=V],…
+    /// (readings t, x, th1, th2, u1, u2, xdot, th1dot, th2dot; units such
+    /// as ms, mm, deg, counts/4096, or a number: SI per unit).
+    #[arg(long)]
+    pub columns: Option<String>,
+    /// What a scale and a ruler give: m2, and m1 or d1 (and l2), e.g.
+    /// --fix m2=0.1,d1=0.312; the scenario's values otherwise.
+    #[arg(long)]
+    pub fix: Option<String>,
+    /// Fit the delay between command and actuator (else the scenario's
+    /// --delay, 0 without one).
+    #[arg(long)]
+    pub fit_delay: bool,
+    /// The longest delay tried by --fit-delay (s).
+    #[arg(long, default_value_t = 0.01)]
+    pub max_delay: f64,
+    /// Cut-off of the zero-phase low-pass on both sides of the equations (Hz).
+    #[arg(long, default_value_t = FitOptions::default().cutoff)]
+    pub cutoff: f64,
+    /// Cut-off of the light low-pass on the positions before they are
+    /// differentiated into rates (Hz; at most 0.4 × the sample rate).
+    #[arg(long, default_value_t = FitOptions::default().state_cutoff)]
+    pub state_cutoff: f64,
+    /// Fraction of the log, at its end, held out to measure the
+    /// prediction error.
+    #[arg(long, default_value_t = FitOptions::default().holdout)]
+    pub holdout: f64,
+    /// Replay this other log's commands on the fitted model, window by
+    /// window, and print the error.
+    #[arg(long, value_name = "LOG2")]
+    pub validate: Option<PathBuf>,
+    /// Length of each replay window (s).
+    #[arg(long, default_value_t = 0.5)]
+    pub window: f64,
+    /// Draw the log (the --validate one if given, else the held-out part)
+    /// against the model's replay into this PNG.
+    #[arg(long)]
+    pub png: Option<PathBuf>,
+    /// Write the scenario with the fit as plant and believed model (for
+    /// every verb's --scenario), and the fit itself.
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+    /// Print the fit as --believe flags on stdout (the report goes to stderr).
+    #[arg(long)]
+    pub believe_args: bool,
+}
+
+#[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
+pub struct ExciteArgs {
+    /// The rig: its control rate, limits, encoders and delay (the
+    /// excitation is tried on its model); its rail (--rail, 0.5 m
+    /// without one) bounds the cart.
+    #[command(flatten)]
+    pub base: ScenarioArgs,
+    /// Where to write t,u1,u2.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Length (s).
+    #[arg(long, default_value_t = 60.0)]
+    pub duration: f64,
+    /// Frequency band LOW:HIGH (Hz).
+    #[arg(long, default_value = "0.1:5")]
+    pub band: String,
+    /// The cart force multisine's peak (N); default 30 % of the limit.
+    #[arg(long)]
+    pub peak_u1: Option<f64>,
+    /// The joint torque multisine's peak (N·m); default 30 % of the limit.
+    #[arg(long)]
+    pub peak_u2: Option<f64>,
+    /// The cart-centring PD, KP:KD (N/m : N·s/m) on the measured cart position.
+    #[arg(long, default_value = "40:20")]
+    pub pd: String,
+    /// Also write the simulated rig's log here (what the bench would record).
+    #[arg(long)]
+    pub rig_log: Option<PathBuf>,
 }
 
 #[derive(clap::Args)]
@@ -187,6 +287,13 @@ pub struct SimulateArgs {
     /// Write the headline metrics as JSON to this file.
     #[arg(long)]
     pub json: Option<PathBuf>,
+    /// Write what a rig logs to this CSV: per control sample, t, the
+    /// sensors' readings x, th1, th2 (after encoders and noise; xdot,
+    /// th1dot, th2dot too where no encoders are modelled) and the commands
+    /// sent u1, u2 (after the limits, before input noise and delay). Needs
+    /// --control-rate. See docs/cli.md.
+    #[arg(long, value_name = "FILE")]
+    pub rig_log: Option<PathBuf>,
     /// Print no metrics table.
     #[arg(long)]
     pub quiet: bool,

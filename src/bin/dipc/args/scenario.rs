@@ -41,6 +41,11 @@ pub struct ScenarioArgs {
     /// Joint-1 torque for --controller constant (N·m).
     #[arg(long, default_value_t = 0.0)]
     pub u2: f64,
+    /// Play recorded commands open loop: a CSV with columns t, u1, u2
+    /// (others ignored: a rig log is one), each row held until the next;
+    /// replaces --controller (the method is `inputs`); realism applies.
+    #[arg(long, value_name = "FILE")]
+    pub inputs: Option<PathBuf>,
     #[command(flatten)]
     pub realism: RealismArgs,
     #[command(flatten)]
@@ -114,11 +119,20 @@ impl ScenarioArgs {
             scn.initial = init;
         }
         scn.inputs = [self.u1, self.u2];
+        if let Some(path) = &self.inputs {
+            let bytes = std::fs::read(path)
+                .map_err(|e| format!("--inputs {}: cannot read it: {e}", path.display()))?;
+            let commands = dipc::rig::log::read_commands(&bytes)
+                .map_err(|e| format!("--inputs {}: {e}", path.display()))?;
+            scn.controller = ControllerKind::RECORDED;
+            scn.commands = Some(std::sync::Arc::new(commands));
+        }
         scn.peak_dt = self.peak_dt;
         scn.perturbations = self.perturb.list();
         scn.solver = self.solver.options();
-        // Realism wraps the swing-up controllers only (as documented per flag).
-        if !scn.controller.is_open_loop() {
+        // Realism wraps the swing-up controllers and recorded inputs (a
+        // rig plays those), not the other open loops (as documented per flag).
+        if !scn.controller.is_open_loop() || scn.controller == ControllerKind::RECORDED {
             self.realism.apply(&mut scn.realism)?;
         }
         Ok(scn)

@@ -1,0 +1,170 @@
+//! Recorded inputs as an open loop: a command sequence (t, u1, u2), each
+//! row's inputs held until the next row's time (zero-order hold), zero
+//! before the first row. `dipc simulate --inputs FILE` plays an excitation
+//! (or a rig's logged commands) through it, so it can be simulated and
+//! logged as a rig would log it.
+
+use std::sync::Arc;
+
+use super::{ChosenController, Controller, ControllerSpec, Gains, Law, ModeId, Output, SwingUpError};
+use crate::model::State;
+
+/// Rows closer than this to `t` (s) are due at `t` (as the sampler's).
+const DUE: f64 = 1e-12;
+
+/// A validated command sequence: times finite and strictly increasing,
+/// inputs finite.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Commands {
+    rows: Vec<[f64; 3]>,
+}
+
+impl Commands {
+    /// The sequence of `rows` (t s, u1 N, u2 N·m), or the first row that
+    /// breaks a rule, counted from 1.
+    pub fn new(rows: Vec<[f64; 3]>) -> Result<Self, String> {
+        if rows.is_empty() {
+            return Err("no command rows".into());
+        }
+        for (i, r) in rows.iter().enumerate() {
+            if let Some(c) = (0..3).find(|&c| !r[c].is_finite()) {
+                let name = ["t", "u1", "u2"][c];
+                return Err(format!("row {}: {name} is {}", i + 1, r[c]));
+            }
+            if i > 0 && r[0] <= rows[i - 1][0] {
+                return Err(format!(
+                    "row {}: t = {} does not come after {}",
+                    i + 1,
+                    r[0],
+                    rows[i - 1][0]
+                ));
+            }
+        }
+        Ok(Self { rows })
+    }
+
+    /// The rows (t, u1, u2).
+    pub fn rows(&self) -> &[[f64; 3]] {
+        &self.rows
+    }
+
+    /// The index of the row held at `t` (`None` before the first).
+    fn held_at(&self, t: f64) -> Option<usize> {
+        self.rows
+            .partition_point(|r| r[0] <= t + DUE)
+            .checked_sub(1)
+    }
+}
+
+/// The open loop playing [`Commands`]: the row held at the current
+/// instant, advanced only in [`Controller::update`] (at each row's time,
+/// which is a breakpoint, so the solver restarts on the new inputs).
+#[derive(Clone, Debug)]
+pub struct Playback {
+    commands: Arc<Commands>,
+    /// The row being applied (`None`: before the first row, no input).
+    row: Option<usize>,
+    gains: Gains,
+}
+
+impl Playback {
+    /// Plays `commands` (the gains are kept, never read).
+    pub fn new(commands: Arc<Commands>, gains: Gains) -> Self {
+        Self {
+            commands,
+            row: None,
+            gains,
+        }
+    }
+}
+
+impl Controller for Playback {
+    fn output(&self, _t: f64, _s: &State) -> Output {
+        let u = self.row.map_or([0.0; 2], |i| {
+            let r = self.commands.rows[i];
+            [r[1], r[2]]
+        });
+        Output {
+            u,
+            law: Law::Recorded,
+        }
+    }
+
+    fn start(&mut self, t: f64, _s: &State) {
+        self.row = self.commands.held_at(t);
+    }
+
+    fn breakpoint(&self) -> f64 {
+        let next = self.row.map_or(0, |i| i + 1);
+        self.commands.rows.get(next).map_or(f64::INFINITY, |r| r[0])
+    }
+
+    fn update(&mut self, t: f64, _s: &State) -> bool {
+        let row = self.commands.held_at(t);
+        let changed = row != self.row;
+        self.row = row;
+        changed
+    }
+
+    fn mode(&self) -> ModeId {
+        ModeId::Recorded
+    }
+}
+
+impl ChosenController for Playback {
+    fn gains(&self) -> &Gains {
+        &self.gains
+    }
+    fn set_gains(&mut self, gains: Gains) -> Result<(), SwingUpError> {
+        self.gains = gains;
+        Ok(())
+    }
+    fn next_switch(&self) -> &'static str {
+        "the next recorded row"
+    }
+    fn clone_box(&self) -> Box<dyn ChosenController> {
+        Box::new(self.clone())
+    }
+}
+
+/// Recorded inputs, as a method (`inputs`): the scenario's `commands`.
+pub const RECORDED: ControllerSpec = ControllerSpec {
+    id: "inputs",
+    title: "recorded inputs",
+    help: "recorded inputs (--inputs FILE: t,u1,u2, held between rows)",
+    gains: &[],
+    aims_at_e2: false,
+    build: |i| {
+        let commands = i
+            .commands
+            .clone()
+            .ok_or(SwingUpError::NoCommands)?;
+        Ok(Box::new(Playback::new(commands, i.gains)))
+    },
+};
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rows_are_held_until_the_next_and_bad_rows_are_named() {
+        let c = Arc::new(Commands::new(vec![[0.1, 1.0, 2.0], [0.2, -1.0, 0.0]]).unwrap());
+        let mut p = Playback::new(c, Gains::default());
+        let s = State::hanging();
+        p.start(0.0, &s);
+        assert_eq!(p.output(0.05, &s).u, [0.0, 0.0]);
+        assert_eq!(p.breakpoint(), 0.1);
+        assert!(p.update(0.1, &s));
+        assert_eq!(p.output(0.15, &s).u, [1.0, 2.0]);
+        assert_eq!(p.breakpoint(), 0.2);
+        assert!(!p.update(0.15, &s));
+        assert!(p.update(0.2, &s));
+        assert_eq!(p.output(9.0, &s).u, [-1.0, 0.0]);
+        assert_eq!(p.breakpoint(), f64::INFINITY);
+        let e = Commands::new(vec![[0.0, 0.0, 0.0], [0.0, 1.0, 1.0]]).unwrap_err();
+        assert!(e.starts_with("row 2: t = 0"), "{e}");
+        let e = Commands::new(vec![[0.0, f64::NAN, 0.0]]).unwrap_err();
+        assert!(e.starts_with("row 1: u1 is NaN"), "{e}");
+    }
+}

@@ -1,0 +1,200 @@
+//! The equations of motion as linear in their parameters. With joint 2
+//! passive, A(q)q̈ + B(q, q̇) + G(q) + friction = (u1, u2, 0) (eq. 1–4,
+//! src/model/dynamics.rs) depends on the masses, lengths and inertias only
+//! through six combinations, and on the friction rows directly:
+//!
+//! | combination | is | appears in |
+//! |---|---|---|
+//! | `M`  | m0 + m1 + m2 | a11 |
+//! | `P1` | m1·d1 + m2·l1 | a12, B1, G2 |
+//! | `P2` | m2·d2 | a12, a13, B1, G2, G3 |
+//! | `J1` | I1 + m1·d1² + m2·l1² | a22 |
+//! | `J2` | I2 + m2·d2² | a22, a23, a33 |
+//! | `P3` | m2·l1·d2 | a22, a23, B2, B3 |
+//!
+//! so each sample gives three equations Y·θ = (u1, u2, 0) in
+//! θ = (M, P1, P2, J1, J2, P3, b0, c0, b1, b2), here in Lagrange's form
+//! ([`lagrange`]) so that only positions and rates are needed.
+
+use crate::model::dynamics::COULOMB_SPEED;
+use crate::model::{ParamError, Params};
+
+/// The six combinations' names, in θ's order.
+pub const COMBOS: [&str; 6] = ["M", "P1", "P2", "J1", "J2", "P3"];
+/// What each combination is, for tables.
+pub const COMBO_MEANING: [&str; 6] = [
+    "m0+m1+m2",
+    "m1·d1+m2·l1",
+    "m2·d2",
+    "I1+m1·d1²+m2·l1²",
+    "I2+m2·d2²",
+    "m2·l1·d2",
+];
+/// Their units.
+pub const COMBO_UNITS: [&str; 6] = ["kg", "kg·m", "kg·m", "kg·m²", "kg·m²", "kg·m²"];
+/// θ's friction rows, after the combinations (rows of the parameter table).
+pub const FRICTION: [&str; 4] = ["b0", "c0", "b1", "b2"];
+/// Parameters in θ.
+pub const THETA: usize = 10;
+
+/// The six combinations of a parameter set.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Combos(pub [f64; 6]);
+
+impl Combos {
+    /// The combinations of `p`.
+    pub fn of(p: &Params) -> Self {
+        Self([
+            p.m0 + p.m1 + p.m2,
+            p.m1 * p.d1 + p.m2 * p.l1,
+            p.m2 * p.d2,
+            p.i1 + p.m1 * p.d1 * p.d1 + p.m2 * p.l1 * p.l1,
+            p.i2 + p.m2 * p.d2 * p.d2,
+            p.m2 * p.l1 * p.d2,
+        ])
+    }
+
+    /// θ of `p`: its combinations, then its friction rows.
+    pub fn theta(p: &Params) -> [f64; THETA] {
+        let c = Self::of(p).0;
+        [c[0], c[1], c[2], c[3], c[4], c[5], p.b0, p.c0, p.b1, p.b2]
+    }
+
+    /// The parameter set with these combinations, given m2 and one of m1
+    /// or d1 (`fix`), and `base`'s l2, g and friction: l1 = P3/P2,
+    /// d2 = P2/m2, I2 = J2 − m2·d2², m1·d1 = P1 − m2·l1, I1 = J1 − m1·d1² −
+    /// m2·l1², m0 = M − m1 − m2. An unphysical result is refused by name.
+    pub fn params(&self, base: &Params, m2: f64, fix: Fix) -> Result<Params, ParamError> {
+        let [m, p1, p2, j1, j2, p3] = self.0;
+        let mut p = *base;
+        p.m2 = m2;
+        p.l1 = p3 / p2;
+        p.d2 = p2 / m2;
+        p.i2 = j2 - m2 * p.d2 * p.d2;
+        let m1d1 = p1 - m2 * p.l1;
+        (p.m1, p.d1) = match fix {
+            Fix::M1(m1) => (m1, m1d1 / m1),
+            Fix::D1(d1) => (m1d1 / d1, d1),
+        };
+        p.i1 = j1 - p.m1 * p.d1 * p.d1 - m2 * p.l1 * p.l1;
+        p.m0 = m - p.m1 - m2;
+        p.validate()?;
+        Ok(p)
+    }
+}
+
+/// The one of m1, d1 a user measures (with a scale or a ruler).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Fix {
+    /// Link 1's mass (kg).
+    M1(f64),
+    /// Pivot to link 1's centre of mass (m).
+    D1(f64),
+}
+
+/// The state at one sample: positions and rates (no accelerations).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Motion {
+    /// (x, θ1, θ2).
+    pub q: [f64; 3],
+    /// Their rates.
+    pub qd: [f64; 3],
+}
+
+/// The equations in Lagrange's form, d/dt ∂L/∂q̇ − ∂L/∂q + friction = u,
+/// split so that no acceleration is needed: per equation and parameter,
+/// the generalised momentum's coefficient `m` (∂L/∂q̇ = A(q)q̇ = m·θ) and
+/// the rest `n` (−∂T/∂q + ∂V/∂q and the friction). Then
+/// d/dt(m·θ) + n·θ = u; filtered, the derivative falls on the filter.
+pub fn lagrange(s: &Motion, g: f64) -> ([[f64; THETA]; 3], [[f64; THETA]; 3]) {
+    let [_, th1, th2] = s.q;
+    let [xd, w1, w2] = s.qd;
+    let (s1, c1) = th1.sin_cos();
+    let (s12, c12) = (th1 + th2).sin_cos();
+    let (s2, c2) = th2.sin_cos();
+    let w12 = w1 + w2;
+    let m = [
+        [xd, -s1 * w1, -s12 * w12, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [0.0, -s1 * xd, -s12 * xd, w1, w12, c2 * (2.0 * w1 + w2), 0.0, 0.0, 0.0, 0.0],
+        [0.0, 0.0, -s12 * xd, 0.0, w12, c2 * w1, 0.0, 0.0, 0.0, 0.0],
+    ];
+    let link2 = c12 * xd * w12 + g * c12;
+    let n = [
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, xd, (xd / COULOMB_SPEED).tanh(), 0.0, 0.0],
+        [0.0, c1 * xd * w1 + g * c1, link2, 0.0, 0.0, 0.0, 0.0, 0.0, w1, 0.0],
+        [0.0, 0.0, link2, 0.0, 0.0, s2 * w1 * (w1 + w2), 0.0, 0.0, 0.0, w2],
+    ];
+    (m, n)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{dynamics, State};
+
+    /// m·θ is the momentum A(q)q̇, and d/dt(m·θ) + n·θ is the input along
+    /// a trajectory of the model (the derivative by central differences of
+    /// a fine RK4 run): the regressor is the model, rewritten.
+    #[test]
+    fn lagrange_form_is_the_equations_of_motion() {
+        let mut p = Params::paper();
+        (p.b0, p.c0, p.b1, p.b2) = (2.0, 1.0, 0.003, 0.002);
+        let theta = Combos::theta(&p);
+        let dot = |r: &[f64; THETA]| r.iter().zip(&theta).map(|(a, b)| a * b).sum::<f64>();
+        let u = [3.0, -0.4];
+        let h = 1e-5;
+        let f = |s: &State| dynamics::state_derivative(&p, s, u);
+        let step = |s: &State| {
+            let y = s.to_array();
+            let k1 = f(s);
+            let k2 = f(&State::from_array(std::array::from_fn(|i| y[i] + 0.5 * h * k1[i])));
+            let k3 = f(&State::from_array(std::array::from_fn(|i| y[i] + 0.5 * h * k2[i])));
+            let k4 = f(&State::from_array(std::array::from_fn(|i| y[i] + h * k3[i])));
+            State::from_array(std::array::from_fn(|i| {
+                y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+            }))
+        };
+        let motion = |s: &State| Motion {
+            q: [s.x, s.th1, s.th2],
+            qd: [s.xd, s.th1d, s.th2d],
+        };
+        let mut s = State::from_array([0.1, 0.5, 0.3, 2.0, -1.0, 4.0]);
+        for k in 0..2000 {
+            let (before, here) = (s, step(&s));
+            let after = step(&here);
+            s = here;
+            if k % 200 != 0 {
+                continue;
+            }
+            let (m, n) = lagrange(&motion(&here), p.g);
+            let a = dynamics::mass_matrix(&p, &crate::model::Trig::new(here.th1, here.th2));
+            let qd = [here.xd, here.th1d, here.th2d];
+            let (mb, _) = lagrange(&motion(&before), p.g);
+            let (ma, _) = lagrange(&motion(&after), p.g);
+            for e in 0..3 {
+                let momentum: f64 = (0..3).map(|j| a[e][j] * qd[j]).sum();
+                assert!((dot(&m[e]) - momentum).abs() < 1e-12, "row {e}: momentum");
+                let lhs = (dot(&ma[e]) - dot(&mb[e])) / (2.0 * h) + dot(&n[e]);
+                let want = [u[0], u[1], 0.0][e];
+                assert!((lhs - want).abs() < 1e-5, "k {k} row {e}: {lhs} vs {want}");
+            }
+        }
+    }
+
+    #[test]
+    fn params_from_combos_round_trip_and_refuse_the_unphysical() {
+        let p = Params::paper();
+        let back = Combos::of(&p).params(&p, p.m2, Fix::D1(p.d1)).unwrap();
+        for name in Params::NAMES {
+            let (a, b) = (p.get(name).unwrap(), back.get(name).unwrap());
+            assert!((a - b).abs() <= 1e-12 * a.abs().max(1e-9), "{name}: {a} vs {b}");
+        }
+        let by_m1 = Combos::of(&p).params(&p, p.m2, Fix::M1(p.m1)).unwrap();
+        assert!((by_m1.d1 - p.d1).abs() < 1e-12);
+        // A J2 below m2·d2² leaves I2 negative.
+        let mut c = Combos::of(&p);
+        c.0[4] = 0.5 * p.m2 * p.d2 * p.d2;
+        let e = c.params(&p, p.m2, Fix::D1(p.d1)).unwrap_err();
+        assert_eq!(e.field(), Some("I2"), "{e}");
+    }
+}
