@@ -20,7 +20,8 @@
 //! 4. iteratively reweighted least squares: each equation weighted by its
 //!    residual's σ, each sample by Huber's weight (brakes and impacts the
 //!    filter smears count less); the covariance from the weighted normal
-//!    matrix, scaled by the residuals' autocorrelation time;
+//!    matrix, scaled by the residuals' autocorrelation time, or the
+//!    delete-a-block jackknife's variance where that is larger;
 //! 5. the delay, if asked, by the least weighted residual over a grid of a
 //!    quarter of a sample period.
 
@@ -286,20 +287,70 @@ impl Rows<'_> {
         sigma: [f64; 3],
         weight: impl Fn(usize, usize) -> f64,
     ) -> ([f64; THETA], SMatrix<f64, THETA, THETA>) {
+        let (n, r) = self.normal(sigma, &weight, 0..self.ks.len());
+        solve_normal(&n, &r)
+    }
+
+    /// The weighted normal matrix and right-hand side of rows `range`.
+    fn normal(
+        &self,
+        sigma: [f64; 3],
+        weight: &impl Fn(usize, usize) -> f64,
+        range: std::ops::Range<usize>,
+    ) -> (SMatrix<f64, THETA, THETA>, SVector<f64, THETA>) {
         let mut n = SMatrix::<f64, THETA, THETA>::zeros();
         let mut r = SVector::<f64, THETA>::zeros();
-        for (i, &k) in self.ks.iter().enumerate() {
+        for i in range {
+            let k = self.ks[i];
             for e in 0..3 {
                 let w = weight(i, e) / (sigma[e] * sigma[e]);
+                if w == 0.0 {
+                    continue;
+                }
                 let y = SVector::<f64, THETA>::from(self.y(k, e));
                 n += w * y * y.transpose();
                 r += w * self.b(k, e) * y;
             }
         }
-        let inv = pseudo_inverse(&n);
-        let theta = inv.map(|v| if v.is_finite() { v } else { 0.0 }) * r;
-        (theta.into(), inv)
+        (n, r)
     }
+
+    /// The delete-a-block jackknife's variance of θ over [`BLOCKS`]
+    /// contiguous blocks: it sees what the least squares' own covariance
+    /// cannot, errors that differ from one stretch of the log to another
+    /// (a few brakes, a cart that moved only now and then).
+    fn jackknife(&self, sigma: [f64; 3], weight: &impl Fn(usize, usize) -> f64) -> [f64; THETA] {
+        let len = self.ks.len();
+        let parts: Vec<_> = (0..BLOCKS)
+            .map(|g| self.normal(sigma, weight, g * len / BLOCKS..(g + 1) * len / BLOCKS))
+            .collect();
+        let (n, r) = parts.iter().fold(
+            (SMatrix::<f64, THETA, THETA>::zeros(), SVector::<f64, THETA>::zeros()),
+            |(n, r), (a, b)| (n + a, r + b),
+        );
+        let leave: Vec<[f64; THETA]> = parts
+            .iter()
+            .map(|(a, b)| solve_normal(&(n - a), &(r - b)).0)
+            .collect();
+        let g = BLOCKS as f64;
+        std::array::from_fn(|i| {
+            let mean = leave.iter().map(|t| t[i]).sum::<f64>() / g;
+            (g - 1.0) / g * leave.iter().map(|t| (t[i] - mean).powi(2)).sum::<f64>()
+        })
+    }
+}
+
+/// Blocks of the jackknife.
+const BLOCKS: usize = 10;
+
+/// θ and the (pseudo-)inverse of the normal matrix.
+fn solve_normal(
+    n: &SMatrix<f64, THETA, THETA>,
+    r: &SVector<f64, THETA>,
+) -> ([f64; THETA], SMatrix<f64, THETA, THETA>) {
+    let inv = pseudo_inverse(n);
+    let theta = inv.map(|v| if v.is_finite() { v } else { 0.0 }) * r;
+    (theta.into(), inv)
 }
 
 /// The inverse of the symmetric `n`, scaled to unit diagonal first; a
@@ -360,6 +411,28 @@ fn correlation_time(r: &[f64]) -> f64 {
         tau += 2.0 * c;
     }
     tau
+}
+
+/// The cart moves faster than this many Coulomb speeds for its equation
+/// to count: slower, its friction c0·tanh(ẋ/V) turns within velocities
+/// that a cart encoder cannot tell apart sample by sample, and a cart that
+/// sticks and creeps would bias M, b0 and c0.
+pub const MOVING: f64 = 2.0;
+
+/// Per row, the prior weight of each equation: the cart's is 1 only where
+/// the cart moved faster than [`MOVING`] Coulomb speeds throughout a tenth
+/// of the cut-off's period on either side of the row, else 0.
+fn cart_moving(prep: &Prepared, ks: &[usize], cutoff: f64) -> Vec<[f64; 3]> {
+    let v = &prep.qd[0];
+    let h = ((0.1 / cutoff) / prep.period).round() as usize;
+    let fast = MOVING * crate::model::COULOMB_SPEED;
+    ks.iter()
+        .map(|&k| {
+            let (a, b) = (k.saturating_sub(h), (k + h + 1).min(v.len()));
+            let moving = v[a..b].iter().all(|s| s.abs() >= fast);
+            [if moving { 1.0 } else { 0.0 }, 1.0, 1.0]
+        })
+        .collect()
 }
 
 /// Fits θ to `log`.
@@ -423,14 +496,15 @@ pub fn identify(log: &RigLog, opts: &FitOptions) -> Result<Fit, String> {
         cols: &cols,
         rhs: [&applied[0], &applied[1]],
     };
-    let (mut theta, _) = rows.solve([1.0; 3], |_, _| 1.0);
-    let mut sigma = rows.rms(&theta).map(|s| s.max(1e-300));
-    let mut weights = vec![[1.0; 3]; rows.ks.len()];
+    let prior = cart_moving(&prep, &rows.ks, opts.cutoff);
+    let (mut theta, _) = rows.solve([1.0; 3], |i, e| prior[i][e]);
+    let mut sigma = rows.rms(&theta).map(|s| if s > 0.0 { s } else { 1.0 });
+    let mut weights = prior.clone();
     for _ in 0..PASSES {
         for (i, &k) in rows.ks.iter().enumerate() {
             for e in 0..3 {
                 let z = (rows.residual(&theta, k, e) / sigma[e]).abs();
-                weights[i][e] = if z <= HUBER { 1.0 } else { HUBER / z };
+                weights[i][e] = prior[i][e] * if z <= HUBER { 1.0 } else { HUBER / z };
             }
         }
         (theta, _) = rows.solve(sigma, |i, e| weights[i][e]);
@@ -441,7 +515,11 @@ pub fn identify(log: &RigLog, opts: &FitOptions) -> Result<Fit, String> {
                 ss += weights[i][e] * rows.residual(&theta, k, e).powi(2);
                 ws += weights[i][e];
             }
-            (ss / ws.max(1.0)).sqrt().max(1e-300)
+            if ws > 0.0 {
+                (ss / ws).sqrt().max(1e-300)
+            } else {
+                1.0
+            }
         });
     }
     let (theta, inv) = rows.solve(sigma, |i, e| weights[i][e]);
@@ -459,9 +537,10 @@ pub fn identify(log: &RigLog, opts: &FitOptions) -> Result<Fit, String> {
         })
         .fold(1.0, f64::max);
     let inv = inv.map(|v| v * tau);
+    let jack = rows.jackknife(sigma, &|i, e| weights[i][e]);
     let estimates = std::array::from_fn(|i| Estimate {
         value: theta[i],
-        half: 1.96 * inv[(i, i)].sqrt(),
+        half: 1.96 * inv[(i, i)].max(jack[i]).sqrt(),
     });
     let holdout_residual = (held_range.0 < held_range.1).then(|| {
         Rows {

@@ -59,6 +59,9 @@ pub struct Identified {
     pub kept: Vec<usize>,
     /// Friction rows fitted below zero within their interval, set to 0.
     pub zeroed: Vec<&'static str>,
+    /// Friction rows the log does not determine (the cart's, when it never
+    /// moved fast enough): kept from the scenario.
+    pub kept_friction: Vec<&'static str>,
 }
 
 /// The model of `fit` over `base` (its g, and its m2, d1 and l2 unless
@@ -78,9 +81,13 @@ pub fn model(fit: &Fit, base: &Params, fixes: &Fixes) -> Result<Identified, Stri
         from.l2 = l2;
     }
     let mut zeroed = Vec::new();
+    let mut kept_friction = Vec::new();
     for (j, name) in FRICTION.iter().enumerate() {
         let e = fit.theta[COMBOS.len() + j];
-        let v = if e.value >= 0.0 {
+        let v = if !e.half.is_finite() {
+            kept_friction.push(*name);
+            base.get(name).expect("a friction row")
+        } else if e.value >= 0.0 {
             e.value
         } else if e.value + e.half >= 0.0 {
             zeroed.push(*name);
@@ -106,6 +113,7 @@ pub fn model(fit: &Fit, base: &Params, fixes: &Fixes) -> Result<Identified, Stri
         params,
         kept,
         zeroed,
+        kept_friction,
     })
 }
 

@@ -6,7 +6,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use dipc::rig::identify::{identify, Fit, FitOptions, Prepared};
+use dipc::rig::identify::{identify, Fit, FitOptions, Prepared, EXCITED};
 use dipc::rig::model::{self, Fixes, Identified};
 use dipc::rig::regressor::{COMBOS, COMBO_MEANING, COMBO_UNITS, FRICTION};
 use dipc::rig::replay::{self, Window};
@@ -140,13 +140,21 @@ fn report(
     }
     for (j, name) in FRICTION.iter().enumerate() {
         let e = fit.theta[COMBOS.len() + j];
+        let note = if !e.half.is_finite() {
+            "NOT DETERMINED"
+        } else if e.value > 0.0 && e.relative() > EXCITED {
+            "imprecise"
+        } else {
+            ""
+        };
         let _ = writeln!(
             out,
-            "{:<4} {:<18} {:>14} {:>12}",
+            "{:<4} {:<18} {:>14} {:>12} {:>9}  {note}",
             name,
             "friction",
             format!("{:.5} {}", e.value, FRICTION_UNITS[j]),
             format!("{:.2e}", e.half),
+            if e.value > 0.0 && e.half.is_finite() { format!("{:.2} %", 100.0 * e.relative()) } else { String::new() },
         );
     }
     if id.kept.is_empty() {
@@ -161,6 +169,14 @@ fn report(
             out,
             "\nnot excited by this log (relative 95 % interval > 10 %): {}; kept from the scenario, not fitted",
             names.join(", ")
+        );
+    }
+    if !id.kept_friction.is_empty() {
+        let _ = writeln!(
+            out,
+            "not determined (the cart never moved faster than {} m/s for long): {}; kept from the scenario",
+            dipc::rig::identify::MOVING * dipc::model::COULOMB_SPEED,
+            id.kept_friction.join(", ")
         );
     }
     if !id.zeroed.is_empty() {
