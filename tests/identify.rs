@@ -63,17 +63,22 @@ fn check(log: &RigLog, truth: &Params, what: &str, strict: &[usize], honest: boo
     let fit = identify(log, &opts).unwrap();
     let want = Combos::theta(truth);
     let tolerance = |i: usize| if i < COMBOS.len() { 0.02 } else { 0.1 };
-    for i in 0..8 {
-        let err = (fit.theta[i].value - want[i]) / want[i];
+    // The combinations, then b0 and c0.
+    for (i, want) in want.iter().enumerate().take(8) {
+        let err = (fit.theta[i].value - want) / want;
         let flagged = honest && !strict.contains(&i) && fit.theta[i].relative() > 0.1;
         if std::env::var("DIPC_BENCH_PRINT").is_ok() {
-            println!("{what} {i}: {:+.2} % ± {:.2} %", 100.0 * err, 100.0 * fit.theta[i].relative());
+            println!(
+                "{what} {i}: {:+.2} % ± {:.2} %",
+                100.0 * err,
+                100.0 * fit.theta[i].relative()
+            );
         }
         assert!(
             err.abs() < tolerance(i) || flagged,
             "{what}: θ[{i}] {} vs {} ({:+.2} %, ± {:.2} %)",
             fit.theta[i].value,
-            want[i],
+            want,
             100.0 * err,
             100.0 * fit.theta[i].relative()
         );
@@ -82,12 +87,18 @@ fn check(log: &RigLog, truth: &Params, what: &str, strict: &[usize], honest: boo
 
 /// The benches' seed: fixed, so a run is repeatable (DIPC_BENCH_SEED=N for others).
 fn seed() -> proptest::test_runner::RngSeed {
-    let n = std::env::var("DIPC_BENCH_SEED").ok().and_then(|v| v.parse().ok()).unwrap_or(38);
+    let n = std::env::var("DIPC_BENCH_SEED")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(38);
     proptest::test_runner::RngSeed::Fixed(n)
 }
 
 fn cases() -> u32 {
-    std::env::var("DIPC_BENCH_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(2)
+    std::env::var("DIPC_BENCH_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(4)
 }
 
 proptest! {

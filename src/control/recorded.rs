@@ -6,7 +6,9 @@
 
 use std::sync::Arc;
 
-use super::{ChosenController, Controller, ControllerSpec, Gains, Law, ModeId, Output, SwingUpError};
+use super::{
+    ChosenController, Controller, ControllerSpec, Gains, Law, ModeId, Output, SwingUpError,
+};
 use crate::model::State;
 
 /// Rows closer than this to `t` (s) are due at `t` (as the sampler's).
@@ -135,10 +137,7 @@ pub const RECORDED: ControllerSpec = ControllerSpec {
     gains: &[],
     aims_at_e2: false,
     build: |i| {
-        let commands = i
-            .commands
-            .clone()
-            .ok_or(SwingUpError::NoCommands)?;
+        let commands = i.commands.clone().ok_or(SwingUpError::NoCommands)?;
         Ok(Box::new(Playback::new(commands, i.gains)))
     },
 };

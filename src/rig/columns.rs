@@ -123,13 +123,13 @@ impl ColumnMap {
             let (name, rest) = item
                 .split_once('=')
                 .ok_or_else(|| format!("--columns: `{item}` is not READING=COLUMN"))?;
-            let i = READINGS
-                .iter()
-                .position(|r| r.0 == name)
-                .ok_or_else(|| {
-                    let known: Vec<&str> = READINGS.iter().map(|r| r.0).collect();
-                    format!("--columns: `{name}` is no reading (known: {})", known.join(", "))
-                })?;
+            let i = READINGS.iter().position(|r| r.0 == name).ok_or_else(|| {
+                let known: Vec<&str> = READINGS.iter().map(|r| r.0).collect();
+                format!(
+                    "--columns: `{name}` is no reading (known: {})",
+                    known.join(", ")
+                )
+            })?;
             let dim = READINGS[i].1;
             let mut parts = rest.split(':');
             let header = parts.next().unwrap_or_default();
@@ -139,9 +139,9 @@ impl ColumnMap {
             let col = &mut map.columns[i];
             col.header = header.to_owned();
             for part in parts {
-                let (key, value) = part
-                    .split_once('=')
-                    .ok_or_else(|| format!("--columns {name}: `{part}` is not unit=, sign= or offset="))?;
+                let (key, value) = part.split_once('=').ok_or_else(|| {
+                    format!("--columns {name}: `{part}` is not unit=, sign= or offset=")
+                })?;
                 let number = |v: &str| {
                     v.parse::<f64>()
                         .ok()
@@ -154,7 +154,11 @@ impl ColumnMap {
                         col.sign = match value {
                             "1" | "+1" | "+" => 1.0,
                             "-1" | "-" => -1.0,
-                            _ => return Err(format!("--columns {name}: sign=`{value}` is not 1 or -1")),
+                            _ => {
+                                return Err(format!(
+                                    "--columns {name}: sign=`{value}` is not 1 or -1"
+                                ))
+                            }
                         }
                     }
                     "offset" => col.offset = number(value)?,
@@ -178,7 +182,9 @@ fn unit(name: &str, dim: Dim, value: &str) -> Result<f64, String> {
             .parse()
             .ok()
             .filter(|n: &f64| n.is_finite() && *n > 0.0)
-            .ok_or_else(|| format!("--columns {name}: unit=`{value}`: counts per revolution must be positive"))?;
+            .ok_or_else(|| {
+                format!("--columns {name}: unit=`{value}`: counts per revolution must be positive")
+            })?;
         if dim != Dim::Angle {
             return Err(format!("--columns {name}: unit=`{value}` is for angles; {name} is {} (give its size per count as a number)", dim.name()));
         }
@@ -213,13 +219,19 @@ mod tests {
 
     #[test]
     fn a_map_converts_units_signs_and_offsets() {
-        let m = ColumnMap::parse("t=time:unit=ms,th1=q1:unit=deg:sign=-1:offset=90,th2=q2:unit=counts/4096").unwrap();
+        let m = ColumnMap::parse(
+            "t=time:unit=ms,th1=q1:unit=deg:sign=-1:offset=90,th2=q2:unit=counts/4096",
+        )
+        .unwrap();
         assert_eq!(m.columns[0].header, "time");
         assert!((m.columns[0].convert(1500.0) - 1.5).abs() < 1e-15);
         // −(0°) + 90°: the encoder's zero at hanging, counting the other way.
         assert!((m.columns[2].convert(0.0) - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
         assert!((m.columns[3].convert(1024.0) - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
-        assert_eq!(m.columns[1].header, "x", "unmapped readings keep their names");
+        assert_eq!(
+            m.columns[1].header, "x",
+            "unmapped readings keep their names"
+        );
         for (bad, says) in [
             ("th3=q", "`th3` is no reading"),
             ("x=c:unit=deg", "unit `deg` is an angle, x is a length"),

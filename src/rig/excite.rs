@@ -85,11 +85,16 @@ impl Exciter {
             let top = (0..20_000)
                 .map(|i| {
                     let t = i as f64 * PERIOD / 20_000.0;
-                    raw.iter().map(|(w, a, p)| a * (w * t + p).cos()).sum::<f64>().abs()
+                    raw.iter()
+                        .map(|(w, a, p)| a * (w * t + p).cos())
+                        .sum::<f64>()
+                        .abs()
                 })
                 .fold(0.0, f64::max)
                 .max(1e-12);
-            raw.into_iter().map(|(w, a, p)| (w, a * peak[input] / top, p)).collect()
+            raw.into_iter()
+                .map(|(w, a, p)| (w, a * peak[input] / top, p))
+                .collect()
         });
         Self {
             tones,
@@ -112,7 +117,11 @@ impl Controller for Exciter {
     fn output(&self, t: f64, s: &State) -> Output {
         let env = self.envelope(t);
         let sine = |i: usize| -> f64 {
-            self.tones[i].iter().map(|(w, a, p)| a * (w * t + p).cos()).sum::<f64>() * env
+            self.tones[i]
+                .iter()
+                .map(|(w, a, p)| a * (w * t + p).cos())
+                .sum::<f64>()
+                * env
         };
         Output {
             u: [sine(0) - self.pd.0 * s.x - self.pd.1 * s.xd, sine(1)],
@@ -146,8 +155,12 @@ pub fn excite(scn: &Scenario, opts: &ExciteOptions) -> Result<Excitation, String
         .realism
         .control_rate
         .ok_or("an excitation is played at the rig's sample rate: give --control-rate (or a preset with one)")?;
-    if !(opts.duration > 2.0 * FADE) {
-        return Err(format!("--duration must exceed {} s, got {}", 2.0 * FADE, opts.duration));
+    if opts.duration.is_nan() || opts.duration <= 2.0 * FADE {
+        return Err(format!(
+            "--duration must exceed {} s, got {}",
+            2.0 * FADE,
+            opts.duration
+        ));
     }
     if !(opts.band.0 > 0.0 && opts.band.1 > opts.band.0 && opts.band.1 < 0.25 * rate) {
         return Err(format!(
@@ -180,7 +193,11 @@ pub fn excite(scn: &Scenario, opts: &ExciteOptions) -> Result<Excitation, String
             }
             let s = sim.state();
             let hang = std::f64::consts::FRAC_PI_2;
-            let e = [s.x.abs(), (s.th1 + hang).abs(), (s.th1 + s.th2 + hang).abs()];
+            let e = [
+                s.x.abs(),
+                (s.th1 + hang).abs(),
+                (s.th1 + s.th2 + hang).abs(),
+            ];
             for (m, v) in extremes.iter_mut().zip(e) {
                 *m = m.max(v);
             }

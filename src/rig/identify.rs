@@ -147,8 +147,10 @@ impl Prepared {
                 0.45 * rate
             ));
         }
-        if !(state_cutoff > 0.0) {
-            return Err(format!("--state-cutoff must be positive, got {state_cutoff}"));
+        if state_cutoff.is_nan() || state_cutoff <= 0.0 {
+            return Err(format!(
+                "--state-cutoff must be positive, got {state_cutoff}"
+            ));
         }
         let filter = Butterworth::new(cutoff, rate);
         let settle = (3.0 * rate / cutoff).ceil() as usize;
@@ -199,8 +201,8 @@ impl Prepared {
     /// d/dt F(m) + F(n).
     fn regressor(&self, g: f64) -> Vec<Vec<f64>> {
         let n = self.q[0].len();
-        let mut m_cols = vec![Vec::with_capacity(n); 3 * THETA];
-        let mut n_cols = vec![Vec::with_capacity(n); 3 * THETA];
+        let mut m_cols: Vec<Vec<f64>> = (0..3 * THETA).map(|_| Vec::with_capacity(n)).collect();
+        let mut n_cols: Vec<Vec<f64>> = (0..3 * THETA).map(|_| Vec::with_capacity(n)).collect();
         for k in 0..n {
             let (m, r) = lagrange(&self.motion(k), g);
             for e in 0..3 {
@@ -233,7 +235,13 @@ impl Prepared {
     fn applied(&self, log: &RigLog, delay: f64) -> [Vec<f64>; 2] {
         let shift = delay / self.period;
         log.u.each_ref().map(|u| {
-            let at = |j: f64| if j < 0.0 { 0.0 } else { u[(j as usize).min(u.len() - 1)] };
+            let at = |j: f64| {
+                if j < 0.0 {
+                    0.0
+                } else {
+                    u[(j as usize).min(u.len() - 1)]
+                }
+            };
             let held: Vec<f64> = (0..u.len())
                 .map(|k| {
                     let a = k as f64 - 0.5 - shift;
@@ -275,7 +283,11 @@ impl Rows<'_> {
     /// RMS per equation at `theta`.
     fn rms(&self, theta: &[f64; THETA]) -> [f64; 3] {
         std::array::from_fn(|e| {
-            let ss: f64 = self.ks.iter().map(|&k| self.residual(theta, k, e).powi(2)).sum();
+            let ss: f64 = self
+                .ks
+                .iter()
+                .map(|&k| self.residual(theta, k, e).powi(2))
+                .sum();
             (ss / self.ks.len().max(1) as f64).sqrt()
         })
     }
@@ -302,8 +314,8 @@ impl Rows<'_> {
         let mut r = SVector::<f64, THETA>::zeros();
         for i in range {
             let k = self.ks[i];
-            for e in 0..3 {
-                let w = weight(i, e) / (sigma[e] * sigma[e]);
+            for (e, s) in sigma.iter().enumerate() {
+                let w = weight(i, e) / (s * s);
                 if w == 0.0 {
                     continue;
                 }
@@ -325,7 +337,10 @@ impl Rows<'_> {
             .map(|g| self.normal(sigma, weight, g * len / BLOCKS..(g + 1) * len / BLOCKS))
             .collect();
         let (n, r) = parts.iter().fold(
-            (SMatrix::<f64, THETA, THETA>::zeros(), SVector::<f64, THETA>::zeros()),
+            (
+                SMatrix::<f64, THETA, THETA>::zeros(),
+                SVector::<f64, THETA>::zeros(),
+            ),
             |(n, r), (a, b)| (n + a, r + b),
         );
         let leave: Vec<[f64; THETA]> = parts

@@ -103,7 +103,14 @@ impl RigLog {
         w.write_record(&header).map_err(std::io::Error::other)?;
         let mut buf = String::new();
         for k in 0..self.len() {
-            let mut row = vec![self.t[k], self.q[0][k], self.q[1][k], self.q[2][k], self.u[0][k], self.u[1][k]];
+            let mut row = vec![
+                self.t[k],
+                self.q[0][k],
+                self.q[1][k],
+                self.q[2][k],
+                self.u[0][k],
+                self.u[1][k],
+            ];
             if let Some(r) = &self.rates {
                 row.extend([r[0][k], r[1][k], r[2][k]]);
             }
@@ -112,7 +119,8 @@ impl RigLog {
                 shortest(&mut buf, v);
                 w.write_field(&buf).map_err(std::io::Error::other)?;
             }
-            w.write_record(None::<&[u8]>).map_err(std::io::Error::other)?;
+            w.write_record(None::<&[u8]>)
+                .map_err(std::io::Error::other)?;
         }
         w.flush()
     }
@@ -195,7 +203,12 @@ impl Table {
             .iter()
             .map(|(name, _)| header.iter().position(|h| h == *name))
             .collect();
-        if let Some((name, _)) = wanted.iter().zip(&index).find(|((_, req), i)| *req && i.is_none()).map(|(w, _)| w) {
+        if let Some((name, _)) = wanted
+            .iter()
+            .zip(&index)
+            .find(|((_, req), i)| *req && i.is_none())
+            .map(|(w, _)| w)
+        {
             return Err(fail(
                 1,
                 None,
@@ -215,7 +228,9 @@ impl Table {
             let record = record.map_err(|e| {
                 let line = e.position().map_or(after, |p| p.line());
                 let why = match e.kind() {
-                    ::csv::ErrorKind::UnequalLengths { len, expected_len, .. } => {
+                    ::csv::ErrorKind::UnequalLengths {
+                        len, expected_len, ..
+                    } => {
                         format!("{len} fields where the header has {expected_len}")
                     }
                     _ => e.to_string(),
@@ -224,7 +239,8 @@ impl Table {
             })?;
             let line = record.position().map_or(after, |p| p.line());
             table.lines.push(line);
-            for ((name, _), (slot, col)) in wanted.iter().zip(index.iter().zip(&mut table.columns)) {
+            for ((name, _), (slot, col)) in wanted.iter().zip(index.iter().zip(&mut table.columns))
+            {
                 let Some(j) = *slot else { continue };
                 let raw = record.get(j).unwrap_or_default();
                 let x: f64 = raw.parse().map_err(|_| {
@@ -242,8 +258,16 @@ impl Table {
             }
         }
         match table.lines.len() {
-            0 => Err(fail(1, None, "no data rows (a log needs at least two)".into())),
-            1 => Err(fail(2, None, "only one data row (a log needs at least two)".into())),
+            0 => Err(fail(
+                1,
+                None,
+                "no data rows (a log needs at least two)".into(),
+            )),
+            1 => Err(fail(
+                2,
+                None,
+                "only one data row (a log needs at least two)".into(),
+            )),
             _ => Ok(table),
         }
     }
@@ -256,7 +280,11 @@ impl Table {
             return Err(fail(
                 self.lines[k],
                 Some(name),
-                format!("time {} does not come after {} (the row before)", t[k], t[k - 1]),
+                format!(
+                    "time {} does not come after {} (the row before)",
+                    t[k],
+                    t[k - 1]
+                ),
             ));
         }
         let mut dt: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();

@@ -40,7 +40,11 @@ impl Fixes {
                 "m1" => f.m1 = Some(v),
                 "d1" => f.d1 = Some(v),
                 "l2" => f.l2 = Some(v),
-                _ => return Err(format!("--fix: `{name}` cannot be fixed (m2, and m1 or d1; l2)")),
+                _ => {
+                    return Err(format!(
+                        "--fix: `{name}` cannot be fixed (m2, and m1 or d1; l2)"
+                    ))
+                }
             }
         }
         if f.m1.is_some() && f.d1.is_some() {

@@ -115,14 +115,58 @@ pub fn lagrange(s: &Motion, g: f64) -> ([[f64; THETA]; 3], [[f64; THETA]; 3]) {
     let w12 = w1 + w2;
     let m = [
         [xd, -s1 * w1, -s12 * w12, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-        [0.0, -s1 * xd, -s12 * xd, w1, w12, c2 * (2.0 * w1 + w2), 0.0, 0.0, 0.0, 0.0],
+        [
+            0.0,
+            -s1 * xd,
+            -s12 * xd,
+            w1,
+            w12,
+            c2 * (2.0 * w1 + w2),
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+        ],
         [0.0, 0.0, -s12 * xd, 0.0, w12, c2 * w1, 0.0, 0.0, 0.0, 0.0],
     ];
     let link2 = c12 * xd * w12 + g * c12;
     let n = [
-        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, xd, (xd / COULOMB_SPEED).tanh(), 0.0, 0.0],
-        [0.0, c1 * xd * w1 + g * c1, link2, 0.0, 0.0, 0.0, 0.0, 0.0, w1, 0.0],
-        [0.0, 0.0, link2, 0.0, 0.0, s2 * w1 * (w1 + w2), 0.0, 0.0, 0.0, w2],
+        [
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            xd,
+            (xd / COULOMB_SPEED).tanh(),
+            0.0,
+            0.0,
+        ],
+        [
+            0.0,
+            c1 * xd * w1 + g * c1,
+            link2,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            w1,
+            0.0,
+        ],
+        [
+            0.0,
+            0.0,
+            link2,
+            0.0,
+            0.0,
+            s2 * w1 * (w1 + w2),
+            0.0,
+            0.0,
+            0.0,
+            w2,
+        ],
     ];
     (m, n)
 }
@@ -147,9 +191,15 @@ mod tests {
         let step = |s: &State| {
             let y = s.to_array();
             let k1 = f(s);
-            let k2 = f(&State::from_array(std::array::from_fn(|i| y[i] + 0.5 * h * k1[i])));
-            let k3 = f(&State::from_array(std::array::from_fn(|i| y[i] + 0.5 * h * k2[i])));
-            let k4 = f(&State::from_array(std::array::from_fn(|i| y[i] + h * k3[i])));
+            let k2 = f(&State::from_array(std::array::from_fn(|i| {
+                y[i] + 0.5 * h * k1[i]
+            })));
+            let k3 = f(&State::from_array(std::array::from_fn(|i| {
+                y[i] + 0.5 * h * k2[i]
+            })));
+            let k4 = f(&State::from_array(std::array::from_fn(|i| {
+                y[i] + h * k3[i]
+            })));
             State::from_array(std::array::from_fn(|i| {
                 y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
             }))
@@ -187,7 +237,10 @@ mod tests {
         let back = Combos::of(&p).params(&p, p.m2, Fix::D1(p.d1)).unwrap();
         for name in Params::NAMES {
             let (a, b) = (p.get(name).unwrap(), back.get(name).unwrap());
-            assert!((a - b).abs() <= 1e-12 * a.abs().max(1e-9), "{name}: {a} vs {b}");
+            assert!(
+                (a - b).abs() <= 1e-12 * a.abs().max(1e-9),
+                "{name}: {a} vs {b}"
+            );
         }
         let by_m1 = Combos::of(&p).params(&p, p.m2, Fix::M1(p.m1)).unwrap();
         assert!((by_m1.d1 - p.d1).abs() < 1e-12);

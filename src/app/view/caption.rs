@@ -12,6 +12,7 @@ pub fn caption(mode: ModeId) -> String {
     let text = match mode {
         ModeId::Passive => "no input: the pendulum swings freely",
         ModeId::Constant => "constant inputs: the cart force and joint torque never change",
+        ModeId::Recorded => "recorded inputs: a logged command sequence plays, open loop",
         ModeId::SwingUp(m) => match m {
             Mode::Raise => "raise: link 1 is lifted into the window about the upright",
             Mode::Hold => "hold: link 1 waits at rest until a manoeuvre can pump link 2",

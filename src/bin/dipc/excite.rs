@@ -31,19 +31,25 @@ pub fn run(args: &ExciteArgs) -> Result<(), String> {
         band: pair("band", &args.band)?,
         peak: [args.peak_u1, args.peak_u2],
         pd: pair("pd", &args.pd)?,
-        rail: scn.realism.rail_half.unwrap_or(ExciteOptions::default().rail),
+        rail: scn
+            .realism
+            .rail_half
+            .unwrap_or(ExciteOptions::default().rail),
         ..ExciteOptions::default()
     };
     let ex = excite(&scn, &opts)?;
-    let file = File::create(&args.out)
-        .map_err(|e| format!("cannot write {}: {e}", args.out.display()))?;
+    let file =
+        File::create(&args.out).map_err(|e| format!("cannot write {}: {e}", args.out.display()))?;
     let mut w = BufWriter::new(file);
     let mut buf = String::new();
     let io = |e: std::io::Error| format!("writing {}: {e}", args.out.display());
     writeln!(w, "t,u1,u2").map_err(io)?;
     for k in 0..ex.log.len() {
         buf.clear();
-        for (i, v) in [ex.log.t[k], ex.log.u[0][k], ex.log.u[1][k]].into_iter().enumerate() {
+        for (i, v) in [ex.log.t[k], ex.log.u[0][k], ex.log.u[1][k]]
+            .into_iter()
+            .enumerate()
+        {
             if i > 0 {
                 buf.push(',');
             }

@@ -49,7 +49,14 @@ pub fn run(args: &IdentifyArgs) -> Result<(), String> {
     let id = model::model(&fit, &scn.params, &fixes)?;
     let prep = Prepared::new(&log, args.cutoff, args.state_cutoff)?;
     let held = (fit.held_range.0 < fit.held_range.1).then(|| {
-        replay::windows(&id.params, &log, &prep, fit.delay, fit.held_range, args.window)
+        replay::windows(
+            &id.params,
+            &log,
+            &prep,
+            fit.delay,
+            fit.held_range,
+            args.window,
+        )
     });
     let mut out = String::new();
     report(&mut out, args, &log, &fit, &id, &fixes, held.as_deref());
@@ -58,24 +65,50 @@ pub fn run(args: &IdentifyArgs) -> Result<(), String> {
         let p2 = Prepared::new(&other, args.cutoff, args.state_cutoff)?;
         let range = (p2.settle, other.len() - p2.settle);
         let w = replay::windows(&id.params, &other, &p2, fit.delay, range, args.window);
-        let _ = writeln!(out, "\nvalidation on {} ({} windows of {} s, each from the log's filtered state):", path.display(), w.len(), args.window);
+        let _ = writeln!(
+            out,
+            "\nvalidation on {} ({} windows of {} s, each from the log's filtered state):",
+            path.display(),
+            w.len(),
+            args.window
+        );
         windows_table(&mut out, &w);
         if let Some(png) = &args.png {
             figure(png, &other, &p2, &id, fit.delay, range, args.window, path)?;
         }
     } else if let Some(png) = &args.png {
-        let range = if held.is_some() { fit.held_range } else { fit.fit_range };
-        figure(png, &log, &prep, &id, fit.delay, range, args.window, &args.log)?;
+        let range = if held.is_some() {
+            fit.held_range
+        } else {
+            fit.fit_range
+        };
+        figure(
+            png,
+            &log,
+            &prep,
+            &id,
+            fit.delay,
+            range,
+            args.window,
+            &args.log,
+        )?;
     }
     if let Some(path) = &args.json {
         let fitted = model::apply(&scn, &id);
         let mut o = serde_json::Map::new();
-        o.insert("scenario".into(), serde_json::Value::Object(json::scenario(&fitted)));
+        o.insert(
+            "scenario".into(),
+            serde_json::Value::Object(json::scenario(&fitted)),
+        );
         o.insert("identified".into(), identified_json(&fit, &id));
         let text = serde_json::to_string_pretty(&serde_json::Value::Object(o))
             .map_err(|e| e.to_string())?;
         super::simulate::write_file(path, text.as_bytes())?;
-        let _ = writeln!(out, "wrote {} (the scenario with the fit as plant and believed model)", path.display());
+        let _ = writeln!(
+            out,
+            "wrote {} (the scenario with the fit as plant and believed model)",
+            path.display()
+        );
     }
     if args.believe_args {
         eprint!("{out}");
@@ -124,7 +157,11 @@ fn report(
             "the scenario's; --fit-delay fits it".into()
         }
     );
-    let _ = writeln!(out, "\n{:<4} {:<18} {:>14} {:>12} {:>9}  {}", "", "combination", "value", "± 95 %", "relative", "");
+    let _ = writeln!(
+        out,
+        "\n{:<4} {:<18} {:>14} {:>12} {:>9}",
+        "", "combination", "value", "± 95 %", "relative"
+    );
     for i in 0..COMBOS.len() {
         let e = fit.theta[i];
         let _ = writeln!(
@@ -135,7 +172,11 @@ fn report(
             format!("{:.6} {}", e.value, COMBO_UNITS[i]),
             format!("{:.2e}", e.half),
             100.0 * e.relative(),
-            if fit.excited(i) { "excited" } else { "NOT EXCITED" }
+            if fit.excited(i) {
+                "excited"
+            } else {
+                "NOT EXCITED"
+            }
         );
     }
     for (j, name) in FRICTION.iter().enumerate() {
@@ -154,11 +195,18 @@ fn report(
             "friction",
             format!("{:.5} {}", e.value, FRICTION_UNITS[j]),
             format!("{:.2e}", e.half),
-            if e.value > 0.0 && e.half.is_finite() { format!("{:.2} %", 100.0 * e.relative()) } else { String::new() },
+            if e.value > 0.0 && e.half.is_finite() {
+                format!("{:.2} %", 100.0 * e.relative())
+            } else {
+                String::new()
+            },
         );
     }
     if id.kept.is_empty() {
-        let _ = writeln!(out, "\nevery combination excited (relative 95 % interval ≤ 10 %)");
+        let _ = writeln!(
+            out,
+            "\nevery combination excited (relative 95 % interval ≤ 10 %)"
+        );
     } else {
         let names: Vec<String> = id
             .kept
@@ -180,7 +228,11 @@ fn report(
         );
     }
     if !id.zeroed.is_empty() {
-        let _ = writeln!(out, "fitted below zero within its interval, set to 0: {}", id.zeroed.join(", "));
+        let _ = writeln!(
+            out,
+            "fitted below zero within its interval, set to 0: {}",
+            id.zeroed.join(", ")
+        );
     }
     let r = fit.residual;
     let _ = write!(
@@ -190,7 +242,11 @@ fn report(
     );
     match fit.holdout_residual {
         Some(h) => {
-            let _ = writeln!(out, "; held out: {:.3e} N, {:.3e} N·m, {:.3e} N·m", h[0], h[1], h[2]);
+            let _ = writeln!(
+                out,
+                "; held out: {:.3e} N, {:.3e} N·m, {:.3e} N·m",
+                h[0], h[1], h[2]
+            );
         }
         None => {
             let _ = writeln!(out);
@@ -209,7 +265,11 @@ fn report(
     let fixed = format!(
         "m2 = {} kg{}, {}",
         p.m2,
-        if fixes.m2.is_some() { " (--fix)" } else { " (the scenario's; --fix m2=… from a scale)" },
+        if fixes.m2.is_some() {
+            " (--fix)"
+        } else {
+            " (the scenario's; --fix m2=… from a scale)"
+        },
         match (fixes.m1, fixes.d1) {
             (Some(m1), _) => format!("m1 = {m1} kg (--fix)"),
             (None, Some(d1)) => format!("d1 = {d1} m (--fix)"),
@@ -229,7 +289,10 @@ fn windows_table(out: &mut String, w: &[Window]) {
         let _ = writeln!(out, "  no window fits (a shorter --window?)");
         return;
     }
-    for (c, (name, unit)) in [("x", "m"), ("th1", "rad"), ("th2", "rad")].iter().enumerate() {
+    for (c, (name, unit)) in [("x", "m"), ("th1", "rad"), ("th2", "rad")]
+        .iter()
+        .enumerate()
+    {
         let mut v: Vec<f64> = w.iter().map(|w| w.rms[c]).collect();
         v.sort_by(f64::total_cmp);
         let worst = w
@@ -284,7 +347,14 @@ fn figure(
     let last = range.1.min(range.0 + 10 * n);
     let mut model: [Vec<(f64, f64)>; 3] = Default::default();
     for k0 in (range.0..last).step_by(n).filter(|k| k + n <= last) {
-        let sim = replay::replay(&id.params, log, prep.period, delay, prep.state(k0), (k0, k0 + n));
+        let sim = replay::replay(
+            &id.params,
+            log,
+            prep.period,
+            delay,
+            prep.state(k0),
+            (k0, k0 + n),
+        );
         for (i, q) in sim.iter().enumerate() {
             for c in 0..3 {
                 model[c].push((log.t[k0 + i], q[c]));
@@ -294,8 +364,16 @@ fn figure(
             m.push((f64::NAN, f64::NAN));
         }
     }
-    let measured = |c: usize| (range.0..last).map(|k| (log.t[k], log.q[c][k])).collect::<Vec<_>>();
-    let titles = [("cart position x", "m"), ("link 1 angle θ1", "rad"), ("link 2 angle θ2", "rad")];
+    let measured = |c: usize| {
+        (range.0..last)
+            .map(|k| (log.t[k], log.q[c][k]))
+            .collect::<Vec<_>>()
+    };
+    let titles = [
+        ("cart position x", "m"),
+        ("link 1 angle θ1", "rad"),
+        ("link 2 angle θ2", "rad"),
+    ];
     let panels: Vec<Panel> = titles
         .iter()
         .enumerate()
@@ -303,17 +381,28 @@ fn figure(
             title,
             unit,
             series: vec![
-                Series { name: "log".into(), color: plotters::style::BLUE, points: measured(c) },
+                Series {
+                    name: "log".into(),
+                    color: plotters::style::BLUE,
+                    points: measured(c),
+                },
                 Series {
                     name: format!("model, {window} s windows"),
                     color: plotters::style::RED,
-                    points: std::mem::take(&mut model[c]).into_iter().filter(|p| p.0.is_finite()).collect(),
+                    points: std::mem::take(&mut model[c])
+                        .into_iter()
+                        .filter(|p| p.0.is_finite())
+                        .collect(),
                 },
             ],
             clip: None,
         })
         .collect();
-    let title = format!("dipc {} — {} against the fitted model", dipc::VERSION, name.display());
+    let title = format!(
+        "dipc {} — {} against the fitted model",
+        dipc::VERSION,
+        name.display()
+    );
     draw(png, &title, &panels, (3, 1)).map_err(|e| format!("drawing {}: {e}", png.display()))?;
     Ok(())
 }

@@ -131,7 +131,11 @@ fn compact(v: &Value) -> String {
         },
         Value::Object(o) => o
             .iter()
-            .map(|(k, v)| format!("{k}={}", compact(v)))
+            .map(|(k, v)| match v {
+                // A recorded command sequence: its size, not its rows.
+                Value::Array(rows) if k == "commands" => format!("{k}=({} rows)", rows.len()),
+                v => format!("{k}={}", compact(v)),
+            })
             .collect::<Vec<_>>()
             .join(" "),
         Value::String(s) => s.clone(),

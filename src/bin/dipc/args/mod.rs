@@ -11,9 +11,9 @@ use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
 use dipc::control::{GAIN_FIELDS, REALISM_FIELDS};
 use dipc::model::PARAM_FIELDS;
+use dipc::rig::FitOptions;
 use dipc::sim::PAPER_T_END;
 use dipc::study::robustness::{self, Criterion};
-use dipc::rig::FitOptions;
 use dipc::study::tune::{self, Objective};
 
 pub use scenario::{ScenarioArgs, ThreadsArgs};
