@@ -75,6 +75,7 @@ pub fn run(args: &IdentifyArgs) -> Result<(), String> {
         windows_table(&mut out, &w);
         if let Some(png) = &args.png {
             figure(png, &other, &p2, &id, fit.delay, range, args.window, path)?;
+            let _ = writeln!(out, "wrote {}", png.display());
         }
     } else if let Some(png) = &args.png {
         let range = if held.is_some() {
@@ -92,6 +93,7 @@ pub fn run(args: &IdentifyArgs) -> Result<(), String> {
             args.window,
             &args.log,
         )?;
+        let _ = writeln!(out, "wrote {}", png.display());
     }
     if let Some(path) = &args.json {
         let fitted = model::apply(&scn, &id);
@@ -183,7 +185,9 @@ fn report(
         let e = fit.theta[COMBOS.len() + j];
         let note = if !e.half.is_finite() {
             "NOT DETERMINED"
-        } else if e.value > 0.0 && e.relative() > EXCITED {
+        } else if e.value - e.half <= 0.0 {
+            "consistent with 0"
+        } else if e.relative() > EXCITED {
             "imprecise"
         } else {
             ""
@@ -195,7 +199,7 @@ fn report(
             "friction",
             format!("{:.5} {}", e.value, FRICTION_UNITS[j]),
             format!("{:.2e}", e.half),
-            if e.value > 0.0 && e.half.is_finite() {
+            if e.value - e.half > 0.0 && e.half.is_finite() {
                 format!("{:.2} %", 100.0 * e.relative())
             } else {
                 String::new()
