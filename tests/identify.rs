@@ -121,8 +121,16 @@ proptest! {
             t_end: 30.0,
             ..nominal.clone()
         };
-        // The excitation moves the cart: everything, strictly.
-        check(&log_of(&played), &truth, "excitation", &[0, 1, 2, 3, 4, 5, 6, 7], false);
+        // The excitation moves the cart: everything, strictly. Played open
+        // loop on a bench it was not designed on, the cart stays on a
+        // 0.5 m rail.
+        let log = log_of(&played);
+        let travel = log.q[0].iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        if std::env::var("DIPC_BENCH_PRINT").is_ok() {
+            println!("excitation: max |x| {travel:.4} m");
+        }
+        prop_assert!(travel < 0.5, "the cart went {travel} m");
+        check(&log, &truth, "excitation", &[0, 1, 2, 3, 4, 5, 6, 7], false);
         // A swing-up holds the cart at the origin: its mass and friction
         // are pinned down only when it moved; the links' combinations always.
         let swing = Scenario { params: truth, t_end: 10.0, ..nominal };

@@ -89,4 +89,11 @@ fn time_workloads() {
     ));
     report(&format!("{TARGET} paper_swing_up_6s median_ms={paper:.4}"));
     report(&format!("{TARGET} lqr_design median_ms={lqr:.4}"));
+    // Identification of a 60 s, 1 kHz rig log (issue 38: <= 1 s natively,
+    // <= 2 s in the page).
+    let log = workloads::rig_log_60s();
+    let fit = median_ms(5, 1, || {
+        black_box(workloads::identify(black_box(&log)));
+    });
+    report(&format!("{TARGET} identify_60s_1khz median_ms={fit:.4}"));
 }

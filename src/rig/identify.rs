@@ -20,8 +20,8 @@
 //! 4. iteratively reweighted least squares: each equation weighted by its
 //!    residual's σ, each sample by Huber's weight (brakes and impacts the
 //!    filter smears count less); the covariance from the weighted normal
-//!    matrix, scaled by the residuals' autocorrelation time, or the
-//!    delete-a-block jackknife's variance where that is larger;
+//!    matrix, scaled by the residuals' autocorrelation time, or the block
+//!    sandwich (cluster-robust) variance where that is larger;
 //! 5. the delay, if asked, by the least weighted residual over a grid of a
 //!    quarter of a sample period.
 
@@ -327,36 +327,54 @@ impl Rows<'_> {
         (n, r)
     }
 
-    /// The delete-a-block jackknife's variance of θ over [`BLOCKS`]
-    /// contiguous blocks: it sees what the least squares' own covariance
-    /// cannot, errors that differ from one stretch of the log to another
-    /// (a few brakes, a cart that moved only now and then).
-    fn jackknife(&self, sigma: [f64; 3], weight: &impl Fn(usize, usize) -> f64) -> [f64; THETA] {
+    /// The block sandwich (cluster-robust) covariance of θ over [`BLOCKS`]
+    /// contiguous blocks, N⁻¹·(Σ s_b s_bᵀ)·N⁻¹·B/(B − 1) with s_b a
+    /// block's weighted score: it sees what the least squares' own
+    /// covariance cannot, errors that differ from one stretch of the log
+    /// to another and are correlated within it (a few brakes, a cart that
+    /// moved only now and then).
+    fn sandwich(
+        &self,
+        theta: &[f64; THETA],
+        sigma: [f64; 3],
+        weight: &impl Fn(usize, usize) -> f64,
+        inv: &SMatrix<f64, THETA, THETA>,
+    ) -> SMatrix<f64, THETA, THETA> {
         let len = self.ks.len();
-        let parts: Vec<_> = (0..BLOCKS)
-            .map(|g| self.normal(sigma, weight, g * len / BLOCKS..(g + 1) * len / BLOCKS))
-            .collect();
-        let (n, r) = parts.iter().fold(
-            (
-                SMatrix::<f64, THETA, THETA>::zeros(),
-                SVector::<f64, THETA>::zeros(),
-            ),
-            |(n, r), (a, b)| (n + a, r + b),
-        );
-        let leave: Vec<[f64; THETA]> = parts
-            .iter()
-            .map(|(a, b)| solve_normal(&(n - a), &(r - b)).0)
-            .collect();
-        let g = BLOCKS as f64;
-        std::array::from_fn(|i| {
-            let mean = leave.iter().map(|t| t[i]).sum::<f64>() / g;
-            (g - 1.0) / g * leave.iter().map(|t| (t[i] - mean).powi(2)).sum::<f64>()
-        })
+        let mut meat = SMatrix::<f64, THETA, THETA>::zeros();
+        for g in 0..BLOCKS {
+            let mut score = SVector::<f64, THETA>::zeros();
+            for i in g * len / BLOCKS..(g + 1) * len / BLOCKS {
+                let k = self.ks[i];
+                for (e, s) in sigma.iter().enumerate() {
+                    let w = weight(i, e) / (s * s);
+                    if w != 0.0 {
+                        let y = SVector::<f64, THETA>::from(self.y(k, e));
+                        score += w * self.residual(theta, k, e) * y;
+                    }
+                }
+            }
+            meat += score * score.transpose();
+        }
+        let finite = inv.map(|v| if v.is_finite() { v } else { 0.0 });
+        let b = BLOCKS as f64;
+        finite * meat * finite * (b / (b - 1.0))
     }
 }
 
-/// Blocks of the jackknife.
-const BLOCKS: usize = 10;
+/// A parameter is in an undetermined direction when its share of that
+/// direction (a unit eigenvector) is above this: the direction of a cart
+/// that never moved is M, b0 and c0 with a trace of the links' terms,
+/// which stay determined by the links' equations.
+const NULL_SHARE: f64 = 0.05;
+
+/// A direction of the unit-diagonal normal matrix with an eigenvalue below
+/// this share of the largest is undetermined (a condition number over 1e9:
+/// what is left of it is rounding and noise).
+const COLLINEAR: f64 = 1e-9;
+
+/// Blocks of the sandwich covariance.
+const BLOCKS: usize = 20;
 
 /// θ and the (pseudo-)inverse of the normal matrix.
 fn solve_normal(
@@ -369,7 +387,7 @@ fn solve_normal(
 }
 
 /// The inverse of the symmetric `n`, scaled to unit diagonal first; a
-/// direction the data do not determine (eigenvalue below 1e-12 of the
+/// direction the data do not determine (eigenvalue below [`COLLINEAR`] of the
 /// largest) gives infinite variance to every parameter in it.
 fn pseudo_inverse(n: &SMatrix<f64, THETA, THETA>) -> SMatrix<f64, THETA, THETA> {
     let d: [f64; THETA] = std::array::from_fn(|i| {
@@ -387,11 +405,11 @@ fn pseudo_inverse(n: &SMatrix<f64, THETA, THETA>) -> SMatrix<f64, THETA, THETA> 
     let mut null = [false; THETA];
     for (i, &l) in eig.eigenvalues.iter().enumerate() {
         let v = eig.eigenvectors.column(i);
-        if l > 1e-12 * top {
+        if l > COLLINEAR * top {
             inv += v * v.transpose() / l;
         } else {
             for (j, c) in v.iter().enumerate() {
-                null[j] |= c.abs() > 1e-6;
+                null[j] |= c.abs() > NULL_SHARE;
             }
         }
     }
@@ -432,7 +450,7 @@ fn correlation_time(r: &[f64]) -> f64 {
 /// to count: slower, its friction c0·tanh(ẋ/V) turns within velocities
 /// that a cart encoder cannot tell apart sample by sample, and a cart that
 /// sticks and creeps would bias M, b0 and c0.
-pub const MOVING: f64 = 2.0;
+pub const MOVING: f64 = 3.0;
 
 /// Per row, the prior weight of each equation: the cart's is 1 only where
 /// the cart moved faster than [`MOVING`] Coulomb speeds throughout a tenth
@@ -552,10 +570,11 @@ pub fn identify(log: &RigLog, opts: &FitOptions) -> Result<Fit, String> {
         })
         .fold(1.0, f64::max);
     let inv = inv.map(|v| v * tau);
-    let jack = rows.jackknife(sigma, &|i, e| weights[i][e]);
+    let (_, raw) = rows.solve(sigma, |i, e| weights[i][e]);
+    let robust = rows.sandwich(&theta, sigma, &|i, e| weights[i][e], &raw);
     let estimates = std::array::from_fn(|i| Estimate {
         value: theta[i],
-        half: 1.96 * inv[(i, i)].max(jack[i]).sqrt(),
+        half: 1.96 * inv[(i, i)].max(robust[(i, i)]).sqrt(),
     });
     let holdout_residual = (held_range.0 < held_range.1).then(|| {
         Rows {
