@@ -1709,3 +1709,136 @@ fn a_realism_knobs_slider_is_named_by_its_checkbox_and_fits_the_panel() {
         assert_eq!(beside, 0, "{name}: no second label beside its slider");
     }
 }
+
+/// A file dropped on the window, as the native integration hands it over.
+#[derive(Debug)]
+struct Dropped {
+    path: std::path::PathBuf,
+    bytes: Vec<u8>,
+}
+
+impl egui::DroppedFile for Dropped {
+    fn path(&self) -> &std::path::Path {
+        &self.path
+    }
+
+    fn bytes(&self) -> Result<Vec<u8>, String> {
+        Ok(self.bytes.clone())
+    }
+}
+
+/// Drops `bytes` as a file called `name` on the window.
+fn drop_file(h: &mut Harness<'static, DipcApp>, name: &str, bytes: &[u8]) {
+    h.input_mut()
+        .dropped_files
+        .push(std::sync::Arc::new(Dropped {
+            path: name.into(),
+            bytes: bytes.to_vec(),
+        }));
+    h.run_steps(3);
+}
+
+/// A bench heavier than the `rig` preset (m0 = 1.43 kg, m2 = 0.08 kg)
+/// playing `excite`'s 20 s of commands, logged as the preset logs it: what
+/// `dipc simulate --preset rig --param m0=1.43 --param m2=0.08 --inputs
+/// EXCITATION --rig-log LOG` writes.
+fn rig_log_csv() -> Vec<u8> {
+    use dipc::control::recorded::Commands;
+    use dipc::rig::excite::{excite, ExciteOptions};
+    let nominal = dipc::sim::Preset::Rig.scenario();
+    let opts = ExciteOptions {
+        duration: 20.0,
+        ..ExciteOptions::default()
+    };
+    let ex = excite(&nominal, &opts).unwrap();
+    let rows = (0..ex.log.len())
+        .map(|k| [ex.log.t[k], ex.log.u[0][k], ex.log.u[1][k]])
+        .collect();
+    let mut params = nominal.params;
+    (params.m0, params.m2) = (1.43, 0.08);
+    let played = dipc::sim::Scenario {
+        params,
+        controller: dipc::control::ControllerKind::RECORDED,
+        commands: Some(std::sync::Arc::new(Commands::new(rows).unwrap())),
+        t_end: 20.0,
+        ..nominal
+    };
+    let mut sim = played.build_recording(true).unwrap();
+    while sim.t() < played.t_end {
+        sim.step(played.t_end).unwrap();
+    }
+    let c = sim.controller();
+    let mut out = Vec::new();
+    dipc::rig::RigLog::from_readings(c.readings(), c.reads_rates())
+        .write(&mut out)
+        .unwrap();
+    out
+}
+
+#[test]
+fn a_dropped_rig_log_is_fitted_compared_and_used_as_plant_and_believed_model() {
+    use dipc::rig::identify::{identify, FitOptions};
+    use dipc::rig::model::{self, Fixes};
+    use dipc::rig::{ColumnMap, RigLog};
+    let shared = dipc::app::share::Shared {
+        scenario: dipc::sim::Preset::Rig.scenario(),
+        ..Default::default()
+    };
+    let opts = StartOptions {
+        link: Some(dipc::app::share::encode(&shared)),
+        guide: false,
+        ..Default::default()
+    };
+    let mut h = harness_with([1280.0, 1000.0], 1.0 / 30.0, opts);
+    h.run_steps(4);
+    let before = h.state().scenario().clone();
+    // A bad log: the CLI's line, and nothing else changes.
+    let bad = b"t,x,th1,th2,u1,u2\n0,0,0,0,0,0\n0.001,abc,0,0,0,0\n";
+    drop_file(&mut h, "bad.csv", bad);
+    h.get_by_label("bad.csv: line 3, column `x`: not a number: `abc`");
+    assert_eq!(h.state().scenario(), &before);
+    assert!(h.state().recording().is_none());
+    assert!(h.query_by_label("Rig fit").is_none());
+
+    // A good one: the core's fit in the table, every combination excited.
+    let csv = rig_log_csv();
+    drop_file(&mut h, "rig.csv", &csv);
+    let log = RigLog::read(&csv, &ColumnMap::default()).unwrap();
+    let fit = identify(
+        &log,
+        &FitOptions {
+            g: before.params.g,
+            delay: before.realism.delay,
+            ..FitOptions::default()
+        },
+    )
+    .unwrap();
+    h.get_by_label_contains("fitted rig.csv in ");
+    h.get_by_label("Rig fit");
+    for (i, e) in fit.theta.iter().take(6).enumerate() {
+        h.get_by_label(&format!("{:.6}", e.value));
+        assert!(fit.excited(i));
+    }
+    let excited = h
+        .query_all_by_label_contains(" %, excited")
+        .filter(|n| n.rect().left() > h.state().layout().scene.right())
+        .count();
+    assert_eq!(excited, 6, "every combination says it is excited");
+    // On screen: the log as the ghost, the model replaying its commands.
+    assert_eq!(
+        h.state().scenario().controller,
+        dipc::control::ControllerKind::RECORDED
+    );
+    assert_eq!(h.state().recording().map(|r| r.len()), Some(log.len()));
+
+    // The button: the scenario from before, with the fit as plant and
+    // believed model (the core's `model::apply`), running.
+    h.get_by_label("Use as plant and believed model").click();
+    h.run_steps(2);
+    let id = model::model(&fit, &before.params, &Fixes::default()).unwrap();
+    let want = model::apply(&before, &id);
+    assert_eq!(h.state().scenario(), &want);
+    assert!(h.state().recording().is_none(), "the comparison ended");
+    h.get_by_label_contains("In use: ");
+    assert!((h.state().scenario().params.m0 - 1.43).abs() < 0.01);
+}

@@ -232,10 +232,11 @@ impl DipcApp {
         self.session.notice()
     }
 
-    /// Loads a `.json` scenario or replays a `.csv` trajectory; returns
-    /// what happened, or why not (naming the key, or the row and column).
+    /// Loads a `.json` scenario, replays a `.csv` trajectory or fits a
+    /// rig log, as a drop does; returns what happened, or why not (naming
+    /// the key, or the row and column).
     pub fn import_file(&mut self, name: &str, bytes: &[u8]) -> String {
-        io::files::open(&mut self.session, name, bytes)
+        io::files::open(&mut self.session, name, bytes).note
     }
 
     /// The imported trajectory being replayed, if any.
@@ -262,7 +263,10 @@ const UNSEEN_FRAMES: u64 = 2;
 impl eframe::App for DipcApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         self.frame_stats(ui, frame);
-        self.files.receive(ui.ctx(), &mut self.session);
+        if self.files.receive(ui.ctx(), &mut self.session) {
+            self.panels
+                .show_status(ui.ctx().content_rect().width() < NARROW);
+        }
         // After a paced gap egui's stable dt is its guess of a display
         // frame; the time that passed is the unstable one.
         let paced = std::mem::take(&mut self.paced);
@@ -333,6 +337,8 @@ impl DipcApp {
             sweep: self.panels.sweep_status(),
             robustness: self.panels.robustness_status(),
             tune: self.panels.tune_status(),
+            file_note: self.files.note(),
+            rig_fit: (self.session.rig_fit()).map(|r| (r.seconds, self.session.comparing_rig())),
         });
     }
 }

@@ -66,6 +66,11 @@ pub struct Stats<'a> {
     pub robustness: Option<Status>,
     /// The Tune window's last or running search.
     pub tune: Option<Status>,
+    /// What the last export or import did (the File menu's note).
+    pub file_note: Option<&'a str>,
+    /// The last rig log's fit: its wall time (s), and whether it is still
+    /// being compared (not yet in use).
+    pub rig_fit: Option<(f64, bool)>,
 }
 
 /// The rectangles of the visible floating layers (not the panels).
@@ -93,13 +98,15 @@ fn rect_js(r: eframe::egui::Rect, ppp: f32) -> js_sys::Array {
 /// Removes the loading text on the first frame, and publishes the frame
 /// statistics and the layout as `window.__dipc` for the browser tests:
 /// `{ frames, frameCpuMs, simT, traceLen, mode, caption, title, captionRect,
-/// scene, plots, overlays, bodies, sweep, robustness, tune }` (rectangles
+/// scene, plots, overlays, bodies, sweep, robustness, tune, fileNote,
+/// rigFit }` (rectangles
 /// `[x, y, w, h]` and the cart's, joint 2's and tip 2's `[x, y]` in CSS
 /// pixels; `sweep`: `{ done, total, seconds, workers, fingerprint }` of the
 /// last sweep, `seconds` NaN while it runs; `robustness` and `tune`: `{
 /// done, total, seconds, workers, summary }` of the last scorecard (jobs)
 /// and search (parts), `summary` what `dipc robustness` and `dipc tune`
-/// print of the result, once done).
+/// print of the result, once done; `fileNote` the File menu's note;
+/// `rigFit`: `{ seconds, comparing }` of the last rig log's fit).
 pub fn publish_stats(s: &Stats<'_>) {
     let Some(window) = web_sys::window() else {
         return;
@@ -152,6 +159,15 @@ pub fn publish_stats(s: &Stats<'_>) {
         let o = progress(w.done, w.total, w.took, w.workers);
         let _ = js_sys::Reflect::set(&o, &"summary".into(), &w.summary.as_deref().into());
         set(key, &o);
+    }
+    if let Some(note) = s.file_note {
+        set("fileNote", &note.into());
+    }
+    if let Some((seconds, comparing)) = s.rig_fit {
+        let r = js_sys::Object::new();
+        let _ = js_sys::Reflect::set(&r, &"seconds".into(), &seconds.into());
+        let _ = js_sys::Reflect::set(&r, &"comparing".into(), &comparing.into());
+        set("rigFit", &r);
     }
     let _ = js_sys::Reflect::set(&window, &"__dipc".into(), &o);
 }

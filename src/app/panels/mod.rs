@@ -111,6 +111,15 @@ impl Panels {
         self.side = None;
     }
 
+    /// Status opened (a rig log's fit is in it); on a narrow screen the
+    /// only drawer.
+    pub fn show_status(&mut self, narrow: bool) {
+        self.side = Some(Side::Status);
+        if narrow {
+            self.params_open = false;
+        }
+    }
+
     /// The panel toggles; on a narrow screen opening one closes the others
     /// (they are drawers over the scene).
     pub fn toggles(&mut self, ui: &mut egui::Ui, narrow: bool) {

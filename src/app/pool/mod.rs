@@ -24,6 +24,10 @@ mod chunked;
 mod queue;
 pub mod run_bar;
 
+/// Seconds from a monotonic clock, in the browser too (the rig fit's wall
+/// time is read from it).
+pub use chunked::now;
+
 /// Who a request belongs to: its replies go back there, and it can be
 /// cancelled as a whole.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

@@ -7,18 +7,22 @@ use super::Session;
 
 impl Session {
     /// Runs an imported scenario at its speed; `notice` is what the file
-    /// could not restore. A recording replayed so far stops.
+    /// could not restore. A recording (or a rig log) replayed so far
+    /// stops, and a rig log's fit is forgotten.
     pub fn load_shared(&mut self, shared: share::Shared, notice: Vec<String>) {
         self.edit = shared.scenario;
         self.speed = shared.speed;
         self.recorded = None;
+        self.rig = None;
         self.restart();
         self.notice = notice;
     }
 
     /// Replays `rows` as the ghost: the live run restarts from the
-    /// recording's first state, both clocks from zero.
+    /// recording's first state, both clocks from zero (a rig log's
+    /// comparison ends: its scenario is the one before its drop).
     pub fn load_recording(&mut self, rows: Vec<Sample>) {
+        self.close_rig_fit();
         let t0 = rows[0].t;
         let mut trace = Trace::with_capacity(rows.len());
         for mut s in rows {

@@ -27,6 +27,7 @@ mod perturb;
 pub use perturb::PUSH_RANGE;
 mod playback;
 mod restart;
+pub mod rig;
 
 /// Why the edited scenario is not simulated: the core's reason, the field
 /// it names (the control it is shown under) and whether it is the ghost's.
@@ -75,8 +76,12 @@ pub struct Session {
     /// The ghost's scenario (None: off) and the run itself.
     ghost_scn: Option<Scenario>,
     ghost: Option<Live>,
-    /// An imported trajectory, replayed as the ghost from t = 0.
+    /// An imported trajectory (or a rig log), replayed as the ghost from
+    /// t = 0.
     recorded: Option<Trace>,
+    /// The last rig log's fit, and while it is compared the scenario
+    /// from before its drop.
+    rig: Option<rig::RigFit>,
     /// The scrubbed instant shown instead of the live one (paused).
     scrub: Option<Scrub>,
     /// Lesson mode: pause before each brake and explain it.
@@ -125,6 +130,7 @@ impl Session {
             ghost_scn: None,
             ghost: None,
             recorded: None,
+            rig: None,
             scrub: None,
             lesson: false,
             lesson_note: None,
@@ -271,7 +277,8 @@ impl Session {
 
     /// The share link if it differs from the one last returned, for the
     /// page's address bar (not while a drag is held: its end is not
-    /// known yet). Compared each frame, so no change can leave it behind;
+    /// known yet; nor while a rig log is compared: a link cannot hold its
+    /// commands, and the address keeps the scenario from before the drop). Compared each frame, so no change can leave it behind;
     /// encoded only when it changed (a long drag's link takes milliseconds).
     #[cfg(any(target_arch = "wasm32", test))]
     pub fn take_new_link(&mut self) -> Option<String> {
@@ -283,7 +290,7 @@ impl Session {
             p.scenario.t_end = now.scenario.t_end;
             p == now && now.scenario.t_end - was < LINK_HORIZON_STEP
         });
-        if self.live.holding() || unchanged {
+        if self.live.holding() || unchanged || self.comparing_rig() {
             return None;
         }
         let link = share::encode(&now);

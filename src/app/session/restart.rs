@@ -149,10 +149,12 @@ impl Session {
     }
 
     /// Every value back to the paper's scenario, no ghost, the default
-    /// speed.
+    /// speed (a rig log's fit forgotten).
     pub fn reset_to_defaults(&mut self) {
         self.edit = Scenario::default();
         self.ghost_scn = None;
+        self.recorded = None;
+        self.rig = None;
         self.speed = DEFAULT_SPEED;
         self.restart();
     }

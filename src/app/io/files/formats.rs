@@ -1,13 +1,14 @@
 //! The files' contents: the trajectory as CSV (the CLI's columns), the
 //! scenario plus metrics as JSON (with the app version and every
 //! parameter) and the window as PNG, and what a dropped `.json` scenario
-//! (an export, a `dipc simulate --json` output or a bare scenario) or
-//! `.csv` trajectory holds.
+//! (an export, a `dipc simulate --json` output or a bare scenario), `.csv`
+//! trajectory or `.csv` rig log holds.
 
 use eframe::egui;
 use serde_json::{json, Value};
 
 use crate::app::session::live::Live;
+use crate::rig::{ColumnMap, RigLog};
 use crate::sim::csv::{self, CsvWriter};
 use crate::sim::{Outcome, Sample, Trace};
 
@@ -48,23 +49,31 @@ pub fn scenario_json(s: &Shared, live: &Live) -> String {
 pub enum Import {
     Scenario(Box<Shared>, Vec<String>),
     Trajectory(Vec<Sample>),
+    RigLog(RigLog),
 }
 
 /// Reads a `.json` scenario (as [`crate::sim::json::read_scenario`]: an
 /// export, a `dipc simulate --json` output or a bare scenario; the speed
-/// is the export's link's, else `defaults`') or a `.csv` trajectory;
-/// errors name the key and line, or the row and column. A scenario that
-/// cannot run is refused.
+/// is the export's link's, else `defaults`'), a `.csv` trajectory or a
+/// `.csv` rig log (told apart by the header, [`RigLog::is_rig_header`]);
+/// errors name the key and line, or the row (line) and column, in a rig
+/// log's case as `dipc identify` says it. A scenario that cannot run is
+/// refused.
 pub fn import(name: &str, bytes: &[u8], defaults: Shared) -> Result<Import, String> {
     let lower = name.to_ascii_lowercase();
     if lower.ends_with(".csv") {
+        if RigLog::is_rig_header(header(bytes), &ColumnMap::default()) {
+            return RigLog::read(bytes, &ColumnMap::default())
+                .map(Import::RigLog)
+                .map_err(|e| format!("{name}: {e}"));
+        }
         return csv::read(bytes)
             .map(Import::Trajectory)
             .map_err(|e| format!("{name}: {e}"));
     }
     if !lower.ends_with(".json") {
         return Err(format!(
-            "{name}: expected a .json scenario or a .csv trajectory"
+            "{name}: expected a .json scenario, a .csv trajectory or a .csv rig log"
         ));
     }
     let text = std::str::from_utf8(bytes).map_err(|e| format!("{name}: not UTF-8 text: {e}"))?;
@@ -89,6 +98,16 @@ pub fn import(name: &str, bytes: &[u8], defaults: Shared) -> Result<Import, Stri
     ))
 }
 
+/// A CSV's header: its first line that is not a `#` comment (a rig
+/// log's reader skips those).
+fn header(bytes: &[u8]) -> &str {
+    bytes
+        .split(|b| *b == b'\n')
+        .find(|l| !l.starts_with(b"#"))
+        .and_then(|l| std::str::from_utf8(l).ok())
+        .unwrap_or_default()
+}
+
 /// An RGBA screenshot as PNG.
 pub fn png(image: &egui::ColorImage) -> Result<Vec<u8>, String> {
     let mut out = Vec::new();
@@ -108,6 +127,22 @@ pub fn png(image: &egui::ColorImage) -> Result<Vec<u8>, String> {
 mod tests {
     use super::*;
     use crate::app::session::live::Live;
+
+    #[test]
+    fn a_rig_log_is_told_from_a_trajectory_by_its_header() {
+        let log = b"# bench 3\nt,x,th1,th2,u1,u2\n0,0,-1.57,0,0,0\n0.001,0,-1.57,0,0.5,0\n";
+        match import("bench.csv", log, Shared::default()).unwrap() {
+            Import::RigLog(l) => assert_eq!(l, RigLog::read(log, &ColumnMap::default()).unwrap()),
+            other => panic!("{other:?}"),
+        }
+        // Refused with `dipc identify`'s line.
+        let bad = b"t,x,th1,th2,u1,u2\n0,0,0,0,0,0\n0,0,0,0,0,0\n";
+        let e = import("bench.csv", bad, Shared::default()).unwrap_err();
+        assert_eq!(
+            e,
+            "bench.csv: line 3, column `t`: time 0 does not come after 0 (the row before)"
+        );
+    }
 
     #[test]
     fn exports_import_back_exactly() {

@@ -67,15 +67,19 @@ impl FilesMenu {
                 ui.ctx()
                     .send_viewport_cmd(egui::ViewportCommand::Screenshot(callback));
             }
-            ui.label("Import: drop a .json scenario or a .csv trajectory on the window.");
+            ui.label(
+                "Import: drop a .json scenario, a .csv trajectory or a rig log (.csv: \
+                 t,x,th1,th2,u1,u2) on the window.",
+            );
         });
         if let Some(note) = &self.note {
             ui.label(note);
         }
     }
 
-    /// Screenshots to save, and dropped files to load into `session`.
-    pub fn receive(&mut self, ctx: &egui::Context, session: &mut Session) {
+    /// Screenshots to save, and dropped files to load into `session`;
+    /// true if a rig log was fitted (its table is in Status).
+    pub fn receive(&mut self, ctx: &egui::Context, session: &mut Session) -> bool {
         for f in ctx.input(|i| i.raw.dropped_files.clone()) {
             self.inbox.read_dropped(f);
         }
@@ -93,12 +97,22 @@ impl FilesMenu {
                     .unwrap_or_else(|e| e),
             );
         }
+        let mut fitted = false;
         for (name, bytes) in self.inbox.take_files() {
-            self.note = Some(match bytes {
+            let opened = match bytes {
                 Ok(b) => open(session, &name, &b),
-                Err(e) => format!("{name}: {e}"),
-            });
+                Err(e) => Opened::note(format!("{name}: {e}")),
+            };
+            fitted |= opened.fitted;
+            self.note = Some(opened.note);
         }
+        fitted
+    }
+
+    /// What the last export or import did.
+    #[cfg(target_arch = "wasm32")]
+    pub fn note(&self) -> Option<&str> {
+        self.note.as_deref()
     }
 }
 
@@ -117,21 +131,52 @@ fn dropped_note(trace: &crate::sim::Trace) -> String {
     }
 }
 
-/// Loads a `.json` scenario or replays a `.csv` trajectory into
-/// `session`; returns what happened, or why not (naming the key, or the
-/// row and column).
-pub fn open(session: &mut Session, name: &str, bytes: &[u8]) -> String {
+/// Loads a `.json` scenario, replays a `.csv` trajectory or fits a rig
+/// log into `session`; returns what happened, or why not (naming the key,
+/// or the row and column; a rig log's refusal is `dipc identify`'s line,
+/// and then nothing changes).
+pub fn open(session: &mut Session, name: &str, bytes: &[u8]) -> Opened {
     match formats::import(name, bytes, Shared::default()) {
         Ok(Import::Scenario(shared, messages)) => {
             session.load_shared(*shared, messages);
-            format!("loaded {name}")
+            Opened::note(format!("loaded {name}"))
         }
         Ok(Import::Trajectory(rows)) => {
             let n = rows.len();
             session.load_recording(rows);
-            format!("replaying {name} ({n} rows) as the ghost, from its first state")
+            Opened::note(format!(
+                "replaying {name} ({n} rows) as the ghost, from its first state"
+            ))
         }
-        Err(e) => e,
+        Ok(Import::RigLog(log)) => match session.compare_rig_log(name, &log) {
+            Ok(rig) => Opened {
+                note: format!(
+                    "fitted {name} in {:.2} s: the log is the ghost, the fitted model replays \
+                     its commands (Status, Rig fit)",
+                    rig.seconds
+                ),
+                fitted: true,
+            },
+            Err(e) => Opened::note(format!("{name}: {e}")),
+        },
+        Err(e) => Opened::note(e),
+    }
+}
+
+/// What opening a file did.
+pub struct Opened {
+    /// What happened, or why not.
+    pub note: String,
+    /// A rig log was fitted: its table is in Status.
+    pub fitted: bool,
+}
+
+impl Opened {
+    fn note(note: String) -> Self {
+        Self {
+            note,
+            fitted: false,
+        }
     }
 }
 

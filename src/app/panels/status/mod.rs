@@ -1,6 +1,7 @@
-//! The Status panel: the instant on screen (and the ghost's) with the
-//! achieved speed, "The controller, live" with lesson mode, and About
-//! (the version, the graphics backend and the frame time).
+//! The Status panel: a dropped rig log's fit (while there is one), the
+//! instant on screen (and the ghost's) with the achieved speed, "The
+//! controller, live" with lesson mode, and About (the version, the
+//! graphics backend and the frame time).
 
 use eframe::egui;
 
@@ -14,6 +15,7 @@ mod balance;
 mod controller;
 mod instant;
 mod maneuvers;
+mod rig_fit;
 mod table;
 
 /// The Status panel's own state: what it reports about the machine, and
@@ -23,6 +25,7 @@ pub struct StatusPanel {
     backend: String,
     balance: balance::Balance,
     maneuvers: maneuvers::Maneuvers,
+    rig_fit: rig_fit::RigFitView,
 }
 
 impl Panel for StatusPanel {
@@ -47,11 +50,14 @@ impl StatusPanel {
             backend,
             balance: balance::Balance::default(),
             maneuvers: maneuvers::Maneuvers::default(),
+            rig_fit: rig_fit::RigFitView::default(),
         }
     }
 
-    /// The panel's contents (lesson mode is the one thing it changes).
+    /// The panel's contents (lesson mode and the rig fit's use are what
+    /// it changes).
     fn ui(&mut self, ui: &mut egui::Ui, session: &mut Session, stats: &FrameStats) {
+        self.rig_fit.show(ui, session);
         let shown = session.shown();
         let ghost = session.ghost_shown();
         instant::show(
