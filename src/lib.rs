@@ -3,9 +3,9 @@
 //! native app and the browser (WebAssembly).
 //!
 //! Layers, one direction: [`model`] (the plant) ← [`control`] (laws) ←
-//! [`sim`] (time) ← `app` (egui UI) → `render` (wgpu scene). The core
-//! (`model`, `control`, `sim`) imports no UI crate and builds with
-//! `--no-default-features`.
+//! [`sim`] (time) ← [`study`] (many runs), [`rig`] (a rig's log and its
+//! identification) ← `app` (egui UI) → `render` (wgpu scene). The core
+//! imports no UI crate and builds with `--no-default-features`.
 
 #[warn(missing_docs)]
 pub mod control;

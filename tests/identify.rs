@@ -137,3 +137,43 @@ proptest! {
         check(&log_of(&swing), &truth, "swing-up", &[1, 2, 3, 4, 5], true);
     }
 }
+
+/// `--fit-delay`: the delay between command and actuator, found on its
+/// quarter-sample grid from an excitation's log (3.5 ms, not a whole
+/// number of samples, where the preset has 1 ms).
+#[test]
+fn the_delay_is_fitted_from_an_excitation() {
+    let nominal = Preset::Rig.scenario();
+    let ex = excite(
+        &nominal,
+        &ExciteOptions {
+            duration: 20.0,
+            ..ExciteOptions::default()
+        },
+    )
+    .unwrap();
+    let rows = (0..ex.log.len())
+        .map(|k| [ex.log.t[k], ex.log.u[0][k], ex.log.u[1][k]])
+        .collect();
+    let mut played = Scenario {
+        controller: ControllerKind::RECORDED,
+        commands: Some(Arc::new(Commands::new(rows).unwrap())),
+        t_end: 20.0,
+        ..nominal
+    };
+    played.realism.delay = Some(3.5e-3);
+    let fit = identify(
+        &log_of(&played),
+        &FitOptions {
+            delay: None,
+            ..FitOptions::default()
+        },
+    )
+    .unwrap();
+    assert!(fit.delay_fitted);
+    assert!(
+        (fit.delay - 3.5e-3).abs() <= 0.5 * fit.delay_step,
+        "{} s",
+        fit.delay
+    );
+}

@@ -494,9 +494,13 @@ pub fn identify(log: &RigLog, opts: &FitOptions) -> Result<Fit, String> {
         ));
     }
     let delay_step = 0.25 * prep.period;
+    let prior = cart_moving(&prep, &fit_ks, opts.cutoff);
     let (delay, applied) = match opts.delay {
         Some(d) => (d, prep.applied(log, d)),
         None => {
+            // Every candidate scored with the same σ per equation (from no
+            // delay), so the costs compare: the weighted sum of squares.
+            let mut sigma = None;
             let mut best: Option<(f64, f64, [Vec<f64>; 2])> = None;
             let steps = (opts.max_delay / delay_step).round() as usize;
             for i in 0..=steps {
@@ -507,14 +511,20 @@ pub fn identify(log: &RigLog, opts: &FitOptions) -> Result<Fit, String> {
                     cols: &cols,
                     rhs: [&u[0], &u[1]],
                 };
-                let (theta, _) = rows.solve([1.0; 3], |_, _| 1.0);
-                let sigma = rows.rms(&theta);
-                let (theta, _) = rows.solve(sigma, |_, _| 1.0);
+                let s = *sigma.get_or_insert_with(|| {
+                    let (theta, _) = rows.solve([1.0; 3], |i, e| prior[i][e]);
+                    rows.rms(&theta).map(|s| if s > 0.0 { s } else { 1.0 })
+                });
+                let (theta, _) = rows.solve(s, |i, e| prior[i][e]);
                 let cost: f64 = rows
-                    .rms(&theta)
+                    .ks
                     .iter()
-                    .zip(sigma)
-                    .map(|(r, s)| (r / s).powi(2))
+                    .enumerate()
+                    .map(|(i, &k)| {
+                        (0..3)
+                            .map(|e| prior[i][e] * (rows.residual(&theta, k, e) / s[e]).powi(2))
+                            .sum::<f64>()
+                    })
                     .sum();
                 if best.as_ref().is_none_or(|b| cost < b.1) {
                     best = Some((d, cost, u));
@@ -529,7 +539,6 @@ pub fn identify(log: &RigLog, opts: &FitOptions) -> Result<Fit, String> {
         cols: &cols,
         rhs: [&applied[0], &applied[1]],
     };
-    let prior = cart_moving(&prep, &rows.ks, opts.cutoff);
     let (mut theta, _) = rows.solve([1.0; 3], |i, e| prior[i][e]);
     let mut sigma = rows.rms(&theta).map(|s| if s > 0.0 { s } else { 1.0 });
     let mut weights = prior.clone();

@@ -151,10 +151,10 @@ fn report(
     );
     let _ = writeln!(
         out,
-        "delay between command and actuator: {} s ({})",
-        fit.delay,
+        "delay between command and actuator: {:.4} ms ({})",
+        1e3 * fit.delay,
         if fit.delay_fitted {
-            format!("fitted on a grid of {} s", fit.delay_step)
+            format!("fitted on a grid of {:.4} ms", 1e3 * fit.delay_step)
         } else {
             "the scenario's; --fit-delay fits it".into()
         }
