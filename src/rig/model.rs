@@ -61,7 +61,7 @@ pub struct Identified {
     pub params: Params,
     /// The combinations (indices into [`COMBOS`]) kept from the scenario.
     pub kept: Vec<usize>,
-    /// Friction rows fitted below zero within their interval, set to 0.
+    /// Friction rows whose interval holds zero: set to 0.
     pub zeroed: Vec<&'static str>,
     /// Friction rows the log does not determine (the cart's, when it never
     /// moved fast enough): kept from the scenario.
@@ -91,11 +91,13 @@ pub fn model(fit: &Fit, base: &Params, fixes: &Fixes) -> Result<Identified, Stri
         let v = if !e.half.is_finite() {
             kept_friction.push(*name);
             base.get(name).expect("a friction row")
-        } else if e.value >= 0.0 {
-            e.value
-        } else if e.value + e.half >= 0.0 {
+        } else if e.value.abs() <= e.half {
+            // Not told from zero by the log: none (the model's default),
+            // not a value the noise drew.
             zeroed.push(*name);
             0.0
+        } else if e.value > 0.0 {
+            e.value
         } else {
             return Err(format!(
                 "{name} = {:.4e} ± {:.1e}: a negative friction; the model does not fit the log (a delay or lag not modelled?)",

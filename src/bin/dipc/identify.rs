@@ -234,7 +234,7 @@ fn report(
     if !id.zeroed.is_empty() {
         let _ = writeln!(
             out,
-            "fitted below zero within its interval, set to 0: {}",
+            "consistent with 0 (its interval holds it), set to 0: {}",
             id.zeroed.join(", ")
         );
     }
