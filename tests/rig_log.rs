@@ -7,6 +7,11 @@
 
 use std::sync::Arc;
 
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
+#[cfg(target_arch = "wasm32")]
+wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
+
 use dipc::control::recorded::Commands;
 use dipc::control::ControllerKind;
 use dipc::rig::identify::{identify, FitOptions};

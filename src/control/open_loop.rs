@@ -50,11 +50,33 @@ impl Controller for Constant {
 pub struct OpenLoop<C> {
     inner: C,
     gains: Gains,
+    /// What changes its inputs, in words.
+    next: &'static str,
+}
+
+impl<C> OpenLoop<C> {
+    /// `inner` as a method, keeping `gains`; `next` says what changes the
+    /// inputs.
+    pub(super) fn new(inner: C, gains: Gains, next: &'static str) -> Self {
+        Self { inner, gains, next }
+    }
 }
 
 impl<C: Controller> Controller for OpenLoop<C> {
     fn output(&self, t: f64, s: &State) -> Output {
         self.inner.output(t, s)
+    }
+
+    fn start(&mut self, t: f64, s: &State) {
+        self.inner.start(t, s);
+    }
+
+    fn breakpoint(&self) -> f64 {
+        self.inner.breakpoint()
+    }
+
+    fn update(&mut self, t: f64, s: &State) -> bool {
+        self.inner.update(t, s)
     }
 
     fn mode(&self) -> ModeId {
@@ -73,12 +95,15 @@ impl<C: Controller + Clone + Send + Sync + std::fmt::Debug + 'static> ChosenCont
         Ok(())
     }
     fn next_switch(&self) -> &'static str {
-        "nothing: the inputs never change"
+        self.next
     }
     fn clone_box(&self) -> Box<dyn ChosenController> {
         Box::new(self.clone())
     }
 }
+
+/// What ends a constant open loop's inputs: nothing.
+const NEVER: &str = "nothing: the inputs never change";
 
 /// No input, as a method (`none`).
 pub const PASSIVE: ControllerSpec = ControllerSpec {
@@ -87,12 +112,7 @@ pub const PASSIVE: ControllerSpec = ControllerSpec {
     help: "no input: the passive plant",
     gains: &[],
     aims_at_e2: false,
-    build: |i| {
-        Ok(Box::new(OpenLoop {
-            inner: Passive,
-            gains: i.gains,
-        }))
-    },
+    build: |i| Ok(Box::new(OpenLoop::new(Passive, i.gains, NEVER))),
 };
 
 /// Constant inputs, as a method (`constant`).
@@ -104,9 +124,6 @@ pub const CONSTANT: ControllerSpec = ControllerSpec {
     aims_at_e2: false,
     build: |i| {
         let [u1, u2] = i.inputs;
-        Ok(Box::new(OpenLoop {
-            inner: Constant { u1, u2 },
-            gains: i.gains,
-        }))
+        Ok(Box::new(OpenLoop::new(Constant { u1, u2 }, i.gains, NEVER)))
     },
 };

@@ -6,9 +6,8 @@
 
 use std::sync::Arc;
 
-use super::{
-    ChosenController, Controller, ControllerSpec, Gains, Law, ModeId, Output, SwingUpError,
-};
+use super::open_loop::OpenLoop;
+use super::{Controller, ControllerSpec, Law, ModeId, Output, SwingUpError};
 use crate::model::State;
 
 /// Rows closer than this to `t` (s) are due at `t` (as the sampler's).
@@ -66,16 +65,14 @@ pub struct Playback {
     commands: Arc<Commands>,
     /// The row being applied (`None`: before the first row, no input).
     row: Option<usize>,
-    gains: Gains,
 }
 
 impl Playback {
-    /// Plays `commands` (the gains are kept, never read).
-    pub fn new(commands: Arc<Commands>, gains: Gains) -> Self {
+    /// Plays `commands`.
+    pub fn new(commands: Arc<Commands>) -> Self {
         Self {
             commands,
             row: None,
-            gains,
         }
     }
 }
@@ -113,22 +110,6 @@ impl Controller for Playback {
     }
 }
 
-impl ChosenController for Playback {
-    fn gains(&self) -> &Gains {
-        &self.gains
-    }
-    fn set_gains(&mut self, gains: Gains) -> Result<(), SwingUpError> {
-        self.gains = gains;
-        Ok(())
-    }
-    fn next_switch(&self) -> &'static str {
-        "the next recorded row"
-    }
-    fn clone_box(&self) -> Box<dyn ChosenController> {
-        Box::new(self.clone())
-    }
-}
-
 /// Recorded inputs, as a method (`inputs`): the scenario's `commands`.
 pub const RECORDED: ControllerSpec = ControllerSpec {
     id: "inputs",
@@ -138,7 +119,11 @@ pub const RECORDED: ControllerSpec = ControllerSpec {
     aims_at_e2: false,
     build: |i| {
         let commands = i.commands.clone().ok_or(SwingUpError::NoCommands)?;
-        Ok(Box::new(Playback::new(commands, i.gains)))
+        Ok(Box::new(OpenLoop::new(
+            Playback::new(commands),
+            i.gains,
+            "the next recorded row",
+        )))
     },
 };
 
@@ -149,7 +134,7 @@ mod tests {
     #[test]
     fn rows_are_held_until_the_next_and_bad_rows_are_named() {
         let c = Arc::new(Commands::new(vec![[0.1, 1.0, 2.0], [0.2, -1.0, 0.0]]).unwrap());
-        let mut p = Playback::new(c, Gains::default());
+        let mut p = Playback::new(c);
         let s = State::hanging();
         p.start(0.0, &s);
         assert_eq!(p.output(0.05, &s).u, [0.0, 0.0]);
