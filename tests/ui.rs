@@ -1792,10 +1792,12 @@ fn a_dropped_rig_log_is_fitted_compared_and_used_as_plant_and_believed_model() {
     let mut h = harness_with([1280.0, 1000.0], 1.0 / 30.0, opts);
     h.run_steps(4);
     let before = h.state().scenario().clone();
-    // A bad log: the CLI's line, and nothing else changes.
+    // A bad log: the CLI's line under the bar, and nothing else changes.
     let bad = b"t,x,th1,th2,u1,u2\n0,0,0,0,0,0\n0.001,abc,0,0,0,0\n";
     drop_file(&mut h, "bad.csv", bad);
-    h.get_by_label("bad.csv: line 3, column `x`: not a number: `abc`");
+    let line = "bad.csv: line 3, column `x`: not a number: `abc`";
+    h.get_by_label(line);
+    assert_eq!(h.state().notice(), [line]);
     assert_eq!(h.state().scenario(), &before);
     assert!(h.state().recording().is_none());
     assert!(h.query_by_label("Rig fit").is_none());

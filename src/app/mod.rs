@@ -338,6 +338,7 @@ impl DipcApp {
             robustness: self.panels.robustness_status(),
             tune: self.panels.tune_status(),
             file_note: self.files.note(),
+            notice: self.session.notice(),
             rig_fit: (self.session.rig_fit()).map(|r| (r.seconds, self.session.comparing_rig())),
         });
     }

@@ -68,6 +68,8 @@ pub struct Stats<'a> {
     pub tune: Option<Status>,
     /// What the last export or import did (the File menu's note).
     pub file_note: Option<&'a str>,
+    /// What a link or a file could not restore (the line under the bar).
+    pub notice: &'a [String],
     /// The last rig log's fit: its wall time (s), and whether it is still
     /// being compared (not yet in use).
     pub rig_fit: Option<(f64, bool)>,
@@ -99,13 +101,14 @@ fn rect_js(r: eframe::egui::Rect, ppp: f32) -> js_sys::Array {
 /// statistics and the layout as `window.__dipc` for the browser tests:
 /// `{ frames, frameCpuMs, simT, traceLen, mode, caption, title, captionRect,
 /// scene, plots, overlays, bodies, sweep, robustness, tune, fileNote,
-/// rigFit }` (rectangles
+/// notice, rigFit }` (rectangles
 /// `[x, y, w, h]` and the cart's, joint 2's and tip 2's `[x, y]` in CSS
 /// pixels; `sweep`: `{ done, total, seconds, workers, fingerprint }` of the
 /// last sweep, `seconds` NaN while it runs; `robustness` and `tune`: `{
 /// done, total, seconds, workers, summary }` of the last scorecard (jobs)
 /// and search (parts), `summary` what `dipc robustness` and `dipc tune`
-/// print of the result, once done; `fileNote` the File menu's note;
+/// print of the result, once done; `fileNote` the File menu's note,
+/// `notice` the line under the bar (a link's or a refused file's);
 /// `rigFit`: `{ seconds, comparing }` of the last rig log's fit).
 pub fn publish_stats(s: &Stats<'_>) {
     let Some(window) = web_sys::window() else {
@@ -163,6 +166,7 @@ pub fn publish_stats(s: &Stats<'_>) {
     if let Some(note) = s.file_note {
         set("fileNote", &note.into());
     }
+    set("notice", &s.notice.join("; ").into());
     if let Some((seconds, comparing)) = s.rig_fit {
         let r = js_sys::Object::new();
         let _ = js_sys::Reflect::set(&r, &"seconds".into(), &seconds.into());

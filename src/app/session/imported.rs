@@ -35,6 +35,14 @@ impl Session {
         self.recorded = Some(trace);
     }
 
+    /// Shows `line` (a refused file's) in the notice until dismissed; the
+    /// same line again is shown once.
+    pub fn tell(&mut self, line: String) {
+        if !self.notice.contains(&line) {
+            self.notice.push(line);
+        }
+    }
+
     /// The imported trajectory being replayed, if any.
     pub fn recording(&self) -> Option<&Trace> {
         self.recorded.as_ref()

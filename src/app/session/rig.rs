@@ -120,30 +120,33 @@ fn figure(log: &RigLog, prep: &Prepared, fit: &Fit, id: &Identified) -> Figure {
 }
 
 /// The fitted model playing the log's commands from the filter's first
-/// state, sampled at the log's rate and delayed by the fit's delay (no
-/// other realism: the fit assumes none), for the log's duration.
+/// state, sampled at the log's rate (to a µHz) and delayed by the fit's
+/// delay (no other realism: the fit assumes none), for the log's duration.
+/// Row k is due at the sampler's k-th instant, k · (1 / rate), so no
+/// rounding in the log's clock shifts a command by a sample.
 fn replay_scenario(
     base: &Scenario,
     log: &RigLog,
     prep: &Prepared,
     rig: &RigFit,
 ) -> Result<Scenario, String> {
-    let t0 = log.t[0];
+    let rate = (1e6 / rig.fit.period).round() / 1e6;
+    let period = 1.0 / rate;
     let rows = (0..log.len())
-        .map(|k| [log.t[k] - t0, log.u[0][k], log.u[1][k]])
+        .map(|k| [k as f64 * period, log.u[0][k], log.u[1][k]])
         .collect();
     let commands = Commands::new(rows)?;
     let scn = Scenario {
         controller: ControllerKind::RECORDED,
         params: rig.model.params,
         realism: Realism {
-            control_rate: Some(1.0 / rig.fit.period),
+            control_rate: Some(rate),
             delay: (rig.fit.delay > 0.0).then_some(rig.fit.delay),
             ..Realism::default()
         },
         initial: prep.state(0),
         commands: Some(Arc::new(commands)),
-        t_end: log.t[log.len() - 1] - t0,
+        t_end: log.t[log.len() - 1] - log.t[0],
         perturbations: Vec::new(),
         ..base.clone()
     };
@@ -268,7 +271,10 @@ mod tests {
         let mut s = Session::new(Some(&share::encode(&shared)), 1.0).unwrap();
         let before = s.scenario().clone();
         let address = s.take_new_link();
-        let log = log();
+        // A rig's clock that started before the log (its times' last bits
+        // then differ from sample to sample).
+        let mut log = log();
+        log.t.iter_mut().for_each(|t| *t += 1000.0);
         s.compare_rig_log("bench.csv", &log).unwrap();
         assert!(s.comparing_rig());
         assert_eq!(s.recording().map(Trace::len), Some(log.len()));
@@ -277,10 +283,27 @@ mod tests {
         let (a, b) = (first.state.to_array(), s.scenario().initial.to_array());
         assert_eq!(first.t, 0.0);
         assert!((0..6).all(|i| (a[i] - b[i]).abs() < 1e-6), "{a:?} {b:?}");
-        for _ in 0..30 {
+        s.set_speed(4.0);
+        while s.live().t() < 9.9 {
             s.advance_frame(1.0 / 30.0, 0.0);
         }
         assert_eq!(s.take_new_link(), None, "the address keeps {address:?}");
+        // The model is driven by the log's commands, each held for its
+        // sample and delayed by the scenario's 1 ms (the rig's clock: no
+        // sample slips as its times are rounded, however long the log).
+        let (h, delay) = (1e-3, 1e-3);
+        let trace: Vec<Sample> = s.live().trace().iter().copied().collect();
+        let mut checked = 0;
+        // The last sample at each instant holds what is applied after it.
+        for w in trace
+            .windows(2)
+            .filter(|w| w[1].t > w[0].t && w[0].t >= delay)
+        {
+            let k = ((w[0].t - delay) / h + 1e-6).floor() as usize;
+            assert_eq!(w[0].u, [log.u[0][k], log.u[1][k]], "t = {}", w[0].t);
+            checked += 1;
+        }
+        assert!(checked > 100, "{checked}");
         // A second log is fitted over the same scenario, not the replay.
         s.compare_rig_log("bench.csv", &log).unwrap();
         s.close_rig_fit();

@@ -73,12 +73,16 @@ impl FilesMenu {
             );
         });
         if let Some(note) = &self.note {
-            ui.label(note);
+            // One row: a long note is cut at the window's edge, whole on hover.
+            ui.add(egui::Label::new(note).truncate())
+                .on_hover_text(note);
         }
     }
 
-    /// Screenshots to save, and dropped files to load into `session`;
-    /// true if a rig log was fitted (its table is in Status).
+    /// Screenshots to save, and dropped files to load into `session`; a
+    /// refused file's line goes to the session's notice (under the bar,
+    /// whole, until dismissed). True if a rig log was fitted (its table is
+    /// in Status).
     pub fn receive(&mut self, ctx: &egui::Context, session: &mut Session) -> bool {
         for f in ctx.input(|i| i.raw.dropped_files.clone()) {
             self.inbox.read_dropped(f);
@@ -101,10 +105,15 @@ impl FilesMenu {
         for (name, bytes) in self.inbox.take_files() {
             let opened = match bytes {
                 Ok(b) => open(session, &name, &b),
-                Err(e) => Opened::note(format!("{name}: {e}")),
+                Err(e) => Opened::refused(format!("{name}: {e}")),
             };
             fitted |= opened.fitted;
-            self.note = Some(opened.note);
+            if opened.refused {
+                session.tell(opened.note);
+                self.note = None;
+            } else {
+                self.note = Some(opened.note);
+            }
         }
         fitted
     }
@@ -139,12 +148,12 @@ pub fn open(session: &mut Session, name: &str, bytes: &[u8]) -> Opened {
     match formats::import(name, bytes, Shared::default()) {
         Ok(Import::Scenario(shared, messages)) => {
             session.load_shared(*shared, messages);
-            Opened::note(format!("loaded {name}"))
+            Opened::done(format!("loaded {name}"))
         }
         Ok(Import::Trajectory(rows)) => {
             let n = rows.len();
             session.load_recording(rows);
-            Opened::note(format!(
+            Opened::done(format!(
                 "replaying {name} ({n} rows) as the ghost, from its first state"
             ))
         }
@@ -155,11 +164,12 @@ pub fn open(session: &mut Session, name: &str, bytes: &[u8]) -> Opened {
                      its commands (Status, Rig fit)",
                     rig.seconds
                 ),
+                refused: false,
                 fitted: true,
             },
-            Err(e) => Opened::note(format!("{name}: {e}")),
+            Err(e) => Opened::refused(format!("{name}: {e}")),
         },
-        Err(e) => Opened::note(e),
+        Err(e) => Opened::refused(e),
     }
 }
 
@@ -167,14 +177,25 @@ pub fn open(session: &mut Session, name: &str, bytes: &[u8]) -> Opened {
 pub struct Opened {
     /// What happened, or why not.
     pub note: String,
+    /// The file was refused: nothing changed.
+    pub refused: bool,
     /// A rig log was fitted: its table is in Status.
     pub fitted: bool,
 }
 
 impl Opened {
-    fn note(note: String) -> Self {
+    fn done(note: String) -> Self {
         Self {
             note,
+            refused: false,
+            fitted: false,
+        }
+    }
+
+    fn refused(why: String) -> Self {
+        Self {
+            note: why,
+            refused: true,
             fitted: false,
         }
     }

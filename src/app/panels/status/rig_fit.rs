@@ -277,12 +277,10 @@ fn buttons(ui: &mut egui::Ui, comparing: bool) -> Option<Choice> {
             }
         });
     } else {
-        ui.horizontal(|ui| {
-            ui.label("In use: the running scenario's plant and believed model.");
-            if ui.button("Close").clicked() {
-                chosen = Some(Choice::Close);
-            }
-        });
+        ui.label("In use: the running scenario's plant and believed model.");
+        if ui.button("Close").clicked() {
+            chosen = Some(Choice::Close);
+        }
     }
     chosen
 }
