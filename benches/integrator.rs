@@ -1,5 +1,6 @@
 //! Solver benchmarks: `cargo bench --bench integrator`.
-//! The goal (issue 3): 5 s passive at rtol 1e-10 in under 1 ms natively.
+//! The goal (issue 3): 5 s passive at rtol 1e-10 in under 1 ms natively;
+//! and the identification of a 60 s rig log (issue 38).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
@@ -32,5 +33,13 @@ fn passive(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, passive);
+/// Issue 38 item 6: a 60 s, 1 kHz rig log identified in ≤ 1 s natively.
+fn identify(c: &mut Criterion) {
+    let log = workloads::rig_log_60s();
+    c.bench_function("identify 60 s rig log at 1 kHz", |b| {
+        b.iter(|| workloads::identify(black_box(&log)))
+    });
+}
+
+criterion_group!(benches, passive, identify);
 criterion_main!(benches);

@@ -44,22 +44,13 @@ pub fn paper_swing_up(t_end: f64) -> (State, Stats) {
 }
 
 /// A 60 s, 1 kHz rig log: `dipc excite`'s commands for the `rig` preset
-/// played on a heavier bench (m0 1.43 kg, m2 0.08 kg, l1 0.4345 m, 1.5 N
+/// played from hanging on a heavier bench (m0 1.43 kg, m2 0.08 kg, l1 0.4345 m, 1.5 N
 /// and 3 N·s/m of cart friction), as `dipc simulate --rig-log` logs it.
 pub fn rig_log_60s() -> dipc::rig::RigLog {
-    use dipc::control::{recorded::Commands, ControllerKind};
-    use dipc::sim::{Preset, Scenario};
+    use dipc::sim::Preset;
     let rig = Preset::Rig.scenario();
     let ex = dipc::rig::excite::excite(&rig, &Default::default()).expect("an excitation");
-    let rows = (0..ex.log.len())
-        .map(|k| [ex.log.t[k], ex.log.u[0][k], ex.log.u[1][k]])
-        .collect();
-    let mut scn = Scenario {
-        controller: ControllerKind::RECORDED,
-        commands: Some(std::sync::Arc::new(Commands::new(rows).expect("rows"))),
-        t_end: 60.0,
-        ..rig
-    };
+    let mut scn = ex.played(&rig);
     (scn.params.m0, scn.params.m2, scn.params.l1) = (1.43, 0.08, 0.4345);
     (scn.params.c0, scn.params.b0) = (1.5, 3.0);
     let mut sim = scn.build_recording(true).expect("a valid bench");

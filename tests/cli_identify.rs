@@ -47,8 +47,20 @@ fn the_rig_loop_identifies_a_bench_and_writes_its_model() {
         "--param",
         "b0=3",
     ];
+    let run = tmp("run.json");
     let mut args = vec![
-        "simulate", "--preset", "rig", "--inputs", ex_s, "--t-end", "20", "--quiet",
+        "simulate",
+        "--preset",
+        "rig",
+        "--inputs",
+        ex_s,
+        "--t-end",
+        "20",
+        "--quiet",
+        // From hanging at rest, as a bench plays it.
+        "--init=0,0,-1.5707963267948966,0,0,0",
+        "--json",
+        run.to_str().unwrap(),
     ];
     args.extend(bench);
     args.extend(["--rig-log", log.to_str().unwrap()]);
@@ -99,6 +111,28 @@ fn the_rig_loop_identifies_a_bench_and_writes_its_model() {
             "{name} = {v}, truth {truth}"
         );
     }
+    // The played run's JSON carries the commands and their stated PD: it
+    // replays to the bit.
+    let again = tmp("again.json");
+    let out = dipc(&[
+        "simulate",
+        "--scenario",
+        run.to_str().unwrap(),
+        "--json",
+        again.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let (a, b) = (common::cli::read_json(&run), common::cli::read_json(&again));
+    assert_eq!(
+        a["scenario"]["commands_pd"],
+        serde_json::json!([100.0, 40.0])
+    );
+    assert_eq!(a["final_state"], b["final_state"]);
     // The written scenario runs as every verb's --scenario.
     let out = dipc(&[
         "simulate",

@@ -8,10 +8,6 @@
 //! the log did not pin the cart's down). More benches: DIPC_BENCH_CASES=N;
 //! every error printed: DIPC_BENCH_PRINT=1.
 
-use std::sync::Arc;
-
-use dipc::control::recorded::Commands;
-use dipc::control::ControllerKind;
 use dipc::model::Params;
 use dipc::rig::excite::{excite, ExciteOptions};
 use dipc::rig::identify::{identify, FitOptions};
@@ -113,16 +109,9 @@ proptest! {
         let truth = bench([m[0], m[1], m[2], l[0], l[1], l[2], c0, b0]);
         let nominal = Preset::Rig.scenario();
         let ex = excite(&nominal, &ExciteOptions { duration: 30.0, ..ExciteOptions::default() }).unwrap();
-        let rows = (0..ex.log.len()).map(|k| [ex.log.t[k], ex.log.u[0][k], ex.log.u[1][k]]).collect();
-        let played = Scenario {
-            params: truth,
-            controller: ControllerKind::RECORDED,
-            commands: Some(Arc::new(Commands::new(rows).unwrap())),
-            t_end: 30.0,
-            ..nominal.clone()
-        };
-        // The excitation moves the cart: everything, strictly. Played open
-        // loop on a bench it was not designed on, the cart stays on a
+        let played = Scenario { params: truth, ..ex.played(&nominal) };
+        // The excitation moves the cart: everything, strictly. Played on a
+        // bench it was not designed on (its PD live), the cart stays on a
         // 0.5 m rail.
         let log = log_of(&played);
         let travel = log.q[0].iter().fold(0.0f64, |m, x| m.max(x.abs()));
@@ -152,15 +141,7 @@ fn the_delay_is_fitted_from_an_excitation() {
         },
     )
     .unwrap();
-    let rows = (0..ex.log.len())
-        .map(|k| [ex.log.t[k], ex.log.u[0][k], ex.log.u[1][k]])
-        .collect();
-    let mut played = Scenario {
-        controller: ControllerKind::RECORDED,
-        commands: Some(Arc::new(Commands::new(rows).unwrap())),
-        t_end: 20.0,
-        ..nominal
-    };
+    let mut played = ex.played(&nominal);
     played.realism.delay = Some(3.5e-3);
     let fit = identify(
         &log_of(&played),

@@ -1743,7 +1743,6 @@ fn drop_file(h: &mut Harness<'static, DipcApp>, name: &str, bytes: &[u8]) {
 /// `dipc simulate --preset rig --param m0=1.43 --param m2=0.08 --inputs
 /// EXCITATION --rig-log LOG` writes.
 fn rig_log_csv() -> Vec<u8> {
-    use dipc::control::recorded::Commands;
     use dipc::rig::excite::{excite, ExciteOptions};
     let nominal = dipc::sim::Preset::Rig.scenario();
     let opts = ExciteOptions {
@@ -1751,18 +1750,8 @@ fn rig_log_csv() -> Vec<u8> {
         ..ExciteOptions::default()
     };
     let ex = excite(&nominal, &opts).unwrap();
-    let rows = (0..ex.log.len())
-        .map(|k| [ex.log.t[k], ex.log.u[0][k], ex.log.u[1][k]])
-        .collect();
-    let mut params = nominal.params;
-    (params.m0, params.m2) = (1.43, 0.08);
-    let played = dipc::sim::Scenario {
-        params,
-        controller: dipc::control::ControllerKind::RECORDED,
-        commands: Some(std::sync::Arc::new(Commands::new(rows).unwrap())),
-        t_end: 20.0,
-        ..nominal
-    };
+    let mut played = ex.played(&nominal);
+    (played.params.m0, played.params.m2) = (1.43, 0.08);
     let mut sim = played.build_recording(true).unwrap();
     while sim.t() < played.t_end {
         sim.step(played.t_end).unwrap();

@@ -1,8 +1,10 @@
-//! Recorded inputs as an open loop: a command sequence (t, u1, u2), each
-//! row's inputs held until the next row's time (zero-order hold), zero
-//! before the first row. `dipc simulate --inputs FILE` plays an excitation
-//! (or a rig's logged commands) through it, so it can be simulated and
-//! logged as a rig would log it.
+//! Recorded inputs: a command sequence (t, u1, u2), each row's inputs held
+//! until the next row's time (zero-order hold), zero before the first row;
+//! open loop, or with a stated cart-centring PD on the measured cart
+//! position added to u1 (`dipc excite`'s files: a bench plays the rows and
+//! runs the PD). `dipc simulate --inputs FILE` plays an excitation (or a
+//! rig's logged commands) through it, so it can be simulated and logged as
+//! a rig would log it.
 
 use std::sync::Arc;
 
@@ -18,6 +20,9 @@ const DUE: f64 = 1e-12;
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Commands {
     rows: Vec<[f64; 3]>,
+    /// The stated PD (kp N/m, kd N·s/m): u1 += −kp·x − kd·ẋ on the
+    /// measured cart position and its rate.
+    pd: Option<[f64; 2]>,
 }
 
 impl Commands {
@@ -41,12 +46,28 @@ impl Commands {
                 ));
             }
         }
-        Ok(Self { rows })
+        Ok(Self { rows, pd: None })
+    }
+
+    /// With the stated cart-centring PD `[kp, kd]` (finite, ≥ 0).
+    pub fn with_pd(mut self, pd: [f64; 2]) -> Result<Self, String> {
+        if let Some(v) = pd.iter().find(|v| !(v.is_finite() && **v >= 0.0)) {
+            return Err(format!(
+                "the cart-centring PD's gains must be finite and ≥ 0, got {v}"
+            ));
+        }
+        self.pd = Some(pd);
+        Ok(self)
     }
 
     /// The rows (t, u1, u2).
     pub fn rows(&self) -> &[[f64; 3]] {
         &self.rows
+    }
+
+    /// The stated cart-centring PD, if any.
+    pub fn pd(&self) -> Option<[f64; 2]> {
+        self.pd
     }
 
     /// The index of the row held at `t` (`None` before the first).
@@ -78,11 +99,14 @@ impl Playback {
 }
 
 impl Controller for Playback {
-    fn output(&self, _t: f64, _s: &State) -> Output {
-        let u = self.row.map_or([0.0; 2], |i| {
+    fn output(&self, _t: f64, s: &State) -> Output {
+        let mut u = self.row.map_or([0.0; 2], |i| {
             let r = self.commands.rows[i];
             [r[1], r[2]]
         });
+        if let Some([kp, kd]) = self.commands.pd {
+            u[0] -= kp * s.x + kd * s.xd;
+        }
         Output {
             u,
             law: Law::Recorded,
@@ -150,5 +174,18 @@ mod tests {
         assert!(e.starts_with("row 2: t = 0"), "{e}");
         let e = Commands::new(vec![[0.0, f64::NAN, 0.0]]).unwrap_err();
         assert!(e.starts_with("row 1: u1 is NaN"), "{e}");
+        // The stated PD acts on the state the controller is given.
+        let c = Commands::new(vec![[0.0, 1.0, 0.0]])
+            .unwrap()
+            .with_pd([10.0, 2.0])
+            .unwrap();
+        let mut p = Playback::new(Arc::new(c));
+        let s = State::from_array([0.1, -0.5, 0.0, 0.0, 0.0, 0.0]);
+        p.start(0.0, &s);
+        assert_eq!(p.output(0.0, &s).u, [1.0 - 1.0 + 1.0, 0.0]);
+        assert!(Commands::new(vec![[0.0; 3]])
+            .unwrap()
+            .with_pd([-1.0, 0.0])
+            .is_err());
     }
 }

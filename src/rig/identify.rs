@@ -468,8 +468,34 @@ fn cart_moving(prep: &Prepared, ks: &[usize], cutoff: f64) -> Vec<[f64; 3]> {
         .collect()
 }
 
-/// Fits θ to `log`.
+/// The filters' second opinion: the fit again with both cut-offs at this
+/// share of theirs.
+const SECOND_CUTOFF: f64 = 0.7;
+
+/// Fits θ to `log`. Each interval also holds how far the value moves when
+/// both filters' cut-offs are lowered to [`SECOND_CUTOFF`] of theirs: what
+/// the filters make of the motion they smooth (a brake, a cart's reversal)
+/// is model error that the residuals cannot show.
 pub fn identify(log: &RigLog, opts: &FitOptions) -> Result<Fit, String> {
+    let mut fit = fit_once(log, opts)?;
+    let second = FitOptions {
+        cutoff: SECOND_CUTOFF * opts.cutoff,
+        state_cutoff: SECOND_CUTOFF * opts.state_cutoff,
+        delay: Some(fit.delay),
+        ..*opts
+    };
+    if let Ok(other) = fit_once(log, &second) {
+        for (e, o) in fit.theta.iter_mut().zip(other.theta) {
+            if e.half.is_finite() && o.half.is_finite() {
+                e.half = e.half.hypot(e.value - o.value);
+            }
+        }
+    }
+    Ok(fit)
+}
+
+/// One fit at `opts`' cut-offs.
+fn fit_once(log: &RigLog, opts: &FitOptions) -> Result<Fit, String> {
     if !(0.0..0.9).contains(&opts.holdout) {
         return Err(format!("--holdout {} must lie in [0, 0.9)", opts.holdout));
     }

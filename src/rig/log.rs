@@ -165,15 +165,47 @@ impl RigLog {
 
 /// Reads a command sequence (`dipc simulate --inputs FILE`): the columns
 /// `t`, `u1`, `u2` of a CSV (others ignored: a rig log is one), checked as
-/// a log's are.
+/// a log's are; and, if the file states one (`dipc excite`'s do), the
+/// cart-centring PD of its columns `kp`, `kd`: one pair for the whole file.
 pub fn read_commands(bytes: &[u8]) -> Result<Commands, LogError> {
-    let mut table = Table::read(bytes, &[("t", true), ("u1", true), ("u2", true)])?;
+    let wanted = [
+        ("t", true),
+        ("u1", true),
+        ("u2", true),
+        ("kp", false),
+        ("kd", false),
+    ];
+    let mut table = Table::read(bytes, &wanted)?;
     table.check_time("t")?;
-    let [t, u1, u2] = std::mem::take(&mut table.columns)
+    let present = [table.present[3], table.present[4]];
+    let [t, u1, u2, kp, kd] = std::mem::take(&mut table.columns)
         .try_into()
-        .expect("three columns asked for");
+        .expect("five columns asked for");
     let rows = (0..t.len()).map(|k| [t[k], u1[k], u2[k]]).collect();
-    Commands::new(rows).map_err(LogError)
+    let commands = Commands::new(rows).map_err(LogError)?;
+    match present {
+        [false, false] => Ok(commands),
+        [true, true] => {
+            for (name, col) in [("kp", &kp), ("kd", &kd)] {
+                if let Some(k) = (1..col.len()).find(|&k| col[k] != col[0]) {
+                    return Err(fail(
+                        table.lines[k],
+                        Some(name),
+                        format!(
+                            "{} differs from {} above: the stated PD is one pair of gains",
+                            col[k], col[0]
+                        ),
+                    ));
+                }
+            }
+            commands.with_pd([kp[0], kd[0]]).map_err(LogError)
+        }
+        _ => Err(fail(
+            1,
+            None,
+            "a stated PD needs both columns `kp` and `kd`".into(),
+        )),
+    }
 }
 
 /// Columns of a CSV, by header, read as finite numbers.

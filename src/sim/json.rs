@@ -92,6 +92,9 @@ pub fn scenario(s: &Scenario) -> Map<String, Value> {
     if let Some(c) = &s.commands {
         let rows = c.rows().iter().map(|r| json!(r.map(num))).collect();
         o.insert("commands".into(), Value::Array(rows));
+        if let Some(pd) = c.pd() {
+            o.insert("commands_pd".into(), json!(pd.map(num)));
+        }
     }
     o.insert("realism".into(), realism(&s.realism));
     let opts = &s.solver;
@@ -163,7 +166,7 @@ pub fn perturbation(p: &Perturbation) -> Value {
 const APP_KEYS: [&str; 4] = ["app", "version", "link", "metrics"];
 
 /// The scenario's top-level keys, as [`scenario`] writes them.
-const KEYS: [&str; 13] = [
+const KEYS: [&str; 14] = [
     "method",
     "E2T",
     "params",
@@ -172,6 +175,7 @@ const KEYS: [&str; 13] = [
     "initial_named",
     "inputs",
     "commands",
+    "commands_pd",
     "realism",
     "solver",
     "t_end",
@@ -395,6 +399,7 @@ impl Reader<'_> {
     ) -> Result<(), String> {
         let path = |k: &'static str| -> Vec<&str> { at.iter().copied().chain([k]).collect() };
         let mut initial: Option<State> = None;
+        let mut pd: Option<[f64; 2]> = None;
         let mut named: Option<&Map<String, Value>> = None;
         for (k, v) in o {
             let key: Vec<&str> = at.iter().copied().chain([k.as_str()]).collect();
@@ -448,6 +453,7 @@ impl Reader<'_> {
                         .map_err(|e| self.at(key, e))?;
                     scn.commands = Some(std::sync::Arc::new(commands));
                 }
+                "commands_pd" => pd = Some(self.numbers::<2>(v, key)?),
                 "realism" => self.realism(v, key, &mut scn.realism)?,
                 "solver" => self.solver(v, key, &mut scn.solver)?,
                 "t_end" => scn.t_end = self.number(v, key)?,
@@ -494,6 +500,18 @@ impl Reader<'_> {
             }
         }
         scn.initial = state;
+        if let Some(pd) = pd {
+            let key = path("commands_pd");
+            let commands = scn
+                .commands
+                .take()
+                .ok_or_else(|| self.at(&key, "a stated PD without `commands`".into()))?;
+            let with = (*commands)
+                .clone()
+                .with_pd(pd)
+                .map_err(|e| self.at(&key, e))?;
+            scn.commands = Some(std::sync::Arc::new(with));
+        }
         Ok(())
     }
 

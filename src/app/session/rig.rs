@@ -245,15 +245,7 @@ mod tests {
             ..ExciteOptions::default()
         };
         let ex = excite(&nominal, &opts).unwrap();
-        let rows = (0..ex.log.len())
-            .map(|k| [ex.log.t[k], ex.log.u[0][k], ex.log.u[1][k]])
-            .collect();
-        let played = Scenario {
-            controller: ControllerKind::RECORDED,
-            commands: Some(Arc::new(Commands::new(rows).unwrap())),
-            t_end: 10.0,
-            ..nominal
-        };
+        let played = ex.played(&nominal);
         let mut sim = played.build_recording(true).unwrap();
         while sim.t() < played.t_end {
             sim.step(played.t_end).unwrap();

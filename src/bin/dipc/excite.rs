@@ -43,13 +43,11 @@ pub fn run(args: &ExciteArgs) -> Result<(), String> {
     let mut w = BufWriter::new(file);
     let mut buf = String::new();
     let io = |e: std::io::Error| format!("writing {}: {e}", args.out.display());
-    writeln!(w, "t,u1,u2").map_err(io)?;
-    for k in 0..ex.log.len() {
+    writeln!(w, "t,u1,u2,kp,kd").map_err(io)?;
+    let [kp, kd] = ex.commands.pd().expect("an excitation states its PD");
+    for r in ex.commands.rows() {
         buf.clear();
-        for (i, v) in [ex.log.t[k], ex.log.u[0][k], ex.log.u[1][k]]
-            .into_iter()
-            .enumerate()
-        {
+        for (i, v) in [r[0], r[1], r[2], kp, kd].into_iter().enumerate() {
             if i > 0 {
                 buf.push(',');
             }
@@ -66,12 +64,14 @@ pub fn run(args: &ExciteArgs) -> Result<(), String> {
             .map_err(|e| format!("writing {}: {e}", path.display()))?;
     }
     println!(
-        "wrote {}: {} rows over {} s; multisines {}–{} Hz, peaks {:.4} N and {:.4} N·m, cart-centring PD kp = {} N/m, kd = {} N·s/m on the measured x (in the commands); on the scenario's model |x| ≤ {:.4} m (rail ±{} m), the links within {:.3} and {:.3} rad of hanging",
+        "wrote {}: {} rows over {} s; multisines {}–{} Hz without the links' modes at {:.3} and {:.3} Hz (±50 %), peaks {:.4} N and {:.4} N·m; the bench adds the stated cart-centring PD u1 += −kp·x − kd·ẋ on the measured x, kp = {} N/m, kd = {} N·s/m (columns kp, kd; dipc simulate --inputs runs it); on the scenario's model |x| ≤ {:.4} m (rail ±{} m), the links within {:.3} and {:.3} rad of hanging. Play it from hanging at rest (simulated: --init=0,0,-1.5707963267948966,0,0,0)",
         args.out.display(),
-        ex.log.len(),
+        ex.commands.rows().len(),
         args.duration,
         opts.band.0,
         opts.band.1,
+        ex.modes[0],
+        ex.modes[1],
         ex.peak[0],
         ex.peak[1],
         ex.pd.0,

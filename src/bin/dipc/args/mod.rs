@@ -152,8 +152,8 @@ pub enum Command {
     /// held-out part; the model as a scenario (--json) or --believe flags.
     Identify(Box<IdentifyArgs>),
     /// Write an excitation to play on the bench (t,u1,u2 at the control
-    /// rate): multisines on both inputs and a cart-centring PD, from
-    /// hanging, inside the limits and the rail.
+    /// rate, and the stated cart-centring PD kp,kd the bench adds):
+    /// multisines on both inputs, from hanging, inside the limits and the rail.
     Excite(Box<ExciteArgs>),
 }
 
@@ -237,8 +237,9 @@ pub struct ExciteArgs {
     /// The joint torque multisine's peak (N·m); default 30 % of the limit.
     #[arg(long)]
     pub peak_u2: Option<f64>,
-    /// The cart-centring PD, KP:KD (N/m : N·s/m) on the measured cart position.
-    #[arg(long, default_value = "40:20")]
+    /// The stated cart-centring PD the bench runs, KP:KD (N/m : N·s/m) on
+    /// the measured cart position: u1 += −KP·x − KD·ẋ.
+    #[arg(long, default_value = "100:40")]
     pub pd: String,
     /// Also write the simulated rig's log here (what the bench would record).
     #[arg(long)]

@@ -41,9 +41,11 @@ pub struct ScenarioArgs {
     /// Joint-1 torque for --controller constant (N·m).
     #[arg(long, default_value_t = 0.0)]
     pub u2: f64,
-    /// Play recorded commands open loop: a CSV with columns t, u1, u2
-    /// (others ignored: a rig log is one), each row held until the next;
-    /// replaces --controller (the method is `inputs`); realism applies.
+    /// Play recorded commands: a CSV with columns t, u1, u2 (others
+    /// ignored: a rig log is one), each row held until the next; open loop,
+    /// or with the cart-centring PD its columns kp, kd state (dipc
+    /// excite's files). Replaces --controller (the method is `inputs`);
+    /// realism applies.
     #[arg(long, value_name = "FILE")]
     pub inputs: Option<PathBuf>,
     #[command(flatten)]
