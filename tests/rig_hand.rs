@@ -29,7 +29,11 @@ fn the_cart_integral_does_not_wind_up_while_a_hand_holds() {
             sim.step(t).unwrap();
         }
         let sup = &sim.controller().inner;
-        let z = sup.chosen().as_swing_up().unwrap().cart_integral();
+        let su = sup
+            .chosen()
+            .as_any()
+            .downcast_ref::<dipc::control::SwingUp>();
+        let z = su.unwrap().cart_integral();
         seen.push((t, dipc::control::Controller::mode(sup), z));
     }
     let held: Vec<&(f64, ModeId, f64)> = seen.iter().filter(|r| r.1 == ModeId::Held).collect();

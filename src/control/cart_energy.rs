@@ -42,6 +42,25 @@ pub enum EnergyMode {
 }
 
 impl EnergyMode {
+    /// What the mode does, for the views and the hand watch.
+    pub fn role(self) -> super::mode::Role {
+        match self {
+            EnergyMode::Pump => super::mode::Role::Pumping,
+            EnergyMode::Lqr => super::mode::Role::Balance,
+        }
+    }
+
+    /// What to watch in the mode (the scene's caption).
+    pub fn caption(self) -> &'static str {
+        match self {
+            EnergyMode::Pump => {
+                "cart-energy baseline: the cart alone pumps the total energy towards E* \
+                 (from rest hanging it never starts, the bottom is its equilibrium: push or drag it)"
+            }
+            EnergyMode::Lqr => super::lqr::CAPTION,
+        }
+    }
+
     /// The CSV name.
     pub fn as_str(self) -> &'static str {
         match self {
@@ -270,6 +289,9 @@ impl ChosenController for CartEnergy {
     }
     fn clone_box(&self) -> Box<dyn ChosenController> {
         Box::new(self.clone())
+    }
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
     }
 }
 

@@ -21,6 +21,10 @@
 use crate::model::momentum::{momentum, momentum_rate};
 use crate::model::{Params, State, Terms};
 
+/// What to watch while a hand holds the pendulum.
+pub const HELD_CAPTION: &str =
+    "held: a hand holds the pendulum; the controller yields (no pumping) until it lets go";
+
 /// The noise floor (N) of a rig whose inputs carry noise of σ (N, N·m) and
 /// whose sensors see velocities with noise of σ (m/s, rad/s): what the
 /// estimate reads without a hand, about three σ of each.

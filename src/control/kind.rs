@@ -4,7 +4,7 @@
 //! `--controller`, share links, sweeps, the app's method menu and its gain
 //! sliders all read the list.
 
-use super::{Controller, Gains, Maneuver, ModeEvent, SwingUp, SwingUpError};
+use super::{Controller, Gains, Maneuver, ModeEvent, SwingUpError};
 use crate::model::{Params, State};
 
 /// What a method is built from.
@@ -47,10 +47,14 @@ pub trait ChosenController: Controller + Send + Sync + std::fmt::Debug {
     fn maneuvers(&self) -> &[Maneuver] {
         &[]
     }
-    /// The impulse-momentum supervisor, for views that explain eq. (17)–(22).
-    fn as_swing_up(&self) -> Option<&SwingUp> {
+    /// The k1 of eq. (21) its rest-to-rest manoeuvres of link 1 are made
+    /// with, for a method that makes them and ends them by impulsive brakes
+    /// (the views that explain eq. (17)–(22) ask this). Default: none.
+    fn manoeuvre_gain(&self) -> Option<f64> {
         None
     }
+    /// The method itself, for a test or a tool that knows its type.
+    fn as_any(&self) -> &dyn std::any::Any;
     /// The noise (σ, m/s and rad/s) on the cart's and link 1's speeds the
     /// sensors read, as their data sheet gives it: rest tests look above
     /// it. Default: no rest tests.

@@ -9,6 +9,9 @@ use nalgebra::{DMatrix, SMatrix, SVector};
 use super::{Law, Output};
 use crate::model::{linear, Params, State};
 
+/// Every method balances with the LQR: the caption of its balancing mode.
+pub const CAPTION: &str = "LQR: balancing upright (drag a body or Push to disturb it)";
+
 type M6 = SMatrix<f64, 6, 6>;
 type M12 = SMatrix<f64, 12, 12>;
 

@@ -4,6 +4,40 @@
 
 use super::{EnergyMode, Mode};
 
+/// What a mode does, in words every view and the hand watch share: they
+/// ask the mode's role, never which method's mode it is, so a method's
+/// modes are its own file's business.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Role {
+    /// No feedback: an open loop's inputs.
+    OpenLoop,
+    /// Getting ready: raising or holding link 1 before a manoeuvre.
+    Prepare,
+    /// A rest-to-rest manoeuvre of link 1 that pumps energy into link 2.
+    Pump,
+    /// A manoeuvre that takes energy out of link 2.
+    Removal,
+    /// An impulsive brake of link 1 (eq. 17, 19).
+    Brake,
+    /// Link 2's final swing to the top.
+    Final,
+    /// Pumping without manoeuvres (the cart-energy baseline).
+    Pumping,
+    /// Balancing upright (a catch).
+    Balance,
+    /// Braking where it is to catch again after losing the balance.
+    Recatch,
+    /// A hand holds the pendulum; the method yields.
+    Held,
+}
+
+impl Role {
+    /// A rest-to-rest manoeuvre of link 1: a pump or a removal.
+    pub fn is_manoeuvre(self) -> bool {
+        matches!(self, Role::Pump | Role::Removal)
+    }
+}
+
 /// Any controller's current mode.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum ModeId {
@@ -61,7 +95,55 @@ impl ModeId {
 
     /// Link 1 is being braked impulsively (eq. 19's energy loss).
     pub fn is_brake(self) -> bool {
-        self == ModeId::SwingUp(Mode::Brake)
+        self.role() == Role::Brake
+    }
+
+    /// Its name is another method's mode's too (`lqr`).
+    pub fn shared_name(self) -> bool {
+        Self::ALL
+            .iter()
+            .any(|m| *m != self && m.as_str() == self.as_str())
+    }
+
+    /// The mode of `like`'s method with this one's name, if it has one
+    /// (else this one): what a shared name means in `like`'s run.
+    pub fn of_method(self, like: ModeId) -> ModeId {
+        Self::ALL
+            .into_iter()
+            .find(|m| m.as_str() == self.as_str() && m.same_method(like))
+            .unwrap_or(self)
+    }
+
+    /// Whether both modes are one method's.
+    fn same_method(self, other: ModeId) -> bool {
+        std::mem::discriminant(&self) == std::mem::discriminant(&other)
+    }
+
+    /// What the mode does (its method says).
+    pub fn role(self) -> Role {
+        match self {
+            ModeId::Passive | ModeId::Constant | ModeId::Recorded => Role::OpenLoop,
+            ModeId::SwingUp(m) => m.role(),
+            ModeId::CartEnergy(m) => m.role(),
+            ModeId::Held => Role::Held,
+        }
+    }
+
+    /// It balances upright.
+    pub fn balances(self) -> bool {
+        self.role() == Role::Balance
+    }
+
+    /// What to watch in this mode, in one line (its method's words).
+    pub fn caption(self) -> &'static str {
+        match self {
+            ModeId::Passive => super::open_loop::PASSIVE_CAPTION,
+            ModeId::Constant => super::open_loop::CONSTANT_CAPTION,
+            ModeId::Recorded => super::recorded::CAPTION,
+            ModeId::SwingUp(m) => m.caption(),
+            ModeId::CartEnergy(m) => m.caption(),
+            ModeId::Held => super::hand::HELD_CAPTION,
+        }
     }
 }
 

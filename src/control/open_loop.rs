@@ -100,7 +100,15 @@ impl<C: Controller + Clone + Send + Sync + std::fmt::Debug + 'static> ChosenCont
     fn clone_box(&self) -> Box<dyn ChosenController> {
         Box::new(self.clone())
     }
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
 }
+
+/// The caption of the passive plant.
+pub const PASSIVE_CAPTION: &str = "no input: the pendulum swings freely";
+/// The caption of constant inputs.
+pub const CONSTANT_CAPTION: &str = "constant inputs: the cart force and joint torque never change";
 
 /// What ends a constant open loop's inputs: nothing.
 const NEVER: &str = "nothing: the inputs never change";

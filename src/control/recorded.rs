@@ -12,6 +12,9 @@ use super::open_loop::OpenLoop;
 use super::{Controller, ControllerSpec, Law, ModeId, Output, SwingUpError};
 use crate::model::State;
 
+/// What to watch while recorded inputs play.
+pub const CAPTION: &str = "recorded inputs: a logged command sequence plays, open loop";
+
 /// Rows closer than this to `t` (s) are due at `t` (as the sampler's).
 const DUE: f64 = 1e-12;
 

@@ -3,7 +3,7 @@
 
 use super::hand::{hand_force, Observer, Watch, Yield};
 use super::{
-    ChosenController, Controller, ControllerInput, ControllerKind, Law, Mode, ModeId, Output,
+    ChosenController, Controller, ControllerInput, ControllerKind, Law, ModeId, Output,
     SwingUpError, MAX_GUARDS,
 };
 use crate::model::{Params, State, Terms};
@@ -139,7 +139,7 @@ impl Supervisor {
         h.observer.advance(terms, t, before);
         let force = hand_force(&h.params, h.observer.estimate());
         // LQR answers a push itself: the watch is patient while it runs.
-        let in_lqr = self.chosen.mode() == ModeId::SwingUp(Mode::Lqr);
+        let in_lqr = self.chosen.mode().balances();
         let switched = h.watch.update(t, force, in_lqr);
         if switched {
             h.held = h.watch.held.then(|| Yield::at(s));

@@ -138,6 +138,40 @@ pub enum Mode {
 }
 
 impl Mode {
+    /// What the mode does, for the views and the hand watch.
+    pub fn role(self) -> super::mode::Role {
+        use super::mode::Role;
+        match self {
+            Mode::Stop => Role::Recatch,
+            Mode::Raise | Mode::Hold => Role::Prepare,
+            Mode::PumpCcw | Mode::PumpCw => Role::Pump,
+            Mode::Remove => Role::Removal,
+            Mode::Brake => Role::Brake,
+            Mode::Final => Role::Final,
+            Mode::Lqr => Role::Balance,
+        }
+    }
+
+    /// What to watch in the mode (the scene's caption).
+    pub fn caption(self) -> &'static str {
+        match self {
+            Mode::Raise => "raise: link 1 is lifted into the window about the upright",
+            Mode::Hold => "hold: link 1 waits at rest until a manoeuvre can pump link 2",
+            Mode::PumpCcw | Mode::PumpCw => {
+                "link 1 pumps energy into link 2: watch E2 climb to the E2T line"
+            }
+            Mode::Brake => "brake: link 1 stops, θ̇2 jumps (eq. 17) and E2 drops (eq. 19)",
+            Mode::Remove => {
+                "removing energy: link 2 has more than E2T, each stop of link 1 takes some out (eq. 19)"
+            }
+            Mode::Final => "final: E2 is at E2T, link 2 swings up to the top",
+            Mode::Lqr => super::lqr::CAPTION,
+            Mode::Stop => {
+                "re-catching: link 1 and the cart brake where they are, then the swing-up resumes"
+            }
+        }
+    }
+
     /// The name in the CSV's `mode` column (`pump+`, `pump-`, …).
     pub fn as_str(self) -> &'static str {
         match self {
@@ -1091,8 +1125,11 @@ impl ChosenController for SwingUp {
     fn maneuvers(&self) -> &[Maneuver] {
         SwingUp::maneuvers(self)
     }
-    fn as_swing_up(&self) -> Option<&SwingUp> {
-        Some(self)
+    fn manoeuvre_gain(&self) -> Option<f64> {
+        Some(self.gains.k1)
+    }
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
     }
     fn set_speed_noise(&mut self, sigma: [f64; 2]) {
         self.speed_noise = sigma;

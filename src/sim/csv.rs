@@ -12,7 +12,7 @@ use std::fmt::Write as _;
 use std::io::Write;
 
 use super::Sample;
-use crate::control::{EnergyMode, Law, Mode, ModeId};
+use crate::control::{Law, ModeId, Role};
 use crate::model::State;
 
 /// The header, in order.
@@ -249,11 +249,12 @@ pub fn read(bytes: &[u8]) -> Result<Vec<Sample>, ReadError> {
     if out.is_empty() {
         return Err(err(2, "-", "no data rows".into()));
     }
-    // `lqr` is shared: in the baseline's trajectory it is the baseline's.
-    if out.iter().any(|s| matches!(s.mode, ModeId::CartEnergy(_))) {
-        let swing_up_lqr = ModeId::SwingUp(Mode::Lqr);
-        for s in out.iter_mut().filter(|s| s.mode == swing_up_lqr) {
-            s.mode = ModeId::CartEnergy(EnergyMode::Lqr);
+    // A name two methods share (`lqr`) reads as the first's: in a
+    // trajectory whose other modes are another method's, it is that one's.
+    let own = |m: &ModeId| !m.shared_name() && m.role() != Role::Held;
+    if let Some(method) = out.iter().map(|s| s.mode).find(own) {
+        for s in &mut out {
+            s.mode = s.mode.of_method(method);
         }
     }
     Ok(out)
@@ -262,6 +263,7 @@ pub fn read(bytes: &[u8]) -> Result<Vec<Sample>, ReadError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::control::Mode;
 
     fn sample(t: f64) -> Sample {
         Sample {

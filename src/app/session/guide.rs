@@ -14,7 +14,7 @@
 //! a drag ends the first run's guidance (the run must answer the hand at
 //! once), and a drag held in lesson mode is never frozen.
 
-use crate::control::{Mode, ModeId};
+use crate::control::{ModeId, Role};
 
 /// Least wall time (s) a caption stays on screen while the run plays.
 pub const CAPTION_MIN: f64 = 1.5;
@@ -137,8 +137,8 @@ impl Guide {
     /// ends it.
     pub fn first_run(&mut self, t: f64, mode: ModeId, failed: bool, now: f64) -> bool {
         // The catch's own switch is still shown and held.
-        let caught = matches!(mode, ModeId::SwingUp(Mode::Lqr) | ModeId::CartEnergy(_))
-            && !self.holds(mode, now);
+        // A method without manoeuvres has nothing to guide.
+        let caught = matches!(mode.role(), Role::Balance | Role::Pumping) && !self.holds(mode, now);
         if t < self.last_t || caught || failed {
             self.first_run = false;
         }
@@ -163,20 +163,18 @@ impl Guide {
 /// manoeuvre, and the final swing of link 2 to the top (it got one to
 /// three frames, the moment a class waits for).
 pub fn spread(mode: ModeId) -> bool {
-    is_manoeuvre(mode) || mode == ModeId::SwingUp(Mode::Final)
+    is_manoeuvre(mode) || mode.role() == Role::Final
 }
 
 /// A rest-to-rest manoeuvre of link 1: a pump or a removal.
 pub fn is_manoeuvre(mode: ModeId) -> bool {
-    matches!(
-        mode,
-        ModeId::SwingUp(Mode::PumpCcw | Mode::PumpCw | Mode::Remove)
-    )
+    mode.role().is_manoeuvre()
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::control::Mode;
 
     const PUMP: ModeId = ModeId::SwingUp(Mode::PumpCcw);
     const BRAKE: ModeId = ModeId::SwingUp(Mode::Brake);

@@ -198,7 +198,7 @@ mod tests {
             s.advance_frame(1.0 / fps, wall);
             let sh = s.shown();
             out.push((sh.t, sh.mode, s.caption_mode(&sh), wall));
-            if sh.mode == ModeId::SwingUp(Mode::Lqr) && !s.guided() {
+            if sh.mode.balances() && !s.guided() {
                 return (s, out);
             }
         }

@@ -23,13 +23,14 @@ const ERRATA: [&str; 7] = [
 ];
 
 pub fn show(ui: &mut egui::Ui, live: &Live, p: &Params, s: &State) {
-    let Some(su) = live.controller().chosen().as_swing_up() else {
-        ui.label(
-            "The baseline does not brake: switch the controller to swing-up to follow eq. (17)–(22).",
-        );
+    let method = live.controller().chosen();
+    let Some(k1) = method.manoeuvre_gain() else {
+        ui.label(format!(
+            "This method ({}) makes no rest-to-rest manoeuvres and no impulsive brakes: switch the controller to swing-up to follow eq. (17)–(22).",
+            live.controller().kind().spec().title
+        ));
         return;
     };
-    let k1 = su.gains().k1;
     table::table(ui, "controller, live", |line| {
         line(
             "θ̇1 now (θ̇1(-) if it stopped)",
@@ -56,7 +57,12 @@ pub fn show(ui: &mut egui::Ui, live: &Live, p: &Params, s: &State) {
             format!("{:.5} J", impulse::maneuver_gain(p, s, k1)),
         );
     });
-    if let Some(m) = su.maneuvers().iter().rev().find(|m| !m.e2_after.is_nan()) {
+    if let Some(m) = method
+        .maneuvers()
+        .iter()
+        .rev()
+        .find(|m| !m.e2_after.is_nan())
+    {
         ui.label(format!(
             "Last finished manoeuvre (t = {:.3} s): measured gain {:.5} J; eq. (22) bound {:.5} J; impulse model {:.5} J.",
             m.t_start,

@@ -59,12 +59,13 @@ impl Maneuvers {
             session.replay_slowly();
         }
         let live = session.live();
-        let Some(su) = live.controller().chosen().as_swing_up() else {
+        let method = live.controller().chosen();
+        if method.manoeuvre_gain().is_none() {
             ui.label("This method makes no manoeuvres of link 1.");
             return;
-        };
+        }
         let p = session.scenario().params;
-        let rows: Vec<Row> = su
+        let rows: Vec<Row> = method
             .maneuvers()
             .iter()
             .map(|m| Row::of(m, live.trace()))

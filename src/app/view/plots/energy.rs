@@ -5,7 +5,7 @@ use eframe::egui;
 use egui::Color32;
 use egui_plot::{HLine, VLine};
 
-use crate::control::{EnergyMode, Mode, ModeId};
+use crate::control::Role;
 
 use crate::app::session::live::Live;
 
@@ -36,10 +36,10 @@ pub fn energy_legend(live: &Live, frame: &Frame<'_>) -> Vec<(&'static str, Color
     ];
     // Recovery markers only when the run has them: the paper's legend stays.
     let events = live.controller().chosen().events();
-    if events.iter().any(|e| e.to == ModeId::SwingUp(Mode::Remove)) {
+    if events.iter().any(|e| e.to.role() == Role::Removal) {
         entries.push(("removal", REMOVAL));
     }
-    if events.iter().any(|e| e.to == ModeId::SwingUp(Mode::Stop)) {
+    if events.iter().any(|e| e.to.role() == Role::Recatch) {
         entries.push(("re-catch", RECATCH));
     }
     if frame.ghost.is_some() {
@@ -77,14 +77,12 @@ pub fn energy_plot(ui: &mut egui::Ui, live: &Live, f: &Frame<'_>) -> egui::Rect 
                 p.vline(VLine::new("LQR", t).color(LQR));
             }
             for e in events.iter().filter(|e| e.t >= f.t0 && e.t <= f.t_now) {
-                let (name, color) = match e.to {
-                    ModeId::SwingUp(Mode::PumpCcw | Mode::PumpCw) => ("manoeuvre", MANOEUVRE),
-                    ModeId::SwingUp(Mode::Brake) => ("brake", BRAKE),
-                    ModeId::SwingUp(Mode::Lqr) | ModeId::CartEnergy(EnergyMode::Lqr) => {
-                        ("LQR", LQR)
-                    }
-                    ModeId::SwingUp(Mode::Remove) => ("removal", REMOVAL),
-                    ModeId::SwingUp(Mode::Stop) => ("re-catch", RECATCH),
+                let (name, color) = match e.to.role() {
+                    Role::Pump => ("manoeuvre", MANOEUVRE),
+                    Role::Brake => ("brake", BRAKE),
+                    Role::Balance => ("LQR", LQR),
+                    Role::Removal => ("removal", REMOVAL),
+                    Role::Recatch => ("re-catch", RECATCH),
                     _ => continue,
                 };
                 if f.on(name) {
