@@ -8,8 +8,7 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 use dipc::control::{
-    CartEnergy, ControllerInput, ControllerKind, EnergyMode, Gains, ModeId, Realism, Realistic,
-    Supervisor,
+    CartEnergy, ControllerInput, ControllerKind, EnergyMode, Gains, Realism, Realistic, Supervisor,
 };
 use dipc::model::{energy, Params, State};
 use dipc::sim::run::{run, Rows};
@@ -53,7 +52,7 @@ fn the_baseline_swings_up_and_stabilises_with_a_long_rail() {
     assert!(rows
         .iter()
         .filter(|s| s.t < t_lqr)
-        .all(|s| s.u[1] == 0.0 && s.mode == ModeId::CartEnergy(EnergyMode::Pump)));
+        .all(|s| s.u[1] == 0.0 && s.mode == EnergyMode::Pump.id()));
     // At the hand-over the total energy is close to E*.
     let p = Params::paper();
     let at = rows.iter().find(|s| s.t >= t_lqr).unwrap();
@@ -80,7 +79,7 @@ fn the_lyapunov_function_never_rises_while_pumping() {
     r.unwrap();
     let pumping: Vec<&Sample> = rows
         .iter()
-        .take_while(|s| s.mode == ModeId::CartEnergy(EnergyMode::Pump))
+        .take_while(|s| s.mode == EnergyMode::Pump.id())
         .collect();
     assert!(pumping.len() > 100);
     let v0 = v(&pumping[0].state);

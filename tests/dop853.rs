@@ -266,7 +266,7 @@ impl Controller for TurningPoints {
         g
     }
     fn mode(&self) -> ModeId {
-        ModeId::Passive
+        ModeId::PASSIVE
     }
 }
 

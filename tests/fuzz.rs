@@ -667,11 +667,7 @@ fn the_fuzz_visits_every_mode() {
     // Every mode the swing-up has (held, the supervisor's, aside) is bound
     // above: a mode added to it, or dropped from the list, fails here.
     let names = |f: fn(&ModeId) -> bool| -> Vec<&'static str> {
-        let mut v: Vec<_> = ModeId::ALL
-            .iter()
-            .filter(|m| f(m))
-            .map(|m| m.as_str())
-            .collect();
+        let mut v: Vec<_> = ModeId::all().filter(f).map(|m| m.as_str()).collect();
         v.sort_unstable();
         v
     };
@@ -680,7 +676,7 @@ fn the_fuzz_visits_every_mode() {
         v.sort_unstable();
         v
     };
-    let swing_up = names(|m| matches!(m, ModeId::SwingUp(_)));
+    let swing_up = names(|m| m.method() == "swing-up");
     assert_eq!(swing_up, sorted(&SWING_UP_MODES));
     assert_eq!(swing_up, sorted(&bounds.map(|(m, _)| m)));
     // The baseline pumps from rest and from random states (half of its
@@ -694,7 +690,7 @@ fn the_fuzz_visits_every_mode() {
             100.0 * min
         );
     }
-    let cart_energy = names(|m| matches!(m, ModeId::CartEnergy(_)));
+    let cart_energy = names(|m| m.method() == "cart-energy");
     assert_eq!(cart_energy, sorted(&CART_ENERGY_MODES));
     assert_eq!(cart_energy, sorted(&bounds.map(|(m, _)| m)));
 }

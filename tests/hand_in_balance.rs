@@ -12,7 +12,7 @@ use dipc::sim::metrics::near_upright;
 use dipc::sim::{Perturbation, Preset, Scenario};
 use dipc::study::basin::StartBox;
 
-const LQR: ModeId = ModeId::SwingUp(Mode::Lqr);
+const LQR: ModeId = Mode::Lqr.id();
 
 /// The modes of `scn`'s run from `from` on, with when each began.
 fn modes_from(scn: &Scenario, from: f64) -> Vec<(f64, ModeId)> {
@@ -101,7 +101,7 @@ fn no_hand_is_noticed_without_one_from_random_starts_and_on_the_rig() {
     for scn in &cases {
         let modes = modes_from(scn, 0.0);
         assert!(
-            modes.iter().all(|(_, m)| *m != ModeId::Held),
+            modes.iter().all(|(_, m)| *m != ModeId::HELD),
             "a hand noticed from {:?} without one: {modes:?}",
             scn.initial
         );

@@ -15,7 +15,7 @@ wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 use std::f64::consts::FRAC_PI_2;
 
 use common::assert_lqr_travel_bounded;
-use dipc::control::{Gains, Mode, ModeId, SwingUp};
+use dipc::control::{Gains, Mode, SwingUp};
 use dipc::model::{wrap_pi, Params, State};
 use dipc::sim::run::{run, Rows};
 use dipc::sim::{Metrics, Simulation};
@@ -72,10 +72,10 @@ fn swings_up(name: &str, p: Params, g: Gains, s0: State, t_end: f64) {
     // any, comes first).
     let mut pumping = 0;
     for s in rows.iter().filter(|s| s.t < t_lqr) {
-        if matches!(
-            s.mode,
-            ModeId::SwingUp(Mode::PumpCcw | Mode::PumpCw | Mode::Brake | Mode::Final)
-        ) {
+        if [Mode::PumpCcw, Mode::PumpCw, Mode::Brake, Mode::Final]
+            .iter()
+            .any(|m| m.id() == s.mode)
+        {
             let rel = wrap_pi(s.state.th1 - FRAC_PI_2);
             assert!(
                 rel.abs() <= g.alpha + 1e-6,

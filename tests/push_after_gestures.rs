@@ -6,7 +6,7 @@
 //! then the push at 111.028 s) keeps LQR through its push.
 #![cfg(not(target_arch = "wasm32"))]
 
-use dipc::control::{Controller, Mode, ModeId};
+use dipc::control::{Controller, Mode};
 use dipc::model::kinematics::Body;
 use dipc::sim::share;
 use dipc::sim::{Perturbation, Preset, Scenario};
@@ -35,7 +35,7 @@ fn the_recorded_session_keeps_lqr_through_its_push() {
         .expect("the link's push");
     let mut sim = scn.build().unwrap();
     sim.run_until(push, |_, _| {}).unwrap();
-    let lqr = ModeId::SwingUp(Mode::Lqr);
+    let lqr = Mode::Lqr.id();
     assert_eq!(sim.controller().mode(), lqr, "balancing at the push");
     while sim.t() < scn.t_end {
         sim.step(scn.t_end).unwrap();
@@ -91,7 +91,7 @@ fn after_any_gestures_a_push_at_rest_is_answered_by_lqr_alone() {
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(16);
-    let lqr = ModeId::SwingUp(Mode::Lqr);
+    let lqr = Mode::Lqr.id();
     let mut failures = Vec::new();
     let mut reswung = 0;
     for seed in 0..cases {

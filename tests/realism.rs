@@ -247,11 +247,7 @@ fn model_mismatch_is_the_controllers_belief_and_not_the_plants() {
         );
         compared += 1;
     }
-    for e in c
-        .events()
-        .iter()
-        .filter(|e| e.from == ModeId::SwingUp(Mode::Brake))
-    {
+    for e in c.events().iter().filter(|e| e.from == Mode::Brake.id()) {
         let m = c
             .maneuvers()
             .iter()
@@ -384,7 +380,7 @@ fn a_stop_under_sensor_noise_ends() {
         let ev = sup.chosen().events();
         // A moving start brakes first.
         ev.first()
-            .filter(|e| e.from == ModeId::SwingUp(Mode::Stop))
+            .filter(|e| e.from == Mode::Stop.id())
             .map(|e| e.t)
     };
     let clean = first_exit(None).expect("a noise-free stop ends");

@@ -9,7 +9,7 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 #[cfg(target_arch = "wasm32")]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
-use dipc::control::{Gains, Law, Mode, ModeId, SwingUp, ENERGY_CAP};
+use dipc::control::{Gains, Law, Mode, SwingUp, ENERGY_CAP};
 use dipc::model::{energy, Params, State};
 use dipc::sim::run::{run, Rows};
 use dipc::sim::{Metrics, Sample, Simulation};
@@ -62,12 +62,12 @@ fn first_above_ceiling(samples: &[Sample], e2t: f64) -> Option<(f64, f64, f64)> 
     let mut reference = samples[0].e2.max(e2t);
     let mut prev_mode = samples[0].mode;
     for s in samples {
-        if s.mode == ModeId::SwingUp(Mode::Stop) && prev_mode == ModeId::SwingUp(Mode::Lqr) {
+        if s.mode == Mode::Stop.id() && prev_mode == Mode::Lqr.id() {
             reference = reference.max(s.e2);
         }
         prev_mode = s.mode;
         let ceiling = reference * (1.0 + ENERGY_CAP + 0.01);
-        if s.mode != ModeId::SwingUp(Mode::Lqr) && s.e2 > ceiling {
+        if s.mode != Mode::Lqr.id() && s.e2 > ceiling {
             return Some((s.t, s.e2, ceiling));
         }
     }
@@ -85,10 +85,7 @@ fn no_start_in_the_box_drives_e2_above_its_ceiling() {
         if let Some((t, e2, ceiling)) = first_above_ceiling(&r.samples, e2t) {
             panic!("start {i} {s0:?}: E2 = {e2} J > {ceiling} J at t = {t}");
         }
-        if r.samples
-            .iter()
-            .any(|s| s.mode == ModeId::SwingUp(Mode::Remove))
-        {
+        if r.samples.iter().any(|s| s.mode == Mode::Remove.id()) {
             visited_remove += 1;
         }
     }
@@ -107,9 +104,9 @@ fn a_removal_manoeuvre_never_adds_energy() {
         let r = simulate(s0, 4.0);
         let mut start_e2 = None;
         for s in &r.samples {
-            match (s.mode, start_e2) {
-                (ModeId::SwingUp(Mode::Remove), None) => start_e2 = Some(s.e2),
-                (ModeId::SwingUp(Mode::Remove), Some(e0)) => {
+            match (s.mode == Mode::Remove.id(), start_e2) {
+                (true, None) => start_e2 = Some(s.e2),
+                (true, Some(e0)) => {
                     // 1e-4 J: the cart's residual speed (< 0.1 mm/s, braked
                     // at 100/s) against link 2's joint force.
                     assert!(s.e2 <= e0 + 1e-4, "t = {}: E2 {} after {}", s.t, s.e2, e0);
@@ -239,7 +236,7 @@ mod long_runs {
         })
         .unwrap();
         assert!(
-            modes_after_push.contains(&ModeId::SwingUp(Mode::Stop)),
+            modes_after_push.contains(&Mode::Stop.id()),
             "left LQR after the push"
         );
         assert!(metrics.catches.len() >= 2, "catches {:?}", metrics.catches);

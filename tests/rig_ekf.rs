@@ -3,7 +3,7 @@
 //! cycle of the steady-state filter, and the filter follows a push its
 //! model does not know.
 
-use dipc::control::{Mode, ModeId, Realism, RealismError};
+use dipc::control::{Mode, Realism, RealismError};
 use dipc::sim::run::{run, Rows};
 use dipc::sim::{Metrics, Perturbation, Preset, Sample, Scenario};
 
@@ -82,7 +82,7 @@ fn the_extended_filter_follows_a_push_it_was_not_told_of() {
     assert!(err < 0.05, "{err}");
     assert!(m.catches.len() >= 2, "caught again: {:?}", m.catches);
     let last = rows.last().unwrap();
-    assert_eq!(last.mode, ModeId::SwingUp(Mode::Lqr));
+    assert_eq!(last.mode, Mode::Lqr.id());
 }
 
 #[test]

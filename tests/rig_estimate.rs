@@ -20,7 +20,7 @@ impl Controller for Balance {
         }
     }
     fn mode(&self) -> ModeId {
-        ModeId::Constant
+        ModeId::CONSTANT
     }
     fn model(&self) -> Option<Params> {
         Some(Params::paper())

@@ -36,13 +36,11 @@ fn the_cart_integral_does_not_wind_up_while_a_hand_holds() {
         let z = su.unwrap().cart_integral();
         seen.push((t, dipc::control::Controller::mode(sup), z));
     }
-    let held: Vec<&(f64, ModeId, f64)> = seen.iter().filter(|r| r.1 == ModeId::Held).collect();
+    let held: Vec<&(f64, ModeId, f64)> = seen.iter().filter(|r| r.1 == ModeId::HELD).collect();
     assert!(!held.is_empty(), "the drag was noticed");
     let z_held = held[0].2;
     assert!(held.iter().all(|r| r.2 == z_held), "z moved while held");
-    let before = seen
-        .iter()
-        .filter(|r| r.0 < 4.0 && r.1 == ModeId::SwingUp(Mode::Lqr));
+    let before = seen.iter().filter(|r| r.0 < 4.0 && r.1 == Mode::Lqr.id());
     assert!(
         before.clone().any(|r| r.2 != 0.0),
         "the integral ran before the hand"
@@ -51,7 +49,7 @@ fn the_cart_integral_does_not_wind_up_while_a_hand_holds() {
     let last_held = held.last().unwrap().0;
     let again = seen
         .iter()
-        .find(|r| r.0 > last_held && r.1 == ModeId::SwingUp(Mode::Lqr))
+        .find(|r| r.0 > last_held && r.1 == Mode::Lqr.id())
         .expect("caught again");
     eprintln!(
         "held {:.3}–{last_held:.3} s at z = {z_held:e}; caught again at {:.3} s, z = {:e}",

@@ -23,7 +23,7 @@ impl Controller for Excited {
         out
     }
     fn mode(&self) -> ModeId {
-        ModeId::Constant
+        ModeId::CONSTANT
     }
     fn model(&self) -> Option<Params> {
         Some(Params::paper())

@@ -100,7 +100,7 @@ impl Controller for Wave {
     }
 
     fn mode(&self) -> ModeId {
-        ModeId::Constant
+        ModeId::CONSTANT
     }
 }
 
@@ -194,7 +194,7 @@ impl Controller for Seen {
     }
 
     fn mode(&self) -> ModeId {
-        ModeId::Passive
+        ModeId::PASSIVE
     }
 }
 

@@ -46,10 +46,15 @@ fn run(gains: Gains, s0: State, t_end: f64) -> Run {
 }
 
 fn swing_modes(mode: ModeId) -> bool {
-    matches!(
-        mode,
-        ModeId::SwingUp(Mode::Hold | Mode::PumpCcw | Mode::PumpCw | Mode::Brake | Mode::Final)
-    )
+    [
+        Mode::Hold,
+        Mode::PumpCcw,
+        Mode::PumpCw,
+        Mode::Brake,
+        Mode::Final,
+    ]
+    .iter()
+    .any(|m| m.id() == mode)
 }
 
 #[test]
@@ -117,10 +122,10 @@ fn e2_is_constant_while_link1_is_held_and_rises_in_each_maneuver() {
     let mut prev: Option<&Sample> = None;
     let (mut hold, mut fin) = (0, 0);
     for s in &r.samples {
-        if let Some(a) = prev.filter(|a| {
-            a.mode == s.mode && matches!(s.mode, ModeId::SwingUp(Mode::Hold | Mode::Final))
-        }) {
-            *if s.mode == ModeId::SwingUp(Mode::Hold) {
+        if let Some(a) = prev
+            .filter(|a| a.mode == s.mode && [Mode::Hold.id(), Mode::Final.id()].contains(&s.mode))
+        {
+            *if s.mode == Mode::Hold.id() {
                 &mut hold
             } else {
                 &mut fin
@@ -145,8 +150,7 @@ fn e2_is_constant_while_link1_is_held_and_rises_in_each_maneuver() {
     let mut levels: Vec<f64> = Vec::new();
     let mut prev_mode = None;
     for s in &r.samples {
-        if matches!(s.mode, ModeId::SwingUp(Mode::Hold | Mode::Final)) && Some(s.mode) != prev_mode
-        {
+        if [Mode::Hold.id(), Mode::Final.id()].contains(&s.mode) && Some(s.mode) != prev_mode {
             levels.push(s.e2);
         }
         prev_mode = Some(s.mode);
@@ -165,8 +169,8 @@ fn brake_decays_link1_exponentially() {
     let mut checked = 0;
     for w in r.samples.windows(2) {
         let (a, b) = (&w[0], &w[1]);
-        if a.mode == ModeId::SwingUp(Mode::Brake)
-            && b.mode == ModeId::SwingUp(Mode::Brake)
+        if a.mode == Mode::Brake.id()
+            && b.mode == Mode::Brake.id()
             && a.state.th1d.abs() > 1e-2
             && b.t > a.t
         {
@@ -198,10 +202,7 @@ fn braking_stops_link1_on_the_window_edge() {
             .iter()
             .find(|s| {
                 s.t > e.t
-                    && matches!(
-                        s.mode,
-                        ModeId::SwingUp(Mode::PumpCcw | Mode::PumpCw | Mode::Final)
-                    )
+                    && [Mode::PumpCcw.id(), Mode::PumpCw.id(), Mode::Final.id()].contains(&s.mode)
             })
             .expect("the next manoeuvre started");
         let rel = wrap_pi(next.state.th1 - FRAC_PI_2);
@@ -243,7 +244,7 @@ fn pumping_ends_when_e2_minus_the_stop_loss_reaches_the_target() {
         let fin = r
             .samples
             .iter()
-            .find(|s| s.t > t && s.mode == ModeId::SwingUp(Mode::Final))
+            .find(|s| s.t > t && s.mode == Mode::Final.id())
             .unwrap();
         assert!(
             (fin.e2 - c.e2_target()).abs() < 0.02 * c.e2_target(),
@@ -284,7 +285,7 @@ fn hanging_start_raises_link1_then_swings_up() {
     let raised = c
         .events()
         .iter()
-        .find(|e| e.from == ModeId::SwingUp(Mode::Raise))
+        .find(|e| e.from == Mode::Raise.id())
         .expect("raise ended");
     let at = r.samples.iter().find(|s| s.t >= raised.t).unwrap();
     assert!(wrap_pi(at.state.th1 - FRAC_PI_2).abs() < Gains::default().alpha);
@@ -388,7 +389,7 @@ fn cart_travel_is_bounded_during_the_raise_and_after_the_hand_over() {
             // end of the raise.
             let raise: Vec<&&Sample> = before
                 .iter()
-                .filter(|s| s.mode == ModeId::SwingUp(Mode::Raise))
+                .filter(|s| s.mode == Mode::Raise.id())
                 .collect();
             assert!(raise.len() > 10, "{name}: {} raise samples", raise.len());
             for s in &raise {
@@ -437,7 +438,7 @@ impl Controller for Alone {
     }
 
     fn mode(&self) -> ModeId {
-        ModeId::SwingUp(Mode::Lqr)
+        Mode::Lqr.id()
     }
 }
 
@@ -557,7 +558,7 @@ fn a_catch_takes_the_designed_lqr_within_80_percent_of_the_rail_else_the_rail_lq
     let lqr_x = r
         .samples
         .iter()
-        .filter(|s| s.mode == ModeId::SwingUp(Mode::Lqr))
+        .filter(|s| s.mode == Mode::Lqr.id())
         .map(|s| s.state.x.abs())
         .fold(0.0, f64::max);
     assert!(lqr_x <= cr, "|x| {lqr_x} m in LQR on a {cr} m rail");
@@ -598,11 +599,7 @@ fn a_catch_neither_lqr_keeps_on_the_rail_re_centres_link_1_first() {
     // fits the rail.
     let r = run(gains, s0, 20.0);
     assert!(r.metrics.stabilised(), "final {:?}", r.sim.state());
-    let after = |m: Mode| {
-        r.samples
-            .iter()
-            .position(|x| x.t > t && x.mode == ModeId::SwingUp(m))
-    };
+    let after = |m: Mode| r.samples.iter().position(|x| x.t > t && x.mode == m.id());
     let (raise, catch) = (after(Mode::Raise).unwrap(), after(Mode::Lqr).unwrap());
     assert!(raise < catch);
     let c = r.samples[catch].state;

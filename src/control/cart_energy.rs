@@ -21,6 +21,8 @@
 
 use std::f64::consts::FRAC_PI_2;
 
+use super::mode::{ModeSpec, Role};
+
 use super::{
     ChosenController, Controller, ControllerSpec, GainGroup, Gains, Law, Lqr, ModeEvent, ModeId,
     Output, SwingUpError, MAX_GUARDS,
@@ -41,32 +43,35 @@ pub enum EnergyMode {
     Lqr,
 }
 
-impl EnergyMode {
-    /// What the mode does, for the views and the hand watch.
-    pub fn role(self) -> super::mode::Role {
-        match self {
-            EnergyMode::Pump => super::mode::Role::Pumping,
-            EnergyMode::Lqr => super::mode::Role::Balance,
-        }
-    }
+/// The method's id: `--controller`, the link's `strategy`, its modes' method.
+const ID: &str = "cart-energy";
 
-    /// What to watch in the mode (the scene's caption).
-    pub fn caption(self) -> &'static str {
-        match self {
-            EnergyMode::Pump => {
-                "cart-energy baseline: the cart alone pumps the total energy towards E* \
-                 (from rest hanging it never starts, the bottom is its equilibrium: push or drag it)"
-            }
-            EnergyMode::Lqr => super::lqr::CAPTION,
-        }
+/// Each mode's name, caption and role, in [`EnergyMode`]'s order.
+static MODES: [ModeSpec; 2] = [
+    ModeSpec {
+        method: ID,
+        name: "energy",
+        caption: "cart-energy baseline: the cart alone pumps the total energy towards E* \
+                  (from rest hanging it never starts, the bottom is its equilibrium: push or drag it)",
+        role: Role::Pumping,
+    },
+    ModeSpec {
+        method: ID,
+        name: "lqr",
+        caption: super::lqr::CAPTION,
+        role: Role::Balance,
+    },
+];
+
+impl EnergyMode {
+    /// The mode as every view and the CSV know it ([`MODES`]).
+    pub const fn id(self) -> ModeId {
+        ModeId::of(&MODES[self as usize])
     }
 
     /// The CSV name.
     pub fn as_str(self) -> &'static str {
-        match self {
-            EnergyMode::Pump => "energy",
-            EnergyMode::Lqr => "lqr",
-        }
+        MODES[self as usize].name
     }
 }
 
@@ -189,8 +194,8 @@ impl CartEnergy {
         if self.events.len() < EVENT_LOG {
             self.events.push(ModeEvent {
                 t,
-                from: ModeId::CartEnergy(self.mode),
-                to: ModeId::CartEnergy(to),
+                from: self.mode.id(),
+                to: to.id(),
                 reason,
             });
         }
@@ -253,13 +258,14 @@ impl Controller for CartEnergy {
     }
 
     fn mode(&self) -> ModeId {
-        ModeId::CartEnergy(self.mode)
+        self.mode.id()
     }
 }
 
 /// The cart-energy baseline in the method list.
 pub const METHOD: ControllerSpec = ControllerSpec {
-    id: "cart-energy",
+    id: ID,
+    modes: &MODES,
     title: "cart-energy baseline",
     help: "baseline: cart-only energy pumping (Xin 2011, the paper's [12]), u2 = 0, with hand-over to the same LQR",
     gains: &[GainGroup {

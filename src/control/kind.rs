@@ -86,6 +86,8 @@ pub struct ControllerSpec {
     pub title: &'static str,
     /// One line for `--help` and tooltips.
     pub help: &'static str,
+    /// Its modes: names, captions, roles (each method's own table).
+    pub modes: &'static [super::mode::ModeSpec],
     /// The gains it reads, grouped as the app shows them: the first group
     /// is the method's own, later ones fold inside it (LQR weights, shared
     /// by every method, are shown apart).

@@ -25,7 +25,7 @@ pub use cart_energy::{CartEnergy, EnergyMode};
 pub use gains::{EnergyTarget, GainError, Gains, FIELDS as GAIN_FIELDS};
 pub use kind::{ChosenController, ControllerInput, ControllerKind, ControllerSpec, GainGroup};
 pub use lqr::{Design, Lqr, LqrError, LqrWeights};
-pub use mode::{ModeId, Role};
+pub use mode::{ModeId, ModeSpec, Role};
 pub use open_loop::{Constant, Passive};
 pub use raise::RaisePlan;
 pub use realism::{

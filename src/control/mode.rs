@@ -1,8 +1,8 @@
-//! The mode a controller is in, typed: each method keeps its own mode enum
-//! and [`ModeId`] puts them behind one type, so the simulation, the metrics
-//! and the UI compare enums. Names exist only for the CSV, JSON and UI.
-
-use super::{EnergyMode, Mode};
+//! The mode a controller is in: each method keeps its own mode enum and
+//! states each mode's name, caption and role in a table of its own file
+//! ([`ModeSpec`]); [`ModeId`] points into it, so the simulation, the
+//! metrics and the UI compare modes and ask their role without knowing any
+//! method's modes.
 
 /// What a mode does, in words every view and the hand watch share: they
 /// ask the mode's role, never which method's mode it is, so a method's
@@ -39,58 +39,74 @@ impl Role {
 }
 
 /// Any controller's current mode.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum ModeId {
-    /// The unforced plant (`none`).
-    Passive,
-    /// Constant inputs (`constant`).
-    Constant,
-    /// Recorded inputs played back (`inputs`).
-    Recorded,
-    /// A mode of the impulse-momentum swing-up.
-    SwingUp(Mode),
-    /// A mode of the cart-energy baseline.
-    CartEnergy(EnergyMode),
-    /// A swing-up method noticed a hand and yields until it lets go.
-    Held,
+/// One mode of one method, as its method's file states it: the name in
+/// the CSV's `mode` column, the caption over the scene, and its role.
+#[derive(Debug)]
+pub struct ModeSpec {
+    /// The method's id (`swing-up`, …; `supervisor` for the hand's mode).
+    pub method: &'static str,
+    /// The CSV's and the JSON's name (`pump+`, `lqr`, …).
+    pub name: &'static str,
+    /// What to watch in the mode, in one line.
+    pub caption: &'static str,
+    /// What the mode does.
+    pub role: Role,
 }
 
+/// Any controller's current mode: a method's [`ModeSpec`]. Compared by
+/// method and name, so the simulation, the metrics and the UI compare
+/// modes without knowing any method's.
+#[derive(Clone, Copy)]
+pub struct ModeId(&'static ModeSpec);
+
+/// The supervisor's own mode: a hand holds the pendulum.
+static HELD: ModeSpec = ModeSpec {
+    method: "supervisor",
+    name: "held",
+    caption: super::hand::HELD_CAPTION,
+    role: Role::Held,
+};
+
 impl ModeId {
-    /// Every mode, in the order names are looked up: a name two methods
-    /// share (`lqr`) reads as the first.
-    pub const ALL: [ModeId; 15] = [
-        ModeId::Passive,
-        ModeId::Constant,
-        ModeId::Recorded,
-        ModeId::SwingUp(Mode::Stop),
-        ModeId::SwingUp(Mode::Raise),
-        ModeId::SwingUp(Mode::Hold),
-        ModeId::SwingUp(Mode::PumpCcw),
-        ModeId::SwingUp(Mode::PumpCw),
-        ModeId::SwingUp(Mode::Remove),
-        ModeId::SwingUp(Mode::Brake),
-        ModeId::SwingUp(Mode::Final),
-        ModeId::SwingUp(Mode::Lqr),
-        ModeId::CartEnergy(EnergyMode::Pump),
-        ModeId::CartEnergy(EnergyMode::Lqr),
-        ModeId::Held,
-    ];
+    /// A swing-up method noticed a hand and yields until it lets go.
+    pub const HELD: ModeId = ModeId(&HELD);
+    /// The unforced plant (`none`).
+    pub const PASSIVE: ModeId = ModeId(&super::open_loop::PASSIVE_MODE);
+    /// Constant inputs (`constant`).
+    pub const CONSTANT: ModeId = ModeId(&super::open_loop::CONSTANT_MODE);
+    /// Recorded inputs played back (`inputs`).
+    pub const RECORDED: ModeId = ModeId(&super::recorded::MODE);
+
+    /// The mode `spec` states.
+    pub const fn of(spec: &'static ModeSpec) -> Self {
+        Self(spec)
+    }
+
+    /// Every mode of every method, in the order names are looked up (the
+    /// list of methods, then the hand's): a name two methods share
+    /// (`lqr`) reads as the first's.
+    pub fn all() -> impl Iterator<Item = ModeId> {
+        super::ControllerKind::ALL
+            .into_iter()
+            .chain(super::ControllerKind::OPEN_LOOP)
+            .flat_map(|k| k.spec().modes.iter().map(ModeId))
+            .chain([Self::HELD])
+    }
 
     /// The name in the CSV's `mode` column and the JSON's `final_mode`.
     pub fn as_str(self) -> &'static str {
-        match self {
-            ModeId::Passive => "none",
-            ModeId::Constant => "constant",
-            ModeId::Recorded => "inputs",
-            ModeId::SwingUp(m) => m.as_str(),
-            ModeId::CartEnergy(m) => m.as_str(),
-            ModeId::Held => "held",
-        }
+        self.0.name
     }
 
-    /// The mode called `name`; `lqr` is the swing-up's (see [`ModeId::ALL`]).
+    /// The id of the method whose mode this is.
+    pub fn method(self) -> &'static str {
+        self.0.method
+    }
+
+    /// The mode called `name`; a shared name (`lqr`) is the first
+    /// method's (see [`ModeId::all`]).
     pub fn parse(name: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|m| m.as_str() == name)
+        Self::all().find(|m| m.as_str() == name)
     }
 
     /// Link 1 is being braked impulsively (eq. 19's energy loss).
@@ -100,33 +116,20 @@ impl ModeId {
 
     /// Its name is another method's mode's too (`lqr`).
     pub fn shared_name(self) -> bool {
-        Self::ALL
-            .iter()
-            .any(|m| *m != self && m.as_str() == self.as_str())
+        Self::all().any(|m| m != self && m.as_str() == self.as_str())
     }
 
     /// The mode of `like`'s method with this one's name, if it has one
     /// (else this one): what a shared name means in `like`'s run.
     pub fn of_method(self, like: ModeId) -> ModeId {
-        Self::ALL
-            .into_iter()
-            .find(|m| m.as_str() == self.as_str() && m.same_method(like))
+        Self::all()
+            .find(|m| m.as_str() == self.as_str() && m.method() == like.method())
             .unwrap_or(self)
-    }
-
-    /// Whether both modes are one method's.
-    fn same_method(self, other: ModeId) -> bool {
-        std::mem::discriminant(&self) == std::mem::discriminant(&other)
     }
 
     /// What the mode does (its method says).
     pub fn role(self) -> Role {
-        match self {
-            ModeId::Passive | ModeId::Constant | ModeId::Recorded => Role::OpenLoop,
-            ModeId::SwingUp(m) => m.role(),
-            ModeId::CartEnergy(m) => m.role(),
-            ModeId::Held => Role::Held,
-        }
+        self.0.role
     }
 
     /// It balances upright.
@@ -136,14 +139,28 @@ impl ModeId {
 
     /// What to watch in this mode, in one line (its method's words).
     pub fn caption(self) -> &'static str {
-        match self {
-            ModeId::Passive => super::open_loop::PASSIVE_CAPTION,
-            ModeId::Constant => super::open_loop::CONSTANT_CAPTION,
-            ModeId::Recorded => super::recorded::CAPTION,
-            ModeId::SwingUp(m) => m.caption(),
-            ModeId::CartEnergy(m) => m.caption(),
-            ModeId::Held => super::hand::HELD_CAPTION,
-        }
+        self.0.caption
+    }
+}
+
+impl PartialEq for ModeId {
+    fn eq(&self, other: &Self) -> bool {
+        self.0.method == other.0.method && self.0.name == other.0.name
+    }
+}
+
+impl Eq for ModeId {}
+
+impl std::hash::Hash for ModeId {
+    fn hash<H: std::hash::Hasher>(&self, h: &mut H) {
+        self.0.method.hash(h);
+        self.0.name.hash(h);
+    }
+}
+
+impl std::fmt::Debug for ModeId {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}/{}", self.0.method, self.0.name)
     }
 }
 
@@ -157,14 +174,17 @@ impl std::fmt::Display for ModeId {
 mod tests {
     use super::*;
 
+    use crate::control::{EnergyMode, Mode};
+
     #[test]
     fn names_read_back_except_the_shared_lqr() {
-        for m in ModeId::ALL {
+        for m in ModeId::all() {
             let back = ModeId::parse(m.as_str()).unwrap();
-            if m != ModeId::CartEnergy(EnergyMode::Lqr) {
+            if m != EnergyMode::Lqr.id() {
                 assert_eq!(back, m);
             } else {
-                assert_eq!(back, ModeId::SwingUp(Mode::Lqr));
+                assert_eq!(back, Mode::Lqr.id());
+                assert_eq!(back.of_method(EnergyMode::Pump.id()), m);
             }
         }
         assert_eq!(ModeId::parse("pump"), None);

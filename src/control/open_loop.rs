@@ -1,6 +1,7 @@
 //! Open-loop inputs: none at all, or constant; also as methods, so that
 //! `dipc simulate --controller none|constant` runs through the same seam.
 
+use super::mode::{ModeSpec, Role};
 use super::{
     ChosenController, Controller, ControllerSpec, Gains, Law, ModeId, Output, SwingUpError,
 };
@@ -19,7 +20,7 @@ impl Controller for Passive {
     }
 
     fn mode(&self) -> ModeId {
-        ModeId::Passive
+        ModeId::PASSIVE
     }
 }
 
@@ -41,7 +42,7 @@ impl Controller for Constant {
     }
 
     fn mode(&self) -> ModeId {
-        ModeId::Constant
+        ModeId::CONSTANT
     }
 }
 
@@ -105,10 +106,20 @@ impl<C: Controller + Clone + Send + Sync + std::fmt::Debug + 'static> ChosenCont
     }
 }
 
-/// The caption of the passive plant.
-pub const PASSIVE_CAPTION: &str = "no input: the pendulum swings freely";
-/// The caption of constant inputs.
-pub const CONSTANT_CAPTION: &str = "constant inputs: the cart force and joint torque never change";
+/// The passive plant's one mode.
+pub static PASSIVE_MODE: ModeSpec = ModeSpec {
+    method: "none",
+    name: "none",
+    caption: "no input: the pendulum swings freely",
+    role: Role::OpenLoop,
+};
+/// Constant inputs' one mode.
+pub static CONSTANT_MODE: ModeSpec = ModeSpec {
+    method: "constant",
+    name: "constant",
+    caption: "constant inputs: the cart force and joint torque never change",
+    role: Role::OpenLoop,
+};
 
 /// What ends a constant open loop's inputs: nothing.
 const NEVER: &str = "nothing: the inputs never change";
@@ -116,6 +127,7 @@ const NEVER: &str = "nothing: the inputs never change";
 /// No input, as a method (`none`).
 pub const PASSIVE: ControllerSpec = ControllerSpec {
     id: "none",
+    modes: std::slice::from_ref(&PASSIVE_MODE),
     title: "no input",
     help: "no input: the passive plant",
     gains: &[],
@@ -126,6 +138,7 @@ pub const PASSIVE: ControllerSpec = ControllerSpec {
 /// Constant inputs, as a method (`constant`).
 pub const CONSTANT: ControllerSpec = ControllerSpec {
     id: "constant",
+    modes: std::slice::from_ref(&CONSTANT_MODE),
     title: "constant inputs",
     help: "constant inputs --u1 and --u2",
     gains: &[],

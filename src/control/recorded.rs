@@ -8,12 +8,21 @@
 
 use std::sync::Arc;
 
+use super::mode::{ModeSpec, Role};
 use super::open_loop::OpenLoop;
 use super::{Controller, ControllerSpec, Law, ModeId, Output, SwingUpError};
 use crate::model::State;
 
-/// What to watch while recorded inputs play.
-pub const CAPTION: &str = "recorded inputs: a logged command sequence plays, open loop";
+/// The method's id: `--controller`, the link's `strategy`, its modes' method.
+const ID: &str = "inputs";
+
+/// The recorded inputs' one mode.
+pub static MODE: ModeSpec = ModeSpec {
+    method: ID,
+    name: "inputs",
+    caption: "recorded inputs: a logged command sequence plays",
+    role: Role::OpenLoop,
+};
 
 /// Rows closer than this to `t` (s) are due at `t` (as the sampler's).
 const DUE: f64 = 1e-12;
@@ -133,13 +142,14 @@ impl Controller for Playback {
     }
 
     fn mode(&self) -> ModeId {
-        ModeId::Recorded
+        ModeId::RECORDED
     }
 }
 
 /// Recorded inputs, as a method (`inputs`): the scenario's `commands`.
 pub const RECORDED: ControllerSpec = ControllerSpec {
-    id: "inputs",
+    id: ID,
+    modes: std::slice::from_ref(&MODE),
     title: "recorded inputs",
     help: "recorded inputs (--inputs FILE: t,u1,u2, held between rows)",
     gains: &[],

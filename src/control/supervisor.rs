@@ -223,7 +223,7 @@ impl Controller for Supervisor {
 
     fn mode(&self) -> ModeId {
         if self.held() {
-            return ModeId::Held;
+            return ModeId::HELD;
         }
         self.chosen.mode()
     }

@@ -62,6 +62,7 @@
 use std::f64::consts::FRAC_PI_2;
 
 use super::laws;
+use super::mode::{ModeSpec, Role};
 use super::{
     ChosenController, Controller, ControllerSpec, GainGroup, Gains, Law, Lqr, LqrError, ModeId,
     Output, RaisePlan, RigDesign, MAX_GUARDS,
@@ -137,54 +138,66 @@ pub enum Mode {
     Lqr,
 }
 
-impl Mode {
-    /// What the mode does, for the views and the hand watch.
-    pub fn role(self) -> super::mode::Role {
-        use super::mode::Role;
-        match self {
-            Mode::Stop => Role::Recatch,
-            Mode::Raise | Mode::Hold => Role::Prepare,
-            Mode::PumpCcw | Mode::PumpCw => Role::Pump,
-            Mode::Remove => Role::Removal,
-            Mode::Brake => Role::Brake,
-            Mode::Final => Role::Final,
-            Mode::Lqr => Role::Balance,
+/// The method's id: `--controller`, the link's `strategy`, its modes' method.
+const ID: &str = "swing-up";
+
+/// Each mode's name, caption and role, in [`Mode`]'s order.
+static MODES: [ModeSpec; 9] = {
+    const fn mode(name: &'static str, caption: &'static str, role: Role) -> ModeSpec {
+        ModeSpec {
+            method: ID,
+            name,
+            caption,
+            role,
         }
     }
+    const PUMP: &str = "link 1 pumps energy into link 2: watch E2 climb to the E2T line";
+    [
+        mode(
+            "stop",
+            "re-catching: link 1 and the cart brake where they are, then the swing-up resumes",
+            Role::Recatch,
+        ),
+        mode(
+            "raise",
+            "raise: link 1 is lifted into the window about the upright",
+            Role::Prepare,
+        ),
+        mode(
+            "hold",
+            "hold: link 1 waits at rest until a manoeuvre can pump link 2",
+            Role::Prepare,
+        ),
+        mode("pump+", PUMP, Role::Pump),
+        mode("pump-", PUMP, Role::Pump),
+        mode(
+            "remove",
+            "removing energy: link 2 has more than E2T, each stop of link 1 takes some out (eq. 19)",
+            Role::Removal,
+        ),
+        mode(
+            "brake",
+            "brake: link 1 stops, θ̇2 jumps (eq. 17) and E2 drops (eq. 19)",
+            Role::Brake,
+        ),
+        mode(
+            "final",
+            "final: E2 is at E2T, link 2 swings up to the top",
+            Role::Final,
+        ),
+        mode("lqr", super::lqr::CAPTION, Role::Balance),
+    ]
+};
 
-    /// What to watch in the mode (the scene's caption).
-    pub fn caption(self) -> &'static str {
-        match self {
-            Mode::Raise => "raise: link 1 is lifted into the window about the upright",
-            Mode::Hold => "hold: link 1 waits at rest until a manoeuvre can pump link 2",
-            Mode::PumpCcw | Mode::PumpCw => {
-                "link 1 pumps energy into link 2: watch E2 climb to the E2T line"
-            }
-            Mode::Brake => "brake: link 1 stops, θ̇2 jumps (eq. 17) and E2 drops (eq. 19)",
-            Mode::Remove => {
-                "removing energy: link 2 has more than E2T, each stop of link 1 takes some out (eq. 19)"
-            }
-            Mode::Final => "final: E2 is at E2T, link 2 swings up to the top",
-            Mode::Lqr => super::lqr::CAPTION,
-            Mode::Stop => {
-                "re-catching: link 1 and the cart brake where they are, then the swing-up resumes"
-            }
-        }
+impl Mode {
+    /// The mode as every view and the CSV know it ([`MODES`]).
+    pub const fn id(self) -> ModeId {
+        ModeId::of(&MODES[self as usize])
     }
 
     /// The name in the CSV's `mode` column (`pump+`, `pump-`, …).
     pub fn as_str(self) -> &'static str {
-        match self {
-            Mode::Stop => "stop",
-            Mode::Raise => "raise",
-            Mode::Hold => "hold",
-            Mode::PumpCcw => "pump+",
-            Mode::PumpCw => "pump-",
-            Mode::Remove => "remove",
-            Mode::Brake => "brake",
-            Mode::Final => "final",
-            Mode::Lqr => "lqr",
-        }
+        MODES[self as usize].name
     }
 }
 
@@ -524,8 +537,8 @@ impl SwingUp {
     fn switch(&mut self, t: f64, to: Mode, reason: &'static str) -> bool {
         let ev = ModeEvent {
             t,
-            from: ModeId::SwingUp(self.mode),
-            to: ModeId::SwingUp(to),
+            from: self.mode.id(),
+            to: to.id(),
             reason,
         };
         if self.events.len() < EVENT_LOG {
@@ -1073,13 +1086,14 @@ impl Controller for SwingUp {
     }
 
     fn mode(&self) -> ModeId {
-        ModeId::SwingUp(self.mode)
+        self.mode.id()
     }
 }
 
 /// The impulse-momentum swing-up in the method list.
 pub const METHOD: ControllerSpec = ControllerSpec {
-    id: "swing-up",
+    id: ID,
+    modes: &MODES,
     title: "impulse-momentum swing-up",
     help: "the paper's impulse-momentum swing-up with LQR hand-over",
     gains: &[

@@ -173,7 +173,7 @@ impl Controller for Exciter {
     }
 
     fn mode(&self) -> ModeId {
-        ModeId::Recorded
+        ModeId::RECORDED
     }
 }
 

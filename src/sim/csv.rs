@@ -271,7 +271,7 @@ mod tests {
             state: State::from_array([0.1, -0.2, 1.45, 1e-300, -2.0943951023931953, 3.0]),
             u: [1.0 / 3.0, -7e9],
             e2: 0.123456789,
-            mode: ModeId::SwingUp(Mode::PumpCcw),
+            mode: Mode::PumpCcw.id(),
             law: Law::Case1,
             estimate_error: None,
         }

@@ -196,7 +196,7 @@ mod tests {
             state: State::default(),
             u: [0.0; 2],
             e2: 0.0,
-            mode: ModeId::Passive,
+            mode: ModeId::PASSIVE,
             law: Law::None,
             estimate_error: None,
         }

@@ -59,7 +59,7 @@ impl Controller for HardBrake {
     }
 
     fn mode(&self) -> ModeId {
-        ModeId::SwingUp(Mode::Brake)
+        Mode::Brake.id()
     }
 }
 
@@ -96,7 +96,7 @@ pub fn assert_lqr_travel_bounded(name: &str, c: &SwingUp, rows: &[Sample]) -> us
     let mut bound: Option<f64> = None;
     let mut catches = 0;
     for s in rows {
-        if s.mode == ModeId::SwingUp(Mode::Lqr) {
+        if s.mode == Mode::Lqr.id() {
             let b = *bound.get_or_insert_with(|| {
                 catches += 1;
                 lyapunov_travel_bound(c, &s.state)

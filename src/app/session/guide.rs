@@ -176,9 +176,9 @@ mod tests {
     use super::*;
     use crate::control::Mode;
 
-    const PUMP: ModeId = ModeId::SwingUp(Mode::PumpCcw);
-    const BRAKE: ModeId = ModeId::SwingUp(Mode::Brake);
-    const HOLD: ModeId = ModeId::SwingUp(Mode::Hold);
+    const PUMP: ModeId = Mode::PumpCcw.id();
+    const BRAKE: ModeId = Mode::Brake.id();
+    const HOLD: ModeId = Mode::Hold.id();
 
     #[test]
     fn a_caption_stays_up_its_minimum_then_shows_the_mode_of_now() {
@@ -243,7 +243,7 @@ mod tests {
         assert!(g.first_run(0.5, PUMP, false, 0.0));
         assert!(!g.first_run(0.2, PUMP, false, 0.0), "restarted");
         let mut g = on();
-        assert!(!g.first_run(1.7, ModeId::SwingUp(Mode::Lqr), false, 0.0));
+        assert!(!g.first_run(1.7, Mode::Lqr.id(), false, 0.0));
         assert!(!g.first_run(1.8, PUMP, false, 0.0), "stays ended");
         assert!(!on().first_run(0.1, PUMP, true, 0.0));
         let mut g = on();

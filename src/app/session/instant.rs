@@ -183,7 +183,7 @@ mod tests {
         assert_eq!(old.mode, w[0].mode);
         assert_eq!(
             sample_at(live.trace(), Scrub::at(w[0].t)).unwrap().mode,
-            ModeId::SwingUp(crate::control::Mode::Brake)
+            crate::control::Mode::Brake.id()
         );
     }
 }

@@ -231,7 +231,7 @@ mod tests {
                     "{speed}×: switch to {m} at {t} s painted with its caption for {span} s"
                 );
             }
-            let brake = ModeId::SwingUp(Mode::Brake);
+            let brake = Mode::Brake.id();
             assert!(f.iter().any(|fr| fr.2 == brake), "the brake's caption");
             // Each manoeuvre and the final swing: at least six pictures.
             for w in switches.windows(2) {
@@ -261,7 +261,7 @@ mod tests {
             s.set_lesson(true);
             let mut paused_at = Vec::new();
             let mut k = 0;
-            while s.live().mode() != ModeId::SwingUp(Mode::Lqr) {
+            while s.live().mode() != Mode::Lqr.id() {
                 k += 1;
                 assert!(k < 5000, "{fps} fps: no catch; paused at {paused_at:?}");
                 s.advance_frame(1.0 / fps, k as f64 / fps);
@@ -297,7 +297,7 @@ mod tests {
             wall += 1.0 / 3.0;
             s.advance_frame(1.0 / 3.0, wall);
         }
-        assert_eq!(s.caption_mode(&s.shown()), ModeId::SwingUp(Mode::Lqr));
+        assert_eq!(s.caption_mode(&s.shown()), Mode::Lqr.id());
         s.edit_scenario(|scn| {
             scn.gains.k1 = 1.5;
             true

@@ -167,7 +167,7 @@ fn log_trace(log: &RigLog, prep: &Prepared, p: &crate::model::Params) -> Trace {
             state,
             u: [log.u[0][k], log.u[1][k]],
             e2: energy::e2(p, &state),
-            mode: ModeId::Recorded,
+            mode: ModeId::RECORDED,
             law: Law::Recorded,
             estimate_error: None,
         });

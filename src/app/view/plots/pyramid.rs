@@ -302,7 +302,7 @@ mod tests {
             state: State::default(),
             u: [u1, 0.0],
             e2: 0.0,
-            mode: ModeId::Passive,
+            mode: ModeId::PASSIVE,
             law: Law::None,
             estimate_error: None,
         }

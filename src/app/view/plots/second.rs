@@ -137,7 +137,7 @@ mod tests {
             state: State::from_array([0.0, 0.0, th1, 0.0, 0.0, 0.0]),
             u: [0.0; 2],
             e2: 0.0,
-            mode: ModeId::Passive,
+            mode: ModeId::PASSIVE,
             law: Law::None,
             estimate_error: None,
         }
