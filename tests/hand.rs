@@ -142,7 +142,7 @@ fn case(seed: u64) -> Case {
     assert!(result.is_ok(), "{what} (seed {seed}): {result:?}");
     let target = sim.controller().inner.chosen().e2_target().unwrap_or(0.62);
     let runaway = after > runaway_level(e2_release.unwrap_or(0.0), target);
-    let balancing = sim.sample().law == dipc::control::Law::Lqr;
+    let balancing = sim.sample().law == dipc::control::Law::LQR;
     let recaught = m
         .catches
         .last()

@@ -11,7 +11,7 @@ wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 use std::cell::Cell;
 
 use dipc::control::{
-    Controller, Gains, Law, Mode, ModeId, Noise, NoiseSpec, Output, Realism, Realistic, SwingUp,
+    Controller, Gains, Mode, ModeId, Noise, NoiseSpec, Output, Realism, Realistic, SwingUp,
     MAX_GUARDS,
 };
 use dipc::model::{energy, Params, State, Terms};
@@ -56,7 +56,7 @@ impl<C: Controller> Controller for Spy<C> {
             .map(|i| (out.u[i] - other[i]).abs() / (1.0 + other[i].abs()))
             .fold(self.paths_apart.get(), f64::max);
         self.paths_apart.set(apart);
-        if let Some((model, k2, k3)) = self.believed.filter(|_| out.law == Law::Case2) {
+        if let Some((model, k2, k3)) = self.believed.filter(|_| out.law == SwingUp::CASE2) {
             // Relative to the size of the terms summed, so that rounding in
             // the rejected trial stages of a step (far from any physical
             // state) does not count.

@@ -9,7 +9,7 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 #[cfg(target_arch = "wasm32")]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
-use dipc::control::{Gains, Law, Mode, SwingUp, ENERGY_CAP};
+use dipc::control::{Gains, Mode, SwingUp, ENERGY_CAP};
 use dipc::model::{energy, Params, State};
 use dipc::sim::run::{run, Rows};
 use dipc::sim::{Metrics, Sample, Simulation};
@@ -152,8 +152,8 @@ fn the_issues_cli_starts_now_stabilise_without_kilonewtons_in_the_raise() {
                 .map(|s| s.u[0].abs().max(s.u[1].abs()))
                 .fold(0.0, f64::max)
         };
-        raised_samples += r.samples.iter().filter(|s| s.law == Law::Raise).count();
-        let raise_peak = peak(&|s| s.law == Law::Raise);
+        raised_samples += r.samples.iter().filter(|s| s.law == SwingUp::RAISE).count();
+        let raise_peak = peak(&|s| s.law == SwingUp::RAISE);
         // As in the spinning-link test below: a raise begun only once link
         // 2's energy is removed needs tens of newtons at most.
         assert!(raise_peak < 100.0, "{init:?}: raise peak {raise_peak}");
@@ -176,7 +176,7 @@ mod long_runs {
     use std::f64::consts::FRAC_PI_2;
 
     use super::*;
-    use dipc::control::{Controller, ControllerInput, ControllerKind, Law, Supervisor};
+    use dipc::control::{Controller, ControllerInput, ControllerKind, Supervisor};
     use dipc::model::kinematics::Body;
     use dipc::sim::Perturbation;
 
@@ -197,7 +197,7 @@ mod long_runs {
                 let raise_peak = r
                     .samples
                     .iter()
-                    .filter(|s| s.law == Law::Raise)
+                    .filter(|s| s.law == SwingUp::RAISE)
                     .map(|s| s.u[0].abs().max(s.u[1].abs()))
                     .fold(0.0, f64::max);
                 assert!(

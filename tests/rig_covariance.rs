@@ -112,7 +112,7 @@ fn run(sigma: f64, reading: Reading, seconds: f64, seed: u64) -> Stats {
         }
         let u = lqr.output(&xh).u;
         est.sent(t, u);
-        plant.command(t, u, Law::None);
+        plant.command(t, u, Law::NONE);
         plant.apply_due(t);
         // The plant over the sample, then the sample's process noise:
         // white acceleration of density σ² integrated over T gives a

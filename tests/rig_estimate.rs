@@ -15,7 +15,7 @@ struct Balance(Lqr);
 impl Controller for Balance {
     fn output(&self, _t: f64, s: &State) -> Output {
         Output {
-            law: Law::Lqr,
+            law: Law::LQR,
             ..self.0.output(s)
         }
     }

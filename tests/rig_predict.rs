@@ -19,7 +19,7 @@ impl Controller for Excited {
             out.u[0] += 2.0 * libm::sin(std::f64::consts::TAU * 1.3 * (t - 0.1));
             out.u[1] += 0.2 * libm::sin(std::f64::consts::TAU * 0.7 * (t - 0.1));
         }
-        out.law = Law::Lqr;
+        out.law = Law::LQR;
         out
     }
     fn mode(&self) -> ModeId {

@@ -95,7 +95,7 @@ impl Controller for Wave {
     fn output(&self, t: f64, _s: &State) -> Output {
         Output {
             u: [libm::sin(7.0 * t), libm::cos(3.0 * t)],
-            law: Law::Constant,
+            law: Law::CONSTANT,
         }
     }
 
@@ -189,7 +189,7 @@ impl Controller for Seen {
         self.0.borrow_mut().push(*s);
         Output {
             u: [0.0; 2],
-            law: Law::None,
+            law: Law::NONE,
         }
     }
 

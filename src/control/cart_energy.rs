@@ -23,6 +23,7 @@ use std::f64::consts::FRAC_PI_2;
 
 use super::mode::{ModeSpec, Role};
 
+use super::LawSpec;
 use super::{
     ChosenController, Controller, ControllerSpec, GainGroup, Gains, Law, Lqr, ModeEvent, ModeId,
     Output, SwingUpError, MAX_GUARDS,
@@ -62,6 +63,17 @@ static MODES: [ModeSpec; 2] = [
         role: Role::Balance,
     },
 ];
+
+/// The baseline's own law: the cart-only energy pumping.
+static PUMP_LAW: LawSpec = LawSpec {
+    name: "cart_energy",
+    balances: false,
+};
+
+impl CartEnergy {
+    /// The baseline's cart-only energy pumping.
+    pub const PUMP: Law = Law::of(&PUMP_LAW);
+}
 
 impl EnergyMode {
     /// The mode as every view and the CSV know it ([`MODES`]).
@@ -219,7 +231,7 @@ impl Controller for CartEnergy {
                 };
                 Output {
                     u: [u1, 0.0],
-                    law: Law::CartEnergy,
+                    law: CartEnergy::PUMP,
                 }
             }
             EnergyMode::Lqr => self.lqr.output(s),
@@ -266,6 +278,7 @@ impl Controller for CartEnergy {
 pub const METHOD: ControllerSpec = ControllerSpec {
     id: ID,
     modes: &MODES,
+    laws: std::slice::from_ref(&PUMP_LAW),
     title: "cart-energy baseline",
     help: "baseline: cart-only energy pumping (Xin 2011, the paper's [12]), u2 = 0, with hand-over to the same LQR",
     gains: &[GainGroup {

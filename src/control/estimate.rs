@@ -140,7 +140,7 @@ impl Estimator {
 
     /// Records the command sent at `t` (after the actuators' limits).
     pub fn sent(&mut self, t: f64, u: [f64; 2]) {
-        self.actuators.command(t, u, Law::None);
+        self.actuators.command(t, u, Law::NONE);
         self.actuators.apply_due(t);
     }
 

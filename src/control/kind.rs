@@ -88,6 +88,8 @@ pub struct ControllerSpec {
     pub help: &'static str,
     /// Its modes: names, captions, roles (each method's own table).
     pub modes: &'static [super::mode::ModeSpec],
+    /// Its own laws, beside the common ones ([`super::Law`]).
+    pub laws: &'static [super::LawSpec],
     /// The gains it reads, grouped as the app shows them: the first group
     /// is the method's own, later ones fold inside it (LQR weights, shared
     /// by every method, are shown apart).

@@ -392,7 +392,7 @@ impl Lqr {
         let u = -(self.k * SVector::<f64, 6>::from(s.upright_error()));
         Output {
             u: [u[0], u[1]],
-            law: Law::Lqr,
+            law: Law::LQR,
         }
     }
 }

@@ -37,56 +37,104 @@ pub use swing_up::{Maneuver, Mode, ModeEvent, SwingUp, SwingUpError, ENERGY_CAP}
 
 use crate::model::{State, Terms};
 
-/// The control law behind one sample's inputs (the CSV's `law` column).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Law {
-    /// No input.
-    None,
-    /// Constant inputs.
-    Constant,
-    /// Case I of the paper: cart held, link 1 driven (eq. 29–30).
-    Case1,
-    /// Case II: cart and link 1 braked and held (eq. 32–33).
-    Case2,
-    /// Step 2: link 1 raised into the α window.
-    Raise,
-    /// Linear-quadratic regulator about the upright.
-    Lqr,
-    /// The baseline's cart-only energy pumping.
-    CartEnergy,
-    /// A hand holds the pendulum: cart and link 1 held softly, no pumping.
-    Held,
-    /// Recorded inputs played back (`--inputs FILE`).
-    Recorded,
+/// One control law, as the file that computes it states it: its name in
+/// the CSV's `law` column, and whether it balances upright (how the
+/// metrics see a catch).
+#[derive(Debug)]
+pub struct LawSpec {
+    /// The CSV's name.
+    pub name: &'static str,
+    /// It balances upright: a sample under it counts as caught.
+    pub balances: bool,
 }
 
+/// The control law behind one sample's inputs (the CSV's `law` column): a
+/// pointer to its [`LawSpec`]. The laws every method shares are here; a
+/// method's own are its file's (e.g. [`SwingUp::CASE1`]), listed by its
+/// [`ControllerSpec::laws`].
+#[derive(Clone, Copy)]
+pub struct Law(&'static LawSpec);
+
+/// The laws every method may use.
+static COMMON_LAWS: [LawSpec; 5] = [
+    LawSpec {
+        name: "none",
+        balances: false,
+    },
+    LawSpec {
+        name: "constant",
+        balances: false,
+    },
+    LawSpec {
+        name: "lqr",
+        balances: true,
+    },
+    LawSpec {
+        name: "held",
+        balances: false,
+    },
+    LawSpec {
+        name: "recorded",
+        balances: false,
+    },
+];
+
 impl Law {
-    /// Every law, so the CSV's `law` column can be read back by name.
-    pub const ALL: [Law; 9] = [
-        Law::None,
-        Law::Constant,
-        Law::Case1,
-        Law::Case2,
-        Law::Raise,
-        Law::Lqr,
-        Law::CartEnergy,
-        Law::Held,
-        Law::Recorded,
-    ];
+    /// No input.
+    pub const NONE: Law = Law(&COMMON_LAWS[0]);
+    /// Constant inputs.
+    pub const CONSTANT: Law = Law(&COMMON_LAWS[1]);
+    /// Linear-quadratic regulator about the upright.
+    pub const LQR: Law = Law(&COMMON_LAWS[2]);
+    /// A hand holds the pendulum: cart and link 1 held softly, no pumping.
+    pub const HELD: Law = Law(&COMMON_LAWS[3]);
+    /// Recorded inputs played back (`--inputs FILE`).
+    pub const RECORDED: Law = Law(&COMMON_LAWS[4]);
+
+    /// The law `spec` states.
+    pub const fn of(spec: &'static LawSpec) -> Self {
+        Self(spec)
+    }
+
+    /// Every law, so the CSV's `law` column can be read back by name: the
+    /// common ones, then each method's own.
+    pub fn all() -> impl Iterator<Item = Law> {
+        COMMON_LAWS.iter().map(Law).chain(
+            ControllerKind::ALL
+                .into_iter()
+                .chain(ControllerKind::OPEN_LOOP)
+                .flat_map(|k| k.spec().laws.iter().map(Law)),
+        )
+    }
 
     /// The name written in CSV files.
     pub fn as_str(self) -> &'static str {
-        match self {
-            Law::None => "none",
-            Law::Constant => "constant",
-            Law::Case1 => "case1",
-            Law::Case2 => "case2",
-            Law::Raise => "raise",
-            Law::Lqr => "lqr",
-            Law::CartEnergy => "cart_energy",
-            Law::Held => "held",
-            Law::Recorded => "recorded",
-        }
+        self.0.name
+    }
+
+    /// It balances upright.
+    pub fn balances(self) -> bool {
+        self.0.balances
+    }
+}
+
+impl PartialEq for Law {
+    fn eq(&self, other: &Self) -> bool {
+        self.0.name == other.0.name
+    }
+}
+
+impl Eq for Law {}
+
+impl std::hash::Hash for Law {
+    fn hash<H: std::hash::Hasher>(&self, h: &mut H) {
+        self.0.name.hash(h);
+    }
+}
+
+impl std::fmt::Debug for Law {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.0.name)
     }
 }
 

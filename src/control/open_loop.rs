@@ -15,7 +15,7 @@ impl Controller for Passive {
     fn output(&self, _t: f64, _s: &State) -> Output {
         Output {
             u: [0.0, 0.0],
-            law: Law::None,
+            law: Law::NONE,
         }
     }
 
@@ -37,7 +37,7 @@ impl Controller for Constant {
     fn output(&self, _t: f64, _s: &State) -> Output {
         Output {
             u: [self.u1, self.u2],
-            law: Law::Constant,
+            law: Law::CONSTANT,
         }
     }
 
@@ -128,6 +128,7 @@ const NEVER: &str = "nothing: the inputs never change";
 pub const PASSIVE: ControllerSpec = ControllerSpec {
     id: "none",
     modes: std::slice::from_ref(&PASSIVE_MODE),
+    laws: &[],
     title: "no input",
     help: "no input: the passive plant",
     gains: &[],
@@ -139,6 +140,7 @@ pub const PASSIVE: ControllerSpec = ControllerSpec {
 pub const CONSTANT: ControllerSpec = ControllerSpec {
     id: "constant",
     modes: std::slice::from_ref(&CONSTANT_MODE),
+    laws: &[],
     title: "constant inputs",
     help: "constant inputs --u1 and --u2",
     gains: &[],

@@ -89,7 +89,7 @@ impl Predictor {
 
     /// Records the command sent at `t` (after the actuators' limits).
     pub fn sent(&mut self, t: f64, u: [f64; 2]) {
-        self.mirror.command(t, u, Law::None);
+        self.mirror.command(t, u, Law::NONE);
         self.mirror.apply_due(t);
     }
 }

@@ -121,7 +121,7 @@ impl Controller for Playback {
         }
         Output {
             u,
-            law: Law::Recorded,
+            law: Law::RECORDED,
         }
     }
 
@@ -150,6 +150,7 @@ impl Controller for Playback {
 pub const RECORDED: ControllerSpec = ControllerSpec {
     id: ID,
     modes: std::slice::from_ref(&MODE),
+    laws: &[],
     title: "recorded inputs",
     help: "recorded inputs (--inputs FILE: t,u1,u2, held between rows)",
     gains: &[],

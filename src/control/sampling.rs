@@ -122,7 +122,7 @@ impl Sampler {
             target: Command {
                 at: 0.0,
                 u: [0.0; 2],
-                law: Law::None,
+                law: Law::NONE,
             },
             from: [0.0; 2],
             since: 0.0,
@@ -223,24 +223,27 @@ mod tests {
     #[test]
     fn a_command_waits_for_its_delay_then_holds() {
         let mut s = Sampler::new(rig(0.025, 0.0));
-        s.command(0.0, [1.0, 2.0], Law::Case1);
+        s.command(0.0, [1.0, 2.0], crate::control::SwingUp::CASE1);
         assert_eq!(s.breakpoint(), 0.01);
         assert!(!s.apply_due(0.01));
         assert_eq!(s.applied(0.02).0, [0.0, 0.0]);
         assert!(s.apply_due(0.025));
-        assert_eq!(s.applied(0.03), ([1.0, 2.0], Law::Case1));
+        assert_eq!(
+            s.applied(0.03),
+            ([1.0, 2.0], crate::control::SwingUp::CASE1)
+        );
     }
 
     #[test]
     fn the_lag_approaches_the_command_exponentially() {
         let mut s = Sampler::new(rig(0.0, 0.02));
-        s.command(0.0, [1.0, -1.0], Law::Lqr);
+        s.command(0.0, [1.0, -1.0], Law::LQR);
         s.apply_due(0.0);
         let u = s.applied(0.02).0;
         let want = 1.0 - (-1.0f64).exp();
         assert!((u[0] - want).abs() < 1e-15 && (u[1] + want).abs() < 1e-15);
         // A new command starts from where the actuator is.
-        s.command(0.02, [0.0, 0.0], Law::Lqr);
+        s.command(0.02, [0.0, 0.0], Law::LQR);
         s.apply_due(0.02);
         assert_eq!(s.applied(0.02).0, u);
     }

@@ -107,7 +107,7 @@ impl Supervisor {
         match self.hand.as_ref().and_then(|h| h.held) {
             Some(y) => Output {
                 u: y.inputs(s),
-                law: Law::Held,
+                law: Law::HELD,
             },
             None => self.chosen.output_given(t, s, terms),
         }
@@ -173,7 +173,7 @@ impl Controller for Supervisor {
         match self.hand.as_ref().and_then(|h| h.held) {
             Some(y) => Output {
                 u: y.inputs(s),
-                law: Law::Held,
+                law: Law::HELD,
             },
             None => self.chosen.output(t, s),
         }

@@ -63,6 +63,7 @@ use std::f64::consts::FRAC_PI_2;
 
 use super::laws;
 use super::mode::{ModeSpec, Role};
+use super::LawSpec;
 use super::{
     ChosenController, Controller, ControllerSpec, GainGroup, Gains, Law, Lqr, LqrError, ModeId,
     Output, RaisePlan, RigDesign, MAX_GUARDS,
@@ -188,6 +189,31 @@ static MODES: [ModeSpec; 9] = {
         mode("lqr", super::lqr::CAPTION, Role::Balance),
     ]
 };
+
+/// The swing-up's own laws: Case I, Case II, the raise.
+static LAWS: [LawSpec; 3] = [
+    LawSpec {
+        name: "case1",
+        balances: false,
+    },
+    LawSpec {
+        name: "case2",
+        balances: false,
+    },
+    LawSpec {
+        name: "raise",
+        balances: false,
+    },
+];
+
+impl SwingUp {
+    /// Case I of the paper: cart held, link 1 driven (eq. 29–30).
+    pub const CASE1: Law = Law::of(&LAWS[0]);
+    /// Case II: cart and link 1 braked and held (eq. 32–33).
+    pub const CASE2: Law = Law::of(&LAWS[1]);
+    /// Step 2: link 1 raised into the α window.
+    pub const RAISE: Law = Law::of(&LAWS[2]);
+}
 
 impl Mode {
     /// The mode as every view and the CSV know it ([`MODES`]).
@@ -642,21 +668,24 @@ impl SwingUp {
         let (k1, k2, k3) = (self.gains.k1, self.gains.k2, self.gains.k3);
         let hold = || Output {
             u: laws::case2(terms, s, k2, k3),
-            law: Law::Case2,
+            law: SwingUp::CASE2,
         };
         let case1 = |k1, k2| match laws::case1(&self.params, terms, s, k1, k2) {
-            Ok(u) => Output { u, law: Law::Case1 },
+            Ok(u) => Output {
+                u,
+                law: SwingUp::CASE1,
+            },
             // Singular Case I: hold safely rather than divide by ~0.
             Err(_) => hold(),
         };
         let mut out = match self.mode {
             Mode::Stop => Output {
                 u: laws::computed_torque(terms, -CART_STOP * s.xd, -k3 * s.th1d),
-                law: Law::Case2,
+                law: SwingUp::CASE2,
             },
             Mode::Raise => Output {
                 u: self.raise.inputs(terms, t, s),
-                law: Law::Raise,
+                law: SwingUp::RAISE,
             },
             Mode::PumpCcw | Mode::PumpCw => case1(k1, k2),
             // The cart's residual speed would exchange energy with link 2:
@@ -1094,6 +1123,7 @@ impl Controller for SwingUp {
 pub const METHOD: ControllerSpec = ControllerSpec {
     id: ID,
     modes: &MODES,
+    laws: &LAWS,
     title: "impulse-momentum swing-up",
     help: "the paper's impulse-momentum swing-up with LQR hand-over",
     gains: &[

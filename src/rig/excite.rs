@@ -168,7 +168,7 @@ impl Controller for Exciter {
         };
         Output {
             u: [sine(0) - self.pd.0 * s.x - self.pd.1 * s.xd, sine(1)],
-            law: Law::Recorded,
+            law: Law::RECORDED,
         }
     }
 

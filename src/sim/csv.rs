@@ -204,7 +204,7 @@ pub fn read(bytes: &[u8]) -> Result<Vec<Sample>, ReadError> {
         }
         let mode = ModeId::parse(field(10))
             .ok_or_else(|| err(row, "mode", format!("unknown mode `{}`", field(10))))?;
-        let law = Law::ALL
+        let law = Law::all()
             .into_iter()
             .find(|l| l.as_str() == field(11))
             .ok_or_else(|| err(row, "law", format!("unknown law `{}`", field(11))))?;
@@ -272,7 +272,7 @@ mod tests {
             u: [1.0 / 3.0, -7e9],
             e2: 0.123456789,
             mode: Mode::PumpCcw.id(),
-            law: Law::Case1,
+            law: crate::control::SwingUp::CASE1,
             estimate_error: None,
         }
     }

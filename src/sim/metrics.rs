@@ -7,7 +7,7 @@
 //! at that rate would show them (docs/design.md §3 item 7).
 
 use super::{Sample, StepInfo};
-use crate::control::{Controller, Law};
+use crate::control::Controller;
 use crate::model::State;
 
 use super::Simulation;
@@ -105,7 +105,7 @@ impl Metrics {
         self.max_abs_u2 = self.max_abs_u2.max(s.u[1].abs());
         self.max_abs_x = self.max_abs_x.max(s.state.x.abs());
         self.max_e2 = self.max_e2.max(s.e2);
-        let in_lqr = s.law == Law::Lqr;
+        let in_lqr = s.law.balances();
         if in_lqr && !self.in_lqr && self.catches.len() < MAX_CATCHES {
             self.catches.push(s.t);
         }

@@ -197,7 +197,7 @@ mod tests {
             u: [0.0; 2],
             e2: 0.0,
             mode: ModeId::PASSIVE,
-            law: Law::None,
+            law: Law::NONE,
             estimate_error: None,
         }
     }

@@ -4,7 +4,7 @@
 #[cfg(not(target_arch = "wasm32"))]
 pub mod cli;
 
-use dipc::control::{Controller, Law, Mode, ModeId, Output, SwingUp};
+use dipc::control::{Controller, Mode, ModeId, Output, SwingUp};
 use dipc::model::{Params, State, Terms};
 use dipc::sim::Sample;
 
@@ -54,7 +54,7 @@ impl Controller for HardBrake {
                 (r0 * m[1][1] - m[0][1] * r1) / det,
                 (m[0][0] * r1 - m[1][0] * r0) / det,
             ],
-            law: Law::Case2,
+            law: SwingUp::CASE2,
         }
     }
 

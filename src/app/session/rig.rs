@@ -168,7 +168,7 @@ fn log_trace(log: &RigLog, prep: &Prepared, p: &crate::model::Params) -> Trace {
             u: [log.u[0][k], log.u[1][k]],
             e2: energy::e2(p, &state),
             mode: ModeId::RECORDED,
-            law: Law::Recorded,
+            law: Law::RECORDED,
             estimate_error: None,
         });
     }

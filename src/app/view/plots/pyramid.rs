@@ -303,7 +303,7 @@ mod tests {
             u: [u1, 0.0],
             e2: 0.0,
             mode: ModeId::PASSIVE,
-            law: Law::None,
+            law: Law::NONE,
             estimate_error: None,
         }
     }
