@@ -466,8 +466,16 @@ impl Tally {
 
 fn check(c: &Case, tally: &mut Tally) -> Result<(), TestCaseError> {
     tally.cases += 1;
+    // A gain (or E2T) the method does not read is no fault of its run: each
+    // method validates its own rows.
+    let spec = c.controller.spec();
+    let fault = c.fault.filter(|(slot, _)| match slot {
+        Slot::Gain(n) => Gains::rows_of(spec).any(|r| r == *n),
+        Slot::E2t => spec.aims_at_e2,
+        _ => true,
+    });
     let reject = |tally: &mut Tally, msg: String| {
-        match (c.fault, c.stressed.is_empty()) {
+        match (fault, c.stressed.is_empty()) {
             (Some((slot, value)), _) => prop_assert!(
                 names_field(&msg, slot.name()),
                 "{} = {value} was rejected without naming it: {msg}",
@@ -513,7 +521,7 @@ fn check(c: &Case, tally: &mut Tally) -> Result<(), TestCaseError> {
         Err(e) => return reject(tally, e.to_string()),
     };
     // Every invalid value above is rejected before a run starts.
-    prop_assert!(c.fault.is_none(), "accepted an invalid {:?}", c.fault);
+    prop_assert!(fault.is_none(), "accepted an invalid {fault:?}");
     let mut m = Metrics::new(0.01);
     let mut visited: Vec<ModeId> = Vec::new();
     let result = run(&mut sim, c.t_end, &mut m, Rows::Steps, |s| {

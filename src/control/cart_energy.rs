@@ -127,7 +127,7 @@ impl CartEnergy {
     /// inside the catch angle, pumping otherwise.
     pub fn new(params: Params, gains: Gains, s0: &State) -> Result<Self, SwingUpError> {
         params.validate()?;
-        gains.validate(&params)?;
+        gains.validate_for(&METHOD, &params)?;
         let lqr = Lqr::design(&params, &gains.lqr)?;
         let e_star = energy::potential(&params, &State::upright());
         let e_span = e_star - energy::potential(&params, &State::hanging());
@@ -158,7 +158,7 @@ impl CartEnergy {
 
     /// New gains from now on, keeping the mode; the LQR is redesigned.
     pub fn set_gains(&mut self, gains: Gains) -> Result<(), SwingUpError> {
-        gains.validate(&self.params)?;
+        gains.validate_for(&METHOD, &self.params)?;
         self.lqr = Lqr::design(&self.params, &gains.lqr)?;
         self.kv = kv_for(&self.params, &gains, self.e_span);
         self.gains = gains;
@@ -287,6 +287,7 @@ pub const METHOD: ControllerSpec = ControllerSpec {
         names: &["kx", "kd", "kv_margin", "catch_angle"],
     }],
     aims_at_e2: false,
+    rules: Gains::check_kv_margin,
     build: |i| Ok(Box::new(CartEnergy::new(i.params, i.gains, &i.initial)?)),
 };
 

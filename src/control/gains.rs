@@ -220,16 +220,43 @@ impl Gains {
         Ok((Self::field(name)?.get)(self))
     }
 
-    /// Sets the gain called `name` (validate the set with [`Gains::validate`]).
+    /// Sets the gain called `name` (validate the set with [`Gains::validate_for`]).
     pub fn set(&mut self, name: &str, value: f64) -> Result<(), GainError> {
         (Self::field(name)?.set)(self, value);
         Ok(())
     }
 
-    /// Checks every rule against the plant `p` (for E2T); the first broken is returned.
-    pub fn validate(&self, p: &Params) -> Result<(), GainError> {
-        for name in Self::NAMES {
-            let value = self.get(name).expect("NAMES are all known");
+    /// The rows a method of `spec` reads: its own groups and the LQR
+    /// weights every method balances with.
+    pub fn rows_of(spec: &super::ControllerSpec) -> impl Iterator<Item = &'static str> + '_ {
+        spec.gains
+            .iter()
+            .flat_map(|g| g.names.iter().copied())
+            .chain(
+                Self::NAMES
+                    .into_iter()
+                    .filter(|n| n.starts_with("q_") || n.starts_with("r_")),
+            )
+    }
+
+    /// Checks the rules of what `spec`'s method reads: its rows (finite,
+    /// positive; the Q weights may be zero), its E2 target if it aims at
+    /// one, and its own rules ([`super::ControllerSpec::rules`]). Another
+    /// method's rows are not its business (the JSON keeps them all).
+    pub fn validate_for(&self, spec: &super::ControllerSpec, p: &Params) -> Result<(), GainError> {
+        self.validate_rows(Self::rows_of(spec))?;
+        if spec.aims_at_e2 {
+            self.check_target(p)?;
+        }
+        (spec.rules)(self)
+    }
+
+    /// Every row of `names` finite and positive (the Q weights ≥ 0).
+    fn validate_rows<'a>(&self, names: impl Iterator<Item = &'a str>) -> Result<(), GainError> {
+        for name in names {
+            let field = Self::field(name)?;
+            let name = field.name;
+            let value = (field.get)(self);
             if !value.is_finite() {
                 return Err(GainError::NotFinite { field: name, value });
             }
@@ -238,12 +265,27 @@ impl Gains {
                 return Err(GainError::NotPositive { field: name, value });
             }
         }
+        Ok(())
+    }
+
+    /// The swing-up's rule: α below π/2.
+    pub fn check_alpha(&self) -> Result<(), GainError> {
         if self.alpha >= std::f64::consts::FRAC_PI_2 {
             return Err(GainError::AlphaRange(self.alpha));
         }
+        Ok(())
+    }
+
+    /// The baseline's rule: kv over its no-singularity bound.
+    pub fn check_kv_margin(&self) -> Result<(), GainError> {
         if self.kv_margin <= 1.0 {
             return Err(GainError::KvMargin(self.kv_margin));
         }
+        Ok(())
+    }
+
+    /// E2T finite and positive.
+    fn check_target(&self, p: &Params) -> Result<(), GainError> {
         let e2t = self.e2_target.value(p);
         if !(e2t.is_finite() && e2t > 0.0) {
             return Err(GainError::Target(e2t));

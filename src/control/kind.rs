@@ -96,6 +96,9 @@ pub struct ControllerSpec {
     pub gains: &'static [GainGroup],
     /// It pumps link 2 to E2T and reads [`Gains::e2_target`].
     pub aims_at_e2: bool,
+    /// Its own rules over its gains beyond "finite and positive"
+    /// ([`Gains::validate_for`]).
+    pub rules: fn(&Gains) -> Result<(), super::GainError>,
     /// Builds the method, or says which gain or parameter is invalid.
     pub build: fn(&ControllerInput) -> Result<Box<dyn ChosenController>, SwingUpError>,
 }

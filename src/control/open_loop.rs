@@ -133,6 +133,7 @@ pub const PASSIVE: ControllerSpec = ControllerSpec {
     help: "no input: the passive plant",
     gains: &[],
     aims_at_e2: false,
+    rules: |_| Ok(()),
     build: |i| Ok(Box::new(OpenLoop::new(Passive, i.gains, NEVER))),
 };
 
@@ -145,6 +146,7 @@ pub const CONSTANT: ControllerSpec = ControllerSpec {
     help: "constant inputs --u1 and --u2",
     gains: &[],
     aims_at_e2: false,
+    rules: |_| Ok(()),
     build: |i| {
         let [u1, u2] = i.inputs;
         Ok(Box::new(OpenLoop::new(Constant { u1, u2 }, i.gains, NEVER)))

@@ -155,6 +155,7 @@ pub const RECORDED: ControllerSpec = ControllerSpec {
     help: "recorded inputs (--inputs FILE: t,u1,u2, held between rows)",
     gains: &[],
     aims_at_e2: false,
+    rules: |_| Ok(()),
     build: |i| {
         let commands = i.commands.clone().ok_or(SwingUpError::NoCommands)?;
         Ok(Box::new(OpenLoop::new(

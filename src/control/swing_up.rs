@@ -353,7 +353,7 @@ impl SwingUp {
     /// energy first if link 2 has too much for a raise, raise otherwise.
     pub fn new(params: Params, gains: Gains, s0: &State) -> Result<Self, SwingUpError> {
         params.validate()?;
-        gains.validate(&params)?;
+        gains.validate_for(&METHOD, &params)?;
         let lqr = Lqr::design(&params, &gains.lqr)?;
         let mut c = Self {
             params,
@@ -404,7 +404,7 @@ impl SwingUp {
     /// New gains from now on, keeping the mode and the record ("continue
     /// from here" with changed gains); the LQR is redesigned.
     pub fn set_gains(&mut self, gains: Gains) -> Result<(), SwingUpError> {
-        gains.validate(&self.params)?;
+        gains.validate_for(&METHOD, &self.params)?;
         self.lqr = Lqr::design_for(&self.lqr_model(), &gains.lqr, &self.rig.lqr)?;
         self.rail_lqr = None;
         self.on_rail_lqr = false;
@@ -1144,6 +1144,7 @@ pub const METHOD: ControllerSpec = ControllerSpec {
         },
     ],
     aims_at_e2: true,
+    rules: Gains::check_alpha,
     build: |i| Ok(Box::new(SwingUp::new(i.params, i.gains, &i.initial)?)),
 };
 

@@ -369,7 +369,8 @@ impl Scenario {
         }
         self.realism.validate()?;
         if !self.controller.is_open_loop() {
-            self.gains.validate(&self.params)?;
+            self.gains
+                .validate_for(self.controller.spec(), &self.params)?;
         }
         self.realism
             .believed(&self.params)
