@@ -20,7 +20,9 @@ fn p(kind: &str, text: &str) -> Perturbation {
 /// max_steps set, and several perturbations of each kind.
 fn full() -> Scenario {
     let mut s = Scenario {
-        controller: ControllerKind::CART_ENERGY,
+        // The swing-up: it honours every realism row (the baseline refuses
+        // the rig-ready redesign rows).
+        controller: ControllerKind::SWING_UP,
         initial: State::from_array([0.01, -0.02, 1.4, 0.3, -2.0, 0.4]),
         inputs: [0.5, -0.25],
         t_end: 7.5,
@@ -116,6 +118,13 @@ fn every_field_round_trips_through_each_wrapping() {
         let text = serde_json::to_string(&Value::Object(export)).unwrap();
         assert_eq!(read_scenario(&text).as_ref(), Ok(&s), "export");
     }
+    // The method key, away from its default.
+    let baseline = Scenario {
+        controller: ControllerKind::CART_ENERGY,
+        ..Scenario::default()
+    };
+    let bare = serde_json::to_string_pretty(&Value::Object(scenario(&baseline))).unwrap();
+    assert_eq!(read_scenario(&bare), Ok(baseline));
 }
 
 #[test]
@@ -246,7 +255,7 @@ fn bad_files_are_refused_naming_the_field_and_the_line() {
             "`scenario.t_end`: expected a number, got a string",
         ),
         (
-            "\"method\": \"cart-energy\"",
+            "\"method\": \"swing-up\"",
             "\"method\": \"swing\"",
             "unknown method \"swing\"",
         ),

@@ -25,8 +25,8 @@ use super::mode::{ModeSpec, Role};
 
 use super::LawSpec;
 use super::{
-    ChosenController, Controller, ControllerSpec, GainGroup, Gains, Law, Lqr, ModeEvent, ModeId,
-    Output, SwingUpError, MAX_GUARDS,
+    ChosenController, Controller, ControllerSpec, GainGroup, Gains, Law, Lqr, MethodError,
+    ModeEvent, ModeId, Output, MAX_GUARDS,
 };
 use crate::model::{energy, wrap_pi, Params, State, Terms};
 
@@ -125,7 +125,7 @@ fn kv_for(p: &Params, g: &Gains, e_span: f64) -> f64 {
 impl CartEnergy {
     /// Validates, designs the LQR, and starts in LQR if `s0` is already
     /// inside the catch angle, pumping otherwise.
-    pub fn new(params: Params, gains: Gains, s0: &State) -> Result<Self, SwingUpError> {
+    pub fn new(params: Params, gains: Gains, s0: &State) -> Result<Self, MethodError> {
         params.validate()?;
         gains.validate_for(&METHOD, &params)?;
         let lqr = Lqr::design(&params, &gains.lqr)?;
@@ -157,7 +157,7 @@ impl CartEnergy {
     }
 
     /// New gains from now on, keeping the mode; the LQR is redesigned.
-    pub fn set_gains(&mut self, gains: Gains) -> Result<(), SwingUpError> {
+    pub fn set_gains(&mut self, gains: Gains) -> Result<(), MethodError> {
         gains.validate_for(&METHOD, &self.params)?;
         self.lqr = Lqr::design(&self.params, &gains.lqr)?;
         self.kv = kv_for(&self.params, &gains, self.e_span);
@@ -287,6 +287,7 @@ pub const METHOD: ControllerSpec = ControllerSpec {
         names: &["kx", "kd", "kv_margin", "catch_angle"],
     }],
     aims_at_e2: false,
+    rig_design: false,
     rules: Gains::check_kv_margin,
     build: |i| Ok(Box::new(CartEnergy::new(i.params, i.gains, &i.initial)?)),
 };
@@ -295,7 +296,7 @@ impl ChosenController for CartEnergy {
     fn gains(&self) -> &Gains {
         CartEnergy::gains(self)
     }
-    fn set_gains(&mut self, gains: Gains) -> Result<(), SwingUpError> {
+    fn set_gains(&mut self, gains: Gains) -> Result<(), MethodError> {
         CartEnergy::set_gains(self, gains)
     }
     fn t_energy_reached(&self) -> Option<f64> {

@@ -4,7 +4,7 @@
 //! `--controller`, share links, sweeps, the app's method menu and its gain
 //! sliders all read the list.
 
-use super::{Controller, Gains, Maneuver, ModeEvent, SwingUpError};
+use super::{Controller, Gains, Maneuver, ModeEvent};
 use crate::model::{Params, State};
 
 /// What a method is built from.
@@ -22,12 +22,30 @@ pub struct ControllerInput {
     pub commands: Option<std::sync::Arc<super::recorded::Commands>>,
 }
 
+/// Why a method could not be built (any method: its gains, its model,
+/// its design, what it needs to run).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum MethodError {
+    /// A gain broke its rule.
+    #[error(transparent)]
+    Gains(#[from] super::GainError),
+    /// The controller's model is not a valid parameter set.
+    #[error(transparent)]
+    Params(#[from] crate::model::ParamError),
+    /// No LQR gain for this model and these weights.
+    #[error("LQR design failed: {0}")]
+    Lqr(#[from] super::LqrError),
+    /// The `inputs` open loop without a command sequence to play.
+    #[error("the recorded inputs need a command sequence (--inputs FILE)")]
+    NoCommands,
+}
+
 /// What the app, the CLI and the metrics ask of a method while it runs.
 pub trait ChosenController: Controller + Send + Sync + std::fmt::Debug {
     /// The gains in use.
     fn gains(&self) -> &Gains;
     /// New gains from now on, keeping the mode.
-    fn set_gains(&mut self, gains: Gains) -> Result<(), SwingUpError>;
+    fn set_gains(&mut self, gains: Gains) -> Result<(), MethodError>;
     /// The E2 the method pumps link 2 to (the E2 plot's target line), if it
     /// aims at one.
     fn e2_target(&self) -> Option<f64> {
@@ -96,11 +114,15 @@ pub struct ControllerSpec {
     pub gains: &'static [GainGroup],
     /// It pumps link 2 to E2T and reads [`Gains::e2_target`].
     pub aims_at_e2: bool,
+    /// It redesigns for the rig when told ([`super::Controller::design_for`]):
+    /// the realism rows `dlqr`, `integral`, `friction_ff` and
+    /// `balance_edge` are refused by name for a method that does not.
+    pub rig_design: bool,
     /// Its own rules over its gains beyond "finite and positive"
     /// ([`Gains::validate_for`]).
     pub rules: fn(&Gains) -> Result<(), super::GainError>,
     /// Builds the method, or says which gain or parameter is invalid.
-    pub build: fn(&ControllerInput) -> Result<Box<dyn ChosenController>, SwingUpError>,
+    pub build: fn(&ControllerInput) -> Result<Box<dyn ChosenController>, MethodError>,
 }
 
 /// A method, by its spec. Compares by id.
@@ -148,7 +170,7 @@ impl ControllerKind {
     }
 
     /// Builds the method for `input`.
-    pub fn build(self, input: &ControllerInput) -> Result<Box<dyn ChosenController>, SwingUpError> {
+    pub fn build(self, input: &ControllerInput) -> Result<Box<dyn ChosenController>, MethodError> {
         (self.0.build)(input)
     }
 }

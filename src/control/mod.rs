@@ -23,7 +23,9 @@ mod swing_up;
 
 pub use cart_energy::{CartEnergy, EnergyMode};
 pub use gains::{EnergyTarget, GainError, Gains, FIELDS as GAIN_FIELDS};
-pub use kind::{ChosenController, ControllerInput, ControllerKind, ControllerSpec, GainGroup};
+pub use kind::{
+    ChosenController, ControllerInput, ControllerKind, ControllerSpec, GainGroup, MethodError,
+};
 pub use lqr::{Design, Lqr, LqrError, LqrWeights};
 pub use mode::{ModeId, ModeSpec, Role};
 pub use open_loop::{Constant, Passive};
@@ -33,7 +35,7 @@ pub use realism::{
     FIELDS as REALISM_FIELDS,
 };
 pub use supervisor::Supervisor;
-pub use swing_up::{Maneuver, Mode, ModeEvent, SwingUp, SwingUpError, ENERGY_CAP};
+pub use swing_up::{Maneuver, Mode, ModeEvent, SwingUp, ENERGY_CAP};
 
 use crate::model::{State, Terms};
 

@@ -3,7 +3,7 @@
 
 use super::mode::{ModeSpec, Role};
 use super::{
-    ChosenController, Controller, ControllerSpec, Gains, Law, ModeId, Output, SwingUpError,
+    ChosenController, Controller, ControllerSpec, Gains, Law, MethodError, ModeId, Output,
 };
 use crate::model::State;
 
@@ -91,7 +91,7 @@ impl<C: Controller + Clone + Send + Sync + std::fmt::Debug + 'static> ChosenCont
     fn gains(&self) -> &Gains {
         &self.gains
     }
-    fn set_gains(&mut self, gains: Gains) -> Result<(), SwingUpError> {
+    fn set_gains(&mut self, gains: Gains) -> Result<(), MethodError> {
         self.gains = gains;
         Ok(())
     }
@@ -133,6 +133,7 @@ pub const PASSIVE: ControllerSpec = ControllerSpec {
     help: "no input: the passive plant",
     gains: &[],
     aims_at_e2: false,
+    rig_design: false,
     rules: |_| Ok(()),
     build: |i| Ok(Box::new(OpenLoop::new(Passive, i.gains, NEVER))),
 };
@@ -146,6 +147,7 @@ pub const CONSTANT: ControllerSpec = ControllerSpec {
     help: "constant inputs --u1 and --u2",
     gains: &[],
     aims_at_e2: false,
+    rig_design: false,
     rules: |_| Ok(()),
     build: |i| {
         let [u1, u2] = i.inputs;

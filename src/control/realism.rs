@@ -485,6 +485,19 @@ impl Realism {
         })
     }
 
+    /// The rig-ready rows that redesign the method ([`Realism::rig_design`])
+    /// which are on, in table order.
+    pub fn design_rows(&self) -> impl Iterator<Item = &'static str> + '_ {
+        [
+            ("dlqr", self.dlqr),
+            ("integral", self.integral),
+            ("friction_ff", self.friction_ff),
+            ("balance_edge", self.balance_edge),
+        ]
+        .into_iter()
+        .filter_map(|(row, v)| v.map(|_| row))
+    }
+
     /// What the controller is told to redesign for the rig, if any
     /// rig-ready row is on: the LQR sampled at the control rate (with
     /// `dlqr` or `integral`), integral action, friction feed-forward, the

@@ -10,7 +10,7 @@ use std::sync::Arc;
 
 use super::mode::{ModeSpec, Role};
 use super::open_loop::OpenLoop;
-use super::{Controller, ControllerSpec, Law, ModeId, Output, SwingUpError};
+use super::{Controller, ControllerSpec, Law, MethodError, ModeId, Output};
 use crate::model::State;
 
 /// The method's id: `--controller`, the link's `strategy`, its modes' method.
@@ -155,9 +155,10 @@ pub const RECORDED: ControllerSpec = ControllerSpec {
     help: "recorded inputs (--inputs FILE: t,u1,u2, held between rows)",
     gains: &[],
     aims_at_e2: false,
+    rig_design: false,
     rules: |_| Ok(()),
     build: |i| {
-        let commands = i.commands.clone().ok_or(SwingUpError::NoCommands)?;
+        let commands = i.commands.clone().ok_or(MethodError::NoCommands)?;
         Ok(Box::new(OpenLoop::new(
             Playback::new(commands),
             i.gains,

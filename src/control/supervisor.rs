@@ -3,8 +3,8 @@
 
 use super::hand::{hand_force, Observer, Watch, Yield};
 use super::{
-    ChosenController, Controller, ControllerInput, ControllerKind, Law, ModeId, Output,
-    SwingUpError, MAX_GUARDS,
+    ChosenController, Controller, ControllerInput, ControllerKind, Law, MethodError, ModeId,
+    Output, MAX_GUARDS,
 };
 use crate::model::{Params, State, Terms};
 
@@ -48,7 +48,7 @@ impl Clone for Supervisor {
 
 impl Supervisor {
     /// Builds `kind` for `input` (validating its gains and model).
-    pub fn new(kind: ControllerKind, input: &ControllerInput) -> Result<Self, SwingUpError> {
+    pub fn new(kind: ControllerKind, input: &ControllerInput) -> Result<Self, MethodError> {
         Ok(Self {
             kind,
             chosen: kind.build(input)?,
@@ -163,7 +163,7 @@ impl Supervisor {
     }
 
     /// New gains from now on, keeping the mode.
-    pub fn set_gains(&mut self, gains: super::Gains) -> Result<(), SwingUpError> {
+    pub fn set_gains(&mut self, gains: super::Gains) -> Result<(), MethodError> {
         self.chosen.set_gains(gains)
     }
 }

@@ -64,6 +64,7 @@ use std::f64::consts::FRAC_PI_2;
 use super::laws;
 use super::mode::{ModeSpec, Role};
 use super::LawSpec;
+use super::MethodError;
 use super::{
     ChosenController, Controller, ControllerSpec, GainGroup, Gains, Law, Lqr, LqrError, ModeId,
     Output, RaisePlan, RigDesign, MAX_GUARDS,
@@ -261,23 +262,6 @@ pub struct Maneuver {
     pub gain_impulse_model: f64,
 }
 
-/// Why the supervisor could not be built.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-pub enum SwingUpError {
-    /// A gain broke its rule.
-    #[error(transparent)]
-    Gains(#[from] super::GainError),
-    /// The controller's model is not a valid parameter set.
-    #[error(transparent)]
-    Params(#[from] crate::model::ParamError),
-    /// No LQR gain for this model and these weights.
-    #[error("LQR design failed: {0}")]
-    Lqr(#[from] super::LqrError),
-    /// The `inputs` open loop without a command sequence to play.
-    #[error("the recorded inputs need a command sequence (--inputs FILE)")]
-    NoCommands,
-}
-
 /// Room a manoeuvre needs: link 1 must start this fraction of α inside the
 /// far edge, so a hold at an edge never restarts towards it.
 const ROOM: f64 = 0.05;
@@ -351,7 +335,7 @@ impl SwingUp {
     /// (0, `s0`): stop if link 1 or the cart moves; at rest, hold if link 1
     /// rests in the window with the cart at the origin, hold to remove
     /// energy first if link 2 has too much for a raise, raise otherwise.
-    pub fn new(params: Params, gains: Gains, s0: &State) -> Result<Self, SwingUpError> {
+    pub fn new(params: Params, gains: Gains, s0: &State) -> Result<Self, MethodError> {
         params.validate()?;
         gains.validate_for(&METHOD, &params)?;
         let lqr = Lqr::design(&params, &gains.lqr)?;
@@ -403,7 +387,7 @@ impl SwingUp {
 
     /// New gains from now on, keeping the mode and the record ("continue
     /// from here" with changed gains); the LQR is redesigned.
-    pub fn set_gains(&mut self, gains: Gains) -> Result<(), SwingUpError> {
+    pub fn set_gains(&mut self, gains: Gains) -> Result<(), MethodError> {
         gains.validate_for(&METHOD, &self.params)?;
         self.lqr = Lqr::design_for(&self.lqr_model(), &gains.lqr, &self.rig.lqr)?;
         self.rail_lqr = None;
@@ -1144,6 +1128,7 @@ pub const METHOD: ControllerSpec = ControllerSpec {
         },
     ],
     aims_at_e2: true,
+    rig_design: true,
     rules: Gains::check_alpha,
     build: |i| Ok(Box::new(SwingUp::new(i.params, i.gains, &i.initial)?)),
 };
@@ -1152,7 +1137,7 @@ impl ChosenController for SwingUp {
     fn gains(&self) -> &Gains {
         SwingUp::gains(self)
     }
-    fn set_gains(&mut self, gains: Gains) -> Result<(), SwingUpError> {
+    fn set_gains(&mut self, gains: Gains) -> Result<(), MethodError> {
         SwingUp::set_gains(self, gains)
     }
     fn e2_target(&self) -> Option<f64> {

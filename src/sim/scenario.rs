@@ -6,8 +6,8 @@
 
 use crate::control::recorded::Commands;
 use crate::control::{
-    ControllerInput, ControllerKind, EnergyTarget, GainError, Gains, Realism, RealismError,
-    Realistic, Supervisor, SwingUpError, REALISM_FIELDS,
+    ControllerInput, ControllerKind, EnergyTarget, GainError, Gains, MethodError, Realism,
+    RealismError, Realistic, Supervisor, REALISM_FIELDS,
 };
 use crate::model::{ParamError, Params, State, STATE_FIELDS};
 
@@ -267,10 +267,18 @@ pub enum ScenarioError {
     Solver(#[from] SolveError),
     /// The method could not be designed (e.g. the LQR).
     #[error(transparent)]
-    Controller(SwingUpError),
+    Controller(MethodError),
     /// A perturbation that cannot run, as `--KIND VALUE: reason`.
     #[error("{0}")]
     Perturbation(String),
+    /// A realism row the method does not honour.
+    #[error("{method} does not redesign for the rig: `{row}` is the swing-up's (remove it, or choose the swing-up)")]
+    NotHonoured {
+        /// The method's id.
+        method: &'static str,
+        /// The row it refuses.
+        row: &'static str,
+    },
 }
 
 impl ScenarioError {
@@ -293,6 +301,7 @@ impl ScenarioError {
             | ScenarioError::NotPositive { field, .. } => Some(field),
             ScenarioError::Solver(_) => Some("solver"),
             ScenarioError::Perturbation(_) => Some("perturbations"),
+            ScenarioError::NotHonoured { row, .. } => Some(row),
         }
     }
 }
@@ -368,6 +377,16 @@ impl Scenario {
                 .map_err(|why| ScenarioError::Perturbation(format!("--{kind} {value}: {why}")))?;
         }
         self.realism.validate()?;
+        // An open loop has no controller to redesign: the rows mean nothing
+        // to it (the rig preset's excitation plays with them on).
+        let spec = self.controller.spec();
+        let refuses = !spec.rig_design && !self.controller.is_open_loop();
+        if let Some(row) = self.realism.design_rows().find(|_| refuses) {
+            return Err(ScenarioError::NotHonoured {
+                method: spec.id,
+                row,
+            });
+        }
         if !self.controller.is_open_loop() {
             self.gains
                 .validate_for(self.controller.spec(), &self.params)?;
@@ -389,8 +408,8 @@ impl Scenario {
             commands: self.commands.clone(),
         };
         let mut sup = Supervisor::new(self.controller, &input).map_err(|e| match e {
-            SwingUpError::Params(p) => ScenarioError::Believed(p),
-            SwingUpError::Gains(g) => ScenarioError::Gains(g),
+            MethodError::Params(p) => ScenarioError::Believed(p),
+            MethodError::Gains(g) => ScenarioError::Gains(g),
             other => ScenarioError::Controller(other),
         })?;
         let r = &self.realism;
