@@ -308,6 +308,9 @@ impl ChosenController for CartEnergy {
     fn events(&self) -> &[ModeEvent] {
         &self.events
     }
+    fn total_energy_target(&self) -> Option<f64> {
+        Some(self.e_star)
+    }
     fn clone_box(&self) -> Box<dyn ChosenController> {
         Box::new(self.clone())
     }

@@ -51,6 +51,11 @@ pub trait ChosenController: Controller + Send + Sync + std::fmt::Debug {
     fn e2_target(&self) -> Option<f64> {
         None
     }
+    /// The total energy the method pumps the pendulum to (J), if it aims
+    /// at one instead of link 2's (the cart-energy baseline's E*).
+    fn total_energy_target(&self) -> Option<f64> {
+        None
+    }
     /// When the method's energy test was first met.
     fn t_energy_reached(&self) -> Option<f64> {
         None

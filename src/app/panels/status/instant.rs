@@ -4,7 +4,7 @@
 
 use eframe::egui;
 
-use crate::model::{energy, impulse, Params, State};
+use crate::model::{energy, impulse, Params};
 
 use crate::app::scenario::Scenario;
 use crate::app::session::instant::Shown;
@@ -68,8 +68,8 @@ fn rows(line: &mut Line<'_>, live: &Live, shown: &Shown, ghost: Option<&Shown>, 
     line(at, format!("{:.3} s", shown.t), None);
     line("controller", c.kind().as_str().to_owned(), None);
     line("mode", shown.mode.to_string(), gv(&|g| g.mode.to_string()));
-    match c.chosen().e2_target() {
-        Some(e2t) => {
+    match (c.chosen().e2_target(), c.chosen().total_energy_target()) {
+        (Some(e2t), _) => {
             line(
                 "manoeuvres",
                 shown.maneuvers.to_string(),
@@ -87,14 +87,15 @@ fn rows(line: &mut Line<'_>, live: &Live, shown: &Shown, ghost: Option<&Shown>, 
                 None,
             );
         }
-        None => {
-            let e_star = energy::potential(p, &State::upright());
-            line(
-                "E (total)",
-                format!("{:.4} J", energy::total(p, &shown.state)),
-                None,
-            );
-            line("E* (upright at rest)", format!("{e_star:.4} J"), None);
+        (None, target) => {
+            if let Some(e_star) = target {
+                line(
+                    "E (total)",
+                    format!("{:.4} J", energy::total(p, &shown.state)),
+                    None,
+                );
+                line("E* (upright at rest)", format!("{e_star:.4} J"), None);
+            }
             line(
                 "E2",
                 format!("{:.4} J", shown.e2),
