@@ -1,8 +1,11 @@
 //! The seam between a swing-up method and everything that runs or shows it.
-//! A method is one file that implements [`Method`] and states a
-//! [`ControllerSpec`], plus one entry in [`ControllerKind::ALL`]: the CLI's
-//! `--controller`, share links, sweeps, the app's method menu and its gain
-//! sliders all read the list.
+//! A method is one file that implements [`ChosenController`] and states a
+//! [`ControllerSpec`] (its id, its modes with their captions and roles, its
+//! own laws, its gain rows and rules, whether it redesigns for the rig, how
+//! to build it), plus one entry in [`ControllerKind::ALL`]: the CLI's
+//! `--controller`, share links, sweeps, the app's method menu, its gain
+//! sliders, the CSV's mode and law names, the views and the hand watch all
+//! read the list, and none of them matches on a method's modes.
 
 use super::{Controller, Gains, Maneuver, ModeEvent};
 use crate::model::{Params, State};
