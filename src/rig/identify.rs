@@ -79,6 +79,21 @@ impl Estimate {
     pub fn relative(&self) -> f64 {
         self.half / self.value.abs()
     }
+
+    /// What a friction row's estimate says: not determined (no interval),
+    /// consistent with 0 (its interval holds it), imprecise (relative
+    /// interval over [`EXCITED`]), or nothing to add.
+    pub fn friction_note(&self) -> Option<&'static str> {
+        if !self.half.is_finite() {
+            Some("NOT DETERMINED")
+        } else if self.value - self.half <= 0.0 {
+            Some("consistent with 0")
+        } else if self.relative() > EXCITED {
+            Some("imprecise")
+        } else {
+            None
+        }
+    }
 }
 
 /// A combination is excited when its relative 95 % interval is at most this.

@@ -68,6 +68,25 @@ pub struct Identified {
     pub kept_friction: Vec<&'static str>,
 }
 
+impl Identified {
+    /// Which combinations the log excited, in a sentence (lower case, no
+    /// full stop): every one, or those kept from the scenario.
+    pub fn excitation(&self) -> String {
+        if self.kept.is_empty() {
+            return "every combination excited (relative 95 % interval ≤ 10 %)".into();
+        }
+        let names: Vec<String> = self
+            .kept
+            .iter()
+            .map(|&i| format!("{} ({})", COMBOS[i], super::regressor::COMBO_MEANING[i]))
+            .collect();
+        format!(
+            "not excited by this log (relative 95 % interval > 10 %): {}; kept from the scenario, not fitted",
+            names.join(", ")
+        )
+    }
+}
+
 /// The model of `fit` over `base` (its g, and its m2, d1 and l2 unless
 /// fixed).
 pub fn model(fit: &Fit, base: &Params, fixes: &Fixes) -> Result<Identified, String> {

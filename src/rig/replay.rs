@@ -9,6 +9,23 @@ use super::identify::Prepared;
 use super::log::RigLog;
 use crate::model::{dynamics, Params, State};
 
+/// Over windows, per coordinate (x, θ1, θ2): the median RMS error and the
+/// worst window.
+pub fn summary(w: &[Window]) -> Option<[(f64, Window); 3]> {
+    let worst = |c: usize| {
+        *w.iter()
+            .max_by(|a, b| a.rms[c].total_cmp(&b.rms[c]))
+            .expect("not empty")
+    };
+    (!w.is_empty()).then(|| {
+        std::array::from_fn(|c| {
+            let mut v: Vec<f64> = w.iter().map(|w| w.rms[c]).collect();
+            v.sort_by(f64::total_cmp);
+            (v[v.len() / 2], worst(c))
+        })
+    })
+}
+
 /// The longest RK4 step (s).
 const H: f64 = 2.5e-4;
 

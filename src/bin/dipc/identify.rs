@@ -6,7 +6,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use dipc::rig::identify::{identify, Fit, FitOptions, Prepared, EXCITED};
+use dipc::rig::identify::{identify, Fit, FitOptions, Prepared};
 use dipc::rig::model::{self, Fixes, Identified};
 use dipc::rig::regressor::{COMBOS, COMBO_MEANING, COMBO_UNITS, FRICTION};
 use dipc::rig::replay::{self, Window};
@@ -183,15 +183,7 @@ fn report(
     }
     for (j, name) in FRICTION.iter().enumerate() {
         let e = fit.theta[COMBOS.len() + j];
-        let note = if !e.half.is_finite() {
-            "NOT DETERMINED"
-        } else if e.value - e.half <= 0.0 {
-            "consistent with 0"
-        } else if e.relative() > EXCITED {
-            "imprecise"
-        } else {
-            ""
-        };
+        let note = e.friction_note().unwrap_or_default();
         let _ = writeln!(
             out,
             "{:<4} {:<18} {:>14} {:>12} {:>9}  {note}",
@@ -206,23 +198,7 @@ fn report(
             },
         );
     }
-    if id.kept.is_empty() {
-        let _ = writeln!(
-            out,
-            "\nevery combination excited (relative 95 % interval ≤ 10 %)"
-        );
-    } else {
-        let names: Vec<String> = id
-            .kept
-            .iter()
-            .map(|&i| format!("{} ({})", COMBOS[i], COMBO_MEANING[i]))
-            .collect();
-        let _ = writeln!(
-            out,
-            "\nnot excited by this log (relative 95 % interval > 10 %): {}; kept from the scenario, not fitted",
-            names.join(", ")
-        );
-    }
+    let _ = writeln!(out, "\n{}", id.excitation());
     if !id.kept_friction.is_empty() {
         let _ = writeln!(
             out,
@@ -289,27 +265,16 @@ fn report(
 
 /// Median and worst RMS over windows, per coordinate.
 fn windows_table(out: &mut String, w: &[Window]) {
-    if w.is_empty() {
+    let Some(sum) = replay::summary(w) else {
         let _ = writeln!(out, "  no window fits (a shorter --window?)");
         return;
-    }
-    for (c, (name, unit)) in [("x", "m"), ("th1", "rad"), ("th2", "rad")]
-        .iter()
-        .enumerate()
-    {
-        let mut v: Vec<f64> = w.iter().map(|w| w.rms[c]).collect();
-        v.sort_by(f64::total_cmp);
-        let worst = w
-            .iter()
-            .max_by(|a, b| a.rms[c].total_cmp(&b.rms[c]))
-            .expect("not empty");
+    };
+    let names = [("x", "m"), ("th1", "rad"), ("th2", "rad")];
+    for (c, ((name, unit), (median, worst))) in names.iter().zip(sum).enumerate() {
         let _ = writeln!(
             out,
-            "  {name:<4} RMS error: median {:.3e} {unit}, worst {:.3e} {unit} ({:.2}–{:.2} s)",
-            v[v.len() / 2],
-            worst.rms[c],
-            worst.t.0,
-            worst.t.1
+            "  {name:<4} RMS error: median {median:.3e} {unit}, worst {:.3e} {unit} ({:.2}–{:.2} s)",
+            worst.rms[c], worst.t.0, worst.t.1
         );
     }
 }

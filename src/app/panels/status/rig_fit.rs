@@ -11,7 +11,7 @@ use egui_plot::{Legend, Line, Plot};
 use crate::app::session::rig::{RigFit, WINDOW};
 use crate::app::session::Session;
 use crate::model::{COULOMB_SPEED, PARAM_FIELDS};
-use crate::rig::identify::{Estimate, EXCITED, MOVING};
+use crate::rig::identify::{Estimate, MOVING};
 use crate::rig::regressor::{COMBOS, COMBO_MEANING, COMBO_UNITS, FRICTION};
 
 /// The coordinates the figure can show: name, unit.
@@ -137,14 +137,10 @@ fn table(ui: &mut egui::Ui, rig: &RigFit) {
             for (j, name) in FRICTION.iter().enumerate() {
                 let e = f.theta[COMBOS.len() + j];
                 let field = PARAM_FIELDS.iter().find(|p| p.name == *name);
-                let note = if !e.half.is_finite() {
-                    "NOT DETERMINED".to_owned()
-                } else if e.value - e.half <= 0.0 {
-                    "consistent with 0".to_owned()
-                } else if e.relative() > EXCITED {
-                    format!("{}, imprecise", percent(&e))
-                } else {
-                    percent(&e)
+                let note = match e.friction_note() {
+                    Some("imprecise") => format!("{}, imprecise", percent(&e)),
+                    Some(note) => note.to_owned(),
+                    None => percent(&e),
                 };
                 ui.label(format!("{name} ({})", field.map_or("", |p| p.unit)))
                     .on_hover_text(field.map_or("", |p| p.help));
@@ -160,19 +156,9 @@ fn table(ui: &mut egui::Ui, rig: &RigFit) {
 /// prediction, and the model.
 fn notes(ui: &mut egui::Ui, rig: &RigFit) {
     let (f, id) = (&rig.fit, &rig.model);
-    if id.kept.is_empty() {
-        ui.label("Every combination excited (relative 95 % interval ≤ 10 %).");
-    } else {
-        let names: Vec<String> = id
-            .kept
-            .iter()
-            .map(|&i| format!("{} ({})", COMBOS[i], COMBO_MEANING[i]))
-            .collect();
-        ui.label(format!(
-            "Not excited by this log (relative 95 % interval > 10 %): {}; kept from the scenario, not fitted.",
-            names.join(", ")
-        ));
-    }
+    let mut excitation = id.excitation();
+    excitation[..1].make_ascii_uppercase();
+    ui.label(excitation + ".");
     if !id.kept_friction.is_empty() {
         ui.label(format!(
             "Not determined (the cart never moved faster than {} m/s for long): {}; kept from the scenario.",
@@ -219,22 +205,12 @@ fn prediction(ui: &mut egui::Ui, rig: &RigFit) {
         "Prediction of the held-out part ({} windows of {WINDOW} s, each from the log's filtered state), RMS error:",
         w.len()
     )];
-    for (c, (name, unit)) in [("x", "m"), ("θ1", "rad"), ("θ2", "rad")]
-        .iter()
-        .enumerate()
-    {
-        let mut v: Vec<f64> = w.iter().map(|w| w.rms[c]).collect();
-        v.sort_by(f64::total_cmp);
-        let worst = w
-            .iter()
-            .max_by(|a, b| a.rms[c].total_cmp(&b.rms[c]))
-            .expect("not empty");
+    let names = [("x", "m"), ("θ1", "rad"), ("θ2", "rad")];
+    let sum = crate::rig::replay::summary(w).expect("not empty");
+    for (c, ((name, unit), (median, worst))) in names.iter().zip(sum).enumerate() {
         lines.push(format!(
-            "  {name}: median {:.2e} {unit}, worst {:.2e} {unit} ({:.2}–{:.2} s)",
-            v[v.len() / 2],
-            worst.rms[c],
-            worst.t.0,
-            worst.t.1
+            "  {name}: median {median:.2e} {unit}, worst {:.2e} {unit} ({:.2}–{:.2} s)",
+            worst.rms[c], worst.t.0, worst.t.1
         ));
     }
     ui.label(lines.join("\n"));
