@@ -121,8 +121,9 @@ impl Law {
 }
 
 impl PartialEq for Law {
+    /// The same table row (one pointer compare), or one name.
     fn eq(&self, other: &Self) -> bool {
-        self.0.name == other.0.name
+        std::ptr::eq(self.0, other.0) || self.0.name == other.0.name
     }
 }
 

@@ -144,8 +144,11 @@ impl ModeId {
 }
 
 impl PartialEq for ModeId {
+    /// The same table row (the usual case: one pointer compare), or
+    /// rows of one name in one method's tables.
     fn eq(&self, other: &Self) -> bool {
-        self.0.method == other.0.method && self.0.name == other.0.name
+        std::ptr::eq(self.0, other.0)
+            || (self.0.method == other.0.method && self.0.name == other.0.name)
     }
 }
 
