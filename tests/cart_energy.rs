@@ -23,6 +23,7 @@ fn baseline(realism: Realism, t_end: f64) -> (Result<(), SimError>, Vec<Sample>,
         initial: s0,
         inputs: [0.0; 2],
         commands: None,
+        realism: Default::default(),
     };
     let c = Supervisor::new(ControllerKind::CART_ENERGY, &input).unwrap();
     let mut sim = Simulation::new(

@@ -503,6 +503,7 @@ fn check(c: &Case, tally: &mut Tally) -> Result<(), TestCaseError> {
         initial: c.state,
         inputs: [0.0; 2],
         commands: None,
+        realism: Default::default(),
     };
     let ctrl = match Supervisor::new(c.controller, &input) {
         Ok(s) => s,

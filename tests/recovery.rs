@@ -257,6 +257,7 @@ mod long_runs {
                 initial: s0,
                 inputs: [0.0; 2],
                 commands: None,
+                realism: Default::default(),
             };
             let su = Supervisor::new(ControllerKind::SWING_UP, &input).unwrap();
             let mut sim = Simulation::new(p, su, s0, Options::default()).unwrap();

@@ -287,7 +287,8 @@ pub const METHOD: ControllerSpec = ControllerSpec {
         names: &["kx", "kd", "kv_margin", "catch_angle"],
     }],
     aims_at_e2: false,
-    rig_design: false,
+    refuses: &super::kind::REDESIGN_ROWS,
+    prepare: None,
     rules: Gains::check_kv_margin,
     build: |i| Ok(Box::new(CartEnergy::new(i.params, i.gains, &i.initial)?)),
 };

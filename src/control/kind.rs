@@ -1,8 +1,9 @@
 //! The seam between a swing-up method and everything that runs or shows it.
 //! A method is one file that implements [`ChosenController`] and states a
 //! [`ControllerSpec`] (its id, its modes with their captions and roles, its
-//! own laws, its gain rows and rules, whether it redesigns for the rig, how
-//! to build it), plus one entry in [`ControllerKind::ALL`]: the CLI's
+//! own laws, its gain rows and rules, the realism rows it refuses, how to
+//! build it and what of the build is costly), plus its module and one entry
+//! in the list of `control/mod.rs` ([`ControllerKind::ALL`]): the CLI's
 //! `--controller`, share links, sweeps, the app's method menu, its gain
 //! sliders, the CSV's mode and law names, the views and the hand watch all
 //! read the list, and none of them matches on a method's modes.
@@ -23,6 +24,9 @@ pub struct ControllerInput {
     pub inputs: [f64; 2],
     /// The command sequence of the `inputs` open loop.
     pub commands: Option<std::sync::Arc<super::recorded::Commands>>,
+    /// What the run makes realistic: a method that plans reads its limits,
+    /// rail and sampling (the wrapper applies them whatever it reads).
+    pub realism: super::Realism,
 }
 
 /// Why a method could not be built (any method: its gains, its model,
@@ -41,6 +45,10 @@ pub enum MethodError {
     /// The `inputs` open loop without a command sequence to play.
     #[error("the recorded inputs need a command sequence (--inputs FILE)")]
     NoCommands,
+    /// The method found nothing to run (a planner found no trajectory):
+    /// why, in one line.
+    #[error("{0}")]
+    NoSolution(String),
 }
 
 /// What the app, the CLI and the metrics ask of a method while it runs.
@@ -122,15 +130,37 @@ pub struct ControllerSpec {
     pub gains: &'static [GainGroup],
     /// It pumps link 2 to E2T and reads [`Gains::e2_target`].
     pub aims_at_e2: bool,
-    /// It redesigns for the rig when told ([`super::Controller::design_for`]):
-    /// the realism rows `dlqr`, `integral`, `friction_ff` and
-    /// `balance_edge` are refused by name for a method that does not.
-    pub rig_design: bool,
+    /// The realism rows (their table names, `noise`, `believe`) it does not
+    /// honour: a scenario with one of them on is refused by name. A method
+    /// that does not redesign for the rig ([`super::Controller::design_for`])
+    /// lists `dlqr`, `integral`, `friction_ff`, `balance_edge`.
+    pub refuses: &'static [&'static str],
+    /// The costly part of its build, for a method that has one (a planner):
+    /// the page runs it on a worker and hands the result back.
+    pub prepare: Option<&'static Prepare>,
     /// Its own rules over its gains beyond "finite and positive"
     /// ([`Gains::validate_for`]).
     pub rules: fn(&Gains) -> Result<(), super::GainError>,
     /// Builds the method, or says which gain or parameter is invalid.
     pub build: fn(&ControllerInput) -> Result<Box<dyn ChosenController>, MethodError>,
+}
+
+/// The rig-ready rows that redesign a method: what one that does not
+/// redesign refuses ([`ControllerSpec::refuses`]).
+pub const REDESIGN_ROWS: [&str; 4] = ["dlqr", "integral", "friction_ff", "balance_edge"];
+
+/// A method's costly preparation (a trajectory optimisation), apart from
+/// its build so that it can run elsewhere (a web worker) with progress:
+/// its result, plain numbers, is kept by the method's file, where
+/// [`ControllerSpec::build`] finds it for the same input.
+#[derive(Debug)]
+pub struct Prepare {
+    /// Computes the result for `input`, reporting progress in [0, 1].
+    pub run: fn(&ControllerInput, &mut dyn FnMut(f64)) -> Result<Vec<f64>, MethodError>,
+    /// Whether the result for `input` is at hand (build will be quick).
+    pub ready: fn(&ControllerInput) -> bool,
+    /// Keeps a result computed elsewhere for `input`.
+    pub keep: fn(&ControllerInput, Vec<f64>),
 }
 
 /// A method, by its spec. Compares by id.
@@ -149,8 +179,17 @@ impl ControllerKind {
     /// Recorded inputs played back (`inputs`).
     pub const RECORDED: ControllerKind = ControllerKind(&super::recorded::RECORDED);
 
-    /// Every swing-up method: the app's menu, links, sweeps and basins.
-    pub const ALL: [ControllerKind; 2] = [Self::SWING_UP, Self::CART_ENERGY];
+    /// Every swing-up method: the app's menu, links, sweeps and basins
+    /// (the list in `control/mod.rs`, beside the methods' modules).
+    pub const ALL: [ControllerKind; super::METHODS.len()] = {
+        let mut all = [Self::SWING_UP; super::METHODS.len()];
+        let mut i = 0;
+        while i < all.len() {
+            all[i] = ControllerKind(super::METHODS[i]);
+            i += 1;
+        }
+        all
+    };
     /// The open loops `dipc simulate` also runs.
     pub const OPEN_LOOP: [ControllerKind; 3] = [Self::PASSIVE, Self::CONSTANT, Self::RECORDED];
 

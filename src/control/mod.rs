@@ -3,7 +3,6 @@
 //! whose sign change the integrator locates as an event, and switches its
 //! mode only in [`Controller::update`], never inside a step.
 
-mod cart_energy;
 mod ekf;
 pub mod estimate;
 mod gains;
@@ -19,12 +18,20 @@ mod realism;
 pub mod recorded;
 pub mod sampling;
 mod supervisor;
+
+// The swing-up methods: each one's file and its entry in [`METHODS`] (the
+// app's menu, links, sweeps and basins read the list in this order).
+mod cart_energy;
 mod swing_up;
+
+/// Every swing-up method ([`ControllerKind::ALL`] reads it).
+const METHODS: [&ControllerSpec; 2] = [&swing_up::METHOD, &cart_energy::METHOD];
 
 pub use cart_energy::{CartEnergy, EnergyMode};
 pub use gains::{EnergyTarget, GainError, Gains, FIELDS as GAIN_FIELDS};
 pub use kind::{
     ChosenController, ControllerInput, ControllerKind, ControllerSpec, GainGroup, MethodError,
+    Prepare, REDESIGN_ROWS,
 };
 pub use lqr::{Design, Lqr, LqrError, LqrWeights};
 pub use mode::{ModeId, ModeSpec, Role};

@@ -23,6 +23,9 @@ pub enum Role {
     Final,
     /// Pumping without manoeuvres (the cart-energy baseline).
     Pumping,
+    /// Following a planned swing-up (a trajectory found beforehand,
+    /// tracked by feedback).
+    Track,
     /// Balancing upright (a catch).
     Balance,
     /// Braking where it is to catch again after losing the balance.

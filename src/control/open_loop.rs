@@ -133,7 +133,8 @@ pub const PASSIVE: ControllerSpec = ControllerSpec {
     help: "no input: the passive plant",
     gains: &[],
     aims_at_e2: false,
-    rig_design: false,
+    refuses: &[],
+    prepare: None,
     rules: |_| Ok(()),
     build: |i| Ok(Box::new(OpenLoop::new(Passive, i.gains, NEVER))),
 };
@@ -147,7 +148,8 @@ pub const CONSTANT: ControllerSpec = ControllerSpec {
     help: "constant inputs --u1 and --u2",
     gains: &[],
     aims_at_e2: false,
-    rig_design: false,
+    refuses: &[],
+    prepare: None,
     rules: |_| Ok(()),
     build: |i| {
         let [u1, u2] = i.inputs;

@@ -485,17 +485,15 @@ impl Realism {
         })
     }
 
-    /// The rig-ready rows that redesign the method ([`Realism::rig_design`])
-    /// which are on, in table order.
-    pub fn design_rows(&self) -> impl Iterator<Item = &'static str> + '_ {
-        [
-            ("dlqr", self.dlqr),
-            ("integral", self.integral),
-            ("friction_ff", self.friction_ff),
-            ("balance_edge", self.balance_edge),
-        ]
-        .into_iter()
-        .filter_map(|(row, v)| v.map(|_| row))
+    /// The rows that are on, by their table names, in table order (`noise`
+    /// and, for a mismatched model, `believe` last): what a method that
+    /// honours only some rows checks ([`super::ControllerSpec::refuses`]).
+    pub fn rows_on(&self) -> impl Iterator<Item = &'static str> + '_ {
+        self.knobs()
+            .into_iter()
+            .filter_map(|(row, v)| v.map(|_| row))
+            .chain(self.noise.map(|_| "noise"))
+            .chain(self.mismatched().then_some("believe"))
     }
 
     /// What the controller is told to redesign for the rig, if any

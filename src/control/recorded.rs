@@ -155,7 +155,8 @@ pub const RECORDED: ControllerSpec = ControllerSpec {
     help: "recorded inputs (--inputs FILE: t,u1,u2, held between rows)",
     gains: &[],
     aims_at_e2: false,
-    rig_design: false,
+    refuses: &[],
+    prepare: None,
     rules: |_| Ok(()),
     build: |i| {
         let commands = i.commands.clone().ok_or(MethodError::NoCommands)?;

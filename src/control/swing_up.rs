@@ -1128,7 +1128,8 @@ pub const METHOD: ControllerSpec = ControllerSpec {
         },
     ],
     aims_at_e2: true,
-    rig_design: true,
+    refuses: &[],
+    prepare: None,
     rules: Gains::check_alpha,
     build: |i| Ok(Box::new(SwingUp::new(i.params, i.gains, &i.initial)?)),
 };

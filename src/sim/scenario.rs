@@ -272,13 +272,23 @@ pub enum ScenarioError {
     #[error("{0}")]
     Perturbation(String),
     /// A realism row the method does not honour.
-    #[error("{method} does not redesign for the rig: `{row}` is the swing-up's (remove it, or choose the swing-up)")]
+    #[error("{method} does not honour the realism row `{row}` (remove it, or choose a method that does: {others})", others = honouring(row))]
     NotHonoured {
         /// The method's id.
         method: &'static str,
         /// The row it refuses.
         row: &'static str,
     },
+}
+
+/// The methods that honour the realism row `row`, for a refusal's words.
+fn honouring(row: &str) -> String {
+    let ids: Vec<&str> = ControllerKind::ALL
+        .iter()
+        .filter(|k| !k.spec().refuses.contains(&row))
+        .map(|k| k.as_str())
+        .collect();
+    ids.join(", ")
 }
 
 impl ScenarioError {
@@ -377,11 +387,11 @@ impl Scenario {
                 .map_err(|why| ScenarioError::Perturbation(format!("--{kind} {value}: {why}")))?;
         }
         self.realism.validate()?;
-        // An open loop has no controller to redesign: the rows mean nothing
-        // to it (the rig preset's excitation plays with them on).
+        // A method names the rows it does not honour; an open loop has no
+        // controller to redesign and refuses none (the rig preset's
+        // excitation plays with them on).
         let spec = self.controller.spec();
-        let refuses = !spec.rig_design && !self.controller.is_open_loop();
-        if let Some(row) = self.realism.design_rows().find(|_| refuses) {
+        if let Some(row) = self.realism.rows_on().find(|r| spec.refuses.contains(r)) {
             return Err(ScenarioError::NotHonoured {
                 method: spec.id,
                 row,
@@ -406,6 +416,7 @@ impl Scenario {
             initial: self.initial,
             inputs: self.inputs,
             commands: self.commands.clone(),
+            realism: self.realism,
         };
         let mut sup = Supervisor::new(self.controller, &input).map_err(|e| match e {
             MethodError::Params(p) => ScenarioError::Believed(p),
@@ -458,6 +469,24 @@ impl Scenario {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_method_refuses_the_rows_it_lists_by_name() {
+        let mut scn = Preset::Rig.scenario();
+        scn.controller = ControllerKind::CART_ENERGY;
+        let e = scn.validate().unwrap_err();
+        assert_eq!(e.field(), Some("dlqr"));
+        assert!(
+            e.to_string()
+                .contains("choose a method that does: swing-up"),
+            "{e}"
+        );
+        for row in crate::control::REDESIGN_ROWS {
+            assert!(scn.realism.clear(row));
+        }
+        scn.validate().unwrap();
+        Preset::Rig.scenario().validate().unwrap();
+    }
 
     #[test]
     fn errors_name_the_field() {
