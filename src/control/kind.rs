@@ -149,6 +149,9 @@ pub struct ControllerSpec {
 /// redesign refuses ([`ControllerSpec::refuses`]).
 pub const REDESIGN_ROWS: [&str; 4] = ["dlqr", "integral", "friction_ff", "balance_edge"];
 
+/// Computes a method's costly part for an input, reporting progress.
+pub type PrepareFn = fn(&ControllerInput, &mut dyn FnMut(f64)) -> Result<Vec<f64>, MethodError>;
+
 /// A method's costly preparation (a trajectory optimisation), apart from
 /// its build so that it can run elsewhere (a web worker) with progress:
 /// its result, plain numbers, is kept by the method's file, where
@@ -156,7 +159,7 @@ pub const REDESIGN_ROWS: [&str; 4] = ["dlqr", "integral", "friction_ff", "balanc
 #[derive(Debug)]
 pub struct Prepare {
     /// Computes the result for `input`, reporting progress in [0, 1].
-    pub run: fn(&ControllerInput, &mut dyn FnMut(f64)) -> Result<Vec<f64>, MethodError>,
+    pub run: PrepareFn,
     /// Whether the result for `input` is at hand (build will be quick).
     pub ready: fn(&ControllerInput) -> bool,
     /// Keeps a result computed elsewhere for `input`.
