@@ -183,16 +183,18 @@ mod tests {
     use crate::control::{EnergyMode, Mode};
 
     #[test]
-    fn names_read_back_except_the_shared_lqr() {
+    fn names_read_back_a_shared_name_by_method() {
         for m in ModeId::all() {
             let back = ModeId::parse(m.as_str()).unwrap();
-            if m != EnergyMode::Lqr.id() {
-                assert_eq!(back, m);
-            } else {
+            if m.shared_name() {
+                // The first method's mode of that name; its own by method.
                 assert_eq!(back, Mode::Lqr.id());
-                assert_eq!(back.of_method(EnergyMode::Pump.id()), m);
+                assert_eq!(back.of_method(m), m);
+            } else {
+                assert_eq!(back, m);
             }
         }
+        assert!(EnergyMode::Lqr.id().shared_name());
         assert_eq!(ModeId::parse("pump"), None);
     }
 }
