@@ -201,7 +201,13 @@ impl Controller for Supervisor {
         }
     }
 
+    /// The method's, except while a hand holds the pendulum: the hand's
+    /// law is smooth, and the method, not updated meanwhile, would name an
+    /// instant already past (zero-length steps without end).
     fn breakpoint(&self) -> f64 {
+        if self.held() {
+            return f64::INFINITY;
+        }
         self.chosen.breakpoint()
     }
 
