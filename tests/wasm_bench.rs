@@ -96,4 +96,22 @@ fn time_workloads() {
         black_box(workloads::identify(black_box(&log)));
     });
     report(&format!("{TARGET} identify_60s_1khz median_ms={fit:.4}"));
+    // The optimal method's plan from the paper's start under the paper's
+    // peaks (issue 39: <= 2 s natively, <= 4 s in the page).
+    let scn = dipc::sim::Preset::Paper.scenario();
+    let input = dipc::control::ControllerInput {
+        params: scn.params,
+        gains: scn.gains,
+        initial: scn.initial,
+        inputs: scn.inputs,
+        commands: None,
+        realism: scn.realism,
+    };
+    let prepare = dipc::control::ControllerKind::parse("optimal")
+        .and_then(|k| k.spec().prepare)
+        .expect("optimal prepares");
+    let plan = median_ms(3, 1, || {
+        black_box((prepare.run)(black_box(&input), &mut |_| {})).expect("a plan");
+    });
+    report(&format!("{TARGET} optimal_plan_paper median_ms={plan:.4}"));
 }

@@ -22,10 +22,11 @@ mod supervisor;
 // The swing-up methods: each one's file and its entry in [`METHODS`] (the
 // app's menu, links, sweeps and basins read the list in this order).
 mod cart_energy;
+pub mod optimal;
 mod swing_up;
 
 /// Every swing-up method ([`ControllerKind::ALL`] reads it).
-const METHODS: [&ControllerSpec; 2] = [&swing_up::METHOD, &cart_energy::METHOD];
+const METHODS: [&ControllerSpec; 3] = [&swing_up::METHOD, &cart_energy::METHOD, &optimal::METHOD];
 
 pub use cart_energy::{CartEnergy, EnergyMode};
 pub use gains::{EnergyTarget, GainError, Gains, FIELDS as GAIN_FIELDS};
