@@ -98,15 +98,7 @@ fn time_workloads() {
     report(&format!("{TARGET} identify_60s_1khz median_ms={fit:.4}"));
     // The optimal method's plan from the paper's start under the paper's
     // peaks (issue 39: <= 2 s natively, <= 4 s in the page).
-    let scn = dipc::sim::Preset::Paper.scenario();
-    let input = dipc::control::ControllerInput {
-        params: scn.params,
-        gains: scn.gains,
-        initial: scn.initial,
-        inputs: scn.inputs,
-        commands: None,
-        realism: scn.realism,
-    };
+    let input = dipc::sim::Preset::Paper.scenario().controller_input();
     let prepare = dipc::control::ControllerKind::parse("optimal")
         .and_then(|k| k.spec().prepare)
         .expect("optimal prepares");

@@ -407,17 +407,24 @@ impl Scenario {
             .map_err(ScenarioError::Believed)
     }
 
-    /// The method, built on the believed model.
-    pub fn supervisor(&self) -> Result<Supervisor, ScenarioError> {
-        self.validate()?;
-        let input = ControllerInput {
+    /// What the method is built from: the believed model, the gains, the
+    /// start, the inputs and the realism (a costly method's
+    /// [`crate::control::Prepare`] takes the same).
+    pub fn controller_input(&self) -> ControllerInput {
+        ControllerInput {
             params: self.realism.believed(&self.params),
             gains: self.gains,
             initial: self.initial,
             inputs: self.inputs,
             commands: self.commands.clone(),
             realism: self.realism,
-        };
+        }
+    }
+
+    /// The method, built on the believed model.
+    pub fn supervisor(&self) -> Result<Supervisor, ScenarioError> {
+        self.validate()?;
+        let input = self.controller_input();
         let mut sup = Supervisor::new(self.controller, &input).map_err(|e| match e {
             MethodError::Params(p) => ScenarioError::Believed(p),
             MethodError::Gains(g) => ScenarioError::Gains(g),
