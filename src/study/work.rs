@@ -5,7 +5,9 @@
 //! nothing else, so the pool's results equal the single-threaded ones.
 //!
 //! On the wire they are postcard bytes: every f64 keeps its bits (NaN and
-//! infinities too, which JSON cannot carry).
+//! infinities too, which JSON cannot carry). A long request (a method's
+//! plan) also reports how far it is, as [`progress_message`] strings
+//! before its reply.
 
 use serde::{de::DeserializeOwned, Deserialize, Serialize};
 
@@ -50,6 +52,10 @@ pub enum Request {
         /// Which part.
         k: usize,
     },
+    /// Compute the costly part of the scenario's method
+    /// ([`crate::control::Prepare`]: a trajectory optimisation), for the
+    /// page to keep and build on its own thread.
+    Plan(Box<Scenario>),
 }
 
 /// A worker's answer, in the request's order.
@@ -65,10 +71,17 @@ pub enum Reply {
     TunePart(Result<PartResult, String>),
     /// The largest push taken, or why there is no balance to push.
     PushMargin(Result<PushMargin, String>),
+    /// The plan's numbers, or why there is none (`no trajectory: …`).
+    Plan(Result<Vec<f64>, String>),
 }
 
 /// Answers a request; the same on every thread, worker and target.
 pub fn handle(req: &Request) -> Reply {
+    handle_with(req, &mut |_| {})
+}
+
+/// [`handle`], telling `progress` how far a long request is (in [0, 1]).
+pub fn handle_with(req: &Request, progress: &mut dyn FnMut(f64)) -> Reply {
     match req {
         Request::Outcomes(s) => Reply::Outcomes(s.iter().map(outcome).collect()),
         Request::Jobs(j) => Reply::Jobs(j.iter().map(run_job).collect()),
@@ -82,7 +95,33 @@ pub fn handle(req: &Request) -> Reply {
                 .and_then(|start| tune.part(&start, *k))
                 .map_err(|e| e.to_string()),
         ),
+        Request::Plan(scn) => Reply::Plan(plan(scn, progress)),
     }
+}
+
+/// The scenario's method's costly part, from its controller input.
+fn plan(scn: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Vec<f64>, String> {
+    scn.validate().map_err(|e| e.to_string())?;
+    let spec = scn.controller.spec();
+    let prepare = spec
+        .prepare
+        .ok_or_else(|| format!("{} has nothing to plan", spec.id))?;
+    (prepare.run)(&scn.controller_input(), progress).map_err(|e| e.to_string())
+}
+
+/// What a worker posts (as a string) while it answers request `id`, `done`
+/// of the way: the prefix [`PROGRESS`], the id and the share.
+pub fn progress_message(id: u64, done: f64) -> String {
+    format!("{PROGRESS}{id} {done}")
+}
+
+/// A progress message's prefix (a reply is bytes, never a string).
+pub const PROGRESS: &str = "dipc-worker progress ";
+
+/// The id and share of a [`progress_message`].
+pub fn read_progress(msg: &str) -> Option<(u64, f64)> {
+    let (id, done) = msg.strip_prefix(PROGRESS)?.split_once(' ')?;
+    Some((id.parse().ok()?, done.parse().ok()?))
 }
 
 /// A message's bytes: the request or reply and the id that pairs them.
@@ -97,10 +136,44 @@ pub fn decode<T: DeserializeOwned>(bytes: &[u8]) -> Result<(u64, T), String> {
 
 /// What a worker does with a message: decode, answer, encode. A message it
 /// cannot read is answered with an error under id `u64::MAX` (so the page
-/// can say so) instead of being dropped.
+/// can say so) instead of being dropped. In a web worker, a long request's
+/// progress is posted to the page meanwhile ([`progress_message`]); the
+/// worker's bin calls this.
 pub fn answer(bytes: &[u8]) -> Vec<u8> {
+    answer_with(bytes, &mut post_progress)
+}
+
+/// [`answer`], telling `progress` the request's id and how far it is
+/// (each hundredth at most once: a message costs the page a frame).
+pub fn answer_with(bytes: &[u8], progress: &mut dyn FnMut(u64, f64)) -> Vec<u8> {
     match decode::<Request>(bytes) {
-        Ok((id, req)) => encode(id, &Ok::<Reply, String>(handle(&req))),
+        Ok((id, req)) => {
+            let mut told = f64::NEG_INFINITY;
+            let mut tell = |done: f64| {
+                if done >= told + 0.01 {
+                    told = done;
+                    progress(id, done);
+                }
+            };
+            encode(id, &Ok::<Reply, String>(handle_with(&req, &mut tell)))
+        }
         Err(e) => encode(u64::MAX, &Err::<Reply, String>(e)),
     }
 }
+
+/// Posts a request's progress to the page, when this runs in a web worker
+/// (on the page's own thread there is nobody to post to).
+#[cfg(all(target_arch = "wasm32", feature = "worker"))]
+fn post_progress(id: u64, done: f64) {
+    use wasm_bindgen::JsCast;
+    let global = js_sys::global();
+    if let Some(scope) = global.dyn_ref::<web_sys::DedicatedWorkerGlobalScope>() {
+        let msg = wasm_bindgen::JsValue::from_str(&progress_message(id, done));
+        // The page is gone if this fails: nobody to tell.
+        let _ = scope.post_message(&msg);
+    }
+}
+
+/// Natively (and in the core's wasm tests) a request has no page to tell.
+#[cfg(not(all(target_arch = "wasm32", feature = "worker")))]
+fn post_progress(_id: u64, _done: f64) {}

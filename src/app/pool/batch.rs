@@ -51,6 +51,18 @@ impl<K> Batch<K> {
         self.pending.clear();
     }
 
+    /// The keys of the requests still unanswered.
+    pub fn keys(&self) -> impl Iterator<Item = &K> {
+        self.pending.values()
+    }
+
+    /// How far the first unanswered request whose key passes `is` is, as
+    /// it last said (0 before it said anything).
+    pub fn progress(&self, pool: &Pool, is: impl Fn(&K) -> bool) -> Option<f64> {
+        let (id, _) = self.pending.iter().find(|(_, k)| is(k))?;
+        Some(pool.progress(*id).unwrap_or(0.0))
+    }
+
     /// Whether some requests are still unanswered.
     pub fn running(&self) -> bool {
         !self.pending.is_empty()

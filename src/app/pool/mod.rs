@@ -40,6 +40,8 @@ pub enum Owner {
     Tune,
     /// The Status panel's largest push.
     PushMargin,
+    /// A method's plan for the live run or its ghost.
+    Plan,
 }
 
 /// A reply as the pool hands it over: its request's id and the answer, or
@@ -53,6 +55,8 @@ pub struct Pool {
     /// Queued or in flight, and not cancelled.
     owners: HashMap<u64, Owner>,
     done: Vec<(Owner, Answer)>,
+    /// How far the requests that report it are, by id.
+    progress: HashMap<u64, f64>,
     workers: backend::Workers,
     /// The page is drawn by a software rasteriser, on the workers' cores.
     software: bool,
@@ -72,6 +76,7 @@ impl Pool {
             next_id: 0,
             owners: HashMap::new(),
             done: Vec::new(),
+            progress: HashMap::new(),
             workers: backend::Workers::start(ctx, most.unwrap_or(usize::MAX), period),
             software,
         }
@@ -101,6 +106,7 @@ impl Pool {
     pub fn cancel(&mut self, owner: Owner) {
         self.owners.retain(|_, o| *o != owner);
         let owners = &self.owners;
+        self.progress.retain(|id, _| owners.contains_key(id));
         self.workers.drop_queued(|id| owners.contains_key(&id));
         self.done.retain(|(o, _)| *o != owner);
     }
@@ -112,6 +118,12 @@ impl Pool {
             .partition(|(o, _)| *o == owner);
         self.done = rest;
         mine.into_iter().map(|(_, a)| a).collect()
+    }
+
+    /// How far request `id` is, if it said (a plan does; other requests
+    /// are counted by their replies).
+    pub fn progress(&self, id: u64) -> Option<f64> {
+        self.progress.get(&id).copied()
     }
 
     /// How many workers run requests (0: they run on the UI thread).
@@ -131,8 +143,14 @@ impl Pool {
         for event in events {
             match event {
                 Event::Reply(bytes) => self.receive(&bytes),
+                Event::Progress(id, done) => {
+                    if self.owners.contains_key(&id) {
+                        self.progress.insert(id, done);
+                    }
+                }
                 Event::Failed(ids, why) => {
                     for id in ids {
+                        self.progress.remove(&id);
                         if let Some(owner) = self.owners.remove(&id) {
                             let msg = format!("a worker failed: {why}");
                             self.done.push((owner, (id, Err(msg))));
@@ -149,7 +167,8 @@ impl Pool {
             let Some(bytes) = self.workers.pop_queued() else {
                 return false;
             };
-            self.receive(&work::answer(&bytes));
+            // Within the frame: no progress to show until it is done.
+            self.receive(&work::answer_with(&bytes, &mut |_, _| {}));
             ran = true;
             more = self.workers.has_queued();
             more
@@ -165,6 +184,7 @@ impl Pool {
             Ok(m) => m,
             Err(e) => (u64::MAX, Err(e)),
         };
+        self.progress.remove(&id);
         if let Some(owner) = self.owners.remove(&id) {
             self.done.push((owner, (id, reply)));
         } else if id == u64::MAX {
@@ -173,6 +193,7 @@ impl Pool {
             // outstanding, with the reason, where the panels show it.
             log::error!("worker: {reply:?}");
             let why = reply.err().unwrap_or_default();
+            self.progress.clear();
             for (id, owner) in std::mem::take(&mut self.owners) {
                 let msg = format!("a worker could not read its request ({why}); reload the page");
                 self.done.push((owner, (id, Err(msg))));

@@ -101,7 +101,14 @@ fn runner(
             next
         };
         let Some((id, bytes)) = next else { return };
-        let event = match std::panic::catch_unwind(|| work::answer(&bytes)) {
+        let progress = &mut |id, done| {
+            let _ = tx.send(Event::Progress(id, done));
+            ctx.request_repaint_after(period);
+        };
+        let answered = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            work::answer_with(&bytes, progress)
+        }));
+        let event = match answered {
             Ok(reply) => Event::Reply(reply),
             Err(p) => {
                 let why = p.downcast_ref::<&str>().map(|s| (*s).to_owned());

@@ -32,6 +32,8 @@ pub const SOFTWARE_FRAME: std::time::Duration = std::time::Duration::from_millis
 pub enum Event {
     /// A reply's bytes (its id inside).
     Reply(Vec<u8>),
+    /// How far a request is ([`crate::study::work::progress_message`]).
+    Progress(u64, f64),
     /// These requests will not be answered, and why (their worker died, or
     /// natively: a request panicked, which is a bug).
     Failed(Vec<u64>, String),

@@ -286,7 +286,14 @@ fn spawn(shared: &Rc<RefCell<Shared>>, at: Option<usize>) -> Result<Handlers, Js
     let on_message = Closure::<dyn FnMut(MessageEvent)>::new(move |e: MessageEvent| {
         let data = e.data();
         let mut s = sh.borrow_mut();
-        if data.as_string().as_deref() == Some(work::READY) {
+        let text = data.as_string();
+        if let Some((id, done)) = text.as_deref().and_then(work::read_progress) {
+            // Not an answer: the request stays held.
+            s.events.push(Event::Progress(id, done));
+            s.wake_soon();
+            return;
+        }
+        if text.as_deref() == Some(work::READY) {
             s.slots[w].life = Life::Ready;
             let _ = s.post(w, WARM_UP, warm_up());
         } else if s.slots[w].held.pop_front() == Some(WARM_UP) {
