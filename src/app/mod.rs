@@ -227,6 +227,17 @@ impl DipcApp {
         self.session.scrubbed()
     }
 
+    /// While a start waits for its method's plan (made on a worker): how
+    /// far it is (0–1) and whose it is ("the optimal swing-up").
+    pub fn planning(&self) -> Option<(f64, String)> {
+        self.session.planning()
+    }
+
+    /// Wall time (s) the last start waited for its plan, if it waited.
+    pub fn planned_in(&self) -> Option<f64> {
+        self.session.planned_in()
+    }
+
     /// Messages from restoring a share link.
     pub fn notice(&self) -> &[String] {
         self.session.notice()
@@ -340,6 +351,9 @@ impl DipcApp {
             file_note: self.files.note(),
             notice: self.session.notice(),
             rig_fit: (self.session.rig_fit()).map(|r| (r.seconds, self.session.comparing_rig())),
+            planning: self.session.planning().map(|(done, _)| done),
+            planned_in: self.session.planned_in(),
+            invalid: self.session.invalid_reason(),
         });
     }
 }

@@ -73,6 +73,12 @@ pub struct Stats<'a> {
     /// The last rig log's fit: its wall time (s), and whether it is still
     /// being compared (not yet in use).
     pub rig_fit: Option<(f64, bool)>,
+    /// While a start waits for its method's plan, how far it is (0–1).
+    pub planning: Option<f64>,
+    /// Wall time (s) the last start waited for its plan.
+    pub planned_in: Option<f64>,
+    /// Why the edited scenario is not simulated (a plan's `no trajectory: …`).
+    pub invalid: Option<&'a str>,
 }
 
 /// The rectangles of the visible floating layers (not the panels).
@@ -101,7 +107,7 @@ fn rect_js(r: eframe::egui::Rect, ppp: f32) -> js_sys::Array {
 /// statistics and the layout as `window.__dipc` for the browser tests:
 /// `{ frames, frameCpuMs, simT, traceLen, mode, caption, title, captionRect,
 /// scene, plots, overlays, bodies, sweep, robustness, tune, fileNote,
-/// notice, rigFit }` (rectangles
+/// notice, rigFit, planning, plannedIn, invalid }` (rectangles
 /// `[x, y, w, h]` and the cart's, joint 2's and tip 2's `[x, y]` in CSS
 /// pixels; `sweep`: `{ done, total, seconds, workers, fingerprint }` of the
 /// last sweep, `seconds` NaN while it runs; `robustness` and `tune`: `{
@@ -109,7 +115,10 @@ fn rect_js(r: eframe::egui::Rect, ppp: f32) -> js_sys::Array {
 /// and search (parts), `summary` what `dipc robustness` and `dipc tune`
 /// print of the result, once done; `fileNote` the File menu's note,
 /// `notice` the line under the bar (a link's or a refused file's);
-/// `rigFit`: `{ seconds, comparing }` of the last rig log's fit).
+/// `rigFit`: `{ seconds, comparing }` of the last rig log's fit;
+/// `planning` how far the plan a start waits for is, else null;
+/// `plannedIn` the seconds the last start waited for its plan; `invalid`
+/// why the edited scenario is not simulated, else null).
 pub fn publish_stats(s: &Stats<'_>) {
     let Some(window) = web_sys::window() else {
         return;
@@ -173,6 +182,9 @@ pub fn publish_stats(s: &Stats<'_>) {
         let _ = js_sys::Reflect::set(&r, &"comparing".into(), &comparing.into());
         set("rigFit", &r);
     }
+    set("planning", &s.planning.into());
+    set("plannedIn", &s.planned_in.into());
+    set("invalid", &s.invalid.into());
     let _ = js_sys::Reflect::set(&window, &"__dipc".into(), &o);
 }
 

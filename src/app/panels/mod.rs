@@ -25,6 +25,13 @@ mod status;
 pub mod sweep;
 mod tune;
 
+/// A metric's name as the app's fonts draw it: the metric table's label
+/// up to its formula ("actuators' work"; egui's fonts have no dotted ẋ
+/// or θ̇, which came out as boxes).
+pub fn metric_name(m: &crate::sim::metric_table::MetricRow) -> &'static str {
+    m.label.split(" ∫").next().unwrap_or(m.label)
+}
+
 /// The Parameters panel's width on a wide screen (points).
 const LEFT_WIDTH: f32 = 270.0;
 /// Every right panel's width on a wide screen (points): the sweep's heat
@@ -217,11 +224,13 @@ impl Panels {
     }
 
     /// Hands the sweep's, the scorecard's and the search's replies back to
-    /// them and their new requests to the pool, open or not.
-    pub fn work_frame(&mut self, ctx: &egui::Context, session: &Session) {
+    /// them and their new requests to the pool, open or not, and the
+    /// session's plans (a costly method's, made off this thread).
+    pub fn work_frame(&mut self, ctx: &egui::Context, session: &mut Session) {
         // Replies first, so the panels take them this frame (and the next
         // frame, which the pool asks for, draws them).
         self.pool.pump(ctx);
+        session.plan_frame(&mut self.pool);
         for side in Side::ALL {
             let (panel, pool) = self.split(Slot::Right(side));
             panel.work_frame(ctx, pool, session);

@@ -160,10 +160,12 @@ impl Guide {
 }
 
 /// A mode the guided view spreads over [`MANOEUVRE_FRAMES`] frames: a
-/// manoeuvre, and the final swing of link 2 to the top (it got one to
-/// three frames, the moment a class waits for).
+/// manoeuvre, the final swing of link 2 to the top (it got one to three
+/// frames, the moment a class waits for), and a planned swing-up followed
+/// to its catch (the optimal one's whole swing-up: 0.14 s from the
+/// paper's start).
 pub fn spread(mode: ModeId) -> bool {
-    is_manoeuvre(mode) || mode.role() == Role::Final
+    is_manoeuvre(mode) || matches!(mode.role(), Role::Final | Role::Track)
 }
 
 /// A rest-to-rest manoeuvre of link 1: a pump or a removal.

@@ -31,7 +31,7 @@ impl Session {
         self.reset();
         self.guide.replay();
         self.set_speed(self.speed.min(REPLAY_SPEED));
-        self.playing = self.invalid.is_none();
+        self.playing = !self.stale();
     }
 
     /// The lesson's explanation of the brake it paused before.

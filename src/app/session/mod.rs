@@ -10,6 +10,7 @@
 use crate::model::kinematics::Body;
 use crate::sim::{share, Trace};
 
+use crate::app::pool::Pool;
 use crate::app::scenario::Scenario;
 use instant::{Scrub, Shown};
 use live::Live;
@@ -25,6 +26,7 @@ pub mod marks;
 mod pace;
 mod perturb;
 pub use perturb::PUSH_RANGE;
+pub mod plan;
 mod playback;
 mod restart;
 pub mod rig;
@@ -95,6 +97,24 @@ pub struct Session {
     /// What the page's address bar last showed as the share link.
     #[cfg(any(target_arch = "wasm32", test))]
     published: Option<share::Shared>,
+    /// The plans made off the UI thread for a costly method.
+    planner: plan::Planner,
+    /// A start waiting for its plans (the run on screen is the last one,
+    /// paused), and how far they are.
+    waiting: Option<Waiting>,
+    /// Wall time (s) the last start waited for its plans.
+    planned_in: Option<f64>,
+}
+
+/// A start that waits for its method's plan (or its ghost's).
+struct Waiting {
+    /// The scenario to run from t = 0, and the continues of its link.
+    scn: Scenario,
+    resumes: Vec<share::Resume>,
+    /// Wall clock when the first of the starts it replaced began waiting.
+    since: f64,
+    /// How far its plans are, as of the last frame.
+    progress: f64,
 }
 
 /// The address bar's link is written again when the simulated time has
@@ -117,11 +137,17 @@ impl Session {
             None => (defaults, Vec::new()),
         };
         let scn = shared.scenario.clone();
+        let planner = plan::Planner::default();
+        // A method still to plan starts still: the plan comes from the pool.
+        let first = match planner.readiness(&scn) {
+            plan::Readiness::Ready => Live::new(&scn),
+            _ => Live::new(&plan::still(&scn)),
+        };
         let mut session = Self {
             edit: scn.clone(),
             running: scn.clone(),
             invalid: None,
-            live: Live::new(&scn).map_err(|e| e.to_string())?,
+            live: first.map_err(|e| e.to_string())?,
             playing: true,
             speed: shared.speed,
             pace: pace::Pace::default(),
@@ -138,6 +164,9 @@ impl Session {
             notice: Vec::new(),
             #[cfg(any(target_arch = "wasm32", test))]
             published: None,
+            planner,
+            waiting: None,
+            planned_in: None,
         };
         session.begin(shared);
         session.notice = notice;
@@ -316,5 +345,68 @@ impl Session {
     /// The ghost's scenario, if a ghost is on.
     pub fn ghost_scenario(&self) -> Option<&Scenario> {
         self.ghost_scn.as_ref()
+    }
+
+    /// While a start waits for its plans: how far they are (0–1) and
+    /// whose they are (`the optimal swing-up`, `the ghost's optimal
+    /// swing-up`).
+    pub fn planning(&self) -> Option<(f64, String)> {
+        let w = self.waiting.as_ref()?;
+        let live = self.planner.readiness(&w.scn) == plan::Readiness::Waiting;
+        let (whose, scn) = match self.ghost_of(&w.scn) {
+            Some(g) if !live => ("the ghost's", g),
+            _ => ("the", w.scn.clone()),
+        };
+        Some((
+            w.progress,
+            format!("{whose} {} swing-up", scn.controller.as_str()),
+        ))
+    }
+
+    /// Wall time (s) the last start waited for its plans, if it waited.
+    pub fn planned_in(&self) -> Option<f64> {
+        self.planned_in
+    }
+
+    /// The live run and the ghost cannot play: the edited scenario is not
+    /// simulated, or its plan is still being made.
+    fn stale(&self) -> bool {
+        self.invalid.is_some() || self.waiting.is_some()
+    }
+
+    /// Once per frame: the plans a waiting start needs go to `pool`, and
+    /// once they are back it starts.
+    pub fn plan_frame(&mut self, pool: &mut Pool) {
+        let wanted = self.wanted();
+        if self.planner.frame(pool, &wanted.iter().collect::<Vec<_>>()) {
+            if let Some(w) = self.waiting.take() {
+                self.launch(w.scn, w.resumes, Some(w.since));
+            }
+        }
+        let wanted = self.wanted();
+        let progress = (self.planner).progress(pool, &wanted.iter().collect::<Vec<_>>());
+        if let Some(w) = self.waiting.as_mut() {
+            w.progress = progress;
+        }
+    }
+
+    /// The runs a waiting start needs plans for: the live one, the ghost.
+    fn wanted(&self) -> Vec<Scenario> {
+        let Some(w) = self.waiting.as_ref() else {
+            return Vec::new();
+        };
+        std::iter::once(w.scn.clone())
+            .chain(self.ghost_of(&w.scn))
+            .collect()
+    }
+
+    /// The ghost's run beside a live run of `scn`: the ghost's scenario
+    /// from the same start, with the same realism.
+    fn ghost_of(&self, scn: &Scenario) -> Option<Scenario> {
+        self.ghost_scn.clone().map(|g| Scenario {
+            initial: scn.initial,
+            realism: scn.realism,
+            ..g
+        })
     }
 }

@@ -119,17 +119,17 @@ impl Session {
     }
 
     /// Play or pause; Play while scrubbing goes back to the live run. A
-    /// stale (invalid) run never plays.
+    /// stale run (invalid, or waiting for its plan) never plays.
     pub fn toggle_play(&mut self) {
         self.lesson_note = None;
-        self.playing = (!self.playing || self.scrub.is_some()) && self.invalid.is_none();
+        self.playing = (!self.playing || self.scrub.is_some()) && !self.stale();
         self.scrub = None;
     }
 
     /// One integrator step of the live run (the ghost follows), paused.
     pub fn step(&mut self) {
         self.lesson_note = None;
-        if self.invalid.is_some() {
+        if self.stale() {
             return;
         }
         self.playing = false;

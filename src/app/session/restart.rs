@@ -3,11 +3,12 @@
 //! the ghost always restarts from the same start.
 
 use crate::app::consts::DEFAULT_SPEED;
+use crate::app::pool::now;
 use crate::app::scenario::Scenario;
-use crate::sim::share;
+use crate::sim::share::{self, Resume};
 
 use super::live::Live;
-use super::{Invalid, Session};
+use super::{guide, Invalid, Session, Waiting};
 
 impl Session {
     /// Restarts the live run (and the ghost, from the same start) on the
@@ -51,10 +52,58 @@ impl Session {
 
     /// Runs `scn` from t = 0 (see [`Session::restart`]).
     fn start(&mut self, scn: Scenario) {
+        self.launch(scn, Vec::new(), None);
+    }
+
+    /// Runs `scn` from t = 0 and continues it at each of `resumes` (a
+    /// link's); or, while its method's plan or the ghost's is being made
+    /// off this thread, waits for it with the last run paused on screen
+    /// (`since`: when the start it follows began waiting). A plan that
+    /// failed is shown as the scenario's error, as an invalid value is.
+    pub(super) fn launch(&mut self, scn: Scenario, resumes: Vec<Resume>, since: Option<f64>) {
+        use super::plan::Readiness;
         self.scrub = None;
+        self.lesson_note = None;
+        let ghost = self.ghost_of(&scn).map(|g| self.planner.readiness(&g));
+        let live = self.planner.readiness(&scn);
+        let since = since.or(self.waiting.take().map(|w| w.since));
+        if live == Readiness::Waiting || ghost == Some(Readiness::Waiting) {
+            self.waiting = Some(Waiting {
+                scn,
+                resumes,
+                since: since.unwrap_or_else(now),
+                progress: 0.0,
+            });
+            // Whatever was wrong before, the plan is what it waits for now.
+            self.invalid = None;
+            self.playing = false;
+            return;
+        }
+        if let Readiness::Failed(why) = live {
+            self.invalid = Some(Invalid {
+                why,
+                field: None,
+                ghost: false,
+            });
+            self.playing = false;
+            return;
+        }
+        let ghost_failed = match ghost {
+            Some(Readiness::Failed(why)) => Some(why),
+            _ => None,
+        };
+        self.start_now(scn, since.is_some(), ghost_failed);
+        self.resume(&resumes);
+        if let Some(t0) = since {
+            self.planned_in = Some(now() - t0);
+        }
+    }
+
+    /// Builds and runs `scn` from t = 0 (quick: any plan is kept); a run
+    /// that `waited` for its plan, was invalid or failed plays at once.
+    fn start_now(&mut self, scn: Scenario, waited: bool, ghost_failed: Option<String>) {
         self.pace.reset();
         self.guide.restart();
-        self.lesson_note = None;
         let was_invalid = self.invalid.is_some();
         let had_failed = self.live.failure.is_some();
         match Live::new(&scn) {
@@ -62,31 +111,39 @@ impl Session {
                 self.live = live;
                 self.running = scn;
                 self.invalid = None;
-                if was_invalid || had_failed {
+                if was_invalid || had_failed || waited {
                     self.playing = true;
                 }
+                // A run that starts in a mode guided playback spreads (a
+                // planned swing-up) is sized as a switch into it would be.
+                let live = &self.live;
+                (self.guide).switched(live.mode(), || live.mode_left(guide::FORESIGHT));
             }
             Err(e) => {
                 self.invalid = Some(Invalid::of(&e, false));
                 self.playing = false;
             }
         }
-        self.start_ghost();
+        self.start_ghost(ghost_failed);
     }
 
     /// Starts the ghost (if one is chosen) from the running scenario's
-    /// start, with its realism.
-    fn start_ghost(&mut self) {
-        self.ghost = self.ghost_scn.clone().and_then(|g| {
-            let scn = Scenario {
-                initial: self.running.initial,
-                realism: self.running.realism,
-                ..g
+    /// start, with its realism; not if its plan `failed` (why, shown).
+    fn start_ghost(&mut self, failed: Option<String>) {
+        let scn = self.ghost_of(&self.running);
+        self.ghost = scn.and_then(|scn| {
+            let built = match &failed {
+                Some(why) => Err(Invalid {
+                    why: format!("ghost: {why}"),
+                    field: None,
+                    ghost: true,
+                }),
+                None => Live::new(&scn).map_err(|e| Invalid::of(&e, true)),
             };
-            match Live::new(&scn) {
+            match built {
                 Ok(l) => Some(l),
-                Err(e) => {
-                    self.invalid = Some(Invalid::of(&e, true));
+                Err(invalid) => {
+                    self.invalid = Some(invalid);
                     self.playing = false;
                     None
                 }
@@ -122,11 +179,16 @@ impl Session {
         self.ghost_scn = shared.ghost;
         self.lesson = shared.lesson;
         self.speed = shared.speed;
-        self.start(shared.scenario);
+        self.launch(shared.scenario, shared.resumes, None);
+    }
+
+    /// Continues the run just started (and the ghost) at each of a link's
+    /// `resumes` with its gains.
+    fn resume(&mut self, resumes: &[Resume]) {
         // Each continue drops what starts after it: the link's come later.
         let list = self.live.perturbations().to_vec();
         let ghost_list = self.ghost.as_ref().map(|g| g.perturbations().to_vec());
-        for r in &shared.resumes {
+        for r in resumes {
             if let Err(e) = self.live.continue_from(r.t, Some(r.gains)) {
                 self.notice
                     .push(format!("the link's continue at {} s: {e}", r.t));

@@ -1,7 +1,7 @@
 //! The central area: the title and the caption of the mode on screen, the
 //! scene, the plots' options and the plots. An invalid scenario greys all
 //! of it out with the reason, and so does a run that diverged (with what
-//! and when).
+//! and when), and a run waiting for its plan (with how far it is).
 
 use eframe::egui;
 
@@ -93,10 +93,24 @@ impl CentralView {
             lesson_box(ui, scene_rect, self.layout.bodies, note);
         }
         let area = egui::Rect::from_min_max(top, ui.max_rect().max);
-        if let Some(why) = session.invalid_reason() {
+        let error = ui.visuals().error_fg_color;
+        if let Some((done, whose)) = session.planning() {
+            let text = format!(
+                "planning {whose}… {:.0} %\n(on a worker; the run shown waits, paused)",
+                100.0 * done
+            );
+            stale(
+                ui,
+                area,
+                scene_rect,
+                &text,
+                true,
+                ui.visuals().strong_text_color(),
+            );
+        } else if let Some(why) = session.invalid_reason() {
             let text =
                 format!("not simulated: {why}\n(the run shown is the last valid one, paused)");
-            stale(ui, area, scene_rect, &text, true);
+            stale(ui, area, scene_rect, &text, true, error);
         } else if let Some(f) = failure {
             // Below the caption: it says "diverged" in plain sight.
             let below = egui::Rect::from_min_max(scene_rect.min, area.max);
@@ -106,6 +120,7 @@ impl CentralView {
                 scene_rect,
                 &f.to_string(),
                 f.kind == FailureKind::Diverged,
+                error,
             );
         }
     }
@@ -151,9 +166,16 @@ impl CentralView {
 }
 
 /// Greys out `area` (if `grey`: a stale or diverged run) and says `text`
-/// over the scene (why the edited values are not simulated, or what
-/// ended the run).
-fn stale(ui: &egui::Ui, area: egui::Rect, scene: egui::Rect, text: &str, grey: bool) {
+/// in `color` over the scene (why the edited values are not simulated,
+/// what ended the run, or how far its plan is).
+fn stale(
+    ui: &egui::Ui,
+    area: egui::Rect,
+    scene: egui::Rect,
+    text: &str,
+    grey: bool,
+    color: egui::Color32,
+) {
     let painter = ui.ctx().layer_painter(egui::LayerId::new(
         egui::Order::Middle,
         egui::Id::unique("stale run"),
@@ -165,11 +187,11 @@ fn stale(ui: &egui::Ui, area: egui::Rect, scene: egui::Rect, text: &str, grey: b
     let galley = painter.layout(
         text.to_owned(),
         egui::FontId::proportional(18.0),
-        ui.visuals().error_fg_color,
+        color,
         (scene.width() - 40.0).max(100.0),
     );
     let pos = scene.center_top() + egui::vec2(-galley.size().x * 0.5, 40.0);
-    painter.galley(pos, galley, ui.visuals().error_fg_color);
+    painter.galley(pos, galley, color);
 }
 
 /// Lesson mode's note, over the top of the scene where the eye already is
