@@ -102,12 +102,9 @@ pub struct CartEnergy {
     kv: f64,
     mode: EnergyMode,
     t_energy: Option<f64>,
-    /// The first [`EVENT_LOG`] switches.
+    /// The first [`ModeEvent::LOG`] switches.
     events: Vec<ModeEvent>,
 }
-
-/// Switches kept in the event log.
-const EVENT_LOG: usize = 4096;
 
 /// Both links' angles from the vertical, wrapped: the larger one (rad).
 fn from_top(s: &State) -> f64 {
@@ -203,14 +200,7 @@ impl CartEnergy {
     }
 
     fn switch(&mut self, t: f64, to: EnergyMode, reason: &'static str) -> bool {
-        if self.events.len() < EVENT_LOG {
-            self.events.push(ModeEvent {
-                t,
-                from: self.mode.id(),
-                to: to.id(),
-                reason,
-            });
-        }
+        ModeEvent::keep(&mut self.events, t, self.mode.id(), to.id(), reason);
         self.mode = to;
         true
     }

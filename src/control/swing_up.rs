@@ -241,6 +241,24 @@ pub struct ModeEvent {
     pub reason: &'static str,
 }
 
+impl ModeEvent {
+    /// Switches a method keeps: the first this many (a bounded log).
+    pub const LOG: usize = 4096;
+
+    /// Keeps the switch from `from` to `to` at `t` in `log`, if it is not
+    /// full.
+    pub fn keep(log: &mut Vec<ModeEvent>, t: f64, from: ModeId, to: ModeId, reason: &'static str) {
+        if log.len() < Self::LOG {
+            log.push(ModeEvent {
+                t,
+                from,
+                to,
+                reason,
+            });
+        }
+    }
+}
+
 /// One rest-to-rest manoeuvre, as measured by the controller's model.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Maneuver {
@@ -270,8 +288,6 @@ const CATCH: f64 = 1.0;
 /// A catch on the rail-shaped LQR hands over to the designed one once every
 /// component of the upright error is within this (m, m/s, rad, rad/s).
 const SETTLED_ERROR: f64 = 0.01;
-/// At most this many mode events are kept (the count goes on).
-const EVENT_LOG: usize = 4096;
 
 /// The impulse-momentum swing-up with hand-over to LQR.
 #[derive(Clone, Debug)]
@@ -545,15 +561,7 @@ impl SwingUp {
     }
 
     fn switch(&mut self, t: f64, to: Mode, reason: &'static str) -> bool {
-        let ev = ModeEvent {
-            t,
-            from: self.mode.id(),
-            to: to.id(),
-            reason,
-        };
-        if self.events.len() < EVENT_LOG {
-            self.events.push(ev);
-        }
+        ModeEvent::keep(&mut self.events, t, self.mode.id(), to.id(), reason);
         self.event_count += 1;
         self.mode = to;
         true
@@ -578,7 +586,7 @@ impl SwingUp {
     }
 
     fn start_maneuver(&mut self, t: f64, s: &State, direction: i8, removes: bool) {
-        if self.maneuvers.len() < EVENT_LOG {
+        if self.maneuvers.len() < ModeEvent::LOG {
             self.maneuvers.push(Maneuver {
                 t_start: t,
                 direction,

@@ -71,8 +71,6 @@ static TRACK_LAW: LawSpec = LawSpec {
     balances: false,
 };
 
-/// Switches kept in the event log.
-const EVENT_LOG: usize = 4096;
 /// After a plan from here failed, the next try waits this long (s).
 const RETRY: f64 = 1.0;
 
@@ -158,8 +156,6 @@ pub struct Optimal {
     events: Vec<ModeEvent>,
     /// No plan before this instant (one from here failed).
     retry_at: f64,
-    /// Why the last plan from the run's state failed.
-    refused: Option<String>,
     /// The last instant the simulation showed (for the next knot).
     now: f64,
 }
@@ -187,30 +183,12 @@ impl Optimal {
             mode: PlanMode::Track,
             events: Vec::new(),
             retry_at: f64::NEG_INFINITY,
-            refused: None,
             now: 0.0,
         })
     }
 
-    /// The plan's duration (s): the time to its catch.
-    pub fn planned_time(&self) -> f64 {
-        self.plan.traj.duration()
-    }
-
-    /// The plan's state at `t` (the run's time).
-    pub fn reference(&self, t: f64) -> State {
-        State::from_array(self.plan.reference(t))
-    }
-
     fn switch(&mut self, t: f64, to: PlanMode, reason: &'static str) -> bool {
-        if self.events.len() < EVENT_LOG {
-            self.events.push(ModeEvent {
-                t,
-                from: self.mode.id(),
-                to: to.id(),
-                reason,
-            });
-        }
+        ModeEvent::keep(&mut self.events, t, self.mode.id(), to.id(), reason);
         self.mode = to;
         true
     }
@@ -226,13 +204,10 @@ impl Optimal {
         match search::first(&self.problem, &x) {
             Ok(traj) => {
                 self.plan = Tracked::new(&self.problem, t, traj);
-                self.refused = None;
                 self.switch(t, PlanMode::Track, reason)
             }
-            Err(why) => {
-                self.refused = Some(why);
-                false
-            }
+            // Balance meanwhile; the next try after RETRY.
+            Err(_) => false,
         }
     }
 
