@@ -172,3 +172,39 @@ fn a_fuzz_of_plants_limits_and_starts_plans_or_refuses_plainly() {
         eprintln!("seed {seed}: {}", o.error.as_deref().unwrap_or("caught"));
     }
 }
+
+#[test]
+fn a_hold_of_tip_2_while_it_balances_is_balanced_through_as_the_swing_ups_is() {
+    use dipc::control::Controller;
+    use dipc::model::kinematics::Body;
+    use dipc::sim::Perturbation;
+    // It catches in 0.14 s from the paper's start (paper-reproduction.md):
+    // holds of 5 s from 1 s, 2 s and 3 s; one plan (kept) for them all.
+    for t0 in [1.0, 2.0, 3.0] {
+        let mut scn = scenario(Preset::Paper, optimal(), LIMITS[0]);
+        scn.t_end = t0 + 12.0;
+        scn.perturbations = vec![Perturbation::Hold {
+            body: Body::Tip2,
+            t0,
+            t1: t0 + 5.0,
+        }];
+        let mut sim = scn.build().unwrap();
+        let mut modes = Vec::new();
+        sim.run_until(scn.t_end, |sim, _| {
+            let m = sim.controller().mode();
+            if sim.t() >= 0.5 && modes.last() != Some(&m) {
+                modes.push(m);
+            }
+        })
+        .unwrap();
+        assert!(
+            modes.iter().all(|m| m.balances()),
+            "hold from {t0} s: {modes:?}"
+        );
+        assert!(
+            dipc::sim::metrics::near_upright(sim.state()),
+            "hold from {t0} s: {:?}",
+            sim.state()
+        );
+    }
+}
