@@ -27,6 +27,9 @@ const MAX_ITER: usize = 60;
 /// First shortening (fraction of the duration), and the least one tried.
 const FIRST_CUT: f64 = 0.15;
 const LEAST_CUT: f64 = 0.02;
+/// The beginnings of the paper's run tried (s) when the whole run is
+/// not optimised into a catch.
+const SHORTER: [f64; 3] = [4.0, 2.0, 1.0];
 /// The hard bound on the plan's cart (fraction of the rail) beside the
 /// cost's soft one at [`super::problem::RAIL_SHARE`].
 const RAIL_HARD: f64 = 0.9;
@@ -204,16 +207,26 @@ fn first_with(p: &Problem, x0: &X, iterations: usize) -> Result<(Trajectory, Pro
     let mut p = p.clone();
     p.catch_cost = p.cost_to_go(paper.end());
     let p = &p;
-    let goal = Problem::goal_near(paper.end());
-    let guess = tracked(p, &paper, &pf);
-    let solved = ilqr::solve(p, guess, &goal, &pf, iterations, 1e-6);
-    match to_first_catch(p, solved) {
-        Some(t) => Ok((t, p.clone())),
-        None => Err(format!(
-            "no trajectory: from the paper method's own run ({:.3} s) the optimisation did not reach its catch test with LQR settling",
-            paper.duration()
-        )),
+    let tracked = tracked(p, &paper, &pf);
+    // The whole run first; a long one (many manoeuvres under tight limits)
+    // may be too long a horizon to optimise, so then its beginnings.
+    let guesses = std::iter::once(tracked.clone()).chain(
+        SHORTER
+            .iter()
+            .filter(|&&d| d < tracked.duration())
+            .map(|&d| truncated(&tracked, d / tracked.duration())),
+    );
+    for guess in guesses {
+        let goal = Problem::goal_near(guess.end());
+        let solved = ilqr::solve(p, guess, &goal, &pf, iterations, 1e-6);
+        if let Some(t) = to_first_catch(p, solved) {
+            return Ok((t, p.clone()));
+        }
     }
+    Err(format!(
+        "no trajectory: from the paper method's own run ({:.3} s) or its beginnings the optimisation did not reach its catch test with LQR settling",
+        paper.duration()
+    ))
 }
 
 /// The shortest trajectory found from `x0`, or why there is none;
