@@ -744,7 +744,7 @@ fn the_status_panel_and_the_caption_follow_the_scrubber() {
             .between(0.0, s.t)
             .map(|r| r.u[0].abs())
             .fold(0.0, f64::max);
-        assert_eq!(row_value(&h, "peak |u1| so far"), format!("{peak:.1} N"));
+        assert_eq!(row_value(&h, "peak |u1|"), format!("{peak:.1} N"));
         h.get_by_label(&dipc::app::caption(s.mode));
     }
     assert_ne!(row_value(&h, "mode"), "lqr");
@@ -1832,4 +1832,133 @@ fn a_dropped_rig_log_is_fitted_compared_and_used_as_plant_and_believed_model() {
     assert!(h.state().recording().is_none(), "the comparison ended");
     h.get_by_label_contains("In use: ");
     assert!((h.state().scenario().params.m0 - 1.43).abs() < 0.01);
+}
+
+/// The planned swing-up, by its id.
+fn optimal() -> dipc::control::ControllerKind {
+    dipc::control::ControllerKind::parse("optimal").expect("a method")
+}
+
+/// The app opened on the link of `shared`, unguided.
+fn opened_on(shared: dipc::app::share::Shared) -> Harness<'static, DipcApp> {
+    let opts = StartOptions {
+        link: Some(dipc::app::share::encode(&shared)),
+        guide: false,
+        ..Default::default()
+    };
+    harness_with([1280.0, 800.0], 1.0 / 60.0, opts)
+}
+
+/// The paper's pendulum started near the top, link 2 `th2` off: a short
+/// plan, quick even in an unoptimised build (each test its own, as plans
+/// are kept for the process).
+fn near_top(th2: f64) -> dipc::sim::Scenario {
+    let mut scn = dipc::sim::Scenario::default();
+    scn.initial.th1 = 1.5;
+    scn.initial.th2 = th2;
+    scn
+}
+
+/// Frames, the pool's threads planning between them, until `done`.
+fn frames_until(h: &mut Harness<'static, DipcApp>, what: &str, done: impl Fn(&DipcApp) -> bool) {
+    for _ in 0..3000 {
+        h.step();
+        if done(h.state()) {
+            return;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    panic!("never: {what}");
+}
+
+/// Chooses `method` in the live run's method menu.
+fn choose_method(h: &mut Harness<'static, DipcApp>, method: &str) {
+    h.get_by_label("swing-up controller").click();
+    h.run_steps(2);
+    h.get_by_label(method).click();
+    h.step();
+}
+
+#[test]
+fn choosing_optimal_shows_its_plans_progress_then_runs_it() {
+    let mut h = opened_on(dipc::app::share::Shared {
+        scenario: near_top(0.1),
+        ..Default::default()
+    });
+    h.run_steps(2);
+    choose_method(&mut h, "optimal");
+    let (done, whose) = h
+        .state()
+        .planning()
+        .expect("the plan is made off the UI thread");
+    assert!((0.0..=1.0).contains(&done), "{done}");
+    assert_eq!(whose, "the optimal swing-up");
+    assert!(!h.state().is_playing(), "the last run waits, paused");
+    frames_until(&mut h, "the plan is back", |a| a.planning().is_none());
+    assert!(h.state().planned_in().is_some());
+    h.run_steps(30);
+    let live = h.state().live();
+    assert_eq!(live.controller().kind(), optimal());
+    assert!(live.t() > 0.0 && h.state().is_playing());
+    assert!(h.state().invalid_reason().is_none());
+    assert_eq!(row_value(&h, "controller"), "optimal");
+}
+
+#[test]
+fn a_scenario_without_a_trajectory_says_so_and_keeps_the_last_run() {
+    let mut hanging = dipc::sim::Preset::Hanging.scenario();
+    hanging.realism.u1_max = Some(2.0);
+    hanging.realism.u2_max = Some(0.3);
+    let mut h = opened_on(dipc::app::share::Shared {
+        scenario: hanging,
+        ..Default::default()
+    });
+    h.run_steps(10);
+    let before = h.state().live().t();
+    choose_method(&mut h, "optimal");
+    frames_until(&mut h, "the plan fails", |a| a.planning().is_none());
+    let why = h.state().invalid_reason().expect("the reason is shown");
+    assert!(why.starts_with("no trajectory:"), "{why}");
+    h.run_steps(10);
+    let live = h.state().live();
+    assert_eq!(
+        live.controller().kind(),
+        dipc::control::ControllerKind::SWING_UP
+    );
+    assert!(!h.state().is_playing());
+    assert!(live.t() >= before, "the last run stays on screen");
+}
+
+#[test]
+fn the_optimal_run_and_the_papers_run_side_by_side_in_status() {
+    let scn = near_top(0.11);
+    let mut h = opened_on(dipc::app::share::Shared {
+        ghost: Some(scn.clone()),
+        scenario: scn,
+        ..Default::default()
+    });
+    h.run_steps(2);
+    choose_method(&mut h, "optimal");
+    assert!(h.state().planning().is_some());
+    frames_until(&mut h, "both runs start", |a| {
+        a.planning().is_none() && a.live().t() > 1.0
+    });
+    assert_eq!(row_value(&h, "controller"), "optimal");
+    let ghost = h.state().ghost().expect("the ghost runs");
+    assert_eq!(
+        ghost.controller().kind(),
+        dipc::control::ControllerKind::SWING_UP
+    );
+    for key in [
+        "t_lqr",
+        "max_abs_u1",
+        "max_abs_u2",
+        "max_abs_x_swingup",
+        "max_abs_x",
+        "energy",
+    ] {
+        let m = dipc::sim::metric_table::named(key);
+        let v = row_value(&h, m.label.split(" ∫").next().unwrap());
+        assert!(v.ends_with(m.unit) && v != "—", "{key}: {v}");
+    }
 }

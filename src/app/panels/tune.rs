@@ -378,7 +378,12 @@ fn best_text(ui: &mut egui::Ui, best: &Trial, runs: usize, tune: &Tune) {
     // For people: the objective's name and unit; a run outside the limits
     // shows its penalised cost instead of a value it did not earn.
     let value = match (tune.objective.metric(), best.feasible) {
-        (Some(m), true) => format!("{}: {}{}", m.label, significant(best.cost, 4), unit(m.unit)),
+        (Some(m), true) => format!(
+            "{}: {}{}",
+            super::metric_name(m),
+            significant(best.cost, 4),
+            unit(m.unit)
+        ),
         (None, true) => format!("scorecard score {:.3}", 1.0 - best.cost),
         (_, false) => format!("cost {} (penalised)", significant(best.cost, 4)),
     };
@@ -411,7 +416,7 @@ fn best_text(ui: &mut egui::Ui, best: &Trial, runs: usize, tune: &Tune) {
 /// An objective for people: its metric's label ("swing-up time …"), not
 /// the CLI's key.
 fn objective(o: Objective) -> &'static str {
-    o.metric().map_or("robustness score", |m| m.label)
+    o.metric().map_or("robustness score", super::metric_name)
 }
 
 /// " unit", or nothing for a count.

@@ -3,9 +3,9 @@
 //! and the scene flags say about it. Everything shown describes this
 //! instant, never the simulation's own (possibly later) time.
 
-use crate::control::ModeId;
+use crate::control::{ControllerKind, ModeId};
 use crate::model::{energy, State};
-use crate::sim::{Sample, Trace};
+use crate::sim::{Metrics, Outcome, Sample, Trace};
 
 use super::live::Live;
 use crate::control::Realism;
@@ -46,9 +46,11 @@ pub struct Shown {
     pub e2: f64,
     /// True for the live run's own instant, false for a scrubbed sample.
     pub live: bool,
-    /// Peaks up to this instant: |u1|, |u2|, |x|.
-    pub peak_u: [f64; 2],
-    pub max_x: f64,
+    /// The run's method.
+    pub controller: ControllerKind,
+    /// The run's results up to this instant (its peaks, travel, work,
+    /// first catch), read through the metric table's rows.
+    pub so_far: Outcome,
     /// The latest LQR catch by this instant (a re-catch after a push
     /// replaces the first).
     pub t_lqr: Option<f64>,
@@ -74,18 +76,17 @@ impl Shown {
                 mode: live.mode(),
                 e2: energy::e2(live.params(), &state),
                 live: true,
-                peak_u: [m.max_abs_u1, m.max_abs_u2],
-                max_x: m.max_abs_x,
+                controller: c.kind(),
+                so_far: Outcome::of(c, m.clone(), state, None),
                 t_lqr: m.catches.last().copied(),
                 maneuvers: c.chosen().maneuvers().len(),
                 next: c.next_switch().to_owned(),
             };
         };
-        let (mut peak_u, mut max_x) = ([0.0f64; 2], 0.0f64);
+        // The recording up to the instant, observed as the run observed it.
+        let mut m = Metrics::new(live.metrics().sample_dt);
         for r in live.trace().between(f64::NEG_INFINITY, s.t) {
-            peak_u[0] = peak_u[0].max(r.u[0].abs());
-            peak_u[1] = peak_u[1].max(r.u[1].abs());
-            max_x = max_x.max(r.state.x.abs());
+            m.observe(r);
         }
         let next = live
             .trace()
@@ -102,15 +103,9 @@ impl Shown {
             mode: s.mode,
             e2: s.e2,
             live: false,
-            peak_u,
-            max_x,
-            t_lqr: live
-                .metrics()
-                .catches
-                .iter()
-                .rev()
-                .find(|t| **t <= s.t)
-                .copied(),
+            controller: c.kind(),
+            t_lqr: m.catches.last().copied(),
+            so_far: Outcome::of(c, m, s.state, None),
             maneuvers: c
                 .chosen()
                 .maneuvers()
@@ -157,7 +152,9 @@ mod tests {
         let s = live.trace().at_or_before(0.95).unwrap();
         assert!(!then.live);
         assert_eq!((then.t, then.mode, then.e2), (s.t, s.mode, s.e2));
-        assert!(then.peak_u[0] <= now.peak_u[0]);
+        let peak = |s: &Shown| s.so_far.metrics.as_ref().unwrap().max_abs_u1;
+        assert!(peak(&then) <= peak(&now));
+        assert!(peak(&then) > 0.0);
         assert!(then.maneuvers <= now.maneuvers);
         assert!(then.t_lqr.is_none_or(|t| t <= 0.95));
         assert!(then.next.starts_with("recorded: "), "{}", then.next);

@@ -11,8 +11,22 @@ use crate::app::session::instant::Shown;
 use crate::app::session::live::Live;
 use crate::app::session::marks::body_name;
 use crate::control::Realism;
+use crate::sim::metric_table::{named, MetricRow};
+use crate::sim::Outcome;
 
+use super::super::metric_name;
 use super::table::{col_width, unsigned_zero};
+
+/// The results of each run up to the instant, side by side (keys of the
+/// metric table): how fast, how hard, how far the cart went, what it cost.
+const SO_FAR: [&str; 6] = [
+    "t_lqr",
+    "max_abs_u1",
+    "max_abs_u2",
+    "max_abs_x_swingup",
+    "max_abs_x",
+    "energy",
+];
 
 /// A row: key, value, and the ghost's value in a third column.
 type Line<'a> = dyn FnMut(&str, String, Option<String>) + 'a;
@@ -66,7 +80,11 @@ fn rows(line: &mut Line<'_>, live: &Live, shown: &Shown, ghost: Option<&Shown>, 
     }
     let at = if shown.live { "t" } else { "t (timeline)" };
     line(at, format!("{:.3} s", shown.t), None);
-    line("controller", c.kind().as_str().to_owned(), None);
+    line(
+        "controller",
+        shown.controller.as_str().to_owned(),
+        gv(&|g| g.controller.as_str().to_owned()),
+    );
     line("mode", shown.mode.to_string(), gv(&|g| g.mode.to_string()));
     match (c.chosen().e2_target(), c.chosen().total_energy_target()) {
         (Some(e2t), _) => {
@@ -106,26 +124,26 @@ fn rows(line: &mut Line<'_>, live: &Live, shown: &Shown, ghost: Option<&Shown>, 
     peaks(line, shown, ghost);
 }
 
-/// The peaks so far and the latest catch.
+/// The results so far ([`SO_FAR`], named as the metric table names them)
+/// and the latest catch.
 fn peaks(line: &mut Line<'_>, shown: &Shown, ghost: Option<&Shown>) {
-    let gv = |f: &dyn Fn(&Shown) -> String| ghost.map(f);
-    line(
-        "peak |u1| so far",
-        format!("{:.1} N", shown.peak_u[0]),
-        gv(&|g| format!("{:.1} N", g.peak_u[0])),
-    );
-    line(
-        "peak |u2| so far",
-        format!("{:.1} N·m", shown.peak_u[1]),
-        gv(&|g| format!("{:.1} N·m", g.peak_u[1])),
-    );
-    line(
-        "max cart travel",
-        format!("{:.3} m", shown.max_x),
-        gv(&|g| format!("{:.3} m", g.max_x)),
-    );
+    for m in SO_FAR.map(named) {
+        let value = |s: &Shown| result(m, &s.so_far);
+        line(metric_name(m), value(shown), ghost.map(value));
+    }
     let lqr = |s: &Shown| s.t_lqr.map_or("—".to_owned(), |t| format!("{t:.3} s"));
-    line("LQR since", lqr(shown), gv(&lqr));
+    line("LQR since", lqr(shown), ghost.map(lqr));
+}
+
+/// A result with its unit, to the digits its size needs ("—" before
+/// the run got there: no catch yet).
+fn result(m: &MetricRow, o: &Outcome) -> String {
+    let digits = match m.unit {
+        "s" | "m" => 3,
+        "J" => 2,
+        _ => 1,
+    };
+    (m.get)(o).map_or("—".to_owned(), |v| format!("{v:.digits$} {}", m.unit))
 }
 
 /// Lines of text the notes under the table are given.

@@ -40,7 +40,12 @@ impl Metric {
 
     /// "name (unit)", from the table.
     pub fn label(self) -> String {
-        self.0.titled()
+        let name = crate::app::panels::metric_name(self.0);
+        if self.0.unit.is_empty() {
+            name.to_owned()
+        } else {
+            format!("{name} ({})", self.0.unit)
+        }
     }
 
     /// Its unit, for the colour bar.

@@ -1,5 +1,7 @@
 //! The energy plot: E2 against E2T with the mode switches marked, and the
-//! legend of what it marks (recovery's entries only when the run has them).
+//! legend of what it marks (recovery's and re-planning's entries only when
+//! the run has them). Marks follow the modes' roles: a planned swing-up's
+//! hand-over to LQR is marked as the paper's is.
 
 use eframe::egui;
 use egui::Color32;
@@ -22,6 +24,9 @@ const LQR: Color32 = Color32::from_rgb(0x3d, 0x7b, 0xe0);
 /// Recovery: a removal manoeuvre starts, or a stop after LQR lost the state.
 const REMOVAL: Color32 = Color32::from_rgb(0x9b, 0x59, 0xb6);
 const RECATCH: Color32 = Color32::from_rgb(0x7f, 0x8c, 0x8d);
+/// A planned swing-up starts again from where the run is (the balance
+/// was lost, or a hand let go).
+const REPLAN: Color32 = Color32::from_rgb(0x16, 0xa0, 0x85);
 
 /// The energy plot's legend: the paper's entries, recovery's when the
 /// run has them, and the ghost's.
@@ -41,6 +46,9 @@ pub fn energy_legend(live: &Live, frame: &Frame<'_>) -> Vec<(&'static str, Color
     }
     if events.iter().any(|e| e.to.role() == Role::Recatch) {
         entries.push(("re-catch", RECATCH));
+    }
+    if events.iter().any(|e| e.to.role() == Role::Track) {
+        entries.push(("re-plan", REPLAN));
     }
     if frame.ghost.is_some() {
         entries.push(("ghost", faint()));
@@ -83,6 +91,7 @@ pub fn energy_plot(ui: &mut egui::Ui, live: &Live, f: &Frame<'_>) -> egui::Rect 
                     Role::Balance => ("LQR", LQR),
                     Role::Removal => ("removal", REMOVAL),
                     Role::Recatch => ("re-catch", RECATCH),
+                    Role::Track => ("re-plan", REPLAN),
                     _ => continue,
                 };
                 if f.on(name) {
