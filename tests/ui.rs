@@ -471,7 +471,12 @@ fn the_push_size_is_a_setting_and_the_largest_push_the_balance_takes_is_shown() 
 
 #[test]
 fn the_manoeuvre_table_sets_each_brake_beside_eq_19_and_the_swing_up_replays_slowly() {
-    let mut h = unguided();
+    // Tall enough for the table and its zoom below the Status rows.
+    let opts = StartOptions {
+        guide: false,
+        ..Default::default()
+    };
+    let mut h = harness_with([1280.0, 1000.0], 1.0 / 60.0, opts);
     while h.state().live().t() < 2.0 {
         h.run_steps(10);
     }
