@@ -354,6 +354,7 @@ impl DipcApp {
             planning: self.session.planning().map(|(done, _)| done),
             planned_in: self.session.planned_in(),
             invalid: self.session.invalid_reason(),
+            ghost: (self.session.ghost()).map(|g| (g.controller().kind().as_str(), g.t())),
         });
     }
 }

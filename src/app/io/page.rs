@@ -79,6 +79,8 @@ pub struct Stats<'a> {
     pub planned_in: Option<f64>,
     /// Why the edited scenario is not simulated (a plan's `no trajectory: …`).
     pub invalid: Option<&'a str>,
+    /// The ghost run's method and simulated time, if a ghost runs.
+    pub ghost: Option<(&'a str, f64)>,
 }
 
 /// The rectangles of the visible floating layers (not the panels).
@@ -107,7 +109,7 @@ fn rect_js(r: eframe::egui::Rect, ppp: f32) -> js_sys::Array {
 /// statistics and the layout as `window.__dipc` for the browser tests:
 /// `{ frames, frameCpuMs, simT, traceLen, mode, caption, title, captionRect,
 /// scene, plots, overlays, bodies, sweep, robustness, tune, fileNote,
-/// notice, rigFit, planning, plannedIn, invalid }` (rectangles
+/// notice, rigFit, planning, plannedIn, invalid, ghost }` (rectangles
 /// `[x, y, w, h]` and the cart's, joint 2's and tip 2's `[x, y]` in CSS
 /// pixels; `sweep`: `{ done, total, seconds, workers, fingerprint }` of the
 /// last sweep, `seconds` NaN while it runs; `robustness` and `tune`: `{
@@ -118,7 +120,8 @@ fn rect_js(r: eframe::egui::Rect, ppp: f32) -> js_sys::Array {
 /// `rigFit`: `{ seconds, comparing }` of the last rig log's fit;
 /// `planning` how far the plan a start waits for is, else null;
 /// `plannedIn` the seconds the last start waited for its plan; `invalid`
-/// why the edited scenario is not simulated, else null).
+/// why the edited scenario is not simulated, else null; `ghost`: `{
+/// method, simT }` of the ghost run, else absent).
 pub fn publish_stats(s: &Stats<'_>) {
     let Some(window) = web_sys::window() else {
         return;
@@ -185,6 +188,12 @@ pub fn publish_stats(s: &Stats<'_>) {
     set("planning", &s.planning.into());
     set("plannedIn", &s.planned_in.into());
     set("invalid", &s.invalid.into());
+    if let Some((method, t)) = s.ghost {
+        let g = js_sys::Object::new();
+        let _ = js_sys::Reflect::set(&g, &"method".into(), &method.into());
+        let _ = js_sys::Reflect::set(&g, &"simT".into(), &t.into());
+        set("ghost", &g);
+    }
     let _ = js_sys::Reflect::set(&window, &"__dipc".into(), &o);
 }
 
