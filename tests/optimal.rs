@@ -208,3 +208,20 @@ fn a_hold_of_tip_2_while_it_balances_is_balanced_through_as_the_swing_ups_is() {
         );
     }
 }
+
+#[test]
+fn a_link_naming_it_is_read_without_planning() {
+    use dipc::sim::share;
+    // Limits no other test plans under: nothing of this input is kept yet.
+    let link = "#v1&strategy=optimal&u1_max=123.25&u2_max=31.5&ghost=on&ghost.strategy=optimal";
+    let (shared, messages) = share::decode(link, share::Shared::default());
+    assert!(messages.is_empty(), "{messages:?}");
+    assert_eq!(shared.scenario.controller, optimal());
+    let prepare = optimal().spec().prepare.expect("optimal prepares");
+    assert!(
+        !(prepare.ready)(&shared.scenario.controller_input()),
+        "the link's check planned"
+    );
+    assert!(shared.scenario.costly());
+    shared.scenario.check().unwrap();
+}

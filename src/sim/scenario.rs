@@ -421,6 +421,27 @@ impl Scenario {
         }
     }
 
+    /// Whether building this scenario would run its method's costly part
+    /// ([`crate::control::Prepare`]) here: it is valid, its method has
+    /// one, and its result is not kept.
+    pub fn costly(&self) -> bool {
+        let Some(prepare) = self.controller.spec().prepare else {
+            return false;
+        };
+        self.validate().is_ok() && !(prepare.ready)(&self.controller_input())
+    }
+
+    /// Checks that the scenario can run, as its build would, without
+    /// running a costly part here: a link's or a file's check must not
+    /// plan a swing-up for seconds (the page plans on a worker).
+    pub fn check(&self) -> Result<(), ScenarioError> {
+        if self.costly() {
+            self.validate()
+        } else {
+            self.supervisor().map(drop)
+        }
+    }
+
     /// The method, built on the believed model.
     pub fn supervisor(&self) -> Result<Supervisor, ScenarioError> {
         self.validate()?;

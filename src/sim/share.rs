@@ -531,7 +531,7 @@ pub fn decode(fragment: &str, defaults: Shared) -> (Shared, Vec<String>) {
                 };
                 if r.t < after {
                     Err(format!("{} s is before the previous continue", r.t))
-                } else if let Err(e) = scn.supervisor() {
+                } else if let Err(e) = scn.check() {
                     Err(format!("invalid gains ({e})"))
                 } else {
                     gains = r.gains;
@@ -545,13 +545,13 @@ pub fn decode(fragment: &str, defaults: Shared) -> (Shared, Vec<String>) {
             messages.push(format!("link item `{item}`: {e}, ignored"));
         }
     }
-    if let Err(e) = out.scenario.supervisor() {
+    if let Err(e) = out.scenario.check() {
         messages.push(format!(
             "the linked scenario is invalid ({e}): defaults loaded"
         ));
         return (defaults, messages);
     }
-    if let Some(Err(e)) = out.ghost.as_ref().map(Scenario::supervisor) {
+    if let Some(Err(e)) = out.ghost.as_ref().map(Scenario::check) {
         messages.push(format!("the linked ghost is invalid ({e}): no ghost"));
         out.ghost = None;
     }

@@ -43,29 +43,10 @@ pub struct Planner {
     failed: VecDeque<(ControllerInput, String)>,
 }
 
-/// Whether building `scn` would run its method's costly part here: it is
-/// valid, its method has one, and its result is not kept.
-fn costly(scn: &Scenario) -> bool {
-    let Some(prepare) = scn.controller.spec().prepare else {
-        return false;
-    };
-    scn.validate().is_ok() && !(prepare.ready)(&scn.controller_input())
-}
-
-/// Checks that `scn` can run, as its build would, without running a
-/// costly part here (that is left to the planner).
-pub fn check(scn: &Scenario) -> Result<(), crate::sim::ScenarioError> {
-    if costly(scn) {
-        scn.validate()
-    } else {
-        scn.supervisor().map(drop)
-    }
-}
-
 impl Planner {
     /// Where `scn`'s build stands.
     pub fn readiness(&self, scn: &Scenario) -> Readiness {
-        if !costly(scn) {
+        if !scn.costly() {
             return Readiness::Ready;
         }
         let input = scn.controller_input();

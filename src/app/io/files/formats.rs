@@ -79,7 +79,8 @@ pub fn import(name: &str, bytes: &[u8], defaults: Shared) -> Result<Import, Stri
     let text = std::str::from_utf8(bytes).map_err(|e| format!("{name}: not UTF-8 text: {e}"))?;
     let scenario = crate::sim::json::read_scenario(text).map_err(|e| format!("{name}: {e}"))?;
     // A costly method's plan is left to the pool (the session waits for it).
-    crate::app::session::plan::check(&scenario)
+    scenario
+        .check()
         .map_err(|e| format!("{name}: the scenario cannot run: {e}"))?;
     // read_scenario has checked that a `link` is a link.
     let speed = serde_json::from_str::<Value>(text)
