@@ -225,3 +225,39 @@ fn a_link_naming_it_is_read_without_planning() {
     assert!(shared.scenario.costly());
     shared.scenario.check().unwrap();
 }
+
+#[test]
+fn the_cli_names_a_refused_row_and_switches_a_presets_rows_off() {
+    let dipc = |args: &[&str]| {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_dipc"))
+            .args([
+                "simulate",
+                "--preset",
+                "rig",
+                "--controller",
+                "optimal",
+                "--t-end",
+                "0.01",
+                "--quiet",
+            ])
+            .args(args)
+            .output()
+            .expect("runs");
+        (
+            out.status.code(),
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+        )
+    };
+    let (code, err) = dipc(&[]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains("does not honour the realism row `integral`"),
+        "{err}"
+    );
+    let (code, err) = dipc(&["--without", "nope"]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("no realism row `nope`"), "{err}");
+    // The rows it refuses off: the next refused one is named, then none.
+    let (code, err) = dipc(&["--without", "integral"]);
+    assert!(code == Some(2) && err.contains("`friction_ff`"), "{err}");
+}

@@ -34,6 +34,9 @@ pub struct RealismArgs {
     pub noise_seed: Option<u64>,
     /// `--believe NAME=VALUE`, repeatable.
     pub believe: Vec<(String, f64)>,
+    /// `--without ROW[,ROW…]`: the preset's rows switched off, by name
+    /// (a method may refuse a row the preset has on).
+    pub without: Vec<String>,
 }
 
 fn rows() -> impl Iterator<Item = &'static Field<Realism>> {
@@ -45,6 +48,15 @@ fn rows() -> impl Iterator<Item = &'static Field<Realism>> {
 impl RealismArgs {
     /// Sets every knob given on `r`; the rest keep their values.
     pub fn apply(&self, r: &mut Realism) -> Result<(), String> {
+        for row in &self.without {
+            if !r.clear(row) {
+                let names: Vec<&str> = REALISM_FIELDS.iter().map(|f| f.name).collect();
+                return Err(format!(
+                    "--without: no realism row `{row}` (rows: {})",
+                    names.join(", ")
+                ));
+            }
+        }
         for (f, v) in &self.rows {
             (f.set)(r, *v);
         }
@@ -86,6 +98,10 @@ impl clap::FromArgMatches for RealismArgs {
         self.noise_seed = m.get_one::<u64>("noise_seed").copied();
         self.believe = m
             .get_many::<(String, f64)>("believe")
+            .map(|v| v.cloned().collect())
+            .unwrap_or_default();
+        self.without = m
+            .get_many::<String>("without")
             .map(|v| v.cloned().collect())
             .unwrap_or_default();
         Ok(())
@@ -133,6 +149,14 @@ impl clap::Args for RealismArgs {
                 .action(ArgAction::Append)
                 .allow_negative_numbers(true)
                 .help("Model mismatch: the controller believes this parameter value, e.g. --believe m2=0.12 (repeatable; the plant keeps --param's). Friction (b0, c0, b1, b2) is unknown to the controller unless believed"),
+        )
+        .arg(
+            Arg::new("without")
+                .long("without")
+                .value_name("ROW[,ROW]")
+                .value_delimiter(',')
+                .action(ArgAction::Append)
+                .help("Realism: switch these rows of the preset off, by their names (e.g. --preset rig --controller optimal --without integral,friction_ff,balance_edge); a flag of the same row given too sets it again"),
         )
     }
 
