@@ -14,7 +14,14 @@ fn main() {
     let reply_to = scope.clone();
     let on_message = Closure::<dyn FnMut(MessageEvent)>::new(move |e: MessageEvent| {
         let bytes = js_sys::Uint8Array::new(&e.data()).to_vec();
-        let reply = js_sys::Uint8Array::from(&dipc::study::work::answer(&bytes)[..]);
+        // A long request's progress, as strings before its reply.
+        let mut progress = |id: u64, done: f64| {
+            let msg = JsValue::from_str(&dipc::study::work::progress_message(id, done));
+            // The page is gone if this fails: nobody to tell.
+            let _ = reply_to.post_message(&msg);
+        };
+        let reply =
+            js_sys::Uint8Array::from(&dipc::study::work::answer_with(&bytes, &mut progress)[..]);
         let transfer = js_sys::Array::of1(&reply.buffer());
         // The page is gone if this fails: nobody to tell.
         let _ = reply_to.post_message_with_transfer(&reply, &transfer);

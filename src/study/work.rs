@@ -136,11 +136,10 @@ pub fn decode<T: DeserializeOwned>(bytes: &[u8]) -> Result<(u64, T), String> {
 
 /// What a worker does with a message: decode, answer, encode. A message it
 /// cannot read is answered with an error under id `u64::MAX` (so the page
-/// can say so) instead of being dropped. In a web worker, a long request's
-/// progress is posted to the page meanwhile ([`progress_message`]); the
-/// worker's bin calls this.
+/// can say so) instead of being dropped. Its progress goes nowhere: the
+/// worker's bin posts it to the page through [`answer_with`].
 pub fn answer(bytes: &[u8]) -> Vec<u8> {
-    answer_with(bytes, &mut post_progress)
+    answer_with(bytes, &mut |_, _| {})
 }
 
 /// [`answer`], telling `progress` the request's id and how far it is
@@ -160,20 +159,3 @@ pub fn answer_with(bytes: &[u8], progress: &mut dyn FnMut(u64, f64)) -> Vec<u8> 
         Err(e) => encode(u64::MAX, &Err::<Reply, String>(e)),
     }
 }
-
-/// Posts a request's progress to the page, when this runs in a web worker
-/// (on the page's own thread there is nobody to post to).
-#[cfg(all(target_arch = "wasm32", feature = "worker"))]
-fn post_progress(id: u64, done: f64) {
-    use wasm_bindgen::JsCast;
-    let global = js_sys::global();
-    if let Some(scope) = global.dyn_ref::<web_sys::DedicatedWorkerGlobalScope>() {
-        let msg = wasm_bindgen::JsValue::from_str(&progress_message(id, done));
-        // The page is gone if this fails: nobody to tell.
-        let _ = scope.post_message(&msg);
-    }
-}
-
-/// Natively (and in the core's wasm tests) a request has no page to tell.
-#[cfg(not(all(target_arch = "wasm32", feature = "worker")))]
-fn post_progress(_id: u64, _done: f64) {}
