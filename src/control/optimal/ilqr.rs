@@ -67,7 +67,7 @@ fn linearise(p: &Problem, t: &Trajectory) -> Lin {
 }
 
 /// The cost of `t` towards `goal`.
-pub fn cost(p: &Problem, t: &Trajectory, goal: &X, pf: &M6) -> f64 {
+fn cost(p: &Problem, t: &Trajectory, goal: &X, pf: &M6) -> f64 {
     let run: f64 =
         t.xs.iter()
             .zip(&t.us)

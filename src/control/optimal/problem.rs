@@ -57,8 +57,6 @@ pub struct Problem {
     pub lqr: Lqr,
     /// E2T of the catch test's energy band (J).
     pub e2t: f64,
-    /// Weight of the effort Σ h·(u/u_max)² against the terminal error.
-    pub effort: f64,
     /// The largest LQR cost to go eᵀPe a catch may hand over: that of the
     /// paper method's own hand-over, so that no catch is harder for LQR
     /// than the paper's (its catch test holds link 1 still; this one
@@ -90,7 +88,6 @@ impl Problem {
             rail,
             gains,
             lqr,
-            effort: 1.0,
             catch_cost: f64::INFINITY,
         }
     }
@@ -156,7 +153,7 @@ impl Problem {
         let (mut lu, mut luu) = ([0.0; 2], [0.0; 2]);
         let mut l = 0.0;
         for i in 0..2 {
-            let w = self.effort / (self.u_max[i] * self.u_max[i]);
+            let w = EFFORT / (self.u_max[i] * self.u_max[i]);
             l += w * u[i] * u[i];
             lu[i] = 2.0 * w * u[i];
             luu[i] = 2.0 * w;
@@ -237,6 +234,8 @@ impl Problem {
 /// The paper's own run's peaks (Section VI: 444.6 N, 165.5 N·m): the limits
 /// a scenario without limits is planned under.
 pub const PAPER_PEAKS: U = [444.6, 165.5];
+/// Weight of the effort Σ h·(u/u_max)² against the terminal error.
+const EFFORT: f64 = 1.0;
 /// Weight of the rail's penalty (per m² of overrun over the rail's square).
 const RAIL_WEIGHT: f64 = 1e5;
 /// Weight of the terminal error.
