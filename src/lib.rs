@@ -9,6 +9,10 @@
 
 #[warn(missing_docs)]
 pub mod control;
+// The C ABI (native only: a rig's loop links it; the web build has no use for it).
+#[cfg(not(target_arch = "wasm32"))]
+#[warn(missing_docs)]
+pub mod ffi;
 #[warn(missing_docs)]
 pub mod model;
 #[warn(missing_docs)]

@@ -25,8 +25,8 @@ use super::mode::{ModeSpec, Role};
 
 use super::LawSpec;
 use super::{
-    ChosenController, Controller, ControllerSpec, GainGroup, Gains, Law, Lqr, MethodError,
-    ModeEvent, ModeId, Output, MAX_GUARDS,
+    ChosenController, Controller, ControllerSpec, EventLog, GainGroup, Gains, Law, Lqr,
+    MethodError, ModeId, Output, MAX_GUARDS,
 };
 use crate::model::{energy, wrap_pi, Params, State, Terms};
 
@@ -102,8 +102,8 @@ pub struct CartEnergy {
     kv: f64,
     mode: EnergyMode,
     t_energy: Option<f64>,
-    /// The first [`ModeEvent::LOG`] switches.
-    events: Vec<ModeEvent>,
+    /// The switches (the first [`super::ModeEvent::LOG`] kept).
+    events: EventLog,
 }
 
 /// Both links' angles from the vertical, wrapped: the larger one (rad).
@@ -143,7 +143,7 @@ impl CartEnergy {
             kv,
             mode,
             t_energy: None,
-            events: Vec::new(),
+            events: EventLog::default(),
         })
     }
 
@@ -200,7 +200,7 @@ impl CartEnergy {
     }
 
     fn switch(&mut self, t: f64, to: EnergyMode, reason: &'static str) -> bool {
-        ModeEvent::keep(&mut self.events, t, self.mode.id(), to.id(), reason);
+        self.events.keep(t, self.mode.id(), to.id(), reason);
         self.mode = to;
         true
     }
@@ -278,6 +278,7 @@ pub const METHOD: ControllerSpec = ControllerSpec {
     }],
     aims_at_e2: false,
     refuses: &super::kind::REDESIGN_ROWS,
+    not_realtime: None,
     prepare: None,
     rules: Gains::check_kv_margin,
     build: |i| Ok(Box::new(CartEnergy::new(i.params, i.gains, &i.initial)?)),
@@ -296,8 +297,11 @@ impl ChosenController for CartEnergy {
     fn next_switch(&self) -> &'static str {
         CartEnergy::next_switch(self)
     }
-    fn events(&self) -> &[ModeEvent] {
-        &self.events
+    fn log(&self) -> Option<&EventLog> {
+        Some(&self.events)
+    }
+    fn realtime(&mut self) {
+        self.events.reserve();
     }
     fn total_energy_target(&self) -> Option<f64> {
         Some(self.e_star)

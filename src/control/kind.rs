@@ -8,7 +8,7 @@
 //! sliders, the CSV's mode and law names, the views and the hand watch all
 //! read the list, and none of them matches on a method's modes.
 
-use super::{Controller, Gains, Maneuver, ModeEvent};
+use super::{Controller, EventLog, Gains, Maneuver, ModeEvent};
 use crate::model::{Params, State};
 
 /// What a method is built from.
@@ -73,10 +73,18 @@ pub trait ChosenController: Controller + Send + Sync + std::fmt::Debug {
     }
     /// What ends the current mode, in words.
     fn next_switch(&self) -> &'static str;
-    /// The mode switches, oldest first (bounded).
-    fn events(&self) -> &[ModeEvent] {
-        &[]
+    /// The mode switches, if the method has modes.
+    fn log(&self) -> Option<&EventLog> {
+        None
     }
+    /// The mode switches kept, oldest first (bounded).
+    fn events(&self) -> &[ModeEvent] {
+        self.log().map_or(&[], EventLog::events)
+    }
+    /// Ready for a real-time loop: every log's room taken and every part
+    /// designed lazily built now, so that no step allocates (the C
+    /// ABI's controllers). Default: nothing is allocated while it runs.
+    fn realtime(&mut self) {}
     /// Rest-to-rest manoeuvres (impulse-momentum methods only).
     fn maneuvers(&self) -> &[Maneuver] {
         &[]
@@ -135,6 +143,9 @@ pub struct ControllerSpec {
     /// that does not redesign for the rig ([`super::Controller::design_for`])
     /// lists `dlqr`, `integral`, `friction_ff`, `balance_edge`.
     pub refuses: &'static [&'static str],
+    /// Why it cannot step in a real-time loop (a step may plan for a
+    /// second, allocating), if it cannot: the C ABI refuses it by this.
+    pub not_realtime: Option<&'static str>,
     /// The costly part of its build, for a method that has one (a planner):
     /// the page runs it on a worker and hands the result back.
     pub prepare: Option<&'static Prepare>,

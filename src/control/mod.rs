@@ -5,6 +5,7 @@
 
 mod ekf;
 pub mod estimate;
+mod event_log;
 mod gains;
 pub mod hand;
 mod kind;
@@ -16,6 +17,7 @@ pub mod predict;
 mod raise;
 mod realism;
 pub mod recorded;
+pub mod rig_loop;
 pub mod sampling;
 mod supervisor;
 
@@ -29,6 +31,7 @@ mod swing_up;
 const METHODS: [&ControllerSpec; 3] = [&swing_up::METHOD, &cart_energy::METHOD, &optimal::METHOD];
 
 pub use cart_energy::{CartEnergy, EnergyMode};
+pub use event_log::{EventLog, ModeEvent};
 pub use gains::{EnergyTarget, GainError, Gains, FIELDS as GAIN_FIELDS};
 pub use kind::{
     ChosenController, ControllerInput, ControllerKind, ControllerSpec, GainGroup, MethodError,
@@ -43,7 +46,7 @@ pub use realism::{
     FIELDS as REALISM_FIELDS,
 };
 pub use supervisor::Supervisor;
-pub use swing_up::{Maneuver, Mode, ModeEvent, SwingUp, ENERGY_CAP};
+pub use swing_up::{Maneuver, Mode, SwingUp, ENERGY_CAP};
 
 use crate::model::{State, Terms};
 

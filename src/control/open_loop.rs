@@ -134,6 +134,7 @@ pub const PASSIVE: ControllerSpec = ControllerSpec {
     gains: &[],
     aims_at_e2: false,
     refuses: &[],
+    not_realtime: None,
     prepare: None,
     rules: |_| Ok(()),
     build: |i| Ok(Box::new(OpenLoop::new(Passive, i.gains, NEVER))),
@@ -149,6 +150,7 @@ pub const CONSTANT: ControllerSpec = ControllerSpec {
     gains: &[],
     aims_at_e2: false,
     refuses: &[],
+    not_realtime: None,
     prepare: None,
     rules: |_| Ok(()),
     build: |i| {

@@ -18,8 +18,7 @@ use std::cell::RefCell;
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::estimate::Estimator;
-use super::predict::Predictor;
+use super::rig_loop::{RigLoop, Sensed};
 use super::sampling::{Encoders, Rig, Sampler};
 use super::{Controller, ModeId, Output, MAX_GUARDS};
 use crate::model::{Field, Params, State, Terms, FRICTION, PARAM_FIELDS};
@@ -562,7 +561,10 @@ impl Realism {
     }
 }
 
-/// A controller seen through [`Realism`].
+/// A controller seen through [`Realism`]: the plant's side of the rig
+/// (the sensors' noise and encoders, the actuators' noise, delay and lag,
+/// the rail) around the controller's own sampled part ([`RigLoop`], what
+/// a rig's firmware runs).
 #[derive(Clone, Debug)]
 pub struct Realistic<C> {
     /// The controller, which sees measured states.
@@ -574,13 +576,13 @@ pub struct Realistic<C> {
     noise: Option<Noise>,
     /// Noise on the two inputs.
     input_noise: Option<Noise<2>>,
-    /// The sampled rig's state, if the controller is sampled.
+    /// The sampled rig's clock, delay line and actuators, if the
+    /// controller is sampled.
     sampler: Option<Sampler>,
-    /// The controller's prediction of the state at the instant its
-    /// command acts (`predict_delay`, `predict_lag`).
-    predictor: Option<Predictor>,
-    /// The controller's observer (`estimator`).
-    estimator: Option<Estimator>,
+    /// The encoders the sensors read through.
+    encoders: Option<Encoders>,
+    /// The controller's part of each sample, if it is sampled.
+    control: Option<RigLoop>,
     /// What a rig's log holds, sample by sample, once asked to keep it.
     readings: Option<Vec<Reading>>,
     failure: Option<String>,
@@ -592,10 +594,9 @@ pub struct Reading {
     /// The sample's time (s): its index times the period, as the rig's
     /// clock has it.
     pub t: f64,
-    /// The sensors' reading: encoder positions (the velocities are then
-    /// the controller's own filtered differences, not readings), or the
-    /// state with its noise where no encoders are modelled.
-    pub measured: State,
+    /// What the sensors read: encoder positions, or the state with its
+    /// noise where no encoders are modelled.
+    pub sensed: Sensed,
     /// The command sent: after the actuators' limits, before the input
     /// noise and the delay.
     pub sent: [f64; 2],
@@ -605,56 +606,17 @@ impl<C: Controller> Realistic<C> {
     /// Fails on a knob that is not positive, a σ that is not ≥ 0, or a
     /// delay, lag or encoder without a control rate.
     pub fn new(mut inner: C, realism: Realism) -> Result<Self, RealismError> {
-        realism.validate()?;
-        if let Some(d) = realism.rig_design() {
-            inner.design_for(&d).map_err(RealismError::Design)?;
-        }
+        let control = RigLoop::configure(&mut inner, &realism)?;
         let input = [realism.u1_noise, realism.u2_noise];
+        let rig = realism.rig();
         Ok(Self {
             realism,
             noise: realism.noise.map(|n| Noise::new(n.sigma, n.seed)),
             input_noise: (input != [None; 2])
                 .then(|| Noise::new(input.map(|s| s.unwrap_or(0.0)), realism.seed ^ INPUT_SEED)),
-            sampler: realism.rig().map(Sampler::new),
-            predictor: match (realism.rig(), inner.model()) {
-                (Some(rig), Some(params))
-                    if realism.predict_delay.is_some() || realism.predict_lag.is_some() =>
-                {
-                    Some(Predictor::new(
-                        params,
-                        rig.period,
-                        realism.predict_delay.unwrap_or(0.0),
-                        realism.predict_lag.unwrap_or(0.0),
-                        realism.invert_lag,
-                    ))
-                }
-                _ => None,
-            },
-            estimator: match (realism.rig(), inner.model(), realism.estimator) {
-                (Some(rig), Some(params), Some(sigma)) => {
-                    let res = rig.encoders.map_or([0.0; 3], |e| {
-                        let angle = if e.counts > 0.0 {
-                            std::f64::consts::TAU / e.counts
-                        } else {
-                            0.0
-                        };
-                        [e.cart, angle, angle]
-                    });
-                    Some(
-                        Estimator::new(
-                            params,
-                            rig.period,
-                            res,
-                            realism.predict_delay.unwrap_or(0.0),
-                            realism.predict_lag.unwrap_or(0.0),
-                            sigma,
-                            realism.ekf.is_some(),
-                        )
-                        .ok_or(RealismError::Design(super::LqrError::NoConvergence))?,
-                    )
-                }
-                _ => None,
-            },
+            sampler: rig.map(Sampler::new),
+            encoders: rig.and_then(|r| r.encoders),
+            control,
             inner,
             readings: None,
             failure: None,
@@ -675,19 +637,23 @@ impl<C: Controller> Realistic<C> {
     /// Whether the sensors read rates: without encoders a sample reads the
     /// whole state; with them, positions only.
     pub fn reads_rates(&self) -> bool {
-        self.realism.rig().is_some_and(|r| r.encoders.is_none())
+        self.control.as_ref().is_some_and(RigLoop::reads_rates)
     }
 
     /// The observer's last estimate and its time, with `estimator` on:
     /// compare with the true state to see what the filter does.
     pub fn estimate(&self) -> Option<(f64, State)> {
-        self.estimator.as_ref().and_then(Estimator::estimate)
+        self.observer().and_then(|e| e.estimate())
     }
 
-    /// The observer's estimate of the state at `t` ([`Estimator::estimate_at`]),
+    /// The observer's estimate of the state at `t` ([`super::estimate::Estimator::estimate_at`]),
     /// with `estimator` on.
     pub fn estimate_at(&self, t: f64) -> Option<State> {
-        self.estimator.as_ref().and_then(|e| e.estimate_at(t))
+        self.observer().and_then(|e| e.estimate_at(t))
+    }
+
+    fn observer(&self) -> Option<&super::estimate::Estimator> {
+        self.control.as_ref().and_then(RigLoop::estimator)
     }
 
     /// The estimate's error at `t` against the true state `truth`:
@@ -700,9 +666,9 @@ impl<C: Controller> Realistic<C> {
     }
 
     /// The observer's steady-state error covariance after a correction
-    /// ([`Estimator::covariance`]), with `estimator` on.
+    /// ([`super::estimate::Estimator::covariance`]), with `estimator` on.
     pub fn estimate_covariance(&self) -> Option<[[f64; 6]; 6]> {
-        self.estimator.as_ref().map(Estimator::covariance)
+        self.observer().map(|e| e.covariance())
     }
 
     /// What is made realistic.
@@ -724,7 +690,7 @@ impl<C: Controller> Realistic<C> {
         std::array::from_fn(|i| lim[i].is_some_and(|m| u[i].abs() >= m * (1.0 - 1e-12)))
     }
 
-    /// The controller's command at `t` from the measured state `m`: input
+    /// The controller's command at `t` as the actuators apply it: input
     /// noise added, then the actuators' limits.
     fn command(&self, t: f64, mut out: Output) -> Output {
         if let Some(n) = &self.input_noise {
@@ -742,47 +708,42 @@ impl<C: Controller> Realistic<C> {
         out
     }
 
-    /// Samples at `t`: the controller reads the rig's measurement, may
-    /// switch mode, and its command enters the delay line.
+    /// Samples at `t`: the sensors read the plant, the controller's part
+    /// runs on the reading at the rig's clock, and its command enters the
+    /// delay line.
     fn sample(&mut self, t: f64, s: &State) {
         let seen = self.measured(t, s);
-        let sampler = self.sampler.as_mut().expect("sampled");
+        let (Some(sampler), Some(control)) = (self.sampler.as_mut(), self.control.as_mut()) else {
+            return;
+        };
         // The rig's clock: the sample's own instant (t is within 1e-12 s).
         let clock = sampler.next_sample();
-        let mut m = sampler.measure(&seen);
-        let read = m;
-        // With a predictor the law runs on the state, and at the time, its
-        // command will act.
-        if let Some(e) = &mut self.estimator {
-            m = e.update(t, [m.x, m.th1, m.th2]);
-        }
-        let mut at = t;
-        if let Some(p) = &mut self.predictor {
-            m = p.predict(t, &m);
-            at = t + p.horizon();
-        }
-        self.inner.update(at, &m);
-        let mut law = self.inner.output(at, &m);
-        if let Some(p) = &self.predictor {
-            law.u = p.shape(t, law.u);
-        }
-        let lim = [self.realism.u1_max, self.realism.u2_max];
-        let sent = std::array::from_fn(|i| lim[i].map_or(law.u[i], |l| law.u[i].clamp(-l, l)));
-        if let Some(p) = &mut self.predictor {
-            p.sent(t, sent);
-        }
-        if let Some(e) = &mut self.estimator {
-            e.sent(t, sent);
-        }
+        let sensed = match &self.encoders {
+            Some(e) => Sensed {
+                positions: e.read(&seen),
+                rates: None,
+            },
+            None => Sensed {
+                positions: [seen.x, seen.th1, seen.th2],
+                rates: Some([seen.xd, seen.th1d, seen.th2d]),
+            },
+        };
+        let c = control.step(&mut self.inner, clock, &sensed);
         if let Some(log) = &mut self.readings {
             log.push(Reading {
                 t: clock,
-                measured: read,
-                sent,
+                sensed,
+                sent: c.sent,
             });
         }
-        let out = self.command(t, law);
-        let sampler = self.sampler.as_mut().expect("sampled");
+        let out = self.command(
+            t,
+            Output {
+                u: c.demand,
+                law: c.law,
+            },
+        );
+        let sampler = self.sampler.as_mut().expect("checked above");
         sampler.command(t, out.u, out.law);
         sampler.apply_due(t);
     }
@@ -828,10 +789,14 @@ impl<C: Controller> Controller for Realistic<C> {
         g
     }
 
+    /// Sampled, the controller's part starts the controller at its first
+    /// sample; continuous, it starts on what the sensors see now.
     fn start(&mut self, t: f64, s: &State) {
-        self.inner.start(t, s);
         if self.sampler.is_some() {
             self.sample(t, s);
+        } else {
+            let m = self.measured(t, s);
+            self.inner.start(t, &m);
         }
     }
 

@@ -156,6 +156,7 @@ pub const RECORDED: ControllerSpec = ControllerSpec {
     gains: &[],
     aims_at_e2: false,
     refuses: &[],
+    not_realtime: None,
     prepare: None,
     rules: |_| Ok(()),
     build: |i| {

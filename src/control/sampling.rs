@@ -1,7 +1,8 @@
-//! A controller as a rig runs it: read at a fixed rate, its command held
-//! until the next sample (zero-order hold), delayed, and passed through a
-//! first-order actuator lag; positions read by encoders, velocities from a
-//! filtered difference of them.
+//! The rig around a sampled controller: read at a fixed rate, its command
+//! held until the next sample (zero-order hold), delayed, and passed
+//! through a first-order actuator lag; positions read by encoders (the
+//! controller's own part, velocities from the readings included, is
+//! [`super::rig_loop`]).
 //!
 //! Between two breakpoints (a sample, or a delayed command taking effect)
 //! the applied input is an explicit function of time: constant, or
@@ -28,6 +29,26 @@ pub struct Rig {
     pub encoders: Option<Encoders>,
 }
 
+/// Samples a velocity estimated from encoders takes to settle from its
+/// start at zero, at least (a difference needs two readings, and the
+/// observer corrects over several).
+const SETTLE_SAMPLES: f64 = 10.0;
+/// Time constants of the velocity filter it takes, at least.
+const SETTLE_TAUS: f64 = 5.0;
+
+impl Rig {
+    /// How long after the start the velocities the controller sees are
+    /// still settling (s): 0 where the sensors read them; with encoders,
+    /// [`SETTLE_SAMPLES`] periods or [`SETTLE_TAUS`] of the filter's time
+    /// constants, whichever is longer.
+    pub fn settle(&self) -> f64 {
+        self.encoders.map_or(0.0, |e| {
+            let tau = 1.0 / (std::f64::consts::TAU * e.cutoff);
+            (SETTLE_SAMPLES * self.period).max(SETTLE_TAUS * tau)
+        })
+    }
+}
+
 /// Encoder resolution and the velocity estimate's filter.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Encoders {
@@ -40,6 +61,16 @@ pub struct Encoders {
 }
 
 impl Encoders {
+    /// One count of each axis: x (m), θ1, θ2 (rad); 0 where exact.
+    pub fn resolution(&self) -> [f64; 3] {
+        let angle = if self.counts > 0.0 {
+            std::f64::consts::TAU / self.counts
+        } else {
+            0.0
+        };
+        [self.cart, angle, angle]
+    }
+
     /// `v` on the grid of resolution `res` (unchanged if `res` is 0).
     fn quantise(v: f64, res: f64) -> f64 {
         if res > 0.0 {
@@ -52,15 +83,11 @@ impl Encoders {
     /// The positions the encoders read: x on the cart's grid, θ1 and θ2 on
     /// the angle grid (2π / counts).
     pub fn read(&self, s: &State) -> [f64; 3] {
-        let angle = if self.counts > 0.0 {
-            std::f64::consts::TAU / self.counts
-        } else {
-            0.0
-        };
+        let res = self.resolution();
         [
-            Self::quantise(s.x, self.cart),
-            Self::quantise(s.th1, angle),
-            Self::quantise(s.th2, angle),
+            Self::quantise(s.x, res[0]),
+            Self::quantise(s.th1, res[1]),
+            Self::quantise(s.th2, res[2]),
         ]
     }
 }
@@ -88,16 +115,15 @@ pub struct Sampler {
     /// The actuators' output at `since`.
     from: [f64; 2],
     since: f64,
-    /// The last encoder reading and velocity estimate, after the first sample.
-    estimate: Option<([f64; 3], [f64; 3])>,
 }
 
 impl Clone for Sampler {
+    /// Keeps the delay line's capacity, so a copy allocates nothing more
+    /// while it runs.
     fn clone(&self) -> Self {
-        Self {
-            queue: self.queue.clone(),
-            ..*self
-        }
+        let mut queue = VecDeque::with_capacity(self.queue.capacity());
+        queue.extend(self.queue.iter().copied());
+        Self { queue, ..*self }
     }
 
     /// Keeps the delay line's allocation: a predictor copies its mirror
@@ -113,12 +139,14 @@ impl Clone for Sampler {
 const DUE: f64 = 1e-12;
 
 impl Sampler {
-    /// Nothing applied yet: the actuators start at rest.
+    /// Nothing applied yet: the actuators start at rest. The delay line
+    /// holds every command in flight without growing.
     pub fn new(rig: Rig) -> Self {
+        let in_flight = libm::ceil(rig.delay / rig.period) as usize + 2;
         Self {
             rig,
             next: 0,
-            queue: VecDeque::new(),
+            queue: VecDeque::with_capacity(in_flight),
             target: Command {
                 at: 0.0,
                 u: [0.0; 2],
@@ -126,7 +154,6 @@ impl Sampler {
             },
             from: [0.0; 2],
             since: 0.0,
-            estimate: None,
         }
     }
 
@@ -155,26 +182,6 @@ impl Sampler {
         let decay = libm::exp(-(t - self.since) / self.rig.lag);
         let u = std::array::from_fn(|i| c.u[i] + (self.from[i] - c.u[i]) * decay);
         (u, c.law)
-    }
-
-    /// What the controller measures at sample time `t` from the state
-    /// `seen` (the true state, noise added if any): encoder positions and
-    /// filtered-difference velocities, or `seen` itself without encoders.
-    pub fn measure(&mut self, seen: &State) -> State {
-        let Some(enc) = self.rig.encoders else {
-            return *seen;
-        };
-        let q = enc.read(seen);
-        let v = match self.estimate {
-            None => [0.0; 3],
-            Some((q0, v0)) => {
-                let t = self.rig.period;
-                let beta = 1.0 - libm::exp(-std::f64::consts::TAU * enc.cutoff * t);
-                std::array::from_fn(|i| v0[i] + beta * ((q[i] - q0[i]) / t - v0[i]))
-            }
-        };
-        self.estimate = Some((q, v));
-        State::from_array([q[0], v[0], q[1], v[1], q[2], v[2]])
     }
 
     /// When the oldest command in flight takes effect (∞: none in flight).
@@ -249,26 +256,18 @@ mod tests {
     }
 
     #[test]
-    fn encoders_read_on_their_grid_and_estimate_velocity() {
+    fn encoders_read_on_their_grid() {
         let enc = Encoders {
             counts: 4096.0,
             cart: 1e-4,
             cutoff: 1e6,
         };
-        let mut s = Sampler::new(Rig {
-            encoders: Some(enc),
-            ..rig(0.0, 0.0)
-        });
         let a = State::from_array([0.123456, 9.0, 1.0, 9.0, -2.0, 9.0]);
-        let m = s.measure(&a);
+        let [x, th1, th2] = enc.read(&a);
         let res = std::f64::consts::TAU / 4096.0;
-        assert!(((m.th1 / res) - (m.th1 / res).round()).abs() < 1e-9);
-        assert!(((m.x / 1e-4) - (m.x / 1e-4).round()).abs() < 1e-9);
-        assert_eq!([m.xd, m.th1d, m.th2d], [0.0; 3], "no difference yet");
-        let b = State::from_array([0.123456 + 0.001, 0.0, 1.0 + 0.01, 0.0, -2.0, 0.0]);
-        let m2 = s.measure(&b);
-        // A fast filter passes the difference: 0.1 m/s and 1 rad/s, to a count.
-        assert!((m2.xd - 0.1).abs() <= 1e-4 / 0.01 + 1e-9, "{}", m2.xd);
-        assert!((m2.th1d - 1.0).abs() <= res / 0.01 + 1e-9, "{}", m2.th1d);
+        for (v, r) in [(x, 1e-4), (th1, res), (th2, res)] {
+            assert!(((v / r) - (v / r).round()).abs() < 1e-9, "{v} on {r}");
+        }
+        assert!((x - 0.123456).abs() <= 0.5e-4 && (th1 - 1.0).abs() <= 0.5 * res);
     }
 }

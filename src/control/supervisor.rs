@@ -34,6 +34,12 @@ struct Hand {
     watch: Watch,
     /// Set while a hand holds the pendulum.
     held: Option<Yield>,
+    /// How long after the start the velocities the method sees are still
+    /// settling (s): estimated from encoders, they start at zero.
+    settle: f64,
+    /// Until then the observer is anchored afresh at each update: a
+    /// momentum from velocities still settling would read as a hand.
+    anchor_until: f64,
 }
 
 impl Clone for Supervisor {
@@ -59,13 +65,16 @@ impl Supervisor {
                 observer: Observer::default(),
                 watch: Watch::default(),
                 held: None,
+                settle: 0.0,
+                anchor_until: f64::NEG_INFINITY,
             }),
         })
     }
 
     /// Tells the hand watch about the rig: the inputs go through these
-    /// limits, are held between samples if `zoh`, and its noise reads as
-    /// `floor` N (see [`super::hand::noise_floor`]); and the method about
+    /// limits, are held between samples if `zoh`, its noise reads as
+    /// `floor` N (see [`super::hand::noise_floor`]) and the velocities it
+    /// sees settle within `settle` s of the start; and the method about
     /// the noise σ on the cart's and link 1's measured speeds (m/s, rad/s),
     /// which its rest tests look above.
     pub fn set_rig(
@@ -74,10 +83,11 @@ impl Supervisor {
         zoh: bool,
         floor: f64,
         speed_sigma: [f64; 2],
+        settle: f64,
     ) {
         self.chosen.set_speed_noise(speed_sigma);
         if let Some(h) = &mut self.hand {
-            (h.limits, h.zoh, h.watch.floor) = (limits, zoh, floor);
+            (h.limits, h.zoh, h.watch.floor, h.settle) = (limits, zoh, floor, settle);
         }
     }
 
@@ -94,6 +104,25 @@ impl Supervisor {
         } else {
             self.chosen.next_switch()
         }
+    }
+
+    /// Why the current mode is the one it is: the hand, or the method's
+    /// latest switch.
+    pub fn reason(&self) -> &'static str {
+        if self.held() {
+            return "a hand was noticed: the force the momentum observer estimates stayed high";
+        }
+        self.chosen
+            .log()
+            .and_then(|l| l.last())
+            .map_or("the first mode, chosen from the scenario's start", |e| {
+                e.reason
+            })
+    }
+
+    /// Ready for a real-time loop ([`ChosenController::realtime`]).
+    pub fn realtime(&mut self) {
+        self.chosen.realtime();
     }
 
     /// Whether a hand holds the pendulum (the controller yields).
@@ -136,6 +165,9 @@ impl Supervisor {
             return (false, false);
         };
         let before = (!h.zoh).then_some(before);
+        if t < h.anchor_until {
+            h.observer = Observer::default();
+        }
         h.observer.advance(terms, t, before);
         let force = hand_force(&h.params, h.observer.estimate());
         // LQR answers a push itself: the watch is patient while it runs.
@@ -195,7 +227,8 @@ impl Controller for Supervisor {
         if let Some(params) = self.hand.as_ref().map(|h| h.params) {
             let terms = Terms::new(&params, s);
             let u = self.sent(t, s, &terms);
-            let h = self.hand.as_mut().expect("checked");
+            let Some(h) = self.hand.as_mut() else { return };
+            h.anchor_until = t + h.settle;
             h.observer.advance(&terms, t, None);
             h.observer.inputs_from(&terms, t, u);
         }

@@ -66,8 +66,8 @@ use super::mode::{ModeSpec, Role};
 use super::LawSpec;
 use super::MethodError;
 use super::{
-    ChosenController, Controller, ControllerSpec, GainGroup, Gains, Law, Lqr, LqrError, ModeId,
-    Output, RaisePlan, RigDesign, MAX_GUARDS,
+    ChosenController, Controller, ControllerSpec, EventLog, GainGroup, Gains, Law, Lqr, LqrError,
+    ModeEvent, ModeId, Output, RaisePlan, RigDesign, MAX_GUARDS,
 };
 use crate::model::{energy, impulse, wrap_pi, Params, State, Terms, COULOMB_SPEED};
 
@@ -228,37 +228,6 @@ impl Mode {
     }
 }
 
-/// A mode switch, with the reason it happened.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ModeEvent {
-    /// When (s).
-    pub t: f64,
-    /// The mode left.
-    pub from: ModeId,
-    /// The mode entered.
-    pub to: ModeId,
-    /// Why, in words.
-    pub reason: &'static str,
-}
-
-impl ModeEvent {
-    /// Switches a method keeps: the first this many (a bounded log).
-    pub const LOG: usize = 4096;
-
-    /// Keeps the switch from `from` to `to` at `t` in `log`, if it is not
-    /// full.
-    pub fn keep(log: &mut Vec<ModeEvent>, t: f64, from: ModeId, to: ModeId, reason: &'static str) {
-        if log.len() < Self::LOG {
-            log.push(ModeEvent {
-                t,
-                from,
-                to,
-                reason,
-            });
-        }
-    }
-}
-
 /// One rest-to-rest manoeuvre, as measured by the controller's model.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Maneuver {
@@ -333,8 +302,7 @@ pub struct SwingUp {
     final_dir: f64,
     maneuvers: Vec<Maneuver>,
     t_energy: Option<f64>,
-    events: Vec<ModeEvent>,
-    event_count: u64,
+    events: EventLog,
 }
 
 fn th1_rel(s: &State) -> f64 {
@@ -377,8 +345,7 @@ impl SwingUp {
             final_dir: 1.0,
             maneuvers: Vec::new(),
             t_energy: None,
-            events: Vec::new(),
-            event_count: 0,
+            events: EventLog::default(),
         };
         c.restart_ceiling(s0);
         c.mode = if s0.th1d.abs() <= gains.rest_speed && s0.xd.abs() <= CART_REST {
@@ -438,12 +405,12 @@ impl SwingUp {
     /// The mode events so far, oldest first (the first 4096 are kept;
     /// [`SwingUp::event_count`] counts them all).
     pub fn events(&self) -> &[ModeEvent] {
-        &self.events
+        self.events.events()
     }
 
     /// Every mode switch so far, including those past the event log's 4096.
     pub fn event_count(&self) -> u64 {
-        self.event_count
+        self.events.count()
     }
 
     /// θ̈1 under Case I: positive means a counter-clockwise manoeuvre.
@@ -561,8 +528,7 @@ impl SwingUp {
     }
 
     fn switch(&mut self, t: f64, to: Mode, reason: &'static str) -> bool {
-        ModeEvent::keep(&mut self.events, t, self.mode.id(), to.id(), reason);
-        self.event_count += 1;
+        self.events.keep(t, self.mode.id(), to.id(), reason);
         self.mode = to;
         true
     }
@@ -843,6 +809,16 @@ impl SwingUp {
         if self.lqr.predicted_travel(s) <= limit {
             return true;
         }
+        self.design_rail_lqr();
+        self.on_rail_lqr = self
+            .rail_lqr
+            .as_ref()
+            .is_some_and(|l| l.predicted_travel(s) <= limit);
+        self.on_rail_lqr
+    }
+
+    /// The rail-shaped LQR, unless it is designed already (or cannot be).
+    fn design_rail_lqr(&mut self) {
         if self.rail_lqr.is_none() {
             let mut w = self.gains.lqr;
             w.q[0] *= RAIL_Q_X;
@@ -850,11 +826,6 @@ impl SwingUp {
                 .ok()
                 .map(Box::new);
         }
-        self.on_rail_lqr = self
-            .rail_lqr
-            .as_ref()
-            .is_some_and(|l| l.predicted_travel(s) <= limit);
-        self.on_rail_lqr
     }
 
     /// Back from the rail-shaped LQR to the designed one once the catch has
@@ -1137,6 +1108,7 @@ pub const METHOD: ControllerSpec = ControllerSpec {
     ],
     aims_at_e2: true,
     refuses: &[],
+    not_realtime: None,
     prepare: None,
     rules: Gains::check_alpha,
     build: |i| Ok(Box::new(SwingUp::new(i.params, i.gains, &i.initial)?)),
@@ -1158,8 +1130,15 @@ impl ChosenController for SwingUp {
     fn next_switch(&self) -> &'static str {
         SwingUp::next_switch(self)
     }
-    fn events(&self) -> &[ModeEvent] {
-        SwingUp::events(self)
+    fn log(&self) -> Option<&EventLog> {
+        Some(&self.events)
+    }
+    /// The logs' room taken, the rail-shaped LQR designed now.
+    fn realtime(&mut self) {
+        self.events.reserve();
+        self.maneuvers
+            .reserve_exact(ModeEvent::LOG - self.maneuvers.len());
+        self.design_rail_lqr();
     }
     fn maneuvers(&self) -> &[Maneuver] {
         SwingUp::maneuvers(self)

@@ -42,22 +42,14 @@ impl RigLog {
     /// The log a simulated rig recorded; the rates kept if `rates` (the
     /// sensors read them: no encoders).
     pub fn from_readings(readings: &[Reading], rates: bool) -> Self {
-        let col = |f: fn(&Reading) -> f64| readings.iter().map(f).collect::<Vec<f64>>();
+        let col = |f: &dyn Fn(&Reading) -> f64| readings.iter().map(f).collect::<Vec<f64>>();
+        let pos = |i: usize| col(&|r| r.sensed.positions[i]);
+        let rate = |i: usize| col(&|r| r.sensed.rates.map_or(f64::NAN, |v| v[i]));
         Self {
-            t: col(|r| r.t),
-            q: [
-                col(|r| r.measured.x),
-                col(|r| r.measured.th1),
-                col(|r| r.measured.th2),
-            ],
-            u: [col(|r| r.sent[0]), col(|r| r.sent[1])],
-            rates: rates.then(|| {
-                [
-                    col(|r| r.measured.xd),
-                    col(|r| r.measured.th1d),
-                    col(|r| r.measured.th2d),
-                ]
-            }),
+            t: col(&|r| r.t),
+            q: [pos(0), pos(1), pos(2)],
+            u: [col(&|r| r.sent[0]), col(&|r| r.sent[1])],
+            rates: rates.then(|| [rate(0), rate(1), rate(2)]),
         }
     }
 

@@ -5,6 +5,7 @@
 //! field, and builds the [`Simulation`].
 
 use crate::control::recorded::Commands;
+use crate::control::rig_loop::Firmware;
 use crate::control::{
     ControllerInput, ControllerKind, EnergyTarget, GainError, Gains, MethodError, Realism,
     RealismError, Realistic, Supervisor, REALISM_FIELDS,
@@ -271,6 +272,17 @@ pub enum ScenarioError {
     /// A perturbation that cannot run, as `--KIND VALUE: reason`.
     #[error("{0}")]
     Perturbation(String),
+    /// A rig's controller is sampled (the C ABI's).
+    #[error("a rig's controller is sampled: switch on the control rate (`control_rate`, Hz)")]
+    NotSampled,
+    /// A method that cannot step in a real-time loop (the C ABI's).
+    #[error("{method} cannot run in a real-time loop: {why}")]
+    NotRealtime {
+        /// The method's id.
+        method: &'static str,
+        /// Why, in its own words.
+        why: &'static str,
+    },
     /// A realism row the method does not honour.
     #[error("{method} does not honour the realism row `{row}` (remove it, or choose a method that does: {others})", others = honouring(row))]
     NotHonoured {
@@ -300,7 +312,10 @@ impl ScenarioError {
     /// puts a reason under the control it is about by this, not by its text.
     pub fn field(&self) -> Option<&'static str> {
         match self {
-            ScenarioError::Unknown(_) | ScenarioError::Controller(_) => None,
+            ScenarioError::Unknown(_)
+            | ScenarioError::Controller(_)
+            | ScenarioError::NotRealtime { .. } => None,
+            ScenarioError::NotSampled => Some("control_rate"),
             ScenarioError::Params(p) => p.field(),
             // The mismatch, not the plant's row, makes the believed model bad.
             ScenarioError::Believed(_) => Some("believe"),
@@ -457,13 +472,30 @@ impl Scenario {
             .map_or([0.0; 3], |n| [n.sigma[1], n.sigma[3], n.sigma[5]]);
         let inputs = [r.u1_noise.unwrap_or(0.0), r.u2_noise.unwrap_or(0.0)];
         let floor = crate::control::hand::noise_floor(&input.params, inputs, v);
+        let settle = r.rig().map_or(0.0, |rig| rig.settle());
         sup.set_rig(
             [r.u1_max, r.u2_max],
             r.control_rate.is_some(),
             floor,
             [v[0], v[1]],
+            settle,
         );
         Ok(sup)
+    }
+
+    /// The controller alone, as a rig runs it (the C ABI's): the method
+    /// and its sampled loop built as [`Scenario::build`] builds them,
+    /// ready for real time. Refuses a scenario that is not sampled and a
+    /// method that cannot step in real time.
+    pub fn firmware(&self) -> Result<Firmware, ScenarioError> {
+        let spec = self.controller.spec();
+        if let Some(why) = spec.not_realtime {
+            return Err(ScenarioError::NotRealtime {
+                method: spec.id,
+                why,
+            });
+        }
+        Firmware::new(self.supervisor()?, &self.realism)?.ok_or(ScenarioError::NotSampled)
     }
 
     /// The simulation at t = 0, ready to run to [`Scenario::t_end`].

@@ -22,8 +22,8 @@ use std::sync::{Arc, Mutex};
 
 use super::mode::{ModeSpec, Role};
 use super::{
-    ChosenController, Controller, ControllerInput, ControllerSpec, GainGroup, Gains, Law, LawSpec,
-    Lqr, LqrError, MethodError, ModeEvent, ModeId, Output, Prepare, RigDesign, MAX_GUARDS,
+    ChosenController, Controller, ControllerInput, ControllerSpec, EventLog, GainGroup, Gains, Law,
+    LawSpec, Lqr, LqrError, MethodError, ModeId, Output, Prepare, RigDesign, MAX_GUARDS,
 };
 use crate::model::{Params, State};
 use problem::{Problem, CATCH};
@@ -153,7 +153,7 @@ pub struct Optimal {
     /// The plan being tracked (the last one, once LQR balances).
     plan: Tracked,
     mode: PlanMode,
-    events: Vec<ModeEvent>,
+    events: EventLog,
     /// No plan before this instant (one from here failed).
     retry_at: f64,
     /// The last instant the simulation showed (for the next knot).
@@ -181,14 +181,14 @@ impl Optimal {
             problem: p,
             plan,
             mode: PlanMode::Track,
-            events: Vec::new(),
+            events: EventLog::default(),
             retry_at: f64::NEG_INFINITY,
             now: 0.0,
         })
     }
 
     fn switch(&mut self, t: f64, to: PlanMode, reason: &'static str) -> bool {
-        ModeEvent::keep(&mut self.events, t, self.mode.id(), to.id(), reason);
+        self.events.keep(t, self.mode.id(), to.id(), reason);
         self.mode = to;
         true
     }
@@ -316,6 +316,7 @@ pub const METHOD: ControllerSpec = ControllerSpec {
         "predict_lag",
         "invert_lag",
     ],
+    not_realtime: Some("it plans again mid-run when it is off its plan (up to a second of work, allocating)"),
     prepare: Some(&PREPARE),
     rules: Gains::check_alpha,
     build: |i| Ok(Box::new(Optimal::new(i)?)),
@@ -349,8 +350,8 @@ impl ChosenController for Optimal {
         }
     }
 
-    fn events(&self) -> &[ModeEvent] {
-        &self.events
+    fn log(&self) -> Option<&EventLog> {
+        Some(&self.events)
     }
 
     fn as_any(&self) -> &dyn std::any::Any {
