@@ -236,3 +236,26 @@ impl Firmware {
         self.inner.reason()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_velocity_filter_passes_a_difference_and_starts_at_zero() {
+        // A filter far above the sample rate passes the difference itself.
+        let mut f = VelocityFilter::new(1e6, 0.01);
+        assert_eq!(f.update([0.1, 1.0, -2.0]), [0.0; 3], "no difference yet");
+        let v = f.update([0.101, 1.01, -2.0]);
+        for (got, want) in v.iter().zip([0.1, 1.0, 0.0]) {
+            assert!((got - want).abs() < 1e-9, "{v:?}");
+        }
+        // At 200 Hz and 1 kHz a step of rate is reached by 1 − e^(−2π·0.2)
+        // in one sample.
+        let mut f = VelocityFilter::new(200.0, 1e-3);
+        f.update([0.0; 3]);
+        let v = f.update([1e-3, 0.0, 0.0])[0];
+        let want = 1.0 - (-std::f64::consts::TAU * 0.2f64).exp();
+        assert!((v - want).abs() < 1e-12, "{v} against {want}");
+    }
+}
