@@ -34,6 +34,8 @@ cc "${cflags[@]}" tests/ffi/replay.c -Ltarget/release -ldipc -lm -o "$out/replay
 cc "${cflags[@]}" tests/ffi/replay.c target/release/libdipc.a -lm -lpthread -ldl \
   -o "$out/replay-static"
 cc "${cflags[@]}" tests/ffi/errors.c -Ltarget/release -ldipc -lm -o "$out/errors"
+# docs/rig.md's minimal loop, built as a bench would build it.
+cc -O2 "${cflags[@]}" tests/ffi/loop.c target/release/libdipc.a -lm -lpthread -ldl -o "$out/loop"
 
 for run in "${runs[@]}"; do
   IFS='|' read -r name _ mode <<<"$run"
@@ -48,5 +50,8 @@ done
 
 echo "== errors"
 LD_LIBRARY_PATH=target/release "$out/errors" "$out/rig.json"
+
+echo "== the minimal loop, 0.2 s"
+"$out/loop" "$out/rig.json" 0.2
 
 echo "ffi: ${#runs[@]} runs replayed bit for bit (C dynamic, C static, Python), error paths ok"
