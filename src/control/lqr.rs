@@ -396,3 +396,147 @@ impl Lqr {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// e^{AT} and ∫₀ᵀ e^{Aτ} dτ B by RK4 on Φ' = AΦ, Γ' = ΦB (not the
+    /// series of [`zoh`]).
+    fn rk4_zoh(a: &M6, b: &SMatrix<f64, 6, 2>, period: f64) -> (M6, SMatrix<f64, 6, 2>) {
+        let n = 4000;
+        let h = period / f64::from(n);
+        let (mut phi, mut gam) = (M6::identity(), SMatrix::<f64, 6, 2>::zeros());
+        let f = |phi: &M6| (a * phi, phi * b);
+        for _ in 0..n {
+            let (k1, l1) = f(&phi);
+            let (k2, l2) = f(&(phi + k1 * (h / 2.0)));
+            let (k3, l3) = f(&(phi + k2 * (h / 2.0)));
+            let (k4, l4) = f(&(phi + k3 * h));
+            phi += (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0);
+            gam += (l1 + l2 * 2.0 + l3 * 2.0 + l4) * (h / 6.0);
+        }
+        (phi, gam)
+    }
+
+    /// The discrete LQR gain by the Riccati recursion run to its fixed
+    /// point (not the doubling of [`dare`]).
+    fn recursion_gain(
+        a: &DMatrix<f64>,
+        b: &DMatrix<f64>,
+        q: &DMatrix<f64>,
+        r: &DMatrix<f64>,
+    ) -> DMatrix<f64> {
+        let mut p = q.clone();
+        for _ in 0..200_000 {
+            let s = (r + b.transpose() * &p * b).try_inverse().unwrap();
+            let next =
+                q + a.transpose() * &p * a - a.transpose() * &p * b * s * b.transpose() * &p * a;
+            let done = (&next - &p).abs().max() <= 1e-13 * next.abs().max();
+            p = next;
+            if done {
+                break;
+            }
+        }
+        (r + b.transpose() * &p * b).try_inverse().unwrap() * b.transpose() * &p * a
+    }
+
+    #[test]
+    fn the_sampled_gain_is_the_discrete_riccati_gain_of_the_exact_discretisation() {
+        let params = Params::paper();
+        let w = LqrWeights::default();
+        let lin = linear::upright(&params).unwrap();
+        for (period, integral) in [(0.01, None), (0.01, Some(1e5)), (0.002, Some(1e3))] {
+            let lqr = Lqr::design_sampled(&params, &w, period, integral).unwrap();
+            let (ad, bd) = rk4_zoh(&lin.a, &lin.b, period);
+            let n = if integral.is_some() { 7 } else { 6 };
+            let mut a = DMatrix::<f64>::zeros(n, n);
+            let mut b = DMatrix::<f64>::zeros(n, 2);
+            let mut q = DMatrix::<f64>::zeros(n, n);
+            for i in 0..6 {
+                for j in 0..6 {
+                    a[(i, j)] = ad[(i, j)];
+                }
+                b[(i, 0)] = bd[(i, 0)];
+                b[(i, 1)] = bd[(i, 1)];
+                q[(i, i)] = w.q[i];
+            }
+            if let Some(wz) = integral {
+                // z ← z + T·x per sample.
+                (a[(6, 0)], a[(6, 6)], q[(6, 6)]) = (period, 1.0, wz);
+            }
+            let r = DMatrix::from_diagonal(&nalgebra::DVector::from_column_slice(&w.r));
+            let want = recursion_gain(&a, &b, &q, &r);
+            let scale = want.abs().max();
+            for i in 0..2 {
+                for j in 0..6 {
+                    let d = (lqr.k[(i, j)] - want[(i, j)]).abs();
+                    assert!(
+                        d <= 1e-7 * scale,
+                        "T = {period}: K[{i},{j}] {} against {}",
+                        lqr.k[(i, j)],
+                        want[(i, j)]
+                    );
+                }
+                let ki = if n == 7 { want[(i, 6)] } else { 0.0 };
+                assert!(
+                    (lqr.ki[i] - ki).abs() <= 1e-7 * scale,
+                    "T = {period}: ki[{i}] {} against {ki}",
+                    lqr.ki[i]
+                );
+            }
+            // The catch prediction steps the sampled closed loop.
+            let step = ad - bd * lqr.k;
+            let mut phi = M6::identity();
+            for _ in 0..(PREDICT_DT / period).round() as usize {
+                phi = step * phi;
+            }
+            assert!(
+                (lqr.phi - phi).abs().max() <= 1e-9,
+                "T = {period}: the prediction's transition"
+            );
+        }
+    }
+
+    #[test]
+    fn the_continuous_gain_is_r_inverse_b_transpose_p_of_the_care() {
+        let params = Params::paper();
+        let w = LqrWeights::default();
+        let lin = linear::upright(&params).unwrap();
+        let lqr = Lqr::design(&params, &w).unwrap();
+        let q = M6::from_diagonal(&SVector::<f64, 6>::from(w.q));
+        let r = SMatrix::<f64, 2, 2>::from_diagonal(&SVector::<f64, 2>::from(w.r));
+        let p = lqr.p;
+        let residual = lin.a.transpose() * p + p * lin.a
+            - p * lin.b * r.try_inverse().unwrap() * lin.b.transpose() * p
+            + q;
+        assert!(
+            residual.abs().max() <= 1e-8 * p.abs().max(),
+            "CARE residual {}",
+            residual.abs().max()
+        );
+        let k = r.try_inverse().unwrap() * lin.b.transpose() * p;
+        assert!((lqr.k - k).abs().max() <= 1e-12 * k.abs().max());
+        // Stabilising: the closed loop's eigenvalues in the left half-plane.
+        let acl = lin.a - lin.b * lqr.k;
+        assert!(acl.complex_eigenvalues().iter().all(|e| e.re < 0.0));
+        // u = −K e on the wrapped upright error.
+        let s = State::from_array([
+            0.1,
+            -0.2,
+            std::f64::consts::FRAC_PI_2 + 0.05 + std::f64::consts::TAU,
+            0.3,
+            -0.04,
+            0.5,
+        ]);
+        let e = SVector::<f64, 6>::from([0.1, -0.2, 0.05, 0.3, -0.04, 0.5]);
+        let u = -(lqr.k * e);
+        let out = lqr.output(&s).u;
+        assert!(
+            (out[0] - u[0]).abs() < 1e-12 && (out[1] - u[1]).abs() < 1e-12,
+            "{out:?} against {u:?}"
+        );
+        let with_z = lqr.output_integral(&s, 0.0).u;
+        assert_eq!(with_z, out, "no integral gain without integral action");
+    }
+}

@@ -18,6 +18,8 @@ mod raise;
 mod realism;
 pub mod recorded;
 pub mod rig_loop;
+#[cfg(test)]
+mod rig_tests;
 pub mod sampling;
 mod supervisor;
 

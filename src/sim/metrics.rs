@@ -152,3 +152,91 @@ impl Metrics {
 pub fn near_upright(s: &State) -> bool {
     s.upright_error().iter().all(|v| v.abs() < STABLE_TOL)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::control::{Law, ModeId};
+
+    /// A sample at `t` with the upright error `e` (x, ẋ, θ1, θ̇1, θ2, θ̇2).
+    fn at(t: f64, e: [f64; 6]) -> Sample {
+        let mut s = e;
+        s[2] += std::f64::consts::FRAC_PI_2;
+        Sample {
+            t,
+            state: State::from_array(s),
+            u: [0.0; 2],
+            e2: 0.0,
+            mode: ModeId::PASSIVE,
+            law: Law::LQR,
+            estimate_error: None,
+        }
+    }
+
+    /// Metrics of samples every 10 ms to `t_last`, all within `inside` of
+    /// the upright but `component` at `off` from `from` on.
+    fn stabilised(component: usize, off: f64, from: f64, t_last: f64) -> bool {
+        let mut m = Metrics::new(0.01);
+        let n = (t_last / 0.01).round() as usize;
+        for k in 0..=n {
+            let t = k as f64 * 0.01;
+            let mut e = [0.0; 6];
+            e[component] = if t >= from - 1e-9 { off } else { 0.5 };
+            m.observe(&at(t, e));
+        }
+        m.stabilised()
+    }
+
+    #[test]
+    fn stabilised_means_within_a_hundredth_for_half_a_second_before_the_end() {
+        for c in 0..6 {
+            // Within 1e-2 in every component (just inside, just outside).
+            assert!(stabilised(c, 0.0099, 1.0, 2.0), "component {c} at 0.0099");
+            assert!(!stabilised(c, 0.0101, 1.0, 2.0), "component {c} at 0.0101");
+            assert!(
+                !stabilised(c, -0.0101, 1.0, 2.0),
+                "component {c} at −0.0101"
+            );
+        }
+        // From 0.5 s before the last sample at least.
+        assert!(stabilised(0, 0.0, 1.0, 1.5));
+        assert!(!stabilised(0, 0.0, 1.0, 1.49));
+        // Once out again, the clock starts over.
+        let mut m = Metrics::new(0.01);
+        for k in 0..=300 {
+            let t = k as f64 * 0.01;
+            let e = if k == 200 {
+                [0.02, 0.0, 0.0, 0.0, 0.0, 0.0]
+            } else {
+                [0.0; 6]
+            };
+            m.observe(&at(t, e));
+        }
+        assert_eq!(m.stable_since, Some(201.0 * 0.01));
+        assert!(m.stabilised(), "2.01 ≤ 3 − 0.5");
+        assert_eq!(STABLE_TOL, 1e-2);
+        assert_eq!(SETTLED_FOR, 0.5);
+    }
+
+    #[test]
+    fn catches_peaks_and_work_are_what_the_samples_say() {
+        let mut m = Metrics::new(0.01);
+        let mut s = at(0.0, [0.1, 1.0, 0.0, 2.0, 0.0, 0.0]);
+        (s.u, s.law) = ([3.0, -4.0], Law::NONE);
+        m.observe(&s);
+        let mut s2 = at(1.0, [-0.3, 1.0, 0.0, 2.0, 0.0, 0.0]);
+        s2.u = [-5.0, 1.0];
+        m.observe(&s2);
+        let mut s3 = at(2.0, [0.2, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        s3.law = Law::NONE;
+        m.observe(&s3);
+        m.observe(&at(3.0, [0.0; 6]));
+        assert_eq!((m.max_abs_u1, m.max_abs_u2, m.max_abs_x), (5.0, 4.0, 0.3));
+        assert_eq!(m.t_lqr, Some(1.0));
+        assert_eq!(m.catches, vec![1.0, 3.0], "each entry into a balancing law");
+        assert_eq!(m.max_abs_x_swingup, 0.1, "before the first catch only");
+        // Power |u1 ẋ| + |u2 θ̇1|: 3 + 8 = 11 W, then 5 + 2 = 7 W, then 0, 0:
+        // trapezoids of 1 s.
+        assert!((m.work - (9.0 + 3.5)).abs() < 1e-12, "{}", m.work);
+    }
+}
