@@ -193,4 +193,77 @@ mod tests {
         let q = Predictor::new(Params::paper(), period, 0.0, lag, None);
         assert_eq!(q.shape(0.0, [3.0, 4.0]), [3.0, 4.0]);
     }
+
+    /// The model stepped by RK4 at 1 µs with the input `u(t)`.
+    fn fine(p: &Params, s: &State, t0: f64, t1: f64, u: impl Fn(f64) -> [f64; 2]) -> State {
+        let n = ((t1 - t0) / 1e-6).round() as usize;
+        let h = (t1 - t0) / n as f64;
+        let f = |t: f64, y: &[f64; 6]| {
+            let u = u(t);
+            let a = Terms::new(p, &State::from_array(*y)).accel(u[0], u[1]);
+            [y[1], a[0], y[3], a[1], y[5], a[2]]
+        };
+        let mut y = s.to_array();
+        for k in 0..n {
+            let t = t0 + k as f64 * h;
+            let add = |a: &[f64; 6], b: &[f64; 6], c: f64| std::array::from_fn(|i| a[i] + c * b[i]);
+            let k1 = f(t, &y);
+            let k2 = f(t + h / 2.0, &add(&y, &k1, h / 2.0));
+            let k3 = f(t + h / 2.0, &add(&y, &k2, h / 2.0));
+            let k4 = f(t + h, &add(&y, &k3, h));
+            y = std::array::from_fn(|i| {
+                y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+            });
+        }
+        State::from_array(y)
+    }
+
+    #[test]
+    fn the_prediction_is_the_model_run_ahead_with_the_commands_in_flight() {
+        let p = Params::paper();
+        let (period, delay) = (1e-3, 2e-3);
+        let (ua, ub) = ([4.0, -1.0], [-6.0, 2.0]);
+        let m = State::from_array([0.01, 0.2, 1.5, -0.3, 0.1, 0.8]);
+        for lag in [0.0, 5e-3] {
+            let mut pr = Predictor::new(p, period, delay, lag, None);
+            pr.sent(0.0, ua);
+            pr.sent(period, ub);
+            let t = 2.0 * period;
+            let got = pr.predict(t, &m);
+            assert_eq!(pr.horizon(), delay);
+            // ua acts from 2 ms (sent at 0), ub from 3 ms; before: nothing.
+            // Through the lag: u = c + (u0 − c)·e^(−(t − t0)/τ).
+            let at_3ms = |i: usize| {
+                if lag == 0.0 {
+                    ua[i]
+                } else {
+                    ua[i] * (1.0 - (-period / lag).exp())
+                }
+            };
+            // Each segment on its own: a step never straddles an arrival.
+            let seg = |c: [f64; 2], u0: [f64; 2], t0: f64| {
+                move |s: f64| -> [f64; 2] {
+                    std::array::from_fn(|i| {
+                        if lag == 0.0 {
+                            c[i]
+                        } else {
+                            c[i] + (u0[i] - c[i]) * (-(s - t0) / lag).exp()
+                        }
+                    })
+                }
+            };
+            let mid = fine(&p, &m, t, t + period, seg(ua, [0.0; 2], t));
+            let at = [at_3ms(0), at_3ms(1)];
+            let want = fine(&p, &mid, t + period, t + delay, seg(ub, at, t + period)).to_array();
+            let got = got.to_array();
+            for i in 0..6 {
+                assert!(
+                    (got[i] - want[i]).abs() < 1e-9,
+                    "lag {lag}: component {i}: {} against {}",
+                    got[i],
+                    want[i]
+                );
+            }
+        }
+    }
 }

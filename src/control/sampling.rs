@@ -269,5 +269,21 @@ mod tests {
             assert!(((v / r) - (v / r).round()).abs() < 1e-9, "{v} on {r}");
         }
         assert!((x - 0.123456).abs() <= 0.5e-4 && (th1 - 1.0).abs() <= 0.5 * res);
+        // Rounded to the nearest count, not truncated, on both sides of 0.
+        for (v, count) in [
+            (0.49, 0.0),
+            (0.51, 1.0),
+            (-0.49, 0.0),
+            (-0.51, -1.0),
+            (2.6, 3.0),
+        ] {
+            let s = State::from_array([v * 1e-4, 0.0, v * res, 0.0, -v * res, 0.0]);
+            let [x, th1, th2] = enc.read(&s);
+            assert_eq!(
+                [x, th1, th2],
+                [count * 1e-4, count * res, -count * res],
+                "{v} counts"
+            );
+        }
     }
 }
