@@ -255,7 +255,11 @@ mod tests {
         let mut f = VelocityFilter::new(200.0, 1e-3);
         f.update([0.0; 3]);
         let v = f.update([1e-3, 0.0, 0.0])[0];
-        let want = 1.0 - (-std::f64::consts::TAU * 0.2f64).exp();
-        assert!((v - want).abs() < 1e-12, "{v} against {want}");
+        let beta = 1.0 - (-std::f64::consts::TAU * 0.2f64).exp();
+        assert!((v - beta).abs() < 1e-12, "{v} against {beta}");
+        // Then v ← v + β((q − q_prev)/T − v): towards the new difference.
+        let v2 = f.update([1.5e-3, 0.0, 0.0])[0];
+        let want = beta + beta * (0.5 - beta);
+        assert!((v2 - want).abs() < 1e-12, "{v2} against {want}");
     }
 }

@@ -239,4 +239,45 @@ mod tests {
         // trapezoids of 1 s.
         assert!((m.work - (9.0 + 3.5)).abs() < 1e-12, "{}", m.work);
     }
+
+    /// Inputs cos(10πt) and sin(10πt): ±1 on a 0.1 s grid, and 0 there.
+    struct Wave;
+
+    impl Controller for Wave {
+        fn output(&self, t: f64, _s: &State) -> crate::control::Output {
+            let w = 10.0 * std::f64::consts::PI * t;
+            crate::control::Output {
+                u: [w.cos(), w.sin()],
+                law: Law::CONSTANT,
+            }
+        }
+
+        fn mode(&self) -> ModeId {
+            ModeId::CONSTANT
+        }
+    }
+
+    #[test]
+    fn sampled_peaks_are_read_on_their_grid() {
+        use crate::sim::{run, Simulation};
+        let p = crate::model::Params::paper();
+        let mut sim =
+            Simulation::new(p, Wave, State::hanging(), crate::solver::Options::default()).unwrap();
+        let mut m = Metrics::new(0.1);
+        run::run(&mut sim, 1.0, &mut m, run::Rows::Steps, |_| {}).unwrap();
+        assert!(
+            (m.max_abs_u1_sampled - 1.0).abs() < 1e-12,
+            "{}",
+            m.max_abs_u1_sampled
+        );
+        assert!(
+            m.max_abs_u2_sampled < 1e-12,
+            "sin on the grid: {}",
+            m.max_abs_u2_sampled
+        );
+        // The true peaks, at the steps' ends, see the sine's peaks.
+        assert!(m.max_abs_u2 > 0.9, "{}", m.max_abs_u2);
+        // A grid of 0.1 s to 1 s: eleven points, none skipped or repeated.
+        assert_eq!(m.next_grid, 11);
+    }
 }
