@@ -8,8 +8,8 @@
 use std::ffi::CString;
 
 use dipc::ffi::{
-    dipc_create, dipc_free, dipc_last_error, dipc_mode, dipc_readings, dipc_reset, dipc_step,
-    dipc_step_counts, Status,
+    dipc_create, dipc_free, dipc_last_error, dipc_mode, dipc_period, dipc_readings, dipc_reset,
+    dipc_step, dipc_step_counts, Status,
 };
 use dipc::rig::RigLog;
 use dipc::sim::{json, Perturbation, Preset, Scenario};
@@ -91,6 +91,10 @@ fn replay(scn: &Scenario, log: &RigLog) -> Result<Vec<String>, String> {
     // SAFETY: a place for the count.
     assert_eq!(unsafe { dipc_readings(h, &mut n) }, 0);
     assert_eq!(n, if log.rates.is_some() { 6 } else { 3 });
+    let mut period = 0.0;
+    // SAFETY: a place for the period.
+    assert_eq!(unsafe { dipc_period(h, &mut period) }, 0);
+    assert_eq!(period, 1.0 / scn.realism.control_rate.unwrap());
     let mut modes: Vec<String> = Vec::new();
     let mut differs = None;
     for k in 0..log.len() {

@@ -262,4 +262,162 @@ mod tests {
         let want = beta + beta * (0.5 - beta);
         assert!((v2 - want).abs() < 1e-12, "{v2} against {want}");
     }
+
+    /// A method that asks for [40 N, −3 N·m] and keeps what it was shown.
+    #[derive(Default)]
+    struct Spy {
+        starts: Vec<(f64, State)>,
+        updates: Vec<(f64, State)>,
+    }
+
+    impl Controller for Spy {
+        fn output(&self, _t: f64, _s: &State) -> super::super::Output {
+            super::super::Output {
+                u: [40.0, -3.0],
+                law: Law::CONSTANT,
+            }
+        }
+        fn start(&mut self, t: f64, s: &State) {
+            self.starts.push((t, *s));
+        }
+        fn update(&mut self, t: f64, s: &State) -> bool {
+            self.updates.push((t, *s));
+            false
+        }
+        fn mode(&self) -> ModeId {
+            ModeId::CONSTANT
+        }
+        fn model(&self) -> Option<Params> {
+            Some(Params::paper())
+        }
+    }
+
+    fn sensed(k: usize) -> Sensed {
+        let x = 1e-3 * k as f64;
+        Sensed {
+            positions: [x, 1.5 + x, -x],
+            rates: Some([0.1, 0.2, -0.3]),
+        }
+    }
+
+    #[test]
+    fn a_sample_runs_the_method_on_the_reading_at_its_instant_within_the_limits() {
+        let realism = Realism {
+            control_rate: Some(1000.0),
+            u1_max: Some(25.0),
+            ..Realism::default()
+        };
+        let mut spy = Spy::default();
+        let mut part = RigLoop::configure(&mut spy, &realism).unwrap().unwrap();
+        assert_eq!(part.period(), 1e-3);
+        assert!(part.reads_rates() && part.estimator().is_none());
+        for k in 0..3 {
+            let c = part.step(&mut spy, k as f64 * 1e-3, &sensed(k));
+            assert_eq!(c.demand, [40.0, -3.0]);
+            assert_eq!(c.sent, [25.0, -3.0], "within ±25 N");
+        }
+        assert_eq!(spy.starts.len(), 1, "started once, at the first sample");
+        assert_eq!(spy.starts[0].0, 0.0);
+        for (k, (t, s)) in spy.updates.iter().enumerate() {
+            let r = sensed(k);
+            assert_eq!(*t, k as f64 * 1e-3);
+            let want = [
+                r.positions[0],
+                0.1,
+                r.positions[1],
+                0.2,
+                r.positions[2],
+                -0.3,
+            ];
+            assert_eq!(s.to_array(), want, "the reading itself");
+        }
+        // Not sampled: no loop.
+        assert!(RigLoop::configure(&mut Spy::default(), &Realism::default())
+            .unwrap()
+            .is_none());
+    }
+
+    #[test]
+    fn with_a_predictor_the_method_runs_at_the_instant_its_command_acts() {
+        let realism = Realism {
+            control_rate: Some(1000.0),
+            predict_delay: Some(2e-3),
+            delay: Some(2e-3),
+            ..Realism::default()
+        };
+        let mut spy = Spy::default();
+        let mut part = RigLoop::configure(&mut spy, &realism).unwrap().unwrap();
+        let mut own = Predictor::new(Params::paper(), 1e-3, 2e-3, 0.0, None);
+        for k in 0..4 {
+            let t = k as f64 * 1e-3;
+            let r = sensed(k);
+            let m = State::from_array([
+                r.positions[0],
+                0.1,
+                r.positions[1],
+                0.2,
+                r.positions[2],
+                -0.3,
+            ]);
+            let want = own.predict(t, &m);
+            part.step(&mut spy, t, &r);
+            own.sent(t, [40.0, -3.0]);
+            let (at, s) = spy.updates[k];
+            assert_eq!(at, t + 2e-3, "sample {k}");
+            assert_eq!(
+                s, want,
+                "sample {k}: the state predicted with the commands in flight"
+            );
+            if k >= 2 {
+                assert_ne!(s, m, "the commands sent are in flight");
+            }
+        }
+    }
+
+    #[test]
+    fn with_encoders_and_an_observer_the_method_runs_on_the_estimate() {
+        let realism = Realism {
+            control_rate: Some(1000.0),
+            enc_counts: Some(4096.0),
+            enc_cart: Some(1e-5),
+            estimator: Some(30.0),
+            ..Realism::default()
+        };
+        let mut spy = Spy::default();
+        let mut part = RigLoop::configure(&mut spy, &realism).unwrap().unwrap();
+        assert!(!part.reads_rates());
+        let mut own = Estimator::new(
+            Params::paper(),
+            1e-3,
+            [
+                1e-5,
+                std::f64::consts::TAU / 4096.0,
+                std::f64::consts::TAU / 4096.0,
+            ],
+            0.0,
+            0.0,
+            30.0,
+            false,
+        )
+        .unwrap();
+        for k in 0..4 {
+            let t = k as f64 * 1e-3;
+            let q = sensed(k).positions;
+            let want = own.update(t, q);
+            part.step(
+                &mut spy,
+                t,
+                &Sensed {
+                    positions: q,
+                    rates: None,
+                },
+            );
+            own.sent(t, [40.0, -3.0]);
+            assert_eq!(spy.updates[k].1, want, "sample {k}");
+        }
+        assert_eq!(
+            part.estimator().map(|e| e.estimate().unwrap().1),
+            Some(spy.updates[3].1)
+        );
+    }
 }
