@@ -256,6 +256,25 @@ mod tests {
     }
 
     #[test]
+    fn encoder_velocities_settle_in_ten_samples_or_five_filter_time_constants() {
+        assert_eq!(rig(0.0, 0.0).settle(), 0.0, "rates read: nothing to settle");
+        let with = |period: f64, cutoff: f64| Rig {
+            period,
+            encoders: Some(Encoders {
+                counts: 4096.0,
+                cart: 0.0,
+                cutoff,
+            }),
+            ..rig(0.0, 0.0)
+        };
+        // 1 kHz, 200 Hz: ten samples (10 ms) beat 5 × 0.80 ms.
+        assert!((with(1e-3, 200.0).settle() - 0.01).abs() < 1e-15);
+        // 10 kHz, 200 Hz: five time constants (3.98 ms) beat ten samples.
+        let tau = 1.0 / (std::f64::consts::TAU * 200.0);
+        assert!((with(1e-4, 200.0).settle() - 5.0 * tau).abs() < 1e-15);
+    }
+
+    #[test]
     fn encoders_read_on_their_grid() {
         let enc = Encoders {
             counts: 4096.0,
