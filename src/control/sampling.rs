@@ -288,6 +288,10 @@ mod tests {
             assert!(((v / r) - (v / r).round()).abs() < 1e-9, "{v} on {r}");
         }
         assert!((x - 0.123456).abs() <= 0.5e-4 && (th1 - 1.0).abs() <= 0.5 * res);
+        // A cart encoder alone: the angles exact.
+        let cart_only = Encoders { counts: 0.0, ..enc };
+        assert_eq!(cart_only.resolution(), [1e-4, 0.0, 0.0]);
+        assert_eq!(cart_only.read(&a)[1..], [1.0, -2.0]);
         // Rounded to the nearest count, not truncated, on both sides of 0.
         for (v, count) in [
             (0.49, 0.0),
