@@ -611,3 +611,82 @@ pub fn worst(results: &[(Job, JobResult)]) -> Option<&Job> {
         .map(|(j, _)| j)
         .min_by_key(|j| (j.level, j.run))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::control::{Law, ModeId};
+
+    /// A run to 6 s, sampled every 10 ms at the upright but for `e`
+    /// (x, ẋ, θ1, θ̇1, θ2, θ̇2 off the upright) from `from` on.
+    fn balanced(e: [f64; 6], from: f64) -> bool {
+        let mut b = Balance::new(6.0);
+        for k in 0..=600 {
+            let t = k as f64 * 0.01;
+            let mut s = if t >= from - 1e-9 { e } else { [0.0; 6] };
+            s[2] += std::f64::consts::FRAC_PI_2;
+            b.observe(&Sample {
+                t,
+                state: State::from_array(s),
+                u: [0.0; 2],
+                e2: 0.0,
+                mode: ModeId::PASSIVE,
+                law: Law::LQR,
+                estimate_error: None,
+            });
+        }
+        b.balanced()
+    }
+
+    #[test]
+    fn balanced_is_within_its_tolerances_over_the_last_two_seconds() {
+        // Either link within 0.2 rad (link 2 absolute: θ1 + θ2), |ẋ| within
+        // 2 m/s, |θ̇1|, |θ̇2| within 10 rad/s, over the last 2 s.
+        let cases: [([f64; 6], bool); 10] = [
+            ([0.0, 0.0, 0.199, 0.0, -0.199, 0.0], true),
+            ([0.0, 0.0, 0.201, 0.0, -0.201, 0.0], false),
+            ([0.0, 0.0, 0.0, 0.0, 0.201, 0.0], false),
+            ([0.0, 0.0, 0.15, 0.0, 0.1, 0.0], false),
+            ([0.3, 1.99, 0.0, 0.0, 0.0, 0.0], true),
+            ([0.0, -2.01, 0.0, 0.0, 0.0, 0.0], false),
+            ([0.0, 0.0, 0.0, 9.99, 0.0, -9.99], true),
+            ([0.0, 0.0, 0.0, 10.01, 0.0, 0.0], false),
+            ([0.0, 0.0, 0.0, 0.0, 0.0, -10.01], false),
+            ([5.0, 0.0, 0.0, 0.0, 0.0, 0.0], true),
+        ];
+        for (e, want) in cases {
+            assert_eq!(balanced(e, 0.0), want, "{e:?}");
+        }
+        // Only the window counts: far off until just before 4 s, not after.
+        let off = [0.0, 0.0, 1.0, 0.0, 0.0, 0.0];
+        let mut b = Balance::new(6.0);
+        for k in 0..=600 {
+            let t = k as f64 * 0.01;
+            let mut s = if t < 3.995 { off } else { [0.0; 6] };
+            s[2] += std::f64::consts::FRAC_PI_2;
+            b.observe(&Sample {
+                t,
+                state: State::from_array(s),
+                u: [0.0; 2],
+                e2: 0.0,
+                mode: ModeId::PASSIVE,
+                law: Law::LQR,
+                estimate_error: None,
+            });
+        }
+        assert!(b.balanced(), "off before the window only");
+        assert!(!balanced(off, 4.01), "off inside the window");
+        // A run that ended before the window is not balanced.
+        let mut short = Balance::new(6.0);
+        short.observe(&Sample {
+            t: 3.9,
+            state: State::upright(),
+            u: [0.0; 2],
+            e2: 0.0,
+            mode: ModeId::PASSIVE,
+            law: Law::LQR,
+            estimate_error: None,
+        });
+        assert!(!short.balanced());
+    }
+}
