@@ -23,12 +23,20 @@ fn json_of(scn: &Scenario) -> CString {
 
 /// Runs `scn` logging what the rig records.
 fn logged(scn: &Scenario) -> RigLog {
+    logged_with_reason(scn).0
+}
+
+/// As [`logged`], with why the run's last mode was entered.
+fn logged_with_reason(scn: &Scenario) -> (RigLog, &'static str) {
     let mut sim = scn.build_recording(true).unwrap();
     while sim.t() < scn.t_end {
         sim.step(scn.t_end).unwrap();
     }
     let c = sim.controller();
-    RigLog::from_readings(c.readings(), c.reads_rates())
+    // The method's own last switch (none of the four runs ends held).
+    assert!(!c.inner.held());
+    let why = c.inner.chosen().events().last().unwrap().reason;
+    (RigLog::from_readings(c.readings(), c.reads_rates()), why)
 }
 
 fn last_error() -> String {
@@ -85,7 +93,7 @@ fn mode(h: u64) -> (String, String) {
 
 /// Replays `log` through a controller of `scn`: the modes it went
 /// through, or the first sample whose commands differ from the log's.
-fn replay(scn: &Scenario, log: &RigLog) -> Result<Vec<String>, String> {
+fn replay(scn: &Scenario, log: &RigLog) -> Result<(Vec<String>, String), String> {
     let h = create(&json_of(scn));
     let mut n = 0;
     // SAFETY: a place for the count.
@@ -96,6 +104,7 @@ fn replay(scn: &Scenario, log: &RigLog) -> Result<Vec<String>, String> {
     assert_eq!(unsafe { dipc_period(h, &mut period) }, 0);
     assert_eq!(period, 1.0 / scn.realism.control_rate.unwrap());
     let mut modes: Vec<String> = Vec::new();
+    let mut reason = String::new();
     let mut differs = None;
     for k in 0..log.len() {
         let (rc, u) = step(h, log.t[k], &readings(log, k));
@@ -108,13 +117,14 @@ fn replay(scn: &Scenario, log: &RigLog) -> Result<Vec<String>, String> {
             ));
             break;
         }
-        let (m, _) = mode(h);
+        let (m, why) = mode(h);
         if modes.last() != Some(&m) {
             modes.push(m);
         }
+        reason = why;
     }
     assert_eq!(dipc_free(h), 0);
-    differs.map_or(Ok(modes), Err)
+    differs.map_or(Ok((modes, reason)), Err)
 }
 
 #[test]
@@ -130,9 +140,10 @@ fn the_abi_sends_what_the_simulation_sent_on_the_four_runs() {
         ("robust", Preset::Robust.scenario()),
         ("rig, joint 2 held", held),
     ] {
-        let log = logged(&scn);
+        let (log, why) = logged_with_reason(&scn);
         assert!(log.len() > 1000, "{name}: {} samples", log.len());
-        let modes = replay(&scn, &log).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let (modes, reason) = replay(&scn, &log).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(reason, why, "{name}: the reason of the last mode");
         assert!(modes.iter().any(|m| m == "lqr"), "{name}: {modes:?}");
         // The comparison sees a gain one part in 10¹² off.
         let mut off = scn.clone();
