@@ -69,7 +69,11 @@ impl Predictor {
         }
         let mut ahead = self.mirror.clone();
         let arrival = t + self.horizon;
-        ahead.apply_due(arrival);
+        // Each command in flight takes over at its own arrival, in order.
+        while ahead.next_arrival() <= arrival {
+            let at = ahead.next_arrival();
+            ahead.apply_due(at);
+        }
         let y = ahead.applied(arrival).0;
         std::array::from_fn(|i| y[i] + self.lead * (u[i] - y[i]))
     }
@@ -168,26 +172,42 @@ mod tests {
     #[test]
     fn a_shaped_command_moves_the_believed_lag_as_the_target_lag_would() {
         let (period, lag, target) = (1e-3, 0.03, 2e-3);
-        let mut p = Predictor::new(Params::paper(), period, 0.0, lag, Some(target));
-        let mut y = [0.0; 2];
-        for k in 0..20 {
-            let t = k as f64 * period;
-            let want = [1.0 + 0.1 * k as f64, -2.0];
-            let c = p.shape(t, want);
-            p.sent(t, c);
-            let mut next = p.mirror.clone();
-            next.apply_due(t + period);
-            let got = next.applied(t + period).0;
-            let reach = 1.0 - libm::exp(-period / target);
-            for i in 0..2 {
-                let expect = y[i] + (want[i] - y[i]) * reach;
-                assert!(
-                    (got[i] - expect).abs() < 1e-12,
-                    "{k} {i}: {} {expect}",
-                    got[i]
-                );
+        // Over the sample after it arrives (the delay later), each command
+        // moves the believed actuator as the shorter lag would.
+        for delay in [0.0, 2e-3] {
+            let mut p = Predictor::new(Params::paper(), period, delay, lag, Some(target));
+            let mut y = [0.0; 2];
+            for k in 0..20 {
+                let t = k as f64 * period;
+                let want = [1.0 + 0.1 * k as f64, -2.0];
+                let c = p.shape(t, want);
+                p.sent(t, c);
+                let (arrive, next) = (t + delay, t + delay + period);
+                let mut at = p.mirror.clone();
+                while at.next_arrival() <= arrive {
+                    let a = at.next_arrival();
+                    at.apply_due(a);
+                }
+                if k > 0 {
+                    let now = at.applied(arrive).0;
+                    assert!(
+                        (now[0] - y[0]).abs() < 1e-12 && (now[1] - y[1]).abs() < 1e-12,
+                        "delay {delay}, {k}: where the last one left it"
+                    );
+                }
+                at.apply_due(next);
+                let got = at.applied(next).0;
+                let reach = 1.0 - libm::exp(-period / target);
+                for i in 0..2 {
+                    let expect = y[i] + (want[i] - y[i]) * reach;
+                    assert!(
+                        (got[i] - expect).abs() < 1e-12,
+                        "delay {delay}, {k} {i}: {} {expect}",
+                        got[i]
+                    );
+                }
+                y = got;
             }
-            y = got;
         }
         // Not inverted: the command is the law's.
         let q = Predictor::new(Params::paper(), period, 0.0, lag, None);
