@@ -286,4 +286,72 @@ mod tests {
             }
         }
     }
+
+    #[test]
+    fn the_transition_jacobian_is_the_one_sample_transition_differentiated() {
+        let p = Params::paper();
+        let h = 1e-3;
+        let rig = Rig {
+            period: h,
+            delay: 0.0,
+            lag: 0.0,
+            encoders: None,
+        };
+        let mut held = Sampler::new(rig);
+        held.command(0.0, [3.0, -0.5], Law::NONE);
+        held.apply_due(0.0);
+        for s in [
+            State::from_array([0.01, 0.2, 1.5, -0.3, 0.1, 0.8]),
+            State::from_array([-0.2, 1.0, -1.2, 4.0, 2.5, -9.0]),
+        ] {
+            let j = transition_jacobian(&p, &held, 0.0, h, &s);
+            let y = s.to_array();
+            // Its definition: e^{Ah}, A the rate's Jacobian at s (central
+            // differences of a step of the test's own), by a long series.
+            let mut a = nalgebra::SMatrix::<f64, 6, 6>::zeros();
+            for c in 0..6 {
+                let d = 1e-5;
+                let nudged = |sign: f64| {
+                    let mut z = y;
+                    z[c] += sign * d;
+                    rate(&p, &held, 0.0, &State::from_array(z))
+                };
+                let (up, down) = (nudged(1.0), nudged(-1.0));
+                for r in 0..6 {
+                    a[(r, c)] = (up[r] - down[r]) / (2.0 * d);
+                }
+            }
+            let (mut term, mut e) = (
+                nalgebra::SMatrix::<f64, 6, 6>::identity(),
+                nalgebra::SMatrix::<f64, 6, 6>::identity(),
+            );
+            for k in 1..=20 {
+                term = term * a * h / k as f64;
+                e += term;
+            }
+            // And what it stands for: the one-sample transition
+            // differentiated (A frozen at s: within a thousandth).
+            for c in 0..6 {
+                let d = 1e-6;
+                let step = |sign: f64| {
+                    let mut z = y;
+                    z[c] += sign * d;
+                    propagate(&p, &mut held.clone(), 0.0, h, &State::from_array(z)).to_array()
+                };
+                let (up, down) = (step(1.0), step(-1.0));
+                for r in 0..6 {
+                    let exact = (up[r] - down[r]) / (2.0 * d);
+                    let (got, series) = (j[(r, c)], e[(r, c)]);
+                    assert!(
+                        (got - series).abs() < 1e-6 * (1.0 + series.abs()),
+                        "{s:?}: J[{r},{c}] {got} against e^(Ah) {series}"
+                    );
+                    assert!(
+                        (got - exact).abs() < 2e-3 * (1.0 + exact.abs()),
+                        "{s:?}: J[{r},{c}] {got} against the transition's {exact}"
+                    );
+                }
+            }
+        }
+    }
 }
