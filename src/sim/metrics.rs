@@ -224,7 +224,7 @@ mod tests {
         let mut s = at(0.0, [0.1, 1.0, 0.0, 2.0, 0.0, 0.0]);
         (s.u, s.law) = ([3.0, -4.0], Law::NONE);
         m.observe(&s);
-        let mut s2 = at(1.0, [-0.3, 1.0, 0.0, 2.0, 0.0, 0.0]);
+        let mut s2 = at(0.5, [-0.3, 1.0, 0.0, 2.0, 0.0, 0.0]);
         s2.u = [-5.0, 1.0];
         m.observe(&s2);
         let mut s3 = at(2.0, [0.2, 0.0, 0.0, 0.0, 0.0, 0.0]);
@@ -232,12 +232,16 @@ mod tests {
         m.observe(&s3);
         m.observe(&at(3.0, [0.0; 6]));
         assert_eq!((m.max_abs_u1, m.max_abs_u2, m.max_abs_x), (5.0, 4.0, 0.3));
-        assert_eq!(m.t_lqr, Some(1.0));
-        assert_eq!(m.catches, vec![1.0, 3.0], "each entry into a balancing law");
+        assert_eq!(m.t_lqr, Some(0.5));
+        assert_eq!(m.catches, vec![0.5, 3.0], "each entry into a balancing law");
         assert_eq!(m.max_abs_x_swingup, 0.1, "before the first catch only");
-        // Power |u1 ẋ| + |u2 θ̇1|: 3 + 8 = 11 W, then 5 + 2 = 7 W, then 0, 0:
-        // trapezoids of 1 s.
-        assert!((m.work - (9.0 + 3.5)).abs() < 1e-12, "{}", m.work);
+        // Power |u1 ẋ| + |u2 θ̇1|: 3 + 8 = 11 W at 0 s, 5 + 2 = 7 W at 0.5 s,
+        // then 0 at 2 s and 3 s: trapezoids of 0.5 s and 1.5 s.
+        assert!(
+            (m.work - (0.5 * 18.0 * 0.5 + 0.5 * 7.0 * 1.5)).abs() < 1e-12,
+            "{}",
+            m.work
+        );
     }
 
     /// Inputs cos(10πt) and sin(10πt): ±1 on a 0.1 s grid, and 0 there.
