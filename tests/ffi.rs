@@ -177,14 +177,20 @@ fn encoder_counts_are_the_positions_they_stand_for() {
         assert_eq!(rc, 0);
         assert_eq!(u.map(f64::to_bits), want.map(f64::to_bits), "sample {k}");
     }
-    // Without encoders on every axis there are no counts.
-    let h = create(&json_of(&Preset::Robust.scenario()));
-    let mut u = [0.0; 2];
-    // SAFETY: as above.
-    let rc = unsafe { dipc_step_counts(h, 0.0, [0i64; 3].as_ptr(), u.as_mut_ptr()) };
-    assert_eq!(rc, Status::BadArgument as i32);
-    assert!(last_error().contains("encoders"), "{}", last_error());
-    for h in [by_position, by_count, h] {
+    // Without encoders on every axis there are no counts: none (robust),
+    // or joint encoders without a cart encoder.
+    let mut joints_only = Preset::Rig.scenario();
+    joints_only.realism.enc_cart = None;
+    for scn in [Preset::Robust.scenario(), joints_only] {
+        let h = create(&json_of(&scn));
+        let mut u = [0.0; 2];
+        // SAFETY: as above.
+        let rc = unsafe { dipc_step_counts(h, 0.0, [0i64; 3].as_ptr(), u.as_mut_ptr()) };
+        assert_eq!(rc, Status::BadArgument as i32);
+        assert!(last_error().contains("encoders"), "{}", last_error());
+        assert_eq!(dipc_free(h), 0);
+    }
+    for h in [by_position, by_count] {
         assert_eq!(dipc_free(h), 0);
     }
 }
@@ -286,5 +292,8 @@ fn a_handle_before_create_or_after_free_is_refused() {
     assert_ne!(again, h);
     assert_eq!(step(h, 0.0, &r).0, Status::BadHandle as i32);
     assert_eq!(step(again, 0.0, &r).0, 0);
+    // Freeing the stale handle frees nothing, whichever slot it was.
+    assert_eq!(dipc_free(h), Status::BadHandle as i32);
+    assert_eq!(step(again, 0.001, &r).0, 0);
     assert_eq!(dipc_free(again), 0);
 }

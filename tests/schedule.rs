@@ -110,3 +110,37 @@ fn a_run_cloned_mid_way_goes_on_as_the_original() {
         }
     }
 }
+
+#[test]
+fn a_continue_at_or_after_the_horizon_is_never_reached() {
+    let scn = pushed(Preset::Paper, 1.0);
+    let mut bad = scn.gains;
+    bad.k1 = -1.0;
+    for t in [1.0, 1.5] {
+        let mut sim = scn.build().unwrap();
+        let mut metrics = Metrics::new(scn.peak_dt);
+        let plan = [Resume { t, gains: bad }];
+        run_scheduled(
+            &mut sim,
+            scn.t_end,
+            &plan,
+            &mut metrics,
+            Rows::Steps,
+            |_| {},
+        )
+        .unwrap_or_else(|e| panic!("a continue at {t} s was applied: {e}"));
+        assert_eq!(sim.t(), 1.0);
+    }
+    // Before it, the same gains are refused at their instant.
+    let mut sim = scn.build().unwrap();
+    let plan = [Resume { t: 0.5, gains: bad }];
+    let e = run_scheduled(
+        &mut sim,
+        scn.t_end,
+        &plan,
+        &mut Metrics::new(scn.peak_dt),
+        Rows::Steps,
+        |_| {},
+    );
+    assert!(e.is_err_and(|e| e.to_string().contains("the continue at 0.5 s")));
+}

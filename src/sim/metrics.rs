@@ -194,6 +194,10 @@ mod tests {
             assert!(stabilised(c, 0.0099, 1.0, 2.0), "component {c} at 0.0099");
             assert!(!stabilised(c, 0.0101, 1.0, 2.0), "component {c} at 0.0101");
             assert!(
+                !stabilised(c, 0.01, 1.0, 2.0),
+                "component {c}: within means below"
+            );
+            assert!(
                 !stabilised(c, -0.0101, 1.0, 2.0),
                 "component {c} at −0.0101"
             );
@@ -216,6 +220,18 @@ mod tests {
         assert!(m.stabilised(), "2.01 ≤ 3 − 0.5");
         assert_eq!(STABLE_TOL, 1e-2);
         assert_eq!(SETTLED_FOR, 0.5);
+    }
+
+    #[test]
+    fn at_most_4096_catches_are_kept() {
+        let mut m = Metrics::new(0.01);
+        for k in 0..2 * MAX_CATCHES + 10 {
+            let mut s = at(k as f64 * 0.01, [0.0; 6]);
+            s.law = if k % 2 == 0 { Law::LQR } else { Law::NONE };
+            m.observe(&s);
+        }
+        assert_eq!(m.catches.len(), 4096);
+        assert_eq!(MAX_CATCHES, 4096);
     }
 
     #[test]

@@ -26,7 +26,9 @@ pub fn run_scheduled(
         .iter()
         .map(Some)
         .chain([None])
-        .take_while(|r| r.is_none_or(|r| r.t < t_end))
+        // Not take_while: a change at or after t_end must not end the run
+        // at the one before it (the final stretch to t_end is the None).
+        .filter(|r| r.is_none_or(|r| r.t < t_end))
     {
         let until = stop.map_or(t_end, |r| r.t);
         while sim.t() < until {
