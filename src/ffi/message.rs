@@ -80,5 +80,24 @@ mod tests {
         let n = last(&mut big);
         assert_eq!(n, ROOM, "whole characters only");
         assert_eq!(big[n], 0);
+        // Cut inside a character, in a later piece of the message: back to
+        // the character's start, within the room left.
+        set(format_args!("a{}", "é".repeat(ROOM)));
+        let n = last(&mut big);
+        assert_eq!(n, ROOM - 1, "'a' and 511 whole é");
+        assert!(std::str::from_utf8(&big[..n]).is_ok());
+        set(format_args!("{}{}", "x".repeat(ROOM - 10), "y".repeat(100)));
+        assert_eq!(
+            last(&mut big),
+            ROOM,
+            "the second piece cut to the room left"
+        );
+        let mut four = [0xffu8; 4];
+        copy("θθ", &mut four);
+        assert_eq!(
+            &four[..3],
+            b"\xce\xb8\0",
+            "the second θ does not fit in three bytes"
+        );
     }
 }
