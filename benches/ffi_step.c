@@ -31,26 +31,8 @@
 #include <time.h>
 
 #include "dipc.h"
+#include "../tests/ffi/files.h"
 
-static char *read_file(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    long len;
-    char *buf;
-    if (!f || fseek(f, 0, SEEK_END) != 0 || (len = ftell(f)) < 0 ||
-        fseek(f, 0, SEEK_SET) != 0) {
-        perror(path);
-        exit(2);
-    }
-    buf = malloc((size_t)len + 1);
-    if (!buf || fread(buf, 1, (size_t)len, f) != (size_t)len) {
-        perror(path);
-        exit(2);
-    }
-    fclose(f);
-    buf[len] = '\0';
-    return buf;
-}
 
 static void die(const char *what, int status)
 {

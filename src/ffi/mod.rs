@@ -25,19 +25,28 @@ fn fail(status: Status, why: std::fmt::Arguments<'_>) -> c_int {
     status as c_int
 }
 
+/// A handle that names no controller.
+fn no_controller(h: u64) -> c_int {
+    fail(
+        Status::BadHandle,
+        format_args!("handle {h:#x} names no controller: never created, freed, or stale"),
+    )
+}
+
+/// A panic caught at the boundary.
+fn internal_error() -> c_int {
+    fail(
+        Status::Failed,
+        format_args!("internal error (please report it)"),
+    )
+}
+
 /// Runs `f` on the controller of `h`, catching a panic.
 fn on(h: u64, f: impl FnOnce(&mut Live) -> c_int) -> c_int {
-    let ran = catch_unwind(AssertUnwindSafe(|| handles::with(h, f)));
-    match ran {
+    match catch_unwind(AssertUnwindSafe(|| handles::with(h, f))) {
         Ok(Some(code)) => code,
-        Ok(None) => fail(
-            Status::BadHandle,
-            format_args!("handle {h:#x} names no controller: never created, freed, or stale"),
-        ),
-        Err(_) => fail(
-            Status::Failed,
-            format_args!("internal error (please report it)"),
-        ),
+        Ok(None) => no_controller(h),
+        Err(_) => internal_error(),
     }
 }
 
@@ -231,14 +240,8 @@ pub extern "C" fn dipc_reset(h: u64) -> c_int {
 pub extern "C" fn dipc_free(h: u64) -> c_int {
     match catch_unwind(|| handles::remove(h)) {
         Ok(true) => Status::Ok as c_int,
-        Ok(false) => fail(
-            Status::BadHandle,
-            format_args!("handle {h:#x} names no controller: never created, freed, or stale"),
-        ),
-        Err(_) => fail(
-            Status::Failed,
-            format_args!("internal error (please report it)"),
-        ),
+        Ok(false) => no_controller(h),
+        Err(_) => internal_error(),
     }
 }
 

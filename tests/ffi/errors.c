@@ -16,6 +16,7 @@
 #include <string.h>
 
 #include "dipc.h"
+#include "files.h"
 
 /* Upright link 1: a plausible reading (M_PI_2 is not C11). */
 #define HALF_PI 1.5707963267948966
@@ -63,25 +64,6 @@ static void expect(const char *what, int got, int want)
     passed++;
 }
 
-static char *read_file(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    long len;
-    char *buf;
-    if (!f || fseek(f, 0, SEEK_END) != 0 || (len = ftell(f)) < 0 ||
-        fseek(f, 0, SEEK_SET) != 0) {
-        perror(path);
-        exit(2);
-    }
-    buf = malloc((size_t)len + 1);
-    if (!buf || fread(buf, 1, (size_t)len, f) != (size_t)len) {
-        perror(path);
-        exit(2);
-    }
-    fclose(f);
-    buf[len] = '\0';
-    return buf;
-}
 
 static dipc_handle create(const char *scenario)
 {

@@ -21,47 +21,12 @@
 #include <string.h>
 
 #include "dipc.h"
+#include "files.h"
 
 #define MAX_COLS 64
 #define MAX_MODES 32
 #define MODE_LEN 64
 
-/* The whole file, NUL-terminated (dipc_create wants a C string), or NULL. */
-static char *read_file(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    char *buf = NULL;
-    size_t len = 0, cap = 0, got;
-    if (!f) {
-        perror(path);
-        return NULL;
-    }
-    do {
-        if (cap - len < 4096) {
-            char *bigger;
-            cap = cap ? cap * 2 : 65536;
-            bigger = realloc(buf, cap);
-            if (!bigger) {
-                free(buf);
-                fclose(f);
-                fprintf(stderr, "%s: out of memory\n", path);
-                return NULL;
-            }
-            buf = bigger;
-        }
-        got = fread(buf + len, 1, cap - len - 1, f);
-        len += got;
-    } while (got > 0);
-    if (ferror(f)) {
-        perror(path);
-        free(buf);
-        fclose(f);
-        return NULL;
-    }
-    fclose(f);
-    buf[len] = '\0';
-    return buf;
-}
 
 /* The last error's text; a fixed buffer is enough for a diagnostic. */
 static const char *last_error(void)
