@@ -82,7 +82,7 @@ pub trait ChosenController: Controller + Send + Sync + std::fmt::Debug {
         self.log().map_or(&[], EventLog::events)
     }
     /// Ready for a real-time loop: every log's room taken and every part
-    /// designed lazily built now, so that no step allocates (the C
+    /// it designs lazily designed now, so that no step allocates (the C
     /// ABI's controllers). Default: nothing is allocated while it runs.
     fn realtime(&mut self) {}
     /// Rest-to-rest manoeuvres (impulse-momentum methods only).
