@@ -198,6 +198,32 @@ mod tests {
     use super::*;
 
     #[test]
+    fn yielding_is_two_springs_and_dampers_and_the_force_a_lever_rule() {
+        // The cart on 20 N/m and 10 N·s/m, link 1 on 20 N·m/rad and 1.5
+        // N·m·s/rad, towards where they were; link 2 not fed back.
+        let y = Yield::at(&State::from_array([0.1, 0.0, 1.0, 0.0, 0.3, 0.0]));
+        let s = State::from_array([
+            0.15,
+            -0.2,
+            1.0 - 0.04 + std::f64::consts::TAU,
+            0.5,
+            -2.0,
+            7.0,
+        ]);
+        let u = y.inputs(&s);
+        let want = [-20.0 * 0.05 - 10.0 * -0.2, -20.0 * -0.04 - 1.5 * 0.5];
+        assert!(
+            (u[0] - want[0]).abs() < 1e-12 && (u[1] - want[1]).abs() < 1e-12,
+            "{u:?} against {want:?}"
+        );
+        // The force at a body point: the cart's, or a joint's torque over its lever.
+        let p = Params::paper();
+        assert_eq!(hand_force(&p, [-2.0, 0.0, 0.0]), 2.0);
+        assert!((hand_force(&p, [0.1, 3.0 * p.l1, 0.0]) - 3.0).abs() < 1e-12);
+        assert!((hand_force(&p, [0.1, 0.0, -4.0 * p.l2]) - 4.0).abs() < 1e-12);
+    }
+
+    #[test]
     fn the_watch_needs_time_on_both_sides() {
         let mut w = Watch::default();
         assert!(!w.update(0.0, 5.0, false));
