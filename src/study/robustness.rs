@@ -617,6 +617,19 @@ mod tests {
     use super::*;
     use crate::control::{Law, ModeId};
 
+    /// A sample at `t` of `state` under LQR.
+    fn sample(t: f64, state: State) -> Sample {
+        Sample {
+            t,
+            state,
+            u: [0.0; 2],
+            e2: 0.0,
+            mode: ModeId::PASSIVE,
+            law: Law::LQR,
+            estimate_error: None,
+        }
+    }
+
     /// A run to 6 s, sampled every 10 ms at the upright but for `e`
     /// (x, ẋ, θ1, θ̇1, θ2, θ̇2 off the upright) from `from` on.
     fn balanced(e: [f64; 6], from: f64) -> bool {
@@ -625,15 +638,7 @@ mod tests {
             let t = k as f64 * 0.01;
             let mut s = if t >= from - 1e-9 { e } else { [0.0; 6] };
             s[2] += std::f64::consts::FRAC_PI_2;
-            b.observe(&Sample {
-                t,
-                state: State::from_array(s),
-                u: [0.0; 2],
-                e2: 0.0,
-                mode: ModeId::PASSIVE,
-                law: Law::LQR,
-                estimate_error: None,
-            });
+            b.observe(&sample(t, State::from_array(s)));
         }
         b.balanced()
     }
@@ -664,29 +669,13 @@ mod tests {
             let t = k as f64 * 0.01;
             let mut s = if t < 3.995 { off } else { [0.0; 6] };
             s[2] += std::f64::consts::FRAC_PI_2;
-            b.observe(&Sample {
-                t,
-                state: State::from_array(s),
-                u: [0.0; 2],
-                e2: 0.0,
-                mode: ModeId::PASSIVE,
-                law: Law::LQR,
-                estimate_error: None,
-            });
+            b.observe(&sample(t, State::from_array(s)));
         }
         assert!(b.balanced(), "off before the window only");
         assert!(!balanced(off, 4.01), "off inside the window");
         // A run that ended before the window is not balanced.
         let mut short = Balance::new(6.0);
-        short.observe(&Sample {
-            t: 3.9,
-            state: State::upright(),
-            u: [0.0; 2],
-            e2: 0.0,
-            mode: ModeId::PASSIVE,
-            law: Law::LQR,
-            estimate_error: None,
-        });
+        short.observe(&sample(3.9, State::upright()));
         assert!(!short.balanced());
     }
 }
