@@ -18,8 +18,9 @@
 //! itself, and a push's estimate decays with 1/K_O = 50 ms); it is off again
 //! once it stays below [`OFF_FORCE`] for [`OFF_TIME`].
 
+use crate::model::dynamics::mass_matrix;
 use crate::model::momentum::{momentum, momentum_rate};
-use crate::model::{Params, State, Terms};
+use crate::model::{Params, State, Terms, Trig};
 
 /// What to watch while a hand holds the pendulum.
 pub const HELD_CAPTION: &str =
@@ -30,15 +31,13 @@ pub const HELD_CAPTION: &str =
 /// estimate reads without a hand, about three σ of each.
 pub fn noise_floor(p: &Params, input_sigma: [f64; 2], velocity_sigma: [f64; 3]) -> f64 {
     let inputs = input_sigma[0].max(input_sigma[1] / p.l1);
-    // r = K_O·(A q̇ − …): velocity noise enters through the mass matrix.
-    let a = [
-        p.m0 + p.m1 + p.m2,
-        p.i1 + p.m1 * p.d1 * p.d1 + p.m2 * p.l1 * p.l1,
-        p.i2 + p.m2 * p.d2 * p.d2,
-    ];
-    let sensors = (BANDWIDTH * a[0] * velocity_sigma[0])
-        .max(BANDWIDTH * a[1] * velocity_sigma[1] / p.l1)
-        .max(BANDWIDTH * a[2] * velocity_sigma[2] / p.l2);
+    // r = K_O·(A q̇ − …): velocity noise enters through the mass matrix's
+    // diagonal, taken where it is largest (link 2 in line with link 1).
+    let a = mass_matrix(p, &Trig::new(0.0, 0.0));
+    let levers = [1.0, p.l1, p.l2];
+    let sensors = (0..3)
+        .map(|i| BANDWIDTH * a[i][i] * velocity_sigma[i] / levers[i])
+        .fold(0.0, f64::max);
     3.0 * (inputs + sensors)
 }
 
@@ -221,6 +220,61 @@ mod tests {
         assert_eq!(hand_force(&p, [-2.0, 0.0, 0.0]), 2.0);
         assert!((hand_force(&p, [0.1, 3.0 * p.l1, 0.0]) - 3.0).abs() < 1e-12);
         assert!((hand_force(&p, [0.1, 0.0, -4.0 * p.l2]) - 4.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_noise_floor_is_three_sigma_of_each_channel_through_its_inertia() {
+        // Each channel alone: an input's σ over its lever, or K_O times a
+        // velocity's σ times the momentum a unit of that velocity carries
+        // (link 2 riding in line on link 1, where that is largest), over
+        // its lever; three of that.
+        let p = Params::paper();
+        let k = BANDWIDTH;
+        let j2 = p.i2 + p.m2 * p.d2 * p.d2;
+        let link1 = p.i1 + p.m1 * p.d1 * p.d1 + j2 + p.m2 * (p.l1 * p.l1 + 2.0 * p.l1 * p.d2);
+        let cases = [
+            ([0.2, 0.0], [0.0; 3], 0.2),
+            ([0.0, 0.05], [0.0; 3], 0.05 / p.l1),
+            ([0.0; 2], [0.01, 0.0, 0.0], k * (p.m0 + p.m1 + p.m2) * 0.01),
+            ([0.0; 2], [0.0, 0.02, 0.0], k * link1 * 0.02 / p.l1),
+            ([0.0; 2], [0.0, 0.0, 0.03], k * j2 * 0.03 / p.l2),
+        ];
+        for (inputs, velocities, one) in cases {
+            let got = noise_floor(&p, inputs, velocities);
+            assert!(
+                (got - 3.0 * one).abs() < 1e-12 * one.max(1.0),
+                "{inputs:?} {velocities:?}: {got} against {}",
+                3.0 * one
+            );
+        }
+        // The largest input and the largest sensor channel, added.
+        let both = noise_floor(&p, [0.2, 0.05], [0.01, 0.0, 0.03]);
+        let want = 3.0
+            * (0.2f64.max(0.05 / p.l1)
+                + (k * (p.m0 + p.m1 + p.m2) * 0.01).max(k * j2 * 0.03 / p.l2));
+        assert!((both - want).abs() < 1e-12, "{both} against {want}");
+    }
+
+    #[test]
+    fn the_watch_counts_a_threshold_itself_as_not_crossed() {
+        // Exactly at 1.5 N: no suspicion; exactly at 0.6 N while held: not gone.
+        let mut w = Watch::default();
+        assert!(!w.update(0.0, ON_FORCE, false) && !w.update(1.0, ON_FORCE, false));
+        assert!(!w.held);
+        let mut w = Watch {
+            held: true,
+            ..Watch::default()
+        };
+        assert!(!w.update(0.0, OFF_FORCE, false) && !w.update(1.0, OFF_FORCE, false));
+        assert!(w.held);
+        // Held on a rig whose noise reads 10 N: gone below 10.6 N, not 9.4 N.
+        let mut w = Watch {
+            held: true,
+            floor: 10.0,
+            ..Watch::default()
+        };
+        assert!(!w.update(0.0, 10.3, false));
+        assert!(w.update(OFF_TIME, 10.3, false) && !w.held);
     }
 
     #[test]

@@ -538,5 +538,23 @@ mod tests {
         );
         let with_z = lqr.output_integral(&s, 0.0).u;
         assert_eq!(with_z, out, "no integral gain without integral action");
+        // The catch prediction: the closed loop's flow over 20 ms, stepped
+        // over 6 s, the cart's largest excursion on that grid.
+        let flow = rk4_zoh(&acl, &SMatrix::<f64, 6, 2>::zeros(), PREDICT_DT).0;
+        assert!(
+            (lqr.phi - flow).abs().max() <= 1e-9,
+            "the prediction's transition"
+        );
+        let mut e = SVector::<f64, 6>::from([0.1, -0.2, 0.05, 0.3, -0.04, 0.5]);
+        let mut peak = 0.1f64;
+        for _ in 0..300 {
+            e = flow * e;
+            peak = peak.max(e[0].abs());
+        }
+        let travel = lqr.predicted_travel(&s);
+        assert!(
+            peak > 0.1 && (travel - peak).abs() <= 1e-9,
+            "{travel} against {peak}"
+        );
     }
 }

@@ -107,46 +107,65 @@ fn the_cart_integral_stays_within_its_force_bound_at_every_sample_and_does_not_w
     assert_eq!(c.cart_integral(), 0.0, "anti-windup at the limit");
 }
 
+/// One RK4 step of the plant under inputs `u` and an external force `d`.
+fn rk4(p: &Params, s: &State, u: [f64; 2], d: [f64; 3], h: f64) -> State {
+    let f = |y: [f64; 6]| dynamics::derivative(&Terms::new(p, &State::from_array(y)), u, d);
+    let add = |a: [f64; 6], b: [f64; 6], w: f64| std::array::from_fn(|i| a[i] + w * b[i]);
+    let y = s.to_array();
+    let k1 = f(y);
+    let k2 = f(add(y, k1, h / 2.0));
+    let k3 = f(add(y, k2, h / 2.0));
+    let k4 = f(add(y, k3, h));
+    State::from_array(std::array::from_fn(|i| {
+        y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+    }))
+}
+
+/// The observer updated every `rate` RK4 steps of `h` along the plant's
+/// motion from `s` under `u` and `d`, for `steps` steps; `check` sees each
+/// update's time and estimate.
+fn observe(
+    s: State,
+    (u, d): ([f64; 2], [f64; 3]),
+    (h, rate, steps): (f64, usize, usize),
+    mut check: impl FnMut(f64, [f64; 3]),
+) -> Observer {
+    let p = Params::paper();
+    let mut s = s;
+    let mut obs = Observer::default();
+    let at = |obs: &mut Observer, t: f64, s: &State| {
+        let terms = Terms::new(&p, s);
+        obs.advance(&terms, t, Some(u));
+        obs.inputs_from(&terms, t, u);
+    };
+    at(&mut obs, 0.0, &s);
+    for k in 1..=steps {
+        s = rk4(&p, &s, u, d, h);
+        if k % rate == 0 {
+            let t = k as f64 * h;
+            at(&mut obs, t, &s);
+            check(t, obs.estimate());
+        }
+    }
+    obs
+}
+
 #[test]
 fn the_momentum_observer_follows_a_constant_force_with_its_bandwidth() {
     let p = Params::paper();
     let force = 3.0;
-    let (h, rate) = (1e-4, 10);
-    let mut s = State::hanging();
-    let mut obs = Observer::default();
-    let at = |obs: &mut Observer, t: f64, s: &State| {
-        let terms = Terms::new(&p, s);
-        obs.advance(&terms, t, Some([0.0; 2]));
-        obs.inputs_from(&terms, t, [0.0; 2]);
-    };
-    at(&mut obs, 0.0, &s);
-    // The plant under a constant force on the cart and no inputs (RK4),
-    // the observer updated at 1 kHz on its states.
-    let f = |s: &State| {
-        let y = dynamics::derivative(&Terms::new(&p, s), [0.0; 2], [force, 0.0, 0.0]);
-        State::from_array(y)
-    };
     // The documented 50 ms time constant (1 / BANDWIDTH).
     let tau: f64 = 0.05;
-    for k in 1..=(2.0 * tau / h).round() as usize {
-        let add = |a: &State, b: &State, w: f64| {
-            let (a, b) = (a.to_array(), b.to_array());
-            State::from_array(std::array::from_fn(|i| a[i] + w * b[i]))
-        };
-        let k1 = f(&s);
-        let k2 = f(&add(&s, &k1, h / 2.0));
-        let k3 = f(&add(&s, &k2, h / 2.0));
-        let k4 = f(&add(&s, &k3, h));
-        let y = s.to_array();
-        let d: [[f64; 6]; 4] = [k1, k2, k3, k4].map(|k| k.to_array());
-        s = State::from_array(std::array::from_fn(|i| {
-            y[i] + h / 6.0 * (d[0][i] + 2.0 * d[1][i] + 2.0 * d[2][i] + d[3][i])
-        }));
-        if k % rate == 0 {
-            let t = k as f64 * h;
-            at(&mut obs, t, &s);
+    // The plant under a constant force on the cart and no inputs (RK4 at
+    // 0.1 ms), the observer updated at 1 kHz on its states.
+    let (h, rate) = (1e-4, 10);
+    let steps = (2.0 * tau / h).round() as usize;
+    let obs = observe(
+        State::hanging(),
+        ([0.0; 2], [force, 0.0, 0.0]),
+        (h, rate, steps),
+        |t, r| {
             let want = force * (1.0 - (-t / tau).exp());
-            let r = obs.estimate();
             assert!(
                 (r[0] - want).abs() < 0.01 * force,
                 "t = {t}: r_x {} against {want}",
@@ -156,11 +175,25 @@ fn the_momentum_observer_follows_a_constant_force_with_its_bandwidth() {
                 r[1].abs() < 0.01 * force && r[2].abs() < 0.01 * force,
                 "nothing on the joints: {r:?}"
             );
-        }
-    }
+        },
+    );
     assert!(
         (hand_force(&p, obs.estimate()) - force * (1.0 - (-2.0f64).exp())).abs() < 0.01 * force
     );
+}
+
+#[test]
+fn the_momentum_observer_reads_nothing_along_a_free_motion_under_inputs() {
+    // Moving fast, pushed by the inputs, nothing external: the momentum it
+    // starts with and every known term of its rate (inputs, Coriolis,
+    // gravity, Ȧq̇) must cancel, or the estimate reads them as a hand.
+    let s = State::from_array([0.1, 0.8, 2.0, -3.0, 0.7, 5.0]);
+    observe(s, ([4.0, -0.3], [0.0; 3]), (1e-4, 10, 3000), |t, r| {
+        assert!(
+            r.iter().all(|v| v.abs() < 0.01),
+            "t = {t}: {r:?} read on a free motion"
+        );
+    });
 }
 
 #[test]
