@@ -499,6 +499,22 @@ mod tests {
     }
 
     #[test]
+    fn the_zero_order_hold_is_the_flow_over_short_and_long_periods() {
+        // Long periods make the series scale and square; short ones not.
+        let lin = linear::upright(&Params::paper()).unwrap();
+        for period in [0.001, 0.3, 2.0] {
+            let (ad, bd) = zoh(&lin.a, &lin.b, period);
+            let (want_a, want_b) = rk4_zoh(&lin.a, &lin.b, period);
+            let err_a = (ad - want_a).abs().max() / want_a.abs().max();
+            let err_b = (bd - want_b).abs().max() / want_b.abs().max();
+            assert!(
+                err_a < 1e-9 && err_b < 1e-9,
+                "T = {period}: A_d off by {err_a:e}, B_d by {err_b:e}"
+            );
+        }
+    }
+
+    #[test]
     fn the_continuous_gain_is_r_inverse_b_transpose_p_of_the_care() {
         let params = Params::paper();
         let w = LqrWeights::default();
