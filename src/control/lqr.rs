@@ -257,6 +257,16 @@ fn lyapunov(x: &M6, s: &M6) -> Option<M6> {
     Some(M6::from_column_slice(sol.as_slice()))
 }
 
+/// Weights no design can use: not finite, a state's negative (zero leaves
+/// it free), an input's not positive (R must be invertible).
+fn check_weights(weights: &LqrWeights) -> Result<(), LqrError> {
+    let finite = weights.q.iter().chain(&weights.r).all(|v| v.is_finite());
+    if !finite || weights.q.iter().any(|&v| v < 0.0) || weights.r.iter().any(|&v| v <= 0.0) {
+        return Err(LqrError::BadWeights);
+    }
+    Ok(())
+}
+
 impl Lqr {
     /// The LQR for `params` and `weights` as `design` says: continuous
     /// ([`Lqr::design`]) or sampled ([`Lqr::design_sampled`]).
@@ -283,10 +293,7 @@ impl Lqr {
         period: f64,
         integral: Option<f64>,
     ) -> Result<Self, LqrError> {
-        let finite = weights.q.iter().chain(&weights.r).all(|v| v.is_finite());
-        if !finite || weights.q.iter().any(|&v| v < 0.0) || weights.r.iter().any(|&v| v <= 0.0) {
-            return Err(LqrError::BadWeights);
-        }
+        check_weights(weights)?;
         if !(period.is_finite() && period > 0.0)
             || integral.is_some_and(|w| !(w.is_finite() && w > 0.0))
         {
@@ -344,10 +351,7 @@ impl Lqr {
 
     /// The LQR about the upright for `params` with diagonal `weights`.
     pub fn design(params: &Params, weights: &LqrWeights) -> Result<Self, LqrError> {
-        let finite = weights.q.iter().chain(&weights.r).all(|v| v.is_finite());
-        if !finite || weights.q.iter().any(|&v| v < 0.0) || weights.r.iter().any(|&v| v <= 0.0) {
-            return Err(LqrError::BadWeights);
-        }
+        check_weights(weights)?;
         let lin = linear::upright(params).ok_or(LqrError::NoLinearisation)?;
         let q = M6::from_diagonal(&SVector::<f64, 6>::from(weights.q));
         let r = SMatrix::<f64, 2, 2>::from_diagonal(&SVector::<f64, 2>::from(weights.r));
@@ -496,6 +500,58 @@ mod tests {
                 "T = {period}: the prediction's transition"
             );
         }
+    }
+
+    #[test]
+    fn weights_periods_and_integral_weights_outside_their_domain_are_refused() {
+        let p = Params::paper();
+        let with = |i: usize, v: f64| {
+            let mut w = LqrWeights::default();
+            if i < 6 {
+                w.q[i] = v;
+            } else {
+                w.r[i - 6] = v;
+            }
+            w
+        };
+        let sampled = |w: &LqrWeights, period: f64, integral: Option<f64>| {
+            Lqr::design_sampled(&p, w, period, integral).map(drop)
+        };
+        // A state's weight may be zero; an input's may not.
+        for w in [with(3, 0.0), LqrWeights::default()] {
+            assert!(Lqr::design(&p, &w).is_ok() && sampled(&w, 0.01, None).is_ok());
+        }
+        let bad = [
+            with(1, -1e-3),
+            with(0, f64::NAN),
+            with(7, 0.0),
+            with(6, -1.0),
+            with(6, f64::INFINITY),
+        ];
+        for w in bad {
+            assert_eq!(
+                Lqr::design(&p, &w).unwrap_err(),
+                LqrError::BadWeights,
+                "{w:?}"
+            );
+            assert_eq!(sampled(&w, 0.01, None), Err(LqrError::BadWeights), "{w:?}");
+        }
+        let w = LqrWeights::default();
+        for period in [0.0, -0.01, f64::NAN, f64::INFINITY] {
+            assert_eq!(
+                sampled(&w, period, None),
+                Err(LqrError::BadWeights),
+                "T = {period}"
+            );
+        }
+        for wz in [0.0, -1.0, f64::NAN] {
+            assert_eq!(
+                sampled(&w, 0.01, Some(wz)),
+                Err(LqrError::BadWeights),
+                "wz = {wz}"
+            );
+        }
+        assert!(sampled(&w, 0.01, Some(1e3)).is_ok());
     }
 
     #[test]
