@@ -243,7 +243,7 @@ mod long_runs {
         assert_eq!(metrics.t_lqr, Some(metrics.catches[0]));
         assert!(metrics.catches.windows(2).all(|w| w[0] < w[1]));
         assert!(metrics.stabilised(), "final {:?}", sim.state());
-        assert_eq!(sim.controller().current().as_str(), "lqr");
+        assert_eq!(sim.controller().current().id().as_str(), "lqr");
     }
 
     #[test]

@@ -298,6 +298,37 @@ fn hanging_start_raises_link1_then_swings_up() {
 }
 
 #[test]
+fn the_raise_hands_over_only_with_the_cart_home() {
+    // A short raise from away from home or moving ends its schedule with
+    // the cart elsewhere: it goes on until the cart is within 1 cm and
+    // 5 cm/s, then holds.
+    let gains = Gains {
+        raise_time: 1.0,
+        ..Gains::default()
+    };
+    for (x, xd) in [(0.3, 0.0), (0.0, 0.8), (-0.2, 0.4)] {
+        let mut s0 = State::hanging();
+        (s0.x, s0.xd) = (x, xd);
+        let r = run(gains, s0, 6.0);
+        let events = r.sim.controller().events();
+        let held = events
+            .iter()
+            .filter(|e| e.from == Mode::Raise.id() && e.to == Mode::Hold.id());
+        let mut count = 0;
+        for e in held {
+            count += 1;
+            let at = r.samples.iter().find(|s| s.t >= e.t).unwrap().state;
+            assert!(
+                at.x.abs() <= 0.01 + 1e-6 && at.xd.abs() <= 0.05 + 1e-6,
+                "from x = {x}, ẋ = {xd}: held at {} with the cart at {at:?}",
+                e.t
+            );
+        }
+        assert!(count > 0, "from x = {x}, ẋ = {xd}: never held: {events:?}");
+    }
+}
+
+#[test]
 fn link2_falling_short_resumes_pumping() {
     // A target below link 2's top potential with link 1 at the window edge,
     // m2 g (l1 cos α + d2): link 2 cannot reach the top and turns back.

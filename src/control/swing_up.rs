@@ -221,11 +221,6 @@ impl Mode {
     pub const fn id(self) -> ModeId {
         ModeId::of(&MODES[self as usize])
     }
-
-    /// The name in the CSV's `mode` column (`pump+`, `pump-`, …).
-    pub fn as_str(self) -> &'static str {
-        MODES[self as usize].name
-    }
 }
 
 /// One rest-to-rest manoeuvre, as measured by the controller's model.
@@ -1167,5 +1162,24 @@ impl ChosenController for SwingUp {
     }
     fn clone_box(&self) -> Box<dyn ChosenController> {
         Box::new(self.clone())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_cart_is_home_within_a_centimetre_and_five_centimetres_a_second() {
+        let at = |x: f64, xd: f64| {
+            let mut s = State::hanging();
+            (s.x, s.xd) = (x, xd);
+            cart_home_guard(&s)
+        };
+        assert!(at(0.0099, 0.0499) < 0.0 && at(-0.0099, -0.0499) < 0.0);
+        assert!(at(0.0101, 0.0) > 0.0 && at(-0.0101, 0.0) > 0.0, "too far");
+        assert!(at(0.0, 0.0501) > 0.0 && at(0.0, -0.0501) > 0.0, "too fast");
+        assert_eq!(at(0.01, 0.0), 0.0);
+        assert_eq!(at(0.0, 0.05), 0.0);
     }
 }
