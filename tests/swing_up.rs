@@ -68,6 +68,13 @@ fn paper_run_swings_up_and_stabilises_with_the_cart_at_the_origin() {
     let n = r.sim.controller().maneuvers().len();
     assert!((2..=20).contains(&n), "{n} manoeuvres");
     assert!(t_lqr < 6.0, "hand-over at {t_lqr}");
+    // Every switch is counted, and all are kept below the log's 4096.
+    let c = r.sim.controller();
+    assert_eq!(c.event_count(), c.events().len() as u64);
+    assert!(
+        c.event_count() > n as u64,
+        "a stop and a switch per manoeuvre"
+    );
     // Cart held by ẍ = −k2 ẋ from rest: x ≡ 0 up to solver error.
     assert!(
         r.metrics.max_abs_x_swingup < 1e-6,

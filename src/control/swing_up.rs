@@ -1168,6 +1168,7 @@ impl ChosenController for SwingUp {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::control::EnergyTarget;
 
     #[test]
     fn the_cart_is_home_within_a_centimetre_and_five_centimetres_a_second() {
@@ -1181,5 +1182,31 @@ mod tests {
         assert!(at(0.0, 0.0501) > 0.0 && at(0.0, -0.0501) > 0.0, "too fast");
         assert_eq!(at(0.01, 0.0), 0.0);
         assert_eq!(at(0.0, 0.05), 0.0);
+    }
+
+    #[test]
+    fn new_gains_take_effect_from_now_on_and_bad_ones_are_refused() {
+        let p = Params::paper();
+        let s = State::paper_initial();
+        let mut c = SwingUp::new(p, Gains::default(), &s).unwrap();
+        let mut g = Gains {
+            k1: 2.0,
+            e2_target: EnergyTarget::Custom(0.5),
+            ..Gains::default()
+        };
+        g.lqr.q[0] *= 10.0;
+        c.set_gains(g).unwrap();
+        assert_eq!(c.gains(), &g);
+        assert_eq!(c.e2_target(), 0.5);
+        let near = State::from_array([0.05, 0.0, FRAC_PI_2 + 0.02, 0.0, -0.01, 0.0]);
+        let redesigned = Lqr::design(&p, &g.lqr).unwrap();
+        assert_eq!(c.lqr().output(&near).u, redesigned.output(&near).u);
+        // α outside (0, π/2): refused, and the gains in use stay.
+        let bad = Gains {
+            alpha: 2.0,
+            ..Gains::default()
+        };
+        assert!(c.set_gains(bad).is_err());
+        assert_eq!(c.gains(), &g);
     }
 }
