@@ -404,6 +404,7 @@ impl Lqr {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::f64::consts::FRAC_PI_2;
 
     /// e^{AT} and ∫₀ᵀ e^{Aτ} dτ B by RK4 on Φ' = AΦ, Γ' = ΦB (not the
     /// series of [`zoh`]).
@@ -487,6 +488,17 @@ mod tests {
                     (lqr.ki[i] - ki).abs() <= 1e-7 * scale,
                     "T = {period}: ki[{i}] {} against {ki}",
                     lqr.ki[i]
+                );
+            }
+            // u = −K e − ki·z.
+            let s = State::from_array([0.1, -0.2, FRAC_PI_2 + 0.05, 0.3, -0.04, 0.5]);
+            let (u, uz) = (lqr.output(&s).u, lqr.output_integral(&s, 0.3).u);
+            for i in 0..2 {
+                let want = u[i] - lqr.ki[i] * 0.3;
+                assert!(
+                    (uz[i] - want).abs() <= 1e-12 * want.abs().max(1.0),
+                    "T = {period}: u{i} with z: {} against {want}",
+                    uz[i]
                 );
             }
             // The catch prediction steps the sampled closed loop.
