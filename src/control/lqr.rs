@@ -497,7 +497,8 @@ mod tests {
                 let want = u[i] - lqr.ki[i] * 0.3;
                 assert!(
                     (uz[i] - want).abs() <= 1e-12 * want.abs().max(1.0),
-                    "T = {period}: u{i} with z: {} against {want}",
+                    "T = {period}: u{} with z: {} against {want}",
+                    i + 1,
                     uz[i]
                 );
             }
