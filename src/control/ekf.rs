@@ -190,6 +190,53 @@ mod tests {
     }
 
     #[test]
+    fn the_covariance_starts_from_the_cells_and_unknown_speeds_and_adds_q() {
+        // A position's variance is its cell's q²/12 (an exact encoder's
+        // 1e-16), a velocity's 1 (m/s)² or (rad/s)²; each prediction
+        // P ← F P Fᵀ + Q.
+        let q = M6::from_fn(|i, j| if i == j { 1e-9 * (i + 1) as f64 } else { 0.0 });
+        let mut f = Extended::new(q, [1e-4, 2e-3, 0.0], 1e-3);
+        let want = [1e-8 / 12.0, 1.0, 4e-6 / 12.0, 1.0, 1e-16, 1.0];
+        let p = f.covariance();
+        for i in 0..6 {
+            for j in 0..6 {
+                let w = if i == j { want[i] } else { 0.0 };
+                assert!(
+                    (p[i][j] - w).abs() <= 1e-15 * w.abs(),
+                    "P[{i}][{j}] {}",
+                    p[i][j]
+                );
+            }
+        }
+        // F: positions advance by a millisecond of their velocity.
+        let step = M6::from_fn(|i, j| match (i, j) {
+            _ if i == j => 1.0,
+            (0, 1) | (2, 3) | (4, 5) => 1e-3,
+            _ => 0.0,
+        });
+        f.predict(&step);
+        let p = f.covariance();
+        for k in 0..3 {
+            let (x, v) = (2 * k, 2 * k + 1);
+            let px = want[x] + 1e-6 * want[v] + q[(x, x)];
+            assert!(
+                (p[x][x] - px).abs() <= 1e-12 * px,
+                "P[{x}][{x}] {} against {px}",
+                p[x][x]
+            );
+            assert!(
+                (p[x][v] - 1e-3 * want[v]).abs() <= 1e-15,
+                "P[{x}][{v}] {}",
+                p[x][v]
+            );
+            assert!(
+                (p[v][v] - (want[v] + q[(v, v)])).abs() <= 1e-15,
+                "P[{v}][{v}]"
+            );
+        }
+    }
+
+    #[test]
     fn a_prediction_on_a_cells_edge_moves_into_the_cell() {
         // σ a hundredth of the cell, the prediction on its lower edge: to
         // the prior the cell is a half-line, and the truncated Gaussian
