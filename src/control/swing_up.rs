@@ -1185,6 +1185,30 @@ mod tests {
     }
 
     #[test]
+    fn away_from_the_top_the_window_and_targets_follow_link_1() {
+        let p = Params::paper();
+        let g = Gains::default();
+        let mut c = SwingUp::new(p, g, &State::paper_initial()).unwrap();
+        let e2t = c.e2_target();
+        // E2 link 2 needs with link 1 resting at θ1: E2T less m2 g l1 (1 − sin θ1).
+        assert_eq!(c.energy_target_at(FRAC_PI_2), e2t);
+        let want = e2t - p.m2 * p.g * p.l1 * (1.0 - 0.3f64.sin());
+        assert!((c.energy_target_at(0.3) - want).abs() < 1e-15);
+        // Removal's band: above E2T at the top, below the target elsewhere.
+        let m = g.remove_margin * e2t;
+        assert_eq!(c.removal_band(), (m, 0.5 * m));
+        assert_eq!(c.remove_k1(), -(1.0 + g.remove_gain));
+        c.centre = 0.3;
+        assert_eq!(c.removal_band(), (0.0, -0.5 * m));
+        // Link 1 relative to the centre, wrapped; the excess over the target there.
+        let mut s = State::hanging();
+        s.th1 = 0.3 + 0.1 + std::f64::consts::TAU;
+        assert!((c.rel(&s) - 0.1).abs() < 1e-12);
+        let excess = c.excess(0.2, &s) - (0.2 - c.energy_target_at(s.th1));
+        assert!(excess.abs() < 1e-15);
+    }
+
+    #[test]
     fn new_gains_take_effect_from_now_on_and_bad_ones_are_refused() {
         let p = Params::paper();
         let s = State::paper_initial();
