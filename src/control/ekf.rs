@@ -237,6 +237,31 @@ mod tests {
     }
 
     #[test]
+    fn a_reading_beyond_three_sigma_inflates_the_covariance_to_take_it_in() {
+        // Within 3σ of what the filter expects: the plain Kalman update,
+        // P ← P − P²/(P + r); beyond it, P first grows by innovation²/(9 (P + r)).
+        let (var, r) = (4e-6, 1e-6);
+        for (innovation, grow) in [(2.9, 1.0), (4.0, 16.0 / 9.0)] {
+            let mut f = filter(0.0, &[((2, 2), var)]);
+            let mut s = [0.0; 6];
+            let z = innovation * (var + r).sqrt();
+            f.point(&mut s, 2, z, r);
+            let p = grow * var;
+            let want = p - p * p / (p + r);
+            assert!(
+                (f.p[(2, 2)] - want).abs() < 1e-12 * want,
+                "{innovation}σ: P {} against {want}",
+                f.p[(2, 2)]
+            );
+            assert!(
+                (s[2] - z * p / (p + r)).abs() < 1e-15,
+                "{innovation}σ: {}",
+                s[2]
+            );
+        }
+    }
+
+    #[test]
     fn a_prediction_on_a_cells_edge_moves_into_the_cell() {
         // σ a hundredth of the cell, the prediction on its lower edge: to
         // the prior the cell is a half-line, and the truncated Gaussian

@@ -1206,6 +1206,16 @@ mod tests {
         assert!((c.rel(&s) - 0.1).abs() < 1e-12);
         let excess = c.excess(0.2, &s) - (0.2 - c.energy_target_at(s.th1));
         assert!(excess.abs() < 1e-15);
+        // What a removal has left to take: E2 after an instant stop, over
+        // the band's lower end.
+        s.th1d = 2.0;
+        let after = impulse::e2_after_stop(&p, &s);
+        let left = after - c.energy_target_at(s.th1) + 0.5 * m;
+        assert!((c.removal_left(&s) - left).abs() < 1e-15);
+        assert_eq!(
+            c.must_remove(&s),
+            energy::e2(&p, &s) > c.energy_target_at(s.th1)
+        );
     }
 
     #[test]
