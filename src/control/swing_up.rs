@@ -1219,6 +1219,51 @@ mod tests {
     }
 
     #[test]
+    fn a_stop_is_done_under_both_thresholds_or_three_sigma_of_the_speed_noise() {
+        let g = Gains::default();
+        let mut c = SwingUp::new(Params::paper(), g, &State::paper_initial()).unwrap();
+        let at = |c: &SwingUp, xd: f64, th1d: f64| {
+            let mut s = State::paper_initial();
+            (s.xd, s.th1d) = (xd, th1d);
+            c.at_rest(&s)
+        };
+        let (cart, link) = (CART_REST, g.rest_speed);
+        assert!(at(&c, cart, -link) && at(&c, -cart, link));
+        assert!(!at(&c, 1.01 * cart, 0.0) && !at(&c, 0.0, 1.01 * link));
+        // Noisy speeds: three σ if that is above the thresholds.
+        let sigma = [0.01, 0.2];
+        ChosenController::set_speed_noise(&mut c, sigma);
+        assert_eq!(c.rest_thresholds(), [3.0 * 0.01, (3.0 * 0.2f64).max(link)]);
+        assert!(at(&c, 0.029, 0.0) && !at(&c, 0.031, 0.0));
+        ChosenController::set_speed_noise(&mut c, [1e-6, 1e-6]);
+        assert_eq!(c.rest_thresholds(), [cart, link]);
+    }
+
+    #[test]
+    fn every_mode_says_what_ends_it() {
+        let mut c =
+            SwingUp::new(Params::paper(), Gains::default(), &State::paper_initial()).unwrap();
+        let mut said = Vec::new();
+        for (mode, words) in [
+            (Mode::Stop, "brake"),
+            (Mode::Raise, "cart home"),
+            (Mode::Hold, "Case I"),
+            (Mode::Remove, "eq. (19)"),
+            (Mode::PumpCcw, "E2T"),
+            (Mode::Brake, "at rest"),
+            (Mode::Final, "link 2 nears the top"),
+            (Mode::Lqr, "catch region"),
+        ] {
+            c.mode = mode;
+            let next = c.next_switch();
+            assert!(next.contains(words), "{mode:?}: {next}");
+            said.push(next);
+        }
+        said.dedup();
+        assert_eq!(said.len(), 8);
+    }
+
+    #[test]
     fn new_gains_take_effect_from_now_on_and_bad_ones_are_refused() {
         let p = Params::paper();
         let s = State::paper_initial();
