@@ -282,6 +282,28 @@ mod tests {
     }
 
     #[test]
+    fn the_truncation_is_the_same_in_any_cell_and_skips_a_variance_below_1e_16() {
+        // The half-normal of the edge test, two cells up: the same shift.
+        let (q, sd) = (1e-3, 1e-5);
+        let mut f = filter(q, &[((2, 2), sd * sd)]);
+        let mut s = [0.0, 0.0, 2.0 * q, 0.0, 0.0, 0.0];
+        f.truncate(&mut s, 2, 2.0 * q, 3.0 * q);
+        let half = (2.0 / std::f64::consts::PI).sqrt();
+        assert!(
+            ((s[2] - 2.0 * q) / (sd * half) - 1.0).abs() < 1e-6,
+            "{}",
+            s[2]
+        );
+        // At 1e-16 it still moves (by 0.8 σ); below, it is left as it is.
+        for (var, moves) in [(EXACT, true), (0.5 * EXACT, false)] {
+            let mut f = filter(q, &[((2, 2), var)]);
+            let mut s = [0.0; 6];
+            f.truncate(&mut s, 2, 0.0, q);
+            assert_eq!(s[2] > 0.0, moves, "variance {var:e}: {}", s[2]);
+        }
+    }
+
+    #[test]
     fn a_prediction_deep_inside_its_cell_is_left_alone() {
         let (q, sd) = (1e-3, 1e-5);
         let mut f = filter(q, &[((2, 2), sd * sd)]);
