@@ -1,0 +1,123 @@
+//! SwingUp's own definitions at their edges (issue 41): the home box, the
+//! rest test, the targets and bands away from the top, what set_gains changes.
+
+use super::*;
+use crate::control::EnergyTarget;
+
+#[test]
+fn the_cart_is_home_within_a_centimetre_and_five_centimetres_a_second() {
+    let at = |x: f64, xd: f64| {
+        let mut s = State::hanging();
+        (s.x, s.xd) = (x, xd);
+        cart_home_guard(&s)
+    };
+    assert!(at(0.0099, 0.0499) < 0.0 && at(-0.0099, -0.0499) < 0.0);
+    assert!(at(0.0101, 0.0) > 0.0 && at(-0.0101, 0.0) > 0.0, "too far");
+    assert!(at(0.0, 0.0501) > 0.0 && at(0.0, -0.0501) > 0.0, "too fast");
+    assert_eq!(at(0.01, 0.0), 0.0);
+    assert_eq!(at(0.0, 0.05), 0.0);
+}
+
+#[test]
+fn away_from_the_top_the_window_and_targets_follow_link_1() {
+    let p = Params::paper();
+    let g = Gains::default();
+    let mut c = SwingUp::new(p, g, &State::paper_initial()).unwrap();
+    let e2t = c.e2_target();
+    // E2 link 2 needs with link 1 resting at θ1: E2T less m2 g l1 (1 − sin θ1).
+    assert_eq!(c.energy_target_at(FRAC_PI_2), e2t);
+    let want = e2t - p.m2 * p.g * p.l1 * (1.0 - 0.3f64.sin());
+    assert!((c.energy_target_at(0.3) - want).abs() < 1e-15);
+    // Removal's band: above E2T at the top, below the target elsewhere.
+    let m = g.remove_margin * e2t;
+    assert_eq!(c.removal_band(), (m, 0.5 * m));
+    assert_eq!(c.remove_k1(), -(1.0 + g.remove_gain));
+    c.centre = 0.3;
+    assert_eq!(c.removal_band(), (0.0, -0.5 * m));
+    // Link 1 relative to the centre, wrapped; the excess over the target there.
+    let mut s = State::hanging();
+    s.th1 = 0.3 + 0.1 + std::f64::consts::TAU;
+    assert!((c.rel(&s) - 0.1).abs() < 1e-12);
+    let excess = c.excess(0.2, &s) - (0.2 - c.energy_target_at(s.th1));
+    assert!(excess.abs() < 1e-15);
+    // What a removal has left to take: E2 after an instant stop, over
+    // the band's lower end.
+    s.th1d = 2.0;
+    let after = impulse::e2_after_stop(&p, &s);
+    let left = after - c.energy_target_at(s.th1) + 0.5 * m;
+    assert!((c.removal_left(&s) - left).abs() < 1e-15);
+    assert_eq!(
+        c.must_remove(&s),
+        energy::e2(&p, &s) > c.energy_target_at(s.th1)
+    );
+}
+
+#[test]
+fn a_stop_is_done_under_both_thresholds_or_three_sigma_of_the_speed_noise() {
+    let g = Gains::default();
+    let mut c = SwingUp::new(Params::paper(), g, &State::paper_initial()).unwrap();
+    let at = |c: &SwingUp, xd: f64, th1d: f64| {
+        let mut s = State::paper_initial();
+        (s.xd, s.th1d) = (xd, th1d);
+        c.at_rest(&s)
+    };
+    let (cart, link) = (CART_REST, g.rest_speed);
+    assert!(at(&c, cart, -link) && at(&c, -cart, link));
+    assert!(!at(&c, 1.01 * cart, 0.0) && !at(&c, 0.0, 1.01 * link));
+    // Noisy speeds: three σ if that is above the thresholds.
+    let sigma = [0.01, 0.2];
+    ChosenController::set_speed_noise(&mut c, sigma);
+    assert_eq!(c.rest_thresholds(), [3.0 * 0.01, (3.0 * 0.2f64).max(link)]);
+    assert!(at(&c, 0.029, 0.0) && !at(&c, 0.031, 0.0));
+    ChosenController::set_speed_noise(&mut c, [1e-6, 1e-6]);
+    assert_eq!(c.rest_thresholds(), [cart, link]);
+}
+
+#[test]
+fn every_mode_says_what_ends_it() {
+    let mut c = SwingUp::new(Params::paper(), Gains::default(), &State::paper_initial()).unwrap();
+    let mut said = Vec::new();
+    for (mode, words) in [
+        (Mode::Stop, "brake"),
+        (Mode::Raise, "cart home"),
+        (Mode::Hold, "Case I"),
+        (Mode::Remove, "eq. (19)"),
+        (Mode::PumpCcw, "E2T"),
+        (Mode::Brake, "at rest"),
+        (Mode::Final, "link 2 nears the top"),
+        (Mode::Lqr, "catch region"),
+    ] {
+        c.mode = mode;
+        let next = c.next_switch();
+        assert!(next.contains(words), "{mode:?}: {next}");
+        said.push(next);
+    }
+    said.dedup();
+    assert_eq!(said.len(), 8);
+}
+
+#[test]
+fn new_gains_take_effect_from_now_on_and_bad_ones_are_refused() {
+    let p = Params::paper();
+    let s = State::paper_initial();
+    let mut c = SwingUp::new(p, Gains::default(), &s).unwrap();
+    let mut g = Gains {
+        k1: 2.0,
+        e2_target: EnergyTarget::Custom(0.5),
+        ..Gains::default()
+    };
+    g.lqr.q[0] *= 10.0;
+    c.set_gains(g).unwrap();
+    assert_eq!(c.gains(), &g);
+    assert_eq!(c.e2_target(), 0.5);
+    let near = State::from_array([0.05, 0.0, FRAC_PI_2 + 0.02, 0.0, -0.01, 0.0]);
+    let redesigned = Lqr::design(&p, &g.lqr).unwrap();
+    assert_eq!(c.lqr().output(&near).u, redesigned.output(&near).u);
+    // α outside (0, π/2): refused, and the gains in use stay.
+    let bad = Gains {
+        alpha: 2.0,
+        ..Gains::default()
+    };
+    assert!(c.set_gains(bad).is_err());
+    assert_eq!(c.gains(), &g);
+}
