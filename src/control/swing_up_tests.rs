@@ -121,3 +121,26 @@ fn new_gains_take_effect_from_now_on_and_bad_ones_are_refused() {
     assert!(c.set_gains(bad).is_err());
     assert_eq!(c.gains(), &g);
 }
+
+#[test]
+fn the_brake_is_judged_by_the_stop_link_1_would_reach_towards_its_own_edge() {
+    // Under θ̈1 = −k3 θ̇1 link 1 travels θ̇1/k3 more; the edge it heads for is
+    // θ̇1's sign above rest_speed, the manoeuvre's direction up to it.
+    let g = Gains::default();
+    let mut c = SwingUp::new(Params::paper(), g, &State::paper_initial()).unwrap();
+    let mut s = State::paper_initial();
+    s.th1 = FRAC_PI_2 + g.alpha;
+    s.th1d = g.rest_speed;
+    let stop = g.alpha + g.rest_speed / g.k3;
+    assert!((c.predicted_stop(&s) - stop).abs() < 1e-12);
+    c.mode = Mode::PumpCw;
+    assert!(
+        !c.stop_beyond_edge(&s),
+        "at rest_speed: the manoeuvre's own edge"
+    );
+    s.th1d = 1.01 * g.rest_speed;
+    assert!(c.stop_beyond_edge(&s), "above it: the edge θ̇1 heads for");
+    c.mode = Mode::PumpCcw;
+    s.th1d = g.rest_speed;
+    assert!(c.stop_beyond_edge(&s));
+}
