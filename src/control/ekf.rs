@@ -304,6 +304,21 @@ mod tests {
     }
 
     #[test]
+    fn a_wide_prior_is_truncated_on_both_sides_of_its_cell() {
+        // σ half the cell, the prediction a quarter in: the mean of a normal
+        // truncated to [lo, hi], μ + σ (φ(α) − φ(β)) / (Φ(β) − Φ(α)).
+        let (q, sd) = (1e-3, 0.5e-3);
+        let mut f = filter(q, &[((2, 2), sd * sd)]);
+        let mut s = [0.0, 0.0, 0.25 * q, 0.0, 0.0, 0.0];
+        f.truncate(&mut s, 2, 0.0, q);
+        let (al, be) = (-0.25 * q / sd, 0.75 * q / sd);
+        let phi = |x: f64| (-0.5 * x * x).exp() / (2.0 * std::f64::consts::PI).sqrt();
+        let cdf = |x: f64| 0.5 * (1.0 + libm::erf(x / 2f64.sqrt()));
+        let want = 0.25 * q + sd * (phi(al) - phi(be)) / (cdf(be) - cdf(al));
+        assert!((s[2] - want).abs() < 1e-12, "{} against {want}", s[2]);
+    }
+
+    #[test]
     fn a_prediction_deep_inside_its_cell_is_left_alone() {
         let (q, sd) = (1e-3, 1e-5);
         let mut f = filter(q, &[((2, 2), sd * sd)]);

@@ -143,4 +143,53 @@ fn the_brake_is_judged_by_the_stop_link_1_would_reach_towards_its_own_edge() {
     c.mode = Mode::PumpCcw;
     s.th1d = g.rest_speed;
     assert!(c.stop_beyond_edge(&s));
+    // A removal heads for the edge it chose.
+    c.mode = Mode::Remove;
+    c.remove_dir = -1.0;
+    assert!(!c.stop_beyond_edge(&s));
+    c.remove_dir = 1.0;
+    assert!(c.stop_beyond_edge(&s));
+}
+
+#[test]
+fn a_stop_brakes_the_cart_and_link_1_as_its_decay_rates_say() {
+    // ẍ = −CART_STOP ẋ and θ̈1 = −k3 θ̇1, read back through the dynamics.
+    let p = Params::paper();
+    let g = Gains::default();
+    let mut c = SwingUp::new(p, g, &State::paper_initial()).unwrap();
+    c.mode = Mode::Stop;
+    let s = State::from_array([0.1, 0.4, 1.2, -2.0, 0.3, 1.5]);
+    let u = c.law(0.0, &s, None).u;
+    let qdd = Terms::new(&p, &s).accel(u[0], u[1]);
+    assert!((qdd[0] + CART_STOP * 0.4).abs() < 1e-9, "ẍ {}", qdd[0]);
+    assert!((qdd[1] + g.k3 * -2.0).abs() < 1e-9, "θ̈1 {}", qdd[1]);
+}
+
+#[test]
+fn the_friction_feed_forward_adds_its_share_of_coulomb_in_every_swing_mode() {
+    // Fed forward, the Coulomb part leaves the laws' model and comes back
+    // as f·c0·tanh(ẋ / FF_SPEED) on u1: against a plant without friction.
+    let (f, c0) = (0.6, 1.0);
+    let mut rough = Params::paper();
+    rough.c0 = c0;
+    let s0 = State::paper_initial();
+    let mut fed = SwingUp::new(rough, Gains::default(), &s0).unwrap();
+    fed.design_for(&RigDesign {
+        friction_ff: Some(f),
+        ..RigDesign::default()
+    })
+    .unwrap();
+    let mut plain = SwingUp::new(Params::paper(), Gains::default(), &s0).unwrap();
+    let s = State::from_array([0.1, 0.015, 1.5, -0.5, 0.3, 1.5]);
+    for mode in [Mode::Stop, Mode::PumpCcw, Mode::Remove, Mode::Brake] {
+        (fed.mode, plain.mode) = (mode, mode);
+        let (a, b) = (fed.law(0.0, &s, None).u, plain.law(0.0, &s, None).u);
+        let ff = f * c0 * (0.015 / FF_SPEED).tanh();
+        assert!(
+            (a[0] - b[0] - ff).abs() < 1e-12,
+            "{mode:?}: {} against {ff}",
+            a[0] - b[0]
+        );
+        assert!((a[1] - b[1]).abs() < 1e-12, "{mode:?}: u2");
+    }
 }
