@@ -314,8 +314,28 @@ mod tests {
         let (al, be) = (-0.25 * q / sd, 0.75 * q / sd);
         let phi = |x: f64| (-0.5 * x * x).exp() / (2.0 * std::f64::consts::PI).sqrt();
         let cdf = |x: f64| 0.5 * (1.0 + libm::erf(x / 2f64.sqrt()));
-        let want = 0.25 * q + sd * (phi(al) - phi(be)) / (cdf(be) - cdf(al));
+        let z = cdf(be) - cdf(al);
+        let shift = (phi(al) - phi(be)) / z;
+        let want = 0.25 * q + sd * shift;
         assert!((s[2] - want).abs() < 1e-12, "{} against {want}", s[2]);
+        // Its variance σ² (1 + (α φ(α) − β φ(β)) / Z − shift²).
+        let var = sd * sd * (1.0 + (al * phi(al) - be * phi(be)) / z - shift * shift);
+        assert!(
+            (f.p[(2, 2)] - var).abs() < 1e-9 * var,
+            "{} against {var}",
+            f.p[(2, 2)]
+        );
+    }
+
+    #[test]
+    fn a_prediction_far_outside_its_cell_is_left_to_the_point_update() {
+        // Twenty σ below the cell: the cell's probability is below 1e-12.
+        let (q, sd) = (1e-3, 1e-5);
+        let mut f = filter(q, &[((2, 2), sd * sd)]);
+        let mut s = [0.0, 0.0, -20.0 * sd, 0.0, 0.0, 0.0];
+        f.truncate(&mut s, 2, 0.0, q);
+        assert_eq!(s[2], -20.0 * sd);
+        assert_eq!(f.p[(2, 2)], sd * sd);
     }
 
     #[test]

@@ -193,3 +193,30 @@ fn the_friction_feed_forward_adds_its_share_of_coulomb_in_every_swing_mode() {
         assert!((a[1] - b[1]).abs() < 1e-12, "{mode:?}: u2");
     }
 }
+
+#[test]
+fn on_the_encoders_edge_lqr_balances_about_the_edge_with_gravitys_share() {
+    // Link 1 at π/2 + edge, link 2 upright (θ2 = −edge), link 1's gravity
+    // torque (m1 d1 + m2 l1) g cos θ1 held by u2.
+    let p = Params::paper();
+    let edge = 0.002;
+    let mut c = SwingUp::new(p, Gains::default(), &State::paper_initial()).unwrap();
+    c.design_for(&RigDesign {
+        edge,
+        ..RigDesign::default()
+    })
+    .unwrap();
+    c.mode = Mode::Lqr;
+    let s = State::from_array([0.01, 0.0, FRAC_PI_2 + 0.004, 0.1, -0.003, 0.0]);
+    let mut off = s;
+    (off.th1, off.th2) = (s.th1 - edge, s.th2 + edge);
+    let mut want = c.lqr().output(&off).u;
+    let share = (p.m1 * p.d1 + p.m2 * p.l1) * p.g * (FRAC_PI_2 + edge).cos();
+    want[1] += share;
+    let got = c.balance(&s).u;
+    assert!(
+        (got[0] - want[0]).abs() < 1e-12 && (got[1] - want[1]).abs() < 1e-12,
+        "{got:?} against {want:?}"
+    );
+    assert!(share < -1e-3, "gravity's share: {share}");
+}
