@@ -357,6 +357,16 @@ mod tests {
             f.measurement(2.0 * q, 2.0 * q, 2.2 * q, 0.0, 1),
             Reading::Cell(lo, hi) if (lo - 1.5 * q).abs() < 1e-15 && (hi - 2.5 * q).abs() < 1e-15
         ));
+        // Predicted outside the cell the count says: its nearest edge, with
+        // the cell's variance q²/12; two counts on: the count itself.
+        assert!(matches!(
+            f.measurement(2.0 * q, 2.0 * q, 3.1 * q, 0.0, 1),
+            Reading::Point(z, r) if (z - 2.5 * q).abs() < 1e-15 && (r - q * q / 12.0).abs() < 1e-20
+        ));
+        assert!(matches!(
+            f.measurement(4.0 * q, 2.0 * q, 3.0 * q, 0.0, 1),
+            Reading::Point(z, r) if z == 4.0 * q && (r - q * q / 12.0).abs() < 1e-20
+        ));
         // One count on: the edge between the two, plus half a sample's travel.
         assert!(matches!(
             f.measurement(3.0 * q, 2.0 * q, 2.5 * q, 0.1, 1),
