@@ -367,6 +367,11 @@ mod tests {
             f.measurement(4.0 * q, 2.0 * q, 3.0 * q, 0.0, 1),
             Reading::Point(z, r) if z == 4.0 * q && (r - q * q / 12.0).abs() < 1e-20
         ));
+        // One count on at rest: the edge, known to the floor's 1e-16.
+        assert!(matches!(
+            f.measurement(3.0 * q, 2.0 * q, 2.5 * q, 0.0, 1),
+            Reading::Point(z, r) if z == 2.5 * q && r == EXACT
+        ));
         // One count on: the edge between the two, plus half a sample's travel.
         assert!(matches!(
             f.measurement(3.0 * q, 2.0 * q, 2.5 * q, 0.1, 1),

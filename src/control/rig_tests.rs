@@ -105,6 +105,30 @@ fn the_cart_integral_stays_within_its_force_bound_at_every_sample_and_does_not_w
         c.update(k as f64 * period, &s);
     }
     assert_eq!(c.cart_integral(), 0.0, "anti-windup at the limit");
+    // Saturated but the integral pulling back: z moves. Moving fast enough
+    // towards the origin the state's own terms turn u1 round.
+    let relieving = (-40..=40)
+        .map(|k| near_top(0.05, 0.05 * k as f64))
+        .find(|s| {
+            let c = balancing(rig, (0.0, 0.0), s);
+            let u1 = c.output(0.0, s).u[0];
+            (-ki * period * s.x) * u1 < 0.0
+        })
+        .expect("a state whose u1 the integral would reduce");
+    let mut c = balancing(
+        RigDesign {
+            u1_max: Some(1e-3),
+            ..rig
+        },
+        (0.0, 0.0),
+        &relieving,
+    );
+    c.update(period, &relieving);
+    c.update(2.0 * period, &relieving);
+    assert!(
+        (c.cart_integral() - period * relieving.x).abs() < 1e-15,
+        "saturated, pulling back: z ← z + T·x"
+    );
 }
 
 /// One RK4 step of the plant under inputs `u` and an external force `d`.

@@ -220,3 +220,33 @@ fn on_the_encoders_edge_lqr_balances_about_the_edge_with_gravitys_share() {
     );
     assert!(share < -1e-3, "gravity's share: {share}");
 }
+
+#[test]
+fn the_energy_ceiling_is_the_target_or_the_restart_energy_plus_its_cap() {
+    let p = Params::paper();
+    let mut c = SwingUp::new(p, Gains::default(), &State::paper_initial()).unwrap();
+    let e2t = c.e2_target();
+    let mut s = State::paper_initial();
+    s.th2d = 20.0;
+    let e2 = energy::e2(&p, &s);
+    assert!(e2 > e2t);
+    c.restart_ceiling(&s);
+    assert_eq!(c.e2_ceiling, e2 * (1.0 + ENERGY_CAP));
+    c.restart_ceiling(&State::hanging());
+    assert_eq!(c.e2_ceiling, e2t * (1.0 + ENERGY_CAP));
+    // Pumps keep under the target's ceiling, every other mode under the restart's.
+    c.restart_ceiling(&s);
+    let low = State::paper_initial();
+    let e2_low = energy::e2(&p, &low);
+    for (mode, ceiling) in [
+        (Mode::PumpCcw, e2t * (1.0 + ENERGY_CAP)),
+        (Mode::PumpCw, e2t * (1.0 + ENERGY_CAP)),
+        (Mode::Raise, e2 * (1.0 + ENERGY_CAP)),
+    ] {
+        c.mode = mode;
+        assert!(
+            (c.ceiling_guard(&low) - (ceiling - e2_low)).abs() < 1e-15,
+            "{mode:?}"
+        );
+    }
+}
