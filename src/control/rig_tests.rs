@@ -92,43 +92,35 @@ fn the_cart_integral_stays_within_its_force_bound_at_every_sample_and_does_not_w
         reached |= force >= 5.0 * (1.0 - 1e-12);
     }
     assert!(reached, "the bound is reached");
-    // Saturated and pushing further: z does not move.
-    let mut c = balancing(
-        RigDesign {
-            u1_max: Some(1e-3),
-            ..rig
-        },
-        (0.0, 0.0),
-        &s,
-    );
-    for k in 1..100 {
-        c.update(k as f64 * period, &s);
-    }
-    assert_eq!(c.cart_integral(), 0.0, "anti-windup at the limit");
-    // Saturated but the integral pulling back: z moves. Moving fast enough
-    // towards the origin the state's own terms turn u1 round.
-    let relieving = (-40..=40)
-        .map(|k| near_top(0.05, 0.05 * k as f64))
-        .find(|s| {
+    // Saturated and pushing further: z does not move; saturated but the
+    // integral pulling back: it does. On both sides of the origin (moving
+    // fast enough towards it, the state's own terms turn u1 round).
+    let saturated = RigDesign {
+        u1_max: Some(1e-3),
+        ..rig
+    };
+    for x in [0.05, -0.05] {
+        let pushes = |s: &State| {
             let c = balancing(rig, (0.0, 0.0), s);
-            let u1 = c.output(0.0, s).u[0];
-            (-ki * period * s.x) * u1 < 0.0
-        })
-        .expect("a state whose u1 the integral would reduce");
-    let mut c = balancing(
-        RigDesign {
-            u1_max: Some(1e-3),
-            ..rig
-        },
-        (0.0, 0.0),
-        &relieving,
-    );
-    c.update(period, &relieving);
-    c.update(2.0 * period, &relieving);
-    assert!(
-        (c.cart_integral() - period * relieving.x).abs() < 1e-15,
-        "saturated, pulling back: z ← z + T·x"
-    );
+            (-ki * period * s.x) * c.output(0.0, s).u[0] > 0.0
+        };
+        let states: Vec<State> = (-40..=40).map(|k| near_top(x, 0.05 * k as f64)).collect();
+        let further = states.iter().find(|s| pushes(s)).expect("pushing further");
+        let back = states.iter().find(|s| !pushes(s)).expect("pulling back");
+        for (s, moves) in [(further, false), (back, true)] {
+            let mut c = balancing(saturated, (0.0, 0.0), s);
+            for k in 1..=3 {
+                c.update(k as f64 * period, s);
+            }
+            let want = if moves { 2.0 * period * x } else { 0.0 };
+            assert!(
+                (c.cart_integral() - want).abs() < 1e-12,
+                "x = {x}, ẋ = {}: z {} against {want}",
+                s.xd,
+                c.cart_integral()
+            );
+        }
+    }
 }
 
 /// One RK4 step of the plant under inputs `u` and an external force `d`.
