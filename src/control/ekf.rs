@@ -372,10 +372,13 @@ mod tests {
             f.measurement(3.0 * q, 2.0 * q, 2.5 * q, 0.0, 1),
             Reading::Point(z, r) if z == 2.5 * q && r == EXACT
         ));
-        // One count on: the edge between the two, plus half a sample's travel.
+        // One count on: the edge between the two, plus half a sample's
+        // travel, known to that travel's (v T)²/12.
+        let travel: f64 = 0.1 * 1e-3;
         assert!(matches!(
             f.measurement(3.0 * q, 2.0 * q, 2.5 * q, 0.1, 1),
-            Reading::Point(z, _) if (z - (2.5 * q + 0.5 * 0.1 * 1e-3)).abs() < 1e-15
+            Reading::Point(z, r) if (z - (2.5 * q + 0.5 * travel)).abs() < 1e-15
+                && (r - travel * travel / 12.0).abs() < 2e-16
         ));
     }
 }

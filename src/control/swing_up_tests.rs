@@ -250,3 +250,51 @@ fn the_energy_ceiling_is_the_target_or_the_restart_energy_plus_its_cap() {
         );
     }
 }
+
+#[test]
+fn after_a_stop_it_holds_only_at_the_top_with_the_cart_home() {
+    let g = Gains::default();
+    let mut c = SwingUp::new(Params::paper(), g, &State::paper_initial()).unwrap();
+    let at_top = |x: f64, xd: f64| {
+        let mut s = State::paper_initial();
+        (s.x, s.xd, s.th1) = (x, xd, FRAC_PI_2 + 0.5 * g.alpha);
+        s
+    };
+    assert_eq!(c.after_stop(0.0, &at_top(0.0, 0.0)), Mode::Hold);
+    assert_eq!(
+        c.after_stop(0.0, &at_top(0.1, 0.0)),
+        Mode::Raise,
+        "cart away"
+    );
+    assert_eq!(
+        c.after_stop(0.0, &at_top(0.0, 0.1)),
+        Mode::Raise,
+        "cart moving"
+    );
+    let mut off = at_top(0.0, 0.0);
+    off.th1 = FRAC_PI_2 + 1.5 * g.alpha;
+    assert_eq!(
+        c.after_stop(0.0, &off),
+        Mode::Raise,
+        "link 1 outside the window"
+    );
+}
+
+#[test]
+fn lqr_keeps_its_catch_within_a_radian_and_half_e2t_of_e2t() {
+    let p = Params::paper();
+    let c = SwingUp::new(p, Gains::default(), &State::paper_initial()).unwrap();
+    let e2t = c.e2_target();
+    for th in [[0.2, -0.5], [-0.7, 0.1], [0.05, 0.02]] {
+        let mut s = State::paper_initial();
+        (s.th1, s.th2, s.th2d) = (FRAC_PI_2 + th[0], th[1], 3.0);
+        let angle = 1.0 - th[0].abs().max((th[0] + th[1]).abs());
+        let energy = 0.5 - (energy::e2(&p, &s) - e2t).abs() / e2t;
+        let want = angle.min(energy);
+        assert!(
+            (c.lqr_margin(&s) - want).abs() < 1e-12,
+            "{th:?}: {}",
+            c.lqr_margin(&s)
+        );
+    }
+}
