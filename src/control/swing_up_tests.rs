@@ -2,7 +2,7 @@
 //! rest test, the targets and bands away from the top, what set_gains changes.
 
 use super::*;
-use crate::control::EnergyTarget;
+use crate::control::{Design, EnergyTarget};
 
 #[test]
 fn the_cart_is_home_within_a_centimetre_and_five_centimetres_a_second() {
@@ -297,4 +297,43 @@ fn lqr_keeps_its_catch_within_a_radian_and_half_e2t_of_e2t() {
             c.lqr_margin(&s)
         );
     }
+}
+
+#[test]
+fn the_rail_lqr_hands_back_once_settled_where_the_designed_one_fits() {
+    // Every upright error within 0.01, the designed LQR's predicted travel
+    // within 80 % of the rail; the integral's force kept across the change.
+    let p = Params::paper();
+    let mut c = SwingUp::new(p, Gains::default(), &State::paper_initial()).unwrap();
+    let rig = RigDesign {
+        lqr: Design {
+            period: Some(1e-3),
+            integral: Some(1e5),
+        },
+        ..RigDesign::default()
+    };
+    c.design_for(&rig).unwrap();
+    let settled = State::from_array([0.005, 0.0, FRAC_PI_2 + 0.005, -0.009, 0.0, 0.009]);
+    let loose = State::from_array([0.005, 0.0, FRAC_PI_2 + 0.011, 0.0, 0.0, 0.0]);
+    assert!(!c.leave_rail_lqr(&settled), "not on the rail LQR");
+    c.design_rail_lqr();
+    c.on_rail_lqr = true;
+    assert!(!c.leave_rail_lqr(&loose) && c.on_rail_lqr, "not settled");
+    c.z = 1e-4;
+    let force = c.active_lqr().ki[0] * c.z;
+    assert!(c.leave_rail_lqr(&settled) && !c.on_rail_lqr);
+    assert!((c.lqr().ki[0] * c.z - force).abs() < 1e-12 * force.abs());
+    assert!(force.abs() > 0.0);
+    // A rail too short for the designed LQR's prediction: it stays.
+    c.set_gains(Gains {
+        catch_rail: 1e-3,
+        ..Gains::default()
+    })
+    .unwrap();
+    c.design_rail_lqr();
+    c.on_rail_lqr = true;
+    assert!(
+        !c.leave_rail_lqr(&settled) && c.on_rail_lqr,
+        "the rail is too short"
+    );
 }
