@@ -364,6 +364,10 @@ mod tests {
             Reading::Point(z, r) if (z - 2.5 * q).abs() < 1e-15 && (r - q * q / 12.0).abs() < 1e-20
         ));
         assert!(matches!(
+            f.measurement(2.0 * q, 2.0 * q, 0.9 * q, 0.0, 1),
+            Reading::Point(z, _) if (z - 1.5 * q).abs() < 1e-15
+        ));
+        assert!(matches!(
             f.measurement(4.0 * q, 2.0 * q, 3.0 * q, 0.0, 1),
             Reading::Point(z, r) if z == 4.0 * q && (r - q * q / 12.0).abs() < 1e-20
         ));
