@@ -337,3 +337,34 @@ fn the_rail_lqr_hands_back_once_settled_where_the_designed_one_fits() {
         "the rail is too short"
     );
 }
+
+#[test]
+fn a_released_state_resumes_lqr_only_inside_the_swing_ups_own_catch() {
+    let p = Params::paper();
+    let g = Gains::default();
+    let mut c = SwingUp::new(p, g, &State::paper_initial()).unwrap();
+    // Link 1 within α, link 2 within handover_angle of the top, E2 in
+    // LQR's band, the predicted travel within the rail.
+    let inside = State::from_array([
+        0.0,
+        0.0,
+        FRAC_PI_2 + 0.5 * g.alpha,
+        0.0,
+        -0.5 * g.alpha,
+        0.0,
+    ]);
+    assert!(c.resumes_balance(&inside));
+    let mut out = inside;
+    out.th1 = FRAC_PI_2 + 1.1 * g.alpha;
+    out.th2 = -1.1 * g.alpha;
+    assert!(!c.resumes_balance(&out), "link 1 outside the window");
+    let mut out = inside;
+    out.th2 += 1.1 * g.handover_angle;
+    assert!(!c.resumes_balance(&out), "link 2 off the top");
+    let mut out = inside;
+    out.th2d = 30.0;
+    assert!(!c.resumes_balance(&out), "E2 far above its band");
+    let mut out = inside;
+    out.x = 2.0 * g.catch_rail;
+    assert!(!c.resumes_balance(&out), "beyond the rail");
+}
