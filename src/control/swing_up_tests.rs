@@ -361,9 +361,18 @@ fn a_released_state_resumes_lqr_only_inside_the_swing_ups_own_catch() {
     let mut out = inside;
     out.th2 += 1.1 * g.handover_angle;
     assert!(!c.resumes_balance(&out), "link 2 off the top");
-    let mut out = inside;
-    out.th2d = 30.0;
-    assert!(!c.resumes_balance(&out), "E2 far above its band");
+    // At rest upright, E2 is the computed E2T: out of LQR's band for a
+    // target 2.2 times that.
+    let mut far = SwingUp::new(
+        p,
+        Gains {
+            e2_target: EnergyTarget::Custom(2.2 * c.e2_target()),
+            ..g
+        },
+        &State::paper_initial(),
+    )
+    .unwrap();
+    assert!(!far.resumes_balance(&inside), "E2 out of its band");
     let mut out = inside;
     out.x = 2.0 * g.catch_rail;
     assert!(!c.resumes_balance(&out), "beyond the rail");
