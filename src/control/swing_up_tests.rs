@@ -377,3 +377,51 @@ fn a_released_state_resumes_lqr_only_inside_the_swing_ups_own_catch() {
     out.x = 2.0 * g.catch_rail;
     assert!(!c.resumes_balance(&out), "beyond the rail");
 }
+
+#[test]
+fn a_removal_stalled_at_an_edge_slides_the_window_down_only() {
+    // At the outer edge (within ROOM of α) and pulled further out: the
+    // window moves one α that way if that lowers link 1's pivot, else stays.
+    let g = Gains::default();
+    let a = g.alpha;
+    let mut c = SwingUp::new(Params::paper(), g, &State::paper_initial()).unwrap();
+    let centre = 0.3;
+    let at = |rel: f64| {
+        let mut s = State::hanging();
+        s.th1 = centre + rel;
+        s
+    };
+    // From 0.3 rad, down is towards θ1 − α (sin falls), up towards θ1 + α.
+    for (rel, dir, want, what) in [
+        (
+            -a,
+            -1.0,
+            centre - a,
+            "at the lower edge, pulled down: slides",
+        ),
+        (
+            a,
+            1.0,
+            centre,
+            "at the upper edge, pulled up: would raise the pivot",
+        ),
+        (a, -1.0, centre, "pulled away from the edge it is at"),
+        (-0.5 * a, -1.0, centre, "inside the window"),
+    ] {
+        c.centre = centre;
+        c.slide_down(&at(rel), dir);
+        assert_eq!(c.centre, want, "{what}");
+    }
+    // Past the upright (2.5 rad) up is down: θ1 + α lowers the pivot.
+    c.centre = 2.5;
+    let mut s = State::hanging();
+    s.th1 = 2.5 + a;
+    c.slide_down(&s, 1.0);
+    assert_eq!(c.centre, 2.5 + a, "past the upright, pulled on: slides");
+    // Removal is done once what it has left to take is not positive.
+    let s = State::paper_initial();
+    assert_eq!(c.removed_enough(&s), c.removal_left(&s) <= 0.0);
+    let mut fast = s;
+    fast.th2d = 20.0;
+    assert!(!c.removed_enough(&fast) && c.removed_enough(&State::hanging()));
+}
