@@ -418,6 +418,13 @@ fn a_removal_stalled_at_an_edge_slides_the_window_down_only() {
     s.th1 = 2.5 + a;
     c.slide_down(&s, 1.0);
     assert_eq!(c.centre, 2.5 + a, "past the upright, pulled on: slides");
+    // "At the edge": within ROOM (5 %) of α.
+    for (rel, want) in [(0.96 * a, 2.5 + a), (0.94 * a, 2.5)] {
+        c.centre = 2.5;
+        s.th1 = 2.5 + rel;
+        c.slide_down(&s, 1.0);
+        assert_eq!(c.centre, want, "at {rel} of α {a}");
+    }
     // Removal is done once what it has left to take is not positive.
     let s = State::paper_initial();
     assert_eq!(c.removed_enough(&s), c.removal_left(&s) <= 0.0);
