@@ -399,6 +399,8 @@ fn a_removal_stalled_at_an_edge_slides_the_window_down_only() {
             centre - a,
             "at the lower edge, pulled down: slides",
         ),
+        (-0.96 * a, -1.0, centre - a, "within ROOM of the lower edge"),
+        (-0.94 * a, -1.0, centre, "short of the lower edge"),
         (
             a,
             1.0,
