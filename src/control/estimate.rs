@@ -184,3 +184,68 @@ impl Estimator {
         self.gain
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::FRAC_PI_2;
+
+    #[test]
+    fn the_gain_and_covariances_solve_the_filters_riccati_equation() {
+        // L = P⁻Cᵀ(CP⁻Cᵀ + R)⁻¹, P⁺ = (I − LC)P⁻ and P⁻ = A P⁺ Aᵀ + Q on
+        // the upright's zero-order hold, with R the cells' q²/12 and Q white
+        // accelerations of σ² integrated over a sample.
+        let p = Params::paper();
+        let (t, res, sigma) = (1e-3, [1e-4, 2e-3, 3e-3], 5.0);
+        let e = Estimator::new(p, t, res, 0.0, 0.0, sigma, false).unwrap();
+        let m6 = |m: [[f64; 6]; 6]| DMatrix::from_fn(6, 6, |i, j| m[i][j]);
+        let (prior, post) = (m6(e.prior_covariance()), m6(e.covariance()));
+        let l = DMatrix::from_fn(6, 3, |i, j| e.gain()[i][j]);
+        let c = DMatrix::from_fn(3, 6, |i, j| if j == 2 * i { 1.0 } else { 0.0 });
+        let r = DMatrix::from_fn(
+            3,
+            3,
+            |i, j| if i == j { res[i] * res[i] / 12.0 } else { 0.0 },
+        );
+        let want_l =
+            &prior * c.transpose() * (&c * &prior * c.transpose() + &r).try_inverse().unwrap();
+        assert!((&l - &want_l).abs().max() <= 1e-9 * want_l.abs().max(), "L");
+        let want_post = (DMatrix::<f64>::identity(6, 6) - &l * &c) * &prior;
+        assert!(
+            (&post - &want_post).abs().max() <= 1e-9 * prior.abs().max(),
+            "P⁺"
+        );
+        let lin = linear::upright(&p).unwrap();
+        let (ad, _) = zoh(&lin.a, &lin.b, t);
+        let a = DMatrix::from_fn(6, 6, |i, j| ad[(i, j)]);
+        let s2 = sigma * sigma;
+        let q = DMatrix::from_fn(6, 6, |i, j| match (i / 2 == j / 2, i % 2, j % 2) {
+            (false, _, _) => 0.0,
+            (true, 0, 0) => s2 * t * t * t / 3.0,
+            (true, 1, 1) => s2 * t,
+            _ => s2 * t * t / 2.0,
+        });
+        let next = &a * &post * a.transpose() + q;
+        assert!(
+            (&next - &prior).abs().max() <= 1e-8 * prior.abs().max(),
+            "P⁻ = A P⁺ Aᵀ + Q"
+        );
+    }
+
+    #[test]
+    fn the_estimate_at_a_later_time_is_stepped_on_the_model_and_at_or_before_it_kept() {
+        let p = Params::paper();
+        let mut e = Estimator::new(p, 1e-3, [0.0; 3], 0.0, 0.0, 5.0, false).unwrap();
+        assert!(e.estimate_at(0.0).is_none(), "before the first sample");
+        e.update(0.0, [0.0, FRAC_PI_2 + 0.1, -0.1]);
+        let s = e.update(1e-3, [0.001, FRAC_PI_2 + 0.102, -0.1]);
+        assert_eq!(e.estimate(), Some((1e-3, s)));
+        assert_eq!(e.estimate_at(1e-3), Some(s));
+        assert_eq!(e.estimate_at(0.5e-3), Some(s), "before its time: kept");
+        let later = e.estimate_at(3e-3).unwrap();
+        let mut actuators = e.actuators.clone();
+        let want = propagate(&p, &mut actuators, 1e-3, 3e-3, &s);
+        assert_eq!(later, want);
+        assert!((later.x - s.x).abs() > 1e-6, "moving: {later:?}");
+    }
+}
