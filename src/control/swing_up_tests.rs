@@ -434,3 +434,39 @@ fn a_removal_stalled_at_an_edge_slides_the_window_down_only() {
     fast.th2d = 20.0;
     assert!(!c.removed_enough(&fast) && c.removed_enough(&State::hanging()));
 }
+
+#[test]
+fn hold_starts_a_manoeuvre_only_at_rest_with_room_in_case_is_direction() {
+    let g = Gains::default();
+    let p = Params::paper();
+    let start = |th1: f64, th1d: f64| {
+        let mut c = SwingUp::new(p, g, &State::paper_initial()).unwrap();
+        c.mode = Mode::Hold;
+        let mut s = State::paper_initial();
+        (s.th1, s.th1d) = (th1, th1d);
+        let switched = c.update_hold(0.0, &s);
+        (switched, c.mode, c.direction_indicator(&s).unwrap())
+    };
+    // The paper's start at rest: Case I's direction decides pump+ or pump−.
+    let (switched, mode, dir) = start(FRAC_PI_2, 0.0);
+    assert!(switched);
+    assert_eq!(
+        mode,
+        if dir > 0.0 {
+            Mode::PumpCcw
+        } else {
+            Mode::PumpCw
+        }
+    );
+    let (switched, mode, _) = start(FRAC_PI_2, 2.0 * g.rest_speed);
+    assert!(!switched && mode == Mode::Hold, "link 1 still moving");
+    // At either edge: a manoeuvre away from it starts, one into it waits.
+    for side in [1.0, -1.0] {
+        let (switched, _, towards) = start(FRAC_PI_2 + side * g.alpha, 0.0);
+        assert_eq!(
+            switched,
+            towards.signum() != side,
+            "edge {side}: Case I {towards}"
+        );
+    }
+}
