@@ -470,3 +470,20 @@ fn hold_starts_a_manoeuvre_only_at_rest_with_room_in_case_is_direction() {
         );
     }
 }
+
+#[test]
+fn a_removal_at_the_top_keeps_the_window_on_the_upright() {
+    // E2 far above its target with link 1 at rest on either edge: the
+    // removal starts or waits, but only away from the top does the window
+    // slide.
+    let g = Gains::default();
+    for side in [1.0, -1.0] {
+        let mut c = SwingUp::new(Params::paper(), g, &State::paper_initial()).unwrap();
+        c.mode = Mode::Hold;
+        let mut s = State::paper_initial();
+        (s.th1, s.th2d) = (FRAC_PI_2 + side * g.alpha, 20.0);
+        assert!(c.must_remove(&s));
+        c.update_hold(0.0, &s);
+        assert_eq!(c.centre, FRAC_PI_2, "edge {side}");
+    }
+}
