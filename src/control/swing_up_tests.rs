@@ -439,14 +439,15 @@ fn a_removal_stalled_at_an_edge_slides_the_window_down_only() {
 fn hold_starts_a_manoeuvre_only_at_rest_with_room_in_case_is_direction() {
     let g = Gains::default();
     let p = Params::paper();
-    let start = |th1: f64, th1d: f64| {
+    let start_with = |th1: f64, th1d: f64, th2: f64| {
         let mut c = SwingUp::new(p, g, &State::paper_initial()).unwrap();
         c.mode = Mode::Hold;
         let mut s = State::paper_initial();
-        (s.th1, s.th1d) = (th1, th1d);
+        (s.th1, s.th1d, s.th2) = (th1, th1d, th2);
         let switched = c.update_hold(0.0, &s);
         (switched, c.mode, c.direction_indicator(&s).unwrap())
     };
+    let start = |th1: f64, th1d: f64| start_with(th1, th1d, State::paper_initial().th2);
     // The paper's start at rest: Case I's direction decides pump+ or pump−.
     let (switched, mode, dir) = start(FRAC_PI_2, 0.0);
     assert!(switched);
@@ -460,6 +461,19 @@ fn hold_starts_a_manoeuvre_only_at_rest_with_room_in_case_is_direction() {
     );
     let (switched, mode, _) = start(FRAC_PI_2, 2.0 * g.rest_speed);
     assert!(!switched && mode == Mode::Hold, "link 1 still moving");
+    // Inside the window there is room either way.
+    let mut dirs = Vec::new();
+    for rel in [-0.5, 0.5] {
+        for th2 in [-2.5, -1.5, -0.5, 0.5, 1.5, 2.5] {
+            let (switched, _, towards) = start_with(FRAC_PI_2 + rel * g.alpha, 0.0, th2);
+            assert!(switched, "at {rel} α, θ2 {th2}: Case I {towards}");
+            dirs.push(towards.signum());
+        }
+    }
+    assert!(
+        dirs.contains(&1.0) && dirs.contains(&-1.0),
+        "both ways: {dirs:?}"
+    );
     // At either edge: a manoeuvre away from it starts, one into it waits.
     for side in [1.0, -1.0] {
         let (switched, _, towards) = start(FRAC_PI_2 + side * g.alpha, 0.0);
