@@ -501,3 +501,68 @@ fn a_removal_at_the_top_keeps_the_window_on_the_upright() {
         assert_eq!(c.centre, FRAC_PI_2, "edge {side}");
     }
 }
+
+#[test]
+fn each_modes_guards_cross_zero_where_its_switch_is() {
+    // The located switches: each guard is the documented quantity, signed
+    // so that it falls through zero at the switch.
+    let p = Params::paper();
+    let g = Gains::default();
+    let mut c = SwingUp::new(p, g, &State::paper_initial()).unwrap();
+    let s = State::from_array([0.02, 0.03, FRAC_PI_2 + 0.1, -0.7, 0.4, 1.3]);
+    let guards = |c: &mut SwingUp, mode: Mode, t: f64| {
+        c.mode = mode;
+        c.guards(t, &s)
+    };
+    let near = |a: f64, b: f64| (a - b).abs() < 1e-12;
+    let [cart, link] = c.rest_thresholds();
+    let got = guards(&mut c, Mode::Stop, 0.0);
+    assert!(
+        near(got[0], 0.7 - link) && near(got[1], 0.03 - cart),
+        "stop {got:?}"
+    );
+    let got = guards(&mut c, Mode::Brake, 0.0);
+    assert!(near(got[0], 0.7 - g.rest_speed), "brake {got:?}");
+    let stop = c.predicted_stop(&s);
+    let got = guards(&mut c, Mode::PumpCcw, 0.0);
+    assert!(
+        near(got[0], g.alpha - stop) && near(got[1], g.alpha + stop),
+        "pump {got:?}"
+    );
+    assert!(
+        near(got[2], -c.energy_margin(&s)) && near(got[3], c.ceiling_guard(&s)),
+        "pump {got:?}"
+    );
+    let got = guards(&mut c, Mode::Remove, 0.0);
+    assert!(
+        near(got[2], c.removal_left(&s)) && near(got[3], REMOVE_SPEED - 0.7),
+        "remove {got:?}"
+    );
+    let got = guards(&mut c, Mode::Hold, 0.0);
+    assert!(
+        near(got[0], c.hold_indicator(&s).unwrap_or(0.0)),
+        "hold {got:?}"
+    );
+    let got = guards(&mut c, Mode::Lqr, 0.0);
+    assert!(near(got[0], c.lqr_margin(&s)), "lqr {got:?}");
+    c.final_dir = -1.0;
+    let got = guards(&mut c, Mode::Final, 0.0);
+    let tip = wrap_pi(s.th1 + s.th2 - FRAC_PI_2);
+    assert!(
+        near(got[0], tip.abs() - g.handover_angle) && near(got[1], -(-0.7 + 1.3)),
+        "final {got:?}"
+    );
+    // The raise: its schedule, then the home box only once it is done.
+    c.start_raise(1.0, &s);
+    let end = c.raise.t_end();
+    let got = guards(&mut c, Mode::Raise, end - 0.1);
+    assert!(
+        near(got[0], 0.1) && got[1] == 1.0 && near(got[2], c.ceiling_guard(&s)),
+        "raise {got:?}"
+    );
+    let got = guards(&mut c, Mode::Raise, end + 0.1);
+    assert!(
+        near(got[1], cart_home_guard(&s)),
+        "raise after its schedule {got:?}"
+    );
+}
