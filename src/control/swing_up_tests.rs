@@ -509,7 +509,7 @@ fn each_modes_guards_cross_zero_where_its_switch_is() {
     let p = Params::paper();
     let g = Gains::default();
     let mut c = SwingUp::new(p, g, &State::paper_initial()).unwrap();
-    let s = State::from_array([0.02, 0.03, FRAC_PI_2 + 0.1, -0.7, 0.4, 1.3]);
+    let s = State::from_array([0.03, 0.03, FRAC_PI_2 + 0.1, -0.7, 0.4, 1.3]);
     let guards = |c: &mut SwingUp, mode: Mode, t: f64| {
         c.mode = mode;
         c.guards(t, &s)
