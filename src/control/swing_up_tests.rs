@@ -566,3 +566,67 @@ fn each_modes_guards_cross_zero_where_its_switch_is() {
         "raise after its schedule {got:?}"
     );
 }
+
+#[test]
+fn the_removal_brake_final_and_lqr_switches_go_where_the_rules_say() {
+    let p = Params::paper();
+    let g = Gains::default();
+    let fresh = |mode: Mode| {
+        let mut c = SwingUp::new(p, g, &State::paper_initial()).unwrap();
+        c.mode = mode;
+        c
+    };
+    let at = |th1: f64, th1d: f64, th2: f64, th2d: f64| {
+        let mut s = State::paper_initial();
+        (s.th1, s.th1d, s.th2, s.th2d) = (th1, th1d, th2, th2d);
+        s
+    };
+    // A removal brakes at its 4 rad/s cap.
+    let mut c = fresh(Mode::Remove);
+    let capped = at(FRAC_PI_2, -REMOVE_SPEED, 0.5, 20.0);
+    assert!(!c.removed_enough(&capped) && !c.stop_beyond_edge(&capped));
+    assert!(c.update(0.0, &capped) && c.mode == Mode::Brake);
+    // Braked to rest: final if pumped (towards θ̇1 + θ̇2's sign), else hold.
+    for (pumped, th2d, mode, dir) in [
+        (true, -2.0, Mode::Final, -1.0),
+        (true, 2.0, Mode::Final, 1.0),
+        (false, 2.0, Mode::Hold, 1.0),
+    ] {
+        let mut c = fresh(Mode::Brake);
+        c.pumped = pumped;
+        c.final_dir = 1.0;
+        assert!(c.update(0.0, &at(FRAC_PI_2, 0.0, 0.5, th2d)));
+        assert_eq!(
+            (c.mode, c.final_dir),
+            (mode, dir),
+            "pumped {pumped}, θ̇2 {th2d}"
+        );
+    }
+    assert!(!fresh(Mode::Brake).update(0.0, &at(FRAC_PI_2, 2.0 * g.rest_speed, 0.5, 2.0)));
+    // Final: LQR once link 2 is near the top and the catch fits the rail
+    // (the integral restarted); a stop to re-centre if it does not; hold
+    // if link 2 turns back first.
+    let top = at(FRAC_PI_2, 0.0, 0.5 * g.handover_angle, 0.1);
+    let mut c = fresh(Mode::Final);
+    c.z = 1.0;
+    assert!(c.update(0.0, &top) && c.mode == Mode::Lqr && c.z == 0.0);
+    let mut c = fresh(Mode::Final);
+    c.gains.catch_rail = 1e-9;
+    c.pumped = true;
+    assert!(c.update(0.0, &top) && c.mode == Mode::Stop && c.recentre && !c.pumped);
+    let mut c = fresh(Mode::Final);
+    c.pumped = true;
+    let back = at(FRAC_PI_2, 0.0, 2.0, -0.1);
+    assert!(c.update(0.0, &back) && c.mode == Mode::Hold && !c.pumped);
+    let on = at(FRAC_PI_2, 0.0, 2.0, 0.1);
+    assert!(!fresh(Mode::Final).update(0.0, &on), "still rising");
+    // LQR out of its catch region: a stop, the ceiling from here.
+    let mut c = fresh(Mode::Lqr);
+    let lost = at(FRAC_PI_2 + 1.2, 0.0, 0.0, 20.0);
+    assert!(energy::e2(&p, &lost) > c.e2t);
+    assert!(c.update(0.0, &lost) && c.mode == Mode::Stop);
+    assert_eq!(
+        c.e2_ceiling,
+        energy::e2(&p, &lost).max(c.e2t) * (1.0 + ENERGY_CAP)
+    );
+}
