@@ -581,6 +581,10 @@ fn the_removal_brake_final_and_lqr_switches_go_where_the_rules_say() {
         (s.th1, s.th1d, s.th2, s.th2d) = (th1, th1d, th2, th2d);
         s
     };
+    // A stop ends only once link 1 and the cart are at rest.
+    let mut c = fresh(Mode::Stop);
+    assert!(!c.update(0.0, &at(FRAC_PI_2, 0.5, 0.5, 0.0)) && c.mode == Mode::Stop);
+    assert!(c.update(0.0, &at(FRAC_PI_2, 0.0, 0.5, 0.0)) && c.mode == Mode::Hold);
     // A removal brakes at its 4 rad/s cap.
     let mut c = fresh(Mode::Remove);
     let capped = at(FRAC_PI_2, -REMOVE_SPEED, 0.5, 20.0);
