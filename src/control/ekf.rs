@@ -198,14 +198,10 @@ mod tests {
         let mut f = Extended::new(q, [1e-4, 2e-3, 0.0], 1e-3);
         let want = [1e-8 / 12.0, 1.0, 4e-6 / 12.0, 1.0, 1e-16, 1.0];
         let p = f.covariance();
-        for i in 0..6 {
-            for j in 0..6 {
+        for (i, row) in p.iter().enumerate() {
+            for (j, v) in row.iter().enumerate() {
                 let w = if i == j { want[i] } else { 0.0 };
-                assert!(
-                    (p[i][j] - w).abs() <= 1e-15 * w.abs(),
-                    "P[{i}][{j}] {}",
-                    p[i][j]
-                );
+                assert!((v - w).abs() <= 1e-15 * w.abs(), "P[{i}][{j}] {v}");
             }
         }
         // F: positions advance by a millisecond of their velocity.
