@@ -585,6 +585,12 @@ fn the_removal_brake_final_and_lqr_switches_go_where_the_rules_say() {
     let mut c = fresh(Mode::Stop);
     assert!(!c.update(0.0, &at(FRAC_PI_2, 0.5, 0.5, 0.0)) && c.mode == Mode::Stop);
     assert!(c.update(0.0, &at(FRAC_PI_2, 0.0, 0.5, 0.0)) && c.mode == Mode::Hold);
+    // A raise that would lift E2 above its ceiling stops.
+    let mut c = fresh(Mode::Raise);
+    let high = at(0.3, 0.0, 0.5, 20.0);
+    c.start_raise(0.0, &high);
+    assert!(c.ceiling_guard(&high) < 0.0);
+    assert!(c.update(0.1, &high) && c.mode == Mode::Stop);
     // A removal brakes at its 4 rad/s cap.
     let mut c = fresh(Mode::Remove);
     let capped = at(FRAC_PI_2, -REMOVE_SPEED, 0.5, 20.0);
