@@ -109,6 +109,7 @@ fn new_gains_take_effect_from_now_on_and_bad_ones_are_refused() {
     g.lqr.q[0] *= 10.0;
     c.set_gains(g).unwrap();
     assert_eq!(c.gains(), &g);
+    assert_eq!(ChosenController::gains(&c), &g);
     assert_eq!(c.e2_target(), 0.5);
     let near = State::from_array([0.05, 0.0, FRAC_PI_2 + 0.02, 0.0, -0.01, 0.0]);
     let redesigned = Lqr::design(&p, &g.lqr).unwrap();
@@ -174,6 +175,12 @@ fn the_friction_feed_forward_adds_its_share_of_coulomb_in_every_swing_mode() {
     rough.c0 = c0;
     let s0 = State::paper_initial();
     let mut fed = SwingUp::new(rough, Gains::default(), &s0).unwrap();
+    fed.design_for(&RigDesign {
+        friction_ff: Some(f),
+        ..RigDesign::default()
+    })
+    .unwrap();
+    // Designed again (a continue), the friction it moved out stays fed forward.
     fed.design_for(&RigDesign {
         friction_ff: Some(f),
         ..RigDesign::default()
