@@ -647,3 +647,27 @@ fn the_removal_brake_final_and_lqr_switches_go_where_the_rules_say() {
         energy::e2(&p, &lost).max(c.e2t) * (1.0 + ENERGY_CAP)
     );
 }
+
+#[test]
+fn the_methods_trait_view_is_the_swing_ups_own() {
+    let p = Params::paper();
+    let mut c = SwingUp::new(p, Gains::default(), &State::paper_initial()).unwrap();
+    let g = Gains {
+        k1: 2.0,
+        ..Gains::default()
+    };
+    ChosenController::set_gains(&mut c, g).unwrap();
+    assert_eq!(c.gains(), &g);
+    assert_eq!(ChosenController::e2_target(&c), Some(c.e2_target()));
+    c.t_energy = Some(1.5);
+    assert_eq!(ChosenController::t_energy_reached(&c), Some(1.5));
+    c.mode = Mode::Brake;
+    assert_eq!(ChosenController::next_switch(&c), c.next_switch());
+    c.switch(0.3, Mode::Hold, "a test");
+    let log = ChosenController::log(&c).expect("a log");
+    assert_eq!((log.count(), log.last().map(|e| e.t)), (1, Some(0.3)));
+    // Ready for real time: the manoeuvres' room taken, the rail LQR designed.
+    assert!(c.rail_lqr.is_none());
+    ChosenController::realtime(&mut c);
+    assert!(c.maneuvers.capacity() >= ModeEvent::LOG && c.rail_lqr.is_some());
+}
