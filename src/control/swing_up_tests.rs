@@ -659,6 +659,7 @@ fn the_methods_trait_view_is_the_swing_ups_own() {
     ChosenController::set_gains(&mut c, g).unwrap();
     assert_eq!(c.gains(), &g);
     assert_eq!(ChosenController::e2_target(&c), Some(c.e2_target()));
+    assert_eq!(ChosenController::manoeuvre_gain(&c), Some(2.0));
     c.t_energy = Some(1.5);
     assert_eq!(ChosenController::t_energy_reached(&c), Some(1.5));
     c.mode = Mode::Brake;
