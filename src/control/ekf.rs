@@ -324,24 +324,17 @@ mod tests {
     }
 
     #[test]
-    fn a_prediction_far_outside_its_cell_is_left_to_the_point_update() {
-        // Twenty σ below the cell: the cell's probability is below 1e-12.
+    fn a_prediction_deep_inside_its_cell_or_far_outside_is_left_alone() {
+        // Mid-cell the cell says nothing new; twenty σ below it the cell's
+        // probability is under 1e-12, which is the point update's to take.
         let (q, sd) = (1e-3, 1e-5);
-        let mut f = filter(q, &[((2, 2), sd * sd)]);
-        let mut s = [0.0, 0.0, -20.0 * sd, 0.0, 0.0, 0.0];
-        f.truncate(&mut s, 2, 0.0, q);
-        assert_eq!(s[2], -20.0 * sd);
-        assert_eq!(f.p[(2, 2)], sd * sd);
-    }
-
-    #[test]
-    fn a_prediction_deep_inside_its_cell_is_left_alone() {
-        let (q, sd) = (1e-3, 1e-5);
-        let mut f = filter(q, &[((2, 2), sd * sd)]);
-        let mut s = [0.0, 0.0, 0.5 * q, 0.0, 0.0, 0.0];
-        f.truncate(&mut s, 2, 0.0, q);
-        assert_eq!(s[2], 0.5 * q);
-        assert!((f.p[(2, 2)] / (sd * sd) - 1.0).abs() < 1e-12);
+        for at in [0.5 * q, -20.0 * sd] {
+            let mut f = filter(q, &[((2, 2), sd * sd)]);
+            let mut s = [0.0, 0.0, at, 0.0, 0.0, 0.0];
+            f.truncate(&mut s, 2, 0.0, q);
+            assert_eq!(s[2], at);
+            assert!((f.p[(2, 2)] / (sd * sd) - 1.0).abs() < 1e-12, "at {at}");
+        }
     }
 
     #[test]
