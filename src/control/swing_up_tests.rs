@@ -672,3 +672,17 @@ fn the_methods_trait_view_is_the_swing_ups_own() {
     ChosenController::realtime(&mut c);
     assert!(c.maneuvers.capacity() >= ModeEvent::LOG && c.rail_lqr.is_some());
 }
+
+#[test]
+fn the_first_4096_manoeuvres_are_kept() {
+    let mut c = SwingUp::new(Params::paper(), Gains::default(), &State::paper_initial()).unwrap();
+    let s = State::paper_initial();
+    for k in 0..ModeEvent::LOG + 3 {
+        c.start_maneuver(k as f64, &s, 1, false);
+    }
+    assert_eq!(c.maneuvers().len(), ModeEvent::LOG);
+    assert_eq!(
+        c.maneuvers().last().map(|m| m.t_start),
+        Some((ModeEvent::LOG - 1) as f64)
+    );
+}
