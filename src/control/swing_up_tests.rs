@@ -472,8 +472,14 @@ fn hold_starts_a_manoeuvre_only_at_rest_with_room_in_case_is_direction() {
     let mut dirs = Vec::new();
     for rel in [-0.5, 0.5] {
         for th2 in [-2.5, -1.5, -0.5, 0.5, 1.5, 2.5] {
-            let (switched, _, towards) = start_with(FRAC_PI_2 + rel * g.alpha, 0.0, th2);
+            let (switched, mode, towards) = start_with(FRAC_PI_2 + rel * g.alpha, 0.0, th2);
             assert!(switched, "at {rel} α, θ2 {th2}: Case I {towards}");
+            let want = if towards > 0.0 {
+                Mode::PumpCcw
+            } else {
+                Mode::PumpCw
+            };
+            assert_eq!(mode, want, "at {rel} α, θ2 {th2}");
             dirs.push(towards.signum());
         }
     }
@@ -685,4 +691,23 @@ fn the_first_4096_manoeuvres_are_kept() {
         c.maneuvers().last().map(|m| m.t_start),
         Some((ModeEvent::LOG - 1) as f64)
     );
+}
+
+#[test]
+fn away_from_the_top_hold_raises_link_1_once_there_is_nothing_to_remove() {
+    let g = Gains::default();
+    let mut c = SwingUp::new(Params::paper(), g, &State::paper_initial()).unwrap();
+    c.mode = Mode::Hold;
+    c.centre = 0.3;
+    let mut s = State::hanging();
+    s.th1 = 0.3;
+    assert!(!c.must_remove(&s));
+    assert!(c.update_hold(0.0, &s) && c.mode == Mode::Raise && c.at_top());
+    // With energy to remove it does not raise.
+    let mut c = SwingUp::new(Params::paper(), g, &State::paper_initial()).unwrap();
+    (c.mode, c.centre) = (Mode::Hold, 0.3);
+    s.th2d = 20.0;
+    assert!(c.must_remove(&s));
+    c.update_hold(0.0, &s);
+    assert_ne!(c.mode, Mode::Raise);
 }
