@@ -673,6 +673,12 @@ fn the_methods_trait_view_is_the_swing_ups_own() {
     c.switch(0.3, Mode::Hold, "a test");
     let log = ChosenController::log(&c).expect("a log");
     assert_eq!((log.count(), log.last().map(|e| e.t)), (1, Some(0.3)));
+    c.start_maneuver(0.4, &State::paper_initial(), 1, false);
+    let starts: Vec<f64> = ChosenController::maneuvers(&c)
+        .iter()
+        .map(|m| m.t_start)
+        .collect();
+    assert_eq!(starts, [0.4]);
     // Ready for real time: the manoeuvres' room taken, the rail LQR designed.
     assert!(c.rail_lqr.is_none());
     ChosenController::realtime(&mut c);
