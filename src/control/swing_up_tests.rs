@@ -1,5 +1,7 @@
-//! SwingUp's own definitions at their edges (issue 41): the home box, the
-//! rest test, the targets and bands away from the top, what set_gains changes.
+//! SwingUp's own rules at their edges (issue 41), each against the value
+//! the docs give it: the home box, the rest test, the energy ceilings and
+//! targets, the room a manoeuvre needs, every mode's guards and switches,
+//! the feed-forward and the LQR on an edge, the method's trait view.
 
 use super::*;
 use crate::control::{Design, EnergyTarget};
