@@ -309,4 +309,54 @@ mod tests {
         }
         assert!(EnergyTarget::parse("compute").is_err());
     }
+
+    fn swing_up() -> &'static crate::control::ControllerSpec {
+        crate::control::ControllerKind::SWING_UP.spec()
+    }
+
+    /// A Q weight may be zero (that state is not penalised); no other row
+    /// may, nor be negative.
+    #[test]
+    fn rows_are_positive_and_only_q_weights_may_be_zero() {
+        let p = Params::default();
+        let mut g = Gains::default();
+        g.lqr.q[2] = 0.0;
+        assert_eq!(g.validate_for(swing_up(), &p), Ok(()));
+        g.lqr.q[2] = -1e-9;
+        assert!(matches!(
+            g.validate_for(swing_up(), &p),
+            Err(GainError::NotPositive { field: "q_th1", .. })
+        ));
+        let mut g = Gains::default();
+        g.lqr.r[0] = 0.0;
+        assert!(matches!(
+            g.validate_for(swing_up(), &p),
+            Err(GainError::NotPositive { field: "r_u1", .. })
+        ));
+        let mut g = Gains::default();
+        g.k1 = f64::INFINITY;
+        assert!(matches!(
+            g.validate_for(swing_up(), &p),
+            Err(GainError::NotFinite { field: "k1", .. })
+        ));
+    }
+
+    /// E2T must be a positive finite number, whichever way it is given; a
+    /// method that does not aim at E2 does not read it.
+    #[test]
+    fn the_energy_target_is_positive_and_finite() {
+        let p = Params::default();
+        for (v, ok) in [(0.5, true), (1e-12, true), (0.0, false), (-0.5, false)]
+            .into_iter()
+            .chain([(f64::NAN, false), (f64::INFINITY, false)])
+        {
+            let g = Gains {
+                e2_target: EnergyTarget::Custom(v),
+                ..Gains::default()
+            };
+            assert_eq!(g.validate_for(swing_up(), &p).is_ok(), ok, "E2T {v}");
+            let cart = crate::control::ControllerKind::CART_ENERGY.spec();
+            assert_eq!(g.validate_for(cart, &p), Ok(()), "E2T {v}");
+        }
+    }
 }
