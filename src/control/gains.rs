@@ -333,8 +333,10 @@ mod tests {
             g.validate_for(swing_up(), &p),
             Err(GainError::NotPositive { field: "r_u1", .. })
         ));
-        let mut g = Gains::default();
-        g.k1 = f64::INFINITY;
+        let g = Gains {
+            k1: f64::INFINITY,
+            ..Gains::default()
+        };
         assert!(matches!(
             g.validate_for(swing_up(), &p),
             Err(GainError::NotFinite { field: "k1", .. })

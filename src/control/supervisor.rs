@@ -280,3 +280,7 @@ impl Controller for Supervisor {
         self.hand.as_ref().map(|h| h.params)
     }
 }
+
+#[cfg(test)]
+#[path = "supervisor_tests.rs"]
+mod tests;
