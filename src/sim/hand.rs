@@ -104,3 +104,36 @@ impl Hand {
         self.open = None;
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::Scenario;
+
+    #[test]
+    fn holding_still_keeps_one_drag_and_another_body_begins_another() {
+        let mut sim = Scenario::default().build().unwrap();
+        let mut hand = Hand::default();
+        let tip = Some([0.1, 0.2]);
+        assert_eq!(hand.drag(&mut sim, Body::Tip2, tip), Ok(DragEdit::Began));
+        let t0 = sim.perturbations()[0].span().0;
+        while sim.next_edit_time() <= t0 {
+            sim.step(f64::INFINITY).unwrap();
+        }
+        // The drag acts now: the same target for the same body is no edit …
+        assert_eq!(hand.drag(&mut sim, Body::Tip2, tip), Ok(DragEdit::None));
+        assert_eq!(sim.perturbations().len(), 1);
+        // … and for another body, the running one ends and a new one begins.
+        assert_eq!(
+            hand.drag(&mut sim, Body::Joint2, tip),
+            Ok(DragEdit::Segment)
+        );
+        assert_eq!(sim.perturbations().len(), 2);
+        assert!(hand.holding());
+        // A continue replaces the list: the hand forgets its drag and begins anew.
+        sim.replace_perturbations(Vec::new());
+        hand.forget();
+        assert!(!hand.holding());
+        assert_eq!(hand.drag(&mut sim, Body::Tip2, tip), Ok(DragEdit::Began));
+    }
+}

@@ -163,4 +163,13 @@ mod tests {
         }
         assert!(metric("nothing").is_none());
     }
+
+    #[test]
+    fn a_title_is_the_label_and_its_unit_a_count_has_none() {
+        assert_eq!(
+            named("t_lqr").titled(),
+            "swing-up time (LQR takes over) (s)"
+        );
+        assert_eq!(named("n_maneuvers").titled(), "manoeuvres");
+    }
 }

@@ -78,3 +78,51 @@ impl Outcome {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::control::{Law, ModeId};
+
+    /// Metrics of a run resting upright from 0 to `t_last`.
+    fn upright_until(t_last: f64) -> Metrics {
+        let mut m = Metrics::new(0.01);
+        for k in 0..=(t_last / 0.01).round() as usize {
+            m.observe(&Sample {
+                t: k as f64 * 0.01,
+                state: State::upright(),
+                u: [0.0; 2],
+                e2: 0.0,
+                mode: ModeId::PASSIVE,
+                law: Law::LQR,
+                estimate_error: None,
+            });
+        }
+        m
+    }
+
+    #[test]
+    fn a_run_is_stabilised_if_its_metrics_say_so_and_it_had_no_error() {
+        let ok = Outcome {
+            metrics: Some(upright_until(1.0)),
+            n_maneuvers: 0,
+            t_energy: None,
+            e2_target: 0.6,
+            end: Some(State::upright()),
+            error: None,
+        };
+        assert!(ok.stabilised());
+        let stopped = Outcome {
+            error: Some("the cart reached the end of the rail".into()),
+            ..ok.clone()
+        };
+        assert!(!stopped.stabilised());
+        // Upright for less than SETTLED_FOR.
+        let short = Outcome {
+            metrics: Some(upright_until(0.4)),
+            ..ok
+        };
+        assert!(!short.stabilised());
+        assert!(!Outcome::failed("no such method".into()).stabilised());
+    }
+}
