@@ -136,4 +136,33 @@ mod tests {
         assert!(!hand.holding());
         assert_eq!(hand.drag(&mut sim, Body::Tip2, tip), Ok(DragEdit::Began));
     }
+
+    #[test]
+    fn a_drag_not_yet_begun_moves_in_place() {
+        let mut sim = Scenario::default().build().unwrap();
+        let mut hand = Hand::default();
+        hand.drag(&mut sim, Body::Tip2, Some([0.1, 0.2])).unwrap();
+        let t = sim.next_edit_time();
+        let push = Perturbation::Push {
+            body: Body::Cart,
+            t: t + 1.0,
+            j: 0.5,
+        };
+        sim.add_perturbation(push).unwrap();
+        // Another target before it acts: the same drag, where it was.
+        let edit = hand.drag(&mut sim, Body::Tip2, Some([0.3, 0.4]));
+        assert_eq!(edit, Ok(DragEdit::InPlace));
+        let moved = Perturbation::Drag {
+            body: Body::Tip2,
+            t0: t,
+            t1: f64::INFINITY,
+            x: 0.3,
+            y: 0.4,
+        };
+        assert_eq!(sim.perturbations(), [moved, push]);
+        // Let go before it acts: dropped.
+        assert_eq!(hand.drag(&mut sim, Body::Tip2, None), Ok(DragEdit::InPlace));
+        assert_eq!(sim.perturbations(), [push]);
+        assert!(!hand.holding());
+    }
 }
