@@ -107,3 +107,38 @@ pub fn case2_closed_form(t: &Terms, s: &State, k2: f64, k3: f64) -> [f64; 2] {
     let u2 = -(k2 * s.xd + h(1) + a(1, 1) * u1) / a(1, 2);
     [u1, u2]
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// [1 2; 2 4+ε]: det ε against the rows' sizes 3·(6 + ε).
+    fn near(eps: f64) -> Result<[f64; 2], LawError> {
+        solve2([[1.0, 2.0], [2.0, 4.0 + eps]], [1.0, 2.0])
+    }
+
+    #[test]
+    fn the_solve_refuses_rows_dependent_to_one_part_in_a_billion() {
+        let rel = |eps: f64| eps / (3.0 * (6.0 + eps));
+        // Solution (1, 0) at any ε; refused once |det| / scale ≤ 1e-9.
+        for eps in [1e-6, 1.01e-9 * 18.0] {
+            let u = near(eps).unwrap();
+            assert!((u[0] - 1.0).abs() < 1e-6 && u[1].abs() < 1e-6, "{u:?}");
+        }
+        for eps in [0.99e-9 * 18.0, 1e-12] {
+            match near(eps) {
+                Err(LawError::Singular(r)) => {
+                    assert!(
+                        (r - rel(eps)).abs() < 1e-3 * rel(eps),
+                        "{r} against {}",
+                        rel(eps)
+                    )
+                }
+                other => panic!("ε {eps}: {other:?}"),
+            }
+        }
+        // A zero row, a NaN: refused, never divided by.
+        assert!(solve2([[0.0, 0.0], [1.0, 1.0]], [1.0, 1.0]).is_err());
+        assert!(solve2([[f64::NAN, 1.0], [1.0, 1.0]], [1.0, 1.0]).is_err());
+    }
+}
