@@ -531,6 +531,57 @@ mod tests {
     use super::*;
 
     #[test]
+    fn presets_are_found_by_name_and_are_what_their_help_says() {
+        for (i, p) in Preset::ALL.into_iter().enumerate() {
+            assert_eq!(Preset::parse(p.name()), Some(p));
+            for o in &Preset::ALL[..i] {
+                assert!(o.name() != p.name() && o.label() != p.label() && o.help() != p.help());
+            }
+            let scn = p.scenario();
+            let printed = p == Preset::PaperPrintedE2t;
+            assert_eq!(
+                scn.gains.e2_target == EnergyTarget::Printed,
+                printed,
+                "{p:?}"
+            );
+            let hanging = p == Preset::Hanging;
+            assert_eq!(scn.initial == State::hanging(), hanging, "{p:?}");
+            assert_eq!(scn.initial == State::paper_initial(), !hanging, "{p:?}");
+            scn.validate().unwrap();
+        }
+        assert_eq!(Preset::parse("Paper"), None);
+        // The CLI's --preset values (a contract: scripts name them).
+        let names = Preset::ALL.map(Preset::name);
+        assert_eq!(
+            names,
+            ["paper", "paper-printed-e2t", "hanging", "rig", "robust"]
+        );
+        let paper = Preset::Paper.scenario();
+        assert!(paper.realism == Realism::default() && paper.gains == Gains::default());
+        // "gains tuned for the robustness scorecard"
+        assert_ne!(Preset::Robust.scenario().gains, Gains::default());
+        // "sampled at 5 kHz with 2 ms delay prediction"
+        let r = Preset::Robust.scenario().realism;
+        assert_eq!(
+            (r.control_rate, r.predict_delay),
+            (Some(5000.0), Some(2e-3))
+        );
+        // "1 kHz, 4096-count encoders, 1 ms delay, cart friction, 100 N /
+        // 20 N·m" and a 2.3e-5 m cart encoder
+        let rig = Preset::Rig.scenario();
+        let r = rig.realism;
+        assert_eq!(
+            (r.control_rate, r.enc_counts, r.delay),
+            (Some(1000.0), Some(4096.0), Some(1e-3))
+        );
+        assert_eq!(
+            (r.u1_max, r.u2_max, r.enc_cart),
+            (Some(100.0), Some(20.0), Some(2.3e-5))
+        );
+        assert!(rig.params.c0 > 0.0 && rig.params.b0 > 0.0);
+    }
+
+    #[test]
     fn a_method_refuses_the_rows_it_lists_by_name() {
         let mut scn = Preset::Rig.scenario();
         scn.controller = ControllerKind::CART_ENERGY;
