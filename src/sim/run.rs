@@ -181,7 +181,7 @@ mod tests {
         let (steps, _) = rows(&scn, Rows::Steps);
         let flagged: Vec<&(Sample, bool)> = steps.iter().filter(|r| r.1).collect();
         assert!(
-            flagged.len() >= 2 && flagged.len() % 2 == 0,
+            flagged.len() >= 2 && flagged.len().is_multiple_of(2),
             "{}",
             flagged.len()
         );

@@ -131,7 +131,7 @@ impl Preset {
             Preset::Hanging => State::hanging(),
         };
         if self == Preset::Rig {
-            return rig_scenario(gains, initial);
+            return rig_scenario(gains);
         }
         if self == Preset::Robust {
             // k2, k3 found by `dipc tune --objective robustness --control-rate
@@ -172,7 +172,7 @@ impl Preset {
 
 /// The `rig` preset: the bench of issue 25 and the rig-ready controller
 /// (docs/rig.md, where each value is explained and measured).
-fn rig_scenario(mut gains: Gains, initial: State) -> Scenario {
+fn rig_scenario(mut gains: Gains) -> Scenario {
     let mut params = Params::paper();
     (params.c0, params.b0) = (1.0, 2.0);
     // A quantised rest test and a brake the observer's noise does not
@@ -216,7 +216,6 @@ fn rig_scenario(mut gains: Gains, initial: State) -> Scenario {
         params,
         gains,
         realism,
-        initial,
         ..Preset::Paper.scenario()
     }
 }
@@ -579,6 +578,12 @@ mod tests {
             (Some(100.0), Some(20.0), Some(2.3e-5))
         );
         assert!(rig.params.c0 > 0.0 && rig.params.b0 > 0.0);
+        // "with the rig-ready controller on (docs/rig.md)"
+        let rig_ready = [r.dlqr, r.integral, r.friction_ff, r.predict_delay];
+        assert!(rig_ready
+            .iter()
+            .chain(&[r.estimator, r.ekf, r.balance_edge])
+            .all(Option::is_some));
     }
 
     #[test]
