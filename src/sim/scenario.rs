@@ -605,6 +605,18 @@ mod tests {
     }
 
     #[test]
+    fn gains_are_checked_for_a_method_and_not_for_an_open_loop() {
+        let mut scn = Preset::Paper.scenario();
+        scn.gains.k1 = -1.0;
+        assert_eq!(scn.validate().unwrap_err().field(), Some("k1"));
+        scn.gains.lqr.r[0] = 0.0;
+        scn.controller = ControllerKind::PASSIVE;
+        scn.validate().unwrap();
+        // Nothing costly to build: no method of the paper's has a planner.
+        assert!(!Preset::Paper.scenario().costly());
+    }
+
+    #[test]
     fn errors_name_the_field() {
         let cases: [(&str, f64, &str); 5] = [
             ("m1", -1.0, "m1 must be positive"),
