@@ -617,6 +617,20 @@ mod tests {
     }
 
     #[test]
+    fn a_planner_is_costly_to_build_when_valid_and_nothing_is_kept() {
+        let planner = ControllerKind::ALL
+            .into_iter()
+            .find(|k| k.spec().prepare.is_some());
+        let mut scn = Preset::Paper.scenario();
+        scn.controller = planner.expect("a method with a costly part");
+        // A start no other test plans from (the plans are kept per input).
+        scn.initial.x = 0.0123456789;
+        assert!(scn.costly());
+        scn.gains.k1 = -1.0;
+        assert!(!scn.costly(), "invalid: nothing to plan");
+    }
+
+    #[test]
     fn errors_name_the_field() {
         let cases: [(&str, f64, &str); 5] = [
             ("m1", -1.0, "m1 must be positive"),
