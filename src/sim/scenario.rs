@@ -628,6 +628,11 @@ mod tests {
         assert!(scn.costly());
         scn.gains.k1 = -1.0;
         assert!(!scn.costly(), "invalid: nothing to plan");
+        assert_eq!(scn.check().unwrap_err().field(), Some("k1"));
+        let mut paper = Preset::Paper.scenario();
+        paper.check().unwrap();
+        paper.params.m1 = -1.0;
+        assert_eq!(paper.check().unwrap_err().field(), Some("m1"));
     }
 
     #[test]
