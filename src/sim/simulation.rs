@@ -409,3 +409,54 @@ impl<C: Controller> Simulation<C> {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::Preset;
+
+    #[test]
+    fn a_state_is_unphysical_just_past_its_bounds() {
+        let limits = [MAX_X, MAX_SPEED, MAX_ANGLE, MAX_SPEED, MAX_ANGLE, MAX_SPEED];
+        for (i, limit) in limits.into_iter().enumerate() {
+            let with = |v: f64| {
+                let mut a = [0.0; 6];
+                a[i] = v;
+                unphysical(&State::from_array(a))
+            };
+            assert_eq!(with(limit), None, "component {i} at its bound");
+            assert_eq!(with(-limit), None, "component {i} at its bound");
+            let past = with(-limit * (1.0 + 1e-12)).expect("past the bound");
+            assert!(past.contains("exceeds"), "{past}");
+            let nan = with(f64::NAN).expect("NaN");
+            assert!(nan.contains("became NaN"), "{nan}");
+        }
+    }
+
+    #[test]
+    fn each_step_starts_where_the_last_ended_through_events_and_switches() {
+        // The swing-up's guards cut steps at located events and its
+        // switches restart the solver: the next step starts at that instant
+        // and state, not at the end of the step tried.
+        let mut sim = Preset::Paper.scenario().build().unwrap();
+        let (mut t, mut y) = (sim.t(), sim.state().to_array());
+        let (mut steps, mut events, mut switches) = (0, 0, 0);
+        while sim.t() < 3.0 {
+            let info = sim.step(3.0).unwrap();
+            assert_eq!(info.dense.t0, t, "step {steps}");
+            let y0 = info.dense.eval(t);
+            assert!((0..6).all(|i| (y0[i] - y[i]).abs() < 1e-12), "step {steps}");
+            (t, y) = (info.t, sim.state().to_array());
+            steps += 1;
+            events += usize::from(info.event);
+            switches += usize::from(info.mode_changed);
+        }
+        assert!(
+            events > 0 && switches > 0,
+            "{events} events, {switches} switches"
+        );
+        let stats = sim.stats();
+        assert_eq!(stats.accepted, steps);
+        assert!(stats.evaluations >= 6 * steps, "{stats:?}");
+    }
+}
