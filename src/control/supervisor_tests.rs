@@ -220,7 +220,13 @@ fn the_method_kind_and_gains_are_the_methods() {
         ..Gains::default()
     };
     assert!(sup.set_gains(bad).is_err());
-    assert_eq!(sup.model(), Some(Params::paper()));
+    // The model it believes, not the nominal one; an open loop has none.
+    let mut believed = input(s0);
+    believed.params.m2 *= 1.1;
+    let sup = Supervisor::new(ControllerKind::SWING_UP, &believed).unwrap();
+    assert_eq!(sup.model(), Some(believed.params));
+    let open = Supervisor::new(ControllerKind::PASSIVE, &believed).unwrap();
+    assert_eq!(open.model(), None);
 }
 
 #[test]
