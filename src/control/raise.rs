@@ -66,3 +66,64 @@ impl RaisePlan {
         laws::computed_torque(terms, ax, a1)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::Params;
+
+    #[test]
+    fn the_reference_is_a_quintic_rest_to_rest_to_the_nearest_upright() {
+        let mut s = State::hanging();
+        s.th1 = -2.0;
+        let plan = RaisePlan::new(1.0, &s, 0.8);
+        // −2 rad turns the short way to π/2 − 2π, not up to π/2.
+        let goal = std::f64::consts::FRAC_PI_2 - std::f64::consts::TAU;
+        assert!((plan.th1_goal - goal).abs() < 1e-15);
+        assert_eq!(plan.t_end(), 1.8);
+        let d = goal + 2.0;
+        for (t, want) in [(0.5, [-2.0, 0.0, 0.0]), (1.0, [-2.0, 0.0, 0.0])]
+            .into_iter()
+            .chain([(1.8, [goal, 0.0, 0.0]), (2.5, [goal, 0.0, 0.0])])
+            // Halfway: half the turn at its peak rate 15/8 d/T, no acceleration.
+            .chain([(1.4, [-2.0 + 0.5 * d, 1.875 * d / 0.8, 0.0])])
+        {
+            let r = plan.reference(t);
+            assert!(
+                (0..3).all(|i| (r[i] - want[i]).abs() < 1e-12),
+                "{t}: {r:?} against {want:?}"
+            );
+        }
+        // Rate and acceleration are the angle's derivatives.
+        let h = 1e-6;
+        for t in [1.1, 1.25, 1.6, 1.75] {
+            let [r0, r1, r2] = [t - h, t, t + h].map(|t| plan.reference(t));
+            assert!(
+                (r1[1] - (r2[0] - r0[0]) / (2.0 * h)).abs() < 1e-6,
+                "rate at {t}"
+            );
+            assert!(
+                (r1[2] - (r2[1] - r0[1]) / (2.0 * h)).abs() < 1e-5,
+                "acceleration at {t}"
+            );
+        }
+    }
+
+    #[test]
+    fn the_inputs_impose_the_tracking_and_homing_accelerations() {
+        let p = Params::paper();
+        let s = State::from_array([0.2, -0.3, 0.4, 1.5, 0.7, -2.0]);
+        let plan = RaisePlan::new(0.0, &State::hanging(), 1.0);
+        let t = 0.3;
+        let terms = Terms::new(&p, &s);
+        let u = plan.inputs(&terms, t, &s);
+        let q = terms.accel(u[0], u[1]);
+        let [r, rd, rdd] = plan.reference(t);
+        let a1 = rdd + 24.0 * (rd - s.th1d) + 144.0 * (r - s.th1);
+        let ax = -6.0 * s.xd - 9.0 * s.x;
+        assert!(
+            (q[0] - ax).abs() < 1e-9 && (q[1] - a1).abs() < 1e-9,
+            "{q:?}"
+        );
+    }
+}

@@ -459,4 +459,17 @@ mod tests {
         assert_eq!(stats.accepted, steps);
         assert!(stats.evaluations >= 6 * steps, "{stats:?}");
     }
+
+    #[test]
+    fn an_edit_acts_on_the_millisecond_grid_at_least_a_microsecond_ahead() {
+        let mut sim = Preset::Paper.scenario().build().unwrap();
+        assert_eq!(sim.next_edit_time(), EDIT_GRID);
+        for (stop, next) in [(5e-3 - 0.5e-6, 6e-3), (7e-3 - 2e-6, 7e-3)] {
+            while sim.t() < stop {
+                sim.step(stop).unwrap();
+            }
+            let got = sim.next_edit_time();
+            assert!((got - next).abs() < 1e-12, "at {} s: {got}", sim.t());
+        }
+    }
 }
