@@ -472,4 +472,41 @@ mod tests {
             assert!((got - next).abs() < 1e-12, "at {} s: {got}", sim.t());
         }
     }
+
+    #[test]
+    fn a_drag_pulls_its_body_towards_the_target_until_it_ends_ahead() {
+        use crate::model::kinematics::{points, Body};
+        let mut sim = Preset::Paper.scenario().build().unwrap();
+        let t0 = sim.next_edit_time();
+        let target = [0.3, 0.1];
+        let drag = Perturbation::Drag {
+            body: Body::Tip2,
+            t0,
+            t1: f64::INFINITY,
+            x: target[0],
+            y: target[1],
+        };
+        let i = sim.add_perturbation(drag).unwrap();
+        assert!(sim.external_forces().is_empty(), "not begun");
+        assert!(sim.end_drag(i, t0).is_err(), "ends where it starts");
+        while sim.t() < t0 + 0.01 {
+            sim.step(t0 + 0.01).unwrap();
+        }
+        let acting = sim.external_forces();
+        assert_eq!(acting.len(), 1);
+        let (body, at, f) = acting[0];
+        let tip = Body::Tip2.at(&points(sim.params(), sim.state()));
+        assert_eq!((body, at), (Body::Tip2, tip));
+        let towards = [target[0] - tip[0], target[1] - tip[1]];
+        assert!(
+            f[0] * towards[0] + f[1] * towards[1] > 0.0,
+            "{f:?} against {towards:?}"
+        );
+        // It ends no earlier than the next edit instant.
+        let earliest = sim.next_edit_time();
+        assert!(sim.end_drag(i, earliest - 1e-4).is_err());
+        assert!(sim.end_drag(i + 1, earliest).is_err(), "no such drag");
+        sim.end_drag(i, earliest).unwrap();
+        assert_eq!(sim.perturbations()[i].span(), (t0, earliest));
+    }
 }
