@@ -464,6 +464,12 @@ mod tests {
     fn an_edit_acts_on_the_millisecond_grid_at_least_a_microsecond_ahead() {
         let mut sim = Preset::Paper.scenario().build().unwrap();
         assert_eq!(sim.next_edit_time(), EDIT_GRID);
+        let rig = Preset::Rig.scenario();
+        assert_eq!(
+            rig.build().unwrap().params(),
+            &rig.params,
+            "the plant's, friction and all"
+        );
         for (stop, next) in [(5e-3 - 0.5e-6, 6e-3), (7e-3 - 2e-6, 7e-3)] {
             while sim.t() < stop {
                 sim.step(stop).unwrap();
