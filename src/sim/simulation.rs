@@ -515,4 +515,119 @@ mod tests {
         sim.end_drag(i, earliest).unwrap();
         assert_eq!(sim.perturbations()[i].span(), (t0, earliest));
     }
+
+    /// No input until `at`, then `u` N on the cart: a timed switch at a
+    /// step's end, no event; and two guards that cross at `events`.
+    #[derive(Clone, Debug)]
+    struct Timed {
+        at: f64,
+        u: f64,
+        on: bool,
+        events: [f64; 2],
+    }
+
+    impl Controller for Timed {
+        fn output(&self, _t: f64, _s: &State) -> Output {
+            let law = crate::control::Law::CONSTANT;
+            Output {
+                u: [if self.on { self.u } else { 0.0 }, 0.0],
+                law,
+            }
+        }
+        fn guards(&self, t: f64, _s: &State) -> [f64; MAX_GUARDS] {
+            let mut g = [1.0; MAX_GUARDS];
+            (g[0], g[1]) = (t - self.events[0], t - self.events[1]);
+            g
+        }
+        fn breakpoint(&self) -> f64 {
+            if self.on {
+                f64::INFINITY
+            } else {
+                self.at
+            }
+        }
+        fn update(&mut self, t: f64, _s: &State) -> bool {
+            let switch = !self.on && t >= self.at;
+            self.on |= switch;
+            switch
+        }
+        fn mode(&self) -> crate::control::ModeId {
+            crate::control::ModeId::PASSIVE
+        }
+    }
+
+    fn timed(events: [f64; 2]) -> Simulation<Timed> {
+        let c = Timed {
+            at: 0.5,
+            u: 10.0,
+            on: false,
+            events,
+        };
+        Simulation::new(Params::paper(), c, State::hanging(), Options::default()).unwrap()
+    }
+
+    #[test]
+    fn of_two_guards_crossing_in_one_step_the_earlier_event_ends_it() {
+        // At rest the steps grow to h_max (50 ms, from 0.25 s to 0.3 s):
+        // both cross inside one.
+        for events in [[0.28, 0.27], [0.27, 0.28]] {
+            let mut sim = timed(events);
+            let mut seen = Vec::new();
+            while sim.t() < 0.4 {
+                let info = sim.step(0.4).unwrap();
+                if info.event {
+                    seen.push(info.t);
+                }
+            }
+            assert_eq!(seen.len(), 2, "{events:?}: {seen:?}");
+            assert!(
+                (seen[0] - 0.27).abs() < 1e-9 && (seen[1] - 0.28).abs() < 1e-9,
+                "{seen:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn after_a_switch_at_a_steps_end_the_next_step_starts_on_the_new_law() {
+        // The step after the 0.5 s switch starts with ẍ under 10 N, not
+        // under the old law's nothing (the solver restarted, its first stage
+        // recomputed).
+        let mut sim = timed([10.0, 10.0]);
+        while sim.t() < 0.5 {
+            let info = sim.step(1.0).unwrap();
+            assert!(!info.event);
+        }
+        assert_eq!(sim.t(), 0.5);
+        let s = *sim.state();
+        let want = Terms::new(sim.params(), &s).accel(10.0, 0.0)[0];
+        let info = sim.step(1.0).unwrap();
+        let dt = 1e-7;
+        let (a, b) = (info.dense.eval(0.5), info.dense.eval(0.5 + dt));
+        let slope = (b[1] - a[1]) / dt;
+        assert!(
+            (slope - want).abs() < 1e-3 * want.abs(),
+            "{slope} against {want}"
+        );
+    }
+
+    #[test]
+    fn between_events_a_step_costs_six_evaluations() {
+        // DOPRI5's last stage is the next step's first (FSAL): no restart
+        // without a switch, an event or a perturbation's edge.
+        let mut sim = timed([10.0, 10.0]);
+        for (from, to) in [(0.1, 0.45), (0.6, 0.95)] {
+            while sim.t() < from {
+                sim.step(1.0).unwrap();
+            }
+            let a = sim.stats();
+            while sim.t() < to {
+                let info = sim.step(to).unwrap();
+                assert!(!info.event && !info.mode_changed);
+            }
+            let b = sim.stats();
+            let tried = (b.accepted - a.accepted) + (b.rejected - a.rejected);
+            assert!(tried >= 5, "{tried} steps");
+            assert_eq!(b.evaluations - a.evaluations, 6 * tried, "from {from} s");
+        }
+    }
 }
