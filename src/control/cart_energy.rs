@@ -80,11 +80,6 @@ impl EnergyMode {
     pub const fn id(self) -> ModeId {
         ModeId::of(&MODES[self as usize])
     }
-
-    /// The CSV name.
-    pub fn as_str(self) -> &'static str {
-        MODES[self as usize].name
-    }
 }
 
 /// The cart-only (u2 = 0) energy-pumping baseline with LQR hand-over: what
