@@ -237,5 +237,9 @@ mod tests {
             assert!(tr.samples.capacity() <= 5000);
         }
         assert_eq!((tr.len(), tr.dropped()), (5000, 1000));
+        assert_eq!(tr.capacity(), 5000);
+        let bytes = tr.samples.capacity() * std::mem::size_of::<Sample>();
+        assert_eq!(tr.heap_bytes(), bytes);
+        assert!(bytes >= 5000 * std::mem::size_of::<Sample>());
     }
 }
