@@ -334,6 +334,33 @@ mod tests {
         }
     }
 
+    /// kv is kv_margin times its bound (E* − E_min)(m0 + m1 + m2), with
+    /// E* − E_min = 2g(m1 d1 + m2 (l1 + d2)) from the centres' heights; the
+    /// law's denominator stays positive at any state.
+    #[test]
+    fn kv_keeps_the_denominator_positive_everywhere() {
+        let p = Params::paper();
+        let g = Gains::default();
+        let c = CartEnergy::new(p, g, &State::hanging()).unwrap();
+        let span = 2.0 * p.g * (p.m1 * p.d1 + p.m2 * (p.l1 + p.d2));
+        let want = g.kv_margin * span * (p.m0 + p.m1 + p.m2);
+        assert!(
+            (c.kv() - want).abs() < 1e-12 * want,
+            "{} against {want}",
+            c.kv()
+        );
+        let e_min = energy::potential(&p, &State::hanging()) - c.energy_target();
+        for th1 in [-1.57, 0.0, 1.0, 2.5] {
+            for th2 in [-3.0, 0.0, 1.5, 3.1] {
+                let s = State::from_array([0.0, 0.0, th1, 0.0, th2, 0.0]);
+                let t = Terms::new(&p, &s);
+                // E − E* ≥ E_min − E* at rest; speed only adds to it.
+                let den = e_min + c.kv() * t.ainv[0][0];
+                assert!(den > 0.0, "θ1 {th1}, θ2 {th2}: {den}");
+            }
+        }
+    }
+
     #[test]
     fn kv_margin_of_one_or_less_is_rejected() {
         let g = Gains {
