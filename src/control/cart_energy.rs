@@ -361,6 +361,48 @@ mod tests {
         }
     }
 
+    /// "Energy reached" is within 1 % of E* − E_min, the first time only.
+    #[test]
+    fn the_energy_is_reached_within_a_hundredth_of_its_span() {
+        let p = Params::paper();
+        let mut c = CartEnergy::new(p, Gains::default(), &State::hanging()).unwrap();
+        let span = c.energy_target() - energy::potential(&p, &State::hanging());
+        // Hanging, the cart alone moving: E − E* = ½ M ẋ² − span.
+        let at = |excess: f64| {
+            let mut s = State::hanging();
+            s.xd = (2.0 * span * (1.0 + excess) / (p.m0 + p.m1 + p.m2)).sqrt();
+            s
+        };
+        c.update(1.0, &at(-0.0101));
+        c.update(1.5, &at(0.0101));
+        assert_eq!(c.t_energy_reached(), None);
+        c.update(2.0, &at(0.0099));
+        c.update(2.5, &at(-0.0099));
+        assert_eq!(c.t_energy_reached(), Some(2.0));
+        assert_eq!(c.current(), EnergyMode::Pump);
+    }
+
+    #[test]
+    fn new_gains_are_checked_and_redesign_kv() {
+        let p = Params::paper();
+        let mut c = CartEnergy::new(p, Gains::default(), &State::hanging()).unwrap();
+        let kv = c.kv();
+        let g = Gains {
+            kv_margin: 4.0,
+            kx: 3.0,
+            ..Gains::default()
+        };
+        c.set_gains(g).unwrap();
+        assert_eq!(c.gains(), &g);
+        assert!((c.kv() / kv - 4.0 / Gains::default().kv_margin).abs() < 1e-12);
+        let bad = Gains {
+            kv_margin: 0.5,
+            ..Gains::default()
+        };
+        assert!(c.set_gains(bad).is_err());
+        assert_eq!(c.gains(), &g);
+    }
+
     #[test]
     fn kv_margin_of_one_or_less_is_rejected() {
         let g = Gains {
