@@ -216,6 +216,8 @@ mod tests {
         assert_eq!(tr.get(8).map(|s| s.t), Some(8.0));
         assert_eq!(tr.get(6), None);
         assert_eq!(tr.span(7.5, 9.0), 8..10);
+        assert_eq!(tr.span(8.0, 8.0), 8..9, "both ends inclusive");
+        assert_eq!(tr.last().map(|s| s.t), Some(9.0));
         assert_eq!(tr.at_or_before(8.5).map(|s| s.t), Some(8.0));
         assert_eq!(tr.at_or_before(6.0), None);
         assert_eq!(tr.after(8.0).map(|s| s.t), Some(9.0));
