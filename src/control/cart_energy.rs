@@ -380,6 +380,11 @@ mod tests {
         c.update(2.5, &at(-0.0099));
         assert_eq!(c.t_energy_reached(), Some(2.0));
         assert_eq!(c.current(), EnergyMode::Pump);
+        // Each mode says what ends it.
+        let top = CartEnergy::new(p, Gains::default(), &State::upright()).unwrap();
+        assert_eq!(top.current(), EnergyMode::Lqr);
+        assert!(c.next_switch().starts_with("LQR takes over"));
+        assert!(top.next_switch().starts_with("pumping resumes"));
     }
 
     #[test]
