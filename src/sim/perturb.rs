@@ -309,6 +309,37 @@ mod tests {
     use super::*;
 
     #[test]
+    fn a_hold_keeps_its_anchor_through_a_replace_that_keeps_it() {
+        let p = Params::paper();
+        let hold = Perturbation::Hold {
+            body: Body::Tip2,
+            t0: 0.0,
+            t1: 1.0,
+        };
+        let mut f = Forces::new(vec![hold]);
+        let mut s = State::hanging();
+        f.begin(&p, 0.0, &s);
+        let anchor = f.anchors[0].expect("anchored at its start");
+        // The body moved on; the same list keeps where the hand took it.
+        s.x = 0.2;
+        f.replace(vec![hold]);
+        assert_eq!(f.anchors[0], Some(anchor));
+        let changed = Perturbation::Hold {
+            body: Body::Tip2,
+            t0: 0.0,
+            t1: 2.0,
+        };
+        f.replace(vec![changed]);
+        assert_eq!(f.anchors[0], None);
+        f.begin(&p, 0.5, &s);
+        assert_ne!(
+            f.anchors[0],
+            Some(anchor),
+            "anchored afresh where it is now"
+        );
+    }
+
+    #[test]
     fn the_spelling_reads_back_to_the_same_bits() {
         for (kind, text) in [
             ("push", "tip2:3:0.05"),

@@ -224,8 +224,15 @@ mod tests {
         let b: Vec<f64> = tr.between(7.5, 9.0).map(|s| s.t).collect();
         assert_eq!(b, vec![8.0, 9.0]);
         assert_eq!(tr.between(9.5, 1.0).count(), 0);
+        tr.truncate_after(9.0);
+        assert_eq!(
+            (tr.len(), tr.revision()),
+            (3, rev),
+            "nothing after: no edit"
+        );
         tr.truncate_after(7.5);
         assert_eq!(tr.len(), 1);
+        assert!(!tr.is_empty() && Trace::with_capacity(3).is_empty());
         assert_ne!(tr.revision(), rev, "a truncation is not a push");
         assert_ne!(tr.clone().revision(), tr.revision());
     }
