@@ -387,6 +387,51 @@ mod tests {
         assert!(top.next_switch().starts_with("pumping resumes"));
     }
 
+    /// Links at `e1` and `e2` from the vertical (link 2's absolute angle),
+    /// at rest, a turn away for link 1.
+    fn off_top(e1: f64, e2: f64) -> State {
+        let th1 = FRAC_PI_2 + e1 + std::f64::consts::TAU;
+        State::from_array([0.0, 0.0, th1, 0.0, e2 - e1, 0.0])
+    }
+
+    #[test]
+    fn the_guards_and_switches_are_the_catch_angle_the_energy_and_the_catch_region() {
+        let p = Params::paper();
+        let g = Gains::default();
+        let mut c = CartEnergy::new(p, g, &State::hanging()).unwrap();
+        let span = c.energy_target() - energy::potential(&p, &State::hanging());
+        // Pumping: the larger angle from the top against the catch angle,
+        // |E − E*| against 1 % of the span until it is reached.
+        let s = off_top(0.3, -0.5);
+        let e = energy::total(&p, &s) - c.energy_target();
+        let guards = c.guards(0.0, &s);
+        assert!(
+            (guards[0] - (0.5 - g.catch_angle)).abs() < 1e-12,
+            "{guards:?}"
+        );
+        assert!(
+            (guards[1] - (e.abs() - 0.01 * span)).abs() < 1e-12,
+            "{guards:?}"
+        );
+        assert_eq!(guards[2..], [1.0; MAX_GUARDS - 2]);
+        c.t_energy = Some(1.0);
+        assert_eq!(c.guards(0.0, &s)[1], 1.0, "reached: no longer watched");
+        // Inside the catch angle LQR takes over …
+        let a = 0.9 * g.catch_angle;
+        assert!(!c.update(2.0, &off_top(1.1 * g.catch_angle, 0.0)));
+        assert!(c.update(2.0, &off_top(-a, a)));
+        assert_eq!(c.current(), EnergyMode::Lqr);
+        // … until either link is a radian from the top.
+        let guards = c.guards(0.0, &off_top(0.2, 0.7));
+        assert!((guards[0] - 0.3).abs() < 1e-12, "{guards:?}");
+        assert!(!c.update(3.0, &off_top(0.2, 0.99)));
+        assert!(c.update(3.0, &off_top(0.2, -1.01)));
+        assert_eq!(c.current(), EnergyMode::Pump);
+        let log = c.events.events();
+        assert_eq!(log.len(), 2);
+        assert_eq!((log[0].t, log[1].t), (2.0, 3.0));
+    }
+
     #[test]
     fn new_gains_are_checked_and_redesign_kv() {
         let p = Params::paper();
