@@ -381,8 +381,11 @@ mod tests {
         assert_eq!(c.t_energy_reached(), Some(2.0));
         assert_eq!(c.current(), EnergyMode::Pump);
         // Each mode says what ends it.
-        let top = CartEnergy::new(p, Gains::default(), &State::upright()).unwrap();
+        let mut top = CartEnergy::new(p, Gains::default(), &State::upright()).unwrap();
         assert_eq!(top.current(), EnergyMode::Lqr);
+        // Balanced at E* from the start: never "reached" by pumping.
+        top.update(1.0, &State::upright());
+        assert_eq!(top.t_energy_reached(), None);
         assert!(c.next_switch().starts_with("LQR takes over"));
         assert!(top.next_switch().starts_with("pumping resumes"));
     }
