@@ -436,6 +436,48 @@ mod tests {
     }
 
     #[test]
+    fn the_method_view_is_the_baselines() {
+        let p = Params::paper();
+        let input = super::super::ControllerInput {
+            params: p,
+            gains: Gains {
+                kx: 3.0,
+                ..Gains::default()
+            },
+            initial: State::hanging(),
+            inputs: [0.0; 2],
+            commands: None,
+            realism: Default::default(),
+        };
+        let mut m = (METHOD.build)(&input).unwrap();
+        let e_star = energy::potential(&p, &State::upright());
+        assert_eq!(m.total_energy_target(), Some(e_star));
+        assert_eq!(m.gains().kx, 3.0);
+        let bad = Gains {
+            kv_margin: 0.5,
+            ..Gains::default()
+        };
+        assert!(m.set_gains(bad).is_err());
+        m.set_gains(Gains::default()).unwrap();
+        assert_eq!(m.gains(), &Gains::default());
+        // Reaching E* while pumping, then the catch: both seen through the view.
+        let mut s = State::hanging();
+        let span = e_star - energy::potential(&p, &s);
+        s.xd = (2.0 * span / (p.m0 + p.m1 + p.m2)).sqrt();
+        assert_eq!(m.t_energy_reached(), None);
+        m.update(1.0, &s);
+        assert_eq!(m.t_energy_reached(), Some(1.0));
+        assert!(m.next_switch().starts_with("LQR takes over"));
+        assert!(m.update(2.0, &off_top(0.0, 0.0)));
+        let log = m.log().expect("a log");
+        assert_eq!(log.events().len(), 1);
+        assert_eq!(
+            log.last().map(|e| e.reason),
+            Some("both links within the catch angle")
+        );
+    }
+
+    #[test]
     fn new_gains_are_checked_and_redesign_kv() {
         let p = Params::paper();
         let mut c = CartEnergy::new(p, Gains::default(), &State::hanging()).unwrap();
