@@ -76,7 +76,13 @@ fn a_step_of_the_c_abi_does_not_allocate() {
     paper.realism.control_rate = Some(1000.0);
     let mut held = Preset::Rig.scenario();
     held.perturbations = vec![Perturbation::parse("hold", "joint2:0.5:2.5").unwrap()];
+    // The baseline balancing, knocked out of its catch region by a push.
+    let mut baseline = paper.clone();
+    baseline.controller = dipc::control::ControllerKind::CART_ENERGY;
+    baseline.initial = State::upright();
+    baseline.perturbations = vec![Perturbation::parse("push", "tip2:0.5:1.0").unwrap()];
     for scn in [
+        baseline,
         paper,
         Preset::Rig.scenario(),
         Preset::Robust.scenario(),
