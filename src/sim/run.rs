@@ -125,7 +125,7 @@ mod tests {
     }
 
     /// The rows of a run of `scn` to its horizon, with their switch flags.
-    fn rows(scn: &Scenario, rows: Rows) -> (Vec<(Sample, bool)>, Metrics) {
+    fn rows(scn: &Scenario, rows: Rows) -> Vec<(Sample, bool)> {
         let mut sim = scn.build().unwrap();
         let mut m = Metrics::new(scn.peak_dt);
         let mut out = Vec::new();
@@ -135,7 +135,7 @@ mod tests {
             rec.step(&mut sim, scn.t_end, &mut m, |s, sw| out.push((*s, sw)))
                 .unwrap();
         }
-        (out, m)
+        out
     }
 
     #[test]
@@ -159,7 +159,7 @@ mod tests {
         // against the solver's own step, to its tolerance).
         let dt = 0.01;
         let scn = paper(0.5);
-        let (grid, _) = rows(&scn, Rows::Grid(dt));
+        let grid = rows(&scn, Rows::Grid(dt));
         assert_eq!(grid.len(), 51);
         let mut sim = scn.build().unwrap();
         for (k, (row, switch)) in grid.iter().enumerate() {
@@ -178,7 +178,7 @@ mod tests {
     #[test]
     fn a_switch_is_two_rows_at_its_instant_on_steps_and_none_on_a_grid() {
         let scn = paper(2.0);
-        let (steps, _) = rows(&scn, Rows::Steps);
+        let steps = rows(&scn, Rows::Steps);
         let flagged: Vec<&(Sample, bool)> = steps.iter().filter(|r| r.1).collect();
         assert!(
             flagged.len() >= 2 && flagged.len().is_multiple_of(2),
@@ -190,7 +190,7 @@ mod tests {
             assert_eq!(before.t, after.t);
             assert_ne!(before.mode, after.mode, "at {} s", before.t);
         }
-        let (grid, _) = rows(&scn, Rows::Grid(0.01));
+        let grid = rows(&scn, Rows::Grid(0.01));
         assert!(grid.iter().all(|r| !r.1));
     }
 }

@@ -579,11 +579,16 @@ mod tests {
         );
         assert!(rig.params.c0 > 0.0 && rig.params.b0 > 0.0);
         // "with the rig-ready controller on (docs/rig.md)"
-        let rig_ready = [r.dlqr, r.integral, r.friction_ff, r.predict_delay];
-        assert!(rig_ready
-            .iter()
-            .chain(&[r.estimator, r.ekf, r.balance_edge])
-            .all(Option::is_some));
+        let rig_ready = [
+            r.dlqr,
+            r.integral,
+            r.friction_ff,
+            r.predict_delay,
+            r.estimator,
+            r.ekf,
+            r.balance_edge,
+        ];
+        assert!(rig_ready.iter().all(Option::is_some));
     }
 
     #[test]
