@@ -251,3 +251,29 @@ pub trait Controller {
         None
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_law_is_its_name() {
+        use std::hash::{BuildHasher, RandomState};
+        let laws: Vec<Law> = Law::all().collect();
+        let h = RandomState::new();
+        for (i, a) in laws.iter().enumerate() {
+            for b in &laws[..i] {
+                assert_ne!(a, b, "{} and {}", a.as_str(), b.as_str());
+            }
+            // A row of another table with the same name is the same law.
+            let twin = Law::of(Box::leak(Box::new(LawSpec {
+                name: a.as_str(),
+                balances: a.balances(),
+            })));
+            assert_eq!(*a, twin);
+            assert_eq!(h.hash_one(a), h.hash_one(twin));
+            assert_eq!(format!("{a:?}"), a.as_str());
+        }
+        assert_ne!(h.hash_one(Law::LQR), h.hash_one(Law::NONE));
+    }
+}
