@@ -77,6 +77,14 @@ async function chooseOptimal(page, menu = METHOD, item = OPTIMAL, shot) {
 
 const percent = (seen) => seen.map((p) => `${Math.round(100 * p)} %`).join(', ');
 const said = (name, r) => console.log(`${name}: click to run ${r.started.toFixed(2)} s (the app's wait ${r.plannedIn?.toFixed(2)} s); progress shown after ${r.shown?.toFixed(2)} s: ${percent(r.seen)}`);
+/// The shares seen climb within [0, 1]; a software-rendered page draws one
+/// frame a second while workers run (the pool's pace), and its first frames
+/// after the click start the worker, so only a plan of three seconds or more
+/// (the paper's preset took 1.5-2.0 s, hanging 5 s) must show one on the way.
+const shares = (r) => {
+  check(r.seen.every((p, i) => p >= 0 && p <= 1 && (i === 0 || p >= r.seen[i - 1])), `progress climbs within 0-100 % (${percent(r.seen)})`);
+  if (r.started >= 3) check(r.seen.some((p) => p > 0 && p < 1), 'progress between 0 and 100 % on the way');
+};
 const clean = (errors) => check(errors.length === 0, `no console error${errors.length ? `: ${errors.join(' | ')}` : ''}`);
 const ghostOf = (page) => page.evaluate(() => ({ ...window.__dipc.ghost, t: window.__dipc.simT, invalid: window.__dipc.invalid }));
 
@@ -88,9 +96,7 @@ const ghostOf = (page) => page.evaluate(() => ({ ...window.__dipc.ghost, t: wind
   said('paper preset', r);
   check(r.started <= 4, `the plan on a worker within 4 s of the click (${r.started.toFixed(2)} s)`);
   check(r.seen.length > 0, 'progress shown while it plans');
-  // A software-rendered page draws one frame a second while workers run
-  // (the pool's pace): a plan of two seconds or more shows a share on the way.
-  check(r.seen.some((p) => p > 0 && p < 1) || r.started < 2, 'progress between 0 and 100 % on the way');
+  shares(r);
   check(r.mode === 'track' && !r.invalid, `the optimal run starts in its plan (mode ${r.mode})`);
   await page.waitForTimeout(3000);
   await page.screenshot({ path: 'target/optimal-paper.png' });
@@ -124,6 +130,7 @@ const ghostOf = (page) => page.evaluate(() => ({ ...window.__dipc.ghost, t: wind
   const r = await chooseOptimal(page, METHOD, OPTIMAL, { after: 1500, path: 'target/optimal-planning.png' });
   said('hanging preset', r);
   check(r.seen.length > 0, 'progress shown while it plans');
+  shares(r);
   check(r.mode === 'track' && !r.invalid && r.ghost === 'swing-up', `optimal from hanging beside the swing-up (mode ${r.mode}, ghost ${r.ghost})`);
   await page.waitForTimeout(6000);
   await page.screenshot({ path: 'target/optimal-hanging.png' });
