@@ -276,4 +276,39 @@ mod tests {
         }
         assert_ne!(h.hash_one(Law::LQR), h.hash_one(Law::NONE));
     }
+
+    /// A controller that states only its inputs and mode (the open loops,
+    /// the exciter) gets what the simulation reads as "nothing to watch":
+    /// every guard slot at 1 (a slot at 0 or −1 would read as a root or a
+    /// crossing), no breakpoint, no switch after a step (each would restart
+    /// the solver), no failure, no believed model for a predictor, and no
+    /// estimate error to record.
+    #[test]
+    fn the_defaults_ask_nothing_of_the_simulation() {
+        struct Bare;
+        impl Controller for Bare {
+            fn output(&self, _t: f64, _s: &State) -> Output {
+                Output {
+                    u: [0.5, -0.25],
+                    law: Law::CONSTANT,
+                }
+            }
+            fn mode(&self) -> ModeId {
+                ModeId::CONSTANT
+            }
+        }
+        let mut c = Bare;
+        let s = State::paper_initial();
+        let p = crate::model::Params::paper();
+        let terms = crate::model::Terms::new(&p, &s);
+        assert_eq!(c.output_given(0.3, &s, &terms), c.output(0.3, &s));
+        assert_eq!(c.guards(0.3, &s), [1.0; MAX_GUARDS]);
+        c.start(0.0, &s);
+        assert_eq!(c.breakpoint(), f64::INFINITY);
+        assert!(!c.update(0.3, &s));
+        assert_eq!(c.failure(), None);
+        assert_eq!(c.design_for(&RigDesign::default()), Ok(()));
+        assert!(c.model().is_none());
+        assert!(c.estimate_error(0.3, &s).is_none());
+    }
 }
