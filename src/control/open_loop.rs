@@ -158,3 +158,59 @@ pub const CONSTANT: ControllerSpec = ControllerSpec {
         Ok(Box::new(OpenLoop::new(Constant { u1, u2 }, i.gains, NEVER)))
     },
 };
+
+#[cfg(test)]
+mod tests {
+    use super::super::{ControllerInput, ControllerKind};
+    use super::*;
+    use crate::model::Params;
+
+    /// The open loops as methods: their inputs, one mode, and what a method
+    /// that aims at nothing and switches nothing shows (no target line on
+    /// the E2 or energy plot, no manoeuvres, no log); new gains are kept but
+    /// never read.
+    #[test]
+    fn an_open_loop_aims_at_nothing_and_keeps_its_inputs() {
+        let input = ControllerInput {
+            params: Params::paper(),
+            gains: Gains::default(),
+            initial: State::paper_initial(),
+            inputs: [1.5, -0.2],
+            commands: None,
+            realism: Default::default(),
+        };
+        let s = State::hanging();
+        for (kind, u, mode) in [
+            (ControllerKind::PASSIVE, [0.0, 0.0], ModeId::PASSIVE),
+            (ControllerKind::CONSTANT, [1.5, -0.2], ModeId::CONSTANT),
+        ] {
+            let mut c = kind.build(&input).unwrap();
+            assert_eq!(c.output(0.7, &s).u, u, "{}", kind.as_str());
+            assert_eq!(c.mode(), mode);
+            assert_eq!(c.next_switch(), NEVER);
+            assert_eq!(c.e2_target(), None);
+            assert_eq!(c.total_energy_target(), None);
+            assert_eq!(c.t_energy_reached(), None);
+            assert!(c.log().is_none() && c.events().is_empty());
+            assert!(c.maneuvers().is_empty() && c.manoeuvre_gain().is_none());
+            c.realtime();
+            c.set_speed_noise([0.1, 0.1]);
+            c.restart(1.0, &s);
+            c.start(0.0, &s);
+            assert!(!c.update(0.7, &s) && c.breakpoint() == f64::INFINITY);
+            assert_eq!(
+                c.output(0.7, &s).u,
+                u,
+                "{}: nothing changes it",
+                kind.as_str()
+            );
+            let g = Gains {
+                k1: 7.0,
+                ..Gains::default()
+            };
+            c.set_gains(g.clone()).unwrap();
+            assert_eq!(c.gains(), &g);
+            assert_eq!(c.clone_box().gains(), &g);
+        }
+    }
+}
