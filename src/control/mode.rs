@@ -197,4 +197,55 @@ mod tests {
         assert!(EnergyMode::Lqr.id().shared_name());
         assert_eq!(ModeId::parse("pump"), None);
     }
+
+    /// The questions views ask of a mode, against the CSV names the paper's
+    /// modes carry (a contract): the brake alone is a brake, the pumps and
+    /// the removal are the manoeuvres, only `lqr` balances; the caption is
+    /// the mode's own line.
+    #[test]
+    fn a_modes_role_answers_the_views() {
+        let swing = |name| ModeId::all().find(|m| m.method() == "swing-up" && m.as_str() == name);
+        for m in ModeId::all() {
+            let name = m.as_str();
+            let paper = m.method() == "swing-up";
+            assert_eq!(m.is_brake(), paper && name == "brake", "{m:?}");
+            let manoeuvre = paper && ["pump+", "pump-", "remove"].contains(&name);
+            assert_eq!(m.role().is_manoeuvre(), manoeuvre, "{m:?}");
+            assert_eq!(m.balances(), name == "lqr", "{m:?}");
+            assert!(
+                m.caption().len() > 10 && !m.caption().contains("xyzzy"),
+                "{m:?}"
+            );
+        }
+        let brake = swing("brake").unwrap();
+        assert!(brake.caption().contains("eq. 17") && brake.caption().contains("eq. 19"));
+        assert_eq!(ModeId::HELD.caption(), super::super::hand::HELD_CAPTION);
+        assert_ne!(swing("pump+").unwrap().caption(), brake.caption());
+    }
+
+    /// A mode is its method and name: a row of another table with both is
+    /// the same mode (hashed alike, printed alike); the same name in another
+    /// method is not.
+    #[test]
+    fn a_mode_is_its_method_and_name() {
+        use std::hash::{BuildHasher, RandomState};
+        let h = RandomState::new();
+        let all: Vec<ModeId> = ModeId::all().collect();
+        for (i, m) in all.iter().enumerate() {
+            let twin = ModeId::of(Box::leak(Box::new(ModeSpec {
+                method: m.method(),
+                name: m.as_str(),
+                caption: "",
+                role: Role::OpenLoop,
+            })));
+            assert_eq!(*m, twin);
+            assert_eq!(h.hash_one(m), h.hash_one(twin));
+            assert_eq!(format!("{m:?}"), format!("{}/{}", m.method(), m.as_str()));
+            assert_eq!(m.to_string(), m.as_str());
+            for o in &all[..i] {
+                assert_ne!(m, o);
+                assert_ne!(h.hash_one(m), h.hash_one(o), "{m:?} {o:?}");
+            }
+        }
+    }
 }
