@@ -297,4 +297,25 @@ mod tests {
             }
         }
     }
+
+    /// A method travels by id (a worker's message, a saved scenario), is
+    /// hashed and printed by it; an unknown id is refused by name.
+    #[test]
+    fn a_method_travels_by_its_id() {
+        use std::hash::{BuildHasher, RandomState};
+        let h = RandomState::new();
+        let all: Vec<ControllerKind> = ControllerKind::ALL
+            .into_iter()
+            .chain(ControllerKind::OPEN_LOOP)
+            .collect();
+        for (i, k) in all.iter().enumerate() {
+            let json = serde_json::to_string(k).unwrap();
+            assert_eq!(json, format!("\"{}\"", k.as_str()));
+            assert_eq!(serde_json::from_str::<ControllerKind>(&json).unwrap(), *k);
+            assert_eq!(format!("{k:?}"), format!("ControllerKind({})", k.as_str()));
+            assert!(all[..i].iter().all(|o| h.hash_one(o) != h.hash_one(k)));
+        }
+        let err = serde_json::from_str::<ControllerKind>("\"pid\"").unwrap_err();
+        assert!(err.to_string().contains("no method `pid`"), "{err}");
+    }
 }
