@@ -206,4 +206,34 @@ mod tests {
             .with_pd([-1.0, 0.0])
             .is_err());
     }
+
+    /// The method as the CLI and the app build it (the playback behind the
+    /// open-loop wrapper): started mid-sequence it holds that row, ends its
+    /// steps at the next row's time and switches there; the rows read back.
+    #[test]
+    fn the_built_method_plays_from_where_it_starts() {
+        let rows = vec![[0.1, 1.0, 2.0], [0.2, -1.0, 0.0]];
+        let mut input = super::super::ControllerInput {
+            params: crate::model::Params::paper(),
+            gains: Default::default(),
+            initial: State::hanging(),
+            inputs: [0.0; 2],
+            commands: None,
+            realism: Default::default(),
+        };
+        let kind = super::super::ControllerKind::RECORDED;
+        assert_eq!(kind.build(&input).unwrap_err(), MethodError::NoCommands);
+        input.commands = Some(Arc::new(Commands::new(rows.clone()).unwrap()));
+        assert_eq!(input.commands.as_ref().unwrap().rows(), &rows[..]);
+        let mut c = kind.build(&input).unwrap();
+        let s = State::hanging();
+        c.start(0.15, &s);
+        assert_eq!(c.output(0.15, &s).u, [1.0, 2.0]);
+        assert_eq!(c.breakpoint(), 0.2);
+        assert!(!c.update(0.19, &s));
+        assert!(c.update(0.2, &s));
+        assert_eq!(c.output(0.2, &s).u, [-1.0, 0.0]);
+        assert_eq!(c.mode(), ModeId::RECORDED);
+        assert_eq!(c.next_switch(), "the next recorded row");
+    }
 }
