@@ -868,4 +868,76 @@ mod tests {
         assert!(worst < 5.2e-5, "worst {worst:e}");
         assert!(worst > 0.0, "tabulated, not summed");
     }
+
+    /// Equal noises: the same σ and seed (so the same tones), whatever
+    /// their caches hold; either differing makes them differ. `apply` adds
+    /// to the state what `add` adds to its array.
+    #[test]
+    fn a_noise_is_its_sigma_and_seed() {
+        let sigma = [1e-3, 1e-2, 1e-3, 1e-2, 1e-3, 1e-2];
+        let a = Noise::new(sigma, 5);
+        let s = State::from_array([0.1, 0.2, 1.0, -0.5, 0.3, 2.0]);
+        let noisy = a.apply(0.37, &s);
+        let b = Noise::new(sigma, 5);
+        assert_eq!(a, b, "a cache filled on one side only");
+        assert_ne!(a, Noise::new(sigma, 6));
+        assert_ne!(a, Noise::new([2e-3; 6], 5));
+        let mut arr = s.to_array();
+        b.add(0.37, &mut arr);
+        assert_eq!(noisy.to_array(), arr);
+        assert!(noisy
+            .to_array()
+            .iter()
+            .zip(s.to_array())
+            .all(|(n, v)| n != &v));
+    }
+
+    /// Every knob but the noise clears by its row's name to off, the noise
+    /// too; an unknown name clears nothing.
+    #[test]
+    fn every_row_clears_by_its_name() {
+        for f in &FIELDS {
+            let mut r = Realism::default();
+            (f.set)(&mut r, f.default);
+            assert!(!(f.get)(&r).is_nan(), "{} on", f.name);
+            assert!(r.clear(f.name), "{}", f.name);
+            assert!((f.get)(&r).is_nan(), "{} off", f.name);
+            assert_eq!(r, Realism::default(), "{}", f.name);
+            assert!(!r.clear("nope"));
+        }
+    }
+
+    /// A nominal model leaves the friction rows out (it believes 0), keeps
+    /// every other row; a belief set by choice is a mismatch. Errors name
+    /// the row by the label people see.
+    #[test]
+    fn the_nominal_model_leaves_friction_out() {
+        let mut plant = Params::paper();
+        for f in PARAM_FIELDS.iter().filter(|f| FRICTION.contains(&f.name)) {
+            (f.set)(&mut plant, 0.5);
+        }
+        let r = Realism::default();
+        assert!(!r.mismatched());
+        let believed = r.believed(&plant);
+        for f in &PARAM_FIELDS {
+            let want = if FRICTION.contains(&f.name) {
+                0.0
+            } else {
+                (f.get)(&plant)
+            };
+            assert_eq!((f.get)(&believed), want, "{}", f.name);
+        }
+        let mut scaled = Realism::default();
+        scaled.believe[0] = Belief::Scale(1.1);
+        assert!(scaled.mismatched());
+        let e = RealismError::NotPositive {
+            field: "u1_max",
+            value: -1.0,
+        };
+        assert_eq!(
+            e.to_string(),
+            "u1 limit must be a positive finite number, got -1"
+        );
+        assert_eq!(label("nope"), "nope");
+    }
 }
