@@ -940,4 +940,26 @@ mod tests {
         );
         assert_eq!(label("nope"), "nope");
     }
+
+    /// The sampled rig a realism describes: none without a rate; encoders
+    /// when either kind is on (the other's resolution 0, the filter at its
+    /// row's default unless set); delay and lag 0 unless set.
+    #[test]
+    fn the_rig_has_encoders_when_either_kind_is_on() {
+        let mut r = Realism::default();
+        r.enc_counts = Some(4096.0);
+        assert_eq!(r.rig(), None, "not sampled");
+        r.control_rate = Some(500.0);
+        let rig = r.rig().unwrap();
+        assert_eq!((rig.period, rig.delay, rig.lag), (1.0 / 500.0, 0.0, 0.0));
+        let enc = rig.encoders.unwrap();
+        assert_eq!((enc.counts, enc.cart, enc.cutoff), (4096.0, 0.0, 200.0));
+        r.enc_counts = None;
+        r.enc_cart = Some(1e-5);
+        r.enc_filter = Some(50.0);
+        let enc = r.rig().unwrap().encoders.unwrap();
+        assert_eq!((enc.counts, enc.cart, enc.cutoff), (0.0, 1e-5, 50.0));
+        r.enc_cart = None;
+        assert_eq!(r.rig().unwrap().encoders, None);
+    }
 }
