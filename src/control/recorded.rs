@@ -198,9 +198,9 @@ mod tests {
             .with_pd([10.0, 2.0])
             .unwrap();
         let mut p = Playback::new(Arc::new(c));
-        let s = State::from_array([0.1, -0.5, 0.0, 0.0, 0.0, 0.0]);
+        let s = State::from_array([0.1, 0.25, 0.0, 0.0, 0.0, 0.0]);
         p.start(0.0, &s);
-        assert_eq!(p.output(0.0, &s).u, [1.0 - 1.0 + 1.0, 0.0]);
+        assert_eq!(p.output(0.0, &s).u, [1.0 - 10.0 * 0.1 - 2.0 * 0.25, 0.0]);
         assert_eq!(p.commands.pd(), Some([10.0, 2.0]));
         assert_eq!(Commands::new(vec![[0.0; 3]]).unwrap().pd(), None);
         assert!(Commands::new(vec![[0.0; 3]])
