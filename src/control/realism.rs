@@ -962,4 +962,90 @@ mod tests {
         r.enc_cart = None;
         assert_eq!(r.rig().unwrap().encoders, None);
     }
+
+    /// What the controller is told to redesign: nothing without a
+    /// rig-ready row; the LQR sampled at the rate only with `dlqr` or
+    /// `integral`; the integral's weight, the friction share and the force
+    /// limit passed on; the balance point half a joint count (π/counts)
+    /// off the top only with both `balance_edge` and the encoders.
+    #[test]
+    fn the_rig_design_follows_its_rows() {
+        let mut r = Realism {
+            control_rate: Some(400.0),
+            u1_max: Some(20.0),
+            enc_counts: Some(2048.0),
+            ..Realism::default()
+        };
+        assert_eq!(r.rig_design(), None);
+        for row in ["dlqr", "integral", "friction_ff", "balance_edge"] {
+            let mut one = r;
+            let f = FIELDS.iter().find(|f| f.name == row).unwrap();
+            (f.set)(&mut one, f.default);
+            let d = one.rig_design().unwrap_or_else(|| panic!("{row}"));
+            let discrete = row == "dlqr" || row == "integral";
+            assert_eq!(d.lqr.period, discrete.then_some(1.0 / 400.0), "{row}");
+            assert_eq!(d.lqr.integral, (row == "integral").then_some(f.default));
+            assert_eq!(d.friction_ff, (row == "friction_ff").then_some(f.default));
+            assert_eq!(d.u1_max, Some(20.0));
+            let edge = if row == "balance_edge" {
+                std::f64::consts::PI / 2048.0
+            } else {
+                0.0
+            };
+            assert!((d.edge - edge).abs() < 1e-15, "{row}: {}", d.edge);
+        }
+        r.balance_edge = Some(1.0);
+        r.enc_counts = None;
+        assert_eq!(r.rig_design().unwrap().edge, 0.0, "no encoders, no edge");
+    }
+
+    /// Every knob must be positive and finite (0 and ∞ refused, by row),
+    /// a noise σ finite and ≥ 0; rows of a sampled controller need a rate,
+    /// refinements the row they refine.
+    #[test]
+    fn validate_names_the_row_it_refuses() {
+        let ok = Realism {
+            u1_max: Some(1e-3),
+            ..Realism::default()
+        };
+        assert_eq!(ok.validate(), Ok(()));
+        for bad in [0.0, -1.0, f64::INFINITY, f64::NAN] {
+            let r = Realism {
+                u2_max: Some(bad),
+                ..Realism::default()
+            };
+            match r.validate() {
+                Err(RealismError::NotPositive {
+                    field: "u2_max",
+                    value,
+                }) => {
+                    assert!(value == bad || value.is_nan())
+                }
+                e => panic!("{bad}: {e:?}"),
+            }
+        }
+        let r = Realism {
+            delay: Some(1e-3),
+            ..Realism::default()
+        };
+        assert_eq!(r.validate(), Err(RealismError::NeedsRate("delay")));
+        let r = Realism {
+            control_rate: Some(1e3),
+            ekf: Some(1.0),
+            ..Realism::default()
+        };
+        assert_eq!(r.validate(), Err(RealismError::Needs("ekf", "estimator")));
+        for s in [f64::INFINITY, -1e-3] {
+            let r = Realism {
+                noise: Some(noise_of(s, 1)),
+                ..Realism::default()
+            };
+            assert!(matches!(r.validate(), Err(RealismError::Noise(_))), "{s}");
+        }
+        let r = Realism {
+            noise: Some(noise_of(0.0, 1)),
+            ..Realism::default()
+        };
+        assert_eq!(r.validate(), Ok(()));
+    }
 }
