@@ -1048,4 +1048,58 @@ mod tests {
         };
         assert_eq!(r.validate(), Ok(()));
     }
+
+    /// The wrapper's own part around an open loop: the limits clamp and
+    /// read as saturated only at the limit; sampled, each sample is logged
+    /// with the command sent (clamped), its time the rig's clock, and the
+    /// sensors read rates only without encoders; the rail's guard is its
+    /// distance to the end, and reaching it is the run's failure.
+    #[test]
+    fn the_wrapper_limits_samples_logs_and_ends_on_the_rail() {
+        use super::super::Constant;
+        let r = Realism {
+            u1_max: Some(40.0),
+            rail_half: Some(0.5),
+            ..Realism::default()
+        };
+        let s = State::from_array([0.2, 0.0, 1.0, 0.0, 0.0, 0.0]);
+        let w = Realistic::new(Constant { u1: 50.0, u2: 0.3 }, r).unwrap();
+        assert_eq!(w.realism(), &r);
+        assert_eq!(w.output(0.0, &s).u, [40.0, 0.3]);
+        assert_eq!(w.saturated(0.0, &s), [true, false]);
+        let under = Realistic::new(Constant { u1: 39.9, u2: 0.3 }, r).unwrap();
+        assert_eq!(under.saturated(0.0, &s), [false, false]);
+        assert!((w.guards(0.0, &s)[MAX_GUARDS - 1] - 0.3).abs() < 1e-15);
+        let mut w = w;
+        assert!(!w.update(0.1, &s) && w.failure().is_none());
+        let end = State::from_array([-0.5, 0.0, 1.0, 0.0, 0.0, 0.0]);
+        assert!(!w.update(0.2, &end));
+        assert!(
+            w.failure().unwrap().contains("end of the rail"),
+            "{:?}",
+            w.failure()
+        );
+
+        let sampled = Realism {
+            control_rate: Some(100.0),
+            ..r
+        };
+        let mut w = Realistic::new(Constant { u1: 50.0, u2: 0.3 }, sampled).unwrap();
+        w.record_readings();
+        w.start(0.0, &s);
+        assert!(w.reads_rates());
+        assert_eq!(w.breakpoint(), 0.01);
+        assert!(w.update(0.01, &s));
+        let log = w.readings();
+        assert_eq!(log.len(), 2);
+        assert_eq!((log[0].t, log[1].t), (0.0, 0.01));
+        assert_eq!(log[1].sent, [40.0, 0.3]);
+        assert_eq!(log[1].sensed.rates, Some([0.0; 3]));
+        let enc = Realism {
+            enc_counts: Some(4096.0),
+            ..sampled
+        };
+        let w = Realistic::new(Constant::default(), enc).unwrap();
+        assert!(!w.reads_rates());
+    }
 }
