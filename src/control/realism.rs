@@ -1069,6 +1069,8 @@ mod tests {
         assert_eq!(w.saturated(0.0, &s), [true, false]);
         let under = Realistic::new(Constant { u1: 39.9, u2: 0.3 }, r).unwrap();
         assert_eq!(under.saturated(0.0, &s), [false, false]);
+        let below = Realistic::new(Constant { u1: -50.0, u2: 0.3 }, r).unwrap();
+        assert_eq!(below.output(0.0, &s).u, [-40.0, 0.3]);
         assert!((w.guards(0.0, &s)[MAX_GUARDS - 1] - 0.3).abs() < 1e-15);
         let mut w = w;
         assert!(!w.update(0.1, &s) && w.failure().is_none());
