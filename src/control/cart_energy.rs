@@ -471,6 +471,7 @@ mod tests {
         assert!(m.update(2.0, &off_top(0.0, 0.0)));
         let log = m.log().expect("a log");
         assert_eq!(log.events().len(), 1);
+        assert_eq!(m.events(), log.events(), "the view's events are the log's");
         assert_eq!(
             log.last().map(|e| e.reason),
             Some("both links within the catch angle")
