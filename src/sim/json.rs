@@ -269,13 +269,15 @@ fn locate(text: &str, path: Path) -> usize {
 }
 
 /// In the object or array opening at `open`, the member `seg` (a key, or
-/// an index into an array): where it starts and where its value starts.
+/// an index into an array): where it starts and where its value starts;
+/// none if there is no such member or `open` holds neither.
 fn child(text: &str, open: usize, seg: &str) -> Option<(usize, usize)> {
     let b = text.as_bytes();
-    let index = if b[open] == b'[' {
-        Some(seg.parse::<usize>().ok()?)
-    } else {
-        None
+    let index = match b.get(open)? {
+        b'[' => Some(seg.parse::<usize>().ok()?),
+        b'{' => None,
+        // A number, string, boolean or null: no members (the path went past it).
+        _ => return None,
     };
     let value_after = |i: usize| i + (text.len() - i - text[i..].trim_start().len());
     let (mut depth, mut count, mut i) = (0usize, 0usize, open);
@@ -732,5 +734,97 @@ mod tests {
         assert_eq!(m["n_maneuvers"], json!(3), "a count is written whole");
         assert_eq!(m["stable_since"], Value::Null, "t_stab under its JSON key");
         assert!(m.get("t_stab").is_none());
+    }
+
+    /// A JSON value of up to `depth` levels whose strings and keys hold
+    /// what a scanner could trip on: quotes, escapes, brackets, commas and
+    /// colons.
+    fn random_value(rng: &mut impl rand_chacha::rand_core::RngCore, depth: u32) -> Value {
+        const WORDS: [&str; 8] = ["a", "b\\\"c", "{x}", "[1,2]", "k: v", "\\", "é ,", ""];
+        let word = |rng: &mut dyn rand_chacha::rand_core::RngCore| {
+            WORDS[rng.next_u32() as usize % WORDS.len()].to_string()
+                + &(rng.next_u32() % 9).to_string()
+        };
+        match rng.next_u32() % if depth == 0 { 3 } else { 5 } {
+            0 => json!(rng.next_u32() % 1000),
+            1 => Value::String(word(rng)),
+            2 => Value::Null,
+            3 => Value::Array(
+                (0..rng.next_u32() % 4)
+                    .map(|_| random_value(rng, depth - 1))
+                    .collect(),
+            ),
+            _ => Value::Object(
+                (0..rng.next_u32() % 4)
+                    .map(|_| (word(rng), random_value(rng, depth - 1)))
+                    .collect(),
+            ),
+        }
+    }
+
+    /// Every path to a member of `v`, with the member.
+    fn paths(v: &Value, prefix: &[String], out: &mut Vec<(Vec<String>, Value)>) {
+        let mut visit = |seg: String, m: &Value| {
+            let mut path = prefix.to_vec();
+            path.push(seg);
+            out.push((path.clone(), m.clone()));
+            paths(m, &path, out);
+        };
+        match v {
+            Value::Array(a) => a
+                .iter()
+                .enumerate()
+                .for_each(|(i, m)| visit(i.to_string(), m)),
+            Value::Object(o) => o.iter().for_each(|(k, m)| visit(k.clone(), m)),
+            _ => {}
+        }
+    }
+
+    /// `locate` finds every member of random documents, compact and
+    /// pretty: at a key, the text there is that key (as JSON); at an array
+    /// index, the text there parses as that element. A path that leaves
+    /// the document stops at the deepest member found.
+    #[test]
+    fn locate_finds_every_member_of_a_document() {
+        use rand_chacha::rand_core::SeedableRng;
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(41);
+        let mut checked = 0;
+        for _ in 0..200 {
+            let doc = Value::Object(
+                (0..3)
+                    .map(|i| (format!("k{i}"), random_value(&mut rng, 3)))
+                    .collect(),
+            );
+            let mut all = Vec::new();
+            paths(&doc, &[], &mut all);
+            for text in [
+                serde_json::to_string(&doc).unwrap(),
+                serde_json::to_string_pretty(&doc).unwrap(),
+            ] {
+                for (path, member) in &all {
+                    let segs: Vec<&str> = path.iter().map(String::as_str).collect();
+                    let at = locate(&text, &segs);
+                    let seg = segs.last().unwrap();
+                    let parent = &all.iter().find(|(p, _)| p[..] == path[..path.len() - 1]);
+                    let in_array = match parent {
+                        Some((_, v)) => v.is_array(),
+                        None => false,
+                    };
+                    if in_array {
+                        let mut read =
+                            serde_json::Deserializer::from_str(&text[at..]).into_iter::<Value>();
+                        assert_eq!(read.next().unwrap().unwrap(), *member, "{path:?} in {text}");
+                    } else {
+                        let key = serde_json::to_string(seg).unwrap();
+                        assert!(text[at..].starts_with(&key), "{path:?} at {at} in {text}");
+                    }
+                    let mut beyond = segs.clone();
+                    beyond.push("no such key");
+                    assert_eq!(locate(&text, &beyond), at, "{path:?} in {text}");
+                    checked += 1;
+                }
+            }
+        }
+        assert!(checked > 2000, "{checked}");
     }
 }
