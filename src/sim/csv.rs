@@ -126,10 +126,11 @@ impl<W: Write> CsvWriter<W> {
 }
 
 /// Writes `v` in the shortest form that reads back exactly: plain
-/// decimals for 1e-4 ≤ |v| < 1e16 (and 0), exponent form otherwise.
+/// decimals for 1e-4 ≤ |v| < 1e16 (and 0), exponent form otherwise (`inf`
+/// and `NaN` read the same in both).
 pub fn shortest(buf: &mut String, v: f64) {
     let a = v.abs();
-    if a == 0.0 || !a.is_finite() || (1e-4..1e16).contains(&a) {
+    if a == 0.0 || (1e-4..1e16).contains(&a) {
         let _ = write!(buf, "{v}");
     } else {
         let _ = write!(buf, "{v:e}");
@@ -331,6 +332,21 @@ mod tests {
         let mut buf = String::new();
         shortest(&mut buf, 1.534e-24);
         assert_eq!(buf, "1.534e-24");
+        // Plain from 1e-4 to below 1e16, and zero; exponents outside.
+        for (v, text) in [
+            (0.0, "0"),
+            (-0.0, "-0"),
+            (1e-4, "0.0001"),
+            (9.9e-5, "9.9e-5"),
+            (9.5e15, "9500000000000000"),
+            (1e16, "1e16"),
+            (f64::INFINITY, "inf"),
+            (f64::NAN, "NaN"),
+        ] {
+            buf.clear();
+            shortest(&mut buf, v);
+            assert_eq!(buf, text);
+        }
         let mut x: f64 = 0.7;
         for _ in 0..2000 {
             x = (x * 3.9 * (1.0 - x)).clamp(1e-300, 1.0); // chaotic digits
@@ -364,5 +380,38 @@ mod tests {
         assert!(e.to_string().starts_with("row 3, column t:"));
         let e = read(b"t,x,xdot,th1,th1dot,th2,th2dot,u1,u2,E2,mode,law\n").unwrap_err();
         assert_eq!(e.row, 2);
+    }
+
+    /// Rows reach the output when flushed (a run watched while it writes),
+    /// the header first even before any row.
+    #[test]
+    fn flush_pushes_the_header_and_the_rows_so_far() {
+        #[derive(Clone, Default)]
+        struct Shared(std::rc::Rc<std::cell::RefCell<Vec<u8>>>);
+        impl Write for Shared {
+            fn write(&mut self, b: &[u8]) -> std::io::Result<usize> {
+                self.0.borrow_mut().extend_from_slice(b);
+                Ok(b.len())
+            }
+            fn flush(&mut self) -> std::io::Result<()> {
+                Ok(())
+            }
+        }
+        let out = Shared::default();
+        let lines = || {
+            String::from_utf8(out.0.borrow().clone())
+                .unwrap()
+                .lines()
+                .count()
+        };
+        let mut w = CsvWriter::new(out.clone()).unwrap();
+        assert_eq!(lines(), 0);
+        w.flush().unwrap();
+        assert_eq!(lines(), 1);
+        w.write(&sample(0.0)).unwrap();
+        w.write(&sample(0.1)).unwrap();
+        w.flush().unwrap();
+        assert_eq!(lines(), 3);
+        assert_eq!(read(&out.0.borrow()).unwrap(), [sample(0.0), sample(0.1)]);
     }
 }
