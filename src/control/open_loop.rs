@@ -208,7 +208,7 @@ mod tests {
                 k1: 7.0,
                 ..Gains::default()
             };
-            c.set_gains(g.clone()).unwrap();
+            c.set_gains(g).unwrap();
             assert_eq!(c.gains(), &g);
             assert_eq!(c.clone_box().gains(), &g);
         }

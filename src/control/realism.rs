@@ -946,8 +946,10 @@ mod tests {
     /// row's default unless set); delay and lag 0 unless set.
     #[test]
     fn the_rig_has_encoders_when_either_kind_is_on() {
-        let mut r = Realism::default();
-        r.enc_counts = Some(4096.0);
+        let mut r = Realism {
+            enc_counts: Some(4096.0),
+            ..Realism::default()
+        };
         assert_eq!(r.rig(), None, "not sampled");
         r.control_rate = Some(500.0);
         let rig = r.rig().unwrap();
