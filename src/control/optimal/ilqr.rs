@@ -274,31 +274,5 @@ pub fn tvlqr(
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn box_qp_is_the_optimum_of_a_grid() {
-        let h = SMatrix::<f64, 2, 2>::new(2.0, 0.9, 0.9, 1.0);
-        for (g, lo, hi) in [
-            ([1.0, -3.0], [-1.0, -1.0], [1.0, 1.0]),
-            ([-5.0, 5.0], [-1.0, -0.5], [2.0, 0.5]),
-            ([0.1, 0.1], [-1.0, -1.0], [1.0, 1.0]),
-        ] {
-            let gv = SVector::<f64, 2>::from(g);
-            let (d, _) = box_qp(&h, &gv, &lo, &hi);
-            let f = |a: f64, b: f64| {
-                let v = SVector::<f64, 2>::new(a, b);
-                0.5 * (v.transpose() * h * v)[0] + (gv.transpose() * v)[0]
-            };
-            let best = f(d[0], d[1]);
-            for i in 0..=100 {
-                for j in 0..=100 {
-                    let a = lo[0] + (hi[0] - lo[0]) * i as f64 / 100.0;
-                    let b = lo[1] + (hi[1] - lo[1]) * j as f64 / 100.0;
-                    assert!(f(a, b) >= best - 1e-9, "{g:?}: {a},{b} beats {d:?}");
-                }
-            }
-        }
-    }
-}
+#[path = "ilqr_tests.rs"]
+mod tests;

@@ -13,6 +13,8 @@
 //! The optimisation is the costly part of the build ([`Prepare`]): the page
 //! runs it on a worker; its result is kept here, by input, for the build.
 
+#[cfg(test)]
+mod fixtures;
 mod ilqr;
 mod problem;
 mod search;
@@ -376,3 +378,7 @@ impl ChosenController for Optimal {
         Box::new(self.clone())
     }
 }
+
+#[cfg(test)]
+#[path = "mod_tests.rs"]
+mod tests;

@@ -253,3 +253,7 @@ fn add(s: &X, k: &X, dt: f64) -> X {
 pub fn col(x: &X) -> SVector<f64, 6> {
     SVector::from(*x)
 }
+
+#[cfg(test)]
+#[path = "problem_tests.rs"]
+mod tests;

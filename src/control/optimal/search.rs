@@ -267,3 +267,7 @@ pub fn shortest(p: &Problem, x0: &X, progress: &mut dyn FnMut(f64)) -> Result<Tr
     progress(1.0);
     Ok(best)
 }
+
+#[cfg(test)]
+#[path = "search_tests.rs"]
+mod tests;

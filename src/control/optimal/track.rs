@@ -99,3 +99,7 @@ pub fn decode(p: &Problem, x0: &X, v: &[f64]) -> Option<Trajectory> {
     let xs = ilqr::rollout(p, x0, &mut us, h);
     Some(Trajectory { h, xs, us })
 }
+
+#[cfg(test)]
+#[path = "track_tests.rs"]
+mod tests;
