@@ -149,7 +149,10 @@ fn truncated(t: &Trajectory, share: f64) -> Trajectory {
     }
 }
 
-/// `t` played `ratio` times as fast, on knots of about [`KNOT`].
+/// `t` played `ratio` times as fast, on knots of about [`KNOT`]: its
+/// velocities `ratio` times higher, but for the first knot's, which is
+/// where the pendulum is (a faster plan starts from the same state; a
+/// moving start's scaled velocities would be another start).
 fn compressed(t: &Trajectory, ratio: f64) -> Trajectory {
     let duration = t.duration() / ratio;
     let n = ((duration / KNOT).ceil() as usize).max(1);
@@ -161,8 +164,10 @@ fn compressed(t: &Trajectory, ratio: f64) -> Trajectory {
             let (i, w) = (f.floor() as usize, f.fract());
             let (a, b) = (t.xs[i], t.xs[(i + 1).min(t.us.len())]);
             let mut x: X = std::array::from_fn(|j| a[j] + w * (b[j] - a[j]));
-            for v in [1, 3, 5] {
-                x[v] *= ratio;
+            if k > 0 {
+                for v in [1, 3, 5] {
+                    x[v] *= ratio;
+                }
             }
             x
         })

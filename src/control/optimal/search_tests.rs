@@ -275,7 +275,12 @@ fn compressing_plays_a_trajectory_faster() {
     for (k, x) in c.xs.iter().enumerate() {
         let old = at(k as f64 * c.h * ratio);
         for i in 0..6 {
-            let want = if i % 2 == 1 { old[i] * ratio } else { old[i] };
+            // The first knot is the start itself.
+            let want = if i % 2 == 1 && k > 0 {
+                old[i] * ratio
+            } else {
+                old[i]
+            };
             assert!(
                 (x[i] - want).abs() < 1e-12,
                 "knot {k} [{i}]: {} {want}",
@@ -425,6 +430,7 @@ fn the_shortest_plan_of_a_short_swing_up_stops_at_the_least_cut() {
         assert_eq!(*v, (k + 1) as f64 / MAX_SOLVES as f64);
     }
     assert!(best.duration() < first.duration());
+    assert_eq!(best.xs[0], x0, "the plan starts where the pendulum is");
     let mut us = best.us.clone();
     assert_eq!(ilqr::rollout(&p, &best.xs[0], &mut us, best.h), best.xs);
     assert!(p.catches(best.end()) && p.settles(best.end()));
