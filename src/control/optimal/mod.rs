@@ -336,6 +336,7 @@ impl ChosenController for Optimal {
             Some(t) => Lqr::design_sampled(&self.problem.params, &gains.lqr, t, None)?,
             None => Lqr::design(&self.problem.params, &gains.lqr)?,
         };
+        self.problem.e2t = gains.e2_target.value(&self.problem.params);
         self.problem.gains = gains;
         self.plan.redesign(&self.problem);
         Ok(())
@@ -369,8 +370,14 @@ impl ChosenController for Optimal {
             if self.mode != PlanMode::Lqr {
                 self.switch(t, PlanMode::Lqr, "the hand let go inside the catch test");
             }
-        } else if !self.replan(t, s, "the hand let go: plan again from here") {
-            self.mode = PlanMode::Lqr;
+        } else if !self.replan(t, s, "the hand let go: plan again from here")
+            && self.mode != PlanMode::Lqr
+        {
+            self.switch(
+                t,
+                PlanMode::Lqr,
+                "the hand let go, and no plan from here: LQR",
+            );
         }
     }
 

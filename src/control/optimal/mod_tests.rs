@@ -359,6 +359,12 @@ fn a_hand_letting_go_hands_over_or_plans_again() {
     );
     c.restart(0.6, &State::from_array(x));
     assert_eq!((c.mode, c.plan.t0), (PlanMode::Lqr, 0.5));
+    let reason = "the hand let go, and no plan from here: LQR";
+    assert_eq!(
+        last(&c),
+        (0.6, PlanMode::Track.id(), PlanMode::Lqr.id(), reason),
+        "every switch is logged"
+    );
 }
 
 /// New gains: refused if not valid (nothing changed); else LQR designed
@@ -400,6 +406,10 @@ fn new_gains_redesign_lqr_and_the_feedback() {
     c.set_gains(g).expect("valid");
     let sampled = Lqr::design_sampled(&i.params, &g.lqr, 1e-3, None).expect("designed");
     assert_eq!(c.problem.lqr, sampled);
+    // A new E2T is the catch test's and the plot's.
+    g.e2_target = crate::control::EnergyTarget::Custom(1.0);
+    c.set_gains(g).expect("valid");
+    assert_eq!((c.e2_target(), c.problem.e2t), (Some(1.0), 1.0));
 }
 
 /// The method's view: E2T (link 2's energy at rest upright), what ends
