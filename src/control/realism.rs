@@ -1106,4 +1106,68 @@ mod tests {
         let w = Realistic::new(Constant::default(), enc).unwrap();
         assert!(!w.reads_rates());
     }
+
+    /// With the observer on, the wrapper shows its estimate (at the last
+    /// sample, near the plant read through the encoders), the estimate at
+    /// a later instant, its error against a true state (estimate − true, as
+    /// the trait reports it too) and the covariance; without, none of them.
+    #[test]
+    fn the_wrapper_shows_the_observers_estimate() {
+        let rig = Realism {
+            control_rate: Some(1000.0),
+            enc_counts: Some(4096.0),
+            enc_cart: Some(1e-5),
+            ..Realism::default()
+        };
+        let s = State::paper_initial();
+        // The method as the simulation runs it: behind the supervisor,
+        // which tells the observer the model it believes.
+        let input = super::super::ControllerInput {
+            params: Params::paper(),
+            gains: Default::default(),
+            initial: s,
+            inputs: [0.0; 2],
+            commands: None,
+            realism: Default::default(),
+        };
+        let kind = super::super::ControllerKind::SWING_UP;
+        let swing = || super::super::Supervisor::new(kind, &input).unwrap();
+        let mut w = Realistic::new(
+            swing(),
+            Realism {
+                estimator: Some(30.0),
+                ..rig
+            },
+        )
+        .unwrap();
+        w.start(0.0, &s);
+        for k in 1..=3 {
+            assert!(w.update(k as f64 * 1e-3, &s));
+        }
+        let (t, est) = w.estimate().expect("an estimate");
+        assert_eq!(t, 3e-3);
+        let off = est
+            .to_array()
+            .iter()
+            .zip(s.to_array())
+            .map(|(e, v)| (e - v).abs())
+            .fold(0.0, f64::max);
+        assert!(off < 0.05, "{est:?}");
+        let later = w.estimate_at(3.5e-3).expect("ahead");
+        let truth = State::from_array([0.01, 0.2, 1.4, -0.3, 0.1, 0.5]);
+        let want: [f64; 6] = std::array::from_fn(|i| later.to_array()[i] - truth.to_array()[i]);
+        assert_eq!(w.estimate_error(3.5e-3, &truth), Some(want));
+        assert_eq!(Controller::estimate_error(&w, 3.5e-3, &truth), Some(want));
+        let p = w.estimate_covariance().expect("a covariance");
+        for i in 0..6 {
+            assert!(p[i][i] > 0.0, "{p:?}");
+            for j in 0..6 {
+                assert_eq!(p[i][j], p[j][i]);
+            }
+        }
+        let mut plain = Realistic::new(swing(), rig).unwrap();
+        plain.start(0.0, &s);
+        assert!(plain.estimate().is_none() && plain.estimate_at(0.0).is_none());
+        assert!(plain.estimate_error(0.0, &s).is_none() && plain.estimate_covariance().is_none());
+    }
 }
