@@ -1159,11 +1159,9 @@ mod tests {
         assert_eq!(w.estimate_error(3.5e-3, &truth), Some(want));
         assert_eq!(Controller::estimate_error(&w, 3.5e-3, &truth), Some(want));
         let p = w.estimate_covariance().expect("a covariance");
-        for i in 0..6 {
-            assert!(p[i][i] > 0.0, "{p:?}");
-            for j in 0..6 {
-                assert_eq!(p[i][j], p[j][i]);
-            }
+        for (i, row) in p.iter().enumerate() {
+            assert!(row[i] > 0.0, "{p:?}");
+            assert!(row.iter().enumerate().all(|(j, v)| *v == p[j][i]), "symmetric");
         }
         let mut plain = Realistic::new(swing(), rig).unwrap();
         plain.start(0.0, &s);
