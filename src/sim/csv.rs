@@ -414,4 +414,27 @@ mod tests {
         assert_eq!(lines(), 3);
         assert_eq!(read(&out.0.borrow()).unwrap(), [sample(0.0), sample(0.1)]);
     }
+
+    /// A name two methods share reads as the trajectory's own method's
+    /// (the first mode of one method only, a hand's hold not counted): a
+    /// cart-energy run's `lqr` is the baseline's, though `lqr` alone reads
+    /// as the swing-up's.
+    #[test]
+    fn a_shared_mode_name_reads_as_the_runs_method() {
+        use crate::control::EnergyMode;
+        let rows: Vec<Sample> = [ModeId::HELD, EnergyMode::Pump.id(), EnergyMode::Lqr.id()]
+            .into_iter()
+            .enumerate()
+            .map(|(i, mode)| Sample {
+                mode,
+                ..sample(i as f64)
+            })
+            .collect();
+        let mut w = CsvWriter::new(Vec::new()).unwrap();
+        rows.iter().for_each(|s| w.write(s).unwrap());
+        let back = read(&w.into_inner().unwrap()).unwrap();
+        assert_eq!(back, rows);
+        assert_eq!(back[2].mode.method(), "cart-energy");
+        assert_eq!(ModeId::parse("lqr").unwrap().method(), "swing-up");
+    }
 }

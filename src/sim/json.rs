@@ -720,6 +720,8 @@ mod tests {
         assert_eq!(o["gains"].as_object().unwrap().len(), GAIN_FIELDS.len());
         assert_eq!(o["initial_named"]["th1_0"], json!(1.45));
         assert_eq!(num(f64::NAN), Value::Null);
+        assert_eq!((opt(Some(1.5)), opt(None)), (json!(1.5), Value::Null));
+        assert_eq!(opt(Some(f64::INFINITY)), Value::Null);
         let o = crate::sim::Outcome {
             metrics: Some(crate::sim::Metrics::new(0.01)),
             n_maneuvers: 3,
