@@ -108,3 +108,94 @@ pub fn run_from(base: &Scenario, start: State) -> BasinRun {
         outcome,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::control::ControllerKind;
+    use crate::sim::{Metrics, Preset};
+
+    /// Starts fill the box (every component inside it, the extremes near
+    /// its faces, angles over the whole turn), the same for a seed and
+    /// different for another.
+    #[test]
+    fn starts_fill_the_box() {
+        let b = StartBox::default();
+        let starts = b.starts(7, 2000);
+        assert_eq!(starts.len(), 2000);
+        let half = [
+            b.x,
+            b.xd,
+            std::f64::consts::PI,
+            b.th1d,
+            std::f64::consts::PI,
+            b.th2d,
+        ];
+        for (i, h) in half.iter().enumerate() {
+            let v: Vec<f64> = starts.iter().map(|s| s.to_array()[i]).collect();
+            assert!(v.iter().all(|x| x.abs() <= *h), "[{i}] outside ±{h}");
+            let (lo, hi) = v
+                .iter()
+                .fold((f64::MAX, f64::MIN), |(a, b), x| (a.min(*x), b.max(*x)));
+            assert!(lo < -0.99 * h && hi > 0.99 * h, "[{i}] {lo}..{hi} of ±{h}");
+        }
+        assert_eq!(b.starts(7, 5), starts[..5]);
+        assert_ne!(b.starts(8, 5), starts[..5]);
+    }
+
+    /// A run-away: the run's peak E2 past twice the larger of its start's
+    /// and the target, plus 0.1 J.
+    #[test]
+    fn a_runaway_is_a_peak_past_its_level() {
+        assert_eq!(runaway_level(0.3, 0.62), 2.0 * 0.62 + 0.1);
+        assert_eq!(runaway_level(0.9, 0.62), 2.0 * 0.9 + 0.1);
+        let run = |max_e2: f64| {
+            let mut m = Metrics::new(0.01);
+            m.max_e2 = max_e2;
+            BasinRun {
+                start: State::hanging(),
+                e2_start: 0.3,
+                outcome: Outcome {
+                    metrics: Some(m),
+                    n_maneuvers: 0,
+                    t_energy: None,
+                    e2_target: 0.62,
+                    end: None,
+                    error: None,
+                },
+                balanced: false,
+            }
+        };
+        let level = runaway_level(0.3, 0.62);
+        assert!(run(level + 1e-9).runaway());
+        assert!(!run(level).runaway());
+        assert!(!run(level + 1e-9).stabilised(), "a peak is not a balance");
+    }
+
+    /// A run from a start replaces the base's initial state: from near the
+    /// top it balances at once and is stabilised and balanced; the passive
+    /// plant from the same start falls, neither.
+    #[test]
+    fn a_run_starts_where_it_is_told() {
+        let mut base = Preset::Paper.scenario();
+        base.t_end = 10.0;
+        let mut top = State::upright();
+        top.th2 = 0.05;
+        let r = run_from(&base, top);
+        assert_eq!(r.start, top);
+        assert_eq!(r.e2_start, energy::e2(&base.params, &top));
+        assert!(
+            r.stabilised() && r.balanced && !r.runaway(),
+            "{:?}",
+            r.outcome
+        );
+        let caught = r.outcome.metrics.as_ref().and_then(|m| m.t_lqr);
+        assert!(
+            caught.is_some_and(|t| t < 0.5),
+            "caught near the top: {caught:?}"
+        );
+        base.controller = ControllerKind::PASSIVE;
+        let r = run_from(&base, top);
+        assert!(!r.stabilised() && !r.balanced && r.outcome.error.is_none());
+    }
+}
