@@ -142,3 +142,89 @@ pub fn refusal(rest: &Run, body: Body, j: f64) -> Option<String> {
     (!near_upright(sim.state()))
         .then(|| format!("not back in the stabilised box {RESPONSE} s after"))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::State;
+    use crate::sim::{metrics::STABLE_TOL, Preset};
+
+    /// The paper's scenario started near the top: LQR balances at once.
+    fn near_top() -> Scenario {
+        let mut scn = Preset::Paper.scenario();
+        let mut s = State::upright();
+        s.th2 = 0.5 * STABLE_TOL;
+        scn.initial = s;
+        scn
+    }
+
+    /// At rest: the instant returned is where the run stands, in the
+    /// stabilised box, REST_FOR (to within a step) after the run last
+    /// entered it (a probe of the same run watches every step). A run that
+    /// never rests says so.
+    #[test]
+    fn a_run_rests_once_in_the_box_for_its_time() {
+        let scn = near_top();
+        let mut sim = scn.build().unwrap();
+        let at = rest(&mut sim, REST_BY).unwrap();
+        assert_eq!(at, sim.t());
+        assert!(near_upright(sim.state()));
+        let mut probe = scn.build().unwrap();
+        let mut since = None;
+        while probe.t() < at + 5.0 {
+            probe.step(at + 5.0).unwrap();
+            match (near_upright(probe.state()), since) {
+                (false, _) => since = None,
+                (true, None) => since = Some(probe.t()),
+                _ => {}
+            }
+        }
+        let entered = since.expect("balanced from then on");
+        assert!(
+            at >= entered + REST_FOR && at < entered + REST_FOR + 0.05,
+            "{at}, entered {entered}"
+        );
+        let mut fall = near_top();
+        fall.controller = crate::control::ControllerKind::PASSIVE;
+        fall.initial.th2 = 0.05;
+        let e = rest(&mut fall.build().unwrap(), 3.0).unwrap_err();
+        assert!(e.contains("never rests balanced by 3 s"), "{e}");
+    }
+
+    /// The margin is a bracket RESOLUTION wide: its lower end taken, its
+    /// upper end refused (each as `refusal` judges a push from the rest),
+    /// with the reason; runs counted, the rest's included.
+    #[test]
+    fn the_margin_brackets_the_largest_push_taken() {
+        let scn = near_top();
+        let m = largest_push(&scn, Body::Tip2).unwrap();
+        let refused = m.refused.expect("a tip push the balance refuses");
+        assert!(m.taken >= FIRST_TRY && refused > m.taken, "{m:?}");
+        assert!(refused - m.taken <= RESOLUTION, "{m:?}");
+        let mut sim = scn.build().unwrap();
+        let at = rest(&mut sim, REST_BY).unwrap();
+        assert_eq!(at, m.at);
+        assert_eq!(refusal(&sim, Body::Tip2, m.taken), None);
+        let why = refusal(&sim, Body::Tip2, refused).expect("refused");
+        assert_eq!(m.why.as_deref(), Some(why.as_str()));
+        // Doubling to the first refusal, then halving the bracket.
+        let doublings = (refused / FIRST_TRY).log2().ceil() as usize + 1;
+        let halvings = (refused / 2.0 / RESOLUTION).log2().ceil() as usize;
+        assert!(
+            m.runs >= 3 && m.runs <= 1 + doublings + halvings + 1,
+            "{m:?}"
+        );
+        assert!(
+            refusal(&sim, Body::Tip2, 0.0).is_none(),
+            "the rest itself is taken"
+        );
+        // The scenario's own pushes are not the balance's margin.
+        let mut pushed = scn.clone();
+        pushed.perturbations.push(Perturbation::Push {
+            body: Body::Tip2,
+            t: 0.5,
+            j: 5.0,
+        });
+        assert_eq!(largest_push(&pushed, Body::Tip2).unwrap(), m);
+    }
+}
