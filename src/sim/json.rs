@@ -782,8 +782,8 @@ mod tests {
         }
     }
 
-    /// `locate` finds every member of random documents, compact and
-    /// pretty: at a key, the text there is that key (as JSON); at an array
+    /// `locate` finds every member of random documents, compact, pretty
+    /// and spaced: at a key, the text there is that key (as JSON); at an array
     /// index, the text there parses as that element. A path that leaves
     /// the document stops at the deepest member found.
     #[test]
@@ -799,10 +799,11 @@ mod tests {
             );
             let mut all = Vec::new();
             paths(&doc, &[], &mut all);
-            for text in [
-                serde_json::to_string(&doc).unwrap(),
-                serde_json::to_string_pretty(&doc).unwrap(),
-            ] {
+            // Compact, pretty, and with space before and after each colon.
+            let compact = serde_json::to_string(&doc).unwrap();
+            let spaced = compact.replace("\":", "\" :  ");
+            assert_eq!(serde_json::from_str::<Value>(&spaced).unwrap(), doc);
+            for text in [compact, serde_json::to_string_pretty(&doc).unwrap(), spaced] {
                 for (path, member) in &all {
                     let segs: Vec<&str> = path.iter().map(String::as_str).collect();
                     let at = locate(&text, &segs);
