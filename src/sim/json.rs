@@ -738,6 +738,19 @@ mod tests {
         assert!(m.get("t_stab").is_none());
     }
 
+    /// Recorded inputs and their PD survive a scenario's round trip.
+    #[test]
+    fn commands_and_their_pd_round_trip() {
+        use crate::control::recorded::Commands;
+        let mut s = Scenario::default();
+        let rows = vec![[0.0, 1.0, -0.5], [0.25, 2.0, 0.125]];
+        let c = Commands::new(rows).unwrap().with_pd([10.0, 2.0]).unwrap();
+        s.commands = Some(std::sync::Arc::new(c));
+        let text = serde_json::to_string(&Value::Object(scenario(&s))).unwrap();
+        let back = read_scenario(&text).unwrap();
+        assert_eq!(back.commands, s.commands);
+    }
+
     /// A JSON value of up to `depth` levels whose strings and keys hold
     /// what a scanner could trip on: quotes, escapes, brackets, commas and
     /// colons.
