@@ -738,6 +738,28 @@ mod tests {
         assert!(m.get("t_stab").is_none());
     }
 
+    /// E2T is "computed", "printed" or a number: a number in a string, or
+    /// another type, is refused with what it may be.
+    #[test]
+    fn e2t_is_a_name_or_a_number() {
+        let read = |v: &str| read_scenario(&format!("{{\"E2T\": {v}}}"));
+        assert_eq!(
+            read("0.7").unwrap().gains.e2_target,
+            EnergyTarget::Custom(0.7)
+        );
+        assert_eq!(
+            read("\"printed\"").unwrap().gains.e2_target,
+            EnergyTarget::parse("printed").unwrap()
+        );
+        for bad in ["\"0.7\"", "true"] {
+            let e = read(bad).unwrap_err();
+            assert!(
+                e.contains("expected \"computed\", \"printed\" or a number (J)"),
+                "{bad}: {e}"
+            );
+        }
+    }
+
     /// Recorded inputs and their PD survive a scenario's round trip.
     #[test]
     fn commands_and_their_pd_round_trip() {
