@@ -583,6 +583,30 @@ pub fn find_link(text: &str) -> Option<&str> {
 mod tests {
     use super::*;
 
+    /// The `believed` item says what the mass factors cannot: off for
+    /// nominal rows and mass factors; a factor on another row, or a value
+    /// on a mass, by name.
+    #[test]
+    fn the_believed_item_says_what_the_mass_factors_cannot() {
+        let mut r = Realism::default();
+        assert_eq!(believed_item(&r), "off");
+        r.believe[0] = Belief::Scale(2.0);
+        assert_eq!(believed_item(&r), "off", "a mass factor");
+        let l1 = crate::model::PARAM_FIELDS
+            .iter()
+            .position(|f| f.name == "l1")
+            .unwrap();
+        assert!(!MASSES.contains(&l1));
+        r.believe[l1] = Belief::Scale(1.1);
+        assert_eq!(believed_item(&r), "m0:x2,l1:x1.1");
+        let mut v = Realism::default();
+        v.believe[1] = Belief::Value(0.3);
+        assert_eq!(
+            believed_item(&v),
+            format!("{}:0.3", crate::model::PARAM_FIELDS[1].name)
+        );
+    }
+
     #[test]
     fn one_knob_forms_read_back() {
         let n = noise(2e-3, 9);
