@@ -1161,7 +1161,10 @@ mod tests {
         let p = w.estimate_covariance().expect("a covariance");
         for (i, row) in p.iter().enumerate() {
             assert!(row[i] > 0.0, "{p:?}");
-            assert!(row.iter().enumerate().all(|(j, v)| *v == p[j][i]), "symmetric");
+            assert!(
+                row.iter().enumerate().all(|(j, v)| *v == p[j][i]),
+                "symmetric"
+            );
         }
         let mut plain = Realistic::new(swing(), rig).unwrap();
         plain.start(0.0, &s);
