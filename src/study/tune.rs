@@ -599,3 +599,7 @@ pub fn gains_arg(free: &[&str], g: &Gains) -> String {
         .collect::<Vec<_>>()
         .join(",")
 }
+
+#[cfg(test)]
+#[path = "tune_tests.rs"]
+mod tests;
