@@ -191,6 +191,51 @@ mod tests {
         assert!(e.contains("never rests balanced by 3 s"), "{e}");
     }
 
+    /// The response is watched for RESPONSE after the push, not longer: on
+    /// a balance whose cart comes home slowly (Q on x 0.1: 0.05 N·s on tip
+    /// 2 is back in the box after 18 s), a push the probe sees out of the
+    /// box RESPONSE after it and back later is refused, pushed 6 s in
+    /// (where a window of the push's instant times RESPONSE would reach the
+    /// return).
+    #[test]
+    fn a_push_back_only_after_the_window_is_refused() {
+        let mut scn = near_top();
+        scn.initial = State::upright();
+        scn.gains.lqr.q[0] = 0.1;
+        let mut sim = scn.build().unwrap();
+        let at = rest(&mut sim, REST_BY).unwrap();
+        while sim.t() < at + 5.0 {
+            sim.step(at + 5.0).unwrap();
+        }
+        assert!(near_upright(sim.state()), "still resting 5 s later");
+        let j = 0.05;
+        let mut probe = sim.clone();
+        let t = probe.next_edit_time();
+        probe
+            .add_perturbation(Perturbation::Push {
+                body: Body::Tip2,
+                t,
+                j,
+            })
+            .unwrap();
+        let mut back = None;
+        while probe.t() < t + 10.0 * RESPONSE {
+            probe.step(t + 10.0 * RESPONSE).unwrap();
+            if probe.t() <= t + RESPONSE {
+                continue;
+            }
+            match (near_upright(probe.state()), back) {
+                (false, _) => back = None,
+                (true, None) => back = Some(probe.t() - t),
+                _ => {}
+            }
+        }
+        let back = back.expect("back in the box within 10 windows");
+        assert!(back > RESPONSE + 1.0, "back {back:.2} s after");
+        let why = refusal(&sim, Body::Tip2, j).expect("refused");
+        assert!(why.contains("not back in the stabilised box"), "{why}");
+    }
+
     /// The margin is a bracket RESOLUTION wide: its lower end taken, its
     /// upper end refused (each as `refusal` judges a push from the rest),
     /// with the reason; runs counted, the rest's included.
