@@ -643,6 +643,58 @@ mod tests {
         b.balanced()
     }
 
+    /// What people read of a criterion: the two-word names spaced, the
+    /// units of the levels, a help that says what L is; and the refusal
+    /// names the range that was broken.
+    #[test]
+    fn criteria_read_as_their_labels_units_and_help() {
+        let labels = Criterion::ALL.map(Criterion::label);
+        assert_eq!(
+            labels,
+            [
+                "model",
+                "noise",
+                "torque noise",
+                "torque response",
+                "delay",
+                "perturbation"
+            ]
+        );
+        let units = Criterion::ALL.map(Criterion::unit);
+        assert_eq!(units, ["", "m, rad", "N", "s", "s", "N·s"]);
+        let helps = Criterion::ALL.map(Criterion::help);
+        for (c, h) in Criterion::ALL.iter().zip(helps) {
+            assert!(h.contains('L'), "{c:?}: {h}");
+            assert_eq!(helps.iter().filter(|o| **o == h).count(), 1, "{c:?}");
+        }
+        let model = Criterion::Model.check(1.0).unwrap_err();
+        assert!(model.contains("model levels must lie in [0, 1)"), "{model}");
+        let delay = Criterion::Delay.check(-1.0).unwrap_err();
+        assert!(
+            delay.contains("delay levels must be finite and ≥ 0"),
+            "{delay}"
+        );
+        assert!(Criterion::Model.check(0.99).is_ok() && Criterion::Noise.check(1.0).is_ok());
+    }
+
+    /// Every run of a card has a seed of its own, for odd and even card
+    /// seeds alike (or-ing in the criterion or the level would merge some).
+    #[test]
+    fn every_run_of_a_card_draws_from_its_own_seed() {
+        for seed in 0..16u64 {
+            let mut seeds: Vec<u64> = Criterion::ALL
+                .iter()
+                .flat_map(|&c| {
+                    (0..5).flat_map(move |l| (0..RUNS).map(move |r| job_seed(seed, c, l, r)))
+                })
+                .collect();
+            let n = seeds.len();
+            seeds.sort_unstable();
+            seeds.dedup();
+            assert_eq!(seeds.len(), n, "card seed {seed}");
+        }
+    }
+
     #[test]
     fn balanced_is_within_its_tolerances_over_the_last_two_seconds() {
         // Either link within 0.2 rad (link 2 absolute: θ1 + θ2), |ẋ| within
