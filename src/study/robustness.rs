@@ -695,6 +695,81 @@ mod tests {
         }
     }
 
+    /// The perturbation's pushes: at the cart, of the level's size, at
+    /// times spread over [PUSH_FROM, t_end − HOLD − PUSH_RECOVER] (2 to 3 s
+    /// on the default horizon), at PUSH_FROM when the horizon leaves no
+    /// room.
+    #[test]
+    fn pushes_fall_between_the_first_catch_and_the_recovery_time() {
+        let pushes = |t_end: f64| -> Vec<(f64, f64)> {
+            let card = Card {
+                t_end,
+                runs: 60,
+                ..Card::new(Scenario::default(), 5)
+            };
+            (0..card.runs)
+                .map(|run| card.job(Criterion::Perturbation, 0, 1.5, run))
+                .map(|j| match j.scenario.perturbations[..] {
+                    [Perturbation::Push {
+                        body: Body::Cart,
+                        t,
+                        j,
+                    }] => (t, j),
+                    ref other => panic!("{other:?}"),
+                })
+                .collect()
+        };
+        let p = pushes(HORIZON);
+        let last = HORIZON - HOLD - PUSH_RECOVER;
+        assert!(p
+            .iter()
+            .all(|&(t, j)| (PUSH_FROM..=last).contains(&t) && j.abs() == 1.5));
+        let early = p
+            .iter()
+            .filter(|(t, _)| *t < 0.5 * (PUSH_FROM + last))
+            .count();
+        assert!(
+            (15..=45).contains(&early),
+            "{early} of 60 in the first half"
+        );
+        let first = p.iter().map(|v| v.0).fold(f64::INFINITY, f64::min);
+        let latest = p.iter().map(|v| v.0).fold(0.0, f64::max);
+        assert!(
+            first < PUSH_FROM + 0.1 && latest > last - 0.1,
+            "{first} {latest}"
+        );
+        let left = p.iter().filter(|(_, j)| *j < 0.0).count();
+        assert!((15..=45).contains(&left), "{left} of 60 to the left");
+        assert!(pushes(4.0).iter().all(|&(t, _)| t == PUSH_FROM));
+    }
+
+    /// A job's result carries the run's own numbers: the angle where it
+    /// ended, its peaks and catch (an independent run of the scenario).
+    #[test]
+    fn a_jobs_result_is_its_runs() {
+        let mut base = crate::sim::Preset::Paper.scenario();
+        base.initial = State::upright();
+        base.initial.th2 = 0.01;
+        let card = Card {
+            t_end: 3.0,
+            ..Card::new(base, 1)
+        };
+        let job = card.job(Criterion::Model, 0, 0.02, 0);
+        let r = run_job(&job);
+        let o = crate::sim::outcome(&job.scenario);
+        let m = o.metrics.unwrap();
+        assert!(r.success && r.error.is_none());
+        assert_eq!(r.final_angle, link_angle(&o.end.unwrap()));
+        assert!(r.final_angle < 0.01, "{}", r.final_angle);
+        assert_eq!(
+            (r.max_abs_x, r.max_abs_u1, r.max_abs_u2),
+            (m.max_abs_x, m.max_abs_u1, m.max_abs_u2)
+        );
+        assert_eq!(r.t_catch, m.t_lqr);
+        // The window holds the last sample: its largest angle is at least the end's.
+        assert!(r.hold_angle >= r.final_angle && r.hold_angle < ANGLE_TOL);
+    }
+
     #[test]
     fn balanced_is_within_its_tolerances_over_the_last_two_seconds() {
         // Either link within 0.2 rad (link 2 absolute: θ1 + θ2), |ẋ| within
