@@ -207,6 +207,47 @@ fn box_qp_is_the_optimum_of_a_grid() {
     }
 }
 
+/// Over random convex problems and boxes, the box QP's answer meets the
+/// KKT conditions (necessary and sufficient for a convex QP): the
+/// gradient is 0 on a free input and points out of the box on a bound.
+#[test]
+fn box_qp_meets_kkt_on_random_problems() {
+    let mut r = crate::study::rng::Uniform::new(41);
+    let mut u = |a: f64, b: f64| a + (b - a) * r.draw();
+    for case in 0..500 {
+        let a = M2::new(u(-2.0, 2.0), u(-2.0, 2.0), u(-2.0, 2.0), u(-2.0, 2.0));
+        let h = a * a.transpose() + M2::identity() * u(0.01, 1.0);
+        let g = SVector::<f64, 2>::new(u(-5.0, 5.0), u(-5.0, 5.0));
+        let (lo, hi) = (
+            [u(-2.0, -0.01), u(-2.0, -0.01)],
+            [u(0.01, 2.0), u(0.01, 2.0)],
+        );
+        let (d, free) = box_qp(&h, &g, &lo, &hi);
+        let grad = h * SVector::<f64, 2>::from(d) + g;
+        let tol = 1e-9 * (1.0 + grad.amax());
+        for i in 0..2 {
+            assert!(
+                d[i] >= lo[i] - 1e-12 && d[i] <= hi[i] + 1e-12,
+                "{case}: {d:?}"
+            );
+            let at_lo = (d[i] - lo[i]).abs() < 1e-12;
+            let at_hi = (d[i] - hi[i]).abs() < 1e-12;
+            let ok = if at_lo {
+                grad[i] >= -tol
+            } else if at_hi {
+                grad[i] <= tol
+            } else {
+                grad[i].abs() <= tol
+            };
+            assert!(
+                ok,
+                "case {case}, input {i}: d {d:?}, gradient {grad:?}, box {lo:?} {hi:?}"
+            );
+            assert_eq!(free[i], !(at_lo || at_hi), "case {case}, input {i}");
+        }
+    }
+}
+
 /// The box QP's optimum and which inputs it leaves free: −H⁻¹g inside the
 /// box (by Cramer's rule), free both; one bound active, the other input
 /// its 1-D optimum there; a corner, neither free. Each bound's multiplier
