@@ -17,14 +17,7 @@ use dipc::solver::Options;
 
 fn baseline(realism: Realism, t_end: f64) -> (Result<(), SimError>, Vec<Sample>, Metrics) {
     let (p, s0) = (Params::paper(), State::paper_initial());
-    let input = ControllerInput {
-        params: p,
-        gains: Gains::default(),
-        initial: s0,
-        inputs: [0.0; 2],
-        commands: None,
-        realism: Default::default(),
-    };
+    let input = ControllerInput::paper(s0);
     let c = Supervisor::new(ControllerKind::CART_ENERGY, &input).unwrap();
     let mut sim = Simulation::new(
         p,

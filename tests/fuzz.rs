@@ -500,10 +500,7 @@ fn check(c: &Case, tally: &mut Tally) -> Result<(), TestCaseError> {
     let input = ControllerInput {
         params: c.params,
         gains: c.gains,
-        initial: c.state,
-        inputs: [0.0; 2],
-        commands: None,
-        realism: Default::default(),
+        ..ControllerInput::paper(c.state)
     };
     let ctrl = match Supervisor::new(c.controller, &input) {
         Ok(s) => s,

@@ -251,14 +251,7 @@ mod long_runs {
         let p = Params::paper();
         let (mut inside, n) = (0, 100);
         for s0 in StartBox::default().starts(3, n) {
-            let input = ControllerInput {
-                params: p,
-                gains: Gains::default(),
-                initial: s0,
-                inputs: [0.0; 2],
-                commands: None,
-                realism: Default::default(),
-            };
+            let input = ControllerInput::paper(s0);
             let su = Supervisor::new(ControllerKind::SWING_UP, &input).unwrap();
             let mut sim = Simulation::new(p, su, s0, Options::default()).unwrap();
             let mut m = Metrics::new(0.01);

@@ -439,15 +439,11 @@ mod tests {
     fn the_method_view_is_the_baselines() {
         let p = Params::paper();
         let input = super::super::ControllerInput {
-            params: p,
             gains: Gains {
                 kx: 3.0,
                 ..Gains::default()
             },
-            initial: State::hanging(),
-            inputs: [0.0; 2],
-            commands: None,
-            realism: Default::default(),
+            ..super::super::ControllerInput::paper(State::hanging())
         };
         let mut m = (METHOD.build)(&input).unwrap();
         let e_star = energy::potential(&p, &State::upright());

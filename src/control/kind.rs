@@ -29,6 +29,22 @@ pub struct ControllerInput {
     pub realism: super::Realism,
 }
 
+impl ControllerInput {
+    /// The paper's model and default gains from `initial`: no open-loop
+    /// inputs, no commands, nothing realistic (the start of most tests and
+    /// of a bench's first try).
+    pub fn paper(initial: State) -> ControllerInput {
+        ControllerInput {
+            params: Params::paper(),
+            gains: Gains::default(),
+            initial,
+            inputs: [0.0; 2],
+            commands: None,
+            realism: super::Realism::default(),
+        }
+    }
+}
+
 /// Why a method could not be built (any method: its gains, its model,
 /// its design, what it needs to run).
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]

@@ -163,7 +163,6 @@ pub const CONSTANT: ControllerSpec = ControllerSpec {
 mod tests {
     use super::super::{ControllerInput, ControllerKind};
     use super::*;
-    use crate::model::Params;
 
     /// The open loops as methods: their inputs, one mode, and what a method
     /// that aims at nothing and switches nothing shows (no target line on
@@ -172,12 +171,8 @@ mod tests {
     #[test]
     fn an_open_loop_aims_at_nothing_and_keeps_its_inputs() {
         let input = ControllerInput {
-            params: Params::paper(),
-            gains: Gains::default(),
-            initial: State::paper_initial(),
             inputs: [1.5, -0.2],
-            commands: None,
-            realism: Default::default(),
+            ..ControllerInput::paper(State::paper_initial())
         };
         let s = State::hanging();
         for (kind, u, mode) in [

@@ -1122,14 +1122,7 @@ mod tests {
         let s = State::paper_initial();
         // The method as the simulation runs it: behind the supervisor,
         // which tells the observer the model it believes.
-        let input = super::super::ControllerInput {
-            params: Params::paper(),
-            gains: Default::default(),
-            initial: s,
-            inputs: [0.0; 2],
-            commands: None,
-            realism: Default::default(),
-        };
+        let input = super::super::ControllerInput::paper(s);
         let kind = super::super::ControllerKind::SWING_UP;
         let swing = || super::super::Supervisor::new(kind, &input).unwrap();
         let mut w = Realistic::new(

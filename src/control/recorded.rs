@@ -215,14 +215,7 @@ mod tests {
     #[test]
     fn the_built_method_plays_from_where_it_starts() {
         let rows = vec![[0.1, 1.0, 2.0], [0.2, -1.0, 0.0]];
-        let mut input = super::super::ControllerInput {
-            params: crate::model::Params::paper(),
-            gains: Default::default(),
-            initial: State::hanging(),
-            inputs: [0.0; 2],
-            commands: None,
-            realism: Default::default(),
-        };
+        let mut input = super::super::ControllerInput::paper(State::hanging());
         let kind = super::super::ControllerKind::RECORDED;
         assert_eq!(kind.build(&input).unwrap_err(), MethodError::NoCommands);
         input.commands = Some(Arc::new(Commands::new(rows.clone()).unwrap()));

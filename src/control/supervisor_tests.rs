@@ -12,14 +12,7 @@ use crate::control::Gains;
 use crate::model::dynamics::derivative;
 
 fn input(s0: State) -> ControllerInput {
-    ControllerInput {
-        params: Params::paper(),
-        gains: Gains::default(),
-        initial: s0,
-        inputs: [0.0; 2],
-        commands: None,
-        realism: Default::default(),
-    }
+    ControllerInput::paper(s0)
 }
 
 /// A swing-up from hanging at rest, told it runs sampled (zero-order hold)

@@ -26,12 +26,8 @@ fn input(initial: State) -> ControllerInput {
     let mut realism = Realism::default();
     (realism.u1_max, realism.u2_max) = (Some(100.0), Some(20.0));
     ControllerInput {
-        params: Params::paper(),
-        gains: Gains::default(),
-        initial,
-        inputs: [0.0; 2],
-        commands: None,
         realism,
+        ..ControllerInput::paper(initial)
     }
 }
 
