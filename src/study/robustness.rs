@@ -770,6 +770,150 @@ mod tests {
         assert!(r.hold_angle >= r.final_angle && r.hold_angle < ANGLE_TOL);
     }
 
+    /// A job that ran: success as given (a run's other numbers do not
+    /// matter to the verdicts).
+    fn result(success: bool) -> JobResult {
+        JobResult {
+            success,
+            error: None,
+            ..JobResult::failed(String::new())
+        }
+    }
+
+    /// The jobs of criterion `c` at `levels` levels and `runs` runs, each
+    /// failing where `fails(level, run)`.
+    fn results(
+        c: Criterion,
+        levels: usize,
+        runs: usize,
+        fails: impl Fn(usize, usize) -> bool,
+    ) -> Vec<(Job, JobResult)> {
+        let card = Card {
+            ladders: vec![Ladder {
+                criterion: c,
+                levels: c.default_levels()[..levels].to_vec(),
+            }],
+            runs,
+            ..Card::new(Scenario::default(), 1)
+        };
+        card.jobs()
+            .into_iter()
+            .map(|j| {
+                let ok = !fails(j.level, j.run);
+                (j, result(ok))
+            })
+            .collect()
+    }
+
+    /// The worst job: the lowest-scoring criterion (each level's share of
+    /// passing runs, averaged over the levels it has, its top level
+    /// included), the first of ALL on a tie, then its lowest failing level
+    /// and run; none if every run passed.
+    #[test]
+    fn the_worst_job_is_the_first_failure_of_the_lowest_score() {
+        let pick = |r: &[(Job, JobResult)]| worst(r).map(|j| (j.criterion, j.level, j.run));
+        // Model fails only at its top level (0.5), noise at its first in
+        // one run of two (0.75): the model, though a score without its top
+        // level would be 1.0 and noise's 0.5.
+        let mut r = results(Criterion::Model, 2, 2, |l, _| l == 1);
+        r.extend(results(Criterion::Noise, 2, 2, |l, run| l == 0 && run == 1));
+        assert_eq!(pick(&r), Some((Criterion::Model, 1, 0)));
+        // Levels counted per criterion: model's three levels (⅔) against
+        // noise's one (¾).
+        let mut r = results(Criterion::Model, 3, 1, |l, _| l == 2);
+        r.extend(results(Criterion::Noise, 1, 4, |_, run| run == 3));
+        assert_eq!(pick(&r), Some((Criterion::Model, 2, 0)));
+        // A tie: the first of ALL, not the last (delay ties model, noise
+        // between them scores better).
+        let mut r = results(Criterion::Model, 2, 1, |l, _| l == 1);
+        r.extend(results(Criterion::Noise, 2, 2, |l, run| l == 1 && run == 0));
+        r.extend(results(Criterion::Delay, 2, 1, |l, _| l == 0));
+        assert_eq!(pick(&r), Some((Criterion::Model, 1, 0)));
+        // Within the criterion: the lowest failing level, then run.
+        let r = results(Criterion::Noise, 3, 4, |l, run| {
+            (l == 2 && run == 1) || (l == 1 && run >= 2)
+        });
+        assert_eq!(pick(&r), Some((Criterion::Noise, 1, 2)));
+        assert_eq!(pick(&results(Criterion::Noise, 3, 2, |_, _| false)), None);
+    }
+
+    /// Twins: the runs of a level with nothing random are the first run's
+    /// twins; a drawn run, or the same scenario at another level or
+    /// criterion, is not.
+    #[test]
+    fn twins_are_earlier_runs_of_the_same_level_and_scenario() {
+        let card = Card {
+            ladders: vec![
+                Ladder {
+                    criterion: Criterion::Delay,
+                    levels: vec![1e-3, 2e-3],
+                },
+                Ladder {
+                    criterion: Criterion::Noise,
+                    levels: vec![1e-3],
+                },
+            ],
+            ..Card::new(Scenario::default(), 1)
+        };
+        let jobs = card.jobs();
+        assert_eq!(
+            twins(&jobs),
+            [
+                None,
+                Some(0),
+                Some(0),
+                None,
+                Some(3),
+                Some(3),
+                None,
+                None,
+                None
+            ]
+        );
+        let mut same = jobs[0].clone();
+        same.level = 1;
+        let mut other = jobs[0].clone();
+        other.criterion = Criterion::TorqueResponse;
+        assert_eq!(
+            twins(&[jobs[0].clone(), same, other, jobs[0].clone()]),
+            [None, None, None, Some(0)]
+        );
+    }
+
+    /// The card run here is each job run on its own and scored.
+    #[test]
+    fn a_card_run_here_is_its_jobs_scored() {
+        let mut base = crate::sim::Preset::Paper.scenario();
+        base.initial = State::upright();
+        base.initial.th2 = 0.01;
+        let card = Card {
+            ladders: vec![
+                Ladder {
+                    criterion: Criterion::Delay,
+                    levels: vec![1e-4, 5e-2],
+                },
+                Ladder {
+                    criterion: Criterion::Model,
+                    levels: vec![0.02],
+                },
+            ],
+            runs: 2,
+            t_end: 2.5,
+            ..Card::new(base, 1)
+        };
+        let results: Vec<(Job, JobResult)> = card
+            .jobs()
+            .into_iter()
+            .map(|j| {
+                let r = run_job(&j);
+                (j, r)
+            })
+            .collect();
+        let want = score(&card, &results);
+        assert_eq!(run_card(&card), want);
+        assert!(want.1 > 0.0 && want.1 < 1.0, "{want:?}");
+    }
+
     #[test]
     fn balanced_is_within_its_tolerances_over_the_last_two_seconds() {
         // Either link within 0.2 rad (link 2 absolute: θ1 + θ2), |ẋ| within

@@ -106,3 +106,73 @@ pub fn cell(base: &Scenario, x: &Axis, i: usize, y: &Axis, j: usize) -> Cell {
     let o = outcome(&cell_scenario(base, x, i, y, j));
     Cell::new(x.value(i), y.value(j), o)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::State;
+
+    #[test]
+    fn an_axis_needs_finite_ends_and_one_to_a_thousand_values() {
+        assert_eq!(
+            Axis::parse(" k1 = 0.5:2:1000").unwrap(),
+            Axis {
+                name: "k1".into(),
+                from: 0.5,
+                to: 2.0,
+                n: 1000
+            }
+        );
+        for bad in [
+            "k1=inf:1:5",
+            "k1=0:NaN:5",
+            "k1=-inf:inf:5",
+            "k1=0:1:0",
+            "k1=0:1:1001",
+            "k1=0:1:-1",
+            "k1=0:1:2.5",
+        ] {
+            assert_eq!(
+                Axis::parse(bad),
+                Err(SweepError::Range(bad.into())),
+                "{bad}"
+            );
+        }
+        for bad in ["k1", "k1=0:1", "k1=0:1:2:3"] {
+            assert_eq!(
+                Axis::parse(bad),
+                Err(SweepError::Syntax(bad.into())),
+                "{bad}"
+            );
+        }
+        assert!(matches!(
+            Axis::parse("k9=0:1:2"),
+            Err(SweepError::Unknown(_))
+        ));
+        let a = Axis::parse("k1=1:2:5").unwrap();
+        assert_eq!(
+            (0..5).map(|i| a.value(i)).collect::<Vec<_>>(),
+            [1.0, 1.25, 1.5, 1.75, 2.0]
+        );
+        assert_eq!(Axis::parse("k1=3:9:1").unwrap().value(0), 3.0);
+    }
+
+    /// A cell's verdict is its run's: a balance from near the top
+    /// stabilises, a passive pendulum does not.
+    #[test]
+    fn a_cell_is_stabilised_as_its_run_is() {
+        let mut scn = crate::sim::Preset::Paper.scenario();
+        scn.initial = State::upright();
+        scn.initial.th2 = 0.01;
+        scn.t_end = 6.0;
+        let x = Axis::parse("alpha=0.2:0.2:1").unwrap();
+        let y = Axis::parse("th2_0=0.01:0.3:2").unwrap();
+        let held = cell(&scn, &x, 0, &y, 0);
+        assert!(held.stabilised() && held.outcome.stabilised());
+        assert_eq!((held.x, held.y), (0.2, 0.01));
+        scn.controller = crate::control::ControllerKind::PASSIVE;
+        let fallen = cell(&scn, &x, 0, &y, 1);
+        assert!(!fallen.stabilised());
+        assert_eq!(fallen.y, 0.3);
+    }
+}

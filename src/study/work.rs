@@ -159,3 +159,50 @@ pub fn answer_with(bytes: &[u8], progress: &mut dyn FnMut(u64, f64)) -> Vec<u8> 
         Err(e) => encode(u64::MAX, &Err::<Reply, String>(e)),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::control::ControllerKind;
+    use crate::model::State;
+
+    /// A plan request answers the method's own plan, reporting its
+    /// progress; a method with nothing to plan says so.
+    #[test]
+    fn a_plan_is_the_methods_costly_part() {
+        let mut scn = crate::sim::Preset::Paper.scenario();
+        scn.controller = ControllerKind::parse("optimal").unwrap();
+        scn.initial = State::from_array([
+            0.0,
+            0.0,
+            std::f64::consts::FRAC_PI_2 + 0.005,
+            0.0,
+            -0.005,
+            0.0,
+        ]);
+        let mut shares = Vec::new();
+        let Reply::Plan(Ok(plan)) = handle_with(&Request::Plan(Box::new(scn.clone())), &mut |d| {
+            shares.push(d)
+        }) else {
+            panic!("no plan")
+        };
+        // The knot width, then u1, u2 per knot; kept for the method to build.
+        assert!((scn.controller.spec().prepare.unwrap().ready)(
+            &scn.controller_input()
+        ));
+        assert!(
+            plan.len() >= 3 && plan.len() % 2 == 1 && plan[0] > 0.0,
+            "{} numbers",
+            plan.len()
+        );
+        assert!(
+            !shares.is_empty() && shares.iter().all(|d| (0.0..=1.0).contains(d)),
+            "{shares:?}"
+        );
+        scn.controller = ControllerKind::SWING_UP;
+        let Reply::Plan(Err(why)) = handle(&Request::Plan(Box::new(scn))) else {
+            panic!("a plan of the swing-up")
+        };
+        assert!(why.contains("has nothing to plan"), "{why}");
+    }
+}
