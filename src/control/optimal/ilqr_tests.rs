@@ -521,3 +521,44 @@ fn tvlqr_without_authority_has_no_gain() {
         assert_eq!(k, SMatrix::<f64, 2, 6>::zeros());
     }
 }
+
+/// Far from the optimum (link 1 0.05 rad and link 2 0.1 rad off, 20
+/// knots, a cost of 1.8·10⁵), where full steps overshoot and the
+/// regularisation must grow and shrink: no iteration of the first 15
+/// raises the cost, and within 40 the terminal error is gone (a cost under 10⁻⁴; the optimum is
+/// 3.2·10⁻⁵, reached at iteration 28); from farther, it gets past refused
+/// steps.
+#[test]
+fn the_solver_descends_and_converges_from_far() {
+    let p = problem([Some(100.0), Some(20.0)], None);
+    let h = 0.02;
+    let x0 = [0.0, 0.0, FRAC_PI_2 + 0.05, 0.0, -0.1, 0.0];
+    let mut us = vec![[0.0; 2]; 20];
+    let xs = rollout(&p, &x0, &mut us, h);
+    let init = Trajectory { h, xs, us };
+    let goal = Problem::goal_near(init.end());
+    let pf = p.terminal_matrix();
+    let run = |k: usize| cost(&p, &solve(&p, init.clone(), &goal, &pf, k, 0.0), &goal, &pf);
+    let costs: Vec<f64> = (0..=15).map(run).collect();
+    assert!(costs[0] > 1e5, "{}", costs[0]);
+    for (k, w) in costs.windows(2).enumerate() {
+        assert!(
+            w[1] <= w[0],
+            "iteration {} raised the cost: {} to {}",
+            k + 1,
+            w[0],
+            w[1]
+        );
+    }
+    let last = run(40);
+    assert!(last < 1e-4, "{last:.3e} after 40 iterations");
+    // Farther (0.2 and 0.3 rad, 30 knots: 4.6·10⁶), steps are refused and
+    // μ must grow past them: 7.9·10⁵ after 8 iterations, 5.8·10⁴ after 40.
+    let x0 = [0.0, 0.0, FRAC_PI_2 + 0.2, 0.0, -0.3, 0.0];
+    let mut us = vec![[0.0; 2]; 30];
+    let xs = rollout(&p, &x0, &mut us, h);
+    let far = Trajectory { h, xs, us };
+    let goal = Problem::goal_near(far.end());
+    let c = cost(&p, &solve(&p, far, &goal, &pf, 40, 0.0), &goal, &pf);
+    assert!(c < 1e5, "{c:.3e} after 40 iterations");
+}
