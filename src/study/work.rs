@@ -205,4 +205,60 @@ mod tests {
         };
         assert!(why.contains("has nothing to plan"), "{why}");
     }
+
+    /// Progress messages read back as the id and share they were made of;
+    /// anything else is no progress message.
+    #[test]
+    fn progress_messages_read_back() {
+        for (id, done) in [(7, 0.25), (u64::MAX, 1.0), (0, 0.0)] {
+            assert_eq!(read_progress(&progress_message(id, done)), Some((id, done)));
+        }
+        assert!(progress_message(3, 0.5).starts_with(PROGRESS));
+        for bad in [
+            "",
+            "dipc-worker progress 3",
+            "dipc-worker progress x 0.5",
+            "dipc-worker progress 3 y",
+            "other 3 0.5",
+            READY,
+        ] {
+            assert_eq!(read_progress(bad), None, "{bad:?}");
+        }
+    }
+
+    /// A worker's answer to a plan: the reply under the request's id, and
+    /// its progress under that id, a hundredth apart at least and rising.
+    #[test]
+    fn a_workers_progress_is_told_a_hundredth_at_a_time() {
+        let mut scn = crate::sim::Preset::Paper.scenario();
+        scn.controller = ControllerKind::parse("optimal").unwrap();
+        scn.initial = State::from_array([
+            0.0,
+            0.0,
+            std::f64::consts::FRAC_PI_2 + 0.005,
+            0.0,
+            -0.005,
+            0.0,
+        ]);
+        let req = Request::Plan(Box::new(scn.clone()));
+        let mut raw = Vec::new();
+        handle_with(&req, &mut |d| raw.push(d));
+        let mut told = Vec::new();
+        let reply = answer_with(&encode(42, &req), &mut |id, d| told.push((id, d)));
+        let (id, body): (u64, Result<Reply, String>) = decode(&reply).unwrap();
+        assert_eq!((id, body), (42, Ok(handle(&req))));
+        assert!(told.iter().all(|(id, _)| *id == 42));
+        let shares: Vec<f64> = told.iter().map(|t| t.1).collect();
+        assert_eq!(shares.first(), raw.first(), "the first share is told");
+        assert!(shares.windows(2).all(|w| w[1] >= w[0] + 0.01), "{shares:?}");
+        // Each share told is the first of its hundredth.
+        for w in shares.windows(2) {
+            let next = raw.iter().find(|&&d| d >= w[0] + 0.01).unwrap();
+            assert_eq!(*next, w[1]);
+        }
+        let bad = answer(b"not a message");
+        let (id, body): (u64, Result<Reply, String>) = decode(&bad).unwrap();
+        assert_eq!(id, u64::MAX);
+        assert!(body.unwrap_err().contains("malformed worker message"));
+    }
 }
