@@ -550,6 +550,19 @@ fn the_solver_descends_and_converges_from_far() {
             w[1]
         );
     }
+    // With a tolerance, it stops at the first iteration that gains less
+    // than that share of the cost it reaches (found here from the costs).
+    for tol in [0.1, 0.2] {
+        let k = (1..costs.len())
+            .find(|&k| costs[k - 1] - costs[k] < tol * costs[k])
+            .expect("a small gain within 15 iterations");
+        let stopped = solve(&p, init.clone(), &goal, &pf, 100, tol);
+        assert_eq!(
+            cost(&p, &stopped, &goal, &pf),
+            costs[k],
+            "tol {tol}: iteration {k}"
+        );
+    }
     let last = run(40);
     assert!(last < 1e-4, "{last:.3e} after 40 iterations");
     // Farther (0.2 and 0.3 rad, 30 knots: 4.6·10⁶), steps are refused and
