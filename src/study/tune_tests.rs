@@ -444,3 +444,33 @@ fn gain_names_read_back_as_the_tables_and_the_arg_prints_them() {
     assert_eq!(gains_arg(&["k1", "alpha"], &g), "k1=1.5,alpha=0.25");
     assert_eq!(gains_arg(&["k9"], &g), "k9=NaN");
 }
+
+/// A part run to its end books its least cost as its best (every run's
+/// cost is in its memo), and the parts run on their own merge to the
+/// search run in sequence; the search's best at the end is the merge's.
+#[test]
+fn parts_run_alone_merge_to_the_search() {
+    let t = tune(21);
+    let start = t.start().unwrap();
+    let mut part = Part::new(t.clone(), &start, 1).unwrap();
+    while !part.iterate().unwrap() {}
+    let least = part
+        .book
+        .borrow()
+        .memo
+        .values()
+        .copied()
+        .fold(f64::INFINITY, f64::min);
+    assert_eq!(part.result().best.cost, least);
+    assert!(
+        least < start.cost,
+        "the part found nothing better: {least} {}",
+        start.cost
+    );
+    let parts: Vec<PartResult> = (0..STARTS).map(|k| t.part(&start, k).unwrap()).collect();
+    assert_eq!(parts[1], part.result());
+    let mut s = Search::new(t.clone()).unwrap();
+    while s.step(1).unwrap() {}
+    assert_eq!(s.best(), merge(start.clone(), &parts).best);
+    assert_eq!(s.finish(), merge(start, &parts));
+}
