@@ -166,20 +166,21 @@ mod tests {
     use crate::control::ControllerKind;
     use crate::model::State;
 
+    /// The optimal method from 5 mrad off the top: a plan in well under a
+    /// second.
+    fn optimal_near_top() -> Scenario {
+        let mut scn = crate::sim::Preset::Paper.scenario();
+        scn.controller = ControllerKind::parse("optimal").unwrap();
+        let top = std::f64::consts::FRAC_PI_2;
+        scn.initial = State::from_array([0.0, 0.0, top + 0.005, 0.0, -0.005, 0.0]);
+        scn
+    }
+
     /// A plan request answers the method's own plan, reporting its
     /// progress; a method with nothing to plan says so.
     #[test]
     fn a_plan_is_the_methods_costly_part() {
-        let mut scn = crate::sim::Preset::Paper.scenario();
-        scn.controller = ControllerKind::parse("optimal").unwrap();
-        scn.initial = State::from_array([
-            0.0,
-            0.0,
-            std::f64::consts::FRAC_PI_2 + 0.005,
-            0.0,
-            -0.005,
-            0.0,
-        ]);
+        let mut scn = optimal_near_top();
         let mut shares = Vec::new();
         let Reply::Plan(Ok(plan)) = handle_with(&Request::Plan(Box::new(scn.clone())), &mut |d| {
             shares.push(d)
@@ -230,16 +231,7 @@ mod tests {
     /// its progress under that id, a hundredth apart at least and rising.
     #[test]
     fn a_workers_progress_is_told_a_hundredth_at_a_time() {
-        let mut scn = crate::sim::Preset::Paper.scenario();
-        scn.controller = ControllerKind::parse("optimal").unwrap();
-        scn.initial = State::from_array([
-            0.0,
-            0.0,
-            std::f64::consts::FRAC_PI_2 + 0.005,
-            0.0,
-            -0.005,
-            0.0,
-        ]);
+        let scn = optimal_near_top();
         let req = Request::Plan(Box::new(scn.clone()));
         let mut raw = Vec::new();
         handle_with(&req, &mut |d| raw.push(d));
