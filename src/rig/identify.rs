@@ -19,9 +19,10 @@
 //!    per cut-off period (neighbours carry no new information);
 //! 4. iteratively reweighted least squares: each equation weighted by its
 //!    residual's σ, each sample by Huber's weight (brakes and impacts the
-//!    filter smears count less); the covariance from the weighted normal
-//!    matrix, scaled by the residuals' autocorrelation time, or the block
-//!    sandwich (cluster-robust) variance where that is larger;
+//!    filter smears, a glitch in the log, count less); the covariance from
+//!    the weighted normal matrix, scaled by the residuals' autocorrelation
+//!    time, or the block sandwich (cluster-robust) variance where that is
+//!    larger;
 //! 5. the delay, if asked, by the least weighted residual over a grid of a
 //!    quarter of a sample period.
 
@@ -100,6 +101,16 @@ impl Estimate {
 pub const EXCITED: f64 = 0.1;
 /// Huber's constant (in σ): 95 % efficiency on Gaussian residuals.
 const HUBER: f64 = 1.345;
+/// Huber's weight of a residual `z` σ from the fit: 1 within [`HUBER`],
+/// HUBER/|z| beyond (a far outlier's pull is bounded, not squared).
+fn huber(z: f64) -> f64 {
+    let z = z.abs();
+    if z <= HUBER {
+        1.0
+    } else {
+        HUBER / z
+    }
+}
 /// Reweighting passes.
 const PASSES: usize = 6;
 
@@ -586,8 +597,7 @@ fn fit_once(log: &RigLog, opts: &FitOptions) -> Result<Fit, String> {
     for _ in 0..PASSES {
         for (i, &k) in rows.ks.iter().enumerate() {
             for e in 0..3 {
-                let z = (rows.residual(&theta, k, e) / sigma[e]).abs();
-                weights[i][e] = prior[i][e] * if z <= HUBER { 1.0 } else { HUBER / z };
+                weights[i][e] = prior[i][e] * huber(rows.residual(&theta, k, e) / sigma[e]);
             }
         }
         (theta, _) = rows.solve(sigma, |i, e| weights[i][e]);
@@ -647,3 +657,7 @@ fn fit_once(log: &RigLog, opts: &FitOptions) -> Result<Fit, String> {
         period: prep.period,
     })
 }
+
+#[cfg(test)]
+#[path = "identify_tests.rs"]
+mod tests;
