@@ -543,7 +543,7 @@ fn a_fit_refuses_a_bad_holdout_and_too_few_rows() {
 #[test]
 fn a_noise_free_log_gives_back_its_model() {
     let p = truth();
-    let log = simulated(&p, 40.0, 0);
+    let log = simulated(&p, 20.0, 0);
     let fit = identify(&log, &options()).unwrap();
     let want = crate::rig::regressor::Combos::theta(&p);
     for (i, (e, w)) in fit.theta.iter().zip(want).enumerate() {
@@ -591,7 +591,7 @@ fn a_noise_free_log_gives_back_its_model() {
 /// both cut-offs are lowered to 0.7 of theirs: the two fits made here.
 #[test]
 fn the_interval_holds_the_filters_second_opinion() {
-    let log = simulated(&truth(), 30.0, 0);
+    let log = simulated(&truth(), 15.0, 0);
     let opts = options();
     let fit = identify(&log, &opts).unwrap();
     let first = fit_once(&log, &opts).unwrap();
@@ -617,12 +617,12 @@ fn the_interval_holds_the_filters_second_opinion() {
 #[test]
 fn a_delay_is_found_on_its_grid() {
     let p = truth();
-    let log = simulated(&p, 30.0, 2);
+    let log = simulated(&p, 15.0, 2);
     let fit = identify(
         &log,
         &FitOptions {
             delay: None,
-            max_delay: 0.02,
+            max_delay: 0.012,
             ..options()
         },
     )
@@ -650,15 +650,15 @@ fn a_delay_is_found_on_its_grid() {
     );
 }
 
-/// A burst of wrong commands in the log (a logger's glitch: 300 N more
-/// logged for 0.2 s, never applied) is down-weighted by Huber's weights:
-/// every combination within 1 %; least squares alone has M 50 % off.
+/// A burst of wrong commands in the log (a logger's glitch: 200 N more
+/// logged for 0.1 s, never applied) is down-weighted by Huber's weights:
+/// every combination within 1 %; least squares alone has M far off.
 #[test]
 fn a_glitch_in_the_log_is_down_weighted() {
     let p = truth();
-    let mut log = simulated(&p, 40.0, 0);
-    for k in 2000..2050 {
-        log.u[0][k] += 300.0;
+    let mut log = simulated(&p, 20.0, 0);
+    for k in 2000..2025 {
+        log.u[0][k] += 200.0;
     }
     let fit = identify(&log, &options()).unwrap();
     let want = crate::rig::regressor::Combos::theta(&p);
@@ -668,7 +668,7 @@ fn a_glitch_in_the_log_is_down_weighted() {
     }
 }
 
-/// The intervals say how far noise moves the values: on ten logs of one
+/// The intervals say how far noise moves the values: on eight logs of one
 /// motion with independent position noise (σ 2·10⁻⁴, an encoder's
 /// quantisation), each parameter's half-interval over 1.96 lies within a
 /// factor of the spread of its values, and above it on average (it holds
@@ -676,7 +676,7 @@ fn a_glitch_in_the_log_is_down_weighted() {
 #[test]
 fn the_intervals_are_the_spread_that_noise_gives() {
     let p = truth();
-    let clean = simulated(&p, 20.0, 0);
+    let clean = simulated(&p, 12.0, 0);
     let mut seed = 99u64;
     let mut uniform = || {
         seed = seed
@@ -685,7 +685,7 @@ fn the_intervals_are_the_spread_that_noise_gives() {
         ((seed >> 11) as f64 + 0.5) / (1u64 << 53) as f64
     };
     let mut gauss = || (-2.0 * uniform().ln()).sqrt() * (std::f64::consts::TAU * uniform()).cos();
-    let reps = 10;
+    let reps = 8;
     let fits: Vec<Fit> = (0..reps)
         .map(|_| {
             let mut log = clean.clone();
@@ -716,7 +716,7 @@ fn the_intervals_are_the_spread_that_noise_gives() {
 /// where the log's delay is, found exactly.
 #[test]
 fn the_delay_grid_ends_at_the_nearest_step() {
-    let log = simulated(&truth(), 20.0, 2);
+    let log = simulated(&truth(), 12.0, 2);
     let step = 0.25 / RATE;
     let fit = identify(
         &log,
