@@ -250,7 +250,7 @@ impl Table {
         for record in rd.records() {
             let after = table.lines.last().copied().unwrap_or(1) + 1;
             let record = record.map_err(|e| {
-                let line = e.position().map_or(after, |p| p.line());
+                let line = e.position().map_or(after, |p| start_line(bytes, p));
                 let why = match e.kind() {
                     ::csv::ErrorKind::UnequalLengths {
                         len, expected_len, ..
@@ -261,7 +261,7 @@ impl Table {
                 };
                 fail(line, None, why)
             })?;
-            let line = record.position().map_or(after, |p| p.line());
+            let line = record.position().map_or(after, |p| start_line(bytes, p));
             table.lines.push(line);
             for ((name, _), (slot, col)) in wanted.iter().zip(index.iter().zip(&mut table.columns))
             {
@@ -329,6 +329,34 @@ impl Table {
     }
 }
 
+/// The line a record starts on. The csv crate's position is where it began
+/// reading, before the line ends, blank lines and comments it skips at a
+/// record's start (BurntSushi/rust-csv#208): counted here as it counts them.
+fn start_line(bytes: &[u8], p: &::csv::Position) -> u64 {
+    let mut line = p.line();
+    let mut rest = usize::try_from(p.byte())
+        .ok()
+        .and_then(|b| bytes.get(b..))
+        .unwrap_or_default();
+    while let Some(&c) = rest.first() {
+        let skip = match c {
+            b'\n' => {
+                line += 1;
+                1
+            }
+            b'\r' => 1,
+            // A comment runs up to its line's end, counted above.
+            b'#' => match rest.iter().position(|&c| c == b'\n') {
+                Some(i) => i,
+                None => break,
+            },
+            _ => break,
+        };
+        rest = &rest[skip..];
+    }
+    line
+}
+
 /// One line naming the file's line and, if one, the column.
 fn fail(line: u64, col: Option<&str>, why: String) -> LogError {
     LogError(match col {
@@ -336,3 +364,7 @@ fn fail(line: u64, col: Option<&str>, why: String) -> LogError {
         None => format!("line {line}: {why}"),
     })
 }
+
+#[cfg(test)]
+#[path = "log_tests.rs"]
+mod tests;
