@@ -173,3 +173,7 @@ pub fn believe_args(p: &Params) -> String {
         .collect::<Vec<_>>()
         .join(" ")
 }
+
+#[cfg(test)]
+#[path = "model_tests.rs"]
+mod tests;

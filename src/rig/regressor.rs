@@ -250,4 +250,252 @@ mod tests {
         let e = c.params(&p, p.m2, Fix::D1(p.d1)).unwrap_err();
         assert_eq!(e.field(), Some("I2"), "{e}");
     }
+
+    /// A parameter set with every value different (a swapped m1/m2, d1/d2
+    /// or I1/I2 shows), and friction in every row.
+    fn uneven() -> Params {
+        Params {
+            m0: 1.3,
+            m1: 0.27,
+            m2: 0.11,
+            l1: 0.41,
+            l2: 0.53,
+            d1: 0.23,
+            d2: 0.19,
+            i1: 0.0031,
+            i2: 0.0017,
+            g: 9.7,
+            b0: 2.1,
+            c0: 0.7,
+            b1: 0.004,
+            b2: 0.0025,
+        }
+    }
+
+    fn close(a: f64, b: f64) -> bool {
+        (a - b).abs() <= 1e-12 * b.abs().max(1e-3)
+    }
+
+    /// The six combinations, worked by hand for [`uneven`].
+    #[test]
+    fn combos_of_are_the_six_formulas() {
+        let c = Combos::of(&uneven()).0;
+        // M = 1.3 + 0.27 + 0.11; P1 = 0.27·0.23 + 0.11·0.41; P2 = 0.11·0.19;
+        // J1 = 0.0031 + 0.27·0.23² + 0.11·0.41²; J2 = 0.0017 + 0.11·0.19²;
+        // P3 = 0.11·0.41·0.19.
+        let want = [1.68, 0.1072, 0.0209, 0.035874, 0.005671, 0.008569];
+        for (i, (a, b)) in c.iter().zip(&want).enumerate() {
+            assert!(close(*a, *b), "{}: {a} vs {b}", COMBOS[i]);
+        }
+    }
+
+    /// θ is the combinations, then b0, c0, b1, b2.
+    #[test]
+    fn theta_is_the_combos_then_the_friction_rows() {
+        let p = uneven();
+        let t = Combos::theta(&p);
+        assert_eq!(t[..6], Combos::of(&p).0);
+        assert_eq!(t[6..], [2.1, 0.7, 0.004, 0.0025]);
+    }
+
+    /// Combinations that are no parameter set's in particular, over a base
+    /// whose every row differs from the answer: each formula of `params`'
+    /// doc, worked by hand, with M1 or D1 fixed; l2, g and friction are the
+    /// base's.
+    #[test]
+    fn params_follow_each_formula_with_m1_or_d1_fixed() {
+        let c = Combos([1.9, 0.12, 0.025, 0.045, 0.007, 0.0105]);
+        let base = uneven();
+        let m2 = 0.125;
+        // l1 = P3/P2, d2 = P2/m2, I2 = J2 − m2·d2², m1·d1 = P1 − m2·l1.
+        let (l1, d2, i2, m1d1) = (0.42, 0.2, 0.002, 0.0675);
+        // (m1, d1, I1 = J1 − m1·d1² − m2·l1², m0 = M − m1 − m2) per fix.
+        let cases = [
+            (
+                Fix::M1(0.25),
+                0.25,
+                0.27,
+                0.045 - 0.25 * 0.0729 - 0.125 * 0.1764,
+                1.525,
+            ),
+            (
+                Fix::D1(0.3),
+                0.225,
+                0.3,
+                0.045 - 0.225 * 0.09 - 0.125 * 0.1764,
+                1.55,
+            ),
+        ];
+        for (fix, m1, d1, i1, m0) in cases {
+            let p = c.params(&base, m2, fix).unwrap();
+            let want = Params {
+                m0,
+                m1,
+                m2,
+                l1,
+                d1,
+                d2,
+                i1,
+                i2,
+                ..base
+            };
+            assert!(close(m1 * d1, m1d1));
+            for name in Params::NAMES {
+                let (a, b) = (p.get(name).unwrap(), want.get(name).unwrap());
+                assert!(close(a, b), "{fix:?} {name}: {a} vs {b}");
+            }
+        }
+    }
+
+    /// An unphysical result is refused, naming the field it breaks.
+    #[test]
+    fn params_refuse_the_unphysical_by_field() {
+        let base = uneven();
+        let good = Combos([1.9, 0.12, 0.025, 0.045, 0.007, 0.0105]);
+        let with = |i: usize, v: f64| {
+            let mut c = good;
+            c.0[i] = v;
+            c
+        };
+        let cases = [
+            // M below m1 + m2: m0 < 0.
+            (with(0, 0.3), Fix::M1(0.25), "m0"),
+            // P1 below m2·l1: m1·d1 < 0.
+            (with(1, 0.05), Fix::D1(0.3), "m1"),
+            (with(1, 0.05), Fix::M1(0.25), "d1"),
+            // P3 < 0: l1 < 0.
+            (with(5, -0.0105), Fix::D1(0.3), "l1"),
+            // J1 too small: I1 < 0.
+            (with(3, 0.04), Fix::M1(0.25), "I1"),
+            // J2 below m2·d2²: I2 < 0.
+            (with(4, 0.004), Fix::D1(0.3), "I2"),
+            // m1 = 0.15: d1 = 0.45 beyond l1 = 0.42 (J1 raised to keep I1 > 0).
+            (with(3, 0.08), Fix::M1(0.15), "d1"),
+            // d2 = 0.64 beyond l2 = 0.53, l1 and I2 kept (P3, J2 to match).
+            (
+                Combos([1.9, 0.12, 0.08, 0.045, 0.0532, 0.0336]),
+                Fix::D1(0.3),
+                "d2",
+            ),
+        ];
+        for (c, fix, field) in cases {
+            let e = c.params(&base, 0.125, fix).unwrap_err();
+            assert_eq!(e.field(), Some(field), "{c:?} {fix:?}: {e}");
+        }
+        good.params(&base, 0.125, Fix::D1(0.3)).unwrap();
+    }
+
+    /// The friction columns: b0 by ẋ, c0 by tanh(ẋ / COULOMB_SPEED), b1 by
+    /// θ̇1, b2 by θ̇2, each in its own equation of n only; ẋ inside the
+    /// smoothing (tanh not saturated) and negative (the sign shows).
+    #[test]
+    fn lagrange_friction_columns_are_the_rates() {
+        let s = Motion {
+            q: [0.2, 0.6, -0.3],
+            qd: [-0.004, -0.7, 1.9],
+        };
+        let (m, n) = lagrange(&s, 9.7);
+        let e = (-2.0f64 * 0.4).exp();
+        let coulomb = (e - 1.0) / (e + 1.0);
+        let want = [
+            [-0.004, coulomb, 0.0, 0.0],
+            [0.0, 0.0, -0.7, 0.0],
+            [0.0, 0.0, 0.0, 1.9],
+        ];
+        for row in 0..3 {
+            for j in 0..4 {
+                assert!(
+                    (n[row][6 + j] - want[row][j]).abs() < 1e-14,
+                    "n[{row}][{}] = {}",
+                    FRICTION[j],
+                    n[row][6 + j]
+                );
+                assert_eq!(m[row][6 + j], 0.0, "m[{row}][{}]", FRICTION[j]);
+            }
+        }
+    }
+
+    /// L = T − V of the cart and the two links from their centres of mass
+    /// (θ1 from the rail, θ2 relative to link 1, heights d·sin).
+    fn lagrangian(p: &Params, q: [f64; 3], qd: [f64; 3]) -> f64 {
+        let [_, th1, th2] = q;
+        let [xd, w1, w2] = qd;
+        let w12 = w1 + w2;
+        // Velocities of link 1's and link 2's centres of mass.
+        let v1 = [xd - p.d1 * th1.sin() * w1, p.d1 * th1.cos() * w1];
+        let v2 = [
+            xd - p.l1 * th1.sin() * w1 - p.d2 * (th1 + th2).sin() * w12,
+            p.l1 * th1.cos() * w1 + p.d2 * (th1 + th2).cos() * w12,
+        ];
+        let sq = |v: [f64; 2]| v[0] * v[0] + v[1] * v[1];
+        let t = 0.5 * p.m0 * xd * xd
+            + 0.5 * p.m1 * sq(v1)
+            + 0.5 * p.i1 * w1 * w1
+            + 0.5 * p.m2 * sq(v2)
+            + 0.5 * p.i2 * w12 * w12;
+        let v =
+            p.g * (p.m1 * p.d1 * th1.sin() + p.m2 * (p.l1 * th1.sin() + p.d2 * (th1 + th2).sin()));
+        t - v
+    }
+
+    /// The same L in the combinations' form, linear in c = (M, …, P3).
+    fn lagrangian_of_combos(c: &[f64; 6], g: f64, q: [f64; 3], qd: [f64; 3]) -> f64 {
+        let [m, p1, p2, j1, j2, p3] = *c;
+        let [_, th1, th2] = q;
+        let [xd, w1, w2] = qd;
+        let w12 = w1 + w2;
+        0.5 * m * xd * xd - p1 * th1.sin() * xd * w1 - p2 * (th1 + th2).sin() * xd * w12
+            + 0.5 * j1 * w1 * w1
+            + 0.5 * j2 * w12 * w12
+            + p3 * th2.cos() * w1 * w12
+            - g * (p1 * th1.sin() + p2 * (th1 + th2).sin())
+    }
+
+    /// Each of the 30 entries of m and n at one state: with θ the i-th unit
+    /// vector L is L_i, and m[e][i] = ∂L_i/∂q̇_e, n[e][i] = −∂L_i/∂q_e (by
+    /// central differences); the friction columns are not in L (m's are
+    /// zero, n's are pinned above). The combinations' form of L is checked
+    /// against the one written from the centres of mass first.
+    #[test]
+    fn lagrange_entries_are_the_derivatives_of_the_lagrangian() {
+        let p = uneven();
+        let (q, qd) = ([0.3, 0.7, -0.4], [1.3, -0.9, 2.1]);
+        for (q, qd) in [(q, qd), ([-0.5, 2.4, 1.1], [-0.6, 3.0, 0.4])] {
+            let direct = lagrangian(&p, q, qd);
+            let combos = lagrangian_of_combos(&Combos::of(&p).0, p.g, q, qd);
+            assert!((direct - combos).abs() < 1e-13, "{direct} vs {combos}");
+        }
+
+        let (m, n) = lagrange(&Motion { q, qd }, p.g);
+        let h = 1e-6;
+        let nudge = |v: [f64; 3], e: usize, by: f64| {
+            let mut v = v;
+            v[e] += by;
+            v
+        };
+        for i in 0..THETA {
+            let mut unit = [0.0; 6];
+            if i < 6 {
+                unit[i] = 1.0;
+            }
+            let l = |q: [f64; 3], qd: [f64; 3]| lagrangian_of_combos(&unit, p.g, q, qd);
+            for e in 0..3 {
+                let dqd = (l(q, nudge(qd, e, h)) - l(q, nudge(qd, e, -h))) / (2.0 * h);
+                assert!(
+                    (m[e][i] - dqd).abs() < 1e-8,
+                    "m[{e}][{i}] = {} vs {dqd}",
+                    m[e][i]
+                );
+                if i < 6 {
+                    let dq = (l(nudge(q, e, h), qd) - l(nudge(q, e, -h), qd)) / (2.0 * h);
+                    assert!(
+                        (n[e][i] + dq).abs() < 1e-8,
+                        "n[{e}][{i}] = {} vs {}",
+                        n[e][i],
+                        -dq
+                    );
+                }
+            }
+        }
+    }
 }
