@@ -336,6 +336,27 @@ fn a_part_ends_at_its_limit_or_when_idle() {
     assert_eq!(part.idle, 0, "a run made: no longer idle");
 }
 
+/// An iteration whose every point is already booked makes no run and counts
+/// as idle, one more each time: a second part on the same seed, given the
+/// first one's book, walks the same simplex without a run.
+#[test]
+fn iterations_that_run_nothing_count_as_idle() {
+    let t = tune(200);
+    let start = t.start().unwrap();
+    let mut first = Part::new(t.clone(), &start, 0).unwrap();
+    for _ in 0..3 {
+        assert!(!first.iterate().unwrap());
+    }
+    assert!(first.result().evaluations > 3);
+    let mut again = Part::new(t, &start, 0).unwrap();
+    again.book.borrow_mut().memo = first.book.borrow().memo.clone();
+    for n in 1..=3 {
+        assert!(!again.iterate().unwrap());
+        assert_eq!(again.idle, n);
+    }
+    assert_eq!(again.result().evaluations, 0);
+}
+
 #[test]
 fn merge_keeps_the_first_least_cost_and_counts_every_run() {
     let trial = |cost: f64, k1: f64| Trial {
