@@ -520,10 +520,28 @@ pub fn identify(log: &RigLog, opts: &FitOptions) -> Result<Fit, String> {
     Ok(fit)
 }
 
+/// The longest delay [`FitOptions::max_delay`] may ask for (s): an
+/// actuator's is milliseconds, and each grid point is a fit.
+pub const MAX_DELAY: f64 = 0.1;
+
 /// One fit at `opts`' cut-offs.
 fn fit_once(log: &RigLog, opts: &FitOptions) -> Result<Fit, String> {
     if !(0.0..0.9).contains(&opts.holdout) {
         return Err(format!("--holdout {} must lie in [0, 0.9)", opts.holdout));
+    }
+    match opts.delay {
+        Some(d) if !(d.is_finite() && d >= 0.0) => {
+            return Err(format!(
+                "a delay of {d} s between command and actuator: it must be 0 or more"
+            ))
+        }
+        None if !(0.0..=MAX_DELAY).contains(&opts.max_delay) => {
+            return Err(format!(
+            "--max-delay {} s must lie in [0, {MAX_DELAY}] s (a grid of a quarter sample a fit)",
+            opts.max_delay
+        ))
+        }
+        _ => {}
     }
     let prep = Prepared::new(log, opts.cutoff, opts.state_cutoff)?;
     let n = log.len();

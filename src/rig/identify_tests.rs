@@ -98,6 +98,30 @@ fn an_estimate_says_what_its_interval_holds() {
     assert_eq!(e(1.0, 0.01).friction_note(), None);
 }
 
+/// A combination is excited up to a relative interval of [`EXCITED`].
+#[test]
+fn excited_means_a_relative_interval_of_at_most_a_tenth() {
+    let e = |value, half| Estimate { value, half };
+    let mut theta = [e(1.0, 0.01); THETA];
+    theta[1] = e(-2.0, 0.2);
+    theta[2] = e(2.0, 0.200_001);
+    theta[3] = e(1.0, f64::INFINITY);
+    let fit = Fit {
+        theta,
+        delay: 0.0,
+        delay_fitted: false,
+        delay_step: 0.0,
+        residual: [0.0; 3],
+        holdout_residual: None,
+        rows: 0,
+        fit_range: (0, 0),
+        held_range: (0, 0),
+        period: 1.0,
+    };
+    let excited: Vec<bool> = (0..6).map(|i| fit.excited(i)).collect();
+    assert_eq!(excited, [true, true, false, false, true, true]);
+}
+
 #[test]
 fn preparation_refuses_cutoffs_and_short_logs_by_name() {
     let log = shaped(2000, |_, t| t);
@@ -528,6 +552,35 @@ fn a_fit_refuses_a_bad_holdout_and_too_few_rows() {
         .unwrap_err();
         assert!(e.contains("must lie in [0, 0.9)"), "{bad}: {e}");
     }
+    for bad in [-1e-3, f64::NAN, f64::INFINITY] {
+        let e = identify(
+            &log,
+            &FitOptions {
+                delay: Some(bad),
+                ..options()
+            },
+        )
+        .unwrap_err();
+        assert!(e.contains(&format!("a delay of {bad} s")), "{e}");
+    }
+    for bad in [-1e-3, MAX_DELAY * 1.001, f64::NAN] {
+        let opts = FitOptions {
+            delay: None,
+            max_delay: bad,
+            ..options()
+        };
+        let e = identify(&log, &opts).unwrap_err();
+        assert!(
+            e.starts_with(&format!("--max-delay {bad} s must lie in [0, 0.1] s")),
+            "{e}"
+        );
+    }
+    let at_most = FitOptions {
+        delay: None,
+        max_delay: 0.0,
+        ..options()
+    };
+    assert_eq!(identify(&log, &at_most).unwrap().delay, 0.0);
     // 700 samples: settle 154, the fitted part 154..525 - 154 = 217
     // samples, a row every ⌊256/20⌋ = 12: 19 rows, under 4 × 10.
     let e = identify(&log.slice(0..700), &options()).unwrap_err();

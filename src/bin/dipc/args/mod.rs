@@ -180,7 +180,7 @@ pub struct IdentifyArgs {
     /// --delay, 0 without one).
     #[arg(long)]
     pub fit_delay: bool,
-    /// The longest delay tried by --fit-delay (s).
+    /// The longest delay tried by --fit-delay (s; at most 0.1).
     #[arg(long, default_value_t = 0.01)]
     pub max_delay: f64,
     /// Cut-off of the zero-phase low-pass on both sides of the equations (Hz).
