@@ -326,3 +326,7 @@ pub fn excite(scn: &Scenario, opts: &ExciteOptions) -> Result<Excitation, String
         peak[1]
     ))
 }
+
+#[cfg(test)]
+#[path = "excite_tests.rs"]
+mod tests;

@@ -124,3 +124,7 @@ pub fn windows(
         })
         .collect()
 }
+
+#[cfg(test)]
+#[path = "replay_tests.rs"]
+mod tests;
