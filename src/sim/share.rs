@@ -636,6 +636,17 @@ mod tests {
         assert_eq!(r.believe, friction);
     }
 
+    /// A `continue` at the start itself is one; before it, refused.
+    #[test]
+    fn a_continue_may_be_at_the_start_not_before_it() {
+        let g = Gains::default();
+        let r = resume("0:k1=2.5", &g).unwrap();
+        assert_eq!((r.t, r.gains.k1), (0.0, 2.5));
+        assert_ne!(g.k1, 2.5);
+        let e = resume("-0.001", &g).unwrap_err();
+        assert_eq!(e, "the instant -0.001 is before the start");
+    }
+
     #[test]
     fn links_are_found_in_a_file() {
         let link = "#v1&strategy=swing-up";
