@@ -476,6 +476,10 @@ fn a_null_directions_share_decides_who_is_undetermined() {
             assert!(inv[(i, i)].is_infinite(), "share {share}: {i}");
         }
         assert_eq!(inv[(2, 2)].is_infinite(), in_null, "share {share}");
+        // No covariance between an undetermined parameter and any other.
+        for i in [0, 3] {
+            assert_eq!((inv[(i, 2)], inv[(2, i)]), (0.0, 0.0), "share {share}: {i}");
+        }
         for i in 4..THETA {
             assert!((inv[(i, i)] - 1.0).abs() < 1e-9, "share {share}: {i}");
         }
@@ -486,22 +490,24 @@ fn a_null_directions_share_decides_who_is_undetermined() {
 fn the_correlation_time_sums_the_positive_autocorrelations() {
     assert_eq!(correlation_time(&[0.0; 50]), 1.0, "no residual");
     let alternating: Vec<f64> = (0..100)
-        .map(|k| if k % 2 == 0 { 1.0 } else { -1.0 })
+        .map(|k| if k % 2 == 0 { 3.0 } else { -3.0 })
         .collect();
     assert_eq!(correlation_time(&alternating), 1.0, "lag 1 is negative");
-    // A constant: c(lag) = (n − lag)/n, summed over lags 1..199.
+    // A constant (3: a variance of 9): c(lag) = (n − lag)/n, summed over
+    // lags 1..199.
     let n = 1000;
     let want = 1.0 + 2.0 * (1..200).map(|l| (n - l) as f64 / n as f64).sum::<f64>();
-    let got = correlation_time(&vec![1.0; n]);
+    let got = correlation_time(&vec![3.0; n]);
     assert!((got - want).abs() < 1e-9, "{got} vs {want}");
-    // Blocks of three equal values, signs alternating block to block:
-    // c(1) ≈ 1/3, then c(2) ≈ −1/3 stops the sum.
+    // Blocks of three unequal values, signs alternating block to block:
+    // c(1) > 0, then c(2) < 0 stops the sum.
     let blocks: Vec<f64> = (0..300)
-        .map(|k| if (k / 3) % 2 == 0 { 1.0 } else { -1.0 })
+        .map(|k| [2.0, 1.5, 3.0][k % 3] * if (k / 3) % 2 == 0 { 1.0 } else { -1.0 })
         .collect();
-    let c = |lag: usize| (lag..300).map(|i| blocks[i] * blocks[i - lag]).sum::<f64>() / 300.0;
+    let var = blocks.iter().map(|v| v * v).sum::<f64>() / 300.0;
+    let c = |lag: usize| (lag..300).map(|i| blocks[i] * blocks[i - lag]).sum::<f64>() / 300.0 / var;
+    assert!(c(1) > 0.0 && c(2) < 0.0, "{} {}", c(1), c(2));
     let want = 1.0 + 2.0 * c(1);
-    assert!(c(1) > 0.0 && c(2) < 0.0);
     assert!((correlation_time(&blocks) - want).abs() < 1e-12);
 }
 
