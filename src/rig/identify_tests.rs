@@ -596,6 +596,51 @@ fn a_fit_refuses_a_bad_holdout_and_too_few_rows() {
     );
 }
 
+/// The fitted part never goes empty or backwards (at least one sample:
+/// then refused for its rows), and a fit needs 4 × 10 rows, exactly 40
+/// accepted: settle 154, a row every 12 samples.
+#[test]
+fn the_fitted_part_has_its_rows_or_is_refused_by_their_count() {
+    let log = simulated(&truth(), 3.1, 0);
+    let rows = |n: usize, holdout: f64| {
+        let opts = FitOptions {
+            holdout,
+            ..options()
+        };
+        match fit_once(&log.slice(0..n), &opts) {
+            Ok(f) => Ok(f.rows),
+            Err(e) => Err(e),
+        }
+    };
+    // 624 samples, 0.6 held out: the split at 249 is before 2·154, the
+    // part is sample 154 alone.
+    let e = rows(624, 0.6).unwrap_err();
+    assert!(e.starts_with("the fitted part holds 1 rows"), "{e}");
+    // 780 − 2·154 = 472 samples: 40 rows; 768: 39.
+    assert_eq!(rows(780, 0.0), Ok(40));
+    let e = rows(768, 0.0).unwrap_err();
+    assert!(e.starts_with("the fitted part holds 39 rows"), "{e}");
+}
+
+/// A hold-out needs room for both filters' ends and 8 samples: held out
+/// from a split 2·154 + 8 before the end, not at exactly that.
+#[test]
+fn a_hold_out_needs_room_for_the_filters_ends() {
+    let log = simulated(&truth(), 12.5, 0);
+    let opts = FitOptions {
+        holdout: 0.1,
+        ..options()
+    };
+    // 3160 samples: the split at 2844, and 2844 + 316 = 3160.
+    let f = fit_once(&log.slice(0..3160), &opts).unwrap();
+    assert_eq!(f.held_range, (3160, 3160));
+    assert!(f.holdout_residual.is_none());
+    // 3161: the split still at 2844, one sample to spare.
+    let f = fit_once(&log.slice(0..3161), &opts).unwrap();
+    assert_eq!(f.held_range, (2844 + 154, 3161 - 154));
+    assert!(f.holdout_residual.is_some());
+}
+
 /// A noise-free log of the model, fitted at its delay: every parameter
 /// within 1 % (the filters' bias), inside its interval; the ranges, rows
 /// and residuals as the options say.
