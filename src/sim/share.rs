@@ -647,6 +647,38 @@ mod tests {
         assert_eq!(e, "the instant -0.001 is before the start");
     }
 
+    /// A key that is no setting and no perturbation is refused as unknown,
+    /// not read as a perturbation.
+    #[test]
+    fn an_unknown_key_is_refused_as_one() {
+        let mut s = Shared::default();
+        assert_eq!(
+            apply(&mut s, "nudge", "tip2:2:0.05"),
+            Err("unknown key".into())
+        );
+        assert!(apply(&mut s, "push", "tip2:2:0.05").is_ok());
+        assert_eq!(s.scenario.perturbations.len(), 1);
+    }
+
+    /// The ghost is the live run without its perturbations; continues are
+    /// checked with their own gains and may share an instant.
+    #[test]
+    fn the_ghost_has_no_pushes_and_continues_are_checked_with_their_gains() {
+        let (s, messages) = decode(
+            "#v1&push=tip2:2:0.05&ghost=on&continue=1:k1=2.5&continue=1:alpha=0.3&continue=2:k1=-1",
+            Shared::default(),
+        );
+        assert_eq!(s.scenario.perturbations.len(), 1);
+        assert!(s.ghost.as_ref().unwrap().perturbations.is_empty());
+        let at: Vec<f64> = s.resumes.iter().map(|r| r.t).collect();
+        assert_eq!(at, [1.0, 1.0], "{messages:?}");
+        assert_eq!(messages.len(), 1, "{messages:?}");
+        assert!(
+            messages[0].starts_with("link item `continue=2:k1=-1`: invalid gains"),
+            "{messages:?}"
+        );
+    }
+
     #[test]
     fn links_are_found_in_a_file() {
         let link = "#v1&strategy=swing-up";
