@@ -327,6 +327,12 @@ fn a_short_excitation_on_the_rig() {
     assert!(th1 > 1e-2 && th1 <= 1.2, "{th1}");
     assert!(th2 > 1e-2 && th2 <= 1.4, "{th2}");
 
+    // The played run ends at the last command, whatever the base's horizon.
+    let long = Scenario {
+        t_end: 9.0,
+        ..rig.clone()
+    };
+    assert_eq!(ex.played(&long).t_end, 6.0);
     let played = ex.played(&rig);
     assert_eq!(played.controller, ControllerKind::RECORDED);
     assert_eq!(played.commands.as_deref(), Some(&ex.commands));
