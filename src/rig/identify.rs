@@ -678,4 +678,4 @@ fn fit_once(log: &RigLog, opts: &FitOptions) -> Result<Fit, String> {
 
 #[cfg(test)]
 #[path = "identify_tests.rs"]
-mod tests;
+pub(crate) mod tests;

@@ -76,6 +76,22 @@ fn shaped(n: usize, q: impl Fn(usize, f64) -> f64) -> RigLog {
     }
 }
 
+/// A fit with these estimates and nothing else: what a model is made of.
+pub(crate) fn fit_of(theta: [Estimate; THETA]) -> Fit {
+    Fit {
+        theta,
+        delay: 0.0,
+        delay_fitted: false,
+        delay_step: 0.0,
+        residual: [0.0; 3],
+        holdout_residual: None,
+        rows: 0,
+        fit_range: (0, 0),
+        held_range: (0, 0),
+        period: 1.0,
+    }
+}
+
 fn options() -> FitOptions {
     FitOptions {
         holdout: 0.25,
@@ -106,18 +122,7 @@ fn excited_means_a_relative_interval_of_at_most_a_tenth() {
     theta[1] = e(-2.0, 0.2);
     theta[2] = e(2.0, 0.200_001);
     theta[3] = e(1.0, f64::INFINITY);
-    let fit = Fit {
-        theta,
-        delay: 0.0,
-        delay_fitted: false,
-        delay_step: 0.0,
-        residual: [0.0; 3],
-        holdout_residual: None,
-        rows: 0,
-        fit_range: (0, 0),
-        held_range: (0, 0),
-        period: 1.0,
-    };
+    let fit = fit_of(theta);
     let excited: Vec<bool> = (0..6).map(|i| fit.excited(i)).collect();
     assert_eq!(excited, [true, true, false, false, true, true]);
 }

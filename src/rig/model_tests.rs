@@ -1,7 +1,9 @@
 //! Pins `--fix` parsing, the excitation sentence, the model a fit gives
 //! (kept combinations, friction rows, fixes), `apply` and `believe_args`.
 use super::*;
+use crate::rig::identify::tests::fit_of;
 use crate::rig::identify::{Estimate, EXCITED};
+use crate::rig::regressor::tests::uneven;
 use crate::rig::regressor::THETA;
 
 /// The scenario's parameters: the paper's masses and lengths, a longer l2
@@ -47,21 +49,6 @@ fn theta() -> [Estimate; THETA] {
         0..6 => est(c[i], 1e-3 * c[i]),
         _ => est(FRICTION_FIT[i - 6].0, FRICTION_FIT[i - 6].1),
     })
-}
-
-fn fit(theta: [Estimate; THETA]) -> Fit {
-    Fit {
-        theta,
-        delay: 0.0,
-        delay_fitted: false,
-        delay_step: 0.0,
-        residual: [0.0; 3],
-        holdout_residual: None,
-        rows: 100,
-        fit_range: (0, 100),
-        held_range: (0, 0),
-        period: 1e-3,
-    }
 }
 
 fn values(t: &[Estimate]) -> Vec<f64> {
@@ -165,7 +152,7 @@ fn model_fits_the_excited_and_keeps_the_rest() {
     assert_eq!(t[0].relative(), EXCITED, "the test's edge");
     t[2].half = EXCITED * t[2].value * (1.0 + 1e-9);
     t[4].half = f64::INFINITY;
-    let id = model(&fit(t), &base(), &Fixes::default()).unwrap();
+    let id = model(&fit_of(t), &base(), &Fixes::default()).unwrap();
     assert_eq!(id.kept, vec![2, 4]);
     assert!(id.zeroed.is_empty() && id.kept_friction.is_empty());
     let b = Combos::of(&base()).0;
@@ -175,7 +162,7 @@ fn model_fits_the_excited_and_keeps_the_rest() {
     let want = combos.params(&from, base().m2, Fix::D1(base().d1)).unwrap();
     assert_eq!(id.params, want);
     // Every combination fitted: no kept, and the model is the fit's.
-    let id = model(&fit(theta()), &base(), &Fixes::default()).unwrap();
+    let id = model(&fit_of(theta()), &base(), &Fixes::default()).unwrap();
     assert!(id.kept.is_empty());
     let combos = Combos(values(&theta())[..6].try_into().unwrap());
     let want = combos.params(&from, base().m2, Fix::D1(base().d1)).unwrap();
@@ -217,7 +204,7 @@ fn model_friction_rows_kept_zeroed_or_fitted() {
         for (j, (v, h)) in rows.into_iter().enumerate() {
             t[6 + j] = est(v, h);
         }
-        let id = model(&fit(t), &base(), &Fixes::default()).unwrap();
+        let id = model(&fit_of(t), &base(), &Fixes::default()).unwrap();
         assert_eq!(id.kept_friction, kept);
         assert_eq!(id.zeroed, zeroed);
         for (name, w) in FRICTION.iter().zip(want) {
@@ -250,7 +237,7 @@ fn model_refuses_a_negative_friction() {
     ] {
         let mut t = theta();
         t[8] = est(v, h);
-        let e = model(&fit(t), &base(), &Fixes::default()).unwrap_err();
+        let e = model(&fit_of(t), &base(), &Fixes::default()).unwrap_err();
         assert!(e.starts_with(want), "{e}");
         assert!(e.contains("the model does not fit the log"), "{e}");
     }
@@ -263,7 +250,7 @@ fn model_applies_the_fixes() {
     let t = theta();
     let combos = Combos(values(&t)[..6].try_into().unwrap());
     let from = with_friction(base(), FITTED_FRICTION);
-    let run = |fixes: Fixes| model(&fit(t), &base(), &fixes).unwrap().params;
+    let run = |fixes: Fixes| model(&fit_of(t), &base(), &fixes).unwrap().params;
     let want = |from: &Params, m2: f64, fix: Fix| combos.params(from, m2, fix).unwrap();
 
     let neither = run(Fixes::default());
@@ -310,7 +297,7 @@ fn model_refuses_an_unphysical_fit() {
         l2: Some(0.2),
         ..Fixes::default()
     };
-    let e = model(&fit(theta()), &base(), &fixes).unwrap_err();
+    let e = model(&fit_of(theta()), &base(), &fixes).unwrap_err();
     assert!(
         e.starts_with("the fit gives an unphysical model: d2 = "),
         "{e}"
@@ -318,7 +305,7 @@ fn model_refuses_an_unphysical_fit() {
     assert!(e.contains("must not exceed l2 = 0.2"), "{e}");
     let mut t = theta();
     t[5].value = -t[5].value;
-    let e = model(&fit(t), &base(), &Fixes::default()).unwrap_err();
+    let e = model(&fit_of(t), &base(), &Fixes::default()).unwrap_err();
     assert!(
         e.starts_with("the fit gives an unphysical model: l1 must be positive"),
         "{e}"
@@ -362,22 +349,7 @@ fn apply_sets_the_plant_and_the_believed_rows() {
 
 #[test]
 fn believe_args_lists_every_fitted_row_in_order() {
-    let p = Params {
-        m0: 1.3,
-        m1: 0.27,
-        m2: 0.11,
-        l1: 0.41,
-        l2: 0.53,
-        d1: 0.23,
-        d2: 0.19,
-        i1: 0.0031,
-        i2: 0.0017,
-        g: 9.7,
-        b0: 2.1,
-        c0: 0.7,
-        b1: 0.004,
-        b2: 0.0025,
-    };
+    let p = uneven();
     assert_eq!(
         believe_args(&p),
         "--believe m0=1.3 --believe m1=0.27 --believe m2=0.11 --believe l1=0.41 \

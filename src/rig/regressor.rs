@@ -172,7 +172,7 @@ pub fn lagrange(s: &Motion, g: f64) -> ([[f64; THETA]; 3], [[f64; THETA]; 3]) {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::model::{dynamics, State};
 
@@ -253,7 +253,7 @@ mod tests {
 
     /// A parameter set with every value different (a swapped m1/m2, d1/d2
     /// or I1/I2 shows), and friction in every row.
-    fn uneven() -> Params {
+    pub(crate) fn uneven() -> Params {
         Params {
             m0: 1.3,
             m1: 0.27,
