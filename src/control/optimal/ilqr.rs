@@ -200,16 +200,13 @@ pub fn solve(
 ) -> Trajectory {
     let mut t = init;
     let mut j = cost(p, &t, goal, pf);
-    let mut mu = 1e-6;
+    let mut damping = Damping::new(p);
     let mut iterations = 0;
-    let scale = p.u_max.map(|u| 1.0 / (u * u));
-    let mu_floor = 1e-9 * scale[0].min(scale[1]);
     while iterations < max_iter {
         iterations += 1;
         let lin = linearise(p, &t);
-        let Some(step) = backward(p, &t, &lin, goal, pf, mu) else {
-            mu = (mu * 10.0).max(1e-6);
-            if mu > 1e10 {
+        let Some(step) = backward(p, &t, &lin, goal, pf, damping.mu) else {
+            if !damping.refused() {
                 break;
             }
             continue;
@@ -229,20 +226,51 @@ pub fn solve(
                 let gain = j - jc;
                 t = cand;
                 j = jc;
-                mu = (mu / 4.0).max(mu_floor);
+                damping.accepted();
                 if gain < tol * j.abs().max(1e-12) {
                     break;
                 }
             }
             None => {
-                mu = (mu * 10.0).max(1e-6);
-                if mu > 1e10 {
+                if !damping.refused() {
                     break;
                 }
             }
         }
     }
     t
+}
+
+/// The Levenberg–Marquardt μ added to Q_uu: grown tenfold (from at least
+/// 10⁻⁶) when a pass or its step is refused, quartered when a step is
+/// taken, but not below a floor of 10⁻⁹ of the inputs' least weight
+/// 1/u_max² (Q_uu's own scale).
+struct Damping {
+    mu: f64,
+    floor: f64,
+}
+
+impl Damping {
+    /// The first μ, 10⁻⁶, and the floor for the problem's limits.
+    fn new(p: &Problem) -> Self {
+        let scale = p.u_max.map(|u| 1.0 / (u * u));
+        Damping {
+            mu: 1e-6,
+            floor: 1e-9 * scale[0].min(scale[1]),
+        }
+    }
+
+    /// After a refusal: whether to go on, not once μ is past 10¹⁰ (Q_uu
+    /// then all but ignored, a step would be nil).
+    fn refused(&mut self) -> bool {
+        self.mu = (self.mu * 10.0).max(1e-6);
+        self.mu <= 1e10
+    }
+
+    /// After a step taken.
+    fn accepted(&mut self) {
+        self.mu = (self.mu / 4.0).max(self.floor);
+    }
 }
 
 /// Time-varying LQR gains along `t` for the cost Σ h·(δxᵀQδx + δuᵀRδu) +

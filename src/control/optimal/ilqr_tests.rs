@@ -392,6 +392,38 @@ fn regularisation_bounds_the_step() {
     }
 }
 
+/// The damping's schedule at its edges: tenfold on a refusal, from 10⁻⁶
+/// at least, going on at μ = 10¹⁰ exactly and giving up past it; a
+/// quarter on a step taken, down to 10⁻⁹/u_max² of the wider limit (the
+/// inputs' least weight) and no lower.
+#[test]
+fn the_damping_grows_on_refusals_and_shrinks_on_steps_to_its_floor() {
+    let mut p = problem([None; 2], None);
+    p.u_max = [40.0, 8.0];
+    let mut d = Damping::new(&p);
+    let floor = 1e-9 / (40.0 * 40.0);
+    assert_eq!(d.mu, 1e-6);
+    assert!((d.floor - floor).abs() < 1e-15 * floor, "{}", d.floor);
+    let mut after = |mu: f64, refused: bool| {
+        d.mu = mu;
+        let going = if refused {
+            d.refused()
+        } else {
+            d.accepted();
+            true
+        };
+        (d.mu, going)
+    };
+    assert_eq!(after(1e-9, true), (1e-6, true));
+    assert_eq!(after(0.5, true), (5.0, true));
+    assert_eq!(after(1e9, true), (1e10, true));
+    assert_eq!(after(1e10, true), (1e11, false));
+    assert_eq!(after(10.0, false), (2.5, true));
+    assert_eq!(after(8.0 * floor, false).0, 2.0 * floor);
+    assert_eq!(after(2.0 * floor, false).0, floor);
+    assert_eq!(after(floor, false).0, floor);
+}
+
 /// The forward pass steps the model from the start with the last inputs,
 /// the feed-forward scaled by the line search's α, the feedback on the
 /// distance from the last states, clamped.

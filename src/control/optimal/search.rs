@@ -213,15 +213,7 @@ fn first_with(p: &Problem, x0: &X, iterations: usize) -> Result<(Trajectory, Pro
     p.catch_cost = p.cost_to_go(paper.end());
     let p = &p;
     let tracked = tracked(p, &paper, &pf);
-    // The whole run first; a long one (many manoeuvres under tight limits)
-    // may be too long a horizon to optimise, so then its beginnings.
-    let guesses = std::iter::once(tracked.clone()).chain(
-        SHORTER
-            .iter()
-            .filter(|&&d| d < tracked.duration())
-            .map(|&d| truncated(&tracked, d / tracked.duration())),
-    );
-    for guess in guesses {
+    for guess in guesses(&tracked) {
         let goal = Problem::goal_near(guess.end());
         let solved = ilqr::solve(p, guess, &goal, &pf, iterations, 1e-6);
         if let Some(t) = to_first_catch(p, solved) {
@@ -232,6 +224,19 @@ fn first_with(p: &Problem, x0: &X, iterations: usize) -> Result<(Trajectory, Pro
         "no trajectory: from the paper method's own run ({:.3} s) or its beginnings the optimisation did not reach its catch test with LQR settling",
         paper.duration()
     ))
+}
+
+/// The first guesses in turn: the whole tracked run; a long one (many
+/// manoeuvres under tight limits) may be too long a horizon to optimise,
+/// so then its first [`SHORTER`] seconds, those shorter than the run.
+fn guesses(tracked: &Trajectory) -> impl Iterator<Item = Trajectory> + '_ {
+    let whole = tracked.duration();
+    std::iter::once(tracked.clone()).chain(
+        SHORTER
+            .iter()
+            .filter(move |&&d| d < whole)
+            .map(move |&d| truncated(tracked, d / whole)),
+    )
 }
 
 /// The shortest trajectory found from `x0`, or why there is none;

@@ -9,7 +9,7 @@
 
 use std::f64::consts::FRAC_PI_2;
 
-use super::super::fixtures::{problem, rising};
+use super::super::fixtures::{problem, rising, rising_from};
 use super::super::problem::PAPER_PEAKS;
 use super::*;
 use crate::control::ControllerKind;
@@ -244,6 +244,26 @@ fn a_share_of_a_trajectory_is_its_first_knots() {
     }
 }
 
+/// The first plan's guesses: the whole run, then its first 4, 2 and 1 s,
+/// only those shorter than the run (a run of exactly 2 s: the whole, then
+/// its first second).
+#[test]
+fn the_first_guesses_are_the_run_then_its_shorter_beginnings() {
+    for (knots, want) in [
+        (500, vec![500, 400, 200, 100]),
+        (200, vec![200, 100]),
+        (90, vec![90]),
+    ] {
+        let xs: Vec<X> = (0..=knots).map(|k| [k as f64; 6]).collect();
+        let t = through(&xs);
+        let got: Vec<usize> = guesses(&t).map(|g| g.us.len()).collect();
+        assert_eq!(got, want, "{} s", t.duration());
+        for g in guesses(&t) {
+            assert_eq!((g.h, &g.xs[..]), (t.h, &xs[..=g.us.len()]));
+        }
+    }
+}
+
 /// Played `ratio` times as fast: a straight-line motion is the same line
 /// at `ratio` times the speed, on knots of at most [`KNOT`] over the
 /// duration divided by `ratio`; each knot's input is the old one at its
@@ -433,5 +453,21 @@ fn the_shortest_plan_of_a_short_swing_up_stops_at_the_least_cut() {
     assert_eq!(best.xs[0], x0, "the plan starts where the pendulum is");
     let mut us = best.us.clone();
     assert_eq!(ilqr::rollout(&p, &best.xs[0], &mut us, best.h), best.xs);
+    assert!(p.catches(best.end()) && p.settles(best.end()));
+}
+
+/// The search's first plan is optimised, not the paper's run alone: from
+/// link 2 0.8 rad off the top, the paper's run tracked on the knots'
+/// model (no iteration) ends in no catch that settles, and the search
+/// still finds a plan, a rollout ending in one.
+#[test]
+fn the_search_optimises_a_first_plan_the_tracked_paper_run_misses() {
+    let p = problem([None; 2], None);
+    let x0 = rising_from(&p, -0.8);
+    assert!(first_with(&p, &x0, 0).is_err(), "the tracked run catches");
+    let best = shortest(&p, &x0, &mut |_| {}).expect("a plan");
+    assert_eq!(best.xs[0], x0);
+    let mut us = best.us.clone();
+    assert_eq!(ilqr::rollout(&p, &x0, &mut us, best.h), best.xs);
     assert!(p.catches(best.end()) && p.settles(best.end()));
 }
