@@ -193,7 +193,7 @@ pub fn read_commands(bytes: &[u8]) -> Result<Commands, LogError> {
             commands.with_pd([kp[0], kd[0]]).map_err(LogError)
         }
         _ => Err(fail(
-            1,
+            table.header_line,
             None,
             "a stated PD needs both columns `kp` and `kd`".into(),
         )),
@@ -206,19 +206,23 @@ struct Table {
     columns: Vec<Vec<f64>>,
     /// Which wanted columns the header has.
     present: Vec<bool>,
+    /// The file line of the header (after any comments and blank lines).
+    header_line: u64,
     /// The file line of each row.
     lines: Vec<u64>,
 }
 
 impl Table {
     fn read(bytes: &[u8], wanted: &[(&str, bool)]) -> Result<Self, LogError> {
+        let bytes = without_open_comment(bytes);
         let mut rd = ::csv::ReaderBuilder::new()
             .trim(::csv::Trim::All)
             .comment(Some(b'#'))
             .from_reader(bytes);
+        let header_line = start_line(bytes, &::csv::Position::new());
         let header = rd
             .headers()
-            .map_err(|e| fail(1, None, format!("unreadable header: {e}")))?
+            .map_err(|e| fail(header_line, None, format!("unreadable header: {e}")))?
             .clone();
         if header.is_empty() || header.iter().all(str::is_empty) {
             return Err(fail(1, None, "the file is empty: no header".into()));
@@ -234,7 +238,7 @@ impl Table {
             .map(|(w, _)| w)
         {
             return Err(fail(
-                1,
+                header_line,
                 None,
                 format!(
                     "no column `{name}`; the header has: {}",
@@ -245,10 +249,11 @@ impl Table {
         let mut table = Table {
             columns: vec![Vec::new(); wanted.len()],
             present: index.iter().map(Option::is_some).collect(),
+            header_line,
             lines: Vec::new(),
         };
         for record in rd.records() {
-            let after = table.lines.last().copied().unwrap_or(1) + 1;
+            let after = table.lines.last().copied().unwrap_or(header_line) + 1;
             let record = record.map_err(|e| {
                 let line = e.position().map_or(after, |p| start_line(bytes, p));
                 let why = match e.kind() {
@@ -281,14 +286,14 @@ impl Table {
                 col.push(x);
             }
         }
-        match table.lines.len() {
-            0 => Err(fail(
-                1,
+        match table.lines[..] {
+            [] => Err(fail(
+                header_line,
                 None,
                 "no data rows (a log needs at least two)".into(),
             )),
-            1 => Err(fail(
-                2,
+            [line] => Err(fail(
+                line,
                 None,
                 "only one data row (a log needs at least two)".into(),
             )),
@@ -355,6 +360,20 @@ fn start_line(bytes: &[u8], p: &::csv::Position) -> u64 {
         rest = &rest[skip..];
     }
     line
+}
+
+/// `bytes` without a last comment that has no line end, which the csv
+/// crate would read as a row of one field (a comment is one whatever
+/// follows).
+fn without_open_comment(bytes: &[u8]) -> &[u8] {
+    let last = bytes
+        .iter()
+        .rposition(|&c| c == b'\n' || c == b'\r')
+        .map_or(0, |i| i + 1);
+    match bytes.get(last) {
+        Some(b'#') => &bytes[..last],
+        _ => bytes,
+    }
 }
 
 /// One line naming the file's line and, if one, the column.

@@ -436,6 +436,37 @@ fn comments_and_blank_lines_are_not_data_but_count_as_lines() {
     assert_eq!(read(&crlf).unwrap().len(), 2);
 }
 
+/// Comments and blank lines above the header move it down, and the file's
+/// own refusals with it: a missing column, no rows, one row (named by its
+/// line), a half-stated PD; a last comment without a line end is no row.
+#[test]
+fn the_header_and_a_lone_row_are_named_by_their_lines() {
+    let above = "# bench v2\n\n# 2026-12-25\n";
+    assert_eq!(
+        refusal(&format!("{above}t,u1,th1,x\n0,0,0,0\n")),
+        "line 4: no column `th2`; the header has: t, u1, th1, x"
+    );
+    assert_eq!(
+        refusal(&format!("{above}{HEADER}\n# none\n")),
+        "line 4: no data rows (a log needs at least two)"
+    );
+    assert_eq!(
+        refusal(&format!("{above}{HEADER}\n\n# one\n0,0,0,0,0,0\n")),
+        "line 7: only one data row (a log needs at least two)"
+    );
+    assert_eq!(
+        read_commands(format!("{above}t,u1,u2,kp\n0,0,0,1\n1,0,0,1\n").as_bytes())
+            .unwrap_err()
+            .0,
+        "line 4: a stated PD needs both columns `kp` and `kd`"
+    );
+    let log = read(&format!(
+        "{}# the end",
+        file(&["0,0,0,0,0,0", "1,0,0,0,0,0"])
+    ));
+    assert_eq!(log.expect("a log").len(), 2);
+}
+
 #[test]
 fn a_rig_header_has_every_required_column_and_no_mode() {
     let map = ColumnMap::default();
